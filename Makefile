@@ -1,0 +1,65 @@
+# covder: build, test and figure targets.
+# A fresh clone needs only python3 (>= 3.11): every target creates .venv on first use.
+
+VENV   := .venv
+PY     := $(VENV)/bin/python
+PYTHON ?= python3
+PIP    := $(PY) -m pip --disable-pip-version-check
+SNAKEMAKE := $(VENV)/bin/snakemake
+SENTINEL  := $(VENV)/.installed
+
+# Rules in the workflow call `python`; make it the venv's.
+export PATH := $(abspath $(VENV))/bin:$(PATH)
+
+.DEFAULT_GOAL := test
+
+.PHONY: install paper smoke test test-all bench lint report cluster-test lock clean
+
+install: $(SENTINEL)
+
+$(SENTINEL): pyproject.toml constraints.txt
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q -c constraints.txt -e '.[dev]'
+	touch $@
+
+paper: $(SENTINEL)
+	$(SNAKEMAKE) --cores all
+
+smoke: $(SENTINEL)
+	$(SNAKEMAKE) --cores all --configfile config/smoke.yaml
+
+test: $(SENTINEL)
+	$(PY) -m pytest
+
+test-all: $(SENTINEL)
+	$(PY) -m pytest -m ""
+
+bench: $(SENTINEL)
+	$(PY) -m covder.bench
+
+lint: $(SENTINEL)
+	$(VENV)/bin/ruff check src tests workflow/scripts
+
+report: $(SENTINEL)
+	$(SNAKEMAKE) --cores all --report results/report.html
+
+cluster-test: $(SENTINEL)
+	bash tests/cluster/local-slurm.sh run
+
+lock: $(SENTINEL)
+	{ \
+	  echo "# Exact pins for every package in the project environment (the project itself excluded)."; \
+	  echo "# Used as: python -m pip install -c constraints.txt -e '.[dev]'  (see the Makefile)."; \
+	  echo "# Regenerate from the current .venv with:  make lock"; \
+	  $(PIP) freeze --exclude-editable --exclude covder; \
+	} > constraints.txt.tmp
+	mv constraints.txt.tmp constraints.txt
+	touch $(SENTINEL)
+
+# Removes workflow state and generated results (keeps results/README.md); never touches .venv.
+clean:
+	rm -rf .snakemake .pytest_cache .ruff_cache
+	if [ -d results ]; then \
+	  find results -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +; \
+	fi

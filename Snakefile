@@ -1,0 +1,27 @@
+# covder: rebuilds Figures 3 and 4 of Azencot et al. 2015 (Section 3.5).
+#   snakemake --cores all                              # the full paper (profiles/default)
+#   snakemake --cores 2 --configfile config/smoke.yaml # CI-sized
+# 9.19: first release reading profiles/default/profile.yaml.
+from snakemake.utils import min_version
+
+min_version("9.19")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/meshes.smk"
+include: "workflow/rules/bases.smk"
+include: "workflow/rules/convergence.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/tables.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets(),

@@ -1,0 +1,54 @@
+"""covder — discrete derivatives of vector fields on surfaces (Azencot et al. 2015).
+
+The public API::
+
+    import covder
+    mesh = covder.shapes.icosphere(5)                 # or covder.load_mesh("scan.ply")
+    basis = covder.VectorBasis(mesh, 300)             # eigen 1-forms as face fields
+    W = covder.covariant_derivative(mesh, U, V)       # ∇̃_U V, (m, 3)
+    G = covder.nabla_u_matrix(basis, U)               # ∇̃_U in the basis: a ↦ G a
+"""
+
+from __future__ import annotations
+
+from . import analytic, dec, shapes
+from .basis import ScalarBasis, VectorBasis
+from .io import load_mesh, save_mesh
+from .mesh import Mesh, MeshError
+from .operators import (
+    DEFAULT_N_SCALAR,
+    averaging_matrix,
+    covariant_derivative,
+    covariant_derivative_matrix,
+    crouzeix_raviart_gradient,
+    directional_derivative,
+    face_gradient,
+    lie_bracket_matrix,
+    nabla_u_matrix,
+    nabla_v_matrix,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Mesh",
+    "MeshError",
+    "load_mesh",
+    "save_mesh",
+    "shapes",
+    "dec",
+    "analytic",
+    "ScalarBasis",
+    "VectorBasis",
+    "DEFAULT_N_SCALAR",
+    "averaging_matrix",
+    "crouzeix_raviart_gradient",
+    "face_gradient",
+    "directional_derivative",
+    "covariant_derivative",
+    "covariant_derivative_matrix",
+    "nabla_u_matrix",
+    "nabla_v_matrix",
+    "lie_bracket_matrix",
+    "__version__",
+]

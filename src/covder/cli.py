@@ -1,0 +1,69 @@
+"""The ``covder`` command line: ``covder check MESH`` and ``covder basis MESH``.
+
+Errors (a mesh that fails validation, a missing file, a bad argument) are printed
+as one line ``covder: error: ...`` on stderr with exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+__all__ = ["main"]
+
+
+def _check(args: argparse.Namespace) -> int:
+    from . import dec
+    from .io import load_mesh
+
+    mesh = load_mesh(args.mesh, closed=not args.open)
+    cot = mesh.cotangents
+    print(f"{args.mesh}: OK")
+    print(f"  vertices {mesh.n_vertices}, edges {mesh.n_edges}, faces {mesh.n_faces}")
+    if mesh.closed:
+        print(f"  closed, Euler characteristic {mesh.euler_characteristic}, genus {mesh.genus}")
+    print(f"  area {mesh.total_area:.6g}, mean edge length {mesh.mean_edge_length:.6g}")
+    print(f"  obtuse faces {int((cot < 0).any(axis=1).sum())}, "
+          f"dual used by default: {dec.resolve_dual(mesh)}")
+    return 0
+
+
+def _basis(args: argparse.Namespace) -> int:
+    from .basis import VectorBasis
+    from .io import load_mesh
+
+    mesh = load_mesh(args.mesh)
+    t = time.perf_counter()
+    basis = VectorBasis(mesh, args.size, n_scalar=args.n_scalar)
+    print(f"VectorBasis({args.size}) on {mesh.n_faces} faces in "
+          f"{time.perf_counter() - t:.2f} s")
+    if args.output:
+        basis.save(args.output)
+        print(f"saved {args.output}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="covder", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("check", help="validate a mesh file and print its statistics")
+    p.add_argument("mesh")
+    p.add_argument("--open", action="store_true", help="allow boundary edges")
+    p.set_defaults(func=_check)
+    p = sub.add_parser("basis", help="compute (and optionally save) a VectorBasis")
+    p.add_argument("mesh")
+    p.add_argument("--size", type=int, default=100, help="number of fields N_D")
+    p.add_argument("--n-scalar", type=int, default=100, help="scalar basis size N_f")
+    p.add_argument("-o", "--output", help="write the basis to this .npz file")
+    p.set_defaults(func=_basis)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, OSError) as exc:  # MeshError is a ValueError
+        print(f"covder: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

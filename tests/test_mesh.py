@@ -1,0 +1,452 @@
+"""covder.Mesh validation, derived topology and geometry, shapes and mesh I/O."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pytest
+
+import covder
+from covder import Mesh, MeshError, load_mesh, save_mesh, shapes
+
+
+# --------------------------------------------------------------------------- helpers
+def _tetrahedron():
+    """The outward-oriented tetrahedron (0, e_x, e_y, e_z)."""
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    f = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    return v, f
+
+
+def _edge_weights(mesh: Mesh) -> np.ndarray:
+    """Cotan edge weights 0.5 * (cot α + cot β), summed by hand over faces."""
+    w = np.zeros(mesh.n_edges)
+    for f in range(mesh.n_faces):
+        for k in range(3):
+            w[mesh.face_edges[f, k]] += 0.5 * mesh.cotangents[f, k]
+    return w
+
+
+@pytest.fixture(scope="module")
+def ico1(icosphere):
+    return icosphere(1)
+
+
+# --------------------------------------------------------------------------- validation
+def test_mesh_error_is_a_value_error():
+    assert issubclass(MeshError, ValueError)
+
+
+@pytest.mark.parametrize(
+    "vertices",
+    [np.zeros((4, 2)), np.zeros(12), np.zeros((4, 3, 1))],
+    ids=["n-by-2", "flat", "3d"],
+)
+def test_wrong_vertex_shape_is_rejected(vertices):
+    with pytest.raises(MeshError, match=r"vertices must have shape \(n, 3\); got"):
+        Mesh(vertices, np.array([[0, 1, 2]]))
+
+
+@pytest.mark.parametrize(
+    "faces", [np.array([[0, 1, 2, 3]]), np.array([0, 1, 2]), np.zeros((1, 2), int)],
+    ids=["quad", "flat", "edge"],
+)
+def test_wrong_face_shape_is_rejected(faces):
+    v, _ = _tetrahedron()
+    with pytest.raises(MeshError, match=r"faces must have shape \(m, 3\) \(triangles only\)"):
+        Mesh(v, faces)
+
+
+def test_too_few_vertices_and_no_faces_are_rejected():
+    with pytest.raises(MeshError, match="at least 3 vertices; got 2"):
+        Mesh(np.zeros((2, 3)), np.array([[0, 1, 1]]))
+    with pytest.raises(MeshError, match="no faces"):
+        Mesh(np.eye(3), np.zeros((0, 3), int))
+
+
+def test_non_integer_faces_are_rejected_but_integral_floats_accepted():
+    v, f = _tetrahedron()
+    with pytest.raises(MeshError, match="integer vertex indices"):
+        Mesh(v, f + 0.5)
+    assert np.array_equal(Mesh(v, f.astype(float)).faces, f)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_coordinates_name_the_vertex(ico1, bad):
+    v = ico1.vertices.copy()
+    v[7, 1] = bad
+    with pytest.raises(MeshError, match=r"non-finite \(NaN or inf\) coordinates at vertices 7$"):
+        Mesh(v, ico1.faces)
+
+
+@pytest.mark.parametrize("index", [42, 1000, -1])
+def test_index_out_of_range_names_the_face(ico1, index):
+    f = ico1.faces.copy()
+    f[13, 2] = index
+    with pytest.raises(MeshError, match=r"faces 13 index vertices outside 0\.\.41"):
+        Mesh(ico1.vertices, f)
+
+
+def test_face_repeating_a_vertex_names_the_face(ico1):
+    f = ico1.faces.copy()
+    f[5, 2] = f[5, 0]
+    with pytest.raises(MeshError, match=r"faces 5 repeat a vertex \(e\.g\. face 5 = "):
+        Mesh(ico1.vertices, f)
+
+
+def test_zero_area_face_names_the_face():
+    # face 1 is the collinear triple (0, 1, 3); face 0 is fine
+    v = np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [2, 0, 0]], float)
+    with pytest.raises(MeshError, match=r"degenerate faces .*: 1; e\.g\. face 1 has area 0"):
+        Mesh(v, [[0, 1, 2], [1, 0, 3]], closed=False)
+
+
+def test_near_zero_area_face_names_the_face():
+    def sliver(height):  # face 1 = (1, 0, 3) has area height / 2
+        return np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -height, 0]], float)
+
+    faces = [[0, 1, 2], [1, 0, 3]]
+    # area 5e-14 <= 1e-12 * mean_edge_length**2 (= 7.18e-13 here)
+    with pytest.raises(MeshError, match=r"degenerate faces \(area <= 7.18e-13\): 1; e\.g\. face "
+                                        r"1 has area 5e-14"):
+        Mesh(sliver(1e-13), faces, closed=False)
+    # the same sliver passes once it is above the threshold ...
+    assert Mesh(sliver(1e-9), faces, closed=False).face_areas[1] == pytest.approx(5e-10)
+    # ... or with a smaller min_area_ratio
+    Mesh(sliver(1e-13), faces, closed=False, min_area_ratio=1e-14)
+
+
+def test_mesh_copies_its_input_arrays():
+    v, f = _tetrahedron()
+    alias = v.view()
+    m = Mesh(v, f)
+    area = m.total_area
+    # the caller's arrays are left as they were ...
+    assert v.flags.writeable and f.flags.writeable
+    # ... and writing through another view of them cannot change the validated mesh
+    alias[3] = np.nan
+    assert np.all(np.isfinite(m.vertices))
+    assert m.total_area == area
+
+
+def test_non_manifold_edge_names_the_edge():
+    # three faces on edge (0, 1)
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], float)
+    with pytest.raises(MeshError, match=r"non-manifold edges 0 .*edge 0 between vertices 0 and 1 "
+                                        r"is in 3 faces"):
+        Mesh(v, [[0, 1, 2], [1, 0, 3], [0, 1, 4]], closed=False)
+
+
+def test_bow_tie_vertex_of_two_tetrahedra_is_rejected():
+    v1, f1 = _tetrahedron()
+    # the point reflection of the first tetrahedron through vertex 0 (the origin)
+    v2 = -v1[1:]
+    f2 = np.where(f1 > 0, f1 + 3, 0)[:, ::-1]  # reflected, so reversed to stay outward
+    assert Mesh(v1, f1).genus == 0  # each tetrahedron alone is a valid closed surface
+    alone = Mesh(np.vstack([v1[:1], v2]), np.where(f2 > 0, f2 - 3, 0), orient_outward=False)
+    assert alone.signed_volume > 0
+    with pytest.raises(MeshError, match=r"non-manifold vertices 0: .*vertex 0 joins 2 separate "
+                                        r"fans"):
+        Mesh(np.vstack([v1, v2]), np.vstack([f1, f2]))
+
+
+def test_bow_tie_vertex_on_an_open_mesh_is_rejected():
+    # two triangles touching only at vertex 0: every edge is a boundary edge, the
+    # orientation is consistent, but vertex 0 is non-manifold.
+    v = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], float)
+    with pytest.raises(MeshError, match="non-manifold vertices 0"):
+        Mesh(v, [[0, 1, 2], [0, 3, 4]], closed=False)
+
+
+def test_inconsistent_orientation_names_the_flipped_face(ico1):
+    f = ico1.faces.copy()
+    f[11] = f[11, [0, 2, 1]]
+    with pytest.raises(MeshError, match=r"inconsistent orientation at edges .*: e\.g\. faces "
+                                        r"\d+ and \d+ traverse edge") as info:
+        Mesh(ico1.vertices, f)
+    named = [int(s) for s in info.value.args[0].split("faces ")[1].split(" traverse")[0]
+             .split(" and ")]
+    assert 11 in named
+    # the three edges listed are exactly those of the flipped face
+    edges = info.value.args[0].split("at edges ")[1].split(":")[0]
+    assert sorted(int(e) for e in edges.split(", ")) == sorted(ico1.face_edges[11].tolist())
+
+
+def test_open_mesh_rejected_when_closed_and_accepted_otherwise(ico1):
+    f = ico1.faces[1:]
+    with pytest.raises(MeshError, match=r"the surface is open: 3 boundary edges \(e\.g\. edge \d+ "
+                                        r"between vertices \d+ and \d+\)"):
+        Mesh(ico1.vertices, f)
+    m = Mesh(ico1.vertices, f, closed=False)
+    assert not m.closed
+    missing = np.flatnonzero((m.edge_faces == -1).any(axis=1))
+    assert sorted(missing.tolist()) == sorted(ico1.face_edges[0].tolist())
+    # each boundary edge keeps exactly one of its two faces
+    assert np.all((m.edge_faces[missing] == -1).sum(axis=1) == 1)
+
+
+def test_unreferenced_vertex_names_the_vertex(ico1):
+    v = np.vstack([ico1.vertices, [[5.0, 5.0, 5.0]]])
+    with pytest.raises(MeshError, match=r"unreferenced vertices 42 "):
+        Mesh(v, ico1.faces)
+
+
+def test_arrays_are_read_only(ico1):
+    with pytest.raises(ValueError):
+        ico1.vertices[0, 0] = 1.0
+    with pytest.raises(ValueError):
+        ico1.faces[0, 0] = 1
+
+
+# --------------------------------------------------------------------------- valid meshes
+@pytest.mark.parametrize("level", [0, 1, 2, 3])
+def test_icosphere_topology(icosphere, level):
+    m = icosphere(level)
+    assert m.n_faces == 20 * 4**level
+    assert m.n_edges == 30 * 4**level
+    assert m.euler_characteristic == 2
+    assert m.genus == 0
+    assert m.closed
+
+
+@pytest.mark.parametrize("level", [0, 1, 2, 3])
+def test_icosphere_normals_point_outward(icosphere, level):
+    m = icosphere(level)
+    assert np.all(np.einsum("ij,ij->i", m.face_normals, m.barycenters) > 0)
+    assert m.signed_volume > 0
+    np.testing.assert_allclose(np.linalg.norm(m.vertices, axis=1), 1.0, rtol=0, atol=1e-15)
+
+
+def test_icosphere_area_converges_to_4pi_at_second_order(icosphere):
+    err = np.array([4 * np.pi - icosphere(L).total_area for L in range(4)])
+    assert np.all(err > 0)  # inscribed: always smaller than the sphere
+    # measured 2.9918, 0.90044, 0.23652, 0.059878
+    np.testing.assert_allclose(err, [2.9918, 0.90044, 0.23652, 0.059878], rtol=1e-4)
+    # measured ratios 3.32, 3.81, 3.95 (-> 4: second order in h)
+    assert np.all(err[1:] / err[:-1] < 1 / 3.3)
+    assert err[3] / 4 / np.pi < 4.8e-3  # measured 4.765e-3 relative
+
+
+@pytest.mark.parametrize("level", [0, 2])
+def test_edge_face_incidence_is_consistent(icosphere, level):
+    m = icosphere(level)
+    f, fe, sg, ef, e = m.faces, m.face_edges, m.face_edge_signs, m.edge_faces, m.edges
+    assert np.all(e[:, 0] < e[:, 1])
+    assert len({tuple(x) for x in e.tolist()}) == m.n_edges
+    for k in range(3):
+        a, b = f[:, (k + 1) % 3], f[:, (k + 2) % 3]
+        # face_edges[f, k] is the edge opposite corner k
+        np.testing.assert_array_equal(e[fe[:, k]], np.sort(np.stack([a, b], 1), axis=1))
+        np.testing.assert_array_equal(sg[:, k], np.where(a < b, 1, -1))
+    # every edge of a closed mesh has two faces; column 0 runs a -> b, column 1 b -> a
+    assert np.all(ef >= 0)
+    for col, sign in ((0, 1), (1, -1)):
+        faces = ef[:, col]
+        k = np.argmax(fe[faces] == np.arange(m.n_edges)[:, None], axis=1)
+        np.testing.assert_array_equal(fe[faces, k], np.arange(m.n_edges))
+        np.testing.assert_array_equal(sg[faces, k], sign)
+    # each (face, corner) pair appears exactly once in edge_faces
+    assert np.array_equal(np.sort(ef.ravel()), np.repeat(np.arange(m.n_faces), 3))
+
+
+def test_reversed_faces_are_reoriented_outward(icosphere):
+    s = icosphere(2)
+    m = Mesh(s.vertices, s.faces[:, ::-1])
+    assert m.signed_volume == pytest.approx(s.signed_volume, rel=1e-14)
+    assert np.all(np.einsum("ij,ij->i", m.face_normals, m.barycenters) > 0)
+    np.testing.assert_allclose(m.face_normals, s.face_normals, atol=1e-15)
+    # the fix is a per-face cyclic rotation of the original vertex order
+    for face, orig in zip(m.faces, s.faces, strict=True):
+        assert any(np.array_equal(face, np.roll(orig, r)) for r in range(3))
+    # ... unless the caller asks to keep the given orientation
+    inward = Mesh(s.vertices, s.faces[:, ::-1], orient_outward=False)
+    assert inward.signed_volume < 0
+    assert np.all(np.einsum("ij,ij->i", inward.face_normals, inward.barycenters) < 0)
+
+
+def test_cotangents_match_the_corner_angles(random_sphere):
+    m = random_sphere
+    p = m.vertices[m.faces]
+    for k in range(3):
+        u = p[:, (k + 1) % 3] - p[:, k]
+        w = p[:, (k + 2) % 3] - p[:, k]
+        cos = np.einsum("ij,ij->i", u, w) / np.linalg.norm(u, axis=1) / np.linalg.norm(w, axis=1)
+        np.testing.assert_allclose(m.cotangents[:, k], 1 / np.tan(np.arccos(cos)), rtol=1e-9,
+                                   atol=1e-12)
+    # angles of each triangle sum to pi
+    ang = np.arctan2(1.0, m.cotangents)
+    np.testing.assert_allclose(ang.sum(axis=1), np.pi, rtol=1e-13)
+
+
+def test_torus_has_genus_one():
+    t = shapes.torus(1)
+    assert t.euler_characteristic == 0
+    assert t.genus == 1
+    assert t.signed_volume > 0
+    # the inscribed mesh of the torus of revolution (R=1, r=0.4, 32 x 13 grid) has a bit
+    # less than its volume 2 pi^2 R r^2: measured -4.37%
+    assert t.signed_volume == pytest.approx(2 * np.pi**2 * 0.16, rel=0.045)
+    assert t.signed_volume < 2 * np.pi**2 * 0.16
+
+
+@pytest.mark.parametrize("level", [0, 1, 2, 3, 4])
+def test_default_ellipsoid_is_acute(level):
+    m = shapes.ellipsoid(level)
+    assert np.all(m.cotangents > 0)
+    assert m.genus == 0
+
+
+def test_flat_ellipsoid_gets_negative_cotan_weights_from_level_3():
+    counts = []
+    for level in range(5):
+        m = shapes.ellipsoid(level, (1.0, 0.8, 0.6))
+        counts.append((int(np.sum(m.cotangents <= 0)), int(np.sum(_edge_weights(m) <= 0))))
+    # measured: obtuse corners appear at level 2 (4 corners) but every edge weight is still
+    # positive; level 3 has 4 and level 4 has 24 edges with non-positive cotan weight
+    assert counts == [(0, 0), (0, 0), (4, 0), (16, 4), (64, 24)]
+
+
+def test_ellipsoid_axes_are_validated():
+    with pytest.raises(ValueError, match="three positive numbers"):
+        shapes.ellipsoid(1, (1.0, -1.0, 1.0))
+    with pytest.raises(ValueError, match="level must be in 0..8"):
+        shapes.icosphere(9)
+
+
+def test_sample_scan_cow_is_a_closed_genus_zero_mesh():
+    cow = shapes.sample_scan("cow")
+    assert cow.closed
+    assert cow.n_faces == 5804
+    assert cow.euler_characteristic == 2
+    assert cow.genus == 0
+    assert cow.signed_volume > 0
+    with pytest.raises(ValueError, match="unknown scan 'horse'"):
+        shapes.sample_scan("horse")
+
+
+# --------------------------------------------------------------------------- face fields
+def test_check_face_field_accepts_tangent_fields(icosphere, rng):
+    m = icosphere(2)
+    X = m.project_to_faces(rng.normal(size=(m.n_faces, 3)))
+    out = m.check_face_field(X)
+    assert out.dtype == np.float64
+    np.testing.assert_array_equal(out, X)
+
+
+def test_check_face_field_rejects_wrong_shape(icosphere):
+    m = icosphere(1)
+    with pytest.raises(ValueError,
+                       match=r"U must be a face field of shape \(80, 3\); got \(80, 2\)"):
+        m.check_face_field(np.zeros((80, 2)), "U")
+    with pytest.raises(ValueError, match=r"shape \(80, 3\); got \(79, 3\)"):
+        m.check_face_field(np.zeros((79, 3)))
+
+
+def test_check_face_field_rejects_nan(icosphere, rng):
+    m = icosphere(1)
+    X = m.project_to_faces(rng.normal(size=(m.n_faces, 3)))
+    X[17, 0] = np.nan
+    with pytest.raises(ValueError, match="V has non-finite values at faces 17$"):
+        m.check_face_field(X, "V")
+
+
+def test_check_face_field_rejects_non_tangent(icosphere, rng):
+    m = icosphere(1)
+    X = m.project_to_faces(rng.normal(size=(m.n_faces, 3)))
+    X[3] += 1e-3 * m.face_normals[3]
+    with pytest.raises(ValueError, match=r"V is not tangent to the faces: .* at faces 3; project"):
+        m.check_face_field(X, "V")
+    # the raw ambient field is rejected outright
+    with pytest.raises(ValueError, match="not tangent"):
+        m.check_face_field(rng.normal(size=(m.n_faces, 3)))
+
+
+# --------------------------------------------------------------------------- I/O
+def test_load_missing_file(tmp_path):
+    p = tmp_path / "nope.ply"
+    with pytest.raises(MeshError, match=f"{p}: no such file"):
+        load_mesh(p)
+
+
+def test_load_empty_file(tmp_path):
+    p = tmp_path / "empty.obj"
+    p.write_bytes(b"")
+    with pytest.raises(MeshError, match=f"{p}: the file is empty"):
+        load_mesh(p)
+
+
+def test_load_directory(tmp_path):
+    p = tmp_path / "mesh.ply"
+    p.mkdir()
+    with pytest.raises(MeshError, match=f"{p}: is a directory"):
+        load_mesh(p)
+
+
+@pytest.mark.parametrize("ext", [".ply", ".obj"])
+def test_load_corrupt_file(tmp_path, ext):
+    p = tmp_path / f"garbage{ext}"
+    p.write_bytes(np.random.default_rng(0).bytes(500))
+    with pytest.raises(MeshError, match=f"{p}: cannot be read as a mesh"):
+        load_mesh(p)
+
+
+def test_load_obj_without_faces(tmp_path):
+    p = tmp_path / "points.obj"
+    p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n")
+    with pytest.raises(MeshError, match=rf"{p}: the file has no faces \(3 vertices\)"):
+        load_mesh(p)
+
+
+def test_load_names_the_file_on_validation_errors(tmp_path, icosphere):
+    s = icosphere(1)
+    p = tmp_path / "open.ply"
+    save_mesh(Mesh(s.vertices, s.faces[1:], closed=False), p)
+    with pytest.raises(MeshError, match=f"{p}: the surface is open"):
+        load_mesh(p)
+    assert load_mesh(p, closed=False).n_faces == 79
+
+
+# PLY is written in binary doubles (exact); OBJ with 16 decimals (measured max error
+# 5.6e-17 on the unit sphere)
+@pytest.mark.parametrize(("ext", "atol"), [(".ply", 0.0), (".obj", 1e-15)])
+def test_save_load_round_trip(tmp_path, icosphere, ext, atol):
+    s = icosphere(2)
+    p = tmp_path / f"ico{ext}"
+    save_mesh(s, p)
+    m = load_mesh(p)
+    np.testing.assert_allclose(m.vertices, s.vertices, rtol=0, atol=atol)
+    np.testing.assert_array_equal(m.faces, s.faces)
+    # atomic write: nothing but the destination is left in the folder
+    assert [q.name for q in tmp_path.iterdir()] == [p.name]
+
+
+@pytest.mark.parametrize("where", ["first", "last"])
+def test_load_removes_unreferenced_vertices(tmp_path, icosphere, caplog, where):
+    s = icosphere(1)
+    lines = [f"v {x:.17g} {y:.17g} {z:.17g}" for x, y, z in s.vertices]
+    shift = 1
+    if where == "first":
+        lines.insert(0, "v 9 9 9")
+        shift = 2
+    else:
+        lines.append("v 9 9 9")
+    lines += [f"f {a + shift} {b + shift} {c + shift}" for a, b, c in s.faces]
+    p = tmp_path / "extra.obj"
+    p.write_text("\n".join(lines) + "\n")
+    with pytest.raises(MeshError, match="unreferenced vertices"):
+        Mesh(np.vstack([s.vertices, [[9.0, 9, 9]]]), s.faces)  # Mesh itself refuses them
+    with caplog.at_level(logging.WARNING, logger="covder.io"):
+        m = load_mesh(p)
+    assert "removed 1 unreferenced vertices" in caplog.text
+    assert m.n_vertices == s.n_vertices
+    np.testing.assert_allclose(m.vertices, s.vertices, rtol=0, atol=1e-16)
+    np.testing.assert_array_equal(m.faces, s.faces)
+
+
+def test_make_dispatches_named_shapes(icosphere):
+    np.testing.assert_array_equal(shapes.make("sphere", 1).vertices, icosphere(1).vertices)
+    assert shapes.make("torus", 0).genus == 1
+    with pytest.raises(MeshError, match="unknown shape 'cube'"):
+        shapes.make("cube")
+    assert isinstance(covder.shapes.make("ellipsoid", 0), Mesh)
