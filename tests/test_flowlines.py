@@ -1,0 +1,195 @@
+"""The flow-line tracer of piecewise-constant face fields.
+
+Hand-computed lines on two triangles and a flat grid, and properties on the unit
+icosphere with the rotation field U = (0, z, -y), whose flow lines are the circles
+x = const. Tolerances sit above the measured values quoted beside them.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+import numpy as np
+import pytest
+
+import covder
+from covder import analytic as an
+from covder import flowlines as fl
+
+
+def _grid(n: int = 4) -> covder.Mesh:
+    """Flat open n x n grid of unit squares in z = 0, each split along its (1, -1)
+    diagonal, so lines along (1, 1) cross squares and pass through vertices."""
+    i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+    v = np.stack([i.ravel(), j.ravel(), np.zeros(i.size)], axis=1).astype(float)
+    idx = np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+    a, b, c, d = idx[:-1, :-1], idx[1:, :-1], idx[:-1, 1:], idx[1:, 1:]
+    faces = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
+                            np.stack([b, d, c], -1).reshape(-1, 3)])
+    return covder.Mesh(v, faces, closed=False)
+
+
+# --------------------------------------------------------------------------- by hand
+def test_line_across_two_triangles(two_triangles):
+    # face 0 = (0,0,0), (1,0,0), (0,1,0); face 1 = (1,0,0), (0,0,0), (0.3,-2,0).
+    # X = (0, -1, 0) from the barycenter (1/3, 1/3): crosses y = 0 at x = 1/3 after
+    # time 1/3, then meets the boundary edge (1,0)-(0.3,-2) at y = -2 (1 - 1/3) / 0.7.
+    mesh = two_triangles()
+    X = np.array([[0.0, -1.0, 0.0], [0.0, -1.0, 0.0]])
+    res = fl.trace(mesh, X, [0])
+    y_exit = -2 * (2 / 3) / 0.7
+    np.testing.assert_allclose(res.lines[0], [[1 / 3, 1 / 3, 0], [1 / 3, 0, 0],
+                                              [1 / 3, y_exit, 0]], atol=1e-15)
+    np.testing.assert_array_equal(res.faces[0], [0, 1])
+    np.testing.assert_allclose(res.times[0], [0, 1 / 3, 1 / 3 - y_exit], atol=1e-15)
+    np.testing.assert_allclose(res.lengths[0], res.times[0])  # |X| = 1
+    assert res.stops == ["boundary"]
+    # twice as fast: same points, half the times
+    res2 = fl.trace(mesh, 2 * X, [0])
+    np.testing.assert_allclose(res2.lines[0], res.lines[0], atol=1e-15)
+    np.testing.assert_allclose(res2.times[0], res.times[0] / 2, atol=1e-15)
+
+
+def test_sink_singular_and_limits(two_triangles):
+    mesh = two_triangles()
+    # the faces push against their shared edge: a sink on it
+    sink = fl.trace(mesh, np.array([[0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]), [0])
+    assert sink.stops == ["sink"]
+    np.testing.assert_allclose(sink.lines[0][-1], [1 / 3, 0, 0], atol=1e-15)
+    # a zero vector is singular: the line stops at its seed
+    zero = fl.trace(mesh, np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]), [0, 1])
+    assert zero.stops[0] == "singular" and len(zero.lines[0]) == 1
+    assert zero.stops[1] == "sink"  # face 1 flows up into face 0, which has no field
+    X = np.array([[0.0, -1.0, 0.0], [0.0, -1.0, 0.0]])
+    short = fl.trace(mesh, X, [0], max_length=0.5)
+    assert short.stops == ["length"] and short.lengths[0][-1] == pytest.approx(0.5)
+    np.testing.assert_allclose(short.lines[0][-1], [1 / 3, 1 / 3 - 0.5, 0], atol=1e-15)
+    timed = fl.trace(mesh, 4 * X, [0], max_time=0.25)
+    assert timed.stops == ["time"] and timed.lengths[0][-1] == pytest.approx(1.0)
+    steps = fl.trace(mesh, X, [0], step_length=0.1)
+    assert np.all(np.diff(steps.lengths[0]) <= 0.1 + 1e-15)
+    np.testing.assert_allclose(steps.lines[0][-1], [1 / 3, -2 * (2 / 3) / 0.7, 0], atol=1e-12)
+    capped = fl.trace(mesh, X, [0], step_length=0.1, max_steps=3)
+    assert capped.stops == ["steps"] and len(capped.lines[0]) == 4
+    back = fl.trace(mesh, X, [1], direction=-1)
+    assert back.times[0][-1] < 0 and back.stops == ["boundary"]
+    # from face 1's barycenter (1.3/3, -2/3) up through face 0 to its edge x + y = 1
+    np.testing.assert_allclose(back.lines[0][-1], [1.3 / 3, 1 - 1.3 / 3, 0], atol=1e-15)
+
+
+def test_line_through_vertices_of_a_grid():
+    mesh = _grid(4)
+    X = np.tile([1.0, 1.0, 0.0], (mesh.n_faces, 1))
+    f0 = int(np.argmin(np.linalg.norm(mesh.barycenters - [1 / 3, 1 / 3, 0], axis=1)))
+    res = fl.trace(mesh, X, (np.array([f0]), np.array([[0.25, 0.25, 0.0]])))
+    p = res.lines[0]
+    assert res.stops == ["boundary"]
+    np.testing.assert_allclose(p[:, 0], p[:, 1], atol=1e-14)  # stays on the diagonal
+    assert p[-1, 0] == pytest.approx(4.0)  # ... through the vertices (1,1), (2,2), (3,3)
+    for k in (1.0, 2.0, 3.0):
+        assert np.min(np.linalg.norm(p[:, :2] - k, axis=1)) < 1e-14
+
+
+def test_seed_validation(two_triangles):
+    mesh = two_triangles()
+    X = np.array([[0.0, -1.0, 0.0], [0.0, -1.0, 0.0]])
+    with pytest.raises(ValueError, match="out of range"):
+        fl.trace(mesh, X, [2])
+    with pytest.raises(ValueError, match="not on its face"):
+        fl.trace(mesh, X, (np.array([0]), np.array([[2.0, 2.0, 0.0]])))
+    with pytest.raises(ValueError, match="integers"):
+        fl.trace(mesh, X, np.array([0.5]))
+    with pytest.raises(ValueError, match="direction"):
+        fl.trace(mesh, X, [0], direction=2)
+    with pytest.raises(ValueError, match="not tangent"):
+        fl.trace(mesh, X + [0, 0, 1], [0])
+
+
+def test_seed_faces_are_area_weighted(two_triangles):
+    mesh = two_triangles()  # areas 1/2 and 1
+    f = fl.seed_faces(mesh, 6000, 1)
+    assert abs(np.mean(f == 0) - 1 / 3) < 0.02  # binomial sd 0.006
+    faces, pts = fl.seed_points(mesh, 200, 2)
+    lam = fl.barycentric_coordinates(mesh, faces, pts)
+    assert lam.min() >= -1e-12 and np.allclose(lam.sum(axis=1), 1)
+
+
+def test_sample_along_a_line(two_triangles):
+    mesh = two_triangles()
+    X = np.array([[0.0, -1.0, 0.0], [0.0, -1.0, 0.0]])
+    res = fl.trace(mesh, X, [0])
+    faces, pts = res.sample(0, [0.0, 0.2, 1 / 3, 1.0])
+    np.testing.assert_array_equal(faces[[0, 1, 3]], [0, 0, 1])
+    assert faces[2] in (0, 1)  # the crossing point lies on the edge of both
+    np.testing.assert_allclose(pts[:, 1], [1 / 3, 1 / 3 - 0.2, 0.0, 1 / 3 - 1.0], atol=1e-15)
+    with pytest.raises(ValueError, match="outside"):
+        res.sample(0, [10.0])
+
+
+# --------------------------------------------------------------------------- sphere
+@pytest.fixture(scope="module")
+def sphere_lines(icosphere):
+    mesh = icosphere(4)
+    U = an.sample_face_field(mesh, an.UNIT_SPHERE, an.rotation_field((1.0, 0.0, 0.0)))
+    seeds = fl.seed_faces(mesh, 200, 3)
+    return mesh, U, fl.trace(mesh, U, seeds, max_steps=3000, stop_on_return=True)
+
+
+def test_rotation_flow_lines_follow_latitudes_and_close(sphere_lines):
+    mesh, U, res = sphere_lines
+    stops = Counter(res.stops)
+    # measured 196 closed; the 4 others start on faces cut in half by the great circle
+    # x = 0, run along its edges (the mesh is symmetric about it) and end in a sink at
+    # an icosahedron vertex, where the faces on both sides push into the circle
+    assert stops["closed"] >= 190 and set(stops) <= {"closed", "sink"}
+    for line, stop in zip(res.lines, res.stops, strict=True):
+        if stop != "closed":
+            assert np.abs(line[:, 0]).max() <= 1e-12
+            continue
+        assert np.ptp(line[:, 0]) <= 2e-3  # |x| nearly constant: measured max 1.0e-3
+        # one turn about x: the line ends within one face of its seed
+        assert np.linalg.norm(line[-1] - line[0]) <= mesh.mean_edge_length  # measured 0.62 h
+        ang = np.unwrap(np.arctan2(line[:, 2], line[:, 1]))
+        # ... having turned once about x: the missing arc is shorter than an edge too
+        r = np.sqrt(1 - line[0, 0] ** 2)
+        assert abs(abs(ang[-1] - ang[0]) - 2 * np.pi) * r <= mesh.mean_edge_length
+
+
+def test_flow_lines_stay_on_the_surface_and_cross_on_edges(sphere_lines):
+    mesh, _, res = sphere_lines
+    worst_plane, worst_bary = 0.0, 0.0
+    for line, faces, stop in zip(res.lines, res.faces, res.stops, strict=True):
+        n, c = mesh.face_normals[faces], mesh.barycenters[faces]
+        for pts in (line[:-1], line[1:]):  # both ends of every segment on its face
+            worst_plane = max(worst_plane, np.abs(np.einsum("ij,ij->i", pts - c, n)).max())
+            lam = fl.barycentric_coordinates(mesh, faces, pts)
+            assert lam.min() >= -1e-12
+        # every segment end but a limit stop's last lies on an edge: a coordinate is 0
+        ends = line[1:] if stop == "closed" else line[1:-1]
+        lam = fl.barycentric_coordinates(mesh, faces[: len(ends)], ends)
+        worst_bary = max(worst_bary, np.abs(lam.min(axis=1)).max())
+        # consecutive faces share the crossing edge
+        shared = [len(set(mesh.faces[a]) & set(mesh.faces[b])) for a, b in
+                  zip(faces[:-1], faces[1:], strict=True)]
+        assert min(shared, default=2) >= 1
+    assert worst_plane <= 1e-12  # measured 3.9e-16
+    assert worst_bary <= 1e-12  # measured 8.1e-15
+
+
+def test_trace_both_ways_joins_halves(sphere_lines):
+    mesh, U, _ = sphere_lines
+    pts, faces = fl.trace_both_ways(mesh, U, [0, 5, 9], None, 20)
+    assert pts.shape == (faces.size, 3)
+    sep = np.isnan(pts[:, 0])
+    assert sep.sum() == 2 and np.all(faces[sep] == -1) and np.all(faces[~sep] >= 0)
+
+
+@pytest.mark.slow
+def test_tracer_speed_at_level5():
+    mesh = covder.shapes.icosphere(5)
+    U = an.sample_face_field(mesh, an.UNIT_SPHERE, an.rotation_field((1.0, 0.0, 0.0)))
+    seeds = fl.seed_faces(mesh, 300, 1)
+    t = time.perf_counter()
+    fl.trace(mesh, U, seeds, max_steps=200)
+    assert time.perf_counter() - t < 2.0  # measured 0.08-0.2 s for 300 lines x 200 steps
