@@ -111,22 +111,40 @@ def smallest_eigenpairs(
     return w[:k], X[:, :k]
 
 
+def _splu_symmetric(A: sp.spmatrix):
+    # symmetric mode with diagonal pivots only: for a symmetric matrix this is an
+    # LDLᵀ factorisation in disguise (much faster than partial pivoting, and the
+    # signs of U's diagonal give the inertia)
+    return spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0,
+                     options={"SymmetricMode": True})
+
+
+def count_eigenvalues_below(K: sp.spmatrix, M: sp.spmatrix, c: float) -> int | None:
+    """Number of eigenvalues of ``K x = λ M x`` below ``c`` by Sylvester's law of
+    inertia (negative pivots of ``K - c M``); None if the factorisation pivoted off
+    the diagonal, which would void the count."""
+    lu = _splu_symmetric(K - c * M)
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        return None
+    return int(np.count_nonzero(lu.U.diagonal() < 0))
+
+
 def _shift_invert_complete(
     K: sp.spmatrix, M: sp.spmatrix, k: int, sigma: float, tol: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Shift-invert Lanczos for the k smallest eigenpairs, then a completion check.
+    """Shift-invert Lanczos for the k smallest eigenpairs, then a completeness check.
 
     Single-vector Krylov methods see only one direction of an exactly repeated
     eigenvalue (further copies appear through round-off, or not at all), and
     symmetric meshes such as the icosphere have exact multiplicities up to 5. So
-    after the main solve the operator is deflated against everything found, and the
-    largest eigenvalues of ``T_d = (I - Y Yᵀ) M^½ (K - σM)⁻¹ M^½ (I - Y Yᵀ)`` reveal any
-    missed eigenvalue below the cut; they are added and the check repeats until none
-    is found. Every eigenvalue ≤ the k-th is then present, with its whole cluster.
+    after the main solve, Sylvester's law of inertia counts the eigenvalues up to
+    the cut (one extra factorisation). If some are missing, the operator is deflated
+    against everything found, ``T_d = (I - Y Yᵀ) M^½ (K - σM)⁻¹ M^½ (I - Y Yᵀ)``, and
+    its largest eigenvalues supply the missed pairs; repeat until the count agrees.
+    Every eigenvalue ≤ the k-th is then present, with its whole cluster.
     """
     n = K.shape[0]
-    lu = spla.splu(sp.csc_matrix(K - sigma * M), permc_spec="COLAMD",
-                   diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    lu = _splu_symmetric(K - sigma * M)
     opinv = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=np.float64)
     rng = np.random.default_rng(7)
     ncv = min(n, max(2 * k + 1, k + 32))
@@ -135,6 +153,12 @@ def _shift_invert_complete(
     sq = np.sqrt(M.diagonal())
     for _ in range(32):
         cut = np.sort(w)[k - 1]
+        above = cut + 10 * CLUSTER_RTOL * abs(cut)
+        found = int(np.count_nonzero(w <= above))
+        true = count_eigenvalues_below(K, M, above)
+        if true is not None and true <= found:
+            break
+        missing = 8 if true is None else true - found
         Y = X * sq[:, None]  # orthonormal in the Euclidean inner product
 
         def deflated(y, Y=Y):
@@ -143,16 +167,19 @@ def _shift_invert_complete(
             return y - Y @ (Y.T @ y)
 
         T = spla.LinearOperator((n, n), matvec=deflated, dtype=np.float64)
-        nk = min(8, n - Y.shape[1] - 2)
+        nk = min(missing + 4, n - Y.shape[1] - 2)
         if nk < 1:
             break
         theta, Z = spla.eigsh(T, k=nk, which="LA", v0=rng.standard_normal(n), tol=tol,
-                              ncv=min(n, 4 * nk + 8))
+                              ncv=min(n, 2 * nk + 16))
         lam = sigma + 1.0 / theta
-        new = (theta > 0) & (lam <= cut + CLUSTER_RTOL * abs(cut))
+        new = (theta > 0) & (lam <= above)
+        log.info("eigensolve: %s eigenvalue(s) below %.6g missed by Lanczos, %d recovered",
+                 missing, cut, int(new.sum()))
         if not new.any():
-            break
-        log.debug("completion: %d eigenvalues below %.6g were missed", int(new.sum()), cut)
+            if true is None:
+                break
+            raise RuntimeError(f"could not recover {missing} eigenvalue(s) below {cut:.6g}")
         Znew = Z[:, new]
         Znew -= Y @ (Y.T @ Znew)
         Znew, _ = np.linalg.qr(Znew)
@@ -164,7 +191,7 @@ def _shift_invert_complete(
     order = np.argsort(w, kind="stable")
     w, X = w[order], X[:, order]
     cut = w[k - 1]
-    keep = w <= cut + CLUSTER_RTOL * max(abs(cut), 1e-300) * 10
+    keep = w <= cut + 10 * CLUSTER_RTOL * max(abs(cut), 1e-300)
     return w[keep], X[:, keep]
 
 
