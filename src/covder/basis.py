@@ -326,6 +326,10 @@ class VectorBasis:
         Size N_f of the :class:`ScalarBasis` that the operator matrices (∇_U, ∇V,
         [U, ·]) use for the reduced directional derivative; None = full resolution.
     dual : "auto", "circumcentric" or "barycentric" (see :mod:`covder.dec`).
+    scalar : ScalarBasis, optional
+        A prebuilt scalar basis for the reduced operators (its size overrides
+        ``n_scalar``). When it holds at least ``size // 2 + 13`` functions its 2-form
+        eigenpairs are reused for the co-exact fields, halving the eigen work.
 
     Attributes
     ----------
@@ -390,10 +394,17 @@ class VectorBasis:
         K0, M0 = dec.laplacian0_pencil(mesh, self.dual)
         K2, M2 = dec.laplacian2_pencil(mesh, self.dual)
         p0, p2 = mesh.vertices, mesh.barycenters
+        sb = self._scalar
         while True:
-            (w0, X0), (w2, X2) = _solve_pair(
-                (K0, M0, n_each + 1, scale, p0), (K2, M2, n_each + 1, scale, p2)
-            )
+            if sb is not None and sb.dual == self.dual and sb.size >= n_each + 1:
+                # the co-exact forms come from the 2-form eigenfunctions the scalar
+                # basis already holds: only the vertex problem is left to solve
+                w0, X0 = smallest_eigenpairs(K0, M0, n_each + 1, scale=scale, points=p0)
+                w2, X2 = sb.eigenvalues[: n_each + 1], sb.functions[:, : n_each + 1]
+            else:
+                (w0, X0), (w2, X2) = _solve_pair(
+                    (K0, M0, n_each + 1, scale, p0), (K2, M2, n_each + 1, scale, p2)
+                )
             w0, X0, w2, X2 = w0[1:], X0[:, 1:], w2[1:], X2[:, 1:]  # drop the constants
             lam = np.concatenate([np.zeros(2 * g), w0, w2])
             kinds = np.concatenate([np.full(2 * g, HARMONIC), np.full(w0.size, EXACT),
