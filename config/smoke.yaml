@@ -11,3 +11,17 @@ fig03_n_scalars: [25, 50]
 fig04_n_scalar: 25
 fig04_vector_basis_size: 8
 n_scalar_default: 25
+# Figures 6-8 and 2 on the smoke meshes: sphere_L3 and ellipsoid_L3 are shared with
+# Figures 3 and 4; Figure 6 N_D up to 60, angle errors here are far from the paper's.
+fig06_level: 3
+fig06_n_ds: [15, 30, 60]
+fig06_n_scalar: 50
+fig07_level: 3
+fig07_vector_basis_size: 60
+fig07_n_scalar: 50
+fig02_level: 4
+fig02_n_scalar: 0
+fig08_level: 3
+fig08_vector_basis_size: 30
+fig08_n_scalar: 25
+fig08_lams: [0, 1, 10]

@@ -1,5 +1,5 @@
-"""The Snakemake workflow end to end on the smoke config, its config validation and its
-target planning; plus the provenance sidecars its tables carry.
+"""The Snakemake workflow end to end on the smoke config (Figures 2-4 and 6-8), its
+config validation and its target planning; plus the provenance sidecars its tables carry.
 
 Each test runs snakemake (the one installed next to this interpreter) in a copy of
 the workflow in a temporary directory, so the repository's results/ is never touched.
@@ -26,8 +26,12 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 WORKFLOW_FILES = ("Snakefile", "workflow", "config", "profiles")
 
-FIGURES = ["results/figures/fig03_sphere_convergence.png",
-           "results/figures/fig04_ellipsoid_properties.png"]
+FIGURES = ["results/figures/fig02_geodesic_parallels.png",
+           "results/figures/fig03_sphere_convergence.png",
+           "results/figures/fig04_ellipsoid_properties.png",
+           "results/figures/fig06_parallel_transport.png",
+           "results/figures/fig07_irregular_transport.png",
+           "results/figures/fig08_local_parameterization.png"]
 TABLE_COLUMNS = {
     "fig03_sphere_convergence": ["level", "faces", "h", "pair", "n_scalar", "rmse",
                                  "rel_rmse", "slope"],
@@ -35,6 +39,27 @@ TABLE_COLUMNS = {
     "fig04_ellipsoid_properties": ["level", "faces", "h", "property", "rmse", "rel_rmse",
                                    "slope"],
     "fig04_slopes": ["property", "slope", "levels", "finest_rmse"],
+}
+# the one-mesh experiments of Figures 2, 6-8 write their tables directly
+TRANSPORT_TABLE_COLUMNS = {
+    "fig02_geodesic_parallels": ["region", "faces", "total_faces", "n_scalar", "mean_ours",
+                                 "mean_exact", "rmse_norm", "rel_rmse_vector", "mean_cos_UW"],
+    "fig06_transport": ["n_d", "faces", "n_scalar", "t", "angle_error", "angle_error_max",
+                        "best_angle_error", "angle_error_transposed", "norm_ratio",
+                        "norm_error_vector", "norm_error_scalar", "expm_multiply_rel",
+                        "time_assemble", "time_expm", "time_expm_multiply"],
+    "lemma_checks": ["field", "faces", "n_d", "n_scalar", "skew_defect", "max_real_eig",
+                     "bracket_residual", "sigma_min_rel", "alignment_min", "n_null",
+                     "alignment_null"],
+    "fig07_transport_smoothness": ["faces", "n_d", "n_scalar", "t", "variation_U",
+                                   "variation_U_proj", "variation_result",
+                                   "variation_basis_last", "variation_U_ambient",
+                                   "variation_result_ambient", "norm_ratio", "skew_defect",
+                                   "time", "variation_reference", "angle_error", "sinks_U",
+                                   "half_lines"],
+    "fig08_parameterization": ["V", "lam", "bracket_energy_mesh", "inner_energy_mesh",
+                               "cos_UV", "grid_gap", "grid_points", "bracket_energy",
+                               "inner_energy", "energy"],
 }
 
 
@@ -109,12 +134,55 @@ def test_smoke_tables_have_the_expected_columns_and_finite_values(smoke_run):
     assert fig04.loc[fig04["property"] == 3, "rmse"].max() < 1e-12  # linearity is exact
 
 
+def test_smoke_transport_tables(smoke_run):
+    """Figures 2, 6-8 and the lemma checks: columns, provenance, and the qualitative
+    facts that hold even on the smoke meshes."""
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    tables = {}
+    for name, columns in TRANSPORT_TABLE_COLUMNS.items():
+        df = tables[name] = pd.read_csv(wd / f"results/tables/{name}.csv")
+        assert list(df.columns) == columns, name
+        assert len(df) > 0, name
+        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
+        assert record["config"]["fig06_n_ds"] == [15, 30, 60]
+        assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
+    fig06 = tables["fig06_transport"]
+    assert fig06["n_d"].tolist() == [15, 30, 60]  # fig06_n_ds
+    assert (fig06["n_scalar"] == 50).all() and (fig06["faces"] == 1280).all()
+    assert fig06["expm_multiply_rel"].max() < 1e-8  # the two exponentials agree
+    assert fig06["norm_ratio"].sub(1).abs().max() < 0.01  # transport keeps lengths
+    assert np.isfinite(fig06.to_numpy(dtype=float)).all()
+    lemma = tables["lemma_checks"].set_index("field")
+    # Lemma 4: antisymmetric for the divergence-free rotation (measured 0.0014), not for
+    # the gradient of z (0.54); [U, U] = 0 for both
+    assert lemma.loc["rotation (0, z, -y)", "skew_defect"] < 0.01
+    assert lemma.loc["gradient of z", "skew_defect"] > 0.1
+    assert (lemma["bracket_residual"] < 1e-3).all()
+    fig02 = tables["fig02_geodesic_parallels"].set_index("region")
+    # measured 0.31 on the geodesic parallels vs 1.09 elsewhere (1,820 faces)
+    assert fig02.loc["geodesic", "mean_ours"] < 0.5 * fig02.loc["elsewhere", "mean_ours"]
+    assert (fig02["n_scalar"] == 0).all()  # full resolution
+    fig07 = tables["fig07_transport_smoothness"].iloc[0]
+    assert fig07["n_d"] == 60 and fig07["sinks_U"] > 0  # discrete flow lines merge
+    assert abs(fig07["norm_ratio"] - 1) < 0.02  # measured 0.9956
+    fig08 = tables["fig08_parameterization"]
+    assert fig08["V"].tolist() == ["commuting"] * 3 + ["JU"]
+    commuting = fig08[fig08["V"] == "commuting"]
+    ju = fig08[fig08["V"] == "JU"].iloc[0]
+    # the commuting V's flow grid closes better than JU's (measured 0.054 vs 0.114 cell)
+    assert commuting["grid_gap"].iloc[-1] < ju["grid_gap"]
+    assert (commuting["bracket_energy_mesh"] < ju["bracket_energy_mesh"]).all()
+
+
 def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     logs = list((wd / "results/logs").rglob("*.log"))
-    # 6 meshes, 6 scalar and 3 vector bases, 3 + 3 experiments, 2 tables, 2 figures
-    assert len(logs) == 25
+    # Figures 3-4: 6 meshes, 6 scalar and 3 vector bases, 3 + 3 experiments, 2 tables,
+    # 2 figures; Figures 2, 6-8: 2 meshes, 1 scalar and 3 vector bases, 5 experiments
+    # (with the lemma checks), 4 figures
+    assert len(logs) == 25 + 15
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -136,8 +204,11 @@ def test_smoke_workflow_second_run_has_nothing_to_do(smoke_run):
         ("sphere_levels: [1, 9]\n", r"9 is greater than the maximum of 7[\s\S]*sphere_levels"),
         ("ellipsoid_levels: [-1, 2]\n", r"-1 is less than the minimum of 0[\s\S]*ellipsoid_lev"),
         ("fig04_n_scalar: 500\n", r"fig04_n_scalar \(500\) exceeds scalar_basis_size"),
+        ("fig06_n_scalar: 300\n", r"fig06_n_scalar \(300\) exceeds scalar_basis_size"),
+        ("fig08_lams: [-1]\n", r"-1 is less than the minimum of 0[\s\S]*fig08_lams"),
     ],
-    ids=["misspelt-key", "wrong-type", "level-too-high", "level-negative", "nf-too-big"],
+    ids=["misspelt-key", "wrong-type", "level-too-high", "level-negative", "nf-too-big",
+         "fig06-nf-too-big", "negative-lambda"],
 )
 def test_a_bad_config_fails_before_any_job(tmp_path, bad, expected):
     wd = _copy_workflow(tmp_path)
@@ -169,15 +240,36 @@ def test_one_figure_plans_only_the_jobs_it_needs(tmp_path):
     assert "ellipsoid" not in proc.stdout and "fig04" not in proc.stdout
 
 
+def test_fig06_and_the_lemma_checks_share_one_basis(tmp_path):
+    wd = _copy_workflow(tmp_path)
+    proc = _snakemake(wd, "results/figures/fig06_parallel_transport.png",
+                      "results/tables/lemma_checks.csv", "-n",
+                      "--configfile", "config/smoke.yaml", timeout=120)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert _job_stats(proc.stdout) == {
+        "make_mesh": 1, "compute_scalar_basis": 1, "compute_vector_basis": 1,
+        "run_lemma_checks": 1, "run_sphere_transport": 1, "plot_fig06_parallel_transport": 1,
+        "total": 6,
+    }
+    assert "results/bases/sphere_L3/vector_60_nf50.npz" in proc.stdout
+
+
 def test_the_full_config_plans_the_paper_series(tmp_path):
     wd = _copy_workflow(tmp_path)
     proc = _snakemake(wd, "-n", timeout=120)
     assert proc.returncode == 0, proc.stdout[-3000:]
     stats = _job_stats(proc.stdout)
-    assert stats["make_mesh"] == 5 + 4
-    assert stats["compute_vector_basis"] == stats["run_ellipsoid_properties"] == 4
+    # the Figure 3 / 4 series, plus the irregular sphere (Fig. 7) and the vase (Fig. 2);
+    # Figures 6 and 8 reuse sphere_L5 and ellipsoid_L4
+    assert stats["make_mesh"] == 5 + 4 + 2
+    assert stats["run_ellipsoid_properties"] == 4
+    assert stats["compute_vector_basis"] == 4 + 3
+    assert stats["compute_scalar_basis"] == 5 + 4 + 1  # Figure 2 runs at full resolution
     assert "results/bases/sphere_L6/scalar_200.npz" in proc.stdout
     assert "results/bases/sphere_L2/scalar_200.npz" in proc.stdout  # 320 faces: not capped
+    for basis in ("ellipsoid_L6/vector_8_nf200", "sphere_L5/vector_300_nf200",
+                  "irregular_sphere_L5/vector_300_nf100", "ellipsoid_L4/vector_80_nf100"):
+        assert f"results/bases/{basis}.npz" in proc.stdout
 
 
 # --------------------------------------------------------------------------- provenance

@@ -1,8 +1,9 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: covder workflow configuration
 description: >
-  Configuration of the workflow that rebuilds Figures 3 and 4 of Azencot et al. 2015
-  (Section 3.5). Validated in workflow/rules/common.smk; a missing key takes its default.
+  Configuration of the workflow that rebuilds Figures 2-4 and 6-8 of Azencot et al. 2015
+  (Sections 2.3, 3.5, 4.2-4.4). Validated in workflow/rules/common.smk; a missing key
+  takes its default.
 type: object
 additionalProperties: false
 
@@ -80,3 +81,104 @@ properties:
     description: N_f of "ours" in the Figure 3 panels (the library's DEFAULT_N_SCALAR).
     $ref: "#/$defs/n_scalar"
     default: 100
+
+  fig06_level:
+    description: >
+      Icosphere level of the Figure 6 transport and the lemma checks (5 -> 20,480 faces).
+    type: integer
+    minimum: 1
+    maximum: 7
+    default: 5
+
+  fig06_n_ds:
+    description: >
+      N_D values of the Figure 6 angle-error graph (the vector basis has the largest).
+    type: array
+    items:
+      type: integer
+      minimum: 1
+      maximum: 1000
+    minItems: 1
+    uniqueItems: true
+    default: [50, 100, 200, 300]
+
+  fig06_n_scalar:
+    description: >
+      N_f of the reduced covariant derivative in Figure 6 and the lemma checks; at
+      least 150 for the 0.02 rad target at N_D = 300 on 20,480 faces.
+    type: integer
+    minimum: 1
+    maximum: 2000
+    default: 200
+
+  fig07_level:
+    description: >
+      Level of the Figure 7 irregular unit sphere (the icosphere of that level
+      remeshed; 5 -> 12,344 faces).
+    type: integer
+    minimum: 2
+    maximum: 7
+    default: 5
+
+  fig07_vector_basis_size:
+    description: N_D of the Figure 7 transport.
+    type: integer
+    minimum: 2
+    maximum: 1000
+    default: 300
+
+  fig07_n_scalar:
+    description: N_f of the reduced covariant derivative in Figure 7.
+    type: integer
+    minimum: 1
+    maximum: 2000
+    default: 100
+
+  fig02_level:
+    description: >
+      Level of the Figure 2 wavy vase (3 * 2**L vertices around, 2**(L+1) rings;
+      5 -> 7,300 faces).
+    type: integer
+    minimum: 1
+    maximum: 7
+    default: 5
+
+  fig02_n_scalar:
+    description: N_f of the directional derivative in Figure 2; 0 = full resolution.
+    type: integer
+    minimum: 0
+    maximum: 2000
+    default: 0
+
+  fig08_level:
+    description: Ellipsoid level of Figure 8 (axes ellipsoid_axes; 4 -> 5,120 faces).
+    $ref: "#/$defs/level"
+    default: 4
+
+  fig08_vector_basis_size:
+    description: >
+      N_D of the basis in which the commuting field V of Figure 8 is sought.
+    type: integer
+    minimum: 4
+    maximum: 1000
+    default: 80
+
+  fig08_n_scalar:
+    description: N_f of the Lie bracket matrix and the mesh-level energies of Figure 8.
+    type: integer
+    minimum: 1
+    maximum: 2000
+    default: 100
+
+  fig08_lams:
+    description: >
+      Weights lambda of the orthogonality term of Figure 8 (non-negative); the grid of
+      the largest is drawn.
+    type: array
+    items:
+      type: number
+      minimum: 0
+      maximum: 1000
+    minItems: 1
+    uniqueItems: true
+    default: [0, 1, 10]

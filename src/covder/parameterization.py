@@ -28,7 +28,7 @@ import pandas as pd
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from .basis import VectorBasis
+from .basis import ScalarBasis, VectorBasis
 from .flowlines import FlowLines, join_polylines, trace
 from .mesh import Mesh
 from .operators import covariant_derivative, lie_bracket_matrix, rotate_90
@@ -115,11 +115,20 @@ def commuting_field(
     return CommutingField(V, a, be + lam * ie, be, ie, w[:n_eigenvalues], lam)
 
 
+def _scalar_check(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:
+    """An integer N_f as a ScalarBasis built once (a ScalarBasis or None passes)."""
+    if n_scalar is None or isinstance(n_scalar, ScalarBasis):
+        return n_scalar
+    return ScalarBasis(mesh, int(n_scalar))
+
+
 def bracket_energy(mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64],
-                   n_scalar=100) -> tuple[float, float]:
+                   n_scalar: int | ScalarBasis | None = 100) -> tuple[float, float]:
     """Mesh-level energies of a pair, independent of any vector basis:
     ``(∫‖[U, V]‖², ∫⟨U, V⟩²)`` with ``[U, V] = ∇̃_U V - ∇̃_V U``
-    (:func:`covder.covariant_derivative`, ``n_scalar`` as there)."""
+    (:func:`covder.covariant_derivative`, ``n_scalar`` as there; an integer N_f
+    builds its ScalarBasis once for both terms — pass a ScalarBasis to reuse one)."""
+    n_scalar = _scalar_check(mesh, n_scalar)
     W = covariant_derivative(mesh, U, V, n_scalar) - covariant_derivative(mesh, V, U, n_scalar)
     a = mesh.face_areas
     return (float(np.sum(a * np.einsum("fc,fc->f", W, W))),
@@ -225,7 +234,7 @@ def parameterization_experiment(
     seed_face: int | None = None,
     n_lines: int = 6,
     spacing: float | None = None,
-    n_scalar_check: int | None = 100,
+    n_scalar_check: int | ScalarBasis | None = 100,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 8: commuting fields V for each λ in ``lams``, their energies, and the
     commutator gap of the flow grid, against the baseline V = J U / ‖J U‖ (U turned
@@ -245,9 +254,14 @@ def parameterization_experiment(
     per V (tag ``lam<λ>`` or ``JU``): ``iso_u_<tag>``, ``iso_v_<tag>`` (polylines
     joined with NaN rows, :func:`covder.flowlines.join_polylines`) with their
     ``*_faces``, and ``grid_uv_<tag>``, ``grid_vu_<tag>``.
+
+    ``n_scalar_check``: the scalar basis of the mesh-level energies (an N_f, built
+    once, or a ScalarBasis such as ``basis.scalar`` to skip the eigensolve; None =
+    full resolution).
     """
     mesh = basis.mesh
     U = mesh.check_face_field(U, "U")
+    n_scalar_check = _scalar_check(mesh, n_scalar_check)
     a = mesh.face_areas
     nU = np.linalg.norm(U, axis=1)
     JU = rotate_90(mesh, U)

@@ -21,6 +21,7 @@ __all__ = [
     "torus",
     "sample_scan",
     "remeshed",
+    "wavy_vase",
     "make",
     "SHAPES",
 ]
@@ -126,18 +127,37 @@ def remeshed(mesh: Mesh, target_edge_length: float, iterations: int = 10) -> Mes
     return _from_meshset(ms)
 
 
-SHAPES = ("sphere", "ellipsoid", "torus", *SCANS)
+def wavy_vase(level: int) -> Mesh:
+    """The Figure 2 vase: :func:`covder.revolution.surface_of_revolution` of
+    :func:`~covder.revolution.wavy_profile` with ``3 * 2**level`` vertices around the
+    widest ring and ``2**(level + 1)`` rings (level 5: 96 x 64, 7,300 faces; about
+    four times the faces per level)."""
+    from .revolution import surface_of_revolution, wavy_profile
+
+    if not (1 <= int(level) <= 7):
+        raise ValueError(f"wavy_vase level must be in 1..7; got {level}")
+    return surface_of_revolution(wavy_profile(), 3 * 2 ** int(level), 2 ** (int(level) + 1))
+
+
+SHAPES = ("sphere", "ellipsoid", "torus", "irregular_sphere", "revolution", *SCANS)
 
 
 def make(shape: str, level: int = 0, **kwargs) -> Mesh:
-    """Build a named shape: ``sphere``, ``ellipsoid`` and ``torus`` take a ``level``;
-    the scans ignore it."""
+    """Build a named shape: ``sphere``, ``ellipsoid``, ``torus``, ``irregular_sphere``
+    (:func:`covder.transport.irregular_sphere`, the Figure 7 mesh) and ``revolution``
+    (:func:`wavy_vase`, the Figure 2 mesh) take a ``level``; the scans ignore it."""
     if shape == "sphere":
         return icosphere(level)
     if shape == "ellipsoid":
         return ellipsoid(level, **kwargs)
     if shape == "torus":
         return torus(level, **kwargs)
+    if shape == "irregular_sphere":
+        from .transport import irregular_sphere
+
+        return irregular_sphere(level, **kwargs)
+    if shape == "revolution":
+        return wavy_vase(level)
     if shape in SCANS:
         return sample_scan(shape)
     raise MeshError(f"unknown shape {shape!r}; choose one of {', '.join(SHAPES)}")

@@ -104,6 +104,30 @@ def _circle(ax: Axes, r: float, z: float, view, color="red", lw=1.6, lift=1.01):
     ax.plot(*p.T, color=color, linewidth=lw, zorder=4)
 
 
+def _arrows_by_area(ax: Axes, vertices: NDArray, faces: NDArray, field: NDArray, count: int,
+                    *, view: tuple[float, float], arrow_length: float = 0.05) -> None:
+    """Black arrows of a face field (m, 3) at faces spread evenly by area — one per
+    occupied cell of a 3-D grid of spacing sqrt(area / count) — on the front side.
+    :func:`~covder.plotting.plot_face_field` spreads its arrows by direction from
+    the centroid, which crowds them around the waist of a tall surface."""
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    X = np.asarray(field, dtype=np.float64)
+    tri = v[f]
+    bary = tri.mean(axis=1)
+    n = _normals(v, f)
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]),
+                                axis=1).sum()
+    cells = np.floor((bary - bary.min(axis=0)) / np.sqrt(area / count)).astype(np.int64)
+    idx = np.unique(cells, axis=0, return_index=True)[1]
+    idx = idx[n[idx] @ _eye(view) > 0.15]  # skip grazing faces: arrows seen edge-on
+    extent = float(np.max(np.ptp(v, axis=0)))
+    vec = X[idx] * (arrow_length * extent / np.linalg.norm(X, axis=1).max())
+    base = bary[idx] + 0.01 * extent * n[idx]
+    ax.quiver(*base.T, *vec.T, pivot="middle", arrow_length_ratio=0.35, color="k",
+              linewidths=0.7, normalize=False, zorder=2)
+
+
 def _colorbar(fig, mappable, ax, label=None):
     cb = fig.colorbar(mappable, ax=ax, orientation="horizontal", shrink=0.6, fraction=0.05,
                       pad=0.0, aspect=20)
@@ -140,8 +164,9 @@ def fig02_geodesic(table: pd.DataFrame, arrays: Mapping[str, NDArray],
     axes = [fig.add_subplot(1, 4, i + 1, projection="3d") for i in range(3)]
     vmax = float(np.percentile(exact[keep], 97))
     norm = mcolors.Normalize(0.0, vmax)
-    plot_face_field(axes[0], v, f, U, n_arrows=250, view=view, cmap="Greys",
+    plot_face_field(axes[0], v, f, U, n_arrows=0, view=view, cmap="Greys",
                     norm=mcolors.Normalize(0, 3), title=r"$U = e_\varphi$ (unit norm)")
+    _arrows_by_area(axes[0], v, f, U, 350, view=view)
     sm = plot_face_function(axes[1], v, f, np.minimum(ours, vmax), cmap="viridis", norm=norm,
                             view=view, title=r"$\|\tilde\nabla_U U\|$; geodesics in red")
     _colorbar(fig, sm, axes[1], r"$\|\tilde\nabla_U U\|$ (clipped)")
@@ -295,8 +320,8 @@ def fig08_grid(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                 float(np.degrees(np.arctan2(c[1], c[0]))))
     fig = Figure(figsize=(15, 5.2), layout="constrained")
     axes = [fig.add_subplot(1, 4, i + 1, projection="3d") for i in range(4)]
-    plot_face_field(axes[0], v, f, U, view=view, title="U")
-    plot_face_field(axes[1], v, f, V, view=view,
+    plot_face_field(axes[0], v, f, U, view=view, title="U", n_arrows=300, arrow_length=0.08)
+    plot_face_field(axes[1], v, f, V, view=view, n_arrows=300, arrow_length=0.08,
                     title=r"V minimising $\int\|[U,V]\|^2+\lambda\int\langle U,V\rangle^2$")
     grey = np.zeros(f.shape[0])
     for ax, key, title in ((axes[2], tag, "grid of the flows of U and V"),

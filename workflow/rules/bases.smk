@@ -22,22 +22,28 @@ rule compute_scalar_basis:
         "../scripts/compute_scalar_basis.py"
 
 
+# The fields do not depend on N_f, but the saved basis carries the N_f its operator
+# matrices use (VectorBasis.load restores it), so N_f is part of the file name: the
+# Figure 4 ellipsoids (N_D 8, fig04_n_scalar) and the Figure 6 sphere (N_D 300,
+# fig06_n_scalar) each get exactly the basis they use, computed once per mesh.
 rule compute_vector_basis:
     input:
         mesh="results/meshes/{shape}_L{level}.ply",
         scalar=scalar_basis_of,
     output:
-        "results/bases/{shape}_L{level}/vector_{size}.npz",
-    params:
-        n_scalar=config["fig04_n_scalar"],
+        "results/bases/{shape}_L{level}/vector_{size}_nf{n_scalar}.npz",
     log:
-        "results/logs/compute_vector_basis/{shape}_L{level}_{size}.log",
+        "results/logs/compute_vector_basis/{shape}_L{level}_{size}_nf{n_scalar}.log",
     benchmark:
-        "results/benchmarks/compute_vector_basis/{shape}_L{level}_{size}.tsv"
+        "results/benchmarks/compute_vector_basis/{shape}_L{level}_{size}_nf{n_scalar}.tsv"
     threads: 1
     resources:
-        # measured 1,023 MB peak at level 6 (two eigensolves plus the Whitney sharp)
-        mem_mb=lambda wc: mem_mb(wc.level, arrays=10),
-        runtime=lambda wc: runtime_min(wc.level),
+        # measured 1,023 MB peak at level 6 with N_D = 8 (two eigensolves plus the
+        # Whitney sharp), 523 MB and 19 s at level 5 with N_D = 300; the (N_D, faces, 3)
+        # fields and the N_D / 2 + 12 eigenvectors of each Laplacian add about
+        # 6 faces x 3 N_D arrays
+        mem_mb=lambda wc: mem_mb(wc.level, arrays=10)
+        + mem_mb(wc.level, base=0, arrays=6, columns=3 * int(wc.size)),
+        runtime=lambda wc: runtime_min(wc.level) * (1 + int(wc.size) // 100),
     script:
         "../scripts/compute_vector_basis.py"

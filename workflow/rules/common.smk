@@ -33,7 +33,8 @@ validate(config, "../../config/schemas/config.schema.yaml")
 def _check_sizes(cfg):
     """Cross-key checks the schema cannot express: every N_f must fit the basis."""
     size = cfg["scalar_basis_size"]
-    for key in ("fig04_n_scalar", "n_scalar_default"):
+    for key in ("fig04_n_scalar", "n_scalar_default", "fig06_n_scalar", "fig07_n_scalar",
+                "fig08_n_scalar", "fig02_n_scalar"):
         if cfg[key] > size:
             raise ValueError(f"config: {key} ({cfg[key]}) exceeds scalar_basis_size ({size})")
     too_big = [n for n in cfg["fig03_n_scalars"] if n > size]
@@ -45,7 +46,9 @@ _check_sizes(config)
 
 
 # --------------------------------------------------------------------------- wildcards
-SHAPES = ("sphere", "ellipsoid")
+# covder.shapes.make names: icospheres and ellipsoids (Figures 3, 4, 6, 8), the remeshed
+# irregular unit sphere (Figure 7) and the wavy surface of revolution (Figure 2).
+SHAPES = ("sphere", "ellipsoid", "irregular_sphere", "revolution")
 
 
 def choice_pattern(choices):
@@ -57,11 +60,14 @@ wildcard_constraints:
     shape=choice_pattern(SHAPES),
     level=r"\d+",
     size=r"\d+",
+    n_scalar=r"\d+",
 
 
 # --------------------------------------------------------------------------- paths
 def n_faces(level):
-    """Face count of subdivision level ``level`` of the icosahedron (sphere, ellipsoid)."""
+    """Face count of subdivision level ``level`` of the icosahedron (sphere, ellipsoid);
+    an upper bound for the other shapes (level 5: irregular_sphere 12,344 faces,
+    revolution 7,300), used for the scalar-basis cap and the resource estimates."""
     return 20 * 4 ** int(level)
 
 
@@ -78,8 +84,10 @@ def scalar_basis_path(shape, level):
     return f"results/bases/{shape}_L{level}/scalar_{scalar_size(level)}.npz"
 
 
-def vector_basis_path(shape, level):
-    return f"results/bases/{shape}_L{level}/vector_{config['fig04_vector_basis_size']}.npz"
+def vector_basis_path(shape, level, size, n_scalar):
+    """N_D = ``size`` eigen 1-forms whose operator matrices use the first ``n_scalar``
+    scalar eigenfunctions (the N_f is saved in the basis, so it is in the name)."""
+    return f"results/bases/{shape}_L{level}/vector_{size}_nf{n_scalar}.npz"
 
 
 def scalar_basis_of(wildcards):
@@ -107,11 +115,13 @@ def covder_source(module):
 
 
 # --------------------------------------------------------------------------- resources
-def mem_mb(level, base=500, arrays=5):
+def mem_mb(level, base=500, arrays=5, columns=None):
     """Memory estimate (MB) of a job on a level-``level`` mesh: ``base`` for the
-    interpreter and libraries plus ``arrays`` dense (faces x N_f) float64 arrays
-    (eigensolver work space, basis functions)."""
-    return int(base + arrays * 8 * n_faces(level) * scalar_size(level) / 1e6)
+    interpreter and libraries plus ``arrays`` dense (faces x ``columns``) float64
+    arrays (eigensolver work space, basis functions; ``columns`` defaults to N_f;
+    pass ``3 * N_D`` for the (N_D, faces, 3) fields of a vector basis)."""
+    columns = scalar_size(level) if columns is None else int(columns)
+    return int(base + arrays * 8 * n_faces(level) * columns / 1e6)
 
 
 def runtime_min(level, base=5, seconds_per_mface_nf=10.0):
@@ -123,15 +133,22 @@ def runtime_min(level, base=5, seconds_per_mface_nf=10.0):
 # --------------------------------------------------------------------------- targets
 def all_figures():
     return [
+        "results/figures/fig02_geodesic_parallels.png",
         "results/figures/fig03_sphere_convergence.png",
         "results/figures/fig04_ellipsoid_properties.png",
+        "results/figures/fig06_parallel_transport.png",
+        "results/figures/fig07_irregular_transport.png",
+        "results/figures/fig08_local_parameterization.png",
     ]
 
 
 def all_tables():
     tables = []
-    for name in ("fig03_sphere_convergence", "fig03_slopes",
-                 "fig04_ellipsoid_properties", "fig04_slopes"):
+    for name in ("fig02_geodesic_parallels",
+                 "fig03_sphere_convergence", "fig03_slopes",
+                 "fig04_ellipsoid_properties", "fig04_slopes",
+                 "fig06_transport", "lemma_checks",
+                 "fig07_transport_smoothness", "fig08_parameterization"):
         tables += [f"results/tables/{name}.csv", f"results/tables/{name}.provenance.json"]
     return tables
 

@@ -27,7 +27,9 @@ rule run_ellipsoid_properties:
     input:
         mesh="results/meshes/ellipsoid_L{level}.ply",
         scalar=lambda wc: scalar_basis_path("ellipsoid", wc.level),
-        vector=lambda wc: vector_basis_path("ellipsoid", wc.level),
+        vector=lambda wc: vector_basis_path("ellipsoid", wc.level,
+                                            config["fig04_vector_basis_size"],
+                                            config["fig04_n_scalar"]),
     output:
         rows="results/experiments/fig04/ellipsoid_L{level}.csv",
         fields="results/experiments/fig04/ellipsoid_L{level}_fields.npz",

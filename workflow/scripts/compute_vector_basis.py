@@ -1,5 +1,5 @@
 """compute_vector_basis: the first N_D eigen 1-forms of a mesh as face fields, with the
-saved scalar basis truncated to the experiment's N_f."""
+saved scalar basis truncated to the experiment's N_f (both from the file name)."""
 
 import covder
 from covder.basis import KIND_NAMES
@@ -10,7 +10,7 @@ log = log_to(sm.log[0])
 mesh = covder.load_mesh(sm.input.mesh)
 scalar = covder.ScalarBasis.load(mesh, sm.input.scalar)
 basis = covder.VectorBasis(mesh, int(sm.wildcards.size),
-                           scalar=scalar.truncated(int(sm.params.n_scalar)))
+                           scalar=scalar.truncated(int(sm.wildcards.n_scalar)))
 log.info("%r: kinds %s, eigenvalues %s", basis, [KIND_NAMES[k] for k in basis.kinds],
          basis.eigenvalues.round(4).tolist())
 basis.save(sm.output[0])

@@ -1,0 +1,13 @@
+"""plot_fig07_irregular_transport: draw Figure 7 from the saved table and arrays only."""
+
+import pandas as pd
+
+from covder.io import load_npz
+from covder.provenance import log_to
+from covder.transport_plots import fig07_irregular
+
+sm = snakemake  # noqa: F821  (injected by snakemake)
+log = log_to(sm.log[0])
+fig07_irregular(pd.read_csv(sm.input.table), load_npz(sm.input.arrays), sm.output[0],
+                view=(20.0, 25.0))
+log.info("wrote %s", sm.output[0])
