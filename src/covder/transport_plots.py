@@ -36,8 +36,7 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Line3DCollection
 from numpy.typing import NDArray
 
-from .io import atomic_path
-from .plotting import DEFAULT_VIEW, plot_face_field, plot_face_function
+from .plotting import DEFAULT_VIEW, _colorbar, _save, plot_face_field, plot_face_function
 
 __all__ = [
     "plot_polylines",
@@ -126,20 +125,6 @@ def _arrows_by_area(ax: Axes, vertices: NDArray, faces: NDArray, field: NDArray,
     base = bary[idx] + 0.01 * extent * n[idx]
     ax.quiver(*base.T, *vec.T, pivot="middle", arrow_length_ratio=0.35, color="k",
               linewidths=0.7, normalize=False, zorder=2)
-
-
-def _colorbar(fig, mappable, ax, label=None):
-    cb = fig.colorbar(mappable, ax=ax, orientation="horizontal", shrink=0.6, fraction=0.05,
-                      pad=0.0, aspect=20)
-    cb.ax.tick_params(labelsize=7)
-    if label:
-        cb.set_label(label, fontsize=8)
-    return cb
-
-
-def _save(fig: Figure, path: str | os.PathLike, dpi: int) -> None:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format=os.path.splitext(os.fspath(path))[1][1:] or "png")
 
 
 def _get(arrays: Mapping[str, NDArray], *keys: str) -> list[NDArray]:
