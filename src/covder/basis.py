@@ -41,6 +41,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from . import dec
 from .mesh import Mesh
@@ -91,6 +92,14 @@ def smallest_eigenpairs(
     positions of the unknowns (vertices or barycenters), on which the smooth probe
     functions used for canonicalisation and signs are evaluated.
     """
+    # ARPACK's many small BLAS-2 calls run several times slower with threaded
+    # OpenBLAS than single-threaded (measured here: VectorBasis(300) at 20,480 faces
+    # 55 s with 2 BLAS threads, 21 s with 1, on a loaded 2-core machine)
+    with threadpool_limits(1, user_api="blas"):
+        return _smallest_eigenpairs(K, M, k, scale, points, tol)
+
+
+def _smallest_eigenpairs(K, M, k, scale, points, tol):
     n = K.shape[0]
     k = int(k)
     Md = M.diagonal()
@@ -390,31 +399,41 @@ class VectorBasis:
         g = mesh.genus
         scale = 1.0 / mesh.total_area
         extra = 12
-        n_each = min(nd // 2 + extra, mesh.n_vertices - 2)
+        # a closed surface has V - 1 exact and F - 1 co-exact eigenforms (plus 2g)
+        max0, max2 = mesh.n_vertices - 1, mesh.n_faces - 1
+        if nd > max0 + max2 + 2 * g:
+            raise ValueError(f"VectorBasis size {nd} exceeds the {max0 + max2 + 2 * g} "
+                             f"non-zero-dimensional 1-form eigenspaces of this mesh")
+        n0 = min(nd // 2 + extra, max0)
+        n2 = min(nd // 2 + extra, max2)
         K0, M0 = dec.laplacian0_pencil(mesh, self.dual)
         K2, M2 = dec.laplacian2_pencil(mesh, self.dual)
         p0, p2 = mesh.vertices, mesh.barycenters
         sb = self._scalar
         while True:
-            if sb is not None and sb.dual == self.dual and sb.size >= n_each + 1:
+            if sb is not None and sb.dual == self.dual and sb.size >= n2 + 1:
                 # the co-exact forms come from the 2-form eigenfunctions the scalar
                 # basis already holds: only the vertex problem is left to solve
-                w0, X0 = smallest_eigenpairs(K0, M0, n_each + 1, scale=scale, points=p0)
-                w2, X2 = sb.eigenvalues[: n_each + 1], sb.functions[:, : n_each + 1]
+                w0, X0 = smallest_eigenpairs(K0, M0, n0 + 1, scale=scale, points=p0)
+                w2, X2 = sb.eigenvalues[: n2 + 1], sb.functions[:, : n2 + 1]
             else:
                 (w0, X0), (w2, X2) = _solve_pair(
-                    (K0, M0, n_each + 1, scale, p0), (K2, M2, n_each + 1, scale, p2)
+                    (K0, M0, n0 + 1, scale, p0), (K2, M2, n2 + 1, scale, p2)
                 )
             w0, X0, w2, X2 = w0[1:], X0[:, 1:], w2[1:], X2[:, 1:]  # drop the constants
             lam = np.concatenate([np.zeros(2 * g), w0, w2])
             kinds = np.concatenate([np.full(2 * g, HARMONIC), np.full(w0.size, EXACT),
                                     np.full(w2.size, COEXACT)])
             order = np.lexsort((kinds, lam))[:nd]
-            # both lists must extend past the cut, or a missing eigenvalue could belong
-            if nd > lam.size or (lam[order[-1]] >= min(w0[-1], w2[-1]) and n_each < nd + extra):
-                n_each = min(2 * n_each, mesh.n_vertices - 2)
-                continue
-            break
+            # each list must extend past the cut (or be complete), else an eigenvalue
+            # below the cut could be missing from it
+            cut = lam[order[-1]]
+            grow0 = n0 < max0 and cut >= w0[-1]
+            grow2 = n2 < max2 and cut >= w2[-1]
+            if not (grow0 or grow2) and order.size == nd:
+                break
+            n0 = min(2 * n0, max0) if grow0 else n0
+            n2 = min(2 * n2, max2) if grow2 else n2
         S1 = dec.star1(mesh, self.dual).diagonal()
         D0, D1 = dec.d0(mesh), dec.d1(mesh)
         forms = np.zeros((mesh.n_edges, nd))
@@ -532,36 +551,30 @@ PARALLEL_MIN_SIZE = 20_000
 
 
 def _eigen_job(args: tuple) -> tuple[NDArray, NDArray]:
-    K, M, k, scale, points = args
+    K, M, k, scale, points, cpu = args
+    if cpu is not None:
+        os.sched_setaffinity(0, {cpu})  # the two forked solves share no core
     return smallest_eigenpairs(K, M, k, scale=scale, points=points)
 
 
 def _solve_pair(job0: tuple, job2: tuple) -> list[tuple[NDArray, NDArray]]:
-    """Solve the vertex and face eigenproblems, in two processes when both cores
-    are free and the problems are large. Each child runs single-threaded BLAS: the
+    """Solve the vertex and face eigenproblems, in two forked processes (each pinned
+    to one core) when two cores are available and the problems are large: the
     solves are dominated by sparse triangular solves and Lanczos vector updates,
     which gain more from running side by side than from threaded BLAS (measured at
-    81,920 faces: 15.7 s + 21.8 s in series)."""
+    81,920 faces: 15.7 s + 21.8 s in series). ``COVDER_SERIAL=1`` disables it."""
     big = job0[0].shape[0] + job2[0].shape[0] >= PARALLEL_MIN_SIZE
-    if not big or (os.cpu_count() or 1) < 2 or os.environ.get("COVDER_SERIAL"):
-        return [_eigen_job(job0), _eigen_job(job2)]
+    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    if not big or len(cpus) < 2 or os.environ.get("COVDER_SERIAL"):
+        return [_eigen_job((*job0, None)), _eigen_job((*job2, None))]
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    keys = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
-    saved = {k: os.environ.get(k) for k in keys}
-    try:
-        os.environ.update({k: "1" for k in keys})
-        with ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as ex:
-            futures = [ex.submit(_eigen_job, job2), ex.submit(_eigen_job, job0)]
-            r2, r0 = (f.result() for f in futures)
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-    return [r0, r2]
+    # fork, not spawn: spawn re-runs an unguarded __main__ script (Snakemake scripts)
+    with ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as ex:
+        f2 = ex.submit(_eigen_job, (*job2, cpus[0]))
+        f0 = ex.submit(_eigen_job, (*job0, cpus[1]))
+        return [f0.result(), f2.result()]
 
 
 def _sharp_fields(

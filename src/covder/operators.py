@@ -92,19 +92,41 @@ def _field_rows(U: NDArray[np.float64]) -> sp.csr_matrix:
 
 def directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
     """The directional derivative of face functions D̃_U f = ⟨∇ A f, U⟩ (eq. 9):
-    (F, F) sparse with at most four entries a row (a face and its three
-    neighbours). Units: |U| / length.
+    (F, F) sparse CSR with exactly four stored entries a row (the face and its three
+    edge neighbours; on a boundary edge the face itself). Units: |U| / length.
 
     Assembled directly from the stencil (no sparse-sparse product): row f holds
-    ``c_fk A[e_k, g]`` for the faces g of its edges e_k, with ``c_fk = ⟨-2∇λ_k, U_f⟩``.
+    ``c_fk A[e_k, g]`` for the faces g of its edges e_k, with ``c_fk = ⟨-2∇λ_k, U_f⟩
+    = -⟨e_k, U_f × n_f⟩ / area_f`` (e_k the edge opposite corner k, counter-clockwise).
     """
-    U = mesh.check_face_field(U, "U")
-    idx, w = _averaging_stencil(mesh)
-    c = -2.0 * np.einsum("fkc,fc->fk", barycentric_gradients(mesh), U)
+    return _directional_derivative(mesh, mesh.check_face_field(U, "U"))
+
+
+def _directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
     m = mesh.n_faces
-    vals = c[:, :, None] * w
-    rows = np.broadcast_to(np.arange(m)[:, None, None], vals.shape)
-    return sp.csr_matrix((vals.ravel(), (rows.ravel(), idx.ravel())), shape=(m, m))
+    f = np.arange(m)
+    p = mesh.vertices[mesh.faces]
+    area = mesh.face_areas
+    w = np.cross(U, mesh.face_normals) / -area[:, None]
+    c = np.empty((m, 3))
+    c[:, 0] = np.einsum("ij,ij->i", p[:, 2] - p[:, 1], w)
+    c[:, 1] = np.einsum("ij,ij->i", p[:, 0] - p[:, 2], w)
+    c[:, 2] = -c[:, 0] - c[:, 1]  # the hat gradients sum to zero
+    ef = mesh.edge_faces[mesh.face_edges]  # (m, 3, 2): the faces of each edge
+    other = ef[:, :, 0] + ef[:, :, 1] - f[:, None]
+    boundary = ef.min(axis=2) < 0
+    other[boundary] = np.broadcast_to(f[:, None], other.shape)[boundary]
+    own = area[:, None] / (area[:, None] + area[other])  # A[e_k, f]
+    own[boundary] = 1.0
+    data = np.empty((m, 4))
+    data[:, 0] = np.einsum("ij,ij->i", c, own)
+    data[:, 1:] = c * (1.0 - own)
+    idx = np.empty((m, 4), dtype=np.int64)
+    idx[:, 0] = f
+    idx[:, 1:] = other
+    D = sp.csr_matrix((data.ravel(), idx.ravel(), np.arange(0, 4 * m + 1, 4)), shape=(m, m))
+    D.sum_duplicates()  # boundary rows repeat the diagonal
+    return D
 
 
 def tangent_projection_matrix(mesh: Mesh) -> sp.csr_matrix:
@@ -153,7 +175,7 @@ def covariant_derivative(
     """
     U = mesh.check_face_field(U, "U")
     V = mesh.check_face_field(V, "V")
-    D = directional_derivative(mesh, U)
+    D = _directional_derivative(mesh, U)
     if n_scalar is None:
         W = D @ V
     else:
