@@ -1,0 +1,158 @@
+"""Knöppel-style smoothest fields from peer libraries, as face fields (Figure 12).
+
+Both peers discretise the connection Laplacian ∇*∇ on *vertex* tangent planes and
+take its smallest generalised eigenvector (Knöppel et al. 2013 with n = 1):
+
+* potpourri3d ``MeshVectorHeatSolver(V, F, use_intrinsic_delaunay=False)
+  .get_connection_laplacian()``: a complex Hermitian (n, n) matrix on vertex tangent
+  coordinates ``z = x + i y`` in the frames ``get_tangent_frames()`` (basis X, basis
+  Y, normal), solved with the barycentric vertex areas ``potpourri3d.vertex_areas``
+  as mass;
+* adobe-lagrange ``polyddg.DifferentialOperators(mesh).connection_laplacian()``: a real
+  (2n, 2n) matrix on the local coordinates of ``vertex_tangent_coordinates()``
+  (2n × 3n, global → local), with the lumped ``inner_product_0_form()`` ⊗ I₂ as mass.
+  ``polyddg.compute_smooth_direction_field(mesh, ops, nrosy=1)`` returns the same
+  eigenvector *normalised to unit length* at every vertex (a unit field on the sphere
+  has singularities and an unbounded Dirichlet energy as h → 0), so the un-normalised
+  eigenvector is taken from the operator; :func:`lagrange_direction_field` gives the
+  library's own output for comparison.
+
+A vertex field becomes a face field by averaging the three corner vectors (in R³) and
+projecting the mean onto the face plane (:func:`vertex_to_face_field`); it is then
+evaluated with covder's energy (:func:`covder.design.field_energies`).
+
+``lagrange`` must be imported before ``pymeshlab`` in a process; this module imports
+it first.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from .mesh import Mesh
+
+if importlib.util.find_spec("lagrange") is not None:  # before pymeshlab (TBB clash)
+    import lagrange  # noqa: F401
+
+__all__ = [
+    "PeerField",
+    "vertex_to_face_field",
+    "potpourri3d_smoothest",
+    "lagrange_smoothest",
+    "lagrange_direction_field",
+    "PEERS",
+]
+
+#: the peers this module drives
+PEERS = ("potpourri3d", "lagrange")
+
+
+@dataclass(frozen=True)
+class PeerField:
+    """A peer's smoothest field.
+
+    ``vertex_field`` (n, 3): the eigenvector as R³ vectors tangent to the peer's vertex
+    frames; ``face_field`` (m, 3): :func:`vertex_to_face_field` of it, scaled to
+    ``∫|V|² = 1`` over the faces; ``eigenvalue``: the peer's own energy (its
+    generalised eigenvalue, ∫‖∇V‖² / ∫|V|² in its discretisation, 1 / length²);
+    ``seconds``: wall time of the peer's assembly and solve."""
+
+    name: str
+    vertex_field: NDArray[np.float64]
+    face_field: NDArray[np.float64]
+    eigenvalue: float
+    seconds: float
+
+
+def vertex_to_face_field(mesh: Mesh, X: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Face field from a vertex field X (n, 3) (R³ vectors): the mean of each face's
+    three corner vectors, projected onto the face plane. (m, 3), tangent. For a smooth
+    tangent field sampled at the vertices the result differs from the field at the
+    barycenter by O(h²)."""
+    X = np.asarray(X, dtype=np.float64)
+    if X.shape != (mesh.n_vertices, 3):
+        raise ValueError(f"vertex field must have shape ({mesh.n_vertices}, 3); got {X.shape}")
+    if not np.all(np.isfinite(X)):
+        raise ValueError("vertex field has non-finite values")
+    return mesh.project_to_faces(X[mesh.faces].mean(axis=1))
+
+
+def _unit_l2(mesh: Mesh, V: NDArray[np.float64]) -> NDArray[np.float64]:
+    return V / np.sqrt(np.sum(mesh.face_areas[:, None] * V * V))
+
+
+def _smallest(K: sp.spmatrix, M: sp.spmatrix, area: float) -> tuple[float, NDArray]:
+    """Smallest eigenpair of the (Hermitian) pencil K x = λ M x by shift-invert."""
+    sigma = -1e-3 / area
+    w, X = spla.eigsh(sp.csc_matrix(K), k=2, M=sp.csc_matrix(M), sigma=sigma, which="LM",
+                      v0=np.ones(K.shape[0], dtype=K.dtype))
+    i = int(np.argmin(w.real))
+    return float(w[i].real), X[:, i]
+
+
+def potpourri3d_smoothest(mesh: Mesh) -> PeerField:
+    """The smallest eigenvector of potpourri3d's connection Laplacian (cotan weights,
+    ``use_intrinsic_delaunay=False``) with the barycentric vertex areas as mass."""
+    import potpourri3d as pp3d
+
+    t = time.perf_counter()
+    V = np.ascontiguousarray(mesh.vertices)
+    F = np.ascontiguousarray(mesh.faces)
+    solver = pp3d.MeshVectorHeatSolver(V, F, use_intrinsic_delaunay=False)
+    L = solver.get_connection_laplacian()
+    bx, by, _ = (np.asarray(b) for b in solver.get_tangent_frames())
+    M = sp.diags(pp3d.vertex_areas(V, F).astype(np.complex128))
+    lam, z = _smallest(L, M, mesh.total_area)
+    # fix the arbitrary complex phase: the largest entry real and positive
+    z = z * np.exp(-1j * np.angle(z[np.argmax(np.abs(z))]))
+    X = z.real[:, None] * bx + z.imag[:, None] * by
+    secs = time.perf_counter() - t
+    return PeerField("potpourri3d", X, _unit_l2(mesh, vertex_to_face_field(mesh, X)), lam, secs)
+
+
+def _lagrange_mesh(mesh: Mesh):
+    import lagrange
+
+    sm = lagrange.SurfaceMesh()
+    sm.add_vertices(np.array(mesh.vertices, dtype=np.float64, order="C"))
+    sm.add_triangles(np.array(mesh.faces, dtype=np.uint32, order="C"))
+    return sm
+
+
+def lagrange_smoothest(mesh: Mesh, beta: float = 1.0) -> PeerField:
+    """The smallest eigenvector of adobe-lagrange's polyddg connection Laplacian
+    (``beta``: its stabilisation weight, default as in
+    ``compute_smooth_direction_field``) with the lumped 0-form inner product as mass,
+    mapped to R³ by the transpose of ``vertex_tangent_coordinates()``."""
+    import lagrange
+
+    t = time.perf_counter()
+    sm = _lagrange_mesh(mesh)
+    ops = lagrange.polyddg.DifferentialOperators(sm)
+    L = ops.connection_laplacian(beta=beta)
+    M0 = ops.inner_product_0_form()
+    M = sp.kron(M0, sp.eye(2))
+    lam, y = _smallest(L, M, mesh.total_area)
+    T = ops.vertex_tangent_coordinates()  # (2n, 3n): global -> local
+    X = np.asarray(T.T @ y).reshape(-1, 3)
+    X = X * np.sign(X.ravel()[np.argmax(np.abs(X))])
+    secs = time.perf_counter() - t
+    return PeerField("lagrange", X, _unit_l2(mesh, vertex_to_face_field(mesh, X)), lam, secs)
+
+
+def lagrange_direction_field(mesh: Mesh) -> NDArray[np.float64]:
+    """adobe-lagrange's own ``compute_smooth_direction_field(mesh, ops, nrosy=1)``:
+    (n, 3) unit vertex vectors (the normalised smallest eigenvector)."""
+    import lagrange
+
+    sm = _lagrange_mesh(mesh)
+    ops = lagrange.polyddg.DifferentialOperators(sm)
+    aid = lagrange.polyddg.compute_smooth_direction_field(sm, ops, nrosy=1)
+    return np.array(sm.attribute(aid).data, dtype=np.float64)
