@@ -78,3 +78,70 @@ fig08_n_scalar: 100
 
 # The weights lam of the orthogonality term; the figure draws the grid of the largest.
 fig08_lams: [0, 1, 10]
+
+# --- Vector-field design (Section 5.2; Figures 5, 9, 10, 11, 12): covder.design
+# Nested keys: a --configfile may override any of them (snakemake merges nested
+# dicts); the schema is properties.design of config/schemas/config.schema.yaml.
+design:
+  # Unit-sphere levels of the Figure 12 table (level L has 20 * 4**L faces; 5 -> 20,480,
+  # the paper's sphere). Shared with the Figure 3 meshes. Measured smallest energy
+  # (N_f = 100): 0.99557 / 0.99888 / 0.99972 at levels 3 / 4 / 5 (target |E - 1| < 0.002).
+  sphere_levels: [3, 4, 5]
+
+  # N_D of the sphere basis of Figure 12 (the six minimisers are eigenfields 1-6; more
+  # fields change the smallest energy by < 1e-4, measured up to N_D = 300).
+  sphere_n_fields: 100
+
+  # N_f of "ours" in Figure 12 (the smallest energy is flat in N_f: 0.99972 for N_f =
+  # 50-400 at level 5, measured).
+  sphere_n_scalar: 100
+
+  # N_f values of the Figure 12 sweep table; the sphere's scalar basis has the largest.
+  sphere_n_scalar_sweep: [50, 100, 200, 400]
+
+  # N_D of the paper-style k x k Hilbert-Schmidt energy (k^3 doubles of memory: 100 ->
+  # 8 MB; its rescaled minimum depends on k, 0.66-0.89 measured for k = 16-200).
+  operator_fields: 100
+
+  # Knoppel-style peers run on every sphere level (covder.peers).
+  peers: [potpourri3d, lagrange]
+
+  # Per shape: mesh level, N_D and N_f of the design basis. N_f must stay well above
+  # N_D (check_sizes refuses N_D >= 3 (N_f - 1); spurious modes appear earlier). The cow
+  # (pymeshlab's 5,804-face scan; the level only names the file, cow_L0, and its shared
+  # scalar basis is capped by the real face count) needs N_f = 600: with N_f <= 300 its
+  # minimisers have only 0.05-0.75 of their mass represented (measured).
+  # torus level 2: 3,328 faces; oloid level 4: 4,838 faces.
+  shapes:
+    ellipsoid: {level: 4, n_fields: 100, n_scalar: 200}
+    spheroid: {level: 4, n_fields: 100, n_scalar: 200}
+    torus: {level: 2, n_fields: 100, n_scalar: 200}
+    cow: {level: 0, n_fields: 100, n_scalar: 600}
+    oloid: {level: 4, n_fields: 100, n_scalar: 300}
+
+  # Shapes of Figure 5 (as-Killing-as-possible fields) and the fields computed per shape.
+  fig05_shapes: [ellipsoid, spheroid, torus, cow]
+  fig05_count: 4
+
+  # Shapes of Figure 11 (smoothest fields) and the fields drawn per shape.
+  fig11_shapes: [torus, cow]
+  fig11_count: 2
+
+  # Weights s of the Dirichlet tie-breaker of the Oloid's as-gradient fields (Figure 9),
+  # and the one drawn. Measured windowed geodesic curvature of their flow lines at level
+  # 4: 0.36 / 0.27 / 0.24 (rulings 0.08, AKVF 2.0).
+  fig09_smoothness: [0.001, 0.01, 0.1]
+  fig09_drawn_smoothness: 0.01
+
+  # Flow-line seeds, the crease margin (mean edge lengths) inside which turns are not
+  # counted, and the arc-length window of the geodesic curvature (Figure 9).
+  fig09_seeds: 300
+  fig09_crease_margin: 3.0
+  fig09_window: 0.25
+
+  # Figure 10: shape (its reflection plane is fitted), symmetry weights (1 / length^2)
+  # and the Dirichlet tie-breaker. Measured on the cow: asymmetry 0.20 / 0.083 / 0.047 /
+  # 0.034 at weights 0 / 1 / 10 / 100 (exactly symmetric meshes jump at any weight > 0).
+  fig10_shape: cow
+  fig10_weights: [0, 1, 10, 100]
+  fig10_smoothness: 0.01

@@ -25,3 +25,25 @@ fig08_level: 3
 fig08_vector_basis_size: 30
 fig08_n_scalar: 25
 fig08_lams: [0, 1, 10]
+
+# Vector-field design (Figures 5, 9-12) on small meshes: N_D 30, N_f 50 (= scalar_basis_size,
+# so every design scalar basis is the shared one: fewer jobs); no cow (its 5,804-face scan
+# needs N_f = 600) and no tri-axial ellipsoid. Nested keys merge over config/config.yaml's
+# `design:` block (its cow and ellipsoid entries stay, unused). The Oloid needs level 3
+# (1,200 faces): at level 2 no flow line leaves the crease margin. The energies here are
+# far from the paper's targets (which hold at sphere level 5).
+design:
+  sphere_levels: [2, 3]
+  sphere_n_fields: 30
+  sphere_n_scalar: 50
+  sphere_n_scalar_sweep: [25, 50]
+  operator_fields: 30
+  shapes:
+    ellipsoid: {level: 3, n_fields: 30, n_scalar: 50}
+    spheroid: {level: 3, n_fields: 30, n_scalar: 50}
+    torus: {level: 1, n_fields: 30, n_scalar: 50}
+    oloid: {level: 3, n_fields: 30, n_scalar: 50}
+  fig05_shapes: [spheroid, torus]
+  fig11_shapes: [torus, spheroid]
+  fig09_seeds: 50
+  fig10_shape: spheroid

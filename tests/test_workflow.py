@@ -1,4 +1,4 @@
-"""The Snakemake workflow end to end on the smoke config (Figures 2-4 and 6-8), its
+"""The Snakemake workflow end to end on the smoke config (Figures 2-12), its
 config validation and its target planning; plus the provenance sidecars its tables carry.
 
 Each test runs snakemake (the one installed next to this interpreter) in a copy of
@@ -31,7 +31,15 @@ FIGURES = ["results/figures/fig02_geodesic_parallels.png",
            "results/figures/fig04_ellipsoid_properties.png",
            "results/figures/fig06_parallel_transport.png",
            "results/figures/fig07_irregular_transport.png",
-           "results/figures/fig08_local_parameterization.png"]
+           "results/figures/fig08_local_parameterization.png",
+           # vector-field design (workflow/rules/design.smk)
+           "results/figures/fig05_killing.png",
+           "results/figures/fig09_oloid.png",
+           "results/figures/fig10_symmetry.png",
+           "results/figures/fig11_smoothest.png",
+           "results/figures/fig12_sphere.png"]
+DESIGN_TABLES = ["fig05_killing", "fig09_oloid_geodesic", "fig10_symmetry", "fig11_smoothest",
+                 "fig12_dirichlet_energy", "fig12_n_scalar_sweep"]
 TABLE_COLUMNS = {
     "fig03_sphere_convergence": ["level", "faces", "h", "pair", "n_scalar", "rmse",
                                  "rel_rmse", "slope"],
@@ -175,14 +183,38 @@ def test_smoke_transport_tables(smoke_run):
     assert (commuting["bracket_energy_mesh"] < ju["bracket_energy_mesh"]).all()
 
 
+def test_smoke_design_tables(smoke_run):
+    """Figures 5, 9-12: every table is there, non-empty, with provenance; the smoke
+    config's design sizes reach the experiments."""
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    tables = {}
+    for name in DESIGN_TABLES:
+        df = tables[name] = pd.read_csv(wd / f"results/tables/{name}.csv")
+        assert len(df) > 0, name
+        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
+        assert record["config"]["design"]["sphere_levels"] == [2, 3], name
+        assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
+    fig12 = tables["fig12_dirichlet_energy"]
+    assert sorted(fig12["level"]) == [2, 3]
+    assert (fig12["analytic"] == 1).all()
+    assert np.isfinite(fig12["ours"]).all()
+    # the smallest pointwise Dirichlet energy on the unit sphere is 1 (six-fold); even
+    # the 1,280-face smoke sphere is within a few per cent
+    assert fig12.sort_values("level")["ours"].sub(1).abs().iloc[-1] < 0.05
+
+
 def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     logs = list((wd / "results/logs").rglob("*.log"))
     # Figures 3-4: 6 meshes, 6 scalar and 3 vector bases, 3 + 3 experiments, 2 tables,
     # 2 figures; Figures 2, 6-8: 2 meshes, 1 scalar and 3 vector bases, 5 experiments
-    # (with the lemma checks), 4 figures
-    assert len(logs) == 25 + 15
+    # (with the lemma checks), 4 figures; design (Figures 5, 9-12): 3 meshes (torus,
+    # spheroid, Oloid), 3 scalar (the spheres' are Figure 3's) and 5 vector bases,
+    # 8 experiments (2 spheres, 2 Killing, 2 smoothest, Oloid, symmetry), 3 tables,
+    # 5 figures
+    assert len(logs) == 25 + 15 + 27
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -261,10 +293,28 @@ def test_the_full_config_plans_the_paper_series(tmp_path):
     stats = _job_stats(proc.stdout)
     # the Figure 3 / 4 series, plus the irregular sphere (Fig. 7) and the vase (Fig. 2);
     # Figures 6 and 8 reuse sphere_L5 and ellipsoid_L4
-    assert stats["make_mesh"] == 5 + 4 + 2
+    # design (Figures 5, 9-12): the torus and the cow from make_mesh, the spheroid and
+    # the Oloid from make_design_mesh; scalar bases of their own N_f (sphere L3-5
+    # scalar_400, spheroid, torus, cow 600 + 200, Oloid 300 + 200; the ellipsoid's
+    # scalar_200 is Figure 4's) and the N_D = 100 vector bases (sphere L3-5, ellipsoid,
+    # spheroid, torus, cow, Oloid)
+    assert stats["make_mesh"] == 5 + 4 + 2 + 2
+    assert stats["make_design_mesh"] == 2
     assert stats["run_ellipsoid_properties"] == 4
-    assert stats["compute_vector_basis"] == 4 + 3
-    assert stats["compute_scalar_basis"] == 5 + 4 + 1  # Figure 2 runs at full resolution
+    assert stats["compute_vector_basis"] == 4 + 3 + 8
+    # Figure 2 runs at full resolution
+    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 9
+    assert stats["run_design_sphere"] == 3 and stats["run_design_killing"] == 4
+    assert stats["run_design_smoothest"] == 2
+    for rule in ("run_design_oloid", "run_design_symmetry", "make_fig05_table",
+                 "make_fig11_table", "make_fig12_table", "plot_fig05_killing",
+                 "plot_fig09_oloid", "plot_fig10_symmetry", "plot_fig11_smoothest",
+                 "plot_fig12_sphere"):
+        assert stats[rule] == 1, rule
+    assert stats["total"] == 91
+    # the cow's shared scalar basis is not capped by the level-0 icosphere's 20 faces
+    assert "results/bases/cow_L0/vector_100_nf200.npz" in proc.stdout
+    assert "results/bases/cow_L0/scalar_600.npz" in proc.stdout
     assert "results/bases/sphere_L6/scalar_200.npz" in proc.stdout
     assert "results/bases/sphere_L2/scalar_200.npz" in proc.stdout  # 320 faces: not capped
     for basis in ("ellipsoid_L6/vector_8_nf200", "sphere_L5/vector_300_nf200",

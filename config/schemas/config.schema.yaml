@@ -1,8 +1,8 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: covder workflow configuration
 description: >
-  Configuration of the workflow that rebuilds Figures 2-4 and 6-8 of Azencot et al. 2015
-  (Sections 2.3, 3.5, 4.2-4.4). Validated in workflow/rules/common.smk; a missing key
+  Configuration of the workflow that rebuilds Figures 2-12 of Azencot et al. 2015
+  (Sections 2.3, 3.5, 4.2-4.4, 5.2). Validated in workflow/rules/common.smk; a missing key
   takes its default.
 type: object
 additionalProperties: false
@@ -182,3 +182,149 @@ properties:
     minItems: 1
     uniqueItems: true
     default: [0, 1, 10]
+
+  design:
+    default: {}
+    description: >
+      Vector-field design (Section 5.2; Figures 5, 9, 10, 11, 12; covder.design).
+    type: object
+    additionalProperties: false
+    $defs:
+      shape_basis:
+        type: object
+        additionalProperties: false
+        required: [level, n_fields, n_scalar]
+        properties:
+          level: {type: integer, minimum: 0, maximum: 6}
+          n_fields: {type: integer, minimum: 6, maximum: 500}
+          n_scalar: {type: integer, minimum: 10, maximum: 2000}
+    properties:
+      sphere_levels:
+        description: Unit-sphere levels of the Figure 12 table (20 * 4**L faces).
+        type: array
+        items: {type: integer, minimum: 1, maximum: 6}
+        minItems: 1
+        uniqueItems: true
+        default: [3, 4, 5]
+      sphere_n_fields:
+        description: N_D of the Figure 12 sphere basis.
+        type: integer
+        minimum: 7
+        maximum: 500
+        default: 100
+      sphere_n_scalar:
+        description: N_f of the Figure 12 smoothest field.
+        type: integer
+        minimum: 10
+        maximum: 2000
+        default: 100
+      sphere_n_scalar_sweep:
+        description: N_f values of the Figure 12 sweep table.
+        type: array
+        items: {type: integer, minimum: 10, maximum: 2000}
+        minItems: 1
+        uniqueItems: true
+        default: [50, 100, 200, 400]
+      operator_fields:
+        description: N_D of the paper-style Hilbert-Schmidt energy (0 = skip).
+        type: integer
+        minimum: 0
+        maximum: 300
+        default: 100
+      peers:
+        description: Knoppel-style peers run on every sphere level.
+        type: array
+        items: {enum: [potpourri3d, lagrange]}
+        uniqueItems: true
+        default: [potpourri3d, lagrange]
+      shapes:
+        description: Per-shape mesh level, N_D and N_f of the design basis.
+        type: object
+        additionalProperties: false
+        properties:
+          ellipsoid: {$ref: "#/properties/design/$defs/shape_basis"}
+          spheroid: {$ref: "#/properties/design/$defs/shape_basis"}
+          torus: {$ref: "#/properties/design/$defs/shape_basis"}
+          cow: {$ref: "#/properties/design/$defs/shape_basis"}
+          oloid: {$ref: "#/properties/design/$defs/shape_basis"}
+        required: [oloid]
+        default:
+          ellipsoid: {level: 4, n_fields: 100, n_scalar: 200}
+          spheroid: {level: 4, n_fields: 100, n_scalar: 200}
+          torus: {level: 2, n_fields: 100, n_scalar: 200}
+          cow: {level: 0, n_fields: 100, n_scalar: 600}
+          oloid: {level: 4, n_fields: 100, n_scalar: 300}
+      fig05_shapes:
+        description: Shapes of Figure 5 (keys of shapes).
+        type: array
+        items: {enum: [ellipsoid, spheroid, torus, cow, oloid]}
+        minItems: 1
+        uniqueItems: true
+        default: [ellipsoid, spheroid, torus, cow]
+      fig05_count:
+        description: As-Killing-as-possible fields computed per shape.
+        type: integer
+        minimum: 1
+        maximum: 10
+        default: 4
+      fig11_shapes:
+        description: Shapes of Figure 11 (keys of shapes).
+        type: array
+        items: {enum: [ellipsoid, spheroid, torus, cow, oloid]}
+        minItems: 1
+        uniqueItems: true
+        default: [torus, cow]
+      fig11_count:
+        description: Smoothest fields drawn per shape.
+        type: integer
+        minimum: 1
+        maximum: 4
+        default: 2
+      fig09_smoothness:
+        description: Dirichlet tie-breaker weights of the Oloid's as-gradient fields.
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 10}
+        minItems: 1
+        uniqueItems: true
+        default: [0.001, 0.01, 0.1]
+      fig09_drawn_smoothness:
+        description: The tie-breaker weight drawn in Figure 9 (one of fig09_smoothness).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.01
+      fig09_seeds:
+        description: Flow-line seed faces on the Oloid.
+        type: integer
+        minimum: 10
+        maximum: 5000
+        default: 300
+      fig09_crease_margin:
+        description: Mean edge lengths from the creases inside which turns are not counted.
+        type: number
+        minimum: 0
+        maximum: 20
+        default: 3.0
+      fig09_window:
+        description: Arc-length window of the geodesic curvature (Oloid units).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 2
+        default: 0.25
+      fig10_shape:
+        description: Shape of Figure 10 (a key of shapes).
+        enum: [ellipsoid, spheroid, torus, cow, oloid]
+        default: cow
+      fig10_weights:
+        description: Symmetry weights of Figure 10 (1 / length^2), at least three.
+        type: array
+        items: {type: number, minimum: 0, maximum: 1000000}
+        minItems: 3
+        uniqueItems: true
+        default: [0, 1, 10, 100]
+      fig10_smoothness:
+        description: Dirichlet tie-breaker of the Figure 10 as-gradient fields.
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.01

@@ -61,8 +61,9 @@ def draw_field_with_lines(
                                n_arrows=300)
     sm = plot_face_field(ax, vertices, faces, field, view=view, title=title, cmap=cmap,
                          n_arrows=0)
-    plot_polylines(ax, vertices, faces, lines, line_faces, view=view, color=line_color,
-                   linewidth=0.45)
+    if len(lines):  # no flow line survives on very coarse meshes (smoke configs)
+        plot_polylines(ax, vertices, faces, lines, line_faces, view=view, color=line_color,
+                       linewidth=0.45)
     return sm
 
 

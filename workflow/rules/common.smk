@@ -47,8 +47,11 @@ _check_sizes(config)
 
 # --------------------------------------------------------------------------- wildcards
 # covder.shapes.make names: icospheres and ellipsoids (Figures 3, 4, 6, 8), the remeshed
-# irregular unit sphere (Figure 7) and the wavy surface of revolution (Figure 2).
-SHAPES = ("sphere", "ellipsoid", "irregular_sphere", "revolution")
+# irregular unit sphere (Figure 7) and the wavy surface of revolution (Figure 2); the
+# design shapes (Figures 5, 9-11): the spheroid (1, 1, 0.7) and the Oloid
+# (covder.design.design_mesh, rule make_design_mesh), the torus and pymeshlab's cow scan.
+SHAPES = ("sphere", "ellipsoid", "irregular_sphere", "revolution",
+          "spheroid", "oloid", "torus", "cow")
 
 
 def choice_pattern(choices):
@@ -64,16 +67,28 @@ wildcard_constraints:
 
 
 # --------------------------------------------------------------------------- paths
-def n_faces(level):
-    """Face count of subdivision level ``level`` of the icosahedron (sphere, ellipsoid);
-    an upper bound for the other shapes (level 5: irregular_sphere 12,344 faces,
-    revolution 7,300), used for the scalar-basis cap and the resource estimates."""
+# Face counts of the shapes whose count is not the icosphere's: the scans ignore the
+# level (covder.shapes.sample_scan), the torus is a (16 * 2**L) x k grid.
+SCAN_FACES = {"cow": 5804}
+
+
+def n_faces(level, shape=None):
+    """Face count of level ``level`` of ``shape``: the icosahedron's subdivision (sphere,
+    ellipsoid, spheroid) unless ``shape`` is a scan (its fixed count, SCAN_FACES) or the
+    torus (covder.shapes.torus); an upper bound for the other shapes (level 5:
+    irregular_sphere 12,344 faces, revolution 7,300; level 4: oloid about 4,800), used for
+    the scalar-basis cap and the resource estimates."""
+    if shape in SCAN_FACES:
+        return SCAN_FACES[shape]
+    if shape == "torus":
+        n = 16 * 2 ** int(level)
+        return 2 * n * max(8, round(n * 0.4))
     return 20 * 4 ** int(level)
 
 
-def scalar_size(level):
-    """N_f of the scalar basis of a level: the configured size, capped at faces - 2."""
-    return min(config["scalar_basis_size"], n_faces(level) - 2)
+def scalar_size(level, shape=None):
+    """N_f of the shared scalar basis of a mesh: the configured size, capped at faces - 2."""
+    return min(config["scalar_basis_size"], n_faces(level, shape) - 2)
 
 
 def mesh_path(shape, level):
@@ -81,7 +96,7 @@ def mesh_path(shape, level):
 
 
 def scalar_basis_path(shape, level):
-    return f"results/bases/{shape}_L{level}/scalar_{scalar_size(level)}.npz"
+    return f"results/bases/{shape}_L{level}/scalar_{scalar_size(level, shape)}.npz"
 
 
 def vector_basis_path(shape, level, size, n_scalar):
@@ -114,20 +129,56 @@ def covder_source(module):
     return os.path.join(spec.submodule_search_locations[0], module)
 
 
+# --------------------------------------------------------------------------- design
+# Vector-field design (Figures 5, 9-12; workflow/rules/design.smk): config["design"].
+DESIGN = config["design"]
+
+
+def design_level(shape):
+    return DESIGN["shapes"][shape]["level"]
+
+
+def design_scalar_path(shape, level, n_scalar):
+    return f"results/bases/{shape}_L{level}/scalar_{n_scalar}.npz"
+
+
+def design_inputs(shape):
+    """Mesh, design scalar basis and shared vector basis of a design shape."""
+    s = DESIGN["shapes"][shape]
+    level = s["level"]
+    return {
+        "mesh": mesh_path(shape, level),
+        "scalar": design_scalar_path(shape, level, s["n_scalar"]),
+        "vector": vector_basis_path(shape, level, s["n_fields"], scalar_size(level, shape)),
+    }
+
+
+def sphere_design_inputs(wildcards):
+    level = int(wildcards.level)
+    n_scalar = max([DESIGN["sphere_n_scalar"], *DESIGN["sphere_n_scalar_sweep"]])
+    return {
+        "mesh": mesh_path("sphere", level),
+        "scalar": design_scalar_path("sphere", level, n_scalar),
+        "vector": vector_basis_path("sphere", level, DESIGN["sphere_n_fields"],
+                                    scalar_size(level)),
+    }
+
+
 # --------------------------------------------------------------------------- resources
-def mem_mb(level, base=500, arrays=5, columns=None):
+def mem_mb(level, base=500, arrays=5, columns=None, shape=None):
     """Memory estimate (MB) of a job on a level-``level`` mesh: ``base`` for the
     interpreter and libraries plus ``arrays`` dense (faces x ``columns``) float64
     arrays (eigensolver work space, basis functions; ``columns`` defaults to N_f;
     pass ``3 * N_D`` for the (N_D, faces, 3) fields of a vector basis)."""
-    columns = scalar_size(level) if columns is None else int(columns)
-    return int(base + arrays * 8 * n_faces(level) * columns / 1e6)
+    columns = scalar_size(level, shape) if columns is None else int(columns)
+    return int(base + arrays * 8 * n_faces(level, shape) * columns / 1e6)
 
 
-def runtime_min(level, base=5, seconds_per_mface_nf=10.0):
+def runtime_min(level, base=5, seconds_per_mface_nf=10.0, shape=None):
     """Wall-time estimate (minutes) of a job on a level-``level`` mesh, from measured
     eigensolver times (about 50 s for 81,920 faces and N_f = 200), with a margin."""
-    return int(base + seconds_per_mface_nf * n_faces(level) * scalar_size(level) / 1e6 / 60)
+    return int(base + seconds_per_mface_nf * n_faces(level, shape)
+               * scalar_size(level, shape) / 1e6 / 60)
 
 
 # --------------------------------------------------------------------------- targets
@@ -153,5 +204,19 @@ def all_tables():
     return tables
 
 
+def design_figures():
+    return [f"results/figures/{name}.png" for name in (
+        "fig05_killing", "fig09_oloid", "fig10_symmetry", "fig11_smoothest",
+        "fig12_sphere")]
+
+
+def design_tables():
+    out = []
+    for name in ("fig05_killing", "fig09_oloid_geodesic", "fig10_symmetry",
+                 "fig11_smoothest", "fig12_dirichlet_energy", "fig12_n_scalar_sweep"):
+        out += [f"results/tables/{name}.csv", f"results/tables/{name}.provenance.json"]
+    return out
+
+
 def all_targets():
-    return all_figures() + all_tables()
+    return all_figures() + all_tables() + design_figures() + design_tables()

@@ -1,0 +1,13 @@
+"""plot_fig11_smoothest: draw Figure 11 from the saved table and per-shape arrays only."""
+
+import pandas as pd
+
+from covder.design_plots import fig11_smoothest
+from covder.io import load_npz
+from covder.provenance import log_to
+
+sm = snakemake  # noqa: F821  (injected by snakemake)
+log = log_to(sm.log[0])
+arrays = {s: load_npz(p) for s, p in zip(sm.params.shapes, sm.input.arrays, strict=True)}
+fig11_smoothest(pd.read_csv(sm.input.table), arrays, sm.output[0])
+log.info("wrote %s", sm.output[0])

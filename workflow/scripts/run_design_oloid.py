@@ -1,0 +1,21 @@
+"""run_design_oloid: Figure 9 — as-gradient fields on the Oloid and the geodesic
+curvature of their flow lines on the isometric development -> table (+ provenance)
+and arrays."""
+
+from covder.design import load_design_basis, oloid_experiment
+from covder.io import atomic_path, save_npz
+from covder.provenance import log_to, write_provenance
+
+sm = snakemake  # noqa: F821  (injected by snakemake)
+log = log_to(sm.log[0])
+p = sm.params
+mesh, _, basis = load_design_basis(sm.input.mesh, sm.input.scalar, sm.input.vector,
+                                   p.n_fields)
+table, arrays = oloid_experiment(mesh, basis, smoothness=tuple(p.smoothness),
+                                 n_seeds=int(p.n_seeds), crease_margin=float(p.crease_margin),
+                                 window=float(p.window))
+log.info("%r\n%s", basis, table.to_string())
+with atomic_path(sm.output.table) as tmp:
+    table.to_csv(tmp, index=False)
+write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+save_npz(sm.output.arrays, **arrays)
