@@ -11,7 +11,7 @@ The public API::
 
 from __future__ import annotations
 
-from . import analytic, dec, shapes
+from . import analytic, dec, design, fluids, shapes, transport
 from .basis import ScalarBasis, VectorBasis
 from .io import load_mesh, save_mesh
 from .mesh import Mesh, MeshError
@@ -27,6 +27,7 @@ from .operators import (
     nabla_u_matrix,
     nabla_v_matrix,
 )
+from .transport import parallel_transport
 
 __version__ = "0.1.0"
 
@@ -38,6 +39,9 @@ __all__ = [
     "shapes",
     "dec",
     "analytic",
+    "transport",
+    "design",
+    "fluids",
     "ScalarBasis",
     "VectorBasis",
     "DEFAULT_N_SCALAR",
@@ -50,5 +54,6 @@ __all__ = [
     "nabla_u_matrix",
     "nabla_v_matrix",
     "lie_bracket_matrix",
+    "parallel_transport",
     "__version__",
 ]
