@@ -1,4 +1,4 @@
-# covder: rebuilds Figures 2-12 of Azencot et al. 2015 (Sections 2.3, 3.5, 4.2-4.4, 5.2).
+# covder: rebuilds Figures 2-16 of Azencot et al. 2015 (Sections 2.3, 3.5, 4.2-4.4, 5.2, 5.3).
 #   snakemake --cores all                              # the full paper (profiles/default)
 #   snakemake --cores 2 --configfile config/smoke.yaml # CI-sized
 # 9.19: first release reading profiles/default/profile.yaml.
@@ -21,6 +21,7 @@ include: "workflow/rules/transport.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/design.smk"
+include: "workflow/rules/fluids.smk"
 
 
 rule all:

@@ -1,4 +1,4 @@
-# covder workflow configuration: the full paper (Azencot et al. 2015, Figures 2-4, 6-8).
+# covder workflow configuration: the full paper (Azencot et al. 2015, Figures 2-16).
 # Checked against config/schemas/config.schema.yaml before any job runs; a misspelt key,
 # a wrong type or an out-of-range value stops the workflow with a message naming the key.
 # config/smoke.yaml is the CI-sized variant: snakemake --cores 2 --configfile config/smoke.yaml
@@ -145,3 +145,158 @@ design:
   fig10_shape: cow
   fig10_weights: [0, 1, 10, 100]
   fig10_smoothness: 0.01
+
+# Fluid simulation on surfaces (Section 5.3, Figures 13-16; workflow/rules/fluids.smk).
+# Smoke-sized values (config/smoke.yaml) are in each comment as "smoke: ...".
+fluids:
+  # The divergence-free projection of eq. 13, shared by every fluid experiment.
+  model:
+    # Discrete rotated gradient J∇φ behind the weak curl and the Poisson solve:
+    # "whitney" (♯ of the co-exact 1-form ⋆1⁻¹d1ᵀφ: an exact projector in the vector
+    # basis on any mesh) or "face_gradient" (J∇̃φ, the paper's face gradient; shrinks
+    # the flow by 16-75 % on irregular scans). smoke: whitney
+    curl: whitney
+    # Poisson solve of Δs = -ω: "galerkin" (stiffness of the rotated gradients: an
+    # exact L² projection) or "spectral" (divide by the eigenvalues). smoke: galerkin
+    poisson: galerkin
+
+  # Time integrators (covder.fluids.simulate).
+  integrators:
+    # Methods compared on the periodic sphere flow, the paper's baseline first:
+    # RK45 (= ode45), DOP853, exponential, exponential-skew. smoke: [RK45, exponential-skew]
+    periodic_methods: [RK45, DOP853, exponential-skew]
+    # Method of the vortex experiments (Figures 14-16); exponential-skew conserves the
+    # kinetic energy to round-off. smoke: exponential-skew
+    vortex_method: exponential-skew
+    # Relative and absolute tolerances of the solve_ivp methods. smoke: 1.0e-6, 1.0e-9
+    rtol: 1.0e-6
+    atol: 1.0e-9
+    # Step of the exponential methods in time units (about 0.01 keeps the midpoint
+    # iteration converged for speeds of order 1). smoke: 0.02
+    time_step: 0.01
+
+  # Steady states on the unit sphere (mesh level, needs only the scalar bases).
+  steady:
+    # Icosphere levels of the residual table (the densest one carries the target
+    # residual 5e-5 for the Killing field). smoke: [1, 2, 3]
+    levels: [3, 4, 5, 6]
+    # N_f settings; each must fit scalar_basis_size (and the level's face count).
+    # smoke: [16, 25]
+    n_scalars: [25, 49, 64, 100]
+    # Degrees ℓ of the analytic steady fields J∇Y_ℓ (and of the basis's J∇̃φ).
+    # smoke: [2]
+    degrees: [2, 3]
+    # Rotated-gradient variants compared in the table (see model.curl).
+    # smoke: [whitney]
+    curls: [whitney, face_gradient]
+
+  # The periodic solution on the sphere (Figure 13).
+  periodic:
+    # Icosphere level (5: 20,480 faces). smoke: 3
+    level: 5
+    # N_D, vector fields of the basis (computed by compute_vector_basis). smoke: 60
+    vector_basis_size: 300
+    # N_f of the fluid model; 49 = the complete groups ℓ <= 6 (Killing residual
+    # 6.7e-5 at level 5, ~1.7e-5 expected at level 6). smoke: 25
+    n_scalar: 49
+    # Eigenvalue group ℓ of the perturbation φ_i (ℓ = 2: the paper's "third group",
+    # counting the constant first; 2ℓ + 1 functions). smoke: 2
+    degree: 2
+    # L² norm of Σ a_i J∇φ_i relative to the Killing part. smoke: 0.5
+    amplitude: 0.5
+    # Simulated time in periods of the vorticity's rotation, 2π / ((1 - 2/λ) Ω).
+    # smoke: 0.25
+    periods: 1.0
+    # Frames saved (and animated). smoke: 11
+    frames: 61
+    # Seed of the random direction of the a_i. smoke: 0
+    seed: 0
+
+  # Non-spherical surfaces: each gets its own mesh and bases (rules in fluids.smk).
+  surfaces:
+    torus:
+      # covder.shapes.torus level (R = 1, r = 0.4; level 2: 3,328 faces, level 3:
+      # 13,056). smoke: 1
+      level: 2
+      # N_D of its vector basis (its co-exact half, about 150 fields, spans the flow).
+      # smoke: 60
+      vector_basis_size: 300
+      # N_f of its scalar basis and fluid model. smoke: 30
+      n_scalar: 200
+    scan:
+      # pymeshlab sample scan: bunny (56,172 faces, isotropically remeshed below; the
+      # cow's very uneven triangles made the flow blow up into face-scale noise).
+      # smoke: bunny
+      name: bunny
+      # Target edge length of covder.shapes.remeshed (0.015: 9,180 faces; 0 keeps
+      # the raw scan). smoke: 0.04
+      target_edge_length: 0.015
+      # N_D of its vector basis. smoke: 60
+      vector_basis_size: 300
+      # N_f of its scalar basis and fluid model; on the scan N_f > N_D keeps the
+      # fields' ambient components resolved (triangle run: enstrophy x1.6 with
+      # N_f = 400, N_D = 300 against x2.5 with N_f = 200, N_D = 400). smoke: 40
+      n_scalar: 400
+
+  # Point-vortex experiments (covder.fluids.vortex_flow), one entry per figure panel.
+  # surface: torus or scan; kind: co-rotating pair, counter-rotating pair, colliding
+  # pairs or triangle; center: a point near the surface (the nearest face is used);
+  # direction: e1 of the tangent frame; separation: core distance (pair / triangle
+  # side); t_end: simulated time; smoothing: heat-kernel time damping the projected
+  # δ's Gibbs ringing (0: the paper's plain projection); circulation: Γ per vortex.
+  vortices:
+    # Figure 14: co-rotating pair on the torus's outer equator. smoke: separation 1.0,
+    # t_end 0.5
+    fig14_torus_pair:
+      surface: torus
+      kind: co-rotating pair
+      center: [1.4, 0.0, 0.0]
+      direction: [0.0, 1.0, 0.0]
+      separation: 0.5
+      t_end: 3.0
+      smoothing: 0.0
+      circulation: 1.0
+    # Figure 15: counter-rotating pair travelling along the bunny's flank (+x).
+    # smoke: separation 0.2, t_end 0.1
+    fig15_scan_pair:
+      surface: scan
+      kind: counter-rotating pair
+      center: [0.25, 0.10, 0.48]
+      direction: [1.0, 0.0, 0.0]
+      separation: 0.12
+      t_end: 0.3
+      smoothing: 0.0
+      circulation: 1.0
+    # Figure 16 (first): two counter-rotating pairs colliding head-on.
+    # smoke: separation 0.2, t_end 0.1
+    fig16_colliding_pairs:
+      surface: scan
+      kind: colliding pairs
+      center: [0.25, 0.10, 0.48]
+      direction: [1.0, 0.0, 0.0]
+      separation: 0.1
+      t_end: 0.3
+      smoothing: 0.0
+      circulation: 1.0
+    # Figure 16 (second): three co-rotating vortices on an equilateral triangle.
+    # smoke: separation 0.2, t_end 0.1
+    fig16_triangle:
+      surface: scan
+      kind: triangle
+      center: [0.25, 0.10, 0.48]
+      direction: [1.0, 0.0, 0.0]
+      separation: 0.15
+      t_end: 0.3
+      smoothing: 0.0
+      circulation: 1.0
+    # Frames saved per vortex experiment. smoke: 6
+    frames: 61
+
+  # GIF animations (matplotlib PillowWriter).
+  animation:
+    # Frames per second. smoke: 8
+    fps: 12
+    # At most this many frames per GIF (evenly subsampled). smoke: 6
+    max_frames: 61
+    # Edge of the square GIF in inches (at 90 dpi). smoke: 2.5
+    size: 4.0

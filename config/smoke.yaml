@@ -47,3 +47,33 @@ design:
   fig11_shapes: [torus, spheroid]
   fig09_seeds: 50
   fig10_shape: spheroid
+
+# Fluids (Section 5.3, Figures 13-16) on tiny meshes: steady states on sphere L1-3 (the
+# Figure 3 bases), the periodic flow on sphere_L3 with N_D 60 (Figure 6's basis
+# vector_60_nf50), the torus at level 1, the bunny remeshed coarsely; short runs, small
+# GIFs. Nested keys merge over config/config.yaml's `fluids:` block.
+fluids:
+  integrators:
+    periodic_methods: [RK45, exponential-skew]
+    time_step: 0.02
+  steady:
+    levels: [2, 3]
+    n_scalars: [16, 25]
+    degrees: [2]
+    curls: [whitney]
+  periodic:
+    level: 3
+    vector_basis_size: 60
+    n_scalar: 25
+    periods: 0.25
+    frames: 11
+  surfaces:
+    torus: {level: 1, vector_basis_size: 40, n_scalar: 30}
+    scan: {name: bunny, target_edge_length: 0.04, vector_basis_size: 40, n_scalar: 40}
+  vortices:
+    fig14_torus_pair: {separation: 1.0, t_end: 0.5}
+    fig15_scan_pair: {separation: 0.2, t_end: 0.1}
+    fig16_colliding_pairs: {separation: 0.2, t_end: 0.1}
+    fig16_triangle: {separation: 0.2, t_end: 0.1}
+    frames: 6
+  animation: {fps: 8, max_frames: 6, size: 2.5}

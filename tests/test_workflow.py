@@ -1,4 +1,4 @@
-"""The Snakemake workflow end to end on the smoke config (Figures 2-12), its
+"""The Snakemake workflow end to end on the smoke config (Figures 2-16), its
 config validation and its target planning; plus the provenance sidecars its tables carry.
 
 Each test runs snakemake (the one installed next to this interpreter) in a copy of
@@ -37,7 +37,20 @@ FIGURES = ["results/figures/fig02_geodesic_parallels.png",
            "results/figures/fig09_oloid.png",
            "results/figures/fig10_symmetry.png",
            "results/figures/fig11_smoothest.png",
-           "results/figures/fig12_sphere.png"]
+           "results/figures/fig12_sphere.png",
+           # Euler fluids (workflow/rules/fluids.smk)
+           "results/figures/fluid_steady_states.png",
+           "results/figures/fig13_periodic.png",
+           "results/figures/fig14_torus_pair.png",
+           "results/figures/fig15_scan_pair.png",
+           "results/figures/fig16_vortex_structures.png"]
+FLUID_TABLES = ["fluid_steady_states", "fluid_steady_slopes", "fig13_periodic",
+                "fig13_periodic_frames", "fig14_16_vortices"]
+FLUID_ANIMATIONS = ["results/animations/fig13_periodic.gif",
+                    "results/animations/fig14_torus_pair.gif",
+                    "results/animations/fig15_scan_pair.gif",
+                    "results/animations/fig16_colliding_pairs.gif",
+                    "results/animations/fig16_triangle.gif"]
 DESIGN_TABLES = ["fig05_killing", "fig09_oloid_geodesic", "fig10_symmetry", "fig11_smoothest",
                  "fig12_dirichlet_energy", "fig12_n_scalar_sweep"]
 TABLE_COLUMNS = {
@@ -204,6 +217,32 @@ def test_smoke_design_tables(smoke_run):
     assert fig12.sort_values("level")["ours"].sub(1).abs().iloc[-1] < 0.05
 
 
+def test_smoke_fluid_tables_and_animations(smoke_run):
+    """Figures 13-16: every table is there, finite, with provenance naming the smoke
+    fluid sizes; every GIF is a small multi-frame animation."""
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    tables = {}
+    for name in FLUID_TABLES:
+        df = tables[name] = pd.read_csv(wd / f"results/tables/{name}.csv")
+        assert len(df) > 0, name
+        # the vortex table leaves the measures of the other kinds empty
+        numeric = df.select_dtypes("number")
+        if name == "fig14_16_vortices":
+            numeric = numeric[["energy_ratio_min", "energy_ratio_max", "enstrophy_ratio_end",
+                               "peak_ratio_min"]]
+        assert np.isfinite(numeric.to_numpy()).all(), name
+        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
+        assert record["config"]["fluids"]["periodic"]["level"] == 3, name
+        assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
+    assert sorted(tables["fluid_steady_states"]["level"].unique()) == [2, 3]
+    assert len(tables["fig14_16_vortices"]) == 4  # one row per vortex experiment
+    for gif in FLUID_ANIMATIONS:
+        data = (wd / gif).read_bytes()
+        assert data[:6] in (b"GIF87a", b"GIF89a"), gif
+        assert 2_000 < len(data) < 2_000_000, gif
+
+
 def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
@@ -213,8 +252,10 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # (with the lemma checks), 4 figures; design (Figures 5, 9-12): 3 meshes (torus,
     # spheroid, Oloid), 3 scalar (the spheres' are Figure 3's) and 5 vector bases,
     # 8 experiments (2 spheres, 2 Killing, 2 smoothest, Oloid, symmetry), 3 tables,
-    # 5 figures
-    assert len(logs) == 25 + 15 + 27
+    # 5 figures; fluids (Figures 13-16): 2 meshes (torus, bunny), 2 scalar and 2 vector
+    # bases (the spheres' are Figure 3's and Figure 6's), 2 steady-state levels, the
+    # periodic flow, 4 vortex runs, 3 tables, 5 figures, 5 GIFs
+    assert len(logs) == 25 + 15 + 27 + 26
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -311,7 +352,23 @@ def test_the_full_config_plans_the_paper_series(tmp_path):
                  "plot_fig09_oloid", "plot_fig10_symmetry", "plot_fig11_smoothest",
                  "plot_fig12_sphere"):
         assert stats[rule] == 1, rule
-    assert stats["total"] == 91
+    # fluids (Figures 13-16): the torus and the remeshed bunny with their own bases;
+    # steady states on sphere L3-6 and the periodic flow on sphere_L5 with Figure 6's
+    # vector_300_nf200 reuse the shared meshes and bases (no extra make_mesh /
+    # compute_*_basis jobs)
+    for rule, count in {"make_fluid_mesh": 2, "compute_fluid_scalar_basis": 2,
+                        "compute_fluid_vector_basis": 2, "run_fluid_steady_states": 4,
+                        "make_fluid_steady_table": 1, "plot_fluid_steady_states": 1,
+                        "run_fluid_periodic": 1, "make_fig13_table": 1,
+                        "plot_fig13_periodic": 1, "animate_fig13_periodic": 1,
+                        "run_fluid_vortices": 4, "make_fluid_vortex_table": 1,
+                        "plot_fig14_torus_pair": 1, "plot_fig15_scan_pair": 1,
+                        "plot_fig16_structures": 1, "animate_fluid_vortices": 4}.items():
+        assert stats[rule] == count, rule
+    assert stats["total"] == 91 + 28
+    for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf400",
+                  "fluids/scan/scalar_400"):
+        assert f"results/bases/{basis}.npz" in proc.stdout
     # the cow's shared scalar basis is not capped by the level-0 icosphere's 20 faces
     assert "results/bases/cow_L0/vector_100_nf200.npz" in proc.stdout
     assert "results/bases/cow_L0/scalar_600.npz" in proc.stdout

@@ -1,13 +1,297 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: covder workflow configuration
 description: >
-  Configuration of the workflow that rebuilds Figures 2-12 of Azencot et al. 2015
-  (Sections 2.3, 3.5, 4.2-4.4, 5.2). Validated in workflow/rules/common.smk; a missing key
+  Configuration of the workflow that rebuilds Figures 2-16 of Azencot et al. 2015
+  (Sections 2.3, 3.5, 4.2-4.4, 5.2, 5.3). Validated in workflow/rules/common.smk; a missing key
   takes its default.
 type: object
 additionalProperties: false
 
 $defs:
+  vector3:
+    type: array
+    items: {type: number}
+    minItems: 3
+    maxItems: 3
+  positive:
+    type: number
+    exclusiveMinimum: 0
+  vortex_experiment:
+    type: object
+    additionalProperties: false
+    required: [surface, kind, center, direction, separation, t_end]
+    properties:
+      surface:
+        description: Which non-spherical surface (fluids.surfaces) the vortices live on.
+        enum: [torus, scan]
+      kind:
+        description: Vortex configuration (covder.fluids.VORTEX_KINDS).
+        enum: [co-rotating pair, counter-rotating pair, colliding pairs, triangle]
+      center:
+        description: A point near the surface; the nearest face is the configuration's center.
+        $ref: "#/$defs/vector3"
+      direction:
+        description: Direction of e1 of the tangent frame (not normal to the surface there).
+        $ref: "#/$defs/vector3"
+      separation:
+        description: Core distance of a pair, or the triangle's side (length units).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+      t_end:
+        description: Simulated time.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+      smoothing:
+        description: Heat-kernel time damping the projected point vortices (0 = none).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+      circulation:
+        description: Circulation of each vortex (the sign comes from the configuration).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+
+  fluids:
+    description: Fluid simulation on surfaces (Section 5.3, Figures 13-16).
+    type: object
+    additionalProperties: false
+    properties:
+      model:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          curl:
+            description: Discrete rotated gradient behind P_curl (covder.fluids.CURLS).
+            enum: [whitney, face_gradient]
+            default: whitney
+          poisson:
+            description: Poisson solve of Δs = -ω (covder.fluids.POISSON).
+            enum: [galerkin, spectral]
+            default: galerkin
+
+      integrators:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          periodic_methods:
+            description: Integrators compared on the periodic sphere flow (baseline first).
+            type: array
+            items: {enum: [RK45, DOP853, exponential, exponential-skew]}
+            minItems: 1
+            uniqueItems: true
+            default: [RK45, DOP853, exponential-skew]
+          vortex_method:
+            description: Integrator of the vortex experiments.
+            enum: [RK45, DOP853, exponential, exponential-skew]
+            default: exponential-skew
+          rtol:
+            description: Relative tolerance of the solve_ivp methods.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            default: 1.0e-6
+          atol:
+            description: Absolute tolerance of the solve_ivp methods.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 0.1
+            default: 1.0e-9
+          time_step:
+            description: Step of the exponential methods (time units).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.01
+
+      steady:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          levels:
+            description: Icosphere levels of the steady-state residual table (at least two).
+            type: array
+            items: {type: integer, minimum: 0, maximum: 7}
+            minItems: 2
+            uniqueItems: true
+            default: [3, 4, 5, 6]
+          n_scalars:
+            description: N_f settings of the table (each at most scalar_basis_size).
+            type: array
+            items: {type: integer, minimum: 2, maximum: 2000}
+            minItems: 1
+            uniqueItems: true
+            default: [25, 49, 64, 100]
+          degrees:
+            description: Degrees ℓ of the steady fields J∇Y_ℓ.
+            type: array
+            items: {type: integer, minimum: 1, maximum: 10}
+            uniqueItems: true
+            default: [2, 3]
+          curls:
+            description: Rotated-gradient variants compared in the table.
+            type: array
+            items: {enum: [whitney, face_gradient]}
+            minItems: 1
+            uniqueItems: true
+            default: [whitney, face_gradient]
+
+      periodic:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          level:
+            description: Icosphere level of the periodic flow.
+            type: integer
+            minimum: 1
+            maximum: 7
+            default: 5
+          vector_basis_size:
+            description: N_D of the sphere's vector basis.
+            type: integer
+            minimum: 8
+            maximum: 2000
+            default: 300
+          n_scalar:
+            description: N_f of the fluid model (at most scalar_basis_size).
+            type: integer
+            minimum: 4
+            maximum: 2000
+            default: 49
+          degree:
+            description: Eigenvalue group ℓ of the perturbation (ℓ = 2 is the paper's third group).
+            type: integer
+            minimum: 2
+            maximum: 10
+            default: 2
+          amplitude:
+            description: L² norm of the perturbation relative to the Killing field.
+            type: number
+            minimum: 0
+            maximum: 10
+            default: 0.5
+          periods:
+            description: Simulated time in rotation periods of the vorticity.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 20
+            default: 1.0
+          frames:
+            description: Frames saved.
+            type: integer
+            minimum: 2
+            maximum: 2000
+            default: 61
+          seed:
+            description: Seed of the perturbation's random direction.
+            type: integer
+            minimum: 0
+            default: 0
+
+      surfaces:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          torus:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              level:
+                description: covder.shapes.torus level.
+                type: integer
+                minimum: 0
+                maximum: 6
+                default: 2
+              vector_basis_size:
+                description: N_D of the torus's vector basis.
+                type: integer
+                minimum: 8
+                maximum: 2000
+                default: 300
+              n_scalar:
+                description: N_f of the torus's scalar basis and fluid model.
+                type: integer
+                minimum: 4
+                maximum: 2000
+                default: 200
+          scan:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              name:
+                description: pymeshlab sample scan (covder.shapes.SCANS).
+                enum: [bunny, cow, bone, airplane]
+                default: bunny
+              target_edge_length:
+                description: Isotropic remeshing target edge length (0 keeps the raw scan).
+                type: number
+                minimum: 0
+                maximum: 1
+                default: 0.015
+              vector_basis_size:
+                description: N_D of the scan's vector basis.
+                type: integer
+                minimum: 8
+                maximum: 2000
+                default: 300
+              n_scalar:
+                description: N_f of the scan's scalar basis and fluid model.
+                type: integer
+                minimum: 4
+                maximum: 2000
+                default: 400
+
+      vortices:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          fig14_torus_pair: {$ref: "#/$defs/vortex_experiment"}
+          fig15_scan_pair: {$ref: "#/$defs/vortex_experiment"}
+          fig16_colliding_pairs: {$ref: "#/$defs/vortex_experiment"}
+          fig16_triangle: {$ref: "#/$defs/vortex_experiment"}
+          frames:
+            description: Frames saved per vortex experiment.
+            type: integer
+            minimum: 2
+            maximum: 2000
+            default: 61
+
+      animation:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          fps:
+            description: GIF frames per second.
+            type: integer
+            minimum: 1
+            maximum: 60
+            default: 12
+          max_frames:
+            description: At most this many frames per GIF.
+            type: integer
+            minimum: 2
+            maximum: 1000
+            default: 61
+          size:
+            description: Edge of the square GIF in inches (90 dpi).
+            type: number
+            minimum: 1
+            maximum: 20
+            default: 4.0
+
   level:
     type: integer
     minimum: 0
@@ -328,3 +612,7 @@ properties:
         minimum: 0
         maximum: 10
         default: 0.01
+
+  fluids:
+    default: {}
+    $ref: "#/$defs/fluids"

@@ -40,6 +40,14 @@ def _check_sizes(cfg):
     too_big = [n for n in cfg["fig03_n_scalars"] if n > size]
     if too_big:
         raise ValueError(f"config: fig03_n_scalars {too_big} exceed scalar_basis_size ({size})")
+    fluids = cfg["fluids"]
+    too_big = [n for n in fluids["steady"]["n_scalars"] if n > size]
+    if too_big:
+        raise ValueError(f"config: fluids.steady.n_scalars {too_big} exceed "
+                         f"scalar_basis_size ({size})")
+    if fluids["periodic"]["n_scalar"] > size:
+        raise ValueError(f"config: fluids.periodic.n_scalar ({fluids['periodic']['n_scalar']})"
+                         f" exceeds scalar_basis_size ({size})")
 
 
 _check_sizes(config)
@@ -164,6 +172,96 @@ def sphere_design_inputs(wildcards):
     }
 
 
+# --------------------------------------------------------------------------- fluids
+# Euler fluids (Section 5.3, Figures 13-16; workflow/rules/fluids.smk): config["fluids"].
+FLUIDS = config["fluids"]
+FLUID_SURFACES = ("torus", "scan")
+FLUID_VORTEX_RUNS = ("fig14_torus_pair", "fig15_scan_pair", "fig16_colliding_pairs",
+                     "fig16_triangle")
+
+
+wildcard_constraints:
+    surface=choice_pattern(FLUID_SURFACES),
+    run=choice_pattern(FLUID_VORTEX_RUNS),
+
+
+# --------------------------------------------------------------------------- paths
+def fluid_surface(name):
+    return FLUIDS["surfaces"][name]
+
+
+def fluid_mesh_path(surface):
+    return f"results/meshes/fluids/{surface}.ply"
+
+
+def fluid_scalar_path(surface):
+    return f"results/bases/fluids/{surface}/scalar_{fluid_surface(surface)['n_scalar']}.npz"
+
+
+def fluid_vector_path(surface):
+    spec = fluid_surface(surface)
+    return (f"results/bases/fluids/{surface}/"
+            f"vector_{spec['vector_basis_size']}_nf{spec['n_scalar']}.npz")
+
+
+def periodic_level():
+    return int(FLUIDS["periodic"]["level"])
+
+
+def periodic_path(what):
+    """results/experiments/fig13/sphere_L{level}_{what} of the configured level."""
+    return f"results/experiments/fig13/sphere_L{periodic_level()}_{what}"
+
+
+def vortex_surface(run):
+    return FLUIDS["vortices"][run]["surface"]
+
+
+def vortex_path(run, what):
+    return f"results/experiments/fluids_vortices/{run}_{what}"
+
+
+def fluid_faces(surface):
+    """Face-count estimate for resources: exact for the torus, the raw scan's count
+    (an upper bound after remeshing) for the scan."""
+    if surface == "torus":
+        n = 16 * 2 ** int(fluid_surface("torus")["level"])
+        return 2 * n * max(8, round(n * 0.4))
+    return 60_000
+
+
+def fluid_mem_mb(faces, n_vector, n_scalar):
+    """Memory (MB) of a fluid run: the reduced tensor D̂ (k N² doubles), the rotated
+    gradients and gradients (6 F N), the vector fields (3 F k) and work space."""
+    doubles = n_vector * n_scalar**2 + 6 * faces * n_scalar + 6 * faces * n_vector
+    return int(600 + 8 * doubles / 1e6)
+
+
+def fluid_runtime_min(faces, n_vector, n_scalar, steps=1000):
+    """Wall-time estimate (minutes): building D̂ (measured ~10-14 s for F N² k =
+    6e10 on a shared 2-core machine) plus the steps and the frames, with a margin."""
+    return int(10 + 4 * (faces * n_scalar**2 * n_vector / 6e10 * 14
+                         + steps * n_vector * n_scalar**2 / 3e6 * 3e-3) / 60)
+
+
+def fluid_targets():
+    runs = FLUID_VORTEX_RUNS
+    return [
+        "results/figures/fluid_steady_states.png",
+        "results/tables/fluid_steady_states.csv",
+        "results/tables/fluid_steady_slopes.csv",
+        "results/figures/fig13_periodic.png",
+        "results/animations/fig13_periodic.gif",
+        "results/tables/fig13_periodic.csv",
+        "results/tables/fig13_periodic_frames.csv",
+        "results/figures/fig14_torus_pair.png",
+        "results/figures/fig15_scan_pair.png",
+        "results/figures/fig16_vortex_structures.png",
+        "results/tables/fig14_16_vortices.csv",
+        *[f"results/animations/{run}.gif" for run in runs],
+    ]
+
+
 # --------------------------------------------------------------------------- resources
 def mem_mb(level, base=500, arrays=5, columns=None, shape=None):
     """Memory estimate (MB) of a job on a level-``level`` mesh: ``base`` for the
@@ -219,4 +317,5 @@ def design_tables():
 
 
 def all_targets():
-    return all_figures() + all_tables() + design_figures() + design_tables()
+    return (all_figures() + all_tables() + design_figures() + design_tables()
+            + fluid_targets())

@@ -1,0 +1,12 @@
+"""plot_fluid_steady_states: the steady-state residual table as a figure (drawing only)."""
+
+import pandas as pd
+
+from covder.fluid_plots import fig_steady_states
+from covder.provenance import log_to
+
+sm = snakemake  # noqa: F821  (injected by snakemake)
+log = log_to(sm.log[0])
+table = pd.read_csv(sm.input.table)
+fig_steady_states(table[table["curl"] == sm.params.curl], sm.output[0])
+log.info("wrote %s", sm.output[0])
