@@ -243,6 +243,30 @@ def test_smoke_fluid_tables_and_animations(smoke_run):
         assert 2_000 < len(data) < 2_000_000, gif
 
 
+def test_smoke_paper_vs_ours_table(smoke_run):
+    """Issue 6: the paper-vs-ours table is built from the smoke tables, with the
+    paper's own numbers beside ours and a provenance sidecar."""
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    df = pd.read_csv(wd / "results/tables/paper_vs_ours.csv")
+    assert list(df.columns) == ["claim", "figure", "paper", "analytic", "ours",
+                                "potpourri3d", "lagrange", "config"]
+    assert len(df) >= 10 and np.isfinite(df["ours"]).all()
+    assert {"Fig. 3", "Fig. 4", "Fig. 6", "Lemma 4", "Fig. 12 / Sec. 5.2",
+            "Fig. 13"} <= set(df["figure"])
+    assert {0.9515, 1.0017, 0.98} <= set(df["paper"].dropna())
+    fig12 = pd.read_csv(wd / "results/tables/fig12_dirichlet_energy.csv")
+    densest = fig12.loc[fig12["level"].idxmax()]
+    ours = df[df["paper"] == 0.9515].iloc[0]
+    assert np.isclose(ours["ours"], densest["ours"])
+    assert np.isclose(ours["potpourri3d"], densest["potpourri3d"])
+    md = (wd / "results/tables/paper_vs_ours.md").read_text().splitlines()
+    assert md[0].startswith("| claim |") and len(md) == len(df) + 2
+    record = json.loads((wd / "results/tables/paper_vs_ours.provenance.json").read_text())
+    assert record["config"]["fluids"]["periodic"]["level"] == 3
+    assert len(record["inputs"]) >= 17
+
+
 def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
@@ -255,7 +279,7 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # 5 figures; fluids (Figures 13-16): 2 meshes (torus, bunny), 2 scalar and 2 vector
     # bases (the spheres' are Figure 3's and Figure 6's), 2 steady-state levels, the
     # periodic flow, 4 vortex runs, 3 tables, 5 figures, 5 GIFs
-    assert len(logs) == 25 + 15 + 27 + 26
+    assert len(logs) == 25 + 15 + 27 + 26 + 1  # + make_paper_table
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -365,7 +389,8 @@ def test_the_full_config_plans_the_paper_series(tmp_path):
                         "plot_fig14_torus_pair": 1, "plot_fig15_scan_pair": 1,
                         "plot_fig16_structures": 1, "animate_fluid_vortices": 4}.items():
         assert stats[rule] == count, rule
-    assert stats["total"] == 91 + 28
+    assert stats["make_paper_table"] == 1
+    assert stats["total"] == 91 + 28 + 1
     for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf400",
                   "fluids/scan/scalar_400"):
         assert f"results/bases/{basis}.npz" in proc.stdout

@@ -757,7 +757,7 @@ def write_readme(tables: dict[str, pd.DataFrame], path: str | os.PathLike, *,
     ]
     titles = {"covariant_derivative": "Covariant derivative (tasks 1-2)",
               "bases": "Bases (task 3)", "nabla_u": "nabla_u_matrix (task 5)",
-              "peers": "Peers (task 4)"}
+              "peers": "Peers (task 4)", "fluids": "Fluids: model build, one rhs, 1000 steps"}
     for key, title in titles.items():
         df = tables.get(key)
         if df is None or not len(df):
@@ -783,7 +783,26 @@ class Plan:
 FULL = Plan((3, 4, 5, 6, 7), (4, 5, 6), (4, 5), (3, 4, 5, 6, 7), 300, 100, "fresh")
 #: small levels and bases (VectorBasis(300) needs level >= 3, and takes ~30 s there)
 QUICK = Plan((2, 3, 4), (2, 3), (2, 3), (2, 3, 4), 40, 20, "reuse")
-TASKS = ("covariant_derivative", "bases", "nabla_u", "peers")
+TASKS = ("covariant_derivative", "bases", "nabla_u", "peers", "fluids")
+
+
+def bench_fluids(level: int = 5, n_vector: int = 300, n_scalar: int = 49,
+                 n_steps: int = 1000) -> pd.DataFrame:
+    """Fluids (issue 5): the reduced Euler model on the unit sphere of ``level``:
+    model build, one right-hand side, and runs of ``n_steps`` steps with RK45 and the
+    energy-preserving exponential scheme (:func:`covder.fluids.benchmark`). Runs in
+    this process: only times are recorded (the basis build is not part of it)."""
+    from . import fluids
+    from .basis import ScalarBasis, VectorBasis
+
+    mesh = _sphere(level)[0]
+    scalar = ScalarBasis(mesh, max(n_scalar, n_vector // 2 + 13))
+    basis = VectorBasis(mesh, n_vector, scalar=scalar)
+    model = fluids.FluidModel.build(basis, scalar=scalar.truncated(n_scalar))
+    df = fluids.benchmark(model, n_steps)
+    df.insert(0, "level", level)
+    _progress("fluids", level, float(df["seconds"].sum()))
+    return df
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -837,6 +856,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if "peers" in args.tasks:
             tables["peers"] = df = bench_peers(plan.peer_levels, runner)
             write_csv(df, out / "peers.csv")
+        if "fluids" in args.tasks:
+            level, nv = (3, 40) if args.quick else (5, 300)
+            tables["fluids"] = df = bench_fluids(level, nv, min(49, nv), 1000)
+            write_csv(df, out / "fluids.csv")
     plot_scaling(tables, out / "scaling.png")
     elapsed = time.perf_counter() - t0
     mode = "quick" if args.quick else "full"

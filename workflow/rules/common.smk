@@ -316,6 +316,12 @@ def design_tables():
     return out
 
 
+def paper_table_targets():
+    """The paper-vs-ours table (rule make_paper_table, issue 6)."""
+    return ["results/tables/paper_vs_ours.csv", "results/tables/paper_vs_ours.md",
+            "results/tables/paper_vs_ours.provenance.json"]
+
+
 def all_targets():
     return (all_figures() + all_tables() + design_figures() + design_tables()
-            + fluid_targets())
+            + fluid_targets() + paper_table_targets())

@@ -36,3 +36,27 @@ rule make_fig04_table:
         "results/benchmarks/make_fig04_table/fig04.tsv"
     script:
         "../scripts/make_table.py"
+
+
+# Paper vs ours (issue 6): one row per number the paper states or plots, read from
+# every table CSV that all_targets() lists (this rule's own outputs excluded).
+def paper_table_inputs():
+    own = set(paper_table_targets())
+    return [t for t in all_targets()
+            if t.startswith("results/tables/") and t.endswith(".csv") and t not in own]
+
+
+rule make_paper_table:
+    input:
+        tables=paper_table_inputs(),
+        code=covder_source("paper_table.py"),
+    output:
+        table="results/tables/paper_vs_ours.csv",
+        markdown="results/tables/paper_vs_ours.md",
+        table_provenance="results/tables/paper_vs_ours.provenance.json",
+    log:
+        "results/logs/make_paper_table/paper_vs_ours.log",
+    benchmark:
+        "results/benchmarks/make_paper_table/paper_vs_ours.tsv"
+    script:
+        "../scripts/make_paper_table.py"

@@ -1,0 +1,206 @@
+"""Paper vs ours: one row per number the paper states or plots (issue 6).
+
+:data:`PAPER_VALUES` holds the paper's own numbers (constants of the paper, with the
+figure/section they come from and the analytic value); every "ours" number is read
+by :func:`build_paper_table` from the workflow's saved tables (results/tables/*.csv),
+never typed here. :func:`to_markdown` renders the table as a pipe table.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import pandas as pd
+
+__all__ = ["PAPER_VALUES", "COLUMNS", "build_paper_table", "to_markdown"]
+
+#: claim key -> paper value (None where the paper only plots a qualitative result),
+#: figure/section, analytic (continuous) value and a one-line claim text
+PAPER_VALUES: dict[str, dict[str, Any]] = {
+    "fig03_slope": dict(figure="Fig. 3", paper=None, analytic=None,
+                        claim="RMSE of ∇̃_U V on the sphere converges polynomially in h "
+                              "(log-log slope > 0)"),
+    "fig04_slope": dict(figure="Fig. 4", paper=None, analytic=None,
+                        claim="RMSE of properties 4-7 on the ellipsoid converges "
+                              "polynomially in h (slope m > 0)"),
+    "fig06_angle_error": dict(figure="Fig. 6", paper=None, analytic=0.0,
+                              claim="parallel-transport angle error decreases with N_D "
+                                    "(largest N_D)"),
+    "fig06_norm_ratio": dict(figure="Sec. 4.1", paper=1.0, analytic=1.0,
+                             claim="Γ_{U,t} (exp of a skew operator) preserves ‖U‖"),
+    "fig06_expm": dict(figure="Sec. 4.1", paper=None, analytic=0.0,
+                       claim="expm and expm_multiply give the same transport "
+                             "(relative difference)"),
+    "lemma4_skew": dict(figure="Lemma 4", paper=0.0, analytic=0.0,
+                        claim="∇̃_U is antisymmetric for divergence-free U "
+                              "(skew defect)"),
+    "bracket_uu": dict(figure="Sec. 4 ([U, U] = 0)", paper=0.0, analytic=0.0,
+                       claim="[U, U] = 0 (largest residual over the fields)"),
+    "fig02_geodesic": dict(figure="Fig. 2", paper=None, analytic=None,
+                           claim="‖∇̃_U U‖ is small on geodesic parallels (mean there; "
+                                 "analytic = exact mean)"),
+    "fig02_elsewhere": dict(figure="Fig. 2", paper=None, analytic=None,
+                            claim="‖∇̃_U U‖ away from the geodesic parallels (mean; "
+                                  "analytic = exact mean)"),
+    "fig12_ours": dict(figure="Fig. 12 / Sec. 5.2", paper=0.9515, analytic=1.0,
+                       claim="smallest Dirichlet energy on the unit sphere (ours)"),
+    "fig12_knoppel": dict(figure="Fig. 12 / Sec. 5.2", paper=1.0017, analytic=1.0,
+                          claim="smallest Dirichlet energy, Knöppel et al. 2013 "
+                                "(ours = potpourri3d peer)"),
+    "steady_killing": dict(figure="Sec. 5.3 (steady states)", paper=1e-4, analytic=0.0,
+                           claim="steady-state residual ‖P_curl(∇̃_U U)‖/‖U‖ of a "
+                                 "Killing field (order of)"),
+    "fig13_energy": dict(figure="Fig. 13", paper=0.98, analytic=1.0,
+                         claim="periodic flow keeps ≥ 98 % of the kinetic energy "
+                               "(min ratio)"),
+    "fig13_histogram": dict(figure="Fig. 13", paper=0.0, analytic=0.0,
+                            claim="vorticity histogram preserved (W1 distance / spread, "
+                                  "first vs last frame)"),
+}
+
+COLUMNS = ["claim", "figure", "paper", "analytic", "ours", "potpourri3d", "lagrange",
+           "config"]
+
+
+def _row(key: str, ours: float, config: str, *, suffix: str = "", analytic=None,
+         **peers: float) -> dict[str, Any]:
+    spec = PAPER_VALUES[key]
+    claim = spec["claim"] + (f" [{suffix}]" if suffix else "")
+    return {"claim": claim, "figure": spec["figure"], "paper": spec["paper"],
+            "analytic": spec["analytic"] if analytic is None else float(analytic),
+            "ours": float(ours), "potpourri3d": peers.get("potpourri3d"),
+            "lagrange": peers.get("lagrange"), "config": config}
+
+
+def _pick_n_scalar(values, wanted):
+    """``wanted`` if present, else the largest available (None if there are none)."""
+    values = sorted(int(v) for v in pd.unique(values))
+    if not values:
+        return None
+    return int(wanted) if wanted is not None and int(wanted) in values else values[-1]
+
+
+def _fig03(t, cfg):
+    df = t["fig03_slopes"]
+    n = _pick_n_scalar(df["n_scalar"], cfg.get("n_scalar_default"))
+    for _, r in df[df["n_scalar"] == n].sort_values("pair").iterrows():
+        yield _row("fig03_slope", r["slope"], f"sphere levels x{int(r['levels'])}, "
+                   f"N_f={n}", suffix=f"pair {r['pair']}")
+
+
+def _fig04(t, cfg):
+    df = t["fig04_slopes"]
+    for _, r in df[df["property"].between(4, 7)].sort_values("property").iterrows():
+        yield _row("fig04_slope", r["slope"], f"ellipsoid levels x{int(r['levels'])}, "
+                   f"N_f={cfg.get('fig04_n_scalar')}", suffix=f"property {int(r['property'])}")
+
+
+def _fig06(t, cfg):
+    df = t["fig06_transport"]
+    r = df.loc[df["n_d"].idxmax()]
+    conf = f"sphere {int(r['faces'])} faces, N_D={int(r['n_d'])}, N_f={int(r['n_scalar'])}"
+    yield _row("fig06_angle_error", r["angle_error"], conf)
+    yield _row("fig06_norm_ratio", r["norm_ratio"], conf)
+    yield _row("fig06_expm", df["expm_multiply_rel"].max(), conf + " (max over N_D)")
+
+
+def _lemma(t, cfg):
+    df = t["lemma_checks"]
+    rot = df[df["field"].str.startswith("rotation")]
+    for _, r in rot.iterrows():
+        yield _row("lemma4_skew", r["skew_defect"], f"sphere {int(r['faces'])} faces, "
+                   f"N_D={int(r['n_d'])}, N_f={int(r['n_scalar'])}", suffix=r["field"])
+    r = df.loc[df["bracket_residual"].idxmax()]
+    yield _row("bracket_uu", r["bracket_residual"], f"sphere {int(r['faces'])} faces, "
+               f"N_D={int(r['n_d'])}, N_f={int(r['n_scalar'])}, fields: "
+               + ", ".join(df["field"]))
+
+
+def _fig02(t, cfg):
+    df = t["fig02_geodesic_parallels"].set_index("region")
+    for region, key in (("geodesic", "fig02_geodesic"), ("elsewhere", "fig02_elsewhere")):
+        if region in df.index:
+            r = df.loc[region]
+            yield _row(key, r["mean_ours"], f"surface of revolution "
+                       f"{int(r['total_faces'])} faces, N_f={int(r['n_scalar'])} (0 = full)",
+                       analytic=r["mean_exact"])
+
+
+def _fig12(t, cfg):
+    df = t["fig12_dirichlet_energy"]
+    r = df.loc[df["level"].idxmax()]
+    conf = (f"sphere L{int(r['level'])} ({int(r['faces'])} faces), "
+            f"N_D={int(r['n_fields'])}, N_f={int(r['n_scalar'])}")
+    peers = {k: float(r[k]) for k in ("potpourri3d", "lagrange") if k in r and pd.notna(r[k])}
+    yield _row("fig12_ours", r["ours"], conf, **peers)
+    if "potpourri3d" in peers:
+        yield _row("fig12_knoppel", peers["potpourri3d"], conf + " (potpourri3d)", **peers)
+
+
+def _steady(t, cfg):
+    df = t["fluid_steady_states"]
+    df = df[df["field"].str.lower().str.contains("killing")]
+    df = df[df["level"] == df["level"].max()]
+    wanted = cfg.get("fluids", {}).get("periodic", {}).get("n_scalar")
+    n = _pick_n_scalar(df["n_scalar"], wanted)
+    for _, r in df[df["n_scalar"] == n].sort_values("curl").iterrows():
+        yield _row("steady_killing", r["residual"], f"sphere L{int(r['level'])} "
+                   f"({int(r['n_faces'])} faces), N_f={n}, curl={r['curl']}, "
+                   f"poisson={r['poisson']}", suffix=f"curl {r['curl']}")
+
+
+def _fig13(t, cfg):
+    df = t["fig13_periodic"]
+    for key, col in (("fig13_energy", "energy_ratio_min"),
+                     ("fig13_histogram", "wasserstein_relative")):
+        for _, r in df.iterrows():
+            yield _row(key, r[col], f"sphere {int(r['n_faces'])} faces, "
+                       f"N_D={int(r['n_vector'])}, N_f={int(r['n_scalar'])}, "
+                       f"t_end={r['t_end']:.3g}", suffix=r["method"])
+
+
+#: table name -> row builder; a builder may raise KeyError/ValueError/... on a table
+#: without the columns it needs, which skips that table's rows
+PICKS: dict[str, Callable] = {
+    "fig03_slopes": _fig03, "fig04_slopes": _fig04, "fig06_transport": _fig06,
+    "lemma_checks": _lemma, "fig02_geodesic_parallels": _fig02,
+    "fig12_dirichlet_energy": _fig12, "fluid_steady_states": _steady,
+    "fig13_periodic": _fig13,
+}
+
+
+def build_paper_table(tables: Mapping[str, pd.DataFrame],
+                      config: Mapping[str, Any]) -> pd.DataFrame:
+    """The paper-vs-ours table from the workflow's tables (name -> DataFrame, name =
+    the CSV's stem). Missing or empty tables, and tables lacking a needed column, are
+    skipped; rows whose "ours" is not finite are dropped."""
+    rows: list[dict[str, Any]] = []
+    for name, pick in PICKS.items():
+        df = tables.get(name)
+        if df is None or len(df) == 0:
+            continue
+        try:
+            rows += list(pick(tables, config))
+        except (KeyError, ValueError, TypeError, IndexError, AttributeError):
+            continue
+    out = pd.DataFrame(rows, columns=COLUMNS)
+    return out[out["ours"].map(lambda v: math.isfinite(v))].reset_index(drop=True)
+
+
+def _fmt(value: Any) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    if isinstance(value, float):
+        return f"{value:.5g}"
+    return str(value).replace("|", "\\|")
+
+
+def to_markdown(df: pd.DataFrame) -> str:
+    """``df`` as a GitHub pipe table (numbers to 5 significant digits, NaN blank)."""
+    lines = ["| " + " | ".join(map(str, df.columns)) + " |",
+             "|" + "|".join("---" for _ in df.columns) + "|"]
+    for row in df.itertuples(index=False):
+        lines.append("| " + " | ".join(_fmt(v) for v in row) + " |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,79 @@
+"""covder.paper_table: the paper-vs-ours rows are picked from the right table rows,
+and missing or incomplete tables are skipped, never a crash."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from covder.paper_table import COLUMNS, PAPER_VALUES, build_paper_table, to_markdown
+
+CONFIG = {"n_scalar_default": 25, "fig04_n_scalar": 100,
+          "fluids": {"periodic": {"n_scalar": 49}}}
+
+
+def _tables():
+    return {
+        "fig03_slopes": pd.DataFrame({
+            "pair": ["paper", "paper", "generic"], "n_scalar": [0, 25, 25],
+            "slope": [9.0, 1.5, 1.2], "levels": [3, 3, 3], "finest_rmse": [0.1] * 3}),
+        "fig06_transport": pd.DataFrame({
+            "n_d": [15, 60, 30], "faces": [1280] * 3, "n_scalar": [50] * 3,
+            "angle_error": [1.7, 0.4, 1.1], "norm_ratio": [1.0, 0.999, 1.0],
+            "expm_multiply_rel": [1e-16, 3e-15, 2e-16]}),
+        "fig12_dirichlet_energy": pd.DataFrame({
+            "level": [3, 5, 4], "faces": [1280, 20480, 5120], "n_fields": [100] * 3,
+            "n_scalar": [100] * 3, "ours": [0.99, 0.9997, 0.998],
+            "potpourri3d": [0.9, 0.9999, 0.95], "lagrange": [0.8, 0.9998, 0.85]}),
+        "fluid_steady_states": pd.DataFrame({
+            "level": [5, 6, 6, 6], "n_faces": [20480, 81920, 81920, 81920],
+            "n_scalar": [49, 49, 100, 49], "curl": ["whitney"] * 4,
+            "poisson": ["galerkin"] * 4, "field": ["killing", "killing", "killing", "J grad Y"],
+            "residual": [1e-4, 2e-5, 7.0, 9.0]}),
+        # a smoke-sized table without the columns the pick needs: skipped
+        "lemma_checks": pd.DataFrame({"field": ["rotation (0, z, -y)"], "faces": [80]}),
+    }
+
+
+def test_picks_the_right_rows():
+    df = build_paper_table(_tables(), CONFIG)
+    assert list(df.columns) == COLUMNS
+    fig03 = df[df["figure"] == "Fig. 3"]
+    assert sorted(fig03["ours"]) == [1.2, 1.5]  # n_scalar_default rows, not N_f = 0
+    by_claim = {c: r for c, r in zip(df["claim"], df.itertuples(index=False), strict=True)}
+    angle = by_claim[PAPER_VALUES["fig06_angle_error"]["claim"]]
+    assert angle.ours == 0.4 and "N_D=60" in angle.config  # the largest N_D
+    assert by_claim[PAPER_VALUES["fig06_norm_ratio"]["claim"]].ours == 0.999
+    assert by_claim[PAPER_VALUES["fig06_expm"]["claim"]].ours == 3e-15
+    ours = by_claim[PAPER_VALUES["fig12_ours"]["claim"]]
+    assert (ours.ours, ours.potpourri3d, ours.lagrange) == (0.9997, 0.9999, 0.9998)
+    assert ours.paper == 0.9515 and ours.analytic == 1.0
+    assert by_claim[PAPER_VALUES["fig12_knoppel"]["claim"]].paper == 1.0017
+    steady = df[df["figure"].str.startswith("Sec. 5.3")]
+    assert steady["ours"].tolist() == [2e-5]  # Killing, densest level, default N_f
+    assert steady["paper"].tolist() == [1e-4]
+
+
+def test_missing_and_incomplete_tables_are_skipped():
+    df = build_paper_table(_tables(), CONFIG)
+    assert not df["figure"].str.startswith("Lemma").any()
+    assert not df["figure"].eq("Fig. 13").any()  # no fig13 table at all
+    assert build_paper_table({}, {}).empty
+    empty = {name: pd.DataFrame() for name in _tables()}
+    assert build_paper_table(empty, CONFIG).empty
+
+
+def test_falls_back_to_the_largest_n_scalar():
+    tables = _tables()
+    tables["fig03_slopes"] = tables["fig03_slopes"].assign(n_scalar=[0, 50, 50])
+    df = build_paper_table(tables, CONFIG)  # no N_f = 25 rows: the largest, 50
+    fig03 = df[df["figure"] == "Fig. 3"]
+    assert sorted(fig03["ours"]) == [1.2, 1.5] and fig03["config"].str.contains("N_f=50").all()
+
+
+def test_to_markdown_is_a_pipe_table():
+    df = build_paper_table(_tables(), CONFIG)
+    md = to_markdown(df).splitlines()
+    assert md[0].startswith("| claim | figure | paper")
+    assert len(md) == len(df) + 2
+    assert all(line.count("|") >= len(COLUMNS) + 1 for line in md)
+    assert "0.9515" in "\n".join(md)
