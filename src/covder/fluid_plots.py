@@ -28,6 +28,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from numpy.typing import NDArray
 
 from .io import atomic_path
+from .plotting import _setup_3d
 
 __all__ = [
     "view_towards",
@@ -68,13 +69,7 @@ def _surface(ax: Axes, vertices: NDArray, faces: NDArray, view: tuple[float, flo
     front = nrm @ _eye(view) > 0
     coll = Poly3DCollection(tri[front], linewidths=0.1, antialiased=False)
     ax.add_collection3d(coll)
-    lo, hi = v.min(axis=0), v.max(axis=0)
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_zlim(lo[2], hi[2])
-    ax.set_box_aspect(hi - lo, zoom=1.25)
-    ax.view_init(*view)
-    ax.set_axis_off()
+    _setup_3d(ax, v, view, None)
     return coll, front
 
 

@@ -83,13 +83,6 @@ def face_gradient(mesh: Mesh) -> sp.csr_matrix:
     return sp.csr_matrix((vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * m, m))
 
 
-def _field_rows(U: NDArray[np.float64]) -> sp.csr_matrix:
-    """(F, 3F) sparse matrix taking a flattened face field X to the face function ⟨U, X⟩."""
-    m = U.shape[0]
-    rows = np.repeat(np.arange(m), 3)
-    return sp.csr_matrix((U.ravel(), (rows, np.arange(3 * m))), shape=(m, 3 * m))
-
-
 def directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
     """The directional derivative of face functions D̃_U f = ⟨∇ A f, U⟩ (eq. 9):
     (F, F) sparse CSR with exactly four stored entries a row (the face and its three
