@@ -300,3 +300,11 @@ fluids:
     max_frames: 61
     # Edge of the square GIF in inches (at 90 dpi). smoke: 2.5
     size: 4.0
+
+# ---------------------------------------------------------------- beyond the paper (issue 7)
+# Shape operator from the covariant derivative of the normal, and the connection
+# Laplacian ∇*∇ (workflow/rules/curvature.smk).
+curvature: {}
+
+# Full-resolution ("hat basis") transport with expm_multiply (workflow/rules/fullres.smk).
+fullres: {}

@@ -77,3 +77,7 @@ fluids:
     fig16_triangle: {separation: 0.2, t_end: 0.1}
     frames: 6
   animation: {fps: 8, max_frames: 6, size: 2.5}
+
+# Beyond the paper (issue 7).
+curvature: {}
+fullres: {}

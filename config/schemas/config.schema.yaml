@@ -616,3 +616,18 @@ properties:
   fluids:
     default: {}
     $ref: "#/$defs/fluids"
+
+  # ------------------------------------------------------------ beyond the paper (issue 7)
+  curvature:
+    description: Shape operator and connection Laplacian (workflow/rules/curvature.smk).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties: {}
+
+  fullres:
+    description: Full-resolution transport with expm_multiply (workflow/rules/fullres.smk).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties: {}

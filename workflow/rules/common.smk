@@ -324,4 +324,5 @@ def paper_table_targets():
 
 def all_targets():
     return (all_figures() + all_tables() + design_figures() + design_tables()
-            + fluid_targets() + paper_table_targets())
+            + fluid_targets() + curvature_targets() + fullres_targets()
+            + paper_table_targets())
