@@ -20,7 +20,7 @@ install: $(SENTINEL)
 $(SENTINEL): pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q -c constraints.txt -e '.[dev]'
+	$(PIP) install -q -c constraints.txt -e '.[dev,cluster]'
 	touch $@
 
 paper: $(SENTINEL)
@@ -41,9 +41,13 @@ bench: $(SENTINEL)
 lint: $(SENTINEL)
 	$(VENV)/bin/ruff check src tests workflow/scripts
 
+# Builds what is missing first (a no-op after make paper), then the self-contained report.
 report: $(SENTINEL)
-	$(SNAKEMAKE) --cores all --report results/report.html
+	$(SNAKEMAKE) --cores all
+	$(SNAKEMAKE) --report results/report.html
 
+# A real one-node SLURM (apt-get slurm-wlm munge; needs root): the smoke workflow through
+# profiles/slurm and locally, tables compared; the daemons are stopped afterwards.
 cluster-test: $(SENTINEL)
 	bash tests/cluster/local-slurm.sh run
 

@@ -24,6 +24,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/fluids.smk"
+include: "workflow/rules/export.smk"
 
 
 rule all:

@@ -228,6 +228,9 @@ fluids:
       # cow's very uneven triangles made the flow blow up into face-scale noise).
       # smoke: bunny
       name: bunny
+      # Or your own closed mesh file (validated by covder.load_mesh), used instead of
+      # the sample scan: e.g. file: data/my_scan.ply. smoke: null
+      file: null
       # Target edge length of covder.shapes.remeshed (0.015: 9,180 faces; 0 keeps
       # the raw scan). smoke: 0.04
       target_edge_length: 0.015
@@ -292,6 +295,38 @@ fluids:
     # Frames saved per vortex experiment. smoke: 6
     frames: 61
 
+  # Viscous flow (beyond the paper): ν P_curl(2 div Def U) built from the Killing
+  # operator (covder.fluids.simulate(viscosity=ν)). The sphere runs reuse the Figure 13
+  # mesh, bases, N_f, perturbation and integrator settings (periodic, integrators).
+  viscosity:
+    # ν of the periodic sphere flow (length² / time; 0 = the inviscid run, each other ν
+    # runs with every operator). smoke: [0.0, 0.05]
+    viscosities: [0.0, 0.01, 0.05]
+    # Viscous operators: deformation (2 div Def, the Killing operator: rotations are
+    # not damped) and, for contrast, hodge (the Hodge Laplacian, νΔω: it damps the
+    # rigid rotation at 2ν). smoke: [deformation, hodge]
+    operators: [deformation, hodge]
+    # Integrators (the viscous term joins the exponential methods' generator).
+    # smoke: [exponential-skew]
+    methods: [exponential-skew, RK45]
+    # N_f of the deformation form's reduced Jacobian (at least periodic.n_scalar, at
+    # most scalar_basis_size): a degree-ℓ mode needs its degree-(ℓ+1) components
+    # resolved, (ℓ+2)² functions; 100 covers the model's top group ℓ = 6 (64).
+    # smoke: 50
+    n_scalar: 100
+    # Simulated time in rotation periods of the Figure 13 flow. smoke: 0.25
+    periods: 1.0
+    # Frames saved per run. smoke: 6
+    frames: 41
+    # Vorticity snapshots per run kept for the figure. smoke: 3
+    snapshots: 4
+    # Degrees ℓ of the single-mode decay-rate table (1: rotation, J∇Y_ℓ otherwise).
+    # smoke: [1, 2, 3]
+    degrees: [1, 2, 3]
+    # ν and simulated time of the decay-rate runs. smoke: 0.05, 0.5
+    rate_viscosity: 0.05
+    rate_t_end: 1.0
+
   # GIF animations (matplotlib PillowWriter).
   animation:
     # Frames per second. smoke: 8
@@ -304,7 +339,64 @@ fluids:
 # ---------------------------------------------------------------- beyond the paper (issue 7)
 # Shape operator from the covariant derivative of the normal, and the connection
 # Laplacian ∇*∇ (workflow/rules/curvature.smk).
-curvature: {}
+curvature:
+  # Refinement levels of the shape-operator convergence study per shape (the sphere and
+  # ellipsoid meshes and scalar bases are those of Figures 3-4; the torus is R = 1,
+  # r = 0.4, level 4: 52,224 faces). Measured relative RMSE of (k1, k2) at the finest
+  # level with N_f = 200: sphere 2.7e-4, ellipsoid 8.2e-4 (slope 1.42), torus 1.6e-3.
+  levels:
+    sphere: [3, 4, 5, 6]
+    ellipsoid: [3, 4, 5, 6]
+    torus: [1, 2, 3, 4]
+  # N_f of the reduced shape operator P Π D̃_U Π N (at most scalar_basis_size: the shared
+  # basis is truncated). N_f = 100 floors at 4.6e-3 on the ellipsoid, 200 reaches 8.2e-4.
+  n_scalar: 200
+  # The mesh drawn in the figure (one of levels[drawn_shape]).
+  drawn_shape: ellipsoid
+  drawn_level: 5
+  # Connection-Laplacian spectrum on the unit sphere: icosphere level, N_D and the N_f
+  # the saved vector basis carries (level 5, 300, 200: Figure 6's basis, shared).
+  # Measured: 6 x 0.9997-1.0002, 10 x 4.996-4.998, 14 x 10.981-10.985.
+  spectrum_level: 5
+  spectrum_n_fields: 300
+  spectrum_n_scalar: 200
+  # Eigenvalues compared with potpourri3d, lagrange and ℓ(ℓ+1) - 1 (30 = ℓ = 1..3).
+  n_eigenvalues: 30
+  # Heat-flow smoothing of a noisy Killing field: times t (0 = projection only), the
+  # noise level (Gaussian per face, relative to the field's RMS) and its seed.
+  smoothing_times: [0.0, 0.01, 0.05, 0.2]
+  smoothing_noise: 1.0
+  smoothing_seed: 7
 
-# Full-resolution ("hat basis") transport with expm_multiply (workflow/rules/fullres.smk).
-fullres: {}
+# Full-resolution ("hat basis") transport with expm_multiply (workflow/rules/fullres.smk):
+# Figure 6's Γ̃_{U,2π}(U) on the unit sphere with the sparse ∇̃_U on every degree of
+# freedom (covder.fullres), against the N_D-field basis of Figure 6 (fig06_level,
+# max(fig06_n_ds), fig06_n_scalar) recomputed in the same run.
+fullres:
+  # Icosphere levels of the convergence study (3 -> 1,280 faces, 6 -> 81,920).
+  levels: [3, 4, 5, 6]
+  # covder.fullres.METHODS compared at every level: the paper's face operator (eqs.
+  # 9-10) unstabilised / area-skew, and the P1 Galerkin vertex operator (corrected,
+  # consistent or lumped mass). Measured mean angle error at level 5: face-none blows
+  # up (‖Γ̃U‖/‖U‖ = 22.6; 1.6e8 at level 6), face-skew 0.059, vertex-skew 0.0011
+  # (‖Γ̃U‖/‖U‖ = 0.9985), lumped 0.0066 (basis N_D = 300: 0.0177). Slopes over
+  # levels 3-6: vertex-skew 1.91, face-skew 1.07.
+  methods: [face-none, face-skew, vertex-none, vertex-skew, vertex-skew-consistent,
+            vertex-skew-lumped]
+  # Highest level per method (methods not listed run at every level): the consistent
+  # mass needs a sparse LU solve per product (about 25 s at level 5 on a loaded machine).
+  max_level: {vertex-skew-consistent: 5}
+  # Flow time in turns of the unit rotation field (t = 2π turns; Figure 6: 1).
+  turns: 1.0
+  # Times in [0, t] at which the norm of the transported field is recorded (figure).
+  history: 41
+  # The level whose transported fields are drawn (one of levels).
+  figure_level: 5
+  # Many-singularity example on Figure 6's mesh and basis: V = P ∇f with f of this
+  # degree (covder.fullres.singular_field, a spherical harmonic of that degree, outside
+  # the span of 300 eigenfields), transported one turn. Measured at level 5, degree 16:
+  # relative L² error basis N_D = 300 1.00 (projection error 1.00), vertex-skew 0.197,
+  # vertex-skew-consistent 0.076 (the hat functions' projection error 0.063), face-skew
+  # 1.05.
+  singular_degree: 16
+  singular_methods: [vertex-skew, vertex-skew-consistent, face-skew]

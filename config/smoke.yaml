@@ -76,8 +76,42 @@ fluids:
     fig16_colliding_pairs: {separation: 0.2, t_end: 0.1}
     fig16_triangle: {separation: 0.2, t_end: 0.1}
     frames: 6
+  viscosity:
+    viscosities: [0.0, 0.05]
+    operators: [deformation, hodge]
+    methods: [exponential-skew]
+    n_scalar: 50
+    periods: 0.25
+    frames: 6
+    snapshots: 3
+    degrees: [1, 2, 3]
+    rate_viscosity: 0.05
+    rate_t_end: 0.5
   animation: {fps: 8, max_frames: 6, size: 2.5}
 
 # Beyond the paper (issue 7).
-curvature: {}
-fullres: {}
+# Shape operator on the Figure 3-4 smoke meshes (N_f 50) and the torus level 1 (the
+# design torus);
+# connection spectrum on Figure 6's smoke basis (sphere_L3, N_D 60, N_f 50).
+curvature:
+  levels: {sphere: [2], ellipsoid: [2, 3], torus: [1]}
+  n_scalar: 50
+  drawn_shape: ellipsoid
+  drawn_level: 3
+  spectrum_level: 3
+  spectrum_n_fields: 60
+  spectrum_n_scalar: 50
+  n_eigenvalues: 30
+  smoothing_times: [0.0, 0.05]
+# Full-resolution transport on sphere levels 2-3 (Figure 6's smoke basis: sphere_L3,
+# N_D 60, N_f 50); errors here are far from the level-5 targets.
+fullres:
+  levels: [2, 3]
+  methods: [face-none, face-skew, vertex-none, vertex-skew, vertex-skew-consistent,
+            vertex-skew-lumped]
+  max_level: {}
+  turns: 1.0
+  history: 11
+  figure_level: 3
+  singular_degree: 6
+  singular_methods: [vertex-skew, vertex-skew-consistent, face-skew]

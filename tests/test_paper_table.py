@@ -77,3 +77,29 @@ def test_to_markdown_is_a_pipe_table():
     assert len(md) == len(df) + 2
     assert all(line.count("|") >= len(COLUMNS) + 1 for line in md)
     assert "0.9515" in "\n".join(md)
+
+
+def test_beyond_the_paper_rows():
+    tables = {
+        "curvature_slopes": pd.DataFrame({
+            "shape": ["ellipsoid"] * 3, "method": ["covder", "covder_full", "lagrange"],
+            "levels": ["3-6"] * 3, "slope": [1.4, 0.5, 1.0],
+            "rmse_rel_finest": [8e-4, 2.5e-2, 2.6e-3]}),
+        "connection_spectrum": pd.DataFrame({
+            "index": [0, 1], "analytic": [1.0, 5.0], "covder": [0.999, 5.01],
+            "potpourri3d": [1.0, 4.99], "lagrange": [1.0, 5.0], "n_fields": [300] * 2,
+            "n_scalar": [200] * 2, "faces": [20480] * 2}),
+        "beyond_viscosity_rates": pd.DataFrame({
+            "method": ["exponential-skew", "RK45"], "operator": ["deformation"] * 2,
+            "degree": [2, 2], "rate_coefficient": [3.998, 3.9], "analytic_coefficient": [4.0] * 2,
+            "n_faces": [20480] * 2, "n_vector": [300] * 2, "n_scalar": [49] * 2,
+            "viscous_n_scalar": [100] * 2, "viscosity": [0.05] * 2}),
+    }
+    df = build_paper_table(tables, CONFIG)
+    beyond = df[df["figure"].str.startswith("beyond the paper")]
+    shape = beyond[beyond["claim"].str.contains("relative RMSE")].iloc[0]
+    assert (shape["ours"], shape["lagrange"]) == (8e-4, 2.6e-3)
+    spec = beyond[beyond["claim"].str.contains("ℓ\\(ℓ\\+1\\) − 1")].iloc[0]
+    assert abs(spec["ours"] - 0.01 / 5) < 1e-12 and abs(spec["potpourri3d"] - 0.01 / 5) < 1e-12
+    rate = beyond[beyond["claim"].str.contains("decay rate")]
+    assert list(rate["ours"]) == [3.998] and list(rate["analytic"]) == [4.0]

@@ -43,7 +43,12 @@ FIGURES = ["results/figures/fig02_geodesic_parallels.png",
            "results/figures/fig13_periodic.png",
            "results/figures/fig14_torus_pair.png",
            "results/figures/fig15_scan_pair.png",
-           "results/figures/fig16_vortex_structures.png"]
+           "results/figures/fig16_vortex_structures.png",
+           # beyond the paper (curvature.smk, fullres.smk, fluids.smk)
+           "results/figures/beyond_shape_operator.png",
+           "results/figures/beyond_connection_laplacian.png",
+           "results/figures/beyond_fullres_transport.png",
+           "results/figures/beyond_viscosity.png"]
 FLUID_TABLES = ["fluid_steady_states", "fluid_steady_slopes", "fig13_periodic",
                 "fig13_periodic_frames", "fig14_16_vortices"]
 FLUID_ANIMATIONS = ["results/animations/fig13_periodic.gif",
@@ -217,6 +222,28 @@ def test_smoke_design_tables(smoke_run):
     assert fig12.sort_values("level")["ours"].sub(1).abs().iloc[-1] < 0.05
 
 
+BEYOND_TABLES = ["curvature_convergence", "curvature_slopes", "connection_spectrum",
+                 "connection_smoothing", "fullres_transport", "fullres_slopes",
+                 "fullres_singularities", "beyond_viscosity", "beyond_viscosity_rates"]
+
+
+def test_smoke_beyond_the_paper_tables(smoke_run):
+    """Issue 7's tables exist with provenance, and reach the paper-vs-ours table."""
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    for name in BEYOND_TABLES:
+        df = pd.read_csv(wd / f"results/tables/{name}.csv")
+        assert len(df) > 0, name
+        assert (wd / f"results/tables/{name}.provenance.json").exists(), name
+    fullres = pd.read_csv(wd / "results/tables/fullres_transport.csv")
+    skew = fullres[fullres["stabilise"] == "skew"]
+    assert len(skew) and (skew["norm_ratio_operator"] - 1).abs().max() < 1e-8  # isometry
+    paper = pd.read_csv(wd / "results/tables/paper_vs_ours.csv")
+    beyond = paper[paper["figure"].str.startswith("beyond the paper")]
+    for topic in ("shape operator", "connection Laplacian", "full-resolution", "viscosity"):
+        assert beyond["figure"].str.contains(topic).any(), topic
+
+
 def test_smoke_fluid_tables_and_animations(smoke_run):
     """Figures 13-16: every table is there, finite, with provenance naming the smoke
     fluid sizes; every GIF is a small multi-frame animation."""
@@ -278,8 +305,11 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # 8 experiments (2 spheres, 2 Killing, 2 smoothest, Oloid, symmetry), 3 tables,
     # 5 figures; fluids (Figures 13-16): 2 meshes (torus, bunny), 2 scalar and 2 vector
     # bases (the spheres' are Figure 3's and Figure 6's), 2 steady-state levels, the
-    # periodic flow, 4 vortex runs, 3 tables, 5 figures, 5 GIFs
-    assert len(logs) == 25 + 15 + 27 + 26 + 1  # + make_paper_table
+    # periodic flow, 4 vortex runs, 3 tables, 5 figures, 5 GIFs; beyond the paper:
+    # curvature (4 meshes' curvatures, 1 table, 1 spectrum, 2 figures; meshes and bases
+    # shared), full-resolution transport (2 levels, basis run, singularities, table,
+    # figure), viscosity (run, table, figure); make_paper_table and report_tables
+    assert len(logs) == 25 + 15 + 27 + 26 + (8 + 6 + 3) + 2
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -290,6 +320,102 @@ def test_smoke_workflow_second_run_has_nothing_to_do(smoke_run):
     again = _snakemake(wd, "--cores", "2", "--configfile", "config/smoke.yaml")
     assert again.returncode == 0, again.stdout[-3000:]
     assert "Nothing to be done" in again.stdout
+
+
+def test_smoke_experiment_exports_to_vtk(smoke_run):
+    import meshio
+
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    npz = sorted((wd / "results/experiments/fig06").glob("*.npz"))[0]
+    target = f"results/vtk/fig06/{npz.stem}.vtu"
+    run = _snakemake(wd, target, "--cores", "1", "--configfile", "config/smoke.yaml")
+    assert run.returncode == 0, run.stdout[-3000:]
+    assert "rule export_vtk" in run.stdout and "rule run_sphere_transport" not in run.stdout
+    m = meshio.read(wd / target)
+    with np.load(npz) as z:
+        np.testing.assert_allclose(m.points, z["vertices"])
+        assert m.cell_data["U"][0].shape == z["U"].shape
+
+
+def test_smoke_report_has_every_figure_and_the_tables_page(smoke_run):
+    wd, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    tables = (wd / "results/report/tables.html").read_text()
+    assert tables.index("paper_vs_ours.csv") < tables.index("fig03_slopes.csv")
+    assert "Paper:</b> Figure 6" in tables and "commit" in tables
+    run = _snakemake(wd, "--configfile", "config/smoke.yaml", "--report", "report.html")
+    assert run.returncode == 0, run.stdout[-3000:]
+    report = (wd / "report.html").read_text(errors="replace")
+    assert len(report) > 100_000 and "Figure 13" in report and "Tables" in report
+
+
+# --------------------------------------------------------------------------- robustness
+def _readable(path: Path) -> None:
+    """Open ``path`` fully with the reader of its kind (raises on a truncated file)."""
+    suffix = path.suffix
+    if suffix == ".csv":
+        pd.read_csv(path)
+    elif suffix == ".npz":
+        with np.load(path) as z:
+            for k in z.files:
+                z[k]
+    elif suffix == ".json":
+        json.loads(path.read_text())
+    elif suffix in (".png", ".gif"):
+        from PIL import Image
+
+        with Image.open(path) as im:
+            im.load()
+    elif suffix == ".ply":
+        from covder.io import load_mesh
+
+        load_mesh(path, closed=False)
+
+
+def test_a_run_killed_mid_rule_resumes_to_the_same_tables(smoke_run, tmp_path):
+    """SIGKILL the whole smoke run (snakemake and its jobs) while jobs are running, check
+    every file it left parses (writes are atomic), rerun, and compare every table with
+    the uninterrupted run of the module fixture: equal to 1e-10 relative, wall-clock
+    columns aside. This is also the two-runs-give-identical-tables check."""
+    import os
+    import signal
+    import time
+
+    from covder.compare import compare_table_dirs
+
+    ref, proc = smoke_run
+    assert proc.returncode == 0, proc.stdout[-5000:]
+    wd = _copy_workflow(tmp_path)
+    log = (tmp_path / "killed.log").open("w")
+    run = subprocess.Popen([str(SNAKEMAKE), "--cores", "2", "--configfile", "config/smoke.yaml"],
+                           cwd=wd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    incomplete = wd / ".snakemake" / "incomplete"
+    deadline = time.monotonic() + 300
+    # kill once a third of the tables exist and some job is mid-way (marked incomplete)
+    while time.monotonic() < deadline and run.poll() is None:
+        tables = list((wd / "results/tables").glob("*.csv"))
+        if len(tables) >= 8 and incomplete.is_dir() and any(incomplete.iterdir()):
+            break
+        time.sleep(0.2)
+    assert run.poll() is None, "the smoke run ended before it could be killed"
+    running = sorted(p.name for p in incomplete.iterdir())
+    os.killpg(run.pid, signal.SIGKILL)
+    run.wait(timeout=30)
+    log.close()
+    assert running, "no job was running when killed"
+    for path in (wd / "results").rglob("*"):
+        if path.is_file() and not path.name.startswith("."):
+            _readable(path)  # no corrupt file at any final name
+    # Snakemake's own recovery after a kill -9 (README): release the stale lock, rerun;
+    # the jobs that were running are rerun (profiles/default: rerun-incomplete)
+    unlock = _snakemake(wd, "--unlock", "--configfile", "config/smoke.yaml", timeout=120)
+    assert unlock.returncode == 0, unlock.stdout[-3000:]
+    again = _snakemake(wd, "--cores", "2", "--configfile", "config/smoke.yaml")
+    assert again.returncode == 0, again.stdout[-5000:]
+    n, problems = compare_table_dirs(ref / "results/tables", wd / "results/tables")
+    assert not problems, "\n".join(problems)
+    assert n >= 20
 
 
 # --------------------------------------------------------------------------- validation
@@ -303,9 +429,11 @@ def test_smoke_workflow_second_run_has_nothing_to_do(smoke_run):
         ("fig04_n_scalar: 500\n", r"fig04_n_scalar \(500\) exceeds scalar_basis_size"),
         ("fig06_n_scalar: 300\n", r"fig06_n_scalar \(300\) exceeds scalar_basis_size"),
         ("fig08_lams: [-1]\n", r"-1 is less than the minimum of 0[\s\S]*fig08_lams"),
+        ("fluids:\n  surfaces:\n    scan: {file: nothere.ply}\n",
+         r"config: fluids.surfaces.scan.file: no such mesh file 'nothere.ply'"),
     ],
     ids=["misspelt-key", "wrong-type", "level-too-high", "level-negative", "nf-too-big",
-         "fig06-nf-too-big", "negative-lambda"],
+         "fig06-nf-too-big", "negative-lambda", "missing-mesh-file"],
 )
 def test_a_bad_config_fails_before_any_job(tmp_path, bad, expected):
     wd = _copy_workflow(tmp_path)
@@ -314,6 +442,24 @@ def test_a_bad_config_fails_before_any_job(tmp_path, bad, expected):
     assert proc.returncode != 0
     assert re.search(expected, proc.stdout), proc.stdout[-3000:]
     assert "Job stats" not in proc.stdout and "rule make_mesh" not in proc.stdout
+
+
+def test_a_mesh_file_that_fails_validation_stops_its_rule(tmp_path):
+    """A user's scan (fluids.surfaces.scan.file) with a boundary: make_fluid_mesh fails
+    with a non-zero exit, the MeshError text in its log and no output."""
+    wd = _copy_workflow(tmp_path)
+    (wd / "open.ply").write_text(
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+        "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0.2\n3 0 1 2\n3 1 3 2\n")
+    (wd / "config/user.yaml").write_text("fluids:\n  surfaces:\n    scan: {file: open.ply}\n")
+    target = "results/meshes/fluids/scan.ply"
+    proc = _snakemake(wd, target, "--cores", "1", "--configfile", "config/smoke.yaml",
+                      "config/user.yaml", timeout=300)
+    assert proc.returncode != 0
+    log = (wd / "results/logs/make_fluid_mesh/scan.log").read_text()
+    assert "MeshError" in log and "boundary" in log, log[-2000:]
+    assert not (wd / target).exists()
 
 
 def test_the_default_configs_are_valid(tmp_path):

@@ -233,6 +233,12 @@ $defs:
                 description: pymeshlab sample scan (covder.shapes.SCANS).
                 enum: [bunny, cow, bone, airplane]
                 default: bunny
+              file:
+                description: >
+                  Your own closed mesh file (any format pymeshlab reads), used instead
+                  of the sample scan; relative to the working directory. Null: use name.
+                type: [string, "null"]
+                default: null
               target_edge_length:
                 description: Isotropic remeshing target edge length (0 keeps the raw scan).
                 type: number
@@ -267,6 +273,81 @@ $defs:
             minimum: 2
             maximum: 2000
             default: 61
+
+      viscosity:
+        description: >
+          Viscous flow beyond the paper (ν P_curl(2 div Def U), the Killing operator) on
+          the Figure 13 sphere setup; rules run_fluid_viscosity and plot_beyond_viscosity.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          viscosities:
+            description: ν of the periodic sphere flow (0 = inviscid), length² / time.
+            type: array
+            items: {type: number, minimum: 0, maximum: 10}
+            minItems: 1
+            uniqueItems: true
+            default: [0.0, 0.01, 0.05]
+          operators:
+            description: Viscous operators (covder.fluids.VISCOUS_OPERATORS).
+            type: array
+            items: {enum: [deformation, hodge]}
+            minItems: 1
+            uniqueItems: true
+            default: [deformation, hodge]
+          methods:
+            description: Integrators of the viscous runs (covder.fluids.METHODS).
+            type: array
+            items: {enum: [RK45, DOP853, exponential, exponential-skew]}
+            minItems: 1
+            uniqueItems: true
+            default: [exponential-skew, RK45]
+          n_scalar:
+            description: >
+              N_f of the deformation form's reduced Jacobian (at least
+              fluids.periodic.n_scalar, at most scalar_basis_size).
+            type: integer
+            minimum: 4
+            maximum: 2000
+            default: 100
+          periods:
+            description: Simulated time in rotation periods of the Figure 13 flow.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 20
+            default: 1.0
+          frames:
+            description: Frames saved per run.
+            type: integer
+            minimum: 2
+            maximum: 2000
+            default: 41
+          snapshots:
+            description: Vorticity snapshots per run kept for the figure.
+            type: integer
+            minimum: 1
+            maximum: 12
+            default: 4
+          degrees:
+            description: Degrees ℓ of the single-mode decay-rate table (1 = rotation).
+            type: array
+            items: {type: integer, minimum: 1, maximum: 10}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 2, 3]
+          rate_viscosity:
+            description: ν of the single-mode decay-rate runs.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10
+            default: 0.05
+          rate_t_end:
+            description: Simulated time of the single-mode decay-rate runs.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 1.0
 
       animation:
         type: object
@@ -623,11 +704,145 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      levels:
+        description: Refinement levels of the shape-operator study per analytic shape.
+        type: object
+        additionalProperties: false
+        default: {sphere: [3, 4, 5, 6], ellipsoid: [3, 4, 5, 6], torus: [1, 2, 3, 4]}
+        properties:
+          sphere:
+            description: Icosphere levels (20 * 4**L faces).
+            type: array
+            items: {type: integer, minimum: 1, maximum: 7}
+            uniqueItems: true
+            default: [3, 4, 5, 6]
+          ellipsoid:
+            description: Ellipsoid levels (ellipsoid_axes; 20 * 4**L faces).
+            type: array
+            items: {type: integer, minimum: 1, maximum: 7}
+            uniqueItems: true
+            default: [3, 4, 5, 6]
+          torus:
+            description: Torus levels (covder.shapes.torus, R = 1, r = 0.4).
+            type: array
+            items: {type: integer, minimum: 0, maximum: 5}
+            uniqueItems: true
+            default: [1, 2, 3, 4]
+      n_scalar:
+        description: N_f of the reduced shape operator (at most scalar_basis_size).
+        type: integer
+        minimum: 1
+        maximum: 2000
+        default: 200
+      drawn_shape:
+        description: Shape drawn in the shape-operator figure.
+        type: string
+        enum: [sphere, ellipsoid, torus]
+        default: ellipsoid
+      drawn_level:
+        description: Level drawn (one of levels[drawn_shape]).
+        type: integer
+        minimum: 0
+        maximum: 7
+        default: 5
+      spectrum_level:
+        description: Icosphere level of the connection-Laplacian spectrum.
+        type: integer
+        minimum: 1
+        maximum: 7
+        default: 5
+      spectrum_n_fields:
+        description: N_D of the vector basis of the spectrum.
+        type: integer
+        minimum: 6
+        maximum: 2000
+        default: 300
+      spectrum_n_scalar:
+        description: N_f carried by that vector basis (at most scalar_basis_size).
+        type: integer
+        minimum: 1
+        maximum: 2000
+        default: 200
+      n_eigenvalues:
+        description: Eigenvalues compared (at most spectrum_n_fields).
+        type: integer
+        minimum: 1
+        maximum: 500
+        default: 30
+      smoothing_times:
+        description: Heat-flow times t of the smoothing demo (length², 0 = projection).
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 1
+        default: [0.0, 0.01, 0.05, 0.2]
+      smoothing_noise:
+        description: Noise standard deviation relative to the clean field's RMS.
+        type: number
+        minimum: 0
+        maximum: 100
+        default: 1.0
+      smoothing_seed:
+        description: Seed of the noise.
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        default: 7
 
   fullres:
     description: Full-resolution transport with expm_multiply (workflow/rules/fullres.smk).
     type: object
     additionalProperties: false
     default: {}
-    properties: {}
+    properties:
+      levels:
+        description: Icosphere levels of the full-resolution convergence study.
+        type: array
+        items: {type: integer, minimum: 1, maximum: 7}
+        minItems: 1
+        uniqueItems: true
+        default: [3, 4, 5, 6]
+      methods:
+        description: covder.fullres.METHODS run at every level.
+        type: array
+        items: {enum: [face-none, face-skew, vertex-none, vertex-skew, vertex-skew-consistent, vertex-skew-lumped]}
+        minItems: 1
+        uniqueItems: true
+        default: [face-none, face-skew, vertex-none, vertex-skew, vertex-skew-consistent, vertex-skew-lumped]
+      max_level:
+        description: Highest level per method (methods not listed run at every level).
+        type: object
+        propertyNames: {enum: [face-none, face-skew, vertex-none, vertex-skew, vertex-skew-consistent, vertex-skew-lumped]}
+        additionalProperties: {type: integer, minimum: 1, maximum: 7}
+        default: {vertex-skew-consistent: 5}
+      turns:
+        description: Flow time in turns of the unit rotation field (t = 2π turns).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 1.0
+      history:
+        description: Number of times in [0, t] at which the transported norm is recorded.
+        type: integer
+        minimum: 2
+        maximum: 1000
+        default: 41
+      figure_level:
+        description: Level whose transported fields are drawn (one of levels).
+        type: integer
+        minimum: 1
+        maximum: 7
+        default: 5
+      singular_degree:
+        description: Degree of f in the many-singularity field V = P grad f (fig06 mesh).
+        type: integer
+        minimum: 1
+        maximum: 64
+        default: 16
+      singular_methods:
+        description: Full-resolution methods of the many-singularity example.
+        type: array
+        items: {enum: [face-none, face-skew, vertex-none, vertex-skew, vertex-skew-consistent, vertex-skew-lumped]}
+        minItems: 1
+        uniqueItems: true
+        default: [vertex-skew, face-skew]

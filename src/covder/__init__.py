@@ -7,25 +7,47 @@ The public API::
     basis = covder.VectorBasis(mesh, 300)             # eigen 1-forms as face fields
     W = covder.covariant_derivative(mesh, U, V)       # ∇̃_U V, (m, 3)
     G = covder.nabla_u_matrix(basis, U)               # ∇̃_U in the basis: a ↦ G a
+
+Beyond the paper: ``covder.shape_operator`` (curvatures from ∇̃N),
+``covder.connection_laplacian`` (∇*∇ in a VectorBasis) and ``covder.smooth_field``.
 """
 
 from __future__ import annotations
 
-from . import analytic, dec, design, fluids, shapes, transport
+from . import (
+    analytic,
+    connection,
+    curvature,
+    dec,
+    design,
+    export,
+    fluids,
+    fullres,
+    shapes,
+    transport,
+)
 from .basis import ScalarBasis, VectorBasis
+from .connection import connection_laplacian, smooth_field
+from .curvature import ShapeOperator, shape_operator
+from .fullres import (
+               FullResolutionOperator,
+               full_resolution_advection,
+               full_resolution_nabla_u,
+               full_resolution_transport,
+)
 from .io import load_mesh, save_mesh
 from .mesh import Mesh, MeshError
 from .operators import (
-    DEFAULT_N_SCALAR,
-    averaging_matrix,
-    covariant_derivative,
-    covariant_derivative_matrix,
-    crouzeix_raviart_gradient,
-    directional_derivative,
-    face_gradient,
-    lie_bracket_matrix,
-    nabla_u_matrix,
-    nabla_v_matrix,
+               DEFAULT_N_SCALAR,
+               averaging_matrix,
+               covariant_derivative,
+               covariant_derivative_matrix,
+               crouzeix_raviart_gradient,
+               directional_derivative,
+               face_gradient,
+               lie_bracket_matrix,
+               nabla_u_matrix,
+               nabla_v_matrix,
 )
 from .transport import parallel_transport
 
@@ -55,5 +77,17 @@ __all__ = [
     "nabla_v_matrix",
     "lie_bracket_matrix",
     "parallel_transport",
+    "curvature",
+    "connection",
+    "export",
+    "shape_operator",
+    "ShapeOperator",
+    "connection_laplacian",
+    "smooth_field",
+    "fullres",
+    "FullResolutionOperator",
+    "full_resolution_nabla_u",
+    "full_resolution_transport",
+    "full_resolution_advection",
     "__version__",
 ]

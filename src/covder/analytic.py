@@ -32,6 +32,9 @@ __all__ = [
     "sample_face_field",
     "covariant_derivative_reference",
     "face_points",
+    "Torus",
+    "ellipsoid_principal_curvatures",
+    "principal_curvatures_reference",
 ]
 
 AmbientField = Callable[[NDArray], NDArray]
@@ -124,3 +127,91 @@ def covariant_derivative_reference(
     JU = np.imag(V(x + 1j * h * U)) / h
     out = surface.project(x, JU)
     return mesh.project_to_faces(out) if project_to_faces else out
+
+
+# --------------------------------------------------------------------------- curvature
+def _frame_eigen(S: NDArray[np.float64], n: NDArray[np.float64]):
+    """Principal curvatures k1 >= k2 and unit directions (d1, d2 = n × d1) of the
+    (p, 3, 3) symmetric tangent tensors S (normal n (p, 3) in their kernel)."""
+    w, Q = np.linalg.eigh(S + n[:, :, None] * n[:, None, :] * 1e6)  # normal out of the way
+    # columns 0, 1: tangent eigenvectors (ascending), column 2: the shifted normal
+    k2, k1 = w[:, 0], w[:, 1]
+    d1 = Q[:, :, 1]
+    big = d1[np.arange(len(d1)), np.argmax(np.abs(d1), axis=1)]
+    d1 = d1 * np.where(big < 0, -1.0, 1.0)[:, None]  # deterministic sign
+    return k1, k2, d1, np.cross(n, d1)
+
+
+def ellipsoid_principal_curvatures(
+    surface: Ellipsoid, x: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Exact principal curvatures and directions of ``surface`` at the points x (p, 3)
+    (on the surface; use :meth:`Ellipsoid.to_surface` first).
+
+    The level set F(x) = Σ x_i²/a_i² = 1 has the outward normal n = ∇F/|∇F| and the
+    shape operator ``S = dn = P ∇²F P / |∇F| = P diag(1/a_i²) P / |x/a²|`` on the tangent
+    plane (P = I - n nᵀ): positive curvatures for the outward normal (1, 1 on the unit
+    sphere). Returns ``(k1, k2, d1, d2)``: k1 >= k2 (p,) in 1 / length, d1, d2 (p, 3) unit
+    tangent, ``d2 = n × d1``. At the four umbilics (k1 = k2) the directions are arbitrary.
+    """
+    x = np.asarray(x, dtype=np.float64)
+    a2 = np.asarray(surface.axes, dtype=np.float64) ** 2
+    g = x / a2
+    ng = np.linalg.norm(g, axis=1)
+    n = g / ng[:, None]
+    P = np.eye(3)[None] - n[:, :, None] * n[:, None, :]
+    S = np.einsum("pij,j,pjk->pik", P, 1.0 / a2, P) / ng[:, None, None]
+    return _frame_eigen(S, n)
+
+
+@dataclass(frozen=True)
+class Torus:
+    """The torus of revolution about z with major radius R and minor radius r
+    (:func:`covder.shapes.torus`): ``((R + r cos v) cos u, (R + r cos v) sin u, r sin v)``."""
+
+    R: float = 1.0
+    r: float = 0.4
+
+    def to_surface(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Closest point on the torus (points off the z-axis and off the core circle)."""
+        x = np.asarray(x, dtype=np.float64)
+        rho = np.hypot(x[:, 0], x[:, 1])
+        radial = np.stack([x[:, 0] / rho, x[:, 1] / rho, np.zeros_like(rho)], axis=1)
+        d = x - self.R * radial  # from the core circle
+        return self.R * radial + self.r * d / np.linalg.norm(d, axis=1, keepdims=True)
+
+    def normal(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Unit outward normal at the surface points x (p, 3)."""
+        rho = np.hypot(x[:, 0], x[:, 1])
+        radial = np.stack([x[:, 0] / rho, x[:, 1] / rho, np.zeros_like(rho)], axis=1)
+        return (x - self.R * radial) / self.r
+
+    def principal_curvatures(
+        self, x: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``(k1, k2, d1, d2)`` at surface points x (p, 3), outward normal: k1 = 1 / r
+        along the meridian, k2 = cos v / (R + r cos v) along the parallel (k1 > k2
+        everywhere, no umbilics); ``d2 = n × d1``."""
+        x = np.asarray(x, dtype=np.float64)
+        n = self.normal(x)
+        rho = np.hypot(x[:, 0], x[:, 1])
+        cos_v = (rho - self.R) / self.r
+        k1 = np.full(len(x), 1.0 / self.r)
+        k2 = cos_v / (self.R + self.r * cos_v)
+        parallel = np.stack([-x[:, 1] / rho, x[:, 0] / rho, np.zeros_like(rho)], axis=1)
+        d1 = np.cross(parallel, n)  # meridian direction, unit (parallel ⟂ n)
+        return k1, k2, d1, np.cross(n, d1)
+
+
+def principal_curvatures_reference(
+    surface: Ellipsoid | Torus, x: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Exact ``(k1, k2, d1, d2)`` of an :class:`Ellipsoid` (the unit sphere included) or a
+    :class:`Torus` at the points ``x`` mapped onto the surface first (``to_surface``);
+    see :func:`ellipsoid_principal_curvatures` and :meth:`Torus.principal_curvatures`."""
+    if isinstance(surface, Torus):
+        return surface.principal_curvatures(surface.to_surface(np.asarray(x, dtype=np.float64)))
+    if isinstance(surface, Ellipsoid):
+        return ellipsoid_principal_curvatures(
+            surface, surface.to_surface(np.asarray(x, dtype=np.float64)))
+    raise ValueError(f"surface must be an Ellipsoid or a Torus; got {type(surface).__name__}")

@@ -57,6 +57,7 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -757,7 +758,11 @@ def write_readme(tables: dict[str, pd.DataFrame], path: str | os.PathLike, *,
     ]
     titles = {"covariant_derivative": "Covariant derivative (tasks 1-2)",
               "bases": "Bases (task 3)", "nabla_u": "nabla_u_matrix (task 5)",
-              "peers": "Peers (task 4)", "fluids": "Fluids: model build, one rhs, 1000 steps"}
+              "peers": "Peers (task 4)",
+              "fluids": "Fluids: model build, one rhs, 1000 steps (inviscid and ν = 0.05)",
+              "transport": "Beyond the paper: full-resolution transport (one turn)",
+              "curvature": "Beyond the paper: shape operator vs lagrange (ellipsoid)",
+              "connection": "Beyond the paper: connection Laplacian vs peers (sphere)"}
     for key, title in titles.items():
         df = tables.get(key)
         if df is None or not len(df):
@@ -783,7 +788,8 @@ class Plan:
 FULL = Plan((3, 4, 5, 6, 7), (4, 5, 6), (4, 5), (3, 4, 5, 6, 7), 300, 100, "fresh")
 #: small levels and bases (VectorBasis(300) needs level >= 3, and takes ~30 s there)
 QUICK = Plan((2, 3, 4), (2, 3), (2, 3), (2, 3, 4), 40, 20, "reuse")
-TASKS = ("covariant_derivative", "bases", "nabla_u", "peers", "fluids")
+TASKS = ("covariant_derivative", "bases", "nabla_u", "peers", "fluids", "curvature",
+         "connection", "transport")
 
 
 def bench_fluids(level: int = 5, n_vector: int = 300, n_scalar: int = 49,
@@ -798,11 +804,112 @@ def bench_fluids(level: int = 5, n_vector: int = 300, n_scalar: int = 49,
     mesh = _sphere(level)[0]
     scalar = ScalarBasis(mesh, max(n_scalar, n_vector // 2 + 13))
     basis = VectorBasis(mesh, n_vector, scalar=scalar)
-    model = fluids.FluidModel.build(basis, scalar=scalar.truncated(n_scalar))
-    df = fluids.benchmark(model, n_steps)
+    # the viscous (Killing) form needs degree ℓ+1 resolved: N_f = 2 n_scalar, as the
+    # workflow's fluids.viscosity.n_scalar (100 for N_f = 49)
+    viscous = scalar.truncated(min(scalar.size, 2 * n_scalar + 2))
+    model = fluids.FluidModel.build(basis, scalar=scalar.truncated(n_scalar),
+                                    viscous_scalar=viscous)
+    df = fluids.benchmark(model, n_steps, viscosity=0.05)
     df.insert(0, "level", level)
     _progress("fluids", level, float(df["seconds"].sum()))
     return df
+
+
+def bench_curvature(levels: Iterable[int] = (3, 4, 5, 6), n_scalar: int = 200) -> pd.DataFrame:
+    """Beyond the paper: ``shape_operator`` on the ellipsoid series, reduced (N_f =
+    ``n_scalar``, the ScalarBasis prebuilt: it is shared with Figures 3-4) and full
+    resolution, against lagrange's ``compute_principal_curvatures`` on the same mesh.
+    In this process; the accuracy columns come from :func:`covder.curvature.relative_rmse`
+    against the analytic curvatures (lagrange's at its vertices)."""
+    from . import peers
+    from .analytic import principal_curvatures_reference
+    from .basis import ScalarBasis
+    from .curvature import reference_surface, relative_rmse, shape_operator, vertex_areas
+    from .shapes import ellipsoid
+
+    rows = []
+    surface = reference_surface("ellipsoid")
+    for L in levels:
+        mesh = ellipsoid(L)
+        sb = ScalarBasis(mesh, min(n_scalar, mesh.n_faces - 2))
+        rf1, rf2 = principal_curvatures_reference(surface, mesh.barycenters)[:2]
+        rv1, rv2 = principal_curvatures_reference(surface, mesh.vertices)[:2]
+        cases = (
+            ("covder", f"shape_operator N_f={sb.size}", partial(shape_operator, mesh, sb),
+             mesh.face_areas, rf1, rf2),
+            ("covder", "shape_operator full", partial(shape_operator, mesh, None),
+             mesh.face_areas, rf1, rf2),
+            ("lagrange", "compute_principal_curvatures",
+             partial(peers.lagrange_principal_curvatures, mesh), vertex_areas(mesh),
+             rv1, rv2))
+        for tool, op, fn, w, r1, r2 in cases:
+            m = measure(fn, keep=True)
+            k = m.result
+            k1, k2 = (k.k1, k.k2) if tool == "covder" else (k.kmax, k.kmin)
+            rows.append({"tool": tool, "op": op, "level": L, "faces": mesh.n_faces,
+                         "seconds": m.seconds, "runs": m.runs, "peak_mb": m.peak_mb,
+                         "rmse_rel": relative_rmse(w, k1, k2, r1, r2)})
+            _progress("curvature", L, m, f"{tool} {op}")
+    return pd.DataFrame(rows)
+
+
+def bench_connection(level: int = 5, n_vector: int = 300, n_scalar: int = 200,
+                     count: int = 30) -> pd.DataFrame:
+    """Beyond the paper: ``connection_laplacian`` (∇*∇ in the vector basis) and its
+    ``count`` smallest eigenvalues on the unit sphere of ``level``, against
+    potpourri3d's and lagrange's connection Laplacians (assembly + the same number of
+    eigenvalues with their mass matrices). The basis build is reported on its own row
+    (it is shared with Figure 6). Accuracy: largest relative error against
+    ℓ(ℓ+1) − 1."""
+    from . import peers
+    from .basis import ScalarBasis, VectorBasis
+    from .connection import connection_spectrum, sphere_connection_spectrum
+
+    mesh = _sphere(level)[0]
+    exact = sphere_connection_spectrum(count)
+    scalar = ScalarBasis(mesh, n_scalar)
+    mb = measure(lambda: VectorBasis(mesh, n_vector, n_scalar=scalar, scalar=scalar),
+                 keep=True, repeat=False)
+    basis = mb.result
+    rows = [{"tool": "covder", "op": f"VectorBasis({n_vector}) (shared)", "level": level,
+             "faces": mesh.n_faces, "seconds": mb.seconds, "runs": mb.runs,
+             "peak_mb": mb.peak_mb, "max_rel_error": np.nan}]
+    for tool, op, fn in (
+            ("covder", "connection_laplacian + eigenvalues",
+             lambda: connection_spectrum(basis, count)[0]),
+            ("potpourri3d", "connection Laplacian + eigenvalues",
+             lambda: peers.potpourri3d_connection_spectrum(mesh, count).eigenvalues),
+            ("lagrange", "connection_laplacian + eigenvalues",
+             lambda: peers.lagrange_connection_spectrum(mesh, count).eigenvalues)):
+        m = measure(fn, keep=True)
+        w = np.sort(np.asarray(m.result, dtype=np.float64))[:count]
+        rows.append({"tool": tool, "op": op, "level": level, "faces": mesh.n_faces,
+                     "seconds": m.seconds, "runs": m.runs, "peak_mb": m.peak_mb,
+                     "max_rel_error": float(np.max(np.abs(w - exact[:len(w)])
+                                                   / exact[:len(w)]))})
+        _progress("connection", level, m, tool)
+    return pd.DataFrame(rows)
+
+
+def bench_transport(levels: Iterable[int] = (4, 5, 6),
+                    methods: Sequence[str] = ("vertex-skew", "face-skew")) -> pd.DataFrame:
+    """Beyond the paper: full-resolution transport Γ̃_{U,2π}U on the unit sphere
+    (:func:`covder.fullres.fullres_sphere_experiment`: assembly and one expm_multiply
+    action, peak memory, and the angle error against the exact transport). The
+    reduced-basis transport is a k × k ``expm`` (``fig06_transport.csv``: 0.03 s for
+    N_D = 300) once the basis exists (``bases.csv``)."""
+    from .fullres import fullres_sphere_experiment
+
+    frames = []
+    for L in levels:
+        mesh = _sphere(L)[0]
+        df, _ = fullres_sphere_experiment(mesh, methods, history=None, measure_memory=True)
+        df.insert(0, "level", L)
+        frames.append(df)
+        _progress("transport", L, float((df["time_assemble"] + df["time_transport"]).sum()))
+    return pd.concat(frames, ignore_index=True)[
+        ["level", "faces", "method", "dofs", "time_assemble", "time_transport", "peak_mb",
+         "angle_error", "norm_ratio"]]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -860,6 +967,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             level, nv = (3, 40) if args.quick else (5, 300)
             tables["fluids"] = df = bench_fluids(level, nv, min(49, nv), 1000)
             write_csv(df, out / "fluids.csv")
+        if "curvature" in args.tasks:
+            tables["curvature"] = df = bench_curvature((2, 3) if args.quick else (3, 4, 5, 6),
+                                                       40 if args.quick else 200)
+            write_csv(df, out / "curvature.csv")
+        if "connection" in args.tasks:
+            tables["connection"] = df = (bench_connection(3, 40, 60, 12) if args.quick
+                                         else bench_connection(5, 300, 200, 30))
+            write_csv(df, out / "connection.csv")
+        if "transport" in args.tasks:
+            tables["transport"] = df = bench_transport((2, 3) if args.quick else (4, 5, 6))
+            write_csv(df, out / "transport.csv")
     plot_scaling(tables, out / "scaling.png")
     elapsed = time.perf_counter() - t0
     mode = "quick" if args.quick else "full"

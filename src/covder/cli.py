@@ -1,4 +1,5 @@
-"""The ``covder`` command line: ``covder check MESH`` and ``covder basis MESH``.
+"""The ``covder`` command line: ``covder check MESH``, ``covder basis MESH``,
+``covder export-vtk NPZ OUT`` and ``covder compare-tables DIR_A DIR_B``.
 
 Errors (a mesh that fails validation, a missing file, a bad argument) are printed
 as one line ``covder: error: ...`` on stderr with exit status 2, never a traceback.
@@ -7,6 +8,7 @@ as one line ``covder: error: ...`` on stderr with exit status 2, never a traceba
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
@@ -44,6 +46,28 @@ def _basis(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export(args: argparse.Namespace) -> int:
+    from .export import npz_to_vtk
+
+    n_cell, n_point = npz_to_vtk(args.npz, args.output, mesh=args.mesh)
+    print(f"{args.output}: {n_cell} face field(s), {n_point} vertex field(s)")
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from .compare import compare_table_dirs
+
+    for d in (args.a, args.b):
+        if not os.path.isdir(d):
+            raise FileNotFoundError(f"no such directory: {d}")
+    n, problems = compare_table_dirs(args.a, args.b, rtol=args.rtol)
+    for line in problems:
+        print(line)
+    print(f"{n} table(s) compared (rtol {args.rtol:g}, wall-clock columns skipped): "
+          f"{'EQUAL' if not problems else f'{len(problems)} difference(s)'}")
+    return 0 if not problems else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="covder", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -57,6 +81,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--n-scalar", type=int, default=100, help="scalar basis size N_f")
     p.add_argument("-o", "--output", help="write the basis to this .npz file")
     p.set_defaults(func=_basis)
+    p = sub.add_parser("export-vtk", help="export an experiment's .npz (mesh + face and "
+                       "vertex fields) to VTK/any meshio format, for ParaView")
+    p.add_argument("npz")
+    p.add_argument("output", help="e.g. fields.vtu (the extension picks the format)")
+    p.add_argument("--mesh", help="mesh file, when the .npz holds no vertices/faces")
+    p.set_defaults(func=_export)
+    p = sub.add_parser("compare-tables", help="compare two runs' results/tables/*.csv "
+                       "(exit 1 when they differ)")
+    p.add_argument("a")
+    p.add_argument("b")
+    p.add_argument("--rtol", type=float, default=1e-10)
+    p.set_defaults(func=_compare)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -17,6 +17,7 @@ from . import analytic as an
 from .basis import COEXACT, DEFAULT_N_SCALAR, EXACT, ScalarBasis, VectorBasis
 from .mesh import Mesh
 from .operators import covariant_derivative, directional_derivative, face_gradient
+from .progress import track
 
 __all__ = [
     "rmse",
@@ -55,7 +56,9 @@ def sphere_convergence_level(
     reference, ours) with ours at N_f = ``n_ours`` (capped at the basis size)."""
     rows, fields = [], {}
     settings = [None, *[n for n in n_scalars if n <= scalar.size]]
-    for name, (aU, aV) in SPHERE_PAIRS.items():
+    pairs = track(SPHERE_PAIRS.items(), f"Figure 3, level {level}",
+                  info=lambda kv: f"pair {kv[0]}")
+    for name, (aU, aV) in pairs:
         U = an.sample_face_field(mesh, an.UNIT_SPHERE, aU)
         V = an.sample_face_field(mesh, an.UNIT_SPHERE, aV)
         ref = an.covariant_derivative_reference(mesh, an.UNIT_SPHERE, aU, aV)

@@ -87,6 +87,7 @@ from scipy.spatial import cKDTree
 from .basis import ScalarBasis, VectorBasis
 from .mesh import Mesh
 from .operators import face_gradient
+from .progress import track
 
 __all__ = [
     "EnergyMatrices",
@@ -793,7 +794,7 @@ def sphere_dirichlet_experiment(
         row["seconds_operator"] = time.perf_counter() - t
     arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
                                   "ours": F[0], "ours_energy": np.array(w)}
-    for name in peers:
+    for name in track(peers, "Figure 12 peers", info=str):
         fn = {"potpourri3d": peer_mod.potpourri3d_smoothest,
               "lagrange": peer_mod.lagrange_smoothest}[name]
         p = fn(mesh)
@@ -972,7 +973,7 @@ def symmetry_experiment(
     R = reflection_plane(mesh, normal)
     S = symmetry_matrix(basis, R)
     rows, fields = [], []
-    for wgt in weights:
+    for wgt in track(weights, "Figure 10 weights", info=lambda w: f"weight {w:g}"):
         F, val = as_gradient_fields(basis, 1, smoothness=smoothness, symmetry=S,
                                     symmetry_weight=float(wgt), energies=E)
         a = basis.coefficients(F[0])

@@ -1,4 +1,5 @@
-"""Figures and animations of the fluid experiments (Section 5.3, Figures 13-16).
+"""Figures and animations of the fluid experiments (Section 5.3, Figures 13-16, and the
+viscous flows beyond the paper).
 
 Everything here reads saved results — the tables and arrays that the functions of
 :mod:`covder.fluids` return and the workflow writes — and only draws. Figures use
@@ -36,6 +37,7 @@ __all__ = [
     "fig_steady_states",
     "fig13_periodic",
     "fig_vortices",
+    "fig_viscosity",
     "animate_vorticity",
     "SPHERE_VIEW",
 ]
@@ -306,6 +308,106 @@ def fig_vortices(
         sub.suptitle(f"{title} ({int(row['n_faces']):,} faces, $N_D$ = {int(row['n_vector'])}, "
                      f"$N_f$ = {int(row['n_scalar'])}, {_method_label(row['method'])})",
                      fontsize=10)
+    _save(fig, path, dpi)
+    return fig
+
+
+_OPERATOR_LABEL = {"none": "inviscid", "deformation": r"$2\,\mathrm{div}\,\mathrm{Def}$",
+                   "hodge": "Hodge Laplacian"}
+
+
+def _run_label(operator: str, viscosity: float) -> str:
+    if operator == "none":
+        return "inviscid (ν = 0)"
+    return f"{_OPERATOR_LABEL.get(operator, operator)}, ν = {viscosity:g}"
+
+
+def fig_viscosity(
+    frames: pd.DataFrame,
+    rates: pd.DataFrame,
+    arrays: Mapping[str, NDArray],
+    path: str | os.PathLike,
+    *,
+    method: str | None = None,
+    view: tuple[float, float] = SPHERE_VIEW,
+    dpi: int = 150,
+) -> Figure:
+    """Viscous against inviscid flow on the unit sphere, from the saved results of
+    :func:`covder.fluids.viscous_periodic_flow` (``frames``, ``arrays``) and
+    :func:`covder.fluids.viscous_decay_rates` (``rates``).
+
+    Top: vorticity snapshots of the inviscid run and of the largest ν with each
+    viscous operator (``method``, default the first of the frames; one colour scale,
+    the inviscid first frame's). Bottom: the energy ratio of every run against the
+    continuum curve (dashed); the rotation and perturbation parts of the energy (log
+    scale; the deformation operator keeps the rotation); the single-mode decay rates
+    over ν against ℓ(ℓ+1) - 2 (deformation) and ℓ(ℓ+1) (Hodge)."""
+    from .fluids import method_tag
+
+    methods = list(dict.fromkeys(frames["method"]))
+    method = methods[0] if method is None else method
+    fr = frames[frames["method"] == method]
+    runs = list(dict.fromkeys(zip(fr["operator"], fr["viscosity"], strict=True)))
+    numax = max(nu for _, nu in runs)
+    shown = [r for r in runs if r[0] == "none" or r[1] == numax]
+    v, f = arrays["vertices"], arrays["faces"]
+    times = np.asarray(arrays["times"])
+    snaps = np.asarray(arrays["snapshot_index"], dtype=np.int64)
+    fig = Figure(figsize=(max(3.0 * len(snaps) + 0.5, 13.0), 2.7 * len(shown) + 3.6),
+                 layout="constrained")
+    top, bottom = fig.subfigures(2, 1, height_ratios=[2.7 * len(shown), 3.6])
+    grid = np.atleast_2d(top.subplots(len(shown), len(snaps), squeeze=False,
+                                      subplot_kw={"projection": "3d"}))
+    norm = None
+    sm = None
+    for axes, (op, nu) in zip(grid, shown, strict=True):
+        V = np.asarray(arrays[f"vorticity_{op}_{method_tag(method)}_nu{nu:g}"],
+                       dtype=np.float64)
+        norm = _norm(V[0]) if norm is None else norm
+        for ax, j, i in zip(axes, range(len(snaps)), snaps, strict=True):
+            sm = plot_vorticity(ax, v, f, V[j], norm=norm, view=view,
+                                title=f"{_run_label(op, nu)}\nt = {times[i]:.2f}")
+    _colorbar(top, sm, list(grid.ravel()))
+    row = fr.iloc[0]
+    fig.suptitle(f"Viscous flow on the unit sphere ({int(row['n_faces']):,} faces, "
+                 f"$N_D$ = {int(row['n_vector'])}, $N_f$ = {int(row['n_scalar'])}, "
+                 f"{_method_label(method)}): rotation + perturbation of Figure 13",
+                 fontsize=10)
+    a1, a2, a3 = bottom.subplots(1, 3)
+    colours = colormaps["tab10"]
+    for c, (op, nu) in enumerate(runs):
+        g = fr[(fr["operator"] == op) & (fr["viscosity"] == nu)]
+        (line,) = a1.plot(g["time"], g["energy_ratio"], lw=1.4, color=colours(c),
+                          label=_run_label(op, nu))
+        a1.plot(g["time"], g["energy_ratio_analytic"], lw=1.0, ls="--", color="k", alpha=0.6)
+        if op != "none":
+            a2.semilogy(g["time"], g["rotation_energy_ratio"], lw=1.4, color=line.get_color(),
+                        label=f"{_run_label(op, nu)}: rotation")
+            a2.semilogy(g["time"], g["perturbation_energy_ratio"], lw=1.0, ls=":",
+                        color=line.get_color())
+    a1.set_xlabel("time")
+    a1.set_ylabel("kinetic energy / initial")
+    a1.set_title("energy (dashed: continuum solution)", fontsize=10)
+    a1.legend(fontsize=7, frameon=False)
+    a2.set_xlabel("time")
+    a2.set_ylabel("energy / initial")
+    a2.set_title("rotation (solid) and perturbation (dotted)", fontsize=10)
+    a2.legend(fontsize=7, frameon=False)
+    ell = np.arange(1, int(rates["degree"].max()) + 1)
+    for op, marker in (("deformation", "o"), ("hodge", "s")):
+        g = rates[rates["operator"] == op]
+        if g.empty:
+            continue
+        coef = ell * (ell + 1.0) - (2.0 if op == "deformation" else 0.0)
+        a3.plot(ell, coef, color="0.3", ls="--" if op == "deformation" else ":", lw=1.0)
+        for m, gm in g.groupby("method", sort=False):
+            a3.plot(gm["degree"], gm["rate_coefficient"], marker=marker, ls="none", ms=5,
+                    mfc="none", label=f"{_OPERATOR_LABEL[op]}, {_method_label(m)}")
+    a3.set_xticks(ell)
+    a3.set_xlabel(r"degree ℓ of the mode $J\nabla Y_\ell$ (ℓ = 1: rotation)")
+    a3.set_ylabel("decay rate / ν")
+    a3.set_title("single modes (lines: analytic)", fontsize=10)
+    a3.legend(fontsize=7, frameon=False)
     _save(fig, path, dpi)
     return fig
 

@@ -65,7 +65,42 @@ Time integration (:func:`simulate`): ``solve_ivp`` RK45 (the paper's ode45) and
 DOP853, and exponential integrators that advect the state by ``exp(-h B(U))`` with
 ``B(U) = P_curl ∇̃_U`` in the basis (the paper's suggestion in Section 6); the
 ``"exponential-skew"`` variant uses B's skew part, so each step is orthogonal and
-the kinetic energy is conserved to round-off.
+the kinetic energy is conserved to round-off. This is the integrator of Section 6:
+the paper's parallel transport ``Γ_{U,t} = exp(t ∇̃_U)`` (eq. 12) with ``t = -h``
+carries U back along its own flow lines (semi-Lagrangian advection, as the paper
+notes), here compressed to the divergence-free subspace (``Qᵀ P_curl ∇̃_U Q``) and
+with U frozen at the step's midpoint; Lemma 4 (``∇_U`` is anti-symmetric iff U is
+divergence-free) is why dropping B's symmetric part only removes discretisation error.
+
+Viscosity (beyond the paper; Section 4.2 and 6: "the killing operator can be used for
+simulating viscous flow")
+------------------------------------------------------------------------------------
+Surface Navier–Stokes adds ``ν P_curl(2 div Def U)``, ``Def U = K_U = ½(∇U + ∇Uᵀ)``
+(the paper's Killing operator). Tested against a divergence-free v,
+``∫⟨2 div Def U, v⟩ = -∫ 2⟨Def U, Def v⟩``, so in the L²-orthonormal basis
+
+    da/dt = (inviscid) - ν K a,   aᵀ K a = ∫ 2|Def U|² = ½ ∫‖∇U + ∇Uᵀ‖²,
+
+K = ½ × the Killing form of :func:`covder.design.energy_matrices` (which is
+``∫‖∇V + ∇Vᵀ‖²``, the full Frobenius norm), assembled on the fields of the
+divergence-free subspace Q with the model's own scalar basis (the reduced Jacobian of
+the design module) and returned as ``Q K_Q Qᵀ`` (:meth:`FluidModel.viscous_matrix`).
+For divergence-free U, ``∫2|Def U|² = ∫ω² - 2∫K_G|U|²`` (Bochner; K_G the Gauss
+curvature), so on the unit sphere ``2 div Def(J∇Y_ℓ) = -(ℓ(ℓ+1) - 2) J∇Y_ℓ``: the
+rotations (ℓ = 1, Killing fields) are not damped, ℓ = 2 decays at 4ν, ℓ = 3 at 10ν
+(the energy at twice those rates). For contrast ``viscous_operator="hodge"`` uses the
+Hodge Laplacian, ``aᵀ K a = ∫ω²`` (vorticity on Φ; for divergence-free U the Hodge
+energy is the enstrophy), i.e. the vorticity equation ``∂ω/∂t = ... + νΔω``: rate
+ν ℓ(ℓ+1), which wrongly damps the rigid rotation at 2ν on the sphere.
+
+The linear term is treated exactly by the exponential integrators: it joins the
+generator, ``b₁ = exp(-h (B((b₀+b₁)/2) + ν K_Q)) b₀`` (the same midpoint iteration).
+Then a state that is an eigenvector of both (a steady mode) decays exactly at its
+rate, the step stays second order, and with the skew generator each step is a
+contraction (``d|b|²/dt = -2ν bᵀK_Q b ≤ 0`` for the frozen linear system), so the
+energy decreases monotonically for ν > 0 and is conserved to round-off for ν = 0.
+RK45 / DOP853 add ``-ν K a`` to the right-hand side. ``viscosity=0`` runs exactly the
+inviscid code (nothing is built or added).
 """
 
 from __future__ import annotations
@@ -107,16 +142,23 @@ __all__ = [
     "vortex_flow",
     "benchmark",
     "method_tag",
+    "viscous_decay_rates",
+    "viscous_periodic_flow",
+    "viscous_rate_coefficient",
+    "viscosity_experiment",
     "POISSON",
     "CURLS",
     "METHODS",
     "VORTEX_KINDS",
+    "VISCOUS_OPERATORS",
 ]
 
 log = logging.getLogger(__name__)
 
 POISSON = ("galerkin", "spectral")
 CURLS = ("whitney", "face_gradient")
+#: viscous terms of :func:`simulate` (module docstring, "Viscosity")
+VISCOUS_OPERATORS = ("deformation", "hodge")
 
 
 # --------------------------------------------------------------------------- mesh level
@@ -326,6 +368,8 @@ class FluidModel:
         eigenvectors of the curl part of :attr:`projection` with eigenvalue above
         ``threshold`` (squared cosines of the principal angles between span Ψ and
         span J∇̃Φ), plus the harmonic columns.
+    viscous_scalar : ScalarBasis or None
+        Scalar basis of the deformation viscous form (None: Φ); see :meth:`build`.
     """
 
     basis: VectorBasis
@@ -342,6 +386,8 @@ class FluidModel:
     projection_eigenvalues: NDArray[np.float64] = field(default=None, repr=False)
     subspace: NDArray[np.float64] = field(default=None, repr=False)
     build_seconds: float = 0.0
+    viscous_scalar: ScalarBasis | None = field(default=None, repr=False)
+    _viscous: dict = field(default_factory=dict, repr=False)
 
     # -- construction
     @classmethod
@@ -354,6 +400,7 @@ class FluidModel:
         curl: str = "whitney",
         harmonic: bool = True,
         threshold: float = 0.5,
+        viscous_scalar: ScalarBasis | None = None,
     ) -> FluidModel:
         """Precompute the reduced model: one mesh-sized pass, ``O(F N² k)`` (measured
         14 s for k = 300, N = 100 on 20,480 faces on a loaded 2-core machine).
@@ -370,6 +417,14 @@ class FluidModel:
             Add the harmonic fields to the divergence-free projection (genus > 0).
         threshold : float in (0, 1)
             Squared-cosine cut that defines :attr:`subspace`.
+        viscous_scalar : ScalarBasis, optional
+            The scalar basis of the reduced Jacobian in the deformation (Killing)
+            viscous form (:meth:`viscous_subspace_matrix`); default Φ. The form of a
+            degree-ℓ field needs its components, of degree ℓ + 1, resolved: with Φ
+            alone the top eigenvalue group of the subspace is under-damped (sphere
+            level 3, N_f = 36, ℓ = 5: 7.7-7.9 instead of 28; with 64 functions
+            26.0-26.2, the lower groups unchanged to 3e-4), so pass a larger basis
+            (on the same mesh) when the top modes matter.
         """
         if not 0.0 < threshold < 1.0:
             raise ValueError(f"threshold must be in (0, 1); got {threshold}")
@@ -386,6 +441,9 @@ class FluidModel:
                              f"basis {basis.mesh.n_faces}")
         if sb.size < 2:
             raise ValueError("the fluid model needs at least 2 scalar functions")
+        if viscous_scalar is not None and viscous_scalar.mesh.n_faces != basis.mesh.n_faces:
+            raise ValueError(f"viscous_scalar has {viscous_scalar.mesh.n_faces} faces, the "
+                             f"vector basis {basis.mesh.n_faces}")
         t0 = time.perf_counter()
         mesh = basis.mesh
         if basis._scalar is not sb:  # the same fields, with Φ as their scalar basis
@@ -409,7 +467,8 @@ class FluidModel:
         D = _directional_tensor(basis, sb, P.gradients)
         model = cls(basis=basis, scalar=sb, directional=D, components=Cc, curl_components=E,
                     stream_fields=M, poisson=P.poisson_matrix, harmonic=H,
-                    poisson_method=poisson, threshold=threshold)
+                    poisson_method=poisson, threshold=threshold,
+                    viscous_scalar=viscous_scalar)
         model._init_derived()
         model.build_seconds = time.perf_counter() - t0
         log.info("FluidModel(k=%d, N_f=%d, F=%d, %s): built in %.2f s; divergence-free "
@@ -493,6 +552,53 @@ class FluidModel:
             T[:, i, :] = sum(self.left[c] @ self.directional[i] @ self.components[c]
                              for c in range(3))
         return T
+
+    # -- viscosity
+    def viscous_subspace_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
+        """The viscous form on the divergence-free subspace Q, (r, r) symmetric PSD:
+        ``bᵀ K_Q b = ∫ 2|Def U|² = ½∫‖∇U + ∇Uᵀ‖²`` for ``U = Ψ Q b`` ("deformation")
+        or ``∫ω²`` ("hodge"); units |U|² / length² (module docstring, "Viscosity").
+        Cached. "deformation" is half the Killing form of
+        :func:`covder.design.energy_matrices` of the r fields ``Ψ Q`` with the reduced
+        Jacobian on :attr:`viscous_scalar` (default Φ; one mesh-sized pass,
+        ``O(F N r)``); "hodge" is ``Qᵀ M Mᵀ Q`` from the vorticity coefficients
+        ``-Mᵀ a``."""
+        if operator not in VISCOUS_OPERATORS:
+            raise ValueError(f"viscous_operator must be one of {VISCOUS_OPERATORS}; "
+                             f"got {operator!r}")
+        if operator not in self._viscous:
+            t0 = time.perf_counter()
+            Q = self.subspace
+            if operator == "hodge":
+                W = self.stream_fields.T @ Q  # (N, r): vorticity coefficients (sign irrelevant)
+                K = W.T @ W
+            else:
+                from .design import energy_matrices
+
+                b = self.basis
+                sb = self.scalar if self.viscous_scalar is None else self.viscous_scalar
+                r = Q.shape[1]
+                # the subspace's fields as a basis of their own: energy_matrices reads only
+                # the fields and their scalar-basis components (r <= N_f - 1 + 2 genus, so
+                # its N_D < 3 (N_f - 1) check passes even when k > 3 (N_f - 1))
+                sub = VectorBasis(
+                    b.mesh, r, sb.size, b.dual, scalar=sb,
+                    _data={"eigenvalues": np.full(r, np.nan), "kinds": np.full(r, -1),
+                           "one_forms": Q.T @ b.one_forms, "cholesky": np.eye(r),
+                           "fields": np.einsum("kr,kfc->rfc", Q, b.fields)})
+                K = 0.5 * energy_matrices(sub).killing
+            self._viscous[operator] = 0.5 * (K + K.T)
+            log.info("viscous form %s on the %d-dimensional subspace: %.2f s", operator,
+                     Q.shape[1], time.perf_counter() - t0)
+        return self._viscous[operator]
+
+    def viscous_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
+        """K (k, k), symmetric PSD, of the viscous term ``da/dt = ... - ν K a``:
+        ``Q K_Q Qᵀ`` (:meth:`viscous_subspace_matrix`), so ``aᵀ K a = ∫2|Def U|²``
+        ("deformation") or ``∫ω²`` ("hodge") for divergence-free ``U = Ψ a``, and K
+        vanishes off the divergence-free subspace."""
+        Q = self.subspace
+        return Q @ self.viscous_subspace_matrix(operator) @ Q.T
 
     # -- diagnostics
     def vorticity_coefficients(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -629,8 +735,16 @@ def simulate(
     keep_vorticity: bool = True,
     progress: Callable[[float, float], None] | None = None,
     progress_every: float = 10.0,
+    viscosity: float = 0.0,
+    viscous_operator: str = "deformation",
 ) -> Simulation:
-    """Integrate ``da/dt = model.rhs(a)`` from ``a0`` to ``t_end``.
+    """Integrate ``da/dt = model.rhs(a) - ν K a`` from ``a0`` to ``t_end``.
+
+    ``viscosity`` ν ≥ 0 (length² / time) and ``viscous_operator`` ("deformation":
+    ``2 div Def U``, the Killing operator; "hodge": the Hodge Laplacian) choose the
+    viscous term K = :meth:`FluidModel.viscous_matrix` (module docstring,
+    "Viscosity"); ν = 0 (default) is the inviscid Euler equation (eq. 13), computed by
+    exactly the same code as without the argument.
 
     Methods
     -------
@@ -649,6 +763,10 @@ def simulate(
     ``"exponential-skew"``
         The same with B replaced by its skew-symmetric part, so every step is an
         orthogonal map: kinetic energy is conserved to round-off.
+
+    With ν > 0 the exponential methods exponentiate ``B + ν K_Q`` (the viscous term
+    exactly; with the skew B every step is a contraction, so the energy decreases
+    monotonically), and RK45 / DOP853 add ``-ν K a`` to the right-hand side.
 
     ``project`` replaces a0 by its orthogonal projection on the divergence-free
     subspace first (the removed fraction is logged); the exponential methods always
@@ -672,6 +790,17 @@ def simulate(
         raise ValueError("a0 has non-finite entries")
     if not (np.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be positive and finite; got {t_end}")
+    try:
+        viscosity = float(viscosity)
+    except (TypeError, ValueError):
+        raise ValueError(f"viscosity must be a number; got {viscosity!r}") from None
+    if not (np.isfinite(viscosity) and viscosity >= 0):
+        raise ValueError(f"viscosity must be finite and non-negative; got {viscosity}")
+    if viscous_operator not in VISCOUS_OPERATORS:
+        raise ValueError(f"viscous_operator must be one of {VISCOUS_OPERATORS}; "
+                         f"got {viscous_operator!r}")
+    # the viscous form on the subspace, or None: ν = 0 runs exactly the inviscid code
+    Kq = model.viscous_subspace_matrix(viscous_operator) if viscosity > 0 else None
     n_frames = int(n_frames)
     if n_frames < 2:
         raise ValueError(f"n_frames must be at least 2; got {n_frames}")
@@ -688,6 +817,8 @@ def simulate(
     report = _Progress(progress, float(t_end), e0, progress_every)
     t_start = time.perf_counter()
     info: dict = {"method": method}
+    if Kq is not None:
+        info.update(viscosity=viscosity, viscous_operator=viscous_operator)
     if method in ("RK45", "DOP853"):
         nfev = 0
 
@@ -695,7 +826,9 @@ def simulate(
             nonlocal nfev
             nfev += 1
             report(t, a)
-            return model.rhs(a)
+            if Kq is None:
+                return model.rhs(a)
+            return model.rhs(a) - viscosity * (Q @ (Kq @ (Q.T @ a)))
 
         sol = solve_ivp(f, (0.0, float(t_end)), a0, method=method, t_eval=times,
                         rtol=rtol, atol=atol, max_step=max_step)
@@ -713,12 +846,20 @@ def simulate(
         B = np.empty((n_frames, b.size))
         B[0] = b
         nfev = 0
+        if Kq is None:
+            generator = R.generator
+        else:
+            nuK = viscosity * Kq
+
+            def generator(b, skew):
+                return R.generator(b, skew) + nuK
+
         for fr in range(1, n_frames):
             for s in range(per_frame):
-                b1 = sla.expm(-h * R.generator(b, skew)) @ b
+                b1 = sla.expm(-h * generator(b, skew)) @ b
                 nfev += 1
                 for _ in range(iterations):
-                    b1 = sla.expm(-h * R.generator(0.5 * (b + b1), skew)) @ b
+                    b1 = sla.expm(-h * generator(0.5 * (b + b1), skew)) @ b
                     nfev += 1
                 b = b1
                 report(times[fr - 1] + (s + 1) * h, b)
@@ -1164,6 +1305,230 @@ def periodic_flow(
     return pd.concat(frames, ignore_index=True), pd.DataFrame(summary), arrays
 
 
+# --------------------------------------------------------------------------- viscosity
+def viscous_rate_coefficient(degree: int, operator: str = "deformation") -> float:
+    """Analytic decay rate over ν of the velocity of a divergence-free mode of degree ℓ
+    on the unit sphere (``U = J∇Y_ℓ``; the rotations are ℓ = 1): ``ℓ(ℓ+1) - 2`` for
+    ``2 div Def`` ("deformation": ``-∇*∇ + K_G``, Bochner eigenvalue ``ℓ(ℓ+1) - 1``,
+    Gauss curvature 1) and ``ℓ(ℓ+1)`` for the Hodge Laplacian ("hodge"). The kinetic
+    energy decays at twice the rate."""
+    ell = int(degree)
+    if ell < 1:
+        raise ValueError(f"degree must be at least 1; got {degree}")
+    if operator not in VISCOUS_OPERATORS:
+        raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
+    lam = ell * (ell + 1.0)
+    return lam - 2.0 if operator == "deformation" else lam
+
+
+def _log_rate(times: NDArray, energy: NDArray) -> float:
+    """Decay rate r of ``energy ≈ E₀ exp(-2 r t)``: least-squares slope of log(E / E₀)
+    through the origin, halved (a velocity-amplitude rate)."""
+    t = np.asarray(times, dtype=np.float64)
+    y = np.log(np.asarray(energy, dtype=np.float64) / energy[0])
+    return float(-(t @ y) / (2.0 * (t @ t)))
+
+
+def viscous_decay_rates(
+    model: FluidModel,
+    degrees: list[int] | tuple[int, ...] = (1, 2, 3),
+    viscosity: float = 0.05,
+    t_end: float = 1.0,
+    *,
+    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
+    axis: NDArray | tuple = (0.3, 0.5, 0.8),
+    n_frames: int = 11,
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    time_step: float | None = None,
+):
+    """Decay of single steady modes under viscosity on the unit sphere: for each
+    degree ℓ the rotation about ``axis`` (ℓ = 1, :func:`killing_field`) or ``J∇Y_ℓ``
+    (:func:`harmonic_stream_field`), both steady Euler flows, simulated with viscosity
+    ν for each method and viscous operator. The measured rate is the log-energy slope
+    (:func:`_log_rate`, velocity rate); the analytic one ν ×
+    :func:`viscous_rate_coefficient`. ``rayleigh_rate`` is ν ``b₀ᵀK_Q b₀ / |b₀|²`` of the
+    initial state (the operator's value, without time stepping).
+
+    Returns a DataFrame, one row per (operator, method, degree): surface, n_faces, h,
+    n_vector, n_scalar, operator, method, degree, viscosity, t_end, analytic_rate,
+    measured_rate, rayleigh_rate, relative_error (measured vs analytic; NaN where the
+    analytic rate is 0), rate_coefficient (measured / ν), analytic_coefficient,
+    energy_ratio_end, monotone (energy never increased beyond round-off, 1e-12 of
+    its start), projected (fraction of
+    the sampled field's norm in the divergence-free subspace), n_steps.
+    """
+    import pandas as pd
+
+    if not (np.isfinite(viscosity) and viscosity > 0):
+        raise ValueError(f"viscosity must be positive and finite; got {viscosity}")
+    mesh = model.basis.mesh
+    Q = model.subspace
+    rows = []
+    for ell in degrees:
+        U = killing_field(mesh, axis) if int(ell) == 1 else harmonic_stream_field(mesh, ell)
+        a0 = model.basis.coefficients(U)
+        b0 = Q.T @ a0
+        projected = float(np.linalg.norm(b0) / np.linalg.norm(a0))
+        for op in operators:
+            Kq = model.viscous_subspace_matrix(op)
+            rayleigh = float(b0 @ Kq @ b0 / (b0 @ b0))
+            coef = viscous_rate_coefficient(ell, op)
+            for method in methods:
+                sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                               time_step=time_step, keep_vorticity=False,
+                               viscosity=viscosity, viscous_operator=op)
+                e = sim.diagnostics["energy"].to_numpy()
+                rate = _log_rate(sim.times, e)
+                analytic = viscosity * coef
+                rows.append({
+                    "surface": "sphere", "n_faces": mesh.n_faces, "h": mesh.mean_edge_length,
+                    "n_vector": model.size, "n_scalar": model.n_scalar,
+                    "viscous_n_scalar": (model.n_scalar if model.viscous_scalar is None
+                                         else model.viscous_scalar.size),
+                    "operator": op, "method": method, "degree": int(ell),
+                    "viscosity": viscosity, "t_end": float(t_end),
+                    "analytic_rate": analytic, "measured_rate": rate,
+                    "rayleigh_rate": viscosity * rayleigh,
+                    "relative_error": (abs(rate - analytic) / analytic if analytic > 0
+                                       else np.nan),
+                    "rate_coefficient": rate / viscosity, "analytic_coefficient": coef,
+                    "energy_ratio_end": float(e[-1] / e[0]),
+                    "monotone": bool(np.all(np.diff(e) <= 1e-12 * e[0])), "projected": projected,
+                    "n_steps": sim.n_steps})
+    return pd.DataFrame(rows)
+
+
+def viscous_periodic_flow(
+    model: FluidModel,
+    viscosities: list[float] | tuple[float, ...] = (0.0, 0.01, 0.05),
+    *,
+    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
+    degree: int = 2,
+    amplitude: float = 0.5,
+    periods: float = 1.0,
+    n_frames: int = 41,
+    n_snapshots: int = 4,
+    axis: NDArray | tuple = (0.0, 0.0, 1.0),
+    omega: float = 1.0,
+    seed: int = 0,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    time_step: float | None = None,
+):
+    """The periodic sphere flow of Figure 13 (:func:`periodic_initial_state`: the
+    rotation U₀ plus a degree-ℓ perturbation) with viscosity, for each ν in
+    ``viscosities`` (0 = the inviscid run, once per method), viscous operator and method.
+
+    Continuum solution: the vorticity equation gains ``ν(Δω + 2ω)`` ("deformation",
+    ``2 div Def``) or ``νΔω`` ("hodge"); the perturbation stays in its eigenspace
+    while it rotates (:func:`periodic_flow`), so its energy decays as
+    ``exp(-2ν c_ℓ t)`` and the rotation's as ``exp(-2ν c_1 t)``, c =
+    :func:`viscous_rate_coefficient`: with the deformation operator the rigid rotation
+    keeps its energy and the flow relaxes to it; the Hodge Laplacian damps it too.
+    The two parts are measured by splitting the state: the rotation part is the
+    component along the initial rotation's coefficients, the perturbation the rest.
+
+    Returns
+    -------
+    frames : DataFrame, one row per frame and run: surface, n_faces, n_vector, n_scalar,
+        operator ("none" for ν = 0), method, viscosity, time, energy, energy_ratio,
+        energy_ratio_analytic (the continuum curve from the discrete initial split),
+        rotation_energy_ratio, perturbation_energy_ratio, enstrophy, enstrophy_ratio;
+        and per run (repeated): rotation_rate / perturbation_rate (measured,
+        :func:`_log_rate`) with their ``*_analytic``, monotone (energy never rose by
+        more than 1e-12 of its start).
+    arrays : dict: vertices, faces, times, snapshot_index (frame indices), runs (names
+        ``{operator}_{method_tag}_nu{ν:g}``) and per run ``vorticity_{run}``
+        (n_snapshots, F) float32.
+    """
+    import pandas as pd
+
+    if not periods > 0:
+        raise ValueError(f"periods must be positive; got {periods}")
+    mesh = model.basis.mesh
+    a0, info = periodic_initial_state(model, degree, amplitude, axis=axis, omega=omega,
+                                      seed=seed)
+    aK = model.basis.coefficients(killing_field(mesh, axis, omega))
+    kdir = model.subspace @ (model.subspace.T @ aK)
+    kdir /= np.linalg.norm(kdir)
+    t_end = float(periods) * info["period"]
+    snaps = sorted({int(round(i)) for i in np.linspace(0, n_frames - 1, n_snapshots)})
+    runs: list[tuple[str, float]] = []
+    for nu in viscosities:
+        nu = float(nu)
+        if not (np.isfinite(nu) and nu >= 0):
+            raise ValueError(f"viscosities must be finite and non-negative; got {nu}")
+        runs += [("none", 0.0)] if nu == 0 else [(op, nu) for op in operators]
+    frames = []
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                  "snapshot_index": np.array(snaps)}
+    names = []
+    for op, nu in runs:
+        for method in methods:
+            sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                           time_step=time_step, viscosity=nu,
+                           viscous_operator="deformation" if op == "none" else op)
+            A = sim.coefficients
+            d = sim.diagnostics
+            e = d["energy"].to_numpy()
+            ek = (A @ kdir) ** 2
+            ep = e - ek
+            pert = ep[0] > 1e-12 * e[0]  # amplitude 0: no perturbation to measure
+            if op == "none":
+                ck = cp = 0.0
+            else:
+                ck = nu * viscous_rate_coefficient(1, op)
+                cp = nu * viscous_rate_coefficient(degree, op)
+            analytic = (ek[0] * np.exp(-2 * ck * sim.times) + ep[0] * np.exp(-2 * cp * sim.times))
+            fr = pd.DataFrame({
+                "surface": "sphere", "n_faces": mesh.n_faces, "n_vector": model.size,
+                "n_scalar": model.n_scalar, "operator": op, "method": method,
+                "viscosity": nu, "time": sim.times, "energy": e, "energy_ratio": e / e[0],
+                "energy_ratio_analytic": analytic / e[0],
+                "rotation_energy_ratio": ek / ek[0],
+                "perturbation_energy_ratio": ep / ep[0] if pert else np.nan,
+                "enstrophy": d["enstrophy"].to_numpy(),
+                "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy(),
+                "rotation_rate": _log_rate(sim.times, ek), "rotation_rate_analytic": ck,
+                "perturbation_rate": _log_rate(sim.times, ep) if pert else np.nan,
+                "perturbation_rate_analytic": cp,
+                "monotone": bool(np.all(np.diff(e) <= 1e-12 * e[0]))})
+            frames.append(fr)
+            name = f"{op}_{method_tag(method)}_nu{nu:g}"
+            names.append(name)
+            arrays[f"vorticity_{name}"] = sim.vorticity[snaps]
+            arrays.setdefault("times", sim.times)
+    arrays["runs"] = np.array(names)
+    return pd.concat(frames, ignore_index=True), arrays
+
+
+def viscosity_experiment(
+    model: FluidModel,
+    viscosities: list[float] | tuple[float, ...] = (0.0, 0.01, 0.05),
+    *,
+    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
+    degrees: list[int] | tuple[int, ...] = (1, 2, 3),
+    rate_viscosity: float = 0.05,
+    rate_t_end: float = 1.0,
+    rate_frames: int = 11,
+    **periodic,
+):
+    """The workflow's viscosity run: :func:`viscous_periodic_flow` (``viscosities``,
+    ``methods``, ``operators`` and the keyword arguments ``periodic``) and
+    :func:`viscous_decay_rates` (``degrees`` at ``rate_viscosity`` up to
+    ``rate_t_end``, same methods and operators). Returns ``(frames, rates, arrays)``."""
+    frames, arrays = viscous_periodic_flow(model, viscosities, methods=methods,
+                                           operators=operators, **periodic)
+    step = {k: periodic[k] for k in ("rtol", "atol", "time_step") if k in periodic}
+    rates = viscous_decay_rates(model, degrees, rate_viscosity, rate_t_end, methods=methods,
+                                operators=operators, n_frames=rate_frames, **step)
+    return frames, rates, arrays
+
+
 # --------------------------------------------------------------------------- Figures 14-16
 def tangent_frame(
     mesh: Mesh, center: NDArray | tuple, direction: NDArray | tuple
@@ -1446,12 +1811,16 @@ def benchmark(
     t_end: float = 1.0,
     repeat: int = 200,
     seed: int = 0,
+    viscosity: float = 0.0,
 ):
     """Timings for ``make bench``: one :meth:`FluidModel.rhs` (best of ``repeat``), the
     model build (:attr:`FluidModel.build_seconds`), and a run of at least ``n_steps``
     steps per method from a seeded smooth divergence-free state (RK45/DOP853 with
     ``max_step = t_end / n_steps``; the exponential methods with exactly ``n_steps``).
     The loop does no mesh-sized work: only the two saved frames touch the mesh.
+    With ``viscosity`` > 0 also the deformation form's build (task "viscous_form") and
+    the same runs with that viscosity (task "simulate_viscous"; energy_drift is then
+    the energy lost).
 
     Returns a DataFrame with columns task, method, n_faces, n_vector, n_scalar,
     n_steps, nfev, seconds, energy_drift.
@@ -1473,11 +1842,20 @@ def benchmark(
              "seconds": model.build_seconds, "energy_drift": np.nan},
             {"task": "rhs", "method": "", **base, "n_steps": 0, "nfev": 1, "seconds": best,
              "energy_drift": np.nan}]
-    for method in methods:
-        kw = ({"n_steps": n_steps} if method.startswith("exponential")
-              else {"max_step": t_end / n_steps})
-        sim = simulate(model, a0, t_end, 2, method, keep_vorticity=False, **kw)
-        rows.append({"task": "simulate", "method": method, **base, "n_steps": sim.n_steps,
-                     "nfev": sim.nfev, "seconds": sim.wall_seconds,
-                     "energy_drift": float(abs(sim.diagnostics["energy_ratio"].iloc[-1] - 1))})
+    tasks = [("simulate", 0.0)]
+    if viscosity > 0:
+        t0 = time.perf_counter()
+        model.viscous_subspace_matrix("deformation")
+        rows.append({"task": "viscous_form", "method": "", **base, "n_steps": 0, "nfev": 0,
+                     "seconds": time.perf_counter() - t0, "energy_drift": np.nan})
+        tasks.append(("simulate_viscous", float(viscosity)))
+    for task, nu in tasks:
+        for method in methods:
+            kw = ({"n_steps": n_steps} if method.startswith("exponential")
+                  else {"max_step": t_end / n_steps})
+            sim = simulate(model, a0, t_end, 2, method, keep_vorticity=False, viscosity=nu,
+                           **kw)
+            drift = float(abs(sim.diagnostics["energy_ratio"].iloc[-1] - 1))
+            rows.append({"task": task, "method": method, **base, "n_steps": sim.n_steps,
+                         "nfev": sim.nfev, "seconds": sim.wall_seconds, "energy_drift": drift})
     return pd.DataFrame(rows)

@@ -58,6 +58,65 @@ PAPER_VALUES: dict[str, dict[str, Any]] = {
     "fig13_histogram": dict(figure="Fig. 13", paper=0.0, analytic=0.0,
                             claim="vorticity histogram preserved (W1 distance / spread, "
                                   "first vs last frame)"),
+    "fig05_killing": dict(figure="Fig. 5 / Sec. 5.2", paper=None, analytic=None,
+                          claim="as-Killing-as-possible field: Killing energy relative to a "
+                                "random field's (0 for an exact Killing field)"),
+    "fig07_smooth": dict(figure="Fig. 7", paper=None, analytic=None,
+                         claim="transport along merging flow lines stays smooth: face "
+                               "variation of Γ̃_{U,t}(U) (analytic = exact transport's)"),
+    "fig07_angle": dict(figure="Fig. 7", paper=None, analytic=0.0,
+                        claim="transport on an irregular mesh: mean angle error vs the "
+                              "exact transport"),
+    "fig08_bracket": dict(figure="Fig. 8 / Sec. 5.2", paper=None, analytic=0.0,
+                          claim="designed commuting field: ∫‖[U, V]‖² in the basis"),
+    "fig09_curvature": dict(figure="Fig. 9", paper=None, analytic=None,
+                            claim="as-gradient field on the Oloid flows along geodesics: "
+                                  "windowed geodesic curvature of its flow lines "
+                                  "(analytic = the exact rulings' on this mesh)"),
+    "fig10_asymmetry": dict(figure="Fig. 10", paper=None, analytic=0.0,
+                            claim="symmetric design: asymmetry of the field under the "
+                                  "reflection"),
+    "fig11_energy": dict(figure="Fig. 11 / Sec. 5.2", paper=None, analytic=None,
+                         claim="smoothest field: Dirichlet energy (rank 0) and the "
+                               "represented fraction"),
+    "fig14_energy": dict(figure="Figs. 14-16", paper=None, analytic=1.0,
+                         claim="vortex flows conserve kinetic energy (min ratio)"),
+    # beyond the paper (issue 7): the paper's future-work items; paper value None
+    "beyond_shape_rmse": dict(figure="beyond the paper: shape operator", paper=None,
+                              analytic=0.0,
+                              claim="principal curvatures from ∇̃N: relative RMSE on the "
+                                    "finest mesh"),
+    "beyond_shape_slope": dict(figure="beyond the paper: shape operator", paper=None,
+                               analytic=None,
+                               claim="principal curvatures from ∇̃N: convergence slope"),
+    "beyond_connection": dict(figure="beyond the paper: connection Laplacian", paper=None,
+                              analytic=0.0,
+                              claim="∇*∇ on the unit sphere has eigenvalues ℓ(ℓ+1) − 1: "
+                                    "largest relative error of the first 30"),
+    "beyond_viscosity_rate": dict(figure="beyond the paper: viscosity", paper=None,
+                                  analytic=None,
+                                  claim="viscous decay rate / ν of a single J∇Y_ℓ mode on "
+                                        "the sphere"),
+    "beyond_viscosity_energy": dict(figure="beyond the paper: viscosity", paper=None,
+                                    analytic=0.0,
+                                    claim="viscous energy follows the continuum solution "
+                                          "(|ratio − analytic| at the end)"),
+    "beyond_fullres_angle": dict(figure="beyond the paper: full-resolution transport",
+                                 paper=None, analytic=0.0,
+                                 claim="transport exp(t∇̃_U) at full resolution (hat "
+                                       "basis, expm_multiply) vs the reduced basis: "
+                                       "angle error of Γ_{U,2π}U"),
+    "beyond_fullres_norm": dict(figure="beyond the paper: full-resolution transport",
+                                paper=None, analytic=1.0,
+                                claim="full-resolution transport preserves ‖U‖ "
+                                      "(‖Γ_{U,2π}U‖/‖U‖)"),
+    "beyond_fullres_singular": dict(figure="beyond the paper: full-resolution transport",
+                                    paper=None, analytic=0.0,
+                                    claim="a field with many singularities (degree-16 "
+                                          "gradient): relative error of its transport"),
+    "fig14_rotation": dict(figure="Fig. 14", paper=None, analytic=None,
+                           claim="co-rotating vortex pair rotates about its center "
+                                 "(rate; analytic = planar point-vortex rate Γ/(π d²))"),
 }
 
 COLUMNS = ["claim", "figure", "paper", "analytic", "ours", "potpourri3d", "lagrange",
@@ -161,13 +220,151 @@ def _fig13(t, cfg):
                        f"t_end={r['t_end']:.3g}", suffix=r["method"])
 
 
+def _fig05(t, cfg):
+    df = t["fig05_killing"]
+    for shape, g in df.groupby("shape", sort=False):
+        r = g.loc[g["rank"].idxmin()]
+        yield _row("fig05_killing", r["ratio"], f"{shape} {int(r['faces'])} faces, "
+                   f"N_D={int(r['n_fields'])}, N_f={int(r['n_scalar'])}", suffix=shape)
+
+
+def _fig07(t, cfg):
+    r = t["fig07_transport_smoothness"].iloc[0]
+    conf = f"irregular sphere {int(r['faces'])} faces, N_D={int(r['n_d'])}, " \
+           f"N_f={int(r['n_scalar'])}"
+    yield _row("fig07_smooth", r["variation_result"], conf, analytic=r["variation_reference"])
+    yield _row("fig07_angle", r["angle_error"], conf)
+
+
+def _fig08(t, cfg):
+    df = t["fig08_parameterization"]
+    df = df[df["V"] == "commuting"]
+    r = df.loc[df["lam"].idxmin()]
+    yield _row("fig08_bracket", r["bracket_energy"], f"λ={r['lam']:g} (basis); "
+               f"on the mesh {r['bracket_energy_mesh']:.3g}", suffix=f"λ = {r['lam']:g}")
+
+
+def _fig09(t, cfg):
+    df = t["fig09_oloid_geodesic"]
+    drawn = cfg.get("design", {}).get("fig09_drawn_smoothness")
+    grad = df[df["field"].str.startswith("as_gradient")]
+    r = grad.loc[(grad["smoothness"] - (drawn if drawn is not None else 0)).abs().idxmin()]
+    rulings = df[df["field"].str.contains("ruling")]
+    analytic = float(rulings["window_curvature"].iloc[0]) if len(rulings) else None
+    yield _row("fig09_curvature", r["window_curvature"],
+               f"Oloid, smoothness {r['smoothness']:g}, {int(r['lines'])} lines",
+               analytic=analytic)
+
+
+def _fig10(t, cfg):
+    df = t["fig10_symmetry"].sort_values("weight")
+    shape = cfg.get("design", {}).get("fig10_shape", "")
+    for _, r in df.iloc[[0, -1]].iterrows():
+        yield _row("fig10_asymmetry", r["asymmetry"], f"{shape}, symmetry weight "
+                   f"{r['weight']:g}", suffix=f"weight {r['weight']:g}")
+
+
+def _fig11(t, cfg):
+    df = t["fig11_smoothest"]
+    for shape, g in df.groupby("shape", sort=False):
+        r = g.loc[g["rank"].idxmin()]
+        conf = f"{shape} {int(r['faces'])} faces, N_D={int(r['n_fields'])}, " \
+               f"N_f={int(r['n_scalar'])}, represented {r['represented']:.4f}"
+        yield _row("fig11_energy", r["energy"], conf, suffix=shape)
+
+
+def _fig14(t, cfg):
+    df = t["fig14_16_vortices"]
+    for _, r in df.iterrows():
+        conf = f"{r['run']}: {int(r['n_faces'])} faces, N_D={int(r['n_vector'])}, " \
+               f"N_f={int(r['n_scalar'])}, {r['method']}, t_end={r['t_end']:g}"
+        yield _row("fig14_energy", r["energy_ratio_min"], conf, suffix=r["run"])
+    pair = df[df["kind"] == "co-rotating pair"]
+    for _, r in pair.iterrows():
+        if pd.notna(r.get("rotation_rate")):
+            yield _row("fig14_rotation", r["rotation_rate"], f"{r['run']}, separation "
+                       f"{r['separation']:g}", analytic=r["planar_rate"])
+
+
+def _curvature(t, cfg):
+    df = t["curvature_slopes"]
+    for shape, g in df.groupby("shape", sort=False):
+        g = g.set_index("method")
+        if "covder" not in g.index:
+            continue
+        r = g.loc["covder"]
+        peer = g["rmse_rel_finest"].get("lagrange")
+        peer_slope = g["slope"].get("lagrange")
+        conf = f"{shape} levels {r['levels']}, N_f=200 (full resolution: " \
+               f"{g['rmse_rel_finest'].get('covder_full', float('nan')):.3g})"
+        yield _row("beyond_shape_rmse", r["rmse_rel_finest"], conf, suffix=shape,
+                   **({"lagrange": peer} if peer is not None else {}))
+        yield _row("beyond_shape_slope", r["slope"], conf, suffix=shape,
+                   **({"lagrange": peer_slope} if peer_slope is not None else {}))
+
+
+def _connection(t, cfg):
+    df = t["connection_spectrum"]
+    err = {c: float(((df[c] - df["analytic"]).abs() / df["analytic"]).max())
+           for c in ("covder", "potpourri3d", "lagrange") if c in df}
+    r = df.iloc[0]
+    yield _row("beyond_connection", err["covder"], f"sphere {int(r['faces'])} faces, "
+               f"N_D={int(r['n_fields'])}, N_f={int(r['n_scalar'])}, {len(df)} eigenvalues",
+               **{k: v for k, v in err.items() if k != "covder"})
+
+
+def _viscosity_rates(t, cfg):
+    df = t["beyond_viscosity_rates"]
+    df = df[df["method"] == "exponential-skew"]
+    for _, r in df.sort_values(["operator", "degree"]).iterrows():
+        yield _row("beyond_viscosity_rate", r["rate_coefficient"],
+                   f"sphere {int(r['n_faces'])} faces, N_D={int(r['n_vector'])}, "
+                   f"N_f={int(r['n_scalar'])} (viscous {int(r['viscous_n_scalar'])}), "
+                   f"ν={r['viscosity']:g}", suffix=f"{r['operator']}, ℓ = {int(r['degree'])}",
+                   analytic=r["analytic_coefficient"])
+
+
+def _viscosity_energy(t, cfg):
+    df = t["beyond_viscosity"]
+    df = df[(df["operator"] == "deformation") & (df["viscosity"] > 0)]
+    for (nu, method), g in df.groupby(["viscosity", "method"]):
+        r = g.loc[g["time"].idxmax()]
+        yield _row("beyond_viscosity_energy", abs(r["energy_ratio"] - r["energy_ratio_analytic"]),
+                   f"sphere {int(r['n_faces'])} faces, ν={nu:g}, {method}, t={r['time']:g}",
+                   suffix=f"ν = {nu:g}, {method}")
+
+
+def _fullres(t, cfg):
+    df = t["fullres_transport"]
+    level = df.loc[df["method"].str.startswith("basis"), "level"]
+    df = df[df["level"] == (int(level.iloc[0]) if len(level) else df["level"].max())]
+    for _, r in df.sort_values("method").iterrows():
+        conf = f"sphere {int(r['faces'])} faces, {r['discretisation']}, stabilise " \
+               f"{r['stabilise']}, mass {r['mass']}"
+        yield _row("beyond_fullres_angle", r["angle_error"], conf, suffix=r["method"])
+        yield _row("beyond_fullres_norm", r["norm_ratio"], conf, suffix=r["method"])
+
+
+def _fullres_singular(t, cfg):
+    for _, r in t["fullres_singularities"].iterrows():
+        yield _row("beyond_fullres_singular", r["relative_error"],
+                   f"sphere {int(r['faces'])} faces, degree {int(r['degree'])}, best in "
+                   f"the discretisation {r['projection_error']:.3g}", suffix=r["method"])
+
+
 #: table name -> row builder; a builder may raise KeyError/ValueError/... on a table
 #: without the columns it needs, which skips that table's rows
 PICKS: dict[str, Callable] = {
     "fig03_slopes": _fig03, "fig04_slopes": _fig04, "fig06_transport": _fig06,
     "lemma_checks": _lemma, "fig02_geodesic_parallels": _fig02,
     "fig12_dirichlet_energy": _fig12, "fluid_steady_states": _steady,
-    "fig13_periodic": _fig13,
+    "fig13_periodic": _fig13, "fig05_killing": _fig05,
+    "fig07_transport_smoothness": _fig07, "fig08_parameterization": _fig08,
+    "fig09_oloid_geodesic": _fig09, "fig10_symmetry": _fig10, "fig11_smoothest": _fig11,
+    "fig14_16_vortices": _fig14,
+    "curvature_slopes": _curvature, "connection_spectrum": _connection,
+    "beyond_viscosity_rates": _viscosity_rates, "beyond_viscosity": _viscosity_energy,
+    "fullres_transport": _fullres, "fullres_singularities": _fullres_singular,
 }
 
 

@@ -47,6 +47,11 @@ __all__ = [
     "potpourri3d_smoothest",
     "lagrange_smoothest",
     "lagrange_direction_field",
+    "PeerCurvatures",
+    "lagrange_principal_curvatures",
+    "PeerSpectrum",
+    "potpourri3d_connection_spectrum",
+    "lagrange_connection_spectrum",
     "PEERS",
 ]
 
@@ -156,3 +161,91 @@ def lagrange_direction_field(mesh: Mesh) -> NDArray[np.float64]:
     ops = lagrange.polyddg.DifferentialOperators(sm)
     aid = lagrange.polyddg.compute_smooth_direction_field(sm, ops, nrosy=1)
     return np.array(sm.attribute(aid).data, dtype=np.float64)
+
+
+# --------------------------------------------------------------------------- curvature
+@dataclass(frozen=True)
+class PeerCurvatures:
+    """adobe-lagrange's per-vertex principal curvatures: ``kmin <= kmax`` (n,),
+    directions (n, 3), ``seconds`` for the operators and the curvatures."""
+
+    kmin: NDArray[np.float64]
+    kmax: NDArray[np.float64]
+    dmin: NDArray[np.float64]
+    dmax: NDArray[np.float64]
+    seconds: float
+
+
+def lagrange_principal_curvatures(mesh: Mesh) -> PeerCurvatures:
+    """``lagrange.polyddg.compute_principal_curvatures(mesh, ops)`` (the eigenvalues of
+    its per-vertex adjoint shape operator; positive on a convex mesh with outward
+    normals, like covder's), timed from the mesh: building ``DifferentialOperators``
+    and the curvatures."""
+    import lagrange
+
+    sm = _lagrange_mesh(mesh)
+    t = time.perf_counter()
+    ops = lagrange.polyddg.DifferentialOperators(sm)
+    ids = lagrange.polyddg.compute_principal_curvatures(sm, ops)
+    secs = time.perf_counter() - t
+    kmin, kmax, dmin, dmax = (np.array(sm.attribute(i).data, dtype=np.float64) for i in ids)
+    return PeerCurvatures(kmin, kmax, dmin.reshape(-1, 3), dmax.reshape(-1, 3), secs)
+
+
+# --------------------------------------------------------------------------- spectra
+@dataclass(frozen=True)
+class PeerSpectrum:
+    """The smallest generalised eigenvalues of a peer's connection Laplacian, counted
+    as real eigenvalues (a complex eigenvalue of potpourri3d's Hermitian operator on
+    ``z = x + i y`` stands for the two real fields z and i z, so it is listed twice);
+    ascending, 1 / length². ``seconds``: assembly and eigensolve."""
+
+    name: str
+    eigenvalues: NDArray[np.float64]
+    seconds: float
+
+
+def _smallest_k(K: sp.spmatrix, M: sp.spmatrix, k: int, area: float) -> NDArray[np.float64]:
+    """The k smallest eigenvalues of K x = λ M x by shift-invert Lanczos. A few more are
+    computed than asked for: single-vector Lanczos can miss copies of an exactly
+    repeated eigenvalue at the end of the wanted range (measured: a 5-fold cluster of
+    the level-3 icosphere came out 4-fold when exactly 8 were asked for)."""
+    sigma = -1e-3 / area
+    n = K.shape[0]
+    kk = min(n - 2, k + 12)
+    w = spla.eigsh(sp.csc_matrix(K), k=kk, M=sp.csc_matrix(M), sigma=sigma, which="LM",
+                   v0=np.ones(n, dtype=K.dtype), return_eigenvectors=False,
+                   ncv=min(n, max(2 * kk + 1, kk + 32)))
+    return np.sort(w.real)[:k]
+
+
+def potpourri3d_connection_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
+    """The ``count`` smallest real eigenvalues of potpourri3d's connection Laplacian
+    (``MeshVectorHeatSolver(..., use_intrinsic_delaunay=False)``, cotan weights) with the
+    barycentric vertex areas as mass (``count / 2`` complex eigenpairs, each twice)."""
+    import potpourri3d as pp3d
+
+    t = time.perf_counter()
+    V = np.ascontiguousarray(mesh.vertices)
+    F = np.ascontiguousarray(mesh.faces)
+    solver = pp3d.MeshVectorHeatSolver(V, F, use_intrinsic_delaunay=False)
+    L = solver.get_connection_laplacian()
+    M = sp.diags(pp3d.vertex_areas(V, F).astype(np.complex128))
+    w = _smallest_k(L, M, (int(count) + 1) // 2, mesh.total_area)
+    secs = time.perf_counter() - t
+    return PeerSpectrum("potpourri3d", np.repeat(w, 2)[: int(count)], secs)
+
+
+def lagrange_connection_spectrum(mesh: Mesh, count: int, beta: float = 1.0) -> PeerSpectrum:
+    """The ``count`` smallest eigenvalues of adobe-lagrange's polyddg
+    ``connection_laplacian(beta)`` (real, 2n × 2n) with the lumped 0-form inner
+    product ⊗ I₂ as mass."""
+    import lagrange
+
+    t = time.perf_counter()
+    sm = _lagrange_mesh(mesh)  # must outlive ops (ops keeps a reference into it)
+    ops = lagrange.polyddg.DifferentialOperators(sm)
+    L = ops.connection_laplacian(beta=beta)
+    M = sp.kron(ops.inner_product_0_form(), sp.eye(2))
+    w = _smallest_k(L, M, int(count), mesh.total_area)
+    return PeerSpectrum("lagrange", w, time.perf_counter() - t)

@@ -39,6 +39,9 @@ def log_to(path: str | os.PathLike, level: int = logging.INFO) -> logging.Logger
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     logging.captureWarnings(True)
     log = logging.getLogger("covder.workflow")
+    from .progress import enable_bars
+
+    enable_bars(True)  # drawn only when stderr is a terminal (an interactive run)
 
     def excepthook(kind, value, tb):
         log.critical("uncaught exception", exc_info=(kind, value, tb))

@@ -45,6 +45,7 @@ from .basis import ScalarBasis, VectorBasis
 from .flowlines import seed_faces, trace, trace_both_ways
 from .mesh import Mesh
 from .operators import directional_derivative, lie_bracket_matrix, nabla_u_matrix
+from .progress import track
 
 __all__ = [
     "METHODS",
@@ -366,7 +367,7 @@ def transport_sphere_experiment(
     if not sizes:
         raise ValueError(f"no size in {sizes} fits the {basis.size}-field basis")
     rows, arrays = [], {}
-    for nd in sizes:
+    for nd in track(sizes, "Figure 6 N_D", info=lambda n: f"N_D = {n}"):
         b = basis.truncated(nd)
         t0 = time.perf_counter()
         C = nabla_u_matrix(b, U)

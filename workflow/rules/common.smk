@@ -53,6 +53,17 @@ def _check_sizes(cfg):
 _check_sizes(config)
 
 
+def _check_files(cfg):
+    """Mesh files named in the config must exist (before any job runs)."""
+    path = cfg["fluids"]["surfaces"]["scan"].get("file")
+    if path is not None and not os.path.isfile(path):
+        raise ValueError(f"config: fluids.surfaces.scan.file: no such mesh file {path!r} "
+                         f"(relative paths are from {os.getcwd()})")
+
+
+_check_files(config)
+
+
 # --------------------------------------------------------------------------- wildcards
 # covder.shapes.make names: icospheres and ellipsoids (Figures 3, 4, 6, 8), the remeshed
 # irregular unit sphere (Figure 7) and the wavy surface of revolution (Figure 2); the
@@ -190,6 +201,12 @@ def fluid_surface(name):
     return FLUIDS["surfaces"][name]
 
 
+def fluid_user_file(surface):
+    """[the user's mesh file] of a surface that names one (fluids.surfaces.scan.file)."""
+    path = fluid_surface(surface).get("file") if surface == "scan" else None
+    return [path] if path else []
+
+
 def fluid_mesh_path(surface):
     return f"results/meshes/fluids/{surface}.ply"
 
@@ -211,6 +228,22 @@ def periodic_level():
 def periodic_path(what):
     """results/experiments/fig13/sphere_L{level}_{what} of the configured level."""
     return f"results/experiments/fig13/sphere_L{periodic_level()}_{what}"
+
+
+def viscosity_path(what):
+    """results/experiments/viscosity/sphere_L{level}_{what} (the Figure 13 level)."""
+    return f"results/experiments/viscosity/sphere_L{periodic_level()}_{what}"
+
+
+def viscosity_n_scalar():
+    """N_f of the deformation form: between the model's N_f and the saved scalar basis."""
+    n = int(FLUIDS["viscosity"]["n_scalar"])
+    lo, hi = int(FLUIDS["periodic"]["n_scalar"]), scalar_size(periodic_level())
+    if not lo <= n <= hi:
+        raise ValueError(f"config: fluids.viscosity.n_scalar ({n}) must be between "
+                         f"fluids.periodic.n_scalar ({lo}) and the sphere's scalar basis "
+                         f"size ({hi}, scalar_basis_size capped by the faces)")
+    return n
 
 
 def vortex_surface(run):
@@ -259,6 +292,12 @@ def fluid_targets():
         "results/figures/fig16_vortex_structures.png",
         "results/tables/fig14_16_vortices.csv",
         *[f"results/animations/{run}.gif" for run in runs],
+        # beyond the paper: viscosity from the Killing operator
+        "results/figures/beyond_viscosity.png",
+        "results/tables/beyond_viscosity.csv",
+        "results/tables/beyond_viscosity.provenance.json",
+        "results/tables/beyond_viscosity_rates.csv",
+        "results/tables/beyond_viscosity_rates.provenance.json",
     ]
 
 
@@ -319,7 +358,7 @@ def design_tables():
 def paper_table_targets():
     """The paper-vs-ours table (rule make_paper_table, issue 6)."""
     return ["results/tables/paper_vs_ours.csv", "results/tables/paper_vs_ours.md",
-            "results/tables/paper_vs_ours.provenance.json"]
+            "results/tables/paper_vs_ours.provenance.json", "results/report/tables.html"]
 
 
 def all_targets():

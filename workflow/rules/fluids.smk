@@ -1,6 +1,7 @@
-# Stage 3-5 for Section 5.3: Euler fluids on surfaces (Figures 13-16) and the
-# steady-state residual table: config["fluids"]. The paths, wildcard constraints,
-# resource estimates and fluid_targets() are in common.smk ("fluids").
+# Stage 3-5 for Section 5.3: Euler fluids on surfaces (Figures 13-16), the
+# steady-state residual table, and (beyond the paper, at the end) viscous flow with the
+# Killing operator: config["fluids"]. The paths, wildcard constraints, resource
+# estimates and fluid_targets() are in common.smk ("fluids").
 #
 # The sphere runs reuse make_mesh / compute_scalar_basis / compute_vector_basis. The
 # fluid model takes N_f from config["fluids"] and reads only the fields from a vector
@@ -15,6 +16,9 @@
 
 # --------------------------------------------------------------------------- meshes, bases
 rule make_fluid_mesh:
+    input:
+        # a user's scan file (fluids.surfaces.scan.file) is an input: editing it reruns
+        lambda wc: fluid_user_file(wc.surface),
     output:
         "results/meshes/fluids/{surface}.ply",
     params:
@@ -333,3 +337,75 @@ rule animate_fluid_vortices:
         "results/logs/animate_fluid_vortices/{run}.log",
     script:
         "../scripts/plot_fig13_16_animation.py"
+
+
+# --------------------------------------------------------------------------- viscosity
+# Beyond the paper: viscous flow with ν P_curl(2 div Def U) (the Killing operator of
+# Section 4.2) against the Hodge Laplacian and the inviscid flow, on the Figure 13 sphere
+# setup (same mesh, bases, N_f and perturbation): config["fluids"]["viscosity"].
+rule run_fluid_viscosity:
+    input:
+        mesh="results/meshes/sphere_L{level}.ply",
+        scalar=lambda wc: scalar_basis_path("sphere", wc.level),
+        vector=lambda wc: vector_basis_path("sphere", wc.level,
+                                            FLUIDS["periodic"]["vector_basis_size"],
+                                            scalar_size(wc.level)),
+    output:
+        frames="results/experiments/viscosity/sphere_L{level}_frames.csv",
+        rates="results/experiments/viscosity/sphere_L{level}_rates.csv",
+        fields="results/experiments/viscosity/sphere_L{level}_fields.npz",
+    params:
+        viscosity=FLUIDS["viscosity"],
+        viscous_n_scalar=viscosity_n_scalar(),
+        periodic=FLUIDS["periodic"],
+        model=FLUIDS["model"],
+        integrators=FLUIDS["integrators"],
+    log:
+        "results/logs/run_fluid_viscosity/sphere_L{level}.log",
+    benchmark:
+        "results/benchmarks/run_fluid_viscosity/sphere_L{level}.tsv"
+    threads: 1
+    resources:
+        mem_mb=lambda wc: fluid_mem_mb(n_faces(wc.level), FLUIDS["periodic"]["vector_basis_size"],
+                                       FLUIDS["viscosity"]["n_scalar"]),
+        # one period is about 1000 steps of 0.01; one run per (ν > 0, operator, method)
+        runtime=lambda wc: fluid_runtime_min(
+            n_faces(wc.level), FLUIDS["periodic"]["vector_basis_size"],
+            FLUIDS["periodic"]["n_scalar"],
+            steps=1000 * len(FLUIDS["viscosity"]["methods"])
+            * (1 + len(FLUIDS["viscosity"]["viscosities"]) * len(FLUIDS["viscosity"]["operators"]))),
+    script:
+        "../scripts/run_fluid_viscosity.py"
+
+
+rule make_viscosity_table:
+    input:
+        rows=[viscosity_path("frames.csv")],
+        rates=[viscosity_path("rates.csv")],
+    output:
+        table="results/tables/beyond_viscosity.csv",
+        table_provenance="results/tables/beyond_viscosity.provenance.json",
+        rates="results/tables/beyond_viscosity_rates.csv",
+        rates_provenance="results/tables/beyond_viscosity_rates.provenance.json",
+    log:
+        "results/logs/make_viscosity_table/beyond_viscosity.log",
+    script:
+        "../scripts/run_fluid_table.py"
+
+
+rule plot_beyond_viscosity:
+    input:
+        frames="results/tables/beyond_viscosity.csv",
+        rates="results/tables/beyond_viscosity_rates.csv",
+        fields=viscosity_path("fields.npz"),
+        code=covder_source("fluid_plots.py"),
+    output:
+        report(
+            "results/figures/beyond_viscosity.png",
+            caption="../report/beyond_viscosity.rst",
+            category="Beyond the paper",
+        ),
+    log:
+        "results/logs/plot_beyond_viscosity/beyond_viscosity.log",
+    script:
+        "../scripts/plot_fluid_viscosity.py"

@@ -60,3 +60,18 @@ rule make_paper_table:
         "results/benchmarks/make_paper_table/paper_vs_ours.tsv"
     script:
         "../scripts/make_paper_table.py"
+
+
+# The tables page of the report (make report): every table with its caption and
+# provenance, paper vs ours first (covder.report).
+rule report_tables:
+    input:
+        tables=paper_table_inputs() + ["results/tables/paper_vs_ours.csv"],
+        code=covder_source("report.py"),
+    output:
+        report("results/report/tables.html", caption="../report/tables.rst",
+               category="Tables"),
+    log:
+        "results/logs/report_tables/tables.log",
+    script:
+        "../scripts/make_report_tables.py"

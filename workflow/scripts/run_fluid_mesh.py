@@ -10,7 +10,9 @@ spec = dict(sm.params.spec)
 if sm.wildcards.surface == "torus":
     mesh = covder.shapes.torus(int(spec["level"]))
 else:
-    mesh = covder.shapes.sample_scan(spec["name"])
+    # a user's file is validated here: a MeshError stops the rule, its text in the log
+    mesh = (covder.load_mesh(spec["file"]) if spec.get("file")
+            else covder.shapes.sample_scan(spec["name"]))
     if float(spec["target_edge_length"]) > 0:
         mesh = covder.shapes.remeshed(mesh, float(spec["target_edge_length"]))
 log.info("%s %s: %r, h = %.4g, dual %s", sm.wildcards.surface, spec, mesh,

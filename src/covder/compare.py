@@ -1,0 +1,85 @@
+"""Compare two runs' result tables: the reproducibility check behind the robustness
+tests and the SLURM-vs-local cluster test.
+
+Two runs of the workflow must give the same numbers: every ``results/tables/*.csv`` of
+one run is compared with the other's, numeric columns to a relative tolerance
+(default 1e-10), everything else exactly. Wall-clock columns (``time_*``, ``seconds*``,
+``*_seconds``, ``wall*`` and the listed per-table ones) measure the machine, not the
+method, and are skipped.
+
+    covder compare-tables run_a/results/tables run_b/results/tables
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["TIMING_COLUMNS", "is_timing_column", "compare_tables", "compare_table_dirs"]
+
+# Columns holding wall-clock times; matched by name. "t" (simulated time) is a result.
+TIMING_COLUMNS = re.compile(r"^(time_.*|.*_time|seconds.*|.*_seconds|wall.*|peak_.*|.*_mib)$")
+# Tables whose plain "time" column is a wall-clock time (elsewhere it is simulated time).
+TIMING_BY_TABLE = {"fig07_transport_smoothness": {"time"}}
+
+
+def is_timing_column(table: str, column: str) -> bool:
+    """Whether ``column`` of table ``table`` (its file stem) is a wall-clock measurement."""
+    return bool(TIMING_COLUMNS.match(column)) or column in TIMING_BY_TABLE.get(table, ())
+
+
+def compare_tables(a: pd.DataFrame, b: pd.DataFrame, name: str = "table",
+                   rtol: float = 1e-10, atol: float = 0.0) -> list[str]:
+    """Differences between two versions of one table, as readable lines (empty: equal).
+
+    Numeric columns agree when |a − b| ≤ atol + rtol·max(|a|, |b|) (NaN equals NaN);
+    other columns must be identical. Shapes and column names must match.
+    """
+    problems: list[str] = []
+    if list(a.columns) != list(b.columns):
+        return [f"{name}: columns differ: {list(a.columns)} vs {list(b.columns)}"]
+    if len(a) != len(b):
+        return [f"{name}: {len(a)} rows vs {len(b)}"]
+    for col in a.columns:
+        if is_timing_column(name, col):
+            continue
+        x, y = a[col], b[col]
+        if pd.api.types.is_numeric_dtype(x) and pd.api.types.is_numeric_dtype(y):
+            xv, yv = x.to_numpy(np.float64), y.to_numpy(np.float64)
+            both_nan = np.isnan(xv) & np.isnan(yv)
+            with np.errstate(invalid="ignore"):
+                bad = ~both_nan & ~(np.abs(xv - yv)
+                                    <= atol + rtol * np.maximum(np.abs(xv), np.abs(yv)))
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                problems.append(f"{name}.{col}: {int(bad.sum())} value(s) differ, first at "
+                                f"row {i}: {float(xv[i])!r} vs {float(yv[i])!r}")
+        elif not x.astype(str).equals(y.astype(str)):
+            i = int(np.flatnonzero(x.astype(str).to_numpy() != y.astype(str).to_numpy())[0])
+            problems.append(f"{name}.{col}: row {i}: {x.iloc[i]!r} vs {y.iloc[i]!r}")
+    return problems
+
+
+def compare_table_dirs(a: str | os.PathLike, b: str | os.PathLike, rtol: float = 1e-10,
+                       atol: float = 0.0) -> tuple[int, list[str]]:
+    """Compare every ``*.csv`` in directory ``a`` with the same file in ``b``.
+
+    Returns (number of tables compared, difference lines). A table present in only one
+    directory is a difference.
+    """
+    a, b = Path(a), Path(b)
+    names_a = {p.name for p in a.glob("*.csv")}
+    names_b = {p.name for p in b.glob("*.csv")}
+    problems = [f"{n}: only in {a}" for n in sorted(names_a - names_b)]
+    problems += [f"{n}: only in {b}" for n in sorted(names_b - names_a)]
+    common = sorted(names_a & names_b)
+    for n in common:
+        problems += compare_tables(pd.read_csv(a / n), pd.read_csv(b / n), Path(n).stem,
+                                   rtol=rtol, atol=atol)
+    if not common:
+        problems.append(f"no tables to compare in {a} and {b}")
+    return len(common), problems

@@ -1,0 +1,345 @@
+"""The shape operator from the covariant-derivative machinery (beyond the paper, issue 7).
+
+The Weingarten map is the derivative of the unit normal: ``S(U) = D_U N`` for the
+outward normal N (equivalently ``S(U) = -D_U ν`` for the inward normal ν = -N, the
+textbook ``-dν``), so that the unit sphere has both principal curvatures +1. The three
+ambient components of the face normals are face functions, and the paper's face-based
+directional derivative ``D̃_U f = ⟨U, ∇̃f⟩`` with ``∇̃ = ∇ A`` (eq. 9: A averages face
+values onto the edges with area weights, ∇ is the Crouzeix–Raviart gradient;
+:func:`covder.face_gradient`) applies to them as to the components of a vector field in
+eq. 10. Restricted to each face's plane (a 2 × 2 matrix in a face frame) it is the
+discrete shape operator; its eigenvalues are the principal curvatures.
+
+Which construction, and why
+---------------------------
+*Full resolution* (``n_scalar=None``): ``S_f(U) = P_f D̃_U N``. On face f this is
+``Σ_k s_k (|e_k| / area_f) ν_k ν_kᵀ`` with ν_k the in-plane outward normal of edge k and
+``s_k = ⟨A N (e_k), ν_k⟩`` (the normals of the two faces of an edge are both ⟂ to the
+edge, so their average bends only across it): the 2 × 2 matrix is **exactly symmetric**
+(measured asymmetry ‖S - Sᵀ‖ / ‖S‖ ≤ 3e-14). It is consistent only where the two
+barycenters of an edge straddle its midpoint symmetrically: the area-weighted average
+sits at the weighted mean of the barycenters, O(h) off the midpoint along the seams of
+the subdivided icosahedron, so the curvature there is O(1) wrong (max error 0.21 on the
+unit sphere at every level) and the relative RMSE converges like h^0.5 only
+(ellipsoid (1, 0.85, 0.7) levels 3-6: 7.6e-2 → 2.5e-2). Renormalising the averaged
+normals changes nothing to first order (2.53e-2 either way at level 6, since
+``⟨N, dN⟩ = 0``); circumcentric edge weights (the face normal of a sphere-inscribed
+triangle is exact at its circumcenter) give order 2 on the sphere but still h^0.5 on the
+ellipsoid (the point where a face normal is exact depends on the anisotropy of the
+curvature); vertex normals with P1 gradients gave h^0.5-0.75 (all measured, see the
+report of issue 7).
+
+*Reduced* (``n_scalar`` = N_f, the default, Section 5.1 of the paper): the paper's accurate
+setting, the same as :func:`covder.covariant_derivative`: project the components of N on
+the first N_f eigenfunctions Π, differentiate, project again:
+``S(U) = P_f Π(D̃_U Π N)``. The final Π integrates the seam errors against smooth
+functions, where they cancel (the full-resolution operator converges weakly); only Π on
+both sides helps (Π before only: 2.9e-2 at level 6, like full resolution). With the three
+tangential coordinate directions ``E_d = P_f e_d`` (a Parseval frame of every tangent
+plane, smooth everywhere) the ambient Jacobian ``J_cd = Π(D̃_{E_d} Π N_c)`` is one smooth
+face function per (c, d), and since every tangent U = Σ_d U_d E_d (U_d = ⟨U, e_d⟩),
+``S(U) = P_f J U = P_f Σ_d U_d Π(D̃_{E_d} Π N)``: the paper's reduced derivative along the
+three smooth directions, combined pointwise, so S is tensorial (function-linear) in U
+as a shape operator must be (Π(D̃_U ·) itself is not: Π does not commute with
+multiplication by the components of U). This is the construction of the design
+energies (:mod:`covder.design`, "the pointwise Jacobian"). Measured on
+the ellipsoid with N_f = 200: relative RMSE 1.5e-2 / 4.5e-3 / 1.6e-3 / 8.2e-4 at levels
+3-6 (81,920 faces), slope 1.42; on the unit sphere 2.7e-4 at level 6 (slope 2); N_f =
+100 floors at 4.6e-3 on the ellipsoid (truncation of N). The 2 × 2 matrix is then no
+longer exactly symmetric (ellipsoid level 6: max relative asymmetry 1.2e-4); it is
+symmetrised (``(S + Sᵀ) / 2``) and the measured asymmetry is returned.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .analytic import Ellipsoid, Torus, principal_curvatures_reference
+from .basis import ScalarBasis
+from .mesh import Mesh, MeshError
+from .operators import face_gradient
+
+__all__ = [
+    "ShapeOperator",
+    "shape_operator",
+    "SHAPE_N_SCALAR",
+    "relative_rmse",
+    "reference_surface",
+    "curvature_experiment",
+    "curvature_slopes",
+    "vertex_areas",
+]
+
+#: default N_f of the reduced shape operator: N_f = 100 floors at a relative RMSE of
+#: 4.6e-3 on the (1, 0.85, 0.7) ellipsoid, N_f = 200 reaches 8.2e-4 at 81,920 faces
+SHAPE_N_SCALAR = 200
+
+
+@dataclass(frozen=True)
+class ShapeOperator:
+    """Per-face discrete shape operator (:func:`shape_operator`).
+
+    Attributes
+    ----------
+    matrices : (m, 2, 2) float64
+        The symmetrised S in the face frames: ``matrices[f, a, b] = ⟨e_a, S(e_b)⟩``
+        (1 / length).
+    frames : (m, 2, 3) float64
+        The orthonormal frames (e_1, e_2 = n × e_1) of the face planes.
+    k1, k2 : (m,) float64
+        Principal curvatures, ``k1 >= k2`` (positive on a convex surface with outward
+        normals), 1 / length.
+    d1, d2 : (m, 3) float64
+        Unit principal directions, tangent to the faces, ``d2 = n × d1``; the sign of d1
+        makes its largest-magnitude ambient component positive (deterministic);
+        arbitrary at umbilics (k1 = k2).
+    asymmetry : (m,) float64
+        ``|S_12 - S_21| / ‖S‖_F`` per face before symmetrising (dimensionless).
+    jacobian : (m, 3, 3) float64
+        The ambient Jacobian ``J[f, c, d]`` of the (projected) normal: ``S(U) = P_f J U``.
+    n_scalar : int or None
+        N_f of the reduced derivative (None: full resolution).
+    """
+
+    matrices: NDArray[np.float64]
+    frames: NDArray[np.float64]
+    k1: NDArray[np.float64]
+    k2: NDArray[np.float64]
+    d1: NDArray[np.float64]
+    d2: NDArray[np.float64]
+    asymmetry: NDArray[np.float64]
+    jacobian: NDArray[np.float64]
+    n_scalar: int | None
+
+    @property
+    def mean_curvature(self) -> NDArray[np.float64]:
+        """H = (k1 + k2) / 2 per face (1 / length; 1 on the unit sphere)."""
+        return 0.5 * (self.k1 + self.k2)
+
+    @property
+    def gaussian_curvature(self) -> NDArray[np.float64]:
+        """K = k1 k2 per face (1 / length²)."""
+        return self.k1 * self.k2
+
+    @property
+    def tensor(self) -> NDArray[np.float64]:
+        """(m, 3, 3) the symmetrised S as an ambient tangent tensor ``Eᵀ S E``
+        (frame-independent)."""
+        E = self.frames
+        return np.einsum("fai,fab,fbj->fij", E, self.matrices, E)
+
+    def apply(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
+        """S(U) = P_f J U (unsymmetrised, i.e. the derivative of the normal itself) for a
+        tangent face field U (m, 3): (m, 3), tangent, units |U| / length."""
+        U = np.asarray(U, dtype=np.float64)
+        if U.shape != (self.jacobian.shape[0], 3):
+            raise ValueError(f"U must be a face field of shape ({self.jacobian.shape[0]}, 3); "
+                             f"got {U.shape}")
+        W = np.einsum("fcd,fd->fc", self.jacobian, U)
+        n = np.cross(self.frames[:, 0], self.frames[:, 1])
+        return W - np.einsum("fc,fc->f", W, n)[:, None] * n
+
+
+def _frames(mesh: Mesh, frame: NDArray[np.float64] | None) -> NDArray[np.float64]:
+    n = mesh.face_normals
+    if frame is None:
+        p = mesh.vertices[mesh.faces]
+        e1 = p[:, 1] - p[:, 0]  # along each face's first edge
+    else:
+        e1 = mesh.check_face_field(frame, "frame")
+    norm = np.linalg.norm(e1, axis=1, keepdims=True)
+    if np.any(norm < 1e-12):
+        raise ValueError("frame has (near-)zero vectors; it must be a nowhere-zero tangent field")
+    e1 = e1 / norm
+    return np.stack([e1, np.cross(n, e1)], axis=1)
+
+
+def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:
+    if n_scalar is None or isinstance(n_scalar, ScalarBasis):
+        if isinstance(n_scalar, ScalarBasis) and n_scalar.mesh.n_faces != mesh.n_faces:
+            raise ValueError(f"the scalar basis has {n_scalar.mesh.n_faces} faces, the mesh "
+                             f"{mesh.n_faces}")
+        return n_scalar
+    if not isinstance(n_scalar, (int, np.integer)) or not 1 <= n_scalar <= mesh.n_faces:
+        raise ValueError(f"n_scalar must be an integer in 1..{mesh.n_faces}, a ScalarBasis "
+                         f"or None; got {n_scalar!r}")
+    return ScalarBasis(mesh, int(n_scalar))
+
+
+def shape_operator(
+    mesh: Mesh,
+    n_scalar: int | ScalarBasis | None = SHAPE_N_SCALAR,
+    *,
+    frame: NDArray[np.float64] | None = None,
+) -> ShapeOperator:
+    """The discrete shape operator ``S(U) = P_f Π(D̃_U Π N)`` of a closed mesh, per face.
+
+    N is the outward unit face normal field, ``D̃_U f = ⟨U, ∇ A f⟩`` the paper's
+    directional derivative of face functions (eq. 9; the construction of eq. 10 applied
+    to the three components of N instead of a tangent field), Π the projection on the
+    first N_f eigenfunctions of the 2-form Laplacian (Section 5.1; identity when
+    ``n_scalar is None``). See the module docstring for why the reduced form is the
+    default and what each variant measures.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Closed (the outward normal, and the scalar basis, need it).
+    n_scalar : int, ScalarBasis or None, default SHAPE_N_SCALAR (200)
+        N_f, or a prebuilt :class:`~covder.basis.ScalarBasis` (its size is N_f), or None
+        for full resolution.
+    frame : (m, 3) float64, optional
+        A nowhere-zero tangent face field giving e_1 of each face frame (normalised);
+        default: each face's first edge. The curvatures and :attr:`ShapeOperator.tensor`
+        do not depend on it (to round-off).
+
+    Returns
+    -------
+    ShapeOperator
+        2 × 2 symmetrised matrices, principal curvatures k1 >= k2, directions, mean and
+        Gaussian curvature (1 / length, 1 / length²), the measured asymmetry.
+
+    Raises
+    ------
+    MeshError
+        When the mesh is open.
+    ValueError
+        For a bad ``n_scalar`` or ``frame``.
+    """
+    if not isinstance(mesh, Mesh):
+        raise ValueError(f"mesh must be a covder.Mesh; got {type(mesh).__name__}")
+    if not mesh.closed:
+        raise MeshError("shape_operator needs a closed mesh (outward normals); this one "
+                        "was built with closed=False")
+    E = _frames(mesh, frame)
+    sb = _scalar_basis(mesh, n_scalar)
+    m = mesh.n_faces
+    N = mesh.face_normals
+    if sb is not None:
+        N = sb.project(N)
+    # (G N_c) reshaped: g[f, d, c] = component d of ∇̃ N_c in face f, tangent to f
+    g = (face_gradient(mesh) @ N).reshape(m, 3, 3)
+    J = np.ascontiguousarray(g.transpose(0, 2, 1))  # J[f, c, d] = ⟨∇̃ N_c, e_d⟩
+    if sb is not None:
+        J = sb.project(J.reshape(m, 9)).reshape(m, 3, 3)
+    M = np.einsum("fac,fcd,fbd->fab", E, J, E)  # ⟨e_a, J e_b⟩ = ⟨e_a, S(e_b)⟩
+    norm = np.linalg.norm(M, axis=(1, 2))
+    asym = np.abs(M[:, 0, 1] - M[:, 1, 0]) / np.where(norm > 0, norm, 1.0)
+    M = 0.5 * (M + M.transpose(0, 2, 1))
+    w, Q = np.linalg.eigh(M)  # ascending
+    k2, k1 = w[:, 0], w[:, 1]
+    d1 = np.einsum("fa,fai->fi", Q[:, :, 1], E)
+    big = d1[np.arange(m), np.argmax(np.abs(d1), axis=1)]
+    d1 = d1 * np.where(big < 0, -1.0, 1.0)[:, None]
+    d2 = np.cross(mesh.face_normals, d1)
+    return ShapeOperator(M, E, k1, k2, d1, d2, asym, J, None if sb is None else sb.size)
+
+
+# --------------------------------------------------------------------------- validation
+def relative_rmse(weights: NDArray[np.float64], k1: NDArray[np.float64],
+                  k2: NDArray[np.float64], r1: NDArray[np.float64],
+                  r2: NDArray[np.float64]) -> float:
+    """Relative RMSE of principal curvatures against a reference, weighted (face or
+    vertex areas): ``sqrt(Σ w ((k1 - r1)² + (k2 - r2)²) / Σ w (r1² + r2²))``."""
+    num = np.sum(weights * ((k1 - r1) ** 2 + (k2 - r2) ** 2))
+    return float(np.sqrt(num / np.sum(weights * (r1**2 + r2**2))))
+
+
+def reference_surface(shape: str, axes=(1.0, 0.85, 0.7)) -> Ellipsoid | Torus:
+    """The analytic surface of a ``covder.shapes.make`` name: 'sphere' (the unit
+    sphere), 'ellipsoid' (``axes``) or 'torus' (R = 1, r = 0.4)."""
+    if shape == "sphere":
+        return Ellipsoid()
+    if shape == "ellipsoid":
+        return Ellipsoid(tuple(float(a) for a in axes))
+    if shape == "torus":
+        return Torus()
+    raise ValueError(f"no analytic curvature for shape {shape!r}; choose sphere, ellipsoid "
+                     f"or torus")
+
+
+def vertex_areas(mesh: Mesh) -> NDArray[np.float64]:
+    """(n,) barycentric vertex areas (a third of each incident face)."""
+    va = np.zeros(mesh.n_vertices)
+    np.add.at(va, mesh.faces.ravel(), np.repeat(mesh.face_areas / 3.0, 3))
+    return va
+
+
+def curvature_experiment(
+    mesh: Mesh,
+    surface: Ellipsoid | Torus,
+    scalar: ScalarBasis | None,
+    *,
+    peers: bool = True,
+) -> tuple[dict, dict[str, NDArray]]:
+    """Principal curvatures of one mesh against the analytic ones: covder reduced (with
+    ``scalar``; skipped when None), covder at full resolution, and adobe-lagrange's
+    vertex-based ``polyddg.compute_principal_curvatures``.
+
+    Fairness: covder's values are per face, compared at each face's surface point (the
+    barycenter mapped onto the surface); lagrange's are per vertex, compared at the
+    vertices (which lie on the surface) with barycentric vertex areas as weights — each
+    method at its own sample points — and additionally averaged to faces (mean of the
+    three corners) against the face reference. Times: the operator only (covder: given
+    the scalar basis, whose eigensolve is the dominant cost and is timed by the basis
+    rule; lagrange: operator assembly and curvature computation from the mesh).
+
+    Returns ``(row, arrays)``: ``row`` has faces, h, rmse_rel and max_abs errors of every
+    method, seconds, the asymmetry (RMS and max); ``arrays`` the per-face and per-vertex
+    curvatures and references (for the figure).
+    """
+    from .peers import lagrange_principal_curvatures
+
+    r1, r2, _, _ = principal_curvatures_reference(surface, mesh.barycenters)
+    a = mesh.face_areas
+    row: dict = {"faces": mesh.n_faces, "vertices": mesh.n_vertices,
+                 "h": mesh.mean_edge_length}
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                  "k1_ref": r1, "k2_ref": r2}
+    variants = [("covder_full", None)] + ([("covder", scalar)] if scalar is not None else [])
+    for name, sb in variants:
+        t = time.perf_counter()
+        S = shape_operator(mesh, sb)
+        row[f"seconds_{name}"] = time.perf_counter() - t
+        row[f"rmse_rel_{name}"] = relative_rmse(a, S.k1, S.k2, r1, r2)
+        row[f"max_abs_{name}"] = float(max(np.abs(S.k1 - r1).max(), np.abs(S.k2 - r2).max()))
+        row[f"asymmetry_rms_{name}"] = float(np.sqrt(np.sum(a * S.asymmetry**2) / a.sum()))
+        row[f"asymmetry_max_{name}"] = float(S.asymmetry.max())
+        arrays[f"k1_{name}"], arrays[f"k2_{name}"] = S.k1, S.k2
+    row["n_scalar"] = -1 if scalar is None else scalar.size
+    if peers:
+        v1, v2, _, _ = principal_curvatures_reference(surface, mesh.vertices)
+        lg = lagrange_principal_curvatures(mesh)
+        row["seconds_lagrange"] = lg.seconds
+        row["rmse_rel_lagrange"] = relative_rmse(vertex_areas(mesh), lg.kmax, lg.kmin, v1, v2)
+        row["max_abs_lagrange"] = float(max(np.abs(lg.kmax - v1).max(),
+                                            np.abs(lg.kmin - v2).max()))
+        f1, f2 = lg.kmax[mesh.faces].mean(axis=1), lg.kmin[mesh.faces].mean(axis=1)
+        row["rmse_rel_lagrange_faces"] = relative_rmse(a, f1, f2, r1, r2)
+        arrays.update(k1_lagrange=lg.kmax, k2_lagrange=lg.kmin, k1_vertex_ref=v1,
+                      k2_vertex_ref=v2)
+    return row, arrays
+
+
+def curvature_slopes(table, methods=("covder", "covder_full", "lagrange")):
+    """Least-squares log-log slopes of ``rmse_rel_<method>`` against h per shape (and
+    the level range they span): a pandas DataFrame with columns shape, method,
+    levels, slope, rmse_rel_finest."""
+    import pandas as pd
+
+    rows = []
+    for shape, g in table.groupby("shape", sort=False):
+        g = g.sort_values("level")
+        for method in methods:
+            col = f"rmse_rel_{method}"
+            if col not in g or g[col].isna().any() or len(g) < 2:
+                continue
+            slope = np.polyfit(np.log(g["h"]), np.log(g[col]), 1)[0]
+            rows.append({"shape": shape, "method": method,
+                         "levels": f"{g['level'].min()}-{g['level'].max()}",
+                         "slope": float(slope), "rmse_rel_finest": float(g[col].iloc[-1])})
+    return pd.DataFrame(rows)

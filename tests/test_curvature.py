@@ -1,0 +1,243 @@
+"""The shape operator from ∇̃N (covder.curvature) and the analytic curvature references.
+
+Tolerances are the measured errors (in comments) plus a margin of about 25 %."""
+
+import numpy as np
+import pytest
+
+import covder
+from covder import shapes
+from covder.analytic import (
+    Ellipsoid,
+    Torus,
+    ellipsoid_principal_curvatures,
+    principal_curvatures_reference,
+)
+from covder.curvature import (
+    curvature_experiment,
+    curvature_slopes,
+    reference_surface,
+    relative_rmse,
+    shape_operator,
+)
+from covder.mesh import Mesh, MeshError
+from covder.operators import directional_derivative
+
+
+@pytest.fixture(scope="module")
+def sphere3():
+    mesh = shapes.icosphere(3)
+    return mesh, covder.ScalarBasis(mesh, 100)
+
+
+@pytest.fixture(scope="module")
+def ellipsoid3():
+    mesh = shapes.ellipsoid(3)
+    return mesh, covder.ScalarBasis(mesh, 100)
+
+
+def _rmse(mesh, S, shape):
+    r1, r2, _, _ = principal_curvatures_reference(reference_surface(shape), mesh.barycenters)
+    return relative_rmse(mesh.face_areas, S.k1, S.k2, r1, r2)
+
+
+# --------------------------------------------------------------------------- references
+def test_ellipsoid_reference_on_sphere_and_axes():
+    x = np.random.default_rng(0).normal(size=(50, 3))
+    k1, k2, d1, d2 = principal_curvatures_reference(Ellipsoid(), x)
+    assert np.allclose(k1, 1) and np.allclose(k2, 1)
+    # at the tip (a, 0, 0) of an ellipsoid the curvatures are a / b² and a / c²
+    a, b, c = 1.0, 0.85, 0.7
+    k1, k2, d1, d2 = ellipsoid_principal_curvatures(Ellipsoid((a, b, c)), np.array([[a, 0, 0]]))
+    assert np.allclose([k1[0], k2[0]], [a / c**2, a / b**2])
+    assert np.allclose(np.abs(d1[0]), [0, 0, 1])  # k1 bends along z
+    assert np.allclose(np.cross(d1, d2), [[1, 0, 0]])  # d2 = n × d1
+
+
+def test_torus_reference():
+    tor = Torus()
+    u, v = np.meshgrid(np.linspace(0, 6, 7), np.linspace(0, 6, 9))
+    x = np.stack([(1 + 0.4 * np.cos(v)) * np.cos(u), (1 + 0.4 * np.cos(v)) * np.sin(u),
+                  0.4 * np.sin(v)], -1).reshape(-1, 3)
+    assert np.allclose(tor.to_surface(x + 0.05 * tor.normal(x)), x)  # closest point
+    k1, k2, d1, d2 = tor.principal_curvatures(x)
+    assert np.allclose(k1, 2.5)
+    cv = np.cos(v).ravel()
+    assert np.allclose(k2, cv / (1 + 0.4 * cv))
+    assert np.allclose(np.einsum("ij,ij->i", d1, tor.normal(x)), 0)
+    with pytest.raises(ValueError, match="Ellipsoid or a Torus"):
+        principal_curvatures_reference("sphere", x)
+
+
+# --------------------------------------------------------------------------- accuracy
+def test_sphere_reduced(sphere3):
+    mesh, sb = sphere3
+    S = shape_operator(mesh, sb)
+    # measured 6.30e-3 (level 3, N_f = 100); positive: outward normals
+    assert _rmse(mesh, S, "sphere") < 8e-3
+    assert np.all(S.k2 > 0.95) and np.all(S.k1 < 1.05)
+    assert np.allclose(S.mean_curvature, 1, atol=0.03)
+    assert S.n_scalar == 100
+
+
+def test_ellipsoid_reduced(ellipsoid3):
+    mesh, sb = ellipsoid3
+    S = shape_operator(mesh, sb)
+    assert _rmse(mesh, S, "ellipsoid") < 1.1e-2  # measured 8.85e-3
+    # Gauss-Bonnet: ∫K = 4π, measured 0.9983 · 4π
+    assert abs(np.sum(mesh.face_areas * S.gaussian_curvature) / (4 * np.pi) - 1) < 3e-3
+
+
+def test_torus_reduced():
+    mesh = shapes.torus(1)
+    S = shape_operator(mesh, 100)
+    assert _rmse(mesh, S, "torus") < 2.2e-2  # measured 1.74e-2 (832 faces)
+    # the inner equator has negative Gaussian curvature, the outer positive
+    rho = np.hypot(*mesh.barycenters[:, :2].T)
+    assert np.all(S.gaussian_curvature[rho < 0.7] < 0)
+    assert np.all(S.gaussian_curvature[rho > 1.3] > 0)
+
+
+def test_full_resolution_is_symmetric_and_slow(sphere3):
+    mesh, _ = sphere3
+    S = shape_operator(mesh, None)
+    assert S.n_scalar is None
+    # Σ_k s_k |e_k| / area ν_k ν_kᵀ: symmetric exactly (measured 1.6e-15)
+    assert S.asymmetry.max() < 1e-12
+    # O(1) errors along the icosahedral seams: measured RMSE 8.62e-2, max 0.234
+    assert 0.07 < _rmse(mesh, S, "sphere") < 0.1
+    # yet ∫K converges (weakly): measured 1.00002 · 4π
+    assert abs(np.sum(mesh.face_areas * S.gaussian_curvature) / (4 * np.pi) - 1) < 1e-4
+
+
+# --------------------------------------------------------------------------- invariants
+def _random_tangent(mesh, seed):
+    return mesh.project_to_faces(np.random.default_rng(seed).normal(size=(mesh.n_faces, 3)))
+
+
+def test_full_resolution_is_paper_derivative(sphere3):
+    """S(U) = P_f D̃_U N with the library's directional derivative (eq. 9)."""
+    mesh, _ = sphere3
+    S = shape_operator(mesh, None)
+    U = _random_tangent(mesh, 1)
+    ref = mesh.project_to_faces(directional_derivative(mesh, U) @ mesh.face_normals)
+    assert np.allclose(S.apply(U), ref, atol=1e-12)
+
+
+def test_reduced_is_paper_derivative_on_parseval_frame(ellipsoid3):
+    """S(U) = P_f Σ_d U_d Π(D̃_{E_d} Π N) with E_d = P_f e_d (the Parseval frame)."""
+    mesh, sb = ellipsoid3
+    S = shape_operator(mesh, sb)
+    PiN = sb.project(mesh.face_normals)
+    U = _random_tangent(mesh, 6)
+    ref = np.zeros_like(U)
+    for d in range(3):
+        E = mesh.project_to_faces(np.tile(np.eye(3)[d], (mesh.n_faces, 1)))
+        ref += U[:, d:d + 1] * sb.project(directional_derivative(mesh, E) @ PiN)
+    assert np.allclose(S.apply(U), mesh.project_to_faces(ref), atol=1e-10)
+
+
+def test_linearity_and_tangency(ellipsoid3):
+    mesh, sb = ellipsoid3
+    S = shape_operator(mesh, sb)
+    U, V = _random_tangent(mesh, 2), _random_tangent(mesh, 3)
+    f = np.cos(3 * mesh.barycenters[:, 0])  # function-linear (tensorial) in U
+    lhs = S.apply(f[:, None] * U + 2.5 * V)
+    assert np.allclose(lhs, f[:, None] * S.apply(U) + 2.5 * S.apply(V), atol=1e-12)
+    assert np.abs(np.einsum("ij,ij->i", lhs, mesh.face_normals)).max() < 1e-12
+
+
+def test_frame_independence(ellipsoid3):
+    mesh, sb = ellipsoid3
+    S0 = shape_operator(mesh, sb)
+    frame = _random_tangent(mesh, 4)
+    S1 = shape_operator(mesh, sb, frame=frame)
+    assert np.allclose(S0.k1, S1.k1, atol=1e-12) and np.allclose(S0.k2, S1.k2, atol=1e-12)
+    assert np.allclose(S0.tensor, S1.tensor, atol=1e-12)
+    # the asymmetry |S12 - S21| / ‖S‖ of the 2 × 2 matrix is frame-independent too
+    assert np.allclose(S0.asymmetry, S1.asymmetry, atol=1e-12)
+    # measured max 7.1e-3 at level 3 with N_f = 100 (seams); it is what symmetrising drops
+    assert S0.asymmetry.max() < 1e-2
+
+
+def test_principal_directions(ellipsoid3):
+    mesh, sb = ellipsoid3
+    S = shape_operator(mesh, sb)
+    n = mesh.face_normals
+    assert np.allclose(np.linalg.norm(S.d1, axis=1), 1)
+    assert np.allclose(np.einsum("ij,ij->i", S.d1, n), 0, atol=1e-12)
+    assert np.allclose(np.cross(n, S.d1), S.d2)
+    T = S.tensor
+    assert np.allclose(np.einsum("fij,fj->fi", T, S.d1), S.k1[:, None] * S.d1, atol=1e-10)
+    # away from the umbilics d1 follows the analytic direction (up to sign)
+    r1, r2, a1, _ = principal_curvatures_reference(reference_surface("ellipsoid"),
+                                                   mesh.barycenters)
+    far = (r1 - r2) > 0.3
+    cos = np.abs(np.einsum("ij,ij->i", S.d1[far], a1[far]))
+    assert np.median(cos) > 0.99
+
+
+def test_rigid_motion_invariance(ellipsoid3):
+    mesh, sb = ellipsoid3
+    q, _ = np.linalg.qr(np.random.default_rng(5).normal(size=(3, 3)))
+    q = q * np.sign(np.linalg.det(q))
+    moved = Mesh(mesh.vertices @ q.T + 0.3, mesh.faces)
+    S0 = shape_operator(mesh, None)
+    S1 = shape_operator(moved, None)
+    assert np.allclose(S0.k1, S1.k1, atol=1e-10) and np.allclose(S0.k2, S1.k2, atol=1e-10)
+
+
+# --------------------------------------------------------------------------- bad input
+def test_bad_input(sphere3):
+    mesh, sb = sphere3
+    open_mesh = Mesh(mesh.vertices, mesh.faces[1:], closed=False)
+    with pytest.raises(MeshError, match="closed mesh"):
+        shape_operator(open_mesh, None)
+    with pytest.raises(ValueError, match="n_scalar"):
+        shape_operator(mesh, 0)
+    with pytest.raises(ValueError, match="n_scalar"):
+        shape_operator(mesh, 2.5)
+    with pytest.raises(ValueError, match="faces"):
+        shape_operator(shapes.icosphere(2), sb)
+    with pytest.raises(ValueError, match="not tangent"):
+        shape_operator(mesh, None, frame=mesh.face_normals)
+    with pytest.raises(ValueError, match="mesh"):
+        shape_operator(mesh.vertices, None)
+    with pytest.raises(ValueError, match="shape"):
+        shape_operator(mesh, None).apply(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="no analytic curvature"):
+        reference_surface("cow")
+
+
+# --------------------------------------------------------------------------- experiment
+def test_experiment_and_slopes():
+    import pandas as pd
+
+    rows = []
+    for level in (1, 2):
+        mesh = shapes.icosphere(level)
+        row, arrays = curvature_experiment(mesh, Ellipsoid(), covder.ScalarBasis(mesh, 40))
+        rows.append({"shape": "sphere", "level": level, **row})
+        assert arrays["k1_lagrange"].shape == (mesh.n_vertices,)
+        # lagrange's curvatures are positive on the sphere too (same convention)
+        assert np.all(arrays["k2_lagrange"] > 0)
+    slopes = curvature_slopes(pd.DataFrame(rows))
+    assert set(slopes["method"]) == {"covder", "covder_full", "lagrange"}
+    assert np.isfinite(slopes["slope"]).all()
+
+
+@pytest.mark.slow
+def test_ellipsoid_convergence_beats_lagrange():
+    """Levels 3-5 with N_f = 200: measured RMSE 1.52e-2 / 4.47e-3 / 1.59e-3 (slope 1.63);
+    lagrange at its vertices 2.10e-2 / 1.05e-2 / 5.26e-3."""
+    hs, errs = [], []
+    for level in (3, 4, 5):
+        mesh = shapes.ellipsoid(level)
+        row, _ = curvature_experiment(mesh, reference_surface("ellipsoid"),
+                                      covder.ScalarBasis(mesh, 200))
+        hs.append(row["h"])
+        errs.append(row["rmse_rel_covder"])
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert slope > 1.3
+    assert errs[-1] < 2e-3
+    assert errs[-1] < row["rmse_rel_lagrange"]

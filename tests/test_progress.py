@@ -1,0 +1,62 @@
+"""covder.progress: log lines per step, and a bar only on an interactive terminal."""
+
+from __future__ import annotations
+
+import io
+import logging
+
+import pytest
+
+from covder import progress
+
+
+class _Tty(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+@pytest.fixture(autouse=True)
+def _bars_off():
+    yield
+    progress.enable_bars(False)
+
+
+def test_track_logs_each_step_and_the_end(caplog):
+    with caplog.at_level(logging.INFO, logger="covder.progress"):
+        out = list(progress.track([3, 4, 5], "levels", info=lambda L: f"level {L}"))
+    assert out == [3, 4, 5]
+    msgs = [r.getMessage() for r in caplog.records]
+    assert msgs[:3] == ["levels: 1/3 (level 3)", "levels: 2/3 (level 4)", "levels: 3/3 (level 5)"]
+    assert msgs[3].startswith("levels: done in ")
+
+
+def test_bar_only_when_enabled_and_on_a_terminal(monkeypatch):
+    tty = _Tty()
+    monkeypatch.setattr("sys.stderr", tty)
+    list(progress.track(range(4), "quiet", total=4))
+    assert tty.getvalue() == ""  # off by default: library use stays quiet
+    progress.enable_bars(True)
+    list(progress.track(range(4), "loud", total=4))
+    assert "loud [" in tty.getvalue() and "100.0%" in tty.getvalue()
+    pipe = io.StringIO()  # not a terminal (a log file, a pipe): no bar
+    monkeypatch.setattr("sys.stderr", pipe)
+    list(progress.track(range(4), "piped", total=4))
+    assert pipe.getvalue() == ""
+
+
+def test_log_to_routes_progress_to_the_rule_log(tmp_path, monkeypatch):
+    import sys
+
+    from covder.provenance import log_to
+
+    root = logging.getLogger()
+    monkeypatch.setattr(root, "handlers", list(root.handlers))  # restored afterwards
+    monkeypatch.setattr(root, "level", root.level)
+    monkeypatch.setattr(sys, "excepthook", sys.excepthook)
+    path = tmp_path / "rule.log"
+    log_to(path)
+    list(progress.track(["a"], "fields", info=str))
+    for h in root.handlers:
+        h.flush()
+    text = path.read_text()
+    assert "covder.progress: fields: 1/1 (a)" in text

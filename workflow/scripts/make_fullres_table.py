@@ -1,0 +1,19 @@
+"""make_fullres_table: join the per-level full-resolution rows and the basis row into
+results/tables/fullres_transport.csv and fit the angle-error slopes over the levels
+(results/tables/fullres_slopes.csv), each with provenance."""
+
+import pandas as pd
+
+from covder.fullres import fullres_table
+from covder.io import atomic_path
+from covder.provenance import log_to, write_provenance
+
+sm = snakemake  # noqa: F821  (injected by snakemake)
+log = log_to(sm.log[0])
+parts = [pd.read_csv(p) for p in [*sm.input.levels, sm.input.basis]]
+table, slopes = fullres_table(parts)
+log.info("%s\n%s", table.to_string(), slopes.to_string())
+for df, path in ((table, sm.output.table), (slopes, sm.output.slopes)):
+    with atomic_path(path) as tmp:
+        df.to_csv(tmp, index=False)
+    write_provenance(path, config=sm.config, inputs=sm.input)

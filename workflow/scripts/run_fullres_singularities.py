@@ -1,0 +1,21 @@
+"""run_fullres_singularities: transport of a field with many zeros along the rotation
+field on Figure 6's sphere, full resolution against the reduced basis and the exact
+answer -> table (with provenance) and arrays."""
+
+import covder
+from covder.fullres import fullres_singularity_experiment
+from covder.io import atomic_path, save_npz
+from covder.provenance import log_to, write_provenance
+
+sm = snakemake  # noqa: F821  (injected by snakemake)
+log = log_to(sm.log[0])
+mesh = covder.load_mesh(sm.input.mesh)
+scalar = covder.ScalarBasis.load(mesh, sm.input.scalar)
+basis = covder.VectorBasis.load(mesh, sm.input.vector, scalar=scalar)
+table, arrays = fullres_singularity_experiment(mesh, basis, int(sm.params.degree),
+                                               sm.params.t, list(sm.params.methods))
+log.info("%r\n%s", basis, table.to_string())
+with atomic_path(sm.output.table) as tmp:
+    table.to_csv(tmp, index=False)
+write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+save_npz(sm.output.arrays, **arrays)
