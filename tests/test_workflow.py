@@ -509,12 +509,14 @@ def test_the_full_config_plans_the_paper_series(tmp_path):
     # scalar_400, spheroid, torus, cow 600 + 200, Oloid 300 + 200; the ellipsoid's
     # scalar_200 is Figure 4's) and the N_D = 100 vector bases (sphere L3-5, ellipsoid,
     # spheroid, torus, cow, Oloid)
-    assert stats["make_mesh"] == 5 + 4 + 2 + 2
+    # beyond the paper: the shape operator's torus series (levels 1-4; level 2 is the
+    # design torus) adds 3 meshes and their scalar_200 bases (torus L2's is new too)
+    assert stats["make_mesh"] == 5 + 4 + 2 + 2 + 3
     assert stats["make_design_mesh"] == 2
     assert stats["run_ellipsoid_properties"] == 4
     assert stats["compute_vector_basis"] == 4 + 3 + 8
     # Figure 2 runs at full resolution
-    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 9
+    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 9 + 3
     assert stats["run_design_sphere"] == 3 and stats["run_design_killing"] == 4
     assert stats["run_design_smoothest"] == 2
     for rule in ("run_design_oloid", "run_design_symmetry", "make_fig05_table",

@@ -24,7 +24,7 @@ __all__ = ["TIMING_COLUMNS", "is_timing_column", "compare_tables", "compare_tabl
 # Columns holding wall-clock times; matched by name. "t" (simulated time) is a result.
 TIMING_COLUMNS = re.compile(r"^(time_.*|.*_time|seconds.*|.*_seconds|wall.*|peak_.*|.*_mib)$")
 # Tables whose plain "time" column is a wall-clock time (elsewhere it is simulated time).
-TIMING_BY_TABLE = {"fig07_transport_smoothness": {"time"}}
+TIMING_BY_TABLE = {"fig07_transport_smoothness": {"time"}, "fullres_singularities": {"time"}}
 
 
 def is_timing_column(table: str, column: str) -> bool:

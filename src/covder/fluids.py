@@ -699,14 +699,21 @@ class Simulation:
 
 
 class _Progress:
-    """Calls ``progress(t, energy)`` and logs at most every ``every`` wall seconds."""
+    """Calls ``progress(t, energy)`` and logs at most every ``every`` wall seconds; draws
+    a bar of simulated time when :mod:`covder.progress` bars are on (interactive runs)."""
 
     def __init__(self, progress: Callable[[float, float], None] | None, t_end: float,
                  e0: float, every: float) -> None:
+        from .progress import Bar
+
         self.progress, self.t_end, self.e0, self.every = progress, t_end, e0, every
         self.last = time.perf_counter()
+        self.bar = Bar("simulate", t_end)
 
     def __call__(self, t: float, a: NDArray[np.float64], force: bool = False) -> None:
+        self.bar.draw(t, f"t = {t:.4g}")
+        if force and t >= self.t_end:
+            self.bar.close()
         now = time.perf_counter()
         if not force and now - self.last < self.every:
             return

@@ -33,6 +33,9 @@ RUN_TIMEOUT=${COVDER_CLUSTER_TIMEOUT:-600}
 # Marks the slurm.conf written here, so a foreign one is backed up, never overwritten.
 CONF_MARK="# written by covder tests/cluster/local-slurm.sh"
 
+# CPUs of this machine: nproc alone obeys OMP_NUM_THREADS, which run exports as 1.
+CPUS=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)
+
 log() { printf '[local-slurm %s] %s\n' "$(date -u +%H:%M:%S)" "$*"; }
 die() { log "ERROR: $*"; exit 1; }
 now() { date +%s.%N; }
@@ -65,7 +68,7 @@ install_packages() {
 write_conf() {
     local host cpus mem
     host=$(hostname -s)
-    cpus=$(nproc)
+    cpus=$CPUS
     # RealMemory ~95% of MemTotal: slurmd drains a node that reports less than configured.
     mem=$(awk '/^MemTotal:/ { printf "%d", $2 / 1024 * 0.95 }' /proc/meminfo)
     mkdir -p /etc/slurm
@@ -119,8 +122,8 @@ EOF
 # pid_alive FILE NAME: the PID in FILE is running and is the program NAME.
 pid_alive() {
     local pid
-    [ -s "$1" ] || return 1
-    pid=$(tr -dc '0-9' <"$1")
+    # munged deletes its own PID file on exit: the file may vanish between test and read.
+    pid=$(tr -dc '0-9' 2>/dev/null <"$1") || return 1
     [ -n "$pid" ] && [ "$(ps -p "$pid" -o comm= 2>/dev/null)" = "$2" ]
 }
 
@@ -149,6 +152,10 @@ start_cluster() {
         return
     fi
     write_conf
+    # A fresh controller state: jobs left by an earlier (killed) run must not come back.
+    if ! pid_alive "$STATE/slurmctld.pid" slurmctld; then
+        rm -rf "$STATE/ctld" "$STATE/spool"
+    fi
     mkdir -p "$STATE/ctld" "$STATE/spool"
     # munged refuses directories writable by others; its socket, pid, log and seed live here.
     mkdir -p "$STATE/munge"
@@ -190,7 +197,7 @@ stop_pid() {
         rm -f "$1"
         return
     fi
-    pid=$(tr -dc '0-9' <"$1")
+    pid=$(tr -dc '0-9' 2>/dev/null <"$1") || return 0
     kill -TERM "$pid" 2>/dev/null || true
     for i in $(seq 50); do
         pid_alive "$1" "$2" || break
@@ -258,21 +265,40 @@ copy_tree() {
 
 # smoke DIR LOGNAME ARGS...: the smoke workflow in DIR, with the copy's own src/ first on
 # sys.path (the editable install points at $REPO/src, which may differ from HEAD).
+SMOKE_PID=
 smoke() {
     local dir=$1 name=$2 rc=0
     shift 2
+    # SIGINT, not TERM: snakemake ignores TERM while it waits for jobs; on INT it cancels
+    # its SLURM jobs and exits. timeout runs in a process group of its own (a Ctrl-C does
+    # not reach it), so it runs in the background and the INT/TERM trap forwards the
+    # signal (a foreground child would also hold the trap back until it ended).
     (
         cd "$dir"
         export PYTHONPATH=$dir/src${PYTHONPATH:+:$PYTHONPATH}
-        # SIGINT, not TERM: snakemake ignores TERM while it waits for jobs; on INT it
-        # cancels its SLURM jobs and exits.
-        timeout -s INT -k 30 "$RUN_TIMEOUT" \
+        exec timeout -s INT -k 30 "$RUN_TIMEOUT" \
             "$VENV/bin/snakemake" --configfile config/smoke.yaml "$@"
-    ) >"$RUN_DIR/$name.log" 2>&1 || rc=$?
+    ) >"$RUN_DIR/$name.log" 2>&1 &
+    SMOKE_PID=$!
+    wait "$SMOKE_PID" || rc=$?
+    SMOKE_PID=
     if [ "$rc" = 124 ]; then
         log "$name: timed out after ${RUN_TIMEOUT}s"
     fi
     return "$rc"
+}
+
+# interrupt_smoke: INT to a running snakemake (through timeout), then wait for it to end.
+interrupt_smoke() {
+    local i
+    [ -n "$SMOKE_PID" ] && kill -0 "$SMOKE_PID" 2>/dev/null || return 0
+    log "interrupting snakemake (pid $SMOKE_PID)"
+    kill -INT "$SMOKE_PID" 2>/dev/null || true
+    for i in $(seq 300); do
+        kill -0 "$SMOKE_PID" 2>/dev/null || return 0
+        sleep 0.2
+    done
+    kill -KILL "$SMOKE_PID" 2>/dev/null || true
 }
 
 run_all() {
@@ -305,6 +331,7 @@ run_all() {
     cleanup() {
         local rc=$?
         trap - EXIT INT TERM
+        interrupt_smoke
         log "stopping the cluster"
         stop_cluster || true
         summary
@@ -334,13 +361,13 @@ run_all() {
         log "slurm run FAILED (exit $status) after ${t_slurm}s"
         exit 1
     fi
-    log "slurm run done in ${t_slurm}s: $(grep -c 'Submitted job' "$RUN_DIR/slurm.log" || true)" \
-        "jobs submitted; $(grep -E '[0-9]+ of [0-9]+ steps' "$RUN_DIR/slurm.log" | tail -1)"
+    log "slurm run done in ${t_slurm}s: $(grep -c 'submitted with SLURM jobid' "$RUN_DIR/slurm.log" || true)" \
+        "SLURM jobs; $(grep -E '[0-9]+ of [0-9]+ steps' "$RUN_DIR/slurm.log" | tail -1)"
 
-    log "local run: snakemake --cores 2 --configfile config/smoke.yaml" \
+    log "local run: snakemake --cores $CPUS --configfile config/smoke.yaml" \
         "(log: $RUN_DIR/local.log)"
     t=$(now)
-    smoke "$RUN_DIR/local" local --cores 2 || status=$?
+    smoke "$RUN_DIR/local" local --cores "$CPUS" || status=$?
     t_local=$(elapsed "$t")
     if [ "$status" != 0 ]; then
         tail -40 "$RUN_DIR/local.log"
