@@ -54,7 +54,7 @@ cluster-test: $(SENTINEL)
 lock: $(SENTINEL)
 	{ \
 	  echo "# Exact pins for every package in the project environment (the project itself excluded)."; \
-	  echo "# Used as: python -m pip install -c constraints.txt -e '.[dev]'  (see the Makefile)."; \
+	  echo "# Used as: python -m pip install -c constraints.txt -e '.[dev,cluster]'  (see the Makefile)."; \
 	  echo "# Regenerate from the current .venv with:  make lock"; \
 	  $(PIP) freeze --exclude-editable --exclude covder; \
 	} > constraints.txt.tmp

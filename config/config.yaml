@@ -385,7 +385,9 @@ fullres:
             vertex-skew-lumped]
   # Highest level per method (methods not listed run at every level): the consistent
   # mass needs a sparse LU solve per product (about 25 s at level 5 on a loaded machine).
-  max_level: {vertex-skew-consistent: 5}
+  # face-none (its blow-up: 22.6 at level 5 already) and vertex-none (= vertex-skew to
+  # 2e-6 rad) stop at level 5 too: at level 6 they cost 47 s of the rule's 208 s.
+  max_level: {vertex-skew-consistent: 5, face-none: 5, vertex-none: 5}
   # Flow time in turns of the unit rotation field (t = 2π turns; Figure 6: 1).
   turns: 1.0
   # Times in [0, t] at which the norm of the transported field is recorded (figure).

@@ -346,6 +346,7 @@ def test_smoke_report_has_every_figure_and_the_tables_page(smoke_run):
     assert "Paper:</b> Figure 6" in tables and "commit" in tables
     run = _snakemake(wd, "--configfile", "config/smoke.yaml", "--report", "report.html")
     assert run.returncode == 0, run.stdout[-3000:]
+    assert "(ERROR/" not in run.stdout, run.stdout[-3000:]  # every caption is valid RST
     report = (wd / "report.html").read_text(errors="replace")
     assert len(report) > 100_000 and "Figure 13" in report and "Tables" in report
 

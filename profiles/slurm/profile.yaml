@@ -36,56 +36,14 @@ default-resources:
   ?if os.environ.get("COVDER_SLURM_ACCOUNT"):
     slurm_account: ?os.environ["COVDER_SLURM_ACCOUNT"]
 
-# Bundle the many seconds-long jobs: every SLURM job costs two snakemake start-ups (~2 s CPU
-# each: the batch script runs snakemake, which srun's snakemake again for the job) besides
-# the plugin's polling delay. All mesh jobs form one SLURM job, and so do all jobs that only
-# read saved results (tables, figures, animations, exports); each such group job is queued
-# once all of its inputs exist, and runs its members in parallel on up to --cores CPUs
-# (profiles/default: all cores of the submitting host). Rules not named here (and rules
-# added later) are submitted one SLURM job each. Empty both keys to submit every job alone.
-groups:
-  make_mesh: meshes
-  make_design_mesh: meshes
-  make_fluid_mesh: meshes
-  make_fig03_table: outputs
-  make_fig04_table: outputs
-  make_fig05_table: outputs
-  make_fig11_table: outputs
-  make_fig12_table: outputs
-  make_fig13_table: outputs
-  make_fluid_steady_table: outputs
-  make_fluid_vortex_table: outputs
-  make_viscosity_table: outputs
-  make_curvature_tables: outputs
-  make_fullres_table: outputs
-  make_paper_table: outputs
-  report_tables: outputs
-  export_vtk: outputs
-  plot_fig02_geodesic_parallels: outputs
-  plot_fig03_sphere_convergence: outputs
-  plot_fig04_ellipsoid_properties: outputs
-  plot_fig05_killing: outputs
-  plot_fig06_parallel_transport: outputs
-  plot_fig07_irregular_transport: outputs
-  plot_fig08_local_parameterization: outputs
-  plot_fig09_oloid: outputs
-  plot_fig10_symmetry: outputs
-  plot_fig11_smoothest: outputs
-  plot_fig12_sphere: outputs
-  plot_fig13_periodic: outputs
-  plot_fig14_torus_pair: outputs
-  plot_fig15_scan_pair: outputs
-  plot_fig16_structures: outputs
-  plot_fluid_steady_states: outputs
-  plot_fullres_transport: outputs
-  plot_beyond_connection_laplacian: outputs
-  plot_beyond_shape_operator: outputs
-  plot_beyond_viscosity: outputs
-  animate_fig13_periodic: outputs
-  animate_fluid_vortices: outputs
-group-components:
-  meshes: 1000
-  outputs: 1000
+# No `groups:` on purpose. Every SLURM job costs two snakemake start-ups (~2 s CPU each:
+# the batch script runs snakemake, which srun's snakemake again for the job) besides the
+# polling delay, and grouping would save the sbatch and the polls, but plugin 2.8.0 runs
+# the members of a group job one at a time (`--jobs 1` in its batch command) while
+# holding all the CPUs of the group: measured slower on the smoke workflow (meshes group:
+# 42 s for 13 one-second jobs, one CPU idle), and a group of the paper's bases would sit
+# on one node. Bundle rules yourself with `--groups RULE=NAME --group-components NAME=N`
+# if your cluster penalises many short jobs.
 
 # Job status: squeue asks slurmctld, so it works without slurmdbd (sacct without accounting
 # storage fails, and the plugin then stops tracking jobs: the run hangs with no error).

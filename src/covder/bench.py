@@ -942,6 +942,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     for key in TASKS:
         if key not in args.tasks and (out / f"{key}.csv").exists():
             tables[key] = pd.read_csv(out / f"{key}.csv")
+    # the in-process tasks (fluids, curvature, connection, transport) need the limit
+    # too: this process's BLAS started before the variables above were set (threaded
+    # OpenBLAS made 1000 RK45 fluid steps 8.3 s instead of 1.6 s, measured)
+    from threadpoolctl import threadpool_limits
+
+    blas = threadpool_limits(args.blas_threads) if args.blas_threads > 0 else None
     with Runner(args.runner or plan.runner) as runner:
         if "covariant_derivative" in args.tasks:
             tables["covariant_derivative"] = df = bench_covariant_derivative(
@@ -978,6 +984,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if "transport" in args.tasks:
             tables["transport"] = df = bench_transport((2, 3) if args.quick else (4, 5, 6))
             write_csv(df, out / "transport.csv")
+    if blas is not None:
+        blas.restore_original_limits()
     plot_scaling(tables, out / "scaling.png")
     elapsed = time.perf_counter() - t0
     mode = "quick" if args.quick else "full"

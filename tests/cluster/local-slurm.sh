@@ -19,7 +19,8 @@
 #   COVDER_SLURM_STATE    state/log/pid directory of the cluster (default /tmp/covder-slurm)
 #   COVDER_CLUSTER_TREE   what `run` copies: `head` (default; `git archive HEAD`, what CI
 #                         sees) or `worktree` (tracked + untracked, uncommitted edits included)
-#   COVDER_CLUSTER_TIMEOUT  seconds allowed for each snakemake run (default 600)
+#   COVDER_CLUSTER_TIMEOUT  seconds allowed for each snakemake run (default 900; a guard
+#                         against hangs: the SLURM run takes ~7 min on a loaded 2-core machine)
 #   COVDER_CLUSTER_KEEP   1 keeps the run directories after a PASS (always kept after a FAIL)
 set -euo pipefail
 
@@ -29,7 +30,7 @@ CONF=/etc/slurm/slurm.conf
 PARTITION=debug
 VENV=$REPO/.venv
 TREE=${COVDER_CLUSTER_TREE:-head}
-RUN_TIMEOUT=${COVDER_CLUSTER_TIMEOUT:-600}
+RUN_TIMEOUT=${COVDER_CLUSTER_TIMEOUT:-900}
 # Marks the slurm.conf written here, so a foreign one is backed up, never overwritten.
 CONF_MARK="# written by covder tests/cluster/local-slurm.sh"
 
@@ -379,9 +380,14 @@ run_all() {
     t=$(now)
     n_csv=$(find "$RUN_DIR/local/results/tables" -name '*.csv' 2>/dev/null | wc -l)
     log "comparing $n_csv tables results/tables/*.csv (numbers to 1e-10 relative)"
-    "$VENV/bin/python" "$REPO/tests/cluster/compare_tables.py" \
-        "$RUN_DIR/slurm/results/tables" "$RUN_DIR/local/results/tables" \
-        --counts "$RUN_DIR/compare.counts" || status=$?
+    # covder.compare: numbers to 1e-10 relative, text exactly, wall-clock columns skipped
+    "$VENV/bin/covder" compare-tables "$RUN_DIR/slurm/results/tables" \
+        "$RUN_DIR/local/results/tables" > "$RUN_DIR/compare.out" 2>&1 || status=$?
+    cat "$RUN_DIR/compare.out"
+    # tables named in difference lines ("name.column: ..." / "name.csv: only in ...")
+    failed=$(grep -v 'table(s) compared' "$RUN_DIR/compare.out" | sed -E 's/[.:].*//' \
+             | sort -u | grep -c . || true)
+    echo "$((n_csv - failed)) passed, $failed failed" > "$RUN_DIR/compare.counts"
     t_compare=$(elapsed "$t")
     if [ "$status" != 0 ]; then
         log "tables differ"
