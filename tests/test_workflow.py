@@ -538,8 +538,19 @@ def test_the_full_config_plans_the_paper_series(tmp_path):
                         "plot_fig14_torus_pair": 1, "plot_fig15_scan_pair": 1,
                         "plot_fig16_structures": 1, "animate_fluid_vortices": 4}.items():
         assert stats[rule] == count, rule
-    assert stats["make_paper_table"] == 1
-    assert stats["total"] == 91 + 28 + 1
+    assert stats["make_paper_table"] == 1 and stats["report_tables"] == 1
+    # beyond the paper: the shape operator on 4 + 4 + 4 levels (sphere, ellipsoid,
+    # torus; + 3 torus meshes and scalar bases counted above), full-resolution transport
+    # on 4 levels, the viscosity runs
+    for rule, count in {"run_curvature_mesh": 12, "make_curvature_tables": 1,
+                        "run_connection_spectrum": 1, "plot_beyond_shape_operator": 1,
+                        "plot_beyond_connection_laplacian": 1, "run_fullres_sphere": 4,
+                        "run_fullres_basis": 1, "run_fullres_singularities": 1,
+                        "make_fullres_table": 1, "plot_fullres_transport": 1,
+                        "run_fluid_viscosity": 1, "make_viscosity_table": 1,
+                        "plot_beyond_viscosity": 1}.items():
+        assert stats[rule] == count, rule
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 1
     for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf400",
                   "fluids/scan/scalar_400"):
         assert f"results/bases/{basis}.npz" in proc.stdout
