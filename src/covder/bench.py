@@ -64,6 +64,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .io import atomic_path
+
 __all__ = [
     "Runner",
     "Measurement",
@@ -571,21 +573,9 @@ def bench_peers(levels: Iterable[int] = (3, 4, 5, 6, 7),
 
 
 # =========================================================================== output
-@contextlib.contextmanager
-def _atomic(path: str | os.PathLike, suffix: str):
-    """covder.io.atomic_path, then the usual file mode (mkstemp creates files 0600)."""
-    from .io import atomic_path
-
-    with atomic_path(path, suffix=suffix) as tmp:
-        yield tmp
-    umask = os.umask(0o022)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
-
-
 def write_csv(df: pd.DataFrame, path: str | os.PathLike) -> None:
     """Write a table atomically (temporary file in the same folder, then rename)."""
-    with _atomic(path, ".csv") as tmp:
+    with atomic_path(path) as tmp:
         df.to_csv(tmp, index=False, float_format="%.6g")
 
 
@@ -675,7 +665,7 @@ def plot_scaling(tables: dict[str, pd.DataFrame], path: str | os.PathLike) -> No
     fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8, frameon=False)
     fig.suptitle(f"covder benchmarks ({platform.machine()}, {os.cpu_count()} cores)")
     fig.tight_layout(rect=(0, 0.14, 1, 0.96))
-    with _atomic(path, ".png") as tmp:
+    with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110)
     plt.close(fig)
 
@@ -769,7 +759,7 @@ def write_readme(tables: dict[str, pd.DataFrame], path: str | os.PathLike, *,
             continue
         lines += [f"## {title}: `{key}.csv`", "", _markdown(df), ""]
     lines += ["![scaling](scaling.png)", ""]
-    with _atomic(path, ".md") as tmp, open(tmp, "w") as fh:
+    with atomic_path(path) as tmp, open(tmp, "w") as fh:
         fh.write("\n".join(lines))
 
 
@@ -868,7 +858,7 @@ def bench_connection(level: int = 5, n_vector: int = 300, n_scalar: int = 200,
     mesh = _sphere(level)[0]
     exact = sphere_connection_spectrum(count)
     scalar = ScalarBasis(mesh, n_scalar)
-    mb = measure(lambda: VectorBasis(mesh, n_vector, n_scalar=scalar, scalar=scalar),
+    mb = measure(lambda: VectorBasis(mesh, n_vector, scalar=scalar),
                  keep=True, repeat=False)
     basis = mb.result
     rows = [{"tool": "covder", "op": f"VectorBasis({n_vector}) (shared)", "level": level,

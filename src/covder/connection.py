@@ -33,6 +33,7 @@ import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from .basis import VectorBasis
+from .transport import _check_basis
 
 __all__ = [
     "connection_laplacian",
@@ -46,13 +47,6 @@ __all__ = [
 ]
 
 SMOOTHING_METHODS = ("expm", "implicit")
-
-
-def _check_basis(basis) -> VectorBasis:
-    if not isinstance(basis, VectorBasis):
-        raise ValueError(f"basis must be a covder.VectorBasis (tangent face fields); got "
-                         f"{type(basis).__name__}")
-    return basis
 
 
 def connection_laplacian(basis: VectorBasis) -> NDArray[np.float64]:

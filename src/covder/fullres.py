@@ -91,6 +91,16 @@ from numpy.typing import NDArray
 from .dec import barycentric_gradients
 from .mesh import Mesh
 from .operators import directional_derivative
+from .transport import (
+    DEFAULT_NORM_THRESHOLD,
+    _check_time,
+    _check_unit_sphere,
+    _l2,
+    _masked_mean,
+    angle_between,
+    sphere_transport_reference,
+    transport_sphere_experiment,
+)
 
 if TYPE_CHECKING:
     from .basis import VectorBasis
@@ -137,16 +147,6 @@ def _choice(value: str, allowed: Sequence[str], name: str) -> str:
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(allowed)}; got {value!r}")
     return value
-
-
-def _check_time(t: float) -> float:
-    try:
-        t = float(t)
-    except (TypeError, ValueError):
-        raise ValueError(f"t must be a real number; got {t!r}") from None
-    if not np.isfinite(t):
-        raise ValueError(f"t must be finite; got {t}")
-    return t
 
 
 def _check_mesh(mesh: Mesh) -> Mesh:
@@ -581,13 +581,6 @@ def fullres_sphere_experiment(
     ``<method>__norm_history`` (history,).
     """
     from .bench import measure
-    from .transport import (
-        DEFAULT_NORM_THRESHOLD,
-        _l2,
-        _masked_mean,
-        angle_between,
-        sphere_transport_reference,
-    )
 
     _check_mesh(mesh)
     t = _check_time(t)
@@ -671,7 +664,6 @@ def basis_transport_row(basis: VectorBasis, t: float = 2 * np.pi, *,
     ‖C + Cᵀ‖_F / ‖C‖_F of the (N_D, N_D) matrix)."""
     from .bench import measure
     from .operators import nabla_u_matrix
-    from .transport import sphere_transport_reference, transport_sphere_experiment
 
     t = _check_time(t)
     mesh = basis.mesh
@@ -756,7 +748,6 @@ def rotation_transport_reference(
     V = U). Sampled as ``P_face(P_smooth ·)`` at the face points; returns
     ``(U, V, exact)``, each (m, 3)."""
     from . import analytic as an
-    from .transport import _check_unit_sphere
 
     _check_unit_sphere(mesh)
     t = _check_time(t)
@@ -796,7 +787,6 @@ def fullres_singularity_experiment(
     ``time`` (s). Arrays: ``vertices, faces, U, V, exact`` and ``<method>__result``.
     """
     from .operators import nabla_u_matrix
-    from .transport import _l2, _masked_mean, angle_between
 
     _check_mesh(mesh)
     U, V, exact = rotation_transport_reference(mesh, singular_field(degree), t)

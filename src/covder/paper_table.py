@@ -298,9 +298,8 @@ def _curvature(t, cfg):
         conf = f"{shape} levels {r['levels']}, N_f=200 (full resolution: " \
                f"{g['rmse_rel_finest'].get('covder_full', float('nan')):.3g})"
         yield _row("beyond_shape_rmse", r["rmse_rel_finest"], conf, suffix=shape,
-                   **({"lagrange": peer} if peer is not None else {}))
-        yield _row("beyond_shape_slope", r["slope"], conf, suffix=shape,
-                   **({"lagrange": peer_slope} if peer_slope is not None else {}))
+                   lagrange=peer)
+        yield _row("beyond_shape_slope", r["slope"], conf, suffix=shape, lagrange=peer_slope)
 
 
 def _connection(t, cfg):

@@ -18,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from .io import atomic_path
+from .provenance import sidecar_path
 
 __all__ = ["TABLE_CAPTIONS", "render_tables_html"]
 
@@ -129,9 +130,8 @@ TABLE_CAPTIONS: dict[str, tuple[str, str]] = {
 
 
 def _provenance(csv: Path) -> dict:
-    side = csv.with_name(csv.stem + ".provenance.json")
     try:
-        return json.loads(side.read_text())
+        return json.loads(sidecar_path(csv).read_text())
     except (OSError, ValueError):
         return {}
 
