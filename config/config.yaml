@@ -58,6 +58,15 @@ fig07_level: 5
 fig07_vector_basis_size: 300
 fig07_n_scalar: 100
 
+# Figure 7's mesh and field: "cow" (pymeshlab's raw scan, level 0) with U = its most
+# Killing field ("killing": the Bochner energy of a P1 basis of fig07_killing_fields
+# fields), whose discrete flow lines merge (measured: 120 of 300 half lines end in a
+# sink), or "irregular_sphere" (level fig07_level) with the rotation field
+# ("rotation"), whose transport has an exact answer but whose flow lines do not merge.
+fig07_mesh: cow
+fig07_field: killing
+fig07_killing_fields: 100
+
 # --- Figure 2: geodesic parallels of a surface of revolution (Section 2.3)
 # Level of the wavy vase (covder.shapes.wavy_vase: 3 * 2**L vertices around the widest
 # ring, 2**(L+1) rings; 5 -> 96 x 64, 7,300 faces).
@@ -106,17 +115,22 @@ design:
   # Knoppel-style peers run on every sphere level (covder.peers).
   peers: [potpourri3d, lagrange]
 
-  # Per shape: mesh level, N_D and N_f of the design basis. N_f must stay well above
-  # N_D (check_sizes refuses N_D >= 3 (N_f - 1); spurious modes appear earlier). The cow
-  # (pymeshlab's 5,804-face scan; the level only names the file, cow_L0, and its shared
-  # scalar basis is capped by the real face count) needs N_f = 600: with N_f <= 300 its
-  # minimisers have only 0.05-0.75 of their mass represented (measured).
+  # Per shape: mesh level, N_D and N_f of the design basis, and the energy form.
+  # "pointwise" (the reduced ambient Jacobian): N_f must stay well above N_D
+  # (check_sizes refuses N_D >= 3 (N_f - 1); spurious modes appear earlier).
+  # "bochner" (P1 bases: the Weitzenböck identity, no scalar basis): the raw cow
+  # (pymeshlab's 5,804-face scan, 1,402 negative cotan weights: P1 bases; the level
+  # only names the file, cow_L0), whose pointwise minimisers are refused at every
+  # N_f <= 600 with the P1 scalar basis (J∇φ combinations circling the thin tail) and
+  # whose energies grow with N_f with any scalar basis; its Bochner energies settle
+  # (smoothest 8.62 / 8.43 / 8.36 at N_D 100 / 200 / 300; the Killing form turns
+  # indefinite on the coarse tail from N_D = 200, so N_D = 100). Measured.
   # torus level 2: 3,328 faces; oloid level 4: 4,838 faces.
   shapes:
     ellipsoid: {level: 4, n_fields: 100, n_scalar: 200}
     spheroid: {level: 4, n_fields: 100, n_scalar: 200}
     torus: {level: 2, n_fields: 100, n_scalar: 200}
-    cow: {level: 0, n_fields: 100, n_scalar: 600}
+    cow: {level: 0, n_fields: 100, n_scalar: 200, energy: bochner}
     oloid: {level: 4, n_fields: 100, n_scalar: 300}
 
   # Shapes of Figure 5 (as-Killing-as-possible fields) and the fields computed per shape.
@@ -161,6 +175,10 @@ fluids:
     # Poisson solve of Δs = -ω: "galerkin" (stiffness of the rotated gradients: an
     # exact L² projection) or "spectral" (divide by the eigenvalues). smoke: galerkin
     poisson: galerkin
+    # Gradient of the scalar functions in D̃_U: "auto" (the exact P1 gradient for P1
+    # bases, which makes ∇̃_U exactly skew for their divergence-free fields; the paper's
+    # face gradient for Hodge bases), "face" or "p1". smoke: auto
+    gradient: auto
 
   # Time integrators (covder.fluids.simulate).
   integrators:
@@ -218,30 +236,31 @@ fluids:
   surfaces:
     torus:
       # covder.shapes.torus level (R = 1, r = 0.4; level 2: 3,328 faces, level 3:
-      # 13,056). smoke: 1
-      level: 2
+      # 13,056, level 4: 52,224). smoke: 1
+      level: 4
       # N_D of its vector basis (its co-exact half, about 150 fields, spans the flow).
       # smoke: 60
       vector_basis_size: 300
       # N_f of its scalar basis and fluid model. smoke: 30
       n_scalar: 200
     scan:
-      # pymeshlab sample scan: bunny (56,172 faces, isotropically remeshed below; the
-      # cow's very uneven triangles made the flow blow up into face-scale noise).
-      # smoke: bunny
+      # pymeshlab sample scan: bunny (56,172 faces, raw: P1 bases, 16 negative cotan
+      # weights). smoke: bunny
       name: bunny
       # Or your own closed mesh file (validated by covder.load_mesh), used instead of
       # the sample scan: e.g. file: data/my_scan.ply. smoke: null
       file: null
-      # Target edge length of covder.shapes.remeshed (0.015: 9,180 faces; 0 keeps
-      # the raw scan). smoke: 0.04
-      target_edge_length: 0.015
+      # Target edge length of covder.shapes.remeshed (0 keeps the raw scan, the
+      # default; 0.015: 9,180 faces, the earlier remeshed variant). smoke: 0.04
+      target_edge_length: 0
       # N_D of its vector basis. smoke: 60
       vector_basis_size: 300
       # N_f of its scalar basis and fluid model; on the scan N_f > N_D keeps the
-      # fields' ambient components resolved (triangle run: enstrophy x1.6 with
-      # N_f = 400, N_D = 300 against x2.5 with N_f = 200, N_D = 400). smoke: 40
-      n_scalar: 400
+      # fields' ambient components resolved: Figure 15's largest enstrophy x1.141 /
+      # 1.071 / 1.048 at N_f = 400 / 600 / 800 (remeshed) and x1.044 at 1200 (raw),
+      # measured; the subspace's advection tensor costs O(F r³), not O(F N² k), so a
+      # large N_f is cheap. smoke: 40
+      n_scalar: 1200
 
   # Point-vortex experiments (covder.fluids.vortex_flow), one entry per figure panel.
   # surface: torus or scan; kind: co-rotating pair, counter-rotating pair, colliding
@@ -261,16 +280,18 @@ fluids:
       t_end: 3.0
       smoothing: 0.0
       circulation: 1.0
-    # Figure 15: counter-rotating pair travelling along the bunny's flank (+x).
-    # smoke: separation 0.2, t_end 0.1
+    # Figure 15: counter-rotating pair travelling the length of the bunny's flank
+    # (+x, from the tail end); core smoothing 0.001 keeps the cores intact (smallest
+    # peak 0.47 / 0.66 / 0.82 of the start at smoothing 0 / 5e-4 / 1e-3, measured on
+    # the remeshed scan). smoke: separation 0.2, t_end 0.1
     fig15_scan_pair:
       surface: scan
       kind: counter-rotating pair
-      center: [0.25, 0.10, 0.48]
+      center: [0.135, 0.11, 0.483]
       direction: [1.0, 0.0, 0.0]
       separation: 0.12
-      t_end: 0.3
-      smoothing: 0.0
+      t_end: 0.6
+      smoothing: 0.001
       circulation: 1.0
     # Figure 16 (first): two counter-rotating pairs colliding head-on.
     # smoke: separation 0.2, t_end 0.1
@@ -281,7 +302,7 @@ fluids:
       direction: [1.0, 0.0, 0.0]
       separation: 0.1
       t_end: 0.3
-      smoothing: 0.0
+      smoothing: 0.001
       circulation: 1.0
     # Figure 16 (second): three co-rotating vortices on an equilateral triangle.
     # smoke: separation 0.2, t_end 0.1
@@ -292,7 +313,7 @@ fluids:
       direction: [1.0, 0.0, 0.0]
       separation: 0.15
       t_end: 0.3
-      smoothing: 0.0
+      smoothing: 0.001
       circulation: 1.0
     # Frames saved per vortex experiment. smoke: 6
     frames: 61
@@ -427,8 +448,10 @@ rough_meshes:
   # smoothest_fields(VectorBasis(n_design), 7) with N_f n_design_scalar. smoke: 40, 40
   n_design: 200
   n_design_scalar: 100
-  # N_f of the steady-state residual of the Killing field. smoke: 16
-  n_steady: 49
+  # N_f of the steady-state residual of the Killing field (100: the issue's measure;
+  # n_steady_low: the fluid model's N_f). smoke: 16, 9
+  n_steady: 100
+  n_steady_low: 49
   # Run adobe-lagrange and potpourri3d beside covder.
   peers: true
   # The mesh whose transport errors the figure draws.

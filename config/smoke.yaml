@@ -19,6 +19,9 @@ fig06_n_scalar: 50
 fig07_level: 3
 fig07_vector_basis_size: 60
 fig07_n_scalar: 50
+# the irregular sphere with the rotation field (its exact transport); the cow is too big
+fig07_mesh: irregular_sphere
+fig07_field: rotation
 fig02_level: 4
 fig02_n_scalar: 0
 fig08_level: 3
@@ -125,4 +128,5 @@ rough_meshes:
   n_design: 40
   n_design_scalar: 40
   n_steady: 16
+  n_steady_low: 9
   drawn: jittered_sphere

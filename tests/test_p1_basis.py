@@ -128,3 +128,80 @@ def test_sizes_beyond_the_p1_space_are_refused():
         covder.VectorBasis(m, 83, n_scalar=None, construction="p1")
     with pytest.raises(ValueError, match="P1 ScalarBasis"):
         covder.ScalarBasis(m, 43, construction="p1")
+
+
+# --------------------------------------------------------------------------- the P1 gradient
+def test_p1_gradient_makes_nabla_u_exactly_skew(rough_bases, rough):
+    """With the exact gradients of the P1 functions behind Φ, ∇̃_U in a P1 basis is
+    skew for every divergence-free U of the basis (Lemma 4 holds discretely), so the
+    transport keeps the L² norm to round-off; the paper's face gradient does not."""
+    from covder.basis import COEXACT
+    from covder.transport import transport_coefficients
+
+    sb, vb = rough_bases
+    rng = np.random.default_rng(3)
+    a = np.where(vb.kinds == COEXACT, rng.standard_normal(vb.size), 0.0)  # div-free
+    U = vb.field(a)
+    C = covder.nabla_u_matrix(vb, U)  # gradient="auto": p1 for this basis
+    Cf = covder.nabla_u_matrix(vb, U, gradient="face")
+    assert np.abs(C + C.T).max() < 1e-12 * np.abs(C).max()  # measured 8e-16
+    assert np.abs(Cf + Cf.T).max() > 1e-4 * np.abs(Cf).max()  # measured 4e-3
+    c0 = vb.coefficients(U)
+    c1 = transport_coefficients(C, c0, 2 * np.pi)
+    assert abs(np.linalg.norm(c1) / np.linalg.norm(c0) - 1) < 1e-12
+
+
+def test_p1_gradient_is_as_accurate_as_the_face_gradient(rough_bases, rough):
+    """On the rough sphere the two gradients give the same transport error (to 5 %)."""
+    from covder.transport import angle_between, sphere_transport_reference
+
+    _, vb = rough_bases
+    U, exact = sphere_transport_reference(rough, np.pi / 2)
+    errs = []
+    for g in ("p1", "face"):
+        C = covder.nabla_u_matrix(vb, U, gradient=g)
+        import scipy.linalg as sla
+
+        ours = vb.field(sla.expm(np.pi / 2 * C) @ vb.coefficients(U))
+        errs.append(np.sum(rough.face_areas * angle_between(ours, exact)) / rough.total_area)
+    assert abs(errs[0] - errs[1]) < 0.05 * errs[1]
+
+
+def test_gradient_p1_needs_a_p1_basis():
+    hodge = covder.ScalarBasis(shapes.icosphere(2), 20)
+    from covder.operators import scalar_gradients
+
+    with pytest.raises(ValueError, match="P1 scalar basis"):
+        scalar_gradients(hodge, "p1")
+
+
+# --------------------------------------------------------------------------- Bochner
+def test_bochner_energies_on_a_rough_sphere(rough_bases):
+    """∫‖∇V‖² = ∫div² + curl² − ∫K|V|²: on the unit sphere the six smallest Dirichlet
+    energies are 1 (three Killing, three gradients), the Killing ones 0 (Killing
+    energy), with no scalar basis (measured at level 4: 0.9984-0.9986 and 4.988; Killing
+    -0.006 to -0.005, then 3.994)."""
+    from covder import design
+
+    _, vb = rough_bases
+    E = design.bochner_energy_matrices(vb)
+    w = np.linalg.eigvalsh(E.dirichlet)[:7]
+    np.testing.assert_allclose(w[:6], 1.0, atol=3e-3)
+    assert 4.9 < w[6] < 5.1
+    k = np.linalg.eigvalsh(E.killing)[:4]
+    assert np.all(np.abs(k[:3]) < 0.02) and k[3] > 3.5  # next: the gradients, 4
+    F, e = design.killing_fields(vb, 3, energy="bochner")
+    assert np.all(np.abs(e) < 0.02)
+
+
+def test_bochner_energies_need_a_p1_basis():
+    from covder import design
+
+    vb = covder.VectorBasis(shapes.icosphere(2), 20, n_scalar=None)
+    with pytest.raises(ValueError, match="P1"):
+        design.bochner_energy_matrices(vb)
+
+
+def test_remeshing_a_thin_scan_repairs_non_manifold_vertices():
+    cow = shapes.remeshed(shapes.sample_scan("cow"), 0.035)
+    assert cow.closed and cow.n_faces > 5000  # a valid closed Mesh (measured 6,750 faces)

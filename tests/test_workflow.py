@@ -76,7 +76,8 @@ TRANSPORT_TABLE_COLUMNS = {
     "lemma_checks": ["field", "faces", "n_d", "n_scalar", "skew_defect", "max_real_eig",
                      "bracket_residual", "sigma_min_rel", "alignment_min", "n_null",
                      "alignment_null"],
-    "fig07_transport_smoothness": ["faces", "n_d", "n_scalar", "t", "variation_U",
+    "fig07_transport_smoothness": ["mesh", "field", "faces", "n_d", "n_scalar", "t",
+                                   "variation_U",
                                    "variation_U_proj", "variation_result",
                                    "variation_basis_last", "variation_U_ambient",
                                    "variation_result_ambient", "norm_ratio", "skew_defect",
@@ -287,12 +288,12 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # 8 experiments (2 spheres, 2 Killing, 2 smoothest, Oloid, symmetry), 3 tables,
     # 5 figures; fluids (Figures 13-16): 2 meshes (torus, bunny), 2 scalar and 2 vector
     # bases (the spheres' are Figure 3's and Figure 6's), 2 steady-state levels, the
-    # periodic flow, 4 vortex runs, 3 tables, 5 figures, 5 GIFs; beyond the paper:
+    # periodic flow, 2 vortex jobs (one per surface), 3 tables, 5 figures, 5 GIFs; beyond the paper:
     # curvature (4 meshes' curvatures, 1 table, 1 spectrum, 2 figures; meshes and bases
     # shared), full-resolution transport (2 levels, basis run, singularities, table,
     # figure), viscosity (run, table, figure); rough meshes (2 runs, table, figure);
     # make_paper_table and report_tables
-    assert len(logs) == 25 + 15 + 27 + 26 + (8 + 6 + 3) + 4 + 2
+    assert len(logs) == 25 + 15 + 27 + 24 + (8 + 6 + 3) + 4 + 2
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -547,21 +548,23 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     proc = full_config_plan
     assert proc.returncode == 0, proc.stdout[-3000:]
     stats = _job_stats(proc.stdout)
-    # the Figure 3 / 4 series, plus the irregular sphere (Fig. 7) and the vase (Fig. 2);
-    # Figures 6 and 8 reuse sphere_L5 and ellipsoid_L4
+    # the Figure 3 / 4 series and the vase (Fig. 2); Figures 6 and 8 reuse sphere_L5
+    # and ellipsoid_L4, Figure 7 the design cow (its shared scalar_200 and a
+    # vector_300_nf100)
     # design (Figures 5, 9-12): the torus and the cow from make_mesh, the spheroid and
     # the Oloid from make_design_mesh; scalar bases of their own N_f (sphere L3-5
-    # scalar_400, spheroid, torus, cow 600 + 200, Oloid 300 + 200; the ellipsoid's
+    # scalar_400, spheroid, torus, cow 200 (shared: the Bochner energies need no N_f of
+    # their own), Oloid 300 + 200; the ellipsoid's
     # scalar_200 is Figure 4's) and the N_D = 100 vector bases (sphere L3-5, ellipsoid,
     # spheroid, torus, cow, Oloid)
     # beyond the paper: the shape operator's torus series (levels 1-4; level 2 is the
     # design torus) adds 3 meshes and their scalar_200 bases (torus L2's is new too)
-    assert stats["make_mesh"] == 5 + 4 + 2 + 2 + 3
+    assert stats["make_mesh"] == 5 + 4 + 1 + 2 + 3
     assert stats["make_design_mesh"] == 2
     assert stats["run_ellipsoid_properties"] == 4
     assert stats["compute_vector_basis"] == 4 + 3 + 8
     # Figure 2 runs at full resolution
-    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 9 + 3
+    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 7 + 3
     assert stats["run_design_sphere"] == 3 and stats["run_design_killing"] == 4
     assert stats["run_design_smoothest"] == 2
     for rule in ("run_design_oloid", "run_design_symmetry", "make_fig05_table",
@@ -578,7 +581,8 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
                         "make_fluid_steady_table": 1, "plot_fluid_steady_states": 1,
                         "run_fluid_periodic": 1, "make_fig13_table": 1,
                         "plot_fig13_periodic": 1, "animate_fig13_periodic": 1,
-                        "run_fluid_vortices": 4, "make_fluid_vortex_table": 1,
+                        "run_fluid_vortices_torus": 1, "run_fluid_vortices_scan": 1,
+                        "make_fluid_vortex_table": 1,
                         "plot_fig14_torus_pair": 1, "plot_fig15_scan_pair": 1,
                         "plot_fig16_structures": 1, "animate_fluid_vortices": 4}.items():
         assert stats[rule] == count, rule
@@ -598,17 +602,19 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     for rule, count in {"run_rough_mesh": 9, "make_rough_table": 1,
                         "plot_rough_meshes": 1}.items():
         assert stats[rule] == count, rule
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 1
-    for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf400",
-                  "fluids/scan/scalar_400"):
+    # one vortex job per surface (-2); Figure 7 on the cow (no irregular-sphere mesh and
+    # scalar basis, -2); the cow's design scalar basis is the shared one (-1)
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 1 - 5
+    for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf1200",
+                  "fluids/scan/scalar_1200"):
         assert f"results/bases/{basis}.npz" in proc.stdout
     # the cow's shared scalar basis is not capped by the level-0 icosphere's 20 faces
     assert "results/bases/cow_L0/vector_100_nf200.npz" in proc.stdout
-    assert "results/bases/cow_L0/scalar_600.npz" in proc.stdout
+    assert "results/bases/cow_L0/scalar_200.npz" in proc.stdout
     assert "results/bases/sphere_L6/scalar_200.npz" in proc.stdout
     assert "results/bases/sphere_L2/scalar_200.npz" in proc.stdout  # 320 faces: not capped
     for basis in ("ellipsoid_L6/vector_8_nf200", "sphere_L5/vector_300_nf200",
-                  "irregular_sphere_L5/vector_300_nf100", "ellipsoid_L4/vector_80_nf100"):
+                  "cow_L0/vector_300_nf100", "ellipsoid_L4/vector_80_nf100"):
         assert f"results/bases/{basis}.npz" in proc.stdout
 
 

@@ -74,6 +74,10 @@ $defs:
             description: Poisson solve of Δs = -ω (covder.fluids.POISSON).
             enum: [galerkin, spectral]
             default: galerkin
+          gradient:
+            description: Gradient of the scalar functions in D̃_U (covder.operators.GRADIENTS).
+            enum: [auto, face, p1]
+            default: auto
 
       integrators:
         type: object
@@ -211,7 +215,7 @@ $defs:
                 type: integer
                 minimum: 0
                 maximum: 6
-                default: 2
+                default: 4
               vector_basis_size:
                 description: N_D of the torus's vector basis.
                 type: integer
@@ -244,7 +248,7 @@ $defs:
                 type: number
                 minimum: 0
                 maximum: 1
-                default: 0.015
+                default: 0
               vector_basis_size:
                 description: N_D of the scan's vector basis.
                 type: integer
@@ -256,7 +260,7 @@ $defs:
                 type: integer
                 minimum: 4
                 maximum: 2000
-                default: 400
+                default: 1200
 
       vortices:
         type: object
@@ -528,6 +532,20 @@ properties:
     maximum: 1000
     default: 80
 
+  fig07_mesh:
+    description: Figure 7's mesh, the raw cow scan or the remeshed irregular unit sphere.
+    enum: [cow, irregular_sphere]
+    default: cow
+  fig07_field:
+    description: Figure 7's U, the most Killing field or the sphere's rotation field.
+    enum: [killing, rotation]
+    default: killing
+  fig07_killing_fields:
+    description: N_D of the design basis of Figure 7's most Killing field.
+    type: integer
+    minimum: 6
+    maximum: 500
+    default: 100
   fig08_n_scalar:
     description: N_f of the Lie bracket matrix and the mesh-level energies of Figure 8.
     type: integer
@@ -563,6 +581,10 @@ properties:
           level: {type: integer, minimum: 0, maximum: 6}
           n_fields: {type: integer, minimum: 6, maximum: 500}
           n_scalar: {type: integer, minimum: 10, maximum: 2000}
+          energy:
+            description: Design energy form (covder.design), "bochner" for P1 bases.
+            enum: [pointwise, bochner]
+            default: pointwise
     properties:
       sphere_levels:
         description: Unit-sphere levels of the Figure 12 table (20 * 4**L faces).
@@ -899,6 +921,11 @@ properties:
         default: 100
       n_steady:
         description: N_f of the steady-state residual.
+        type: integer
+        minimum: 2
+        default: 100
+      n_steady_low:
+        description: N_f of the second steady-state residual column.
         type: integer
         minimum: 2
         default: 49

@@ -93,6 +93,8 @@ __all__ = [
     "EnergyMatrices",
     "energy_matrices",
     "operator_energy_matrices",
+    "bochner_energy_matrices",
+    "curvature_density",
     "frame_dirichlet_matrix",
     "field_energies",
     "check_sizes",
@@ -384,6 +386,61 @@ def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMat
     return EnergyMatrices(sym(D), sym(K), sym(R), sym(rep), basis.n_scalar)
 
 
+def curvature_density(mesh: Mesh) -> NDArray[np.float64]:
+    """(m,) κ_f: the mean over the face's corners of the vertex Gauss curvature density
+    K_v / A_v (angle defect over the barycentric vertex area); ``Σ_f area_f κ_f =
+    Σ_v K_v = 2π χ`` exactly."""
+    ang = np.arctan2(1.0, mesh.cotangents)  # interior angles (m, 3)
+    K = np.full(mesh.n_vertices, 2.0 * np.pi)
+    np.subtract.at(K, mesh.faces.ravel(), ang.ravel())
+    Av = np.zeros(mesh.n_vertices)
+    np.add.at(Av, mesh.faces.ravel(), np.repeat(mesh.face_areas / 3.0, 3))
+    return (K / Av)[mesh.faces].mean(axis=1)
+
+
+def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
+    """The pointwise design energies of a P1 basis from the Weitzenböck identity,
+    without an ambient Jacobian or a scalar basis (beyond the paper; issue 12).
+
+    For ``V = ∇α + J∇β`` on a closed surface, ``∫‖∇V‖² = ∫(div V)² + (curl V)² −
+    ∫K|V|²``. The P1 fields ``∇φ_i/√λ_i`` and ``J∇φ_i/√λ_i`` have weak divergence /
+    curl ``√λ_i φ_i`` for the cotan pencil they solve, so with ``V = Σ a_i Ψ_i``
+
+    * Dirichlet ``aᵀ diag(λ) a − Σ_f area_f κ_f |V_f|²`` (:func:`curvature_density`),
+    * as-gradient ``∫‖∇V − ∇Vᵀ‖² = 2∫curl² V = 2 Σ_{co-exact} λ_i a_i²``,
+    * Killing ``4 E_D − E_G`` (``‖M+Mᵀ‖² + ‖M−Mᵀ‖² = 4‖M‖²``),
+
+    and ``represented`` is the identity (nothing is projected). Unit sphere: the six
+    smallest Dirichlet values 0.9984-0.9988, the Killing ones -0.005 (the P1 λ_1 =
+    1.998; icosphere, jittered, flipped and lat-long spheres of 5,120 faces). The form
+    sees the mesh only through λ and the angle defects, so it does not grow with a
+    scalar basis: on pymeshlab's cow (N_D = 100) smoothest 8.62 raw / 8.64 remeshed,
+    Killing 21.8 / 21.4, where the ambient Jacobian gives 6.6-12.0 for N_f = 300-1500
+    and rises with N_f. On a coarse thin part with concentrated curvature (the raw
+    cow's tail: vertices with angle defects 2.4 and -1.9 rad) mesh-scale co-exact
+    combinations make the Killing form indefinite from N_D = 200 on: the solvers
+    refuse negative minimisers. Harmonic fields (genus > 0) are not covered."""
+    from .basis import COEXACT, HARMONIC
+
+    if basis.construction != "p1":
+        raise ValueError("bochner_energy_matrices needs a P1 VectorBasis "
+                         f"(construction='p1'); got {basis.construction!r}")
+    if np.any(basis.kinds == HARMONIC):
+        raise ValueError("bochner_energy_matrices does not handle harmonic fields "
+                         "(genus > 0)")
+    mesh = basis.mesh
+    k = basis.size
+    F = basis.fields.reshape(k, -1)
+    w = np.repeat(mesh.face_areas * curvature_density(mesh), 3)
+    QK = (F * w) @ F.T
+    lam = basis.eigenvalues
+    D = np.diag(lam) - QK
+    G = np.diag(np.where(basis.kinds == COEXACT, 2.0 * lam, 0.0))
+    sym = lambda X: 0.5 * (X + X.T)  # noqa: E731
+    return EnergyMatrices(dirichlet=sym(D), killing=sym(4.0 * D - G), antisymmetric=G,
+                          represented=np.eye(k), n_scalar=None)
+
+
 def field_energies(
     mesh: Mesh, V: NDArray[np.float64], scalar: ScalarBasis | None, *, chunk: int = 4096
 ) -> dict[str, float]:
@@ -415,12 +472,27 @@ def field_energies(
 
 
 # =========================================================================== solvers
+def _negative_floor(basis: VectorBasis) -> float:
+    """The most negative energy accepted as round-off / O(h²) consistency error: 5 % of
+    λ_1 of the round sphere of the same area (4π / area; the Bochner form's Killing
+    energies on the unit sphere are -0.005, a raw scan's spurious modes -6 and below)."""
+    return -0.05 * 4.0 * np.pi / basis.mesh.total_area
+
+
 def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64],
-            min_represented: float, what: str) -> tuple[NDArray, NDArray]:
+            min_represented: float, what: str, floor: float = -np.inf
+            ) -> tuple[NDArray, NDArray]:
     k = Q.shape[0]
     if not 1 <= int(count) <= k:
         raise ValueError(f"count must be in 1..{k} (the basis size); got {count}")
     w, A = sla.eigh(Q, subset_by_index=[0, int(count) - 1])
+    # an energy below zero is a discretisation mode (possible with the Bochner form)
+    neg = np.flatnonzero(w < floor)
+    if neg.size:
+        i = int(neg[0])
+        raise ValueError(
+            f"{what}: minimiser {i} has negative energy {w[i]:.4g}: a spurious mesh-scale "
+            f"mode; use fewer fields (N_D) or the pointwise energy")
     rho = np.einsum("ki,kl,li->i", A, represented, A)
     bad = np.flatnonzero(rho < min_represented)
     if bad.size:
@@ -428,7 +500,8 @@ def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64]
         raise ValueError(
             f"{what}: minimiser {i} (energy {w[i]:.4g}) has only {rho[i]:.3f} of its L2 "
             f"mass represented by the scalar basis (need >= {min_represented}): a spurious "
-            f"low-energy mode; use more scalar functions (N_f) or fewer fields (N_D)")
+            f"low-energy mode; use more scalar functions (N_f), fewer fields (N_D), or "
+            f"energy='bochner' with a P1 basis (no scalar basis)")
     # deterministic signs: the largest-magnitude coefficient positive
     idx = np.argmax(np.abs(A), axis=0)
     A = A * np.sign(A[idx, np.arange(A.shape[1])])
@@ -445,7 +518,9 @@ def _energies_of(basis: VectorBasis, energies: EnergyMatrices | None, energy: st
         return energy_matrices(basis)
     if energy == "operator":
         return operator_energy_matrices(basis)
-    raise ValueError(f"energy must be 'pointwise' or 'operator'; got {energy!r}")
+    if energy == "bochner":
+        return bochner_energy_matrices(basis)
+    raise ValueError(f"energy must be 'pointwise', 'operator' or 'bochner'; got {energy!r}")
 
 
 def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -478,7 +553,8 @@ def smoothest_fields(
 
     Raises ValueError on spurious modes (:func:`check_sizes`, ``min_represented``)."""
     E = _energies_of(basis, energies, energy)
-    w, A = _lowest(E.dirichlet, count, E.represented, min_represented, "smoothest_fields")
+    w, A = _lowest(E.dirichlet, count, E.represented, min_represented, "smoothest_fields",
+                   _negative_floor(basis))
     return _fields(basis, A), w
 
 
@@ -492,7 +568,8 @@ def killing_fields(
     :func:`smoothest_fields`. An exact Killing field scores 0; on the unit sphere three
     do, and the next value is 4 (the gradients of linear functions)."""
     E = _energies_of(basis, energies, energy)
-    w, A = _lowest(E.killing, count, E.represented, min_represented, "killing_fields")
+    w, A = _lowest(E.killing, count, E.represented, min_represented, "killing_fields",
+                   _negative_floor(basis))
     return _fields(basis, A), w
 
 
@@ -527,7 +604,8 @@ def as_gradient_fields(
         Q = Q + symmetry_weight * symmetry
     elif symmetry_weight:
         raise ValueError("symmetry_weight needs a symmetry matrix")
-    w, A = _lowest(Q, count, E.represented, min_represented, "as_gradient_fields")
+    w, A = _lowest(Q, count, E.represented, min_represented, "as_gradient_fields",
+                   _negative_floor(basis))
     return _fields(basis, A), w
 
 
@@ -818,16 +896,18 @@ def sphere_dirichlet_experiment(
 
 def killing_experiment(
     mesh: Mesh, basis: VectorBasis, shape: str, *, count: int = 4, seed: int = 0,
-    operator_fields: int = 0,
+    operator_fields: int = 0, energy: str = "pointwise",
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 5 on one shape: the ``count`` most Killing fields.
 
-    One row per rank: ``energy`` (pointwise ``∫‖∇V + ∇Vᵀ‖² / ∫|V|²``),
+    ``energy``: "pointwise" (the reduced ambient Jacobian) or "bochner" (P1 bases:
+    :func:`bochner_energy_matrices`). One row per rank: ``energy``
+    (``∫‖∇V + ∇Vᵀ‖² / ∫|V|²``),
     ``random_energy`` (a random unit-L² field of the same basis, seeded),
     ``ratio = energy / random_energy`` and ``ratio_to_next`` (energy / next energy),
     and, when ``operator_fields`` > 0, ``operator_energy`` (the paper's ‖C + Cᵀ‖²,
     rescaled, on that many fields). ``arrays``: vertices, faces, fields (count, m, 3)."""
-    E = energy_matrices(basis)
+    E = _energies_of(basis, None, energy)
     F, w = killing_fields(basis, count + 1, energies=E)
     rnd = _random_unit_energy(E.killing, seed)
     op = np.full(count, np.nan)
@@ -835,7 +915,8 @@ def killing_experiment(
         Eo = operator_energy_matrices(basis.truncated(min(operator_fields, basis.size)))
         op = sla.eigvalsh(Eo.killing, subset_by_index=[0, count - 1])
     rows = [{"shape": shape, "faces": mesh.n_faces, "n_fields": basis.size,
-             "n_scalar": basis.n_scalar, "rank": r, "energy": float(w[r]),
+             "n_scalar": basis.n_scalar, "construction": basis.construction,
+             "energy_form": energy, "rank": r, "energy": float(w[r]),
              "random_energy": rnd, "ratio": float(w[r] / rnd),
              "ratio_to_next": float(w[r] / w[r + 1]), "operator_energy": float(op[r])}
             for r in range(count)]
@@ -845,19 +926,37 @@ def killing_experiment(
     return pd.DataFrame(rows), arrays
 
 
-def smoothest_experiment(mesh: Mesh, basis: VectorBasis, shape: str, *, count: int = 2
+def smoothest_experiment(mesh: Mesh, basis: VectorBasis, shape: str, *, count: int = 2,
+                         energy: str = "pointwise"
                          ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 11 on one shape: the ``count`` smoothest fields, their Dirichlet energies
-    and represented fractions."""
-    E = energy_matrices(basis)
+    (``energy`` as in :func:`killing_experiment`), represented fractions and
+    face-to-face variations (:func:`covder.transport.face_variation` of V and |V|)."""
+    from .transport import face_variation
+
+    E = _energies_of(basis, None, energy)
     F, w = smoothest_fields(basis, count, energies=E)
     rows = [{"shape": shape, "faces": mesh.n_faces, "n_fields": basis.size,
-             "n_scalar": basis.n_scalar, "rank": r, "energy": float(w[r]),
+             "n_scalar": basis.n_scalar, "construction": basis.construction,
+             "energy_form": energy, "rank": r, "energy": float(w[r]),
+             "variation": face_variation(mesh, F[r]),
+             "variation_norm": _norm_variation(mesh, F[r]),
              "represented": field_energies(mesh, F[r], basis.scalar)["represented"]}
             for r in range(count)]
     arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "fields": F, "energies": w}
     arrays.update(_flow_arrays(mesh, {str(r): F[r] for r in range(count)}))
     return pd.DataFrame(rows), arrays
+
+
+def _norm_variation(mesh: Mesh, V: NDArray[np.float64]) -> float:
+    """Face-to-face variation of |V| (a speckled norm shows up here), defined as
+    :func:`covder.transport.face_variation` is for V: the mean jump of |V| across the
+    interior edges over the area-weighted mean of |V|."""
+    nv = np.linalg.norm(V, axis=1)
+    ef = mesh.edge_faces
+    inner = np.all(ef >= 0, axis=1)
+    jump = float(np.abs(nv[ef[inner, 0]] - nv[ef[inner, 1]]).mean())
+    return jump / float(np.sum(mesh.face_areas * nv) / mesh.total_area)
 
 
 def _flow_arrays(mesh: Mesh, fields: dict[str, NDArray], n_seeds: int = 120, seed: int = 0,
@@ -954,6 +1053,7 @@ def oloid_experiment(
 def symmetry_experiment(
     mesh: Mesh, basis: VectorBasis, *, weights: tuple[float, ...] = (0.0, 1.0, 10.0, 100.0),
     smoothness: float = 1e-2, normal: NDArray[np.float64] | None = None,
+    energy: str = "pointwise",
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 10: the trade-off between the as-gradient energy and the reflection
     symmetry ``∫|V - SV|²`` for each weight (:func:`as_gradient_fields` with
@@ -962,8 +1062,12 @@ def symmetry_experiment(
     energies of the unit field. On an exactly symmetric mesh the energies commute
     with S and any positive weight jumps to the best symmetric field; an approximately
     symmetric scan gives a gradual trade-off (measured on the cow: asymmetry
-    0.31 / 0.13 / 0.04 / 0.03 at weights 0 / 1 / 10 / 100)."""
-    E = energy_matrices(basis)
+    0.31 / 0.13 / 0.04 / 0.03 at weights 0 / 1 / 10 / 100). ``energy`` as in
+    :func:`killing_experiment`; each row also has the face-to-face variation of V and
+    of |V|."""
+    from .transport import face_variation
+
+    E = _energies_of(basis, None, energy)
     R = reflection_plane(mesh, normal)
     S = symmetry_matrix(basis, R)
     rows, fields = [], []
@@ -973,7 +1077,9 @@ def symmetry_experiment(
         a = basis.coefficients(F[0])
         rows.append({"weight": float(wgt), "smoothness": smoothness, "objective": float(val[0]),
                      "antisymmetric": float(a @ E.antisymmetric @ a),
-                     "dirichlet": float(a @ E.dirichlet @ a), "asymmetry": float(a @ S @ a)})
+                     "dirichlet": float(a @ E.dirichlet @ a), "asymmetry": float(a @ S @ a),
+                     "variation": face_variation(mesh, F[0]),
+                     "variation_norm": _norm_variation(mesh, F[0]), "energy_form": energy})
         fields.append(F[0])
     arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "fields": np.stack(fields),
               "weights": np.asarray(weights, dtype=np.float64), "plane_normal": R.normal,

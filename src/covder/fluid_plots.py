@@ -275,6 +275,8 @@ def fig_vortices(
             axes[k].remove()
             ax = sub.add_subplot(1, len(idx) + 1, k + 1, projection="3d")
             sm = plot_vorticity(ax, v, f, V[i], norm=norm, view=cam, title=f"t = {times[i]:.2f}")
+            # the whole model in view (the default zoom crops an elongated scan)
+            ax.set_box_aspect(np.ptp(v, axis=0), zoom=1.0)
             lift = 0.01 * np.ptp(v, axis=0).max() * np.asarray(arrays["frame"])[3]
             for j in range(pos.shape[1]):
                 ax.plot(*(pos[: i + 1, j] + lift).T, color="k", lw=0.9, zorder=5)

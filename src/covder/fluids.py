@@ -299,6 +299,7 @@ def euler_rhs(
     projection: CurlProjection | None = None,
     poisson: str = "galerkin",
     curl: str = "auto",
+    gradient: str = "auto",
 ) -> NDArray[np.float64]:
     """The Euler right-hand side ``-P_curl(∇̃_U U)`` (eq. 13) on the mesh: (F, 3).
 
@@ -317,11 +318,12 @@ def euler_rhs(
     projection : CurlProjection, optional
     poisson : "galerkin" or "spectral"
     curl : "auto", "whitney", "p1" or "face_gradient" (see :class:`CurlProjection`)
+    gradient : "auto", "face" or "p1": the gradient in D̃_U, as :meth:`FluidModel.build`
     """
     P = projection if projection is not None else _curl_projection(basis, poisson, curl)
     mesh = P.mesh
     U = mesh.check_face_field(U, "U")
-    W = covariant_derivative(mesh, U, U, P.scalar)
+    W = covariant_derivative(mesh, U, U, P.scalar, gradient=gradient)
     return -P.project(W)
 
 
@@ -367,6 +369,11 @@ class FluidModel:
     scalar : ScalarBasis (N functions), used both for ∇̃ and for P_curl
     directional : (k, N, N) float64
         ``D̂_i = Φᵀ A_f D̃_{Ψ_i} Φ``: the reduced directional derivative along Ψ_i.
+        Computed on first use (``O(F N² k)``): the right-hand side of the solve_ivp
+        methods needs it; the exponential methods use the advection tensor of the
+        divergence-free subspace instead (``O(F r³)``, built directly from the mesh).
+    gradient : str
+        The resolved gradient of the scalar functions in D̃_U, "face" or "p1".
     components : (3, N, k) float64
         ``C_c = Φᵀ A_f Ψ^(c)``: scalar coefficients of the fields' ambient components.
     curl_components : (3, N, N) float64
@@ -395,7 +402,6 @@ class FluidModel:
 
     basis: VectorBasis
     scalar: ScalarBasis
-    directional: NDArray[np.float64]
     components: NDArray[np.float64]
     curl_components: NDArray[np.float64]
     stream_fields: NDArray[np.float64]
@@ -408,7 +414,10 @@ class FluidModel:
     subspace: NDArray[np.float64] = field(default=None, repr=False)
     build_seconds: float = 0.0
     viscous_scalar: ScalarBasis | None = field(default=None, repr=False)
+    gradient: str = "face"
     _viscous: dict = field(default_factory=dict, repr=False)
+    _directional: NDArray[np.float64] | None = field(default=None, repr=False)
+    _reduced: _Reduced | None = field(default=None, repr=False)
 
     # -- construction
     @classmethod
@@ -422,9 +431,11 @@ class FluidModel:
         harmonic: bool = True,
         threshold: float = 0.5,
         viscous_scalar: ScalarBasis | None = None,
+        gradient: str = "auto",
     ) -> FluidModel:
-        """Precompute the reduced model: one mesh-sized pass, ``O(F N² k)`` (measured
-        14 s for k = 300, N = 100 on 20,480 faces on a loaded 2-core machine).
+        """Precompute the reduced model: the projection, the components and the
+        subspace, ``O(F N k)``; the directional tensor (``O(F N² k)``) and the subspace's
+        advection tensor (``O(F r³)``) are computed when a method first needs them.
 
         Parameters
         ----------
@@ -446,6 +457,12 @@ class FluidModel:
             level 3, N_f = 36, ℓ = 5: 7.7-7.9 instead of 28; with 64 functions
             26.0-26.2, the lower groups unchanged to 3e-4), so pass a larger basis
             (on the same mesh) when the top modes matter.
+        gradient : "auto", "face" or "p1"
+            Gradient of the scalar functions in the directional tensor D̂_i
+            (:func:`covder.operators.scalar_gradients`): "auto" is the exact P1 gradient
+            for a P1 scalar basis — then D̂_i is exactly skew for every divergence-free
+            field, so the advection generator on the subspace is skew by construction —
+            and the paper's face gradient ∇̃ = ∇_CR A otherwise.
         """
         if not 0.0 < threshold < 1.0:
             raise ValueError(f"threshold must be in (0, 1); got {threshold}")
@@ -481,11 +498,14 @@ class FluidModel:
             from .basis import HARMONIC
 
             H = np.eye(basis.size)[:, basis.kinds == HARMONIC]
-        D = _directional_tensor(basis, sb, P.gradients)
-        model = cls(basis=basis, scalar=sb, directional=D, components=Cc, curl_components=E,
+        from .operators import resolve_gradient
+
+        # "p1" (auto for a P1 scalar basis): the exact gradients of the P1 functions, so
+        # every D̂_i of a divergence-free field is exactly skew (Lemma 4 discretely)
+        model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
                     stream_fields=M, poisson=P.poisson_matrix, harmonic=H,
                     poisson_method=poisson, threshold=threshold,
-                    viscous_scalar=viscous_scalar)
+                    viscous_scalar=viscous_scalar, gradient=resolve_gradient(sb, gradient))
         model._init_derived()
         model.build_seconds = time.perf_counter() - t0
         log.info("FluidModel(k=%d, N_f=%d, F=%d, %s): built in %.2f s; divergence-free "
@@ -508,6 +528,32 @@ class FluidModel:
             Hq, _ = np.linalg.qr(Hp)
             Q = np.hstack([Q, Hq])
         self.subspace = np.ascontiguousarray(Q)
+
+    def scalar_gradients(self) -> NDArray[np.float64]:
+        """(F, 3, N): the gradients of the scalar functions in D̃_U (:attr:`gradient`;
+        recomputed, cheap: one sparse product)."""
+        from .operators import scalar_gradients
+
+        return scalar_gradients(self.scalar, self.gradient)
+
+    @property
+    def directional(self) -> NDArray[np.float64]:
+        """(k, N, N) ``D̂_i`` (class docstring), computed on first use and cached."""
+        if self._directional is None:
+            t0 = time.perf_counter()
+            self._directional = _directional_tensor(self.basis, self.scalar,
+                                                    self.scalar_gradients())
+            log.info("directional tensor (k=%d, N=%d): %.2f s", self.size, self.n_scalar,
+                     time.perf_counter() - t0)
+        return self._directional
+
+    def reduced(self) -> _Reduced:
+        """The model on its divergence-free subspace (cached): the exponential
+        methods' generator from the advection tensor ``T[i, l, j]``, built directly
+        from the mesh arrays (:func:`_advection_tensor`)."""
+        if self._reduced is None:
+            self._reduced = _Reduced.of(self)
+        return self._reduced
 
     # -- sizes
     @property
@@ -563,12 +609,7 @@ class FluidModel:
     def tensor(self) -> NDArray[np.float64]:
         """T (k, k, k) with ``T[:, i, j]`` the coefficients of ``P_curl(∇̃_{Ψ_i} Ψ_j)``,
         so that ``rhs(a) = -einsum('lij,i,j->l', T, a, a)``. Memory 8 k³ bytes."""
-        k = self.size
-        T = np.empty((k, k, k))
-        for i in range(k):
-            T[:, i, :] = sum(self.left[c] @ self.directional[i] @ self.components[c]
-                             for c in range(3))
-        return T
+        return _advection_tensor(self, np.eye(self.size)).transpose(1, 0, 2)
 
     # -- viscosity
     def viscous_subspace_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
@@ -644,26 +685,55 @@ METHODS = ("RK45", "DOP853", "exponential", "exponential-skew")
 
 @dataclass
 class _Reduced:
-    """The model restricted to its divergence-free subspace Q (r dims): b = Qᵀ a."""
+    """The model restricted to its divergence-free subspace Q (r dims): b = Qᵀ a, and
+    the advection generator ``G(b)[l, j] = Σ_i b_i T[i, l, j]``: the coefficients of
+    ``P_curl(∇̃_{ΨQ b} ΨQ_j)`` on ``ΨQ_l``."""
 
     Q: NDArray[np.float64]
-    Dq: NDArray[np.float64]  # (r, N, N)
-    Qc: NDArray[np.float64]  # (3, N, r)
-    Lc: NDArray[np.float64]  # (3, r, N)
+    T: NDArray[np.float64]  # (r, r, r), [i, l, j]
 
     @classmethod
     def of(cls, model: FluidModel) -> _Reduced:
+        t0 = time.perf_counter()
         Q = model.subspace
-        Dq = np.tensordot(Q.T, model.directional, axes=1)
-        Qc = np.einsum("cnk,kr->cnr", model.components, Q)
-        Lc = np.einsum("kr,ckn->crn", Q, model.left)
-        return cls(Q=Q, Dq=Dq, Qc=Qc, Lc=Lc)
+        T = _advection_tensor(model, Q)
+        log.info("advection tensor of the %d-dimensional subspace: %.2f s", Q.shape[1],
+                 time.perf_counter() - t0)
+        return cls(Q=Q, T=T)
 
     def generator(self, b: NDArray[np.float64], skew: bool) -> NDArray[np.float64]:
         """Qᵀ B(Q b) Q (r, r): the curl-projected advection on the subspace."""
-        Dm = np.tensordot(b, self.Dq, axes=1)
-        G = sum(self.Lc[c] @ Dm @ self.Qc[c] for c in range(3))
+        G = np.tensordot(b, self.T, axes=1)
         return 0.5 * (G - G.T) if skew else G
+
+
+def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(r, r, r) ``T[i, l, j] = Σ_c (Qᵀ L_c D̂(ΨQ_i) C_c Q)[l, j]`` without the (k, N, N)
+    directional tensor: with ``A_c = diag(area) Φ (Qᵀ L_c)ᵀ`` (F, r), the gradients of
+    the fields' components ``H_c = ∇Φ (C_c Q)`` (F, 3, r) and the fields ``P = ΨQ``
+    (F, 3, r), ``T[i, l, j] = Σ_c Σ_f A_c[f, l] ⟨P_i(f), H_c[f, :, j]⟩``: ``O(F r³ + F N r)``
+    instead of ``O(F N² k)``, so large N_f costs little (the same sums, reordered)."""
+    mesh = model.basis.mesh
+    Phi = model.scalar.functions
+    g = model.scalar_gradients()  # (F, 3, N)
+    r = Q.shape[1]
+    P = [np.ascontiguousarray(np.tensordot(model.basis.fields[:, :, d], Q, axes=(0, 0)))
+         for d in range(3)]  # (F, r) each: component d of the subspace's fields
+    w = mesh.face_areas[:, None]
+    T = np.zeros((r, r, r))
+    W = np.empty((mesh.n_faces, r))
+    tmp = np.empty((mesh.n_faces, r))
+    for c in range(3):
+        A = (Phi @ (Q.T @ model.left[c]).T) * w  # (F, r)
+        Qc = model.components[c] @ Q  # (N, r)
+        H = [np.ascontiguousarray(g[:, d, :] @ Qc) for d in range(3)]
+        for i in range(r):
+            np.multiply(P[0][:, i, None], H[0], out=W)
+            for d in (1, 2):
+                np.multiply(P[d][:, i, None], H[d], out=tmp)
+                W += tmp
+            T[i] += A.T @ W
+    return T
 
 
 @dataclass
@@ -858,7 +928,7 @@ def simulate(
         n_acc = _accepted_steps(method, sol.nfev)
         info.update(rtol=rtol, atol=atol, max_step=max_step)
     else:
-        R = _Reduced.of(model)
+        R = model.reduced()
         skew = method == "exponential-skew"
         per_frame = _steps_per_frame(t_end, n_frames, n_steps, time_step)
         h = float(t_end) / ((n_frames - 1) * per_frame)

@@ -29,8 +29,14 @@ __all__ = [
     "covariant_derivative_matrix",
     "tangent_projection_matrix",
     "rotate_90",
+    "scalar_gradients",
+    "reduced_directional_matrix",
+    "GRADIENTS",
     "DEFAULT_N_SCALAR",
 ]
+
+#: gradients of the scalar basis behind the reduced D̃_U (see :func:`scalar_gradients`)
+GRADIENTS = ("auto", "face", "p1")
 
 
 
@@ -152,6 +158,7 @@ def covariant_derivative(
     U: NDArray[np.float64],
     V: NDArray[np.float64],
     n_scalar: int | None | ScalarBasis = DEFAULT_N_SCALAR,
+    gradient: str = "face",
 ) -> NDArray[np.float64]:
     """The discrete Levi-Civita covariant derivative ∇̃_U V (eq. 10).
 
@@ -171,6 +178,10 @@ def covariant_derivative(
         D̃_U is represented in the first N_f eigenfunctions of the 2-form Hodge
         Laplacian, i.e. each component of V is projected on them before and after
         D̃_U. The default (``DEFAULT_N_SCALAR``) is the accurate setting.
+    gradient : "face" (default, eq. 9), "p1" or "auto"
+        With a reduced P1 scalar basis, "p1" differentiates the piecewise-linear
+        functions behind Φ exactly (:func:`scalar_gradients`); "auto" picks it for a
+        P1 basis.
 
     Returns
     -------
@@ -185,7 +196,10 @@ def covariant_derivative(
         from .basis import ScalarBasis
 
         sb = n_scalar if isinstance(n_scalar, ScalarBasis) else ScalarBasis(mesh, int(n_scalar))
-        W = sb.project(D @ sb.project(V))
+        if resolve_gradient(sb, gradient) == "face":
+            W = sb.project(D @ sb.project(V))
+        else:  # Π D_U Π v with the exact gradients of the P1 functions behind Φ
+            W = sb.function(reduced_directional_matrix(sb, U, "p1") @ sb.coefficients(V))
     return mesh.project_to_faces(W)
 
 
@@ -200,6 +214,57 @@ def covariant_derivative_matrix(
 
 
 # --------------------------------------------------------------------------- in a basis
+def resolve_gradient(scalar: ScalarBasis, gradient: str = "auto") -> str:
+    """``"p1"`` or ``"face"``: ``"auto"`` is ``"p1"`` for a P1 scalar basis (it holds the
+    piecewise-linear functions behind its face functions), ``"face"`` otherwise."""
+    if gradient not in GRADIENTS:
+        raise ValueError(f"gradient must be one of {GRADIENTS}; got {gradient!r}")
+    if gradient == "auto":
+        return "p1" if scalar.vertex_functions is not None else "face"
+    if gradient == "p1" and scalar.vertex_functions is None:
+        raise ValueError("gradient='p1' needs a P1 scalar basis (construction='p1'); got "
+                         f"construction={scalar.construction!r}")
+    return gradient
+
+
+def scalar_gradients(scalar: ScalarBasis, gradient: str = "auto") -> NDArray[np.float64]:
+    """(F, 3, N) gradients of the scalar basis functions behind the reduced D̃_U.
+
+    ``"face"``: the paper's ``∇̃ φ = ∇_CR A φ`` of the face values (eq. 9).
+    ``"p1"``: the exact gradient of the piecewise-linear function behind each function
+    of a P1 :class:`~covder.basis.ScalarBasis` (``vertex_functions``). With it the
+    bilinear form ``Σ_T area_T φ̄_a ⟨U_T, ∇φ_b⟩`` is exactly skew for every U whose
+    normal component is continuous across the edges — every ``J∇ψ`` of a P1 ψ, i.e.
+    every divergence-free field of a P1 :class:`~covder.basis.VectorBasis` on a
+    genus-0 surface (on a triangle ``∫⟨U, ∇(fg)⟩ = area (ḡ⟨U,∇f⟩ + f̄⟨U,∇g⟩)`` for P1
+    f, g; summed, the edge fluxes cancel): Lemma 4 holds discretely, so
+    ``exp(t ∇̃_U)`` is orthogonal and the transport keeps the L² norm to round-off.
+    ``"auto"``: ``"p1"`` for a P1 basis, else ``"face"``."""
+    mesh = scalar.mesh
+    if resolve_gradient(scalar, gradient) == "p1":
+        from .dec import p1_gradient
+
+        G = p1_gradient(mesh) @ scalar.vertex_functions
+    else:
+        G = face_gradient(mesh) @ scalar.functions
+    return np.asarray(G).reshape(mesh.n_faces, 3, scalar.size)
+
+
+def reduced_directional_matrix(
+    scalar: ScalarBasis, U: NDArray[np.float64], gradient: str = "auto"
+) -> NDArray[np.float64]:
+    """(N, N) ``D̂ = Φᵀ A D̃_U Φ`` (action convention) with the chosen gradient
+    (:func:`scalar_gradients`); ``"face"`` is the paper's eq. 9 exactly."""
+    mesh = scalar.mesh
+    Phi = scalar.functions
+    if resolve_gradient(scalar, gradient) == "face":
+        D = directional_derivative(mesh, U)
+        return Phi.T @ (mesh.face_areas[:, None] * (D @ Phi))
+    U = mesh.check_face_field(U, "U")
+    DU = np.einsum("fdn,fd->fn", scalar_gradients(scalar, "p1"), U)
+    return Phi.T @ (mesh.face_areas[:, None] * DU)
+
+
 def _as_action(C: NDArray[np.float64], convention: str) -> NDArray[np.float64]:
     if convention == "action":
         return C
@@ -209,7 +274,8 @@ def _as_action(C: NDArray[np.float64], convention: str) -> NDArray[np.float64]:
 
 
 def nabla_u_matrix(
-    basis: VectorBasis, U: NDArray[np.float64], convention: str = "action"
+    basis: VectorBasis, U: NDArray[np.float64], convention: str = "action",
+    gradient: str = "auto",
 ) -> NDArray[np.float64]:
     """The operator ∇̃_U (fixed direction U, Section 4.3) in a VectorBasis: (k, k).
 
@@ -222,15 +288,18 @@ def nabla_u_matrix(
     With a reduced scalar basis Φ (``basis.n_scalar``) only N_f × N_f work touches
     the mesh: ``C = Σ_c C_cᵀ (Φᵀ A D̃_U Φ) C_c`` with ``C_c`` the scalar coefficients
     of the fields' component c (the face projection drops out against tangent Ψ_j).
+    ``gradient`` (reduced basis only): the gradient of the scalar functions in D̃_U
+    (:func:`scalar_gradients`; ``"auto"``: the exact P1 gradient for a P1 scalar basis,
+    which makes C exactly skew for divergence-free U of a P1 basis, else the paper's
+    face gradient).
     """
     mesh = basis.mesh
-    D = directional_derivative(mesh, U)
     if basis.scalar is None:
+        D = directional_derivative(mesh, U)
         a = mesh.face_areas[:, None]
         C = sum((basis.fields[:, :, c] * a.T) @ (D @ basis.fields[:, :, c].T) for c in range(3))
     else:
-        Phi = basis.scalar.functions
-        Dhat = Phi.T @ (mesh.face_areas[:, None] * (D @ Phi))
+        Dhat = reduced_directional_matrix(basis.scalar, U, gradient)
         Cc = basis.component_coefficients()
         C = sum(Cc[c].T @ Dhat @ Cc[c] for c in range(3))
     return _as_action(np.asarray(C), convention)

@@ -63,7 +63,11 @@ PAPER_VALUES: dict[str, dict[str, Any]] = {
                                 "random field's (0 for an exact Killing field)"),
     "fig07_smooth": dict(figure="Fig. 7", paper=None, analytic=None,
                          claim="transport along merging flow lines stays smooth: face "
-                               "variation of Γ̃_{U,t}(U) (analytic = exact transport's)"),
+                               "variation of Γ̃_{U,t}(U) (analytic = exact transport's, "
+                               "where known)"),
+    "fig07_merging": dict(figure="Fig. 7", paper=None, analytic=None,
+                          claim="flow lines of U merge: fraction of the traced half flow "
+                                "lines that end in a sink"),
     "fig07_angle": dict(figure="Fig. 7", paper=None, analytic=0.0,
                         claim="transport on an irregular mesh: mean angle error vs the "
                               "exact transport"),
@@ -246,10 +250,14 @@ def _fig05(t, cfg):
 
 def _fig07(t, cfg):
     r = t["fig07_transport_smoothness"].iloc[0]
-    conf = f"irregular sphere {int(r['faces'])} faces, N_D={int(r['n_d'])}, " \
-           f"N_f={int(r['n_scalar'])}"
-    yield _row("fig07_smooth", r["variation_result"], conf, analytic=r["variation_reference"])
-    yield _row("fig07_angle", r["angle_error"], conf)
+    mesh = str(r["mesh"]).replace("_", " ") if "mesh" in r else "irregular sphere"
+    conf = f"{mesh} {int(r['faces'])} faces, N_D={int(r['n_d'])}, N_f={int(r['n_scalar'])}"
+    ref = r.get("variation_reference")
+    yield _row("fig07_smooth", r["variation_result"], conf,
+               analytic=ref if ref is not None and pd.notna(ref) else None)
+    yield _row("fig07_merging", r["sinks_U"] / r["half_lines"], conf)
+    if "angle_error" in r and pd.notna(r["angle_error"]):
+        yield _row("fig07_angle", r["angle_error"], conf)
 
 
 def _fig08(t, cfg):

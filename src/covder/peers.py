@@ -93,13 +93,48 @@ def _unit_l2(mesh: Mesh, V: NDArray[np.float64]) -> NDArray[np.float64]:
     return V / np.sqrt(np.sum(mesh.face_areas[:, None] * V * V))
 
 
+def _real_pencil(K: sp.spmatrix, M: sp.spmatrix) -> tuple[sp.csr_matrix, sp.dia_matrix]:
+    """The real symmetric form of a Hermitian pencil on z = x + i y: ``[[Re K, -Im K],
+    [Im K, Re K]]`` (each eigenvalue twice: z and i z) and ``diag(M, M)``."""
+    K = sp.csr_matrix(K)
+    if not np.iscomplexobj(K.data):
+        return K, sp.diags(np.asarray(M.diagonal()).real)
+    Re, Im = K.real, K.imag
+    m = np.asarray(M.diagonal()).real
+    return sp.bmat([[Re, -Im], [Im, Re]], format="csr"), sp.diags(np.concatenate([m, m]))
+
+
+def _peer_eigen(K: sp.spmatrix, M: sp.spmatrix, k: int, area: float,
+                vectors: bool) -> tuple[NDArray, NDArray | None]:
+    """The k smallest eigenpairs of a peer's (Hermitian, diagonal-mass) pencil, with
+    covder's eigensolver on its real form (the same solver for every method, so the
+    comparison's times are the operators'); ARPACK's shift-invert when that refuses
+    the pencil (an indefinite one). Complex eigenvectors are returned for complex K."""
+    from .eigensolver import smallest_eigenpairs
+
+    Kr, Mr = _real_pencil(K, M)
+    complex_k = Kr.shape[0] != K.shape[0]
+    kk = 2 * k if complex_k else k
+    try:
+        w, X = smallest_eigenpairs(Kr, Mr, kk, scale=1.0 / area, solver="auto")
+    except (ValueError, RuntimeError):
+        w, X = spla.eigsh(sp.csc_matrix(Kr), k=min(Kr.shape[0] - 2, kk + 12),
+                          M=sp.csc_matrix(Mr), sigma=-1e-3 / area, which="LM",
+                          v0=np.ones(Kr.shape[0]), ncv=min(Kr.shape[0], 2 * kk + 40))
+        order = np.argsort(w)
+        w, X = w[order][:kk], X[:, order][:, :kk]
+    if not vectors:
+        return w, None
+    if complex_k:
+        n = K.shape[0]
+        X = X[:n] + 1j * X[n:]
+    return w, X
+
+
 def _smallest(K: sp.spmatrix, M: sp.spmatrix, area: float) -> tuple[float, NDArray]:
-    """Smallest eigenpair of the (Hermitian) pencil K x = λ M x by shift-invert."""
-    sigma = -1e-3 / area
-    w, X = spla.eigsh(sp.csc_matrix(K), k=2, M=sp.csc_matrix(M), sigma=sigma, which="LM",
-                      v0=np.ones(K.shape[0], dtype=K.dtype))
-    i = int(np.argmin(w.real))
-    return float(w[i].real), X[:, i]
+    """Smallest eigenpair of the (Hermitian) pencil K x = λ M x."""
+    w, X = _peer_eigen(K, M, 1, area, vectors=True)
+    return float(w[0]), X[:, 0]
 
 
 def potpourri3d_smoothest(mesh: Mesh) -> PeerField:
@@ -206,17 +241,9 @@ class PeerSpectrum:
 
 
 def _smallest_k(K: sp.spmatrix, M: sp.spmatrix, k: int, area: float) -> NDArray[np.float64]:
-    """The k smallest eigenvalues of K x = λ M x by shift-invert Lanczos. A few more are
-    computed than asked for: single-vector Lanczos can miss copies of an exactly
-    repeated eigenvalue at the end of the wanted range (measured: a 5-fold cluster of
-    the level-3 icosphere came out 4-fold when exactly 8 were asked for)."""
-    sigma = -1e-3 / area
-    n = K.shape[0]
-    kk = min(n - 2, k + 12)
-    w = spla.eigsh(sp.csc_matrix(K), k=kk, M=sp.csc_matrix(M), sigma=sigma, which="LM",
-                   v0=np.ones(n, dtype=K.dtype), return_eigenvectors=False,
-                   ncv=min(n, max(2 * kk + 1, kk + 32)))
-    return np.sort(w.real)[:k]
+    """The k smallest eigenvalues of K x = λ M x (:func:`_peer_eigen`: complete, whole
+    clusters, by Sylvester's inertia; a complex Hermitian K gives each twice)."""
+    return np.sort(_peer_eigen(K, M, k, area, vectors=False)[0])[:k]
 
 
 def potpourri3d_connection_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
@@ -231,9 +258,10 @@ def potpourri3d_connection_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
     solver = pp3d.MeshVectorHeatSolver(V, F, use_intrinsic_delaunay=False)
     L = solver.get_connection_laplacian()
     M = sp.diags(pp3d.vertex_areas(V, F).astype(np.complex128))
-    w = _smallest_k(L, M, (int(count) + 1) // 2, mesh.total_area)
+    # the real form lists each complex eigenvalue twice, as PeerSpectrum counts them
+    w = np.sort(_peer_eigen(L, M, (int(count) + 1) // 2, mesh.total_area, vectors=False)[0])
     secs = time.perf_counter() - t
-    return PeerSpectrum("potpourri3d", np.repeat(w, 2)[: int(count)], secs)
+    return PeerSpectrum("potpourri3d", w[: int(count)], secs)
 
 
 def lagrange_connection_spectrum(mesh: Mesh, count: int, beta: float = 1.0) -> PeerSpectrum:

@@ -26,8 +26,9 @@ plus the arrays its figure draws. The quantities, all at about 20k faces:
     own operators). On ellipsoids ``connection_l1`` / ``connection_l2`` are the
     means of the two groups, compared with the acute ellipsoid's.
 ``steady_residual``
-    ``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` of the Killing field ``axis × x`` with N_f = 49
-    (Section 5.3's sanity check; 0 in the continuum).
+    ``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` of the Killing field ``axis × x`` with N_f = 100
+    (Section 5.3's sanity check; 0 in the continuum); ``steady_residual_low`` with
+    N_f = 49, the fluid model's default.
 """
 
 from __future__ import annotations
@@ -89,20 +90,50 @@ def _surface(kind: str) -> an.Ellipsoid:
     return an.UNIT_SPHERE if kind == "sphere" else an.Ellipsoid(ELLIPSOID_AXES)
 
 
-def _transport(basis: VectorBasis, t: float) -> dict[str, float]:
-    from .transport import transport_sphere_experiment
+def _transport(basis: VectorBasis, times: tuple[float, ...]) -> tuple[list[dict], NDArray]:
+    """Figure 6's measures (:func:`covder.transport.transport_sphere_experiment`: angle
+    error over the faces with ``|U| > DEFAULT_NORM_THRESHOLD``, best approximation in
+    the basis, L² norm ratio) of ``Γ_{U,t}(U)`` for each t, from one ∇̃_U matrix;
+    also the per-face angle error at the first t."""
+    import scipy.linalg as sla
 
-    df, _ = transport_sphere_experiment(basis, sizes=(basis.size,), t=t, n_lines=1)
-    r = df.iloc[0]
-    return {"error": float(r["angle_error"]), "best": float(r["best_angle_error"]),
-            "norm_ratio": float(r["norm_ratio"])}
+    from .operators import nabla_u_matrix
+    from .transport import (
+        DEFAULT_NORM_THRESHOLD,
+        angle_between,
+        sphere_transport_reference,
+    )
+
+    mesh = basis.mesh
+    U, _ = sphere_transport_reference(mesh, times[0])
+    mask = np.linalg.norm(U, axis=1) > DEFAULT_NORM_THRESHOLD
+    a = mesh.face_areas
+
+    def mean(values):
+        return float(np.sum(a[mask] * values[mask]) / np.sum(a[mask]))
+
+    C = nabla_u_matrix(basis, U)
+    coeff = basis.coefficients(U)
+    out, first = [], None
+    for t in times:
+        exact = sphere_transport_reference(mesh, t)[1]
+        ours = mesh.project_to_faces(basis.field(sla.expm(t * C) @ coeff))
+        ang = angle_between(ours, exact)
+        first = ang if first is None else first
+        norm = np.sqrt(np.sum(a[:, None] * ours**2) / np.sum(a[:, None] * U**2))
+        out.append({"error": mean(ang), "best": mean(angle_between(basis.project(exact), exact)),
+                    "norm_ratio": float(norm)})
+    return out, first
 
 
-def _connection(eigenvalues: NDArray[np.float64]) -> dict[str, float]:
+def _connection(eigenvalues: NDArray[np.float64], kind: str) -> dict[str, float]:
+    """The first 16 eigenvalues: their largest relative error on the sphere (1 ×6,
+    5 ×10; no analytic values on the ellipsoid) and the means of the two groups."""
     w = np.sort(np.asarray(eigenvalues, dtype=np.float64))[:16]
     exact = np.array([1.0] * 6 + [5.0] * 10)
-    return {"connection_error": float(np.max(np.abs(w - exact) / exact)),
-            "connection_l1": float(w[:6].mean()), "connection_l2": float(w[6:16].mean())}
+    err = float(np.max(np.abs(w - exact) / exact)) if kind == "sphere" else np.nan
+    return {"connection_error": err, "connection_l1": float(w[:6].mean()),
+            "connection_l2": float(w[6:16].mean())}
 
 
 def _covder_row(mesh: Mesh, kind: str, method: str, sizes: dict) -> tuple[dict, dict]:
@@ -136,21 +167,15 @@ def _covder_row(mesh: Mesh, kind: str, method: str, sizes: dict) -> tuple[dict, 
         row["dirichlet_e1"] = np.nan
         row["design_error"] = str(exc).split(":")[0] + ": spurious low-energy mode"
     L = connection_laplacian(vb)
-    row.update(_connection(np.linalg.eigvalsh(L)[:16]))
+    row.update(_connection(np.linalg.eigvalsh(L)[:16], kind))
     if kind == "sphere":
-        quarter = _transport(vb, np.pi / 2)
-        full = _transport(vb, 2 * np.pi)
+        (quarter, full), arrays["angle_error"] = _transport(vb, (np.pi / 2, 2 * np.pi))
         row.update({"transport_error": quarter["error"], "best_error": quarter["best"],
                     "norm_ratio": quarter["norm_ratio"], "transport_error_2pi": full["error"]})
-        P = CurlProjection(sb.truncated(sizes["n_steady"]))
-        row["steady_residual"] = steady_state_residual(P, killing_field(mesh, (0.3, 0.5, 0.8)))
-        from .transport import angle_between, sphere_transport_reference
-
-        Uq, exact = sphere_transport_reference(mesh, np.pi / 2)
-        from .transport import parallel_transport
-
-        ours = parallel_transport(vb, Uq, Uq, np.pi / 2)
-        arrays["angle_error"] = angle_between(ours, exact)
+        killing = killing_field(mesh, (0.3, 0.5, 0.8))
+        for key, n in (("steady_residual", sizes["n_steady"]),
+                       ("steady_residual_low", sizes["n_steady_low"])):
+            row[key] = steady_state_residual(CurlProjection(sb.truncated(n)), killing)
     row["seconds"] = time.perf_counter() - t0
     return row, arrays
 
@@ -168,7 +193,7 @@ def _peer_rows(mesh: Mesh, kind: str, scalar: ScalarBasis) -> list[dict]:
         row = {"method": name}
         try:
             spec = spectrum(mesh, 16)
-            row.update(_connection(spec.eigenvalues))
+            row.update(_connection(spec.eigenvalues, kind))
             p = smoothest(mesh)
             e1 = field_energies(mesh, p.face_field, scalar)
             e2 = field_energies(mesh, rotate_90(mesh, p.face_field), scalar)
@@ -185,7 +210,8 @@ def _peer_rows(mesh: Mesh, kind: str, scalar: ScalarBasis) -> list[dict]:
 def rough_mesh_experiment(
     name: str, level: int = 5, *, seed: int = 0, methods: tuple[str, ...] = METHODS,
     peers: bool = True, n_vector: int = 300, n_scalar: int = 200, n_derivative: int = 100,
-    n_design: int = 200, n_design_scalar: int = 100, n_steady: int = 49,
+    n_design: int = 200, n_design_scalar: int = 100, n_steady: int = 100,
+    n_steady_low: int = 49,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """One mesh of :data:`ROUGH_MESHES` (module docstring): rows (one per method:
     covder's ``methods`` and, with ``peers``, lagrange and potpourri3d where they
@@ -201,7 +227,8 @@ def rough_mesh_experiment(
             "non_delaunay_edges": q["non_delaunay_edges"],
             "min_angle_deg": q["min_angle_deg"], "max_angle_deg": q["max_angle_deg"]}
     sizes = {"n_vector": n_vector, "n_scalar": n_scalar, "n_derivative": n_derivative,
-             "n_design": n_design, "n_design_scalar": n_design_scalar, "n_steady": n_steady}
+             "n_design": n_design, "n_design_scalar": n_design_scalar, "n_steady": n_steady,
+             "n_steady_low": n_steady_low}
     rows, arrays = [], {"vertices": mesh.vertices, "faces": mesh.faces,
                         "area": mesh.face_areas}
     scalar_for_peers = None

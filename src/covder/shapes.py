@@ -135,6 +135,11 @@ def remeshed(mesh: Mesh, target_edge_length: float, iterations: int = 10) -> Mes
     ms.meshing_isotropic_explicit_remeshing(
         iterations=int(iterations), targetlen=pml.PureValue(float(target_edge_length))
     )
+    # on thin parts (pymeshlab's cow: tail, legs) the remesher leaves non-manifold
+    # vertices at every target length 0.02-0.04, which Mesh refuses; split them
+    ms.meshing_repair_non_manifold_vertices()
+    ms.meshing_repair_non_manifold_edges()
+    ms.meshing_remove_unreferenced_vertices()
     return _from_meshset(ms)
 
 

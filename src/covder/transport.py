@@ -182,18 +182,19 @@ def parallel_transport(
 
 
 def scalar_derivative_matrix(
-    mesh: Mesh, U: NDArray[np.float64], scalar: ScalarBasis | None
+    mesh: Mesh, U: NDArray[np.float64], scalar: ScalarBasis | None, gradient: str = "auto"
 ) -> NDArray[np.float64] | sp.csr_matrix:
     """D̃_U (eq. 9) on face functions in a ScalarBasis Φ, action convention: the
     (N_f, N_f) dense ``D̂ = Φᵀ diag(area) D̃_U Φ`` maps the coefficients ``c`` of f
     (``f = Φ c``) to those of ``Π D̃_U f`` (Φ is area-orthonormal, so the
     coefficients of g are ``Φᵀ diag(area) g``). With ``scalar=None``: the sparse
-    (F, F) full-resolution D̃_U itself."""
-    D = directional_derivative(mesh, U)
+    (F, F) full-resolution D̃_U itself. ``gradient``: see
+    :func:`covder.operators.scalar_gradients`."""
     if scalar is None:
-        return D
-    Phi = scalar.functions
-    return Phi.T @ (mesh.face_areas[:, None] * (D @ Phi))
+        return directional_derivative(mesh, U)
+    from .operators import reduced_directional_matrix
+
+    return reduced_directional_matrix(scalar, U, gradient)
 
 
 def transport_norm(

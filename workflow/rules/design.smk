@@ -118,6 +118,7 @@ rule run_design_killing:
         n_fields=lambda wc: DESIGN["shapes"][wc.shape]["n_fields"],
         n_count=DESIGN["fig05_count"],
         operator_fields=0,
+        energy=lambda wc: DESIGN["shapes"][wc.shape].get("energy", "pointwise"),
     log:
         "results/logs/run_design_killing/{shape}.log",
     benchmark:
@@ -139,6 +140,7 @@ rule run_design_smoothest:
     params:
         n_fields=lambda wc: DESIGN["shapes"][wc.shape]["n_fields"],
         n_count=DESIGN["fig11_count"],
+        energy=lambda wc: DESIGN["shapes"][wc.shape].get("energy", "pointwise"),
     log:
         "results/logs/run_design_smoothest/{shape}.log",
     benchmark:
@@ -248,6 +250,7 @@ rule run_design_symmetry:
         n_fields=DESIGN["shapes"][DESIGN["fig10_shape"]]["n_fields"],
         weights=DESIGN["fig10_weights"],
         smoothness=DESIGN["fig10_smoothness"],
+        energy=DESIGN["shapes"][DESIGN["fig10_shape"]].get("energy", "pointwise"),
     log:
         f"results/logs/run_design_symmetry/{DESIGN['fig10_shape']}.log",
     benchmark:

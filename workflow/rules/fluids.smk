@@ -43,7 +43,7 @@ rule compute_fluid_scalar_basis:
         "results/logs/compute_fluid_scalar_basis/{surface}_{size}.log",
     benchmark:
         "results/benchmarks/compute_fluid_scalar_basis/{surface}_{size}.tsv"
-    threads: 1
+    threads: 2
     resources:
         mem_mb=lambda wc: int(600 + 5 * 8 * fluid_faces(wc.surface) * int(wc.size) / 1e6),
         runtime=30,
@@ -61,7 +61,7 @@ rule compute_fluid_vector_basis:
         "results/logs/compute_fluid_vector_basis/{surface}_{size}_nf{n_scalar}.log",
     benchmark:
         "results/benchmarks/compute_fluid_vector_basis/{surface}_{size}_nf{n_scalar}.tsv"
-    threads: 1
+    threads: 2
     resources:
         # the (N_D, faces, 3) fields and two Laplacians' N_D / 2 + 12 eigenvectors
         mem_mb=lambda wc: int(600 + 12 * 8 * fluid_faces(wc.surface) * int(wc.size) / 1e6),
@@ -213,38 +213,46 @@ rule animate_fig13_periodic:
 
 
 # --------------------------------------------------------------------------- Figures 14-16
-rule run_fluid_vortices:
-    input:
-        mesh=lambda wc: fluid_mesh_path(vortex_surface(wc.run)),
-        scalar=lambda wc: fluid_scalar_path(vortex_surface(wc.run)),
-        vector=lambda wc: fluid_vector_path(vortex_surface(wc.run)),
-    output:
-        frames="results/experiments/fluids_vortices/{run}_frames.csv",
-        summary="results/experiments/fluids_vortices/{run}_summary.csv",
-        fields="results/experiments/fluids_vortices/{run}_fields.npz",
-    params:
-        spec=lambda wc: dict(FLUIDS["vortices"][wc.run]),
-        n_scalar=lambda wc: fluid_surface(vortex_surface(wc.run))["n_scalar"],
-        frames=FLUIDS["vortices"]["frames"],
-        model=FLUIDS["model"],
-        integrators=FLUIDS["integrators"],
-    log:
-        "results/logs/run_fluid_vortices/{run}.log",
-    benchmark:
-        "results/benchmarks/run_fluid_vortices/{run}.tsv"
-    threads: 1
-    resources:
-        mem_mb=lambda wc: fluid_mem_mb(fluid_faces(vortex_surface(wc.run)),
-                                       fluid_surface(vortex_surface(wc.run))["vector_basis_size"],
-                                       fluid_surface(vortex_surface(wc.run))["n_scalar"]),
-        runtime=lambda wc: fluid_runtime_min(
-            fluid_faces(vortex_surface(wc.run)),
-            fluid_surface(vortex_surface(wc.run))["vector_basis_size"],
-            fluid_surface(vortex_surface(wc.run))["n_scalar"],
-            steps=int(FLUIDS["vortices"][wc.run]["t_end"] / FLUIDS["integrators"]["time_step"]),
-        ),
-    script:
-        "../scripts/run_fluid_vortices.py"
+# One job per surface runs all of its vortex experiments: they share one fluid model
+# (the bases, the projection and the subspace's advection tensor are built once).
+for _surface in FLUID_SURFACES:
+    _runs = [r for r in FLUID_VORTEX_RUNS if vortex_surface(r) == _surface]
+    if not _runs:
+        continue
+
+    rule:
+        name:
+            f"run_fluid_vortices_{_surface}"
+        input:
+            mesh=fluid_mesh_path(_surface),
+            scalar=fluid_scalar_path(_surface),
+            vector=fluid_vector_path(_surface),
+        output:
+            **{f"{r}_{what}": vortex_path(r, f"{what}.{ext}") for r in _runs
+               for what, ext in (("frames", "csv"), ("summary", "csv"), ("fields", "npz"))},
+        params:
+            runs=_runs,
+            specs={r: dict(FLUIDS["vortices"][r]) for r in _runs},
+            n_scalar=fluid_surface(_surface)["n_scalar"],
+            frames=FLUIDS["vortices"]["frames"],
+            model=FLUIDS["model"],
+            integrators=FLUIDS["integrators"],
+        log:
+            f"results/logs/run_fluid_vortices/{_surface}.log",
+        benchmark:
+            f"results/benchmarks/run_fluid_vortices/{_surface}.tsv"
+        threads: 2
+        resources:
+            mem_mb=fluid_mem_mb(fluid_faces(_surface),
+                                fluid_surface(_surface)["vector_basis_size"],
+                                fluid_surface(_surface)["n_scalar"]),
+            runtime=sum(fluid_runtime_min(
+                fluid_faces(_surface), fluid_surface(_surface)["vector_basis_size"],
+                fluid_surface(_surface)["n_scalar"],
+                steps=int(FLUIDS["vortices"][r]["t_end"] / FLUIDS["integrators"]["time_step"]))
+                for r in _runs),
+        script:
+            "../scripts/run_fluid_vortices.py"
 
 
 rule make_fluid_vortex_table:

@@ -59,25 +59,34 @@ rule run_lemma_checks:
         "../scripts/run_lemma_checks.py"
 
 
+def fig07_mesh():
+    """(shape, level) of Figure 7's mesh (config fig07_mesh)."""
+    shape = config["fig07_mesh"]
+    return shape, 0 if shape in SCAN_FACES else int(config["fig07_level"])
+
+
 rule run_transport_smoothness:
     input:
-        mesh=mesh_path("irregular_sphere", config["fig07_level"]),
-        scalar=scalar_basis_path("irregular_sphere", config["fig07_level"]),
-        vector=vector_basis_path("irregular_sphere", config["fig07_level"],
-                                 config["fig07_vector_basis_size"], config["fig07_n_scalar"]),
+        mesh=mesh_path(*fig07_mesh()),
+        scalar=scalar_basis_path(*fig07_mesh()),
+        vector=vector_basis_path(*fig07_mesh(), config["fig07_vector_basis_size"],
+                                 config["fig07_n_scalar"]),
     output:
         table="results/tables/fig07_transport_smoothness.csv",
         table_provenance="results/tables/fig07_transport_smoothness.provenance.json",
-        arrays=f"results/experiments/fig07/irregular_sphere_L{config['fig07_level']}.npz",
+        arrays="results/experiments/fig07/{}_L{}.npz".format(*fig07_mesh()),
+    params:
+        field=config["fig07_field"],
+        killing_fields=config["fig07_killing_fields"],
     log:
-        f"results/logs/run_transport_smoothness/irregular_sphere_L{config['fig07_level']}.log",
+        "results/logs/run_transport_smoothness/{}_L{}.log".format(*fig07_mesh()),
     benchmark:
-        f"results/benchmarks/run_transport_smoothness/irregular_sphere_L{config['fig07_level']}.tsv"
+        "results/benchmarks/run_transport_smoothness/{}_L{}.tsv".format(*fig07_mesh())
     threads: 1
     resources:
-        mem_mb=mem_mb(config["fig07_level"], arrays=6,
-                      columns=3 * config["fig07_vector_basis_size"]),
-        runtime=runtime_min(config["fig07_level"]),
+        mem_mb=mem_mb(fig07_mesh()[1], arrays=6, columns=3 * config["fig07_vector_basis_size"],
+                      shape=fig07_mesh()[0]),
+        runtime=runtime_min(fig07_mesh()[1], shape=fig07_mesh()[0]),
     script:
         "../scripts/run_transport_smoothness.py"
 
@@ -180,7 +189,7 @@ rule plot_fig06_parallel_transport:
 rule plot_fig07_irregular_transport:
     input:
         table="results/tables/fig07_transport_smoothness.csv",
-        arrays=f"results/experiments/fig07/irregular_sphere_L{config['fig07_level']}.npz",
+        arrays="results/experiments/fig07/{}_L{}.npz".format(*fig07_mesh()),
         code=TRANSPORT_PLOT_CODE,
     output:
         report(

@@ -11,7 +11,7 @@ p = sm.params
 mesh, _, basis = load_design_basis(sm.input.mesh, sm.input.scalar, sm.input.vector,
                                    p.n_fields)
 rows, arrays = killing_experiment(mesh, basis, sm.wildcards.shape, count=int(p.n_count),
-                                  operator_fields=int(p.operator_fields))
+                                  operator_fields=int(p.operator_fields), energy=p.energy)
 log.info("%r\n%s", basis, rows.to_string())
 with atomic_path(sm.output.rows) as tmp:
     rows.to_csv(tmp, index=False)

@@ -10,7 +10,8 @@ log = log_to(sm.log[0])
 p = sm.params
 mesh, _, basis = load_design_basis(sm.input.mesh, sm.input.scalar, sm.input.vector,
                                    p.n_fields)
-rows, arrays = smoothest_experiment(mesh, basis, sm.wildcards.shape, count=int(p.n_count))
+rows, arrays = smoothest_experiment(mesh, basis, sm.wildcards.shape, count=int(p.n_count),
+                                    energy=p.energy)
 log.info("%r\n%s", basis, rows.to_string())
 with atomic_path(sm.output.rows) as tmp:
     rows.to_csv(tmp, index=False)

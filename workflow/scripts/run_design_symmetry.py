@@ -11,7 +11,7 @@ p = sm.params
 mesh, _, basis = load_design_basis(sm.input.mesh, sm.input.scalar, sm.input.vector,
                                    p.n_fields)
 table, arrays = symmetry_experiment(mesh, basis, weights=tuple(p.weights),
-                                    smoothness=float(p.smoothness))
+                                    smoothness=float(p.smoothness), energy=p.energy)
 log.info("%r, plane normal %s offset %.4g\n%s", basis, arrays["plane_normal"],
          float(arrays["plane_offset"]), table.to_string())
 with atomic_path(sm.output.table) as tmp:

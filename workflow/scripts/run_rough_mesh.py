@@ -14,7 +14,8 @@ c = sm.params.cfg
 rows, arrays = rough_mesh_experiment(
     sm.wildcards.name, c["level"], seed=c["seed"], peers=c["peers"], n_vector=c["n_vector"],
     n_scalar=c["n_scalar"], n_derivative=c["n_derivative"], n_design=c["n_design"],
-    n_design_scalar=c["n_design_scalar"], n_steady=c["n_steady"])
+    n_design_scalar=c["n_design_scalar"], n_steady=c["n_steady"],
+    n_steady_low=c["n_steady_low"])
 log.info("%s:\n%s", sm.wildcards.name, rows.to_string())
 with atomic_path(sm.output.row) as tmp:
     rows.to_csv(tmp, index=False)

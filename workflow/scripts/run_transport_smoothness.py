@@ -1,8 +1,10 @@
-"""run_transport_smoothness: Figure 7, exp(2π ∇̃_U) U for the rotation field on the
-irregular unit sphere (its discrete flow lines merge at sinks): the face-to-face
-variation of U and of the result, and the angle error to the exact transport."""
+"""run_transport_smoothness: Figure 7, exp(2π ∇̃_U) U on a mesh whose discrete flow
+lines merge (the raw cow, U its most Killing field; or the irregular unit sphere with
+the rotation field and its exact transport): the face-to-face variation of U and of the
+result, the merging flow lines, and the angle error where the answer is known."""
 
 import covder
+from covder.design import killing_fields
 from covder.io import atomic_path, save_npz
 from covder.provenance import log_to, write_provenance
 from covder.transport import sphere_transport_reference, transport_smoothness_experiment
@@ -12,8 +14,16 @@ log = log_to(sm.log[0])
 mesh = covder.load_mesh(sm.input.mesh)
 scalar = covder.ScalarBasis.load(mesh, sm.input.scalar)
 basis = covder.VectorBasis.load(mesh, sm.input.vector, scalar=scalar)
-U, exact = sphere_transport_reference(mesh)
+if sm.params.field == "rotation":
+    U, exact = sphere_transport_reference(mesh)
+else:  # the most Killing field of the first fields (P1 bases: the Bochner energy)
+    small = basis.truncated(int(sm.params.killing_fields))
+    energy = "bochner" if small.construction == "p1" and mesh.genus == 0 else "pointwise"
+    U, exact = killing_fields(small, 1, energy=energy)[0][0], None
+    log.info("U: the most Killing field of %r (%s energy)", small, energy)
 table, arrays = transport_smoothness_experiment(basis, U, reference=exact)
+table.insert(0, "mesh", sm.config["fig07_mesh"])
+table.insert(1, "field", sm.params.field)
 log.info("%r, %r\n%s", mesh, basis, table.T.to_string())
 with atomic_path(sm.output.table) as tmp:
     table.to_csv(tmp, index=False)
