@@ -1,6 +1,7 @@
 # Stage 2: reduced eigenbases, computed once per mesh and truncated by the experiments.
-# threads: 2: the eigensolver solves spectrum slices side by side in COVDER_THREADS
-# threads (the scripts set it from `threads`), each with single-threaded BLAS.
+# threads (basis_threads, common.smk): 2 on the large meshes, where the eigensolver
+# solves spectrum slices side by side in COVDER_THREADS threads (the scripts set it
+# from `threads`), each with single-threaded BLAS; 1 elsewhere.
 # Change it with --set-threads compute_scalar_basis=N.
 
 
@@ -13,7 +14,7 @@ rule compute_scalar_basis:
         "results/logs/compute_scalar_basis/{shape}_L{level}_{size}.log",
     benchmark:
         "results/benchmarks/compute_scalar_basis/{shape}_L{level}_{size}.tsv"
-    threads: 2
+    threads: lambda wc: basis_threads(n_faces(wc.level, wc.shape), wc.size)
     resources:
         mem_mb=lambda wc: mem_mb(wc.level),
         runtime=lambda wc: runtime_min(wc.level),
@@ -35,7 +36,7 @@ rule compute_vector_basis:
         "results/logs/compute_vector_basis/{shape}_L{level}_{size}_nf{n_scalar}.log",
     benchmark:
         "results/benchmarks/compute_vector_basis/{shape}_L{level}_{size}_nf{n_scalar}.tsv"
-    threads: 2
+    threads: lambda wc: basis_threads(n_faces(wc.level, wc.shape), wc.size)
     resources:
         # measured 1,023 MB peak at level 6 with N_D = 8 (two eigensolves plus the
         # Whitney sharp), 523 MB and 19 s at level 5 with N_D = 300; the (N_D, faces, 3)

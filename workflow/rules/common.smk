@@ -105,6 +105,19 @@ def n_faces(level, shape=None):
     return 20 * 4 ** int(level)
 
 
+# A basis rule takes 2 threads (the eigensolver's spectrum slices side by side) only
+# where faces x size reaches this: below it a 2-thread job left the second core idle
+# for most of its run (slices of very unequal length) and serialised the workflow
+# (measured: make paper with every basis rule at 2 threads had one job running for
+# half of its wall time).
+BASIS_THREADS_WORK = 1.5e7
+
+
+def basis_threads(faces, size):
+    """Threads of a basis rule on a mesh of ``faces`` faces with ``size`` functions."""
+    return 2 if int(faces) * int(size) >= BASIS_THREADS_WORK else 1
+
+
 def scalar_size(level, shape=None):
     """N_f of the shared scalar basis of a mesh: the configured size, capped at faces - 2."""
     return min(config["scalar_basis_size"], n_faces(level, shape) - 2)

@@ -43,7 +43,7 @@ rule compute_fluid_scalar_basis:
         "results/logs/compute_fluid_scalar_basis/{surface}_{size}.log",
     benchmark:
         "results/benchmarks/compute_fluid_scalar_basis/{surface}_{size}.tsv"
-    threads: 2
+    threads: lambda wc: basis_threads(fluid_faces(wc.surface), wc.size)
     resources:
         mem_mb=lambda wc: int(600 + 5 * 8 * fluid_faces(wc.surface) * int(wc.size) / 1e6),
         runtime=30,
@@ -61,7 +61,7 @@ rule compute_fluid_vector_basis:
         "results/logs/compute_fluid_vector_basis/{surface}_{size}_nf{n_scalar}.log",
     benchmark:
         "results/benchmarks/compute_fluid_vector_basis/{surface}_{size}_nf{n_scalar}.tsv"
-    threads: 2
+    threads: lambda wc: basis_threads(fluid_faces(wc.surface), wc.size)
     resources:
         # the (N_D, faces, 3) fields and two Laplacians' N_D / 2 + 12 eigenvectors
         mem_mb=lambda wc: int(600 + 12 * 8 * fluid_faces(wc.surface) * int(wc.size) / 1e6),

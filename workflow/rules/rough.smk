@@ -22,7 +22,7 @@ rule run_rough_mesh:
         "results/logs/run_rough_mesh/{name}.log",
     benchmark:
         "results/benchmarks/run_rough_mesh/{name}.tsv"
-    threads: 2
+    threads: 1
     resources:
         mem_mb=mem_mb(ROUGH["level"], arrays=8, columns=3 * ROUGH["n_vector"]),
         runtime=5 + 2 * runtime_min(ROUGH["level"]),
