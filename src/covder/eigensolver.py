@@ -20,7 +20,7 @@ Solvers
     reorthogonalised only when it reaches √ε. Factorisations use SuperLU in
     symmetric mode on a METIS nested-dissection ordering (pymetis), which has a
     third of the fill of SuperLU's own COLAMD ordering on these matrices. Slices are
-    independent: on two or more cores they run in forked worker processes.
+    independent: on two or more cores they run side by side (see *Threads*).
 ``"arpack"``
     The textbook call, ``scipy.sparse.linalg.eigsh`` in shift-invert mode below the
     spectrum, followed by the inertia count and the recovery of copies of repeated

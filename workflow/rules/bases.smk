@@ -1,8 +1,9 @@
 # Stage 2: reduced eigenbases, computed once per mesh and truncated by the experiments.
-# threads (basis_threads, common.smk): 2 on the large meshes, where the eigensolver
-# solves spectrum slices side by side in COVDER_THREADS threads (the scripts set it
-# from `threads`), each with single-threaded BLAS; 1 elsewhere.
-# Change it with --set-threads compute_scalar_basis=N.
+# threads: 1. With N threads the eigensolver solves spectrum slices side by side (the
+# scripts set COVDER_THREADS from `threads`), but slices are of unequal length: in make
+# paper a 2-thread basis job kept the second core busy only 17-25 % of its run and,
+# since it holds both cores, serialised the workflow (one job running for half of the
+# wall time). For a single large basis use --set-threads compute_scalar_basis=2.
 
 
 rule compute_scalar_basis:
@@ -14,7 +15,7 @@ rule compute_scalar_basis:
         "results/logs/compute_scalar_basis/{shape}_L{level}_{size}.log",
     benchmark:
         "results/benchmarks/compute_scalar_basis/{shape}_L{level}_{size}.tsv"
-    threads: lambda wc: basis_threads(n_faces(wc.level, wc.shape), wc.size)
+    threads: 1
     resources:
         mem_mb=lambda wc: mem_mb(wc.level),
         runtime=lambda wc: runtime_min(wc.level),
@@ -36,7 +37,7 @@ rule compute_vector_basis:
         "results/logs/compute_vector_basis/{shape}_L{level}_{size}_nf{n_scalar}.log",
     benchmark:
         "results/benchmarks/compute_vector_basis/{shape}_L{level}_{size}_nf{n_scalar}.tsv"
-    threads: lambda wc: basis_threads(n_faces(wc.level, wc.shape), wc.size)
+    threads: 1
     resources:
         # measured 1,023 MB peak at level 6 with N_D = 8 (two eigensolves plus the
         # Whitney sharp), 523 MB and 19 s at level 5 with N_D = 300; the (N_D, faces, 3)

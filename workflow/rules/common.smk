@@ -105,17 +105,9 @@ def n_faces(level, shape=None):
     return 20 * 4 ** int(level)
 
 
-# A basis rule takes 2 threads (the eigensolver's spectrum slices side by side) only
-# where faces x size reaches this: below it a 2-thread job left the second core idle
-# for most of its run (slices of very unequal length) and serialised the workflow
-# (measured: make paper with every basis rule at 2 threads had one job running for
-# half of its wall time).
-BASIS_THREADS_WORK = 1.5e7
-
-
-def basis_threads(faces, size):
-    """Threads of a basis rule on a mesh of ``faces`` faces with ``size`` functions."""
-    return 2 if int(faces) * int(size) >= BASIS_THREADS_WORK else 1
+# The vortex runs of Figures 14-16 and the bases and mesh they need are the longest
+# chain of make paper (about 3 of its minutes on two cores); they start first.
+FLUID_CHAIN_PRIORITY = 10
 
 
 def scalar_size(level, shape=None):

@@ -27,6 +27,7 @@ rule make_fluid_mesh:
         "results/logs/make_fluid_mesh/{surface}.log",
     benchmark:
         "results/benchmarks/make_fluid_mesh/{surface}.tsv"
+    priority: FLUID_CHAIN_PRIORITY
     resources:
         mem_mb=1000,
         runtime=10,
@@ -43,7 +44,8 @@ rule compute_fluid_scalar_basis:
         "results/logs/compute_fluid_scalar_basis/{surface}_{size}.log",
     benchmark:
         "results/benchmarks/compute_fluid_scalar_basis/{surface}_{size}.tsv"
-    threads: lambda wc: basis_threads(fluid_faces(wc.surface), wc.size)
+    threads: 1
+    priority: FLUID_CHAIN_PRIORITY
     resources:
         mem_mb=lambda wc: int(600 + 5 * 8 * fluid_faces(wc.surface) * int(wc.size) / 1e6),
         runtime=30,
@@ -61,7 +63,8 @@ rule compute_fluid_vector_basis:
         "results/logs/compute_fluid_vector_basis/{surface}_{size}_nf{n_scalar}.log",
     benchmark:
         "results/benchmarks/compute_fluid_vector_basis/{surface}_{size}_nf{n_scalar}.tsv"
-    threads: lambda wc: basis_threads(fluid_faces(wc.surface), wc.size)
+    threads: 1
+    priority: FLUID_CHAIN_PRIORITY
     resources:
         # the (N_D, faces, 3) fields and two Laplacians' N_D / 2 + 12 eigenvectors
         mem_mb=lambda wc: int(600 + 12 * 8 * fluid_faces(wc.surface) * int(wc.size) / 1e6),
@@ -242,6 +245,7 @@ for _surface in FLUID_SURFACES:
         benchmark:
             f"results/benchmarks/run_fluid_vortices/{_surface}.tsv"
         threads: 2
+        priority: FLUID_CHAIN_PRIORITY
         resources:
             mem_mb=fluid_mem_mb(fluid_faces(_surface),
                                 fluid_surface(_surface)["vector_basis_size"],
