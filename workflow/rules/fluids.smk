@@ -244,7 +244,10 @@ for _surface in FLUID_SURFACES:
             f"results/logs/run_fluid_vortices/{_surface}.log",
         benchmark:
             f"results/benchmarks/run_fluid_vortices/{_surface}.tsv"
-        threads: 2
+        # one thread: a 2-thread job waits until both cores are free at once, which in
+        # make paper happened only at the end (measured: the scan's run started at
+        # 369 s of 485 although ready at 81 s)
+        threads: 1
         priority: FLUID_CHAIN_PRIORITY
         resources:
             mem_mb=fluid_mem_mb(fluid_faces(_surface),
