@@ -65,6 +65,23 @@ def _pl_gradient(mesh, phi):
     return np.einsum("fk,fkc->fc", phi[mesh.faces], barycentric_gradients(mesh))
 
 
+def test_p1_curl_factored_products_equal_the_dense_sums(icosphere, projection):
+    # the P1 curl keeps Z = (J∇λ) V factored; its stiffness and component products must
+    # be the face sums of the dense Z (to round-off), and Z must be n × ∇φ
+    P = projection["p1"]
+    m, Z = icosphere(3), P.rotated_gradients
+    a = m.face_areas
+    g = _pl_gradient(m, P.scalar.vertex_functions[:, 5])
+    assert np.allclose(Z[5], np.cross(m.face_normals, g), atol=1e-13)
+    assert np.all(Z[0] == 0.0)
+    dense = np.einsum("afc,bfc,f->ab", Z, Z, a)
+    assert np.max(np.abs(P.stiffness - dense)) < 1e-12 * np.max(np.abs(dense))
+    W = np.random.default_rng(3).standard_normal((7, m.n_faces))
+    for c in range(3):
+        ref = W @ Z[:, :, c].T
+        assert np.max(np.abs(P.component_products(W, c) - ref)) < 1e-12 * np.max(np.abs(ref))
+
+
 # --------------------------------------------------------------------------- conventions
 @pytest.mark.parametrize("curl", fluids.CURLS)
 def test_vorticity_of_a_rotation_is_twice_its_angular_speed(icosphere, projection, curl):

@@ -234,8 +234,10 @@ class ScalarBasis:
 
         state = self._state(self.size)
         state["construction"] = np.array(self.construction)
-        save_npz(path, dual=np.array(self.dual), n_faces=np.array(self.mesh.n_faces),
-                 **state)
+        # raw: eigenvectors do not compress (783 of 810 MB for the raw bunny's 1200
+        # functions) and zlib took longer than the eigensolve's slices
+        save_npz(path, compress=False, dual=np.array(self.dual),
+                 n_faces=np.array(self.mesh.n_faces), **state)
 
     @classmethod
     def load(cls, mesh: Mesh, path: str | os.PathLike) -> ScalarBasis:

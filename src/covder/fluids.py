@@ -119,6 +119,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from .basis import ScalarBasis, VectorBasis
@@ -215,19 +216,31 @@ class CurlProjection:
         self.curl = curl
         mesh = self.mesh
         Phi = scalar.functions
-        G = face_gradient(mesh)
-        grads = (G @ Phi).reshape(mesh.n_faces, 3, -1)  # (F, 3, N)
-        self.gradients = grads
+        self._gradients: NDArray[np.float64] | None = None
+        # curl "p1": Z = (J∇ hat functions) @ vertex functions, kept factored so that the
+        # (N, N) products below cost O(V N²) instead of O(F N²)
+        self._jgrad: list[sp.csr_matrix] | None = None
         if curl == "face_gradient":
-            Z = np.cross(mesh.face_normals[:, :, None], grads, axis=1)  # J = n ×
+            Z = np.cross(mesh.face_normals[:, :, None], self.gradients, axis=1)  # J = n ×
             Z = Z.transpose(2, 0, 1)
         elif curl == "p1":
             from . import dec
 
-            g = (dec.p1_gradient(mesh) @ scalar.vertex_functions).T.reshape(
-                -1, mesh.n_faces, 3)
-            Z = np.cross(mesh.face_normals[None], g)
-            Z[0] = 0.0  # the constant: its gradient is round-off
+            G = dec.p1_gradient(mesh).tocoo()
+            n = mesh.face_normals[G.row // 3]
+            c = G.row % 3
+            # (n × e_c') components: row 3f + c of J∇λ_k = n_{c+1} g_{c+2} - n_{c+2} g_{c+1}
+            parts = []
+            for k in range(3):
+                i1, i2 = (k + 1) % 3, (k + 2) % 3
+                w = np.where(c == i2, n[:, i1], 0.0) - np.where(c == i1, n[:, i2], 0.0)
+                parts.append(sp.csr_matrix((w * G.data, (G.row // 3, G.col)),
+                                           shape=(mesh.n_faces, mesh.n_vertices)))
+            self._jgrad = parts
+            self._vertex_functions = np.array(scalar.vertex_functions, dtype=np.float64)
+            self._vertex_functions[:, 0] = 0.0  # the constant: its gradient is round-off
+            Z = np.stack([J @ self._vertex_functions for J in parts], axis=2)  # (F, N, 3)
+            Z = Z.transpose(1, 0, 2)
         else:
             # -♯(⋆1⁻¹ d1ᵀ φ): the co-exact 1-form of φ, Whitney sharp (≈ J∇φ)
             from . import dec
@@ -235,10 +248,31 @@ class CurlProjection:
             beta = (dec.d1(mesh).T @ Phi) / dec.star1(mesh, scalar.dual).diagonal()[:, None]
             Z = -(dec.whitney_sharp(mesh) @ beta).T.reshape(-1, mesh.n_faces, 3)
         self.rotated_gradients = np.ascontiguousarray(Z)  # (N, F, 3)
-        Zw = self._flat(self.rotated_gradients)
-        a3 = np.repeat(mesh.face_areas, 3)
-        self.stiffness = (Zw * a3) @ Zw.T
+        if self._jgrad is not None:
+            a = mesh.face_areas
+            K = sum(J.T @ sp.diags(a) @ J for J in self._jgrad)  # (V, V) sparse
+            self.stiffness = self._vertex_functions.T @ (K @ self._vertex_functions)
+        else:
+            Zw = self._flat(self.rotated_gradients)
+            a3 = np.repeat(mesh.face_areas, 3)
+            self.stiffness = (Zw * a3) @ Zw.T
         self._solver = self._poisson_matrix()
+
+    @property
+    def gradients(self) -> NDArray[np.float64]:
+        """(F, 3, N) ``∇̃ φ_a`` (computed on first use)."""
+        if self._gradients is None:
+            self._gradients = (face_gradient(self.mesh) @ self.scalar.functions).reshape(
+                self.mesh.n_faces, 3, -1)
+        return self._gradients
+
+    def component_products(self, W: NDArray[np.float64], c: int) -> NDArray[np.float64]:
+        """(n, N) ``Σ_f W[i, f] (Z_b)_c(f)`` for (n, F) face weights W and component c
+        (the area is not included). For the P1 curl the sum runs through the factored
+        ``Z = (J∇λ) V``: O(F n + V n N) instead of O(F n N)."""
+        if self._jgrad is not None:
+            return (self._jgrad[c].T @ W.T).T @ self._vertex_functions
+        return W @ self.rotated_gradients[:, :, c].T
 
     @staticmethod
     def _flat(X: NDArray) -> NDArray:
@@ -489,10 +523,8 @@ class FluidModel:
         a = mesh.face_areas
         wPhiT = (sb.functions * a[:, None]).T  # (N, F)
         Cc = np.stack([wPhiT @ basis.fields[:, :, c].T for c in range(3)])  # (3, N, k)
-        Z = P.rotated_gradients  # (N, F, 3)
-        E = np.stack([wPhiT @ Z[:, :, c].T for c in range(3)])  # (3, N, N)
-        Fw = basis.fields.reshape(basis.size, -1) * np.repeat(a, 3)
-        M = Fw @ Z.reshape(sb.size, -1).T  # (k, N)
+        E = np.stack([P.component_products(wPhiT, c) for c in range(3)])  # (3, N, N)
+        M = sum(P.component_products(basis.fields[:, :, c] * a, c) for c in range(3))  # (k, N)
         H = np.zeros((basis.size, 0))
         if harmonic:
             from .basis import HARMONIC

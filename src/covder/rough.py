@@ -7,8 +7,8 @@ plus the arrays its figure draws. The quantities, all at about 20k faces:
 
 ``transport_error``
     Mean angle (rad) between ``Γ_{U,t}(U) = exp(t ∇̃_U) U`` (U the rotation about x,
-    N_D = 300, N_f = 200) and the exact transport, at ``t = π/2`` (a smooth answer,
-    0.0046 rad on the icosphere); ``transport_error_2pi`` the same after a full turn
+    N_D = 300, N_f = 200) and the exact transport, at ``t = π/2`` (a smooth answer);
+    ``transport_error_2pi`` the same after a full turn
     (Figure 6's case, whose answer is nonsmooth along the singular curves); and
     ``best_error`` the best approximation of the exact answer in the basis at π/2.
 ``norm_ratio``
@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 
 from . import analytic as an
 from . import shapes
-from .basis import ScalarBasis, VectorBasis
+from .basis import ScalarBasis, VectorBasis, resolve_construction
 from .mesh import Mesh
 
 __all__ = [
@@ -232,8 +232,15 @@ def rough_mesh_experiment(
     rows, arrays = [], {"vertices": mesh.vertices, "faces": mesh.faces,
                         "area": mesh.face_areas}
     scalar_for_peers = None
+    done: dict[str, tuple[dict, dict]] = {}
     for method in methods:
-        row, arr = _covder_row(mesh, surface, method, sizes)
+        construction = "hodge" if method == "hodge" else resolve_construction(mesh)
+        if construction == "hodge" and "hodge" in done:
+            # "auto" is the paper's construction here (the controls): the same bases
+            row, arr = done["hodge"]
+        else:
+            row, arr = _covder_row(mesh, surface, method, sizes)
+            done[construction] = row, arr
         rows.append({**base, "method": f"covder {method}", **row})
         for key, value in arr.items():
             arrays[f"{key}_{method}"] = value
