@@ -918,7 +918,9 @@ class Plan:
     n_scalar: int
     runner: str
     eigen_levels: Sequence[int] = (4, 5, 6, 7)
-    eigen_baseline_levels: Sequence[int] = (4, 5, 6, 7)
+    # the ARPACK baselines grow about 4-5x per level (VectorBasis: two eigsh calls);
+    # at level 7 they alone would take most of half an hour on two cores
+    eigen_baseline_levels: Sequence[int] = (4, 5, 6)
     eigen_sizes: tuple[int, int] = (200, 300)
 
 
