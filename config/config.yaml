@@ -283,14 +283,17 @@ fluids:
     # Figure 15: counter-rotating pair travelling the length of the bunny's flank
     # (+x, from the tail end); core smoothing 0.001 keeps the cores intact (smallest
     # peak 0.47 / 0.66 / 0.82 of the start at smoothing 0 / 5e-4 / 1e-3, measured on
-    # the remeshed scan). smoke: separation 0.2, t_end 0.1
+    # the remeshed scan). t_end 1.0: the pair reaches the far end (x 0.135 -> 0.553 of
+    # the flank's 0.02-0.56) at t = 0.7 and turns down its face (measured on the raw
+    # scan: separation 0.91-1.12, peak >= 0.74, enstrophy <= 1.042 of the start).
+    # smoke: separation 0.2, t_end 0.1
     fig15_scan_pair:
       surface: scan
       kind: counter-rotating pair
       center: [0.135, 0.11, 0.483]
       direction: [1.0, 0.0, 0.0]
       separation: 0.12
-      t_end: 0.6
+      t_end: 1.0
       smoothing: 0.001
       circulation: 1.0
     # Figure 16 (first): two counter-rotating pairs colliding head-on.
