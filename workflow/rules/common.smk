@@ -370,3 +370,19 @@ def all_targets():
     return (all_figures() + all_tables() + design_figures() + design_tables()
             + fluid_targets() + curvature_targets() + fullres_targets()
             + rough_targets() + paper_table_targets())
+
+
+# --------------------------------------------------------------------------- Figure 7, rough meshes
+def fig07_mesh():
+    """(shape, level) of Figure 7's mesh (config fig07_mesh)."""
+    shape = config["fig07_mesh"]
+    return shape, 0 if shape in SCAN_FACES else int(config["fig07_level"])
+
+
+# Issue 12's badly shaped meshes (rules/rough.smk).
+ROUGH = config["rough_meshes"]
+
+
+def rough_targets():
+    return ["results/figures/rough_meshes.png", "results/tables/rough_meshes.csv",
+            "results/tables/rough_meshes.provenance.json"]

@@ -2,14 +2,6 @@
 # the paper's Hodge bases, the default (P1 on non-Delaunay meshes) and the peers:
 # config["rough_meshes"]. One job per mesh, stacked into rough_meshes.csv, one figure.
 
-ROUGH = config["rough_meshes"]
-
-
-def rough_targets():
-    return ["results/figures/rough_meshes.png", "results/tables/rough_meshes.csv",
-            "results/tables/rough_meshes.provenance.json"]
-
-
 rule run_rough_mesh:
     output:
         row="results/experiments/rough_meshes/{name}.csv",

@@ -59,12 +59,6 @@ rule run_lemma_checks:
         "../scripts/run_lemma_checks.py"
 
 
-def fig07_mesh():
-    """(shape, level) of Figure 7's mesh (config fig07_mesh)."""
-    shape = config["fig07_mesh"]
-    return shape, 0 if shape in SCAN_FACES else int(config["fig07_level"])
-
-
 rule run_transport_smoothness:
     input:
         mesh=mesh_path(*fig07_mesh()),
