@@ -390,12 +390,11 @@ def curvature_density(mesh: Mesh) -> NDArray[np.float64]:
     """(m,) κ_f: the mean over the face's corners of the vertex Gauss curvature density
     K_v / A_v (angle defect over the barycentric vertex area); ``Σ_f area_f κ_f =
     Σ_v K_v = 2π χ`` exactly."""
-    ang = np.arctan2(1.0, mesh.cotangents)  # interior angles (m, 3)
-    K = np.full(mesh.n_vertices, 2.0 * np.pi)
-    np.subtract.at(K, mesh.faces.ravel(), ang.ravel())
-    Av = np.zeros(mesh.n_vertices)
-    np.add.at(Av, mesh.faces.ravel(), np.repeat(mesh.face_areas / 3.0, 3))
-    return (K / Av)[mesh.faces].mean(axis=1)
+    from .dec import star0
+    from .oloid import angle_defects
+
+    return (angle_defects(mesh) / star0(mesh, "barycentric").diagonal())[mesh.faces].mean(
+        axis=1)
 
 
 def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
@@ -410,16 +409,11 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
     * as-gradient ``∫‖∇V − ∇Vᵀ‖² = 2∫curl² V = 2 Σ_{co-exact} λ_i a_i²``,
     * Killing ``4 E_D − E_G`` (``‖M+Mᵀ‖² + ‖M−Mᵀ‖² = 4‖M‖²``),
 
-    and ``represented`` is the identity (nothing is projected). Unit sphere: the six
-    smallest Dirichlet values 0.9984-0.9988, the Killing ones -0.005 (the P1 λ_1 =
-    1.998; icosphere, jittered, flipped and lat-long spheres of 5,120 faces). The form
-    sees the mesh only through λ and the angle defects, so it does not grow with a
-    scalar basis: on pymeshlab's cow (N_D = 100) smoothest 8.62 raw / 8.64 remeshed,
-    Killing 21.8 / 21.4, where the ambient Jacobian gives 6.6-12.0 for N_f = 300-1500
-    and rises with N_f. On a coarse thin part with concentrated curvature (the raw
-    cow's tail: vertices with angle defects 2.4 and -1.9 rad) mesh-scale co-exact
-    combinations make the Killing form indefinite from N_D = 200 on: the solvers
-    refuse negative minimisers. Harmonic fields (genus > 0) are not covered."""
+    and ``represented`` is the identity (nothing is projected). The form sees the mesh
+    only through λ and the angle defects, so it has no scalar-basis size to converge
+    in. On a coarse thin part with concentrated curvature (a raw scan's tail) mesh-scale
+    co-exact combinations can make it indefinite; the solvers refuse negative
+    minimisers (:func:`_negative_floor`). Harmonic fields (genus > 0) are not covered."""
     from .basis import COEXACT, HARMONIC
 
     if basis.construction != "p1":
@@ -473,9 +467,9 @@ def field_energies(
 
 # =========================================================================== solvers
 def _negative_floor(basis: VectorBasis) -> float:
-    """The most negative energy accepted as round-off / O(h²) consistency error: 5 % of
-    λ_1 of the round sphere of the same area (4π / area; the Bochner form's Killing
-    energies on the unit sphere are -0.005, a raw scan's spurious modes -6 and below)."""
+    """The most negative energy accepted as O(h²) consistency error of the Bochner form:
+    5 % of λ_1 of the round sphere of the same area (4π / area); a spurious mesh-scale
+    mode lies far below."""
     return -0.05 * 4.0 * np.pi / basis.mesh.total_area
 
 

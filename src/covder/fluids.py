@@ -745,9 +745,10 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     the fields' components ``H_c = ∇Φ (C_c Q)`` (F, 3, r) and the fields ``P = ΨQ``
     (F, 3, r), ``T[i, l, j] = Σ_c Σ_f A_c[f, l] ⟨P_i(f), H_c[f, :, j]⟩``: ``O(F r³ + F N r)``
     instead of ``O(F N² k)``, so large N_f costs little (the same sums, reordered)."""
+    from .operators import scalar_gradients
+
     mesh = model.basis.mesh
     Phi = model.scalar.functions
-    g = model.scalar_gradients()  # (F, 3, N)
     r = Q.shape[1]
     P = [np.ascontiguousarray(np.tensordot(model.basis.fields[:, :, d], Q, axes=(0, 0)))
          for d in range(3)]  # (F, r) each: component d of the subspace's fields
@@ -757,8 +758,8 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     tmp = np.empty((mesh.n_faces, r))
     for c in range(3):
         A = (Phi @ (Q.T @ model.left[c]).T) * w  # (F, r)
-        Qc = model.components[c] @ Q  # (N, r)
-        H = [np.ascontiguousarray(g[:, d, :] @ Qc) for d in range(3)]
+        g = scalar_gradients(model.scalar, model.gradient, model.components[c] @ Q)
+        H = [np.ascontiguousarray(g[:, d, :]) for d in range(3)]  # (F, r) each
         for i in range(r):
             np.multiply(P[0][:, i, None], H[0], out=W)
             for d in (1, 2):

@@ -227,8 +227,11 @@ def resolve_gradient(scalar: ScalarBasis, gradient: str = "auto") -> str:
     return gradient
 
 
-def scalar_gradients(scalar: ScalarBasis, gradient: str = "auto") -> NDArray[np.float64]:
-    """(F, 3, N) gradients of the scalar basis functions behind the reduced D̃_U.
+def scalar_gradients(scalar: ScalarBasis, gradient: str = "auto",
+                     coefficients: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+    """(F, 3, N) gradients of the scalar basis functions behind the reduced D̃_U; with
+    ``coefficients`` (N, r), the (F, 3, r) gradients of the r functions ``Φ c`` (the
+    sparse gradient applied to the combinations: no (F, 3, N) array).
 
     ``"face"``: the paper's ``∇̃ φ = ∇_CR A φ`` of the face values (eq. 9).
     ``"p1"``: the exact gradient of the piecewise-linear function behind each function
@@ -244,10 +247,12 @@ def scalar_gradients(scalar: ScalarBasis, gradient: str = "auto") -> NDArray[np.
     if resolve_gradient(scalar, gradient) == "p1":
         from .dec import p1_gradient
 
-        G = p1_gradient(mesh) @ scalar.vertex_functions
+        G, X = p1_gradient(mesh), scalar.vertex_functions
     else:
-        G = face_gradient(mesh) @ scalar.functions
-    return np.asarray(G).reshape(mesh.n_faces, 3, scalar.size)
+        G, X = face_gradient(mesh), scalar.functions
+    if coefficients is not None:
+        X = X @ coefficients
+    return np.asarray(G @ X).reshape(mesh.n_faces, 3, -1)
 
 
 def reduced_directional_matrix(

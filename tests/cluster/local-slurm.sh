@@ -318,6 +318,19 @@ wait_smoke() {
     return "$rc"
 }
 
+# finish_smoke NAME START: wait for run NAME, set SMOKE_ELAPSED (s since START); on
+# failure show the end of its log and stop.
+finish_smoke() {
+    local name=$1 rc=0
+    wait_smoke "$name" || rc=$?
+    SMOKE_ELAPSED=$(elapsed "$2")
+    if [ "$rc" != 0 ]; then
+        tail -40 "$RUN_DIR/$name.log"
+        log "$name run FAILED (exit $rc) after ${SMOKE_ELAPSED}s"
+        exit 1
+    fi
+}
+
 # interrupt_smoke: INT to every running snakemake (through timeout), wait for them to end.
 interrupt_smoke() {
     local name pid i
@@ -462,21 +475,11 @@ run_all() {
     t=$(now)
     start_smoke slurm "$RUN_DIR/slurm" --profile profiles/slurm
     start_smoke local "$RUN_DIR/local" --cores "$CPUS"
-    wait_smoke local || status=$?
-    t_local=$(elapsed "$t")
-    if [ "$status" != 0 ]; then
-        tail -40 "$RUN_DIR/local.log"
-        log "local run FAILED (exit $status) after ${t_local}s"
-        exit 1
-    fi
+    finish_smoke local "$t"
+    t_local=$SMOKE_ELAPSED
     log "local run done in ${t_local}s"
-    wait_smoke slurm || status=$?
-    t_slurm=$(elapsed "$t")
-    if [ "$status" != 0 ]; then
-        tail -40 "$RUN_DIR/slurm.log"
-        log "slurm run FAILED (exit $status) after ${t_slurm}s"
-        exit 1
-    fi
+    finish_smoke slurm "$t"
+    t_slurm=$SMOKE_ELAPSED
     log "slurm run done in ${t_slurm}s: $(grep -c 'submitted with SLURM jobid' "$RUN_DIR/slurm.log" || true)" \
         "SLURM jobs; $(grep -E '[0-9]+ of [0-9]+ steps' "$RUN_DIR/slurm.log" | tail -1)"
 
