@@ -368,15 +368,19 @@ fluids:
 curvature:
   # Refinement levels of the shape-operator convergence study per shape (the sphere and
   # ellipsoid meshes and scalar bases are those of Figures 3-4; the torus is R = 1,
-  # r = 0.4, level 4: 52,224 faces). Measured relative RMSE of (k1, k2) at the finest
-  # level with N_f = 200: sphere 2.7e-4, ellipsoid 8.2e-4 (slope 1.42), torus 1.6e-3.
+  # r = 0.4, level 4: 52,224 faces).
   levels:
     sphere: [3, 4, 5, 6]
     ellipsoid: [3, 4, 5, 6]
     torus: [1, 2, 3, 4]
-  # N_f of the reduced shape operator P Π D̃_U Π N (at most scalar_basis_size: the shared
-  # basis is truncated). N_f = 100 floors at 4.6e-3 on the ellipsoid, 200 reaches 8.2e-4.
-  n_scalar: 200
+  # N_f of covder's shape operator (covder.shape_operator: a P1 basis of N_f functions,
+  # Max's vertex normals, the P1 gradient, built per mesh); the face-based variant
+  # (the paper's D̃ of the face normals, column covder_face) uses the shared scalar basis
+  # truncated to min(N_f, scalar_basis_size). Measured relative RMSE of (k1, k2) at the
+  # torus's level 4 (52,224 faces): N_f 200 / 250 / 300 / 400 -> 3.04e-4 / 2.06e-4 /
+  # 2.00e-4 / 1.99e-4 (lagrange 2.29e-4); the face-based variant floors at 1.55e-3
+  # (its k2 error 5.3e-3 for every N_f from 200 to 400).
+  n_scalar: 300
   # The mesh drawn in the figure (one of levels[drawn_shape]).
   drawn_shape: ellipsoid
   drawn_level: 5

@@ -19,6 +19,7 @@ from covder.curvature import (
     reference_surface,
     relative_rmse,
     shape_operator,
+    vertex_normals,
 )
 from covder.mesh import Mesh, MeshError
 from covder.operators import directional_derivative
@@ -90,8 +91,8 @@ def test_ellipsoid_reduced(ellipsoid3):
 
 def test_torus_reduced():
     mesh = shapes.torus(1)
-    S = shape_operator(mesh, 100)
-    assert _rmse(mesh, S, "torus") < 2.2e-2  # measured 1.74e-2 (832 faces)
+    S = shape_operator(mesh, 100)  # the default: a P1 basis, vertex normals
+    assert _rmse(mesh, S, "torus") < 1.8e-2  # measured 1.45e-2 (832 faces)
     # the inner equator has negative Gaussian curvature, the outer positive
     rho = np.hypot(*mesh.barycenters[:, :2].T)
     assert np.all(S.gaussian_curvature[rho < 0.7] < 0)
@@ -108,6 +109,55 @@ def test_full_resolution_is_symmetric_and_slow(sphere3):
     assert 0.07 < _rmse(mesh, S, "sphere") < 0.1
     # yet ∫K converges (weakly): measured 1.00002 · 4π
     assert abs(np.sum(mesh.face_areas * S.gaussian_curvature) / (4 * np.pi) - 1) < 1e-4
+
+
+def test_vertex_normals_exact_on_sphere():
+    mesh = shapes.icosphere(3)
+    x = mesh.vertices / np.linalg.norm(mesh.vertices, axis=1, keepdims=True)
+    assert np.abs(vertex_normals(mesh) - x).max() < 1e-12  # measured 5.6e-16 (Max 1999)
+
+
+def test_p1_sphere():
+    mesh = shapes.icosphere(3)
+    S = shape_operator(mesh, 100)
+    assert S.n_scalar == 100
+    # measured 4.25e-4 (face-based in the Hodge basis: 6.30e-3); asymmetry 7.7e-9
+    assert _rmse(mesh, S, "sphere") < 5.5e-4
+    assert S.asymmetry.max() < 1e-6
+
+
+def test_p1_torus_beats_face_based_and_lagrange():
+    """Torus level 2 (3,328 faces), N_f = 200: the face normals' error across the rings
+    (k2 = cos v / (R + r cos v)) is what the P1 construction removes. Measured relative
+    RMSE: P1 3.15e-3, face-based (Hodge basis) 7.48e-3, lagrange 3.53e-3; k2 alone
+    4.97e-3 against 2.15e-2."""
+    mesh = shapes.torus(2)
+    row, _ = curvature_experiment(mesh, reference_surface("torus"),
+                                  covder.ScalarBasis(mesh, 200), n_scalar=200)
+    assert row["rmse_rel_covder"] < row["rmse_rel_lagrange"] < row["rmse_rel_covder_face"]
+    assert row["rmse_rel_covder"] < 3.6e-3
+    r1, r2, _, _ = principal_curvatures_reference(reference_surface("torus"),
+                                                  mesh.barycenters)
+    a = mesh.face_areas
+
+    def k2_error(S):
+        return np.sqrt(np.sum(a * (S.k2 - r2) ** 2) / np.sum(a * r2**2))
+
+    face = shape_operator(mesh, covder.ScalarBasis(mesh, 200), normals="face", gradient="face")
+    assert k2_error(face) > 3 * k2_error(shape_operator(mesh, 200))
+
+
+def test_option_errors(sphere3):
+    mesh, sb = sphere3
+    with pytest.raises(ValueError, match="normals must be"):
+        shape_operator(mesh, sb, normals="corner")
+    with pytest.raises(ValueError, match="needs a P1 scalar basis"):
+        shape_operator(mesh, sb, gradient="p1")  # a Hodge basis has no P1 functions
+    with pytest.raises(ValueError, match="normals='vertex'"):
+        shape_operator(mesh, None, gradient="p1")
+    # vertex normals at full resolution: the P1 gradient of the P1 normal, symmetric
+    S = shape_operator(mesh, None, normals="vertex")
+    assert S.asymmetry.max() < 1e-6 and _rmse(mesh, S, "sphere") < 0.1
 
 
 # --------------------------------------------------------------------------- invariants
@@ -216,28 +266,32 @@ def test_experiment_and_slopes():
     rows = []
     for level in (1, 2):
         mesh = shapes.icosphere(level)
-        row, arrays = curvature_experiment(mesh, Ellipsoid(), covder.ScalarBasis(mesh, 40))
+        row, arrays = curvature_experiment(mesh, Ellipsoid(), covder.ScalarBasis(mesh, 40),
+                                           n_scalar=40)
         rows.append({"shape": "sphere", "level": level, **row})
+        assert row["n_scalar"] == 40 and row["n_scalar_face"] == 40
         assert arrays["k1_lagrange"].shape == (mesh.n_vertices,)
         # lagrange's curvatures are positive on the sphere too (same convention)
         assert np.all(arrays["k2_lagrange"] > 0)
     slopes = curvature_slopes(pd.DataFrame(rows))
-    assert set(slopes["method"]) == {"covder", "covder_full", "lagrange"}
+    assert set(slopes["method"]) == {"covder", "covder_face", "covder_full", "lagrange"}
     assert np.isfinite(slopes["slope"]).all()
 
 
 @pytest.mark.slow
 def test_ellipsoid_convergence_beats_lagrange():
-    """Levels 3-5 with N_f = 200: measured RMSE 1.52e-2 / 4.47e-3 / 1.59e-3 (slope 1.63);
-    lagrange at its vertices 2.10e-2 / 1.05e-2 / 5.26e-3."""
-    hs, errs = [], []
+    """Levels 3-5 with N_f = 200: measured RMSE (P1) 6.93e-3 / 1.89e-3 / 7.20e-4 (slope
+    1.63); face-based 1.52e-2 / 4.47e-3 / 1.59e-3; lagrange at its vertices 2.10e-2 /
+    1.05e-2 / 5.26e-3."""
+    hs, errs, face = [], [], []
     for level in (3, 4, 5):
         mesh = shapes.ellipsoid(level)
         row, _ = curvature_experiment(mesh, reference_surface("ellipsoid"),
-                                      covder.ScalarBasis(mesh, 200))
+                                      covder.ScalarBasis(mesh, 200), n_scalar=200)
         hs.append(row["h"])
         errs.append(row["rmse_rel_covder"])
+        face.append(row["rmse_rel_covder_face"])
     slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
-    assert slope > 1.3
-    assert errs[-1] < 2e-3
-    assert errs[-1] < row["rmse_rel_lagrange"]
+    assert slope > 1.45
+    assert errs[-1] < 9e-4
+    assert errs[-1] < face[-1] < row["rmse_rel_lagrange"]

@@ -752,11 +752,14 @@ properties:
             uniqueItems: true
             default: [1, 2, 3, 4]
       n_scalar:
-        description: N_f of the reduced shape operator (at most scalar_basis_size).
+        description: >
+          N_f of covder's shape operator (a P1 scalar basis of that size is built per
+          mesh); the face-based variant uses the shared scalar basis truncated to
+          min(n_scalar, scalar_basis_size).
         type: integer
         minimum: 1
         maximum: 2000
-        default: 200
+        default: 300
       drawn_shape:
         description: Shape drawn in the shape-operator figure.
         type: string

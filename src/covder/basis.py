@@ -199,6 +199,14 @@ class ScalarBasis:
             return None
         return sla.solve_triangular(self.cholesky, self.vertex_eigenvectors.T, lower=True).T
 
+    def vertex_function(self, c: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``"p1"``: the P1 (vertex) function(s) of coefficients, ``vertex_functions @
+        c`` without forming ``vertex_functions``: (size,) -> (n,), (size, k) -> (n, k)."""
+        if self.vertex_eigenvectors is None:
+            raise ValueError("vertex_function needs a P1 basis (construction='p1'); this "
+                             f"one is {self.construction!r}")
+        return self.vertex_eigenvectors @ sla.solve_triangular(self.cholesky.T, c, lower=False)
+
     def coefficients(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coefficients ``Φᵀ diag(area) f`` of face function(s) f: (m,) -> (size,),
         (m, c) -> (size, c)."""

@@ -956,10 +956,11 @@ def bench_fluids(level: int = 5, n_vector: int = 300, n_scalar: int = 49,
 
 def bench_curvature(levels: Iterable[int] = (3, 4, 5, 6), n_scalar: int = 200) -> pd.DataFrame:
     """Beyond the paper: ``shape_operator`` on the ellipsoid series, reduced (N_f =
-    ``n_scalar``, the ScalarBasis prebuilt: it is shared with Figures 3-4) and full
-    resolution, against lagrange's ``compute_principal_curvatures`` on the same mesh.
-    In this process; the accuracy columns come from :func:`covder.curvature.relative_rmse`
-    against the analytic curvatures (lagrange's at its vertices)."""
+    ``n_scalar``, the bases prebuilt: the P1 one of the default, the Hodge one shared
+    with Figures 3-4 for the face-based variant) and full resolution, against
+    lagrange's ``compute_principal_curvatures`` on the same mesh. In this process; the
+    accuracy columns come from :func:`covder.curvature.relative_rmse` against the
+    analytic curvatures (lagrange's at its vertices)."""
     from . import peers
     from .analytic import principal_curvatures_reference
     from .basis import ScalarBasis
@@ -971,10 +972,14 @@ def bench_curvature(levels: Iterable[int] = (3, 4, 5, 6), n_scalar: int = 200) -
     for L in levels:
         mesh = ellipsoid(L)
         sb = ScalarBasis(mesh, min(n_scalar, mesh.n_faces - 2))
+        p1 = ScalarBasis(mesh, min(n_scalar, mesh.n_vertices), construction="p1")
         rf1, rf2 = principal_curvatures_reference(surface, mesh.barycenters)[:2]
         rv1, rv2 = principal_curvatures_reference(surface, mesh.vertices)[:2]
         cases = (
-            ("covder", f"shape_operator N_f={sb.size}", partial(shape_operator, mesh, sb),
+            ("covder", f"shape_operator P1 N_f={p1.size}", partial(shape_operator, mesh, p1),
+             mesh.face_areas, rf1, rf2),
+            ("covder", f"shape_operator face-based N_f={sb.size}",
+             partial(shape_operator, mesh, sb, normals="face", gradient="face"),
              mesh.face_areas, rf1, rf2),
             ("covder", "shape_operator full", partial(shape_operator, mesh, None),
              mesh.face_areas, rf1, rf2),

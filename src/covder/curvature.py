@@ -48,6 +48,21 @@ the ellipsoid with N_f = 200: relative RMSE 1.5e-2 / 4.5e-3 / 1.6e-3 / 8.2e-4 at
 100 floors at 4.6e-3 on the ellipsoid (truncation of N). The 2 × 2 matrix is then no
 longer exactly symmetric (ellipsoid level 6: max relative asymmetry 1.2e-4); it is
 symmetrised (``(S + Sᵀ) / 2``) and the measured asymmetry is returned.
+
+*Reduced in a P1 basis* (the default when N_f is given as a number: ``construction="p1"``,
+``normals="vertex"``, ``gradient="p1"``): the same two-sided projection, but the normal
+is the piecewise-linear field of the vertex normals with Max's weights (``N_v ∝ Σ
+(e_a × e_b) / (|e_a|² |e_b|²)`` over the corner edge pairs: exact for vertices on a
+sphere, :func:`vertex_normals`), projected on the first N_f P1 eigenfunctions, and
+differentiated exactly (the constant gradient of each piecewise-linear function,
+:func:`covder.dec.p1_gradient`). The face-based construction above represents the
+normal by the face normals, which are the surface normal at a point that moves
+inside each face with the anisotropy of the curvature (on the torus, across the tube:
+its principal curvature across the rings, cos v / (R + r cos v), then has an error
+floor that does not fall with N_f); the vertices lie on the surface, so the P1
+normal has no such offset. Measured errors are in README ("Shape operator") and in
+``results/tables/curvature_convergence.csv``, where the face-based reduced variant is
+kept as ``covder_hodge``.
 """
 
 from __future__ import annotations
@@ -60,8 +75,9 @@ from numpy.typing import NDArray
 
 from .analytic import Ellipsoid, Torus, principal_curvatures_reference
 from .basis import ScalarBasis
+from .dec import face_averaging, p1_gradient
 from .mesh import Mesh, MeshError
-from .operators import face_gradient
+from .operators import face_gradient, resolve_gradient
 
 __all__ = [
     "ShapeOperator",
@@ -72,11 +88,16 @@ __all__ = [
     "curvature_experiment",
     "curvature_slopes",
     "vertex_areas",
+    "vertex_normals",
+    "NORMALS",
 ]
 
-#: default N_f of the reduced shape operator: N_f = 100 floors at a relative RMSE of
-#: 4.6e-3 on the (1, 0.85, 0.7) ellipsoid, N_f = 200 reaches 8.2e-4 at 81,920 faces
-SHAPE_N_SCALAR = 200
+#: the normal fields :func:`shape_operator` differentiates
+NORMALS = ("auto", "face", "vertex")
+
+#: default N_f of the reduced shape operator (the P1 one is converged in N_f on the
+#: curvature table's finest torus from about this size; README "Shape operator")
+SHAPE_N_SCALAR = 300
 
 
 @dataclass(frozen=True)
@@ -158,7 +179,8 @@ def _frames(mesh: Mesh, frame: NDArray[np.float64] | None) -> NDArray[np.float64
     return np.stack([e1, np.cross(n, e1)], axis=1)
 
 
-def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:
+def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None,
+                  construction: str) -> ScalarBasis | None:
     if n_scalar is None or isinstance(n_scalar, ScalarBasis):
         if isinstance(n_scalar, ScalarBasis) and n_scalar.mesh.n_faces != mesh.n_faces:
             raise ValueError(f"the scalar basis has {n_scalar.mesh.n_faces} faces, the mesh "
@@ -167,7 +189,48 @@ def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis
     if not isinstance(n_scalar, (int, np.integer)) or not 1 <= n_scalar <= mesh.n_faces:
         raise ValueError(f"n_scalar must be an integer in 1..{mesh.n_faces}, a ScalarBasis "
                          f"or None; got {n_scalar!r}")
-    return ScalarBasis(mesh, int(n_scalar))
+    return ScalarBasis(mesh, int(n_scalar), construction=construction)
+
+
+def vertex_normals(mesh: Mesh) -> NDArray[np.float64]:
+    """(n, 3) unit outward vertex normals with Max's weights (N. Max, "Weights for
+    computing vertex normals from facet normals", 1999): ``Σ (e_a × e_b) / (|e_a|²
+    |e_b|²)`` over each vertex's corners, e_a, e_b the corner's two edges in the face's
+    order. Exact when the vertex and its neighbours lie on a sphere (dimensionless)."""
+    p = mesh.vertices[mesh.faces]
+    out = np.zeros((mesh.n_vertices, 3))
+    for k in range(3):
+        a = p[:, (k + 1) % 3] - p[:, k]
+        b = p[:, (k + 2) % 3] - p[:, k]
+        w = np.cross(a, b) / (np.einsum("ij,ij->i", a, a) * np.einsum("ij,ij->i", b, b))[:, None]
+        np.add.at(out, mesh.faces[:, k], w)
+    norm = np.linalg.norm(out, axis=1, keepdims=True)
+    if np.any(norm < 1e-300):
+        raise MeshError("a vertex normal vanishes (the faces around a vertex cancel); the "
+                        "mesh folds onto itself there")
+    return out / norm
+
+
+def _normal_gradients(mesh: Mesh, sb: ScalarBasis | None, normals: str,
+                      gradient: str) -> NDArray[np.float64]:
+    """(m, 3, 3) ``g[f, d, c]``: component d of the gradient of (Π) N_c in face f."""
+    m = mesh.n_faces
+    if normals == "face":
+        N = mesh.face_normals
+    else:
+        Nv = vertex_normals(mesh)
+        N = face_averaging(mesh) @ Nv
+    if sb is None:
+        if gradient == "p1":
+            if normals != "vertex":
+                raise ValueError("gradient='p1' at full resolution needs normals='vertex' "
+                                 "(face normals are not piecewise linear)")
+            return (p1_gradient(mesh) @ Nv).reshape(m, 3, 3)
+        return (face_gradient(mesh) @ N).reshape(m, 3, 3)
+    c = sb.coefficients(N)
+    if gradient == "p1":
+        return (p1_gradient(mesh) @ sb.vertex_function(c)).reshape(m, 3, 3)
+    return (face_gradient(mesh) @ sb.function(c)).reshape(m, 3, 3)
 
 
 def shape_operator(
@@ -175,27 +238,39 @@ def shape_operator(
     n_scalar: int | ScalarBasis | None = SHAPE_N_SCALAR,
     *,
     frame: NDArray[np.float64] | None = None,
+    construction: str = "p1",
+    normals: str = "auto",
+    gradient: str = "auto",
 ) -> ShapeOperator:
-    """The discrete shape operator ``S(U) = P_f Π(D̃_U Π N)`` of a closed mesh, per face.
+    """The discrete shape operator ``S(U) = P_f Π(D_U Π N)`` of a closed mesh, per face.
 
-    N is the outward unit face normal field, ``D̃_U f = ⟨U, ∇ A f⟩`` the paper's
-    directional derivative of face functions (eq. 9; the construction of eq. 10 applied
-    to the three components of N instead of a tangent field), Π the projection on the
-    first N_f eigenfunctions of the 2-form Laplacian (Section 5.1; identity when
-    ``n_scalar is None``). See the module docstring for why the reduced form is the
-    default and what each variant measures.
+    N is the outward unit normal field, ``D_U f = ⟨U, ∇f⟩`` a directional derivative of
+    scalar functions (the paper's ``D̃_U = ⟨U, ∇ A f⟩``, eq. 9, with face normals; the
+    exact gradient of piecewise-linear functions with vertex normals): the construction
+    of eq. 10 applied to the three components of N instead of a tangent field. Π is the
+    projection on the first N_f eigenfunctions (Section 5.1; identity when ``n_scalar is
+    None``). See the module docstring for the variants and why the P1 one is the
+    default.
 
     Parameters
     ----------
     mesh : Mesh
         Closed (the outward normal, and the scalar basis, need it).
-    n_scalar : int, ScalarBasis or None, default SHAPE_N_SCALAR (200)
-        N_f, or a prebuilt :class:`~covder.basis.ScalarBasis` (its size is N_f), or None
-        for full resolution.
+    n_scalar : int, ScalarBasis or None, default SHAPE_N_SCALAR (300)
+        N_f (a :class:`~covder.basis.ScalarBasis` of that size and ``construction`` is
+        built), or a prebuilt basis (its size is N_f), or None for full resolution.
     frame : (m, 3) float64, optional
         A nowhere-zero tangent face field giving e_1 of each face frame (normalised);
         default: each face's first edge. The curvatures and :attr:`ShapeOperator.tensor`
         do not depend on it (to round-off).
+    construction : {"p1", "hodge", "auto"}, default "p1"
+        Of the basis built when ``n_scalar`` is a number (:class:`~covder.ScalarBasis`).
+    normals : {"auto", "face", "vertex"}, default "auto"
+        N as the face normals (piecewise constant) or as the P1 field of
+        :func:`vertex_normals`; ``"auto"``: ``"vertex"`` with a P1 basis, else ``"face"``.
+    gradient : {"auto", "face", "p1"}, default "auto"
+        As in :func:`covder.operators.scalar_gradients`; ``"auto"``: ``"p1"`` with a P1
+        basis (or with vertex normals at full resolution), else ``"face"``.
 
     Returns
     -------
@@ -208,22 +283,29 @@ def shape_operator(
     MeshError
         When the mesh is open.
     ValueError
-        For a bad ``n_scalar`` or ``frame``.
+        For a bad ``n_scalar``, ``frame``, ``normals`` or ``gradient``.
     """
     if not isinstance(mesh, Mesh):
         raise ValueError(f"mesh must be a covder.Mesh; got {type(mesh).__name__}")
     if not mesh.closed:
         raise MeshError("shape_operator needs a closed mesh (outward normals); this one "
                         "was built with closed=False")
+    if normals not in NORMALS:
+        raise ValueError(f"normals must be one of {NORMALS}; got {normals!r}")
     E = _frames(mesh, frame)
-    sb = _scalar_basis(mesh, n_scalar)
-    m = mesh.n_faces
-    N = mesh.face_normals
+    sb = _scalar_basis(mesh, n_scalar, construction)
+    p1 = sb is not None and sb.vertex_eigenvectors is not None
+    if normals == "auto":
+        normals = "vertex" if p1 else "face"
     if sb is not None:
-        N = sb.project(N)
-    # (G N_c) reshaped: g[f, d, c] = component d of ∇̃ N_c in face f, tangent to f
-    g = (face_gradient(mesh) @ N).reshape(m, 3, 3)
-    J = np.ascontiguousarray(g.transpose(0, 2, 1))  # J[f, c, d] = ⟨∇̃ N_c, e_d⟩
+        gradient = resolve_gradient(sb, gradient)
+    elif gradient == "auto":
+        gradient = "p1" if normals == "vertex" else "face"
+    elif gradient not in ("face", "p1"):
+        raise ValueError(f"gradient must be 'auto', 'face' or 'p1'; got {gradient!r}")
+    m = mesh.n_faces
+    g = _normal_gradients(mesh, sb, normals, gradient)
+    J = np.ascontiguousarray(g.transpose(0, 2, 1))  # J[f, c, d] = ⟨∇ N_c, e_d⟩
     if sb is not None:
         J = sb.project(J.reshape(m, 9)).reshape(m, 3, 3)
     M = np.einsum("fac,fcd,fbd->fab", E, J, E)  # ⟨e_a, J e_b⟩ = ⟨e_a, S(e_b)⟩
@@ -274,19 +356,22 @@ def curvature_experiment(
     surface: Ellipsoid | Torus,
     scalar: ScalarBasis | None,
     *,
+    n_scalar: int = SHAPE_N_SCALAR,
     peers: bool = True,
 ) -> tuple[dict, dict[str, NDArray]]:
-    """Principal curvatures of one mesh against the analytic ones: covder reduced (with
-    ``scalar``; skipped when None), covder at full resolution, and adobe-lagrange's
-    vertex-based ``polyddg.compute_principal_curvatures``.
+    """Principal curvatures of one mesh against the analytic ones: covder's default
+    (:func:`shape_operator` with a P1 basis of ``n_scalar`` functions, vertex normals
+    and the P1 gradient), covder's face-based reduced variant (the paper's D̃ of the
+    face normals in ``scalar``; skipped when None), covder at full resolution, and
+    adobe-lagrange's vertex-based ``polyddg.compute_principal_curvatures``.
 
     Fairness: covder's values are per face, compared at each face's surface point (the
     barycenter mapped onto the surface); lagrange's are per vertex, compared at the
     vertices (which lie on the surface) with barycentric vertex areas as weights — each
     method at its own sample points — and additionally averaged to faces (mean of the
     three corners) against the face reference. Times: the operator only (covder: given
-    the scalar basis, whose eigensolve is the dominant cost and is timed by the basis
-    rule; lagrange: operator assembly and curvature computation from the mesh).
+    the scalar basis, whose eigensolve is timed separately as ``seconds_basis``;
+    lagrange: operator assembly and curvature computation from the mesh).
 
     Returns ``(row, arrays)``: ``row`` has faces, h, rmse_rel and max_abs errors of every
     method, seconds, the asymmetry (RMS and max); ``arrays`` the per-face and per-vertex
@@ -300,17 +385,23 @@ def curvature_experiment(
                  "h": mesh.mean_edge_length}
     arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
                                   "k1_ref": r1, "k2_ref": r2}
-    variants = [("covder_full", None)] + ([("covder", scalar)] if scalar is not None else [])
-    for name, sb in variants:
+    t = time.perf_counter()
+    p1 = ScalarBasis(mesh, min(int(n_scalar), mesh.n_vertices), construction="p1")
+    row["seconds_basis"] = time.perf_counter() - t
+    variants = [("covder", p1, {}), ("covder_full", None, {})]
+    if scalar is not None:
+        variants.append(("covder_face", scalar, {"normals": "face", "gradient": "face"}))
+    for name, sb, opts in variants:
         t = time.perf_counter()
-        S = shape_operator(mesh, sb)
+        S = shape_operator(mesh, sb, **opts)
         row[f"seconds_{name}"] = time.perf_counter() - t
         row[f"rmse_rel_{name}"] = relative_rmse(a, S.k1, S.k2, r1, r2)
         row[f"max_abs_{name}"] = float(max(np.abs(S.k1 - r1).max(), np.abs(S.k2 - r2).max()))
         row[f"asymmetry_rms_{name}"] = float(np.sqrt(np.sum(a * S.asymmetry**2) / a.sum()))
         row[f"asymmetry_max_{name}"] = float(S.asymmetry.max())
         arrays[f"k1_{name}"], arrays[f"k2_{name}"] = S.k1, S.k2
-    row["n_scalar"] = -1 if scalar is None else scalar.size
+    row["n_scalar"] = p1.size
+    row["n_scalar_face"] = -1 if scalar is None else scalar.size
     if peers:
         v1, v2, _, _ = principal_curvatures_reference(surface, mesh.vertices)
         lg = lagrange_principal_curvatures(mesh)
@@ -325,7 +416,8 @@ def curvature_experiment(
     return row, arrays
 
 
-def curvature_slopes(table, methods=("covder", "covder_full", "lagrange")):
+def curvature_slopes(table, methods=("covder", "covder_face", "covder_full",
+                                     "lagrange")):
     """Least-squares log-log slopes of ``rmse_rel_<method>`` against h per shape (and
     the level range they span): a pandas DataFrame with columns shape, method,
     levels, slope, rmse_rel_finest."""

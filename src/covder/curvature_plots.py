@@ -26,7 +26,9 @@ __all__ = ["beyond_shape_operator", "beyond_connection_laplacian", "METHOD_STYLE
 
 #: line style of each method in the convergence and spectrum plots
 METHOD_STYLES = {
-    "covder": {"color": "C0", "marker": "o", "label": "covder $P\\,\\Pi\\tilde D_U\\Pi N$"},
+    "covder": {"color": "C0", "marker": "o", "label": "covder $P\\,\\Pi D_U\\Pi N$ (P1)"},
+    "covder_face": {"color": "C0", "marker": "d", "ls": "-.",
+                    "label": "covder face-based $P\\,\\Pi\\tilde D_U\\Pi N$"},
     "covder_full": {"color": "C0", "marker": "s", "ls": "--",
                     "label": "covder full resolution"},
     "lagrange": {"color": "C3", "marker": "^", "ls": ":", "label": "lagrange polyddg"},
@@ -38,7 +40,7 @@ _SHAPE_COLORS = {"sphere": "k", "ellipsoid": "C0", "torus": "C1"}
 def _convergence_panel(ax, table: pd.DataFrame, slopes: pd.DataFrame | None) -> None:
     for shape, g in table.groupby("shape", sort=False):
         g = g.sort_values("h")
-        for method in ("covder", "covder_full", "lagrange"):
+        for method in ("covder", "covder_face", "covder_full", "lagrange"):
             col = f"rmse_rel_{method}"
             if col not in g:
                 continue
@@ -92,7 +94,7 @@ def beyond_shape_operator(
         _colorbar(fig, sm, ax, "abs. error")
     ax = fig.add_subplot(gs[0, 5])
     _convergence_panel(ax, table, slopes)
-    fig.suptitle(f"Shape operator $S(U) = P\\,\\Pi\\,\\tilde D_U \\Pi N$ "
+    fig.suptitle(f"Shape operator $S(U) = P\\,\\Pi\\, D_U \\Pi N$ (P1 basis, vertex normals) "
                  f"({len(f):,} faces drawn)", fontsize=11)
     _save(fig, path, dpi)
 

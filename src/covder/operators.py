@@ -220,8 +220,8 @@ def resolve_gradient(scalar: ScalarBasis, gradient: str = "auto") -> str:
     if gradient not in GRADIENTS:
         raise ValueError(f"gradient must be one of {GRADIENTS}; got {gradient!r}")
     if gradient == "auto":
-        return "p1" if scalar.vertex_functions is not None else "face"
-    if gradient == "p1" and scalar.vertex_functions is None:
+        return "p1" if scalar.vertex_eigenvectors is not None else "face"
+    if gradient == "p1" and scalar.vertex_eigenvectors is None:
         raise ValueError("gradient='p1' needs a P1 scalar basis (construction='p1'); got "
                          f"construction={scalar.construction!r}")
     return gradient

@@ -319,8 +319,10 @@ def _curvature(t, cfg):
         r = g.loc["covder"]
         peer = g["rmse_rel_finest"].get("lagrange")
         peer_slope = g["slope"].get("lagrange")
-        conf = f"{shape} levels {r['levels']}, N_f=200 (full resolution: " \
-               f"{g['rmse_rel_finest'].get('covder_full', float('nan')):.3g})"
+        nf = cfg.get("curvature", {}).get("n_scalar", "?")
+        conf = f"{shape} levels {r['levels']}, P1 N_f={nf} (face-based: " \
+               f"{g['rmse_rel_finest'].get('covder_face', float('nan')):.3g}, full " \
+               f"resolution: {g['rmse_rel_finest'].get('covder_full', float('nan')):.3g})"
         yield _row("beyond_shape_rmse", r["rmse_rel_finest"], conf, suffix=shape,
                    lagrange=peer)
         yield _row("beyond_shape_slope", r["slope"], conf, suffix=shape, lagrange=peer_slope)

@@ -18,9 +18,6 @@ CURV_SHAPES = ("sphere", "ellipsoid", "torus")
 def _check_curvature(cfg):
     """Cross-key checks the schema cannot express."""
     c = cfg["curvature"]
-    if c["n_scalar"] > cfg["scalar_basis_size"]:
-        raise ValueError(f"config: curvature.n_scalar ({c['n_scalar']}) exceeds "
-                         f"scalar_basis_size ({cfg['scalar_basis_size']})")
     if c["spectrum_n_scalar"] > cfg["scalar_basis_size"]:
         raise ValueError(f"config: curvature.spectrum_n_scalar ({c['spectrum_n_scalar']}) "
                          f"exceeds scalar_basis_size ({cfg['scalar_basis_size']})")

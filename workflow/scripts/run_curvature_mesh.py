@@ -1,6 +1,7 @@
 """run_curvature_mesh: principal curvatures of one mesh of the sphere / ellipsoid /
-torus series (covder reduced and full resolution, adobe-lagrange) against the analytic
-ones -> one table row and the arrays of the figure."""
+torus series (covder's P1 shape operator, its face-based variant in the shared scalar
+basis, full resolution, adobe-lagrange) against the analytic ones -> one table row and
+the arrays of the figure."""
 
 import pandas as pd
 
@@ -15,9 +16,9 @@ mesh = covder.load_mesh(sm.input.mesh)
 scalar = covder.ScalarBasis.load(mesh, sm.input.scalar)
 scalar = scalar.truncated(min(int(sm.params.n_scalar), scalar.size))
 surface = reference_surface(sm.wildcards.shape, tuple(sm.params.axes))
-row, arrays = curvature_experiment(mesh, surface, scalar)
+row, arrays = curvature_experiment(mesh, surface, scalar, n_scalar=int(sm.params.n_scalar))
 row = {"shape": sm.wildcards.shape, "level": int(sm.wildcards.level), **row}
-log.info("%r, N_f = %d: %s", mesh, scalar.size, row)
+log.info("%r, N_f = %d (face-based: %d): %s", mesh, row["n_scalar"], scalar.size, row)
 with atomic_path(sm.output.row) as tmp:
     pd.DataFrame([row]).to_csv(tmp, index=False)
 save_npz(sm.output.arrays, **arrays)
