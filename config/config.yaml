@@ -143,9 +143,18 @@ design:
 
   # Weights s of the Dirichlet tie-breaker of the Oloid's as-gradient fields (Figure 9),
   # and the one drawn. Measured windowed geodesic curvature of their flow lines at level
-  # 4: 0.36 / 0.27 / 0.24 (rulings 0.08, AKVF 2.0).
+  # 4: 0.172 / 0.226 / 0.154 (rulings, the discretisation floor, 0.081; AKVF 0.88).
   fig09_smoothness: [0.001, 0.01, 0.1]
   fig09_drawn_smoothness: 0.01
+
+  # The constant-norm variant (covder.design.constant_norm_fields, Pottmann et al.'s
+  # geodesic-field condition): norm weights mu (1 / length^2) of mu * dist^2(V, |V| = c),
+  # the tie-breaker s it uses, and the mu drawn. Measured at level 4: windowed curvature
+  # 0.191 / 0.146 / 0.162 (1.8x the rulings' floor at mu = 1), norm spread std/mean |V|
+  # 0.17 / 0.12 / 0.11 (plain s = 0.01: 0.42), 64 / 135 / 166 iterations.
+  fig09_norm_weights: [0.3, 1.0, 3.0]
+  fig09_norm_smoothness: 0.01
+  fig09_drawn_norm_weight: 1.0
 
   # Flow-line seeds, the crease margin (mean edge lengths) inside which turns are not
   # counted, and the arc-length window of the geodesic curvature (Figure 9).

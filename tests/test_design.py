@@ -325,6 +325,57 @@ def test_crease_distance_and_ruling_field():
     assert np.allclose(np.linalg.norm(R, axis=1), 1.0)
 
 
+@pytest.fixture(scope="module")
+def oloid_basis():
+    """The level-3 Oloid (1,210 faces), N_D = 60, N_f = 100 (0.5 s)."""
+    mesh = oloid.oloid(3)
+    return covder.VectorBasis(mesh, 60, scalar=covder.ScalarBasis(mesh, 100))
+
+
+def test_constant_norm_iteration_flattens_the_norm_deterministically(oloid_basis):
+    mesh = oloid_basis.mesh
+    E = design.energy_matrices(oloid_basis)
+    plain = design.as_gradient_fields(oloid_basis, 1, smoothness=1e-2, energies=E)[0][0]
+    r = design.constant_norm_fields(oloid_basis, smoothness=1e-2, norm_weight=1.0, energies=E)
+    again = design.constant_norm_fields(oloid_basis, smoothness=1e-2, norm_weight=1.0,
+                                        energies=E)
+    np.testing.assert_array_equal(r.field, again.field)
+    assert r.converged and r.iterations == again.iterations  # measured 203 iterations
+    assert r.objective.size == r.iterations + 1
+    # block coordinate descent: the objective never increases (measured: monotone)
+    assert np.all(np.diff(r.objective) <= 1e-12 * r.objective[0])
+    assert _l2(mesh, r.field) == pytest.approx(1.0)
+    # norm spread std/mean |V|: measured 0.51 (plain) -> 0.16
+    assert r.norm_deviation == pytest.approx(design.norm_deviation(mesh, r.field))
+    assert r.norm_deviation < 0.5 * design.norm_deviation(mesh, plain)
+    # a larger weight flattens the norm further (measured 0.16 -> 0.14 at mu = 3)
+    assert design.constant_norm_fields(oloid_basis, norm_weight=3.0,
+                                       energies=E).norm_deviation < r.norm_deviation
+    with pytest.raises(ValueError, match="norm_weight"):
+        design.constant_norm_fields(oloid_basis, norm_weight=0.0, energies=E)
+    with pytest.raises(ValueError, match="start"):
+        design.constant_norm_fields(oloid_basis, start=np.zeros(oloid_basis.size), energies=E)
+
+
+def test_constant_norm_flow_lines_on_the_oloid_are_straighter(oloid_basis, tmp_path):
+    from covder import design_plots
+
+    mesh = oloid_basis.mesh
+    table, arrays = design.oloid_experiment(mesh, oloid_basis, smoothness=(1e-2,),
+                                            norm_weights=(1.0,), n_seeds=100)
+    k = table.set_index("field").window_curvature
+    # measured at level 3 (N_D 60, N_f 100, 100 seeds): plain 0.184, constant norm 0.118
+    # (the rulings' floor is 0.185 at this coarse level; 0.081 at level 4)
+    assert k["constant_norm_1"] < 0.8 * k["as_gradient_0.01"]
+    row = table.set_index("field").loc["constant_norm_1"]
+    assert row.converged and row.norm_weight == 1.0 and row.iterations > 1
+    assert table.set_index("field").floor_ratio["ruling"] == 1.0
+    out = tmp_path / "fig09.png"
+    design_plots.fig09_oloid(table, arrays, out, field="as_gradient_0.01",
+                             constant_norm="constant_norm_1", dpi=40)
+    assert out.stat().st_size > 1000
+
+
 def test_design_mesh_dispatch():
     m = design.design_mesh("spheroid", 1)
     assert np.allclose(np.ptp(m.vertices, axis=0), [2, 2, 1.4], atol=1e-6)

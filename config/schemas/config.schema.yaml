@@ -680,6 +680,25 @@ properties:
         exclusiveMinimum: 0
         maximum: 10
         default: 0.01
+      fig09_norm_weights:
+        description: Norm weights mu (1 / length^2) of the Oloid's constant-norm as-gradient fields.
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000}
+        minItems: 1
+        uniqueItems: true
+        default: [0.3, 1.0, 3.0]
+      fig09_norm_smoothness:
+        description: Dirichlet tie-breaker weight of the constant-norm fields.
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.01
+      fig09_drawn_norm_weight:
+        description: The norm weight drawn in Figure 9 (one of fig09_norm_weights).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 1.0
       fig09_seeds:
         description: Flow-line seed faces on the Oloid.
         type: integer

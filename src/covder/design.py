@@ -101,6 +101,9 @@ __all__ = [
     "smoothest_fields",
     "killing_fields",
     "as_gradient_fields",
+    "ConstantNormField",
+    "constant_norm_fields",
+    "norm_deviation",
     "Reflection",
     "reflection_plane",
     "reflect_field",
@@ -603,6 +606,149 @@ def as_gradient_fields(
     return _fields(basis, A), w
 
 
+def norm_deviation(mesh: Mesh, V: NDArray[np.float64]) -> float:
+    """Relative spread of the norm of a face field V (m, 3): the area-weighted standard
+    deviation of |V| over the faces divided by its area-weighted mean (0 for a
+    constant-norm field; dimensionless)."""
+    a = mesh.face_areas
+    n = np.linalg.norm(V, axis=1)
+    mean = float(np.sum(a * n) / mesh.total_area)
+    return float(np.sqrt(np.sum(a * (n - mean) ** 2) / mesh.total_area)) / mean
+
+
+@dataclass(frozen=True)
+class ConstantNormField:
+    """The result of :func:`constant_norm_fields`.
+
+    ``field`` (m, 3) is ``V = Σ a_i Ψ_i`` scaled to ``∫|V|² = 1``; ``coefficients``
+    (k,) its coefficients. ``objective`` (iterations + 1,) is the alternating
+    objective ``G(a, U)`` after each half-step pair (non-increasing; 1 / length² at the
+    target norm), ``antisymmetric`` and ``dirichlet`` are the Rayleigh quotients
+    ``∫‖∇V - ∇Vᵀ‖² / ∫|V|²`` and ``∫‖∇V‖² / ∫|V|²`` of the result, ``norm_deviation``
+    its :func:`norm_deviation`, ``iterations`` the linear solves done and
+    ``converged`` whether the step criterion was met within ``max_iterations``."""
+
+    field: NDArray[np.float64]
+    coefficients: NDArray[np.float64]
+    objective: NDArray[np.float64]
+    antisymmetric: float
+    dirichlet: float
+    norm_deviation: float
+    iterations: int
+    converged: bool
+
+
+def constant_norm_fields(
+    basis: VectorBasis, *, smoothness: float = 1e-2, norm_weight: float = 1.0,
+    start: NDArray[np.float64] | None = None, energy: str = "pointwise",
+    energies: EnergyMatrices | None = None, tol: float = 1e-6, max_iterations: int = 2000,
+    min_represented: float = MIN_REPRESENTED,
+) -> ConstantNormField:
+    """An as-gradient field of (nearly) constant norm: an approximate geodesic vector
+    field in the sense of Pottmann et al. [2010] (Section 4.2: ∇V symmetric *and* |V|
+    constant), by alternating minimisation in the reduced basis.
+
+    With ``V(a) = Σ a_i Ψ_i`` (orthonormal basis, so ``∫|V|² = aᵀa``), the as-gradient
+    form ``Q = antisymmetric + smoothness · dirichlet`` of :func:`as_gradient_fields`
+    and the target norm ``c = area^(-1/2)`` (a unit-norm field then has ``∫|V|² = 1``),
+    minimise over the coefficients a and a face field U of norm c on every face
+
+        G(a, U) = aᵀ Q a + μ ∫ |V(a) - U|²,        μ = ``norm_weight`` (1 / length²),
+
+    i.e. the as-gradient energy plus μ times the squared L² distance of V to the
+    constant-norm fields. The iteration alternates the two exact block minimisers,
+    so G never increases:
+
+    1. ``U_k = c V(a_k) / |V(a_k)|`` face by face (the nearest constant-norm field;
+       a face with V = 0 gets U = 0);
+    2. ``a_{k+1} = μ (Q + μ I)⁻¹ b_k`` with ``b_k = ∫⟨Ψ_i, U_k⟩`` (the projection of U_k
+       back into the basis; ``Q + μ I`` is factored once).
+
+    It stops when ``‖a_{k+1} - a_k‖ ≤ tol ‖a_{k+1}‖`` or after ``max_iterations``
+    solves (then ``converged`` is False and a warning is logged). The flow lines of V
+    depend only on its direction; the norm term selects, among near-gradient fields,
+    the ones whose norm varies least, which on a developable surface is what keeps
+    their flow lines straight in the development. In a truncated basis |V| cannot be
+    exactly constant, so μ trades the residual curl against the norm spread.
+
+    Parameters
+    ----------
+    basis : VectorBasis (reduced or full resolution, as :func:`as_gradient_fields`)
+    smoothness : float ≥ 0, the Dirichlet tie-breaker weight s in Q (dimensionless)
+    norm_weight : float > 0, μ (1 / length²)
+    start : (k,) starting coefficients; default the plain as-gradient minimiser
+        (:func:`as_gradient_fields` with the same ``smoothness``). Deterministic.
+    energy, energies : as :func:`as_gradient_fields`
+    tol, max_iterations : the convergence criterion above
+    min_represented : refuse a result whose represented fraction ``∫|ΠV|² / ∫|V|²``
+        is lower (a spurious mode, see the module docstring)
+
+    Returns
+    -------
+    :class:`ConstantNormField` (field (m, 3) float64 with ``∫|V|² = 1``)."""
+    E = _energies_of(basis, energies, energy)
+    if not smoothness >= 0 or not norm_weight > 0:
+        raise ValueError(f"smoothness must be >= 0 and norm_weight > 0; got {smoothness}, "
+                         f"{norm_weight}")
+    if not tol > 0 or int(max_iterations) < 1:
+        raise ValueError(f"tol must be > 0 and max_iterations >= 1; got {tol}, "
+                         f"{max_iterations}")
+    k = basis.size
+    mesh = basis.mesh
+    Q = E.antisymmetric + smoothness * E.dirichlet
+    if start is None:
+        a = basis.coefficients(as_gradient_fields(basis, 1, smoothness=smoothness,
+                                                  energies=E,
+                                                  min_represented=min_represented)[0][0])
+    else:
+        a = np.asarray(start, dtype=np.float64)
+        if a.shape != (k,) or not np.all(np.isfinite(a)) or not np.any(a):
+            raise ValueError(f"start must be a finite non-zero ({k},) coefficient vector")
+    a = a / np.linalg.norm(a)
+    mu = float(norm_weight)
+    c = 1.0 / np.sqrt(mesh.total_area)
+    area = mesh.face_areas[:, None]
+    factor = sla.cho_factor(Q + mu * np.eye(k))
+
+    def nearest(a):
+        V = basis.field(a)
+        n = np.linalg.norm(V, axis=1, keepdims=True)
+        return V, np.divide(c * V, n, out=np.zeros_like(V), where=n > 0)
+
+    def objective(a, V, U):
+        return float(a @ Q @ a + mu * np.sum(area * (V - U) ** 2))
+
+    V, U = nearest(a)
+    history = [objective(a, V, U)]
+    converged = False
+    it = 0
+    while it < int(max_iterations):
+        a_new = sla.cho_solve(factor, mu * basis.coefficients(U))
+        it += 1
+        step = np.linalg.norm(a_new - a) / max(np.linalg.norm(a_new), 1e-300)
+        a = a_new
+        V, U = nearest(a)
+        history.append(objective(a, V, U))
+        if step <= tol:
+            converged = True
+            break
+    if not converged:
+        log.warning("constant_norm_fields: no convergence in %d iterations (last relative "
+                    "step %.3g > tol %.3g)", it, step, tol)
+    mass = float(a @ a)
+    rho = float(a @ E.represented @ a) / mass
+    if rho < min_represented:
+        raise ValueError(f"constant_norm_fields: only {rho:.3f} of the result's L2 mass is "
+                         f"represented by the scalar basis (need >= {min_represented}); use "
+                         f"more scalar functions (N_f) or fewer fields (N_D)")
+    a_unit = a / np.sqrt(mass)
+    return ConstantNormField(
+        field=basis.field(a_unit), coefficients=a_unit, objective=np.asarray(history),
+        antisymmetric=float(a_unit @ E.antisymmetric @ a_unit),
+        dirichlet=float(a_unit @ E.dirichlet @ a_unit), norm_deviation=norm_deviation(mesh, V),
+        iterations=it, converged=converged)
+
+
 # =========================================================================== symmetry
 @dataclass(frozen=True)
 class Reflection:
@@ -976,20 +1122,27 @@ def _traced(mesh: Mesh, V: NDArray, seeds: NDArray, max_steps: int):
 
 def oloid_experiment(
     mesh: Mesh, basis: VectorBasis, *, smoothness: tuple[float, ...] = (1e-3, 1e-2, 1e-1),
+    norm_weights: tuple[float, ...] = (1.0,), norm_smoothness: float = 1e-2,
     n_seeds: int = 300, seed: int = 0, crease_margin: float = 3.0, window: float = 0.25,
     max_steps: int = 400,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 9: as-gradient fields on the Oloid and the straightness of their flow lines.
 
-    For each ``smoothness`` the as-gradient field (:func:`as_gradient_fields`), and as
+    For each ``smoothness`` the paper's as-gradient field (:func:`as_gradient_fields`,
+    rows ``as_gradient_<s>``); for each ``norm_weights`` μ the constant-norm variant
+    (:func:`constant_norm_fields` with tie-breaker ``norm_smoothness``, rows
+    ``constant_norm_<μ>``: Pottmann et al.'s geodesic-field condition); and as
     references the smoothest field, the most Killing field and the ruling field
     (:func:`covder.oloid.ruling_field`: the straight rulings, a geodesic field — its
     flow lines measure the discretisation floor). Flow lines are traced both ways from
     ``n_seeds`` area-uniform faces farther than ``crease_margin`` mean edge lengths from
     the creases; turns within that margin are excluded. One row per field: the three
-    energies, and the length-weighted means of the windowed and raw geodesic
-    curvature (:func:`geodesic_curvature`). ``arrays``: the fields, the developed
-    vertices, and every field's flow lines in 3-D and developed (NaN-separated)."""
+    energies, :func:`norm_deviation`, the length-weighted means of the windowed and raw
+    geodesic curvature (:func:`geodesic_curvature`), ``floor_ratio`` (windowed
+    curvature over the ruling field's), and for the constant-norm rows ``norm_weight``,
+    ``iterations``, ``converged`` and the final ``objective``. ``arrays``: the fields,
+    the developed vertices, every field's flow lines in 3-D and developed
+    (NaN-separated), and each constant-norm run's objective history."""
     from . import oloid
     from .flowlines import join_polylines, seed_faces
 
@@ -1002,13 +1155,25 @@ def oloid_experiment(
     for s in smoothness:
         fields[f"as_gradient_{s:g}"] = as_gradient_fields(basis, 1, smoothness=s,
                                                           energies=E)[0][0]
+    extra: dict[str, dict] = {f: {"smoothness": float(s)} for f, s in
+                              zip(fields, smoothness, strict=True)}
+    arrays: dict[str, NDArray] = {}
+    for mu in norm_weights:
+        res = constant_norm_fields(basis, smoothness=norm_smoothness, norm_weight=mu,
+                                   energies=E)
+        name = f"constant_norm_{mu:g}"
+        fields[name] = res.field
+        extra[name] = {"smoothness": float(norm_smoothness), "norm_weight": float(mu),
+                       "iterations": res.iterations, "converged": res.converged,
+                       "objective": float(res.objective[-1])}
+        arrays[f"objective_{name}"] = res.objective
     fields["smoothest"] = smoothest_fields(basis, 1, energies=E)[0][0]
     fields["killing"] = killing_fields(basis, 1, energies=E)[0][0]
     fields["ruling"] = oloid.ruling_field(mesh)
     dev = oloid.development()
     uv, patch = oloid.develop(mesh.vertices, dev)
-    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
-                                  "developed": uv, "patch": patch}
+    arrays.update({"vertices": mesh.vertices, "faces": mesh.faces, "developed": uv,
+                   "patch": patch})
     rows = []
     for name, V in fields.items():
         traced = _traced(mesh, V, seeds, max_steps)
@@ -1016,11 +1181,11 @@ def oloid_experiment(
                           for t in traced])
         wts = curv.length / curv.length.sum()
         en = field_energies(mesh, V, basis.scalar)
-        rows.append({"field": name, "smoothness": (float(name.split("_")[-1])
-                                                    if name.startswith("as_gradient")
-                                                    else np.nan),
+        rows.append({"field": name, "smoothness": np.nan, "norm_weight": np.nan,
+                     **extra.get(name, {}),
                      "dirichlet": en["dirichlet"], "killing": en["killing"],
-                     "antisymmetric": en["antisymmetric"], "lines": len(curv),
+                     "antisymmetric": en["antisymmetric"],
+                     "norm_deviation": norm_deviation(mesh, V), "lines": len(curv),
                      "length": float(curv.length.sum()),
                      "window_curvature": float(np.sum(wts * curv.window_curvature)),
                      "raw_curvature": float(np.sum(wts * curv.mean_abs_curvature)),
@@ -1041,7 +1206,10 @@ def oloid_experiment(
         arrays[f"line_faces_{name}"] = pf
         arrays[f"lines_developed_{name}"] = duv
         arrays[f"line_patches_{name}"] = dpatch
-    return pd.DataFrame(rows), arrays
+    table = pd.DataFrame(rows)
+    floor = float(table.loc[table.field == "ruling", "window_curvature"].iloc[0])
+    table["floor_ratio"] = table["window_curvature"] / floor
+    return table, arrays
 
 
 def symmetry_experiment(

@@ -110,46 +110,62 @@ def _developed_lines(ax, uv: NDArray, patch: NDArray, color: str, lw: float = 0.
 
 
 def fig09_oloid(table: pd.DataFrame, arrays: Mapping[str, NDArray], path: str | os.PathLike,
-                *, field: str = "as_gradient_0.01", reference: str = "ruling",
-                dpi: int = 150) -> None:
-    """Figure 9: the as-gradient field on the Oloid (two views), its flow lines on the
-    isometric development beside the straight rulings (the reference geodesic field),
-    and the windowed geodesic curvature of every field's flow lines."""
+                *, field: str = "as_gradient_0.01", constant_norm: str | None = "constant_norm_1",
+                reference: str = "ruling", dpi: int = 150) -> None:
+    """Figure 9: the paper's as-gradient field ``field`` and its constant-norm variant
+    ``constant_norm`` (None: not drawn) on the Oloid, their flow lines on the isometric
+    development beside the straight rulings (the reference geodesic field, whose
+    curvature is the discretisation floor), and the windowed geodesic curvature of
+    every field's flow lines against that floor."""
     v, f = arrays["vertices"], arrays["faces"]
     uv, patch = arrays["developed"], arrays["patch"]
-    fig = Figure(figsize=(12, 6.5), layout="constrained")
-    gs = fig.add_gridspec(2, 4)
-    for j, view in enumerate([(25.0, -60.0), (-20.0, 120.0)]):
+    drawn = [field] + ([constant_norm] if constant_norm else [])
+    ncol = len(drawn) + 1
+    fig = Figure(figsize=(4 * ncol + 6, 7), layout="constrained")
+    gs = fig.add_gridspec(2, ncol + 2)
+    for j, name in enumerate([*drawn, reference]):
         ax = fig.add_subplot(gs[0, j], projection="3d")
-        sm = draw_field_with_lines(ax, v, f, arrays[f"field_{field}"], arrays[f"lines_{field}"],
-                                   arrays[f"line_faces_{field}"], view=view,
-                                   title=f"{field.replace('_', ' ')}" if j == 0 else None)
-    _colorbar(fig, sm, ax, "|V|")
-    for j, name in enumerate([field, reference]):
+        sm = draw_field_with_lines(ax, v, f, arrays[f"field_{name}"], arrays[f"lines_{name}"],
+                                   arrays[f"line_faces_{name}"], view=(25.0, -60.0),
+                                   title=name.replace("_", " "))
+        _colorbar(fig, sm, ax, "|V|")
+    for j, name in enumerate([*drawn, reference]):
         ax = fig.add_subplot(gs[1, j])
         for k in range(4):
             sel = np.all(patch[f] == k, axis=1)
             ax.triplot(uv[:, 0], uv[:, 1], f[sel], lw=0.08, color="0.75")
         _developed_lines(ax, arrays[f"lines_developed_{name}"], arrays[f"line_patches_{name}"],
-                         "k" if j == 0 else "tab:blue")
+                         "tab:blue" if name == reference else "k")
         row = table[table["field"] == name].iloc[0]
         ax.set_title(f"developed: {name.replace('_', ' ')}\nwindowed κ_g = "
                      f"{row.window_curvature:.3f}", fontsize=9)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
-    ax = fig.add_subplot(gs[:, 2:])
+    ax = fig.add_subplot(gs[:, ncol:])
     t = table.reset_index(drop=True)
-    ax.barh(np.arange(len(t)), t["window_curvature"], color="tab:gray")
+    colors = ["tab:orange" if n.startswith("constant_norm") else
+              "tab:blue" if n == reference else "tab:gray" for n in t["field"]]
+    ax.barh(np.arange(len(t)), t["window_curvature"], color=colors)
     ax.set_yticks(np.arange(len(t)), [n.replace("_", " ") for n in t["field"]], fontsize=8)
     ax.set_xscale("log")
     ax.set_xlabel("length-weighted windowed geodesic curvature of flow lines (1/length)",
                   fontsize=8)
+    ref = t[t["field"] == reference]
+    if len(ref):
+        floor = float(ref["window_curvature"].iloc[0])
+        ax.axvline(floor, color="tab:blue", lw=0.8, ls=":")
+        ax.axvline(2 * floor, color="tab:blue", lw=0.8, ls="--", label="2 × the rulings' floor")
+        ax.legend(fontsize=7, loc="lower right")
     for i, r in t.iterrows():
-        ax.text(r.window_curvature, i, f" {r.window_curvature:.3f}  (E_G = {r.antisymmetric:.2g})",
+        nd = r.get("norm_deviation", np.nan)
+        ax.text(r.window_curvature, i, f" {r.window_curvature:.3f}  (E_G = {r.antisymmetric:.2g}"
+                + (f", σ|V|/|V| = {nd:.2f}" if np.isfinite(nd) else "") + ")",
                 va="center", fontsize=7)
     ax.invert_yaxis()
     fig.suptitle(r"Approximate geodesic fields on the Oloid: minimisers of "
-                 r"$\|\nabla V-\nabla V^T\|^2+s\|\nabla V\|^2$", fontsize=10)
+                 r"$\|\nabla V-\nabla V^T\|^2+s\|\nabla V\|^2$ (grey) and with the "
+                 r"constant-norm term $+\mu\,\mathrm{dist}^2(V, \{|V| = c\})$ (orange)",
+                 fontsize=10)
     _save(fig, path, dpi)
 
 

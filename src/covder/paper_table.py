@@ -77,6 +77,11 @@ PAPER_VALUES: dict[str, dict[str, Any]] = {
                             claim="as-gradient field on the Oloid flows along geodesics: "
                                   "windowed geodesic curvature of its flow lines "
                                   "(analytic = the exact rulings' on this mesh)"),
+    "fig09_constant_norm": dict(figure="Fig. 9 / Sec. 5.2", paper=None, analytic=None,
+                                claim="with Pottmann et al.'s constant-norm condition the "
+                                      "as-gradient field's flow lines are nearly straight: "
+                                      "windowed geodesic curvature (analytic = the exact "
+                                      "rulings' floor on this mesh)"),
     "fig10_asymmetry": dict(figure="Fig. 10", paper=None, analytic=0.0,
                             claim="symmetric design: asymmetry of the field under the "
                                   "reflection"),
@@ -278,6 +283,16 @@ def _fig09(t, cfg):
     yield _row("fig09_curvature", r["window_curvature"],
                f"Oloid, smoothness {r['smoothness']:g}, {int(r['lines'])} lines",
                analytic=analytic)
+    cn = df[df["field"].str.startswith("constant_norm")]
+    if len(cn):
+        mu = cfg.get("design", {}).get("fig09_drawn_norm_weight")
+        r = cn.loc[(cn["norm_weight"] - (mu if mu is not None else 0)).abs().idxmin()]
+        ratio = (f", {r['window_curvature'] / analytic:.2f}× the floor"
+                 if analytic else "")
+        yield _row("fig09_constant_norm", r["window_curvature"],
+                   f"Oloid, μ {r['norm_weight']:g}, smoothness {r['smoothness']:g}, "
+                   f"σ|V|/|V| {r['norm_deviation']:.2f}, {int(r['iterations'])} iterations"
+                   f"{ratio}", analytic=analytic)
 
 
 def _fig10(t, cfg):

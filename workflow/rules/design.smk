@@ -18,7 +18,8 @@
 # (covder.design.load_design_basis).
 #
 # Resources (measured, one thread): sphere level 5 with N_D = 100, N_f = 400 (sweep)
-# and both peers <= 1.2 GB, ~40 s; Oloid level 4 ~10 s; the cow with N_f = 600 ~5 s
+# and both peers <= 1.2 GB, ~40 s; Oloid level 4 ~25 s of CPU (three constant-norm runs);
+# the cow with N_f = 600 ~5 s
 # after its scalar basis (~25 s). Estimates below are 2-4x that.
 
 wildcard_constraints:
@@ -224,6 +225,8 @@ rule run_design_oloid:
     params:
         n_fields=DESIGN["shapes"]["oloid"]["n_fields"],
         smoothness=DESIGN["fig09_smoothness"],
+        norm_weights=DESIGN["fig09_norm_weights"],
+        norm_smoothness=DESIGN["fig09_norm_smoothness"],
         n_seeds=DESIGN["fig09_seeds"],
         crease_margin=DESIGN["fig09_crease_margin"],
         window=DESIGN["fig09_window"],
@@ -274,6 +277,7 @@ rule plot_fig09_oloid:
                category="Figure 9"),
     params:
         field_smoothness=DESIGN["fig09_drawn_smoothness"],
+        norm_weight=DESIGN["fig09_drawn_norm_weight"],
     log:
         "results/logs/plot_fig09_oloid/fig09.log",
     benchmark:

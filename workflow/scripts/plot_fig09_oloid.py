@@ -9,5 +9,6 @@ from covder.provenance import log_to
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
 fig09_oloid(pd.read_csv(sm.input.table), load_npz(sm.input.arrays), sm.output[0],
-            field=f"as_gradient_{sm.params.field_smoothness:g}")
+            field=f"as_gradient_{sm.params.field_smoothness:g}",
+            constant_norm=f"constant_norm_{sm.params.norm_weight:g}")
 log.info("wrote %s", sm.output[0])
