@@ -131,7 +131,7 @@ design:
     spheroid: {level: 4, n_fields: 100, n_scalar: 200}
     torus: {level: 2, n_fields: 100, n_scalar: 200}
     cow: {level: 0, n_fields: 100, n_scalar: 200, energy: bochner}
-    oloid: {level: 4, n_fields: 100, n_scalar: 300}
+    oloid: {level: 4, n_fields: 200, n_scalar: 300}
 
   # Shapes of Figure 5 (as-Killing-as-possible fields) and the fields computed per shape.
   fig05_shapes: [ellipsoid, spheroid, torus, cow]
@@ -143,15 +143,18 @@ design:
 
   # Weights s of the Dirichlet tie-breaker of the Oloid's as-gradient fields (Figure 9),
   # and the one drawn. Measured windowed geodesic curvature of their flow lines at level
-  # 4: 0.172 / 0.226 / 0.154 (rulings, the discretisation floor, 0.081; AKVF 0.88).
+  # 4 with N_D 200: 0.177 / 0.214 / 0.140 (rulings, the discretisation floor, 0.081;
+  # AKVF 0.86; at N_D 100: 0.172 / 0.226 / 0.154).
   fig09_smoothness: [0.001, 0.01, 0.1]
   fig09_drawn_smoothness: 0.01
 
   # The constant-norm variant (covder.design.constant_norm_fields, Pottmann et al.'s
   # geodesic-field condition): norm weights mu (1 / length^2) of mu * dist^2(V, |V| = c),
-  # the tie-breaker s it uses, and the mu drawn. Measured at level 4: windowed curvature
-  # 0.191 / 0.146 / 0.162 (1.8x the rulings' floor at mu = 1), norm spread std/mean |V|
-  # 0.17 / 0.12 / 0.11 (plain s = 0.01: 0.42), 64 / 135 / 166 iterations.
+  # the tie-breaker s it uses, and the mu drawn. Measured at level 4, N_D 200: windowed
+  # curvature 0.156 / 0.116 / 0.138 (1.93 / 1.44 / 1.72x the rulings' floor), norm
+  # spread std/mean |V| 0.16 / 0.11 / 0.09 (plain s = 0.01: 0.41), 68 / 142 / 240
+  # iterations; with N_D 100 (the basis limits how constant |V| can be): 0.191 / 0.146 /
+  # 0.162.
   fig09_norm_weights: [0.3, 1.0, 3.0]
   fig09_norm_smoothness: 0.01
   fig09_drawn_norm_weight: 1.0
