@@ -327,10 +327,14 @@ def test_vector_basis_rejects_bad_sizes(icosphere, size):
         covder.VectorBasis(icosphere(1), size)
 
 
-def test_vector_basis_rejects_open_meshes_and_bad_n_scalar(icosphere):
+def test_vector_basis_open_meshes_and_bad_n_scalar(icosphere):
     s = icosphere(1)
-    with pytest.raises(ValueError, match="VectorBasis needs a closed mesh"):
-        covder.VectorBasis(covder.Mesh(s.vertices, s.faces[1:], closed=False), 4)
+    # open meshes get P1 bases with a boundary condition (tests/test_open_surfaces.py)
+    vb = covder.VectorBasis(covder.Mesh(s.vertices, s.faces[1:], closed=False), 4, 20)
+    assert vb.construction == "p1" and vb.boundary == "tangential"
+    with pytest.raises(ValueError, match="construction='hodge' needs a closed mesh"):
+        covder.VectorBasis(covder.Mesh(s.vertices, s.faces[1:], closed=False), 4,
+                           construction="hodge")
     for bad in (0, 81):
         with pytest.raises(ValueError, match=r"n_scalar must be in 1\.\.80 or None"):
             covder.VectorBasis(s, 4, n_scalar=bad)

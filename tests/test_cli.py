@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 import covder
 from covder.cli import main
 
@@ -45,7 +47,7 @@ def test_check_warns_about_slivers(tmp_path, capsys):
     assert "warning: angles up to" in capsys.readouterr().err
 
 
-def test_check_open_mesh_fails_cleanly(tmp_path, capsys):
+def test_check_open_mesh_reports_its_boundary(tmp_path, capsys):
     m = covder.shapes.icosphere(1)
     path = tmp_path / "open.obj"
     with open(path, "w") as fh:
@@ -53,10 +55,14 @@ def test_check_open_mesh_fails_cleanly(tmp_path, capsys):
             fh.write(f"v {v[0]} {v[1]} {v[2]}\n")
         for f in m.faces[1:]:
             fh.write(f"f {f[0] + 1} {f[1] + 1} {f[2] + 1}\n")
-    assert main(["check", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("covder: error:") and "open" in err and "boundary edges" in err
+    # an open mesh is reported (its boundary loops), not refused (issue 15)
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "open: 1 boundary loop(s) (3 edges" in out and "genus 0" in out
     assert main(["check", "--open", str(path)]) == 0
+    # an operation that needs a closed mesh still says so
+    with pytest.raises(covder.MeshError, match="the surface is open"):
+        covder.load_mesh(path)
 
 
 def test_missing_file_subprocess_has_no_traceback(tmp_path):

@@ -36,7 +36,7 @@ from .fullres import (
                full_resolution_transport,
 )
 from .io import load_mesh, save_mesh
-from .mesh import Mesh, MeshError
+from .mesh import Mesh, MeshError, OpenMeshError
 from .operators import (
                DEFAULT_N_SCALAR,
                averaging_matrix,
@@ -56,6 +56,7 @@ __version__ = "0.1.0"
 __all__ = [
     "Mesh",
     "MeshError",
+    "OpenMeshError",
     "load_mesh",
     "save_mesh",
     "shapes",

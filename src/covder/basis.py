@@ -35,7 +35,21 @@ Constructions
     non-Delaunay triangulations: raw scans). The DEC fallback to the barycentric dual
     represents smooth fields badly (e.g. 0.17 rad instead of 0.021 rad for the
     transport of Figure 6 on a unit sphere with 24 % obtuse faces); an explicit
-    ``dual=`` asks for ``"hodge"`` with that dual.
+    ``dual=`` asks for ``"hodge"`` with that dual. On an open surface ``"p1"`` always.
+
+Open surfaces
+-------------
+On a mesh with boundary (``Mesh(..., closed=False)``) the bases are P1 and carry a
+named boundary condition. Scalar functions: ``boundary="neumann"`` (natural, the
+default: the cotan pencil as it is; the constant is function 0) or ``"dirichlet"``
+(zero on the boundary: the pencil on the interior vertices). Vector fields:
+``boundary="tangential"`` (V·n = 0 on the boundary: ``∇φ`` of Neumann φ, ``J∇ψ`` of
+Dirichlet ψ) or ``"normal"`` (V parallel to n: ``∇ψ`` of Dirichlet ψ, ``J∇φ`` of
+Neumann φ), plus one harmonic field per boundary loop beyond the first, ``J∇h`` or
+``∇h`` of the discrete harmonic h that is 1 on that loop and 0 on the others. Both
+families stay exactly L²-orthonormal: ``∫⟨∇φ, J∇ψ⟩`` is a sum of boundary terms
+``∮ φ dψ`` that vanish when ψ is constant on every loop, and ``∫⟨∇h, ∇ψ⟩ = hᵀ K ψ = 0``
+for Dirichlet ψ since ``K h = 0`` at the interior vertices.
 
 Order of the fields: by eigenvalue, harmonic first; on ties exact before co-exact.
 In the P1 construction exact and co-exact fields of one φ share λ exactly, and a
@@ -87,6 +101,8 @@ __all__ = [
     "VectorBasis",
     "CONSTRUCTIONS",
     "resolve_construction",
+    "SCALAR_BOUNDARIES",
+    "VECTOR_BOUNDARIES",
     "smallest_eigenpairs",
     "count_eigenvalues_below",
     "KIND_NAMES",
@@ -99,6 +115,10 @@ log = logging.getLogger(__name__)
 EXACT, COEXACT, HARMONIC = 0, 1, 2
 KIND_NAMES = {EXACT: "exact", COEXACT: "co-exact", HARMONIC: "harmonic"}
 CONSTRUCTIONS = ("auto", "hodge", "p1")
+#: boundary conditions of the scalar functions on an open surface
+SCALAR_BOUNDARIES = ("neumann", "dirichlet")
+#: boundary conditions of the vector fields on an open surface
+VECTOR_BOUNDARIES = ("tangential", "normal")
 #: a P1 co-exact field sorts as if its eigenvalue were λ (1 + this) (module docstring)
 COEXACT_ORDER_PENALTY = 0.02
 
@@ -109,6 +129,12 @@ def resolve_construction(mesh: Mesh, construction: str = "auto", dual: str = "au
     explicit or the circumcentric dual is positive, else ``"p1"``."""
     if construction not in CONSTRUCTIONS:
         raise ValueError(f"construction must be one of {CONSTRUCTIONS}; got {construction!r}")
+    if not mesh.closed:
+        if construction == "hodge":
+            raise ValueError("construction='hodge' needs a closed mesh (the paper's DEC "
+                             "Laplacians have no boundary conditions); on an open surface "
+                             "use 'p1' (the default there)")
+        return "p1"
     if construction != "auto":
         return construction
     if dual != "auto":
@@ -116,11 +142,32 @@ def resolve_construction(mesh: Mesh, construction: str = "auto", dual: str = "au
     return "hodge" if dec.resolve_dual(mesh, "auto") == "circumcentric" else "p1"
 
 
-def _p1_eigenpairs(mesh: Mesh, k: int, solver: str) -> tuple[NDArray, NDArray]:
-    """The k smallest eigenpairs of the P1 pencil (constant first), M-orthonormal."""
+def _p1_eigenpairs(mesh: Mesh, k: int, solver: str, boundary: str = "neumann"
+                   ) -> tuple[NDArray, NDArray]:
+    """The k smallest eigenpairs of the P1 pencil, M-orthonormal: Neumann (the
+    constant first) or Dirichlet (the pencil of the interior vertices, zero on the
+    boundary)."""
     K, M = dec.p1_pencil(mesh)
-    return smallest_eigenpairs(K, M, k, scale=1.0 / mesh.total_area, points=mesh.vertices,
-                               solver=solver)
+    if boundary == "neumann":
+        return smallest_eigenpairs(K, M, k, scale=1.0 / mesh.total_area,
+                                   points=mesh.vertices, solver=solver)
+    inner = np.flatnonzero(~mesh.boundary_vertex_mask)
+    Ki = sp.csr_matrix(K)[inner][:, inner]
+    Mi = sp.diags(M.diagonal()[inner])
+    w, Xi = smallest_eigenpairs(Ki, Mi, k, scale=1.0 / mesh.total_area,
+                                points=mesh.vertices[inner], solver=solver)
+    X = np.zeros((mesh.n_vertices, Xi.shape[1]))
+    X[inner] = Xi
+    return w, X
+
+
+def _check_boundary(mesh: Mesh, boundary: str, allowed: tuple[str, ...], default: str) -> str:
+    if boundary not in allowed:
+        raise ValueError(f"boundary must be one of {allowed}; got {boundary!r}")
+    if mesh.closed and boundary != default:
+        raise ValueError(f"boundary={boundary!r} needs an open mesh; this one is closed "
+                         f"(no boundary condition applies)")
+    return boundary
 
 
 # --------------------------------------------------------------------------- scalar
@@ -142,7 +189,10 @@ class ScalarBasis:
         Nondecreasing, eigenvalue 0 (the constant) first. Units 1 / length². For
         ``"p1"`` the P1 eigenvalues λ_i of the vertex functions behind column i.
     construction : str
-        ``"hodge"`` or ``"p1"``.
+        ``"hodge"`` or ``"p1"`` (always ``"p1"`` on an open mesh).
+    boundary : str
+        ``"neumann"`` or ``"dirichlet"`` on an open mesh (module docstring, *Open
+        surfaces*); ``"neumann"`` on a closed one, where no condition applies.
     vertex_eigenvectors : (n, size) float64 or None
         ``"p1"``: the P1 eigenvectors φ_i (lumped-mass orthonormal), else None.
     cholesky : (size, size) float64 or None
@@ -152,7 +202,8 @@ class ScalarBasis:
 
     def __init__(
         self, mesh: Mesh, size: int, dual: str = "auto", *, construction: str = "auto",
-        solver: str = "auto", _data: tuple[NDArray, NDArray] | dict | None = None,
+        boundary: str = "neumann", solver: str = "auto",
+        _data: tuple[NDArray, NDArray] | dict | None = None,
     ) -> None:
         if not isinstance(size, (int, np.integer)) or size < 1:
             raise ValueError(f"ScalarBasis size must be a positive integer; got {size!r}")
@@ -162,10 +213,16 @@ class ScalarBasis:
         self.size = int(size)
         if isinstance(_data, dict) and "construction" in _data:
             construction = str(_data["construction"])
+        if isinstance(_data, dict) and "boundary" in _data:
+            boundary = str(_data["boundary"])
+        self.boundary = _check_boundary(mesh, boundary, SCALAR_BOUNDARIES, "neumann")
         self.construction = resolve_construction(mesh, construction, dual)
-        self.dual = dec.resolve_dual(mesh, dual)
-        if self.construction == "p1" and size > mesh.n_vertices:
-            raise ValueError(f"a P1 ScalarBasis has at most {mesh.n_vertices} functions (the "
+        self.dual = dec.resolve_dual(mesh, dual) if mesh.closed else "barycentric"
+        unknowns = mesh.n_vertices - (int(mesh.boundary_vertex_mask.sum())
+                                      if self.boundary == "dirichlet" else 0)
+        if self.construction == "p1" and size > unknowns:
+            raise ValueError(f"a P1 ScalarBasis has at most {unknowns} functions (the "
+                             f"{'interior ' if self.boundary == 'dirichlet' else ''}"
                              f"vertices); got size {size}")
         self.vertex_eigenvectors: NDArray | None = None
         self.cholesky: NDArray | None = None
@@ -176,7 +233,7 @@ class ScalarBasis:
                 w, X = smallest_eigenpairs(K, M, self.size, scale=1.0 / mesh.total_area,
                                            points=mesh.barycenters, solver=solver)
             else:
-                w, Xv = _p1_eigenpairs(mesh, self.size, solver)
+                w, Xv = _p1_eigenpairs(mesh, self.size, solver, self.boundary)
                 X, L = _face_orthonormal(mesh, Xv)
                 self.vertex_eigenvectors, self.cholesky = Xv, L
             log.info("ScalarBasis(%d, %s) on %d faces: %.2f s", size, self.construction,
@@ -225,6 +282,8 @@ class ScalarBasis:
     def _state(self, size: int) -> dict:
         out = {"construction": self.construction, "eigenvalues": self.eigenvalues[:size],
                "functions": self.functions[:, :size]}
+        if not self.mesh.closed:
+            out["boundary"] = self.boundary
         if self.construction == "p1":
             # the leading block of a Cholesky factor is the factor of the leading block
             out["vertex_eigenvectors"] = self.vertex_eigenvectors[:, :size]
@@ -235,13 +294,16 @@ class ScalarBasis:
         """The leading ``size`` functions (no recomputation)."""
         if size > self.size:
             raise ValueError(f"cannot truncate a {self.size}-function basis to {size}")
-        return ScalarBasis(self.mesh, size, self.dual, _data=self._state(size))
+        return ScalarBasis(self.mesh, size, self.dual if self.mesh.closed else "auto",
+                           _data=self._state(size))
 
     def save(self, path: str | os.PathLike) -> None:
         from .io import save_npz
 
         state = self._state(self.size)
         state["construction"] = np.array(self.construction)
+        if "boundary" in state:
+            state["boundary"] = np.array(self.boundary)
         # raw: eigenvectors do not compress (783 of 810 MB for the raw bunny's 1200
         # functions) and zlib took longer than the eigensolve's slices
         save_npz(path, compress=False, dual=np.array(self.dual),
@@ -256,11 +318,13 @@ class ScalarBasis:
             raise ValueError(f"{path}: basis for {z['n_faces']} faces, mesh has {mesh.n_faces}")
         data = dict(z)
         data["construction"] = str(z["construction"]) if "construction" in z else "hodge"
-        return cls(mesh, z["functions"].shape[1], str(z["dual"]), _data=data)
+        return cls(mesh, z["functions"].shape[1], str(z["dual"]) if mesh.closed else "auto",
+                   _data=data)
 
     def __repr__(self) -> str:
+        bc = "" if self.mesh.closed else f", boundary={self.boundary!r}"
         return (f"ScalarBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
-                f"construction={self.construction!r}, dual={self.dual!r})")
+                f"construction={self.construction!r}, dual={self.dual!r}{bc})")
 
 
 def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
@@ -335,28 +399,31 @@ class VectorBasis:
         scalar: ScalarBasis | None = None,
         solver: str = "auto",
         construction: str = "auto",
+        boundary: str = "tangential",
         _data: dict | None = None,
     ) -> None:
         if not isinstance(size, (int, np.integer)) or size < 1:
             raise ValueError(f"VectorBasis size must be a positive integer; got {size!r}")
-        if not mesh.closed:
-            raise ValueError("VectorBasis needs a closed mesh")
         self.mesh = mesh
         self.size = int(size)
         if _data is not None and "construction" in _data:
             construction = str(_data["construction"])
         elif _data is not None:
             construction = "hodge"
+        if _data is not None and "boundary" in _data:
+            boundary = str(_data["boundary"])
+        self.boundary = _check_boundary(mesh, boundary, VECTOR_BOUNDARIES, "tangential")
         self.construction = (construction if construction == "fields"
                              else resolve_construction(mesh, construction, dual))
-        self.dual = dec.resolve_dual(mesh, dual)
+        self.dual = dec.resolve_dual(mesh, dual) if mesh.closed else "barycentric"
         self.n_scalar = scalar.size if scalar is not None else n_scalar
         if self.n_scalar is not None and not (1 <= int(self.n_scalar) <= mesh.n_faces):
             raise ValueError(f"n_scalar must be in 1..{mesh.n_faces} or None; got {n_scalar}")
         self._scalar = scalar
         self.solver = solver
         if _data is None:
-            _data = self._compute_hodge() if self.construction == "hodge" else self._compute_p1()
+            _data = (self._compute_hodge() if self.construction == "hodge"
+                     else self._compute_p1() if mesh.closed else self._compute_p1_open())
         self.eigenvalues = np.asarray(_data["eigenvalues"], dtype=np.float64)
         self.kinds = np.asarray(_data["kinds"]).astype(np.int64)
         self.one_forms = self.cholesky = self.potentials = None
@@ -516,10 +583,75 @@ class VectorBasis:
         return {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
                 "potential_index": index, "harmonic": harmonic, "fields": fields}
 
+    def _compute_p1_open(self) -> dict:
+        """The P1 fields of an open surface with ``self.boundary`` (module docstring,
+        *Open surfaces*): gradients of one boundary condition's eigenfunctions,
+        rotated gradients of the other's, and the b - 1 boundary-harmonic fields."""
+        mesh = self.mesh
+        t0 = time.perf_counter()
+        if mesh.genus > 0:
+            raise ValueError(f"VectorBasis on an open surface of genus {mesh.genus} is not "
+                             f"supported yet (its 2g harmonic fields with boundary "
+                             f"conditions are not built); genus-0 surfaces with any number "
+                             f"of boundary loops are")
+        nd = self.size
+        nh = len(mesh.boundary_loops) - 1
+        ex_bc, co_bc = (("neumann", "dirichlet") if self.boundary == "tangential"
+                        else ("dirichlet", "neumann"))
+        n_inner = int(np.sum(~mesh.boundary_vertex_mask))
+        cap = {"neumann": mesh.n_vertices - 1, "dirichlet": n_inner}
+        if nd > cap[ex_bc] + cap[co_bc] + nh:
+            raise ValueError(f"VectorBasis size {nd} exceeds the "
+                             f"{cap[ex_bc] + cap[co_bc] + nh} fields of the P1 construction "
+                             f"on this mesh")
+        want = {bc: min(cap[bc], -(-(nd - nh) // 2) + 12) for bc in cap}
+        sb = self._scalar
+        while True:
+            pairs = {}
+            for bc in (ex_bc, co_bc):
+                extra = 1 if bc == "neumann" else 0  # the constant, dropped
+                if (bc == "neumann" and sb is not None and sb.construction == "p1"
+                        and sb.boundary == "neumann" and sb.size >= want[bc] + 1):
+                    w, X = sb.eigenvalues[: want[bc] + 1], sb.vertex_eigenvectors[:, : want[bc] + 1]
+                else:
+                    w, X = _p1_eigenpairs(mesh, want[bc] + extra, self.solver, bc)
+                pairs[bc] = (w[extra:], X[:, extra:])
+            (we, Xe), (wc, Xc) = pairs[ex_bc], pairs[co_bc]
+            Xe, Xc = _stiffness_orthogonal(mesh, Xe, we), _stiffness_orthogonal(mesh, Xc, wc)
+            lam = np.concatenate([np.zeros(nh), we, wc])
+            kinds = np.concatenate([np.full(nh, HARMONIC), np.full(we.size, EXACT),
+                                    np.full(wc.size, COEXACT)])
+            index = np.concatenate([np.arange(nh), np.arange(we.size),
+                                    we.size + np.arange(wc.size)])
+            key = lam * np.where(kinds == COEXACT, 1.0 + COEXACT_ORDER_PENALTY, 1.0)
+            order = np.lexsort((kinds, key))[:nd]
+            # both lists must reach past the cut (or be complete)
+            grow = [bc for bc, w in ((ex_bc, we), (co_bc, wc))
+                    if want[bc] < cap[bc] and key[order[-1]] >= w[-1]]
+            if not grow:
+                break
+            for bc in grow:
+                want[bc] = min(2 * want[bc], cap[bc])
+        X = np.hstack([Xe, Xc])
+        harmonic = _boundary_harmonic_fields(mesh, rotated=self.boundary == "tangential")
+        kinds, lam, index = kinds[order], lam[order], index[order]
+        used = np.unique(index[kinds != HARMONIC])
+        remap = np.full(X.shape[1], -1)
+        remap[used] = np.arange(used.size)
+        index = np.where(kinds == HARMONIC, index, remap[index])
+        potentials = X[:, used]
+        fields = _p1_fields(mesh, potentials, index, kinds, lam, harmonic)
+        log.info("VectorBasis(%d, p1, %s) on %d faces (open, %d loops): %.2f s", nd,
+                 self.boundary, mesh.n_faces, nh + 1, time.perf_counter() - t0)
+        return {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
+                "potential_index": index, "harmonic": harmonic, "fields": fields}
+
     def _state(self, size: int) -> dict:
         """The data of the leading ``size`` fields, as ``_data`` and ``save`` take it."""
         out = {"construction": self.construction, "eigenvalues": self.eigenvalues[:size],
                "kinds": self.kinds[:size], "fields": self.fields[:size]}
+        if not self.mesh.closed:
+            out["boundary"] = self.boundary
         if self.construction == "hodge":
             out["one_forms"] = self.one_forms[:size]
             out["cholesky"] = self.cholesky[:size, :size]
@@ -607,6 +739,8 @@ class VectorBasis:
         if self.construction != "fields":
             del state["fields"]
         state["construction"] = np.array(self.construction)
+        if "boundary" in state:
+            state["boundary"] = np.array(self.boundary)
         save_npz(path, compress=False, dual=np.array(self.dual),
                  n_scalar=np.array(-1 if self.n_scalar is None else self.n_scalar),
                  n_faces=np.array(self.mesh.n_faces), **state)
@@ -653,6 +787,45 @@ def _p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,
     sel = np.flatnonzero(kinds == HARMONIC)
     out[sel] = harmonic[index[sel]]
     return out
+
+
+def _stiffness_orthogonal(mesh: Mesh, X: NDArray[np.float64], w: NDArray[np.float64]
+                          ) -> NDArray[np.float64]:
+    """X re-combined (lower-triangularly: leading spans kept) so that ``Xᵀ K X =
+    diag(w)`` to round-off: the canonical basis of a near-degenerate cluster (gap
+    below CLUSTER_RTOL) mixes eigenvectors of slightly different eigenvalues, whose
+    gradients are then not exactly orthogonal."""
+    if X.shape[1] == 0:
+        return X
+    s = 1.0 / np.sqrt(w)
+    G = (X * s).T @ (dec.cotan_stiffness(mesh) @ (X * s))
+    L = np.linalg.cholesky(0.5 * (G + G.T))
+    return sla.solve_triangular(L, (X * s).T, lower=True).T / s
+
+
+def _boundary_harmonic_fields(mesh: Mesh, rotated: bool) -> NDArray[np.float64]:
+    """(b - 1, m, 3) L²-orthonormal fields ``J∇h`` (``rotated``) or ``∇h`` of the P1
+    harmonic functions h_i (``K h = 0`` at the interior vertices) equal to 1 on
+    boundary loop i ≥ 1 and 0 on the others; combinations orthonormalised by the
+    Cholesky factor of ``h_iᵀ K h_j``."""
+    import scipy.sparse.linalg as spla
+
+    loops = mesh.boundary_loops
+    nh = len(loops) - 1
+    if nh <= 0:
+        return np.zeros((0, mesh.n_faces, 3))
+    K = sp.csr_matrix(dec.cotan_stiffness(mesh))
+    inner = np.flatnonzero(~mesh.boundary_vertex_mask)
+    H = np.zeros((mesh.n_vertices, nh))
+    for i, loop in enumerate(loops[1:]):
+        H[loop, i] = 1.0
+    rhs = -(K[inner] @ H)
+    H[inner] = spla.splu(sp.csc_matrix(K[inner][:, inner])).solve(np.asarray(rhs))
+    G = H.T @ (K @ H)
+    L = np.linalg.cholesky(0.5 * (G + G.T))
+    H = sla.solve_triangular(L, H.T, lower=True).T  # ∫⟨∇h_i, ∇h_j⟩ = δ_ij
+    grads = (dec.p1_gradient(mesh) @ H).T.reshape(nh, mesh.n_faces, 3)
+    return np.cross(mesh.face_normals[None], grads) if rotated else grads
 
 
 def _p1_harmonic_fields(mesh: Mesh, dual: str, count: int, solver: str) -> NDArray[np.float64]:

@@ -24,13 +24,28 @@ def _check(args: argparse.Namespace) -> int:
     from . import dec
     from .basis import resolve_construction
     from .io import load_mesh
+    from .mesh import OpenMeshError
 
-    mesh = load_mesh(args.mesh, closed=not args.open)
+    try:
+        mesh = load_mesh(args.mesh, closed=not args.open)
+    except OpenMeshError:
+        mesh = load_mesh(args.mesh, closed=False)  # report the boundary instead
     q = dec.triangulation_quality(mesh)
     print(f"{args.mesh}: OK")
     print(f"  vertices {mesh.n_vertices}, edges {mesh.n_edges}, faces {mesh.n_faces}")
-    if mesh.closed:
+    loops = mesh.boundary_loops
+    if not loops:
         print(f"  closed, Euler characteristic {mesh.euler_characteristic}, genus {mesh.genus}")
+    else:
+        lengths = mesh.boundary_loop_lengths()
+        shown = ", ".join(f"{lp.size} edges / length {ln:.4g}"
+                          for lp, ln in zip(loops[:5], lengths[:5], strict=False))
+        more = f", ... ({len(loops)} in all)" if len(loops) > 5 else ""
+        print(f"  open: {len(loops)} boundary loop(s) ({shown}{more}); Euler characteristic "
+              f"{mesh.euler_characteristic}, genus {mesh.genus}")
+        print("  open surfaces: P1 bases with a boundary condition (ScalarBasis "
+              "boundary='neumann' or 'dirichlet', VectorBasis 'tangential' or 'normal'); "
+              "closed-only operations say so")
     print(f"  area {mesh.total_area:.6g}, mean edge length {mesh.mean_edge_length:.6g}")
     obtuse = int(round(q["obtuse_fraction"] * mesh.n_faces))
     print(f"  quality: {obtuse} obtuse faces ({100 * q['obtuse_fraction']:.1f} %), "
@@ -39,12 +54,13 @@ def _check(args: argparse.Namespace) -> int:
           f"{q['min_angle_deg']:.2f}°..{q['max_angle_deg']:.2f}°, face areas vary "
           f"{q['area_ratio']:.3g}x")
     construction = resolve_construction(mesh)
-    dual = dec.resolve_dual(mesh)
+    dual = dec.resolve_dual(mesh) if mesh.closed else "barycentric"
     print(f"  bases by default: construction {construction!r}"
           + (f" (DEC Hodge stars, {dual} dual)" if construction == "hodge"
              else " (P1 eigenfunctions of the cotan stiffness; the circumcentric dual is "
-                  "not positive here)"))
-    if construction == "p1":
+                  "not positive here)" if mesh.closed
+             else " (P1 eigenfunctions of the cotan stiffness: the open surface's)"))
+    if construction == "p1" and mesh.closed:
         print("  note: the paper's Hodge bases would fall back to the barycentric dual on "
               "this mesh, which represents smooth fields badly (transport errors 25-60x "
               "the icosphere's on such spheres); the P1 bases keep icosphere accuracy. "

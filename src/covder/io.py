@@ -101,7 +101,7 @@ def load_mesh(path: str | os.PathLike, *, closed: bool = True) -> Mesh:
         return Mesh(np.asarray(m.vertex_matrix(), dtype=np.float64),
                     np.asarray(m.face_matrix(), dtype=np.int64), closed=closed)
     except MeshError as exc:
-        raise MeshError(f"{path}: {exc}") from None
+        raise type(exc)(f"{path}: {exc}") from None
 
 
 def save_mesh(mesh: Mesh, path: str | os.PathLike) -> None:

@@ -43,6 +43,11 @@ class MeshError(ValueError):
     """A mesh failed validation; the message names the problem and where it is."""
 
 
+class OpenMeshError(MeshError):
+    """The mesh has boundary edges where a closed surface was required
+    (``Mesh(..., closed=True)``, or an operation that needs one)."""
+
+
 def _list(ids: NDArray, limit: int = 5) -> str:
     ids = np.asarray(ids).ravel()
     shown = ", ".join(str(int(i)) for i in ids[:limit])
@@ -293,7 +298,7 @@ class Mesh:
         boundary = np.flatnonzero(count == 1)
         if closed and boundary.size:
             e = edges[boundary[0]]
-            raise MeshError(
+            raise OpenMeshError(
                 f"the surface is open: {boundary.size} boundary edges (e.g. edge {boundary[0]} "
                 f"between vertices {e[0]} and {e[1]}); a closed surface is required"
             )
@@ -437,8 +442,58 @@ class Mesh:
 
     @property
     def genus(self) -> int:
-        """Genus of a closed connected surface, (2 - chi) / 2."""
-        return (2 - self.euler_characteristic) // 2
+        """Genus of a connected surface, (2 - chi - b) / 2 with b boundary loops
+        (``(2 - chi) / 2`` on a closed one)."""
+        return (2 - self.euler_characteristic - len(self.boundary_loops)) // 2
+
+    @cached_property
+    def boundary_loops(self) -> tuple[NDArray[np.int64], ...]:
+        """The boundary as closed vertex loops, each (k,) int64 with the surface on
+        its left (the direction its faces run along it), starting at its smallest
+        vertex index; ordered longest first (then by first vertex).
+        Empty on a closed mesh."""
+        ef = self._edge_faces
+        open_edges = np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
+        if open_edges.size == 0:
+            return ()
+        a, b = self._edges[open_edges, 0], self._edges[open_edges, 1]
+        along = ef[open_edges, 0] >= 0  # the face runs a -> b on this edge
+        tail = np.where(along, a, b)
+        head = np.where(along, b, a)
+        nxt = np.full(self.n_vertices, -1, dtype=np.int64)
+        nxt[tail] = head  # manifold: one boundary half-edge out of each vertex
+        seen = np.zeros(self.n_vertices, dtype=bool)
+        loops = []
+        for start in np.sort(tail):
+            if seen[start]:
+                continue
+            loop = [start]
+            seen[start] = True
+            v = nxt[start]
+            while v != start:
+                loop.append(v)
+                seen[v] = True
+                v = nxt[v]
+            loops.append(np.asarray(loop, dtype=np.int64))
+        v = self._v
+        length = [float(np.linalg.norm(v[np.roll(lp, -1)] - v[lp], axis=1).sum())
+                  for lp in loops]
+        order = sorted(range(len(loops)), key=lambda i: (-length[i], int(loops[i][0])))
+        return tuple(loops[i] for i in order)
+
+    @cached_property
+    def boundary_vertex_mask(self) -> NDArray[np.bool_]:
+        """(n,) bool: the vertices on the boundary (all False on a closed mesh)."""
+        mask = np.zeros(self.n_vertices, dtype=bool)
+        for loop in self.boundary_loops:
+            mask[loop] = True
+        return mask
+
+    def boundary_loop_lengths(self) -> NDArray[np.float64]:
+        """(b,) float64 length of each of :attr:`boundary_loops` (length units)."""
+        v = self._v
+        return np.array([float(np.linalg.norm(v[np.roll(lp, -1)] - v[lp], axis=1).sum())
+                         for lp in self.boundary_loops])
 
     # ------------------------------------------------------------------ geometry
     def _build_geometry(self, rep: NDArray[np.int64] | None, *, volume: bool) -> None:

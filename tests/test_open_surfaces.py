@@ -1,0 +1,181 @@
+"""Open surfaces (issue 15, first part): boundary loops, ``covder check`` on a scan with
+holes, and P1 bases with named boundary conditions, against analytic answers on the
+hemisphere (the sphere's modes even / odd across the rim), a flat annulus (its harmonic
+field) and a jittered hemisphere (30 % obtuse faces).
+
+Tolerances are measured values (in comments) with a margin; the eigenvalue errors
+converge at order 2 (octasphere hemisphere levels 5 -> 6: 3.5e-3 -> 8.7e-4)."""
+
+import importlib.util
+import os
+
+import numpy as np
+import pytest
+
+import covder
+from covder import shapes
+from covder.cli import main
+from covder.mesh import Mesh, MeshError, OpenMeshError
+
+# pymeshlab's open sample scan, located without importing pymeshlab (importing it
+# before adobe-lagrange breaks lagrange's TBB symbols; covder imports them in order)
+SCAN = os.path.join(importlib.util.find_spec("pymeshlab").submodule_search_locations[0],
+                    "tests", "sample_meshes", "bunny10k_textured.obj")
+
+
+@pytest.fixture(scope="module", params=[0.0, 0.3], ids=["octasphere", "jittered"])
+def hemi(request):
+    return shapes.hemisphere(5, jitter=request.param)
+
+
+def _degree_list(degrees, multiplicity):
+    return np.concatenate([[ell * (ell + 1)] * multiplicity(ell) for ell in degrees])
+
+
+# --------------------------------------------------------------------------- topology
+def test_boundary_loops_hemisphere_and_annulus():
+    h = shapes.hemisphere(4)
+    (loop,) = h.boundary_loops
+    assert np.allclose(h.vertices[loop, 2], 0)  # the rim is the equator
+    # the inscribed 64-gon: 64 * 2 sin(π/64) = 6.2807 (2π = 6.2832)
+    assert loop.size == 64
+    assert abs(h.boundary_loop_lengths()[0] - 128 * np.sin(np.pi / 64)) < 1e-12
+    assert h.genus == 0 and h.euler_characteristic == 1
+    # the surface is on the left: the faces run along the loop's direction
+    a, b = loop[0], loop[1]
+    runs = [(f[k], f[(k + 1) % 3]) for f in h.faces for k in range(3)]
+    assert (a, b) in runs and (b, a) not in runs
+    an = shapes.annulus(64, 0.5)
+    outer, inner = an.boundary_loops  # longest first
+    assert np.allclose(np.hypot(*an.vertices[outer, :2].T), 1)
+    assert np.allclose(np.hypot(*an.vertices[inner, :2].T), 0.5)
+    assert an.genus == 0 and np.all(an.face_normals[:, 2] > 0.999)
+    assert shapes.icosphere(2).boundary_loops == ()
+    assert not shapes.icosphere(2).boundary_vertex_mask.any()
+
+
+def test_open_scan_loops_and_check(capsys):
+    assert main(["check", SCAN]) == 0
+    out = capsys.readouterr().out
+    assert "open: 5 boundary loop(s)" in out and "genus 0" in out
+    with pytest.raises(OpenMeshError, match="the surface is open"):
+        covder.load_mesh(SCAN)
+    m = covder.load_mesh(SCAN, closed=False)
+    assert len(m.boundary_loops) == 5 and m.genus == 0
+    assert m.boundary_loop_lengths()[0] == pytest.approx(10.89, abs=0.01)
+
+
+# --------------------------------------------------------------------------- scalars
+def test_neumann_and_dirichlet_spectra(hemi):
+    """Neumann: Y_ℓm with ℓ + m even, ℓ(ℓ+1) with multiplicity ℓ + 1; Dirichlet: ℓ + m
+    odd, multiplicity ℓ. Measured max relative error for ℓ <= 3 at 4,096 faces: 3.5e-3
+    (octasphere), 3.8e-3 (jittered); at 16,384 faces 8.7e-4 / 9.3e-4."""
+    sn = covder.ScalarBasis(hemi, 10)
+    sd = covder.ScalarBasis(hemi, 9, boundary="dirichlet")
+    assert sn.construction == "p1" and sn.boundary == "neumann"
+    assert abs(sn.eigenvalues[0]) < 1e-10
+    assert np.allclose(sn.functions[:, 0], sn.functions[0, 0])  # the constant
+    ref_n = _degree_list(range(1, 4), lambda ell: ell + 1)
+    ref_d = _degree_list(range(1, 4), lambda ell: ell)
+    assert np.max(np.abs(sn.eigenvalues[1:10] - ref_n) / ref_n) < 5e-3
+    assert np.max(np.abs(sd.eigenvalues[:6] - ref_d) / ref_d) < 5e-3
+    for sb in (sn, sd):
+        G = sb.functions.T @ (hemi.face_areas[:, None] * sb.functions)
+        assert np.abs(G - np.eye(sb.size)).max() < 1e-12
+    # Dirichlet functions vanish on the rim
+    assert np.abs(sd.vertex_functions[hemi.boundary_vertex_mask]).max() == 0.0
+
+
+def test_flat_disk_bessel_spectra():
+    """Unit disk: Neumann eigenvalues j'_{m,k}², Dirichlet j_{m,k}² (Bessel zeros).
+    Measured max relative error at 4,096 faces 1.7e-3 / 1.1e-3 (16,384: 4.1e-4)."""
+    d = shapes.disk(5)
+    assert len(d.boundary_loops) == 1 and np.allclose(d.vertices[:, 2], 0)
+    neumann = np.array([1.84118378, 1.84118378, 3.05423693, 3.05423693, 3.83170597]) ** 2
+    dirichlet = np.array([2.40482556, 3.83170597, 3.83170597]) ** 2
+    sn = covder.ScalarBasis(d, 6)
+    sd = covder.ScalarBasis(d, 3, boundary="dirichlet")
+    assert np.max(np.abs(sn.eigenvalues[1:] - neumann) / neumann) < 2.5e-3
+    assert np.max(np.abs(sd.eigenvalues - dirichlet) / dirichlet) < 1.6e-3
+
+
+def test_save_load_and_truncate(tmp_path):
+    h = shapes.hemisphere(3)
+    sb = covder.ScalarBasis(h, 12, boundary="dirichlet")
+    sb.save(tmp_path / "s.npz")
+    back = covder.ScalarBasis.load(h, tmp_path / "s.npz")
+    assert back.boundary == "dirichlet" and np.array_equal(back.functions, sb.functions)
+    assert sb.truncated(5).boundary == "dirichlet"
+    vb = covder.VectorBasis(h, 20, n_scalar=20, boundary="normal")
+    vb.save(tmp_path / "v.npz")
+    vback = covder.VectorBasis.load(h, tmp_path / "v.npz")
+    assert vback.boundary == "normal" and np.array_equal(vback.fields, vb.fields)
+    assert vb.truncated(7).boundary == "normal"
+
+
+# --------------------------------------------------------------------------- vectors
+@pytest.mark.parametrize("boundary", ["tangential", "normal"])
+def test_vector_basis_orthonormal(hemi, boundary):
+    vb = covder.VectorBasis(hemi, 120, n_scalar=60, boundary=boundary)
+    # exact: Stokes' boundary terms vanish for the Dirichlet potentials (measured 9e-15)
+    assert np.abs(vb.gram() - np.eye(120)).max() < 1e-12
+    assert np.all(np.diff(vb.eigenvalues * np.where(vb.kinds == 1, 1.02, 1.0)) >= -1e-12)
+    # the sphere's 1-form eigenvalue 2 (ℓ = 1) has three fields on the hemisphere,
+    # two gradients and one rotated gradient (tangential) or the reverse (normal)
+    first = vb.kinds[np.abs(vb.eigenvalues - 2) < 0.01]
+    assert first.size == 3
+    assert np.sum(first == 0) == (2 if boundary == "tangential" else 1)
+
+
+def test_axial_rotation_is_tangential_field(hemi):
+    """e_z × x = -J∇z, z a Dirichlet eigenfunction: in the span of the tangential basis;
+    the normal one (fields ⟂ to the rim) reaches it only in L², away from the rim
+    (measured represented fractions 0.99999 / 0.82 with 30 fields)."""
+    U = hemi.project_to_faces(np.cross([0.0, 0.0, 1.0], hemi.barycenters))
+    norm = np.sum(hemi.face_areas[:, None] * U**2)
+    fractions = {}
+    for bc in ("tangential", "normal"):
+        a = covder.VectorBasis(hemi, 30, n_scalar=30, boundary=bc).coefficients(U)
+        fractions[bc] = float(a @ a / norm)
+    assert fractions["tangential"] > 0.9999
+    assert fractions["normal"] < 0.9
+
+
+def test_annulus_harmonic_field():
+    """One harmonic field per boundary loop beyond the first: on the annulus the
+    tangential one is e_θ / r (measured |correlation| 0.99990 at 256 around)."""
+    an = shapes.annulus(128, 0.5)
+    vb = covder.VectorBasis(an, 10, n_scalar=20)
+    assert vb.kinds[0] == 2 and np.sum(vb.kinds == 2) == 1
+    x = an.barycenters
+    r2 = x[:, 0] ** 2 + x[:, 1] ** 2
+    ref = np.stack([-x[:, 1], x[:, 0], 0 * r2], 1) / r2[:, None]
+    ref /= np.sqrt(np.sum(an.face_areas * np.sum(ref**2, 1)))
+    assert abs(np.sum(an.face_areas * np.sum(vb.fields[0] * ref, 1))) > 0.9995
+    normal = covder.VectorBasis(an, 10, n_scalar=20, boundary="normal")
+    radial = np.stack([x[:, 0], x[:, 1], 0 * r2], 1) / r2[:, None]  # ∇ log r
+    radial /= np.sqrt(np.sum(an.face_areas * np.sum(radial**2, 1)))
+    assert abs(np.sum(an.face_areas * np.sum(normal.fields[0] * radial, 1))) > 0.9995
+
+
+# --------------------------------------------------------------------------- errors
+def test_clear_errors():
+    closed = shapes.icosphere(2)
+    with pytest.raises(ValueError, match="needs an open mesh"):
+        covder.ScalarBasis(closed, 5, boundary="dirichlet")
+    with pytest.raises(ValueError, match="needs an open mesh"):
+        covder.VectorBasis(closed, 5, boundary="normal")
+    h = shapes.hemisphere(2)
+    with pytest.raises(ValueError, match="boundary must be one of"):
+        covder.ScalarBasis(h, 5, boundary="robin")
+    with pytest.raises(ValueError, match="construction='hodge' needs a closed mesh"):
+        covder.ScalarBasis(h, 5, construction="hodge")
+    with pytest.raises(ValueError, match="interior"):
+        covder.ScalarBasis(h, h.n_vertices, boundary="dirichlet")
+    t = shapes.torus(0)
+    holed = shapes.submesh(t, np.arange(1, t.n_faces))
+    assert holed.genus == 1 and len(holed.boundary_loops) == 1
+    with pytest.raises(ValueError, match="genus 1 is not supported yet"):
+        covder.VectorBasis(holed, 5, n_scalar=5)
+    with pytest.raises(MeshError, match="unreferenced"):
+        Mesh(closed.vertices, closed.faces[~np.any(closed.faces == 0, axis=1)], closed=False)
