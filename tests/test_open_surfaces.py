@@ -179,3 +179,83 @@ def test_clear_errors():
         covder.VectorBasis(holed, 5, n_scalar=5)
     with pytest.raises(MeshError, match="unreferenced"):
         Mesh(closed.vertices, closed.faces[~np.any(closed.faces == 0, axis=1)], closed=False)
+
+
+# --------------------------------------------------------------------------- operators
+def test_transport_of_axial_rotation(hemi):
+    """Γ̃_{U,π/2}U of the rotation about the hemisphere's axis has the sphere's
+    holonomy (turn by -t cos θ). Measured at 4,096 faces, N_D = 200, N_f = 100: angle
+    error 0.0109 / 0.0124 rad (octasphere / jittered; the basis's best approximation
+    the same), norm ratio 0.99999 / 0.99996; at 16,384 faces, N_D = 300, N_f = 200,
+    t = 2π: 0.0196 / 0.0204 rad."""
+    from covder.transport import angle_between, sphere_transport_reference
+
+    vb = covder.VectorBasis(hemi, 200, n_scalar=100)
+    t = 0.5 * np.pi
+    U, exact = sphere_transport_reference(hemi, t, axis=(0.0, 0.0, 1.0))
+    ours = hemi.project_to_faces(covder.parallel_transport(vb, U, U, t))
+    mask = np.linalg.norm(U, axis=1) > 0.1
+    w = hemi.face_areas * mask
+    err = float(np.sum(w * angle_between(ours, exact)) / w.sum())
+    assert err < 0.015
+    ratio = np.sqrt(np.sum(hemi.face_areas * np.sum(ours**2, 1))
+                    / np.sum(hemi.face_areas * np.sum(U**2, 1)))
+    assert abs(ratio - 1) < 1e-3
+
+
+def test_killing_design_on_hemisphere(hemi):
+    """The axial rotation is Killing: its energy relative to a random field's is
+    measured 5.5e-6 / 1.1e-5 at 4,096 faces (octasphere / jittered; 6.8e-7 / 1.4e-6
+    at 16,384), and it is the most Killing field of the tangential basis."""
+    from covder import design
+    from covder.fluids import killing_field
+
+    vb = covder.VectorBasis(hemi, 60, n_scalar=200)
+    E = design.energy_matrices(vb)
+    a = vb.coefficients(killing_field(hemi, (0.0, 0.0, 1.0)))
+    a /= np.linalg.norm(a)
+    r = np.random.default_rng(0).normal(size=vb.size)
+    r /= np.linalg.norm(r)
+    assert (a @ E.killing @ a) < 1e-3 * (r @ E.killing @ r)
+    F, _ = design.killing_fields(vb, 1, energies=E)
+    c = vb.coefficients(F[0])
+    assert abs(c @ a) / np.linalg.norm(c) > 0.9999
+    with pytest.raises(ValueError, match="energy='bochner' needs a closed mesh"):
+        design.bochner_energy_matrices(vb)
+
+
+def test_fluid_wall_and_energy(hemi):
+    """P_curl with a Dirichlet stream basis: the flow never crosses the rim (normal
+    component 1e-16 of |U|), the exponential-skew integrator keeps the energy to
+    round-off, and the axial rotation is steady: residual at N_f = 49 below 2x the
+    closed octasphere's (measured 1.9e-4 / 2.4e-4 (jittered) against 3.7e-4 at 4,096 /
+    8,192 faces; 4.7e-5 against 9.2e-5 at 16,384 / 32,768)."""
+    from covder.fluids import (
+        CurlProjection,
+        FluidModel,
+        killing_field,
+        simulate,
+        steady_state_residual,
+    )
+
+    vb = covder.VectorBasis(hemi, 100, n_scalar=49)
+    model = FluidModel.build(vb)
+    assert model.stream_basis.boundary == "dirichlet"
+    Q = model.subspace
+    a0 = Q @ np.random.default_rng(1).normal(size=Q.shape[1])
+    sim = simulate(model, a0 / np.linalg.norm(a0), 1.0, 6, "exponential-skew",
+                   time_step=0.02)
+    e = sim.diagnostics["energy_ratio"].to_numpy()
+    assert np.abs(e - 1).max() < 1e-12
+    U = model.velocity(sim.coefficients[-1])
+    rim = hemi.boundary_vertex_mask
+    for f in np.flatnonzero(rim[hemi.faces].sum(1) == 2)[:200]:
+        i, j = hemi.faces[f][rim[hemi.faces[f]]]
+        nu = np.cross(hemi.face_normals[f], hemi.vertices[j] - hemi.vertices[i])
+        assert abs(U[f] @ nu) < 1e-12 * np.linalg.norm(nu) * np.abs(U).max()
+    closed = shapes.octasphere(5)
+    res_open = steady_state_residual(CurlProjection(covder.ScalarBasis(hemi, 49)),
+                                     killing_field(hemi, (0.0, 0.0, 1.0)))
+    res_closed = steady_state_residual(CurlProjection(covder.ScalarBasis(closed, 49)),
+                                       killing_field(closed, (0.0, 0.0, 1.0)))
+    assert res_open < 2 * res_closed

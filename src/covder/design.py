@@ -425,6 +425,10 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
     if np.any(basis.kinds == HARMONIC):
         raise ValueError("bochner_energy_matrices does not handle harmonic fields "
                          "(genus > 0)")
+    if not basis.mesh.closed:
+        raise ValueError("energy='bochner' needs a closed mesh: on an open surface the "
+                         "Weitzenböck identity has boundary terms it does not include; "
+                         "use energy='pointwise'")
     mesh = basis.mesh
     k = basis.size
     F = basis.fields.reshape(k, -1)

@@ -187,6 +187,16 @@ class CurlProjection:
         ``-⋆1⁻¹ d1ᵀ φ_a``, ``J∇φ_a`` of the P1 functions behind a P1 scalar basis, or
         ``J∇̃φ_a`` with the paper's face gradient; "auto": "p1" for a P1 scalar
         basis, else "whitney".
+    stream : ScalarBasis, optional
+        The stream functions whose rotated gradients are the Z_a (P1, curl "p1"); by
+        default ``scalar`` on a closed mesh. On an open mesh the default is a
+        Dirichlet P1 basis of the same size (``scalar`` itself if it is one): ψ = 0
+        on the boundary makes every ``J∇ψ`` tangent to it, so P_curl projects onto
+        the divergence-free fields with a no-penetration wall (U·n = 0); the flows
+        circulating around the other boundary loops are the vector basis's harmonic
+        fields (``harmonic=True`` in :class:`FluidModel`). Vorticity coefficients are
+        then taken against the stream functions (``ω_a = ∫ curl(X) ψ_a``, no boundary
+        term since ψ_a = 0 there).
 
     Attributes
     ----------
@@ -200,7 +210,7 @@ class CurlProjection:
     """
 
     def __init__(self, scalar: ScalarBasis, poisson: str = "galerkin",
-                 curl: str = "auto") -> None:
+                 curl: str = "auto", *, stream: ScalarBasis | None = None) -> None:
         if poisson not in POISSON:
             raise ValueError(f"poisson must be one of {POISSON}; got {poisson!r}")
         if curl not in CURLS:
@@ -215,6 +225,20 @@ class CurlProjection:
         self.poisson = poisson
         self.curl = curl
         mesh = self.mesh
+        if stream is None:
+            stream = scalar
+            if not mesh.closed and scalar.boundary != "dirichlet":
+                n_inner = int(np.sum(~mesh.boundary_vertex_mask))
+                stream = ScalarBasis(mesh, min(scalar.size, n_inner), boundary="dirichlet")
+        if stream is not scalar and (stream.construction != "p1" or curl != "p1"):
+            raise ValueError("a separate stream basis needs P1 bases and curl='p1'")
+        if stream.mesh.n_faces != mesh.n_faces:
+            raise ValueError(f"the stream basis has {stream.mesh.n_faces} faces, the mesh "
+                             f"{mesh.n_faces}")
+        #: the stream functions of the Z_a (module docstring); ``scalar`` when closed
+        self.stream = stream
+        # the constant (function 0 of a Neumann basis) has no rotated gradient
+        self._skip = 1 if stream.boundary == "neumann" else 0
         Phi = scalar.functions
         self._gradients: NDArray[np.float64] | None = None
         # curl "p1": Z = (J∇ hat functions) @ vertex functions, kept factored so that the
@@ -237,8 +261,9 @@ class CurlProjection:
                 parts.append(sp.csr_matrix((w * G.data, (G.row // 3, G.col)),
                                            shape=(mesh.n_faces, mesh.n_vertices)))
             self._jgrad = parts
-            self._vertex_functions = np.array(scalar.vertex_functions, dtype=np.float64)
-            self._vertex_functions[:, 0] = 0.0  # the constant: its gradient is round-off
+            self._vertex_functions = np.array(stream.vertex_functions, dtype=np.float64)
+            if self._skip:
+                self._vertex_functions[:, 0] = 0.0  # the constant: its gradient is round-off
             Z = np.stack([J @ self._vertex_functions for J in parts], axis=2)  # (F, N, 3)
             Z = Z.transpose(1, 0, 2)
         else:
@@ -280,14 +305,15 @@ class CurlProjection:
 
     def _poisson_matrix(self) -> NDArray[np.float64]:
         """(N, N) S with ``s = S ω`` solving ``Δs = -ω`` (constant skipped)."""
-        N = self.scalar.size
+        N = self.stream.size
+        k = self._skip
         S = np.zeros((N, N))
-        if N == 1:
+        if N == k:
             return S
         if self.poisson == "galerkin":
-            S[1:, 1:] = -np.linalg.inv(self.stiffness[1:, 1:])
+            S[k:, k:] = -np.linalg.inv(self.stiffness[k:, k:])
         else:
-            S[1:, 1:] = -np.diag(1.0 / self.scalar.eigenvalues[1:])
+            S[k:, k:] = -np.diag(1.0 / self.stream.eigenvalues[k:])
         return S
 
     @property
@@ -302,8 +328,9 @@ class CurlProjection:
         return -np.einsum("afc,fc->a", self.rotated_gradients, a[:, None] * X)
 
     def vorticity(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The vorticity function (F,) ``Σ ω_a φ_a`` of an (F, 3) face field."""
-        return self.scalar.function(self.vorticity_coefficients(X))
+        """The vorticity function (F,) ``Σ ω_a φ_a`` of an (F, 3) face field (φ_a the
+        stream functions)."""
+        return self.stream.function(self.vorticity_coefficients(X))
 
     def stream_coefficients(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coefficients of s with ``Δs = -ω`` from vorticity coefficients ω (N,)."""
@@ -449,6 +476,7 @@ class FluidModel:
     build_seconds: float = 0.0
     viscous_scalar: ScalarBasis | None = field(default=None, repr=False)
     gradient: str = "face"
+    stream: ScalarBasis | None = field(default=None, repr=False)
     _viscous: dict = field(default_factory=dict, repr=False)
     _directional: NDArray[np.float64] | None = field(default=None, repr=False)
     _reduced: _Reduced | None = field(default=None, repr=False)
@@ -537,7 +565,8 @@ class FluidModel:
         model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
                     stream_fields=M, poisson=P.poisson_matrix, harmonic=H,
                     poisson_method=poisson, threshold=threshold,
-                    viscous_scalar=viscous_scalar, gradient=resolve_gradient(sb, gradient))
+                    viscous_scalar=viscous_scalar, gradient=resolve_gradient(sb, gradient),
+                    stream=P.stream)
         model._init_derived()
         model.build_seconds = time.perf_counter() - t0
         log.info("FluidModel(k=%d, N_f=%d, F=%d, %s): built in %.2f s; divergence-free "
@@ -694,7 +723,13 @@ class FluidModel:
 
     def vorticity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
         """The vorticity function (F,) of ``U = Ψ a`` (mesh-sized)."""
-        return self.scalar.function(self.vorticity_coefficients(a))
+        return self.stream_basis.function(self.vorticity_coefficients(a))
+
+    @property
+    def stream_basis(self) -> ScalarBasis:
+        """The stream functions of P_curl (:class:`CurlProjection`): Φ on a closed
+        mesh, a Dirichlet P1 basis on an open one (the wall)."""
+        return self.scalar if self.stream is None else self.stream
 
     def velocity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
         """The face field ``U = Ψ a`` (F, 3) (mesh-sized)."""
@@ -1029,7 +1064,7 @@ def _diagnostics(model: FluidModel, times: NDArray, A: NDArray, keep: bool):
     W = model.vorticity_coefficients(A)  # (n, N)
     energy = np.einsum("ij,ij->i", A, A)
     l1 = np.array([float(area @ np.linalg.norm(model.velocity(a), axis=1)) for a in A])
-    vort = model.scalar.functions @ W.T  # (F, n)
+    vort = model.stream_basis.functions @ W.T  # (F, n)
     Q = model.subspace
     div_free = np.linalg.norm(A @ Q, axis=1) / np.maximum(np.linalg.norm(A, axis=1), 1e-300)
     diag = {
