@@ -220,8 +220,27 @@ def test_killing_design_on_hemisphere(hemi):
     F, _ = design.killing_fields(vb, 1, energies=E)
     c = vb.coefficients(F[0])
     assert abs(c @ a) / np.linalg.norm(c) > 0.9999
-    with pytest.raises(ValueError, match="energy='bochner' needs a closed mesh"):
-        design.bochner_energy_matrices(vb)
+    with pytest.raises(ValueError, match="needs boundary='tangential'"):
+        design.bochner_energy_matrices(covder.VectorBasis(hemi, 10, None, boundary="normal"))
+
+
+def test_bochner_energy_with_boundary_term(hemi):
+    """The Weitzenböck form with the boundary's turning angles (−∮κ_g|V|², zero for
+    the equator in the limit): the hemisphere's tangential connection spectrum is the
+    sphere's even fields', ℓ(ℓ+1) − 1 with multiplicity 2ℓ + 1. Measured at 4,096
+    faces: 0.9992 (x3), 4.992-4.995 (x5), 10.957-10.980 (octasphere; jittered 0.9990,
+    4.9915, 10.954); the pointwise Jacobian in a Neumann scalar basis (N_f = 200)
+    gives 0.949 / 4.52 (the ambient components odd across the rim converge slowly)."""
+    from covder import design
+
+    vb = covder.VectorBasis(hemi, 60, n_scalar=None)
+    w = np.linalg.eigvalsh(design.bochner_energy_matrices(vb).dirichlet)
+    ref = np.repeat([1.0, 5.0, 11.0], [3, 5, 7])
+    assert np.max(np.abs(w[:15] - ref) / ref) < 5e-3
+    # Gauss-Bonnet with the boundary term: Σ area κ = 2π χ = 2π
+    assert abs(np.sum(hemi.face_areas * design.curvature_density(hemi)) - 2 * np.pi) < 1e-9
+    F, val = design.smoothest_fields(vb, 3, energy="bochner")
+    assert np.allclose(val, 1.0, atol=2e-3)
 
 
 def test_fluid_wall_and_energy(hemi):

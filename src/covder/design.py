@@ -390,14 +390,17 @@ def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMat
 
 
 def curvature_density(mesh: Mesh) -> NDArray[np.float64]:
-    """(m,) κ_f: the mean over the face's corners of the vertex Gauss curvature density
-    K_v / A_v (angle defect over the barycentric vertex area); ``Σ_f area_f κ_f =
-    Σ_v K_v = 2π χ`` exactly."""
+    """(m,) κ_f: the mean over the face's corners of the vertex curvature density
+    K_v / A_v (barycentric vertex area A_v): K_v the angle defect ``2π − Σθ`` at an
+    interior vertex, the boundary's turning angle ``π − Σθ`` (its geodesic curvature
+    times length) at a boundary vertex; ``Σ_f area_f κ_f = Σ_v K_v = 2π χ`` exactly
+    (Gauss–Bonnet, with the boundary term on an open mesh)."""
     from .dec import star0
     from .oloid import angle_defects
 
-    return (angle_defects(mesh) / star0(mesh, "barycentric").diagonal())[mesh.faces].mean(
-        axis=1)
+    defects = angle_defects(mesh)
+    defects[mesh.boundary_vertex_mask] -= np.pi
+    return (defects / star0(mesh, "barycentric").diagonal())[mesh.faces].mean(axis=1)
 
 
 def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
@@ -405,8 +408,13 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
     without an ambient Jacobian or a scalar basis (beyond the paper; issue 12).
 
     For ``V = ∇α + J∇β`` on a closed surface, ``∫‖∇V‖² = ∫(div V)² + (curl V)² −
-    ∫K|V|²``. The P1 fields ``∇φ_i/√λ_i`` and ``J∇φ_i/√λ_i`` have weak divergence /
-    curl ``√λ_i φ_i`` for the cotan pencil they solve, so with ``V = Σ a_i Ψ_i``
+    ∫K|V|²``; on an open one, for V tangent to the boundary (``boundary="tangential"``),
+    the boundary adds ``−∮ κ_g |V|²`` (on the unit disk the rotation's ∫‖∇V‖² = 2π is
+    ``∫curl² = 4π`` less ``∮|V|² = 2π``), which :func:`curvature_density` folds into
+    the vertex term through the boundary turning angles. The boundary-harmonic fields
+    ``J∇h`` of an open surface are div- and curl-free (eigenvalue 0). The P1 fields
+    ``∇φ_i/√λ_i`` and ``J∇φ_i/√λ_i`` have weak divergence / curl ``√λ_i φ_i`` for
+    the cotan pencil they solve, so with ``V = Σ a_i Ψ_i``
 
     * Dirichlet ``aᵀ diag(λ) a − Σ_f area_f κ_f |V_f|²`` (:func:`curvature_density`),
     * as-gradient ``∫‖∇V − ∇Vᵀ‖² = 2∫curl² V = 2 Σ_{co-exact} λ_i a_i²``,
@@ -416,19 +424,20 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
     only through λ and the angle defects, so it has no scalar-basis size to converge
     in. On a coarse thin part with concentrated curvature (a raw scan's tail) mesh-scale
     co-exact combinations can make it indefinite; the solvers refuse negative
-    minimisers (:func:`_negative_floor`). Harmonic fields (genus > 0) are not covered."""
+    minimisers (:func:`_negative_floor`). Harmonic fields of a closed surface (genus > 0)
+    are not covered."""
     from .basis import COEXACT, HARMONIC
 
     if basis.construction != "p1":
         raise ValueError("bochner_energy_matrices needs a P1 VectorBasis "
                          f"(construction='p1'); got {basis.construction!r}")
-    if np.any(basis.kinds == HARMONIC):
+    if basis.mesh.closed and np.any(basis.kinds == HARMONIC):
         raise ValueError("bochner_energy_matrices does not handle harmonic fields "
                          "(genus > 0)")
-    if not basis.mesh.closed:
-        raise ValueError("energy='bochner' needs a closed mesh: on an open surface the "
-                         "Weitzenböck identity has boundary terms it does not include; "
-                         "use energy='pointwise'")
+    if not basis.mesh.closed and basis.boundary != "tangential":
+        raise ValueError("energy='bochner' on an open mesh needs boundary='tangential' "
+                         "(its boundary term is the one of fields tangent to the "
+                         "boundary); use energy='pointwise'")
     mesh = basis.mesh
     k = basis.size
     F = basis.fields.reshape(k, -1)
