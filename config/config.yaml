@@ -475,3 +475,46 @@ rough_meshes:
   peers: true
   # The mesh whose transport errors the figure draws.
   drawn: jittered_sphere
+
+# ---------------------------------------------------------------- open surfaces (issue 15)
+# Bases with boundary conditions, transport, design and fluids with a wall on surfaces
+# with boundary (covder.open_surfaces; workflow/rules/open.smk).
+open_surfaces:
+  # Entries of covder.open_surfaces.OPEN_SURFACES. smoke: [hemisphere, annulus, bunny10k]
+  surfaces: [hemisphere, jittered_hemisphere, disk, annulus, bunny10k]
+  # Hemisphere and disk level (octasphere halves: 4 * 4**level faces, 6 -> 16,384).
+  # Measured at level 6: Neumann / Dirichlet eigenvalues within 8.7e-4 (jittered 9.3e-4),
+  # the transport of the axial rotation at t = 2π 0.0196 rad (0.0204). smoke: 4
+  level: 6
+  # Tangential jitter of the jittered hemisphere (fraction of the edge length: 30 %
+  # obtuse faces) and its seed.
+  jitter: 0.3
+  seed: 0
+  # Vertices per ring of the annulus 0.5 <= r <= 1. smoke: 64
+  annulus_around: 256
+  # Transport of the axial rotation: N_D, N_f and the time (2π: one turn).
+  # smoke: 60, 40
+  n_vector: 300
+  n_scalar: 200
+  transport_time: 6.283185307179586
+  # Design (Killing, smoothest, as-gradient; the connection spectrum): N_D and N_f of
+  # the pointwise reduced Jacobian. smoke: 40, 100
+  design_n_vector: 100
+  design_n_scalar: 300
+  # The wall-bounded Euler flow from a random divergence-free state of RMS speed 1:
+  # N_D, N_f (also the steady residual's), time and exponential step. smoke: 40, 16
+  fluid_n_vector: 100
+  fluid_n_scalar: 49
+  fluid_t_end: 2.0
+  fluid_time_step: 0.02
+  # Transport time of the scan's most Killing field along itself.
+  scan_transport_time: 2.0
+  # Weight (length) of the boundary-alignment term ∮⟨V, ν⟩² of the scan's aligned
+  # smoothest field. Measured (N_D 100, N_f 300): ∮⟨V, ν⟩² 5.9e-3 / 2.9e-3 / 3.1e-4 /
+  # 8.5e-6 and energy 0.0465 / 0.0473 / 0.0559 / 0.0620 at weights 0 / 1 / 10 / 100.
+  scan_alignment: 10.0
+  # Run adobe-lagrange and potpourri3d beside covder (their connection Laplacian has
+  # the free boundary condition: another problem, first eigenvalue for reference).
+  peers: true
+  # The surface the figure draws.
+  drawn: bunny10k

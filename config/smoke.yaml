@@ -130,3 +130,15 @@ rough_meshes:
   n_steady: 16
   n_steady_low: 9
   drawn: jittered_sphere
+# Open surfaces (issue 15) at level 4 with small bases.
+open_surfaces:
+  surfaces: [hemisphere, annulus, bunny10k]
+  level: 4
+  annulus_around: 64
+  n_vector: 60
+  n_scalar: 40
+  design_n_vector: 40
+  design_n_scalar: 100
+  fluid_n_vector: 40
+  fluid_n_scalar: 16
+  drawn: bunny10k

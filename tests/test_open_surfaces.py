@@ -278,3 +278,57 @@ def test_fluid_wall_and_energy(hemi):
     res_closed = steady_state_residual(CurlProjection(covder.ScalarBasis(closed, 49)),
                                        killing_field(closed, (0.0, 0.0, 1.0)))
     assert res_open < 2 * res_closed
+
+
+# --------------------------------------------------------------------------- experiment
+def test_open_surface_experiment_rows():
+    from covder.open_surfaces import open_surface_experiment, wall_flux
+
+    cfg = dict(level=3, jitter=0.3, annulus_around=48, seed=0, n_vector=60, n_scalar=40,
+               transport_time=0.5 * np.pi, design_n_vector=30, design_n_scalar=60,
+               fluid_n_vector=30, fluid_n_scalar=16, fluid_t_end=0.5, fluid_time_step=0.05,
+               scan_transport_time=1.0, scan_alignment=10.0)
+    hemi, arrays = open_surface_experiment("hemisphere", cfg, peers=False)
+    r = hemi.iloc[0]
+    assert r["loops"] == 1 and r["genus"] == 0 and r["faces"] == 256
+    assert r["killing_alignment"] > 0.999 and r["energy_drift_skew"] < 1e-12
+    assert r["connection_error_bochner"] < r["connection_error_pointwise"]
+    assert np.isnan(arrays["loops"][:, 0]).sum() == 1
+    assert arrays["transport_angle_error"].size == 256
+    ann, _ = open_surface_experiment("annulus", cfg, peers=False)
+    assert ann.iloc[0]["loops"] == 2 and ann.iloc[0]["harmonic_correlation"] > 0.99
+    # a normal field has flux; a tangential one none
+    m = shapes.disk(2)
+    radial = m.project_to_faces(m.barycenters * np.array([1.0, 1.0, 0.0]))
+    assert wall_flux(m, radial) > 0.5 and wall_flux(shapes.icosphere(1), radial[:80]) == 0.0
+    with pytest.raises(ValueError, match="unknown open surface"):
+        open_surface_experiment("cube", cfg)
+
+
+def test_boundary_alignment_and_lie_bracket():
+    """The alignment term turns the open scan's smoothest field along its holes' rims
+    (measured ∮⟨V, ν⟩² 5.9e-3 -> 3.1e-4 at weight 10, energy 0.0465 -> 0.0559); on the
+    hemisphere [U, ∇x] = -∇y for the axial rotation U (measured relative error 2.5e-3
+    at 4,096 faces, N_D = 100, N_f = 200)."""
+    from covder import design
+    from covder.fluids import killing_field
+    from covder.open_surfaces import open_scan
+
+    m = open_scan()
+    vb = covder.VectorBasis(m, 60, n_scalar=200)
+    E = design.energy_matrices(vb)
+    B = design.boundary_alignment_matrix(vb)
+    plain = vb.coefficients(design.smoothest_fields(vb, 1, energies=E)[0][0])
+    aligned = vb.coefficients(design.smoothest_fields(vb, 1, energies=E, alignment=10.0)[0][0])
+    assert aligned @ B @ aligned < 0.2 * (plain @ B @ plain)
+    assert aligned @ E.dirichlet @ aligned > plain @ E.dirichlet @ plain
+    with pytest.raises(ValueError, match="needs an open mesh"):
+        design.boundary_alignment_matrix(covder.VectorBasis(shapes.icosphere(2), 10, 20))
+    h = shapes.hemisphere(5)
+    hb = covder.VectorBasis(h, 100, n_scalar=200)
+    ex, ey = (h.project_to_faces(np.tile(e, (h.n_faces, 1))) for e in np.eye(3)[:2])
+    L = covder.lie_bracket_matrix(hb, killing_field(h, (0.0, 0.0, 1.0)))
+    got = hb.field(L @ hb.coefficients(ex))  # ex = ∇x on the unit sphere
+    a = h.face_areas
+    err = np.sqrt(np.sum(a * np.sum((got + ey) ** 2, 1)) / np.sum(a * np.sum(ey**2, 1)))
+    assert err < 5e-3

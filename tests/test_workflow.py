@@ -47,7 +47,9 @@ FIGURES = ["results/figures/fig02_geodesic_parallels.png",
            "results/figures/beyond_shape_operator.png",
            "results/figures/beyond_connection_laplacian.png",
            "results/figures/beyond_fullres_transport.png",
-           "results/figures/beyond_viscosity.png"]
+           "results/figures/beyond_viscosity.png",
+           # open surfaces (open.smk, issue 15)
+           "results/figures/open_surfaces.png"]
 FLUID_TABLES = ["fluid_steady_states", "fluid_steady_slopes", "fig13_periodic",
                 "fig13_periodic_frames", "fig14_16_vortices"]
 FLUID_ANIMATIONS = ["results/animations/fig13_periodic.gif",
@@ -223,8 +225,14 @@ def test_smoke_beyond_the_paper_tables(smoke_run):
     assert len(skew) and (skew["norm_ratio_operator"] - 1).abs().max() < 1e-8  # isometry
     paper = pd.read_csv(wd / "results/tables/paper_vs_ours.csv")
     beyond = paper[paper["figure"].str.startswith("beyond the paper")]
-    for topic in ("shape operator", "connection Laplacian", "full-resolution", "viscosity"):
+    for topic in ("shape operator", "connection Laplacian", "full-resolution", "viscosity",
+                  "open surfaces"):
         assert beyond["figure"].str.contains(topic).any(), topic
+    # open surfaces (issue 15): the smoke surfaces' walls hold and the energy is kept
+    opened = pd.read_csv(wd / "results/tables/open_surfaces.csv")
+    assert list(opened["surface"]) == ["hemisphere", "annulus", "bunny10k"]
+    assert (opened["wall_flux"] < 1e-12).all() and (opened["energy_drift_skew"] < 1e-12).all()
+    assert list(opened["loops"]) == [1, 2, 5]
 
 
 def test_smoke_fluid_tables_and_animations(smoke_run):
@@ -292,8 +300,8 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # curvature (4 meshes' curvatures, 1 table, 1 spectrum, 2 figures; meshes and bases
     # shared), full-resolution transport (2 levels, basis run, singularities, table,
     # figure), viscosity (run, table, figure); rough meshes (2 runs, table, figure);
-    # make_paper_table and report_tables
-    assert len(logs) == 25 + 15 + 27 + 24 + (8 + 6 + 3) + 4 + 2
+    # open surfaces (3 runs, table, figure); make_paper_table and report_tables
+    assert len(logs) == 25 + 15 + 27 + 24 + (8 + 6 + 3) + 4 + 5 + 2
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -602,9 +610,13 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     for rule, count in {"run_rough_mesh": 9, "make_rough_table": 1,
                         "plot_rough_meshes": 1}.items():
         assert stats[rule] == count, rule
+    # open surfaces (issue 15): one run per surface, the table, the figure
+    for rule, count in {"run_open_surface": 5, "make_open_table": 1,
+                        "plot_open_surfaces": 1}.items():
+        assert stats[rule] == count, rule
     # one vortex job per surface (-2); Figure 7 on the cow (no irregular-sphere mesh and
     # scalar basis, -2); the cow's design scalar basis is the shared one (-1)
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 1 - 5
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 - 5
     for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf1200",
                   "fluids/scan/scalar_1200"):
         assert f"results/bases/{basis}.npz" in proc.stdout

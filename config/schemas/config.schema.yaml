@@ -959,3 +959,102 @@ properties:
         description: The mesh whose transport errors the figure draws (one of meshes).
         enum: [icosphere, jittered_sphere, flipped_sphere, uv_sphere, graded_sphere, ellipsoid, jittered_ellipsoid, flipped_ellipsoid, uv_ellipsoid]
         default: jittered_sphere
+  open_surfaces:
+    description: Open surfaces with boundary conditions (issue 15; covder.open_surfaces).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      surfaces:
+        description: Entries of covder.open_surfaces.OPEN_SURFACES.
+        type: array
+        items: {enum: [hemisphere, jittered_hemisphere, disk, annulus, bunny10k]}
+        minItems: 1
+        uniqueItems: true
+        default: [hemisphere, jittered_hemisphere, disk, annulus, bunny10k]
+      level:
+        description: Octasphere level of the hemisphere and the disk (4 * 4**level faces).
+        type: integer
+        minimum: 2
+        maximum: 7
+        default: 6
+      jitter:
+        description: Tangential jitter of the jittered hemisphere (fraction of the edge length).
+        type: number
+        minimum: 0
+        maximum: 0.45
+        default: 0.3
+      seed:
+        description: Seed of the jitter and of the fluid's random initial state.
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        default: 0
+      annulus_around:
+        description: Vertices per ring of the annulus.
+        type: integer
+        minimum: 16
+        default: 256
+      n_vector:
+        description: N_D of the transport basis.
+        type: integer
+        minimum: 16
+        default: 300
+      n_scalar:
+        description: N_f of the transport basis.
+        type: integer
+        minimum: 2
+        default: 200
+      transport_time:
+        description: Flow time of the axial rotation's transport (2π is one turn).
+        type: number
+        exclusiveMinimum: 0
+        default: 6.283185307179586
+      design_n_vector:
+        description: N_D of the design and connection-spectrum basis (at least 15).
+        type: integer
+        minimum: 16
+        default: 100
+      design_n_scalar:
+        description: N_f of the design basis's pointwise reduced Jacobian.
+        type: integer
+        minimum: 2
+        default: 300
+      fluid_n_vector:
+        description: N_D of the wall-bounded Euler flow.
+        type: integer
+        minimum: 8
+        default: 100
+      fluid_n_scalar:
+        description: N_f of the Euler flow and of the steady residual.
+        type: integer
+        minimum: 4
+        default: 49
+      fluid_t_end:
+        description: Simulated time of the Euler flow (RMS speed 1).
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+      fluid_time_step:
+        description: Step of the exponential integrator.
+        type: number
+        exclusiveMinimum: 0
+        default: 0.02
+      scan_transport_time:
+        description: Transport time of the scan's most Killing field along itself.
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+      scan_alignment:
+        description: Weight (length) of the boundary-alignment term of the scan's aligned smoothest field.
+        type: number
+        minimum: 0
+        default: 10.0
+      peers:
+        description: Run adobe-lagrange and potpourri3d beside covder.
+        type: boolean
+        default: true
+      drawn:
+        description: The surface the figure draws (its scan panels need bunny10k).
+        enum: [bunny10k]
+        default: bunny10k

@@ -101,6 +101,7 @@ __all__ = [
     "smoothest_fields",
     "killing_fields",
     "as_gradient_fields",
+    "boundary_alignment_matrix",
     "ConstantNormField",
     "constant_norm_fields",
     "norm_deviation",
@@ -537,9 +538,39 @@ def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.einsum("ki,kfc->ifc", A, basis.fields)
 
 
+def boundary_alignment_matrix(basis: VectorBasis) -> NDArray[np.float64]:
+    """(k, k) symmetric PSD ``B_ij = Σ_e |e| ⟨Ψ_i, ν_e⟩⟨Ψ_j, ν_e⟩`` over the boundary
+    edges e of an open mesh (ν_e the in-plane unit normal of e in its face, Ψ the
+    fields in that face): ``aᵀ B a = ∮ ⟨V, ν⟩² ds``, the squared normal component of
+    ``V = Σ a_i Ψ_i`` along the boundary (units 1 / length for an L²-unit field). The
+    ``alignment`` weight of the design solvers adds it to their energy, turning the
+    fields along the boundary (the tangential basis's gradients satisfy V·ν = 0 only
+    weakly)."""
+    mesh = basis.mesh
+    if mesh.closed or not len(mesh.boundary_loops):
+        raise ValueError("boundary alignment needs an open mesh (this one has no boundary)")
+    ef = mesh.edge_faces
+    e = np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
+    f = ef[e].max(axis=1)
+    d = mesh.vertices[mesh.edges[e, 1]] - mesh.vertices[mesh.edges[e, 0]]
+    nu = np.cross(mesh.face_normals[f], d)
+    nu /= np.linalg.norm(nu, axis=1, keepdims=True)
+    P = np.einsum("kec,ec->ke", basis.fields[:, f], nu)  # (k, boundary edges)
+    B = (P * mesh.edge_lengths[e]) @ P.T
+    return 0.5 * (B + B.T)
+
+
+def _aligned(Q: NDArray[np.float64], basis: VectorBasis, alignment: float
+             ) -> NDArray[np.float64]:
+    if not alignment >= 0:
+        raise ValueError(f"alignment must be >= 0; got {alignment}")
+    return Q + alignment * boundary_alignment_matrix(basis) if alignment else Q
+
+
 def smoothest_fields(
     basis: VectorBasis, count: int = 1, *, energy: str = "pointwise",
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
+    alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The ``count`` smoothest fields: minimisers of ``∫‖∇V‖² / ∫|V|²`` over the span.
 
@@ -552,6 +583,9 @@ def smoothest_fields(
     energies : prebuilt EnergyMatrices (skips assembly)
     min_represented : float
         Refuse minimisers whose represented fraction ``∫|ΠV|² / ∫|V|²`` is lower.
+    alignment : float >= 0
+        On an open mesh, the weight (length) of ``∮⟨V, ν⟩² ds`` added to the energy
+        (:func:`boundary_alignment_matrix`): fields turned along the boundary.
 
     Returns
     -------
@@ -563,23 +597,25 @@ def smoothest_fields(
 
     Raises ValueError on spurious modes (:func:`check_sizes`, ``min_represented``)."""
     E = _energies_of(basis, energies, energy)
-    w, A = _lowest(E.dirichlet, count, E.represented, min_represented, "smoothest_fields",
-                   _negative_floor(basis))
+    w, A = _lowest(_aligned(E.dirichlet, basis, alignment), count, E.represented,
+                   min_represented, "smoothest_fields", _negative_floor(basis))
     return _fields(basis, A), w
 
 
 def killing_fields(
     basis: VectorBasis, count: int = 1, *, energy: str = "pointwise",
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
+    alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """As-Killing-as-possible fields (Figure 5): minimisers of
     ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²`` (``energy="operator"``: the paper's ``‖C + Cᵀ‖_F²``,
     rescaled). Returns ``(fields (count, m, 3), energies (count,))`` as
     :func:`smoothest_fields`. An exact Killing field scores 0; on the unit sphere three
-    do, and the next value is 4 (the gradients of linear functions)."""
+    do, and the next value is 4 (the gradients of linear functions). ``alignment`` as
+    in :func:`smoothest_fields`."""
     E = _energies_of(basis, energies, energy)
-    w, A = _lowest(E.killing, count, E.represented, min_represented, "killing_fields",
-                   _negative_floor(basis))
+    w, A = _lowest(_aligned(E.killing, basis, alignment), count, E.represented,
+                   min_represented, "killing_fields", _negative_floor(basis))
     return _fields(basis, A), w
 
 
@@ -587,7 +623,7 @@ def as_gradient_fields(
     basis: VectorBasis, count: int = 1, *, smoothness: float = 1e-2,
     symmetry: NDArray[np.float64] | None = None, symmetry_weight: float = 0.0,
     energy: str = "pointwise", energies: EnergyMatrices | None = None,
-    min_represented: float = MIN_REPRESENTED,
+    min_represented: float = MIN_REPRESENTED, alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """As-gradient-as-possible fields (Figures 9 and 10): minimisers of
 
@@ -598,7 +634,8 @@ def as_gradient_fields(
     the small ``smoothness`` term picks the smoothest near-gradient fields
     (``smoothness → 0``: the gradient ∇f minimising ``∫‖∇∇f‖² / ∫|∇f|²``), which on a
     developable surface are nearly geodesic. ``symmetry`` is the k × k form of
-    :func:`symmetry_matrix` (units: none, so ``symmetry_weight`` is in 1 / length²).
+    :func:`symmetry_matrix` (units: none, so ``symmetry_weight`` is in 1 / length²);
+    ``alignment`` as in :func:`smoothest_fields`.
 
     Returns ``(fields (count, m, 3), values (count,))`` with the minimised objective's
     values (1 / length²)."""
@@ -614,6 +651,7 @@ def as_gradient_fields(
         Q = Q + symmetry_weight * symmetry
     elif symmetry_weight:
         raise ValueError("symmetry_weight needs a symmetry matrix")
+    Q = _aligned(Q, basis, alignment)
     w, A = _lowest(Q, count, E.represented, min_represented, "as_gradient_fields",
                    _negative_floor(basis))
     return _fields(basis, A), w

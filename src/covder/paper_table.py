@@ -139,6 +139,26 @@ PAPER_VALUES: dict[str, dict[str, Any]] = {
     "rough_steady": dict(figure="beyond the paper: rough meshes", paper=None, analytic=0.0,
                          claim="steady-state residual of a Killing field on a badly shaped "
                                "unit sphere"),
+    # beyond the paper (issue 15): open surfaces, against analytic answers
+    "open_eigen": dict(figure="beyond the paper: open surfaces", paper=None, analytic=0.0,
+                       claim="Neumann eigenvalues on an open surface (hemisphere: ℓ(ℓ+1), "
+                             "ℓ <= 3; disk: Bessel zeros): largest relative error"),
+    "open_transport": dict(figure="beyond the paper: open surfaces", paper=None,
+                           analytic=0.0,
+                           claim="transport of the axial rotation on the hemisphere "
+                                 "(sphere's holonomy): mean angle error"),
+    "open_connection": dict(figure="beyond the paper: open surfaces", paper=None,
+                            analytic=0.0,
+                            claim="tangential connection Laplacian on the hemisphere "
+                                  "(Bochner with the boundary term), first 15 eigenvalues: "
+                                  "largest relative error"),
+    "open_steady": dict(figure="beyond the paper: open surfaces", paper=None, analytic=None,
+                        claim="steady residual of the axial rotation with the wall "
+                              "(analytic = the closed sphere's)"),
+    "open_fluid_energy": dict(figure="beyond the paper: open surfaces", paper=None,
+                              analytic=0.0,
+                              claim="wall-bounded Euler flow on an open surface: largest "
+                                    "kinetic-energy drift (exponential-skew)"),
     "fig14_rotation": dict(figure="Fig. 14", paper=None, analytic=None,
                            claim="co-rotating vortex pair rotates about its center "
                                  "(rate; analytic = planar point-vortex rate Γ/(π d²))"),
@@ -416,6 +436,34 @@ def _rough(t, cfg):
             yield _row("rough_steady", r["steady_residual"], conf, suffix=suffix)
 
 
+def _open(t, cfg):
+    df = t["open_surfaces"]
+    for _, r in df.iterrows():
+        conf = (f"{r['surface']} {int(r['faces'])} faces, {int(r['loops'])} boundary "
+                f"loop(s), {100 * r['obtuse_fraction']:.1f} % obtuse")
+        if pd.notna(r.get("neumann_error")):
+            yield _row("open_eigen", r["neumann_error"], conf, suffix=r["surface"])
+        if pd.notna(r.get("transport_error")):
+            yield _row("open_transport", r["transport_error"],
+                       f"{conf}; best in the basis {r['transport_best']:.3g}, norm ratio "
+                       f"{r['transport_norm_ratio']:.5f}", suffix=r["surface"])
+        if pd.notna(r.get("connection_error_bochner")):
+            free = ""
+            if pd.notna(r.get("peer_first_potpourri3d")):
+                free = (f"; the peers' connection Laplacians have the free boundary "
+                        f"condition (first eigenvalue {r['peer_first_potpourri3d']:.4g} / "
+                        f"{r['peer_first_lagrange']:.4g}, ours 1)")
+            yield _row("open_connection", r["connection_error_bochner"],
+                       f"{conf}; pointwise Jacobian {r['connection_error_pointwise']:.3g}"
+                       f"{free}", suffix=r["surface"])
+        if pd.notna(r.get("steady_residual")):
+            yield _row("open_steady", r["steady_residual"], conf, suffix=r["surface"],
+                       analytic=r["steady_residual_closed"])
+        yield _row("open_fluid_energy", r["energy_drift_skew"],
+                   f"{conf}; wall flux {r['wall_flux']:.2g}, RK45 drift "
+                   f"{r['energy_drift_rk45']:.2g}", suffix=r["surface"])
+
+
 #: table name -> row builder; a builder may raise KeyError/ValueError/... on a table
 #: without the columns it needs, which skips that table's rows
 PICKS: dict[str, Callable] = {
@@ -429,7 +477,7 @@ PICKS: dict[str, Callable] = {
     "curvature_slopes": _curvature, "connection_spectrum": _connection,
     "beyond_viscosity_rates": _viscosity_rates, "beyond_viscosity": _viscosity_energy,
     "fullres_transport": _fullres, "fullres_singularities": _fullres_singular,
-    "rough_meshes": _rough,
+    "rough_meshes": _rough, "open_surfaces": _open,
 }
 
 

@@ -369,7 +369,7 @@ def paper_table_targets():
 def all_targets():
     return (all_figures() + all_tables() + design_figures() + design_tables()
             + fluid_targets() + curvature_targets() + fullres_targets()
-            + rough_targets() + paper_table_targets())
+            + rough_targets() + open_targets() + paper_table_targets())
 
 
 # --------------------------------------------------------------------------- Figure 7, rough meshes
@@ -386,3 +386,12 @@ ROUGH = config["rough_meshes"]
 def rough_targets():
     return ["results/figures/rough_meshes.png", "results/tables/rough_meshes.csv",
             "results/tables/rough_meshes.provenance.json"]
+
+
+# Issue 15's open surfaces (rules/open.smk).
+OPEN = config["open_surfaces"]
+
+
+def open_targets():
+    return ["results/figures/open_surfaces.png", "results/tables/open_surfaces.csv",
+            "results/tables/open_surfaces.provenance.json"]

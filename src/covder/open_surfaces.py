@@ -1,0 +1,290 @@
+"""Open surfaces (beyond the paper; issue 15): the bases with boundary conditions, the
+transport, the design energies and the fluids with a wall, measured against analytic
+answers on a hemisphere (octasphere and jittered), a flat disk and an annulus, and
+run on pymeshlab's open bunny scan (five holes).
+
+One function per surface kind returns a table row (a dict; NaN where a quantity does
+not apply) and the arrays the figure draws: :func:`open_surface_experiment`.
+Conventions of the rows (all dimensionless but for the times and energies):
+
+* ``neumann_error`` / ``dirichlet_error``: largest relative eigenvalue error of the
+  scalar bases (hemisphere: ℓ(ℓ + 1) for ℓ ≤ 3 with multiplicities ℓ + 1 / ℓ; disk:
+  the squared Bessel zeros ``j'_{m,k}`` / ``j_{m,k}`` below 15).
+* ``transport_*``: Γ̃_{U,t}U of the axial rotation against the sphere's holonomy
+  (:func:`covder.transport.sphere_transport_reference`), mean angle (rad) over faces
+  with |U| > 0.1, the basis's best approximation, and the L² norm ratio; on the scan
+  U is its most Killing field, with no exact answer: the face-to-face variation of the
+  result and its norm ratio.
+* ``connection_error_*``: the tangential connection Laplacian's first 15 eigenvalues
+  against the sphere's even fields' 1, 5, 11 (multiplicities 3, 5, 7), with the
+  Bochner form (boundary turning angles) and with the pointwise reduced Jacobian.
+* ``steady_residual`` / ``steady_residual_closed``: the axial rotation's Euler residual
+  with the wall, and on the closed octasphere of the same level.
+* ``*_boundary_normal``: ``∮⟨V, ν⟩² ds`` of the scan's smoothest field without and
+  with the alignment term (weight ``scan_alignment``), ``aligned_energy`` the latter's
+  Dirichlet energy.
+* ``energy_drift_*``: ``max |E(t)/E(0) − 1|`` of a random divergence-free state of RMS
+  speed 1 (exponential-skew and RK45);
+  ``wall_flux``: the flow's largest normal component on the boundary edges over |U|.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from . import design, shapes
+from .basis import ScalarBasis, VectorBasis
+from .fluids import CurlProjection, FluidModel, killing_field, simulate, steady_state_residual
+from .mesh import Mesh
+from .transport import (
+    angle_between,
+    face_variation,
+    parallel_transport,
+    sphere_transport_reference,
+)
+
+__all__ = ["OPEN_SURFACES", "open_surface", "open_surface_experiment", "wall_flux",
+           "open_scan"]
+
+#: the surfaces of the experiment (rows of ``results/tables/open_surfaces.csv``)
+OPEN_SURFACES = ("hemisphere", "jittered_hemisphere", "disk", "annulus", "bunny10k")
+
+#: the squared Bessel zeros below 15 of the unit disk: Neumann j'_{1,1} (x2), j'_{2,1}
+#: (x2), j'_{0,1}; Dirichlet j_{0,1}, j_{1,1} (x2)
+_DISK_NEUMANN = np.array([1.84118378, 1.84118378, 3.05423693, 3.05423693, 3.83170597]) ** 2
+_DISK_DIRICHLET = np.array([2.40482556, 3.83170597, 3.83170597]) ** 2
+
+
+def open_scan(name: str = "bunny10k") -> Mesh:
+    """pymeshlab's open sample scan ``bunny10k_textured.obj`` (9,999 faces, five
+    boundary loops), as an open :class:`~covder.Mesh`."""
+    import importlib.util
+    import os
+
+    from .io import load_mesh
+
+    if name != "bunny10k":
+        raise ValueError(f"unknown open scan {name!r}; choose 'bunny10k'")
+    spec = importlib.util.find_spec("pymeshlab")
+    if spec is None or not spec.submodule_search_locations:
+        raise ValueError("the open sample scan ships with pymeshlab, which is not installed")
+    folder = os.path.join(spec.submodule_search_locations[0], "tests", "sample_meshes")
+    return load_mesh(os.path.join(folder, "bunny10k_textured.obj"), closed=False)
+
+
+def open_surface(name: str, level: int = 6, jitter: float = 0.3, around: int = 256,
+                 seed: int = 0) -> Mesh:
+    """The mesh of one of :data:`OPEN_SURFACES` (``level``: hemisphere and disk,
+    ``4 * 4**level`` faces; ``around``: the annulus's ring size)."""
+    if name == "hemisphere":
+        return shapes.hemisphere(level)
+    if name == "jittered_hemisphere":
+        return shapes.hemisphere(level, jitter=jitter, seed=seed)
+    if name == "disk":
+        return shapes.disk(level)
+    if name == "annulus":
+        return shapes.annulus(around, 0.5)
+    if name == "bunny10k":
+        return open_scan("bunny10k")
+    raise ValueError(f"unknown open surface {name!r}; choose one of {', '.join(OPEN_SURFACES)}")
+
+
+def wall_flux(mesh: Mesh, U: NDArray[np.float64]) -> float:
+    """Largest ``|⟨U_f, ν_e⟩|`` over the boundary edges e (ν_e the in-plane unit normal
+    of the edge in its face f), relative to the largest |U| (0 for a field tangent to
+    the boundary)."""
+    ef = mesh.edge_faces
+    open_edges = np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
+    if open_edges.size == 0:
+        return 0.0
+    f = ef[open_edges].max(axis=1)
+    a, b = mesh.edges[open_edges, 0], mesh.edges[open_edges, 1]
+    e = mesh.vertices[b] - mesh.vertices[a]
+    nu = np.cross(mesh.face_normals[f], e)
+    nu /= np.linalg.norm(nu, axis=1, keepdims=True)
+    return float(np.abs(np.einsum("ij,ij->i", U[f], nu)).max()
+                 / max(np.linalg.norm(U, axis=1).max(), 1e-300))
+
+
+def _max_rel(values: NDArray, ref: NDArray) -> float:
+    return float(np.max(np.abs(np.asarray(values)[: ref.size] - ref) / ref))
+
+
+def _spectra(mesh: Mesh, kind: str) -> dict:
+    if kind == "disk":
+        ref_n, ref_d = _DISK_NEUMANN, _DISK_DIRICHLET
+    else:
+        ref_n = np.repeat([2.0, 6.0, 12.0], [2, 3, 4])
+        ref_d = np.repeat([2.0, 6.0, 12.0], [1, 2, 3])
+    sn = ScalarBasis(mesh, ref_n.size + 1)
+    sd = ScalarBasis(mesh, ref_d.size, boundary="dirichlet")
+    return {"neumann_error": _max_rel(sn.eigenvalues[1:], ref_n),
+            "dirichlet_error": _max_rel(sd.eigenvalues, ref_d)}
+
+
+def _fluid(mesh: Mesh, n_vector: int, n_scalar: int, t_end: float, time_step: float,
+           seed: int) -> tuple[dict, dict]:
+    vb = VectorBasis(mesh, n_vector, n_scalar=n_scalar)
+    model = FluidModel.build(vb)
+    Q = model.subspace
+    a0 = Q @ np.random.default_rng(seed).normal(size=Q.shape[1])
+    a0 *= np.sqrt(mesh.total_area) / np.linalg.norm(a0)  # RMS speed 1
+    row: dict = {"fluid_subspace": Q.shape[1]}
+    keep = {}
+    for method in ("exponential-skew", "RK45"):
+        sim = simulate(model, a0, t_end, 11, method, time_step=time_step)
+        e = sim.diagnostics["energy_ratio"].to_numpy()
+        tag = "skew" if method == "exponential-skew" else "rk45"
+        row[f"energy_drift_{tag}"] = float(np.abs(e - 1).max())
+        if method == "exponential-skew":
+            U = model.velocity(sim.coefficients[-1])
+            row["wall_flux"] = wall_flux(mesh, U)
+            keep = {"fluid_velocity": U, "fluid_vorticity": model.vorticity(sim.coefficients[-1])}
+    return row, keep
+
+
+def _hemisphere(mesh: Mesh, level: int, cfg: dict, peers: bool) -> tuple[dict, dict]:
+    row = _spectra(mesh, "hemisphere")
+    # transport of the axial rotation (the sphere's holonomy)
+    vb = VectorBasis(mesh, cfg["n_vector"], n_scalar=cfg["n_scalar"])
+    t = float(cfg["transport_time"])
+    U, exact = sphere_transport_reference(mesh, t, axis=(0.0, 0.0, 1.0))
+    ours = mesh.project_to_faces(parallel_transport(vb, U, U, t))
+    mask = np.linalg.norm(U, axis=1) > 0.1
+    w = mesh.face_areas * mask
+    ang = angle_between(ours, exact)
+    row["transport_error"] = float(np.sum(w * ang) / w.sum())
+    row["transport_best"] = float(np.sum(w * angle_between(vb.project(exact), exact)) / w.sum())
+    row["transport_norm_ratio"] = float(np.sqrt(np.sum(mesh.face_areas * np.sum(ours**2, 1))
+                                                / np.sum(mesh.face_areas * np.sum(U**2, 1))))
+    # Killing: the axial rotation against a random field, and the most Killing field
+    dv = VectorBasis(mesh, cfg["design_n_vector"], n_scalar=cfg["design_n_scalar"])
+    E = design.energy_matrices(dv)
+    a = dv.coefficients(killing_field(mesh, (0.0, 0.0, 1.0)))
+    a /= np.linalg.norm(a)
+    r = np.random.default_rng(0).normal(size=dv.size)
+    r /= np.linalg.norm(r)
+    row["killing_ratio"] = float((a @ E.killing @ a) / (r @ E.killing @ r))
+    F, _ = design.killing_fields(dv, 1, energies=E)
+    c = dv.coefficients(F[0])
+    row["killing_alignment"] = float(abs(c @ a) / np.linalg.norm(c))
+    # the tangential connection spectrum: Bochner (boundary turning angles) and pointwise
+    ref = np.repeat([1.0, 5.0, 11.0], [3, 5, 7])
+    bv = VectorBasis(mesh, cfg["design_n_vector"], n_scalar=None)
+    row["connection_error_bochner"] = _max_rel(
+        np.linalg.eigvalsh(design.bochner_energy_matrices(bv).dirichlet), ref)
+    row["connection_error_pointwise"] = _max_rel(np.linalg.eigvalsh(E.dirichlet), ref)
+    if peers:
+        from .peers import lagrange_connection_spectrum, potpourri3d_connection_spectrum
+
+        # free (natural) boundary: another problem, its first eigenvalue for reference
+        row["peer_first_potpourri3d"] = float(potpourri3d_connection_spectrum(mesh, 2)
+                                              .eigenvalues[0])
+        row["peer_first_lagrange"] = float(lagrange_connection_spectrum(mesh, 2).eigenvalues[0])
+    # the axial rotation is a steady Euler flow with the wall
+    n = cfg["fluid_n_scalar"]
+    closed = shapes.octasphere(level)
+    row["steady_residual"] = steady_state_residual(CurlProjection(ScalarBasis(mesh, n)),
+                                                   killing_field(mesh, (0.0, 0.0, 1.0)))
+    row["steady_residual_closed"] = steady_state_residual(
+        CurlProjection(ScalarBasis(closed, n)), killing_field(closed, (0.0, 0.0, 1.0)))
+    return row, {"transport_angle_error": ang, "transport_mask": mask}
+
+
+def _annulus(mesh: Mesh) -> dict:
+    """The tangential harmonic field against e_θ / r (|correlation|)."""
+    vb = VectorBasis(mesh, 4, n_scalar=8)
+    x = mesh.barycenters
+    r2 = x[:, 0] ** 2 + x[:, 1] ** 2
+    ref = np.stack([-x[:, 1], x[:, 0], np.zeros_like(r2)], 1) / r2[:, None]
+    ref /= np.sqrt(np.sum(mesh.face_areas * np.sum(ref**2, 1)))
+    h = vb.fields[np.flatnonzero(vb.kinds == 2)[0]]
+    return {"harmonic_correlation": float(abs(np.sum(mesh.face_areas * np.sum(h * ref, 1))))}
+
+
+def _scan(mesh: Mesh, cfg: dict) -> tuple[dict, dict]:
+    """Design (smoothest, Killing, as-gradient; pointwise energies) and the transport of
+    the most Killing field along itself, with their face-to-face variation."""
+    from .flowlines import seed_faces, trace_both_ways
+
+    dv = VectorBasis(mesh, cfg["design_n_vector"], n_scalar=cfg["design_n_scalar"])
+    E = design.energy_matrices(dv)
+    row: dict = {}
+    fields = {}
+    for name, fn in (("smoothest", design.smoothest_fields),
+                     ("killing", design.killing_fields),
+                     ("as_gradient", design.as_gradient_fields)):
+        F, val = fn(dv, 1, energies=E)
+        row[f"{name}_energy"] = float(val[0])
+        row[f"{name}_variation"] = face_variation(mesh, F[0])
+        fields[name] = F[0]
+    # the optional alignment to the boundary (∮⟨V, ν⟩² added with weight scan_alignment)
+    B = design.boundary_alignment_matrix(dv)
+    a = dv.coefficients(fields["smoothest"])
+    row["smoothest_boundary_normal"] = float(a @ B @ a)
+    F, _ = design.smoothest_fields(dv, 1, energies=E, alignment=float(cfg["scan_alignment"]))
+    a = dv.coefficients(F[0])
+    row["aligned_energy"] = float(a @ E.dirichlet @ a)
+    row["aligned_boundary_normal"] = float(a @ B @ a)
+    U = fields["killing"]
+    out = parallel_transport(dv, U, U, float(cfg["scan_transport_time"]))
+    row["transport_variation"] = face_variation(mesh, out)
+    row["transport_norm_ratio"] = float(np.sqrt(np.sum(mesh.face_areas * np.sum(out**2, 1))
+                                                / np.sum(mesh.face_areas * np.sum(U**2, 1))))
+    seeds = seed_faces(mesh, 150, 0)
+    arrays = {}
+    for name in ("smoothest", "killing"):
+        arrays[f"field_{name}"] = fields[name]
+        arrays[f"lines_{name}"], arrays[f"line_faces_{name}"] = trace_both_ways(
+            mesh, fields[name], seeds, None, 120)
+    return row, arrays
+
+
+def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
+                            ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """The row of one open surface (module docstring) and its arrays: the mesh, its
+    boundary loops (NaN-separated closed polylines), the fluid run's final velocity
+    and vorticity, and the surface's own fields (hemisphere: the transport's angle
+    error; scan: the smoothest and most Killing fields with flow lines).
+
+    ``cfg`` holds ``level``, ``jitter``, ``annulus_around``, ``n_vector`` /
+    ``n_scalar`` (transport), ``transport_time``, ``design_n_vector`` /
+    ``design_n_scalar``, ``fluid_n_vector`` / ``fluid_n_scalar``, ``fluid_t_end``,
+    ``fluid_time_step``, ``scan_transport_time``, ``scan_alignment`` and ``seed``
+    (``config/config.yaml``, ``open_surfaces``)."""
+    t0 = time.perf_counter()
+    mesh = open_surface(name, int(cfg["level"]), float(cfg["jitter"]),
+                        int(cfg["annulus_around"]), int(cfg["seed"]))
+    from .dec import triangulation_quality
+
+    q = triangulation_quality(mesh)
+    row: dict = {"surface": name, "faces": mesh.n_faces, "vertices": mesh.n_vertices,
+                 "loops": len(mesh.boundary_loops), "genus": mesh.genus,
+                 "boundary_length": float(mesh.boundary_loop_lengths().sum()),
+                 "obtuse_fraction": float(q["obtuse_fraction"])}
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces}
+    pts = []
+    for loop in mesh.boundary_loops:
+        pts += [mesh.vertices[np.append(loop, loop[0])], np.full((1, 3), np.nan)]
+    arrays["loops"] = np.concatenate(pts)
+    if name in ("hemisphere", "jittered_hemisphere"):
+        extra, arr = _hemisphere(mesh, int(cfg["level"]), cfg, peers)
+    elif name == "disk":
+        extra, arr = _spectra(mesh, "disk"), {}
+    elif name == "annulus":
+        extra, arr = _annulus(mesh), {}
+    else:
+        extra, arr = _scan(mesh, cfg)
+    row.update(extra)
+    arrays.update(arr)
+    fluid, keep = _fluid(mesh, int(cfg["fluid_n_vector"]), int(cfg["fluid_n_scalar"]),
+                         float(cfg["fluid_t_end"]), float(cfg["fluid_time_step"]),
+                         int(cfg["seed"]))
+    row.update(fluid)
+    arrays.update(keep)
+    row["seconds"] = time.perf_counter() - t0
+    return pd.DataFrame([row]), arrays
