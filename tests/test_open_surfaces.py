@@ -332,3 +332,26 @@ def test_boundary_alignment_and_lie_bracket():
     a = h.face_areas
     err = np.sqrt(np.sum(a * np.sum((got + ey) ** 2, 1)) / np.sum(a * np.sum(ey**2, 1)))
     assert err < 5e-3
+
+
+def test_connection_laplacian_and_point_vortices_on_open_meshes():
+    """connection_laplacian picks the Bochner form on an open tangential basis (measured
+    0.9992 x3 at 4,096 faces; pointwise 0.93-1.0005); a point vortex's state has its
+    vorticity in the Dirichlet stream basis and keeps off the wall."""
+    from covder.connection import connection_laplacian
+    from covder.fluids import FluidModel, point_vortex_state
+    from covder.open_surfaces import wall_flux
+
+    h = shapes.hemisphere(5)
+    vb = covder.VectorBasis(h, 40, n_scalar=100)
+    w = np.linalg.eigvalsh(connection_laplacian(vb))
+    assert np.allclose(w[:3], 1.0, atol=2e-3)
+    with pytest.raises(ValueError, match="energy must be"):
+        connection_laplacian(vb, "spectral")
+    model = FluidModel.build(covder.VectorBasis(h, 60, n_scalar=30))
+    top = int(np.argmax(h.barycenters[:, 2]))
+    a = point_vortex_state(model, [top], [1.0], smoothing=0.01)
+    U = model.velocity(a)
+    assert np.linalg.norm(a) > 0 and wall_flux(h, U) < 1e-12
+    omega = model.vorticity(a)
+    assert omega[top] > 0.5 * omega.max()  # the vortex is where it was put

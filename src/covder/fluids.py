@@ -1745,9 +1745,11 @@ def point_vortex_state(
                          f"{f.shape} and {g.shape}")
     if not smoothing >= 0:
         raise ValueError(f"smoothing must be non-negative; got {smoothing}")
-    omega = model.scalar.functions[f].T @ g
-    omega *= np.exp(-model.scalar.eigenvalues * smoothing)
-    omega[0] = 0.0
+    sb = model.stream_basis  # Φ on a closed mesh; the Dirichlet stream basis with walls
+    omega = sb.functions[f].T @ g
+    omega *= np.exp(-sb.eigenvalues * smoothing)
+    if sb.boundary == "neumann":
+        omega[0] = 0.0  # the mean (no flow); a Dirichlet basis has no constant
     return model.vorticity_state(omega)
 
 
