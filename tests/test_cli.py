@@ -63,6 +63,11 @@ def test_check_open_mesh_reports_its_boundary(tmp_path, capsys):
     # an operation that needs a closed mesh still says so
     with pytest.raises(covder.MeshError, match="the surface is open"):
         covder.load_mesh(path)
+    assert main(["basis", str(path), "--size", "4", "--n-scalar", "10"]) == 2
+    assert "--boundary tangential or normal" in capsys.readouterr().err
+    assert main(["basis", str(path), "--size", "4", "--n-scalar", "10",
+                 "--boundary", "normal"]) == 0
+    assert "boundary='normal'" in capsys.readouterr().out
 
 
 def test_missing_file_subprocess_has_no_traceback(tmp_path):

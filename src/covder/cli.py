@@ -75,12 +75,19 @@ def _check(args: argparse.Namespace) -> int:
 def _basis(args: argparse.Namespace) -> int:
     from .basis import VectorBasis
     from .io import load_mesh
+    from .mesh import OpenMeshError
 
-    mesh = load_mesh(args.mesh)
+    try:
+        mesh = load_mesh(args.mesh, closed=args.boundary is None)
+    except OpenMeshError as exc:
+        raise OpenMeshError(f"{exc} (an open mesh needs --boundary tangential or "
+                            f"normal)") from None
     t = time.perf_counter()
-    basis = VectorBasis(mesh, args.size, n_scalar=args.n_scalar)
+    kw = {} if args.boundary is None else {"boundary": args.boundary}
+    basis = VectorBasis(mesh, args.size, n_scalar=args.n_scalar, **kw)
     print(f"VectorBasis({args.size}) on {mesh.n_faces} faces in "
-          f"{time.perf_counter() - t:.2f} s")
+          f"{time.perf_counter() - t:.2f} s"
+          + ("" if args.boundary is None else f" (open, boundary={args.boundary!r})"))
     if args.output:
         basis.save(args.output)
         print(f"saved {args.output}")
@@ -124,6 +131,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--size", type=int, default=100, help="number of fields N_D")
     p.add_argument("--n-scalar", type=int, default=100, help="scalar basis size N_f")
     p.add_argument("-o", "--output", help="write the basis to this .npz file")
+    p.add_argument("--boundary", choices=("tangential", "normal"),
+                   help="an open mesh: the fields' boundary condition")
     p.set_defaults(func=_basis)
     p = sub.add_parser("export-vtk", help="export an experiment's .npz (mesh + face and "
                        "vertex fields) to VTK/any meshio format, for ParaView")
