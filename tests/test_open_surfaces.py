@@ -355,3 +355,15 @@ def test_connection_laplacian_and_point_vortices_on_open_meshes():
     assert np.linalg.norm(a) > 0 and wall_flux(h, U) < 1e-12
     omega = model.vorticity(a)
     assert omega[top] > 0.5 * omega.max()  # the vortex is where it was put
+
+
+def test_peers_neumann_spectra_match():
+    """potpourri3d's and lagrange's cotan Laplacians on the open hemisphere (natural
+    condition) give covder's Neumann eigenvalues (the same P1 pencil; measured equal to
+    1e-10)."""
+    from covder.peers import lagrange_laplace_spectrum, potpourri3d_laplace_spectrum
+
+    h = shapes.hemisphere(4)
+    ours = covder.ScalarBasis(h, 10).eigenvalues
+    for fn in (potpourri3d_laplace_spectrum, lagrange_laplace_spectrum):
+        assert np.allclose(fn(h, 10).eigenvalues, ours, rtol=1e-8, atol=1e-9)

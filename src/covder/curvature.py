@@ -288,8 +288,10 @@ def shape_operator(
     if not isinstance(mesh, Mesh):
         raise ValueError(f"mesh must be a covder.Mesh; got {type(mesh).__name__}")
     if not mesh.closed:
-        raise MeshError("shape_operator needs a closed mesh (outward normals); this one "
-                        "was built with closed=False")
+        raise MeshError("shape_operator needs a closed mesh (outward normals, and a "
+                        "projection of the normal with no boundary condition: in a Neumann "
+                        "basis it is 9 % off at the rim of a hemisphere); this one was "
+                        "built with closed=False")
     if normals not in NORMALS:
         raise ValueError(f"normals must be one of {NORMALS}; got {normals!r}")
     E = _frames(mesh, frame)

@@ -9,7 +9,8 @@ Conventions of the rows (all dimensionless but for the times and energies):
 
 * ``neumann_error`` / ``dirichlet_error``: largest relative eigenvalue error of the
   scalar bases (hemisphere: ℓ(ℓ + 1) for ℓ ≤ 3 with multiplicities ℓ + 1 / ℓ; disk:
-  the squared Bessel zeros ``j'_{m,k}`` / ``j_{m,k}`` below 15).
+  the squared Bessel zeros ``j'_{m,k}`` / ``j_{m,k}`` below 15); the peers' cotan
+  Laplacians (natural condition) as ``neumann_error_<peer>``.
 * ``transport_*``: Γ̃_{U,t}U of the axial rotation against the sphere's holonomy
   (:func:`covder.transport.sphere_transport_reference`), mean angle (rad) over faces
   with |U| > 0.1, the basis's best approximation, and the L² norm ratio; on the scan
@@ -114,7 +115,7 @@ def _max_rel(values: NDArray, ref: NDArray) -> float:
     return float(np.max(np.abs(np.asarray(values)[: ref.size] - ref) / ref))
 
 
-def _spectra(mesh: Mesh, kind: str) -> dict:
+def _spectra(mesh: Mesh, kind: str, peers: bool) -> dict:
     if kind == "disk":
         ref_n, ref_d = _DISK_NEUMANN, _DISK_DIRICHLET
     else:
@@ -122,8 +123,15 @@ def _spectra(mesh: Mesh, kind: str) -> dict:
         ref_d = np.repeat([2.0, 6.0, 12.0], [1, 2, 3])
     sn = ScalarBasis(mesh, ref_n.size + 1)
     sd = ScalarBasis(mesh, ref_d.size, boundary="dirichlet")
-    return {"neumann_error": _max_rel(sn.eigenvalues[1:], ref_n),
-            "dirichlet_error": _max_rel(sd.eigenvalues, ref_d)}
+    row = {"neumann_error": _max_rel(sn.eigenvalues[1:], ref_n),
+           "dirichlet_error": _max_rel(sd.eigenvalues, ref_d)}
+    if peers:  # their cotan Laplacians have the natural (Neumann) condition too
+        from .peers import lagrange_laplace_spectrum, potpourri3d_laplace_spectrum
+
+        for fn in (potpourri3d_laplace_spectrum, lagrange_laplace_spectrum):
+            spec = fn(mesh, ref_n.size + 1)
+            row[f"neumann_error_{spec.name}"] = _max_rel(spec.eigenvalues[1:], ref_n)
+    return row
 
 
 def _fluid(mesh: Mesh, n_vector: int, n_scalar: int, t_end: float, time_step: float,
@@ -148,7 +156,7 @@ def _fluid(mesh: Mesh, n_vector: int, n_scalar: int, t_end: float, time_step: fl
 
 
 def _hemisphere(mesh: Mesh, level: int, cfg: dict, peers: bool) -> tuple[dict, dict]:
-    row = _spectra(mesh, "hemisphere")
+    row = _spectra(mesh, "hemisphere", peers)
     # transport of the axial rotation (the sphere's holonomy)
     vb = VectorBasis(mesh, cfg["n_vector"], n_scalar=cfg["n_scalar"])
     t = float(cfg["transport_time"])
@@ -274,7 +282,7 @@ def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
     if name in ("hemisphere", "jittered_hemisphere"):
         extra, arr = _hemisphere(mesh, int(cfg["level"]), cfg, peers)
     elif name == "disk":
-        extra, arr = _spectra(mesh, "disk"), {}
+        extra, arr = _spectra(mesh, "disk", peers), {}
     elif name == "annulus":
         extra, arr = _annulus(mesh), {}
     else:

@@ -442,7 +442,9 @@ def _open(t, cfg):
         conf = (f"{r['surface']} {int(r['faces'])} faces, {int(r['loops'])} boundary "
                 f"loop(s), {100 * r['obtuse_fraction']:.1f} % obtuse")
         if pd.notna(r.get("neumann_error")):
-            yield _row("open_eigen", r["neumann_error"], conf, suffix=r["surface"])
+            peers = {p: float(r[f"neumann_error_{p}"]) for p in ("potpourri3d", "lagrange")
+                     if pd.notna(r.get(f"neumann_error_{p}"))}
+            yield _row("open_eigen", r["neumann_error"], conf, suffix=r["surface"], **peers)
         if pd.notna(r.get("transport_error")):
             yield _row("open_transport", r["transport_error"],
                        f"{conf}; best in the basis {r['transport_best']:.3g}, norm ratio "

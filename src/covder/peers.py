@@ -230,7 +230,7 @@ def lagrange_principal_curvatures(mesh: Mesh) -> PeerCurvatures:
 # --------------------------------------------------------------------------- spectra
 @dataclass(frozen=True)
 class PeerSpectrum:
-    """The smallest generalised eigenvalues of a peer's connection Laplacian, counted
+    """The smallest generalised eigenvalues of a peer's connection (or scalar) Laplacian, counted
     as real eigenvalues (a complex eigenvalue of potpourri3d's Hermitian operator on
     ``z = x + i y`` stands for the two real fields z and i z, so it is listed twice);
     ascending, 1 / length². ``seconds``: assembly and eigensolve."""
@@ -276,4 +276,34 @@ def lagrange_connection_spectrum(mesh: Mesh, count: int, beta: float = 1.0) -> P
     L = ops.connection_laplacian(beta=beta)
     M = sp.kron(ops.inner_product_0_form(), sp.eye(2))
     w = _smallest_k(L, M, int(count), mesh.total_area)
+    return PeerSpectrum("lagrange", w, time.perf_counter() - t)
+
+
+def potpourri3d_laplace_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
+    """The ``count`` smallest eigenvalues of potpourri3d's cotan Laplacian with its
+    vertex areas as mass: on an open mesh the natural (Neumann) condition."""
+    import potpourri3d as pp3d
+
+    t = time.perf_counter()
+    V = np.ascontiguousarray(mesh.vertices)
+    F = np.ascontiguousarray(mesh.faces)
+    L = pp3d.cotan_laplacian(V, F)
+    M = sp.diags(pp3d.vertex_areas(V, F))
+    w = np.sort(_peer_eigen(L, M, int(count), mesh.total_area, vectors=False)[0])
+    return PeerSpectrum("potpourri3d", w[: int(count)], time.perf_counter() - t)
+
+
+def lagrange_laplace_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
+    """The ``count`` smallest eigenvalues of adobe-lagrange's polyddg ``laplacian()``
+    with ``inner_product_0_form()`` as mass (natural condition on an open mesh)."""
+    import lagrange
+
+    t = time.perf_counter()
+    sm = _lagrange_mesh(mesh)  # must outlive ops (ops keeps a reference into it)
+    ops = lagrange.polyddg.DifferentialOperators(sm)
+    K = sp.csr_matrix(ops.laplacian())
+    M = sp.csr_matrix(ops.inner_product_0_form())
+    if (K.diagonal() < 0).sum() > K.shape[0] // 2:  # a negative semidefinite convention
+        K = -K
+    w = _smallest_k(K, sp.diags(M.diagonal()), int(count), mesh.total_area)
     return PeerSpectrum("lagrange", w, time.perf_counter() - t)
