@@ -267,7 +267,9 @@ fluids:
   # pairs or triangle; center: a point near the surface (the nearest face is used);
   # direction: e1 of the tangent frame; separation: core distance (pair / triangle
   # side); t_end: simulated time; smoothing: heat-kernel time damping the projected
-  # δ's Gibbs ringing (0: the paper's plain projection); circulation: Γ per vortex.
+  # δ's Gibbs ringing (0: the paper's plain projection); circulation: Γ per vortex;
+  # normal_radius: the tangent frame's normal is the mean over faces within it (0, the
+  # default: the center face's own normal).
   vortices:
     # Figure 14: co-rotating pair on the torus's outer equator. smoke: separation 1.0,
     # t_end 0.5
@@ -307,9 +309,40 @@ fluids:
       t_end: 0.3
       smoothing: 0.001
       circulation: 1.0
-    # Figure 16 (second): three co-rotating vortices on an equilateral triangle.
+    # Figure 16 (second): three co-rotating vortices on an equilateral triangle, on the
+    # flattest part of the flank (x 0.4-0.5; mean-normal length 0.94 over a 0.1 ball,
+    # 0.85 at the earlier placement below), for one full turn. Measured (cores tracked
+    # as distinct vorticity maxima): 3 cores throughout, turned 6.33 rad, side ratio
+    # >= 0.84 (0.97 at the start, 0.86 at the end), enstrophy 1.022, peak >= 0.68; run
+    # on to t = 0.6 two cores merge at t = 0.55 (1.5 turns). To t = 0.3: 0.79 / 0.82
+    # with the triangle turned by 90 / 45 degrees, 0.78 / 0.84 at N_D 600 / N_f 2000,
+    # 0.86 at (0.455, 0.177, 0.504); smoothing 0.001: 0.78. The cause at the earlier
+    # placement is its ground: at N_D 600 (smaller cores) or N_f 2000 its triangle still
+    # shrinks to a side ratio of 0.48-0.51; on the unit sphere at the same resolution
+    # (side 0.55, N_D 300) 0.927; RK45 / DOP853 on the same reduced ODE and time step
+    # 0.005 agree with exponential-skew to 5 digits.
     # smoke: separation 0.2, t_end 0.1
     fig16_triangle:
+      surface: scan
+      kind: triangle
+      center: [0.48, 0.103, 0.503]
+      direction: [1.0, 0.0, 0.0]
+      separation: 0.15
+      t_end: 0.35
+      smoothing: 0.0005
+      # the raw scan's face normal at the center is 18 degrees off the mean normal over
+      # 0.05: in its plane the triangle starts at side ratio 0.87 (0.97 with the mean
+      # normal; 0.64 / 0.91 at the earlier placement, 36 degrees off)
+      normal_radius: 0.05
+      circulation: 1.0
+    # The earlier (paper-like) placement, further back over the haunch, with the
+    # center face's own normal. Measured: the triangle starts distorted (sides 0.135 /
+    # 0.089 / 0.138) and with cores of half width 0.06 (N_D 300 and smoothing 0.001)
+    # two of them are one maximum from the start, all three from t = 0.1: side ratio 0,
+    # enstrophy 1.10. With the mean normal (normal_radius 0.05) it starts at 0.91 and
+    # two cores merge at t = 0.21 (the remeshed scan: 0.205).
+    # smoke: separation 0.2, t_end 0.1
+    fig16_triangle_paper:
       surface: scan
       kind: triangle
       center: [0.25, 0.10, 0.48]

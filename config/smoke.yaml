@@ -78,6 +78,7 @@ fluids:
     fig15_scan_pair: {separation: 0.2, t_end: 0.1}
     fig16_colliding_pairs: {separation: 0.2, t_end: 0.1}
     fig16_triangle: {separation: 0.2, t_end: 0.1}
+    fig16_triangle_paper: {separation: 0.2, t_end: 0.1}
     frames: 6
   viscosity:
     viscosities: [0.0, 0.05]

@@ -356,6 +356,45 @@ def test_point_vortices_and_tracking(model):
     assert np.linalg.norm(pos[0, 0] - mesh.barycenters[faces[0]]) < 0.15
 
 
+def _bumps(mesh, centres, width=0.15, heights=None):
+    """Sum of Gaussian bumps exp(-|x - c|² / (2 width²)) on the face barycenters."""
+    h = np.ones(len(centres)) if heights is None else np.asarray(heights)
+    d2 = ((mesh.barycenters[:, None] - np.asarray(centres)[None]) ** 2).sum(axis=2)
+    return np.exp(-d2 / (2 * width**2)) @ h
+
+
+def test_vorticity_maxima_and_merge_tracking(icosphere):
+    mesh = icosphere(4)  # 5,120 faces, mean edge about 0.06
+    ang = np.radians([90.0, 210.0, 330.0])
+    tri = [np.array([np.sqrt(1 - 0.3**2), 0.3 * np.cos(a), 0.3 * np.sin(a)]) for a in ang]
+    w = _bumps(mesh, tri, heights=[1.0, 0.9, 0.8])
+    mx = fluids.vorticity_maxima(mesh, w, 0.1)
+    assert mx.size == 3  # three known maxima, the strongest first
+    np.testing.assert_array_less(np.linalg.norm(mesh.barycenters[mx] - np.array(tri), axis=1),
+                                 0.06)
+    assert fluids.vorticity_maxima(mesh, w, 0.1, threshold=0.85).size == 2
+    assert fluids.vorticity_maxima(mesh, -w, 0.1).size == 0  # no positive values
+    assert fluids.vorticity_maxima(mesh, w, 0.1, sign=-1).size == 0
+    # a broad plateau is one maximum, not a ring of them around the top
+    assert fluids.vorticity_maxima(mesh, _bumps(mesh, [tri[0]], width=0.4), 0.05).size == 1
+    # vortices 1 and 2 approach each other, coincide (one maximum) and separate again
+    mid = 0.5 * (tri[1] + tri[2])
+    frames = []
+    for s in (1.0, 0.5, 0.0, 0.0, 0.5, 1.0):
+        pts = [tri[0], mid + s * (tri[1] - mid), mid + s * (tri[2] - mid)]
+        frames.append(_bumps(mesh, pts, width=0.1))
+    start = [int(np.argmin(np.linalg.norm(mesh.barycenters - p, axis=1))) for p in tri]
+    pos, peak, cores = fluids.track_cores(mesh, np.stack(frames), start, [1, 1, 1], 0.1)
+    np.testing.assert_array_equal(cores, [3, 3, 2, 2, 3, 3])
+    assert fluids.merge_events(cores, 3) == (1, 1)
+    np.testing.assert_allclose(pos[2, 1], pos[2, 2])  # merged vortices share their core
+    # the identities survive: vortex 1 returns to its side, not to vortex 2's
+    assert np.linalg.norm(pos[-1, 1] - tri[1]) < 0.03 and np.linalg.norm(pos[-1, 2] - tri[2]) < 0.03
+    assert np.linalg.norm(pos[-1, 0] - tri[0]) < 0.03 and np.all(peak > 0)
+    assert fluids.merge_events(np.array([3, 2, 3, 2, 2, 3]), 3) == (2, 2)
+    assert fluids.merge_events(np.array([2, 3, 3]), 3) == (1, 1)  # merged at the start
+
+
 def test_counter_rotating_pair_travels_intact(model):
     # level 3, N_f = 36 (blobs about 0.6 wide): a pair 1.0 apart for 2 time units
     frames, summary, arrays = fluids.vortex_flow(model, "counter-rotating pair", (1, 0, 0),
@@ -387,7 +426,12 @@ def test_figures_and_animation(model, tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["fig13.png", "flow.gif"]  # no temporaries left
     fr, sm, ar = fluids.vortex_flow(model, "counter-rotating pair", (1, 0, 0), (0, 0, 1), 1.0,
                                     0.2, n_frames=3)
-    fluid_plots.fig_vortices([("sphere", fr, sm, ar)], tmp_path / "pair.png", dpi=40)
+    panels = [("sphere", fr, sm, ar)]
+    for kind in ("co-rotating pair", "triangle"):  # the angle panels (the triangle's cores)
+        panels.append((kind, *fluids.vortex_flow(model, kind, (1, 0, 0), (0, 0, 1), 1.0, 0.2,
+                                                 n_frames=3)))
+    assert "cores" in panels[-1][1]
+    fluid_plots.fig_vortices(panels, tmp_path / "pair.png", dpi=40)
     steady = fluids.steady_states(model.scalar, n_scalars=(25, 36), degrees=(2,), level=3)
     steady2 = steady.assign(level=4, h=steady["h"] / 2, residual=steady["residual"] / 4)
     fluid_plots.fig_steady_states(pd.concat([steady, steady2]), tmp_path / "steady.png",

@@ -103,3 +103,20 @@ def test_beyond_the_paper_rows():
     assert abs(spec["ours"] - 0.01 / 5) < 1e-12 and abs(spec["potpourri3d"] - 0.01 / 5) < 1e-12
     rate = beyond[beyond["claim"].str.contains("decay rate")]
     assert list(rate["ours"]) == [3.998] and list(rate["analytic"]) == [4.0]
+
+
+def test_triangle_rows_come_from_the_vortex_table():
+    common = {"n_faces": 56172, "n_vector": 300, "n_scalar": 1200, "method": "exponential-skew",
+              "energy_ratio_min": 1.0, "smoothing": 0.001, "enstrophy_ratio_end": 1.04}
+    vortices = pd.DataFrame([
+        {**common, "run": "fig16_triangle", "kind": "triangle", "separation": 0.15,
+         "t_end": 0.3, "angle_end": 5.2, "side_ratio_min": 0.8, "merges": 0, "separations": 0},
+        {**common, "run": "fig15_scan_pair", "kind": "counter-rotating pair",
+         "separation": 0.12, "t_end": 1.0}])
+    df = build_paper_table({"fig14_16_vortices": vortices}, CONFIG)
+    by_claim = df.set_index("claim")
+    shape = by_claim.loc[PAPER_VALUES["fig16_triangle_shape"]["claim"] + " [fig16_triangle]"]
+    assert shape.ours == 0.8 and shape.analytic == 1.0 and "turned 5.20 rad" in shape.config
+    merges = by_claim.loc[PAPER_VALUES["fig16_triangle_merges"]["claim"] + " [fig16_triangle]"]
+    assert merges.ours == 0 and merges.paper == 1.0
+    assert df["claim"].str.contains("fig15_scan_pair").sum() == 1  # only its energy row

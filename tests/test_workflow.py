@@ -54,7 +54,8 @@ FLUID_ANIMATIONS = ["results/animations/fig13_periodic.gif",
                     "results/animations/fig14_torus_pair.gif",
                     "results/animations/fig15_scan_pair.gif",
                     "results/animations/fig16_colliding_pairs.gif",
-                    "results/animations/fig16_triangle.gif"]
+                    "results/animations/fig16_triangle.gif",
+                    "results/animations/fig16_triangle_paper.gif"]
 DESIGN_TABLES = ["fig05_killing", "fig09_oloid_geodesic", "fig10_symmetry", "fig11_smoothest",
                  "fig12_dirichlet_energy", "fig12_n_scalar_sweep"]
 TABLE_COLUMNS = {
@@ -246,7 +247,7 @@ def test_smoke_fluid_tables_and_animations(smoke_run):
         assert record["config"]["fluids"]["periodic"]["level"] == 3, name
         assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
     assert sorted(tables["fluid_steady_states"]["level"].unique()) == [2, 3]
-    assert len(tables["fig14_16_vortices"]) == 4  # one row per vortex experiment
+    assert len(tables["fig14_16_vortices"]) == 5  # one row per vortex experiment
     for gif in FLUID_ANIMATIONS:
         data = (wd / gif).read_bytes()
         assert data[:6] in (b"GIF87a", b"GIF89a"), gif

@@ -49,6 +49,14 @@ $defs:
         minimum: 0
         maximum: 1
         default: 0.0
+      normal_radius:
+        description: >-
+          Radius over which the face normals are averaged for the tangent frame the
+          vortices are placed in (0 = the center face's own normal).
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.0
       circulation:
         description: Circulation of each vortex (the sign comes from the configuration).
         type: number
@@ -271,6 +279,7 @@ $defs:
           fig15_scan_pair: {$ref: "#/$defs/vortex_experiment"}
           fig16_colliding_pairs: {$ref: "#/$defs/vortex_experiment"}
           fig16_triangle: {$ref: "#/$defs/vortex_experiment"}
+          fig16_triangle_paper: {$ref: "#/$defs/vortex_experiment"}
           frames:
             description: Frames saved per vortex experiment.
             type: integer

@@ -257,7 +257,8 @@ def fig_vortices(
     """Figures 14-16: for each ``(title, frames, summary, arrays)`` of
     :func:`covder.fluids.vortex_flow`, a row of vorticity snapshots with the tracked
     cores' paths so far, and a plot of the configuration's measure over time (pair
-    angle and separation, path length, pair midpoints, triangle angle and shape)
+    angle and separation, path length, pair midpoints, triangle angle, shape and
+    number of distinct cores)
     with the peak vorticities. The camera looks at the start region unless ``view``
     is given."""
     fig = Figure(figsize=(3.0 * (n_snapshots + 1.3), 3.3 * len(panels)), layout="constrained")
@@ -285,7 +286,10 @@ def fig_vortices(
         ax = axes[-1]
         kind = summary["kind"].iloc[0]
         if "angle" in frames:
-            ax.plot(frames["time"], frames["angle"], label="rotation angle (rad)")
+            angle = frames["angle"]
+            if "cores" in frames:  # a triangle's angle only while its three cores are apart
+                angle = angle.where(frames["cores"] >= pos.shape[1])
+            ax.plot(frames["time"], angle, label="rotation angle (rad)")
         if "separation" in frames:
             ax.plot(frames["time"], frames["separation"] / frames["separation"].iloc[0],
                     label="separation / initial")
@@ -296,6 +300,9 @@ def fig_vortices(
             ax.plot(frames["time"], frames["v_lower"], label="lower pair, $e_2$ coordinate")
         if "side_ratio" in frames:
             ax.plot(frames["time"], frames["side_ratio"], label="shortest / longest side")
+        if "cores" in frames:
+            ax.step(frames["time"], frames["cores"], where="post", ls="--",
+                    label="distinct cores (vorticity maxima)")
         peaks = [c for c in frames.columns if c.startswith("peak_")]
         tw = ax.twinx()
         for c in peaks:

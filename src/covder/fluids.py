@@ -146,6 +146,9 @@ __all__ = [
     "place_vortices",
     "point_vortex_state",
     "track_vortices",
+    "vorticity_maxima",
+    "track_cores",
+    "merge_events",
     "vortex_layout",
     "vortex_flow",
     "benchmark",
@@ -1654,14 +1657,21 @@ def viscosity_experiment(
 
 # --------------------------------------------------------------------------- Figures 14-16
 def tangent_frame(
-    mesh: Mesh, center: NDArray | tuple, direction: NDArray | tuple
+    mesh: Mesh, center: NDArray | tuple, direction: NDArray | tuple, normal_radius: float = 0.0
 ) -> tuple[int, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """``(face, e1, e2, n)``: the face whose barycenter is nearest to ``center``, and an
-    orthonormal frame there: ``e1`` the projection of ``direction`` on the face
-    plane, ``e2 = n × e1``, n the face normal."""
+    orthonormal frame there: ``e1`` the projection of ``direction`` on the tangent
+    plane, ``e2 = n × e1``. ``n`` is the face normal (``normal_radius`` 0) or the
+    area-weighted mean normal of the faces whose barycenters lie within
+    ``normal_radius`` of that face's (a scan's single face normal can be tilted by
+    tens of degrees against the surface it samples)."""
     c = np.asarray(center, dtype=np.float64)
     f = int(np.argmin(np.linalg.norm(mesh.barycenters - c, axis=1)))
     n = mesh.face_normals[f]
+    if normal_radius > 0:
+        near = np.linalg.norm(mesh.barycenters - mesh.barycenters[f], axis=1) <= normal_radius
+        n = mesh.face_areas[near] @ mesh.face_normals[near]
+        n = n / np.linalg.norm(n)
     d = np.asarray(direction, dtype=np.float64)
     e1 = d - (d @ n) * n
     if np.linalg.norm(e1) < 1e-9 * max(np.linalg.norm(d), 1e-300):
@@ -1675,11 +1685,12 @@ def place_vortices(
     center: NDArray | tuple,
     direction: NDArray | tuple,
     offsets: NDArray | list,
+    normal_radius: float = 0.0,
 ) -> NDArray[np.int64]:
     """Faces for point vortices at ``center + o₁ e1 + o₂ e2`` for each 2-D offset
     (o₁, o₂) in the tangent frame of :func:`tangent_frame` (nearest barycenter;
     fine for offsets small against the curvature radius). (n,) int64."""
-    f0, e1, e2, _ = tangent_frame(mesh, center, direction)
+    f0, e1, e2, _ = tangent_frame(mesh, center, direction, normal_radius)
     o = np.atleast_2d(np.asarray(offsets, dtype=np.float64))
     if o.shape[1] != 2:
         raise ValueError(f"offsets must be (n, 2); got {o.shape}")
@@ -1770,6 +1781,106 @@ def track_vortices(
     return pos, peak
 
 
+def vorticity_maxima(
+    mesh: Mesh,
+    vorticity: NDArray,
+    radius: float,
+    threshold: float = 0.5,
+    sign: float = 1.0,
+) -> NDArray[np.int64]:
+    """Faces of the distinct maxima of ``sign · ω`` (F,): a face is kept if no face
+    whose barycenter lies within ``radius`` of its own has a larger value, its value
+    is at least ``threshold`` times the largest on the mesh, and no stronger kept
+    maximum lies within ``radius`` (plateaus count once). Two cores closer than
+    ``radius`` count as one. (n,) int64, the strongest first."""
+    from scipy.spatial import cKDTree
+
+    w = float(np.sign(sign)) * np.asarray(vorticity, dtype=np.float64)
+    top = w.max()
+    if not top > 0:
+        return np.zeros(0, dtype=np.int64)
+    bary = mesh.barycenters
+    cand = np.flatnonzero(w >= threshold * top)
+    cand = cand[np.argsort(-w[cand], kind="stable")]
+    tree = cKDTree(bary)
+    keep: list[int] = []
+    for f in cand:
+        ball = np.asarray(tree.query_ball_point(bary[f], radius), dtype=np.int64)
+        if w[ball].max() > w[f]:
+            continue
+        if keep and np.min(np.linalg.norm(bary[keep] - bary[f], axis=1)) <= radius:
+            continue
+        keep.append(int(f))
+    return np.asarray(keep, dtype=np.int64)
+
+
+def track_cores(
+    mesh: Mesh,
+    vorticity: NDArray,
+    start_faces: NDArray | list,
+    signs: NDArray | list,
+    radius: float,
+    threshold: float = 0.5,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """Follow vortex cores as the distinct maxima of the vorticity (merges included).
+
+    In each frame the maxima of ``sign · ω`` are :func:`vorticity_maxima` (``radius``,
+    ``threshold``) for each sign; the vortices of that sign are matched one-to-one
+    to the maxima nearest their previous positions (the barycenters of
+    ``start_faces`` before frame 0; least total distance), and when there are fewer
+    maxima than vortices the unmatched ones join the maximum nearest to them: merged
+    vortices share one position. A core's position is the centroid of the faces within
+    ``radius`` of its maximum, weighted by area times the part of ``sign · ω`` above
+    half the peak.
+
+    Returns ``positions`` (n_frames, n_vortices, 3), ``peaks`` (n_frames, n_vortices)
+    (signed vorticity at the maximum) and ``cores`` (n_frames,) int64, the number of
+    distinct maxima the vortices occupy (n_vortices while all are apart).
+    """
+    from scipy.optimize import linear_sum_assignment
+    from scipy.spatial import cKDTree
+
+    V = np.asarray(vorticity, dtype=np.float64)
+    bary = mesh.barycenters
+    tree = cKDTree(bary)
+    s = np.sign(np.asarray(signs, dtype=np.float64))
+    prev = bary[np.asarray(start_faces, dtype=np.int64)].copy()
+    n, nv = V.shape[0], prev.shape[0]
+    pos, peak = np.empty((n, nv, 3)), np.empty((n, nv))
+    cores = np.zeros(n, dtype=np.int64)
+    for t in range(n):
+        for sg in np.unique(s):
+            idx = np.flatnonzero(s == sg)
+            mx = vorticity_maxima(mesh, V[t], radius, threshold, sg)
+            if mx.size == 0:  # no extremum of this sign: the cores stay where they were
+                pos[t, idx], peak[t, idx] = prev[idx], V[t, tree.query(prev[idx])[1]]
+                continue
+            dist = np.linalg.norm(prev[idx, None] - bary[mx][None], axis=2)
+            rows, cols = linear_sum_assignment(dist)
+            pick = np.empty(idx.size, dtype=np.int64)
+            pick[rows] = cols
+            rest = np.setdiff1d(np.arange(idx.size), rows)
+            pick[rest] = np.argmin(dist[rest], axis=1)
+            cores[t] += np.unique(pick).size
+            for j, c in zip(idx, mx[pick], strict=True):
+                core = np.asarray(tree.query_ball_point(bary[c], radius), dtype=np.int64)
+                wc = sg * V[t, core]
+                wc = np.clip(wc - 0.5 * wc.max(), 0, None) * mesh.face_areas[core]
+                pos[t, j] = (wc @ bary[core]) / wc.sum() if wc.sum() > 0 else bary[c]
+                peak[t, j] = V[t, c]
+        prev = pos[t].copy()
+    return pos, peak, cores
+
+
+def merge_events(cores: NDArray, n_vortices: int) -> tuple[int, int]:
+    """``(merges, separations)``: how often the core count ``cores`` (n_frames,) of
+    :func:`track_cores` drops below ``n_vortices`` and how often it comes back. The
+    point vortices are apart before frame 0, so fewer cores at frame 0 is a merge."""
+    apart = np.r_[True, np.asarray(cores) >= n_vortices]
+    change = np.diff(apart.astype(np.int64))
+    return int(np.sum(change < 0)), int(np.sum(change > 0))
+
+
 #: the vortex configurations of Figures 14-16 (see :func:`vortex_layout`)
 VORTEX_KINDS = ("co-rotating pair", "counter-rotating pair", "colliding pairs", "triangle")
 
@@ -1819,6 +1930,7 @@ def vortex_flow(
     method: str = "exponential-skew",
     smoothing: float = 0.0,
     radius: float | None = None,
+    normal_radius: float = 0.0,
     rtol: float = 1e-6,
     atol: float = 1e-9,
     n_steps: int | None = None,
@@ -1827,9 +1939,11 @@ def vortex_flow(
 ):
     """Point-vortex configurations on a surface (Figures 14-16): place
     :func:`vortex_layout` ``kind`` around ``center`` (frame of :func:`tangent_frame`,
-    ``e1`` along ``direction``), start from :func:`point_vortex_state` with
-    circulations ``± circulation``, simulate, and track the cores
-    (:func:`track_vortices`, search radius ``radius``, default ``separation / 2``).
+    ``e1`` along ``direction``, normal averaged over ``normal_radius``), start from
+    :func:`point_vortex_state` with circulations ``± circulation``, simulate, and
+    track the cores: the pairs with :func:`track_vortices` (search radius ``radius``,
+    default ``separation / 2``), the triangle with :func:`track_cores` (maxima apart
+    by more than ``radius``, default ``separation / 4``, so that merged cores show).
 
     Per frame (columns of ``frames``): time, energy_ratio, enstrophy_ratio, and for
     each vortex j its position ``x_j, y_j, z_j``, tangent-plane coordinates
@@ -1842,7 +1956,12 @@ def vortex_flow(
     * "colliding pairs": ``v_upper`` / ``v_lower``, the e2 coordinate of the
       midpoints of the re-formed pairs (vortices 0 & 3 and 1 & 2);
     * "triangle": ``angle`` (mean unwrapped angle of the cores about their
-      centroid) and ``side_ratio`` (shortest over longest side).
+      centroid), the sides ``side_0 .. side_2`` (core distances 0-1, 1-2, 2-0; 0 for
+      merged cores), ``side_ratio`` (shortest over longest side) and ``cores``
+      (distinct maxima the vortices occupy); the summary counts the ``merges`` and
+      re-``separations`` (:func:`merge_events`), the first ``merge_time`` and the
+      ``merged_fraction`` of the frames, gives the initial ``side_ratio_start``, and
+      ``angle_end`` / ``rotation_rate`` up to the first merge (NaN if merged at once).
 
     Returns ``frames`` (DataFrame), ``summary`` (one-row DataFrame) and ``arrays``
     (vertices, faces, times, vorticity frames, positions, start faces, signs).
@@ -1851,14 +1970,18 @@ def vortex_flow(
 
     mesh = model.basis.mesh
     offsets, signs = vortex_layout(kind, separation, gap)
-    faces = place_vortices(mesh, center, direction, offsets)
-    f0, e1, e2, nrm = tangent_frame(mesh, center, direction)
+    faces = place_vortices(mesh, center, direction, offsets, normal_radius)
+    f0, e1, e2, nrm = tangent_frame(mesh, center, direction, normal_radius)
     c0 = mesh.barycenters[f0]
     a0 = point_vortex_state(model, faces, circulation * signs, smoothing)
     sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
                    n_steps=n_steps, time_step=time_step, progress=progress)
-    r = separation / 2 if radius is None else float(radius)
-    pos, peak = track_vortices(mesh, sim.vorticity, faces, signs, r)
+    if kind == "triangle":
+        r = separation / 4 if radius is None else float(radius)
+        pos, peak, cores = track_cores(mesh, sim.vorticity, faces, signs, r)
+    else:
+        r = separation / 2 if radius is None else float(radius)
+        pos, peak = track_vortices(mesh, sim.vorticity, faces, signs, r)
     d = sim.diagnostics
     out: dict[str, NDArray] = {"time": sim.times, "energy_ratio": d["energy_ratio"].to_numpy(),
                                "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy()}
@@ -1905,11 +2028,24 @@ def vortex_flow(
         sides = np.stack([np.linalg.norm(pos[:, i] - pos[:, (i + 1) % 3], axis=1)
                           for i in range(3)], axis=1)
         out["angle"] = mean_ang
+        for i in range(3):
+            out[f"side_{i}"] = sides[:, i]
         out["side_ratio"] = sides.min(axis=1) / np.maximum(sides.max(axis=1), 1e-300)
-        summary.update(angle_end=float(mean_ang[-1]),
-                       rotation_rate=float(np.polyfit(sim.times, mean_ang, 1)[0]),
+        out["cores"] = cores
+        merges, splits = merge_events(cores, 3)
+        merged = cores < 3
+        # the angle is that of three cores only while they are apart
+        n_apart = int(np.argmax(merged)) if merged.any() else len(cores)
+        summary.update(angle_end=float(mean_ang[n_apart - 1]) if n_apart else float("nan"),
+                       rotation_rate=float(np.polyfit(sim.times[:n_apart], mean_ang[:n_apart],
+                                                      1)[0]) if n_apart > 1 else float("nan"),
+                       side_ratio_start=float(out["side_ratio"][0]),
                        side_ratio_min=float(out["side_ratio"].min()),
-                       side_ratio_end=float(out["side_ratio"][-1]))
+                       side_ratio_end=float(out["side_ratio"][-1]),
+                       cores_min=int(cores.min()), merges=merges, separations=splits,
+                       merge_time=float(sim.times[np.argmax(merged)]) if merged.any()
+                       else float("nan"),
+                       merged_fraction=float(merged.mean()))
     summary = {"kind": kind, "n_faces": mesh.n_faces, "n_vector": model.size,
                "n_scalar": model.n_scalar, "method": method, "t_end": float(t_end),
                "separation": separation, "circulation": circulation, "smoothing": smoothing,

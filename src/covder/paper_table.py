@@ -137,6 +137,19 @@ PAPER_VALUES: dict[str, dict[str, Any]] = {
     "fig14_rotation": dict(figure="Fig. 14", paper=None, analytic=None,
                            claim="co-rotating vortex pair rotates about its center "
                                  "(rate; analytic = planar point-vortex rate Γ/(π d²))"),
+    "fig16_triangle_shape": dict(figure="Fig. 16 (video)", paper=None, analytic=1.0,
+                                 claim="three co-rotating vortices turn as a single unit "
+                                       "(smallest shortest/longest side of the tracked "
+                                       "cores; 0 while two are merged)"),
+    "fig16_triangle_enstrophy": dict(figure="Fig. 16 (video)", paper=None, analytic=1.0,
+                                     claim="three co-rotating vortices: enstrophy at the "
+                                           "end / start (conserved by the Euler equations)"),
+    "fig16_triangle_merges": dict(figure="Fig. 16 (video)", paper=1.0, analytic=0.0,
+                                  claim="two of the three vortices merge (merge events of "
+                                        "the tracked vorticity maxima)"),
+    "fig16_triangle_separations": dict(figure="Fig. 16 (video)", paper=1.0, analytic=0.0,
+                                       claim="the merged vortices separate again "
+                                             "(re-separation events)"),
 }
 
 COLUMNS = ["claim", "figure", "paper", "analytic", "ours", "potpourri3d", "lagrange",
@@ -308,6 +321,18 @@ def _fig14(t, cfg):
         if pd.notna(r.get("rotation_rate")):
             yield _row("fig14_rotation", r["rotation_rate"], f"{r['run']}, separation "
                        f"{r['separation']:g}", analytic=r["planar_rate"])
+    for _, r in df[df["kind"] == "triangle"].iterrows():
+        if "side_ratio_min" not in r or pd.isna(r["side_ratio_min"]):
+            continue
+        turned = (f"turned {r['angle_end']:.2f} rad while apart" if pd.notna(r["angle_end"])
+                  else "merged from the start")
+        conf = f"{r['run']}: side {r['separation']:g}, smoothing {r['smoothing']:g}, " \
+               f"t_end={r['t_end']:g}, {turned}"
+        yield _row("fig16_triangle_shape", r["side_ratio_min"], conf, suffix=r["run"])
+        yield _row("fig16_triangle_enstrophy", r["enstrophy_ratio_end"], conf, suffix=r["run"])
+        if "merges" in r and pd.notna(r["merges"]):
+            yield _row("fig16_triangle_merges", r["merges"], conf, suffix=r["run"])
+            yield _row("fig16_triangle_separations", r["separations"], conf, suffix=r["run"])
 
 
 def _curvature(t, cfg):

@@ -193,7 +193,7 @@ def sphere_design_inputs(wildcards):
 FLUIDS = config["fluids"]
 FLUID_SURFACES = ("torus", "scan")
 FLUID_VORTEX_RUNS = ("fig14_torus_pair", "fig15_scan_pair", "fig16_colliding_pairs",
-                     "fig16_triangle")
+                     "fig16_triangle", "fig16_triangle_paper")
 
 
 wildcard_constraints:

@@ -319,7 +319,8 @@ rule plot_fig15_scan_pair:
 
 rule plot_fig16_structures:
     input:
-        **_vortex_plot_inputs(["fig16_colliding_pairs", "fig16_triangle"]),
+        **_vortex_plot_inputs(["fig16_colliding_pairs", "fig16_triangle",
+                               "fig16_triangle_paper"]),
     output:
         report(
             "results/figures/fig16_vortex_structures.png",
@@ -327,7 +328,8 @@ rule plot_fig16_structures:
             category="Section 5.3 fluids",
         ),
     params:
-        titles=["Two colliding counter-rotating pairs", "Three co-rotating vortices"],
+        titles=["Two colliding counter-rotating pairs", "Three co-rotating vortices",
+                "Three co-rotating vortices, the earlier placement"],
     log:
         "results/logs/plot_fig16_structures/fig16.log",
     script:

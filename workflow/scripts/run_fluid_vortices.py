@@ -24,7 +24,8 @@ for run in sm.params.runs:
     frames, summary, arrays = vortex_flow(
         model, spec["kind"], spec["center"], spec["direction"], spec["separation"],
         spec["t_end"], circulation=spec.get("circulation", 1.0),
-        smoothing=spec.get("smoothing", 0.0), n_frames=sm.params.frames,
+        smoothing=spec.get("smoothing", 0.0), normal_radius=spec.get("normal_radius", 0.0),
+        n_frames=sm.params.frames,
         method=ints["vortex_method"], rtol=ints["rtol"], atol=ints["atol"],
         time_step=ints["time_step"])
     summary.insert(0, "run", run)
