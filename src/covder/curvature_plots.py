@@ -1,8 +1,8 @@
 """Drawing the beyond-the-paper figures (issue 7) from saved tables and arrays only.
 
-* :func:`beyond_shape_operator`: principal curvatures from ∇̃N on the ellipsoid, their
-  error next to adobe-lagrange's, and the convergence of every method on the sphere,
-  ellipsoid and torus.
+* :func:`beyond_shape_operator`: principal curvatures from ∇N (the P1 shape operator)
+  on the ellipsoid, their error next to adobe-lagrange's, and the convergence of every
+  method on the sphere, ellipsoid and torus.
 * :func:`beyond_connection_laplacian`: the spectrum of ∇*∇ on the unit sphere for
   covder, potpourri3d and lagrange against ℓ(ℓ + 1) - 1, and a noisy field before and
   after heat-flow smoothing.

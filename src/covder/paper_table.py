@@ -93,11 +93,12 @@ PAPER_VALUES: dict[str, dict[str, Any]] = {
     # beyond the paper (issue 7): the paper's future-work items; paper value None
     "beyond_shape_rmse": dict(figure="beyond the paper: shape operator", paper=None,
                               analytic=0.0,
-                              claim="principal curvatures from ∇̃N: relative RMSE on the "
-                                    "finest mesh"),
+                              claim="principal curvatures from ∇N (P1 shape operator): "
+                                    "relative RMSE on the finest mesh"),
     "beyond_shape_slope": dict(figure="beyond the paper: shape operator", paper=None,
                                analytic=None,
-                               claim="principal curvatures from ∇̃N: convergence slope"),
+                               claim="principal curvatures from ∇N (P1 shape operator): "
+                                     "convergence slope"),
     "beyond_connection": dict(figure="beyond the paper: connection Laplacian", paper=None,
                               analytic=0.0,
                               claim="∇*∇ on the unit sphere has eigenvalues ℓ(ℓ+1) − 1: "
