@@ -301,8 +301,9 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # curvature (4 meshes' curvatures, 1 table, 1 spectrum, 2 figures; meshes and bases
     # shared), full-resolution transport (2 levels, basis run, singularities, table,
     # figure), viscosity (run, table, figure); rough meshes (2 runs, table, figure);
-    # open surfaces (3 runs, table, figure); make_paper_table and report_tables
-    assert len(logs) == 25 + 15 + 27 + 24 + (8 + 6 + 3) + 4 + 5 + 2
+    # open surfaces (3 runs, table, figure); make_paper_table and report_tables; the
+    # earlier Figure 16 triangle's GIF
+    assert len(logs) == 25 + 15 + 27 + 24 + (8 + 6 + 3) + 4 + 5 + 2 + 1
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -593,7 +594,7 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
                         "run_fluid_vortices_torus": 1, "run_fluid_vortices_scan": 1,
                         "make_fluid_vortex_table": 1,
                         "plot_fig14_torus_pair": 1, "plot_fig15_scan_pair": 1,
-                        "plot_fig16_structures": 1, "animate_fluid_vortices": 4}.items():
+                        "plot_fig16_structures": 1, "animate_fluid_vortices": 5}.items():
         assert stats[rule] == count, rule
     assert stats["make_paper_table"] == 1 and stats["report_tables"] == 1
     # beyond the paper: the shape operator on 4 + 4 + 4 levels (sphere, ellipsoid,
@@ -615,9 +616,10 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     for rule, count in {"run_open_surface": 5, "make_open_table": 1,
                         "plot_open_surfaces": 1}.items():
         assert stats[rule] == count, rule
-    # one vortex job per surface (-2); Figure 7 on the cow (no irregular-sphere mesh and
-    # scalar basis, -2); the cow's design scalar basis is the shared one (-1)
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 - 5
+    # open surfaces (+7); the earlier Figure 16 triangle's GIF (+1); one vortex job per
+    # surface (-2); Figure 7 on the cow (no irregular-sphere mesh and scalar basis, -2);
+    # the cow's design scalar basis is the shared one (-1)
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5
     for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf1200",
                   "fluids/scan/scalar_1200"):
         assert f"results/bases/{basis}.npz" in proc.stdout
