@@ -558,12 +558,8 @@ class VectorBasis:
             else:
                 w, X = _p1_eigenpairs(mesh, npairs + 1, self.solver)
             w, X = w[1:], X[:, 1:]  # drop the constant
-            lam = np.concatenate([np.zeros(g2), w, w])
-            kinds = np.concatenate([np.full(g2, HARMONIC), np.full(w.size, EXACT),
-                                    np.full(w.size, COEXACT)])
-            index = np.concatenate([np.arange(g2), np.arange(w.size), np.arange(w.size)])
-            key = lam * np.where(kinds == COEXACT, 1.0 + COEXACT_ORDER_PENALTY, 1.0)
-            order = np.lexsort((kinds, key))[:nd]
+            # ∇φ and J∇φ of the same φ: the co-exact fields share the exact ones' columns
+            lam, kinds, index, key, order = _p1_order(g2, w, w, 0, nd)
             # the exact list must reach past the cut (or be complete), else a field
             # below the cut could be missing (the co-exact keys are larger still)
             if key[order[-1]] < w[-1] or npairs == maxp:
@@ -572,11 +568,7 @@ class VectorBasis:
         harmonic = (_p1_harmonic_fields(mesh, self.dual, g2, self.solver) if g2
                     else np.zeros((0, mesh.n_faces, 3)))
         kinds, lam, index = kinds[order], lam[order], index[order]
-        used = np.unique(index[kinds != HARMONIC])
-        remap = np.full(w.size, -1)
-        remap[used] = np.arange(used.size)
-        index = np.where(kinds == HARMONIC, index, remap[index])
-        potentials = X[:, used]
+        potentials, index = _used_potentials(X, index, kinds)
         fields = _p1_fields(mesh, potentials, index, kinds, lam, harmonic)
         log.info("VectorBasis(%d, p1) on %d faces: %.2f s", nd, mesh.n_faces,
                  time.perf_counter() - t0)
@@ -617,14 +609,8 @@ class VectorBasis:
                     w, X = _p1_eigenpairs(mesh, want[bc] + extra, self.solver, bc)
                 pairs[bc] = (w[extra:], X[:, extra:])
             (we, Xe), (wc, Xc) = pairs[ex_bc], pairs[co_bc]
-            Xe, Xc = _stiffness_orthogonal(mesh, Xe, we), _stiffness_orthogonal(mesh, Xc, wc)
-            lam = np.concatenate([np.zeros(nh), we, wc])
-            kinds = np.concatenate([np.full(nh, HARMONIC), np.full(we.size, EXACT),
-                                    np.full(wc.size, COEXACT)])
-            index = np.concatenate([np.arange(nh), np.arange(we.size),
-                                    we.size + np.arange(wc.size)])
-            key = lam * np.where(kinds == COEXACT, 1.0 + COEXACT_ORDER_PENALTY, 1.0)
-            order = np.lexsort((kinds, key))[:nd]
+            # the co-exact potentials are columns we.size.. of [Xe, Xc]
+            lam, kinds, index, key, order = _p1_order(nh, we, wc, we.size, nd)
             # both lists must reach past the cut (or be complete)
             grow = [bc for bc, w in ((ex_bc, we), (co_bc, wc))
                     if want[bc] < cap[bc] and key[order[-1]] >= w[-1]]
@@ -632,14 +618,10 @@ class VectorBasis:
                 break
             for bc in grow:
                 want[bc] = min(2 * want[bc], cap[bc])
-        X = np.hstack([Xe, Xc])
+        X = np.hstack([_stiffness_orthogonal(mesh, Xe, we), _stiffness_orthogonal(mesh, Xc, wc)])
         harmonic = _boundary_harmonic_fields(mesh, rotated=self.boundary == "tangential")
         kinds, lam, index = kinds[order], lam[order], index[order]
-        used = np.unique(index[kinds != HARMONIC])
-        remap = np.full(X.shape[1], -1)
-        remap[used] = np.arange(used.size)
-        index = np.where(kinds == HARMONIC, index, remap[index])
-        potentials = X[:, used]
+        potentials, index = _used_potentials(X, index, kinds)
         fields = _p1_fields(mesh, potentials, index, kinds, lam, harmonic)
         log.info("VectorBasis(%d, p1, %s) on %d faces (open, %d loops): %.2f s", nd,
                  self.boundary, mesh.n_faces, nh + 1, time.perf_counter() - t0)
@@ -656,12 +638,9 @@ class VectorBasis:
             out["one_forms"] = self.one_forms[:size]
             out["cholesky"] = self.cholesky[:size, :size]
         elif self.construction == "p1":
-            kinds, index = self.kinds[:size], self.potential_index[:size]
-            used = np.unique(index[kinds != HARMONIC])
-            remap = np.full(self.potentials.shape[1], -1)
-            remap[used] = np.arange(used.size)
-            out["potentials"] = self.potentials[:, used]
-            out["potential_index"] = np.where(kinds == HARMONIC, index, remap[index])
+            kinds = self.kinds[:size]
+            out["potentials"], out["potential_index"] = _used_potentials(
+                self.potentials, self.potential_index[:size], kinds)
             out["harmonic"] = self.harmonic[: int(np.sum(kinds == HARMONIC))]
         return out
 
@@ -770,6 +749,30 @@ class VectorBasis:
         return (f"VectorBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
                 f"n_scalar={self.n_scalar}, construction={self.construction!r}, "
                 f"dual={self.dual!r})")
+
+
+def _p1_order(n_harmonic: int, w_exact: NDArray, w_coexact: NDArray, coexact_offset: int,
+              size: int) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """The P1 fields' order (module docstring): ``(lam, kinds, index, key, order)`` of
+    the candidates — n_harmonic harmonic fields, then one exact field per ``w_exact``
+    (potential columns 0..) and one co-exact per ``w_coexact`` (columns
+    ``coexact_offset``..) — and the first ``size`` of them by the ordering key."""
+    lam = np.concatenate([np.zeros(n_harmonic), w_exact, w_coexact])
+    kinds = np.concatenate([np.full(n_harmonic, HARMONIC), np.full(w_exact.size, EXACT),
+                            np.full(w_coexact.size, COEXACT)])
+    index = np.concatenate([np.arange(n_harmonic), np.arange(w_exact.size),
+                            coexact_offset + np.arange(w_coexact.size)])
+    key = lam * np.where(kinds == COEXACT, 1.0 + COEXACT_ORDER_PENALTY, 1.0)
+    return lam, kinds, index, key, np.lexsort((kinds, key))[:size]
+
+
+def _used_potentials(X: NDArray, index: NDArray, kinds: NDArray) -> tuple[NDArray, NDArray]:
+    """The potential columns the fields (``index``, ``kinds``) use, and ``index``
+    renumbered into them (harmonic fields keep their own index)."""
+    used = np.unique(index[kinds != HARMONIC])
+    remap = np.full(X.shape[1], -1)
+    remap[used] = np.arange(used.size)
+    return X[:, used], np.where(kinds == HARMONIC, index, remap[index])
 
 
 def _p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,

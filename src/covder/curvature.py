@@ -215,17 +215,14 @@ def _normal_gradients(mesh: Mesh, sb: ScalarBasis | None, normals: str,
                       gradient: str) -> NDArray[np.float64]:
     """(m, 3, 3) ``g[f, d, c]``: component d of the gradient of (Π) N_c in face f."""
     m = mesh.n_faces
-    if normals == "face":
-        N = mesh.face_normals
-    else:
-        Nv = vertex_normals(mesh)
-        N = face_averaging(mesh) @ Nv
+    Nv = None if normals == "face" else vertex_normals(mesh)
+    if sb is None and gradient == "p1":
+        if Nv is None:
+            raise ValueError("gradient='p1' at full resolution needs normals='vertex' "
+                             "(face normals are not piecewise linear)")
+        return (p1_gradient(mesh) @ Nv).reshape(m, 3, 3)
+    N = mesh.face_normals if Nv is None else face_averaging(mesh) @ Nv  # face values
     if sb is None:
-        if gradient == "p1":
-            if normals != "vertex":
-                raise ValueError("gradient='p1' at full resolution needs normals='vertex' "
-                                 "(face normals are not piecewise linear)")
-            return (p1_gradient(mesh) @ Nv).reshape(m, 3, 3)
         return (face_gradient(mesh) @ N).reshape(m, 3, 3)
     c = sb.coefficients(N)
     if gradient == "p1":

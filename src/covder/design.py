@@ -547,16 +547,11 @@ def boundary_alignment_matrix(basis: VectorBasis) -> NDArray[np.float64]:
     fields along the boundary (the tangential basis's gradients satisfy V·ν = 0 only
     weakly)."""
     mesh = basis.mesh
-    if mesh.closed or not len(mesh.boundary_loops):
+    if not mesh.boundary_edges.size:
         raise ValueError("boundary alignment needs an open mesh (this one has no boundary)")
-    ef = mesh.edge_faces
-    e = np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
-    f = ef[e].max(axis=1)
-    d = mesh.vertices[mesh.edges[e, 1]] - mesh.vertices[mesh.edges[e, 0]]
-    nu = np.cross(mesh.face_normals[f], d)
-    nu /= np.linalg.norm(nu, axis=1, keepdims=True)
+    f, nu = mesh.boundary_edge_normals()
     P = np.einsum("kec,ec->ke", basis.fields[:, f], nu)  # (k, boundary edges)
-    B = (P * mesh.edge_lengths[e]) @ P.T
+    B = (P * mesh.edge_lengths[mesh.boundary_edges]) @ P.T
     return 0.5 * (B + B.T)
 
 

@@ -497,6 +497,7 @@ class FluidModel:
         threshold: float = 0.5,
         viscous_scalar: ScalarBasis | None = None,
         gradient: str = "auto",
+        stream: ScalarBasis | None = None,
     ) -> FluidModel:
         """Precompute the reduced model: the projection, the components and the
         subspace, ``O(F N k)``; the directional tensor (``O(F N² k)``) and the subspace's
@@ -528,6 +529,9 @@ class FluidModel:
             for a P1 scalar basis — then D̂_i is exactly skew for every divergence-free
             field, so the advection generator on the subspace is skew by construction —
             and the paper's face gradient ∇̃ = ∇_CR A otherwise.
+        stream : ScalarBasis, optional
+            The stream functions of P_curl (:class:`CurlProjection`; default: Φ on a
+            closed mesh, a Dirichlet P1 basis of Φ's size on an open one).
         """
         if not 0.0 < threshold < 1.0:
             raise ValueError(f"threshold must be in (0, 1); got {threshold}")
@@ -550,7 +554,7 @@ class FluidModel:
         t0 = time.perf_counter()
         mesh = basis.mesh
         basis = basis.with_scalar(sb)  # the same fields, with Φ as their scalar basis
-        P = CurlProjection(sb, poisson, curl)
+        P = CurlProjection(sb, poisson, curl, stream=stream)
         a = mesh.face_areas
         wPhiT = (sb.functions * a[:, None]).T  # (N, F)
         Cc = np.stack([wPhiT @ basis.fields[:, :, c].T for c in range(3)])  # (3, N, k)

@@ -452,10 +452,10 @@ class Mesh:
         its left (the direction its faces run along it), starting at its smallest
         vertex index; ordered longest first (then by first vertex).
         Empty on a closed mesh."""
-        ef = self._edge_faces
-        open_edges = np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
+        open_edges = self.boundary_edges
         if open_edges.size == 0:
             return ()
+        ef = self._edge_faces
         a, b = self._edges[open_edges, 0], self._edges[open_edges, 1]
         along = ef[open_edges, 0] >= 0  # the face runs a -> b on this edge
         tail = np.where(along, a, b)
@@ -480,6 +480,23 @@ class Mesh:
                   for lp in loops]
         order = sorted(range(len(loops)), key=lambda i: (-length[i], int(loops[i][0])))
         return tuple(loops[i] for i in order)
+
+    @cached_property
+    def boundary_edges(self) -> NDArray[np.int64]:
+        """(E_b,) int64 indices of the edges with one face (empty on a closed mesh)."""
+        ef = self._edge_faces
+        return np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
+
+    def boundary_edge_normals(self) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+        """``(faces, normals)`` of :attr:`boundary_edges`: (E_b,) the face of each
+        boundary edge and (E_b, 3) the edge's unit normal in that face's plane
+        (``n_f × e``, up to orientation: the squared normal component of a field is
+        what uses it)."""
+        e = self.boundary_edges
+        f = self._edge_faces[e].max(axis=1)
+        d = self._v[self._edges[e, 1]] - self._v[self._edges[e, 0]]
+        nu = np.cross(self.face_normals[f], d)
+        return f, nu / np.linalg.norm(nu, axis=1, keepdims=True)
 
     @cached_property
     def boundary_vertex_mask(self) -> NDArray[np.bool_]:

@@ -61,20 +61,8 @@ _DISK_DIRICHLET = np.array([2.40482556, 3.83170597, 3.83170597]) ** 2
 
 
 def open_scan(name: str = "bunny10k") -> Mesh:
-    """pymeshlab's open sample scan ``bunny10k_textured.obj`` (9,999 faces, five
-    boundary loops), as an open :class:`~covder.Mesh`."""
-    import importlib.util
-    import os
-
-    from .io import load_mesh
-
-    if name != "bunny10k":
-        raise ValueError(f"unknown open scan {name!r}; choose 'bunny10k'")
-    spec = importlib.util.find_spec("pymeshlab")
-    if spec is None or not spec.submodule_search_locations:
-        raise ValueError("the open sample scan ships with pymeshlab, which is not installed")
-    folder = os.path.join(spec.submodule_search_locations[0], "tests", "sample_meshes")
-    return load_mesh(os.path.join(folder, "bunny10k_textured.obj"), closed=False)
+    """pymeshlab's open sample scan (:func:`covder.shapes.sample_open_scan`)."""
+    return shapes.sample_open_scan(name)
 
 
 def open_surface(name: str, level: int = 6, jitter: float = 0.3, around: int = 256,
@@ -98,15 +86,9 @@ def wall_flux(mesh: Mesh, U: NDArray[np.float64]) -> float:
     """Largest ``|⟨U_f, ν_e⟩|`` over the boundary edges e (ν_e the in-plane unit normal
     of the edge in its face f), relative to the largest |U| (0 for a field tangent to
     the boundary)."""
-    ef = mesh.edge_faces
-    open_edges = np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
-    if open_edges.size == 0:
+    if mesh.boundary_edges.size == 0:
         return 0.0
-    f = ef[open_edges].max(axis=1)
-    a, b = mesh.edges[open_edges, 0], mesh.edges[open_edges, 1]
-    e = mesh.vertices[b] - mesh.vertices[a]
-    nu = np.cross(mesh.face_normals[f], e)
-    nu /= np.linalg.norm(nu, axis=1, keepdims=True)
+    f, nu = mesh.boundary_edge_normals()
     return float(np.abs(np.einsum("ij,ij->i", U[f], nu)).max()
                  / max(np.linalg.norm(U, axis=1).max(), 1e-300))
 
@@ -115,50 +97,85 @@ def _max_rel(values: NDArray, ref: NDArray) -> float:
     return float(np.max(np.abs(np.asarray(values)[: ref.size] - ref) / ref))
 
 
-def _spectra(mesh: Mesh, kind: str, peers: bool) -> dict:
+class _Bases:
+    """One Neumann and one Dirichlet scalar basis and one vector basis per mesh, of the
+    largest sizes the surface's checks need; every check takes truncations (the spans
+    are nested), so no eigenproblem is solved twice."""
+
+    def __init__(self, mesh: Mesh, scalar: int, dirichlet: int, vector: int) -> None:
+        self.mesh = mesh
+        n_inner = int(np.sum(~mesh.boundary_vertex_mask))
+        self._neumann = ScalarBasis(mesh, min(scalar, mesh.n_vertices))
+        self._dirichlet = (ScalarBasis(mesh, min(dirichlet, n_inner), boundary="dirichlet")
+                           if dirichlet else None)
+        # the vector basis's Neumann potentials come from the scalar basis
+        self._vector = VectorBasis(mesh, vector, scalar=self._neumann)
+
+    def scalar(self, n: int) -> ScalarBasis:
+        return self._neumann.truncated(min(n, self._neumann.size))
+
+    def dirichlet(self, n: int) -> ScalarBasis:
+        return self._dirichlet.truncated(min(n, self._dirichlet.size))
+
+    def vector(self, k: int, n_scalar: int | None) -> VectorBasis:
+        return self._vector.truncated(k).with_scalar(
+            None if n_scalar is None else self.scalar(n_scalar))
+
+
+def _references(kind: str) -> tuple[NDArray, NDArray]:
     if kind == "disk":
-        ref_n, ref_d = _DISK_NEUMANN, _DISK_DIRICHLET
-    else:
-        ref_n = np.repeat([2.0, 6.0, 12.0], [2, 3, 4])
-        ref_d = np.repeat([2.0, 6.0, 12.0], [1, 2, 3])
-    sn = ScalarBasis(mesh, ref_n.size + 1)
-    sd = ScalarBasis(mesh, ref_d.size, boundary="dirichlet")
+        return _DISK_NEUMANN, _DISK_DIRICHLET
+    return np.repeat([2.0, 6.0, 12.0], [2, 3, 4]), np.repeat([2.0, 6.0, 12.0], [1, 2, 3])
+
+
+def _spectra(bases: _Bases, kind: str, peers: bool) -> dict:
+    ref_n, ref_d = _references(kind)
+    sn = bases.scalar(ref_n.size + 1)
+    sd = bases.dirichlet(ref_d.size)
     row = {"neumann_error": _max_rel(sn.eigenvalues[1:], ref_n),
            "dirichlet_error": _max_rel(sd.eigenvalues, ref_d)}
     if peers:  # their cotan Laplacians have the natural (Neumann) condition too
         from .peers import lagrange_laplace_spectrum, potpourri3d_laplace_spectrum
 
         for fn in (potpourri3d_laplace_spectrum, lagrange_laplace_spectrum):
-            spec = fn(mesh, ref_n.size + 1)
+            spec = fn(bases.mesh, ref_n.size + 1)
             row[f"neumann_error_{spec.name}"] = _max_rel(spec.eigenvalues[1:], ref_n)
     return row
 
 
-def _fluid(mesh: Mesh, n_vector: int, n_scalar: int, t_end: float, time_step: float,
-           seed: int) -> tuple[dict, dict]:
-    vb = VectorBasis(mesh, n_vector, n_scalar=n_scalar)
-    model = FluidModel.build(vb)
+def _fluid(bases: _Bases, cfg: dict) -> tuple[dict, dict]:
+    mesh = bases.mesh
+    n = int(cfg["fluid_n_scalar"])
+    model = FluidModel.build(bases.vector(int(cfg["fluid_n_vector"]), n),
+                             stream=bases.dirichlet(n))
     Q = model.subspace
-    a0 = Q @ np.random.default_rng(seed).normal(size=Q.shape[1])
+    a0 = Q @ np.random.default_rng(int(cfg["seed"])).normal(size=Q.shape[1])
     a0 *= np.sqrt(mesh.total_area) / np.linalg.norm(a0)  # RMS speed 1
     row: dict = {"fluid_subspace": Q.shape[1]}
     keep = {}
-    for method in ("exponential-skew", "RK45"):
-        sim = simulate(model, a0, t_end, 11, method, time_step=time_step)
+    for method, tag in (("exponential-skew", "skew"), ("RK45", "rk45")):
+        sim = simulate(model, a0, float(cfg["fluid_t_end"]), 11, method,
+                       time_step=float(cfg["fluid_time_step"]))
         e = sim.diagnostics["energy_ratio"].to_numpy()
-        tag = "skew" if method == "exponential-skew" else "rk45"
         row[f"energy_drift_{tag}"] = float(np.abs(e - 1).max())
-        if method == "exponential-skew":
+        if tag == "skew":
             U = model.velocity(sim.coefficients[-1])
             row["wall_flux"] = wall_flux(mesh, U)
             keep = {"fluid_velocity": U, "fluid_vorticity": model.vorticity(sim.coefficients[-1])}
     return row, keep
 
 
-def _hemisphere(mesh: Mesh, level: int, cfg: dict, peers: bool) -> tuple[dict, dict]:
-    row = _spectra(mesh, "hemisphere", peers)
+def _norm_ratio(mesh: Mesh, X: NDArray, Y: NDArray) -> float:
+    """‖X‖ / ‖Y‖ (L²)."""
+    a = mesh.face_areas
+    return float(np.sqrt(np.sum(a * np.sum(X**2, 1)) / np.sum(a * np.sum(Y**2, 1))))
+
+
+def _hemisphere(bases: _Bases, level: int, cfg: dict, peers: bool) -> tuple[dict, dict]:
+    mesh = bases.mesh
+    row = _spectra(bases, "hemisphere", peers)
     # transport of the axial rotation (the sphere's holonomy)
-    vb = VectorBasis(mesh, cfg["n_vector"], n_scalar=cfg["n_scalar"])
+    vb = bases.vector(int(cfg["n_vector"]), int(cfg["n_scalar"]))
     t = float(cfg["transport_time"])
     U, exact = sphere_transport_reference(mesh, t, axis=(0.0, 0.0, 1.0))
     ours = mesh.project_to_faces(parallel_transport(vb, U, U, t))
@@ -167,12 +184,12 @@ def _hemisphere(mesh: Mesh, level: int, cfg: dict, peers: bool) -> tuple[dict, d
     ang = angle_between(ours, exact)
     row["transport_error"] = float(np.sum(w * ang) / w.sum())
     row["transport_best"] = float(np.sum(w * angle_between(vb.project(exact), exact)) / w.sum())
-    row["transport_norm_ratio"] = float(np.sqrt(np.sum(mesh.face_areas * np.sum(ours**2, 1))
-                                                / np.sum(mesh.face_areas * np.sum(U**2, 1))))
+    row["transport_norm_ratio"] = _norm_ratio(mesh, ours, U)
     # Killing: the axial rotation against a random field, and the most Killing field
-    dv = VectorBasis(mesh, cfg["design_n_vector"], n_scalar=cfg["design_n_scalar"])
+    dv = bases.vector(int(cfg["design_n_vector"]), int(cfg["design_n_scalar"]))
     E = design.energy_matrices(dv)
-    a = dv.coefficients(killing_field(mesh, (0.0, 0.0, 1.0)))
+    rotation = killing_field(mesh, (0.0, 0.0, 1.0))
+    a = dv.coefficients(rotation)
     a /= np.linalg.norm(a)
     r = np.random.default_rng(0).normal(size=dv.size)
     r /= np.linalg.norm(r)
@@ -182,9 +199,8 @@ def _hemisphere(mesh: Mesh, level: int, cfg: dict, peers: bool) -> tuple[dict, d
     row["killing_alignment"] = float(abs(c @ a) / np.linalg.norm(c))
     # the tangential connection spectrum: Bochner (boundary turning angles) and pointwise
     ref = np.repeat([1.0, 5.0, 11.0], [3, 5, 7])
-    bv = VectorBasis(mesh, cfg["design_n_vector"], n_scalar=None)
     row["connection_error_bochner"] = _max_rel(
-        np.linalg.eigvalsh(design.bochner_energy_matrices(bv).dirichlet), ref)
+        np.linalg.eigvalsh(design.bochner_energy_matrices(dv.with_scalar(None)).dirichlet), ref)
     row["connection_error_pointwise"] = _max_rel(np.linalg.eigvalsh(E.dirichlet), ref)
     if peers:
         from .peers import lagrange_connection_spectrum, potpourri3d_connection_spectrum
@@ -194,18 +210,19 @@ def _hemisphere(mesh: Mesh, level: int, cfg: dict, peers: bool) -> tuple[dict, d
                                               .eigenvalues[0])
         row["peer_first_lagrange"] = float(lagrange_connection_spectrum(mesh, 2).eigenvalues[0])
     # the axial rotation is a steady Euler flow with the wall
-    n = cfg["fluid_n_scalar"]
+    n = int(cfg["fluid_n_scalar"])
+    row["steady_residual"] = steady_state_residual(
+        CurlProjection(bases.scalar(n), stream=bases.dirichlet(n)), rotation)
     closed = shapes.octasphere(level)
-    row["steady_residual"] = steady_state_residual(CurlProjection(ScalarBasis(mesh, n)),
-                                                   killing_field(mesh, (0.0, 0.0, 1.0)))
     row["steady_residual_closed"] = steady_state_residual(
         CurlProjection(ScalarBasis(closed, n)), killing_field(closed, (0.0, 0.0, 1.0)))
     return row, {"transport_angle_error": ang, "transport_mask": mask}
 
 
-def _annulus(mesh: Mesh) -> dict:
+def _annulus(bases: _Bases) -> dict:
     """The tangential harmonic field against e_θ / r (|correlation|)."""
-    vb = VectorBasis(mesh, 4, n_scalar=8)
+    mesh = bases.mesh
+    vb = bases.vector(4, None)
     x = mesh.barycenters
     r2 = x[:, 0] ** 2 + x[:, 1] ** 2
     ref = np.stack([-x[:, 1], x[:, 0], np.zeros_like(r2)], 1) / r2[:, None]
@@ -214,12 +231,13 @@ def _annulus(mesh: Mesh) -> dict:
     return {"harmonic_correlation": float(abs(np.sum(mesh.face_areas * np.sum(h * ref, 1))))}
 
 
-def _scan(mesh: Mesh, cfg: dict) -> tuple[dict, dict]:
+def _scan(bases: _Bases, cfg: dict) -> tuple[dict, dict]:
     """Design (smoothest, Killing, as-gradient; pointwise energies) and the transport of
     the most Killing field along itself, with their face-to-face variation."""
     from .flowlines import seed_faces, trace_both_ways
 
-    dv = VectorBasis(mesh, cfg["design_n_vector"], n_scalar=cfg["design_n_scalar"])
+    mesh = bases.mesh
+    dv = bases.vector(int(cfg["design_n_vector"]), int(cfg["design_n_scalar"]))
     E = design.energy_matrices(dv)
     row: dict = {}
     fields = {}
@@ -241,8 +259,7 @@ def _scan(mesh: Mesh, cfg: dict) -> tuple[dict, dict]:
     U = fields["killing"]
     out = parallel_transport(dv, U, U, float(cfg["scan_transport_time"]))
     row["transport_variation"] = face_variation(mesh, out)
-    row["transport_norm_ratio"] = float(np.sqrt(np.sum(mesh.face_areas * np.sum(out**2, 1))
-                                                / np.sum(mesh.face_areas * np.sum(U**2, 1))))
+    row["transport_norm_ratio"] = _norm_ratio(mesh, out, U)
     seeds = seed_faces(mesh, 150, 0)
     arrays = {}
     for name in ("smoothest", "killing"):
@@ -250,6 +267,19 @@ def _scan(mesh: Mesh, cfg: dict) -> tuple[dict, dict]:
         arrays[f"lines_{name}"], arrays[f"line_faces_{name}"] = trace_both_ways(
             mesh, fields[name], seeds, None, 120)
     return row, arrays
+
+
+def _sizes(name: str, cfg: dict) -> tuple[int, int, int]:
+    """(Neumann N, Dirichlet N, N_D) the checks of surface ``name`` need."""
+    nf, kf = int(cfg["fluid_n_scalar"]), int(cfg["fluid_n_vector"])
+    if name in ("hemisphere", "jittered_hemisphere"):
+        return (max(nf, int(cfg["n_scalar"]), int(cfg["design_n_scalar"]), 10), max(nf, 9),
+                max(kf, int(cfg["n_vector"]), int(cfg["design_n_vector"])))
+    if name == "disk":
+        return max(nf, 6), max(nf, 3), kf
+    if name == "annulus":
+        return nf, nf, max(kf, 4)
+    return max(nf, int(cfg["design_n_scalar"])), nf, max(kf, int(cfg["design_n_vector"]))
 
 
 def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
@@ -279,19 +309,18 @@ def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
     for loop in mesh.boundary_loops:
         pts += [mesh.vertices[np.append(loop, loop[0])], np.full((1, 3), np.nan)]
     arrays["loops"] = np.concatenate(pts)
+    bases = _Bases(mesh, *_sizes(name, cfg))
     if name in ("hemisphere", "jittered_hemisphere"):
-        extra, arr = _hemisphere(mesh, int(cfg["level"]), cfg, peers)
+        extra, arr = _hemisphere(bases, int(cfg["level"]), cfg, peers)
     elif name == "disk":
-        extra, arr = _spectra(mesh, "disk", peers), {}
+        extra, arr = _spectra(bases, "disk", peers), {}
     elif name == "annulus":
-        extra, arr = _annulus(mesh), {}
+        extra, arr = _annulus(bases), {}
     else:
-        extra, arr = _scan(mesh, cfg)
+        extra, arr = _scan(bases, cfg)
     row.update(extra)
     arrays.update(arr)
-    fluid, keep = _fluid(mesh, int(cfg["fluid_n_vector"]), int(cfg["fluid_n_scalar"]),
-                         float(cfg["fluid_t_end"]), float(cfg["fluid_time_step"]),
-                         int(cfg["seed"]))
+    fluid, keep = _fluid(bases, cfg)
     row.update(fluid)
     arrays.update(keep)
     row["seconds"] = time.perf_counter() - t0

@@ -301,9 +301,6 @@ def lagrange_laplace_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
     t = time.perf_counter()
     sm = _lagrange_mesh(mesh)  # must outlive ops (ops keeps a reference into it)
     ops = lagrange.polyddg.DifferentialOperators(sm)
-    K = sp.csr_matrix(ops.laplacian())
-    M = sp.csr_matrix(ops.inner_product_0_form())
-    if (K.diagonal() < 0).sum() > K.shape[0] // 2:  # a negative semidefinite convention
-        K = -K
-    w = _smallest_k(K, sp.diags(M.diagonal()), int(count), mesh.total_area)
+    K = ops.laplacian()  # positive semidefinite
+    w = _smallest_k(K, ops.inner_product_0_form(), int(count), mesh.total_area)
     return PeerSpectrum("lagrange", w, time.perf_counter() - t)

@@ -36,6 +36,8 @@ __all__ = [
     "uv_ellipsoid",
     "ROUGH_SPHERES",
     "submesh",
+    "sample_open_scan",
+    "OPEN_SCANS",
     "octasphere",
     "hemisphere",
     "disk",
@@ -123,10 +125,26 @@ def sample_scan(name: str) -> Mesh:
 
     if name not in SCANS:
         raise ValueError(f"unknown scan {name!r}; choose one of {', '.join(SCANS)}")
+    return load_mesh(_sample_path(name + (".ply" if name == "bone" else ".obj")))
+
+
+#: pymeshlab's open sample scans (name -> file): surfaces with holes (issue 15)
+OPEN_SCANS = {"bunny10k": "bunny10k_textured.obj"}
+
+
+def sample_open_scan(name: str = "bunny10k") -> Mesh:
+    """An open real scan shipped in pymeshlab's wheel, as an open Mesh: 'bunny10k'
+    (9,999 faces, five boundary loops)."""
+    from .io import load_mesh
+
+    if name not in OPEN_SCANS:
+        raise ValueError(f"unknown open scan {name!r}; choose one of {', '.join(OPEN_SCANS)}")
+    return load_mesh(_sample_path(OPEN_SCANS[name]), closed=False)
+
+
+def _sample_path(filename: str) -> str:
     pml = _pymeshlab()
-    folder = os.path.join(os.path.dirname(pml.__file__), "tests", "sample_meshes")
-    ext = ".ply" if name == "bone" else ".obj"
-    return load_mesh(os.path.join(folder, name + ext))
+    return os.path.join(os.path.dirname(pml.__file__), "tests", "sample_meshes", filename)
 
 
 def remeshed(mesh: Mesh, target_edge_length: float, iterations: int = 10) -> Mesh:
