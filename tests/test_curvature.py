@@ -295,3 +295,16 @@ def test_ellipsoid_convergence_beats_lagrange():
     assert slope > 1.45
     assert errs[-1] < 9e-4
     assert errs[-1] < face[-1] < row["rmse_rel_lagrange"]
+
+
+@pytest.mark.parametrize("name,surface,bound", [("jittered_sphere", "sphere", 9e-4),
+                                                ("flipped_ellipsoid", "ellipsoid", 5.5e-3)])
+def test_p1_shape_operator_on_badly_shaped_meshes(name, surface, bound):
+    """5,120 faces (24-30 % obtuse): measured relative RMSE P1 6.9e-4 / 4.4e-3,
+    face-based 8.2e-3 / 5.9e-3, lagrange 0.16 / 0.48 (its vertex-based operator
+    breaks on non-Delaunay triangulations; at 20,480 faces: P1 1.7e-4 / 9.1e-4)."""
+    mesh = getattr(shapes, name)(4)
+    row, _ = curvature_experiment(mesh, reference_surface(surface),
+                                  covder.ScalarBasis(mesh, 200), n_scalar=300)
+    assert row["rmse_rel_covder"] < bound
+    assert row["rmse_rel_covder"] < row["rmse_rel_covder_face"] < row["rmse_rel_lagrange"]
