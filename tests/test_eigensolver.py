@@ -54,8 +54,10 @@ def test_matches_dense_lapack_on_the_vertex_pencil(ico3_pencils):
     assert np.linalg.norm(r, axis=0).max() < 1e-8 * max(1.0, w.max())
 
 
-def test_several_slices_cover_the_spectrum_once(ico3_pencils):
-    """k = 400 is cut into several slices; every eigenvalue appears exactly once."""
+def test_several_slices_cover_the_spectrum_once(ico3_pencils, monkeypatch):
+    """k = 400 is cut into several slices (110 eigenvalues each here); every
+    eigenvalue appears exactly once."""
+    monkeypatch.setattr(eigensolver, "SLICE_SIZE", 110)
     mesh, (K, M), _ = ico3_pencils
     job = EigenJob(K, M, 400, 1 / mesh.total_area, mesh.barycenters)
     with eigensolver.threadpool_limits(1):
@@ -90,6 +92,35 @@ def test_agrees_with_the_arpack_path():
     np.testing.assert_allclose(w1, w2, rtol=1e-10, atol=1e-12)  # measured 1e-13
     # canonicalised clusters and fixed signs: the same vectors, not just the same span
     assert np.abs(X1 - X2).max() < 1e-7 * np.abs(X2).max()
+
+
+def test_slice_counts_keep_two_slices_and_do_not_depend_on_the_cores():
+    """About SLICE_SIZE eigenvalues a slice, at least MIN_SLICES over the pencils
+    solved together, the largest split first; nothing depends on the core count."""
+    sc = eigensolver._slice_counts
+    size = eigensolver.SLICE_SIZE
+    assert sc([0.9 * size]) == [2]  # one pencil: split so that two cores share it
+    assert sc([0.7 * size, 0.7 * size]) == [1, 1]  # a VectorBasis: one slice each
+    assert sc([0.3 * size, 0.9 * size]) == [1, 1]
+    assert sc([0.2 * size, 0.4 * size]) == [1, 1]
+    assert sc([4.1 * size]) == [4]
+
+
+def test_unsorted_input_is_left_alone_and_gives_the_same_bits(ico3_pencils):
+    """The pencil's ordering is computed on a canonical copy: a caller's matrix with
+    unsorted column indices (as covder's own DEC products come out) is not sorted in
+    place, and gives the bits its sorted copy gives."""
+    mesh, (K, M), _ = ico3_pencils
+    K = K.tocsr()
+    assert not K.has_sorted_indices
+    before = K.indices.copy()
+    Ks = K.copy()
+    Ks.sort_indices()
+    kw = dict(scale=1 / mesh.total_area, points=mesh.barycenters)
+    w1, X1 = smallest_eigenpairs(K, M, 60, **kw)
+    w2, X2 = smallest_eigenpairs(Ks, M, 60, **kw)
+    assert np.array_equal(K.indices, before)
+    assert np.array_equal(w1, w2) and np.array_equal(X1, X2)
 
 
 def test_reruns_and_thread_counts_are_bit_identical(monkeypatch):

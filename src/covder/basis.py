@@ -75,11 +75,13 @@ from __future__ import annotations
 import logging
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from . import dec
 from .eigensolver import (
@@ -87,7 +89,6 @@ from .eigensolver import (
     SOLVERS,
     EigenJob,
     count_eigenvalues_below,
-    gram,
     smallest_eigenpairs,
     smallest_eigenpairs_many,
 )
@@ -516,26 +517,25 @@ class VectorBasis:
         co = order[kinds[order] == COEXACT] - 2 * g - w0.size
         cols_ex = np.flatnonzero(kinds[order] == EXACT)
         cols_co = np.flatnonzero(kinds[order] == COEXACT)
-        forms[:, cols_ex] = (D0 @ X0[:, ex]) / np.sqrt(w0[ex])
-        forms[:, cols_co] = ((D1.T @ X2[:, co]) / S1[:, None]) / np.sqrt(w2[co])
+        Y = D0 @ X0[:, ex]
+        Y *= 1.0 / np.sqrt(w0[ex])
+        forms[:, cols_ex] = Y
+        Y = D1.T.tocsr() @ X2[:, co]
+        Y *= (1.0 / S1)[:, None]
+        Y *= 1.0 / np.sqrt(w2[co])
+        forms[:, cols_co] = Y
+        del Y
         cols_h = np.flatnonzero(kinds[order] == HARMONIC)
         if cols_h.size:
             forms[:, cols_h] = _harmonic_forms(mesh, self.dual, 2 * g,
                                                self.solver)[:, : cols_h.size]
         t1 = time.perf_counter()
-        W = dec.whitney_sharp(mesh)
-        M3 = sp.diags(np.repeat(mesh.face_areas, 3))
-        N = (W.T @ (M3 @ W)).tocsr()  # (E, E): the L² inner product of Whitney images
-        # Gram of the Whitney images, in column blocks (an (E, k) temporary would double
-        # the memory on big meshes)
-        G = np.empty((nd, nd))
-        for blk in np.array_split(np.arange(nd), max(1, nd // 64)):
-            G[:, blk] = gram(forms, N @ forms[:, blk])
+        G = _whitney_gram(mesh, forms)  # the L² inner products of the Whitney images
         L = np.linalg.cholesky(G)
         # rows orthonormal: L⁻¹ formsᵀ, in place (formsᵀ is Fortran-ordered)
         forms = sla.solve_triangular(L, forms.T, lower=True, overwrite_b=True,
                                      check_finite=False)
-        fields = _sharp_fields(mesh, forms, W)
+        fields = _sharp_fields(mesh, forms)
         log.info("VectorBasis(%d) on %d faces: eigen %.2f s, sharp %.2f s", nd, mesh.n_faces,
                  t1 - t0, time.perf_counter() - t1)
         return {"eigenvalues": lam[order], "kinds": kinds[order], "one_forms": forms,
@@ -852,17 +852,64 @@ def _p1_harmonic_fields(mesh: Mesh, dual: str, count: int, solver: str) -> NDArr
     return np.ascontiguousarray(H).reshape(count, mesh.n_faces, 3)
 
 
-def _sharp_fields(
-    mesh: Mesh, forms: NDArray[np.float64], W: sp.csr_matrix | None = None
-) -> NDArray[np.float64]:
-    """(k, m, 3) Whitney sharps of the (k, E) 1-forms (in blocks of fields: one
-    (k, m, 3) array, no full-size temporary)."""
-    W = dec.whitney_sharp(mesh) if W is None else W
+#: faces per chunk when Whitney sharps are applied to many 1-forms at once
+_SHARP_CHUNK = 4096
+
+
+def _sharp_chunk(Ct: NDArray, face_edges: NDArray, formsT: NDArray, f: slice) -> NDArray:
+    """(c, 3, k): the Whitney sharps on faces f of the 1-forms formsᵀ (E, k); Ct is
+    (F, 3 components, 3 edges)."""
+    return np.matmul(Ct[f], formsT[face_edges[f]])  # (c, 3, 3) @ (c, 3 edges, k)
+
+
+def _sharp_coefficients(mesh: Mesh) -> NDArray[np.float64]:
+    # (F, 3 components, 3 edges): per face the matrix applied to its edges' values
+    return np.ascontiguousarray(dec.whitney_sharp_coefficients(mesh).transpose(0, 2, 1))
+
+
+def _face_chunks(m: int) -> list[slice]:
+    return [slice(a, min(a + _SHARP_CHUNK, m)) for a in range(0, m, _SHARP_CHUNK)]
+
+
+def _sharp_fields(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(k, m, 3) Whitney sharps of the (k, E) 1-forms, face chunk by face chunk (no
+    full-size temporary)."""
+    Ct = _sharp_coefficients(mesh)
+    formsT = np.ascontiguousarray(forms.T)
     k = forms.shape[0]
-    out = np.empty((k, 3 * mesh.n_faces))
-    for blk in np.array_split(np.arange(k), max(1, k // 32)):
-        out[blk] = (W @ forms[blk].T).T
-    return out.reshape(k, mesh.n_faces, 3)
+    out = np.empty((k, mesh.n_faces, 3))
+    for f in _face_chunks(mesh.n_faces):
+        A = _sharp_chunk(Ct, mesh.face_edges, formsT, f).reshape(-1, k)
+        dst = out[:, f].reshape(k, -1)  # a view: (c, 3) is contiguous in each row
+        for i in range(0, k, 64):  # transposed in column blocks: cache-friendly
+            dst[i:i + 64] = A[:, i:i + 64].T
+    return out
+
+
+def _whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(k, k) ``∫⟨♯ω_i, ♯ω_j⟩`` of the (E, k) 1-forms' Whitney images: per face chunk a
+    symmetric rank update, on two fixed halves of the faces in two threads with
+    single-threaded BLAS (the same bits whatever the number of cores)."""
+    Ct = _sharp_coefficients(mesh)
+    formsT = np.ascontiguousarray(forms)
+    sq = np.sqrt(mesh.face_areas)
+    k = formsT.shape[1]
+    chunks = _face_chunks(mesh.n_faces)
+    half = (len(chunks) + 1) // 2
+
+    def part(fs: list[slice]) -> NDArray:
+        G = np.zeros((k, k))
+        for f in fs:
+            A = _sharp_chunk(Ct, mesh.face_edges, formsT, f)
+            A *= sq[f, None, None]
+            A = A.reshape(-1, k)
+            G += A.T @ A
+        return G
+
+    with threadpool_limits(1, user_api="blas"), ThreadPoolExecutor(2) as pool:
+        G0, G1 = pool.map(part, [chunks[:half], chunks[half:]])
+    G = G0 + G1
+    return 0.5 * (G + G.T)
 
 
 def _harmonic_forms(mesh: Mesh, dual: str, count: int, solver: str = "auto"

@@ -41,6 +41,7 @@ __all__ = [
     "hodge_laplacian",
     "barycentric_gradients",
     "whitney_sharp",
+    "whitney_sharp_coefficients",
     "cotan_stiffness",
     "p1_pencil",
     "p1_gradient",
@@ -189,21 +190,33 @@ def barycentric_gradients(mesh: Mesh) -> NDArray[np.float64]:
     return out
 
 
+def whitney_sharp_coefficients(mesh: Mesh) -> NDArray[np.float64]:
+    """(F, 3, 3) the Whitney sharp face by face: entry ``[f, k, c]`` is component c
+    of the field at face f's barycenter of the unit 1-form on its edge k
+    (``face_edges[f, k]``, with its orientation). ``whitney_sharp`` assembles these;
+    applying them directly to many 1-forms avoids the sparse product's layouts.
+    Units 1 / length."""
+    g = barycentric_gradients(mesh)
+    out = np.empty((mesh.n_faces, 3, 3))
+    for k in range(3):
+        a, b = (k + 1) % 3, (k + 2) % 3  # edge opposite k runs a -> b along the face
+        out[:, k] = (g[:, b] - g[:, a]) / 3.0 * mesh.face_edge_signs[:, k, None]
+    return out
+
+
 def whitney_sharp(mesh: Mesh) -> sp.csr_matrix:
     """Whitney sharp at barycenters (Fisher et al. 2007, eq. 4): (3F, E) mapping a
     primal 1-form to the face vector field ``Σ_{ij} ω_ij (λ_i∇λ_j - λ_j∇λ_i)`` evaluated
     at λ = 1/3; rows ``3 f + c`` hold component c of face f. Exact on d0 φ: it gives
     the gradient of the piecewise-linear φ."""
-    g = barycentric_gradients(mesh)
+    C = whitney_sharp_coefficients(mesh)
     m = mesh.n_faces
     rows, cols, vals = [], [], []
     for k in range(3):
-        a, b = (k + 1) % 3, (k + 2) % 3  # edge opposite k runs a -> b along the face
-        vec = (g[:, b] - g[:, a]) / 3.0 * mesh.face_edge_signs[:, k, None]
         for c in range(3):
             rows.append(3 * np.arange(m) + c)
             cols.append(mesh.face_edges[:, k])
-            vals.append(vec[:, c])
+            vals.append(C[:, k, c])
     return sp.csr_matrix(
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
         shape=(3 * m, mesh.n_edges),

@@ -80,10 +80,25 @@ DENSE_MAX = 600
 #: at most this many threads solve slices side by side
 MAX_THREADS = 8
 #: eigenvalues per spectrum slice (fewer, larger slices cost more orthogonalisation;
-#: more, smaller ones more factorisations and Krylov vectors per eigenvalue)
-SLICE_SIZE = 110
+#: more, smaller ones more factorisations and many more Krylov vectors per
+#: eigenvalue)
+SLICE_SIZE = 250
+#: the lowest slice is this many times as wide as the others (see _boundaries)
+LOWEST_WEIGHT = 1.5
+#: where in the lowest slice its shift lies: nothing below it needs resolving, so the
+#: shift sits nearer the top (fewer Lanczos vectors than at the midpoint)
+LOWEST_SHIFT = 0.6
+#: at least this many slices over all the pencils solved together, so that two cores
+#: share the work; a constant, not the core count, so the result does not depend on it
+MIN_SLICES = 2
 #: largest acceptable backward error of a solve with an LDLᵀ factor (else the shift moves)
 FACTOR_BACKWARD_ERROR = 1e-12
+#: default relative residual of a Ritz pair of the shifted operator: the block Lanczos
+#: method converges fast at the end, so 1e-12 costs few vectors more than 1e-10 and
+#: makes the eigenvectors of different runs (other k, other slices) agree to ~1e-13
+TOL_LANCZOS = 1e-12
+#: ARPACK's tolerance (the baseline, as it always ran)
+TOL_ARPACK = 1e-10
 #: relative step by which an unstable shift is moved (alternating sides, growing)
 SHIFT_STEP = 1e-3
 _EPS = np.finfo(np.float64).eps
@@ -133,38 +148,56 @@ def _clusters(w: NDArray[np.float64]) -> list[tuple[int, int]]:
     return out
 
 
-def _canonicalise(
-    w: NDArray[np.float64], X: NDArray[np.float64], Md: NDArray[np.float64],
-    points: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    X = X.copy()
-    clusters = _clusters(w)
-    # probe j does not depend on how many are drawn: draw them once
-    probes = _scalar_probes(points, 1 + max(j - i for i, j in clusters))
-    sign_probe = probes[:, 0]
-    for i, j in clusters:
-        if j - i > 1:
-            Q = X[:, i:j]
-            c = j - i
-            P = probes[:, 1:c + 1]
-            # canonical basis of the cluster: its M-projector applied to the probes
-            Y = Q @ (Q.T @ (Md[:, None] * P))
-            G = Y.T @ (Md[:, None] * Y)
+def _canonical_transform(w: NDArray[np.float64], C: NDArray[np.float64]
+                         ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """The (m, m) block-diagonal transform T, with sign flips, that makes ``X T``
+    canonical, and the columns whose sign the probe leaves undecided.
+
+    X (n, m) is M-orthonormal with eigenvalues w (ordered); ``C = Xᵀ M P`` (m, 1 + c)
+    holds the inner products with the probes P, column 0 the sign probe. Within a
+    cluster (i, j) the canonical basis is the cluster's M-projector applied to probes
+    1 … c, orthonormalised: Q (Qᵀ M P) L⁻ᵀ = Q A L⁻ᵀ with L Lᵀ = Aᵀ A, so everything
+    happens on the c × c coefficients and X itself is multiplied only once.
+    """
+    m = w.size
+    T = np.eye(m)
+    for i, j in _clusters(w):
+        c = j - i
+        if c > 1:
+            A = C[i:j, 1:c + 1]
             try:
-                for _ in range(2):  # twice: G is as ill-conditioned as the probes are
-                    L = np.linalg.cholesky(G)
-                    Y = sla.solve_triangular(L, Y.T, lower=True).T
-                    G = Y.T @ (Md[:, None] * Y)
-                X[:, i:j] = Y
+                for _ in range(2):  # twice: AᵀA is as ill-conditioned as the probes are
+                    L = np.linalg.cholesky(A.T @ A)
+                    A = sla.solve_triangular(L, A.T, lower=True).T
+                T[i:j, i:j] = A
             except np.linalg.LinAlgError:
                 pass  # probes degenerate on this cluster: keep the solver's basis
-    # sign rule, all columns at once
-    s = (Md * sign_probe) @ X
-    weak = np.abs(s) < 1e-8 * np.sqrt(np.dot(Md, sign_probe**2))
-    if weak.any():
-        cols = np.flatnonzero(weak)
-        s[cols] = X[np.argmax(np.abs(X[:, cols]), axis=0), cols]
-    return X * np.where(s < 0, -1.0, 1.0)
+    s = C[:, 0] @ T
+    weak = np.abs(s) < 1e-8 * np.sqrt(max(float(C[:, 0] @ C[:, 0]), 1e-300))
+    T *= np.where(s < 0, -1.0, 1.0)
+    return T, weak
+
+
+def _fix_weak_signs(X: NDArray[np.float64], weak: NDArray[np.bool_]) -> None:
+    """Columns the sign probe cannot decide: largest entry positive (in place)."""
+    for col in np.flatnonzero(weak[:X.shape[1]]):
+        if X[np.argmax(np.abs(X[:, col])), col] < 0:
+            X[:, col] *= -1.0
+
+
+def _probe_points(job: EigenJob) -> NDArray[np.float64]:
+    if job.points is not None:
+        return np.asarray(job.points, dtype=np.float64)
+    n = job.K.shape[0]
+    points = np.zeros((n, 3))
+    points[:, 0] = np.arange(n) / n
+    return points
+
+
+def _probes_for(w: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
+    # probe j does not depend on how many are drawn: draw as many as the largest
+    # cluster needs
+    return _scalar_probes(points, 1 + max(j - i for i, j in _clusters(w)))
 
 
 # --------------------------------------------------------------------------- public
@@ -175,7 +208,7 @@ def smallest_eigenpairs(
     *,
     scale: float,
     points: NDArray[np.float64] | None = None,
-    tol: float = 1e-10,
+    tol: float | None = None,
     solver: str = "auto",
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The ``k`` smallest eigenpairs of the symmetric pencil ``K x = λ M x`` (K PSD, M
@@ -184,15 +217,15 @@ def smallest_eigenpairs(
 
     ``scale`` is a typical eigenvalue magnitude (e.g. 1 / area); ``points`` (n, 3)
     the positions of the unknowns for the probes. ``tol`` bounds the relative
-    residual of each eigenpair of the shift-inverted operator. ``solver`` is one of
-    :data:`SOLVERS`.
+    residual of each eigenpair of the shift-inverted operator (None: TOL_LANCZOS for
+    the default solver, TOL_ARPACK for ARPACK). ``solver`` is one of :data:`SOLVERS`.
     """
     return smallest_eigenpairs_many([EigenJob(K, M, k, scale, points)], tol=tol,
                                     solver=solver)[0]
 
 
 def smallest_eigenpairs_many(
-    jobs: list[EigenJob], *, tol: float = 1e-10, solver: str = "auto"
+    jobs: list[EigenJob], *, tol: float | None = None, solver: str = "auto"
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
     """:func:`smallest_eigenpairs` for several pencils at once, sharing one pool of
     worker processes (the vertex and face problems of a VectorBasis)."""
@@ -204,11 +237,7 @@ def smallest_eigenpairs_many(
     # threaded OpenBLAS on two cores; single-threaded BLAS also makes reruns
     # bit-identical whatever the machine's core count
     with threadpool_limits(1, user_api="blas"):
-        raw = _solve_jobs(jobs, tol, solver)
-        out = []
-        for job, (w, X) in zip(jobs, raw, strict=True):
-            out.append(_finish(job, w, X))
-    return out
+        return _solve_jobs(jobs, tol, solver)
 
 
 def count_eigenvalues_below(K: sp.spmatrix, M: sp.spmatrix, c: float) -> int | None:
@@ -238,17 +267,16 @@ def _check_job(job: EigenJob) -> None:
 
 
 def _finish(job: EigenJob, w: NDArray, X: NDArray) -> tuple[NDArray, NDArray]:
-    n = job.K.shape[0]
     order = np.argsort(w, kind="stable")
     w, X = w[order], X[:, order]
-    points = job.points
-    if points is None:
-        points = np.zeros((n, 3))
-        points[:, 0] = np.arange(n) / n
     # canonicalise on everything found (clusters straddling the cut are complete)
-    X = _canonicalise(w, X, job.M.diagonal(), points)
+    Md = job.M.diagonal()
+    P = _probes_for(w, _probe_points(job))
+    T, weak = _canonical_transform(w, X.T @ (Md[:, None] * P))
     k = int(job.k)
-    return w[:k], X[:, :k]
+    X = X @ T[:, :k]
+    _fix_weak_signs(X, weak)
+    return w[:k], X
 
 
 def _solve_jobs(jobs: list[EigenJob], tol: float, solver: str) -> list[tuple[NDArray, NDArray]]:
@@ -260,12 +288,13 @@ def _solve_jobs(jobs: list[EigenJob], tol: float, solver: str) -> list[tuple[NDA
         if solver == "auto":
             use = "dense" if (n <= DENSE_MAX or k >= n - 1) else "lanczos"
         if use == "dense" or k >= n - 1:
-            results[i] = _dense(job)
+            results[i] = _finish(job, *_dense(job))
         elif use == "arpack":
-            results[i] = _arpack(job, tol)
+            results[i] = _finish(job, *_arpack(job, TOL_ARPACK if tol is None else tol))
         else:
             sliced.append(i)
     if sliced:
+        tol = TOL_LANCZOS if tol is None else tol
         for i, r in zip(sliced, _sliced([jobs[i] for i in sliced], tol), strict=True):
             results[i] = r
     return results
@@ -369,7 +398,11 @@ class _Pencil:
     """K, M and a fill-reducing ordering, shared by every factorisation."""
 
     def __init__(self, job: EigenJob, perm: NDArray[np.int64] | None = None) -> None:
-        self.K = sp.csr_matrix(job.K)
+        # a copy in canonical form: the ordering must not depend on the order of the
+        # caller's column indices, and the caller's matrix is left untouched
+        self.K = sp.csr_matrix(job.K, copy=True)
+        self.K.sum_duplicates()
+        self.K.sort_indices()
         self.Md = np.asarray(job.M.diagonal(), dtype=np.float64)
         self.sq = np.sqrt(self.Md)
         self.n = self.K.shape[0]
@@ -381,6 +414,12 @@ class _Pencil:
         self.Kp = self.K[self.perm][:, self.perm].tocsc()
         self.Mp = self.Md[self.perm]
         self.sqp = self.sq[self.perm]
+        # constants in the kernel (a closed surface's Laplacians, Neumann conditions):
+        # the lowest slice takes the constant as known instead of resolving it to the
+        # solver's tolerance, which the Lanczos process reaches last for the vector
+        # farthest from its shift
+        rowsum = np.abs(self.K @ np.ones(self.n)).max()
+        self.constant_kernel = bool(rowsum <= 1e-12 * abs(self.K).sum(axis=1).max())
 
     def factor(self, c: float) -> _Factor:
         return _Factor(self, c)
@@ -470,12 +509,10 @@ def _sliced(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, NDArray]]:
         done = [futures[i].result() for i in range(len(tasks))]
         t2 = time.perf_counter()
         out = []
-        for jid, p in enumerate(pencils):
+        for jid, (job, p) in enumerate(zip(jobs, pencils, strict=True)):
             parts = [done[i] for i, t in enumerate(tasks) if t[0] == jid]
             w = np.concatenate([r[0] for r in parts])
-            Xp = np.hstack([r[1] for r in parts])
-            w, Xp = _rayleigh_ritz(p, w, Xp, pool)
-            out.append((w, Xp[p.iperm]))
+            out.append(_rayleigh_ritz(job, p, w, [r[1] for r in parts], pool))
             log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)",
                      w.size, p.n, len(parts))
     log.info("eigensolve: plan %.2f s, slices %.2f s, Rayleigh-Ritz %.2f s (%d threads)",
@@ -492,31 +529,32 @@ def _plan_slices(pencils: list[_Pencil], pool: ThreadPoolExecutor
     all pencils at once; a pencil whose count misses the window is bracketed
     further."""
     guesses = []
+    windows = []
     for p in pencils:
         lo = -0.01 * p.scale
         want_lo = p.k + max(4, int(0.03 * p.k))
         want_hi = p.k + max(12, int(0.15 * p.k))
+        windows.append((lo, want_lo, want_hi))
+    counts = _slice_counts([0.5 * (w[1] + w[2]) for w in windows])
+    for p, (lo, want_lo, want_hi), S in zip(pencils, windows, counts, strict=True):
         hi = 4.0 * np.pi * p.scale * want_lo * 1.05
-        S = _slice_count(0.5 * (want_lo + want_hi))
-        guesses.append((lo, want_lo, want_hi, [lo + (hi - lo) * s / S for s in range(1, S + 1)]))
+        guesses.append((lo, want_lo, want_hi, _boundaries(lo, hi, S)))
     first = pool.map(lambda pc: pc[0].count_below(pc[1]),
                      [(p, c) for p, g in zip(pencils, guesses, strict=True) for c in g[3]])
     first = list(first)
     plans = []
     at = 0
-    for p, (lo, want_lo, want_hi, cuts) in zip(pencils, guesses, strict=True):
+    for p, (lo, want_lo, want_hi, cuts), S in zip(pencils, guesses, counts, strict=True):
         counted = first[at:at + len(cuts)]
         at += len(cuts)
         cuts = [c for c, _ in counted]
         nus = [n for _, n in counted]
         hi, nu = cuts[-1], nus[-1]
-        if (want_lo <= nu <= want_hi and _slice_count(nu) == len(cuts)
-                and np.all(np.diff([lo] + cuts) > 0)):
+        if want_lo <= nu <= want_hi and np.all(np.diff([lo] + cuts) > 0):
             plans.append(([lo] + cuts, list(np.diff([0] + nus))))
             continue
         hi, nu = _bracket(p, lo, hi, nu, want_lo, want_hi)
-        S = _slice_count(nu)
-        guess = [lo + (hi - lo) * s / S for s in range(1, S)]
+        guess = _boundaries(lo, hi, S)[:-1]
         inner = list(pool.map(p.count_below, guess))
         bounds = [lo] + [c for c, _ in inner] + [hi]
         if not np.all(np.diff(bounds) > 0):  # a moved shift overtook its neighbour
@@ -525,8 +563,22 @@ def _plan_slices(pencils: list[_Pencil], pool: ThreadPoolExecutor
     return plans
 
 
-def _slice_count(nu: float) -> int:
-    return max(1, int(round(nu / SLICE_SIZE)))
+def _boundaries(lo: float, hi: float, S: int) -> list[float]:
+    """S slice tops over [lo, hi], the lowest slice LOWEST_WEIGHT times as wide as the
+    others: it has unwanted eigenvalues on one side only, and converges with fewer
+    Lanczos vectors per eigenpair than an interior slice (README, eigensolver)."""
+    total = LOWEST_WEIGHT + S - 1
+    return [lo + (hi - lo) * (LOWEST_WEIGHT + s - 1) / total for s in range(1, S + 1)]
+
+
+def _slice_counts(sizes: list[float]) -> list[int]:
+    """Slices per pencil for pencils of about ``sizes`` wanted eigenvalues: about
+    SLICE_SIZE each, and MIN_SLICES over all (the largest pencils split first)."""
+    counts = [max(1, int(round(n / SLICE_SIZE))) for n in sizes]
+    while sum(counts) < MIN_SLICES:
+        i = max(range(len(sizes)), key=lambda j: (sizes[j] / counts[j], -j))
+        counts[i] += 1
+    return counts
 
 
 def _bracket(p: _Pencil, lo: float, hi: float, nu: int, want_lo: int, want_hi: int
@@ -560,9 +612,13 @@ def _slice_task(p: _Pencil, a: float, b: float, count: int, seed: int, tol: floa
     """All ``count`` eigenpairs with a ≤ λ < b, in the pencil's ordering; missed
     copies of repeated eigenvalues are recovered by restarting the Lanczos
     process deflated against the pairs already found."""
-    f = p.factor(0.5 * (a + b))
+    f = p.factor(a + (LOWEST_SHIFT if seed == 0 else 0.5) * (b - a))
     lam = np.empty(0)
     Y = np.empty((p.n, 0))  # D-scaled (Euclidean-orthonormal) eigenvectors
+    if seed == 0 and p.constant_kernel:
+        one = np.ones(p.n)
+        lam = np.array([float(one @ (p.Kp @ one)) / p.Mp.sum()])
+        Y = (p.sqp / np.linalg.norm(p.sqp))[:, None]
     for attempt in range(8):
         need = count - lam.size
         if need <= 0:
@@ -586,7 +642,13 @@ def _slice_task(p: _Pencil, a: float, b: float, count: int, seed: int, tol: floa
     if lam.size != count:
         raise RuntimeError(f"eigensolve: {lam.size} eigenvalues found in [{a:.6g}, {b:.6g}) "
                            f"where the inertia counts {count}")
-    return lam, Y / p.sqp[:, None]
+    return lam, Y
+
+
+def _fmul(A: NDArray[np.float64], C: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A C for tall A (n, p), as a Fortran-ordered array: the Lanczos blocks are
+    column-major, and mixing layouts in ``W -= A C`` costs more than the product."""
+    return (C.T @ A.T).T
 
 
 def _cholqr(W: NDArray[np.float64]) -> tuple[NDArray, NDArray] | None:
@@ -601,7 +663,7 @@ def _cholqr(W: NDArray[np.float64]) -> tuple[NDArray, NDArray] | None:
         except np.linalg.LinAlgError:
             return None
         Linv = sla.solve_triangular(L, np.eye(L.shape[0]), lower=True)
-        Q = np.asfortranarray(Q @ Linv.T)
+        Q = _fmul(Q, Linv.T)
         R = L.T @ R
     d = np.abs(np.diag(R))
     if d.min() <= 1e-10 * d.max():
@@ -639,8 +701,8 @@ def _block_lanczos(
     # GEMMs stream Q[:, :m] and are memory bound
     Z = rng.standard_normal((n, bs))
     if nl:
-        Z -= locked @ (locked.T @ Z)
-        Z -= locked @ (locked.T @ Z)
+        Z -= _fmul(locked, locked.T @ Z)
+        Z -= _fmul(locked, locked.T @ Z)
     Q[:, :bs] = _cholqr(Z)[0]
     A_blocks: list[NDArray] = []
     B_blocks: list[NDArray] = []
@@ -662,16 +724,16 @@ def _block_lanczos(
         lo, hi = j * bs, (j + 1) * bs
         W = f.apply(Q[:, lo:hi])
         if j > 0:
-            W -= Q[:, lo - bs:lo] @ B_blocks[-1].T
+            W -= _fmul(Q[:, lo - bs:lo], B_blocks[-1].T)
         Aj = Q[:, lo:hi].T @ W
-        W -= Q[:, lo:hi] @ Aj
+        W -= _fmul(Q[:, lo:hi], Aj)
         d = Q[:, lo:hi].T @ W  # local reorthogonalisation against the current block
-        W -= Q[:, lo:hi] @ d
+        W -= _fmul(Q[:, lo:hi], d)
         Aj = 0.5 * (Aj + d + (Aj + d).T)
         A_blocks.append(Aj)
         norm_t = max(norm_t, np.abs(np.linalg.eigvalsh(Aj)).max())
         if nl:
-            W -= locked @ (locked.T @ W)
+            W -= _fmul(locked, locked.T @ W)
         # estimate Ω_{i,j+1} = Q_iᵀ Q_{j+1} (i ≤ j − 1) before normalising W
         qr = _cholqr(W)
         if qr is None:
@@ -687,9 +749,9 @@ def _block_lanczos(
             # about √ε, so one pass suffices unless W lost most of its norm to them
             norm0 = np.linalg.norm(W, axis=0)
             for _ in range(2):
-                W -= Q[:, :hi] @ (Q[:, :hi].T @ W)
+                W -= _fmul(Q[:, :hi], Q[:, :hi].T @ W)
                 if nl:
-                    W -= locked @ (locked.T @ W)
+                    W -= _fmul(locked, locked.T @ W)
                 if np.all(np.linalg.norm(W, axis=0) > 0.5 * norm0):
                     break
                 norm0 = np.linalg.norm(W, axis=0)
@@ -699,9 +761,9 @@ def _block_lanczos(
                 # invariant subspace: continue with a fresh random block
                 Zr = rng.standard_normal((n, bs))
                 for _ in range(2):
-                    Zr -= Q[:, :hi] @ (Q[:, :hi].T @ Zr)
+                    Zr -= _fmul(Q[:, :hi], Q[:, :hi].T @ Zr)
                     if nl:
-                        Zr -= locked @ (locked.T @ Zr)
+                        Zr -= _fmul(locked, locked.T @ Zr)
                 qz = _cholqr(Zr)
                 exhausted = qz is None  # the basis spans (numerically) everything left
                 Qn = np.zeros((n, bs)) if exhausted else qz[0]
@@ -716,7 +778,9 @@ def _block_lanczos(
         m = hi
         if m + bs > cap and cap < limit:
             cap = min(limit, 2 * cap)
-            Q = np.asfortranarray(np.concatenate([Q, np.empty((n, cap - Q.shape[1]))], axis=1))
+            grown = np.empty((n, cap), order="F")
+            grown[:, :m] = Q[:, :m]
+            Q = grown
         if m >= next_check or m + bs > cap or exhausted:
             th, S = _eig_block_tridiagonal(A_blocks, B_blocks[:-1], bs)
             res = np.linalg.norm(Bj @ S[-bs:, :], axis=0)
@@ -780,32 +844,54 @@ def _eig_block_tridiagonal(A: list[NDArray], B: list[NDArray], bs: int):
     return np.linalg.eigh(H)
 
 
-def _rayleigh_ritz(p: _Pencil, w: NDArray, X: NDArray, pool: ThreadPoolExecutor
-                   ) -> tuple[NDArray, NDArray]:
-    """A final Rayleigh–Ritz step on everything found: exact M-orthonormality and
-    the best eigenvalue estimates the subspace holds (slices are solved
-    independently, so vectors from two slices are orthogonal only to the accuracy
-    of the solve)."""
-    X = np.asfortranarray(X)
-    G = _gram(X, p.Mp[:, None] * X, pool)
-    Kx = _gram(X, np.asfortranarray(p.Kp @ X), pool)
+def _rayleigh_ritz(job: EigenJob, p: _Pencil, w: NDArray, parts: list[NDArray],
+                   pool: ThreadPoolExecutor) -> tuple[NDArray, NDArray]:
+    """A final Rayleigh–Ritz step on everything found, fused with the
+    canonicalisation: exact M-orthonormality and the best eigenvalue estimates the
+    subspace holds (slices are solved independently, so vectors from two slices are
+    orthogonal only to the accuracy of the solve).
+
+    The slices' vectors are D-scaled, Y = D X (D = M^½, pencil ordering), so the
+    M-Gram is YᵀY and the stiffness is Yᵀ (D⁻¹ K D⁻¹) Y. With the Ritz coefficients V
+    and the canonical transform T (:func:`_canonical_transform`, computed on the
+    coefficients), the eigenvectors are D⁻¹ Y V T: the n × m block is multiplied once.
+    """
+    Y = np.hstack(parts) if len(parts) > 1 else np.ascontiguousarray(parts[0])
+    inv = 1.0 / p.sqp
+    Ks = sp.csr_matrix(sp.diags(inv) @ p.Kp @ sp.diags(inv))
+
+    def grams(r: slice) -> tuple[NDArray, NDArray]:
+        Yr = Y[r]
+        return Yr.T @ Yr, Yr.T @ (Ks[r] @ Y)
+
+    # sums over two fixed halves of the rows: the bits do not depend on the threads
+    (G0, K0), (G1, K1) = pool.map(grams, _halves(p.n))
+    G, Kg = G0 + G1, K0 + K1
     G = 0.5 * (G + G.T)
-    Kx = 0.5 * (Kx + Kx.T)
-    lam, V = sla.eigh(Kx, G)
-    return lam, _product(X, V, pool)
+    Kg = 0.5 * (Kg + Kg.T)
+    lam, V = sla.eigh(Kg, G)
+    P = p.sqp[:, None] * _probes_for(lam, _probe_points(job))[p.perm]
+    C0, C1 = pool.map(lambda r: Y[r].T @ P[r], _halves(p.n))
+    T, weak = _canonical_transform(lam, V.T @ (C0 + C1))  # C = Xᵀ M P, X = D⁻¹ Y V
+    k = int(job.k)
+    W = V @ T[:, :k]
+    out = np.empty((p.n, k))
+    list(pool.map(lambda r: np.matmul(Y[r], W, out=out[r]), _halves(p.n)))
+    X = out[p.iperm]
+    X *= (1.0 / p.sq)[:, None]
+    _fix_weak_signs(X, weak)
+    return lam[:k], X
 
 
 def _gram(X: NDArray, Y: NDArray, pool: ThreadPoolExecutor) -> NDArray:
     """Xᵀ Y with the columns of Y split over the threads: bit-identical to one
     single-threaded product (threaded BLAS splits the inner dimension and is not)."""
-    parts = np.array_split(np.arange(Y.shape[1]), 2)
-    return np.hstack(list(pool.map(lambda c: X.T @ Y[:, c], parts)))
+    return np.hstack(list(pool.map(lambda c: X.T @ Y[:, c], _halves(Y.shape[1]))))
 
 
-def _product(X: NDArray, V: NDArray, pool: ThreadPoolExecutor) -> NDArray:
-    """X V with the rows of X split over the threads (bit-identical, see _gram)."""
-    parts = np.array_split(np.arange(X.shape[0]), 2)
-    return np.vstack(list(pool.map(lambda r: X[r] @ V, parts)))
+def _halves(n: int) -> list[slice]:
+    # two fixed parts whatever the number of threads: the bits must not depend on it
+    return [slice(0, n // 2), slice(n // 2, n)]
 
 
 def gram(X: NDArray[np.float64], Y: NDArray[np.float64]) -> NDArray[np.float64]:
