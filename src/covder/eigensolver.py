@@ -84,7 +84,7 @@ MAX_THREADS = 8
 #: eigenvalue)
 SLICE_SIZE = 250
 #: the lowest slice is this many times as wide as the others (see _boundaries)
-LOWEST_WEIGHT = 1.5
+LOWEST_WEIGHT = 2.0
 #: where in the lowest slice its shift lies: nothing below it needs resolving, so the
 #: shift sits nearer the top (fewer Lanczos vectors than at the midpoint)
 LOWEST_SHIFT = 0.6
