@@ -451,7 +451,12 @@ class _Factor:
             raise RuntimeError(f"could not factorise K - cM near c = {c:.6g}")
         self.c = c
         self.lu = lu
-        self.neg = int(np.count_nonzero(lu.U.diagonal() < 0))
+
+    @property
+    def neg(self) -> int:
+        """ν(c), the number of negative pivots (forming U's diagonal copies U, so only
+        the factorisations that count pay for it)."""
+        return int(np.count_nonzero(self.lu.U.diagonal() < 0))
 
     @staticmethod
     def _stable(A: sp.csc_matrix, lu, attempt: int) -> bool:
