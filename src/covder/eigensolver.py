@@ -65,7 +65,6 @@ __all__ = [
     "smallest_eigenpairs",
     "smallest_eigenpairs_many",
     "count_eigenvalues_below",
-    "gram",
     "EigenJob",
     "CLUSTER_RTOL",
 ]
@@ -516,10 +515,9 @@ def _sliced(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, NDArray]]:
         out = []
         for jid, (job, p) in enumerate(zip(jobs, pencils, strict=True)):
             parts = [done[i] for i, t in enumerate(tasks) if t[0] == jid]
-            w = np.concatenate([r[0] for r in parts])
-            out.append(_rayleigh_ritz(job, p, w, [r[1] for r in parts], pool))
+            out.append(_rayleigh_ritz(job, p, [r[1] for r in parts], pool))
             log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)",
-                     w.size, p.n, len(parts))
+                     sum(r[0].size for r in parts), p.n, len(parts))
     log.info("eigensolve: plan %.2f s, slices %.2f s, Rayleigh-Ritz %.2f s (%d threads)",
              t1 - t0, t2 - t1, time.perf_counter() - t2, nthreads)
     return out
@@ -849,7 +847,7 @@ def _eig_block_tridiagonal(A: list[NDArray], B: list[NDArray], bs: int):
     return np.linalg.eigh(H)
 
 
-def _rayleigh_ritz(job: EigenJob, p: _Pencil, w: NDArray, parts: list[NDArray],
+def _rayleigh_ritz(job: EigenJob, p: _Pencil, parts: list[NDArray],
                    pool: ThreadPoolExecutor) -> tuple[NDArray, NDArray]:
     """A final Rayleigh–Ritz step on everything found, fused with the
     canonicalisation: exact M-orthonormality and the best eigenvalue estimates the
@@ -888,20 +886,6 @@ def _rayleigh_ritz(job: EigenJob, p: _Pencil, w: NDArray, parts: list[NDArray],
     return lam[:k], X
 
 
-def _gram(X: NDArray, Y: NDArray, pool: ThreadPoolExecutor) -> NDArray:
-    """Xᵀ Y with the columns of Y split over the threads: bit-identical to one
-    single-threaded product (threaded BLAS splits the inner dimension and is not)."""
-    return np.hstack(list(pool.map(lambda c: X.T @ Y[:, c], _halves(Y.shape[1]))))
-
-
 def _halves(n: int) -> list[slice]:
     # two fixed parts whatever the number of threads: the bits must not depend on it
     return [slice(0, n // 2), slice(n // 2, n)]
-
-
-def gram(X: NDArray[np.float64], Y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``Xᵀ Y`` for tall X (n, p) and Y (n, q) on the solver's threads, each with
-    single-threaded BLAS: the same bits whatever the number of threads (threaded
-    BLAS splits the inner dimension n, which changes the rounding)."""
-    with threadpool_limits(1, user_api="blas"), ThreadPoolExecutor(_threads()) as pool:
-        return _gram(X, Y, pool)
