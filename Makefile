@@ -20,7 +20,7 @@ install: $(SENTINEL)
 $(SENTINEL): pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q -c constraints.txt -e '.[dev,cluster]'
+	$(PIP) install -q -c constraints.txt -e '.[paper,dev,cluster]'
 	touch $@
 
 paper: $(SENTINEL)
@@ -39,10 +39,13 @@ test-all: $(SENTINEL)
 	$(PY) -m pytest -m ""
 
 bench: $(SENTINEL)
-	$(PY) -m covder.bench
+	$(VENV)/bin/covder bench
 
+# ruff, then the import contracts of pyproject.toml's [tool.importlinter] (the layers;
+# uncached: a full analysis takes a second and leaves no cache folder behind)
 lint: $(SENTINEL)
-	$(VENV)/bin/ruff check src tests workflow/scripts
+	$(VENV)/bin/ruff check src tests workflow/scripts examples
+	$(VENV)/bin/lint-imports --no-cache
 
 # Builds what is missing first (a no-op after make paper), then the self-contained report.
 report: $(SENTINEL)
@@ -59,7 +62,7 @@ cluster-test: $(SENTINEL)
 lock: $(SENTINEL)
 	{ \
 	  echo "# Exact pins for every package in the project environment (the project itself excluded)."; \
-	  echo "# Used as: python -m pip install -c constraints.txt -e '.[dev,cluster]'  (see the Makefile)."; \
+	  echo "# Used as: python -m pip install -c constraints.txt -e '.[paper,dev,cluster]'  (see the Makefile)."; \
 	  echo "# Regenerate from the current .venv with:  make lock"; \
 	  $(PIP) freeze --exclude-editable --exclude covder; \
 	} > constraints.txt.tmp

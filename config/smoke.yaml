@@ -1,33 +1,22 @@
 # CI-sized variant of config/config.yaml (same keys; see that file for their meaning).
-# The whole workflow runs in well under a minute on 2 cores from an empty results/:
+# The whole workflow runs in a few minutes on 2 cores from an empty results folder:
 #   snakemake --cores 2 --configfile config/smoke.yaml
 
-sphere_levels: [1, 2, 3]
-ellipsoid_levels: [2, 3, 4]
-ellipsoid_axes: [1.0, 0.85, 0.7]
+# Its own folder, so that a smoke run never overwrites the paper's results/.
+results: results/smoke
 # level 1 has 80 faces, so its basis is capped at 78 functions (and N_f 50 still fits)
 scalar_basis_size: 50
-fig03_n_scalars: [25, 50]
-fig04_n_scalar: 25
-fig04_vector_basis_size: 8
-n_scalar_default: 25
+ellipsoid_axes: [1.0, 0.85, 0.7]
+fig02: {level: 4, n_scalar: 0}
+fig03: {levels: [1, 2, 3], n_scalars: [25, 50], n_scalar_default: 25}
+fig04: {levels: [2, 3, 4], n_scalar: 25, vector_basis_size: 8}
 # Figures 6-8 and 2 on the smoke meshes: sphere_L3 and ellipsoid_L3 are shared with
 # Figures 3 and 4; Figure 6 N_D up to 60, angle errors here are far from the paper's.
-fig06_level: 3
-fig06_n_ds: [15, 30, 60]
-fig06_n_scalar: 50
-fig07_level: 3
-fig07_vector_basis_size: 60
-fig07_n_scalar: 50
+fig06: {level: 3, n_ds: [15, 30, 60], n_scalar: 50}
 # the irregular sphere with the rotation field (its exact transport); the cow is too big
-fig07_mesh: irregular_sphere
-fig07_field: rotation
-fig02_level: 4
-fig02_n_scalar: 0
-fig08_level: 3
-fig08_vector_basis_size: 30
-fig08_n_scalar: 25
-fig08_lams: [0, 1, 10]
+fig07: {mesh: irregular_sphere, field: rotation, level: 3, vector_basis_size: 60,
+        n_scalar: 50}
+fig08: {level: 3, vector_basis_size: 30, n_scalar: 25, lams: [0, 1, 10]}
 
 # Vector-field design (Figures 5, 9-12) on small meshes: N_D 30, N_f 50 (= scalar_basis_size,
 # so every design scalar basis is the shared one: fewer jobs); no cow (its 5,804-face scan

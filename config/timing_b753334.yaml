@@ -3,8 +3,7 @@
 # Run on top of config.yaml with b753334's figure and table targets (its results/figures,
 # tables and animations, without paper_vs_ours):
 #   snakemake <targets> --configfile config/config.yaml config/timing_b753334.yaml
-fig07_mesh: irregular_sphere
-fig07_field: rotation
+fig07: {mesh: irregular_sphere, field: rotation}
 design:
   shapes:
     cow: {level: 0, n_fields: 100, n_scalar: 600, energy: bochner}  # pointwise refuses with the P1 basis

@@ -3,7 +3,8 @@ the smoke workflow run that the end-to-end tests share.
 
 Expensive objects (icospheres, eigenbases) are session-scoped and cached so the unit
 tests stay well under a minute on two cores. The smoke workflow (config/smoke.yaml,
-~110 jobs) is the one long thing: when a selected test needs it, it starts in the
+~120 jobs, into its own folder SMOKE_RESULTS) is the one long thing: when a selected
+test needs it, it starts in the
 background at the first test, and the tests that read its results are moved to the end
 of the session, so the unit tests and the dry-run tests run while it works.
 """
@@ -30,6 +31,7 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+import yaml  # noqa: E402
 
 import covder  # noqa: E402
 from covder import shapes  # noqa: E402
@@ -111,6 +113,9 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 WORKFLOW_FILES = ("Snakefile", "workflow", "config", "profiles")
 SMOKE_ARGS = ("--cores", "2", "--configfile", "config/smoke.yaml")
+# The smoke workflow's results folder (config/smoke.yaml's `results`), relative to its
+# working directory: a smoke run never writes into the paper's results/.
+SMOKE_RESULTS = yaml.safe_load((ROOT / "config" / "smoke.yaml").read_text())["results"]
 # A guard against a hung run, not a performance limit: the smoke workflow took 362 s
 # under load 5-8 on two cores (sharing them with the unit tests: longer).
 SMOKE_TIMEOUT = 1800

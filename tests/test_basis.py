@@ -9,8 +9,9 @@ import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
 import covder
-from covder import analytic as an
-from covder import dec, shapes
+from covder import shapes
+from covder.core import dec
+from covder.shapes import analytic as an
 
 S2 = an.UNIT_SPHERE
 EXACT, COEXACT, HARMONIC = 0, 1, 2

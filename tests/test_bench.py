@@ -1,4 +1,4 @@
-"""Smoke tests of covder.bench on tiny icospheres (levels 1-2): the tables have their
+"""Smoke tests of covder.tools.bench on tiny icospheres (levels 1-2): the tables have their
 columns and the times are positive. Most run inline; one goes through a spawned
 worker to exercise the subprocess path."""
 
@@ -10,7 +10,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from covder import bench
+from covder.core import resources
+from covder.tools import bench
 
 INLINE = bench.Runner("inline")
 
@@ -24,8 +25,8 @@ COVARIANT_COLUMNS = ["level", "faces", "covder_assembly_s", "covder_apply_s", "c
 
 
 def test_measure_times_and_memory():
-    m = bench.measure(lambda: np.ones(4_000_000), keep=True)  # ~30 MiB
-    assert m.seconds > 0 and m.runs == bench.REPEATS
+    m = resources.measure(lambda: np.ones(4_000_000), keep=True)  # ~30 MiB
+    assert m.seconds > 0 and m.runs == resources.REPEATS
     assert m.result.shape == (4_000_000,)
     assert m.peak_mb > 10  # the array's pages count (RSS high-water mark)
 

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 import covder
-from covder.cli import main
+from covder.tools.cli import main
 
 
 def test_check_valid_mesh(tmp_path, capsys):
@@ -72,9 +72,48 @@ def test_check_open_mesh_reports_its_boundary(tmp_path, capsys):
 
 def test_missing_file_subprocess_has_no_traceback(tmp_path):
     proc = subprocess.run(
-        [sys.executable, "-m", "covder.cli", "check", str(tmp_path / "nope.ply")],
+        [sys.executable, "-m", "covder.tools.cli", "check", str(tmp_path / "nope.ply")],
         capture_output=True, text=True,
     )
     assert proc.returncode == 2
     assert "no such file" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_bench_help_lists_the_tasks(capsys):
+    from covder.tools.bench.command import TASKS
+
+    with pytest.raises(SystemExit) as exc:
+        main(["bench", "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: covder bench")
+    for task in TASKS:
+        assert f"\n  {task} " in out, task
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    assert "bench" in capsys.readouterr().out
+
+
+def test_bench_unknown_task_is_refused(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["bench", "--tasks", "bases", "no_such_task"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "invalid choice: 'no_such_task'" in err and "--tasks" in err
+
+
+def test_bench_options_reach_the_runner(tmp_path, monkeypatch):
+    from covder.tools.bench import command
+
+    seen = []
+    monkeypatch.setattr(command, "run", lambda args: seen.append(args) or 7)
+    assert main(["bench", "--quick", "--tasks", "bases", "peers", "--out", str(tmp_path),
+                 "--runner", "inline", "--blas-threads", "0"]) == 7
+    (args,) = seen
+    assert args.quick and args.tasks == ["bases", "peers"] and args.out == str(tmp_path)
+    assert args.runner == "inline" and args.blas_threads == 0
+    # python -m covder.tools.bench is the same command line
+    proc = subprocess.run([sys.executable, "-m", "covder.tools.bench", "--tasks", "nope"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "invalid choice: 'nope'" in proc.stderr

@@ -8,18 +8,20 @@ import pytest
 
 import covder
 from covder import shapes
-from covder.analytic import UNIT_SPHERE, rotation_field, sample_face_field
-from covder.connection import (
-    connection_laplacian,
-    connection_spectrum,
+from covder.apps.connection import connection_laplacian, connection_spectrum, smooth_field
+from covder.experiments.connection import (
     connection_spectrum_experiment,
     noisy_field,
-    smooth_field,
     smoothing_experiment,
+)
+from covder.experiments.peers import lagrange_connection_spectrum, potpourri3d_connection_spectrum
+from covder.reduced.energies import energy_matrices
+from covder.shapes.analytic import (
+    UNIT_SPHERE,
+    rotation_field,
+    sample_face_field,
     sphere_connection_spectrum,
 )
-from covder.design import energy_matrices
-from covder.peers import lagrange_connection_spectrum, potpourri3d_connection_spectrum
 
 
 @pytest.fixture(scope="module")

@@ -7,22 +7,21 @@ import pytest
 
 import covder
 from covder import shapes
-from covder.analytic import (
+from covder.apps.curvature import shape_operator, vertex_normals
+from covder.core.mesh import Mesh, MeshError
+from covder.core.operators import directional_derivative
+from covder.experiments.curvature import (
+    curvature_experiment,
+    curvature_slopes,
+    reference_surface,
+    relative_rmse,
+)
+from covder.shapes.analytic import (
     Ellipsoid,
     Torus,
     ellipsoid_principal_curvatures,
     principal_curvatures_reference,
 )
-from covder.curvature import (
-    curvature_experiment,
-    curvature_slopes,
-    reference_surface,
-    relative_rmse,
-    shape_operator,
-    vertex_normals,
-)
-from covder.mesh import Mesh, MeshError
-from covder.operators import directional_derivative
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,8 @@ import pytest
 import scipy.sparse as sp
 
 import covder
-from covder import dec, shapes
+from covder import shapes
+from covder.core import dec
 
 COT60 = 1.0 / np.sqrt(3.0)
 

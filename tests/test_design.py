@@ -12,8 +12,13 @@ import pytest
 import scipy.linalg as sla
 
 import covder
-from covder import analytic as an
-from covder import design, flowlines, oloid, shapes
+from covder import shapes
+from covder.apps import design
+from covder.core import flowlines
+from covder.experiments import design as design_exp
+from covder.reduced import energies
+from covder.shapes import analytic as an
+from covder.shapes import oloid
 
 S2 = an.UNIT_SPHERE
 
@@ -76,14 +81,14 @@ def test_energy_forms_are_symmetric_psd_and_satisfy_the_2x2_identity(sphere_ener
 
 def test_pointwise_energy_is_independent_of_the_face_frames(sphere_basis, sphere_energies,
                                                            monkeypatch, rng):
-    frames = design._face_frames
+    frames = energies._face_frames
 
     def rotated(mesh):
         e1, e2 = frames(mesh)
         t = rng.uniform(0, 2 * np.pi, mesh.n_faces)[:, None]
         return np.cos(t) * e1 + np.sin(t) * e2, -np.sin(t) * e1 + np.cos(t) * e2
 
-    monkeypatch.setattr(design, "_face_frames", rotated)
+    monkeypatch.setattr(energies, "_face_frames", rotated)
     E = design.energy_matrices(sphere_basis)
     scale = np.abs(sphere_energies.killing).max()
     for name in ("dirichlet", "killing", "antisymmetric"):
@@ -95,7 +100,7 @@ def test_pointwise_energy_is_independent_of_the_face_frames(sphere_basis, sphere
 def test_frame_field_version_is_exact_at_full_resolution_only(sphere_basis, sphere_energies,
                                                              rng):
     mesh = sphere_basis.mesh
-    full = design.with_scalar(sphere_basis, None).truncated(16)
+    full = sphere_basis.with_scalar(None).truncated(16)
     Df = design.energy_matrices(full).dirichlet
     spreads = []
     for _ in range(2):
@@ -154,7 +159,7 @@ def test_operator_energy_is_the_rescaled_norm_of_nabla_v_matrix(sphere_basis):
 def test_three_killing_fields_on_the_sphere(sphere_basis, sphere_energies):
     mesh = sphere_basis.mesh
     F, w = design.killing_fields(sphere_basis, 4, energies=sphere_energies)
-    rnd = design._random_unit_energy(sphere_energies.killing, 0)
+    rnd = design_exp._random_unit_energy(sphere_energies.killing, 0)
     # measured 1.6e-4 (x3), then 3.982 (analytic 0 x3, then 4); random field 46.8
     assert np.all(w[:3] < 1e-3)
     assert np.all(w[:3] / rnd < 1e-4)  # measured 3.4e-6
@@ -169,7 +174,7 @@ def test_one_killing_field_on_the_spheroid(spheroid_basis):
     mesh = spheroid_basis.mesh
     F, w = design.killing_fields(spheroid_basis, 2)
     E = design.energy_matrices(spheroid_basis)
-    rnd = design._random_unit_energy(E.killing, 0)
+    rnd = design_exp._random_unit_energy(E.killing, 0)
     # measured at level 3, N_D = 50, N_f = 100: 0.00596 then 0.160 (two near-rotations
     # about the equatorial axes); 5.8e-4 and 0.156 at level 4 with N_D = 100, N_f = 200
     assert w[0] < 0.01 and w[1] / w[0] > 20
@@ -207,7 +212,7 @@ def test_size_guard_refuses_guaranteed_zero_modes(sphere_basis):
     design.check_sizes(56, 20)
     with pytest.raises(ValueError, match=r"N_D >= 3 \(N_f - 1\)"):
         design.check_sizes(57, 20)
-    small = design.with_scalar(sphere_basis, sphere_basis.scalar.truncated(20))
+    small = sphere_basis.with_scalar(sphere_basis.scalar.truncated(20))
     with pytest.raises(ValueError, match="spurious zero-energy"):
         design.energy_matrices(small)
     design.check_sizes(10_000, None)  # full resolution: no scalar basis, no guard
@@ -216,7 +221,7 @@ def test_size_guard_refuses_guaranteed_zero_modes(sphere_basis):
 def test_spurious_modes_below_the_count_are_detected(sphere_basis):
     # N_D = 60 < 3 (N_f - 1) = 87, yet tangency leaves a kernel: measured one
     # zero-energy field with represented fraction 0.000 (genuine minimisers: 0.99998)
-    b = design.with_scalar(sphere_basis, sphere_basis.scalar.truncated(30))
+    b = sphere_basis.with_scalar(sphere_basis.scalar.truncated(30))
     with pytest.raises(ValueError, match="represented"):
         design.smoothest_fields(b, 1)
     with pytest.raises(ValueError, match="count must be"):
@@ -358,10 +363,10 @@ def test_constant_norm_iteration_flattens_the_norm_deterministically(oloid_basis
 
 
 def test_constant_norm_flow_lines_on_the_oloid_are_straighter(oloid_basis, tmp_path):
-    from covder import design_plots
+    from covder.plots import design as design_plots
 
     mesh = oloid_basis.mesh
-    table, arrays = design.oloid_experiment(mesh, oloid_basis, smoothness=(1e-2,),
+    table, arrays = design_exp.oloid_experiment(mesh, oloid_basis, smoothness=(1e-2,),
                                             norm_weights=(1.0,), n_seeds=100)
     k = table.set_index("field").window_curvature
     # measured at level 3 (N_D 60, N_f 100, 100 seeds): plain 0.184, constant norm 0.118
@@ -377,10 +382,10 @@ def test_constant_norm_flow_lines_on_the_oloid_are_straighter(oloid_basis, tmp_p
 
 
 def test_design_mesh_dispatch():
-    m = design.design_mesh("spheroid", 1)
+    m = design_exp.design_mesh("spheroid", 1)
     assert np.allclose(np.ptp(m.vertices, axis=0), [2, 2, 1.4], atol=1e-6)
     with pytest.raises(ValueError, match="unknown design shape"):
-        design.design_mesh("teapot", 1)
+        design_exp.design_mesh("teapot", 1)
 
 
 # =========================================================================== slow
@@ -406,12 +411,12 @@ def test_face_weights_scale_the_energies(sphere_basis, sphere_energies):
 
 
 def test_sphere_experiment_table_and_figure(icosphere, tmp_path):
-    from covder import design_plots
+    from covder.plots import design as design_plots
 
     mesh = icosphere(2)
     sb = covder.ScalarBasis(mesh, 60)
     basis = covder.VectorBasis(mesh, 16, scalar=sb.truncated(40))
-    row, sweep, arrays = design.sphere_dirichlet_experiment(
+    row, sweep, arrays = design_exp.sphere_dirichlet_experiment(
         mesh, basis, 2, operator_fields=16, n_scalars=(40, 60), scalar=sb)
     for col in ("level", "faces", "paper", "paper_knoppel", "analytic", "ours",
                 "potpourri3d", "lagrange", "ours_operator"):

@@ -6,10 +6,19 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 import scipy.sparse as sp
+from threadpoolctl import threadpool_limits
 
 import covder
-from covder import dec, eigensolver, shapes
-from covder.eigensolver import CLUSTER_RTOL, EigenJob, smallest_eigenpairs
+from covder import shapes
+from covder.core import dec
+from covder.reduced.eigensolver import (
+    CLUSTER_RTOL,
+    EigenJob,
+    lanczos,
+    pencil,
+    slicing,
+    smallest_eigenpairs,
+)
 
 
 def _dense(K, M):
@@ -57,15 +66,15 @@ def test_matches_dense_lapack_on_the_vertex_pencil(ico3_pencils):
 def test_several_slices_cover_the_spectrum_once(ico3_pencils, monkeypatch):
     """k = 400 is cut into several slices (110 eigenvalues each here); every
     eigenvalue appears exactly once."""
-    monkeypatch.setattr(eigensolver, "SLICE_SIZE", 110)
+    monkeypatch.setattr(slicing, "SLICE_SIZE", 110)  # read there
     mesh, (K, M), _ = ico3_pencils
     job = EigenJob(K, M, 400, 1 / mesh.total_area, mesh.barycenters)
-    with eigensolver.threadpool_limits(1):
-        p = eigensolver._Pencil(job)
+    with threadpool_limits(1):
+        p = pencil.Pencil(job)
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(1) as pool:
-            (bounds, counts), = eigensolver._plan_slices([p], pool)
+            (bounds, counts), = slicing._plan_slices([p], pool)
     assert len(counts) >= 3
     wd, _ = _dense(K, M)
     for a, b, c in zip(bounds[:-1], bounds[1:], counts, strict=True):
@@ -97,8 +106,8 @@ def test_agrees_with_the_arpack_path():
 def test_slice_counts_keep_two_slices_and_do_not_depend_on_the_cores():
     """About SLICE_SIZE eigenvalues a slice, at least MIN_SLICES over the pencils
     solved together, the largest split first; nothing depends on the core count."""
-    sc = eigensolver._slice_counts
-    size = eigensolver.SLICE_SIZE
+    sc = slicing._slice_counts
+    size = slicing.SLICE_SIZE
     assert sc([0.9 * size]) == [2]  # one pencil: split so that two cores share it
     assert sc([0.7 * size, 0.7 * size]) == [1, 1]  # a VectorBasis: one slice each
     assert sc([0.3 * size, 0.9 * size]) == [1, 1]
@@ -140,7 +149,7 @@ def test_missed_copies_are_recovered(ico3_pencils, monkeypatch):
     """If the Lanczos process comes back short (a missed copy of a repeated
     eigenvalue), the slice restarts deflated against what it found."""
     mesh, (K, M), _ = ico3_pencils
-    real = eigensolver._block_lanczos
+    real = lanczos.block_lanczos
     calls = []
 
     def short(f, a, b, count, **kw):
@@ -150,7 +159,7 @@ def test_missed_copies_are_recovered(ico3_pencils, monkeypatch):
             return lam[:-3], Y[:, :-3]
         return lam, Y
 
-    monkeypatch.setattr(eigensolver, "_block_lanczos", short)
+    monkeypatch.setattr(slicing, "block_lanczos", short)  # where the slices call it
     monkeypatch.setenv("COVDER_THREADS", "1")
     w, X = smallest_eigenpairs(K, M, 60, scale=1 / mesh.total_area, points=mesh.barycenters)
     assert calls[:2] == [calls[0], 3]  # the restart looked for exactly the three missing
@@ -208,11 +217,15 @@ def test_moved_shifts_keep_the_counts_consistent(ico3_pencils, monkeypatch):
     every first attempt to fail moves every shift: the spectrum must still be exact.
     (Found on pymeshlab's raw bunny, k = 600: 112 eigenvalues in a slice counted 113.)"""
     mesh, (K, M), _ = ico3_pencils
-    real = eigensolver._Factor._stable
-    monkeypatch.setattr(eigensolver._Factor, "_stable",
+    real = pencil.Factor._stable
+    monkeypatch.setattr(pencil.Factor, "_stable",
                         staticmethod(lambda A, lu, attempt: attempt > 0 and real(A, lu, attempt)))
-    monkeypatch.setattr(eigensolver, "SHIFT_STEP", 0.1)  # moves past eigenvalues
+    monkeypatch.setattr(pencil, "SHIFT_STEP", 0.1)  # read there; moves past eigenvalues
     w, X = smallest_eigenpairs(K, M, 250, scale=1 / mesh.total_area, points=mesh.barycenters,
                                solver="lanczos")
     wd, _ = _dense(K, M)
     np.testing.assert_allclose(w, wd[:250], rtol=1e-10, atol=1e-10)
+    # both patches were in force: every first attempt failed, the shift moved by 0.1 span
+    p = pencil.Pencil(EigenJob(K, M, 250, 1 / mesh.total_area, mesh.barycenters))
+    c = 50.0
+    assert p.count_below(c)[0] == c + 0.1 * max(c, p.scale)

@@ -9,10 +9,10 @@ import pandas as pd
 import pytest
 
 from covder import shapes
-from covder.cli import main
-from covder.compare import compare_table_dirs, compare_tables, is_timing_column
-from covder.export import fields_of_npz, npz_to_vtk, save_fields
-from covder.io import save_npz
+from covder.core.io import save_npz
+from covder.tools.cli import main
+from covder.tools.compare import compare_table_dirs, compare_tables, is_timing_column
+from covder.tools.export import fields_of_npz, npz_to_vtk, save_fields
 
 
 @pytest.fixture(scope="module")

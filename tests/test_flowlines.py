@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import covder
-from covder import analytic as an
-from covder import flowlines as fl
+from covder.core import flowlines as fl
+from covder.shapes import analytic as an
 
 
 def _grid(n: int = 4) -> covder.Mesh:

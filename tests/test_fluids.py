@@ -19,9 +19,10 @@ import pandas as pd
 import pytest
 
 import covder
-from covder import analytic as an
-from covder import fluids
-from covder.dec import barycentric_gradients
+from covder.apps import fluids
+from covder.core.dec import barycentric_gradients
+from covder.experiments import fluids as fluids_exp
+from covder.shapes import analytic as an
 
 
 @functools.cache
@@ -188,14 +189,14 @@ def test_killing_field_is_steady(sphere_scalar_basis):
 
 
 def test_steady_states_table(sphere_scalar_basis):
-    df = fluids.steady_states(sphere_scalar_basis(3, 100), n_scalars=(25, 36), degrees=(2,),
+    df = fluids_exp.steady_states(sphere_scalar_basis(3, 100), n_scalars=(25, 36), degrees=(2,),
                               level=3)
     assert set(df["field"]) == {"killing", "J grad Y", "J grad phi"}
     assert len(df) == 2 * 3
     assert {"level", "n_faces", "h", "n_scalar", "curl", "poisson", "residual"} <= set(df)
     assert (df["residual"] < 0.05).all()  # measured ≤ 4.6e-3
     with pytest.raises(ValueError, match="exceeds"):
-        fluids.steady_states(sphere_scalar_basis(3, 100), n_scalars=(101,))
+        fluids_exp.steady_states(sphere_scalar_basis(3, 100), n_scalars=(101,))
 
 
 def test_eigenvalue_groups(sphere_scalar_basis):
@@ -259,7 +260,7 @@ def test_harmonic_fields_on_a_torus():
 def test_simulate_api(model, caplog):
     a0, _ = fluids.periodic_initial_state(model)
     seen = []
-    with caplog.at_level(logging.INFO, logger="covder.fluids"):
+    with caplog.at_level(logging.INFO, logger="covder.apps.fluids"):
         sim = fluids.simulate(model, a0, 1.0, 6, "RK45", progress=lambda t, e: seen.append(t),
                               progress_every=0.0)
     k, F = model.size, model.basis.mesh.n_faces
@@ -306,7 +307,7 @@ def test_energy_is_conserved(model):
 
 
 def test_periodic_flow_rotates_the_vorticity(model):
-    frames, summary, arrays = fluids.periodic_flow(model, ("RK45",), n_frames=7, periods=0.5)
+    frames, summary, arrays = fluids_exp.periodic_flow(model, ("RK45",), n_frames=7, periods=0.5)
     row = summary.iloc[0]
     assert row["period"] == pytest.approx(3 * np.pi)  # ℓ = 2: rate (1 - 2/6) Ω
     # measured at level 3: misfit 0.016 (fit alone 0.014), angle error 0.017 rad, W1/spread 5e-3
@@ -335,13 +336,13 @@ def test_sphere_rotation_is_exact_on_polynomials(icosphere):
 # --------------------------------------------------------------------------- vortices
 def test_vortex_layouts():
     for kind in fluids.VORTEX_KINDS:
-        o, s = fluids.vortex_layout(kind, 0.2)
+        o, s = fluids_exp.vortex_layout(kind, 0.2)
         assert o.shape == (s.size, 2)
-    o, s = fluids.vortex_layout("triangle", 0.3)
+    o, s = fluids_exp.vortex_layout("triangle", 0.3)
     d = np.linalg.norm(o - np.roll(o, 1, axis=0), axis=1)
     np.testing.assert_allclose(d, 0.3)
     with pytest.raises(ValueError, match="kind"):
-        fluids.vortex_layout("quartet", 0.2)
+        fluids_exp.vortex_layout("quartet", 0.2)
 
 
 def test_point_vortices_and_tracking(model):
@@ -397,7 +398,7 @@ def test_vorticity_maxima_and_merge_tracking(icosphere):
 
 def test_counter_rotating_pair_travels_intact(model):
     # level 3, N_f = 36 (blobs about 0.6 wide): a pair 1.0 apart for 2 time units
-    frames, summary, arrays = fluids.vortex_flow(model, "counter-rotating pair", (1, 0, 0),
+    frames, summary, arrays = fluids_exp.vortex_flow(model, "counter-rotating pair", (1, 0, 0),
                                                  (0, 0, 1), 1.0, 2.0, n_frames=9)
     row = summary.iloc[0]
     assert abs(row["energy_ratio_min"] - 1) < 1e-12  # exponential-skew
@@ -412,9 +413,9 @@ def test_counter_rotating_pair_travels_intact(model):
 
 # --------------------------------------------------------------------------- plots
 def test_figures_and_animation(model, tmp_path):
-    from covder import fluid_plots
+    from covder.plots import fluids as fluid_plots
 
-    frames, summary, arrays = fluids.periodic_flow(model, ("RK45", "exponential-skew"),
+    frames, summary, arrays = fluids_exp.periodic_flow(model, ("RK45", "exponential-skew"),
                                                    n_frames=4, periods=0.1)
     out = tmp_path / "fig13.png"
     fluid_plots.fig13_periodic(frames, summary, arrays, out, dpi=40)
@@ -424,15 +425,15 @@ def test_figures_and_animation(model, tmp_path):
                                   arrays["vorticity_RK45"], gif, max_frames=3, size=2.0, dpi=30)
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
     assert sorted(os.listdir(tmp_path)) == ["fig13.png", "flow.gif"]  # no temporaries left
-    fr, sm, ar = fluids.vortex_flow(model, "counter-rotating pair", (1, 0, 0), (0, 0, 1), 1.0,
+    fr, sm, ar = fluids_exp.vortex_flow(model, "counter-rotating pair", (1, 0, 0), (0, 0, 1), 1.0,
                                     0.2, n_frames=3)
     panels = [("sphere", fr, sm, ar)]
     for kind in ("co-rotating pair", "triangle"):  # the angle panels (the triangle's cores)
-        panels.append((kind, *fluids.vortex_flow(model, kind, (1, 0, 0), (0, 0, 1), 1.0, 0.2,
+        panels.append((kind, *fluids_exp.vortex_flow(model, kind, (1, 0, 0), (0, 0, 1), 1.0, 0.2,
                                                  n_frames=3)))
     assert "cores" in panels[-1][1]
     fluid_plots.fig_vortices(panels, tmp_path / "pair.png", dpi=40)
-    steady = fluids.steady_states(model.scalar, n_scalars=(25, 36), degrees=(2,), level=3)
+    steady = fluids_exp.steady_states(model.scalar, n_scalars=(25, 36), degrees=(2,), level=3)
     steady2 = steady.assign(level=4, h=steady["h"] / 2, residual=steady["residual"] / 4)
     fluid_plots.fig_steady_states(pd.concat([steady, steady2]), tmp_path / "steady.png",
                                   dpi=40)

@@ -21,7 +21,9 @@ import pandas as pd
 import pytest
 
 import covder
-from covder import fluids
+from covder.apps import fluids
+from covder.experiments import fluids as fluids_exp
+from covder.tools import bench
 
 
 @functools.cache
@@ -100,7 +102,7 @@ def test_top_group_needs_a_larger_viscous_scalar_basis():
 # ℓ = 3 0.0216 / 0.0226; ℓ = 1 rate / ν 4.0e-5 / 6.5e-5 (analytic 0)
 @pytest.mark.parametrize("method", ["exponential-skew", "exponential", "RK45", "DOP853"])
 def test_decay_rates_of_single_modes(model, method):
-    table = fluids.viscous_decay_rates(model, (1, 2, 3), 0.05, 1.0, methods=(method,),
+    table = fluids_exp.viscous_decay_rates(model, (1, 2, 3), 0.05, 1.0, methods=(method,),
                                        operators=("deformation",))
     rate = dict(zip(table["degree"], table["rate_coefficient"], strict=True))
     assert abs(rate[1]) < 2e-4  # the rotation is not dissipated
@@ -114,7 +116,7 @@ def test_decay_rates_of_single_modes(model, method):
 
 
 def test_hodge_viscosity_damps_rotations(model):
-    table = fluids.viscous_decay_rates(model, (1, 2, 3), 0.05, 1.0,
+    table = fluids_exp.viscous_decay_rates(model, (1, 2, 3), 0.05, 1.0,
                                        methods=("exponential-skew",), operators=("hodge",))
     rate = table.set_index("degree")["rate_coefficient"]
     # ℓ(ℓ+1): measured 2.0078, 5.9856, 11.833
@@ -142,7 +144,7 @@ def test_exponential_integrator_treats_the_viscous_term_exactly(model):
                           keep_vorticity=False)
     assert sim.n_steps == 4
     e = sim.diagnostics["energy"].to_numpy()
-    assert fluids._log_rate(sim.times, e) == pytest.approx(rayleigh, rel=5e-5)
+    assert fluids_exp._log_rate(sim.times, e) == pytest.approx(rayleigh, rel=5e-5)
 
 
 # --------------------------------------------------------------------------- energy
@@ -196,9 +198,9 @@ def test_bad_viscous_inputs(model):
     with pytest.raises(ValueError, match="viscous_operator"):
         model.viscous_matrix("laplace")
     with pytest.raises(ValueError, match="viscosity"):
-        fluids.viscous_decay_rates(model, (2,), viscosity=0.0)
+        fluids_exp.viscous_decay_rates(model, (2,), viscosity=0.0)
     with pytest.raises(ValueError, match="viscosities"):
-        fluids.viscous_periodic_flow(model, (0.0, -1.0))
+        fluids_exp.viscous_periodic_flow(model, (0.0, -1.0))
     from conftest import _scalar_basis
 
     with pytest.raises(ValueError, match="viscous_scalar"):
@@ -207,7 +209,7 @@ def test_bad_viscous_inputs(model):
 
 # --------------------------------------------------------------------------- experiment
 def test_viscous_periodic_flow(model, tmp_path):
-    frames, arrays = fluids.viscous_periodic_flow(model, (0.0, 0.05), n_frames=11,
+    frames, arrays = fluids_exp.viscous_periodic_flow(model, (0.0, 0.05), n_frames=11,
                                                    periods=0.5, n_snapshots=2)
     assert isinstance(frames, pd.DataFrame)
     runs = frames.groupby(["operator", "viscosity"]).tail(1).set_index("operator")
@@ -228,9 +230,9 @@ def test_viscous_periodic_flow(model, tmp_path):
     assert len(names) == 3 and all(f"vorticity_{r}" in arrays for r in names)
     assert arrays[f"vorticity_{names[0]}"].shape == (2, model.basis.mesh.n_faces)
 
-    from covder.fluid_plots import fig_viscosity
+    from covder.plots.fluids import fig_viscosity
 
-    rates = fluids.viscous_decay_rates(model, (1, 2), 0.05, 0.5, n_frames=3)
+    rates = fluids_exp.viscous_decay_rates(model, (1, 2), 0.05, 0.5, n_frames=3)
     out = tmp_path / "viscosity.png"
     fig_viscosity(frames, rates, arrays, out, dpi=40)
     assert out.stat().st_size > 1000
@@ -244,7 +246,7 @@ def test_decay_rate_error_converges_like_h_squared():
     hs, errs = [], {2: [], 3: []}
     for level in (2, 3, 4):
         m = _model(level)
-        t = fluids.viscous_decay_rates(m, (2, 3), 0.05, 0.5, n_frames=3,
+        t = fluids_exp.viscous_decay_rates(m, (2, 3), 0.05, 0.5, n_frames=3,
                                        operators=("deformation",))
         hs.append(m.basis.mesh.mean_edge_length)
         for ell in (2, 3):
@@ -255,7 +257,7 @@ def test_decay_rate_error_converges_like_h_squared():
 
 
 def test_benchmark_with_viscosity(model):
-    df = fluids.benchmark(model, 20, viscosity=0.1, repeat=2, t_end=0.5)
+    df = bench.benchmark(model, 20, viscosity=0.1, repeat=2, t_end=0.5)
     assert {"build", "rhs", "viscous_form", "simulate", "simulate_viscous"} == set(df["task"])
     viscous = df[df["task"] == "simulate_viscous"]
     assert (viscous["energy_drift"] > 0.3).all()  # energy lost: measured 0.414

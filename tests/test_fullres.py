@@ -6,27 +6,21 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from covder import analytic as an
-from covder.fullres import (
+from covder.apps.fullres import (
     METHODS,
     FullResolutionOperator,
-    convergence_slopes,
     full_resolution_advection,
     full_resolution_nabla_u,
     full_resolution_transport,
-    fullres_sphere_experiment,
-    rotation_transport_reference,
-    singular_field,
     skew_part,
     vertex_nabla_u,
 )
-from covder.operators import covariant_derivative
+from covder.experiments.fullres import convergence_slopes, fullres_sphere_experiment, singular_field
+from covder.experiments.transport import cogradient_field, projected_rotation_field
+from covder.reduced.operators import covariant_derivative
+from covder.shapes import analytic as an
 from covder.shapes import ellipsoid, icosphere
-from covder.transport import (
-    cogradient_field,
-    projected_rotation_field,
-    sphere_transport_reference,
-)
+from covder.shapes.analytic import rotation_transport_reference, sphere_transport_reference
 
 SETUPS = [("face", "skew", "corrected"), ("vertex", "skew", "corrected"),
           ("vertex", "skew", "consistent"), ("vertex", "skew", "lumped")]

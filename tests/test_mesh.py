@@ -293,7 +293,7 @@ def test_reoriented_mesh_equals_the_mesh_built_from_its_faces(icosphere):
 
 
 def test_half_edge_sort_falls_back_to_argsort_for_huge_keys():
-    from covder.mesh import _sorted_half_edges
+    from covder.core.mesh import _sorted_half_edges
 
     rng = np.random.default_rng(0)
     tail = rng.integers(0, 50, 300)
@@ -582,7 +582,7 @@ def test_load_removes_unreferenced_vertices(tmp_path, icosphere, caplog, where):
     p.write_text("\n".join(lines) + "\n")
     with pytest.raises(MeshError, match="unreferenced vertices"):
         Mesh(np.vstack([s.vertices, [[9.0, 9, 9]]]), s.faces)  # Mesh itself refuses them
-    with caplog.at_level(logging.WARNING, logger="covder.io"):
+    with caplog.at_level(logging.WARNING, logger="covder.core.io"):
         m = load_mesh(p)
     assert "removed 1 unreferenced vertices" in caplog.text
     assert m.n_vertices == s.n_vertices

@@ -14,8 +14,8 @@ import pytest
 
 import covder
 from covder import shapes
-from covder.cli import main
-from covder.mesh import Mesh, MeshError, OpenMeshError
+from covder.core.mesh import Mesh, MeshError, OpenMeshError
+from covder.tools.cli import main
 
 # pymeshlab's open sample scan, located without importing pymeshlab (importing it
 # before adobe-lagrange breaks lagrange's TBB symbols; covder imports them in order)
@@ -188,7 +188,8 @@ def test_transport_of_axial_rotation(hemi):
     error 0.0109 / 0.0124 rad (octasphere / jittered; the basis's best approximation
     the same), norm ratio 0.99999 / 0.99996; at 16,384 faces, N_D = 300, N_f = 200,
     t = 2π: 0.0196 / 0.0204 rad."""
-    from covder.transport import angle_between, sphere_transport_reference
+    from covder.core.measures import angle_between
+    from covder.shapes.analytic import sphere_transport_reference
 
     vb = covder.VectorBasis(hemi, 200, n_scalar=100)
     t = 0.5 * np.pi
@@ -207,8 +208,8 @@ def test_killing_design_on_hemisphere(hemi):
     """The axial rotation is Killing: its energy relative to a random field's is
     measured 5.5e-6 / 1.1e-5 at 4,096 faces (octasphere / jittered; 6.8e-7 / 1.4e-6
     at 16,384), and it is the most Killing field of the tangential basis."""
-    from covder import design
-    from covder.fluids import killing_field
+    from covder.apps import design
+    from covder.apps.fluids import killing_field
 
     vb = covder.VectorBasis(hemi, 60, n_scalar=200)
     E = design.energy_matrices(vb)
@@ -231,7 +232,7 @@ def test_bochner_energy_with_boundary_term(hemi):
     faces: 0.9992 (x3), 4.992-4.995 (x5), 10.957-10.980 (octasphere; jittered 0.9990,
     4.9915, 10.954); the pointwise Jacobian in a Neumann scalar basis (N_f = 200)
     gives 0.949 / 4.52 (the ambient components odd across the rim converge slowly)."""
-    from covder import design
+    from covder.apps import design
 
     vb = covder.VectorBasis(hemi, 60, n_scalar=None)
     w = np.linalg.eigvalsh(design.bochner_energy_matrices(vb).dirichlet)
@@ -249,7 +250,7 @@ def test_fluid_wall_and_energy(hemi):
     round-off, and the axial rotation is steady: residual at N_f = 49 below 2x the
     closed octasphere's (measured 1.9e-4 / 2.4e-4 (jittered) against 3.7e-4 at 4,096 /
     8,192 faces; 4.7e-5 against 9.2e-5 at 16,384 / 32,768)."""
-    from covder.fluids import (
+    from covder.apps.fluids import (
         CurlProjection,
         FluidModel,
         killing_field,
@@ -282,7 +283,8 @@ def test_fluid_wall_and_energy(hemi):
 
 # --------------------------------------------------------------------------- experiment
 def test_open_surface_experiment_rows():
-    from covder.open_surfaces import open_surface_experiment, wall_flux
+    from covder.core.measures import wall_flux
+    from covder.experiments.open_surfaces import open_surface_experiment
 
     cfg = dict(level=3, jitter=0.3, annulus_around=48, seed=0, n_vector=60, n_scalar=40,
                transport_time=0.5 * np.pi, design_n_vector=30, design_n_scalar=60,
@@ -310,9 +312,9 @@ def test_boundary_alignment_and_lie_bracket():
     (measured ∮⟨V, ν⟩² 5.9e-3 -> 3.1e-4 at weight 10, energy 0.0465 -> 0.0559); on the
     hemisphere [U, ∇x] = -∇y for the axial rotation U (measured relative error 2.5e-3
     at 4,096 faces, N_D = 100, N_f = 200)."""
-    from covder import design
-    from covder.fluids import killing_field
-    from covder.open_surfaces import open_scan
+    from covder.apps import design
+    from covder.apps.fluids import killing_field
+    from covder.shapes import sample_open_scan as open_scan
 
     m = open_scan()
     vb = covder.VectorBasis(m, 60, n_scalar=200)
@@ -338,9 +340,9 @@ def test_connection_laplacian_and_point_vortices_on_open_meshes():
     """connection_laplacian picks the Bochner form on an open tangential basis (measured
     0.9992 x3 at 4,096 faces; pointwise 0.93-1.0005); a point vortex's state has its
     vorticity in the Dirichlet stream basis and keeps off the wall."""
-    from covder.connection import connection_laplacian
-    from covder.fluids import FluidModel, point_vortex_state
-    from covder.open_surfaces import wall_flux
+    from covder.apps.connection import connection_laplacian
+    from covder.apps.fluids import FluidModel, point_vortex_state
+    from covder.core.measures import wall_flux
 
     h = shapes.hemisphere(5)
     vb = covder.VectorBasis(h, 40, n_scalar=100)
@@ -361,7 +363,7 @@ def test_peers_neumann_spectra_match():
     """potpourri3d's and lagrange's cotan Laplacians on the open hemisphere (natural
     condition) give covder's Neumann eigenvalues (the same P1 pencil; measured equal to
     1e-10)."""
-    from covder.peers import lagrange_laplace_spectrum, potpourri3d_laplace_spectrum
+    from covder.experiments.peers import lagrange_laplace_spectrum, potpourri3d_laplace_spectrum
 
     h = shapes.hemisphere(4)
     ours = covder.ScalarBasis(h, 10).eigenvalues

@@ -9,7 +9,7 @@ import scipy.sparse as sp
 from scipy.linalg import expm
 
 import covder
-from covder import analytic as an
+from covder.shapes import analytic as an
 
 S2 = an.UNIT_SPHERE
 ROT_X = an.rotation_field((1.0, 0.0, 0.0))  # U = (0, z, -y)

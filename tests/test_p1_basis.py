@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import covder
-from covder import dec, shapes
-from covder.basis import COEXACT, EXACT, HARMONIC, resolve_construction
+from covder import shapes
+from covder.core import dec
+from covder.reduced.basis import COEXACT, EXACT, HARMONIC, resolve_construction
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +59,8 @@ def test_p1_spectrum_of_a_rough_sphere(rough_bases):
 def test_p1_basis_fixes_the_transport_on_a_rough_sphere(rough_bases, rough):
     """Γ_{U,π/2}(U) on the 24 %-obtuse sphere: the Hodge basis (barycentric dual) is off
     by 0.116 rad at this size and N_D = 120, the P1 basis by 0.014."""
-    from covder.transport import angle_between, sphere_transport_reference
+    from covder.core.measures import angle_between
+    from covder.shapes.analytic import sphere_transport_reference
 
     sb, vb = rough_bases
     U, exact = sphere_transport_reference(rough, np.pi / 2)
@@ -94,14 +96,16 @@ def test_save_load_truncate_and_rebind(rough_bases, rough, tmp_path):
 
 def test_a_p1_scalar_basis_is_reused_by_the_vector_basis(rough_bases, rough, monkeypatch):
     sb, _ = rough_bases
-    import covder.basis as basis_mod
+    import covder.reduced.vector_basis as vector_basis_mod
 
     calls = []
-    real = basis_mod._p1_eigenpairs
-    monkeypatch.setattr(basis_mod, "_p1_eigenpairs",
+    real = vector_basis_mod.p1_eigenpairs
+    monkeypatch.setattr(vector_basis_mod, "p1_eigenpairs",  # where VectorBasis reads it
                         lambda *a, **k: calls.append(a) or real(*a, **k))
     covder.VectorBasis(rough, 60, scalar=sb)
     assert calls == []
+    covder.VectorBasis(rough, 60, scalar=sb.truncated(20))  # too few to reuse: solves
+    assert len(calls) == 1  # so the patch is in force
 
 
 def test_p1_harmonic_fields_of_a_rough_torus():
@@ -135,8 +139,8 @@ def test_p1_gradient_makes_nabla_u_exactly_skew(rough_bases, rough):
     """With the exact gradients of the P1 functions behind Φ, ∇̃_U in a P1 basis is
     skew for every divergence-free U of the basis (Lemma 4 holds discretely), so the
     transport keeps the L² norm to round-off; the paper's face gradient does not."""
-    from covder.basis import COEXACT
-    from covder.transport import transport_coefficients
+    from covder.apps.transport import transport_coefficients
+    from covder.reduced.basis import COEXACT
 
     sb, vb = rough_bases
     rng = np.random.default_rng(3)
@@ -153,7 +157,8 @@ def test_p1_gradient_makes_nabla_u_exactly_skew(rough_bases, rough):
 
 def test_p1_gradient_is_as_accurate_as_the_face_gradient(rough_bases, rough):
     """On the rough sphere the two gradients give the same transport error (to 5 %)."""
-    from covder.transport import angle_between, sphere_transport_reference
+    from covder.core.measures import angle_between
+    from covder.shapes.analytic import sphere_transport_reference
 
     _, vb = rough_bases
     U, exact = sphere_transport_reference(rough, np.pi / 2)
@@ -169,7 +174,7 @@ def test_p1_gradient_is_as_accurate_as_the_face_gradient(rough_bases, rough):
 
 def test_gradient_p1_needs_a_p1_basis():
     hodge = covder.ScalarBasis(shapes.icosphere(2), 20)
-    from covder.operators import scalar_gradients
+    from covder.reduced.operators import scalar_gradients
 
     with pytest.raises(ValueError, match="P1 scalar basis"):
         scalar_gradients(hodge, "p1")
@@ -181,7 +186,7 @@ def test_bochner_energies_on_a_rough_sphere(rough_bases):
     energies are 1 (three Killing, three gradients), the Killing ones 0 (Killing
     energy), with no scalar basis (measured at level 4: 0.9984-0.9986 and 4.988; Killing
     -0.006 to -0.005, then 3.994)."""
-    from covder import design
+    from covder.apps import design
 
     _, vb = rough_bases
     E = design.bochner_energy_matrices(vb)
@@ -195,7 +200,7 @@ def test_bochner_energies_on_a_rough_sphere(rough_bases):
 
 
 def test_bochner_energies_need_a_p1_basis():
-    from covder import design
+    from covder.apps import design
 
     vb = covder.VectorBasis(shapes.icosphere(2), 20, n_scalar=None)
     with pytest.raises(ValueError, match="P1"):

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pandas as pd
 
-from covder.paper_table import COLUMNS, PAPER_VALUES, build_paper_table, to_markdown
+from covder.tools.paper_table import COLUMNS, PAPER_VALUES, build_paper_table, to_markdown
 
-CONFIG = {"n_scalar_default": 25, "fig04_n_scalar": 100,
+CONFIG = {"fig03": {"n_scalar_default": 25}, "fig04": {"n_scalar": 100},
           "fluids": {"periodic": {"n_scalar": 49}}}
 
 

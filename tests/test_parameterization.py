@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 
 import covder
-from covder import analytic as an
-from covder import parameterization as pz
+from covder.apps import parameterization as pz
+from covder.experiments import parameterization as pz_exp
+from covder.shapes import analytic as an
 
 AXES = (1.0, 0.85, 0.7)
 
@@ -92,10 +93,10 @@ def test_grid_of_commuting_flows_closes(sphere_vector_basis, sphere_U):
 
 
 def test_parameterization_experiment_on_the_ellipsoid(ellipsoid_case, tmp_path):
-    from covder import transport_plots as tp
+    from covder.plots import transport as tp
 
     basis, U = ellipsoid_case
-    df, arrays = pz.parameterization_experiment(basis, U, (0.0, 1.0), n_lines=4)
+    df, arrays = pz_exp.parameterization_experiment(basis, U, (0.0, 1.0), n_lines=4)
     t = df.set_index("V")
     com = df[(df["V"] == "commuting") & (df["lam"] == 1.0)].iloc[0]
     ju = t.loc["JU"]

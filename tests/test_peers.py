@@ -7,9 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from covder import analytic as an
-from covder import design, peers, shapes
-from covder.operators import rotate_90
+from covder import shapes
+from covder.apps import design
+from covder.core.operators import rotate_90
+from covder.experiments import peers
+from covder.shapes import analytic as an
 
 S2 = an.UNIT_SPHERE
 

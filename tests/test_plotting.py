@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
-from covder import plotting
+from covder.plots import base as plotting
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

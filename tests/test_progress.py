@@ -7,7 +7,7 @@ import logging
 
 import pytest
 
-from covder import progress
+from covder.core import progress
 
 
 class _Tty(io.StringIO):
@@ -22,7 +22,7 @@ def _bars_off():
 
 
 def test_track_logs_each_step_and_the_end(caplog):
-    with caplog.at_level(logging.INFO, logger="covder.progress"):
+    with caplog.at_level(logging.INFO, logger="covder.core.progress"):
         out = list(progress.track([3, 4, 5], "levels", info=lambda L: f"level {L}"))
     assert out == [3, 4, 5]
     msgs = [r.getMessage() for r in caplog.records]
@@ -47,7 +47,7 @@ def test_bar_only_when_enabled_and_on_a_terminal(monkeypatch):
 def test_log_to_routes_progress_to_the_rule_log(tmp_path, monkeypatch):
     import sys
 
-    from covder.provenance import log_to
+    from covder.tools.provenance import log_to
 
     root = logging.getLogger()
     monkeypatch.setattr(root, "handlers", list(root.handlers))  # restored afterwards
@@ -59,4 +59,4 @@ def test_log_to_routes_progress_to_the_rule_log(tmp_path, monkeypatch):
     for h in root.handlers:
         h.flush()
     text = path.read_text()
-    assert "covder.progress: fields: 1/1 (a)" in text
+    assert "covder.core.progress: fields: 1/1 (a)" in text

@@ -13,21 +13,24 @@ import pytest
 import scipy.linalg as sla
 
 import covder
-from covder import analytic as an
-from covder import revolution as rv
-from covder import transport as tr
+from covder.apps import transport as tr
+from covder.core import measures
+from covder.experiments import transport as transport_exp
+from covder.experiments.parallels import geodesic_parallels_experiment
+from covder.shapes import analytic as an
+from covder.shapes import revolution as rv
 
 
 def _mean_angle(mesh, X, Y, U, threshold=tr.DEFAULT_NORM_THRESHOLD):
     mask = np.linalg.norm(U, axis=1) > threshold
     a = mesh.face_areas * mask
-    return float(np.sum(a * tr.angle_between(X, Y)) / a.sum())
+    return float(np.sum(a * measures.angle_between(X, Y)) / a.sum())
 
 
 @pytest.fixture(scope="module")
 def rot(sphere_vector_basis):
     basis = sphere_vector_basis
-    U, _ = tr.sphere_transport_reference(basis.mesh, 1.0)
+    U, _ = an.sphere_transport_reference(basis.mesh, 1.0)
     return U, covder.nabla_u_matrix(basis, U)
 
 
@@ -37,21 +40,21 @@ def test_reference_derivative_is_the_covariant_derivative(icosphere):
     # independently of any discretisation (the wrong sign gives -∇_U U).
     mesh = icosphere(2)
     h = 1e-5
-    d = (tr.sphere_transport_reference(mesh, h)[1]
-         - tr.sphere_transport_reference(mesh, -h)[1]) / (2 * h)
+    d = (an.sphere_transport_reference(mesh, h)[1]
+         - an.sphere_transport_reference(mesh, -h)[1]) / (2 * h)
     rot_x = an.rotation_field((1.0, 0.0, 0.0))
     ref = an.covariant_derivative_reference(mesh, an.UNIT_SPHERE, rot_x, rot_x)
     assert np.linalg.norm(d - ref) <= 1e-8 * np.linalg.norm(ref)  # measured 1.3e-11
-    wrong = (tr.sphere_transport_reference(mesh, h, sign=-1)[1]
-             - tr.sphere_transport_reference(mesh, -h, sign=-1)[1]) / (2 * h)
+    wrong = (an.sphere_transport_reference(mesh, h, sign=-1)[1]
+             - an.sphere_transport_reference(mesh, -h, sign=-1)[1]) / (2 * h)
     np.testing.assert_allclose(wrong, -d, atol=1e-9)
 
 
 def test_reference_is_U_at_a_full_turn_on_the_geodesic_and_reversed_at_x_half(icosphere):
     mesh = icosphere(3)
-    U, ex = tr.sphere_transport_reference(mesh, 2 * np.pi)
+    U, ex = an.sphere_transport_reference(mesh, 2 * np.pi)
     x = an.face_points(mesh, an.UNIT_SPHERE)[:, 0]
-    ang = tr.angle_between(U, ex)
+    ang = measures.angle_between(U, ex)
     # turned by -2πx: unchanged near the geodesic x = 0, reversed near x = ±1/2
     assert np.all(ang[np.abs(x) < 0.02] < 2 * np.pi * 0.02 + 1e-9)
     assert np.all(ang[np.abs(np.abs(x) - 0.5) < 0.02] > np.pi - 2 * np.pi * 0.02 - 1e-9)
@@ -59,7 +62,7 @@ def test_reference_is_U_at_a_full_turn_on_the_geodesic_and_reversed_at_x_half(ic
 
 def test_reference_needs_a_unit_sphere():
     with pytest.raises(ValueError, match="unit sphere"):
-        tr.sphere_transport_reference(covder.shapes.ellipsoid(1))
+        an.sphere_transport_reference(covder.shapes.ellipsoid(1))
 
 
 # --------------------------------------------------------------------------- transport
@@ -70,8 +73,8 @@ def test_holonomy_sign_and_the_transposition_mistake(sphere_vector_basis, rot):
     mesh = basis.mesh
     U, C = rot
     t = np.pi / 2
-    _, exact = tr.sphere_transport_reference(mesh, t)
-    _, wrong = tr.sphere_transport_reference(mesh, t, sign=-1.0)
+    _, exact = an.sphere_transport_reference(mesh, t)
+    _, wrong = an.sphere_transport_reference(mesh, t, sign=-1.0)
     ours = tr.parallel_transport(basis, U, U, t, C=C)
     assert _mean_angle(mesh, ours, exact, U) <= 0.03  # measured 0.0225
     assert _mean_angle(mesh, ours, wrong, U) >= 1.4  # measured 1.572
@@ -165,7 +168,7 @@ def test_transport_inputs_are_validated(sphere_vector_basis, rot):
 
 
 def test_sphere_experiment_table(sphere_vector_basis):
-    df, arrays = tr.transport_sphere_experiment(sphere_vector_basis, (20, 40, 60, 500),
+    df, arrays = transport_exp.transport_sphere_experiment(sphere_vector_basis, (20, 40, 60, 500),
                                                 n_lines=20)
     assert list(df["n_d"]) == [20, 40, 60]
     assert {"angle_error", "best_angle_error", "angle_error_transposed", "norm_ratio",
@@ -184,7 +187,7 @@ def test_figure6_targets_at_level5():
     mesh = covder.shapes.icosphere(5)
     scalar = covder.ScalarBasis(mesh, 200)
     basis = covder.VectorBasis(mesh, 300, scalar=scalar.truncated(100))
-    df, _ = tr.transport_sphere_experiment(basis, (300,), scalar=scalar, n_lines=10)
+    df, _ = transport_exp.transport_sphere_experiment(basis, (300,), scalar=scalar, n_lines=10)
     row = df.iloc[0]
     assert row["angle_error"] <= 0.02  # measured 0.01766 (N_f = 200; N_f = 100: 0.0210)
     assert row["angle_error"] <= 1.05 * row["best_angle_error"]  # best 0.01756
@@ -197,7 +200,7 @@ def test_figure6_targets_at_level5():
 def test_lemma_checks(sphere_vector_basis, rot):
     basis = sphere_vector_basis
     U, _ = rot
-    row = tr.lemma_checks(basis, U).iloc[0]
+    row = transport_exp.lemma_checks(basis, U).iloc[0]
     assert row["skew_defect"] <= 3e-3  # measured 1.39e-3 (Lemma 4)
     assert row["bracket_residual"] <= 1e-5  # measured 8.0e-7 ([U, U] = 0)
     # the Killing field commutes with f(x) U + g(x) ∇x: a 10-dimensional near-null space
@@ -205,10 +208,10 @@ def test_lemma_checks(sphere_vector_basis, rot):
     assert row["n_null"] == 10
     assert row["alignment_null"] >= 0.9999  # measured 1.0
     G = an.sample_face_field(basis.mesh, an.UNIT_SPHERE, an.linear_gradient_field((0, 0, 1)))
-    assert tr.lemma_checks(basis, G).iloc[0]["skew_defect"] >= 0.4  # measured 0.538
+    assert transport_exp.lemma_checks(basis, G).iloc[0]["skew_defect"] >= 0.4  # measured 0.538
     # a generic field: its own coefficients are the singular vector of the smallest value
     Q = an.sample_face_field(basis.mesh, an.UNIT_SPHERE, an.quadratic_field(1))
-    row = tr.lemma_checks(basis, Q).iloc[0]
+    row = transport_exp.lemma_checks(basis, Q).iloc[0]
     assert row["sigma_min_rel"] <= 1e-4  # measured 2.8e-5
     assert row["alignment_min"] >= 0.999  # measured 0.99996
     assert row["bracket_residual"] <= 2e-3  # measured 6.0e-4
@@ -241,8 +244,9 @@ def test_smoothness_experiment_on_an_irregular_sphere():
     assert covder.dec.resolve_dual(mesh) == "barycentric"  # obtuse faces
     basis = covder.VectorBasis(mesh, 60)
     t = np.pi / 2
-    U, exact = tr.sphere_transport_reference(mesh, t)
-    df, arrays = tr.transport_smoothness_experiment(basis, U, t, reference=exact, n_lines=50)
+    U, exact = an.sphere_transport_reference(mesh, t)
+    df, arrays = transport_exp.transport_smoothness_experiment(basis, U, t, reference=exact,
+                                                               n_lines=50)
     row = df.iloc[0]
     assert row["angle_error"] <= 0.1  # measured 0.0619 (738 faces)
     # as smooth as the exact answer up to the basis' own roughness on this mesh
@@ -253,11 +257,11 @@ def test_smoothness_experiment_on_an_irregular_sphere():
 
 def test_principal_axis_fields_are_tangent_and_unit_rms(icosphere):
     mesh = covder.shapes.ellipsoid(2)
-    for X in (tr.projected_rotation_field(mesh), tr.cogradient_field(mesh)):
+    for X in (transport_exp.projected_rotation_field(mesh), transport_exp.cogradient_field(mesh)):
         mesh.check_face_field(X)
         rms = np.sqrt(np.sum(mesh.face_areas * np.sum(X**2, 1)) / mesh.total_area)
         assert rms == pytest.approx(1.0)
-    c, a = tr.principal_axis(mesh)
+    c, a = transport_exp.principal_axis(mesh)
     assert abs(abs(a[0]) - 1) < 1e-6  # the ellipsoid's long axis is x
 
 
@@ -293,14 +297,14 @@ def test_wavy_profile_derivative_and_geodesic_heights():
 
 def test_around_field_is_unit_and_tangent(vase):
     _, mesh = vase
-    U = rv.around_field(mesh)
+    U = an.around_field(mesh)
     mesh.check_face_field(U)
     np.testing.assert_allclose(np.linalg.norm(U, axis=1), 1.0)
 
 
 def test_geodesic_parallels_have_small_acceleration(vase):
     p, mesh = vase
-    df, arrays = rv.geodesic_parallels_experiment(mesh, None, p, n_lines=40)
+    df, arrays = geodesic_parallels_experiment(mesh, None, p, n_lines=40)
     t = df.set_index("region")
     geo, rest = t.loc["geodesic"], t.loc["elsewhere"]
     # the faces crossed by a geodesic parallel reach h/2 off it, where the exact norm is
@@ -310,7 +314,7 @@ def test_geodesic_parallels_have_small_acceleration(vase):
     assert t.loc["all", "rel_rmse_vector"] <= 0.2  # measured 0.139 (full resolution)
     assert t.loc["all", "mean_cos_UW"] <= 0.15  # measured 0.094: ∇_U U ⟂ U
     # the reduced default (N_f = 100) on this coarse mesh
-    df100, _ = rv.geodesic_parallels_experiment(mesh, 100, p, n_lines=10)
+    df100, _ = geodesic_parallels_experiment(mesh, 100, p, n_lines=10)
     t100 = df100.set_index("region")
     assert t100.loc["geodesic", "mean_ours"] <= 0.35 * t100.loc["elsewhere", "mean_ours"]
     assert t100.loc["all", "rel_rmse_vector"] <= 0.25  # measured 0.191
@@ -319,16 +323,17 @@ def test_geodesic_parallels_have_small_acceleration(vase):
 
 # --------------------------------------------------------------------------- plots
 def test_transport_figures_render(tmp_path, sphere_vector_basis, vase):
-    from covder import transport_plots as tp
+    from covder.plots import transport as tp
 
-    df, arrays = tr.transport_sphere_experiment(sphere_vector_basis, (20, 60), n_lines=10)
+    df, arrays = transport_exp.transport_sphere_experiment(sphere_vector_basis, (20, 60),
+                                                           n_lines=10)
     tp.fig06_transport(df, arrays, tmp_path / "f6.png", dpi=40)
     p, mesh = vase
-    df2, a2 = rv.geodesic_parallels_experiment(mesh, None, p, n_lines=10)
+    df2, a2 = geodesic_parallels_experiment(mesh, None, p, n_lines=10)
     tp.fig02_geodesic(df2, a2, tmp_path / "f2.png", dpi=40)
     m = sphere_vector_basis.mesh
-    U, _ = tr.sphere_transport_reference(m)
-    df7, a7 = tr.transport_smoothness_experiment(sphere_vector_basis, U, n_lines=10)
+    U, _ = an.sphere_transport_reference(m)
+    df7, a7 = transport_exp.transport_smoothness_experiment(sphere_vector_basis, U, n_lines=10)
     tp.fig07_irregular(df7, a7, tmp_path / "f7.png", dpi=40, rotation=np.eye(3))
     for name in ("f6", "f2", "f7"):
         assert (tmp_path / f"{name}.png").stat().st_size > 1000

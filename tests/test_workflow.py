@@ -20,44 +20,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import SMOKE_ARGS, SNAKEMAKE, WorkflowRun, copy_workflow
-from covder import provenance
+from conftest import ROOT, SMOKE_ARGS, SMOKE_RESULTS, SNAKEMAKE, WorkflowRun, copy_workflow
+from covder.tools import provenance
+from covder.tools.workflow import all_targets, products
 
 pytestmark = pytest.mark.workflow
 
-FIGURES = ["results/figures/fig02_geodesic_parallels.png",
-           "results/figures/fig03_sphere_convergence.png",
-           "results/figures/fig04_ellipsoid_properties.png",
-           "results/figures/fig06_parallel_transport.png",
-           "results/figures/fig07_irregular_transport.png",
-           "results/figures/fig08_local_parameterization.png",
-           # vector-field design (workflow/rules/design.smk)
-           "results/figures/fig05_killing.png",
-           "results/figures/fig09_oloid.png",
-           "results/figures/fig10_symmetry.png",
-           "results/figures/fig11_smoothest.png",
-           "results/figures/fig12_sphere.png",
-           # Euler fluids (workflow/rules/fluids.smk)
-           "results/figures/fluid_steady_states.png",
-           "results/figures/fig13_periodic.png",
-           "results/figures/fig14_torus_pair.png",
-           "results/figures/fig15_scan_pair.png",
-           "results/figures/fig16_vortex_structures.png",
-           # beyond the paper (curvature.smk, fullres.smk, fluids.smk)
-           "results/figures/beyond_shape_operator.png",
-           "results/figures/beyond_connection_laplacian.png",
-           "results/figures/beyond_fullres_transport.png",
-           "results/figures/beyond_viscosity.png",
-           # open surfaces (open.smk, issue 15)
-           "results/figures/open_surfaces.png"]
+# the products (covder.tools.workflow.PRODUCTS), relative to the results folder
+FIGURES = [p for p in products() if p.startswith("figures/")]
 FLUID_TABLES = ["fluid_steady_states", "fluid_steady_slopes", "fig13_periodic",
                 "fig13_periodic_frames", "fig14_16_vortices"]
-FLUID_ANIMATIONS = ["results/animations/fig13_periodic.gif",
-                    "results/animations/fig14_torus_pair.gif",
-                    "results/animations/fig15_scan_pair.gif",
-                    "results/animations/fig16_colliding_pairs.gif",
-                    "results/animations/fig16_triangle.gif",
-                    "results/animations/fig16_triangle_paper.gif"]
+FLUID_ANIMATIONS = [p for p in products() if p.startswith("animations/")]
 DESIGN_TABLES = ["fig05_killing", "fig09_oloid_geodesic", "fig10_symmetry", "fig11_smoothest",
                  "fig12_dirichlet_energy", "fig12_n_scalar_sweep"]
 TABLE_COLUMNS = {
@@ -116,32 +89,37 @@ def test_smoke_workflow_runs_to_completion(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     for fig in FIGURES:
-        path = wd / fig
+        path = wd / SMOKE_RESULTS / fig
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", fig
         assert path.stat().st_size > 20_000, fig
+    # rule all builds the one list of products (and every table's sidecar), and the
+    # smoke run writes into its own folder only
+    missing = [t for t in all_targets(SMOKE_RESULTS) if not (wd / t).is_file()]
+    assert not missing, missing
+    assert sorted(p.name for p in (wd / "results").iterdir()) == ["smoke"]
 
 
 def test_smoke_tables_have_the_expected_columns_and_finite_values(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    smoke = {"sphere_levels": [1, 2, 3], "ellipsoid_levels": [2, 3, 4]}
+    smoke = {"fig03": [1, 2, 3], "fig04": [2, 3, 4]}  # the levels of each series
     for name, columns in TABLE_COLUMNS.items():
-        df = pd.read_csv(wd / f"results/tables/{name}.csv")
+        df = pd.read_csv(wd / SMOKE_RESULTS / f"tables/{name}.csv")
         assert list(df.columns) == columns, name
         assert len(df) > 0, name
         numeric = df.select_dtypes("number").to_numpy()
         assert np.isfinite(numeric).all(), name
-        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
-        assert record["config"]["sphere_levels"] == smoke["sphere_levels"]
+        record = json.loads((wd / SMOKE_RESULTS / f"tables/{name}.provenance.json").read_text())
+        assert record["config"]["fig03"]["levels"] == smoke["fig03"]
         assert record["versions"]["numpy"] == np.__version__
         assert {"covder", "scipy", "pymeshlab", "snakemake"} <= set(record["versions"])
         assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
-    fig03 = pd.read_csv(wd / "results/tables/fig03_sphere_convergence.csv")
-    assert sorted(fig03["level"].unique()) == smoke["sphere_levels"]
+    fig03 = pd.read_csv(wd / SMOKE_RESULTS / "tables/fig03_sphere_convergence.csv")
+    assert sorted(fig03["level"].unique()) == smoke["fig03"]
     assert set(fig03["pair"]) == {"paper", "generic"}
     assert set(fig03["n_scalar"]) == {0, 25, 50}  # full resolution + fig03_n_scalars
-    fig04 = pd.read_csv(wd / "results/tables/fig04_ellipsoid_properties.csv")
-    assert sorted(fig04["level"].unique()) == smoke["ellipsoid_levels"]
+    fig04 = pd.read_csv(wd / SMOKE_RESULTS / "tables/fig04_ellipsoid_properties.csv")
+    assert sorted(fig04["level"].unique()) == smoke["fig04"]
     assert sorted(fig04["property"].unique()) == [3, 4, 5, 6, 7]
     assert fig04.loc[fig04["property"] == 3, "rmse"].max() < 1e-12  # linearity is exact
 
@@ -153,11 +131,11 @@ def test_smoke_transport_tables(smoke_run):
     assert proc.returncode == 0, proc.stdout[-5000:]
     tables = {}
     for name, columns in TRANSPORT_TABLE_COLUMNS.items():
-        df = tables[name] = pd.read_csv(wd / f"results/tables/{name}.csv")
+        df = tables[name] = pd.read_csv(wd / SMOKE_RESULTS / f"tables/{name}.csv")
         assert list(df.columns) == columns, name
         assert len(df) > 0, name
-        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
-        assert record["config"]["fig06_n_ds"] == [15, 30, 60]
+        record = json.loads((wd / SMOKE_RESULTS / f"tables/{name}.provenance.json").read_text())
+        assert record["config"]["fig06"]["n_ds"] == [15, 30, 60]
         assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
     fig06 = tables["fig06_transport"]
     assert fig06["n_d"].tolist() == [15, 30, 60]  # fig06_n_ds
@@ -194,9 +172,9 @@ def test_smoke_design_tables(smoke_run):
     assert proc.returncode == 0, proc.stdout[-5000:]
     tables = {}
     for name in DESIGN_TABLES:
-        df = tables[name] = pd.read_csv(wd / f"results/tables/{name}.csv")
+        df = tables[name] = pd.read_csv(wd / SMOKE_RESULTS / f"tables/{name}.csv")
         assert len(df) > 0, name
-        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
+        record = json.loads((wd / SMOKE_RESULTS / f"tables/{name}.provenance.json").read_text())
         assert record["config"]["design"]["sphere_levels"] == [2, 3], name
         assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
     fig12 = tables["fig12_dirichlet_energy"]
@@ -218,19 +196,19 @@ def test_smoke_beyond_the_paper_tables(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     for name in BEYOND_TABLES:
-        df = pd.read_csv(wd / f"results/tables/{name}.csv")
+        df = pd.read_csv(wd / SMOKE_RESULTS / f"tables/{name}.csv")
         assert len(df) > 0, name
-        assert (wd / f"results/tables/{name}.provenance.json").exists(), name
-    fullres = pd.read_csv(wd / "results/tables/fullres_transport.csv")
+        assert (wd / SMOKE_RESULTS / f"tables/{name}.provenance.json").exists(), name
+    fullres = pd.read_csv(wd / SMOKE_RESULTS / "tables/fullres_transport.csv")
     skew = fullres[fullres["stabilise"] == "skew"]
     assert len(skew) and (skew["norm_ratio_operator"] - 1).abs().max() < 1e-8  # isometry
-    paper = pd.read_csv(wd / "results/tables/paper_vs_ours.csv")
+    paper = pd.read_csv(wd / SMOKE_RESULTS / "tables/paper_vs_ours.csv")
     beyond = paper[paper["figure"].str.startswith("beyond the paper")]
     for topic in ("shape operator", "connection Laplacian", "full-resolution", "viscosity",
                   "open surfaces"):
         assert beyond["figure"].str.contains(topic).any(), topic
     # open surfaces (issue 15): the smoke surfaces' walls hold and the energy is kept
-    opened = pd.read_csv(wd / "results/tables/open_surfaces.csv")
+    opened = pd.read_csv(wd / SMOKE_RESULTS / "tables/open_surfaces.csv")
     assert list(opened["surface"]) == ["hemisphere", "annulus", "bunny10k"]
     assert (opened["wall_flux"] < 1e-12).all() and (opened["energy_drift_skew"] < 1e-12).all()
     assert list(opened["loops"]) == [1, 2, 5]
@@ -243,7 +221,7 @@ def test_smoke_fluid_tables_and_animations(smoke_run):
     assert proc.returncode == 0, proc.stdout[-5000:]
     tables = {}
     for name in FLUID_TABLES:
-        df = tables[name] = pd.read_csv(wd / f"results/tables/{name}.csv")
+        df = tables[name] = pd.read_csv(wd / SMOKE_RESULTS / f"tables/{name}.csv")
         assert len(df) > 0, name
         # the vortex table leaves the measures of the other kinds empty
         numeric = df.select_dtypes("number")
@@ -251,13 +229,13 @@ def test_smoke_fluid_tables_and_animations(smoke_run):
             numeric = numeric[["energy_ratio_min", "energy_ratio_max", "enstrophy_ratio_end",
                                "peak_ratio_min"]]
         assert np.isfinite(numeric.to_numpy()).all(), name
-        record = json.loads((wd / f"results/tables/{name}.provenance.json").read_text())
+        record = json.loads((wd / SMOKE_RESULTS / f"tables/{name}.provenance.json").read_text())
         assert record["config"]["fluids"]["periodic"]["level"] == 3, name
         assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
     assert sorted(tables["fluid_steady_states"]["level"].unique()) == [2, 3]
     assert len(tables["fig14_16_vortices"]) == 5  # one row per vortex experiment
     for gif in FLUID_ANIMATIONS:
-        data = (wd / gif).read_bytes()
+        data = (wd / SMOKE_RESULTS / gif).read_bytes()
         assert data[:6] in (b"GIF87a", b"GIF89a"), gif
         assert 2_000 < len(data) < 2_000_000, gif
 
@@ -267,21 +245,21 @@ def test_smoke_paper_vs_ours_table(smoke_run):
     paper's own numbers beside ours and a provenance sidecar."""
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    df = pd.read_csv(wd / "results/tables/paper_vs_ours.csv")
+    df = pd.read_csv(wd / SMOKE_RESULTS / "tables/paper_vs_ours.csv")
     assert list(df.columns) == ["claim", "figure", "paper", "analytic", "ours",
                                 "potpourri3d", "lagrange", "config"]
     assert len(df) >= 10 and np.isfinite(df["ours"]).all()
     assert {"Fig. 3", "Fig. 4", "Fig. 6", "Lemma 4", "Fig. 12 / Sec. 5.2",
             "Fig. 13"} <= set(df["figure"])
     assert {0.9515, 1.0017, 0.98} <= set(df["paper"].dropna())
-    fig12 = pd.read_csv(wd / "results/tables/fig12_dirichlet_energy.csv")
+    fig12 = pd.read_csv(wd / SMOKE_RESULTS / "tables/fig12_dirichlet_energy.csv")
     densest = fig12.loc[fig12["level"].idxmax()]
     ours = df[df["paper"] == 0.9515].iloc[0]
     assert np.isclose(ours["ours"], densest["ours"])
     assert np.isclose(ours["potpourri3d"], densest["potpourri3d"])
-    md = (wd / "results/tables/paper_vs_ours.md").read_text().splitlines()
+    md = (wd / SMOKE_RESULTS / "tables/paper_vs_ours.md").read_text().splitlines()
     assert md[0].startswith("| claim |") and len(md) == len(df) + 2
-    record = json.loads((wd / "results/tables/paper_vs_ours.provenance.json").read_text())
+    record = json.loads((wd / SMOKE_RESULTS / "tables/paper_vs_ours.provenance.json").read_text())
     assert record["config"]["fluids"]["periodic"]["level"] == 3
     assert len(record["inputs"]) >= 17
 
@@ -289,23 +267,24 @@ def test_smoke_paper_vs_ours_table(smoke_run):
 def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    logs = list((wd / "results/logs").rglob("*.log"))
+    logs = list((wd / SMOKE_RESULTS / "logs").rglob("*.log"))
     # Figures 3-4: 6 meshes, 6 scalar and 3 vector bases, 3 + 3 experiments, 2 tables,
     # 2 figures; Figures 2, 6-8: 2 meshes, 1 scalar and 3 vector bases, 5 experiments
     # (with the lemma checks), 4 figures; design (Figures 5, 9-12): 3 meshes (torus,
     # spheroid, Oloid), 3 scalar (the spheres' are Figure 3's) and 5 vector bases,
     # 8 experiments (2 spheres, 2 Killing, 2 smoothest, Oloid, symmetry), 3 tables,
-    # 5 figures; fluids (Figures 13-16): 2 meshes (torus, bunny), 2 scalar and 2 vector
-    # bases (the spheres' are Figure 3's and Figure 6's), 2 steady-state levels, the
-    # periodic flow, 2 vortex jobs (one per surface), 3 tables, 5 figures, 5 GIFs; beyond the paper:
-    # curvature (4 meshes' curvatures, 1 table, 1 spectrum, 2 figures; meshes and bases
-    # shared), full-resolution transport (2 levels, basis run, singularities, table,
-    # figure), viscosity (run, table, figure); rough meshes (2 runs, table, figure);
-    # open surfaces (3 runs, table, figure); make_paper_table and report_tables; the
-    # earlier Figure 16 triangle's GIF
-    assert len(logs) == 25 + 15 + 27 + 24 + (8 + 6 + 3) + 4 + 5 + 2 + 1
+    # 5 figures; fluids (Figures 13-16): 1 mesh (the scan; the torus_L1 is the design
+    # torus), 2 scalar and 2 vector bases (the spheres' are Figure 3's and Figure 6's),
+    # 2 steady-state levels, the periodic flow, 2 vortex jobs (one per surface), 3
+    # tables, 3 figure jobs (steady states, Figure 13, Figures 14-16), 5 GIFs; beyond the
+    # paper: curvature (4 meshes' curvatures, 1 table, 1 spectrum, 2 figures; meshes and
+    # bases shared), full-resolution transport (2 levels, basis run, singularities,
+    # table, figure), viscosity (run, table, figure); rough meshes (2 runs, table,
+    # figure); open surfaces (3 runs, table, figure); make_paper_table and report_tables;
+    # the earlier Figure 16 triangle's GIF
+    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1
     assert all(p.stat().st_size > 0 for p in logs)
-    assert (wd / "results/benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
+    assert (wd / SMOKE_RESULTS / "benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
 
 def test_smoke_workflow_second_run_has_nothing_to_do(smoke_run):
@@ -321,8 +300,8 @@ def test_smoke_experiment_exports_to_vtk(smoke_run):
 
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    npz = sorted((wd / "results/experiments/fig06").glob("*.npz"))[0]
-    target = f"results/vtk/fig06/{npz.stem}.vtu"
+    npz = sorted((wd / SMOKE_RESULTS / "experiments/fig06").glob("*.npz"))[0]
+    target = f"{SMOKE_RESULTS}/vtk/fig06/{npz.stem}.vtu"
     run = _snakemake(wd, target, "--cores", "1", "--configfile", "config/smoke.yaml")
     assert run.returncode == 0, run.stdout[-3000:]
     assert "rule export_vtk" in run.stdout and "rule run_sphere_transport" not in run.stdout
@@ -335,7 +314,7 @@ def test_smoke_experiment_exports_to_vtk(smoke_run):
 def test_smoke_report_has_every_figure_and_the_tables_page(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    tables = (wd / "results/report/tables.html").read_text()
+    tables = (wd / SMOKE_RESULTS / "report/tables.html").read_text()
     assert tables.index("paper_vs_ours.csv") < tables.index("fig03_slopes.csv")
     assert "Paper:</b> Figure 6" in tables and "commit" in tables
     run = _snakemake(wd, "--configfile", "config/smoke.yaml", "--report", "report.html")
@@ -363,7 +342,7 @@ def _readable(path: Path) -> None:
         with Image.open(path) as im:
             im.load()
     elif suffix == ".ply":
-        from covder.io import load_mesh
+        from covder.core.io import load_mesh
 
         load_mesh(path, closed=False)
 
@@ -384,7 +363,7 @@ def _kill_mid_run(wd: Path, *targets: str, ready, timeout: float = 600) -> list[
     """Run snakemake on ``targets`` (none: the default target) with the smoke config in
     ``wd``; SIGKILL it and its jobs (the whole process group) at the first moment
     ``ready()`` holds while some job is running. Returns the outputs that were mid-way,
-    after checking that every file left under results/ parses."""
+    after checking that every file left in the results folder parses."""
     run = WorkflowRun(wd, *targets, *SMOKE_ARGS, log=wd / "killed.log")
     deadline = time.monotonic() + timeout
     running: list[str] = []
@@ -399,7 +378,7 @@ def _kill_mid_run(wd: Path, *targets: str, ready, timeout: float = 600) -> list[
         run.kill()
         run.wait()
     assert running, f"not killed: no job running once ready() held, within {timeout:.0f} s"
-    for path in (wd / "results").rglob("*"):
+    for path in (wd / SMOKE_RESULTS).rglob("*"):
         if path.is_file() and not path.name.startswith("."):
             _readable(path)  # no corrupt file at any final name
     return running
@@ -418,8 +397,9 @@ def _resume(wd: Path, *targets: str) -> subprocess.CompletedProcess:
 # Figure 6 and the lemma checks: the sphere_L3 mesh, its scalar and vector bases (2
 # threads each) and the two experiments writing the tables; 5 jobs, 3 after the scalar
 # basis (several seconds each: imports alone take ~1.5 s).
-KILL_TARGETS = ("results/tables/fig06_transport.csv", "results/tables/lemma_checks.csv")
-KILL_AFTER = "results/bases/sphere_L3/scalar_50.npz"
+KILL_TARGETS = (f"{SMOKE_RESULTS}/tables/fig06_transport.csv",
+                f"{SMOKE_RESULTS}/tables/lemma_checks.csv")
+KILL_AFTER = f"{SMOKE_RESULTS}/bases/sphere_L3/scalar_50.npz"
 
 
 def test_a_run_killed_mid_rule_resumes_to_the_same_tables(smoke_background, tmp_path):
@@ -428,7 +408,7 @@ def test_a_run_killed_mid_rule_resumes_to_the_same_tables(smoke_background, tmp_
     are atomic), rerun: only the interrupted jobs and those after them run again, and
     the tables equal the uninterrupted smoke run's to 1e-10 relative, wall-clock columns
     aside. The whole smoke workflow killed and resumed is the slow test below."""
-    from covder.compare import compare_tables
+    from covder.tools.compare import compare_tables
 
     wd = copy_workflow(tmp_path)
     running = _kill_mid_run(wd, *KILL_TARGETS, ready=lambda: (
@@ -455,34 +435,84 @@ def test_a_whole_smoke_run_killed_mid_rule_resumes_to_the_same_tables(smoke_run,
     every table of the resumed run equals the uninterrupted run's (to 1e-10 relative,
     wall-clock columns aside), which is also the two-runs-give-identical-tables check of
     every table. Slow (a second smoke run): `make test-all`."""
-    from covder.compare import compare_table_dirs
+    from covder.tools.compare import compare_table_dirs
 
     ref, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     wd = copy_workflow(tmp_path)
-    _kill_mid_run(wd, ready=lambda: len(list((wd / "results/tables").glob("*.csv"))) >= 8)
+    _kill_mid_run(wd, ready=lambda: len(list((wd / SMOKE_RESULTS / "tables").glob("*.csv"))) >= 8)
     _resume(wd)
-    n, problems = compare_table_dirs(ref / "results/tables", wd / "results/tables")
+    n, problems = compare_table_dirs(ref / SMOKE_RESULTS / "tables",
+                                     wd / SMOKE_RESULTS / "tables")
     assert not problems, "\n".join(problems)
     assert n >= 20
+
+
+# --------------------------------------------------------------------------- layout
+RULE_FILES = sorted((ROOT / "workflow" / "rules").glob("*.smk"))
+
+
+def _rules() -> dict[str, str | None]:
+    """{rule name: the stem of the script it runs} from the rule files. A rule written
+    once per item in a loop (``name: f"run_fluid_vortices_{_surface}"``) counts once,
+    under its name's fixed prefix."""
+    rules = {}
+    for smk in RULE_FILES:
+        text = smk.read_text()
+        starts = [m.start() for m in re.finditer(r"^ *rule\b[^:\n]*:", text, re.M)]
+        for a, b in zip(starts, [*starts[1:], len(text)][: len(starts)], strict=True):
+            block = text[a:b]
+            named = re.match(r" *rule (\w+):", block)
+            name = named[1] if named else re.search(r'name:\s*f"(\w+?)_\{', block)[1]
+            script = re.search(r'script:\s*"\.\./scripts/(\w+)\.py"', block)
+            assert name not in rules, f"rule {name} twice"
+            rules[name] = script[1] if script else None
+    return rules
+
+
+def test_every_rule_runs_the_script_named_after_it():
+    rules = _rules()
+    assert len(rules) > 50
+    wrong = {r: s for r, s in rules.items() if s is not None and s != r}
+    assert not wrong, wrong
+    scripts = {p.stem for p in (ROOT / "workflow" / "scripts").glob("*.py")}
+    assert scripts == {s for s in rules.values() if s}, "scripts no rule runs"
+
+
+def test_rule_files_hold_rules_only():
+    """Functions live in covder.tools.workflow (tested there), not in the rule files:
+    no def, no lambda; every local rule exists."""
+    for smk in RULE_FILES:
+        for n, line in enumerate(smk.read_text().splitlines(), 1):
+            code = line.split("#", 1)[0]
+            assert not re.search(r"\blambda\b|^\s*def ", code), f"{smk.name}:{n}: {line}"
+    common = (ROOT / "workflow" / "rules" / "common.smk").read_text()
+    local = re.search(r"^localrules:\n((?: +\w+,\n)+)", common, re.M)[1].split()
+    local = [name.rstrip(",") for name in local]
+    assert set(local) - {"all"} <= set(_rules()), set(local) - set(_rules())
+    assert len(local) == len(set(local)) > 30
 
 
 # --------------------------------------------------------------------------- validation
 @pytest.mark.parametrize(
     ("bad", "expected"),
     [
-        ("sphere_level: [1, 2]\n", r"unknown key 'sphere_level' \(did you mean 'sphere_levels'"),
+        ("fig03: {level: [1, 2]}\n",
+         r"unknown key 'fig03.level' \(did you mean 'fig03.levels'\?\); known keys of fig03"),
+        ("scalar_basis_sizes: 10\n",
+         r"unknown key 'scalar_basis_sizes' \(did you mean 'scalar_basis_size'"),
         ("scalar_basis_size: many\n", r"'many' is not of type 'integer'[\s\S]*scalar_basis_size"),
-        ("sphere_levels: [1, 9]\n", r"9 is greater than the maximum of 7[\s\S]*sphere_levels"),
-        ("ellipsoid_levels: [-1, 2]\n", r"-1 is less than the minimum of 0[\s\S]*ellipsoid_lev"),
-        ("fig04_n_scalar: 500\n", r"fig04_n_scalar \(500\) exceeds scalar_basis_size"),
-        ("fig06_n_scalar: 300\n", r"fig06_n_scalar \(300\) exceeds scalar_basis_size"),
-        ("fig08_lams: [-1]\n", r"-1 is less than the minimum of 0[\s\S]*fig08_lams"),
+        ("fig03: {levels: [1, 9]}\n", r"9 is greater than the maximum of 7[\s\S]*fig03"),
+        ("fig04: {levels: [-1, 2]}\n", r"-1 is less than the minimum of 0[\s\S]*fig04"),
+        ("fig04: {n_scalar: 500}\n", r"fig04.n_scalar \(500\) exceeds scalar_basis_size"),
+        ("fig06: {n_scalar: 300}\n", r"fig06.n_scalar \(300\) exceeds scalar_basis_size"),
+        ("fig08: {lams: [-1]}\n", r"-1 is less than the minimum of 0[\s\S]*lams"),
         ("fluids:\n  surfaces:\n    scan: {file: nothere.ply}\n",
          r"config: fluids.surfaces.scan.file: no such mesh file 'nothere.ply'"),
     ],
-    ids=["misspelt-key", "wrong-type", "level-too-high", "level-negative", "nf-too-big",
-         "fig06-nf-too-big", "negative-lambda", "missing-mesh-file"],
+    ids=["misspelt-nested-key", "misspelt-key", "wrong-type", "level-too-high",
+         "level-negative", "nf-too-big", "fig06-nf-too-big", "negative-lambda",
+         "missing-mesh-file"],
 )
 def test_a_bad_config_fails_before_any_job(tmp_path, bad, expected):
     wd = copy_workflow(tmp_path)
@@ -494,19 +524,19 @@ def test_a_bad_config_fails_before_any_job(tmp_path, bad, expected):
 
 
 def test_a_mesh_file_that_fails_validation_stops_its_rule(tmp_path):
-    """A user's scan (fluids.surfaces.scan.file) with a boundary: make_fluid_mesh fails
-    with a non-zero exit, the MeshError text in its log and no output."""
+    """A user's scan (fluids.surfaces.scan.file) with a boundary: make_mesh fails with a
+    non-zero exit, the MeshError text in its log and no output."""
     wd = copy_workflow(tmp_path)
     (wd / "open.ply").write_text(
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
         "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
         "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0.2\n3 0 1 2\n3 1 3 2\n")
     (wd / "config/user.yaml").write_text("fluids:\n  surfaces:\n    scan: {file: open.ply}\n")
-    target = "results/meshes/fluids/scan.ply"
+    target = f"{SMOKE_RESULTS}/meshes/scan_L0.ply"
     proc = _snakemake(wd, target, "--cores", "1", "--configfile", "config/smoke.yaml",
                       "config/user.yaml", timeout=300)
     assert proc.returncode != 0
-    log = (wd / "results/logs/make_fluid_mesh/scan.log").read_text()
+    log = (wd / SMOKE_RESULTS / "logs/make_mesh/scan_L0.log").read_text()
     assert "MeshError" in log and "boundary" in log, log[-2000:]
     assert not (wd / target).exists()
 
@@ -530,7 +560,7 @@ def test_the_default_configs_are_valid(tmp_path, full_config_plan):
 def test_one_figure_plans_only_the_jobs_it_needs(tmp_path):
     wd = copy_workflow(tmp_path)
     # the target goes first: --configfile takes every argument after it
-    proc = _snakemake(wd, "results/figures/fig03_sphere_convergence.png", "-n",
+    proc = _snakemake(wd, f"{SMOKE_RESULTS}/figures/fig03_sphere_convergence.png", "-n",
                       "--configfile", "config/smoke.yaml", timeout=120)
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert _job_stats(proc.stdout) == {
@@ -542,8 +572,8 @@ def test_one_figure_plans_only_the_jobs_it_needs(tmp_path):
 
 def test_fig06_and_the_lemma_checks_share_one_basis(tmp_path):
     wd = copy_workflow(tmp_path)
-    proc = _snakemake(wd, "results/figures/fig06_parallel_transport.png",
-                      "results/tables/lemma_checks.csv", "-n",
+    proc = _snakemake(wd, f"{SMOKE_RESULTS}/figures/fig06_parallel_transport.png",
+                      f"{SMOKE_RESULTS}/tables/lemma_checks.csv", "-n",
                       "--configfile", "config/smoke.yaml", timeout=120)
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert _job_stats(proc.stdout) == {
@@ -551,7 +581,7 @@ def test_fig06_and_the_lemma_checks_share_one_basis(tmp_path):
         "run_lemma_checks": 1, "run_sphere_transport": 1, "plot_fig06_parallel_transport": 1,
         "total": 6,
     }
-    assert "results/bases/sphere_L3/vector_60_nf50.npz" in proc.stdout
+    assert f"{SMOKE_RESULTS}/bases/sphere_L3/vector_60_nf50.npz" in proc.stdout
 
 
 def test_the_full_config_plans_the_paper_series(full_config_plan):
@@ -561,20 +591,21 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     # the Figure 3 / 4 series and the vase (Fig. 2); Figures 6 and 8 reuse sphere_L5
     # and ellipsoid_L4, Figure 7 the design cow (its shared scalar_200 and a
     # vector_300_nf100)
-    # design (Figures 5, 9-12): the torus and the cow from make_mesh, the spheroid and
-    # the Oloid from make_design_mesh; scalar bases of their own N_f (sphere L3-5
-    # scalar_400, spheroid, torus, cow 200 (shared: the Bochner energies need no N_f of
-    # their own), Oloid 300 + 200; the ellipsoid's
+    # design (Figures 5, 9-12): the torus, the cow, the spheroid and the Oloid; scalar
+    # bases of their own N_f (sphere L3-5 scalar_400, spheroid, torus, cow 200 (shared:
+    # the Bochner energies need no N_f of their own), Oloid 300 + 200; the ellipsoid's
     # scalar_200 is Figure 4's) and the N_D = 100 vector bases (sphere L3-5, ellipsoid,
     # spheroid, torus, cow, Oloid)
     # beyond the paper: the shape operator's torus series (levels 1-4; level 2 is the
     # design torus) adds 3 meshes and their scalar_200 bases (torus L2's is new too)
-    assert stats["make_mesh"] == 5 + 4 + 1 + 2 + 3
-    assert stats["make_design_mesh"] == 2
+    # fluids: the scan (scan_L0) with its scalar_1200 and vector_300_nf1200; the torus
+    # is the shape operator's torus_L4 (mesh and scalar_200 shared), with its own
+    # vector_300_nf200
+    assert stats["make_mesh"] == 5 + 4 + 1 + 2 + 3 + 2 + 1
     assert stats["run_ellipsoid_properties"] == 4
-    assert stats["compute_vector_basis"] == 4 + 3 + 8
+    assert stats["compute_vector_basis"] == 4 + 3 + 8 + 2
     # Figure 2 runs at full resolution
-    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 7 + 3
+    assert stats["compute_scalar_basis"] == 5 + 4 + 1 + 7 + 3 + 1
     assert stats["run_design_sphere"] == 3 and stats["run_design_killing"] == 4
     assert stats["run_design_smoothest"] == 2
     for rule in ("run_design_oloid", "run_design_symmetry", "make_fig05_table",
@@ -582,19 +613,16 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
                  "plot_fig09_oloid", "plot_fig10_symmetry", "plot_fig11_smoothest",
                  "plot_fig12_sphere"):
         assert stats[rule] == 1, rule
-    # fluids (Figures 13-16): the torus and the remeshed bunny with their own bases;
-    # steady states on sphere L3-6 and the periodic flow on sphere_L5 with Figure 6's
-    # vector_300_nf200 reuse the shared meshes and bases (no extra make_mesh /
-    # compute_*_basis jobs)
-    for rule, count in {"make_fluid_mesh": 2, "compute_fluid_scalar_basis": 2,
-                        "compute_fluid_vector_basis": 2, "run_fluid_steady_states": 4,
+    # fluids (Figures 13-16): steady states on sphere L3-6 and the periodic flow on
+    # sphere_L5 with Figure 6's vector_300_nf200 reuse the shared meshes and bases (no
+    # extra make_mesh / compute_*_basis jobs); one job draws Figures 14-16
+    for rule, count in {"run_fluid_steady_states": 4,
                         "make_fluid_steady_table": 1, "plot_fluid_steady_states": 1,
                         "run_fluid_periodic": 1, "make_fig13_table": 1,
                         "plot_fig13_periodic": 1, "animate_fig13_periodic": 1,
                         "run_fluid_vortices_torus": 1, "run_fluid_vortices_scan": 1,
                         "make_fluid_vortex_table": 1,
-                        "plot_fig14_torus_pair": 1, "plot_fig15_scan_pair": 1,
-                        "plot_fig16_structures": 1, "animate_fluid_vortices": 5}.items():
+                        "plot_fig14_16_vortices": 1, "animate_fluid_vortices": 5}.items():
         assert stats[rule] == count, rule
     assert stats["make_paper_table"] == 1 and stats["report_tables"] == 1
     # beyond the paper: the shape operator on 4 + 4 + 4 levels (sphere, ellipsoid,
@@ -618,10 +646,11 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
         assert stats[rule] == count, rule
     # open surfaces (+7); the earlier Figure 16 triangle's GIF (+1); one vortex job per
     # surface (-2); Figure 7 on the cow (no irregular-sphere mesh and scalar basis, -2);
-    # the cow's design scalar basis is the shared one (-1)
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5
-    for basis in ("fluids/torus/vector_300_nf200", "fluids/scan/vector_300_nf1200",
-                  "fluids/scan/scalar_1200"):
+    # the cow's design scalar basis is the shared one (-1); the fluid torus's mesh and
+    # scalar basis are the shape operator's (-2); one job for Figures 14-16 (-2)
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4
+    for basis in ("torus_L4/vector_300_nf200", "scan_L0/vector_300_nf1200",
+                  "scan_L0/scalar_1200", "torus_L4/scalar_200"):
         assert f"results/bases/{basis}.npz" in proc.stdout
     # the cow's shared scalar basis is not capped by the level-0 icosphere's 20 faces
     assert "results/bases/cow_L0/vector_100_nf200.npz" in proc.stdout
@@ -645,3 +674,19 @@ def test_provenance_sidecar(tmp_path):
     assert record["git"] is None  # tmp_path is not a git work tree
     assert record["inputs"][0]["bytes"] == result.stat().st_size
     assert record["versions"]["covder"] is not None
+
+
+def test_write_table_writes_the_csv_and_its_sidecar(tmp_path):
+    """The bytes of DataFrame.to_csv(index=False), atomically, then the sidecar."""
+    df = pd.DataFrame({"level": [1, 2], "rmse": [0.1, 1 / 3], "name": ["a", "b"]})
+    out = tmp_path / "t.csv"
+    sidecar = provenance.write_table(df, out, config={"fig03": {"levels": [1, 2]}},
+                                     inputs=[], directory=tmp_path)
+    assert out.read_text() == df.to_csv(index=False)
+    assert sidecar == tmp_path / "t.provenance.json"
+    record = json.loads(sidecar.read_text())
+    assert record["config"] == {"fig03": {"levels": [1, 2]}} and record["inputs"] == []
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.provenance.json"]
+    plain = provenance.write_csv(df, tmp_path / "rows.csv")
+    assert plain.read_bytes() == out.read_bytes()
+    assert not (tmp_path / "rows.provenance.json").exists()

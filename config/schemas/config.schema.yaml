@@ -400,27 +400,13 @@ $defs:
     minimum: 1
 
 properties:
-  sphere_levels:
+  results:
     description: >
-      Icosphere subdivision levels of the Figure 3 series (level L has 20 * 4**L faces).
-      At least two, for a slope; the largest is drawn.
-    $ref: "#/$defs/levels"
-    default: [2, 3, 4, 5, 6]
-
-  ellipsoid_levels:
-    description: Subdivision levels of the Figure 4 ellipsoid series (at least two).
-    $ref: "#/$defs/levels"
-    default: [3, 4, 5, 6]
-
-  ellipsoid_axes:
-    description: Semi-axes (x, y, z) of the Figure 4 ellipsoid, all positive.
-    type: array
-    items:
-      type: number
-      exclusiveMinimum: 0
-    minItems: 3
-    maxItems: 3
-    default: [1.0, 0.85, 0.7]
+      Folder every output is written to (meshes, bases, experiments, tables, figures,
+      animations, logs, benchmarks), relative to the working directory.
+    type: string
+    minLength: 1
+    default: results
 
   scalar_basis_size:
     description: >
@@ -430,150 +416,193 @@ properties:
     minimum: 10
     default: 200
 
-  fig03_n_scalars:
-    description: Reduced N_f settings compared in Figure 3 (full resolution is always added).
-    type: array
-    items: {$ref: "#/$defs/n_scalar"}
-    minItems: 1
-    uniqueItems: true
-    default: [25, 50, 100, 200]
-
-  fig04_n_scalar:
-    description: >
-      N_f of the reduced covariant derivative in Figure 4; at least 10, because f and g
-      are scalar eigenfunctions 8 and 10.
-    type: integer
-    minimum: 10
-    default: 100
-
-  fig04_vector_basis_size:
-    description: >
-      N_D, the number of eigen 1-form fields per ellipsoid; U, V, W are forms 4, 3, 1,
-      so at least 4.
-    type: integer
-    minimum: 4
-    maximum: 200
-    default: 8
-
-  n_scalar_default:
-    description: N_f of "ours" in the Figure 3 panels (the library's DEFAULT_N_SCALAR).
-    $ref: "#/$defs/n_scalar"
-    default: 100
-
-  fig06_level:
-    description: >
-      Icosphere level of the Figure 6 transport and the lemma checks (5 -> 20,480 faces).
-    type: integer
-    minimum: 1
-    maximum: 7
-    default: 5
-
-  fig06_n_ds:
-    description: >
-      N_D values of the Figure 6 angle-error graph (the vector basis has the largest).
-    type: array
-    items:
-      type: integer
-      minimum: 1
-      maximum: 1000
-    minItems: 1
-    uniqueItems: true
-    default: [50, 100, 200, 300]
-
-  fig06_n_scalar:
-    description: >
-      N_f of the reduced covariant derivative in Figure 6 and the lemma checks; at
-      least 150 for the 0.02 rad target at N_D = 300 on 20,480 faces.
-    type: integer
-    minimum: 1
-    maximum: 2000
-    default: 200
-
-  fig07_level:
-    description: >
-      Level of the Figure 7 irregular unit sphere (the icosphere of that level
-      remeshed; 5 -> 12,344 faces).
-    type: integer
-    minimum: 2
-    maximum: 7
-    default: 5
-
-  fig07_vector_basis_size:
-    description: N_D of the Figure 7 transport.
-    type: integer
-    minimum: 2
-    maximum: 1000
-    default: 300
-
-  fig07_n_scalar:
-    description: N_f of the reduced covariant derivative in Figure 7.
-    type: integer
-    minimum: 1
-    maximum: 2000
-    default: 100
-
-  fig02_level:
-    description: >
-      Level of the Figure 2 wavy vase (3 * 2**L vertices around, 2**(L+1) rings;
-      5 -> 7,300 faces).
-    type: integer
-    minimum: 1
-    maximum: 7
-    default: 5
-
-  fig02_n_scalar:
-    description: N_f of the directional derivative in Figure 2; 0 = full resolution.
-    type: integer
-    minimum: 0
-    maximum: 2000
-    default: 0
-
-  fig08_level:
-    description: Ellipsoid level of Figure 8 (axes ellipsoid_axes; 4 -> 5,120 faces).
-    $ref: "#/$defs/level"
-    default: 4
-
-  fig08_vector_basis_size:
-    description: >
-      N_D of the basis in which the commuting field V of Figure 8 is sought.
-    type: integer
-    minimum: 4
-    maximum: 1000
-    default: 80
-
-  fig07_mesh:
-    description: Figure 7's mesh, the raw cow scan or the remeshed irregular unit sphere.
-    enum: [cow, irregular_sphere]
-    default: cow
-  fig07_field:
-    description: Figure 7's U, the most Killing field or the sphere's rotation field.
-    enum: [killing, rotation]
-    default: killing
-  fig07_killing_fields:
-    description: N_D of the design basis of Figure 7's most Killing field.
-    type: integer
-    minimum: 6
-    maximum: 500
-    default: 100
-  fig08_n_scalar:
-    description: N_f of the Lie bracket matrix and the mesh-level energies of Figure 8.
-    type: integer
-    minimum: 1
-    maximum: 2000
-    default: 100
-
-  fig08_lams:
-    description: >
-      Weights lambda of the orthogonality term of Figure 8 (non-negative); the grid of
-      the largest is drawn.
+  ellipsoid_axes:
+    description: Semi-axes (x, y, z) of the ellipsoid of Figures 4 and 8, all positive.
     type: array
     items:
       type: number
-      minimum: 0
-      maximum: 1000
-    minItems: 1
-    uniqueItems: true
-    default: [0, 1, 10]
+      exclusiveMinimum: 0
+    minItems: 3
+    maxItems: 3
+    default: [1.0, 0.85, 0.7]
+
+  fig02:
+    description: Figure 2, geodesic parallels of a surface of revolution (Section 2.3).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      level:
+        description: >
+          Level of the wavy vase (3 * 2**L vertices around, 2**(L+1) rings;
+          5 -> 7,300 faces).
+        type: integer
+        minimum: 1
+        maximum: 7
+        default: 5
+      n_scalar:
+        description: N_f of the directional derivative; 0 = full resolution.
+        type: integer
+        minimum: 0
+        maximum: 2000
+        default: 0
+
+  fig03:
+    description: Figure 3, convergence of the covariant derivative on the unit sphere.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      levels:
+        description: >
+          Icosphere subdivision levels of the series (level L has 20 * 4**L faces).
+          At least two, for a slope; the largest is drawn.
+        $ref: "#/$defs/levels"
+        default: [2, 3, 4, 5, 6]
+      n_scalars:
+        description: Reduced N_f settings compared (full resolution is always added).
+        type: array
+        items: {$ref: "#/$defs/n_scalar"}
+        minItems: 1
+        uniqueItems: true
+        default: [25, 50, 100, 200]
+      n_scalar_default:
+        description: N_f of "ours" in the panels (the library's DEFAULT_N_SCALAR).
+        $ref: "#/$defs/n_scalar"
+        default: 100
+
+  fig04:
+    description: Figure 4, properties 3-7 of the covariant derivative on the ellipsoid.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      levels:
+        description: Subdivision levels of the ellipsoid series (at least two).
+        $ref: "#/$defs/levels"
+        default: [3, 4, 5, 6]
+      n_scalar:
+        description: >
+          N_f of the reduced covariant derivative; at least 10, because f and g are
+          scalar eigenfunctions 8 and 10.
+        type: integer
+        minimum: 10
+        default: 100
+      vector_basis_size:
+        description: >
+          N_D, the number of eigen 1-form fields per ellipsoid; U, V, W are forms 4, 3,
+          1, so at least 4.
+        type: integer
+        minimum: 4
+        maximum: 200
+        default: 8
+
+  fig06:
+    description: Figure 6 and the lemma checks, parallel transport on the unit sphere.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      level:
+        description: Icosphere level of the transport and the lemma checks (5 -> 20,480 faces).
+        type: integer
+        minimum: 1
+        maximum: 7
+        default: 5
+      n_ds:
+        description: N_D values of the angle-error graph (the vector basis has the largest).
+        type: array
+        items:
+          type: integer
+          minimum: 1
+          maximum: 1000
+        minItems: 1
+        uniqueItems: true
+        default: [50, 100, 200, 300]
+      n_scalar:
+        description: >
+          N_f of the reduced covariant derivative (and the lemma checks'); at least 150
+          for the 0.02 rad target at N_D = 300 on 20,480 faces.
+        type: integer
+        minimum: 1
+        maximum: 2000
+        default: 200
+
+  fig07:
+    description: Figure 7, transport on a mesh whose discrete flow lines merge.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      mesh:
+        description: The mesh, the raw cow scan or the remeshed irregular unit sphere.
+        enum: [cow, irregular_sphere]
+        default: cow
+      field:
+        description: U, the most Killing field or the sphere's rotation field.
+        enum: [killing, rotation]
+        default: killing
+      killing_fields:
+        description: N_D of the design basis of the most Killing field.
+        type: integer
+        minimum: 6
+        maximum: 500
+        default: 100
+      level:
+        description: >
+          Level of the irregular unit sphere (the icosphere of that level remeshed;
+          5 -> 12,344 faces).
+        type: integer
+        minimum: 2
+        maximum: 7
+        default: 5
+      vector_basis_size:
+        description: N_D of the transport.
+        type: integer
+        minimum: 2
+        maximum: 1000
+        default: 300
+      n_scalar:
+        description: N_f of the reduced covariant derivative.
+        type: integer
+        minimum: 1
+        maximum: 2000
+        default: 100
+
+  fig08:
+    description: Figure 8, local parameterization from commuting flows (Section 4.4).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      level:
+        description: Ellipsoid level (axes ellipsoid_axes; 4 -> 5,120 faces).
+        $ref: "#/$defs/level"
+        default: 4
+      vector_basis_size:
+        description: N_D of the basis in which the commuting field V is sought.
+        type: integer
+        minimum: 4
+        maximum: 1000
+        default: 80
+      n_scalar:
+        description: N_f of the Lie bracket matrix and the mesh-level energies.
+        type: integer
+        minimum: 1
+        maximum: 2000
+        default: 100
+      lams:
+        description: >
+          Weights lambda of the orthogonality term (non-negative); the grid of the
+          largest is drawn.
+        type: array
+        items:
+          type: number
+          minimum: 0
+          maximum: 1000
+        minItems: 1
+        uniqueItems: true
+        default: [0, 1, 10]
 
   design:
     default: {}

@@ -10,7 +10,9 @@
 #
 # Per rule, the plugin turns `threads:` into `sbatch --cpus-per-task`, `resources: mem_mb`
 # into `--mem` (MB) and `resources: runtime` into `-t` (minutes); every rule of the workflow
-# declares all three, the defaults below only cover rules that do not.
+# declares all three, the defaults below only cover rules that do not. The cheap jobs
+# (tables, figures, animations, the report page: `localrules` in workflow/rules/common.smk)
+# are not submitted: snakemake runs them on the submitting node.
 #
 # Site settings come from the environment, so this file needs no editing per cluster:
 #   COVDER_SLURM_PARTITION  partition for every job (unset: the cluster's default partition)

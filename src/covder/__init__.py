@@ -10,85 +10,131 @@ The public API::
 
 Beyond the paper: ``covder.shape_operator`` (curvatures from ∇̃N),
 ``covder.connection_laplacian`` (∇*∇ in a VectorBasis) and ``covder.smooth_field``.
+
+The package is layered; each layer imports only the ones below it (``make lint``
+checks it):
+
+- ``covder.core``: the mesh, DEC, the face operators (eqs. 9–10), flow lines, I/O;
+- ``covder.shapes``: test surfaces, one registry of named shapes, analytic references;
+- ``covder.reduced``: eigensolver, ScalarBasis / VectorBasis, operators as matrices,
+  the design energies;
+- ``covder.apps``: transport, full resolution, design, parameterization, curvature,
+  connection Laplacian, fluids;
+- ``covder.experiments``: the paper's experiments, one module per figure group;
+- ``covder.plots``: the figures; ``covder.tools``: bench, report, tables, CLI.
+
+``import covder`` is light: names load on first use, and it never imports pandas,
+matplotlib, snakemake or the peers (adobe-lagrange, potpourri3d).
 """
 
 from __future__ import annotations
 
-from . import (
-    analytic,
-    connection,
-    curvature,
-    dec,
-    design,
-    export,
-    fluids,
-    fullres,
-    shapes,
-    transport,
-)
-from .basis import ScalarBasis, VectorBasis
-from .connection import connection_laplacian, smooth_field
-from .curvature import ShapeOperator, shape_operator
-from .fullres import (
-               FullResolutionOperator,
-               full_resolution_advection,
-               full_resolution_nabla_u,
-               full_resolution_transport,
-)
-from .io import load_mesh, save_mesh
-from .mesh import Mesh, MeshError, OpenMeshError
-from .operators import (
-               DEFAULT_N_SCALAR,
-               averaging_matrix,
-               covariant_derivative,
-               covariant_derivative_matrix,
-               crouzeix_raviart_gradient,
-               directional_derivative,
-               face_gradient,
-               lie_bracket_matrix,
-               nabla_u_matrix,
-               nabla_v_matrix,
-)
-from .transport import parallel_transport
+import importlib
+import importlib.abc
+import importlib.machinery
+import sys
+from typing import Any
+
+from covder.core.meshlab import preload_tbb
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "Mesh",
-    "MeshError",
-    "OpenMeshError",
-    "load_mesh",
-    "save_mesh",
-    "shapes",
-    "dec",
-    "analytic",
-    "transport",
-    "design",
-    "fluids",
-    "ScalarBasis",
-    "VectorBasis",
-    "DEFAULT_N_SCALAR",
-    "averaging_matrix",
-    "crouzeix_raviart_gradient",
-    "face_gradient",
-    "directional_derivative",
-    "covariant_derivative",
-    "covariant_derivative_matrix",
-    "nabla_u_matrix",
-    "nabla_v_matrix",
-    "lie_bracket_matrix",
-    "parallel_transport",
-    "curvature",
-    "connection",
-    "export",
-    "shape_operator",
-    "ShapeOperator",
-    "connection_laplacian",
-    "smooth_field",
-    "fullres",
-    "FullResolutionOperator",
-    "full_resolution_nabla_u",
-    "full_resolution_transport",
-    "full_resolution_advection",
-    "__version__",
-]
+# pymeshlab's TBB must not be the one mapped first (see covder.core.meshlab)
+preload_tbb()
+
+#: public name -> the module that defines it
+_NAMES = {
+    "Mesh": "covder.core.mesh",
+    "MeshError": "covder.core.mesh",
+    "OpenMeshError": "covder.core.mesh",
+    "load_mesh": "covder.core.io",
+    "save_mesh": "covder.core.io",
+    "averaging_matrix": "covder.core.operators",
+    "crouzeix_raviart_gradient": "covder.core.operators",
+    "face_gradient": "covder.core.operators",
+    "directional_derivative": "covder.core.operators",
+    "covariant_derivative_matrix": "covder.core.operators",
+    "ScalarBasis": "covder.reduced.basis",
+    "VectorBasis": "covder.reduced.basis",
+    "DEFAULT_N_SCALAR": "covder.reduced.operators",
+    "covariant_derivative": "covder.reduced.operators",
+    "nabla_u_matrix": "covder.reduced.operators",
+    "nabla_v_matrix": "covder.reduced.operators",
+    "lie_bracket_matrix": "covder.reduced.operators",
+    "parallel_transport": "covder.apps.transport",
+    "shape_operator": "covder.apps.curvature",
+    "ShapeOperator": "covder.apps.curvature",
+    "connection_laplacian": "covder.apps.connection",
+    "smooth_field": "covder.apps.connection",
+    "FullResolutionOperator": "covder.apps.fullres",
+    "full_resolution_nabla_u": "covder.apps.fullres",
+    "full_resolution_transport": "covder.apps.fullres",
+    "full_resolution_advection": "covder.apps.fullres",
+}
+
+#: ``covder.<name>`` module paths of the public API (README) -> where they live now
+MODULES = {
+    "shapes": "covder.shapes",
+    "analytic": "covder.shapes.analytic",
+    "mesh": "covder.core.mesh",
+    "io": "covder.core.io",
+    "dec": "covder.core.dec",
+    "flowlines": "covder.core.flowlines",
+    "progress": "covder.core.progress",
+    "eigensolver": "covder.reduced.eigensolver",
+    "basis": "covder.reduced.basis",
+    "operators": "covder.reduced.operators",
+    "transport": "covder.apps.transport",
+    "fullres": "covder.apps.fullres",
+    "design": "covder.apps.design",
+    "parameterization": "covder.apps.parameterization",
+    "curvature": "covder.apps.curvature",
+    "connection": "covder.apps.connection",
+    "fluids": "covder.apps.fluids",
+    "export": "covder.tools.export",
+    "compare": "covder.tools.compare",
+    "report": "covder.tools.report",
+}
+
+
+class _Aliases(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """``import covder.fluids`` (and ``from covder.fluids import …``) give the module at
+    its layered home, the same object, so the README's module paths keep working."""
+
+    _spec: dict[str, Any] = {}
+
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname.startswith("covder.") and fullname[7:] in MODULES:
+            return importlib.machinery.ModuleSpec(fullname, self)
+        return None
+
+    def create_module(self, spec):
+        module = importlib.import_module(MODULES[spec.name[7:]])
+        self._spec[spec.name] = module.__spec__
+        return module
+
+    def exec_module(self, module):
+        # module_from_spec stamped the alias spec on the real module: give it back its own
+        module.__spec__ = self._spec.pop(module.__spec__.name, module.__spec__)
+
+
+if not any(isinstance(f, _Aliases) for f in sys.meta_path):
+    sys.meta_path.append(_Aliases())
+
+
+def __getattr__(name: str) -> Any:
+    if name in _NAMES:
+        value = getattr(importlib.import_module(_NAMES[name]), name)
+    elif name in MODULES:
+        value = importlib.import_module(MODULES[name])
+    else:
+        raise AttributeError(f"module 'covder' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_NAMES) | set(MODULES))
+
+
+__all__ = [*_NAMES, *MODULES, "__version__"]

@@ -11,7 +11,8 @@
 #                                              SLURM and locally (side by side), each in its
 #                                              own copy of the tree; check each SLURM job's
 #                                              CPUs, memory and time limit against its rule;
-#                                              compare results/tables/*.csv; stop (always)
+#                                              compare the smoke folder's tables/*.csv
+#                                              (results/smoke/, config/smoke.yaml); stop
 #
 # Needs root (apt-get, /etc/slurm, daemons) and the repo's .venv with the cluster extra
 # (`make install`, or `pip install -c constraints.txt -e '.[dev,cluster]'`).
@@ -20,7 +21,9 @@
 # The targets (default `subset`): Figure 3's chain (3 meshes, 3 scalar bases, 3
 # convergence runs, the fan-in table make_fig03_table, the report() figure) and Figure 6's
 # tables (a vector basis, the transport and lemma experiments): 14 jobs, 5 dependency
-# levels, rules with `threads: 2` and `threads: 1`, every one with mem_mb and runtime.
+# levels, every one with mem_mb and runtime; 12 go through sbatch, the table and the
+# figure are `localrules` (common.smk: cheap jobs run by snakemake itself, printed as
+# "localrule ...", which the resource check skips).
 # Each SLURM job costs ~11 s of status polling per dependency level and two snakemake
 # start-ups, so the whole smoke workflow (~115 jobs) takes ~7 min through SLURM; run it
 # with COVDER_CLUSTER_TARGETS=all. The local smoke workflow as a whole is the test
@@ -45,8 +48,12 @@ PARTITION=debug
 VENV=$REPO/.venv
 TREE=${COVDER_CLUSTER_TREE:-head}
 RUN_TIMEOUT=${COVDER_CLUSTER_TIMEOUT:-900}
-SUBSET_TARGETS=(results/figures/fig03_sphere_convergence.png results/tables/fig06_transport.csv
-                results/tables/lemma_checks.csv)
+# The smoke workflow's results folder (config/smoke.yaml's `results`, e.g. results/smoke).
+SMOKE_RESULTS=$(sed -n 's/^results: *\([^ #]*\).*/\1/p' "$REPO/config/smoke.yaml")
+SMOKE_RESULTS=${SMOKE_RESULTS:-results}
+SUBSET_TARGETS=("$SMOKE_RESULTS/figures/fig03_sphere_convergence.png"
+                "$SMOKE_RESULTS/tables/fig06_transport.csv"
+                "$SMOKE_RESULTS/tables/lemma_checks.csv")
 case ${COVDER_CLUSTER_TARGETS:-subset} in
     subset) TARGETS=("${SUBSET_TARGETS[@]}") ;;
     all) TARGETS=() ;;
@@ -492,11 +499,11 @@ run_all() {
     fi
 
     t=$(now)
-    n_csv=$(find "$RUN_DIR/local/results/tables" -name '*.csv' 2>/dev/null | wc -l)
-    log "comparing $n_csv tables results/tables/*.csv (numbers to 1e-10 relative)"
+    n_csv=$(find "$RUN_DIR/local/$SMOKE_RESULTS/tables" -name '*.csv' 2>/dev/null | wc -l)
+    log "comparing $n_csv tables $SMOKE_RESULTS/tables/*.csv (numbers to 1e-10 relative)"
     # covder.compare: numbers to 1e-10 relative, text exactly, wall-clock columns skipped
-    "$VENV/bin/covder" compare-tables "$RUN_DIR/slurm/results/tables" \
-        "$RUN_DIR/local/results/tables" > "$RUN_DIR/compare.out" 2>&1 || status=$?
+    "$VENV/bin/covder" compare-tables "$RUN_DIR/slurm/$SMOKE_RESULTS/tables" \
+        "$RUN_DIR/local/$SMOKE_RESULTS/tables" > "$RUN_DIR/compare.out" 2>&1 || status=$?
     cat "$RUN_DIR/compare.out"
     # tables named in difference lines ("name.column: ..." / "name.csv: only in ...")
     failed=$(grep -v 'table(s) compared' "$RUN_DIR/compare.out" | sed -E 's/[.:].*//' \

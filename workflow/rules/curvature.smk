@@ -2,155 +2,112 @@
 # connection Laplacian ∇*∇: config["curvature"].
 #
 # Shape operator: one job per (shape, level) of the sphere / ellipsoid / torus series
-# (covder.curvature.curvature_experiment: covder reduced with the shared scalar basis,
-# covder full resolution, adobe-lagrange), stacked into the convergence table and the
-# slopes; the figure draws one configured mesh. Connection Laplacian: the spectrum of
-# ∇*∇ in the shared sphere vector basis next to potpourri3d's and lagrange's, and the
-# heat-flow smoothing of a noisy field (covder.connection), then its figure.
-# Measured (full config): the level-6 ellipsoid job 2 s and ~900 MB (loading the
+# (covder.experiments.curvature.curvature_experiment: covder reduced with the shared
+# scalar basis, covder full resolution, adobe-lagrange), stacked into the convergence
+# table and the slopes; the figure draws one configured mesh. Connection Laplacian: the
+# spectrum of ∇*∇ in the shared sphere vector basis next to potpourri3d's and lagrange's,
+# and the heat-flow smoothing of a noisy field (covder.experiments.connection), then its
+# figure. Measured (full config): the level-6 ellipsoid job 2 s and ~900 MB (loading the
 # 81,920 x 200 scalar basis dominates); the spectrum job at sphere level 5 with
 # N_D = 300 about 10 s and ~700 MB.
-
 CURV = config["curvature"]
-CURV_SHAPES = ("sphere", "ellipsoid", "torus")
+CURVATURE_PLOT_CODE = covder_source("covder.plots.curvature")
 
 
-def _check_curvature(cfg):
-    """Cross-key checks the schema cannot express."""
-    c = cfg["curvature"]
-    if c["spectrum_n_scalar"] > cfg["scalar_basis_size"]:
-        raise ValueError(f"config: curvature.spectrum_n_scalar ({c['spectrum_n_scalar']}) "
-                         f"exceeds scalar_basis_size ({cfg['scalar_basis_size']})")
-    if c["drawn_level"] not in c["levels"].get(c["drawn_shape"], []):
-        raise ValueError(f"config: curvature.drawn_level {c['drawn_level']} is not one of "
-                         f"curvature.levels.{c['drawn_shape']}")
-    if c["n_eigenvalues"] > c["spectrum_n_fields"]:
-        raise ValueError(f"config: curvature.n_eigenvalues ({c['n_eigenvalues']}) exceeds "
-                         f"curvature.spectrum_n_fields ({c['spectrum_n_fields']})")
-
-
-_check_curvature(config)
-
-
-def curvature_row_path(shape, level, suffix=".csv"):
-    return f"results/experiments/curvature/{shape}_L{level}{suffix}"
-
-
-def curvature_rows():
-    return [curvature_row_path(shape, level)
-            for shape in CURV_SHAPES for level in CURV["levels"].get(shape, [])]
-
-
-def connection_inputs():
-    level = CURV["spectrum_level"]
-    return {
-        "mesh": mesh_path("sphere", level),
-        "scalar": scalar_basis_path("sphere", level),
-        "vector": vector_basis_path("sphere", level, CURV["spectrum_n_fields"],
-                                    CURV["spectrum_n_scalar"]),
-    }
-
-
-def curvature_targets():
-    out = ["results/figures/beyond_shape_operator.png",
-           "results/figures/beyond_connection_laplacian.png"]
-    for name in ("curvature_convergence", "curvature_slopes", "connection_spectrum",
-                 "connection_smoothing"):
-        out += [f"results/tables/{name}.csv", f"results/tables/{name}.provenance.json"]
-    return out
-
-
+# --------------------------------------------------------------------------- shape operator
 rule run_curvature_mesh:
     input:
-        mesh="results/meshes/{shape}_L{level}.ply",
-        scalar=lambda wc: scalar_basis_path(wc.shape, wc.level),
+        mesh=res("meshes/{shape}_L{level}.ply"),
+        scalar=P.scalar_basis_of,
     output:
-        row="results/experiments/curvature/{shape}_L{level}.csv",
-        arrays="results/experiments/curvature/{shape}_L{level}.npz",
+        row=res("experiments/curvature/{shape}_L{level}.csv"),
+        arrays=res("experiments/curvature/{shape}_L{level}.npz"),
     wildcard_constraints:
-        shape=choice_pattern(CURV_SHAPES),
+        shape="sphere|ellipsoid|torus",
     params:
         n_scalar=CURV["n_scalar"],
         axes=config["ellipsoid_axes"],
     log:
-        "results/logs/run_curvature_mesh/{shape}_L{level}.log",
+        res("logs/run_curvature_mesh/{shape}_L{level}.log"),
     benchmark:
-        "results/benchmarks/run_curvature_mesh/{shape}_L{level}.tsv"
+        res("benchmarks/run_curvature_mesh/{shape}_L{level}.tsv")
     threads: 1
     resources:
-        mem_mb=lambda wc: mem_mb(wc.level, arrays=2, shape=wc.shape),
-        runtime=lambda wc: 5 + n_faces(wc.level, wc.shape) // 100_000,
+        mem_mb=EST.mem(arrays=2),
+        runtime=EST.curvature_runtime,
     script:
         "../scripts/run_curvature_mesh.py"
 
 
 rule make_curvature_tables:
     input:
-        rows=curvature_rows(),
+        rows=P.curvature_rows(),
     output:
-        table="results/tables/curvature_convergence.csv",
-        table_provenance="results/tables/curvature_convergence.provenance.json",
-        slopes="results/tables/curvature_slopes.csv",
-        slopes_provenance="results/tables/curvature_slopes.provenance.json",
+        table=res("tables/curvature_convergence.csv"),
+        table_provenance=res("tables/curvature_convergence.provenance.json"),
+        slopes=res("tables/curvature_slopes.csv"),
+        slopes_provenance=res("tables/curvature_slopes.provenance.json"),
     log:
-        "results/logs/make_curvature_tables/curvature.log",
+        res("logs/make_curvature_tables/curvature.log"),
     script:
         "../scripts/make_curvature_tables.py"
 
 
+rule plot_beyond_shape_operator:
+    input:
+        table=res("tables/curvature_convergence.csv"),
+        slopes=res("tables/curvature_slopes.csv"),
+        arrays=P.experiment("curvature", f"{CURV['drawn_shape']}_L{CURV['drawn_level']}.npz"),
+        code=CURVATURE_PLOT_CODE,
+    output:
+        report(res("figures/beyond_shape_operator.png"),
+               caption="../report/beyond_shape_operator.rst", category="Beyond the paper"),
+    log:
+        res("logs/plot_beyond_shape_operator/figure.log"),
+    script:
+        "../scripts/plot_beyond_shape_operator.py"
+
+
+# --------------------------------------------------------------------------- connection Laplacian
 rule run_connection_spectrum:
     input:
-        **connection_inputs(),
+        **P.basis_inputs("sphere", CURV["spectrum_level"], CURV["spectrum_n_fields"],
+                         CURV["spectrum_n_scalar"]),
     output:
-        table="results/tables/connection_spectrum.csv",
-        table_provenance="results/tables/connection_spectrum.provenance.json",
-        smoothing="results/tables/connection_smoothing.csv",
-        smoothing_provenance="results/tables/connection_smoothing.provenance.json",
-        arrays=f"results/experiments/connection/sphere_L{CURV['spectrum_level']}.npz",
+        table=res("tables/connection_spectrum.csv"),
+        table_provenance=res("tables/connection_spectrum.provenance.json"),
+        smoothing=res("tables/connection_smoothing.csv"),
+        smoothing_provenance=res("tables/connection_smoothing.provenance.json"),
+        arrays=P.experiment("connection", f"sphere_L{CURV['spectrum_level']}.npz"),
     params:
         n_eigenvalues=CURV["n_eigenvalues"],
         times=CURV["smoothing_times"],
         noise=CURV["smoothing_noise"],
         seed=CURV["smoothing_seed"],
     log:
-        f"results/logs/run_connection_spectrum/sphere_L{CURV['spectrum_level']}.log",
+        res(f"logs/run_connection_spectrum/sphere_L{CURV['spectrum_level']}.log"),
     benchmark:
-        f"results/benchmarks/run_connection_spectrum/sphere_L{CURV['spectrum_level']}.tsv"
+        res(f"benchmarks/run_connection_spectrum/sphere_L{CURV['spectrum_level']}.tsv")
     threads: 1
     resources:
-        mem_mb=mem_mb(CURV["spectrum_level"], arrays=8,
-                      columns=3 * CURV["spectrum_n_fields"]),
-        runtime=runtime_min(CURV["spectrum_level"]),
+        mem_mb=EST.mem_mb(CURV["spectrum_level"], arrays=8,
+                          columns=3 * CURV["spectrum_n_fields"]),
+        runtime=EST.runtime_min(CURV["spectrum_level"]),
     script:
         "../scripts/run_connection_spectrum.py"
 
 
-rule plot_beyond_shape_operator:
-    input:
-        table="results/tables/curvature_convergence.csv",
-        slopes="results/tables/curvature_slopes.csv",
-        arrays=curvature_row_path(CURV["drawn_shape"], CURV["drawn_level"], ".npz"),
-        code=covder_source("curvature_plots.py"),
-    output:
-        report("results/figures/beyond_shape_operator.png",
-               caption="../report/beyond_shape_operator.rst", category="Beyond the paper"),
-    log:
-        "results/logs/plot_beyond_shape_operator/figure.log",
-    script:
-        "../scripts/plot_curvature_shape_operator.py"
-
-
 rule plot_beyond_connection_laplacian:
     input:
-        table="results/tables/connection_spectrum.csv",
-        smoothing="results/tables/connection_smoothing.csv",
-        arrays=f"results/experiments/connection/sphere_L{CURV['spectrum_level']}.npz",
-        code=covder_source("curvature_plots.py"),
+        table=res("tables/connection_spectrum.csv"),
+        smoothing=res("tables/connection_smoothing.csv"),
+        arrays=P.experiment("connection", f"sphere_L{CURV['spectrum_level']}.npz"),
+        code=CURVATURE_PLOT_CODE,
     output:
-        report("results/figures/beyond_connection_laplacian.png",
+        report(res("figures/beyond_connection_laplacian.png"),
                caption="../report/beyond_connection_laplacian.rst",
                category="Beyond the paper"),
     log:
-        "results/logs/plot_beyond_connection_laplacian/figure.log",
+        res("logs/plot_beyond_connection_laplacian/figure.log"),
     script:
-        "../scripts/plot_connection_laplacian.py"
+        "../scripts/plot_beyond_connection_laplacian.py"

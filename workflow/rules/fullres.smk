@@ -1,101 +1,77 @@
 # Beyond the paper (issue 7, item 3): full-resolution ("hat basis") parallel transport
-# with expm_multiply: config["fullres"] (covder.fullres).
+# with expm_multiply: config["fullres"] (covder.experiments.fullres).
 #
 # Per icosphere level, run_fullres_sphere transports U = (0, z, -y) along itself for
 # fullres.turns turns with every configured full-resolution method; run_fullres_basis
-# recomputes Figure 6's reduced-basis result (fig06_level, max(fig06_n_ds) fields,
-# fig06_n_scalar) in the same workflow, with its time and memory; make_fullres_table
+# recomputes Figure 6's reduced-basis result (fig06.level, max(fig06.n_ds) fields,
+# fig06.n_scalar) in the same workflow, with its time and memory; make_fullres_table
 # joins them into results/tables/fullres_transport.csv (+ slopes over the levels);
 # run_fullres_singularities transports a field with many zeros on Figure 6's mesh,
 # where the basis fails; plot_fullres_transport draws from the saved files only.
 # Resources (measured on a loaded 2-core machine): run_fullres_sphere 36 s / 307 MB at
 # level 5 and 103 s / 545 MB at level 6; the basis row 6 s / 520 MB, the singularity
 # example 17 s / 559 MB (level 5); the estimates below are about 2x that.
-import math
-
 FULLRES = config["fullres"]
-
-
-def fullres_levels():
-    return [int(level) for level in FULLRES["levels"]]
-
-
-def fullres_methods(level):
-    """The configured methods that run at ``level`` (fullres.max_level caps some)."""
-    caps = FULLRES["max_level"]
-    return [m for m in FULLRES["methods"] if int(level) <= int(caps.get(m, 99))]
-
-
-def fullres_basis_inputs():
-    level = config["fig06_level"]
-    return {
-        "mesh": mesh_path("sphere", level),
-        "scalar": scalar_basis_path("sphere", level),
-        "vector": vector_basis_path("sphere", level, max(config["fig06_n_ds"]),
-                                    config["fig06_n_scalar"]),
-    }
-
-
-if int(FULLRES["figure_level"]) not in fullres_levels():
-    raise ValueError(f"config: fullres.figure_level ({FULLRES['figure_level']}) is not one "
-                     f"of fullres.levels {FULLRES['levels']}")
+FIG06_LEVEL = config["fig06"]["level"]
+FIG06_BASIS = P.basis_inputs("sphere", FIG06_LEVEL, max(config["fig06"]["n_ds"]),
+                             config["fig06"]["n_scalar"])
+FIG06_MEM_MB = EST.mem_mb(FIG06_LEVEL, arrays=8, columns=3 * max(config["fig06"]["n_ds"]))
 
 
 rule run_fullres_sphere:
     input:
-        mesh=mesh_path("sphere", "{level}"),
+        mesh=res("meshes/sphere_L{level}.ply"),
     output:
-        table="results/experiments/fullres/sphere_L{level}.csv",
-        arrays="results/experiments/fullres/sphere_L{level}.npz",
+        table=res("experiments/fullres/sphere_L{level}.csv"),
+        arrays=res("experiments/fullres/sphere_L{level}.npz"),
     params:
-        methods=lambda wc: fullres_methods(wc.level),
-        t=2 * math.pi * float(FULLRES["turns"]),
+        methods=P.fullres_methods,
+        t=P.fullres_time(),
         history=FULLRES["history"],
     log:
-        "results/logs/run_fullres_sphere/sphere_L{level}.log",
+        res("logs/run_fullres_sphere/sphere_L{level}.log"),
     benchmark:
-        "results/benchmarks/run_fullres_sphere/sphere_L{level}.tsv"
+        res("benchmarks/run_fullres_sphere/sphere_L{level}.tsv")
     threads: 1
     resources:
         # ~80 (faces x 6) float64 arrays: sparse operators, LU fill, frames, saved arrays
-        mem_mb=lambda wc: mem_mb(wc.level, arrays=80, columns=6),
-        runtime=lambda wc: 5 + n_faces(wc.level) // 4000,
+        mem_mb=EST.mem(arrays=80, columns=6),
+        runtime=EST.fullres_runtime,
     script:
         "../scripts/run_fullres_sphere.py"
 
 
 rule run_fullres_basis:
     input:
-        **fullres_basis_inputs(),
+        **FIG06_BASIS,
     output:
-        table=f"results/experiments/fullres/basis_L{config['fig06_level']}.csv",
+        table=P.experiment("fullres", f"basis_L{FIG06_LEVEL}.csv"),
     params:
-        t=2 * math.pi * float(FULLRES["turns"]),
+        t=P.fullres_time(),
         history=FULLRES["history"],
     log:
-        f"results/logs/run_fullres_basis/sphere_L{config['fig06_level']}.log",
+        res(f"logs/run_fullres_basis/sphere_L{FIG06_LEVEL}.log"),
     benchmark:
-        f"results/benchmarks/run_fullres_basis/sphere_L{config['fig06_level']}.tsv"
+        res(f"benchmarks/run_fullres_basis/sphere_L{FIG06_LEVEL}.tsv")
     threads: 1
     resources:
-        mem_mb=mem_mb(config["fig06_level"], arrays=8, columns=3 * max(config["fig06_n_ds"])),
-        runtime=runtime_min(config["fig06_level"]),
+        mem_mb=FIG06_MEM_MB,
+        runtime=EST.runtime_min(FIG06_LEVEL),
     script:
         "../scripts/run_fullres_basis.py"
 
 
 rule make_fullres_table:
     input:
-        levels=expand("results/experiments/fullres/sphere_L{level}.csv",
-                      level=fullres_levels()),
-        basis=f"results/experiments/fullres/basis_L{config['fig06_level']}.csv",
+        levels=P.experiment_paths("fullres", "sphere", P.fullres_levels(), ".csv"),
+        basis=P.experiment("fullres", f"basis_L{FIG06_LEVEL}.csv"),
     output:
-        table="results/tables/fullres_transport.csv",
-        table_provenance="results/tables/fullres_transport.provenance.json",
-        slopes="results/tables/fullres_slopes.csv",
-        slopes_provenance="results/tables/fullres_slopes.provenance.json",
+        table=res("tables/fullres_transport.csv"),
+        table_provenance=res("tables/fullres_transport.provenance.json"),
+        slopes=res("tables/fullres_slopes.csv"),
+        slopes_provenance=res("tables/fullres_slopes.provenance.json"),
     log:
-        "results/logs/make_fullres_table/fullres.log",
+        res("logs/make_fullres_table/fullres.log"),
     resources:
         mem_mb=500,
         runtime=5,
@@ -105,54 +81,47 @@ rule make_fullres_table:
 
 rule run_fullres_singularities:
     input:
-        **fullres_basis_inputs(),
+        **FIG06_BASIS,
     output:
-        table="results/tables/fullres_singularities.csv",
-        table_provenance="results/tables/fullres_singularities.provenance.json",
-        arrays=f"results/experiments/fullres/singularities_L{config['fig06_level']}.npz",
+        table=res("tables/fullres_singularities.csv"),
+        table_provenance=res("tables/fullres_singularities.provenance.json"),
+        arrays=P.experiment("fullres", f"singularities_L{FIG06_LEVEL}.npz"),
     params:
         degree=FULLRES["singular_degree"],
         methods=FULLRES["singular_methods"],
-        t=2 * math.pi * float(FULLRES["turns"]),
+        t=P.fullres_time(),
     log:
-        f"results/logs/run_fullres_singularities/sphere_L{config['fig06_level']}.log",
+        res(f"logs/run_fullres_singularities/sphere_L{FIG06_LEVEL}.log"),
     benchmark:
-        f"results/benchmarks/run_fullres_singularities/sphere_L{config['fig06_level']}.tsv"
+        res(f"benchmarks/run_fullres_singularities/sphere_L{FIG06_LEVEL}.tsv")
     threads: 1
     resources:
-        mem_mb=mem_mb(config["fig06_level"], arrays=8, columns=3 * max(config["fig06_n_ds"])),
-        runtime=runtime_min(config["fig06_level"]) + n_faces(config["fig06_level"]) // 4000,
+        mem_mb=FIG06_MEM_MB,
+        runtime=EST.runtime_min(FIG06_LEVEL) + n_faces(FIG06_LEVEL) // 4000,
     script:
         "../scripts/run_fullres_singularities.py"
 
 
 rule plot_fullres_transport:
     input:
-        table="results/tables/fullres_transport.csv",
-        slopes="results/tables/fullres_slopes.csv",
-        arrays=f"results/experiments/fullres/sphere_L{FULLRES['figure_level']}.npz",
-        singular="results/tables/fullres_singularities.csv",
-        singular_arrays=f"results/experiments/fullres/singularities_L{config['fig06_level']}.npz",
-        code=[covder_source("fullres_plots.py"), covder_source("plotting.py")],
+        table=res("tables/fullres_transport.csv"),
+        slopes=res("tables/fullres_slopes.csv"),
+        arrays=P.experiment("fullres", f"sphere_L{FULLRES['figure_level']}.npz"),
+        singular=res("tables/fullres_singularities.csv"),
+        singular_arrays=P.experiment("fullres", f"singularities_L{FIG06_LEVEL}.npz"),
+        code=[covder_source("covder.plots.fullres"), covder_source("covder.plots.base")],
     output:
         report(
-            "results/figures/beyond_fullres_transport.png",
+            res("figures/beyond_fullres_transport.png"),
             caption="../report/beyond_fullres.rst",
             category="Beyond the paper",
         ),
     log:
-        "results/logs/plot_fullres_transport/fullres.log",
+        res("logs/plot_fullres_transport/fullres.log"),
     benchmark:
-        "results/benchmarks/plot_fullres_transport/fullres.tsv"
+        res("benchmarks/plot_fullres_transport/fullres.tsv")
     resources:
         mem_mb=1000,
         runtime=5,
     script:
         "../scripts/plot_fullres_transport.py"
-
-
-def fullres_targets():
-    tables = []
-    for name in ("fullres_transport", "fullres_slopes", "fullres_singularities"):
-        tables += [f"results/tables/{name}.csv", f"results/tables/{name}.provenance.json"]
-    return tables + ["results/figures/beyond_fullres_transport.png"]

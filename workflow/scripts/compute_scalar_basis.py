@@ -4,7 +4,7 @@ truncated by every experiment."""
 import os
 
 import covder
-from covder.provenance import log_to
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 os.environ["COVDER_THREADS"] = str(sm.threads)  # the eigensolver's slice threads

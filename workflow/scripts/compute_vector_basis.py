@@ -4,8 +4,8 @@ saved scalar basis truncated to the experiment's N_f (both from the file name)."
 import os
 
 import covder
-from covder.basis import KIND_NAMES
-from covder.provenance import log_to
+from covder.reduced.basis import KIND_NAMES
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 os.environ["COVDER_THREADS"] = str(sm.threads)  # the eigensolver's slice threads

@@ -1,7 +1,7 @@
 """export_vtk: one experiment's mesh and fields -> a VTK file (covder.export)."""
 
-from covder.export import npz_to_vtk
-from covder.provenance import log_to
+from covder.tools.export import npz_to_vtk
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

@@ -4,9 +4,8 @@ results/tables/fullres_transport.csv and fit the angle-error slopes over the lev
 
 import pandas as pd
 
-from covder.fullres import fullres_table
-from covder.io import atomic_path
-from covder.provenance import log_to, write_provenance
+from covder.experiments.fullres import fullres_table
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -14,6 +13,4 @@ parts = [pd.read_csv(p) for p in [*sm.input.levels, sm.input.basis]]
 table, slopes = fullres_table(parts)
 log.info("%s\n%s", table.to_string(), slopes.to_string())
 for df, path in ((table, sm.output.table), (slopes, sm.output.slopes)):
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, index=False)
-    write_provenance(path, config=sm.config, inputs=sm.input)
+    write_table(df, path, config=sm.config, inputs=sm.input)

@@ -2,13 +2,13 @@
 
 import pandas as pd
 
-from covder.io import load_npz
-from covder.plotting import fig04
-from covder.provenance import log_to
+from covder.core.io import load_npz
+from covder.plots.base import fig04
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
-fields = load_npz(sm.input.fields[0])
+fields = load_npz(sm.input.fields)
 fig04(pd.read_csv(sm.input.table), fields, sm.output[0], slopes=pd.read_csv(sm.input.slopes),
       n_scalar=int(fields["n_scalar"]))
 log.info("wrote %s", sm.output[0])

@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from covder.io import load_npz
-from covder.provenance import log_to
-from covder.transport_plots import fig06_transport
+from covder.core.io import load_npz
+from covder.plots.transport import fig06_transport
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from covder.fluid_plots import fig13_periodic
-from covder.io import load_npz
-from covder.provenance import log_to
+from covder.core.io import load_npz
+from covder.plots.fluids import fig13_periodic
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

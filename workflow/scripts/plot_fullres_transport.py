@@ -3,9 +3,9 @@ tables and arrays only."""
 
 import pandas as pd
 
-from covder.fullres_plots import fullres_transport_figure
-from covder.io import load_npz
-from covder.provenance import log_to
+from covder.core.io import load_npz
+from covder.plots.fullres import fullres_transport_figure
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

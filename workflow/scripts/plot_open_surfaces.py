@@ -3,9 +3,9 @@
 
 import pandas as pd
 
-from covder.io import load_npz
-from covder.open_plots import fig_open_surfaces
-from covder.provenance import log_to
+from covder.core.io import load_npz
+from covder.plots.open_surfaces import fig_open_surfaces
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

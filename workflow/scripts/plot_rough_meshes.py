@@ -3,9 +3,9 @@ only)."""
 
 import pandas as pd
 
-from covder.io import load_npz
-from covder.provenance import log_to
-from covder.rough_plots import fig_rough_meshes
+from covder.core.io import load_npz
+from covder.plots.rough import fig_rough_meshes
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

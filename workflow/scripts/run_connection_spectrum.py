@@ -5,10 +5,10 @@ field -> two tables (with provenance) and the arrays of the figure."""
 import pandas as pd
 
 import covder
-from covder.analytic import UNIT_SPHERE, rotation_field, sample_face_field
-from covder.connection import connection_spectrum_experiment, smoothing_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
+from covder.core.io import save_npz
+from covder.experiments.connection import connection_spectrum_experiment, smoothing_experiment
+from covder.shapes.analytic import UNIT_SPHERE, rotation_field, sample_face_field
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -23,7 +23,5 @@ smoothing = pd.DataFrame(rows)
 log.info("%r, N_f = %s\n%s\n%s", basis, basis.n_scalar, table.to_string(),
          smoothing.to_string())
 for df, path in ((table, sm.output.table), (smoothing, sm.output.smoothing)):
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, index=False)
-    write_provenance(path, config=sm.config, inputs=sm.input)
+    write_table(df, path, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, vertices=mesh.vertices, faces=mesh.faces, **arrays)

@@ -6,9 +6,9 @@ the arrays of the figure."""
 import pandas as pd
 
 import covder
-from covder.curvature import curvature_experiment, reference_surface
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
+from covder.core.io import atomic_path, save_npz
+from covder.experiments.curvature import curvature_experiment, reference_surface
+from covder.tools.provenance import log_to
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])

@@ -2,9 +2,9 @@
 constant-norm variant) and the geodesic curvature of their flow lines on the isometric
 development -> table (+ provenance) and arrays."""
 
-from covder.design import load_design_basis, oloid_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
+from covder.core.io import save_npz
+from covder.experiments.design import load_design_basis, oloid_experiment
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -17,7 +17,5 @@ table, arrays = oloid_experiment(mesh, basis, smoothness=tuple(p.smoothness),
                                  n_seeds=int(p.n_seeds), crease_margin=float(p.crease_margin),
                                  window=float(p.window))
 log.info("%r\n%s", basis, table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

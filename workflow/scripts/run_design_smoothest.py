@@ -1,18 +1,18 @@
 """run_design_smoothest: Figure 11 on one shape — the smoothest fields and their
 Dirichlet energies."""
 
-from covder.design import load_design_basis, smoothest_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
+from covder.core.io import save_npz
+from covder.experiments.design import load_design_basis, smoothest_experiment
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
 p = sm.params
+spec = p.spec  # the shape's design config: n_fields, energy
 mesh, _, basis = load_design_basis(sm.input.mesh, sm.input.scalar, sm.input.vector,
-                                   p.n_fields)
+                                   spec["n_fields"])
 rows, arrays = smoothest_experiment(mesh, basis, sm.wildcards.shape, count=int(p.n_count),
-                                    energy=p.energy)
+                                    energy=spec["energy"])
 log.info("%r\n%s", basis, rows.to_string())
-with atomic_path(sm.output.rows) as tmp:
-    rows.to_csv(tmp, index=False)
+write_csv(rows, sm.output.rows)
 save_npz(sm.output.arrays, **arrays)

@@ -1,9 +1,9 @@
 """run_design_symmetry: Figure 10 — as-gradient fields with a reflection-symmetry term
 for each weight -> table (+ provenance) and arrays."""
 
-from covder.design import load_design_basis, symmetry_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
+from covder.core.io import save_npz
+from covder.experiments.design import load_design_basis, symmetry_experiment
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -14,7 +14,5 @@ table, arrays = symmetry_experiment(mesh, basis, weights=tuple(p.weights),
                                     smoothness=float(p.smoothness), energy=p.energy)
 log.info("%r, plane normal %s offset %.4g\n%s", basis, arrays["plane_normal"],
          float(arrays["plane_offset"]), table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

@@ -2,9 +2,10 @@
 each configured method -> frames and summary tables, fields for the figure."""
 
 from covder import ScalarBasis, VectorBasis, load_mesh
-from covder.fluids import FluidModel, periodic_flow
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
+from covder.apps.fluids import FluidModel
+from covder.core.io import save_npz
+from covder.experiments.fluids import periodic_flow
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -19,6 +20,5 @@ frames, summary, arrays = periodic_flow(
     atol=ints["atol"], time_step=ints["time_step"])
 log.info("%r\n%s", model.basis, summary.T.to_string())
 for df, path in ((frames, sm.output.frames), (summary, sm.output.summary)):
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, index=False)
+    write_csv(df, path)
 save_npz(sm.output.fields, **arrays)

@@ -2,9 +2,8 @@
 Killing field and J∇Y_ℓ on one sphere level, for each N_f and curl variant."""
 
 from covder import ScalarBasis, load_mesh
-from covder.fluids import steady_states
-from covder.io import atomic_path
-from covder.provenance import log_to
+from covder.experiments.fluids import steady_states
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -19,5 +18,4 @@ rows = steady_states(scalar, sizes, [d for d in cfg["degrees"] if (d + 1) ** 2 <
                      poisson=[sm.params.poisson], curls=cfg["curls"],
                      level=int(sm.wildcards.level))
 log.info("%r\n%s", mesh, rows.to_string())
-with atomic_path(sm.output[0]) as tmp:
-    rows.to_csv(tmp, index=False)
+write_csv(rows, sm.output[0])

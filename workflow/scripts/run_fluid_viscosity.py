@@ -3,9 +3,10 @@ the Killing operator's viscosity, and the Hodge Laplacian for contrast) -> frame
 single-mode decay-rate tables, vorticity snapshots for the figure."""
 
 from covder import ScalarBasis, VectorBasis, load_mesh
-from covder.fluids import FluidModel, viscosity_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
+from covder.apps.fluids import FluidModel
+from covder.core.io import save_npz
+from covder.experiments.fluids import viscosity_experiment
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -25,6 +26,5 @@ frames, rates, arrays = viscosity_experiment(
 log.info("%r\n%s\n%s", model.basis, frames.groupby(["operator", "method", "viscosity"]).tail(1)
          .T.to_string(), rates.to_string())
 for df, path in ((frames, sm.output.frames), (rates, sm.output.rates)):
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, index=False)
+    write_csv(df, path)
 save_npz(sm.output.fields, **arrays)

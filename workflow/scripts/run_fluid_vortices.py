@@ -5,9 +5,10 @@ tables and the fields (vorticity frames, tracked cores)."""
 from threadpoolctl import threadpool_limits
 
 from covder import ScalarBasis, VectorBasis, load_mesh
-from covder.fluids import FluidModel, vortex_flow
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
+from covder.apps.fluids import FluidModel
+from covder.core.io import save_npz
+from covder.experiments.fluids import vortex_flow
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -31,6 +32,5 @@ for run in sm.params.runs:
     summary.insert(0, "run", run)
     log.info("%s: %r\n%s", run, mesh, summary.T.to_string())
     for df, key in ((frames, "frames"), (summary, "summary")):
-        with atomic_path(sm.output[f"{run}_{key}"]) as tmp:
-            df.to_csv(tmp, index=False)
+        write_csv(df, sm.output[f"{run}_{key}"])
     save_npz(sm.output[f"{run}_fields"], **arrays)

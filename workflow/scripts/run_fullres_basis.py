@@ -3,9 +3,8 @@ functions) recomputed in this workflow with its time and memory, as one row of t
 full-resolution table."""
 
 import covder
-from covder.fullres import basis_transport_row
-from covder.io import atomic_path
-from covder.provenance import log_to
+from covder.experiments.fullres import basis_transport_row
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -14,5 +13,4 @@ scalar = covder.ScalarBasis.load(mesh, sm.input.scalar)
 basis = covder.VectorBasis.load(mesh, sm.input.vector, scalar=scalar)
 row = basis_transport_row(basis, sm.params.t, history=int(sm.params.history))
 log.info("%r, N_f = %s\n%s", basis, basis.n_scalar, row.to_string())
-with atomic_path(sm.output.table) as tmp:
-    row.to_csv(tmp, index=False)
+write_csv(row, sm.output.table)

@@ -3,9 +3,9 @@ field on Figure 6's sphere, full resolution against the reduced basis and the ex
 answer -> table (with provenance) and arrays."""
 
 import covder
-from covder.fullres import fullres_singularity_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
+from covder.core.io import save_npz
+from covder.experiments.fullres import fullres_singularity_experiment
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -15,7 +15,5 @@ basis = covder.VectorBasis.load(mesh, sm.input.vector, scalar=scalar)
 table, arrays = fullres_singularity_experiment(mesh, basis, int(sm.params.degree),
                                                sm.params.t, list(sm.params.methods))
 log.info("%r\n%s", basis, table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

@@ -3,9 +3,9 @@ full-resolution ∇̃_U of every configured method (covder.fullres) against the 
 transport -> the level's rows (csv) and arrays (npz)."""
 
 import covder
-from covder.fullres import fullres_sphere_experiment
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
+from covder.core.io import save_npz
+from covder.experiments.fullres import fullres_sphere_experiment
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -13,6 +13,5 @@ mesh = covder.load_mesh(sm.input.mesh)
 table, arrays = fullres_sphere_experiment(mesh, list(sm.params.methods), sm.params.t,
                                           history=int(sm.params.history))
 log.info("%r\n%s", mesh, table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
+write_csv(table, sm.output.table)
 save_npz(sm.output.arrays, **arrays)

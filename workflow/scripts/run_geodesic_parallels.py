@@ -3,9 +3,9 @@ the wavy surface of revolution, on the geodesic parallels and elsewhere, against
 exact geodesic curvature of the parallels (params.n_scalar 0: full resolution)."""
 
 import covder
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
-from covder.revolution import geodesic_parallels_experiment
+from covder.core.io import save_npz
+from covder.experiments.parallels import geodesic_parallels_experiment
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -15,7 +15,5 @@ scalar = (covder.ScalarBasis.load(mesh, sm.input.scalar[0]).truncated(n_scalar)
           if n_scalar else None)
 table, arrays = geodesic_parallels_experiment(mesh, scalar)
 log.info("%r, N_f = %s\n%s", mesh, n_scalar or "full", table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

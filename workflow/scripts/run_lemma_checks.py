@@ -5,10 +5,14 @@ contrast that is not divergence-free, the gradient of z -> one table row each.""
 import pandas as pd
 
 import covder
-from covder.analytic import UNIT_SPHERE, linear_gradient_field, sample_face_field
-from covder.io import atomic_path
-from covder.provenance import log_to, write_provenance
-from covder.transport import lemma_checks, sphere_transport_reference
+from covder.experiments.transport import lemma_checks
+from covder.shapes.analytic import (
+    UNIT_SPHERE,
+    linear_gradient_field,
+    sample_face_field,
+    sphere_transport_reference,
+)
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -21,6 +25,4 @@ table = pd.concat([lemma_checks(basis, U).assign(field=name, faces=mesh.n_faces)
                    for name, U in fields.items()], ignore_index=True)
 table = table[["field", "faces", *table.columns[:-2]]]
 log.info("%r\n%s", basis, table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)

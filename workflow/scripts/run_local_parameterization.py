@@ -3,10 +3,10 @@ for the rotation field U about x on the ellipsoid, for each λ, and the grid of 
 flows of U and V (against V = JU) -> the table (with provenance) and the arrays."""
 
 import covder
-from covder.analytic import Ellipsoid, rotation_field, sample_face_field
-from covder.io import atomic_path, save_npz
-from covder.parameterization import parameterization_experiment
-from covder.provenance import log_to, write_provenance
+from covder.core.io import save_npz
+from covder.experiments.parameterization import parameterization_experiment
+from covder.shapes.analytic import Ellipsoid, rotation_field, sample_face_field
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -17,7 +17,5 @@ U = sample_face_field(mesh, Ellipsoid(tuple(sm.params.axes)), rotation_field((1.
 table, arrays = parameterization_experiment(basis, U, tuple(map(float, sm.params.lams)),
                                             n_scalar_check=basis.scalar)
 log.info("%r, %r\n%s", mesh, basis, table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

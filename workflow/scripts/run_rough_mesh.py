@@ -3,9 +3,9 @@ bases, the default bases and the peers -> its table rows and the figure's arrays
 
 import os
 
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to
-from covder.rough import rough_mesh_experiment
+from covder.core.io import save_npz
+from covder.experiments.rough import rough_mesh_experiment
+from covder.tools.provenance import log_to, write_csv
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 os.environ["COVDER_THREADS"] = str(sm.threads)  # the eigensolver's slice threads
@@ -17,6 +17,5 @@ rows, arrays = rough_mesh_experiment(
     n_design_scalar=c["n_design_scalar"], n_steady=c["n_steady"],
     n_steady_low=c["n_steady_low"])
 log.info("%s:\n%s", sm.wildcards.name, rows.to_string())
-with atomic_path(sm.output.row) as tmp:
-    rows.to_csv(tmp, index=False)
+write_csv(rows, sm.output.row)
 save_npz(sm.output.arrays, **arrays)

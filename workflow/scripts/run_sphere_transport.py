@@ -3,9 +3,9 @@ U = (0, z, -y) on the unit sphere against the exact answer, for each N_D -> the 
 (with provenance) and the arrays of the largest N_D."""
 
 import covder
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
-from covder.transport import transport_sphere_experiment
+from covder.core.io import save_npz
+from covder.experiments.transport import transport_sphere_experiment
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -14,7 +14,5 @@ scalar = covder.ScalarBasis.load(mesh, sm.input.scalar)
 basis = covder.VectorBasis.load(mesh, sm.input.vector, scalar=scalar)
 table, arrays = transport_sphere_experiment(basis, list(sm.params.n_ds))
 log.info("%r, N_f = %s\n%s", basis, basis.n_scalar, table.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

@@ -4,10 +4,11 @@ the rotation field and its exact transport): the face-to-face variation of U and
 result, the merging flow lines, and the angle error where the answer is known."""
 
 import covder
-from covder.design import killing_fields
-from covder.io import atomic_path, save_npz
-from covder.provenance import log_to, write_provenance
-from covder.transport import sphere_transport_reference, transport_smoothness_experiment
+from covder.apps.design import killing_fields
+from covder.core.io import save_npz
+from covder.experiments.transport import transport_smoothness_experiment
+from covder.shapes.analytic import sphere_transport_reference
+from covder.tools.provenance import log_to, write_table
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -22,10 +23,8 @@ else:  # the most Killing field of the first fields (P1 bases: the Bochner energ
     U, exact = killing_fields(small, 1, energy=energy)[0][0], None
     log.info("U: the most Killing field of %r (%s energy)", small, energy)
 table, arrays = transport_smoothness_experiment(basis, U, reference=exact)
-table.insert(0, "mesh", sm.config["fig07_mesh"])
+table.insert(0, "mesh", sm.params.mesh)
 table.insert(1, "field", sm.params.field)
 log.info("%r, %r\n%s", mesh, basis, table.T.to_string())
-with atomic_path(sm.output.table) as tmp:
-    table.to_csv(tmp, index=False)
-write_provenance(sm.output.table, config=sm.config, inputs=sm.input)
+write_table(table, sm.output.table, config=sm.config, inputs=sm.input)
 save_npz(sm.output.arrays, **arrays)

@@ -1,0 +1,234 @@
+"""Measures of a flow: steady-state residuals, vorticity histograms, vortex cores and
+their tracking, viscous decay rates, eigenvalue groups of the sphere's spectrum."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.apps.fluids.model import VISCOUS_OPERATORS, euler_rhs
+from covder.apps.fluids.projection import CurlProjection
+from covder.core.mesh import Mesh
+from covder.reduced.basis import ScalarBasis
+
+
+def steady_state_residual(
+    projection: CurlProjection, U: NDArray[np.float64]
+) -> float:
+    """``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` (area-weighted means) on the mesh."""
+    r = euler_rhs(projection.scalar, U, projection=projection)
+    return mean_norm(projection.mesh, r) / mean_norm(projection.mesh, U)
+
+
+def _clusters(eigenvalues: NDArray[np.float64], rtol: float = 0.05) -> list[tuple[int, int]]:
+    """[start, stop) ranges of nearly equal eigenvalues (the sphere's ℓ groups)."""
+    out, i = [], 0
+    for j in range(1, len(eigenvalues) + 1):
+        if j == len(eigenvalues) or eigenvalues[j] - eigenvalues[j - 1] > rtol * max(
+            eigenvalues[j], 1e-12
+        ):
+            out.append((i, j))
+            i = j
+    return out
+
+
+def eigenvalue_group(scalar: ScalarBasis, group: int) -> NDArray[np.int64]:
+    """Indices of the scalar basis functions in eigenvalue group ``group`` (0: the
+    constant; on the unit sphere group ℓ holds the 2ℓ + 1 functions of degree ℓ,
+    eigenvalue ≈ ℓ(ℓ + 1)). Groups are runs of eigenvalues within 5 %."""
+    groups = _clusters(scalar.eigenvalues)
+    if not 0 <= group < len(groups) or (group == len(groups) - 1 and group > 0):
+        raise ValueError(f"eigenvalue group {group} is not complete in a basis of "
+                         f"{scalar.size} functions ({len(groups) - 1} complete groups)")
+    i, j = groups[group]
+    return np.arange(i, j)
+
+
+def vorticity_histogram_distance(
+    mesh: Mesh, first: NDArray[np.float64], last: NDArray[np.float64]
+) -> tuple[float, float]:
+    """``(W₁, W₁ / spread)``: the area-weighted Wasserstein-1 distance between the
+    value distributions of two face functions, and that distance relative to the
+    first one's area-weighted standard deviation."""
+    from scipy.stats import wasserstein_distance
+
+    a = mesh.face_areas
+    d = float(wasserstein_distance(first, last, u_weights=a, v_weights=a))
+    mu = a @ first / a.sum()
+    spread = float(np.sqrt(a @ (first - mu) ** 2 / a.sum()))
+    return d, d / spread if spread > 0 else np.nan
+
+
+# --------------------------------------------------------------------------- viscosity
+def viscous_rate_coefficient(degree: int, operator: str = "deformation") -> float:
+    """Analytic decay rate over ν of the velocity of a divergence-free mode of degree ℓ
+    on the unit sphere (``U = J∇Y_ℓ``; the rotations are ℓ = 1): ``ℓ(ℓ+1) - 2`` for
+    ``2 div Def`` ("deformation": ``-∇*∇ + K_G``, Bochner eigenvalue ``ℓ(ℓ+1) - 1``,
+    Gauss curvature 1) and ``ℓ(ℓ+1)`` for the Hodge Laplacian ("hodge"). The kinetic
+    energy decays at twice the rate."""
+    ell = int(degree)
+    if ell < 1:
+        raise ValueError(f"degree must be at least 1; got {degree}")
+    if operator not in VISCOUS_OPERATORS:
+        raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
+    lam = ell * (ell + 1.0)
+    return lam - 2.0 if operator == "deformation" else lam
+
+
+def track_vortices(
+    mesh: Mesh,
+    vorticity: NDArray,
+    start_faces: NDArray | list,
+    signs: NDArray | list,
+    radius: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Follow vortex cores through frames of a vorticity function.
+
+    In each frame, vortex j is the extremum (maximum if ``signs[j] > 0``, minimum
+    otherwise) of ω among the faces within ``radius`` of its previous position (the
+    barycenter of ``start_faces[j]`` at frame 0); its position is the centroid of
+    the faces within ``radius`` of that extremum, weighted by area times the part of
+    ``sign · ω`` above half the peak (a sub-face estimate of the core). Faces within
+    ``radius / 2`` of a core already found in the frame are not searched again, so
+    two cores do not collapse onto one when their vortices merge.
+
+    Returns ``positions`` (n_frames, n_vortices, 3) and ``peaks`` (n_frames,
+    n_vortices) (signed extreme vorticity).
+    """
+    from scipy.spatial import cKDTree
+
+    V = np.asarray(vorticity, dtype=np.float64)
+    bary = mesh.barycenters
+    tree = cKDTree(bary)
+    s = np.sign(np.asarray(signs, dtype=np.float64))
+    prev = bary[np.asarray(start_faces, dtype=np.int64)]
+    n, nv = V.shape[0], prev.shape[0]
+    pos = np.empty((n, nv, 3))
+    peak = np.empty((n, nv))
+    for t in range(n):
+        claimed: list[NDArray] = []
+        for j in range(nv):
+            near = np.asarray(tree.query_ball_point(prev[j], radius), dtype=np.int64)
+            if near.size == 0:
+                near = np.array([tree.query(prev[j])[1]])
+            if claimed:  # cores already found this frame keep their faces (no collapse)
+                d = np.min(np.linalg.norm(bary[near, None] - np.array(claimed)[None], axis=2),
+                           axis=1)
+                if np.any(d > radius / 2):
+                    near = near[d > radius / 2]
+            w = s[j] * V[t, near]
+            top = near[int(np.argmax(w))]
+            core = np.asarray(tree.query_ball_point(bary[top], radius), dtype=np.int64)
+            wc = s[j] * V[t, core]
+            wc = np.clip(wc - 0.5 * wc.max(), 0, None) * mesh.face_areas[core]
+            p = (wc @ bary[core]) / wc.sum() if wc.sum() > 0 else bary[top]
+            pos[t, j] = p
+            peak[t, j] = V[t, top]
+            prev[j] = p
+            claimed.append(p)
+    return pos, peak
+
+
+def vorticity_maxima(
+    mesh: Mesh,
+    vorticity: NDArray,
+    radius: float,
+    threshold: float = 0.5,
+    sign: float = 1.0,
+) -> NDArray[np.int64]:
+    """Faces of the distinct maxima of ``sign · ω`` (F,): a face is kept if no face
+    whose barycenter lies within ``radius`` of its own has a larger value, its value
+    is at least ``threshold`` times the largest on the mesh, and no stronger kept
+    maximum lies within ``radius`` (plateaus count once). Two cores closer than
+    ``radius`` count as one. (n,) int64, the strongest first."""
+    from scipy.spatial import cKDTree
+
+    w = float(np.sign(sign)) * np.asarray(vorticity, dtype=np.float64)
+    top = w.max()
+    if not top > 0:
+        return np.zeros(0, dtype=np.int64)
+    bary = mesh.barycenters
+    cand = np.flatnonzero(w >= threshold * top)
+    cand = cand[np.argsort(-w[cand], kind="stable")]
+    tree = cKDTree(bary)
+    keep: list[int] = []
+    for f in cand:
+        ball = np.asarray(tree.query_ball_point(bary[f], radius), dtype=np.int64)
+        if w[ball].max() > w[f]:
+            continue
+        if keep and np.min(np.linalg.norm(bary[keep] - bary[f], axis=1)) <= radius:
+            continue
+        keep.append(int(f))
+    return np.asarray(keep, dtype=np.int64)
+
+
+def track_cores(
+    mesh: Mesh,
+    vorticity: NDArray,
+    start_faces: NDArray | list,
+    signs: NDArray | list,
+    radius: float,
+    threshold: float = 0.5,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """Follow vortex cores as the distinct maxima of the vorticity (merges included).
+
+    In each frame the maxima of ``sign · ω`` are :func:`vorticity_maxima` (``radius``,
+    ``threshold``) for each sign; the vortices of that sign are matched one-to-one
+    to the maxima nearest their previous positions (the barycenters of
+    ``start_faces`` before frame 0; least total distance), and when there are fewer
+    maxima than vortices the unmatched ones join the maximum nearest to them: merged
+    vortices share one position. A core's position is the centroid of the faces within
+    ``radius`` of its maximum, weighted by area times the part of ``sign · ω`` above
+    half the peak.
+
+    Returns ``positions`` (n_frames, n_vortices, 3), ``peaks`` (n_frames, n_vortices)
+    (signed vorticity at the maximum) and ``cores`` (n_frames,) int64, the number of
+    distinct maxima the vortices occupy (n_vortices while all are apart).
+    """
+    from scipy.optimize import linear_sum_assignment
+    from scipy.spatial import cKDTree
+
+    V = np.asarray(vorticity, dtype=np.float64)
+    bary = mesh.barycenters
+    tree = cKDTree(bary)
+    s = np.sign(np.asarray(signs, dtype=np.float64))
+    prev = bary[np.asarray(start_faces, dtype=np.int64)].copy()
+    n, nv = V.shape[0], prev.shape[0]
+    pos, peak = np.empty((n, nv, 3)), np.empty((n, nv))
+    cores = np.zeros(n, dtype=np.int64)
+    for t in range(n):
+        for sg in np.unique(s):
+            idx = np.flatnonzero(s == sg)
+            mx = vorticity_maxima(mesh, V[t], radius, threshold, sg)
+            if mx.size == 0:  # no extremum of this sign: the cores stay where they were
+                pos[t, idx], peak[t, idx] = prev[idx], V[t, tree.query(prev[idx])[1]]
+                continue
+            dist = np.linalg.norm(prev[idx, None] - bary[mx][None], axis=2)
+            rows, cols = linear_sum_assignment(dist)
+            pick = np.empty(idx.size, dtype=np.int64)
+            pick[rows] = cols
+            rest = np.setdiff1d(np.arange(idx.size), rows)
+            pick[rest] = np.argmin(dist[rest], axis=1)
+            cores[t] += np.unique(pick).size
+            for j, c in zip(idx, mx[pick], strict=True):
+                core = np.asarray(tree.query_ball_point(bary[c], radius), dtype=np.int64)
+                wc = sg * V[t, core]
+                wc = np.clip(wc - 0.5 * wc.max(), 0, None) * mesh.face_areas[core]
+                pos[t, j] = (wc @ bary[core]) / wc.sum() if wc.sum() > 0 else bary[c]
+                peak[t, j] = V[t, c]
+        prev = pos[t].copy()
+    return pos, peak, cores
+
+
+def merge_events(cores: NDArray, n_vortices: int) -> tuple[int, int]:
+    """``(merges, separations)``: how often the core count ``cores`` (n_frames,) of
+    :func:`track_cores` drops below ``n_vortices`` and how often it comes back. The
+    point vortices are apart before frame 0, so fewer cores at frame 0 is a merge."""
+    apart = np.r_[True, np.asarray(cores) >= n_vortices]
+    change = np.diff(apart.astype(np.int64))
+    return int(np.sum(change < 0)), int(np.sum(change > 0))
+
+
+def mean_norm(mesh: Mesh, X: NDArray[np.float64]) -> float:
+    """Area-weighted mean of the pointwise norm of a face field, ``∫‖X‖ / area``."""
+    return float(mesh.face_areas @ np.linalg.norm(X, axis=1) / mesh.total_area)

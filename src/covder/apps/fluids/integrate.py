@@ -1,0 +1,299 @@
+"""Time integration of the reduced Euler (and viscous) model: explicit Runge–Kutta or
+exponential integrators, with energy diagnostics and progress."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from covder.apps.fluids.model import VISCOUS_OPERATORS, FluidModel
+from covder.core.progress import Bar
+
+# --------------------------------------------------------------------------- time stepping
+log = logging.getLogger(__name__)
+
+METHODS = ("RK45", "DOP853", "exponential", "exponential-skew")
+
+
+@dataclass
+class Simulation:
+    """Frames and diagnostics of :func:`simulate`.
+
+    Attributes
+    ----------
+    times : (n,) float64
+        Frame times, ``linspace(0, t_end, n_frames)``.
+    coefficients : (n, k) float64
+        The state ``a(t)`` of ``U = Ψ a`` at each frame.
+    diagnostics : pandas.DataFrame
+        One row per frame: ``time``, ``energy`` (∫‖U‖² = |a|²), ``energy_ratio``
+        (energy / energy at t = 0), ``norm_ratio`` (the paper's ∫‖U(t)‖ / ∫‖U(0)‖),
+        ``enstrophy`` (∫ω²), ``total_vorticity`` (∫ω, zero by construction),
+        ``vorticity_min`` / ``vorticity_max``, ``divergence_free`` (|Q Qᵀ a| / |a|).
+    vorticity : (n, F) float32 or None
+        The vorticity function of each frame (``keep_vorticity``).
+    method, n_steps, nfev, wall_seconds, info
+        What ran: the integrator, its steps (for RK45 / DOP853 estimated from the
+        evaluations, 6 / 12 per step, rejected steps included), right-hand-side (or
+        generator) evaluations, wall time and the solver's settings.
+    """
+
+    times: NDArray[np.float64]
+    coefficients: NDArray[np.float64]
+    diagnostics: object
+    vorticity: NDArray[np.float32] | None
+    method: str
+    n_steps: int
+    nfev: int
+    wall_seconds: float
+    info: dict = field(default_factory=dict)
+
+    def arrays(self, prefix: str = "") -> dict[str, NDArray]:
+        """The arrays to save (``covder.io.save_npz(path, **sim.arrays())``)."""
+        out = {"times": self.times, "coefficients": self.coefficients,
+               "n_steps": np.array(self.n_steps), "nfev": np.array(self.nfev),
+               "wall_seconds": np.array(self.wall_seconds), "method": np.array(self.method)}
+        for col in self.diagnostics.columns:
+            out[col] = self.diagnostics[col].to_numpy()
+        if self.vorticity is not None:
+            out["vorticity"] = self.vorticity
+        return {prefix + k: v for k, v in out.items()}
+
+
+class _Progress:
+    """Calls ``progress(t, energy)`` and logs at most every ``every`` wall seconds; draws
+    a bar of simulated time when :mod:`covder.progress` bars are on (interactive runs)."""
+
+    def __init__(self, progress: Callable[[float, float], None] | None, t_end: float,
+                 e0: float, every: float) -> None:
+
+        self.progress, self.t_end, self.e0, self.every = progress, t_end, e0, every
+        self.last = time.perf_counter()
+        self.bar = Bar("simulate", t_end)
+
+    def __call__(self, t: float, a: NDArray[np.float64], force: bool = False) -> None:
+        self.bar.draw(t, f"t = {t:.4g}")
+        if force and t >= self.t_end:
+            self.bar.close()
+        now = time.perf_counter()
+        if not force and now - self.last < self.every:
+            return
+        self.last = now
+        e = float(a @ a)
+        log.info("t = %.4g / %.4g, energy %.8g (ratio %.6f)", t, self.t_end, e,
+                 e / self.e0 if self.e0 else np.nan)
+        if self.progress is not None:
+            self.progress(float(t), e)
+
+
+def simulate(
+    model: FluidModel,
+    a0: NDArray[np.float64],
+    t_end: float,
+    n_frames: int = 101,
+    method: str = "RK45",
+    *,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    n_steps: int | None = None,
+    time_step: float | None = None,
+    max_step: float = np.inf,
+    iterations: int = 2,
+    project: bool = True,
+    keep_vorticity: bool = True,
+    progress: Callable[[float, float], None] | None = None,
+    progress_every: float = 10.0,
+    viscosity: float = 0.0,
+    viscous_operator: str = "deformation",
+) -> Simulation:
+    """Integrate ``da/dt = model.rhs(a) - ν K a`` from ``a0`` to ``t_end``.
+
+    ``viscosity`` ν ≥ 0 (length² / time) and ``viscous_operator`` ("deformation":
+    ``2 div Def U``, the Killing operator; "hodge": the Hodge Laplacian) choose the
+    viscous term K = :meth:`FluidModel.viscous_matrix` (module docstring,
+    "Viscosity"); ν = 0 (default) is the inviscid Euler equation (eq. 13), computed by
+    exactly the same code as without the argument.
+
+    Methods
+    -------
+    ``"RK45"``, ``"DOP853"``
+        :func:`scipy.integrate.solve_ivp` (Dormand–Prince 5(4), the paper's ode45; and
+        8(5,3)) on the full k-dimensional model, adaptive steps with ``rtol``/``atol``
+        (and at most ``max_step``).
+    ``"exponential"``
+        The exponential integrator the paper proposes: the velocity is advected by
+        ``exp(-h B(U))`` where ``B(U) = P_curl ∇̃_U`` in the basis
+        (:meth:`FluidModel.curl_advection`) restricted to the divergence-free
+        subspace Q, with ``U`` taken at the step's midpoint (``iterations``
+        fixed-point sweeps of ``b₁ = exp(-h B((b₀ + b₁)/2)) b₀``): second order and
+        time-symmetric. ``n_steps`` fixed steps, or steps of at most ``time_step``
+        (default: 0.01 time units), at least 4 per frame.
+    ``"exponential-skew"``
+        The same with B replaced by its skew-symmetric part, so every step is an
+        orthogonal map: kinetic energy is conserved to round-off.
+
+    With ν > 0 the exponential methods exponentiate ``B + ν K_Q`` (the viscous term
+    exactly; with the skew B every step is a contraction, so the energy decreases
+    monotonically), and RK45 / DOP853 add ``-ν K a`` to the right-hand side.
+
+    ``project`` replaces a0 by its orthogonal projection on the divergence-free
+    subspace first (the removed fraction is logged); the exponential methods always
+    work in that subspace. Progress: ``progress(t, energy)`` and a log line every
+    ``progress_every`` wall seconds. Only the frames touch mesh-sized arrays (the
+    norm ratio and the vorticity field); a step does ``O(k N²)`` work.
+
+    Returns
+    -------
+    Simulation
+    """
+    import pandas as pd
+    from scipy.integrate import solve_ivp
+
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}; got {method!r}")
+    a0 = np.asarray(a0, dtype=np.float64)
+    if a0.shape != (model.size,):
+        raise ValueError(f"a0 must have shape ({model.size},); got {a0.shape}")
+    if not np.all(np.isfinite(a0)):
+        raise ValueError("a0 has non-finite entries")
+    if not (np.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be positive and finite; got {t_end}")
+    try:
+        viscosity = float(viscosity)
+    except (TypeError, ValueError):
+        raise ValueError(f"viscosity must be a number; got {viscosity!r}") from None
+    if not (np.isfinite(viscosity) and viscosity >= 0):
+        raise ValueError(f"viscosity must be finite and non-negative; got {viscosity}")
+    if viscous_operator not in VISCOUS_OPERATORS:
+        raise ValueError(f"viscous_operator must be one of {VISCOUS_OPERATORS}; "
+                         f"got {viscous_operator!r}")
+    # the viscous form on the subspace, or None: ν = 0 runs exactly the inviscid code
+    Kq = model.viscous_subspace_matrix(viscous_operator) if viscosity > 0 else None
+    n_frames = int(n_frames)
+    if n_frames < 2:
+        raise ValueError(f"n_frames must be at least 2; got {n_frames}")
+    Q = model.subspace
+    if project or method.startswith("exponential"):
+        b0 = Q.T @ a0
+        pa = Q @ b0
+        lost = float(np.linalg.norm(a0 - pa) / max(np.linalg.norm(a0), 1e-300))
+        log.info("initial state projected on the divergence-free subspace: "
+                 "removed %.3g of its norm", lost)
+        a0 = pa
+    e0 = float(a0 @ a0)
+    times = np.linspace(0.0, float(t_end), n_frames)
+    report = _Progress(progress, float(t_end), e0, progress_every)
+    t_start = time.perf_counter()
+    info: dict = {"method": method}
+    if Kq is not None:
+        info.update(viscosity=viscosity, viscous_operator=viscous_operator)
+    if method in ("RK45", "DOP853"):
+        nfev = 0
+
+        def f(t, a):
+            nonlocal nfev
+            nfev += 1
+            report(t, a)
+            if Kq is None:
+                return model.rhs(a)
+            return model.rhs(a) - viscosity * (Q @ (Kq @ (Q.T @ a)))
+
+        sol = solve_ivp(f, (0.0, float(t_end)), a0, method=method, t_eval=times,
+                        rtol=rtol, atol=atol, max_step=max_step)
+        if sol.status != 0:
+            raise RuntimeError(f"solve_ivp ({method}) failed: {sol.message}")
+        A = sol.y.T
+        n_acc = _accepted_steps(method, sol.nfev)
+        info.update(rtol=rtol, atol=atol, max_step=max_step)
+    else:
+        R = model.reduced()
+        skew = method == "exponential-skew"
+        per_frame = _steps_per_frame(t_end, n_frames, n_steps, time_step)
+        h = float(t_end) / ((n_frames - 1) * per_frame)
+        b = Q.T @ a0
+        B = np.empty((n_frames, b.size))
+        B[0] = b
+        nfev = 0
+        if Kq is None:
+            generator = R.generator
+        else:
+            nuK = viscosity * Kq
+
+            def generator(b, skew):
+                return R.generator(b, skew) + nuK
+
+        for fr in range(1, n_frames):
+            for s in range(per_frame):
+                b1 = sla.expm(-h * generator(b, skew)) @ b
+                nfev += 1
+                for _ in range(iterations):
+                    b1 = sla.expm(-h * generator(0.5 * (b + b1), skew)) @ b
+                    nfev += 1
+                b = b1
+                report(times[fr - 1] + (s + 1) * h, b)
+            B[fr] = b
+        A = B @ Q.T
+        n_acc = (n_frames - 1) * per_frame
+        info.update(step=h, iterations=iterations)
+    wall = time.perf_counter() - t_start
+    report(float(t_end), A[-1], force=True)
+    diag, vort = _diagnostics(model, times, A, keep_vorticity)
+    log.info("%s: %d steps, %d evaluations, %.2f s; energy ratio %.6f .. %.6f", method,
+             n_acc, nfev, wall, diag["energy_ratio"].min(), diag["energy_ratio"].max())
+    return Simulation(times=times, coefficients=A, diagnostics=pd.DataFrame(diag),
+                      vorticity=vort, method=method, n_steps=n_acc, nfev=nfev,
+                      wall_seconds=wall, info=info)
+
+
+def method_tag(method: str) -> str:
+    """The method's name as an identifier (for array keys): "exponential-skew" ->
+    "exponential_skew"."""
+    return method.replace("-", "_")
+
+
+def _steps_per_frame(t_end: float, n_frames: int, n_steps: int | None,
+                     time_step: float | None) -> int:
+    frames = n_frames - 1
+    if n_steps is None:
+        dt = 0.01 if time_step is None else float(time_step)
+        if not dt > 0:
+            raise ValueError(f"time_step must be positive; got {time_step}")
+        n_steps = max(int(np.ceil(t_end / dt - 1e-9)), 4 * frames)
+    return max(1, int(np.ceil(int(n_steps) / frames)))
+
+
+def _accepted_steps(method: str, nfev: int) -> int:
+    # Dormand-Prince with FSAL: 6 evaluations per step (RK45), 12 (DOP853); solve_ivp
+    # does not report the step count itself
+    return int(round(nfev / (6 if method == "RK45" else 12)))
+
+
+def _diagnostics(model: FluidModel, times: NDArray, A: NDArray, keep: bool):
+    mesh = model.basis.mesh
+    area = mesh.face_areas
+    W = model.vorticity_coefficients(A)  # (n, N)
+    energy = np.einsum("ij,ij->i", A, A)
+    l1 = np.array([float(area @ np.linalg.norm(model.velocity(a), axis=1)) for a in A])
+    vort = model.stream_basis.functions @ W.T  # (F, n)
+    Q = model.subspace
+    div_free = np.linalg.norm(A @ Q, axis=1) / np.maximum(np.linalg.norm(A, axis=1), 1e-300)
+    diag = {
+        "time": times,
+        "energy": energy,
+        "energy_ratio": energy / energy[0],
+        "norm_ratio": l1 / l1[0],
+        "enstrophy": np.einsum("ij,ij->i", W, W),
+        "total_vorticity": area @ vort,
+        "vorticity_min": vort.min(axis=0),
+        "vorticity_max": vort.max(axis=0),
+        "divergence_free": div_free,
+    }
+    return diag, (np.ascontiguousarray(vort.T, dtype=np.float32) if keep else None)
+
+

@@ -1,0 +1,584 @@
+"""Incompressible, inviscid flow on closed surfaces (Section 5.3, eq. 13).
+
+The Euler equations ``∂U/∂t = -P_curl(∇̃_U U)`` with the paper's discrete covariant
+derivative ∇̃ (eq. 10, with the reduced scalar basis) and a divergence-free
+projection ``P_curl`` built as the paper describes: the vorticity ω of
+``W = ∇̃_U U`` projected on the scalar basis Φ; the Poisson equation ``Δs = -ω``;
+the change is ``J∇s``, the gradient of s turned by +π/2 in each face.
+
+Sign conventions (tested in ``tests/test_fluids.py``)
+-----------------------------------------------------
+* ``J X = n × X`` turns a face vector by +π/2 about the outward normal
+  (:func:`covder.operators.rotate_90`).
+* Vorticity ``curl X = div(-J X)`` (in the plane ``∂_x X_y - ∂_y X_x``), so
+  ``curl(J∇φ) = div ∇φ = Δφ``; for a Laplacian eigenfunction (PSD eigenvalue λ ≥ 0 of
+  :class:`~covder.ScalarBasis`) ``curl(J∇φ) = -λφ``, and the counter-clockwise
+  rotation ``Ω e_z × x`` of the unit sphere has vorticity ``+2Ω z``.
+* The curl is taken weakly against the scalar basis,
+  ``ω_a = ∫ curl(X) φ_a = -∫⟨X, Z_a⟩`` with ``Z_a`` the discrete ``J∇φ_a``; the
+  vorticity function is ``Σ ω_a φ_a``. Two discrete ``Z_a`` are offered (``curl=``):
+
+  ``"whitney"``
+      ``Z_a = -♯(⋆1⁻¹ d1ᵀ φ_a)``: the co-exact 1-form of the face function φ_a
+      (DEC, the same construction as the co-exact fields of
+      :class:`~covder.VectorBasis`), turned into a face field by the Whitney sharp.
+      Tested against it, the curl of a 1-form is its circulation ``d1`` around each
+      face, as in Polthier and Preuss (2003). The fields Z_a are then exactly the
+      basis's co-exact fields, so P_curl restricted to the vector basis is an exact
+      orthogonal projector, on any mesh.
+  ``"p1"``
+      ``Z_a = J∇φ_a`` with φ_a the piecewise-linear function behind the face function
+      of a P1 :class:`~covder.ScalarBasis` (its ``vertex_functions``): exactly the
+      co-exact fields of a P1 :class:`~covder.VectorBasis`, so P_curl restricted to
+      that basis is again an exact orthogonal projector, on any triangulation.
+      ``"auto"`` (the default) picks ``"p1"`` for a P1 scalar basis, ``"whitney"``
+      otherwise.
+  ``"face_gradient"``
+      ``Z_a = J∇̃φ_a`` with the paper's gradient of face functions
+      ``∇̃ = ∇_CR A`` (:func:`covder.face_gradient`): the Polthier–Preuss rotation on
+      edges (circulation around each edge's diamond) tested against ``A φ_a``. It
+      kills piecewise-linear gradient fields exactly, but ``∇̃`` of a face function
+      carries O(h^0.5) face-to-face noise; on irregular scans (pymeshlab's cow) the
+      squared cosines between span Z and the vector basis drop to 0.25-0.84, so the
+      "projection" shrinks the flow.
+* Poisson solve ("Δs = -ω", Δ the PSD Laplacian): ``poisson="galerkin"`` (default)
+  solves ``K s = -ω`` with the stiffness ``K_ab = ∫⟨Z_a, Z_b⟩``, which makes
+  ``P_curl X = Σ s_a Z_a`` the exact L²-orthogonal projection of face fields onto
+  ``span{Z_a}`` (idempotent, self-adjoint); ``poisson="spectral"`` divides by the
+  basis eigenvalues, ``s_a = -ω_a / λ_a`` (the paper's wording). The constant
+  (a = 0) is skipped in both.
+* Kinetic energy is ``∫‖U‖²`` (no factor ½); for ``U = Σ a_i Ψ_i`` it is ``|a|²``.
+* On surfaces of genus g > 0 the 2g harmonic fields are divergence-free too; the
+  paper's ``J∇s`` misses them, :class:`FluidModel` adds them (``harmonic=True``).
+
+The reduced model
+-----------------
+For a :class:`~covder.VectorBasis` Ψ (k fields) and scalar basis Φ (N functions)
+everything the equation needs is fixed and small: with ``D̂_i = Φᵀ A_f D̃_{Ψ_i} Φ``
+(N × N, ``A_f`` the face areas; eq. 9 in the reduced basis), the component
+coefficients ``C_c = Φᵀ A_f Ψ^(c)`` (N × k), ``E_c = Φᵀ A_f Z^(c)`` (N × N),
+``M = ⟨Ψ_l, Z_a⟩`` (k × N) and the Poisson matrix S (``s = S ω``),
+
+    T[:, i, j] = M S Σ_c E_cᵀ D̂_i C_c[:, j]    (coefficients of P_curl(∇̃_{Ψ_i} Ψ_j))
+
+and ``da/dt = -Σ_ij a_i a_j T[:, i, j]``. :class:`FluidModel` keeps the factors
+(D̂ is k × N × N, 24 MB for k = 300, N = 100) rather than T (k³), so one right-hand
+side costs ``O(k N²)`` — about 0.7 ms for k = 300, N = 100 — and touches no
+mesh-sized array; :meth:`FluidModel.tensor` materialises T when wanted. Building D̂
+is the one mesh-sized pass, ``O(F N² k)`` (10-14 s for k = 300, N = 100 on 20,480
+faces, 2 shared cores).
+
+Time integration (:func:`simulate`): ``solve_ivp`` RK45 (the paper's ode45) and
+DOP853, and exponential integrators that advect the state by ``exp(-h B(U))`` with
+``B(U) = P_curl ∇̃_U`` in the basis (the paper's suggestion in Section 6); the
+``"exponential-skew"`` variant uses B's skew part, so each step is orthogonal and
+the kinetic energy is conserved to round-off. This is the integrator of Section 6:
+the paper's parallel transport ``Γ_{U,t} = exp(t ∇̃_U)`` (eq. 12) with ``t = -h``
+carries U back along its own flow lines (semi-Lagrangian advection, as the paper
+notes), here compressed to the divergence-free subspace (``Qᵀ P_curl ∇̃_U Q``) and
+with U frozen at the step's midpoint; Lemma 4 (``∇_U`` is anti-symmetric iff U is
+divergence-free) is why dropping B's symmetric part only removes discretisation error.
+
+Viscosity (beyond the paper; Section 4.2 and 6: "the killing operator can be used for
+simulating viscous flow")
+------------------------------------------------------------------------------------
+Surface Navier–Stokes adds ``ν P_curl(2 div Def U)``, ``Def U = K_U = ½(∇U + ∇Uᵀ)``
+(the paper's Killing operator). Tested against a divergence-free v,
+``∫⟨2 div Def U, v⟩ = -∫ 2⟨Def U, Def v⟩``, so in the L²-orthonormal basis
+
+    da/dt = (inviscid) - ν K a,   aᵀ K a = ∫ 2|Def U|² = ½ ∫‖∇U + ∇Uᵀ‖²,
+
+K = ½ × the Killing form of :func:`covder.design.energy_matrices` (which is
+``∫‖∇V + ∇Vᵀ‖²``, the full Frobenius norm), assembled on the fields of the
+divergence-free subspace Q with the model's own scalar basis (the reduced Jacobian of
+the design module) and returned as ``Q K_Q Qᵀ`` (:meth:`FluidModel.viscous_matrix`).
+For divergence-free U, ``∫2|Def U|² = ∫ω² - 2∫K_G|U|²`` (Bochner; K_G the Gauss
+curvature), so on the unit sphere ``2 div Def(J∇Y_ℓ) = -(ℓ(ℓ+1) - 2) J∇Y_ℓ``: the
+rotations (ℓ = 1, Killing fields) are not damped, ℓ = 2 decays at 4ν, ℓ = 3 at 10ν
+(the energy at twice those rates). For contrast ``viscous_operator="hodge"`` uses the
+Hodge Laplacian, ``aᵀ K a = ∫ω²`` (vorticity on Φ; for divergence-free U the Hodge
+energy is the enstrophy), i.e. the vorticity equation ``∂ω/∂t = ... + νΔω``: rate
+ν ℓ(ℓ+1), which wrongly damps the rigid rotation at 2ν on the sphere.
+
+The linear term is treated exactly by the exponential integrators: it joins the
+generator, ``b₁ = exp(-h (B((b₀+b₁)/2) + ν K_Q)) b₀`` (the same midpoint iteration).
+Then a state that is an eigenvector of both (a steady mode) decays exactly at its
+rate, the step stays second order, and with the skew generator each step is a
+contraction (``d|b|²/dt = -2ν bᵀK_Q b ≤ 0`` for the frozen linear system), so the
+energy decreases monotonically for ν > 0 and is conserved to round-off for ν = 0.
+RK45 / DOP853 add ``-ν K a`` to the right-hand side. ``viscosity=0`` runs exactly the
+inviscid code (nothing is built or added).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.apps.fluids.projection import CurlProjection, curl_projection
+from covder.reduced.basis import HARMONIC, ScalarBasis, VectorBasis
+from covder.reduced.energies import energy_matrices
+from covder.reduced.operators import covariant_derivative, resolve_gradient, scalar_gradients
+
+__all__ = [
+    "FluidModel",
+    "euler_rhs",
+    "VISCOUS_OPERATORS",
+]
+
+log = logging.getLogger(__name__)
+
+#: viscous terms of :func:`simulate` (module docstring, "Viscosity")
+VISCOUS_OPERATORS = ("deformation", "hodge")
+
+
+def euler_rhs(
+    basis: VectorBasis | ScalarBasis,
+    U: NDArray[np.float64],
+    *,
+    projection: CurlProjection | None = None,
+    poisson: str = "galerkin",
+    curl: str = "auto",
+    gradient: str = "auto",
+) -> NDArray[np.float64]:
+    """The Euler right-hand side ``-P_curl(∇̃_U U)`` (eq. 13) on the mesh: (F, 3).
+
+    ``∇̃_U U`` is :func:`covder.covariant_derivative` with the basis's scalar basis
+    (``basis.scalar``; a :class:`~covder.ScalarBasis` may be passed directly), and
+    P_curl is :class:`CurlProjection` (built here from ``poisson`` and ``curl``
+    unless ``projection`` is given). The result lies in ``span{Z_a}`` (the rotated
+    gradients); it is not projected on the vector basis. Mesh-sized work: inside a
+    time loop use :class:`FluidModel`, whose :meth:`~FluidModel.rhs` equals the
+    basis coefficients of this (to round-off; ``harmonic=False`` on genus > 0).
+
+    Parameters
+    ----------
+    basis : VectorBasis (with a scalar basis) or ScalarBasis
+    U : (F, 3) float64, tangent to the faces (checked)
+    projection : CurlProjection, optional
+    poisson : "galerkin" or "spectral"
+    curl : "auto", "whitney", "p1" or "face_gradient" (see :class:`CurlProjection`)
+    gradient : "auto", "face" or "p1": the gradient in D̃_U, as :meth:`FluidModel.build`
+    """
+    P = projection if projection is not None else curl_projection(basis, poisson, curl)
+    mesh = P.mesh
+    U = mesh.check_face_field(U, "U")
+    W = covariant_derivative(mesh, U, U, P.scalar, gradient=gradient)
+    return -P.project(W)
+
+
+# --------------------------------------------------------------------------- reduced
+def _directional_tensor(
+    basis: VectorBasis, scalar: ScalarBasis, gradients: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """(k, N, N): ``D̂_i = Φᵀ A_f D̃_{Ψ_i} Φ`` for every basis field.
+
+    ``D̃_U φ = ⟨∇̃φ, U⟩`` per face (eq. 9), so with the gradients ``∇̃Φ`` (F, 3, N) each
+    field costs three scaled copies of an (F, N) array and one (N × F)(F × N) GEMM:
+    ``O(F N² k)`` in all, with an (F, N) working set (measured faster than batching
+    the fields into one large product).
+    """
+    F, N = scalar.functions.shape
+    wPhiT = np.ascontiguousarray((scalar.functions * basis.mesh.face_areas[:, None]).T)
+    g = [np.ascontiguousarray(gradients[:, c, :]) for c in range(3)]
+    out = np.empty((basis.size, N, N))
+    X = np.empty((F, N))
+    tmp = np.empty((F, N))
+    for i, psi in enumerate(basis.fields):
+        np.multiply(psi[:, 0, None], g[0], out=X)
+        for c in (1, 2):
+            np.multiply(psi[:, c, None], g[c], out=tmp)
+            X += tmp
+        np.matmul(wPhiT, X, out=out[i])
+    return out
+
+
+@dataclass
+class FluidModel:
+    """The Euler equations (eq. 13) reduced to a :class:`~covder.VectorBasis`.
+
+    Build with :meth:`FluidModel.build`. The state is the coefficient vector a (k,) of
+    ``U = Σ a_i Ψ_i``; :meth:`rhs` is ``da/dt = -Σ_ij a_i a_j T[:, i, j]`` with T the
+    coefficients of ``P_curl(∇̃_{Ψ_i} Ψ_j)`` (module docstring), evaluated in the
+    factored form ``-Σ_c L_c D̂(U) C_c a``. Only :meth:`build`, :meth:`velocity`,
+    :meth:`vorticity` and the diagnostics of :func:`simulate` touch mesh-sized arrays.
+
+    Attributes
+    ----------
+    basis : VectorBasis (k fields)
+    scalar : ScalarBasis (N functions), used both for ∇̃ and for P_curl
+    directional : (k, N, N) float64
+        ``D̂_i = Φᵀ A_f D̃_{Ψ_i} Φ``: the reduced directional derivative along Ψ_i.
+        Computed on first use (``O(F N² k)``): the right-hand side of the solve_ivp
+        methods needs it; the exponential methods use the advection tensor of the
+        divergence-free subspace instead (``O(F r³)``, built directly from the mesh).
+    gradient : str
+        The resolved gradient of the scalar functions in D̃_U, "face" or "p1".
+    components : (3, N, k) float64
+        ``C_c = Φᵀ A_f Ψ^(c)``: scalar coefficients of the fields' ambient components.
+    curl_components : (3, N, N) float64
+        ``E_c = Φᵀ A_f (J∇̃Φ)^(c)``: the vorticity coefficients of a field whose
+        ambient components have scalar coefficients x_c are ``-Σ_c E_cᵀ x_c``.
+    stream_fields : (k, N) float64
+        ``M[l, a] = ∫⟨Ψ_l, J∇̃φ_a⟩``: basis coefficients of the rotated gradients; the
+        vorticity coefficients of ``U = Ψ a`` are ``-Mᵀ a``.
+    poisson : (N, N) float64
+        s = S ω solves ``Δs = -ω`` (:attr:`CurlProjection.poisson_matrix`).
+    harmonic : (k, h) float64
+        Orthonormal coefficient columns of the basis's harmonic fields (h = 2 genus;
+        empty on a sphere). They are divergence-free and curl-free, so P_curl (built
+        from J∇̃s) misses them; with ``harmonic=True`` the projection adds them.
+    left : (3, k, N) float64
+        ``L_c = -M S E_cᵀ + H Hᵀ C_cᵀ``, so ``P_curl W`` has coefficients
+        ``Σ_c L_c x_c`` for W with component coefficients x_c.
+    subspace : (k, r) float64
+        Orthonormal basis Q of the divergence-free coefficient subspace: the
+        eigenvectors of the curl part of :attr:`projection` with eigenvalue above
+        ``threshold`` (squared cosines of the principal angles between span Ψ and
+        span J∇̃Φ), plus the harmonic columns.
+    viscous_scalar : ScalarBasis or None
+        Scalar basis of the deformation viscous form (None: Φ); see :meth:`build`.
+    """
+
+    basis: VectorBasis
+    scalar: ScalarBasis
+    components: NDArray[np.float64]
+    curl_components: NDArray[np.float64]
+    stream_fields: NDArray[np.float64]
+    poisson: NDArray[np.float64]
+    harmonic: NDArray[np.float64]
+    poisson_method: str = "galerkin"
+    threshold: float = 0.5
+    left: NDArray[np.float64] = field(default=None, repr=False)
+    projection_eigenvalues: NDArray[np.float64] = field(default=None, repr=False)
+    subspace: NDArray[np.float64] = field(default=None, repr=False)
+    build_seconds: float = 0.0
+    viscous_scalar: ScalarBasis | None = field(default=None, repr=False)
+    gradient: str = "face"
+    stream: ScalarBasis | None = field(default=None, repr=False)
+    _viscous: dict = field(default_factory=dict, repr=False)
+    _directional: NDArray[np.float64] | None = field(default=None, repr=False)
+    _reduced: _Reduced | None = field(default=None, repr=False)
+
+    # -- construction
+    @classmethod
+    def build(
+        cls,
+        basis: VectorBasis,
+        scalar: ScalarBasis | int | None = None,
+        *,
+        poisson: str = "galerkin",
+        curl: str = "auto",
+        harmonic: bool = True,
+        threshold: float = 0.5,
+        viscous_scalar: ScalarBasis | None = None,
+        gradient: str = "auto",
+        stream: ScalarBasis | None = None,
+    ) -> FluidModel:
+        """Precompute the reduced model: the projection, the components and the
+        subspace, ``O(F N k)``; the directional tensor (``O(F N² k)``) and the subspace's
+        advection tensor (``O(F r³)``) are computed when a method first needs them.
+
+        Parameters
+        ----------
+        basis : VectorBasis
+        scalar : ScalarBasis, int or None
+            The scalar basis Φ (None: ``basis.scalar``; an int truncates it). A vector
+            basis saved with another ``n_scalar`` can be reused: only the fields are
+            taken from it.
+        poisson : "galerkin" or "spectral"
+        harmonic : bool
+            Add the harmonic fields to the divergence-free projection (genus > 0).
+        threshold : float in (0, 1)
+            Squared-cosine cut that defines :attr:`subspace`.
+        viscous_scalar : ScalarBasis, optional
+            The scalar basis of the reduced Jacobian in the deformation (Killing)
+            viscous form (:meth:`viscous_subspace_matrix`); default Φ. The form of a
+            degree-ℓ field needs its components, of degree ℓ + 1, resolved: with Φ
+            alone the top eigenvalue group of the subspace is under-damped (sphere
+            level 3, N_f = 36, ℓ = 5: 7.7-7.9 instead of 28; with 64 functions
+            26.0-26.2, the lower groups unchanged to 3e-4), so pass a larger basis
+            (on the same mesh) when the top modes matter.
+        gradient : "auto", "face" or "p1"
+            Gradient of the scalar functions in the directional tensor D̂_i
+            (:func:`covder.operators.scalar_gradients`): "auto" is the exact P1 gradient
+            for a P1 scalar basis — then D̂_i is exactly skew for every divergence-free
+            field, so the advection generator on the subspace is skew by construction —
+            and the paper's face gradient ∇̃ = ∇_CR A otherwise.
+        stream : ScalarBasis, optional
+            The stream functions of P_curl (:class:`CurlProjection`; default: Φ on a
+            closed mesh, a Dirichlet P1 basis of Φ's size on an open one).
+        """
+        if not 0.0 < threshold < 1.0:
+            raise ValueError(f"threshold must be in (0, 1); got {threshold}")
+        if scalar is None or isinstance(scalar, (int, np.integer)):
+            sb = basis.scalar
+            if sb is None:
+                raise ValueError("the basis has no scalar basis: pass scalar=ScalarBasis(...)")
+            if scalar is not None:
+                sb = sb.truncated(int(scalar))
+        else:
+            sb = scalar
+        if sb.mesh.n_faces != basis.mesh.n_faces:
+            raise ValueError(f"the scalar basis has {sb.mesh.n_faces} faces, the vector "
+                             f"basis {basis.mesh.n_faces}")
+        if sb.size < 2:
+            raise ValueError("the fluid model needs at least 2 scalar functions")
+        if viscous_scalar is not None and viscous_scalar.mesh.n_faces != basis.mesh.n_faces:
+            raise ValueError(f"viscous_scalar has {viscous_scalar.mesh.n_faces} faces, the "
+                             f"vector basis {basis.mesh.n_faces}")
+        t0 = time.perf_counter()
+        mesh = basis.mesh
+        basis = basis.with_scalar(sb)  # the same fields, with Φ as their scalar basis
+        P = CurlProjection(sb, poisson, curl, stream=stream)
+        a = mesh.face_areas
+        wPhiT = (sb.functions * a[:, None]).T  # (N, F)
+        Cc = np.stack([wPhiT @ basis.fields[:, :, c].T for c in range(3)])  # (3, N, k)
+        E = np.stack([P.component_products(wPhiT, c) for c in range(3)])  # (3, N, N)
+        M = sum(P.component_products(basis.fields[:, :, c] * a, c) for c in range(3))  # (k, N)
+        H = np.zeros((basis.size, 0))
+        if harmonic:
+
+            H = np.eye(basis.size)[:, basis.kinds == HARMONIC]
+
+        # "p1" (auto for a P1 scalar basis): the exact gradients of the P1 functions, so
+        # every D̂_i of a divergence-free field is exactly skew (Lemma 4 discretely)
+        model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
+                    stream_fields=M, poisson=P.poisson_matrix, harmonic=H,
+                    poisson_method=poisson, threshold=threshold,
+                    viscous_scalar=viscous_scalar, gradient=resolve_gradient(sb, gradient),
+                    stream=P.stream)
+        model._init_derived()
+        model.build_seconds = time.perf_counter() - t0
+        log.info("FluidModel(k=%d, N_f=%d, F=%d, %s): built in %.2f s; divergence-free "
+                 "subspace r = %d (%d harmonic)", basis.size, sb.size, mesh.n_faces, poisson,
+                 model.build_seconds, model.subspace.shape[1], H.shape[1])
+        return model
+
+    def _init_derived(self) -> None:
+        M, S, H = self.stream_fields, self.poisson, self.harmonic
+        MS = -M @ S
+        self.left = np.stack([MS @ self.curl_components[c].T
+                              + H @ (self.components[c] @ H).T for c in range(3)])
+        w, V = np.linalg.eigh(MS @ M.T)
+        order = np.argsort(w)[::-1]
+        w, V = w[order], V[:, order]
+        self.projection_eigenvalues = w
+        Q = V[:, w > self.threshold]
+        if H.shape[1]:
+            Hp = H - Q @ (Q.T @ H)
+            Hq, _ = np.linalg.qr(Hp)
+            Q = np.hstack([Q, Hq])
+        self.subspace = np.ascontiguousarray(Q)
+
+    def scalar_gradients(self) -> NDArray[np.float64]:
+        """(F, 3, N): the gradients of the scalar functions in D̃_U (:attr:`gradient`;
+        recomputed, cheap: one sparse product)."""
+
+        return scalar_gradients(self.scalar, self.gradient)
+
+    @property
+    def directional(self) -> NDArray[np.float64]:
+        """(k, N, N) ``D̂_i`` (class docstring), computed on first use and cached."""
+        if self._directional is None:
+            t0 = time.perf_counter()
+            self._directional = _directional_tensor(self.basis, self.scalar,
+                                                    self.scalar_gradients())
+            log.info("directional tensor (k=%d, N=%d): %.2f s", self.size, self.n_scalar,
+                     time.perf_counter() - t0)
+        return self._directional
+
+    def reduced(self) -> _Reduced:
+        """The model on its divergence-free subspace (cached): the exponential
+        methods' generator from the advection tensor ``T[i, l, j]``, built directly
+        from the mesh arrays (:func:`_advection_tensor`)."""
+        if self._reduced is None:
+            self._reduced = _Reduced.of(self)
+        return self._reduced
+
+    # -- sizes
+    @property
+    def size(self) -> int:
+        """k, the number of basis fields (length of a state vector)."""
+        return self.basis.size
+
+    @property
+    def n_scalar(self) -> int:
+        """N, the number of scalar functions."""
+        return self.scalar.size
+
+    # -- linear pieces
+    @property
+    def projection(self) -> NDArray[np.float64]:
+        """P_curl in the basis, (k, k): ``-M S Mᵀ + H Hᵀ`` (``M K⁺ Mᵀ + H Hᵀ`` for the
+        Galerkin solve), the coefficients of ``P_curl(Ψ w)`` projected back on Ψ.
+        Symmetric; the curl part's eigenvalues lie in [0, 1] for the Galerkin solve.
+        Not exactly idempotent (span J∇̃Φ is not inside span Ψ): see :attr:`projector`."""
+        M, H = self.stream_fields, self.harmonic
+        return -M @ self.poisson @ M.T + H @ H.T
+
+    @property
+    def projector(self) -> NDArray[np.float64]:
+        """``Q Qᵀ`` (k, k): the exact orthogonal projector on :attr:`subspace`."""
+        Q = self.subspace
+        return Q @ Q.T
+
+    def directional_matrix(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``D̂(U) = Σ_i a_i D̂_i`` (N, N) for ``U = Ψ a``: ``D̃_U`` on scalar coefficients."""
+        return np.tensordot(a, self.directional, axes=1)
+
+    def advection(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """∇̃_U in the basis for ``U = Ψ a`` (k, k), ``Σ_c C_cᵀ D̂(U) C_c``: the same
+        matrix as :func:`covder.nabla_u_matrix` (convention "action")."""
+        Dm = self.directional_matrix(a)
+        return sum(self.components[c].T @ Dm @ self.components[c] for c in range(3))
+
+    def curl_advection(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``B(U)`` (k, k) with ``B v`` the coefficients of ``P_curl(∇̃_U Ψv)``;
+        ``rhs(a) = -B(Ψa) a``."""
+        Dm = self.directional_matrix(a)
+        return sum(self.left[c] @ Dm @ self.components[c] for c in range(3))
+
+    # -- the equation
+    def rhs(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``da/dt`` = coefficients of ``-P_curl(∇̃_U U)`` for ``U = Ψ a``: (k,) -> (k,).
+        Cost ``O(k N²)``; equals the Ψ-coefficients of :func:`euler_rhs` (to
+        round-off) when ``harmonic`` is off or the surface has genus 0."""
+        Dm = self.directional_matrix(a)
+        return -sum(self.left[c] @ (Dm @ (self.components[c] @ a)) for c in range(3))
+
+    def tensor(self) -> NDArray[np.float64]:
+        """T (k, k, k) with ``T[:, i, j]`` the coefficients of ``P_curl(∇̃_{Ψ_i} Ψ_j)``,
+        so that ``rhs(a) = -einsum('lij,i,j->l', T, a, a)``. Memory 8 k³ bytes."""
+        return _advection_tensor(self, np.eye(self.size)).transpose(1, 0, 2)
+
+    # -- viscosity
+    def viscous_subspace_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
+        """The viscous form on the divergence-free subspace Q, (r, r) symmetric PSD:
+        ``bᵀ K_Q b = ∫ 2|Def U|² = ½∫‖∇U + ∇Uᵀ‖²`` for ``U = Ψ Q b`` ("deformation")
+        or ``∫ω²`` ("hodge"); units |U|² / length² (module docstring, "Viscosity").
+        Cached. "deformation" is half the Killing form of
+        :func:`covder.design.energy_matrices` of the r fields ``Ψ Q`` with the reduced
+        Jacobian on :attr:`viscous_scalar` (default Φ; one mesh-sized pass,
+        ``O(F N r)``); "hodge" is ``Qᵀ M Mᵀ Q`` from the vorticity coefficients
+        ``-Mᵀ a``."""
+        if operator not in VISCOUS_OPERATORS:
+            raise ValueError(f"viscous_operator must be one of {VISCOUS_OPERATORS}; "
+                             f"got {operator!r}")
+        if operator not in self._viscous:
+            t0 = time.perf_counter()
+            Q = self.subspace
+            if operator == "hodge":
+                W = self.stream_fields.T @ Q  # (N, r): vorticity coefficients (sign irrelevant)
+                K = W.T @ W
+            else:
+
+                b = self.basis
+                sb = self.scalar if self.viscous_scalar is None else self.viscous_scalar
+                # the subspace's fields as a basis of their own: energy_matrices reads only
+                # the fields and their scalar-basis components (r <= N_f - 1 + 2 genus, so
+                # its N_D < 3 (N_f - 1) check passes even when k > 3 (N_f - 1))
+                sub = VectorBasis.from_fields(b.mesh, np.einsum("kr,kfc->rfc", Q, b.fields),
+                                              scalar=sb)
+                K = 0.5 * energy_matrices(sub).killing
+            self._viscous[operator] = 0.5 * (K + K.T)
+            log.info("viscous form %s on the %d-dimensional subspace: %.2f s", operator,
+                     Q.shape[1], time.perf_counter() - t0)
+        return self._viscous[operator]
+
+    def viscous_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
+        """K (k, k), symmetric PSD, of the viscous term ``da/dt = ... - ν K a``:
+        ``Q K_Q Qᵀ`` (:meth:`viscous_subspace_matrix`), so ``aᵀ K a = ∫2|Def U|²``
+        ("deformation") or ``∫ω²`` ("hodge") for divergence-free ``U = Ψ a``, and K
+        vanishes off the divergence-free subspace."""
+        Q = self.subspace
+        return Q @ self.viscous_subspace_matrix(operator) @ Q.T
+
+    # -- diagnostics
+    def vorticity_coefficients(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Scalar coefficients of the vorticity of ``U = Ψ a``: (k,) -> (N,), or
+        (n, k) -> (n, N)."""
+        return np.asarray(a) @ -self.stream_fields
+
+    def vorticity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The vorticity function (F,) of ``U = Ψ a`` (mesh-sized)."""
+        return self.stream_basis.function(self.vorticity_coefficients(a))
+
+    @property
+    def stream_basis(self) -> ScalarBasis:
+        """The stream functions of P_curl (:class:`CurlProjection`): Φ on a closed
+        mesh, a Dirichlet P1 basis on an open one (the wall)."""
+        return self.scalar if self.stream is None else self.stream
+
+    def velocity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The face field ``U = Ψ a`` (F, 3) (mesh-sized)."""
+        return self.basis.field(a)
+
+    def stream_state(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Basis coefficients (k,) of ``J∇̃ s`` for a stream function s with scalar
+        coefficients (N,)."""
+        return self.stream_fields @ s
+
+    def vorticity_state(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Basis coefficients (k,) of the flow ``J∇̃ s``, ``Δs = -ω``, whose vorticity
+        has scalar coefficients ω (N,) (its constant part is dropped)."""
+        return self.stream_fields @ (self.poisson @ omega)
+
+
+@dataclass
+class _Reduced:
+    """The model restricted to its divergence-free subspace Q (r dims): b = Qᵀ a, and
+    the advection generator ``G(b)[l, j] = Σ_i b_i T[i, l, j]``: the coefficients of
+    ``P_curl(∇̃_{ΨQ b} ΨQ_j)`` on ``ΨQ_l``."""
+
+    Q: NDArray[np.float64]
+    T: NDArray[np.float64]  # (r, r, r), [i, l, j]
+
+    @classmethod
+    def of(cls, model: FluidModel) -> _Reduced:
+        t0 = time.perf_counter()
+        Q = model.subspace
+        T = _advection_tensor(model, Q)
+        log.info("advection tensor of the %d-dimensional subspace: %.2f s", Q.shape[1],
+                 time.perf_counter() - t0)
+        return cls(Q=Q, T=T)
+
+    def generator(self, b: NDArray[np.float64], skew: bool) -> NDArray[np.float64]:
+        """Qᵀ B(Q b) Q (r, r): the curl-projected advection on the subspace."""
+        G = np.tensordot(b, self.T, axes=1)
+        return 0.5 * (G - G.T) if skew else G
+
+
+def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(r, r, r) ``T[i, l, j] = Σ_c (Qᵀ L_c D̂(ΨQ_i) C_c Q)[l, j]`` without the (k, N, N)
+    directional tensor: with ``A_c = diag(area) Φ (Qᵀ L_c)ᵀ`` (F, r), the gradients of
+    the fields' components ``H_c = ∇Φ (C_c Q)`` (F, 3, r) and the fields ``P = ΨQ``
+    (F, 3, r), ``T[i, l, j] = Σ_c Σ_f A_c[f, l] ⟨P_i(f), H_c[f, :, j]⟩``: ``O(F r³ + F N r)``
+    instead of ``O(F N² k)``, so large N_f costs little (the same sums, reordered)."""
+
+    mesh = model.basis.mesh
+    Phi = model.scalar.functions
+    r = Q.shape[1]
+    P = [np.ascontiguousarray(np.tensordot(model.basis.fields[:, :, d], Q, axes=(0, 0)))
+         for d in range(3)]  # (F, r) each: component d of the subspace's fields
+    w = mesh.face_areas[:, None]
+    T = np.zeros((r, r, r))
+    W = np.empty((mesh.n_faces, r))
+    tmp = np.empty((mesh.n_faces, r))
+    for c in range(3):
+        A = (Phi @ (Q.T @ model.left[c]).T) * w  # (F, r)
+        g = scalar_gradients(model.scalar, model.gradient, model.components[c] @ Q)
+        H = [np.ascontiguousarray(g[:, d, :]) for d in range(3)]  # (F, r) each
+        for i in range(r):
+            np.multiply(P[0][:, i, None], H[0], out=W)
+            for d in (1, 2):
+                np.multiply(P[d][:, i, None], H[d], out=tmp)
+                W += tmp
+            T[i] += A.T @ W
+    return T
+
+

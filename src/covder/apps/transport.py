@@ -1,0 +1,237 @@
+"""Parallel transport along the flow of a vector field (Section 4.3, eq. 12).
+
+``Γ_{U,t}(V)(p)`` is the vector ``V(Φ^t_U(p))`` parallel transported along the flow
+line of U from ``Φ^t_U(p)`` back to ``p``. Its derivative at t = 0 is ∇_U V (eq. 11),
+and the family is a one-parameter group, so ``Γ_{U,t} = exp(t ∇_U)``. Discretely
+(eq. 12) ``Γ̃_{U,t} = exp(t ∇̃_U)`` with ∇̃_U the k × k matrix of the covariant
+derivative in an orthonormal :class:`~covder.basis.VectorBasis`.
+
+Conventions
+-----------
+* The matrix exponentiated here is :func:`covder.nabla_u_matrix` in the *action*
+  convention: ``C[j, i] = ∫⟨∇̃_U Ψ_i, Ψ_j⟩``, so the coefficients of ∇̃_U V are
+  ``C @ a``. The paper's ``R_ij = ∫⟨R(Ψ_i), Ψ_j⟩`` is ``Cᵀ``; exponentiating it
+  transports backwards (for a divergence-free U it is close to ``exp(-t C)``) —
+  see :func:`transport_sphere_experiment`, whose ``angle_error_transposed`` column
+  measures exactly that mistake.
+* Sphere reference (do Carmo): for the rotation field ``U = x × w`` (|w| = 1; for
+  ``w = e_x`` the paper's ``U = (0, z, -y)``) the flow is the rotation by ``-t``
+  about ``w``, the flow lines are the circles ``⟨x, w⟩ = cos θ``, and along an arc of
+  angle t a parallel vector turns by ``t cos θ`` against the circle's tangent (its
+  geodesic curvature is cot θ, the arc length t sin θ). As U is invariant under its
+  flow, ``Γ_{U,t}(U)(p)`` is ``U(p)`` turned by ``-t ⟨p, w⟩`` about the outward normal
+  (check: d/dt at 0 gives ``⟨p, w⟩ ∇⟨x, w⟩ = ∇_U U``). At t = 2π this is the
+  holonomy ``2π (1 - cos θ)`` of the cap enclosed counter-clockwise by the reversed
+  flow line, modulo 2π.
+
+Functions return face fields ``(m, 3)`` float64 tangent to the faces and
+coefficient vectors ``(k,)``; time ``t`` is in the units of ``length / |U|``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from covder.core.checks import check_time
+from covder.core.mesh import Mesh
+from covder.core.operators import directional_derivative
+from covder.reduced.basis import ScalarBasis, VectorBasis, check_vector_basis
+from covder.reduced.operators import nabla_u_matrix, reduced_directional_matrix
+from covder.shapes.rough import irregular_sphere
+
+__all__ = [
+    "METHODS",
+    "transport_operator",
+    "transport_coefficients",
+    "parallel_transport",
+    "scalar_derivative_matrix",
+    "transport_norm",
+    "face_variation",
+    "irregular_sphere",
+]
+
+METHODS = ("expm", "expm_multiply")
+
+#: Figure 6 angle errors are averaged over faces with |U| above this (|U| = sin θ on
+#: the unit sphere; 0.05 drops the two polar caps of about 0.25 % of the area, where
+#: the direction of U, and hence its angle, is undefined at the poles)
+DEFAULT_NORM_THRESHOLD = 0.05
+
+
+def _check_method(method: str) -> str:
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
+    return method
+
+
+def _check_matrix(C: NDArray, k: int) -> NDArray[np.float64]:
+    C = np.asarray(C, dtype=np.float64)
+    if C.shape != (k, k):
+        raise ValueError(f"C must be the ({k}, {k}) matrix of nabla_u_matrix; got {C.shape}")
+    return C
+
+
+# --------------------------------------------------------------------------- transport
+def transport_operator(
+    basis: VectorBasis, U: NDArray[np.float64], t: float, *, C: NDArray | None = None
+) -> NDArray[np.float64]:
+    """The discrete parallel transport ``Γ̃_{U,t} = exp(t ∇̃_U)`` (eq. 12) as a dense
+    (k, k) float64 matrix acting on coefficient columns (action convention:
+    coefficients of ``Γ̃ V`` are ``Γ̃ @ a``).
+
+    ``U``: (m, 3) face field tangent to ``basis.mesh``. ``C``: a precomputed
+    ``nabla_u_matrix(basis, U)`` (action convention) to skip its assembly.
+    """
+    check_vector_basis(basis)
+    t = check_time(t)
+    if C is None:
+        C = nabla_u_matrix(basis, basis.mesh.check_face_field(U, "U"))
+    C = _check_matrix(C, basis.size)
+    return sla.expm(t * C)
+
+
+def transport_coefficients(
+    C: NDArray[np.float64], a: NDArray[np.float64], t: float, method: str = "expm"
+) -> NDArray[np.float64]:
+    """``exp(t C) a`` for a (k, k) matrix C and coefficients a (k,): ``"expm"`` forms
+    the dense exponential (scipy's scaling and squaring), ``"expm_multiply"`` only its
+    action (Al-Mohy & Higham 2011), which never forms exp(t C)."""
+    method = _check_method(method)
+    t = check_time(t)
+    a = np.asarray(a, dtype=np.float64)
+    C = _check_matrix(C, a.shape[0])
+    if method == "expm":
+        return sla.expm(t * C) @ a
+    return spla.expm_multiply(t * C, a)
+
+
+def parallel_transport(
+    basis: VectorBasis,
+    U: NDArray[np.float64],
+    V: NDArray[np.float64],
+    t: float,
+    method: str = "expm",
+    *,
+    C: NDArray | None = None,
+) -> NDArray[np.float64]:
+    """Discrete parallel transport ``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        Orthonormal basis of N_D fields; ∇̃_U is its (N_D, N_D) matrix
+        :func:`covder.nabla_u_matrix` (action convention, reduced scalar basis
+        ``basis.scalar``).
+    U, V : (m, 3) float64
+        Face fields tangent to ``basis.mesh`` (checked). V enters through its L²
+        projection on the basis (coefficients ``basis.coefficients(V)``).
+    t : float
+        Flow time (``t = 2π`` is one turn of the unit rotation field).
+    method : "expm" or "expm_multiply"
+        Dense matrix exponential, or its action on the coefficient vector only.
+    C : (N_D, N_D) array, optional
+        Precomputed ``nabla_u_matrix(basis, U)``.
+
+    Returns
+    -------
+    (m, 3) float64: ``basis.field(exp(t C) a)``, in the span of the basis. It is
+    V carried *backwards* along the flow: ``Γ_{U,t}(V)(p)`` is V at ``Φ^t_U(p)``
+    transported to p.
+    """
+    check_vector_basis(basis)
+    mesh = basis.mesh
+    V = mesh.check_face_field(V, "V")
+    if C is None:
+        C = nabla_u_matrix(basis, mesh.check_face_field(U, "U"))
+    return basis.field(transport_coefficients(C, basis.coefficients(V), t, method))
+
+
+def scalar_derivative_matrix(
+    mesh: Mesh, U: NDArray[np.float64], scalar: ScalarBasis | None, gradient: str = "auto"
+) -> NDArray[np.float64] | sp.csr_matrix:
+    """D̃_U (eq. 9) on face functions in a ScalarBasis Φ, action convention: the
+    (N_f, N_f) dense ``D̂ = Φᵀ diag(area) D̃_U Φ`` maps the coefficients ``c`` of f
+    (``f = Φ c``) to those of ``Π D̃_U f`` (Φ is area-orthonormal, so the
+    coefficients of g are ``Φᵀ diag(area) g``). With ``scalar=None``: the sparse
+    (F, F) full-resolution D̃_U itself. ``gradient``: see
+    :func:`covder.operators.scalar_gradients`."""
+    if scalar is None:
+        return directional_derivative(mesh, U)
+
+    return reduced_directional_matrix(scalar, U, gradient)
+
+
+def transport_norm(
+    basis: VectorBasis,
+    U: NDArray[np.float64],
+    V: NDArray[np.float64],
+    t: float,
+    method: str = "expm",
+    *,
+    scalar: ScalarBasis | None | str = "basis",
+) -> NDArray[np.float64]:
+    """The norm of the transported field flown separately with D̃_U on functions
+    (Section 4.3): parallel transport keeps lengths, so
+    ``|Γ_{U,t}(V)|(p) = |V|(Φ^t_U(p)) = (exp(t D_U) |V|)(p)``.
+
+    ``|V|`` (a face function) is projected on the scalar basis Φ and flown by
+    ``exp(t D̂)``, D̂ from :func:`scalar_derivative_matrix` (action convention).
+    ``scalar``: ``"basis"`` (default) uses ``basis.scalar``; a ScalarBasis uses that
+    one; None the sparse full-resolution D̃_U (``expm_multiply`` only — the dense
+    exponential of an F × F matrix is not formed). Returns the (m,) float64 face
+    function ``Φ exp(t D̂) Φᵀ A |V|``.
+    """
+    check_vector_basis(basis)
+    mesh = basis.mesh
+    U = mesh.check_face_field(U, "U")
+    V = mesh.check_face_field(V, "V")
+    t = check_time(t)
+    method = _check_method(method)
+    sb = basis.scalar if isinstance(scalar, str) and scalar == "basis" else scalar
+    if sb is not None and not isinstance(sb, ScalarBasis):
+        raise ValueError(f"scalar must be 'basis', a ScalarBasis or None; got {scalar!r}")
+    if sb is not None and sb.mesh.n_faces != mesh.n_faces:
+        raise ValueError(f"scalar basis has {sb.mesh.n_faces} faces, mesh {mesh.n_faces}")
+    f = np.linalg.norm(V, axis=1)
+    D = scalar_derivative_matrix(mesh, U, sb)
+    if sb is None:
+        return spla.expm_multiply(t * D, f)
+    c = sb.coefficients(f)
+    c = sla.expm(t * D) @ c if method == "expm" else spla.expm_multiply(t * D, c)
+    return sb.function(c)
+
+
+def face_variation(mesh: Mesh, X: NDArray[np.float64], *, intrinsic: bool = True) -> float:
+    """Smoothness of a face field: mean over interior edges of ``|X_f - R X_g|`` (the
+    two faces of the edge) divided by the area-weighted mean of ``|X|``.
+
+    ``intrinsic=True`` (default): R is the hinge map — the rotation about the shared
+    edge that unfolds g onto f's plane (the discrete Levi-Civita connection across
+    the edge), so the bending of a bumpy mesh does not count as variation;
+    ``False``: R = I (ambient jump). Dimensionless; ~ h |∇X| / |X| for a smooth
+    field, O(1) for noise."""
+    X = np.asarray(X, dtype=np.float64)
+    ef = mesh.edge_faces
+    keep = np.all(ef >= 0, axis=1)
+    f, g = ef[keep, 0], ef[keep, 1]
+    Xg = X[g]
+    if intrinsic:
+        e = mesh.edges[keep]
+        d = mesh.vertices[e[:, 1]] - mesh.vertices[e[:, 0]]
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        nf, ng = mesh.face_normals[f], mesh.face_normals[g]
+        cos = np.einsum("ij,ij->i", nf, ng)[:, None]
+        sin = np.einsum("ij,ij->i", d, np.cross(ng, nf))[:, None]
+        Xg = (Xg * cos + np.cross(d, Xg) * sin
+              + d * np.einsum("ij,ij->i", d, Xg)[:, None] * (1 - cos))
+    jump = np.linalg.norm(X[f] - Xg, axis=1).mean()
+    mean_norm = np.sum(mesh.face_areas * np.linalg.norm(X, axis=1)) / mesh.total_area
+    return float(jump / mean_norm)
+
+
+
+

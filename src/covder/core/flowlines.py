@@ -1,0 +1,428 @@
+"""Flow lines of piecewise-constant face vector fields.
+
+Inside face f the field is the constant vector ``X_f``, so a flow line is a straight
+segment along it; where the segment meets an edge the line continues in the
+neighbouring face with that face's vector. Everything is done exactly in
+barycentric coordinates: with ``g_k = ⟨∇λ_k, X_f⟩`` the coordinate ``λ_k`` moves
+linearly in time, the exit edge is the one opposite the corner k whose coordinate
+reaches zero first (``t_k = λ_k / -g_k`` over ``g_k < 0``), and the crossing point
+is written with that coordinate set to exactly 0 — so every crossing point lies on
+its edge and every point on its face's plane to round-off. The barycentric
+coordinates of the two shared vertices carry over to the neighbour unchanged.
+
+A line stops at:
+
+``"boundary"``  an edge with one face;
+``"singular"``  a face with ``|X| <= min_norm`` (a zero of the field);
+``"sink"``      a crossing into a face whose vector points back into the shared edge
+                (the two faces push against each other: a discrete sink line);
+``"vertex"``    repeated zero-length hops around a vertex;
+``"closed"``    (``stop_on_return=True``) the line re-enters its seed face after
+                leaving it through at least two other faces;
+``"length"``, ``"time"``, ``"steps"``  the limits.
+
+The tracer advances all lines together (numpy over lines), so a few hundred lines
+of a few hundred steps take a fraction of a second on 20k faces.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.core.dec import barycentric_gradients
+from covder.core.mesh import Mesh
+
+__all__ = ["FlowLines", "trace", "trace_both_ways", "seed_faces", "seed_points",
+           "barycentric_coordinates", "join_polylines", "STOP_REASONS"]
+
+STOP_REASONS = ("boundary", "singular", "sink", "vertex", "closed", "length", "time", "steps")
+
+#: consecutive zero-length hops (through a vertex) after which a line stops
+_MAX_ZERO_HOPS = 12
+
+
+@dataclass
+class FlowLines:
+    """Traced flow lines.
+
+    Attributes
+    ----------
+    lines : list of (n_i, 3) float64
+        The polylines: the seed, then one point per step (edge crossings and, when
+        ``step_length`` caps a step, points inside faces).
+    faces : list of (n_i - 1,) int64
+        The face of each segment (``faces[i][j]`` holds ``lines[i][j:j+2]``).
+    times : list of (n_i,) float64
+        Flow time at each point (length / |X| summed over the segments); negative
+        when traced backwards.
+    lengths : list of (n_i,) float64
+        Arc length at each point.
+    stops : list of str
+        Why each line stopped (one of :data:`STOP_REASONS`).
+    """
+
+    lines: list[NDArray[np.float64]]
+    faces: list[NDArray[np.int64]]
+    times: list[NDArray[np.float64]]
+    lengths: list[NDArray[np.float64]]
+    stops: list[str] = field(default_factory=list)
+    seed_faces: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def point_faces(self, i: int) -> NDArray[np.int64]:
+        """(n_i,) a face holding each point of line ``i`` (the face it was reached in;
+        the seed's face for the seed): ``[f_0, f_0, f_1, ..., f_{n-2}]``."""
+        f = self.faces[i]
+        if f.size == 0:
+            return np.full(len(self.lines[i]), self.seed_faces[i], dtype=np.int64)
+        return np.concatenate([f[:1], f])
+
+    def joined(self, min_points: int = 2) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """All lines with at least ``min_points`` points in one (n, 3) array separated by
+        NaN rows, and the matching (n,) faces (-1 on separators) — the storage format of
+        the experiments' plotting arrays."""
+        return join_polylines([(p, self.point_faces(i)) for i, p in enumerate(self.lines)
+                               if len(p) >= min_points])
+
+    def sample(self, i: int, times: NDArray[np.float64]
+               ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+        """Points of line ``i`` at flow times ``times`` (within the traced range; the
+        position is linear in time inside each segment): ``(faces (s,), points (s, 3))``,
+        ready to seed :func:`trace`."""
+        tt = self.times[i]
+        s = np.asarray(times, dtype=np.float64)
+        sgn = 1.0 if tt[-1] >= tt[0] else -1.0
+        u = sgn * tt
+        q = sgn * s
+        if q.size and (q.min() < u[0] - 1e-12 or q.max() > u[-1] + 1e-12):
+            raise ValueError(f"times outside the traced range [{tt[0]:.4g}, {tt[-1]:.4g}]")
+        if tt.size < 2:
+            return (np.full(s.size, -1, dtype=np.int64), np.repeat(self.lines[i], s.size, 0))
+        j = np.clip(np.searchsorted(u, q, side="right") - 1, 0, tt.size - 2)
+        dt = u[j + 1] - u[j]
+        w = np.where(dt > 0, (q - u[j]) / np.where(dt > 0, dt, 1.0), 0.0)
+        w = np.clip(w, 0.0, 1.0)[:, None]
+        p = self.lines[i]
+        return self.faces[i][j], (1 - w) * p[j] + w * p[j + 1]
+
+
+def join_polylines(parts: Sequence[tuple[NDArray, NDArray]]
+                   ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Join ``(points (n_i, 3), faces (n_i,))`` pairs into one NaN-separated (n, 3)
+    array and its (n,) faces (-1 on the separators)."""
+    if not parts:
+        return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
+    pts, fcs = [], []
+    for p, f in parts:
+        pts += [np.asarray(p, dtype=np.float64), np.full((1, 3), np.nan)]
+        fcs += [np.asarray(f, dtype=np.int64), np.array([-1])]
+    return np.concatenate(pts[:-1]), np.concatenate(fcs[:-1])
+
+
+def barycentric_coordinates(mesh: Mesh, faces: NDArray[np.int64],
+                            points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(s, 3) barycentric coordinates of points (s, 3) in the given faces (s,) after
+    orthogonal projection onto each face's plane (they sum to one)."""
+    g = barycentric_gradients(mesh)[faces]  # (s, k, 3)
+    d = points - mesh.barycenters[faces]
+    return 1.0 / 3.0 + np.einsum("skc,sc->sk", g, d)
+
+
+def seed_faces(mesh: Mesh, count: int, rng: np.random.Generator | int | None = None
+               ) -> NDArray[np.int64]:
+    """``count`` face indices drawn with probability proportional to area (uniform
+    on the surface), with replacement. ``rng``: a Generator or a seed."""
+    if int(count) < 0:
+        raise ValueError(f"count must be non-negative; got {count}")
+    rng = np.random.default_rng(rng)
+    p = mesh.face_areas / mesh.total_area
+    return rng.choice(mesh.n_faces, size=int(count), p=p)
+
+
+def seed_points(mesh: Mesh, count: int, rng: np.random.Generator | int | None = None
+                ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """``count`` points uniform on the surface: ``(faces (count,), points (count, 3))``
+    (area-weighted faces, uniform points inside each)."""
+    rng = np.random.default_rng(rng)
+    f = seed_faces(mesh, count, rng)
+    r1, r2 = rng.random(int(count)), rng.random(int(count))
+    s = np.sqrt(r1)
+    lam = np.stack([1 - s, s * (1 - r2), s * r2], axis=1)
+    return f, np.einsum("sk,skc->sc", lam, mesh.vertices[mesh.faces[f]])
+
+
+def _parse_seeds(mesh: Mesh, seeds) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Seeds -> (faces, barycentric coordinates)."""
+    if isinstance(seeds, tuple) and len(seeds) == 2 and np.ndim(seeds[1]) == 2:
+        f = np.asarray(seeds[0])
+        pts = np.asarray(seeds[1], dtype=np.float64)
+        if f.ndim != 1 or pts.shape != (f.size, 3):
+            raise ValueError(f"(faces, points) seeds need shapes (s,) and (s, 3); got "
+                             f"{f.shape} and {pts.shape}")
+    else:
+        f = np.atleast_1d(np.asarray(seeds))
+        pts = None
+        if f.ndim != 1:
+            raise ValueError(f"seeds must be face indices (s,) or a (faces, points) pair; "
+                             f"got an array of shape {f.shape}")
+    if f.size and not np.issubdtype(f.dtype, np.integer):
+        raise ValueError(f"seed faces must be integers; got dtype {f.dtype}")
+    f = f.astype(np.int64)
+    bad = np.flatnonzero((f < 0) | (f >= mesh.n_faces))
+    if bad.size:
+        raise ValueError(f"seed faces out of range 0..{mesh.n_faces - 1}: seeds {bad[:5].tolist()}")
+    if pts is None:
+        return f, np.full((f.size, 3), 1.0 / 3.0)
+    lam = barycentric_coordinates(mesh, f, pts)
+    off = np.abs(np.einsum("sc,sc->s", pts - mesh.barycenters[f], mesh.face_normals[f]))
+    scale = mesh.mean_edge_length
+    bad = np.flatnonzero((lam.min(axis=1) < -1e-6) | (off > 1e-6 * scale))
+    if bad.size:
+        i = bad[0]
+        raise ValueError(f"seed point {i} is not on its face {f[i]} (barycentric "
+                         f"{np.round(lam[i], 6).tolist()}, distance to the plane {off[i]:.2g})")
+    lam = np.clip(lam, 0.0, None)
+    return f, lam / lam.sum(axis=1, keepdims=True)
+
+
+def trace(
+    mesh: Mesh,
+    X: NDArray[np.float64],
+    seeds: NDArray[np.int64] | Sequence[int] | tuple[NDArray, NDArray],
+    step_length: float | None = None,
+    max_steps: int = 200,
+    *,
+    max_length: float = np.inf,
+    max_time: float = np.inf,
+    direction: float = 1.0,
+    min_norm: float | None = None,
+    stop_on_return: bool = False,
+) -> FlowLines:
+    """Flow lines of the piecewise-constant face field ``X`` from ``seeds``.
+
+    Parameters
+    ----------
+    mesh : Mesh (open or closed)
+    X : (m, 3) float64
+        Face field tangent to the faces (checked).
+    seeds : (s,) int face indices (start at barycenters), or a pair
+        ``(faces (s,), points (s, 3))`` of points on those faces.
+    step_length : float, optional
+        Cap on one segment's length (adds points inside large faces, e.g. for even
+        sampling); None: one segment per face crossed.
+    max_steps : int
+        Maximum number of segments per line.
+    max_length, max_time : float
+        Stop after this arc length / flow time (the last segment is cut to fit).
+    direction : +1 or -1
+        Trace along X or against it (backward in time).
+    min_norm : float, optional
+        Faces with ``|X| <= min_norm`` are singular; default ``1e-6 max |X|``.
+    stop_on_return : bool
+        Stop a line that re-enters its seed face (closed flow lines).
+
+    Returns
+    -------
+    FlowLines with ``lines`` (n_i, 3), ``faces`` (n_i - 1,), ``times``, ``lengths``,
+    ``stops``.
+    """
+    X = mesh.check_face_field(X, "X")
+    if direction not in (1, -1, 1.0, -1.0):
+        raise ValueError(f"direction must be +1 or -1; got {direction!r}")
+    if step_length is not None and not step_length > 0:
+        raise ValueError(f"step_length must be positive or None; got {step_length}")
+    if int(max_steps) < 0:
+        raise ValueError(f"max_steps must be non-negative; got {max_steps}")
+    if not (max_length > 0 and max_time > 0):
+        raise ValueError(f"max_length and max_time must be positive; got {max_length}, "
+                         f"{max_time}")
+    max_steps = int(max_steps)
+    f0, lam0 = _parse_seeds(mesh, seeds)
+    s = f0.size
+    Xd = float(direction) * X
+    speed_all = np.linalg.norm(Xd, axis=1)
+    if min_norm is None:
+        min_norm = 1e-6 * float(speed_all.max())
+    grads = barycentric_gradients(mesh)  # (m, k, 3)
+    rates_all = np.einsum("fkc,fc->fk", grads, Xd)  # dλ_k/dt in each face
+    F = mesh.faces
+    V = mesh.vertices
+    fe = mesh.face_edges
+    ef = mesh.edge_faces
+    cap = np.inf if step_length is None else float(step_length)
+    order = np.argsort(F.ravel(), kind="stable")
+    vf_idx = order // 3  # faces around each vertex, grouped by vertex
+    vf_ptr = np.searchsorted(F.ravel()[order], np.arange(mesh.n_vertices + 1))
+
+    pts = np.zeros((s, max_steps + 1, 3))
+    tim = np.zeros((s, max_steps + 1))
+    lng = np.zeros((s, max_steps + 1))
+    fcs = np.zeros((s, max_steps), dtype=np.int64)
+    n = np.zeros(s, dtype=np.int64)  # segments so far
+    stop = np.full(s, "", dtype=object)
+    face = f0.copy()
+    lam = lam0.copy()
+    pts[:, 0] = np.einsum("sk,skc->sc", lam, V[F[face]])
+    zero_hops = np.zeros(s, dtype=np.int64)
+    left_seed = np.zeros(s, dtype=np.int64)  # faces entered since the seed face
+    active = np.ones(s, dtype=bool)
+
+    # a seed on a singular face stops at once
+    sing = speed_all[face] <= min_norm
+    stop[sing] = "singular"
+    active &= ~sing
+
+    for _ in range(max_steps):
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        f = face[idx]
+        lm = lam[idx]
+        rate = rates_all[f]  # (a, 3)
+        speed = speed_all[f]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tk = np.where(rate < 0, lm / -rate, np.inf)
+        k = np.argmin(tk, axis=1)
+        t_exit = tk[np.arange(idx.size), k]
+        # limits on this step, in time
+        t_len = (max_length - lng[idx, n[idx]]) / speed
+        t_tim = max_time - np.abs(tim[idx, n[idx]])
+        t_cap = cap / speed
+        t_lim = np.minimum(np.minimum(t_len, t_tim), t_cap)
+        cross = t_exit <= t_lim
+        dt = np.where(cross, t_exit, t_lim)
+        lm_new = lm + dt[:, None] * rate
+        ci = np.flatnonzero(cross)
+        lm_new[ci, k[ci]] = 0.0
+        lm_new = np.clip(lm_new, 0.0, None)
+        lm_new /= lm_new.sum(axis=1, keepdims=True)
+        p_new = np.einsum("sk,skc->sc", lm_new, V[F[f]])
+        j = n[idx]
+        fcs[idx, j] = f
+        pts[idx, j + 1] = p_new
+        tim[idx, j + 1] = tim[idx, j] + float(direction) * dt
+        lng[idx, j + 1] = lng[idx, j] + dt * speed
+        n[idx] = j + 1
+        lam[idx] = lm_new
+
+        # stops by limit (no crossing)
+        nc = ~cross
+        for reason, hit in (("length", t_len <= t_lim), ("time", t_tim <= t_lim)):
+            sel = idx[nc & hit & (stop[idx] == "")]
+            stop[sel] = reason
+        done = idx[nc & ((t_len <= t_lim) | (t_tim <= t_lim))]
+        active[done] = False
+
+        # crossings
+        ii = idx[ci]
+        if ii.size:
+            fc = f[ci]
+            kc = k[ci]
+            e = fe[fc, kc]
+            pair = ef[e]
+            g = np.where(pair[:, 0] == fc, pair[:, 1], pair[:, 0])
+            boundary = g < 0
+            stop[ii[boundary]] = "boundary"
+            active[ii[boundary]] = False
+            ok = ~boundary
+            ii, fc, kc, g = ii[ok], fc[ok], kc[ok], g[ok]
+            zero = (dt[ci][ok] * speed_all[fc]) <= 1e-14 * mesh.mean_edge_length
+            zero_hops[ii] = np.where(zero, zero_hops[ii] + 1, 0)
+            # carry the barycentric coordinates of the two shared vertices over
+            lm_f = lam[ii]
+            lm_g = np.zeros_like(lm_f)
+            Fg = F[g]
+            for off in (1, 2):
+                corner = (kc + off) % 3
+                vert = F[fc, corner]
+                pos = np.argmax(Fg == vert[:, None], axis=1)
+                lm_g[np.arange(ii.size), pos] = lm_f[np.arange(ii.size), corner]
+            opp = np.argmax(_shared(Fg, F[fc], kc), axis=1)  # g's corner off the edge
+            sink = rates_all[g, opp] <= 0.0
+            # through a vertex: continue in the face of its fan that the flow enters
+            r = np.arange(ii.size)
+            carried = np.minimum(lm_f[r, (kc + 1) % 3], lm_f[r, (kc + 2) % 3])
+            for q in np.flatnonzero(carried <= 1e-12):
+                c = (kc[q] + 1) % 3 if lm_f[q, (kc[q] + 1) % 3] > 0.5 else (kc[q] + 2) % 3
+                h, pos = _enter_from_vertex(F, vf_ptr, vf_idx, rates_all, F[fc[q], c], fc[q])
+                if h < 0:
+                    sink[q] = True
+                    continue
+                sink[q] = False
+                g[q] = h
+                lm_g[q] = 0.0
+                lm_g[q, pos] = 1.0
+            stop[ii[sink]] = "sink"
+            singular = speed_all[g] <= min_norm
+            stop[ii[sink]] = "sink"
+            stop[ii[~sink & singular]] = "singular"
+            many = zero_hops[ii] > _MAX_ZERO_HOPS
+            stop[ii[~sink & ~singular & many]] = "vertex"
+            go = ~sink & ~singular & ~many
+            left_seed[ii[go]] += 1
+            back = go & (g == f0[ii]) & (left_seed[ii] >= 3) & stop_on_return
+            stop[ii[back]] = "closed"
+            halt = ~go | back
+            active[ii[halt]] = False
+            move = ii[go & ~back]
+            face[move] = g[go & ~back]
+            lam[move] = lm_g[go & ~back]
+    stop[active] = "steps"
+
+    out_l, out_f, out_t, out_s = [], [], [], []
+    for i in range(s):
+        out_l.append(pts[i, : n[i] + 1].copy())
+        out_f.append(fcs[i, : n[i]].copy())
+        out_t.append(tim[i, : n[i] + 1].copy())
+        out_s.append(lng[i, : n[i] + 1].copy())
+    return FlowLines(out_l, out_f, out_t, out_s, [str(r) for r in stop], f0)
+
+
+def trace_both_ways(mesh: Mesh, X: NDArray[np.float64], seeds, step_length=None,
+                    max_steps: int = 200, **kwargs) -> tuple[NDArray, NDArray]:
+    """Trace forward and backward from each seed and join the halves: the
+    NaN-separated ``(points (n, 3), faces (n,))`` of :func:`join_polylines`, one
+    polyline per seed (lines of a single point dropped). ``kwargs`` go to
+    :func:`trace` (except ``direction``)."""
+    fwd = trace(mesh, X, seeds, step_length, max_steps, direction=1.0, **kwargs)
+    bwd = trace(mesh, X, seeds, step_length, max_steps, direction=-1.0, **kwargs)
+    parts = []
+    for i in range(len(fwd)):
+        p = np.concatenate([bwd.lines[i][::-1], fwd.lines[i][1:]])
+        f = np.concatenate([bwd.point_faces(i)[::-1], fwd.point_faces(i)[1:]])
+        if len(p) >= 2:
+            parts.append((p, f))
+    return join_polylines(parts)
+
+
+def _enter_from_vertex(F, vf_ptr, vf_idx, rates, vertex, current) -> tuple[int, int]:
+    """The face of ``vertex``'s fan (other than ``current``) that the flow from the
+    vertex enters — both other corners' coordinates non-decreasing; the most
+    inward one if several — and the vertex's corner in it; (-1, -1) if none."""
+    best, best_pos, best_rate = -1, -1, -np.inf
+    for h in vf_idx[vf_ptr[vertex]: vf_ptr[vertex + 1]]:
+        if h == current:
+            continue
+        pos = int(np.flatnonzero(F[h] == vertex)[0])
+        others = rates[h, [(pos + 1) % 3, (pos + 2) % 3]]
+        tol = 1e-9 * np.abs(rates[h]).max()
+        low = others.min()
+        if low >= -tol and low > best_rate:
+            best, best_pos, best_rate = int(h), pos, low
+    return best, best_pos
+
+
+def _shared(Fg: NDArray[np.int64], Ff: NDArray[np.int64], k: NDArray[np.int64]
+            ) -> NDArray[np.bool_]:
+    """(a, 3) mask of the corners of faces ``Fg`` that are NOT on the edge opposite
+    corner ``k`` of faces ``Ff`` (exactly one per row for a neighbour across it)."""
+    r = np.arange(Ff.shape[0])
+    a = Ff[r, (k + 1) % 3]
+    b = Ff[r, (k + 2) % 3]
+    return (Fg != a[:, None]) & (Fg != b[:, None])

@@ -1,0 +1,513 @@
+"""Triangle meshes: validation at the door and cached derived quantities.
+
+A :class:`Mesh` is immutable after construction. Everything the operators need
+(face areas, normals, the edge list and the edge-face incidence) is computed once
+and cached. Validation raises :class:`MeshError` with a message that names the
+offending face, edge or vertex, so that a user loading a scan learns what is wrong
+with it rather than meeting a NaN three modules later (the checks are in
+:mod:`covder.core.validation`).
+
+Conventions
+-----------
+* ``faces[f] = (i, j, k)`` is counter-clockwise seen from outside: the face normal
+  is ``(x_j - x_i) x (x_k - x_i)`` normalised. On closed surfaces the orientation is
+  made outward (positive enclosed volume) by :meth:`Mesh.oriented_outward`.
+* Edge ``e`` joins ``edges[e] = (a, b)`` with ``a < b``; this fixes its orientation
+  as a 1-simplex (from ``a`` to ``b``).
+* ``face_edges[f, k]`` is the edge opposite the face's ``k``-th corner, that is the
+  edge ``(faces[f, k+1], faces[f, k+2])``; ``face_edge_signs[f, k]`` is ``+1`` when
+  the face's boundary runs along that edge in its orientation (a -> b) and ``-1``
+  otherwise.
+
+Construction cost
+-----------------
+Meshes are built often (every load, every refinement level, every benchmark), so
+construction avoids row-wise ``np.unique`` and graph searches: the edge table is one
+integer sort of packed half-edge keys, a closed consistently oriented mesh is
+confirmed by one comparison of the sorted keys, the bow-tie check walks all vertex
+fans at once, and the geometry runs on contiguous coordinate columns with the same
+floating-point operations as ``np.cross`` / ``np.linalg.norm`` (identical bits). The
+slow exact paths run only on a mesh that fails a check, to name the culprits.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.core.validation import (
+    MeshError,
+    OpenMeshError,
+    check_vertex_fans,
+    general_topology,
+    id_list,
+    validated_arrays,
+)
+
+__all__ = ["Mesh", "MeshError", "OpenMeshError", "cross_rows"]
+
+
+def _sorted_half_edges(
+    tail: NDArray[np.int64], head: NDArray[np.int64], n: int
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """``(order, key[order])`` for the half-edge keys ``key = min * n + max`` and
+    ``order = argsort(key, kind="stable")``. When key and index fit in one int64
+    together, one plain sort of ``key << s | index`` gives both at once (the packed
+    values are distinct, so any sort is stable, and sorting is cheaper than argsort)."""
+    size = tail.size
+    shift = max(int(size - 1).bit_length(), 1)
+    key = np.minimum(tail, head)
+    key *= n
+    key += np.maximum(tail, head)
+    if n * n < (1 << (62 - shift)):
+        key <<= shift
+        key |= np.arange(size, dtype=np.int64)
+        key.sort()
+        order = key & ((1 << shift) - 1)
+        key >>= shift
+        return order, key
+    order = np.argsort(key, kind="stable")
+    return order, key[order]
+
+
+def cross_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``np.cross`` of two (m, 3) arrays, column by column: the same operations in the
+    same order (so the same bits), into a C-contiguous (m, 3) result."""
+    out = np.empty(a.shape)
+    a0, a1, a2 = a[:, 0], a[:, 1], a[:, 2]
+    b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
+    np.subtract(a1 * b2, a2 * b1, out=out[:, 0])
+    np.subtract(a2 * b0, a0 * b2, out=out[:, 1])
+    np.subtract(a0 * b1, a1 * b0, out=out[:, 2])
+    return out
+
+
+def _row_sq_norm(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Squared Euclidean norm of each row of an (m, 3) array, summed left to right
+    as ``np.linalg.norm(a, axis=1)`` does (so its square root has the same bits)."""
+    s = a[:, 0] * a[:, 0]
+    s += a[:, 1] * a[:, 1]
+    s += a[:, 2] * a[:, 2]
+    return s
+
+
+def _col_sq_norm(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`_row_sq_norm` of ``a.T`` for a (3, m) array (the same sums)."""
+    s = a[0] * a[0]
+    s += a[1] * a[1]
+    s += a[2] * a[2]
+    return s
+
+
+def _signed_volume(p0: NDArray, x1: NDArray, x2: NDArray) -> float:
+    """Enclosed volume, the sum of p0 . (p1 x p2) / 6, from the (m, 3) positions of
+    the first corners and the (3, m) coordinates of the second and third."""
+    q = np.empty(p0.shape)
+    np.subtract(x1[1] * x2[2], x1[2] * x2[1], out=q[:, 0])
+    np.subtract(x1[2] * x2[0], x1[0] * x2[2], out=q[:, 1])
+    np.subtract(x1[0] * x2[1], x1[1] * x2[0], out=q[:, 2])
+    return float(np.einsum("ij,ij->i", p0, q).sum() / 6.0)
+
+
+class Mesh:
+    """A validated, consistently oriented triangle mesh.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array_like of float64
+        Vertex positions.
+    faces : (m, 3) array_like of int
+        Vertex indices of each triangle.
+    closed : bool, default True
+        Require a closed surface (every edge shared by exactly two faces). The
+        paper's operators (Hodge Laplacians with no boundary conditions, the
+        divergence-free projection) assume it.
+    orient_outward : bool, default True
+        On a closed surface, flip all faces if the enclosed volume is negative so
+        normals point outward.
+    min_area_ratio : float, default 1e-12
+        Faces with area below ``min_area_ratio * mean_edge_length**2`` are rejected
+        as degenerate.
+
+    Raises
+    ------
+    MeshError
+        On wrong shapes or dtypes, non-finite coordinates, indices out of range, a
+        face repeating a vertex, non-manifold edges, boundary edges when ``closed``
+        is True, inconsistent orientation, unreferenced vertices, non-manifold
+        vertices (faces forming more than one fan, e.g. bow-ties) or degenerate faces.
+    """
+
+    def __init__(
+        self,
+        vertices: NDArray[np.float64],
+        faces: NDArray[np.int64],
+        *,
+        closed: bool = True,
+        orient_outward: bool = True,
+        min_area_ratio: float = 1e-12,
+    ) -> None:
+        v, f = validated_arrays(vertices, faces)
+        self._v = v
+        self._f = f
+        self._v.setflags(write=False)
+        self._f.setflags(write=False)
+        self.closed = closed
+
+        rep = self._build_topology(closed)
+        self._build_geometry(rep, volume=closed and orient_outward)
+        area = self.face_areas
+        tol = min_area_ratio * self.mean_edge_length**2
+        bad = np.flatnonzero(area <= tol)
+        if bad.size:
+            raise MeshError(
+                f"degenerate faces (area <= {tol:.3g}): {id_list(bad)}; e.g. face {bad[0]} "
+                f"has area {area[bad[0]]:.3g}"
+            )
+        if closed and orient_outward and self.signed_volume < 0:
+            self._flip()
+
+    # ------------------------------------------------------------------ topology
+    # Why it is built this way: the edge table is one sort of the 3m half-edge keys
+    # ``min * n + max`` (packed with the half-edge index into one int64, so that a
+    # plain sort is stable and yields the permutation too). On the common input, a
+    # closed and consistently oriented manifold, every key then occurs exactly twice
+    # with opposite orientations, which one vectorised comparison confirms; only a mesh
+    # failing it takes the general path that locates the offending edges. The vertex
+    # fan (bow-tie) check walks the rotation of the outgoing half-edges around every
+    # vertex at once, a few gathers of n entries per step, instead of a graph search.
+    def _build_topology(self, closed: bool) -> NDArray[np.int64]:
+        """Edges, face-edge incidence, signs, edge faces, face neighbours; validates
+        the combinatorics. Returns one half-edge per edge (for the edge lengths)."""
+        f = self._f
+        n, m = self._v.shape[0], f.shape[0]
+        nh = 3 * m
+        # half-edge h = 3 f + k runs from corner k+1 to corner k+2 (opposite corner k)
+        tail = np.take(f, [1, 2, 0], axis=1).ravel()
+        head = np.take(f, [2, 0, 1], axis=1).ravel()
+        pos = tail < head  # runs along its edge's orientation (a -> b)
+        order, skey = _sorted_half_edges(tail, head, n)
+        signs = np.where(pos, np.int64(1), np.int64(-1)).reshape(m, 3)
+
+        paired = False
+        if nh % 2 == 0:
+            k0, k1 = skey[0::2], skey[1::2]
+            paired = bool(np.array_equal(k0, k1)) and not np.any(k0[1:] == k1[:-1])
+        if paired:
+            h0, h1 = order[0::2], order[1::2]
+            p0 = np.take(pos, h0)
+            paired = not np.any(p0 == np.take(pos, h1))
+        if paired:
+            # closed, manifold, consistently oriented: each edge has one half-edge in
+            # each direction, at sorted positions 2e and 2e + 1
+            ne = nh // 2
+            edges = np.empty((ne, 2), dtype=np.int64)
+            np.divmod(k0, n, out=(edges[:, 0], edges[:, 1]))
+            inv = np.empty(nh, dtype=np.int64)  # sorted position of each half-edge
+            inv[order] = np.arange(nh, dtype=np.int64)
+            fe = inv >> 1
+            inv ^= 1
+            twin = np.take(order, inv)
+            del inv
+            ef = np.empty((ne, 2), dtype=np.int64)
+            np.floor_divide(np.where(p0, h0, h1), 3, out=ef[:, 0])  # the face running a -> b
+            np.floor_divide(np.where(p0, h1, h0), 3, out=ef[:, 1])
+            nbr = twin // 3
+            rep = h0
+        else:
+            edges, fe, ef, nbr, twin, rep = general_topology(n, closed, order, skey, pos, signs)
+
+        self._edges = edges
+        self._face_edges = fe.reshape(m, 3)
+        self._face_edge_signs = signs
+        self._edge_faces = ef
+        self._face_neighbors = nbr.reshape(m, 3)
+        # every vertex must be used, and its faces must form one fan (no bow-ties)
+        deg = np.bincount(f.ravel(), minlength=n)
+        if not deg.all():
+            bad = np.flatnonzero(deg == 0)
+            raise MeshError(f"unreferenced vertices {id_list(bad)} (remove them before use)")
+        check_vertex_fans(m, twin, tail, deg)
+        return rep
+
+    def _flip(self) -> None:
+        """Reverse every face, (i, j, k) -> (i, k, j). The edge table is unchanged;
+        half-edge k of the flipped face is the reverse of half-edge [0, 2, 1][k]."""
+        perm = [0, 2, 1]
+        self._f = np.ascontiguousarray(self._f[:, perm])
+        self._f.setflags(write=False)
+        self._face_edges = np.ascontiguousarray(self._face_edges[:, perm])
+        self._face_edge_signs = np.ascontiguousarray(-self._face_edge_signs[:, perm])
+        self._edge_faces = np.ascontiguousarray(self._edge_faces[:, ::-1])
+        self._face_neighbors = np.ascontiguousarray(self._face_neighbors[:, perm])
+        for name in ("face_normals", "face_areas", "_cross", "_cross_norm", "signed_volume"):
+            self.__dict__.pop(name, None)
+        self._build_geometry(None, volume=False)
+
+    # ------------------------------------------------------------------ basic data
+    @property
+    def vertices(self) -> NDArray[np.float64]:
+        """(n, 3) float64 vertex positions (read-only)."""
+        return self._v
+
+    @property
+    def faces(self) -> NDArray[np.int64]:
+        """(m, 3) int64 vertex indices, consistently oriented (read-only)."""
+        return self._f
+
+    @property
+    def n_vertices(self) -> int:
+        return int(self._v.shape[0])
+
+    @property
+    def n_faces(self) -> int:
+        return int(self._f.shape[0])
+
+    @property
+    def n_edges(self) -> int:
+        return int(self._edges.shape[0])
+
+    @property
+    def edges(self) -> NDArray[np.int64]:
+        """(E, 2) int64 vertex pairs ``(a, b)`` with ``a < b``; orientation a -> b."""
+        return self._edges
+
+    @property
+    def face_edges(self) -> NDArray[np.int64]:
+        """(m, 3) int64: ``face_edges[f, k]`` is the edge opposite corner ``k`` of face ``f``."""
+        return self._face_edges
+
+    @property
+    def face_edge_signs(self) -> NDArray[np.int64]:
+        """(m, 3) ±1: orientation of ``face_edges`` relative to the face boundary."""
+        return self._face_edge_signs
+
+    @property
+    def edge_faces(self) -> NDArray[np.int64]:
+        """(E, 2) int64 faces of each edge; column 0 runs along the edge a -> b, column 1
+        against it; -1 marks a missing face on a boundary edge."""
+        return self._edge_faces
+
+    @property
+    def euler_characteristic(self) -> int:
+        return self.n_vertices - self.n_edges + self.n_faces
+
+    @property
+    def genus(self) -> int:
+        """Genus of a connected surface, (2 - chi - b) / 2 with b boundary loops
+        (``(2 - chi) / 2`` on a closed one)."""
+        return (2 - self.euler_characteristic - len(self.boundary_loops)) // 2
+
+    @cached_property
+    def boundary_loops(self) -> tuple[NDArray[np.int64], ...]:
+        """The boundary as closed vertex loops, each (k,) int64 with the surface on
+        its left (the direction its faces run along it), starting at its smallest
+        vertex index; ordered longest first (then by first vertex).
+        Empty on a closed mesh."""
+        open_edges = self.boundary_edges
+        if open_edges.size == 0:
+            return ()
+        ef = self._edge_faces
+        a, b = self._edges[open_edges, 0], self._edges[open_edges, 1]
+        along = ef[open_edges, 0] >= 0  # the face runs a -> b on this edge
+        tail = np.where(along, a, b)
+        head = np.where(along, b, a)
+        nxt = np.full(self.n_vertices, -1, dtype=np.int64)
+        nxt[tail] = head  # manifold: one boundary half-edge out of each vertex
+        seen = np.zeros(self.n_vertices, dtype=bool)
+        loops = []
+        for start in np.sort(tail):
+            if seen[start]:
+                continue
+            loop = [start]
+            seen[start] = True
+            v = nxt[start]
+            while v != start:
+                loop.append(v)
+                seen[v] = True
+                v = nxt[v]
+            loops.append(np.asarray(loop, dtype=np.int64))
+        v = self._v
+        length = [float(np.linalg.norm(v[np.roll(lp, -1)] - v[lp], axis=1).sum())
+                  for lp in loops]
+        order = sorted(range(len(loops)), key=lambda i: (-length[i], int(loops[i][0])))
+        return tuple(loops[i] for i in order)
+
+    @cached_property
+    def boundary_edges(self) -> NDArray[np.int64]:
+        """(E_b,) int64 indices of the edges with one face (empty on a closed mesh)."""
+        ef = self._edge_faces
+        return np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
+
+    def boundary_edge_normals(self) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+        """``(faces, normals)`` of :attr:`boundary_edges`: (E_b,) the face of each
+        boundary edge and (E_b, 3) the edge's unit normal in that face's plane
+        (``n_f × e``, up to orientation: the squared normal component of a field is
+        what uses it)."""
+        e = self.boundary_edges
+        f = self._edge_faces[e].max(axis=1)
+        d = self._v[self._edges[e, 1]] - self._v[self._edges[e, 0]]
+        nu = np.cross(self.face_normals[f], d)
+        return f, nu / np.linalg.norm(nu, axis=1, keepdims=True)
+
+    @cached_property
+    def boundary_vertex_mask(self) -> NDArray[np.bool_]:
+        """(n,) bool: the vertices on the boundary (all False on a closed mesh)."""
+        mask = np.zeros(self.n_vertices, dtype=bool)
+        for loop in self.boundary_loops:
+            mask[loop] = True
+        return mask
+
+    def boundary_loop_lengths(self) -> NDArray[np.float64]:
+        """(b,) float64 length of each of :attr:`boundary_loops` (length units)."""
+        v = self._v
+        return np.array([float(np.linalg.norm(v[np.roll(lp, -1)] - v[lp], axis=1).sum())
+                         for lp in self.boundary_loops])
+
+    # ------------------------------------------------------------------ geometry
+    def _build_geometry(self, rep: NDArray[np.int64] | None, *, volume: bool) -> None:
+        """Face cross products, their norms (areas, normals), the edge lengths from
+        the half-edge vectors (given one half-edge per edge, ``rep``) and, if asked,
+        the signed volume; one gather of the corner positions serves them all.
+
+        The arithmetic is the one of ``np.cross`` and ``np.linalg.norm(axis=1)`` on
+        (m, 3) rows, done on contiguous coordinate columns: the same bits, faster."""
+        v, f = self._v, self._f
+        m = f.shape[0]
+        vt = np.ascontiguousarray(v.T)
+        x0, x1, x2 = (np.take(vt, f[:, k], axis=1) for k in range(3))  # (3, m) each
+        u = x1 - x0
+        w = x2 - x0
+        c = np.empty((m, 3))
+        np.subtract(u[1] * w[2], u[2] * w[1], out=c[:, 0])
+        np.subtract(u[2] * w[0], u[0] * w[2], out=c[:, 1])
+        np.subtract(u[0] * w[1], u[1] * w[0], out=c[:, 2])
+        self.__dict__["_cross"] = c
+        self.__dict__["_cross_norm"] = np.sqrt(_row_sq_norm(c))
+        if rep is not None:
+            # half-edge k runs from corner k+1 to corner k+2: x2 - x1, x0 - x2 (= -w)
+            # and x1 - x0 (= u); the sign does not change the squared length
+            sq = np.empty((m, 3))
+            sq[:, 0] = _col_sq_norm(x2 - x1)
+            sq[:, 1] = _col_sq_norm(w)
+            sq[:, 2] = _col_sq_norm(u)
+            self.__dict__["edge_lengths"] = np.sqrt(sq.ravel()[rep])
+        if volume:
+            self.__dict__["signed_volume"] = _signed_volume(
+                np.take(v, f[:, 0], axis=0), x1, x2
+            )
+
+    def _face_cross(self) -> NDArray[np.float64]:
+        return self.__dict__["_cross"]
+
+    @property
+    def face_neighbors(self) -> NDArray[np.int64]:
+        """(m, 3) int64: ``face_neighbors[f, k]`` is the face across the edge opposite
+        corner ``k`` of face ``f`` (the other face of ``face_edges[f, k]``); -1 on a
+        boundary edge."""
+        return self._face_neighbors
+
+    @cached_property
+    def face_areas(self) -> NDArray[np.float64]:
+        """(m,) float64 triangle areas (length² units)."""
+        return 0.5 * self.__dict__["_cross_norm"]
+
+    @cached_property
+    def face_normals(self) -> NDArray[np.float64]:
+        """(m, 3) float64 unit normals (outward on closed surfaces)."""
+        return self._face_cross() / self.__dict__["_cross_norm"][:, None]
+
+    @cached_property
+    def barycenters(self) -> NDArray[np.float64]:
+        """(m, 3) float64 face barycenters."""
+        return self._v[self._f].mean(axis=1)
+
+    @cached_property
+    def edge_lengths(self) -> NDArray[np.float64]:
+        """(E,) float64 edge lengths."""
+        return np.linalg.norm(self._v[self._edges[:, 1]] - self._v[self._edges[:, 0]], axis=1)
+
+    @cached_property
+    def edge_midpoints(self) -> NDArray[np.float64]:
+        """(E, 3) float64 edge midpoints."""
+        return 0.5 * (self._v[self._edges[:, 0]] + self._v[self._edges[:, 1]])
+
+    @property
+    def mean_edge_length(self) -> float:
+        """Mean edge length h (the abscissa of the paper's convergence plots)."""
+        return float(self.edge_lengths.mean())
+
+    @property
+    def total_area(self) -> float:
+        return float(self.face_areas.sum())
+
+    @cached_property
+    def signed_volume(self) -> float:
+        """Enclosed volume (positive when normals point outward on a closed surface)."""
+        v, f = self._v, self._f
+        vt = np.ascontiguousarray(v.T)
+        return _signed_volume(np.take(v, f[:, 0], axis=0), np.take(vt, f[:, 1], axis=1),
+                              np.take(vt, f[:, 2], axis=1))
+
+    @cached_property
+    def cotangents(self) -> NDArray[np.float64]:
+        """(m, 3) float64 cotangent of each face's angle at corner k."""
+        p = self._v[self._f]
+        out = np.empty((self.n_faces, 3))
+        dbl = 2.0 * self.face_areas
+        for k in range(3):
+            u = p[:, (k + 1) % 3] - p[:, k]
+            w = p[:, (k + 2) % 3] - p[:, k]
+            out[:, k] = np.einsum("ij,ij->i", u, w) / dbl
+        return out
+
+    def project_to_faces(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Project an (m, 3) ambient field onto each face's plane."""
+        n = self.face_normals
+        return X - np.einsum("ij,ij->i", X, n)[:, None] * n
+
+    def check_face_field(
+        self, X: NDArray, name: str = "field", *, rtol: float = 1e-6
+    ) -> NDArray[np.float64]:
+        """Validate an (m, 3) face vector field: shape, finiteness, tangency.
+
+        Tangency is tested relative to the field's RMS magnitude: the normal
+        component may be at most ``rtol`` times it (round-off level for fields built
+        with :meth:`project_to_faces`).
+        """
+        X = np.asarray(X)
+        if X.shape != (self.n_faces, 3):
+            raise ValueError(
+                f"{name} must be a face field of shape ({self.n_faces}, 3); got {X.shape}"
+            )
+        X = np.asarray(X, dtype=np.float64)
+        if not np.isfinite(X).all():  # whole-array test first; locate only on failure
+            bad = np.flatnonzero(~np.all(np.isfinite(X), axis=1))
+            raise ValueError(f"{name} has non-finite values at faces {id_list(bad)}")
+        normal = np.abs(np.einsum("ij,ij->i", X, self.face_normals))
+        scale = np.sqrt(np.mean(np.einsum("ij,ij->i", X, X))) + 1e-300
+        tangent = normal <= rtol * scale
+        if not tangent.all():
+            bad = np.flatnonzero(~tangent)
+            raise ValueError(
+                f"{name} is not tangent to the faces: normal component up to "
+                f"{normal.max() / scale:.2e} of its RMS at faces {id_list(bad)}; project it "
+                f"with Mesh.project_to_faces first"
+            )
+        return X
+
+    def check_face_function(self, f: NDArray, name: str = "function") -> NDArray[np.float64]:
+        f = np.asarray(f)
+        if f.shape != (self.n_faces,):
+            raise ValueError(f"{name} must have shape ({self.n_faces},); got {f.shape}")
+        if not np.all(np.isfinite(f)):
+            raise ValueError(f"{name} has non-finite values")
+        return np.asarray(f, dtype=np.float64)
+
+    def __repr__(self) -> str:
+        return (
+            f"Mesh(n_vertices={self.n_vertices}, n_faces={self.n_faces}, "
+            f"n_edges={self.n_edges}, genus={self.genus if self.closed else '?'})"
+        )

@@ -1,0 +1,63 @@
+"""pymeshlab, loaded so that its TBB and adobe-lagrange's never clash.
+
+pymeshlab and adobe-lagrange each bundle a ``libtbb.so.12``; lagrange's is the newer one
+and serves both, pymeshlab's lacks symbols lagrange needs. Whichever library is loaded
+first wins, so :func:`preload_tbb` (called by ``import covder``) maps lagrange's TBB
+before anything else can, without importing lagrange itself.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+import os
+import sys
+from types import ModuleType
+
+import numpy as np
+
+from covder.core.mesh import Mesh
+
+__all__ = ["preload_tbb", "pymeshlab_module", "mesh_from_meshset"]
+
+
+def _lagrange_tbb() -> str | None:
+    spec = importlib.util.find_spec("lagrange")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    for folder in spec.submodule_search_locations:
+        path = os.path.join(folder, "libtbb.so.12")
+        if os.path.exists(path):
+            return path
+    return None
+
+
+def preload_tbb() -> None:
+    """Map adobe-lagrange's TBB globally if lagrange is installed and pymeshlab not loaded.
+
+    A no-op when pymeshlab is already imported (its TBB is then resident) or lagrange
+    is absent; it never imports either package.
+    """
+    if "pymeshlab" in sys.modules or "lagrange" in sys.modules:
+        return
+    path = _lagrange_tbb()
+    if path is not None:
+        try:
+            ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+        except OSError:
+            pass
+
+
+def pymeshlab_module() -> ModuleType:
+    """The ``pymeshlab`` module, imported after :func:`preload_tbb`."""
+    preload_tbb()
+    import pymeshlab
+
+    return pymeshlab
+
+
+def mesh_from_meshset(ms) -> Mesh:
+    """The current mesh of a ``pymeshlab.MeshSet`` as a validated :class:`Mesh`."""
+    m = ms.current_mesh()
+    return Mesh(np.asarray(m.vertex_matrix(), dtype=np.float64),
+                np.asarray(m.face_matrix(), dtype=np.int64))

@@ -1,0 +1,154 @@
+"""The paper's operators on face functions and face vector fields (Sections 3.4–3.5).
+
+Face functions are ``(m,)`` arrays, face vector fields ``(m, 3)`` arrays tangent to
+their faces; a field flattened to ``(3m,)`` is row-major (component c of face f at
+``3 f + c``). Every operator here is sparse; none builds a dense F×F matrix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from covder.core.dec import barycentric_gradients
+from covder.core.mesh import Mesh, cross_rows
+
+__all__ = [
+    "averaging_matrix",
+    "crouzeix_raviart_gradient",
+    "face_gradient",
+    "directional_derivative",
+    "covariant_derivative_matrix",
+    "tangent_projection_matrix",
+    "rotate_90",
+    "GRADIENTS",
+]
+
+#: gradients of the scalar basis behind the reduced D̃_U (see :func:`scalar_gradients`)
+GRADIENTS = ("auto", "face", "p1")
+
+
+def averaging_matrix(mesh: Mesh) -> sp.csr_matrix:
+    """Area-weighted averaging A of face values onto edges (eq. 9): (E, F) sparse,
+    ``A[e, f] = area_f / Σ_{g ∋ e} area_g`` for the faces f of edge e. Rows sum to one;
+    dimensionless."""
+    fe = mesh.face_edges.ravel()
+    fid = np.repeat(np.arange(mesh.n_faces), 3)
+    w = np.repeat(mesh.face_areas, 3)
+    total = np.bincount(fe, weights=w, minlength=mesh.n_edges)
+    return sp.csr_matrix((w / total[fe], (fe, fid)), shape=(mesh.n_edges, mesh.n_faces))
+
+
+def crouzeix_raviart_gradient(mesh: Mesh) -> sp.csr_matrix:
+    """Gradient of non-conforming (Crouzeix–Raviart) edge-midpoint functions (Polthier
+    2005, §2.3): (3F, E) sparse, row ``3 f + c`` gives component c of the constant
+    gradient in face f. The midpoint hat of the edge opposite corner k is
+    ``1 - 2 λ_k``, so its gradient is ``-2 ∇λ_k``. Units: 1 / length."""
+    g = barycentric_gradients(mesh)
+    m = mesh.n_faces
+    rows = (3 * np.arange(m)[:, None, None] + np.arange(3)[None, None, :]).repeat(3, axis=1)
+    cols = np.broadcast_to(mesh.face_edges[:, :, None], (m, 3, 3))
+    vals = -2.0 * g  # (m, k, c)
+    return sp.csr_matrix(
+        (vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * m, mesh.n_edges)
+    )
+
+
+def _averaging_stencil(mesh: Mesh) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """For face f and its edge k: the faces of that edge (m, 3, 2) and their weights
+    in A (m, 3, 2); a missing face (boundary) has index 0 and weight 0."""
+    ef = mesh.edge_faces[mesh.face_edges]  # (m, 3, 2)
+    valid = ef >= 0
+    idx = np.where(valid, ef, 0)
+    w = np.where(valid, mesh.face_areas[idx], 0.0)
+    return idx, w / w.sum(axis=2, keepdims=True)
+
+
+def face_gradient(mesh: Mesh) -> sp.csr_matrix:
+    """The paper's gradient of face functions ∇̃f = ∇ A f (Section 3.4): (3F, F)
+    sparse, the CR gradient of the edge-averaged values. Tangent to each face.
+    Units: 1 / length."""
+    idx, w = _averaging_stencil(mesh)
+    g = -2.0 * barycentric_gradients(mesh)  # (m, k, c): gradient of edge k's CR hat
+    m = mesh.n_faces
+    vals = g[:, :, None, :] * w[:, :, :, None]  # (m, k, j, c)
+    rows = np.broadcast_to(3 * np.arange(m)[:, None, None, None] + np.arange(3), vals.shape)
+    cols = np.broadcast_to(idx[:, :, :, None], vals.shape)
+    return sp.csr_matrix((vals.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * m, m))
+
+
+def directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
+    """The directional derivative of face functions D̃_U f = ⟨∇ A f, U⟩ (eq. 9):
+    (F, F) sparse CSR with exactly four stored entries a row (the face and its three
+    edge neighbours; on a boundary edge the face itself). Units: |U| / length.
+
+    Assembled directly from the stencil (no sparse-sparse product): row f holds
+    ``c_fk A[e_k, g]`` for the faces g of its edges e_k, with ``c_fk = ⟨-2∇λ_k, U_f⟩
+    = -⟨e_k, U_f × n_f⟩ / area_f`` (e_k the edge opposite corner k, counter-clockwise).
+    """
+    return _directional_derivative(mesh, mesh.check_face_field(U, "U"))
+
+
+def _directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
+    # The same arithmetic as the textbook form (corner positions mesh.vertices[faces],
+    # np.cross, edge_faces[face_edges] for the neighbours), on contiguous row gathers
+    # (np.take) and the mesh's cached face neighbours: identical values, a fraction of
+    # the memory traffic.
+    m = mesh.n_faces
+    f = np.arange(m)
+    v, faces = mesh.vertices, mesh.faces
+    p0, p1, p2 = (np.take(v, faces[:, k], axis=0) for k in range(3))
+    area = mesh.face_areas
+    w = cross_rows(U, mesh.face_normals) / -area[:, None]
+    c = np.empty((m, 3))
+    c[:, 0] = np.einsum("ij,ij->i", p2 - p1, w)
+    c[:, 1] = np.einsum("ij,ij->i", p0 - p2, w)
+    c[:, 2] = -c[:, 0] - c[:, 1]  # the hat gradients sum to zero
+    other = mesh.face_neighbors  # (m, 3): the other face of each edge, -1 on a boundary
+    boundary = other < 0
+    has_boundary = bool(boundary.any())
+    if has_boundary:
+        other = np.where(boundary, f[:, None], other)
+    own = area[:, None] / (area[:, None] + np.take(area, other))  # A[e_k, f]
+    if has_boundary:
+        own[boundary] = 1.0
+    data = np.empty((m, 4))
+    data[:, 0] = np.einsum("ij,ij->i", c, own)
+    data[:, 1:] = c * (1.0 - own)
+    # the index dtype scipy would pick anyway (int32 while it fits), built directly
+    itype = np.int32 if 4 * m < np.iinfo(np.int32).max else np.int64
+    idx = np.empty((m, 4), dtype=itype)
+    idx[:, 0] = f
+    idx[:, 1:] = other
+    indptr = np.arange(0, 4 * m + 1, 4, dtype=itype)
+    D = sp.csr_matrix((data.ravel(), idx.ravel(), indptr), shape=(m, m))
+    D.sum_duplicates()  # sorts each row; boundary rows repeat the diagonal
+    return D
+
+
+def tangent_projection_matrix(mesh: Mesh) -> sp.csr_matrix:
+    """(3F, 3F) block-diagonal projection P_f = I - n nᵀ onto each face plane."""
+    n = mesh.face_normals
+    m = mesh.n_faces
+    P = np.eye(3)[None] - n[:, :, None] * n[:, None, :]
+    rows = (3 * np.arange(m)[:, None, None] + np.arange(3)[None, :, None]).repeat(3, axis=2)
+    cols = (3 * np.arange(m)[:, None, None] + np.arange(3)[None, None, :]).repeat(3, axis=1)
+    return sp.csr_matrix((P.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * m, 3 * m))
+
+
+def rotate_90(mesh: Mesh, X: NDArray[np.float64]) -> NDArray[np.float64]:
+    """J X: each face vector turned by +π/2 about the outward face normal (n × X)."""
+    return np.cross(mesh.face_normals, X)
+
+
+def covariant_derivative_matrix(
+    mesh: Mesh, U: NDArray[np.float64]
+) -> sp.csr_matrix:
+    """Full-resolution ∇̃_U as a sparse (3F, 3F) matrix on flattened face fields:
+    ``P (D̃_U ⊗ I_3)``. Not skew-symmetric in general (see the notes on the
+    full-resolution transport)."""
+    D = directional_derivative(mesh, U)
+    return (tangent_projection_matrix(mesh) @ sp.kron(D, sp.eye(3), format="csr")).tocsr()
+
+

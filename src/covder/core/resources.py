@@ -1,0 +1,90 @@
+"""Wall time and peak memory of a call (the benchmarks and the experiments that report cost)."""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import gc
+import resource
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+#: a call faster than this is repeated and the best of ``REPEATS`` is kept
+FAST_S = 1.0
+
+
+REPEATS = 3
+
+
+# =========================================================================== measuring
+@dataclass
+class Measurement:
+    """One timed call: best wall time over ``runs`` calls, peak memory in MiB."""
+
+    seconds: float
+    runs: int
+    peak_mb: float
+    children_peak_mb: float
+    result: Any = None
+
+
+def _proc_status_kib(field: str) -> int | None:
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith(field + ":"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def _malloc_trim() -> None:
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+
+
+def _reset_peak() -> bool:
+    """Reset this process's RSS high-water mark to its current RSS (Linux >= 4.0)."""
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+        return True
+    except OSError:
+        return False
+
+
+def _self_peak_kib() -> int:
+    hwm = _proc_status_kib("VmHWM")
+    return hwm if hwm is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+
+def measure(fn: Callable[[], Any], *, keep: bool = False, repeat: bool = True) -> Measurement:
+    """Time ``fn()`` and record its peak memory above the current resident set.
+
+    The first call's result is dropped before the next call, so repeats do not stack
+    up memory. ``keep`` returns the last result in ``Measurement.result``; ``repeat``
+    False forces a single run (for calls whose first run differs, e.g. cold caches).
+    """
+    gc.collect()
+    _malloc_trim()
+    if _reset_peak():
+        base = _proc_status_kib("VmRSS") or 0
+    else:  # no reset: the setup's own peak is the floor (a lower bound on the task's)
+        base = _self_peak_kib()
+    times: list[float] = []
+    result = None
+    n = 1
+    while len(times) < n:
+        result = None
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+        if len(times) == 1 and repeat and times[0] < FAST_S:
+            n = REPEATS
+    peak = max(0, _self_peak_kib() - base) / 1024.0
+    child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    child_mb = max(0, child - base) / 1024.0 if child else 0.0
+    return Measurement(min(times), len(times), peak, child_mb, result if keep else None)

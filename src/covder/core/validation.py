@@ -1,0 +1,178 @@
+"""Validation of a :class:`~covder.core.mesh.Mesh` at the door: its errors, the checks
+of the input arrays, and the checks of the combinatorics (manifold edges and vertices,
+boundary, orientation) with the general edge table that locates the offenders; every
+message names the offending face, edge or vertex."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["MeshError", "OpenMeshError", "id_list", "validated_arrays", "general_topology",
+           "check_vertex_fans"]
+
+
+class MeshError(ValueError):
+    """A mesh failed validation; the message names the problem and where it is."""
+
+
+class OpenMeshError(MeshError):
+    """The mesh has boundary edges where a closed surface was required
+    (``Mesh(..., closed=True)``, or an operation that needs one)."""
+
+
+def id_list(ids: NDArray, limit: int = 5) -> str:
+    """The first ``limit`` ids, comma-separated, and how many there are in all."""
+    ids = np.asarray(ids).ravel()
+    shown = ", ".join(str(int(i)) for i in ids[:limit])
+    return shown + (f", ... ({ids.size} in all)" if ids.size > limit else "")
+
+
+def validated_arrays(vertices: NDArray, faces: NDArray
+                     ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Own C-contiguous float64 / int64 copies of the vertex and face arrays, after
+    checking shapes, dtypes, finite coordinates, index range and repeated vertices."""
+    v = np.asarray(vertices)
+    f = np.asarray(faces)
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise MeshError(f"vertices must have shape (n, 3); got {v.shape}")
+    if f.ndim != 2 or f.shape[1] != 3:
+        raise MeshError(f"faces must have shape (m, 3) (triangles only); got {f.shape}")
+    if v.shape[0] < 3:
+        raise MeshError(f"a mesh needs at least 3 vertices; got {v.shape[0]}")
+    if f.shape[0] == 0:
+        raise MeshError("the mesh has no faces")
+    if not np.issubdtype(v.dtype, np.number) or np.iscomplexobj(v):
+        raise MeshError(f"vertices must be real numbers; got dtype {v.dtype}")
+    if not np.issubdtype(f.dtype, np.integer):
+        if np.issubdtype(f.dtype, np.floating) and np.all(np.isfinite(f)) and np.all(
+            f == np.round(f)
+        ):
+            f = f.astype(np.int64)
+        else:
+            raise MeshError(f"faces must hold integer vertex indices; got dtype {f.dtype}")
+    # own copies: the mesh is immutable and must not alias the caller's arrays
+    v = np.array(v, dtype=np.float64, order="C", copy=True)
+    f = np.array(f, dtype=np.int64, order="C", copy=True)
+
+    n = v.shape[0]
+    # each check runs a cheap whole-array test first and locates the culprits only
+    # when it fails
+    if not np.isfinite(v).all():
+        bad = np.flatnonzero(~np.all(np.isfinite(v), axis=1))
+        raise MeshError(f"non-finite (NaN or inf) coordinates at vertices {id_list(bad)}")
+    if f.min() < 0 or f.max() >= n:
+        bad = np.flatnonzero(np.any((f < 0) | (f >= n), axis=1))
+        raise MeshError(f"faces {id_list(bad)} index vertices outside 0..{n - 1}")
+    bad = np.flatnonzero((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 2] == f[:, 0]))
+    if bad.size:
+        raise MeshError(f"faces {id_list(bad)} repeat a vertex (e.g. face {bad[0]} = "
+                        f"{f[bad[0]].tolist()})")
+    return v, f
+
+
+def general_topology(n: int, closed: bool, order: NDArray[np.int64], skey: NDArray[np.int64],
+                     pos: NDArray[np.bool_], signs: NDArray[np.int64]) -> tuple[NDArray, ...]:
+    """The edge table of any mesh, raising on non-manifold edges, boundary edges
+    (when ``closed``) and inconsistent orientation, in that order."""
+    nh = order.size
+    step = skey[1:] != skey[:-1]
+    first = np.flatnonzero(np.r_[True, step])
+    e_sorted = np.concatenate([[0], np.cumsum(step)])  # edge of each sorted half-edge
+    fe = np.empty(nh, dtype=np.int64)
+    fe[order] = e_sorted
+    ukey = skey[first]
+    edges = np.stack([ukey // n, ukey % n], axis=1)
+    ne = edges.shape[0]
+    count = np.diff(np.r_[first, nh])
+    bad = np.flatnonzero(count > 2)
+    if bad.size:
+        e = edges[bad[0]]
+        raise MeshError(
+            f"non-manifold edges {id_list(bad)} (shared by more than two faces); e.g. edge "
+            f"{bad[0]} between vertices {e[0]} and {e[1]} is in {count[bad[0]]} faces"
+        )
+    boundary = np.flatnonzero(count == 1)
+    if closed and boundary.size:
+        e = edges[boundary[0]]
+        raise OpenMeshError(
+            f"the surface is open: {boundary.size} boundary edges (e.g. edge {boundary[0]} "
+            f"between vertices {e[0]} and {e[1]}); a closed surface is required"
+        )
+    # consistent orientation: the two faces of an interior edge traverse it oppositely
+    s_sorted = signs.ravel()[order]
+    i0 = first[count == 2]
+    same = s_sorted[i0] == s_sorted[i0 + 1]
+    if np.any(same):
+        bad = e_sorted[i0[same]]
+        faces = order[i0[same][0]] // 3, order[i0[same][0] + 1] // 3
+        raise MeshError(
+            f"inconsistent orientation at edges {id_list(bad)}: e.g. faces {faces[0]} and "
+            f"{faces[1]} traverse edge {bad[0]} in the same direction"
+        )
+    # edge -> its (up to) two half-edges, column 0 the one traversing it a -> b
+    col = (s_sorted < 0).astype(np.int64)
+    eh = np.full((ne, 2), -1, dtype=np.int64)
+    eh[e_sorted, col] = order
+    ef = np.where(eh >= 0, eh // 3, -1)
+    side = pos.astype(np.int64)  # column of the twin: 1 for a -> b, 0 otherwise
+    twin = eh[fe, side]
+    nbr = ef[fe, side]
+    return edges, fe, ef, nbr, twin, order[first]
+
+
+def check_vertex_fans(m: int, twin: NDArray, tail: NDArray, deg: NDArray) -> None:
+    """Raise :class:`MeshError` on vertices whose faces form more than one fan (m faces;
+    twin, tail per half-edge, deg per vertex)."""
+    # The faces around a manifold vertex form one fan. Around vertex v, the
+    # outgoing half-edge h is followed by rot(h) = twin(prev(h)), prev(h) being the
+    # half-edge before h in its face (it ends at v). rot is injective; its orbits
+    # at v are v's fans: cycles, or paths starting at a boundary half-edge. So v is
+    # manifold iff the orbit of one start (a boundary half-edge if v has one)
+    # holds all deg(v) half-edges at v and v has at most one boundary half-edge out.
+    n = deg.size
+    nh = 3 * m
+    rot = np.take(twin.reshape(m, 3), [2, 0, 1], axis=1).ravel()
+    start = np.empty(n, dtype=np.int64)
+    start[tail] = np.arange(nh, dtype=np.int64)
+    suspect = np.zeros(n, dtype=bool)
+    boundary = np.flatnonzero(twin < 0)
+    if boundary.size:
+        vb = tail[boundary]
+        start[vb] = boundary
+        suspect |= np.bincount(vb, minlength=n) > 1
+    length = np.zeros(n, dtype=np.int64)
+    act = np.arange(n, dtype=np.int64)
+    st = start
+    cur = start
+    for steps in range(1, int(deg.max()) + 1):
+        nxt = np.take(rot, cur)
+        done = nxt == st
+        if boundary.size:
+            done |= nxt < 0
+        if done.any():
+            length[act[done]] = steps
+            keep = ~done
+            act, st, nxt = act[keep], st[keep], nxt[keep]
+            if not act.size:
+                break
+        cur = nxt
+    suspect |= length != deg
+    if not suspect.any():
+        return
+    # locate and count the fans exactly (connected components of the rotation)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    src = np.flatnonzero(rot >= 0)
+    g = coo_matrix((np.ones(src.size), (src, rot[src])), shape=(nh, nh))
+    ncomp, labels = connected_components(g, directed=False)
+    owner = np.empty(ncomp, dtype=np.int64)
+    owner[labels] = tail
+    per_vertex = np.bincount(owner, minlength=n)
+    bad = np.flatnonzero(per_vertex > 1)
+    if bad.size:
+        raise MeshError(
+            f"non-manifold vertices {id_list(bad)}: their faces form more than one fan "
+            f"(e.g. vertex {bad[0]} joins {per_vertex[bad[0]]} separate fans)"
+        )

@@ -1,0 +1,138 @@
+"""Experiments of the shape operator (beyond the paper): principal curvatures on the
+sphere, ellipsoid and torus against the analytic ones and lagrange's, convergence slopes."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.apps.curvature import SHAPE_N_SCALAR, shape_operator
+from covder.core.mesh import Mesh
+from covder.experiments.convergence import fit_slopes
+from covder.experiments.peers import lagrange_principal_curvatures
+from covder.reduced.basis import ScalarBasis
+from covder.shapes.analytic import Ellipsoid, Torus, principal_curvatures_reference
+
+
+# --------------------------------------------------------------------------- validation
+def relative_rmse(weights: NDArray[np.float64], k1: NDArray[np.float64],
+                  k2: NDArray[np.float64], r1: NDArray[np.float64],
+                  r2: NDArray[np.float64]) -> float:
+    """Relative RMSE of principal curvatures against a reference, weighted (face or
+    vertex areas): ``sqrt(Σ w ((k1 - r1)² + (k2 - r2)²) / Σ w (r1² + r2²))``."""
+    num = np.sum(weights * ((k1 - r1) ** 2 + (k2 - r2) ** 2))
+    return float(np.sqrt(num / np.sum(weights * (r1**2 + r2**2))))
+
+
+def reference_surface(shape: str, axes=(1.0, 0.85, 0.7)) -> Ellipsoid | Torus:
+    """The analytic surface of a ``covder.shapes.make`` name: 'sphere' (the unit
+    sphere), 'ellipsoid' (``axes``) or 'torus' (R = 1, r = 0.4)."""
+    if shape == "sphere":
+        return Ellipsoid()
+    if shape == "ellipsoid":
+        return Ellipsoid(tuple(float(a) for a in axes))
+    if shape == "torus":
+        return Torus()
+    raise ValueError(f"no analytic curvature for shape {shape!r}; choose sphere, ellipsoid "
+                     f"or torus")
+
+
+def vertex_areas(mesh: Mesh) -> NDArray[np.float64]:
+    """(n,) barycentric vertex areas (a third of each incident face)."""
+    va = np.zeros(mesh.n_vertices)
+    np.add.at(va, mesh.faces.ravel(), np.repeat(mesh.face_areas / 3.0, 3))
+    return va
+
+
+def curvature_experiment(
+    mesh: Mesh,
+    surface: Ellipsoid | Torus,
+    scalar: ScalarBasis | None,
+    *,
+    n_scalar: int = SHAPE_N_SCALAR,
+    peers: bool = True,
+) -> tuple[dict, dict[str, NDArray]]:
+    """Principal curvatures of one mesh against the analytic ones: covder's default
+    (:func:`shape_operator` with a P1 basis of ``n_scalar`` functions, vertex normals
+    and the P1 gradient), covder's face-based reduced variant (the paper's D̃ of the
+    face normals in ``scalar``; skipped when None), covder at full resolution, and
+    adobe-lagrange's vertex-based ``polyddg.compute_principal_curvatures``.
+
+    Fairness: covder's values are per face, compared at each face's surface point (the
+    barycenter mapped onto the surface); lagrange's are per vertex, compared at the
+    vertices (which lie on the surface) with barycentric vertex areas as weights — each
+    method at its own sample points — and additionally averaged to faces (mean of the
+    three corners) against the face reference. Times: the operator only (covder: given
+    the scalar basis, whose eigensolve is timed separately as ``seconds_basis``;
+    lagrange: operator assembly and curvature computation from the mesh).
+
+    Returns ``(row, arrays)``: ``row`` has faces, h, rmse_rel and max_abs errors of every
+    method, seconds, the asymmetry (RMS and max); ``arrays`` the per-face and per-vertex
+    curvatures and references (for the figure).
+    """
+
+    r1, r2, _, _ = principal_curvatures_reference(surface, mesh.barycenters)
+    a = mesh.face_areas
+    row: dict = {"faces": mesh.n_faces, "vertices": mesh.n_vertices,
+                 "h": mesh.mean_edge_length}
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                  "k1_ref": r1, "k2_ref": r2}
+    t = time.perf_counter()
+    p1 = ScalarBasis(mesh, min(int(n_scalar), mesh.n_vertices), construction="p1")
+    row["seconds_basis"] = time.perf_counter() - t
+    variants = [("covder", p1, {}), ("covder_full", None, {})]
+    if scalar is not None:
+        variants.append(("covder_face", scalar, {"normals": "face", "gradient": "face"}))
+    for name, sb, opts in variants:
+        t = time.perf_counter()
+        S = shape_operator(mesh, sb, **opts)
+        row[f"seconds_{name}"] = time.perf_counter() - t
+        row[f"rmse_rel_{name}"] = relative_rmse(a, S.k1, S.k2, r1, r2)
+        row[f"max_abs_{name}"] = float(max(np.abs(S.k1 - r1).max(), np.abs(S.k2 - r2).max()))
+        row[f"asymmetry_rms_{name}"] = float(np.sqrt(np.sum(a * S.asymmetry**2) / a.sum()))
+        row[f"asymmetry_max_{name}"] = float(S.asymmetry.max())
+        arrays[f"k1_{name}"], arrays[f"k2_{name}"] = S.k1, S.k2
+    row["n_scalar"] = p1.size
+    row["n_scalar_face"] = -1 if scalar is None else scalar.size
+    if peers:
+        v1, v2, _, _ = principal_curvatures_reference(surface, mesh.vertices)
+        lg = lagrange_principal_curvatures(mesh)
+        row["seconds_lagrange"] = lg.seconds
+        row["rmse_rel_lagrange"] = relative_rmse(vertex_areas(mesh), lg.kmax, lg.kmin, v1, v2)
+        row["max_abs_lagrange"] = float(max(np.abs(lg.kmax - v1).max(),
+                                            np.abs(lg.kmin - v2).max()))
+        f1, f2 = lg.kmax[mesh.faces].mean(axis=1), lg.kmin[mesh.faces].mean(axis=1)
+        row["rmse_rel_lagrange_faces"] = relative_rmse(a, f1, f2, r1, r2)
+        arrays.update(k1_lagrange=lg.kmax, k2_lagrange=lg.kmin, k1_vertex_ref=v1,
+                      k2_vertex_ref=v2)
+    return row, arrays
+
+
+def curvature_slopes(table, methods=("covder", "covder_face", "covder_full",
+                                     "lagrange")):
+    """Least-squares log-log slopes of ``rmse_rel_<method>`` against h per shape (and
+    the level range they span; :func:`covder.experiments.convergence.fit_slopes`): a
+    pandas DataFrame with columns shape, method, levels, slope, rmse_rel_finest. A
+    method with a missing value at some level of a shape is left out for that shape."""
+    import pandas as pd
+
+    cols = [f"rmse_rel_{m}" for m in methods if f"rmse_rel_{m}" in table]
+    long = table.melt(id_vars=["shape", "level", "h"], value_vars=cols, var_name="method",
+                      value_name="rmse_rel")
+    long["method"] = long["method"].str.removeprefix("rmse_rel_")
+    complete = long.groupby(["shape", "method"], sort=False)["rmse_rel"].transform(
+        lambda v: v.notna().all())
+    fit = fit_slopes(long[complete], ["shape", "method"], "rmse_rel", sort_groups=False,
+                     min_points=2, ends=True)
+    if fit.empty:
+        return pd.DataFrame(columns=["shape", "method", "levels", "slope", "rmse_rel_finest"])
+    shapes = list(dict.fromkeys(table["shape"]))  # shape by shape, methods in their order
+    fit = fit.sort_values(["shape", "method"], key=lambda c: c.map(
+        {v: i for i, v in enumerate(shapes if c.name == "shape" else methods)}),
+        kind="stable", ignore_index=True)
+    return pd.DataFrame({
+        "shape": fit["shape"], "method": fit["method"],
+        "levels": fit["first_level"].astype(str) + "-" + fit["last_level"].astype(str),
+        "slope": fit["slope"], "rmse_rel_finest": fit["finest_rmse_rel"]})

@@ -1,0 +1,369 @@
+"""The design figures' experiments: the sphere's Dirichlet energies (Figure 12), Killing
+fields (Figure 5), smoothest fields (Figure 11), the Oloid's constant-norm fields
+(Figure 9) and reflective symmetry (Figure 10); the design meshes and saved bases."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pandas as pd
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from covder import shapes
+from covder.apps.design import (
+    as_gradient_fields,
+    constant_norm_fields,
+    energies_of,
+    geodesic_curvature,
+    killing_fields,
+    norm_deviation,
+    reflection_plane,
+    smoothest_fields,
+    symmetry_matrix,
+)
+from covder.apps.transport import face_variation
+from covder.core.flowlines import join_polylines, seed_faces, trace, trace_both_ways
+from covder.core.io import load_mesh
+from covder.core.mesh import Mesh
+from covder.core.operators import rotate_90
+from covder.core.progress import track
+from covder.experiments import peers as peer_mod
+from covder.reduced.basis import ScalarBasis, VectorBasis
+from covder.reduced.energies import (
+    energy_matrices,
+    field_energies,
+    operator_energy_matrices,
+)
+from covder.shapes import oloid
+
+#: the paper's smallest Dirichlet energy on the unit sphere (Section 5.2)
+PAPER_ENERGY = 0.9515
+
+log = logging.getLogger(__name__)
+
+
+#: the paper's value for Knöppel et al. [2013] on the same sphere
+PAPER_KNOPPEL_ENERGY = 1.0017
+
+
+def load_design_basis(
+    mesh_path, scalar_path, vector_path, n_fields: int, n_scalar: int | None = None,
+) -> tuple[Mesh, ScalarBasis, VectorBasis]:
+    """``(mesh, scalar, basis)`` for a design experiment from saved files: the mesh, the
+    scalar basis (all of it is returned), and the saved vector basis truncated to
+    ``n_fields`` and re-bound to the first ``n_scalar`` scalar functions (default: all;
+    the N_f saved with the vector basis is not used — the fields do not depend on it)."""
+
+    mesh = load_mesh(mesh_path)
+    scalar = ScalarBasis.load(mesh, scalar_path)
+    vector = VectorBasis.load(mesh, vector_path)
+    if n_fields > vector.size:
+        raise ValueError(f"{vector_path}: {vector.size} fields, {n_fields} requested")
+    sb = scalar if n_scalar is None else scalar.truncated(int(n_scalar))
+    return mesh, scalar, vector.with_scalar(sb).truncated(int(n_fields))
+
+
+# =========================================================================== shapes
+#: the shapes of the design experiments (see :func:`design_mesh`)
+DESIGN_SHAPES = ("sphere", "ellipsoid", "spheroid", "torus", "oloid", "cow", "bunny",
+                 "bone", "airplane")
+
+
+def design_mesh(shape: str, level: int = 4) -> Mesh:
+    """The meshes of the design figures: ``sphere`` (unit icosphere), ``ellipsoid``
+    (tri-axial, axes (1, 0.85, 0.7)), ``spheroid`` (the ellipsoid of revolution with
+    axes (1, 1, 0.7): exactly one Killing field, the rotation about z), ``torus``
+    (:func:`covder.shapes.torus`: 3,328 faces at level 2), ``oloid``
+    (:func:`covder.shapes.oloid.oloid`) — all at ``level`` — and the pymeshlab scans
+    (``cow``, …; level ignored)."""
+
+    if shape in DESIGN_SHAPES:
+        return shapes.make(shape, level)
+    raise ValueError(f"unknown design shape {shape!r}; choose one of {', '.join(DESIGN_SHAPES)}")
+
+
+# =========================================================================== experiments
+def _random_unit_energy(E: NDArray[np.float64], seed: int) -> float:
+    """Energy of a random unit-L² field of the basis (normal coefficients, seeded)."""
+    a = np.random.default_rng(seed).normal(size=E.shape[0])
+    a /= np.linalg.norm(a)
+    return float(a @ E @ a)
+
+
+def sphere_dirichlet_experiment(
+    mesh: Mesh, basis: VectorBasis, level: int, *, count: int = 7,
+    operator_fields: int = 100, n_scalars: tuple[int, ...] = (),
+    scalar: ScalarBasis | None = None, peers: tuple[str, ...] = ("potpourri3d", "lagrange"),
+) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, NDArray]]:
+    """Figure 12 on one unit-sphere level: our smoothest field beside the peers'.
+
+    Returns ``(row, sweep, arrays)``. ``row`` (one row) holds the table columns
+    ``level, faces, paper, paper_knoppel, analytic, ours, potpourri3d, lagrange`` and
+    ``ours_second`` (the 7th value, analytic 5), ``ours_six_mean``, ``ours_operator``
+    (the paper-style rescaled Hilbert–Schmidt minimum on the first
+    ``operator_fields`` fields), ``potpourri3d_own`` / ``lagrange_own`` (each peer's
+    own eigenvalue), the peers' represented fractions and timings. A peer's "ours"
+    value is the phase average ``(E(V) + E(JV)) / 2`` of its unit field V and the
+    quarter-turn JV (its own energy is phase invariant; ours differs between the
+    Killing and gradient triplets by ~5e-4). ``sweep`` has one row per N_f of
+    ``n_scalars`` (re-projections of ``scalar``, which must be at least that large):
+    the six smallest energies. ``arrays``: vertices, faces and the fields drawn."""
+    import time
+
+
+    t0 = time.perf_counter()
+    E = energy_matrices(basis)
+    F, w = smoothest_fields(basis, count, energies=E)
+    t_ours = time.perf_counter() - t0
+    row = {"level": int(level), "faces": mesh.n_faces, "paper": PAPER_ENERGY,
+           "paper_knoppel": PAPER_KNOPPEL_ENERGY, "analytic": 1.0, "ours": float(w[0]),
+           "ours_six_mean": float(np.mean(w[:6])),
+           "ours_second": float(w[6]) if count > 6 else np.nan,
+           "n_fields": basis.size, "n_scalar": basis.n_scalar, "seconds_ours": t_ours}
+    k_op = min(int(operator_fields), basis.size)
+    if k_op and basis.scalar is not None:
+        t = time.perf_counter()
+        Eo = operator_energy_matrices(basis.truncated(k_op))
+        row["ours_operator"] = float(sla.eigvalsh(Eo.dirichlet, subset_by_index=[0, 0])[0])
+        row["operator_fields"] = k_op
+        row["seconds_operator"] = time.perf_counter() - t
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                  "ours": F[0], "ours_energy": np.array(w)}
+    for name in track(peers, "Figure 12 peers", info=str):
+        fn = {"potpourri3d": peer_mod.potpourri3d_smoothest,
+              "lagrange": peer_mod.lagrange_smoothest}[name]
+        p = fn(mesh)
+        e1 = field_energies(mesh, p.face_field, basis.scalar)
+        e2 = field_energies(mesh, rotate_90(mesh, p.face_field), basis.scalar)
+        row[name] = 0.5 * (e1["dirichlet"] + e2["dirichlet"])
+        row[f"{name}_own"] = p.eigenvalue
+        row[f"{name}_represented"] = e1["represented"]
+        row[f"seconds_{name}"] = p.seconds
+        arrays[name] = p.face_field
+    arrays.update(_flow_arrays(mesh, {n: arrays[n] for n in ("ours", *peers)}))
+    sweep = []
+    for nf in n_scalars:
+        if scalar is None or nf > scalar.size:
+            raise ValueError(f"the N_f sweep needs a scalar basis of at least {nf} functions")
+        b = basis.with_scalar(scalar.truncated(int(nf)))
+        try:
+            ws = smoothest_fields(b, 6)[1]
+        except ValueError as exc:  # spurious modes at this N_f: record, do not fail
+            log.warning("N_f = %d: %s", nf, exc)
+            ws = np.full(6, np.nan)
+        sweep.append({"level": int(level), "faces": mesh.n_faces, "n_scalar": int(nf),
+                      "n_fields": basis.size, **{f"energy_{i}": float(x)
+                                                 for i, x in enumerate(ws)}})
+    return pd.DataFrame([row]), pd.DataFrame(sweep), arrays
+
+
+def killing_experiment(
+    mesh: Mesh, basis: VectorBasis, shape: str, *, count: int = 4, seed: int = 0,
+    operator_fields: int = 0, energy: str = "pointwise",
+) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """Figure 5 on one shape: the ``count`` most Killing fields.
+
+    ``energy``: "pointwise" (the reduced ambient Jacobian) or "bochner" (P1 bases:
+    :func:`bochner_energy_matrices`). One row per rank: ``energy``
+    (``∫‖∇V + ∇Vᵀ‖² / ∫|V|²``),
+    ``random_energy`` (a random unit-L² field of the same basis, seeded),
+    ``ratio = energy / random_energy`` and ``ratio_to_next`` (energy / next energy),
+    and, when ``operator_fields`` > 0, ``operator_energy`` (the paper's ‖C + Cᵀ‖²,
+    rescaled, on that many fields). ``arrays``: vertices, faces, fields (count, m, 3)."""
+    E = energies_of(basis, None, energy)
+    F, w = killing_fields(basis, count + 1, energies=E)
+    rnd = _random_unit_energy(E.killing, seed)
+    op = np.full(count, np.nan)
+    if operator_fields:
+        Eo = operator_energy_matrices(basis.truncated(min(operator_fields, basis.size)))
+        op = sla.eigvalsh(Eo.killing, subset_by_index=[0, count - 1])
+    rows = [{"shape": shape, "faces": mesh.n_faces, "n_fields": basis.size,
+             "n_scalar": basis.n_scalar, "construction": basis.construction,
+             "energy_form": energy, "rank": r, "energy": float(w[r]),
+             "random_energy": rnd, "ratio": float(w[r] / rnd),
+             "ratio_to_next": float(w[r] / w[r + 1]), "operator_energy": float(op[r])}
+            for r in range(count)]
+    arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "fields": F[:count],
+              "energies": w[:count]}
+    arrays.update(_flow_arrays(mesh, {str(r): F[r] for r in range(min(count, 2))}))
+    return pd.DataFrame(rows), arrays
+
+
+def smoothest_experiment(mesh: Mesh, basis: VectorBasis, shape: str, *, count: int = 2,
+                         energy: str = "pointwise"
+                         ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """Figure 11 on one shape: the ``count`` smoothest fields, their Dirichlet energies
+    (``energy`` as in :func:`killing_experiment`), represented fractions and
+    face-to-face variations (:func:`covder.transport.face_variation` of V and |V|)."""
+
+    E = energies_of(basis, None, energy)
+    F, w = smoothest_fields(basis, count, energies=E)
+    rows = [{"shape": shape, "faces": mesh.n_faces, "n_fields": basis.size,
+             "n_scalar": basis.n_scalar, "construction": basis.construction,
+             "energy_form": energy, "rank": r, "energy": float(w[r]),
+             "variation": face_variation(mesh, F[r]),
+             "variation_norm": _norm_variation(mesh, F[r]),
+             "represented": field_energies(mesh, F[r], basis.scalar)["represented"]}
+            for r in range(count)]
+    arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "fields": F, "energies": w}
+    arrays.update(_flow_arrays(mesh, {str(r): F[r] for r in range(count)}))
+    return pd.DataFrame(rows), arrays
+
+
+def _norm_variation(mesh: Mesh, V: NDArray[np.float64]) -> float:
+    """Face-to-face variation of |V| (a speckled norm shows up here), defined as
+    :func:`covder.transport.face_variation` is for V: the mean jump of |V| across the
+    interior edges over the area-weighted mean of |V|."""
+    nv = np.linalg.norm(V, axis=1)
+    ef = mesh.edge_faces
+    inner = np.all(ef >= 0, axis=1)
+    jump = float(np.abs(nv[ef[inner, 0]] - nv[ef[inner, 1]]).mean())
+    return jump / float(np.sum(mesh.face_areas * nv) / mesh.total_area)
+
+
+def _flow_arrays(mesh: Mesh, fields: dict[str, NDArray], n_seeds: int = 120, seed: int = 0,
+                 max_steps: int = 300) -> dict[str, NDArray]:
+    """Flow lines for drawing: ``lines_<name>`` (NaN-separated points) and
+    ``line_faces_<name>`` for each field, traced both ways from area-uniform faces."""
+
+    seeds = seed_faces(mesh, n_seeds, seed)
+    out = {}
+    for name, V in fields.items():
+        pts, pf = trace_both_ways(mesh, V, seeds, None, max_steps)
+        out[f"lines_{name}"] = pts
+        out[f"line_faces_{name}"] = pf
+    return out
+
+
+def _traced(mesh: Mesh, V: NDArray, seeds: NDArray, max_steps: int):
+
+    return [trace(mesh, V, seeds, None, max_steps, direction=s) for s in (1.0, -1.0)]
+
+
+def oloid_experiment(
+    mesh: Mesh, basis: VectorBasis, *, smoothness: tuple[float, ...] = (1e-3, 1e-2, 1e-1),
+    norm_weights: tuple[float, ...] = (1.0,), norm_smoothness: float = 1e-2,
+    n_seeds: int = 300, seed: int = 0, crease_margin: float = 3.0, window: float = 0.25,
+    max_steps: int = 400,
+) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """Figure 9: as-gradient fields on the Oloid and the straightness of their flow lines.
+
+    For each ``smoothness`` the paper's as-gradient field (:func:`as_gradient_fields`,
+    rows ``as_gradient_<s>``); for each ``norm_weights`` μ the constant-norm variant
+    (:func:`constant_norm_fields` with tie-breaker ``norm_smoothness``, rows
+    ``constant_norm_<μ>``: Pottmann et al.'s geodesic-field condition); and as
+    references the smoothest field, the most Killing field and the ruling field
+    (:func:`covder.shapes.oloid.ruling_field`: the straight rulings, a geodesic field — its
+    flow lines measure the discretisation floor). Flow lines are traced both ways from
+    ``n_seeds`` area-uniform faces farther than ``crease_margin`` mean edge lengths from
+    the creases; turns within that margin are excluded. One row per field: the three
+    energies, :func:`norm_deviation`, the length-weighted means of the windowed and raw
+    geodesic curvature (:func:`geodesic_curvature`), ``floor_ratio`` (windowed
+    curvature over the ruling field's), and for the constant-norm rows ``norm_weight``,
+    ``iterations``, ``converged`` and the final ``objective``. ``arrays``: the fields,
+    the developed vertices, every field's flow lines in 3-D and developed
+    (NaN-separated), and each constant-norm run's objective history."""
+
+    E = energy_matrices(basis)
+    h = mesh.mean_edge_length
+    near = oloid.crease_distance(mesh.barycenters) < crease_margin * h
+    seeds = seed_faces(mesh, n_seeds, seed)
+    seeds = seeds[~near[seeds]]
+    fields: dict[str, NDArray] = {}
+    for s in smoothness:
+        fields[f"as_gradient_{s:g}"] = as_gradient_fields(basis, 1, smoothness=s,
+                                                          energies=E)[0][0]
+    extra: dict[str, dict] = {f: {"smoothness": float(s)} for f, s in
+                              zip(fields, smoothness, strict=True)}
+    arrays: dict[str, NDArray] = {}
+    for mu in norm_weights:
+        res = constant_norm_fields(basis, smoothness=norm_smoothness, norm_weight=mu,
+                                   energies=E)
+        name = f"constant_norm_{mu:g}"
+        fields[name] = res.field
+        extra[name] = {"smoothness": float(norm_smoothness), "norm_weight": float(mu),
+                       "iterations": res.iterations, "converged": res.converged,
+                       "objective": float(res.objective[-1])}
+        arrays[f"objective_{name}"] = res.objective
+    fields["smoothest"] = smoothest_fields(basis, 1, energies=E)[0][0]
+    fields["killing"] = killing_fields(basis, 1, energies=E)[0][0]
+    fields["ruling"] = oloid.ruling_field(mesh)
+    dev = oloid.development()
+    uv, patch = oloid.develop(mesh.vertices, dev)
+    arrays.update({"vertices": mesh.vertices, "faces": mesh.faces, "developed": uv,
+                   "patch": patch})
+    rows = []
+    for name, V in fields.items():
+        traced = _traced(mesh, V, seeds, max_steps)
+        curv = pd.concat([geodesic_curvature(mesh, t, exclude=near, window=window)
+                          for t in traced])
+        wts = curv.length / curv.length.sum()
+        en = field_energies(mesh, V, basis.scalar)
+        rows.append({"field": name, "smoothness": np.nan, "norm_weight": np.nan,
+                     **extra.get(name, {}),
+                     "dirichlet": en["dirichlet"], "killing": en["killing"],
+                     "antisymmetric": en["antisymmetric"],
+                     "norm_deviation": norm_deviation(mesh, V), "lines": len(curv),
+                     "length": float(curv.length.sum()),
+                     "window_curvature": float(np.sum(wts * curv.window_curvature)),
+                     "raw_curvature": float(np.sum(wts * curv.mean_abs_curvature)),
+                     "median_window_curvature": float(curv.window_curvature.median())})
+        parts = []
+        for t in traced:
+            for i in range(len(t)):
+                if len(t.lines[i]) >= 2:
+                    parts.append((t.lines[i], t.point_faces(i)))
+        pts, pf = join_polylines(parts)
+        ok = pf >= 0
+        duv = np.full((pts.shape[0], 2), np.nan)
+        dpatch = np.full(pts.shape[0], -1, dtype=np.int64)
+        if ok.any():
+            duv[ok], dpatch[ok] = oloid.develop(pts[ok], dev)
+        arrays[f"field_{name}"] = V
+        arrays[f"lines_{name}"] = pts
+        arrays[f"line_faces_{name}"] = pf
+        arrays[f"lines_developed_{name}"] = duv
+        arrays[f"line_patches_{name}"] = dpatch
+    table = pd.DataFrame(rows)
+    floor = float(table.loc[table.field == "ruling", "window_curvature"].iloc[0])
+    table["floor_ratio"] = table["window_curvature"] / floor
+    return table, arrays
+
+
+def symmetry_experiment(
+    mesh: Mesh, basis: VectorBasis, *, weights: tuple[float, ...] = (0.0, 1.0, 10.0, 100.0),
+    smoothness: float = 1e-2, normal: NDArray[np.float64] | None = None,
+    energy: str = "pointwise",
+) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """Figure 10: the trade-off between the as-gradient energy and the reflection
+    symmetry ``∫|V - SV|²`` for each weight (:func:`as_gradient_fields` with
+    :func:`symmetry_matrix`; the plane from :func:`reflection_plane`, started from
+    ``normal`` if given). One row per weight: as-gradient, Dirichlet and asymmetry
+    energies of the unit field. On an exactly symmetric mesh the energies commute
+    with S and any positive weight jumps to the best symmetric field; an approximately
+    symmetric scan gives a gradual trade-off (measured on the cow: asymmetry
+    0.31 / 0.13 / 0.04 / 0.03 at weights 0 / 1 / 10 / 100). ``energy`` as in
+    :func:`killing_experiment`; each row also has the face-to-face variation of V and
+    of |V|."""
+
+    E = energies_of(basis, None, energy)
+    R = reflection_plane(mesh, normal)
+    S = symmetry_matrix(basis, R)
+    rows, fields = [], []
+    for wgt in track(weights, "Figure 10 weights", info=lambda w: f"weight {w:g}"):
+        F, val = as_gradient_fields(basis, 1, smoothness=smoothness, symmetry=S,
+                                    symmetry_weight=float(wgt), energies=E)
+        a = basis.coefficients(F[0])
+        rows.append({"weight": float(wgt), "smoothness": smoothness, "objective": float(val[0]),
+                     "antisymmetric": float(a @ E.antisymmetric @ a),
+                     "dirichlet": float(a @ E.dirichlet @ a), "asymmetry": float(a @ S @ a),
+                     "variation": face_variation(mesh, F[0]),
+                     "variation_norm": _norm_variation(mesh, F[0]), "energy_form": energy})
+        fields.append(F[0])
+    arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "fields": np.stack(fields),
+              "weights": np.asarray(weights, dtype=np.float64), "plane_normal": R.normal,
+              "plane_offset": np.array(R.offset)}
+    arrays.update(_flow_arrays(mesh, {str(i): f for i, f in enumerate(fields)}))
+    return pd.DataFrame(rows), arrays

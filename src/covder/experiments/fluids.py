@@ -1,0 +1,572 @@
+"""The fluid figures' experiments: steady states (Section 5.3), the periodic flow
+(Figure 13), vortex dynamics (Figures 14–16) and the viscous decay rates."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.apps.fluids import (
+    VISCOUS_OPERATORS,
+    VORTEX_KINDS,
+    CurlProjection,
+    FluidModel,
+    SphereRotation,
+    eigenvalue_group,
+    harmonic_stream_field,
+    killing_field,
+    mean_norm,
+    merge_events,
+    method_tag,
+    periodic_initial_state,
+    place_vortices,
+    point_vortex_state,
+    simulate,
+    steady_state_residual,
+    tangent_frame,
+    track_cores,
+    track_vortices,
+    viscous_rate_coefficient,
+    vorticity_histogram_distance,
+)
+from covder.reduced.basis import ScalarBasis
+
+
+def steady_states(
+    scalar: ScalarBasis,
+    n_scalars: list[int] | tuple[int, ...] = (25, 49, 64, 100),
+    degrees: list[int] | tuple[int, ...] = (2, 3),
+    *,
+    axis: NDArray | tuple = (0.3, 0.5, 0.8),
+    poisson: list[str] | tuple[str, ...] = ("galerkin",),
+    curls: list[str] | tuple[str, ...] = ("whitney",),
+    discrete: bool = True,
+    level: int | None = None,
+):
+    """Steady-state residuals on the unit sphere (Section 5.3):
+    ``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` on the mesh, with N_f = each of ``n_scalars``,
+    for the Killing field ``axis × x`` (field "killing"), for ``J ∇Y`` with Y a
+    spherical harmonic of each degree (:func:`harmonic_stream_field`, field
+    "J grad Y"), and (``discrete``) for ``J ∇̃ φ`` with φ the first eigenfunction of
+    each degree's group of the scalar basis (field "J grad phi"; the paper's choice,
+    but ``∇̃`` of a face function is noisy — O(h^0.5) — so this field is rough).
+
+    ``scalar`` is the largest scalar basis: it is truncated for each N_f, and the
+    discrete φ come from it. Returns a DataFrame with columns level, n_faces, h,
+    n_scalar, poisson, field, degree, residual.
+    """
+    import pandas as pd
+
+    mesh = scalar.mesh
+    fields = {("killing", 1): killing_field(mesh, axis)}
+    full = CurlProjection(scalar) if discrete else None
+    for ell in degrees:
+        fields[("J grad Y", ell)] = harmonic_stream_field(mesh, ell)
+        if discrete:
+            Z = full.rotated_gradients[int(eigenvalue_group(scalar, ell)[0])]
+            fields[("J grad phi", ell)] = Z / mean_norm(mesh, Z)
+    rows = []
+    for n in n_scalars:
+        if n > scalar.size:
+            raise ValueError(f"n_scalar {n} exceeds the scalar basis ({scalar.size})")
+        for curl in curls:
+            for method in poisson:
+                P = CurlProjection(scalar.truncated(int(n)), method, curl)
+                for (name, ell), U in fields.items():
+                    rows.append({"level": level, "n_faces": mesh.n_faces,
+                                 "h": mesh.mean_edge_length, "n_scalar": int(n),
+                                 "curl": P.curl, "poisson": method, "field": name,
+                                 "degree": ell, "residual": steady_state_residual(P, U)})
+    return pd.DataFrame(rows)
+
+
+def periodic_flow(
+    model: FluidModel,
+    methods: list[str] | tuple[str, ...] = ("RK45", "exponential-skew"),
+    *,
+    degree: int = 2,
+    amplitude: float = 0.5,
+    periods: float = 1.0,
+    n_frames: int = 61,
+    axis: NDArray | tuple = (0.0, 0.0, 1.0),
+    omega: float = 1.0,
+    seed: int = 0,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    n_steps: int | None = None,
+    time_step: float | None = None,
+    fit_degree: int | None = None,
+    progress: Callable[[float, float], None] | None = None,
+):
+    """The periodic solution on the unit sphere (Figure 13), integrated by each of
+    ``methods`` over ``periods`` periods of the vorticity's rotation.
+
+    Why it is periodic: write ``U = J∇ψ``, ``ω = Δψ``, ``ψ = ψ₀ + ψ₁`` with
+    ``U₀ = J∇ψ₀`` the rotation Ω about the axis (``ω₀ = 2Ω z``, z along the axis) and
+    ``Δψ₁ = -λψ₁``. In ``∂ω/∂t + ⟨U, ∇ω⟩ = 0`` the terms ``⟨U₀, ∇ω₀⟩`` and
+    ``⟨J∇ψ₁, ∇ψ₁⟩`` vanish, and ``⟨J∇ψ₁, ∇ω₀⟩ = 2⟨U₀, ∇ψ₁⟩``; so
+    ``∂ψ₁/∂t = -(1 - 2/λ) ⟨U₀, ∇ψ₁⟩``: ψ₁, and with it ω, turns rigidly about the
+    axis at the rate ``(1 - 2/λ) Ω`` while the energy stays fixed.
+
+    Measures per frame and method: the energy ratios, enstrophy; the best-fit
+    rotation angle θ(t) of ω(0) onto ω(t) (:class:`SphereRotation`, fit degree
+    ``degree + 2`` unless given) against the prediction ``(1 - 2/λ) Ω t``, with the
+    relative misfit ``‖ω(t) - ω(0)∘R_{-θ}‖ / ‖ω(t)‖`` (and, for contrast, without
+    rotation). Per method: the Wasserstein distance of the last frame's vorticity
+    histogram from the first.
+
+    Returns
+    -------
+    frames : DataFrame, one row per frame and method (method, time, energy_ratio,
+        norm_ratio, enstrophy_ratio, angle, predicted_angle, angle_error, misfit,
+        misfit_unrotated)
+    summary : DataFrame, one row per method (energy ratio extremes, the paper's
+        ratio, histogram distance, worst misfit, angle error, steps, evaluations,
+        wall time, ...)
+    arrays : dict of arrays for the figure (vertices, faces, times, axis, methods,
+        and per method ``vorticity_{tag}`` (n_frames, F) float32 and
+        ``coefficients_{tag}``, tag = :func:`method_tag`)
+    """
+    import pandas as pd
+
+    if not periods > 0:
+        raise ValueError(f"periods must be positive; got {periods}")
+    mesh = model.basis.mesh
+    a0, info = periodic_initial_state(model, degree, amplitude, axis=axis, omega=omega,
+                                      seed=seed)
+    t_end = float(periods) * info["period"]
+    rot = None
+    frames, summary = [], []
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                  "axis": info["axis"], "indices": info["indices"],
+                                  "methods": np.array(list(methods))}
+    for method in methods:
+        sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                       n_steps=n_steps, time_step=time_step, progress=progress)
+        vort = sim.vorticity.astype(np.float64)
+        if rot is None:
+            rot = SphereRotation(mesh, vort[0], info["axis"],
+                                 fit_degree if fit_degree is not None else degree + 2)
+            arrays["times"] = sim.times
+        d = sim.diagnostics
+        rows = []
+        for n, t in enumerate(sim.times):
+            pred = (info["rotation_rate"] * t) % (2 * np.pi)
+            theta, misfit = rot.best_angle(vort[n])
+            err = (theta - pred + np.pi) % (2 * np.pi) - np.pi
+            rows.append({"method": method, "time": t,
+                         "energy_ratio": d["energy_ratio"][n],
+                         "norm_ratio": d["norm_ratio"][n],
+                         "enstrophy_ratio": d["enstrophy"][n] / d["enstrophy"][0],
+                         "angle": theta, "predicted_angle": pred, "angle_error": err,
+                         "misfit": misfit,
+                         "misfit_unrotated": rot._rel(vort[n] - vort[0], vort[n])})
+        fr = pd.DataFrame(rows)
+        w1, w1_rel = vorticity_histogram_distance(mesh, vort[0], vort[-1])
+        summary.append({
+            "method": method, "n_faces": mesh.n_faces, "h": mesh.mean_edge_length,
+            "n_vector": model.size, "n_scalar": model.n_scalar, "degree": degree,
+            "amplitude": amplitude, "t_end": t_end, "period": info["period"],
+            "energy_ratio_min": fr["energy_ratio"].min(),
+            "energy_ratio_max": fr["energy_ratio"].max(),
+            "energy_ratio_end": fr["energy_ratio"].iloc[-1],
+            "norm_ratio_min": fr["norm_ratio"].min(),
+            "norm_ratio_max": fr["norm_ratio"].max(),
+            "enstrophy_ratio_end": fr["enstrophy_ratio"].iloc[-1],
+            "wasserstein": w1, "wasserstein_relative": w1_rel,
+            "misfit_max": fr["misfit"].max(), "misfit_fit": rot.fit_residual,
+            "misfit_unrotated_max": fr["misfit_unrotated"].max(),
+            "angle_error_max": fr["angle_error"].abs().max(),
+            "n_steps": sim.n_steps, "nfev": sim.nfev, "wall_seconds": sim.wall_seconds,
+        })
+        frames.append(fr)
+        tag = method_tag(method)
+        arrays[f"vorticity_{tag}"] = sim.vorticity
+        arrays[f"coefficients_{tag}"] = sim.coefficients
+    return pd.concat(frames, ignore_index=True), pd.DataFrame(summary), arrays
+
+
+def _log_rate(times: NDArray, energy: NDArray) -> float:
+    """Decay rate r of ``energy ≈ E₀ exp(-2 r t)``: least-squares slope of log(E / E₀)
+    through the origin, halved (a velocity-amplitude rate)."""
+    t = np.asarray(times, dtype=np.float64)
+    y = np.log(np.asarray(energy, dtype=np.float64) / energy[0])
+    return float(-(t @ y) / (2.0 * (t @ t)))
+
+
+def viscous_decay_rates(
+    model: FluidModel,
+    degrees: list[int] | tuple[int, ...] = (1, 2, 3),
+    viscosity: float = 0.05,
+    t_end: float = 1.0,
+    *,
+    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
+    axis: NDArray | tuple = (0.3, 0.5, 0.8),
+    n_frames: int = 11,
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    time_step: float | None = None,
+):
+    """Decay of single steady modes under viscosity on the unit sphere: for each
+    degree ℓ the rotation about ``axis`` (ℓ = 1, :func:`killing_field`) or ``J∇Y_ℓ``
+    (:func:`harmonic_stream_field`), both steady Euler flows, simulated with viscosity
+    ν for each method and viscous operator. The measured rate is the log-energy slope
+    (:func:`_log_rate`, velocity rate); the analytic one ν ×
+    :func:`viscous_rate_coefficient`. ``rayleigh_rate`` is ν ``b₀ᵀK_Q b₀ / |b₀|²`` of the
+    initial state (the operator's value, without time stepping).
+
+    Returns a DataFrame, one row per (operator, method, degree): surface, n_faces, h,
+    n_vector, n_scalar, operator, method, degree, viscosity, t_end, analytic_rate,
+    measured_rate, rayleigh_rate, relative_error (measured vs analytic; NaN where the
+    analytic rate is 0), rate_coefficient (measured / ν), analytic_coefficient,
+    energy_ratio_end, monotone (energy never increased beyond round-off, 1e-12 of
+    its start), projected (fraction of
+    the sampled field's norm in the divergence-free subspace), n_steps.
+    """
+    import pandas as pd
+
+    if not (np.isfinite(viscosity) and viscosity > 0):
+        raise ValueError(f"viscosity must be positive and finite; got {viscosity}")
+    mesh = model.basis.mesh
+    Q = model.subspace
+    rows = []
+    for ell in degrees:
+        U = killing_field(mesh, axis) if int(ell) == 1 else harmonic_stream_field(mesh, ell)
+        a0 = model.basis.coefficients(U)
+        b0 = Q.T @ a0
+        projected = float(np.linalg.norm(b0) / np.linalg.norm(a0))
+        for op in operators:
+            Kq = model.viscous_subspace_matrix(op)
+            rayleigh = float(b0 @ Kq @ b0 / (b0 @ b0))
+            coef = viscous_rate_coefficient(ell, op)
+            for method in methods:
+                sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                               time_step=time_step, keep_vorticity=False,
+                               viscosity=viscosity, viscous_operator=op)
+                e = sim.diagnostics["energy"].to_numpy()
+                rate = _log_rate(sim.times, e)
+                analytic = viscosity * coef
+                rows.append({
+                    "surface": "sphere", "n_faces": mesh.n_faces, "h": mesh.mean_edge_length,
+                    "n_vector": model.size, "n_scalar": model.n_scalar,
+                    "viscous_n_scalar": (model.n_scalar if model.viscous_scalar is None
+                                         else model.viscous_scalar.size),
+                    "operator": op, "method": method, "degree": int(ell),
+                    "viscosity": viscosity, "t_end": float(t_end),
+                    "analytic_rate": analytic, "measured_rate": rate,
+                    "rayleigh_rate": viscosity * rayleigh,
+                    "relative_error": (abs(rate - analytic) / analytic if analytic > 0
+                                       else np.nan),
+                    "rate_coefficient": rate / viscosity, "analytic_coefficient": coef,
+                    "energy_ratio_end": float(e[-1] / e[0]),
+                    "monotone": bool(np.all(np.diff(e) <= 1e-12 * e[0])), "projected": projected,
+                    "n_steps": sim.n_steps})
+    return pd.DataFrame(rows)
+
+
+def viscous_periodic_flow(
+    model: FluidModel,
+    viscosities: list[float] | tuple[float, ...] = (0.0, 0.01, 0.05),
+    *,
+    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
+    degree: int = 2,
+    amplitude: float = 0.5,
+    periods: float = 1.0,
+    n_frames: int = 41,
+    n_snapshots: int = 4,
+    axis: NDArray | tuple = (0.0, 0.0, 1.0),
+    omega: float = 1.0,
+    seed: int = 0,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    time_step: float | None = None,
+):
+    """The periodic sphere flow of Figure 13 (:func:`periodic_initial_state`: the
+    rotation U₀ plus a degree-ℓ perturbation) with viscosity, for each ν in
+    ``viscosities`` (0 = the inviscid run, once per method), viscous operator and method.
+
+    Continuum solution: the vorticity equation gains ``ν(Δω + 2ω)`` ("deformation",
+    ``2 div Def``) or ``νΔω`` ("hodge"); the perturbation stays in its eigenspace
+    while it rotates (:func:`periodic_flow`), so its energy decays as
+    ``exp(-2ν c_ℓ t)`` and the rotation's as ``exp(-2ν c_1 t)``, c =
+    :func:`viscous_rate_coefficient`: with the deformation operator the rigid rotation
+    keeps its energy and the flow relaxes to it; the Hodge Laplacian damps it too.
+    The two parts are measured by splitting the state: the rotation part is the
+    component along the initial rotation's coefficients, the perturbation the rest.
+
+    Returns
+    -------
+    frames : DataFrame, one row per frame and run: surface, n_faces, n_vector, n_scalar,
+        operator ("none" for ν = 0), method, viscosity, time, energy, energy_ratio,
+        energy_ratio_analytic (the continuum curve from the discrete initial split),
+        rotation_energy_ratio, perturbation_energy_ratio, enstrophy, enstrophy_ratio;
+        and per run (repeated): rotation_rate / perturbation_rate (measured,
+        :func:`_log_rate`) with their ``*_analytic``, monotone (energy never rose by
+        more than 1e-12 of its start).
+    arrays : dict: vertices, faces, times, snapshot_index (frame indices), runs (names
+        ``{operator}_{method_tag}_nu{ν:g}``) and per run ``vorticity_{run}``
+        (n_snapshots, F) float32.
+    """
+    import pandas as pd
+
+    if not periods > 0:
+        raise ValueError(f"periods must be positive; got {periods}")
+    mesh = model.basis.mesh
+    a0, info = periodic_initial_state(model, degree, amplitude, axis=axis, omega=omega,
+                                      seed=seed)
+    aK = model.basis.coefficients(killing_field(mesh, axis, omega))
+    kdir = model.subspace @ (model.subspace.T @ aK)
+    kdir /= np.linalg.norm(kdir)
+    t_end = float(periods) * info["period"]
+    snaps = sorted({int(round(i)) for i in np.linspace(0, n_frames - 1, n_snapshots)})
+    runs: list[tuple[str, float]] = []
+    for nu in viscosities:
+        nu = float(nu)
+        if not (np.isfinite(nu) and nu >= 0):
+            raise ValueError(f"viscosities must be finite and non-negative; got {nu}")
+        runs += [("none", 0.0)] if nu == 0 else [(op, nu) for op in operators]
+    frames = []
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                  "snapshot_index": np.array(snaps)}
+    names = []
+    for op, nu in runs:
+        for method in methods:
+            sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                           time_step=time_step, viscosity=nu,
+                           viscous_operator="deformation" if op == "none" else op)
+            A = sim.coefficients
+            d = sim.diagnostics
+            e = d["energy"].to_numpy()
+            ek = (A @ kdir) ** 2
+            ep = e - ek
+            pert = ep[0] > 1e-12 * e[0]  # amplitude 0: no perturbation to measure
+            if op == "none":
+                ck = cp = 0.0
+            else:
+                ck = nu * viscous_rate_coefficient(1, op)
+                cp = nu * viscous_rate_coefficient(degree, op)
+            analytic = (ek[0] * np.exp(-2 * ck * sim.times) + ep[0] * np.exp(-2 * cp * sim.times))
+            fr = pd.DataFrame({
+                "surface": "sphere", "n_faces": mesh.n_faces, "n_vector": model.size,
+                "n_scalar": model.n_scalar, "operator": op, "method": method,
+                "viscosity": nu, "time": sim.times, "energy": e, "energy_ratio": e / e[0],
+                "energy_ratio_analytic": analytic / e[0],
+                "rotation_energy_ratio": ek / ek[0],
+                "perturbation_energy_ratio": ep / ep[0] if pert else np.nan,
+                "enstrophy": d["enstrophy"].to_numpy(),
+                "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy(),
+                "rotation_rate": _log_rate(sim.times, ek), "rotation_rate_analytic": ck,
+                "perturbation_rate": _log_rate(sim.times, ep) if pert else np.nan,
+                "perturbation_rate_analytic": cp,
+                "monotone": bool(np.all(np.diff(e) <= 1e-12 * e[0]))})
+            frames.append(fr)
+            name = f"{op}_{method_tag(method)}_nu{nu:g}"
+            names.append(name)
+            arrays[f"vorticity_{name}"] = sim.vorticity[snaps]
+            arrays.setdefault("times", sim.times)
+    arrays["runs"] = np.array(names)
+    return pd.concat(frames, ignore_index=True), arrays
+
+
+def viscosity_experiment(
+    model: FluidModel,
+    viscosities: list[float] | tuple[float, ...] = (0.0, 0.01, 0.05),
+    *,
+    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
+    degrees: list[int] | tuple[int, ...] = (1, 2, 3),
+    rate_viscosity: float = 0.05,
+    rate_t_end: float = 1.0,
+    rate_frames: int = 11,
+    **periodic,
+):
+    """The workflow's viscosity run: :func:`viscous_periodic_flow` (``viscosities``,
+    ``methods``, ``operators`` and the keyword arguments ``periodic``) and
+    :func:`viscous_decay_rates` (``degrees`` at ``rate_viscosity`` up to
+    ``rate_t_end``, same methods and operators). Returns ``(frames, rates, arrays)``."""
+    frames, arrays = viscous_periodic_flow(model, viscosities, methods=methods,
+                                           operators=operators, **periodic)
+    step = {k: periodic[k] for k in ("rtol", "atol", "time_step") if k in periodic}
+    rates = viscous_decay_rates(model, degrees, rate_viscosity, rate_t_end, methods=methods,
+                                operators=operators, n_frames=rate_frames, **step)
+    return frames, rates, arrays
+
+
+def vortex_layout(kind: str, separation: float, gap: float | None = None
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(offsets (n, 2), signs (n,))`` of a vortex configuration in a tangent frame
+    (e1, e2), d = ``separation``:
+
+    * "co-rotating pair": +1 at (∓d/2, 0); the pair turns counter-clockwise.
+    * "counter-rotating pair": +1 at (0, d/2), -1 at (0, -d/2); travels along +e1.
+    * "colliding pairs": that pair at (-gap, ·) travelling +e1 and its mirror image
+      at (+gap, ·) travelling -e1 (gap defaults to 2d); after the head-on collision
+      the vortices swap partners and leave along ±e2.
+    * "triangle": three +1 vortices on an equilateral triangle of side d centred at
+      the origin; they turn together counter-clockwise.
+    """
+    d = float(separation)
+    if not d > 0:
+        raise ValueError(f"separation must be positive; got {separation}")
+    if kind == "co-rotating pair":
+        return np.array([[-d / 2, 0.0], [d / 2, 0.0]]), np.array([1.0, 1.0])
+    if kind == "counter-rotating pair":
+        return np.array([[0.0, d / 2], [0.0, -d / 2]]), np.array([1.0, -1.0])
+    if kind == "colliding pairs":
+        g = 2 * d if gap is None else float(gap)
+        return (np.array([[-g, d / 2], [-g, -d / 2], [g, -d / 2], [g, d / 2]]),
+                np.array([1.0, -1.0, 1.0, -1.0]))
+    if kind == "triangle":
+        ang = np.radians([90.0, 210.0, 330.0])
+        r = d / np.sqrt(3.0)
+        return np.stack([r * np.cos(ang), r * np.sin(ang)], axis=1), np.ones(3)
+    raise ValueError(f"kind must be one of {VORTEX_KINDS}; got {kind!r}")
+
+
+def vortex_flow(
+    model: FluidModel,
+    kind: str,
+    center: NDArray | tuple,
+    direction: NDArray | tuple,
+    separation: float,
+    t_end: float,
+    *,
+    circulation: float = 1.0,
+    gap: float | None = None,
+    n_frames: int = 61,
+    method: str = "exponential-skew",
+    smoothing: float = 0.0,
+    radius: float | None = None,
+    normal_radius: float = 0.0,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    n_steps: int | None = None,
+    time_step: float | None = None,
+    progress: Callable[[float, float], None] | None = None,
+):
+    """Point-vortex configurations on a surface (Figures 14-16): place
+    :func:`vortex_layout` ``kind`` around ``center`` (frame of :func:`tangent_frame`,
+    ``e1`` along ``direction``, normal averaged over ``normal_radius``), start from
+    :func:`point_vortex_state` with circulations ``± circulation``, simulate, and
+    track the cores: the pairs with :func:`track_vortices` (search radius ``radius``,
+    default ``separation / 2``), the triangle with :func:`track_cores` (maxima apart
+    by more than ``radius``, default ``separation / 4``, so that merged cores show).
+
+    Per frame (columns of ``frames``): time, energy_ratio, enstrophy_ratio, and for
+    each vortex j its position ``x_j, y_j, z_j``, tangent-plane coordinates
+    ``u_j, v_j`` (along e1, e2 from the center) and peak vorticity ``peak_j``; plus the
+    configuration's measure:
+
+    * pairs: ``separation`` (core distance) and, for the co-rotating pair, the
+      unwrapped ``angle`` of the core-to-core vector in the (e1, e2) plane;
+      for the counter-rotating pair the midpoint's ``path_length``;
+    * "colliding pairs": ``v_upper`` / ``v_lower``, the e2 coordinate of the
+      midpoints of the re-formed pairs (vortices 0 & 3 and 1 & 2);
+    * "triangle": ``angle`` (mean unwrapped angle of the cores about their
+      centroid), the sides ``side_0 .. side_2`` (core distances 0-1, 1-2, 2-0; 0 for
+      merged cores), ``side_ratio`` (shortest over longest side) and ``cores``
+      (distinct maxima the vortices occupy); the summary counts the ``merges`` and
+      re-``separations`` (:func:`merge_events`), the first ``merge_time`` and the
+      ``merged_fraction`` of the frames, gives the initial ``side_ratio_start``, and
+      ``angle_end`` / ``rotation_rate`` up to the first merge (NaN if merged at once).
+
+    Returns ``frames`` (DataFrame), ``summary`` (one-row DataFrame) and ``arrays``
+    (vertices, faces, times, vorticity frames, positions, start faces, signs).
+    """
+    import pandas as pd
+
+    mesh = model.basis.mesh
+    offsets, signs = vortex_layout(kind, separation, gap)
+    faces = place_vortices(mesh, center, direction, offsets, normal_radius)
+    f0, e1, e2, nrm = tangent_frame(mesh, center, direction, normal_radius)
+    c0 = mesh.barycenters[f0]
+    a0 = point_vortex_state(model, faces, circulation * signs, smoothing)
+    sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                   n_steps=n_steps, time_step=time_step, progress=progress)
+    if kind == "triangle":
+        r = separation / 4 if radius is None else float(radius)
+        pos, peak, cores = track_cores(mesh, sim.vorticity, faces, signs, r)
+    else:
+        r = separation / 2 if radius is None else float(radius)
+        pos, peak = track_vortices(mesh, sim.vorticity, faces, signs, r)
+    d = sim.diagnostics
+    out: dict[str, NDArray] = {"time": sim.times, "energy_ratio": d["energy_ratio"].to_numpy(),
+                               "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy()}
+    rel = pos - c0
+    u, v = rel @ e1, rel @ e2
+    for j in range(len(signs)):
+        for ax, name in enumerate("xyz"):
+            out[f"{name}_{j}"] = pos[:, j, ax]
+        out[f"u_{j}"], out[f"v_{j}"], out[f"peak_{j}"] = u[:, j], v[:, j], peak[:, j]
+    summary: dict[str, float] = {}
+    if kind in ("co-rotating pair", "counter-rotating pair"):
+        sep = np.linalg.norm(pos[:, 1] - pos[:, 0], axis=1)
+        out["separation"] = sep
+        s0 = max(sep[0], 1e-300)
+        summary.update(separation_min=sep.min() / s0, separation_max=sep.max() / s0)
+    if kind == "co-rotating pair":
+        ang = np.unwrap(np.arctan2(v[:, 1] - v[:, 0], u[:, 1] - u[:, 0]))
+        out["angle"] = ang - ang[0]
+        rate = float(np.polyfit(sim.times, ang, 1)[0])
+        # two point vortices Γ at distance d in the plane turn at Γ / (π d²)
+        summary.update(angle_end=float(ang[-1] - ang[0]), rotation_rate=rate,
+                       planar_rate=circulation / (np.pi * s0**2))
+    if kind == "counter-rotating pair":
+        mid = 0.5 * (pos[:, 0] + pos[:, 1])
+        path = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(mid, axis=0), axis=1))]
+        out["path_length"] = path
+        summary.update(path_length=float(path[-1]),
+                       displacement=float(np.linalg.norm(mid[-1] - mid[0])),
+                       speed=float(path[-1] / sim.times[-1]),
+                       planar_speed=circulation / (2 * np.pi * separation),
+                       peak_ratio_end=float(np.mean(np.abs(peak[-1]) / np.abs(peak[0]))))
+    if kind == "colliding pairs":
+        out["v_upper"] = 0.5 * (v[:, 0] + v[:, 3])
+        out["v_lower"] = 0.5 * (v[:, 1] + v[:, 2])
+        out["u_gap"] = 0.5 * (u[:, 2] + u[:, 3]) - 0.5 * (u[:, 0] + u[:, 1])
+        summary.update(v_upper_end=float(out["v_upper"][-1]),
+                       v_lower_end=float(out["v_lower"][-1]),
+                       u_gap_min=float(out["u_gap"].min()))
+    if kind == "triangle":
+        cen = pos.mean(axis=1, keepdims=True)
+        q = pos - cen
+        ang = np.unwrap(np.arctan2(q @ e2, q @ e1), axis=0)
+        mean_ang = (ang - ang[0]).mean(axis=1)
+        sides = np.stack([np.linalg.norm(pos[:, i] - pos[:, (i + 1) % 3], axis=1)
+                          for i in range(3)], axis=1)
+        out["angle"] = mean_ang
+        for i in range(3):
+            out[f"side_{i}"] = sides[:, i]
+        out["side_ratio"] = sides.min(axis=1) / np.maximum(sides.max(axis=1), 1e-300)
+        out["cores"] = cores
+        merges, splits = merge_events(cores, 3)
+        merged = cores < 3
+        # the angle is that of three cores only while they are apart
+        n_apart = int(np.argmax(merged)) if merged.any() else len(cores)
+        summary.update(angle_end=float(mean_ang[n_apart - 1]) if n_apart else float("nan"),
+                       rotation_rate=float(np.polyfit(sim.times[:n_apart], mean_ang[:n_apart],
+                                                      1)[0]) if n_apart > 1 else float("nan"),
+                       side_ratio_start=float(out["side_ratio"][0]),
+                       side_ratio_min=float(out["side_ratio"].min()),
+                       side_ratio_end=float(out["side_ratio"][-1]),
+                       cores_min=int(cores.min()), merges=merges, separations=splits,
+                       merge_time=float(sim.times[np.argmax(merged)]) if merged.any()
+                       else float("nan"),
+                       merged_fraction=float(merged.mean()))
+    summary = {"kind": kind, "n_faces": mesh.n_faces, "n_vector": model.size,
+               "n_scalar": model.n_scalar, "method": method, "t_end": float(t_end),
+               "separation": separation, "circulation": circulation, "smoothing": smoothing,
+               "energy_ratio_min": float(out["energy_ratio"].min()),
+               "energy_ratio_max": float(out["energy_ratio"].max()),
+               "enstrophy_ratio_end": float(out["enstrophy_ratio"][-1]),
+               "peak_ratio_min": float(np.min(np.abs(peak) / np.abs(peak[0]))),
+               "n_steps": sim.n_steps, "wall_seconds": sim.wall_seconds, **summary}
+    arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "times": sim.times,
+              "vorticity": sim.vorticity, "positions": pos, "start_faces": faces,
+              "signs": signs, "frame": np.stack([c0, e1, e2, nrm]),
+              "coefficients": sim.coefficients}
+    return pd.DataFrame(out), pd.DataFrame([summary]), arrays

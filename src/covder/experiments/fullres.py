@@ -1,0 +1,265 @@
+"""Full-resolution transport experiments (beyond the paper): the sphere's convergence
+against the reduced basis, and fields with singularities."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import pandas as pd
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from covder.apps.fullres import METHODS, FullResolutionOperator
+from covder.apps.transport import DEFAULT_NORM_THRESHOLD
+from covder.core.checks import check_mesh, check_time
+from covder.core.measures import angle_between, l2_norm, masked_mean
+from covder.core.mesh import Mesh
+from covder.core.resources import measure
+from covder.experiments.convergence import fit_slopes
+from covder.experiments.transport import transport_sphere_experiment
+from covder.reduced.basis import VectorBasis
+from covder.reduced.operators import nabla_u_matrix
+from covder.shapes.analytic import rotation_transport_reference, sphere_transport_reference
+
+
+# --------------------------------------------------------------------------- experiment
+def fullres_sphere_experiment(
+    mesh: Mesh,
+    methods: Sequence[str] = tuple(METHODS),
+    t: float = 2 * np.pi,
+    *,
+    threshold: float | None = None,
+    history: int | None = 41,
+    measure_memory: bool = True,
+) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """Figure 6 at full resolution: ``Γ̃_{U,t}(U)`` on the unit sphere for each
+    method of :data:`METHODS` against :func:`covder.analytic.sphere_transport_reference`
+    (U = (0, z, -y)), with the same angle and norm definitions as
+    :func:`covder.experiments.transport.transport_sphere_experiment`.
+
+    Rows (one per method): ``faces, vertices, h`` (mean edge length), ``method,
+    discretisation, stabilise, mass, dofs, t``, ``angle_error`` (area-weighted mean
+    angle, rad, over faces with ``|U| > threshold``; default
+    :data:`covder.transport.DEFAULT_NORM_THRESHOLD`), ``angle_error_max``,
+    ``norm_ratio`` (‖Γ̃U‖ / ‖U‖ of the face fields, L²), ``norm_ratio_operator``
+    (the same in the operator's own mass norm: 1 to round-off for skew),
+    ``norm_ratio_max`` (largest operator-norm ratio over ``history`` times in
+    [0, t]; NaN with ``history`` 0 or None), ``skew_defect``, ``time_assemble``,
+    ``time_transport`` (s: the exponential action to t, through the ``history``
+    times when they are asked for), ``peak_mb`` (peak memory
+    of assembly + transport above the baseline, MiB, :func:`covder.core.resources.measure`;
+    NaN without ``measure_memory``).
+
+    Arrays: ``vertices, faces, U, exact, times, mask`` (the faces averaged) and per
+    method ``<method>__result`` (m, 3), ``<method>__angle_error`` (m,),
+    ``<method>__norm_history`` (history,).
+    """
+
+    check_mesh(mesh)
+    t = check_time(t)
+    threshold = DEFAULT_NORM_THRESHOLD if threshold is None else float(threshold)
+    unknown = [m for m in methods if m not in METHODS]
+    if unknown:
+        raise ValueError(f"unknown methods {unknown}; known: {', '.join(METHODS)}")
+    U, exact = sphere_transport_reference(mesh, t)
+    mask = np.linalg.norm(U, axis=1) > threshold
+    times = np.linspace(0.0, t, int(history) if history else 2)
+    rows: list[dict] = []
+    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces, "U": U,
+                                  "exact": exact, "times": times, "mask": mask}
+    for name in methods:
+        disc, stab, mass = METHODS[name]
+
+        def run(disc=disc, stab=stab, mass=mass):
+            op = FullResolutionOperator(mesh, U, disc, stab, mass)
+            t0 = time.perf_counter()
+            a0 = op.coefficients(U)
+            # one exponential action through the history's times: its last value is
+            # the transport to t (a second action to t alone would double the cost)
+            hist = (op.transport_coefficients(a0, t, num=int(history)) if history
+                    else op.transport_coefficients(a0, t)[None])
+            return op, hist, time.perf_counter() - t0
+
+        if measure_memory:
+            m = measure(run, keep=True, repeat=False)
+            op, hist, elapsed = m.result
+            peak = m.peak_mb
+        else:
+            op, hist, elapsed = run()
+            peak = float("nan")
+        c = hist[-1]
+        ours = op.field(c)
+        n0 = op.norm(op.coefficients(U))
+        if history:
+            norm_hist = np.array([op.norm(h) for h in hist]) / n0
+        else:
+            norm_hist = np.full(times.size, np.nan)
+        ang = angle_between(ours, exact)
+        rows.append({
+            "faces": mesh.n_faces, "vertices": mesh.n_vertices, "h": mesh.mean_edge_length,
+            "method": name, "discretisation": disc, "stabilise": stab,
+            "mass": mass if disc == "vertex" else "area", "dofs": op.size, "t": t,
+            "angle_error": masked_mean(mesh, ang, mask),
+            "angle_error_max": float(ang[mask].max()),
+            "norm_ratio": l2_norm(mesh, ours) / l2_norm(mesh, U),
+            "norm_ratio_operator": op.norm(c) / n0,
+            "norm_ratio_max": float(np.max(norm_hist)),
+            "skew_defect": op.skew_defect(),
+            "time_assemble": op.time_assemble, "time_transport": elapsed, "peak_mb": peak,
+        })
+        arrays[f"{name}__result"] = ours
+        arrays[f"{name}__angle_error"] = ang
+        arrays[f"{name}__norm_history"] = norm_hist
+    return pd.DataFrame(rows), arrays
+
+
+def convergence_slopes(table: pd.DataFrame, value: str = "angle_error") -> pd.DataFrame:
+    """Least-squares slope of ``log value`` against ``log h`` per method (rows with
+    at least two levels; :func:`covder.experiments.convergence.fit_slopes`): columns
+    ``method, levels, slope, first, last`` (the coarsest and the finest value)."""
+    fit = fit_slopes(table.dropna(subset=["h", value]), ["method"], value,
+                     sort_groups=False, min_points=2, ends=True)
+    if fit.empty:
+        return pd.DataFrame(columns=["method", "levels", "slope", "first", "last"])
+    return pd.DataFrame({"method": fit["method"], "levels": fit["levels"],
+                         "slope": fit["slope"], "first": fit["coarsest_" + value],
+                         "last": fit["finest_" + value]})
+
+
+def basis_transport_row(basis: VectorBasis, t: float = 2 * np.pi, *,
+                        history: int = 41) -> pd.DataFrame:
+    """The reduced-basis reference row of the full-resolution table, same run:
+    :func:`covder.experiments.transport.transport_sphere_experiment` at N_D = ``basis.size``
+    (its ``angle_error`` and ``norm_ratio``; the N_f is ``basis.n_scalar``), and the
+    time and peak memory (:func:`covder.core.resources.measure`) of the transport alone:
+    ``nabla_u_matrix`` + ``expm_multiply`` + the field. Columns as in
+    :func:`fullres_sphere_experiment` (``method`` = ``"basis N_D=<k>"``,
+    ``dofs`` = N_D; the basis is orthonormal, so the operator norm is the coefficient
+    norm, recorded at ``history`` times for ``norm_ratio_max``; ``skew_defect`` is
+    ‖C + Cᵀ‖_F / ‖C‖_F of the (N_D, N_D) matrix)."""
+
+    t = check_time(t)
+    mesh = basis.mesh
+    table, _ = transport_sphere_experiment(basis, [basis.size], t, n_lines=0)
+    r = table.iloc[-1]
+    U, _ = sphere_transport_reference(mesh, t)
+    a = basis.coefficients(U)
+    clock: dict[str, float] = {}
+
+    def run():
+        t0 = time.perf_counter()
+        C = nabla_u_matrix(basis, U)
+        t1 = time.perf_counter()
+        basis.field(spla.expm_multiply(t * C, a))  # the field is part of the cost
+        clock.update(assemble=t1 - t0, transport=time.perf_counter() - t1)
+        return C
+
+    m = measure(run, keep=True, repeat=False)
+    C = m.result
+    hist = spla.expm_multiply(C, a, start=0.0, stop=t, num=max(2, int(history)),
+                              endpoint=True)
+    return pd.DataFrame([{
+        "faces": mesh.n_faces, "vertices": mesh.n_vertices, "h": mesh.mean_edge_length,
+        "method": f"basis N_D={basis.size}", "discretisation": "basis",
+        "stabilise": "none", "mass": f"N_f={int(r['n_scalar'])}", "dofs": basis.size, "t": t,
+        "angle_error": float(r["angle_error"]), "angle_error_max": float(r["angle_error_max"]),
+        "norm_ratio": float(r["norm_ratio"]),
+        "norm_ratio_operator": float(np.linalg.norm(hist[-1]) / np.linalg.norm(a)),
+        "norm_ratio_max": float(np.linalg.norm(hist, axis=1).max() / np.linalg.norm(a)),
+        "skew_defect": float(np.linalg.norm(C + C.T) / np.linalg.norm(C)),
+        "time_assemble": clock["assemble"], "time_transport": clock["transport"],
+        "peak_mb": m.peak_mb,
+    }])
+
+
+def fullres_table(parts: Sequence[pd.DataFrame]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The table ``fullres_transport`` (the rows of :func:`fullres_sphere_experiment`
+    and :func:`basis_transport_row` with a ``level`` column, log4(faces / 20)) and
+    its :func:`convergence_slopes` of the angle error over the levels."""
+    table = pd.concat(list(parts), ignore_index=True)
+    table.insert(0, "level", np.round(np.log(table["faces"] / 20) / np.log(4)).astype(int))
+    table = table.sort_values(["method", "level"], kind="stable").reset_index(drop=True)
+    return table, convergence_slopes(table)
+
+
+# --------------------------------------------------------------------------- many singularities
+def singular_field(degree: int) -> Callable[[NDArray], NDArray]:
+    """The ambient gradient of ``f(x) = Re((x₀ + i x₁)^d) + Re((x₁ + i x₂)^d) +
+    Re((x₂ + i x₀)^d)`` (d = ``degree`` ≥ 1): its tangent part on the unit sphere is
+    a gradient field with many zeros (critical points of f) — far more than a basis
+    of 300 eigenfields (spherical degree ≤ 11) can resolve once d ≳ 12."""
+    d = int(degree)
+    if d < 1:
+        raise ValueError(f"degree must be at least 1; got {degree}")
+
+    def grad(x: NDArray) -> NDArray:
+        # (c + i s) = (x_a + i x_b)^(d-1) by the real recurrence, so that a complex
+        # argument (a complex step) sees the real-analytic polynomial
+        x = np.asarray(x)
+        g = np.zeros(x.shape, dtype=np.result_type(x, np.float64))
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            c, s = np.ones_like(x[..., a]), np.zeros_like(x[..., a])
+            for _ in range(d - 1):
+                c, s = c * x[..., a] - s * x[..., b], c * x[..., b] + s * x[..., a]
+            g[..., a] += d * c  # ∂_a Re(z^d) = d Re(z^(d-1))
+            g[..., b] -= d * s  # ∂_b Re(z^d) = Re(i d z^(d-1))
+        return g
+
+    return grad
+
+
+def fullres_singularity_experiment(
+    mesh: Mesh,
+    basis: VectorBasis | None = None,
+    degree: int = 16,
+    t: float = 2 * np.pi,
+    methods: Sequence[str] = ("vertex-skew", "vertex-skew-consistent"),
+) -> tuple[pd.DataFrame, dict[str, NDArray]]:
+    """Transport of a many-singularity field (:func:`singular_field` of ``degree``)
+    along the rotation U = (0, z, -y) on the unit sphere for time t, full
+    resolution (``methods`` of :data:`METHODS`) against the reduced basis
+    (``basis``, if given: eq. 12 in its N_D fields) and the exact answer
+    (:func:`rotation_transport_reference`).
+
+    Rows: ``method, faces, degree, t``, ``relative_error`` (‖ours − exact‖ / ‖exact‖,
+    L²), ``angle_error`` (area-weighted mean angle over faces where both |U| and
+    |exact| exceed 0.05 / 0.2 of their maxima: away from V's zeros, where its angle
+    is undefined), ``norm_ratio``, ``projection_error`` (‖V − Π V‖ / ‖V‖ of the
+    method's own representation: what the basis or the hat functions can hold),
+    ``time`` (s). Arrays: ``vertices, faces, U, V, exact`` and ``<method>__result``.
+    """
+
+    check_mesh(mesh)
+    U, V, exact = rotation_transport_reference(mesh, singular_field(degree), t)
+    nU, nE = np.linalg.norm(U, axis=1), np.linalg.norm(exact, axis=1)
+    mask = (nU > 0.05 * nU.max()) & (nE > 0.2 * nE.max())
+    rows, arrays = [], {"vertices": mesh.vertices, "faces": mesh.faces, "U": U, "V": V,
+                        "exact": exact}
+
+    def add(name: str, ours: NDArray, proj: NDArray, elapsed: float) -> None:
+        rows.append({
+            "method": name, "faces": mesh.n_faces, "degree": int(degree), "t": t,
+            "relative_error": l2_norm(mesh, ours - exact) / l2_norm(mesh, exact),
+            "angle_error": masked_mean(mesh, angle_between(ours, exact), mask),
+            "norm_ratio": l2_norm(mesh, ours) / l2_norm(mesh, V),
+            "projection_error": l2_norm(mesh, V - proj) / l2_norm(mesh, V), "time": elapsed,
+        })
+        arrays[f"{name}__result"] = ours
+
+    if basis is not None:
+        t0 = time.perf_counter()
+        C = nabla_u_matrix(basis, U)
+        ours = mesh.project_to_faces(basis.field(spla.expm_multiply(t * C,
+                                                                    basis.coefficients(V))))
+        add(f"basis N_D={basis.size}", ours, basis.project(V), time.perf_counter() - t0)
+    for name in methods:
+        if name not in METHODS:
+            raise ValueError(f"unknown method {name!r}; known: {', '.join(METHODS)}")
+        t0 = time.perf_counter()
+        op = FullResolutionOperator(mesh, U, *METHODS[name])
+        a = op.coefficients(V)
+        ours = op.field(op.transport_coefficients(a, t))
+        add(name, ours, op.field(a), time.perf_counter() - t0)
+    return pd.DataFrame(rows), arrays

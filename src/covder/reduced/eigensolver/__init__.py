@@ -1,0 +1,187 @@
+"""Smallest eigenpairs of the sparse symmetric pencils behind the reduced bases.
+
+``K x = λ M x`` with K symmetric positive semidefinite (a DEC or cotan stiffness) and
+M diagonal positive (a lumped mass). Every solver returns the same thing: all
+eigenpairs up to the k-th (whole clusters), M-orthonormal, ordered, with degenerate
+clusters canonicalised and signs fixed (see *Determinism* below).
+
+Solvers
+-------
+``"lanczos"`` (the default, ``"auto"``)
+    Spectrum slicing with a shifted block Lanczos method (Grimes, Lewis & Simon 1994;
+    Campos & Roman 2012). The interval [σ₀, c) that holds the wanted eigenvalues is
+    cut into slices; each slice is solved around its midpoint shift with the
+    shift-inverted operator, whose factorisation ``K − cM = LDLᵀ`` also gives, by
+    Sylvester's law of inertia, the exact number of eigenvalues below every slice
+    boundary. A slice is finished when that many converged Ritz values lie in it,
+    so completeness is part of the stopping rule, not a check afterwards. The
+    Lanczos basis is kept semi-orthogonal by partial reorthogonalisation (Simon
+    1984): a recurrence estimates the loss of orthogonality and the basis is
+    reorthogonalised only when it reaches √ε. Factorisations use SuperLU in
+    symmetric mode on a METIS nested-dissection ordering (pymetis), which has a
+    third of the fill of SuperLU's own COLAMD ordering on these matrices. Slices are
+    independent: on two or more cores they run side by side (see *Threads*).
+``"arpack"``
+    The textbook call, ``scipy.sparse.linalg.eigsh`` in shift-invert mode below the
+    spectrum, followed by the inertia count and the recovery of copies of repeated
+    eigenvalues that single-vector Lanczos misses. Kept as the baseline of
+    ``make bench``.
+``"dense"``
+    LAPACK on the dense pencil; used automatically for small problems.
+
+Threads
+-------
+Slices run side by side in ``COVDER_THREADS`` threads (default: the available
+cores), each with single-threaded BLAS; SuperLU and BLAS release the GIL.
+
+Determinism
+-----------
+Eigenpairs are ordered by eigenvalue. Within a cluster of (numerically) equal
+eigenvalues — the icosphere's clusters are exact multiplicities forced by its
+symmetry — the solver's arbitrary rotation is replaced by a canonical basis: the
+cluster's projector applied to a fixed family of smooth probe functions of
+position, orthonormalised in order. Each vector then gets the sign that makes its
+inner product with a fixed smooth probe positive. Random start blocks are seeded
+and BLAS runs single-threaded inside the solver, so reruns are bit-identical.
+
+Modules
+-------
+:mod:`~covder.reduced.eigensolver.job` (the problem, :class:`EigenJob`),
+:mod:`~covder.reduced.eigensolver.pencil` (the shifted pencil, its LDLᵀ factor and
+inertia), :mod:`~covder.reduced.eigensolver.lanczos` (block Lanczos),
+:mod:`~covder.reduced.eigensolver.slicing` (the slices and their threads),
+:mod:`~covder.reduced.eigensolver.canonical` (*Determinism*, the final Rayleigh–Ritz
+step) and :mod:`~covder.reduced.eigensolver.arpack` (the ARPACK and dense solvers).
+The tunables re-exported here (SLICE_SIZE, SHIFT_STEP, …) are read in the submodule
+that defines them: to change one, set it there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
+
+from covder.reduced.eigensolver.arpack import arpack_eigenpairs, dense_eigenpairs
+from covder.reduced.eigensolver.canonical import finish
+from covder.reduced.eigensolver.job import CLUSTER_RTOL, EigenJob
+from covder.reduced.eigensolver.pencil import (
+    FACTOR_BACKWARD_ERROR,
+    SHIFT_STEP,
+    count_eigenvalues_below,
+)
+from covder.reduced.eigensolver.slicing import (
+    LOWEST_SHIFT,
+    LOWEST_WEIGHT,
+    MAX_THREADS,
+    MIN_SLICES,
+    SLICE_SIZE,
+    sliced_eigenpairs,
+)
+
+__all__ = [
+    "SOLVERS",
+    "smallest_eigenpairs",
+    "smallest_eigenpairs_many",
+    "count_eigenvalues_below",
+    "EigenJob",
+    "CLUSTER_RTOL",
+    "DENSE_MAX",
+    "TOL_LANCZOS",
+    "TOL_ARPACK",
+    "SLICE_SIZE",
+    "LOWEST_WEIGHT",
+    "LOWEST_SHIFT",
+    "MIN_SLICES",
+    "MAX_THREADS",
+    "FACTOR_BACKWARD_ERROR",
+    "SHIFT_STEP",
+]
+
+SOLVERS = ("auto", "lanczos", "arpack", "dense")
+#: problems with at most this many unknowns are solved densely
+DENSE_MAX = 600
+#: default relative residual of a Ritz pair of the shifted operator: the block Lanczos
+#: method converges fast at the end, so 1e-12 costs few vectors more than 1e-10 and
+#: makes the eigenvectors of different runs (other k, other slices) agree to ~1e-13
+TOL_LANCZOS = 1e-12
+#: ARPACK's tolerance (the baseline, as it always ran)
+TOL_ARPACK = 1e-10
+
+
+# --------------------------------------------------------------------------- public
+def smallest_eigenpairs(
+    K: sp.spmatrix,
+    M: sp.spmatrix,
+    k: int,
+    *,
+    scale: float,
+    points: NDArray[np.float64] | None = None,
+    tol: float | None = None,
+    solver: str = "auto",
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The ``k`` smallest eigenpairs of the symmetric pencil ``K x = λ M x`` (K PSD, M
+    SPD diagonal): eigenvalues (k,) nondecreasing and eigenvectors (n, k),
+    ``Xᵀ M X = I``, clusters canonicalised and signs fixed (module docstring).
+
+    ``scale`` is a typical eigenvalue magnitude (e.g. 1 / area); ``points`` (n, 3)
+    the positions of the unknowns for the probes. ``tol`` bounds the relative
+    residual of each eigenpair of the shift-inverted operator (None: TOL_LANCZOS for
+    the default solver, TOL_ARPACK for ARPACK). ``solver`` is one of :data:`SOLVERS`.
+    """
+    return smallest_eigenpairs_many([EigenJob(K, M, k, scale, points)], tol=tol,
+                                    solver=solver)[0]
+
+
+def smallest_eigenpairs_many(
+    jobs: list[EigenJob], *, tol: float | None = None, solver: str = "auto"
+) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
+    """:func:`smallest_eigenpairs` for several pencils at once, sharing one pool of
+    worker processes (the vertex and face problems of a VectorBasis)."""
+    if solver not in SOLVERS:
+        raise ValueError(f"solver must be one of {SOLVERS}; got {solver!r}")
+    for job in jobs:
+        _check_job(job)
+    # ARPACK's and SuperLU's many small BLAS-2 calls run several times slower with
+    # threaded OpenBLAS on two cores; single-threaded BLAS also makes reruns
+    # bit-identical whatever the machine's core count
+    with threadpool_limits(1, user_api="blas"):
+        return _solve_jobs(jobs, tol, solver)
+
+
+# --------------------------------------------------------------------------- driver
+def _check_job(job: EigenJob) -> None:
+    n = job.K.shape[0]
+    if job.K.shape != (n, n) or job.M.shape != (n, n):
+        raise ValueError(f"K and M must be square of the same size; got {job.K.shape}, "
+                         f"{job.M.shape}")
+    if not (1 <= int(job.k) <= n):
+        raise ValueError(f"k must be in 1..{n}; got {job.k}")
+    Md = job.M.diagonal()
+    if (abs(job.M - sp.diags(Md))).sum() != 0:
+        raise ValueError("M must be diagonal")
+    if not np.all(Md > 0):
+        raise ValueError(f"M must be positive; {int(np.sum(Md <= 0))} diagonal entries "
+                         f"are not")
+
+
+def _solve_jobs(jobs: list[EigenJob], tol: float, solver: str) -> list[tuple[NDArray, NDArray]]:
+    results: list = [None] * len(jobs)
+    sliced = []
+    for i, job in enumerate(jobs):
+        n, k = job.K.shape[0], int(job.k)
+        use = solver
+        if solver == "auto":
+            use = "dense" if (n <= DENSE_MAX or k >= n - 1) else "lanczos"
+        if use == "dense" or k >= n - 1:
+            results[i] = finish(job, *dense_eigenpairs(job))
+        elif use == "arpack":
+            results[i] = finish(job, *arpack_eigenpairs(job, TOL_ARPACK if tol is None else tol))
+        else:
+            sliced.append(i)
+    if sliced:
+        tol = TOL_LANCZOS if tol is None else tol
+        for i, r in zip(sliced, sliced_eigenpairs([jobs[i] for i in sliced], tol), strict=True):
+            results[i] = r
+    return results

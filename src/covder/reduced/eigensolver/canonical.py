@@ -1,0 +1,150 @@
+"""Determinism of the eigenpairs (:mod:`covder.reduced.eigensolver`, *Determinism*):
+clusters of equal eigenvalues, their canonical basis from smooth probe functions,
+fixed signs, and the final Rayleigh–Ritz step of the spectrum slicer fused with it."""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from covder.reduced.eigensolver.job import CLUSTER_RTOL, EigenJob
+from covder.reduced.eigensolver.pencil import Pencil
+
+
+def _scalar_probes(points: NDArray[np.float64], count: int) -> NDArray[np.float64]:
+    """(n, count) smooth, generic functions of position (fixed seed)."""
+    rng = np.random.default_rng(20150101)
+    scale = np.linalg.norm(points - points.mean(0), axis=1).max()
+    x = (points - points.mean(0)) / scale
+    out = np.empty((points.shape[0], count))
+    for j in range(count):
+        w = rng.normal(size=(3, 3)) * 1.5
+        ph = rng.uniform(0, 2 * np.pi, size=3)
+        out[:, j] = np.prod(np.cos(x @ w + ph), axis=1) + 0.3 * np.sin(x @ w[:, 0] + ph[0])
+    return out
+
+
+def _clusters(w: NDArray[np.float64]) -> list[tuple[int, int]]:
+    """Index ranges [i, j) of eigenvalues equal within CLUSTER_RTOL of the spectrum's
+    scale."""
+    scale = max(np.abs(w).max(), 1e-300)
+    out, i = [], 0
+    for j in range(1, len(w) + 1):
+        if j == len(w) or w[j] - w[j - 1] > CLUSTER_RTOL * max(abs(w[j]), 1e-3 * scale):
+            out.append((i, j))
+            i = j
+    return out
+
+
+def _canonical_transform(w: NDArray[np.float64], C: NDArray[np.float64]
+                         ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """The (m, m) block-diagonal transform T, with sign flips, that makes ``X T``
+    canonical, and the columns whose sign the probe leaves undecided.
+
+    X (n, m) is M-orthonormal with eigenvalues w (ordered); ``C = Xᵀ M P`` (m, 1 + c)
+    holds the inner products with the probes P, column 0 the sign probe. Within a
+    cluster (i, j) the canonical basis is the cluster's M-projector applied to probes
+    1 … c, orthonormalised: Q (Qᵀ M P) L⁻ᵀ = Q A L⁻ᵀ with L Lᵀ = Aᵀ A, so everything
+    happens on the c × c coefficients and X itself is multiplied only once.
+    """
+    m = w.size
+    T = np.eye(m)
+    for i, j in _clusters(w):
+        c = j - i
+        if c > 1:
+            A = C[i:j, 1:c + 1]
+            try:
+                for _ in range(2):  # twice: AᵀA is as ill-conditioned as the probes are
+                    L = np.linalg.cholesky(A.T @ A)
+                    A = sla.solve_triangular(L, A.T, lower=True).T
+                T[i:j, i:j] = A
+            except np.linalg.LinAlgError:
+                pass  # probes degenerate on this cluster: keep the solver's basis
+    s = C[:, 0] @ T
+    weak = np.abs(s) < 1e-8 * np.sqrt(max(float(C[:, 0] @ C[:, 0]), 1e-300))
+    T *= np.where(s < 0, -1.0, 1.0)
+    return T, weak
+
+
+def _fix_weak_signs(X: NDArray[np.float64], weak: NDArray[np.bool_]) -> None:
+    """Columns the sign probe cannot decide: largest entry positive (in place)."""
+    for col in np.flatnonzero(weak[:X.shape[1]]):
+        if X[np.argmax(np.abs(X[:, col])), col] < 0:
+            X[:, col] *= -1.0
+
+
+def _probe_points(job: EigenJob) -> NDArray[np.float64]:
+    if job.points is not None:
+        return np.asarray(job.points, dtype=np.float64)
+    n = job.K.shape[0]
+    points = np.zeros((n, 3))
+    points[:, 0] = np.arange(n) / n
+    return points
+
+
+def _probes_for(w: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
+    # probe j does not depend on how many are drawn: draw as many as the largest
+    # cluster needs
+    return _scalar_probes(points, 1 + max(j - i for i, j in _clusters(w)))
+
+
+def finish(job: EigenJob, w: NDArray, X: NDArray) -> tuple[NDArray, NDArray]:
+    """The first ``job.k`` of the eigenpairs (w, X), ordered, canonicalised, signs fixed."""
+    order = np.argsort(w, kind="stable")
+    w, X = w[order], X[:, order]
+    # canonicalise on everything found (clusters straddling the cut are complete)
+    Md = job.M.diagonal()
+    P = _probes_for(w, _probe_points(job))
+    T, weak = _canonical_transform(w, X.T @ (Md[:, None] * P))
+    k = int(job.k)
+    X = X @ T[:, :k]
+    _fix_weak_signs(X, weak)
+    return w[:k], X
+
+
+def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
+                  pool: ThreadPoolExecutor) -> tuple[NDArray, NDArray]:
+    """A final Rayleigh–Ritz step on everything found, fused with the
+    canonicalisation: exact M-orthonormality and the best eigenvalue estimates the
+    subspace holds (slices are solved independently, so vectors from two slices are
+    orthogonal only to the accuracy of the solve).
+
+    The slices' vectors are D-scaled, Y = D X (D = M^½, pencil ordering), so the
+    M-Gram is YᵀY and the stiffness is Yᵀ (D⁻¹ K D⁻¹) Y. With the Ritz coefficients V
+    and the canonical transform T (:func:`_canonical_transform`, computed on the
+    coefficients), the eigenvectors are D⁻¹ Y V T: the n × m block is multiplied once.
+    """
+    Y = np.hstack(parts) if len(parts) > 1 else np.ascontiguousarray(parts[0])
+    inv = 1.0 / p.sqp
+    Ks = sp.csr_matrix(sp.diags(inv) @ p.Kp @ sp.diags(inv))
+
+    def grams(r: slice) -> tuple[NDArray, NDArray]:
+        Yr = Y[r]
+        return Yr.T @ Yr, Yr.T @ (Ks[r] @ Y)
+
+    # sums over two fixed halves of the rows: the bits do not depend on the threads
+    (G0, K0), (G1, K1) = pool.map(grams, _halves(p.n))
+    G, Kg = G0 + G1, K0 + K1
+    G = 0.5 * (G + G.T)
+    Kg = 0.5 * (Kg + Kg.T)
+    lam, V = sla.eigh(Kg, G)
+    P = p.sqp[:, None] * _probes_for(lam, _probe_points(job))[p.perm]
+    C0, C1 = pool.map(lambda r: Y[r].T @ P[r], _halves(p.n))
+    T, weak = _canonical_transform(lam, V.T @ (C0 + C1))  # C = Xᵀ M P, X = D⁻¹ Y V
+    k = int(job.k)
+    W = V @ T[:, :k]
+    out = np.empty((p.n, k))
+    list(pool.map(lambda r: np.matmul(Y[r], W, out=out[r]), _halves(p.n)))
+    X = out[p.iperm]
+    X *= (1.0 / p.sq)[:, None]
+    _fix_weak_signs(X, weak)
+    return lam[:k], X
+
+
+def _halves(n: int) -> list[slice]:
+    # two fixed parts whatever the number of threads: the bits must not depend on it
+    return [slice(0, n // 2), slice(n // 2, n)]

@@ -1,0 +1,206 @@
+"""Spectrum slicing (:mod:`covder.reduced.eigensolver`, *Solvers*): the interval that
+holds the wanted eigenvalues is cut into slices whose eigenvalue counts are exact
+(Sylvester's inertia at every boundary), and each slice is solved by block Lanczos
+around its own shift, side by side in ``COVDER_THREADS`` threads (*Threads*)."""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.reduced.eigensolver.canonical import rayleigh_ritz
+from covder.reduced.eigensolver.job import EigenJob
+from covder.reduced.eigensolver.lanczos import block_lanczos
+from covder.reduced.eigensolver.pencil import Pencil
+
+log = logging.getLogger(__name__)
+
+#: at most this many threads solve slices side by side
+MAX_THREADS = 8
+#: eigenvalues per spectrum slice (fewer, larger slices cost more orthogonalisation;
+#: more, smaller ones more factorisations and many more Krylov vectors per
+#: eigenvalue)
+SLICE_SIZE = 250
+#: the lowest slice is this many times as wide as the others (see _boundaries)
+LOWEST_WEIGHT = 2.0
+#: where in the lowest slice its shift lies: nothing below it needs resolving, so the
+#: shift sits nearer the top (fewer Lanczos vectors than at the midpoint)
+LOWEST_SHIFT = 0.6
+#: at least this many slices over all the pencils solved together, so that two cores
+#: share the work; a constant, not the core count, so the result does not depend on it
+MIN_SLICES = 2
+
+
+def _threads() -> int:
+    """Threads for the slices: ``COVDER_THREADS`` if set (the workflow sets it to the
+    rule's ``threads``), else the cores this process may run on."""
+    cpus = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else range(
+        os.cpu_count() or 1)
+    env = os.environ.get("COVDER_THREADS", "").strip()
+    if env:
+        try:
+            return max(1, min(int(env), MAX_THREADS))
+        except ValueError:
+            raise ValueError(f"COVDER_THREADS must be a positive integer; got {env!r}"
+                             ) from None
+    return max(1, min(len(cpus), MAX_THREADS))
+
+
+def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, NDArray]]:
+    """The eigenpairs of every job (M-orthonormal, canonical, signs fixed) by spectrum
+    slicing with relative Ritz residual ``tol``, all slices in one thread pool."""
+    t0 = time.perf_counter()
+    nthreads = _threads()
+    with ThreadPoolExecutor(nthreads) as pool:
+        pencils = list(pool.map(Pencil, jobs))
+        plans = _plan_slices(pencils, pool)
+        t1 = time.perf_counter()
+        tasks = [(j, s, b[s], b[s + 1], c[s]) for j, (b, c) in enumerate(plans)
+                 for s in range(len(c))]
+        # largest slices first, so that the threads finish together; each slice is
+        # solved in one thread with single-threaded BLAS, so the result does not
+        # depend on the number of threads
+        order = sorted(range(len(tasks)), key=lambda i: (-tasks[i][4], i))
+        futures = {i: pool.submit(_slice_task, pencils[tasks[i][0]], *tasks[i][2:4],
+                                  tasks[i][4], tasks[i][1], tol) for i in order}
+        done = [futures[i].result() for i in range(len(tasks))]
+        t2 = time.perf_counter()
+        out = []
+        for jid, (job, p) in enumerate(zip(jobs, pencils, strict=True)):
+            parts = [done[i] for i, t in enumerate(tasks) if t[0] == jid]
+            out.append(rayleigh_ritz(job, p, [r[1] for r in parts], pool))
+            log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)",
+                     sum(r[0].size for r in parts), p.n, len(parts))
+    log.info("eigensolve: plan %.2f s, slices %.2f s, Rayleigh-Ritz %.2f s (%d threads)",
+             t1 - t0, t2 - t1, time.perf_counter() - t2, nthreads)
+    return out
+
+
+def _plan_slices(pencils: list[Pencil], pool: ThreadPoolExecutor
+                 ) -> list[tuple[list[float], list[int]]]:
+    """Per pencil, slice boundaries σ₀ < b₁ < … < b_S = cut and the exact number of
+    eigenvalues in each slice (Sylvester's inertia at every boundary); the cut has
+    at least k eigenvalues below it. The first guess of the cut and of the
+    boundaries comes from Weyl's law, N(λ) ≈ λ / (4π scale), and is factorised for
+    all pencils at once; a pencil whose count misses the window is bracketed
+    further."""
+    guesses = []
+    windows = []
+    for p in pencils:
+        lo = -0.01 * p.scale
+        want_lo = p.k + max(4, int(0.03 * p.k))
+        want_hi = p.k + max(12, int(0.15 * p.k))
+        windows.append((lo, want_lo, want_hi))
+    counts = _slice_counts([0.5 * (w[1] + w[2]) for w in windows])
+    for p, (lo, want_lo, want_hi), S in zip(pencils, windows, counts, strict=True):
+        hi = 4.0 * np.pi * p.scale * want_lo * 1.05
+        guesses.append((lo, want_lo, want_hi, _boundaries(lo, hi, S)))
+    first = pool.map(lambda pc: pc[0].count_below(pc[1]),
+                     [(p, c) for p, g in zip(pencils, guesses, strict=True) for c in g[3]])
+    first = list(first)
+    plans = []
+    at = 0
+    for p, (lo, want_lo, want_hi, cuts), S in zip(pencils, guesses, counts, strict=True):
+        counted = first[at:at + len(cuts)]
+        at += len(cuts)
+        cuts = [c for c, _ in counted]
+        nus = [n for _, n in counted]
+        hi, nu = cuts[-1], nus[-1]
+        if want_lo <= nu <= want_hi and np.all(np.diff([lo] + cuts) > 0):
+            plans.append(([lo] + cuts, list(np.diff([0] + nus))))
+            continue
+        hi, nu = _bracket(p, lo, hi, nu, want_lo, want_hi)
+        guess = _boundaries(lo, hi, S)[:-1]
+        inner = list(pool.map(p.count_below, guess))
+        bounds = [lo] + [c for c, _ in inner] + [hi]
+        if not np.all(np.diff(bounds) > 0):  # a moved shift overtook its neighbour
+            bounds, inner = [lo, hi], []
+        plans.append((bounds, list(np.diff([0] + [n for _, n in inner] + [nu]))))
+    return plans
+
+
+def _boundaries(lo: float, hi: float, S: int) -> list[float]:
+    """S slice tops over [lo, hi], the lowest slice LOWEST_WEIGHT times as wide as the
+    others: it has unwanted eigenvalues on one side only, and converges with fewer
+    Lanczos vectors per eigenpair than an interior slice (README, eigensolver)."""
+    total = LOWEST_WEIGHT + S - 1
+    return [lo + (hi - lo) * (LOWEST_WEIGHT + s - 1) / total for s in range(1, S + 1)]
+
+
+def _slice_counts(sizes: list[float]) -> list[int]:
+    """Slices per pencil for pencils of about ``sizes`` wanted eigenvalues: about
+    SLICE_SIZE each, and MIN_SLICES over all (the largest pencils split first)."""
+    counts = [max(1, int(round(n / SLICE_SIZE))) for n in sizes]
+    while sum(counts) < MIN_SLICES:
+        i = max(range(len(sizes)), key=lambda j: (sizes[j] / counts[j], -j))
+        counts[i] += 1
+    return counts
+
+
+def _bracket(p: Pencil, lo: float, hi: float, nu: int, want_lo: int, want_hi: int
+             ) -> tuple[float, int]:
+    """A cut with want_lo ≤ ν(cut) ≤ want_hi, or failing that the lowest cut seen
+    with ν ≥ want_lo (a cluster can make ν jump over the window)."""
+    best: tuple[float, int] | None = None
+    below = lo  # the highest cut seen with too few eigenvalues below it
+    for _ in range(16):
+        if nu >= want_lo and (best is None or nu < best[1]):
+            best = (hi, nu)
+        if want_lo <= nu <= want_hi or (nu >= want_lo and nu >= p.n - 2):
+            break
+        if nu < want_lo:
+            below = max(below, hi)
+            hi = hi * 4.0 if nu == 0 else lo + (hi - lo) * (want_lo + want_hi) / (2 * nu)
+            if best is not None:
+                hi = min(hi, 0.5 * (below + best[0]))
+        else:
+            hi = max(lo + (hi - lo) * (want_lo + want_hi) / (2 * nu), 0.5 * (below + hi))
+        hi, nu = p.count_below(hi)
+    if best is None:
+        raise RuntimeError(f"could not bracket the {p.k} smallest eigenvalues")
+    if best[1] < p.k:
+        raise RuntimeError(f"only {best[1]} eigenvalues below the cut {best[0]:.6g}; "
+                           f"need {p.k}")
+    return best
+
+
+def _slice_task(p: Pencil, a: float, b: float, count: int, seed: int, tol: float):
+    """All ``count`` eigenpairs with a ≤ λ < b, in the pencil's ordering; missed
+    copies of repeated eigenvalues are recovered by restarting the Lanczos
+    process deflated against the pairs already found."""
+    f = p.factor(a + (LOWEST_SHIFT if seed == 0 else 0.5) * (b - a))
+    lam = np.empty(0)
+    Y = np.empty((p.n, 0))  # D-scaled (Euclidean-orthonormal) eigenvectors
+    if seed == 0 and p.constant_kernel:
+        one = np.ones(p.n)
+        lam = np.array([float(one @ (p.Kp @ one)) / p.Mp.sum()])
+        Y = (p.sqp / np.linalg.norm(p.sqp))[:, None]
+    for attempt in range(8):
+        need = count - lam.size
+        if need <= 0:
+            break
+        l_new, Y_new = block_lanczos(f, a, b, need, seed=1000 * seed + attempt, tol=tol,
+                                      locked=Y)
+        if l_new.size == 0:
+            break
+        lam = np.concatenate([lam, l_new])
+        Y = np.hstack([Y, Y_new])
+        if l_new.size < need:
+            if attempt == 0 and seed == 0:  # the lowest slice: is the pencil PSD?
+                neg = p.factor(a).neg
+                if neg:
+                    raise ValueError(
+                        f"the pencil is not positive semidefinite: {neg} eigenvalue(s) "
+                        f"below {a:.3g} (a Hodge star with non-positive entries? use a "
+                        f"positive dual, e.g. dual='barycentric')")
+            log.info("eigensolve: slice [%.4g, %.4g): %d of %d found, restarting",
+                     a, b, lam.size, count)
+    if lam.size != count:
+        raise RuntimeError(f"eigensolve: {lam.size} eigenvalues found in [{a:.6g}, {b:.6g}) "
+                           f"where the inertia counts {count}")
+    return lam, Y

@@ -1,0 +1,391 @@
+"""The design energies as quadratic forms in a VectorBasis (Sections 4.2 and 5.2), shared
+by vector-field design and the connection Laplacian.
+
+Every design energy is a quadratic form in the coefficients ``a`` of ``V = Σ a_i Ψ_i``
+in a :class:`~covder.basis.VectorBasis` (orthonormal: ``∫|V|² = aᵀa``), so every design
+problem is a symmetric eigenproblem ``Q a = λ a`` (the basis Gram matrix is the
+identity to round-off) and the returned *energies* are Rayleigh quotients
+``aᵀQa / aᵀa`` — energy per unit ``∫|V|²``, in units of 1 / length².
+
+The pointwise Jacobian
+----------------------
+The paper's reduced covariant derivative (eq. 10 with the scalar basis Φ of Section
+5.1) is ``∇̃_U V = P_f Π(D̃_U Π v_c)_c``: project each ambient component ``v_c`` of V on
+Φ, differentiate it with ``D̃_U f = ⟨∇̃f, U⟩`` (``∇̃ = ∇ A``, :func:`covder.face_gradient`),
+project again, then onto the face. Taking for U the three tangential coordinate
+directions ``E_d = P_f e_d`` (the gradients of x, y, z; ``Σ_d E_d E_dᵀ = P_f``, a
+Parseval frame of every tangent plane, smooth and defined everywhere) gives the
+*ambient Jacobian*
+
+    J_cd = Π(⟨∇̃ Π v_c, e_d⟩),      column d of J = ∇̃_{E_d} V before P_f,
+
+one smooth face function per (c, d). In face f with any orthonormal frame
+``(e_1, e_2)`` of its plane the discrete ∇V is the 2 × 2 matrix
+
+    M_ab = ⟨e_b, J e_a⟩ = ⟨∇̃_{e_a} V, e_b⟩          (a, b ∈ {1, 2}),
+
+and the pointwise energies are area-weighted face sums of its invariants:
+
+* Dirichlet ``E_D = ∫‖∇V‖² = Σ_f area_f ‖M‖_F²`` (Section 5.2, Figures 11–12);
+* Killing ``E_K = ∫‖∇V + (∇V)ᵀ‖² = Σ_f area_f ‖M + Mᵀ‖_F²`` (Figure 5);
+* as-gradient ``E_G = ∫‖∇V - (∇V)ᵀ‖² = Σ_f area_f ‖M - Mᵀ‖_F² = 2 ∫ curl² V`` (Figure 9).
+
+They are invariant to the choice of face frames exactly (pointwise), and
+``‖M‖² = (‖M + Mᵀ‖² + ‖M - Mᵀ‖²) / 4``. With the Parseval frame the Dirichlet form is
+also, to 2e-5 relative on the sphere (measured, levels 3–5),
+``Σ_d ∫|∇̃_{E_d} V|²`` of the library's :func:`covder.covariant_derivative`.
+A per-face *orthonormal frame field* (E_1, E_2 = J E_1) instead of the Parseval frame —
+:func:`frame_dirichlet_matrix` — depends on the frame through the reduced projection:
+every frame field on the sphere is singular somewhere, Π smears the jump, and the
+six smallest energies spread over 0.982–1.0017 (level 4, N_f = 100; the Parseval
+form gives 0.9989 / 1.0009).
+
+Without a scalar basis (``basis.n_scalar is None``) J is the face gradient of the raw
+piecewise-constant components (no Π): that converges like h (sphere smallest energy
+1.0074 / 1.0036 / 1.0016 at levels 3 / 4 / 5) against h² with the reduced Jacobian
+(0.9956 / 0.9989 / 0.99972, N_f = 100).
+
+The paper's 0.9515
+------------------
+The paper minimises the Frobenius (Hilbert–Schmidt) norm of the k × k *matrix* of ∇V in
+the basis, ``C[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (:func:`covder.nabla_v_matrix`). Since
+``Σ_i Ψ_i Ψ_iᵀ ≈ (k / 2·area) P`` on average, ``‖C‖² ≈ (k / 2·area) ∫‖∇V‖²`` less
+the part of each ``∇̃_{Ψ_i} V`` outside the span of the basis, which is lost.
+:func:`operator_energy_matrices` builds these forms scaled by ``2·area / k``; on the unit
+sphere its smallest value is 0.66–0.89 (it depends on k), below the analytic 1 —
+the paper's "energy loss incurred by our projection on the basis". The pointwise
+form has no such loss.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from covder.core.dec import star0
+from covder.core.measures import angle_defects
+from covder.core.mesh import Mesh
+from covder.core.operators import face_gradient
+from covder.reduced.basis import COEXACT, HARMONIC, ScalarBasis, VectorBasis
+
+
+# =========================================================================== Jacobians
+def _face_frames(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(m, 3) × 2: e1 along each face's first edge, e2 = n × e1."""
+    p = mesh.vertices[mesh.faces]
+    e1 = p[:, 1] - p[:, 0]
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    return e1, np.cross(mesh.face_normals, e1)
+
+
+def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64]
+                           ) -> NDArray[np.float64]:
+    """(N_f, 9 s): scalar coefficients of J_cd for s fields with component coefficients
+    ``comp`` (3, N_f, s), column block ``3 c + d``."""
+    Phi = sb.functions
+    a = sb.mesh.face_areas
+    Gphi = (face_gradient(mesh) @ Phi).reshape(mesh.n_faces, 3, sb.size)
+    Dh = [Phi.T @ (a[:, None] * Gphi[:, d, :]) for d in range(3)]  # Π ∂_d on Φ
+    return np.concatenate([Dh[d] @ comp[c] for c in range(3) for d in range(3)], axis=1)
+
+
+def _tangent_jacobians(
+    mesh: Mesh, sb: ScalarBasis | None, comp: NDArray[np.float64] | None,
+    fields: NDArray[np.float64] | None, chunk: int,
+) -> Iterator[tuple[slice, NDArray[np.float64]]]:
+    """Yield ``(faces, M)`` over face chunks, M (2, 2, mb, s) with
+    ``M[a, b] = ⟨e_b, J e_a⟩``. Reduced (``sb``, ``comp`` (3, N_f, s)) or full
+    resolution (``fields`` (s, m, 3))."""
+    e1, e2 = _face_frames(mesh)
+    m = mesh.n_faces
+    if sb is not None:
+        B = _jacobian_coefficients(mesh, sb, comp)
+        s = comp.shape[2]
+    else:
+        G = face_gradient(mesh)
+        s = fields.shape[0]
+        comps = [np.ascontiguousarray(fields[:, :, c].T) for c in range(3)]
+    for f0 in range(0, m, chunk):
+        f1 = min(m, f0 + chunk)
+        sl = slice(f0, f1)
+        if sb is not None:
+            J = (sb.functions[sl] @ B).reshape(f1 - f0, 3, 3, s)  # [f, c, d, i]
+        else:
+            J = np.stack([(G[3 * f0:3 * f1] @ comps[c]).reshape(f1 - f0, 3, s)
+                          for c in range(3)], axis=1)
+        E = (e1[sl], e2[sl])
+        M = np.empty((2, 2, f1 - f0, s))
+        for A in range(2):
+            Jea = np.einsum("fcdi,fd->fci", J, E[A])  # J e_a
+            for Bi in range(2):
+                M[A, Bi] = np.einsum("fci,fc->fi", Jea, E[Bi])
+        yield sl, M
+
+
+@dataclass(frozen=True)
+class EnergyMatrices:
+    """The pointwise design energies of a basis as k × k symmetric matrices.
+
+    For ``V = Σ a_i Ψ_i``: ``∫‖∇V‖² = aᵀ dirichlet a``, ``∫‖∇V + ∇Vᵀ‖² = aᵀ killing a``,
+    ``∫‖∇V - ∇Vᵀ‖² = aᵀ antisymmetric a`` (see the module docstring; units
+    |V|² / length²), and ``∫|ΠV|² = aᵀ represented a`` (the mass the reduced Jacobian
+    sees; the identity at full resolution)."""
+
+    dirichlet: NDArray[np.float64]
+    killing: NDArray[np.float64]
+    antisymmetric: NDArray[np.float64]
+    represented: NDArray[np.float64]
+    n_scalar: int | None
+
+    @property
+    def size(self) -> int:
+        return int(self.dirichlet.shape[0])
+
+    def energy(self, name: str) -> NDArray[np.float64]:
+        """The matrix called ``name`` ('dirichlet', 'killing' or 'antisymmetric')."""
+        if name not in ("dirichlet", "killing", "antisymmetric"):
+            raise ValueError(f"unknown energy {name!r}; choose dirichlet, killing or "
+                             f"antisymmetric")
+        return getattr(self, name)
+
+    def truncated(self, size: int) -> EnergyMatrices:
+        """The forms of the leading ``size`` fields (spans are nested)."""
+        s = slice(0, int(size))
+        return EnergyMatrices(self.dirichlet[s, s], self.killing[s, s],
+                              self.antisymmetric[s, s], self.represented[s, s], self.n_scalar)
+
+
+def energy_matrices(basis: VectorBasis, *, weights: NDArray[np.float64] | None = None,
+                    chunk: int = 2048) -> EnergyMatrices:
+    """Assemble the pointwise Dirichlet, Killing and as-gradient forms of ``basis``.
+
+    Cost: one (m × N_f)(N_f × 9k) product and four (k × m)(m × k) Grams, in face
+    chunks of ``chunk`` (memory ~ 13 · chunk · k doubles). Measured 2.4 s at 5,120
+    faces (k = 300, N_f = 200) and 3.6 s at 20,480 faces (k = 300, N_f = 200), one
+    thread.
+
+    ``weights`` (m,), optional: non-negative per-face weights multiplying the area in
+    the three energy integrals (not in ``represented``), e.g. 0 near the creases of a
+    developable surface to let a field turn there freely.
+
+    Raises ValueError (:func:`check_sizes`) when N_D ≥ 3 (N_f - 1)."""
+    mesh = basis.mesh
+    k = basis.size
+    check_sizes(k, basis.n_scalar)
+    sb = basis.scalar
+    a = mesh.face_areas
+    if weights is not None:
+        weights = mesh.check_face_function(weights, "weights")
+        if np.any(weights < 0):
+            raise ValueError("weights must be non-negative")
+        a = a * weights
+    G11 = np.zeros((k, k))
+    G22 = np.zeros((k, k))
+    Gp = np.zeros((k, k))
+    Gm = np.zeros((k, k))
+    comp = basis.component_coefficients() if sb is not None else None
+    for sl, M in _tangent_jacobians(mesh, sb, comp, basis.fields if sb is None else None,
+                                    chunk):
+        w = a[sl, None]
+        G11 += M[0, 0].T @ (w * M[0, 0])
+        G22 += M[1, 1].T @ (w * M[1, 1])
+        P = M[0, 1] + M[1, 0]
+        Gp += P.T @ (w * P)
+        P = M[0, 1] - M[1, 0]
+        Gm += P.T @ (w * P)
+    sym = lambda X: 0.5 * (X + X.T)  # noqa: E731
+    rep = (sum(comp[c].T @ comp[c] for c in range(3)) if sb is not None else np.eye(k))
+    return EnergyMatrices(
+        dirichlet=sym(G11 + G22 + 0.5 * (Gp + Gm)),
+        killing=sym(4.0 * (G11 + G22) + 2.0 * Gp),
+        antisymmetric=sym(2.0 * Gm),
+        represented=sym(rep),
+        n_scalar=basis.n_scalar,
+    )
+
+
+def frame_dirichlet_matrix(basis: VectorBasis, E1: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The Dirichlet form from an orthonormal *frame field* instead of the Parseval
+    frame: ``Σ_{a=1,2} ∫⟨∇̃_{E_a} Ψ_i, ∇̃_{E_a} Ψ_j⟩`` with ``E_2 = n × E_1`` and the
+    library's reduced ∇̃ (Π applied after ``D̃_{E_a}``). (k, k).
+
+    ``E1`` (m, 3) must be a unit tangent face field. At full resolution this equals
+    :func:`energy_matrices`' Dirichlet form exactly; with a scalar basis it depends on
+    the frame (see the module docstring). Provided to measure that dependence."""
+    mesh = basis.mesh
+    E1 = mesh.check_face_field(E1, "E1")
+    n = mesh.face_normals
+    sb = basis.scalar
+    a = mesh.face_areas
+    Q = np.zeros((basis.size, basis.size))
+    for E in (E1, np.cross(n, E1)):
+        if sb is None:
+            G = face_gradient(mesh)
+            W = np.stack([np.einsum("fdk,fd->fk", (G @ basis.fields[:, :, c].T)
+                                    .reshape(mesh.n_faces, 3, -1), E) for c in range(3)], 1)
+            W = W - np.einsum("fck,fc->fk", W, n)[:, None, :] * n[:, :, None]
+            Q += sum(W[:, c].T @ (a[:, None] * W[:, c]) for c in range(3))
+            continue
+        Phi = sb.functions
+        Gphi = (face_gradient(mesh) @ Phi).reshape(mesh.n_faces, 3, sb.size)
+        Dh = Phi.T @ (a[:, None] * np.einsum("fd,fdq->fq", E, Gphi))
+        Cc = basis.component_coefficients()
+        B = [Dh @ Cc[c] for c in range(3)]
+        N = sum(n[:, c:c + 1] * (Phi @ B[c]) for c in range(3))
+        Q += sum(B[c].T @ B[c] for c in range(3)) - N.T @ (a[:, None] * N)
+    return 0.5 * (Q + Q.T)
+
+
+def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMatrices:
+    """The paper's energies: Frobenius norms of the k × k operator matrix of ∇V.
+
+    With ``C(V)[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (:func:`covder.nabla_v_matrix`, action
+    convention): ``dirichlet`` ≙ ``‖C‖_F²``, ``killing`` ≙ ``‖C + Cᵀ‖_F²``,
+    ``antisymmetric`` ≙ ``‖C - Cᵀ‖_F²``, each multiplied by ``2·area / k`` so that a
+    field resolved by the basis would score its pointwise energy if nothing of
+    ``∇̃_{Ψ_i} V`` left the span (see the module docstring). Needs a scalar basis.
+
+    Built from the tensor ``X[j, i, l] = ∫⟨∇̃_{Ψ_i} Ψ_l, Ψ_j⟩`` (``X[:, i, :]`` is
+    :func:`covder.nabla_u_matrix` of Ψ_i): cost m·N_f²·k multiply-adds and k³ doubles
+    of memory (k = 200: 64 MB). Measured 2.0 s at 1,280 faces (k = 200, N_f = 100)."""
+    mesh = basis.mesh
+    sb = basis.scalar
+    if sb is None:
+        raise ValueError("operator_energy_matrices needs a reduced basis (n_scalar)")
+    check_sizes(basis.size, basis.n_scalar)
+    k = basis.size
+    a = mesh.face_areas
+    m = mesh.n_faces
+    Phi = sb.functions
+    nf = sb.size
+    Gphi = (face_gradient(mesh) @ Phi).reshape(m, 3, nf)
+    Cc = basis.component_coefficients()
+    aPhi = a[:, None] * Phi
+    X = np.empty((k, k, k))
+    for i0 in range(0, k, chunk):
+        i1 = min(k, i0 + chunk)
+        H = np.einsum("fdq,ifd->fiq", Gphi, basis.fields[i0:i1])  # D̃_{Ψ_i} Φ_q
+        T = (aPhi.T @ H.reshape(m, -1)).reshape(nf, i1 - i0, nf)  # Φᵀ A D̃_{Ψ_i} Φ
+        for ii in range(i1 - i0):
+            X[:, i0 + ii, :] = sum(Cc[c].T @ T[:, ii, :] @ Cc[c] for c in range(3))
+    Xf = X.reshape(k * k, k)  # row (j, i), column l: C(Ψ_l)[j, i]
+    XT = X.transpose(1, 0, 2).reshape(k * k, k)
+    scale = 2.0 * mesh.total_area / k
+    D = scale * (Xf.T @ Xf)
+    S = Xf + XT
+    K = scale * (S.T @ S)
+    S = Xf - XT
+    R = scale * (S.T @ S)
+    rep = sum(Cc[c].T @ Cc[c] for c in range(3))
+    sym = lambda Y: 0.5 * (Y + Y.T)  # noqa: E731
+    return EnergyMatrices(sym(D), sym(K), sym(R), sym(rep), basis.n_scalar)
+
+
+def curvature_density(mesh: Mesh) -> NDArray[np.float64]:
+    """(m,) κ_f: the mean over the face's corners of the vertex curvature density
+    K_v / A_v (barycentric vertex area A_v): K_v the angle defect ``2π − Σθ`` at an
+    interior vertex, the boundary's turning angle ``π − Σθ`` (its geodesic curvature
+    times length) at a boundary vertex; ``Σ_f area_f κ_f = Σ_v K_v = 2π χ`` exactly
+    (Gauss–Bonnet, with the boundary term on an open mesh)."""
+
+    defects = angle_defects(mesh)
+    defects[mesh.boundary_vertex_mask] -= np.pi
+    return (defects / star0(mesh, "barycentric").diagonal())[mesh.faces].mean(axis=1)
+
+
+def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
+    """The pointwise design energies of a P1 basis from the Weitzenböck identity,
+    without an ambient Jacobian or a scalar basis (beyond the paper; issue 12).
+
+    For ``V = ∇α + J∇β`` on a closed surface, ``∫‖∇V‖² = ∫(div V)² + (curl V)² −
+    ∫K|V|²``; on an open one, for V tangent to the boundary (``boundary="tangential"``),
+    the boundary adds ``−∮ κ_g |V|²`` (on the unit disk the rotation's ∫‖∇V‖² = 2π is
+    ``∫curl² = 4π`` less ``∮|V|² = 2π``), which :func:`curvature_density` folds into
+    the vertex term through the boundary turning angles. The boundary-harmonic fields
+    ``J∇h`` of an open surface are div- and curl-free (eigenvalue 0). The P1 fields
+    ``∇φ_i/√λ_i`` and ``J∇φ_i/√λ_i`` have weak divergence / curl ``√λ_i φ_i`` for
+    the cotan pencil they solve, so with ``V = Σ a_i Ψ_i``
+
+    * Dirichlet ``aᵀ diag(λ) a − Σ_f area_f κ_f |V_f|²`` (:func:`curvature_density`),
+    * as-gradient ``∫‖∇V − ∇Vᵀ‖² = 2∫curl² V = 2 Σ_{co-exact} λ_i a_i²``,
+    * Killing ``4 E_D − E_G`` (``‖M+Mᵀ‖² + ‖M−Mᵀ‖² = 4‖M‖²``),
+
+    and ``represented`` is the identity (nothing is projected). The form sees the mesh
+    only through λ and the angle defects, so it has no scalar-basis size to converge
+    in. On a coarse thin part with concentrated curvature (a raw scan's tail) mesh-scale
+    co-exact combinations can make it indefinite; the solvers refuse negative
+    minimisers (:func:`_negative_floor`). Harmonic fields of a closed surface (genus > 0)
+    are not covered."""
+
+    if basis.construction != "p1":
+        raise ValueError("bochner_energy_matrices needs a P1 VectorBasis "
+                         f"(construction='p1'); got {basis.construction!r}")
+    if basis.mesh.closed and np.any(basis.kinds == HARMONIC):
+        raise ValueError("bochner_energy_matrices does not handle harmonic fields "
+                         "(genus > 0)")
+    if not basis.mesh.closed and basis.boundary != "tangential":
+        raise ValueError("energy='bochner' on an open mesh needs boundary='tangential' "
+                         "(its boundary term is the one of fields tangent to the "
+                         "boundary); use energy='pointwise'")
+    mesh = basis.mesh
+    k = basis.size
+    F = basis.fields.reshape(k, -1)
+    w = np.repeat(mesh.face_areas * curvature_density(mesh), 3)
+    QK = (F * w) @ F.T
+    lam = basis.eigenvalues
+    D = np.diag(lam) - QK
+    G = np.diag(np.where(basis.kinds == COEXACT, 2.0 * lam, 0.0))
+    sym = lambda X: 0.5 * (X + X.T)  # noqa: E731
+    return EnergyMatrices(dirichlet=sym(D), killing=sym(4.0 * D - G), antisymmetric=G,
+                          represented=np.eye(k), n_scalar=None)
+
+
+def field_energies(
+    mesh: Mesh, V: NDArray[np.float64], scalar: ScalarBasis | None, *, chunk: int = 4096
+) -> dict[str, float]:
+    """The pointwise energies of any face field V (m, 3), e.g. a peer's result, with
+    the same reduced Jacobian as :func:`energy_matrices` (components projected on
+    ``scalar``; None = full resolution), each divided by ``∫|V|²``:
+    ``{"dirichlet", "killing", "antisymmetric", "represented"}`` (the last is
+    ``∫|ΠV|² / ∫|V|²``). For V in the span of a basis this is its Rayleigh quotient
+    in :func:`energy_matrices` exactly."""
+    V = mesh.check_face_field(V, "V", rtol=1e-5)
+    a = mesh.face_areas
+    mass = float(np.sum(a[:, None] * V * V))
+    if scalar is not None:
+        comp = np.stack([scalar.coefficients(V[:, c])[:, None] for c in range(3)])
+        rep = float(np.sum(comp**2))
+        gen = _tangent_jacobians(mesh, scalar, comp, None, chunk)
+    else:
+        rep = mass
+        gen = _tangent_jacobians(mesh, None, None, V[None], chunk)
+    d = k = g = 0.0
+    for sl, M in gen:
+        w = a[sl]
+        m11, m12, m21, m22 = M[0, 0, :, 0], M[0, 1, :, 0], M[1, 0, :, 0], M[1, 1, :, 0]
+        d += float(np.sum(w * (m11**2 + m12**2 + m21**2 + m22**2)))
+        k += float(np.sum(w * (4 * m11**2 + 4 * m22**2 + 2 * (m12 + m21) ** 2)))
+        g += float(np.sum(w * 2 * (m12 - m21) ** 2))
+    return {"dirichlet": d / mass, "killing": k / mass, "antisymmetric": g / mass,
+            "represented": rep / mass}
+
+
+# =========================================================================== sizes
+def check_sizes(n_fields: int, n_scalar: int | None) -> None:
+    """Refuse a VectorBasis / ScalarBasis size pair with guaranteed spurious zero modes.
+
+    Raises ValueError when ``n_fields ≥ 3 (n_scalar - 1)``: the ``n_fields``
+    coefficients then map to at most ``3 (n_scalar - 1)`` non-constant component
+    coefficients, so some field has a constant (or zero) projected Jacobian and zero
+    energy. ``n_scalar=None`` (full resolution) is always accepted."""
+    if n_scalar is None:
+        return
+    if n_fields >= 3 * (n_scalar - 1):
+        raise ValueError(
+            f"N_D = {n_fields} vector fields with N_f = {n_scalar} scalar functions: "
+            f"N_D >= 3 (N_f - 1) = {3 * (n_scalar - 1)} gives spurious zero-energy fields "
+            f"(their components project to constants); use N_f > {n_fields // 3 + 1} "
+            f"(in practice N_f >= N_D keeps the smallest energies clean)")

@@ -1,0 +1,249 @@
+"""The scalar half of the reduced eigenbases (:mod:`covder.reduced.basis`, Section 5.1):
+:class:`ScalarBasis`, N_f smooth face functions orthonormal in the area-weighted inner
+product, the choice of construction ("hodge" or "p1") and the P1 eigenpairs with
+their boundary conditions."""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from covder.core import dec
+from covder.core.mesh import Mesh
+from covder.reduced.eigensolver import smallest_eigenpairs
+
+# the public module's logger: callers (make bench) listen to covder.reduced.basis
+log = logging.getLogger("covder.reduced.basis")
+
+#: default N_f of the reduced directional derivative (see covder.operators)
+DEFAULT_N_SCALAR = 100
+CONSTRUCTIONS = ("auto", "hodge", "p1")
+#: boundary conditions of the scalar functions on an open surface
+SCALAR_BOUNDARIES = ("neumann", "dirichlet")
+
+
+def resolve_construction(mesh: Mesh, construction: str = "auto", dual: str = "auto") -> str:
+    """The concrete construction (``"hodge"`` or ``"p1"``) that ``construction`` stands
+    for on ``mesh`` (basis docstring): ``"auto"`` is ``"hodge"`` when ``dual`` is
+    explicit or the circumcentric dual is positive, else ``"p1"``."""
+    if construction not in CONSTRUCTIONS:
+        raise ValueError(f"construction must be one of {CONSTRUCTIONS}; got {construction!r}")
+    if not mesh.closed:
+        if construction == "hodge":
+            raise ValueError("construction='hodge' needs a closed mesh (the paper's DEC "
+                             "Laplacians have no boundary conditions); on an open surface "
+                             "use 'p1' (the default there)")
+        return "p1"
+    if construction != "auto":
+        return construction
+    if dual != "auto":
+        return "hodge"
+    return "hodge" if dec.resolve_dual(mesh, "auto") == "circumcentric" else "p1"
+
+
+def p1_eigenpairs(mesh: Mesh, k: int, solver: str, boundary: str = "neumann"
+                  ) -> tuple[NDArray, NDArray]:
+    """The k smallest eigenpairs of the P1 pencil, M-orthonormal: Neumann (the
+    constant first) or Dirichlet (the pencil of the interior vertices, zero on the
+    boundary)."""
+    K, M = dec.p1_pencil(mesh)
+    if boundary == "neumann":
+        return smallest_eigenpairs(K, M, k, scale=1.0 / mesh.total_area,
+                                   points=mesh.vertices, solver=solver)
+    inner = np.flatnonzero(~mesh.boundary_vertex_mask)
+    Ki = sp.csr_matrix(K)[inner][:, inner]
+    Mi = sp.diags(M.diagonal()[inner])
+    w, Xi = smallest_eigenpairs(Ki, Mi, k, scale=1.0 / mesh.total_area,
+                                points=mesh.vertices[inner], solver=solver)
+    X = np.zeros((mesh.n_vertices, Xi.shape[1]))
+    X[inner] = Xi
+    return w, X
+
+
+def check_boundary(mesh: Mesh, boundary: str, allowed: tuple[str, ...], default: str) -> str:
+    """``boundary`` if it is one of ``allowed`` and fits the mesh (closed: ``default``)."""
+    if boundary not in allowed:
+        raise ValueError(f"boundary must be one of {allowed}; got {boundary!r}")
+    if mesh.closed and boundary != default:
+        raise ValueError(f"boundary={boundary!r} needs an open mesh; this one is closed "
+                         f"(no boundary condition applies)")
+    return boundary
+
+
+class ScalarBasis:
+    """``size`` smooth face functions: the first eigenfunctions of the 2-form Hodge
+    Laplacian (``construction="hodge"``), or the face averages of the first P1
+    eigenfunctions, area-orthonormalised (``"p1"``); ``"auto"`` picks by the mesh
+    (basis docstring).
+
+    ``solver`` picks the eigensolver (:data:`covder.eigensolver.SOLVERS`: ``"auto"``
+    is spectrum-slicing block Lanczos, ``"arpack"`` the textbook ``eigsh`` call);
+    the result is the same to the solver tolerance.
+
+    Attributes
+    ----------
+    functions : (m, size) float64
+        Column i is function i; ``functionsᵀ diag(area) functions = I``.
+    eigenvalues : (size,) float64
+        Nondecreasing, eigenvalue 0 (the constant) first. Units 1 / length². For
+        ``"p1"`` the P1 eigenvalues λ_i of the vertex functions behind column i.
+    construction : str
+        ``"hodge"`` or ``"p1"`` (always ``"p1"`` on an open mesh).
+    boundary : str
+        ``"neumann"`` or ``"dirichlet"`` on an open mesh (basis docstring, *Open
+        surfaces*); ``"neumann"`` on a closed one, where no condition applies.
+    vertex_eigenvectors : (n, size) float64 or None
+        ``"p1"``: the P1 eigenvectors φ_i (lumped-mass orthonormal), else None.
+    cholesky : (size, size) float64 or None
+        ``"p1"``: lower-triangular L of the Gram matrix of the face averages, so that
+        ``functions = face_averaging @ vertex_eigenvectors @ L⁻ᵀ``.
+    """
+
+    def __init__(
+        self, mesh: Mesh, size: int, dual: str = "auto", *, construction: str = "auto",
+        boundary: str = "neumann", solver: str = "auto",
+        _data: tuple[NDArray, NDArray] | dict | None = None,
+    ) -> None:
+        if not isinstance(size, (int, np.integer)) or size < 1:
+            raise ValueError(f"ScalarBasis size must be a positive integer; got {size!r}")
+        if size > mesh.n_faces:
+            raise ValueError(f"ScalarBasis size {size} exceeds the {mesh.n_faces} faces")
+        self.mesh = mesh
+        self.size = int(size)
+        if isinstance(_data, dict) and "construction" in _data:
+            construction = str(_data["construction"])
+        if isinstance(_data, dict) and "boundary" in _data:
+            boundary = str(_data["boundary"])
+        self.boundary = check_boundary(mesh, boundary, SCALAR_BOUNDARIES, "neumann")
+        self.construction = resolve_construction(mesh, construction, dual)
+        self.dual = dec.resolve_dual(mesh, dual) if mesh.closed else "barycentric"
+        unknowns = mesh.n_vertices - (int(mesh.boundary_vertex_mask.sum())
+                                      if self.boundary == "dirichlet" else 0)
+        if self.construction == "p1" and size > unknowns:
+            raise ValueError(f"a P1 ScalarBasis has at most {unknowns} functions (the "
+                             f"{'interior ' if self.boundary == 'dirichlet' else ''}"
+                             f"vertices); got size {size}")
+        self.vertex_eigenvectors: NDArray | None = None
+        self.cholesky: NDArray | None = None
+        if _data is None:
+            t = time.perf_counter()
+            if self.construction == "hodge":
+                K, M = dec.laplacian2_pencil(mesh, self.dual)
+                w, X = smallest_eigenpairs(K, M, self.size, scale=1.0 / mesh.total_area,
+                                           points=mesh.barycenters, solver=solver)
+            else:
+                w, Xv = p1_eigenpairs(mesh, self.size, solver, self.boundary)
+                X, L = _face_orthonormal(mesh, Xv)
+                self.vertex_eigenvectors, self.cholesky = Xv, L
+            log.info("ScalarBasis(%d, %s) on %d faces: %.2f s", size, self.construction,
+                     mesh.n_faces, time.perf_counter() - t)
+        elif isinstance(_data, dict):
+            w, X = _data["eigenvalues"], _data["functions"]
+            if self.construction == "p1":
+                self.vertex_eigenvectors = np.asarray(_data["vertex_eigenvectors"], np.float64)
+                self.cholesky = np.asarray(_data["cholesky"], np.float64)
+        else:
+            w, X = _data
+        self.eigenvalues = np.asarray(w, dtype=np.float64)
+        self.functions = np.asarray(X, dtype=np.float64)
+
+    @property
+    def vertex_functions(self) -> NDArray[np.float64] | None:
+        """``"p1"``: (n, size) the P1 functions whose face averages are ``functions``
+        (``vertex_eigenvectors @ L⁻ᵀ``); None for ``"hodge"``."""
+        if self.vertex_eigenvectors is None:
+            return None
+        return sla.solve_triangular(self.cholesky, self.vertex_eigenvectors.T, lower=True).T
+
+    def vertex_function(self, c: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``"p1"``: the P1 (vertex) function(s) of coefficients, ``vertex_functions @
+        c`` without forming ``vertex_functions``: (size,) -> (n,), (size, k) -> (n, k)."""
+        if self.vertex_eigenvectors is None:
+            raise ValueError("vertex_function needs a P1 basis (construction='p1'); this "
+                             f"one is {self.construction!r}")
+        return self.vertex_eigenvectors @ sla.solve_triangular(self.cholesky.T, c, lower=False)
+
+    def coefficients(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Coefficients ``Φᵀ diag(area) f`` of face function(s) f: (m,) -> (size,),
+        (m, c) -> (size, c)."""
+        a = self.mesh.face_areas
+        f = np.asarray(f, dtype=np.float64)
+        return self.functions.T @ (a[:, None] * f if f.ndim == 2 else a * f)
+
+    def function(self, c: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Face function(s) from coefficients: (size,) -> (m,), (size, c) -> (m, c)."""
+        return self.functions @ c
+
+    def project(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Area-orthogonal projection Π f onto the span; works column-wise on (m, c)."""
+        return self.function(self.coefficients(f))
+
+    def _state(self, size: int) -> dict:
+        out = {"construction": self.construction, "eigenvalues": self.eigenvalues[:size],
+               "functions": self.functions[:, :size]}
+        if not self.mesh.closed:
+            out["boundary"] = self.boundary
+        if self.construction == "p1":
+            # the leading block of a Cholesky factor is the factor of the leading block
+            out["vertex_eigenvectors"] = self.vertex_eigenvectors[:, :size]
+            out["cholesky"] = self.cholesky[:size, :size]
+        return out
+
+    def truncated(self, size: int) -> ScalarBasis:
+        """The leading ``size`` functions (no recomputation)."""
+        if size > self.size:
+            raise ValueError(f"cannot truncate a {self.size}-function basis to {size}")
+        return ScalarBasis(self.mesh, size, self.dual if self.mesh.closed else "auto",
+                           _data=self._state(size))
+
+    def save(self, path: str | os.PathLike) -> None:
+        from covder.core.io import save_npz
+
+        state = self._state(self.size)
+        state["construction"] = np.array(self.construction)
+        if "boundary" in state:
+            state["boundary"] = np.array(self.boundary)
+        # raw: eigenvectors do not compress (783 of 810 MB for the raw bunny's 1200
+        # functions) and zlib took longer than the eigensolve's slices
+        save_npz(path, compress=False, dual=np.array(self.dual),
+                 n_faces=np.array(self.mesh.n_faces), **state)
+
+    @classmethod
+    def load(cls, mesh: Mesh, path: str | os.PathLike) -> ScalarBasis:
+        from covder.core.io import load_npz
+
+        z = load_npz(path)
+        if int(z["n_faces"]) != mesh.n_faces:
+            raise ValueError(f"{path}: basis for {z['n_faces']} faces, mesh has {mesh.n_faces}")
+        data = dict(z)
+        data["construction"] = str(z["construction"]) if "construction" in z else "hodge"
+        return cls(mesh, z["functions"].shape[1], str(z["dual"]) if mesh.closed else "auto",
+                   _data=data)
+
+    def __repr__(self) -> str:
+        bc = "" if self.mesh.closed else f", boundary={self.boundary!r}"
+        return (f"ScalarBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
+                f"construction={self.construction!r}, dual={self.dual!r}{bc})")
+
+
+def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+    """Face averages of the vertex functions Xv, area-orthonormalised: (functions, L)
+    with ``functions = face_averaging @ Xv @ L⁻ᵀ`` and L the Cholesky factor of the
+    averages' Gram matrix (so every leading subset keeps its span)."""
+    F = dec.face_averaging(mesh) @ Xv
+    G = F.T @ (mesh.face_areas[:, None] * F)
+    L = np.linalg.cholesky(0.5 * (G + G.T))
+    return sla.solve_triangular(L, F.T, lower=True).T, L
+
+
+def as_scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:
+    """An integer N_f as a ScalarBasis built once (a ScalarBasis or None passes)."""
+    if n_scalar is None or isinstance(n_scalar, ScalarBasis):
+        return n_scalar
+    return ScalarBasis(mesh, int(n_scalar))

@@ -1,0 +1,465 @@
+"""The vector half of the reduced eigenbases (:mod:`covder.reduced.basis`, Section 5.1):
+:class:`VectorBasis`, N_D tangent face fields with ``∫⟨Ψ_i, Ψ_j⟩ = δ_ij``, built from
+the vertex and face eigenpairs ("hodge") or from P1 eigenfunctions ("p1"), on closed
+and open surfaces."""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import NDArray
+
+from covder.core import dec
+from covder.core.mesh import Mesh
+from covder.reduced.eigensolver import EigenJob, smallest_eigenpairs, smallest_eigenpairs_many
+from covder.reduced.forms import (
+    COEXACT,
+    EXACT,
+    HARMONIC,
+    boundary_harmonic_fields,
+    harmonic_forms,
+    p1_fields,
+    p1_harmonic_fields,
+    p1_order,
+    sharp_fields,
+    stiffness_orthogonal,
+    used_potentials,
+    whitney_gram,
+)
+from covder.reduced.scalar_basis import (
+    DEFAULT_N_SCALAR,
+    ScalarBasis,
+    check_boundary,
+    p1_eigenpairs,
+    resolve_construction,
+)
+
+# the public module's logger: callers (make bench) listen to covder.reduced.basis
+log = logging.getLogger("covder.reduced.basis")
+
+#: boundary conditions of the vector fields on an open surface
+VECTOR_BOUNDARIES = ("tangential", "normal")
+
+
+class VectorBasis:
+    """``size`` orthonormal tangent face fields: eigen 1-forms of the 1-form Hodge
+    Laplacian (``construction="hodge"``), or P1 gradients and rotated gradients
+    (``"p1"``); ``"auto"`` picks by the mesh (basis docstring).
+
+    Parameters
+    ----------
+    mesh : Mesh (closed)
+    size : int
+        N_D, the number of fields.
+    n_scalar : int or None
+        Size N_f of the :class:`ScalarBasis` that the operator matrices (∇_U, ∇V,
+        [U, ·]) use for the reduced directional derivative; None = full resolution.
+    dual : "auto", "circumcentric" or "barycentric" (see :mod:`covder.dec`).
+    scalar : ScalarBasis, optional
+        A prebuilt scalar basis for the reduced operators (its size overrides
+        ``n_scalar``). When it is of the same construction and holds enough
+        functions (``size // 2 + 13`` for "hodge"), its eigenpairs are reused (the
+        co-exact fields' 2-form problem, or the P1 problem).
+    solver : str
+        The eigensolver (see :class:`ScalarBasis`).
+    construction : "auto", "hodge" or "p1"
+        The default scalar basis is built with the same construction.
+
+    Attributes
+    ----------
+    fields : (size, m, 3) float64
+        Tangent face fields with ``Σ_f area_f ⟨Ψ_i, Ψ_j⟩ = δ_ij`` (to round-off).
+    eigenvalues : (size,) float64
+        The 1-form eigenvalues, nondecreasing but for the P1 ordering convention
+        (units 1 / length²).
+    kinds : (size,) int
+        0 exact (``d0 φ`` / ``∇φ``), 1 co-exact (``⋆ d ⋆ f`` / ``J∇φ``), 2 harmonic.
+    construction : str
+        ``"hodge"``, ``"p1"`` or ``"fields"`` (:meth:`from_fields`).
+    one_forms : (size, E) float64 or None
+        ``"hodge"``: the 1-forms whose Whitney sharps are ``fields``.
+    cholesky : (size, size) float64 or None
+        ``"hodge"``: lower-triangular L with ``eigenforms = one_formsᵀ Lᵀ`` (the
+        ⋆1-orthonormal eigen 1-forms are ``(L @ one_forms)`` row-wise).
+    potentials : (n, p) float64 or None
+        ``"p1"``: the P1 eigenvectors φ behind the fields; ``potential_index[i]`` is
+        the column of field i (-1: harmonic, ``harmonic[j]``).
+
+    In the "hodge" construction the Whitney images of ⋆1-orthonormal forms are not
+    L²-orthonormal (the Gram diagonal is off by ~14 % / 3.5 % / 0.9 % at sphere levels
+    3 / 4 / 5), so they are re-orthonormalised by the Cholesky factor L of their Gram
+    matrix (computed on the forms through the sparse ``Wᵀ A W``), which keeps every
+    leading subset's span: field i is a combination of eigenfields 0..i.
+    """
+
+    def __init__(
+        self,
+        mesh: Mesh,
+        size: int,
+        n_scalar: int | None = DEFAULT_N_SCALAR,
+        dual: str = "auto",
+        *,
+        scalar: ScalarBasis | None = None,
+        solver: str = "auto",
+        construction: str = "auto",
+        boundary: str = "tangential",
+        _data: dict | None = None,
+    ) -> None:
+        if not isinstance(size, (int, np.integer)) or size < 1:
+            raise ValueError(f"VectorBasis size must be a positive integer; got {size!r}")
+        self.mesh = mesh
+        self.size = int(size)
+        if _data is not None and "construction" in _data:
+            construction = str(_data["construction"])
+        elif _data is not None:
+            construction = "hodge"
+        if _data is not None and "boundary" in _data:
+            boundary = str(_data["boundary"])
+        self.boundary = check_boundary(mesh, boundary, VECTOR_BOUNDARIES, "tangential")
+        self.construction = (construction if construction == "fields"
+                             else resolve_construction(mesh, construction, dual))
+        self.dual = dec.resolve_dual(mesh, dual) if mesh.closed else "barycentric"
+        self.n_scalar = scalar.size if scalar is not None else n_scalar
+        if self.n_scalar is not None and not (1 <= int(self.n_scalar) <= mesh.n_faces):
+            raise ValueError(f"n_scalar must be in 1..{mesh.n_faces} or None; got {n_scalar}")
+        self._scalar = scalar
+        self.solver = solver
+        if _data is None:
+            _data = (self._compute_hodge() if self.construction == "hodge"
+                     else self._compute_p1() if mesh.closed else self._compute_p1_open())
+        self.eigenvalues = np.asarray(_data["eigenvalues"], dtype=np.float64)
+        self.kinds = np.asarray(_data["kinds"]).astype(np.int64)
+        self.one_forms = self.cholesky = self.potentials = None
+        self.potential_index = self.harmonic = None
+        if self.construction == "hodge":
+            self.one_forms = _data["one_forms"]
+            self.cholesky = _data["cholesky"]
+            fields = _data["fields"] if "fields" in _data else sharp_fields(mesh, self.one_forms)
+        elif self.construction == "p1":
+            self.potentials = np.asarray(_data["potentials"], dtype=np.float64)
+            self.potential_index = np.asarray(_data["potential_index"]).astype(np.int64)
+            self.harmonic = np.asarray(_data["harmonic"], dtype=np.float64)
+            fields = (_data["fields"] if "fields" in _data else p1_fields(
+                mesh, self.potentials, self.potential_index, self.kinds, self.eigenvalues,
+                self.harmonic))
+        else:
+            fields = _data["fields"]
+        self.fields = np.asarray(fields, dtype=np.float64)
+        if self.fields.shape != (self.size, mesh.n_faces, 3):
+            raise ValueError(f"fields must have shape ({self.size}, {mesh.n_faces}, 3); got "
+                             f"{self.fields.shape}")
+        self._component_coeffs: NDArray | None = None
+
+    @classmethod
+    def from_fields(
+        cls, mesh: Mesh, fields: NDArray[np.float64], *, scalar: ScalarBasis | None = None,
+        eigenvalues: NDArray[np.float64] | None = None, kinds: NDArray | None = None,
+    ) -> VectorBasis:
+        """A basis of given fields (k, m, 3), assumed L²-orthonormal (``gram()``
+        checks it), with ``scalar`` for the reduced operators (None: full
+        resolution); eigenvalues and kinds default to NaN and -1."""
+        fields = np.asarray(fields, dtype=np.float64)
+        k = fields.shape[0]
+        return cls(mesh, k, None if scalar is None else scalar.size, scalar=scalar,
+                   _data={"construction": "fields", "fields": fields,
+                          "eigenvalues": np.full(k, np.nan) if eigenvalues is None
+                          else eigenvalues,
+                          "kinds": np.full(k, -1) if kinds is None else kinds})
+
+    # -- construction
+    def _compute_hodge(self) -> dict:
+        mesh = self.mesh
+        t0 = time.perf_counter()
+        nd = self.size
+        g = mesh.genus
+        scale = 1.0 / mesh.total_area
+        extra = 12
+        # a closed surface has V - 1 exact and F - 1 co-exact eigenforms (plus 2g)
+        max0, max2 = mesh.n_vertices - 1, mesh.n_faces - 1
+        if nd > max0 + max2 + 2 * g:
+            raise ValueError(f"VectorBasis size {nd} exceeds the {max0 + max2 + 2 * g} "
+                             f"non-zero-dimensional 1-form eigenspaces of this mesh")
+        n0 = min(nd // 2 + extra, max0)
+        n2 = min(nd // 2 + extra, max2)
+        K0, M0 = dec.laplacian0_pencil(mesh, self.dual)
+        K2, M2 = dec.laplacian2_pencil(mesh, self.dual)
+        p0, p2 = mesh.vertices, mesh.barycenters
+        sb = self._scalar
+        while True:
+            if (sb is not None and sb.construction == "hodge" and sb.dual == self.dual
+                    and sb.size >= n2 + 1):
+                # the co-exact forms come from the 2-form eigenfunctions the scalar
+                # basis already holds: only the vertex problem is left to solve
+                w0, X0 = smallest_eigenpairs(K0, M0, n0 + 1, scale=scale, points=p0,
+                                             solver=self.solver)
+                w2, X2 = sb.eigenvalues[: n2 + 1], sb.functions[:, : n2 + 1]
+            else:
+                # the vertex and face problems share the solver's threads
+                (w0, X0), (w2, X2) = smallest_eigenpairs_many(
+                    [EigenJob(K0, M0, n0 + 1, scale, p0), EigenJob(K2, M2, n2 + 1, scale, p2)],
+                    solver=self.solver)
+            w0, X0, w2, X2 = w0[1:], X0[:, 1:], w2[1:], X2[:, 1:]  # drop the constants
+            lam = np.concatenate([np.zeros(2 * g), w0, w2])
+            kinds = np.concatenate([np.full(2 * g, HARMONIC), np.full(w0.size, EXACT),
+                                    np.full(w2.size, COEXACT)])
+            order = np.lexsort((kinds, lam))[:nd]
+            # each list must extend past the cut (or be complete), else an eigenvalue
+            # below the cut could be missing from it
+            cut = lam[order[-1]]
+            grow0 = n0 < max0 and cut >= w0[-1]
+            grow2 = n2 < max2 and cut >= w2[-1]
+            if not (grow0 or grow2) and order.size == nd:
+                break
+            n0 = min(2 * n0, max0) if grow0 else n0
+            n2 = min(2 * n2, max2) if grow2 else n2
+        S1 = dec.star1(mesh, self.dual).diagonal()
+        D0, D1 = dec.d0(mesh), dec.d1(mesh)
+        forms = np.zeros((mesh.n_edges, nd))
+        ex = order[kinds[order] == EXACT] - 2 * g
+        co = order[kinds[order] == COEXACT] - 2 * g - w0.size
+        cols_ex = np.flatnonzero(kinds[order] == EXACT)
+        cols_co = np.flatnonzero(kinds[order] == COEXACT)
+        Y = D0 @ X0[:, ex]
+        Y *= 1.0 / np.sqrt(w0[ex])
+        forms[:, cols_ex] = Y
+        Y = D1.T.tocsr() @ X2[:, co]
+        Y *= (1.0 / S1)[:, None]
+        Y *= 1.0 / np.sqrt(w2[co])
+        forms[:, cols_co] = Y
+        del Y
+        cols_h = np.flatnonzero(kinds[order] == HARMONIC)
+        if cols_h.size:
+            forms[:, cols_h] = harmonic_forms(mesh, self.dual, 2 * g,
+                                              self.solver)[:, : cols_h.size]
+        t1 = time.perf_counter()
+        G = whitney_gram(mesh, forms)  # the L² inner products of the Whitney images
+        L = np.linalg.cholesky(G)
+        # rows orthonormal: L⁻¹ formsᵀ, in place (formsᵀ is Fortran-ordered)
+        forms = sla.solve_triangular(L, forms.T, lower=True, overwrite_b=True,
+                                     check_finite=False)
+        fields = sharp_fields(mesh, forms)
+        log.info("VectorBasis(%d) on %d faces: eigen %.2f s, sharp %.2f s", nd, mesh.n_faces,
+                 t1 - t0, time.perf_counter() - t1)
+        return {"eigenvalues": lam[order], "kinds": kinds[order], "one_forms": forms,
+                "cholesky": L, "fields": fields}
+
+    def _compute_p1(self) -> dict:
+        mesh = self.mesh
+        t0 = time.perf_counter()
+        nd = self.size
+        g2 = 2 * mesh.genus
+        maxp = mesh.n_vertices - 1
+        if nd > 2 * maxp + g2:
+            raise ValueError(f"VectorBasis size {nd} exceeds the {2 * maxp + g2} fields of "
+                             f"the P1 construction on this mesh")
+        npairs = min(maxp, -(-(nd - g2) // 2) + 12)
+        sb = self._scalar
+        while True:
+            if (sb is not None and sb.construction == "p1" and sb.size >= npairs + 1):
+                w, X = sb.eigenvalues[: npairs + 1], sb.vertex_eigenvectors[:, : npairs + 1]
+            else:
+                w, X = p1_eigenpairs(mesh, npairs + 1, self.solver)
+            w, X = w[1:], X[:, 1:]  # drop the constant
+            # ∇φ and J∇φ of the same φ: the co-exact fields share the exact ones' columns
+            lam, kinds, index, key, order = p1_order(g2, w, w, 0, nd)
+            # the exact list must reach past the cut (or be complete), else a field
+            # below the cut could be missing (the co-exact keys are larger still)
+            if key[order[-1]] < w[-1] or npairs == maxp:
+                break
+            npairs = min(2 * npairs, maxp)
+        harmonic = (p1_harmonic_fields(mesh, self.dual, g2, self.solver) if g2
+                    else np.zeros((0, mesh.n_faces, 3)))
+        kinds, lam, index = kinds[order], lam[order], index[order]
+        potentials, index = used_potentials(X, index, kinds)
+        fields = p1_fields(mesh, potentials, index, kinds, lam, harmonic)
+        log.info("VectorBasis(%d, p1) on %d faces: %.2f s", nd, mesh.n_faces,
+                 time.perf_counter() - t0)
+        return {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
+                "potential_index": index, "harmonic": harmonic, "fields": fields}
+
+    def _compute_p1_open(self) -> dict:
+        """The P1 fields of an open surface with ``self.boundary`` (basis docstring,
+        *Open surfaces*): gradients of one boundary condition's eigenfunctions,
+        rotated gradients of the other's, and the b - 1 boundary-harmonic fields."""
+        mesh = self.mesh
+        t0 = time.perf_counter()
+        if mesh.genus > 0:
+            raise ValueError(f"VectorBasis on an open surface of genus {mesh.genus} is not "
+                             f"supported yet (its 2g harmonic fields with boundary "
+                             f"conditions are not built); genus-0 surfaces with any number "
+                             f"of boundary loops are")
+        nd = self.size
+        nh = len(mesh.boundary_loops) - 1
+        ex_bc, co_bc = (("neumann", "dirichlet") if self.boundary == "tangential"
+                        else ("dirichlet", "neumann"))
+        n_inner = int(np.sum(~mesh.boundary_vertex_mask))
+        cap = {"neumann": mesh.n_vertices - 1, "dirichlet": n_inner}
+        if nd > cap[ex_bc] + cap[co_bc] + nh:
+            raise ValueError(f"VectorBasis size {nd} exceeds the "
+                             f"{cap[ex_bc] + cap[co_bc] + nh} fields of the P1 construction "
+                             f"on this mesh")
+        want = {bc: min(cap[bc], -(-(nd - nh) // 2) + 12) for bc in cap}
+        sb = self._scalar
+        while True:
+            pairs = {}
+            for bc in (ex_bc, co_bc):
+                extra = 1 if bc == "neumann" else 0  # the constant, dropped
+                if (bc == "neumann" and sb is not None and sb.construction == "p1"
+                        and sb.boundary == "neumann" and sb.size >= want[bc] + 1):
+                    w, X = sb.eigenvalues[: want[bc] + 1], sb.vertex_eigenvectors[:, : want[bc] + 1]
+                else:
+                    w, X = p1_eigenpairs(mesh, want[bc] + extra, self.solver, bc)
+                pairs[bc] = (w[extra:], X[:, extra:])
+            (we, Xe), (wc, Xc) = pairs[ex_bc], pairs[co_bc]
+            # the co-exact potentials are columns we.size.. of [Xe, Xc]
+            lam, kinds, index, key, order = p1_order(nh, we, wc, we.size, nd)
+            # both lists must reach past the cut (or be complete)
+            grow = [bc for bc, w in ((ex_bc, we), (co_bc, wc))
+                    if want[bc] < cap[bc] and key[order[-1]] >= w[-1]]
+            if not grow:
+                break
+            for bc in grow:
+                want[bc] = min(2 * want[bc], cap[bc])
+        X = np.hstack([stiffness_orthogonal(mesh, Xe, we), stiffness_orthogonal(mesh, Xc, wc)])
+        harmonic = boundary_harmonic_fields(mesh, rotated=self.boundary == "tangential")
+        kinds, lam, index = kinds[order], lam[order], index[order]
+        potentials, index = used_potentials(X, index, kinds)
+        fields = p1_fields(mesh, potentials, index, kinds, lam, harmonic)
+        log.info("VectorBasis(%d, p1, %s) on %d faces (open, %d loops): %.2f s", nd,
+                 self.boundary, mesh.n_faces, nh + 1, time.perf_counter() - t0)
+        return {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
+                "potential_index": index, "harmonic": harmonic, "fields": fields}
+
+    def _state(self, size: int) -> dict:
+        """The data of the leading ``size`` fields, as ``_data`` and ``save`` take it."""
+        out = {"construction": self.construction, "eigenvalues": self.eigenvalues[:size],
+               "kinds": self.kinds[:size], "fields": self.fields[:size]}
+        if not self.mesh.closed:
+            out["boundary"] = self.boundary
+        if self.construction == "hodge":
+            out["one_forms"] = self.one_forms[:size]
+            out["cholesky"] = self.cholesky[:size, :size]
+        elif self.construction == "p1":
+            kinds = self.kinds[:size]
+            out["potentials"], out["potential_index"] = used_potentials(
+                self.potentials, self.potential_index[:size], kinds)
+            out["harmonic"] = self.harmonic[: int(np.sum(kinds == HARMONIC))]
+        return out
+
+    # -- representation
+    @property
+    def scalar(self) -> ScalarBasis | None:
+        """The ScalarBasis used for the reduced directional derivative (None = full)."""
+        if self._scalar is None and self.n_scalar is not None:
+            self._scalar = ScalarBasis(self.mesh, self.n_scalar, self.dual,
+                                       construction=(self.construction
+                                                     if self.construction != "fields"
+                                                     else "auto"),
+                                       solver=self.solver)
+        return self._scalar
+
+    def with_scalar(self, scalar: ScalarBasis | None) -> VectorBasis:
+        """The same fields with another scalar basis for the reduced derivative
+        (``None``: full resolution); nothing is recomputed."""
+        if scalar is not None and scalar.mesh.n_faces != self.mesh.n_faces:
+            raise ValueError(f"the scalar basis has {scalar.mesh.n_faces} faces, the vector "
+                             f"basis {self.mesh.n_faces}")
+        return VectorBasis(self.mesh, self.size, None if scalar is None else scalar.size,
+                           self.dual, scalar=scalar, solver=self.solver,
+                           _data=self._state(self.size))
+
+    def coefficients(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Coefficients ``a_i = ∫⟨V, Ψ_i⟩`` of an (m, 3) field (its L² projection)."""
+        V = self.mesh.check_face_field(V, "V")
+        return np.einsum("kfc,fc->k", self.fields, self.mesh.face_areas[:, None] * V)
+
+    def field(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The field ``Σ a_i Ψ_i`` (m, 3) of a coefficient vector (size,)."""
+        a = np.asarray(a, dtype=np.float64)
+        if a.shape != (self.size,):
+            raise ValueError(f"coefficients must have shape ({self.size},); got {a.shape}")
+        return np.einsum("k,kfc->fc", a, self.fields)
+
+    def project(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
+        """L² projection of a face field onto the span of the basis."""
+        return self.field(self.coefficients(V))
+
+    def gram(self) -> NDArray[np.float64]:
+        """``∫⟨Ψ_i, Ψ_j⟩`` — the identity to round-off."""
+        F = self.fields.reshape(self.size, -1)
+        return (F * np.repeat(self.mesh.face_areas, 3)[None]) @ F.T
+
+    def component_coefficients(self) -> NDArray[np.float64]:
+        """(3, N_f, size): scalar-basis coefficients of each ambient component of each
+        field, ``C[c, :, i] = Φᵀ diag(area) Ψ_i^(c)`` (cached; needs a scalar basis)."""
+        if self._component_coeffs is None:
+            sb = self.scalar
+            if sb is None:
+                raise ValueError("component coefficients need a scalar basis (n_scalar)")
+            a = self.mesh.face_areas
+            self._component_coeffs = np.stack(
+                [sb.functions.T @ (a[:, None] * self.fields[:, :, c].T) for c in range(3)]
+            )
+        return self._component_coeffs
+
+    def truncated(self, size: int) -> VectorBasis:
+        """The leading ``size`` fields (no recomputation; spans are nested)."""
+        if size > self.size:
+            raise ValueError(f"cannot truncate a {self.size}-field basis to {size}")
+        return VectorBasis(self.mesh, size, self.n_scalar, self.dual, scalar=self._scalar,
+                           solver=self.solver, _data=self._state(size))
+
+    # -- persistence
+    def save(self, path: str | os.PathLike) -> None:
+        """Save to an ``.npz``: the 1-forms ("hodge"), the P1 potentials and harmonic
+        fields ("p1") or the fields themselves ("fields"); the fields of the first two
+        are rebuilt on load (cheap sharps / gradients)."""
+        from covder.core.io import save_npz
+
+        state = self._state(self.size)
+        if self.construction != "fields":
+            del state["fields"]
+        state["construction"] = np.array(self.construction)
+        if "boundary" in state:
+            state["boundary"] = np.array(self.boundary)
+        save_npz(path, compress=False, dual=np.array(self.dual),
+                 n_scalar=np.array(-1 if self.n_scalar is None else self.n_scalar),
+                 n_faces=np.array(self.mesh.n_faces), **state)
+
+    @classmethod
+    def load(
+        cls, mesh: Mesh, path: str | os.PathLike, scalar: ScalarBasis | None = None
+    ) -> VectorBasis:
+        """Load a saved basis for ``mesh``; ``scalar`` (optional) supplies the saved
+        ScalarBasis so it is not recomputed."""
+        from covder.core.io import load_npz
+
+        z = load_npz(path)
+        if int(z["n_faces"]) != mesh.n_faces:
+            raise ValueError(f"{path}: basis for {z['n_faces']} faces, mesh has {mesh.n_faces}")
+        ns = int(z["n_scalar"])
+        if scalar is not None and ns > 0:
+            if scalar.size < ns:
+                raise ValueError(f"scalar basis has {scalar.size} functions; need {ns}")
+            scalar = scalar.truncated(ns)
+        data = dict(z)
+        data["construction"] = str(z["construction"]) if "construction" in z else "hodge"
+        return cls(mesh, z["kinds"].shape[0], None if ns <= 0 else ns, str(z["dual"]),
+                   scalar=scalar, _data=data)
+
+    def __repr__(self) -> str:
+        return (f"VectorBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
+                f"n_scalar={self.n_scalar}, construction={self.construction!r}, "
+                f"dual={self.dual!r})")
+
+
+def check_vector_basis(basis: VectorBasis) -> VectorBasis:
+    """``basis`` itself if it is a :class:`VectorBasis`; a ``ValueError`` naming its type
+    otherwise."""
+    if not isinstance(basis, VectorBasis):
+        raise ValueError(f"basis must be a covder.VectorBasis; got {type(basis).__name__}")
+    return basis

@@ -1,0 +1,394 @@
+"""The Oloid (Figure 9): generation, developability checks and isometric flattening.
+
+The Oloid is the convex hull of two unit circles in perpendicular planes, each through
+the other's centre. Here
+
+    C1 = {(-1/2 + cos s, sin s, 0)}   (in the plane z = 0, centre (-1/2, 0, 0)),
+    C2 = {( 1/2 + cos t, 0, sin t)}   (in the plane y = 0, centre ( 1/2, 0, 0)).
+
+Its surface is developable: it is ruled by segments from C1 to C2 along which the
+tangent plane is constant. The segment from ``p1(s)`` joins ``p2(t)`` with
+``cos t = cos s / (1 - cos s)`` (the tangent lines at both ends and the segment are
+coplanar), for ``s`` on the 240° arc ``[π/3, 5π/3]`` of C1 outside the other disc;
+every ruling has length √3, the surface area is 4π (that of the unit sphere). The
+Gaussian curvature is zero except on the two arcs (the creases), which carry 2π each.
+
+The surface is the union of four ruled *patches* ``(σ_y, σ_z) ∈ {±1}²``: patch
+``(σ_y, σ_z)`` holds the points with ``sign y = σ_y`` and ``sign z = σ_z``, ruled by
+``(1 - u) p1(s) + u p2(t)`` with ``p1 = (-1/2 + cos s, σ_y sin s, 0)``,
+``p2 = (1/2 + cos t, 0, σ_z sin t)``, ``s ∈ [π/3, π]``, ``t ∈ [0, 2π/3]``. The ruling
+parameter ``v ∈ [0, 1]`` used throughout is ``s + t = π/3 + 4π v / 3`` (both end
+points move at bounded speed). Patches meet smoothly along the end rulings ``v = 0``
+(to the arc end ``(3/2, 0, 0)``) and ``v = 1`` (from the arc end ``(-3/2, 0, 0)``) and
+across a crease along the arcs.
+
+* :func:`oloid` — a fine, regular triangulation (pymeshlab isotropic remeshing of an
+  exact ruled triangulation) for the design experiments;
+* :func:`ruled_mesh` — the exact ruled triangulation (planar strips, poor angles);
+* :func:`develop` — isometric flattening of points on the surface into one planar
+  region (the four patches unfolded and glued, cut along the ruling ``v = 0`` of patch
+  (+, +));
+* :func:`angle_defects`, :func:`crease_distance`, :func:`developability` — checks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+from covder.core.measures import angle_defects
+from covder.core.mesh import Mesh
+from covder.shapes.generated import remeshed
+
+__all__ = [
+    "AREA",
+    "VOLUME",
+    "RULING_LENGTH",
+    "PATCHES",
+    "ruling_angles",
+    "ruling_points",
+    "ruled_mesh",
+    "oloid",
+    "target_edge_length",
+    "crease_distance",
+    "developability",
+    "Development",
+    "development",
+    "develop",
+    "ruling_field",
+]
+
+#: surface area of the Oloid (equal to the unit sphere's)
+AREA = 4.0 * np.pi
+#: enclosed volume of the Oloid, 3.0524184684... (Dirnböck and Stachel 1997)
+VOLUME = 3.0524184684
+#: every ruling segment has this length
+RULING_LENGTH = np.sqrt(3.0)
+#: patch order along the glued development: (+,+), (-,+), (-,-), (+,-)
+PATCHES = ((1, 1), (-1, 1), (-1, -1), (1, -1))
+
+
+def _t_of_s(s: NDArray[np.float64]) -> NDArray[np.float64]:
+    c = np.cos(s)
+    return np.arccos(np.clip(c / (1.0 - c), -1.0, 1.0))
+
+
+def ruling_angles(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Circle angles ``(s, t)`` of the ruling with parameter ``v ∈ [0, 1]`` (any shape):
+    ``s ∈ [π/3, π]`` on C1, ``t ∈ [0, 2π/3]`` on C2, with ``s + t = π/3 + 4πv/3``.
+    Solved by bisection (``s + t(s)`` increases with ``s``) to round-off."""
+    v = np.clip(np.asarray(v, dtype=np.float64), 0.0, 1.0)
+    target = np.pi / 3 + 4 * np.pi / 3 * v
+    lo = np.full(v.shape, np.pi / 3)
+    hi = np.full(v.shape, np.pi)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        below = mid + _t_of_s(mid) < target
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    s = 0.5 * (lo + hi)
+    # t from the defining sum, not from t(s): arccos is square-root sensitive at the
+    # arc end (v = 0), where t(s) would carry an error of ~1e-8
+    return s, np.clip(target - s, 0.0, 2 * np.pi / 3)
+
+
+def ruling_points(v: NDArray[np.float64], patch: tuple[int, int] = (1, 1)
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """End points ``p1`` (on C1) and ``p2`` (on C2), each ``(*v.shape, 3)``, of the
+    rulings ``v`` of ``patch = (σ_y, σ_z)``."""
+    sy, sz = patch
+    s, t = ruling_angles(v)
+    z = np.zeros_like(s)
+    p1 = np.stack([-0.5 + np.cos(s), sy * np.sin(s), z], axis=-1)
+    p2 = np.stack([0.5 + np.cos(t), z, sz * np.sin(t)], axis=-1)
+    return p1, p2
+
+
+def _orient_outward(v: NDArray[np.float64], f: NDArray[np.int64]) -> NDArray[np.int64]:
+    # the Oloid is convex and centred at the origin: a face is outward when its normal
+    # points away from the origin
+    p = v[f]
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    flip = np.einsum("ij,ij->i", n, p.mean(axis=1)) < 0
+    f = f.copy()
+    f[flip] = f[flip][:, [0, 2, 1]]
+    return f
+
+
+def ruled_mesh(n_rulings: int = 120, n_along: int = 48) -> Mesh:
+    """The exact ruled triangulation: each patch is an ``n_rulings × n_along`` grid in
+    ``(v, u)``, every quad between two neighbouring rulings split along its shorter
+    diagonal, duplicate vertices on the shared rulings and arcs merged.
+
+    Neighbouring rulings are coplanar to O(Δv²), so the angle defect at vertices off
+    the creases is round-off small (measured ≤ 6e-9 for 40 × 30, ≤ 5e-12 for
+    240 × 80), but the triangles near the four arc end points are needles (minimum
+    angle 0.001°–0.1°). Use :func:`oloid` for computations."""
+    if n_rulings < 2 or n_along < 1:
+        raise ValueError(f"need n_rulings >= 2 and n_along >= 1; got {n_rulings}, {n_along}")
+    v = np.linspace(0.0, 1.0, int(n_rulings) + 1)
+    u = np.linspace(0.0, 1.0, int(n_along) + 1)
+    pts, quads = [], []
+    base = 0
+    for patch in PATCHES:
+        p1, p2 = ruling_points(v, patch)
+        grid = (1 - u)[None, :, None] * p1[:, None] + u[None, :, None] * p2[:, None]
+        pts.append(grid.reshape(-1, 3))
+        idx = base + np.arange(grid.shape[0] * grid.shape[1]).reshape(grid.shape[:2])
+        quads.append(np.stack([idx[:-1, :-1], idx[1:, :-1], idx[1:, 1:], idx[:-1, 1:]], -1)
+                     .reshape(-1, 4))
+        base += idx.size
+    P = np.concatenate(pts)
+    Q = np.concatenate(quads)
+    # merge coincident vertices (shared rulings, arcs and the degenerate arc ends)
+    pairs = cKDTree(P).query_pairs(1e-9, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])),
+                       shape=(P.shape[0], P.shape[0]))
+    _, label = connected_components(graph, directed=False)
+    _, first = np.unique(label, return_index=True)
+    P = P[first]  # one representative per class, in label order
+    Q = label[Q]
+    a, b, c, d = Q.T
+    diag_ac = np.linalg.norm(P[a] - P[c], axis=1) < np.linalg.norm(P[b] - P[d], axis=1)
+    t1 = np.where(diag_ac[:, None], np.stack([a, b, c], 1), np.stack([a, b, d], 1))
+    t2 = np.where(diag_ac[:, None], np.stack([a, c, d], 1), np.stack([b, c, d], 1))
+    F = np.concatenate([t1, t2])
+    F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 2] != F[:, 0])]
+    used = np.zeros(P.shape[0], dtype=bool)
+    used[F.ravel()] = True
+    remap = np.cumsum(used) - 1
+    return Mesh(P[used], _orient_outward(P[used], remap[F]))
+
+
+def target_edge_length(level: int) -> float:
+    """The mean edge length of the icosphere of ``level`` (the Oloid and the unit sphere
+    have the same area, so equal edge lengths give similar face counts): 1.2086 / 2^L
+    to 0.2 % for L = 2..6 (measured 0.1507 / 0.0755 / 0.0378 at levels 3 / 4 / 5)."""
+    return 1.2086 / 2.0 ** int(level)
+
+
+def oloid(level: int = 4, iterations: int = 10) -> Mesh:
+    """A fine, regular triangulation of the Oloid.
+
+    The exact ruled triangulation (:func:`ruled_mesh`, at about 2.5 times the target
+    resolution) is remeshed by pymeshlab's isotropic explicit remeshing
+    (:func:`covder.shapes.remeshed`, which reprojects onto it) at the target edge
+    length :func:`target_edge_length` of ``level``. Measured at level 4 (h = 0.0755,
+    about 4,600 faces) and at h = 0.04 (16,714 faces): minimum angle 13°–19°,
+    a few per cent of the faces obtuse (so the bases use the barycentric dual), area
+    low by 3e-4 relative, mean |angle defect| at vertices more than 2h from the creases
+    3e-5 (the sphere at that edge length has 2.8e-3 per vertex).
+    """
+
+    if not 1 <= int(level) <= 6:
+        raise ValueError(f"oloid level must be in 1..6; got {level}")
+    h = target_edge_length(level)
+    n_rul = max(24, int(np.ceil(2.5 * (2 * np.pi / 3) / h)))
+    n_along = max(12, int(np.ceil(2.5 * RULING_LENGTH / h)))
+    return remeshed(ruled_mesh(n_rul, n_along), h, iterations=iterations)
+
+
+# --------------------------------------------------------------------------- checks
+def crease_distance(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(n,) distance of points (n, 3) to the nearer crease arc (the arc of C1 with
+    ``cos s <= 1/2`` or the arc of C2 with ``cos t >= -1/2``)."""
+    x = np.asarray(points, dtype=np.float64)
+
+    def arc(centre, normal_axis, other_axis, sign):
+        # circle of radius 1 about `centre` in the plane normal to `normal_axis`; the
+        # crease is the arc with sign * cos(angle) <= 1/2 (angle measured from +x)
+        rel = x - centre
+        r_in = np.hypot(rel[:, 0], rel[:, other_axis])
+        cos_ang = rel[:, 0] / np.maximum(r_in, 1e-300)
+        on_arc = sign * cos_ang <= 0.5
+        d_circle = np.hypot(r_in - 1.0, rel[:, normal_axis])
+        ends = []
+        for sg in (1.0, -1.0):
+            e = np.zeros(3)
+            e[0], e[other_axis] = sign * 0.5, sg * np.sqrt(0.75)
+            ends.append(np.linalg.norm(rel - e, axis=1))
+        return np.where(on_arc, d_circle, np.minimum(*ends))
+
+    d1 = arc(np.array([-0.5, 0.0, 0.0]), 2, 1, 1.0)  # C1: cos s <= 1/2
+    d2 = arc(np.array([0.5, 0.0, 0.0]), 1, 2, -1.0)  # C2: cos t >= -1/2
+    return np.minimum(d1, d2)
+
+
+def developability(mesh: Mesh, margin: float = 2.0) -> dict[str, float]:
+    """Angle-defect statistics of an Oloid mesh: at vertices farther than
+    ``margin × mean edge length`` from the creases (``interior_*``, should be ≈ 0) and
+    the total near the creases (≈ 4π), plus the area error."""
+    d = angle_defects(mesh)
+    far = crease_distance(mesh.vertices) > margin * mesh.mean_edge_length
+    return {
+        "interior_max_abs_defect": float(np.abs(d[far]).max()),
+        "interior_mean_abs_defect": float(np.abs(d[far]).mean()),
+        "interior_vertices": int(far.sum()),
+        "crease_total_defect": float(d[~far].sum()),
+        "total_defect": float(d.sum()),
+        "area_relative_error": float(mesh.total_area / AREA - 1.0),
+    }
+
+
+# --------------------------------------------------------------------------- flattening
+def _place(a: NDArray, b: NDArray, la: NDArray, lb: NDArray, side: NDArray) -> NDArray:
+    """2-D points at distance ``la`` from ``a`` and ``lb`` from ``b``, on the left of
+    a -> b when side > 0 (vectorised)."""
+    d = b - a
+    L = np.linalg.norm(d, axis=-1, keepdims=True)
+    e = d / L
+    x = (la**2 - lb**2 + L[..., 0] ** 2) / (2 * L[..., 0])
+    y = np.sqrt(np.maximum(la**2 - x**2, 0.0))
+    perp = np.stack([-e[..., 1], e[..., 0]], axis=-1)
+    return a + x[..., None] * e + (np.sign(side) * y)[..., None] * perp
+
+
+@dataclass(frozen=True)
+class Development:
+    """The isometric development of the Oloid on a fine grid of rulings.
+
+    ``v`` (n,) ruling parameters; ``ends[k]`` (n, 2, 2): the developed end points
+    ``(d1, d2)`` of the rulings of patch ``PATCHES[k]``, glued in order (patch k+1 is
+    attached to patch k along their shared end ruling; patch 3 and patch 0 meet along
+    the cut)."""
+
+    v: NDArray[np.float64]
+    ends: NDArray[np.float64]
+
+
+def _develop_patch(v: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(n, 2, 2) developed ruling ends of patch (+, +), orientation preserving (the
+    outward normal maps to +z), ruling v = 0 on the positive x axis from the origin."""
+    p1, p2 = ruling_points(v, (1, 1))
+    n = v.size
+    d1 = np.zeros((n, 2))
+    d2 = np.zeros((n, 2))
+    d2[0] = (RULING_LENGTH, 0.0)
+    for i in range(n - 1):
+        a, b, a1, b1 = p1[i], p2[i], p1[i + 1], p2[i + 1]
+        # triangle (a, b, a1): side from the 3D orientation seen from outside
+        nrm = np.cross(b - a, a1 - a)
+        side = np.sign(np.dot(nrm, (a + b + a1) / 3.0)) or 1.0
+        d1[i + 1] = _place(d1[i], d2[i], np.linalg.norm(a1 - a), np.linalg.norm(a1 - b), side)
+        nrm = np.cross(b - a1, b1 - a1)
+        side = np.sign(np.dot(nrm, (a1 + b + b1) / 3.0)) or 1.0
+        d2[i + 1] = _place(d1[i + 1], d2[i], np.linalg.norm(b1 - a1), np.linalg.norm(b1 - b),
+                           side)
+    return np.stack([d1, d2], axis=1)
+
+
+def _rigid(src: NDArray, dst: NDArray) -> tuple[NDArray, NDArray]:
+    """Rotation R (2x2, det +1) and translation t with R src_i + t = dst_i (two points)."""
+    a = src[1] - src[0]
+    b = dst[1] - dst[0]
+    ang = np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0])
+    R = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
+    return R, dst[0] - R @ src[0]
+
+
+def development(n: int = 4001) -> Development:
+    """Develop the four patches (strip by strip, ``n`` rulings each) and glue them.
+
+    Mirrored patches (an odd number of reflections of patch (+, +)) develop to the
+    mirror image of its development, so orientation is preserved throughout."""
+    v = np.linspace(0.0, 1.0, int(n))
+    base = _develop_patch(v)
+    ends = np.empty((4, v.size, 2, 2))
+    ends[0] = base
+    for k in range(1, 4):
+        sy, sz = PATCHES[k]
+        e = base.copy()
+        if sy * sz < 0:
+            e[..., 1] *= -1.0
+        # the ruling shared with the previous patch: v = 1 after patches 0 and 2, v = 0
+        # after patch 1
+        shared = -1 if k in (1, 3) else 0
+        R, t = _rigid(e[shared], ends[k - 1][shared])
+        ends[k] = e @ R.T + t
+    return Development(v, ends)
+
+
+def _locate(points: NDArray[np.float64], n_v: int = 801, n_u: int = 201
+            ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
+    """Patch index, ruling parameter v and position u along the ruling of points on (or
+    within O(h²) of) the Oloid: nearest sample of patch (+, +) after mirroring into it,
+    refined by Gauss–Newton on (v, u)."""
+    x = np.asarray(points, dtype=np.float64)
+    sy = np.where(x[:, 1] >= 0, 1, -1)
+    sz = np.where(x[:, 2] >= 0, 1, -1)
+    patch = np.array([PATCHES.index((a, b)) for a, b in zip(sy, sz, strict=True)])
+    q = np.stack([x[:, 0], np.abs(x[:, 1]), np.abs(x[:, 2])], axis=1)
+    vg = np.linspace(0, 1, n_v)
+    ug = np.linspace(0, 1, n_u)
+    p1, p2 = ruling_points(vg)
+    grid = (1 - ug)[None, :, None] * p1[:, None] + ug[None, :, None] * p2[:, None]
+    _, idx = cKDTree(grid.reshape(-1, 3)).query(q)
+    v = vg[idx // n_u]
+    u = ug[idx % n_u]
+
+    def X(v, u):
+        a, b = ruling_points(v)
+        return (1 - u)[:, None] * a + u[:, None] * b
+
+    eps = 1e-7
+    for _ in range(8):
+        r = X(v, u) - q
+        vp = np.clip(v + eps, 0, 1)
+        vm = np.clip(v - eps, 0, 1)
+        Jv = (X(vp, u) - X(vm, u)) / np.maximum(vp - vm, 1e-300)[:, None]
+        a, b = ruling_points(v)
+        Ju = b - a
+        # 2x2 normal equations per point
+        A11 = np.einsum("ij,ij->i", Jv, Jv)
+        A12 = np.einsum("ij,ij->i", Jv, Ju)
+        A22 = np.einsum("ij,ij->i", Ju, Ju)
+        g1 = np.einsum("ij,ij->i", Jv, r)
+        g2 = np.einsum("ij,ij->i", Ju, r)
+        det = A11 * A22 - A12**2
+        ok = det > 1e-14 * (A11 * A22 + 1e-300)
+        dv = np.where(ok, (A22 * g1 - A12 * g2) / np.where(ok, det, 1), 0.0)
+        du = np.where(ok, (A11 * g2 - A12 * g1) / np.where(ok, det, 1), g2 / A22)
+        v = np.clip(v - dv, 0, 1)
+        u = np.clip(u - du, 0, 1)
+    return patch, v, u
+
+
+def develop(points: NDArray[np.float64], dev: Development | None = None
+            ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Flatten points (n, 3) on the Oloid isometrically: ``(uv (n, 2), patch (n,))``.
+
+    A point on ruling v of patch k at fraction u maps to
+    ``(1 - u) d1_k(v) + u d2_k(v)`` (developed rulings are straight, developed strips
+    planar). Distances along the surface inside one patch, and across the shared
+    rulings, are preserved to the grid resolution; the creases and the cut (patch 3 to
+    patch 0) open up. Points are located by :func:`_locate` (nearest grid sample, then
+    Gauss–Newton), so mesh vertices that the remeshing moved off the surface by O(h²)
+    are mapped to their nearest surface point."""
+    dev = development() if dev is None else dev
+    patch, v, u = _locate(points)
+    out = np.empty((patch.size, 2))
+    for k in range(4):
+        sel = patch == k
+        d1 = np.stack([np.interp(v[sel], dev.v, dev.ends[k][:, 0, c]) for c in range(2)], 1)
+        d2 = np.stack([np.interp(v[sel], dev.v, dev.ends[k][:, 1, c]) for c in range(2)], 1)
+        out[sel] = (1 - u[sel])[:, None] * d1 + u[sel][:, None] * d2
+    return out, patch
+
+
+def ruling_field(mesh: Mesh) -> NDArray[np.float64]:
+    """(m, 3) the unit direction of the ruling through each face's barycenter (from C1
+    to C2), projected onto the face: a geodesic field of the smooth Oloid (its flow
+    lines are the straight rulings), the reference for flow-line straightness."""
+    patch, v, _ = _locate(mesh.barycenters)
+    d = np.empty((patch.size, 3))
+    for k in range(4):
+        sel = patch == k
+        p1, p2 = ruling_points(v[sel], PATCHES[k])
+        d[sel] = p2 - p1
+    d = mesh.project_to_faces(d)
+    return d / np.linalg.norm(d, axis=1, keepdims=True)

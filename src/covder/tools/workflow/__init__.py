@@ -1,0 +1,66 @@
+"""Helpers of the Snakemake workflow (Snakefile, workflow/rules/*.smk), in plain Python so
+that they are tested (tests/test_workflow_helpers.py) and the rule files hold rules only.
+
+* :mod:`~covder.tools.workflow.targets`: the one list of the workflow's products
+  (:data:`PRODUCTS`, :func:`all_targets`), read by rule all, the tests and README's check.
+* :mod:`~covder.tools.workflow.checks`: the config checks the schema cannot make.
+* :mod:`~covder.tools.workflow.plan`: :class:`Plan`, the paths under the results folder,
+  the basis sizes and the rules' input / params functions.
+* :mod:`~covder.tools.workflow.resources`: :class:`Estimates`, memory and time per job.
+* :func:`build_mesh`: the one mesh builder of rule make_mesh.
+
+Import names from here, not the module itself: ``workflow`` is Snakemake's own global
+in a Snakefile.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from covder import shapes
+from covder.core.io import load_mesh
+from covder.core.mesh import Mesh
+from covder.tools.workflow.checks import check_keys, check_values, unknown_keys
+from covder.tools.workflow.plan import (
+    FLUID_CHAIN_PRIORITY,
+    FLUID_SURFACES,
+    SCAN_FACES,
+    Plan,
+    choice_pattern,
+    covder_source,
+    mesh_shapes,
+    n_faces,
+)
+from covder.tools.workflow.resources import Estimates
+from covder.tools.workflow.targets import (
+    PRODUCTS,
+    VORTEX_RUNS,
+    all_targets,
+    paper_table_inputs,
+    products,
+    readme_targets,
+    sidecar,
+)
+
+__all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY", "SCAN_FACES",
+           "Plan", "Estimates", "all_targets", "build_mesh", "check_keys", "check_values",
+           "choice_pattern", "covder_source", "mesh_shapes", "n_faces", "paper_table_inputs",
+           "products", "readme_targets", "sidecar", "unknown_keys"]
+
+
+def build_mesh(shape: str, level: int, spec: Mapping[str, Any] | None = None) -> Mesh:
+    """The mesh ``meshes/{shape}_L{level}.ply``: :func:`covder.shapes.make` with the
+    keyword arguments ``spec`` (``axes`` of the ellipsoid), or for ``shape == "scan"``
+    the fluid experiments' scan, ``spec`` being config ``fluids.surfaces.scan``: the
+    user's ``file`` (validated by covder.load_mesh: a MeshError names what is wrong) or
+    the pymeshlab sample ``name``, remeshed when ``target_edge_length`` > 0."""
+    spec = dict(spec or {})
+    if shape != "scan":
+        if "axes" in spec:
+            spec["axes"] = tuple(spec["axes"])
+        return shapes.make(shape, int(level), **spec)
+    mesh = load_mesh(spec["file"]) if spec.get("file") else shapes.sample_scan(spec["name"])
+    if float(spec.get("target_edge_length", 0)) > 0:
+        mesh = shapes.remeshed(mesh, float(spec["target_edge_length"]))
+    return mesh

@@ -1,0 +1,121 @@
+"""Config checks the JSON schema (config/schemas/config.schema.yaml) cannot make, run by
+workflow/rules/common.smk before any job: unknown keys named with the closest known one
+(the schema's own message dumps the whole schema), and the cross-key checks (every N_f
+fits the scalar basis, a drawn level is one of the computed ones, a mesh file exists).
+Each raises ValueError with a one-line message naming the key."""
+
+from __future__ import annotations
+
+import difflib
+import os
+from collections.abc import Mapping
+from typing import Any
+
+__all__ = ["check_keys", "check_values", "unknown_keys", "MOVED"]
+
+#: The flat keys of Figures 2-8 before they moved into a block per figure (an old
+#: --configfile overlay is told where each went).
+MOVED = {
+    "sphere_levels": "fig03.levels", "fig03_n_scalars": "fig03.n_scalars",
+    "n_scalar_default": "fig03.n_scalar_default", "ellipsoid_levels": "fig04.levels",
+    "fig04_n_scalar": "fig04.n_scalar", "fig04_vector_basis_size": "fig04.vector_basis_size",
+    "fig02_level": "fig02.level", "fig02_n_scalar": "fig02.n_scalar",
+    "fig06_level": "fig06.level", "fig06_n_ds": "fig06.n_ds", "fig06_n_scalar": "fig06.n_scalar",
+    "fig07_mesh": "fig07.mesh", "fig07_field": "fig07.field",
+    "fig07_killing_fields": "fig07.killing_fields", "fig07_level": "fig07.level",
+    "fig07_vector_basis_size": "fig07.vector_basis_size", "fig07_n_scalar": "fig07.n_scalar",
+    "fig08_level": "fig08.level", "fig08_vector_basis_size": "fig08.vector_basis_size",
+    "fig08_n_scalar": "fig08.n_scalar", "fig08_lams": "fig08.lams",
+}
+
+
+def _resolve(schema: Mapping[str, Any], root: Mapping[str, Any]) -> Mapping[str, Any]:
+    """``schema`` with a local ``$ref`` (``#/$defs/fluids``) followed."""
+    while "$ref" in schema:
+        node: Any = root
+        for part in schema["$ref"].removeprefix("#/").split("/"):
+            node = node[part]
+        schema = node
+    return schema
+
+
+def unknown_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any], prefix: str = "",
+                 root: Mapping[str, Any] | None = None) -> list[tuple[str, list[str]]]:
+    """``(dotted key, known keys at its level)`` for every key of ``cfg`` the schema does
+    not know, at any depth where the schema lists ``properties`` and allows no others."""
+    root = schema if root is None else root
+    schema = _resolve(schema, root)
+    props = schema.get("properties")
+    if props is None or schema.get("additionalProperties", True) is not False:
+        return []
+    found = []
+    for key, value in cfg.items():
+        if key not in props:
+            found.append((f"{prefix}{key}", list(props)))
+        elif isinstance(value, Mapping):
+            found += unknown_keys(value, props[key], f"{prefix}{key}.", root)
+    return found
+
+
+def check_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
+    """Fail on an unknown (e.g. misspelt) key: ``config: unknown key 'fig03.level' (did
+    you mean 'fig03.levels'?); known keys of fig03: ...``; a key of :data:`MOVED`: ``unknown
+    key 'fig06_level' (now 'fig06.level')``."""
+    unknown = unknown_keys(cfg, schema)
+    if not unknown:
+        return
+    hints = []
+    for dotted, known in unknown:
+        if dotted in MOVED:
+            hints.append(f"{dotted!r} (now {MOVED[dotted]!r})")
+            continue
+        parent, _, key = dotted.rpartition(".")
+        close = difflib.get_close_matches(key, known, n=1)
+        guess = f"{parent}.{close[0]}" if parent and close else (close[0] if close else None)
+        hints.append(f"{dotted!r}" + (f" (did you mean {guess!r}?)" if guess else ""))
+    parent = unknown[0][0].rpartition(".")[0]
+    where = f" of {parent}" if parent else ""
+    raise ValueError(f"config: unknown key {', '.join(hints)}; known keys{where}: "
+                     f"{', '.join(unknown[0][1])}")
+
+
+def _fits(cfg: Mapping[str, Any], key: str, value: int, size: int) -> None:
+    if value > size:
+        raise ValueError(f"config: {key} ({value}) exceeds scalar_basis_size ({size})")
+
+
+def check_values(cfg: Mapping[str, Any]) -> None:
+    """The cross-key checks, on the validated config (defaults filled in)."""
+    size = cfg["scalar_basis_size"]
+    for key in ("fig02.n_scalar", "fig03.n_scalar_default", "fig04.n_scalar",
+                "fig06.n_scalar", "fig07.n_scalar", "fig08.n_scalar"):
+        block, name = key.split(".")
+        _fits(cfg, key, cfg[block][name], size)
+    too_big = [n for n in cfg["fig03"]["n_scalars"] if n > size]
+    if too_big:
+        raise ValueError(f"config: fig03.n_scalars {too_big} exceed scalar_basis_size ({size})")
+
+    fluids = cfg["fluids"]
+    too_big = [n for n in fluids["steady"]["n_scalars"] if n > size]
+    if too_big:
+        raise ValueError(f"config: fluids.steady.n_scalars {too_big} exceed "
+                         f"scalar_basis_size ({size})")
+    _fits(cfg, "fluids.periodic.n_scalar", fluids["periodic"]["n_scalar"], size)
+    path = fluids["surfaces"]["scan"].get("file")
+    if path is not None and not os.path.isfile(path):
+        raise ValueError(f"config: fluids.surfaces.scan.file: no such mesh file {path!r} "
+                         f"(relative paths are from {os.getcwd()})")
+
+    c = cfg["curvature"]
+    _fits(cfg, "curvature.spectrum_n_scalar", c["spectrum_n_scalar"], size)
+    if c["drawn_level"] not in c["levels"].get(c["drawn_shape"], []):
+        raise ValueError(f"config: curvature.drawn_level {c['drawn_level']} is not one of "
+                         f"curvature.levels.{c['drawn_shape']}")
+    if c["n_eigenvalues"] > c["spectrum_n_fields"]:
+        raise ValueError(f"config: curvature.n_eigenvalues ({c['n_eigenvalues']}) exceeds "
+                         f"curvature.spectrum_n_fields ({c['spectrum_n_fields']})")
+
+    f = cfg["fullres"]
+    if int(f["figure_level"]) not in [int(level) for level in f["levels"]]:
+        raise ValueError(f"config: fullres.figure_level ({f['figure_level']}) is not one "
+                         f"of fullres.levels {f['levels']}")
