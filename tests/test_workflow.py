@@ -494,27 +494,65 @@ def test_rule_files_hold_rules_only():
 
 
 # --------------------------------------------------------------------------- validation
-@pytest.mark.parametrize(
-    ("bad", "expected"),
-    [
-        ("fig03: {level: [1, 2]}\n",
-         r"unknown key 'fig03.level' \(did you mean 'fig03.levels'\?\); known keys of fig03"),
-        ("scalar_basis_sizes: 10\n",
-         r"unknown key 'scalar_basis_sizes' \(did you mean 'scalar_basis_size'"),
-        ("scalar_basis_size: many\n", r"'many' is not of type 'integer'[\s\S]*scalar_basis_size"),
-        ("fig03: {levels: [1, 9]}\n", r"9 is greater than the maximum of 7[\s\S]*fig03"),
-        ("fig04: {levels: [-1, 2]}\n", r"-1 is less than the minimum of 0[\s\S]*fig04"),
-        ("fig04: {n_scalar: 500}\n", r"fig04.n_scalar \(500\) exceeds scalar_basis_size"),
-        ("fig06: {n_scalar: 300}\n", r"fig06.n_scalar \(300\) exceeds scalar_basis_size"),
-        ("fig08: {lams: [-1]}\n", r"-1 is less than the minimum of 0[\s\S]*lams"),
-        ("fluids:\n  surfaces:\n    scan: {file: nothere.ply}\n",
-         r"config: fluids.surfaces.scan.file: no such mesh file 'nothere.ply'"),
-    ],
-    ids=["misspelt-nested-key", "misspelt-key", "wrong-type", "level-too-high",
-         "level-negative", "nf-too-big", "fig06-nf-too-big", "negative-lambda",
-         "missing-mesh-file"],
-)
-def test_a_bad_config_fails_before_any_job(tmp_path, bad, expected):
+#: overlay -> message of bad configs: the key, schema and cross-key checks of common.smk
+BAD_CONFIGS = {
+    "misspelt-nested-key": (
+        "fig03: {level: [1, 2]}\n",
+        r"unknown key 'fig03.level' \(did you mean 'fig03.levels'\?\); known keys of fig03"),
+    "misspelt-key": (
+        "scalar_basis_sizes: 10\n",
+        r"unknown key 'scalar_basis_sizes' \(did you mean 'scalar_basis_size'"),
+    "wrong-type": (
+        "scalar_basis_size: many\n", r"'many' is not of type 'integer'[\s\S]*scalar_basis_size"),
+    "level-too-high": (
+        "fig03: {levels: [1, 9]}\n", r"9 is greater than the maximum of 7[\s\S]*fig03"),
+    "level-negative": (
+        "fig04: {levels: [-1, 2]}\n", r"-1 is less than the minimum of 0[\s\S]*fig04"),
+    "nf-too-big": (
+        "fig04: {n_scalar: 500}\n", r"fig04.n_scalar \(500\) exceeds scalar_basis_size"),
+    "fig06-nf-too-big": (
+        "fig06: {n_scalar: 300}\n", r"fig06.n_scalar \(300\) exceeds scalar_basis_size"),
+    "negative-lambda": (
+        "fig08: {lams: [-1]}\n", r"-1 is less than the minimum of 0[\s\S]*lams"),
+    "missing-mesh-file": (
+        "fluids:\n  surfaces:\n    scan: {file: nothere.ply}\n",
+        r"config: fluids.surfaces.scan.file: no such mesh file 'nothere.ply'"),
+}
+
+
+def _checked(overlay: str) -> str:
+    """The error text of common.smk's config checks (unknown keys, schema, cross-key) on
+    config.yaml with ``overlay`` merged in as snakemake merges --configfile, or ''."""
+    import yaml
+    from snakemake.utils import update_config, validate
+
+    from covder.tools.workflow import check_keys, check_values
+
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    update_config(config, yaml.safe_load(overlay))
+    schema = ROOT / "config/schemas/config.schema.yaml"
+    try:
+        check_keys(config, yaml.safe_load(schema.read_text()))
+        validate(config, str(schema))
+        check_values(config)
+    except Exception as exc:  # the checks raise ValueError, snakemake a WorkflowError
+        return str(exc)
+    return ""
+
+
+@pytest.mark.parametrize("case", list(BAD_CONFIGS))
+def test_a_bad_config_is_refused_with_a_message(case, monkeypatch):
+    bad, expected = BAD_CONFIGS[case]
+    monkeypatch.chdir(ROOT)  # a user's mesh file is looked up from the working directory
+    text = _checked(bad)
+    assert re.search(expected, text), text[-3000:]
+
+
+# one case of each kind end to end: snakemake stops at the checks, before any job
+@pytest.mark.parametrize("case", ["misspelt-nested-key", "wrong-type", "nf-too-big",
+                                  "missing-mesh-file"])
+def test_a_bad_config_fails_before_any_job(tmp_path, case):
+    bad, expected = BAD_CONFIGS[case]
     wd = copy_workflow(tmp_path)
     (wd / "config/bad.yaml").write_text(bad)
     proc = _snakemake(wd, "-n", "--configfile", "config/bad.yaml", timeout=120)
