@@ -381,11 +381,11 @@ def test_constant_norm_flow_lines_on_the_oloid_are_straighter(oloid_basis, tmp_p
     assert out.stat().st_size > 1000
 
 
-def test_design_mesh_dispatch():
-    m = design_exp.design_mesh("spheroid", 1)
+def test_design_shapes_come_from_the_registry():
+    m = covder.shapes.make("spheroid", 1)
     assert np.allclose(np.ptp(m.vertices, axis=0), [2, 2, 1.4], atol=1e-6)
-    with pytest.raises(ValueError, match="unknown design shape"):
-        design_exp.design_mesh("teapot", 1)
+    with pytest.raises(ValueError, match="unknown shape 'teapot'"):
+        covder.shapes.make("teapot", 1)
 
 
 # =========================================================================== slow

@@ -148,29 +148,16 @@ def loglog_slope(h: NDArray[np.float64], y: NDArray[np.float64]) -> float:
     return float(np.polyfit(np.log(h), np.log(y), 1)[0])
 
 
-def fit_slopes(df: pd.DataFrame, by: list[str], y: str = "rmse", *, x: str = "h",
-               sort_groups: bool = True, min_points: int = 0, ends: bool = False
-               ) -> pd.DataFrame:
-    """The one slope fitter of the convergence tables: for each group of ``by``, the
-    :func:`loglog_slope` of ``y`` against ``x`` over the rows with ``y > 0`` (sorted by
-    ``x``, finest first). Columns: ``by``, ``slope`` (NaN below two points), ``levels``
-    (rows of the group) and ``finest_<y>`` (y at the smallest x); with ``ends`` also
-    ``coarsest_<y>`` (y at the largest x) and ``first_level`` / ``last_level`` when the
-    frame has a ``level``. Groups with fewer than ``min_points`` usable rows are left
-    out."""
+def fit_slopes(df: pd.DataFrame, by: list[str], y: str = "rmse") -> pd.DataFrame:
+    """Least-squares slope of log(y) against log(h) for each group of ``by``
+    (:func:`loglog_slope` over the rows with y > 0): columns ``by``, ``slope``,
+    ``levels`` and ``finest_<y>`` (y at the smallest h)."""
     out = []
-    for key, grp in df.groupby(by, sort=sort_groups):
-        grp = grp.sort_values(x)
+    for key, grp in df.groupby(by, sort=True):
+        grp = grp.sort_values("h")
         ok = grp[y] > 0
-        if ok.sum() < min_points:
-            continue
-        slope = loglog_slope(grp[x][ok], grp[y][ok]) if ok.sum() >= 2 else float("nan")
+        slope = loglog_slope(grp["h"][ok], grp[y][ok])
         key = key if isinstance(key, tuple) else (key,)
-        row = {**dict(zip(by, key, strict=True)), "slope": slope, "levels": len(grp),
-               "finest_" + y: float(grp[y].iloc[0])}
-        if ends:
-            row["coarsest_" + y] = float(grp[y].iloc[-1])
-        if ends and "level" in grp:
-            row["first_level"], row["last_level"] = int(grp["level"].min()), int(grp["level"].max())
-        out.append(row)
+        out.append({**dict(zip(by, key, strict=True)), "slope": slope,
+                    "levels": len(grp), "finest_" + y: float(grp[y].iloc[0])})
     return pd.DataFrame(out)

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from covder.apps.curvature import SHAPE_N_SCALAR, shape_operator
 from covder.core.mesh import Mesh
-from covder.experiments.convergence import fit_slopes
+from covder.experiments.convergence import loglog_slope
 from covder.experiments.peers import lagrange_principal_curvatures
 from covder.reduced.basis import ScalarBasis
 from covder.shapes.analytic import Ellipsoid, Torus, principal_curvatures_reference
@@ -113,26 +113,19 @@ def curvature_experiment(
 def curvature_slopes(table, methods=("covder", "covder_face", "covder_full",
                                      "lagrange")):
     """Least-squares log-log slopes of ``rmse_rel_<method>`` against h per shape (and
-    the level range they span; :func:`covder.experiments.convergence.fit_slopes`): a
-    pandas DataFrame with columns shape, method, levels, slope, rmse_rel_finest. A
-    method with a missing value at some level of a shape is left out for that shape."""
+    the level range they span; :func:`covder.experiments.convergence.loglog_slope`): a
+    pandas DataFrame with columns shape, method, levels, slope, rmse_rel_finest."""
     import pandas as pd
 
-    cols = [f"rmse_rel_{m}" for m in methods if f"rmse_rel_{m}" in table]
-    long = table.melt(id_vars=["shape", "level", "h"], value_vars=cols, var_name="method",
-                      value_name="rmse_rel")
-    long["method"] = long["method"].str.removeprefix("rmse_rel_")
-    complete = long.groupby(["shape", "method"], sort=False)["rmse_rel"].transform(
-        lambda v: v.notna().all())
-    fit = fit_slopes(long[complete], ["shape", "method"], "rmse_rel", sort_groups=False,
-                     min_points=2, ends=True)
-    if fit.empty:
-        return pd.DataFrame(columns=["shape", "method", "levels", "slope", "rmse_rel_finest"])
-    shapes = list(dict.fromkeys(table["shape"]))  # shape by shape, methods in their order
-    fit = fit.sort_values(["shape", "method"], key=lambda c: c.map(
-        {v: i for i, v in enumerate(shapes if c.name == "shape" else methods)}),
-        kind="stable", ignore_index=True)
-    return pd.DataFrame({
-        "shape": fit["shape"], "method": fit["method"],
-        "levels": fit["first_level"].astype(str) + "-" + fit["last_level"].astype(str),
-        "slope": fit["slope"], "rmse_rel_finest": fit["finest_rmse_rel"]})
+    rows = []
+    for shape, g in table.groupby("shape", sort=False):
+        g = g.sort_values("level")
+        for method in methods:
+            col = f"rmse_rel_{method}"
+            if col not in g or g[col].isna().any() or len(g) < 2:
+                continue
+            rows.append({"shape": shape, "method": method,
+                         "levels": f"{g['level'].min()}-{g['level'].max()}",
+                         "slope": loglog_slope(g["h"], g[col]),
+                         "rmse_rel_finest": float(g[col].iloc[-1])})
+    return pd.DataFrame(rows)

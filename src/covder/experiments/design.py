@@ -11,7 +11,6 @@ import pandas as pd
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from covder import shapes
 from covder.apps.design import (
     as_gradient_fields,
     constant_norm_fields,
@@ -63,25 +62,6 @@ def load_design_basis(
         raise ValueError(f"{vector_path}: {vector.size} fields, {n_fields} requested")
     sb = scalar if n_scalar is None else scalar.truncated(int(n_scalar))
     return mesh, scalar, vector.with_scalar(sb).truncated(int(n_fields))
-
-
-# =========================================================================== shapes
-#: the shapes of the design experiments (see :func:`design_mesh`)
-DESIGN_SHAPES = ("sphere", "ellipsoid", "spheroid", "torus", "oloid", "cow", "bunny",
-                 "bone", "airplane")
-
-
-def design_mesh(shape: str, level: int = 4) -> Mesh:
-    """The meshes of the design figures: ``sphere`` (unit icosphere), ``ellipsoid``
-    (tri-axial, axes (1, 0.85, 0.7)), ``spheroid`` (the ellipsoid of revolution with
-    axes (1, 1, 0.7): exactly one Killing field, the rotation about z), ``torus``
-    (:func:`covder.shapes.torus`: 3,328 faces at level 2), ``oloid``
-    (:func:`covder.shapes.oloid.oloid`) — all at ``level`` — and the pymeshlab scans
-    (``cow``, …; level ignored)."""
-
-    if shape in DESIGN_SHAPES:
-        return shapes.make(shape, level)
-    raise ValueError(f"unknown design shape {shape!r}; choose one of {', '.join(DESIGN_SHAPES)}")
 
 
 # =========================================================================== experiments

@@ -17,7 +17,7 @@ from covder.core.checks import check_mesh, check_time
 from covder.core.measures import angle_between, l2_norm, masked_mean
 from covder.core.mesh import Mesh
 from covder.core.resources import measure
-from covder.experiments.convergence import fit_slopes
+from covder.experiments.convergence import loglog_slope
 from covder.experiments.transport import transport_sphere_experiment
 from covder.reduced.basis import VectorBasis
 from covder.reduced.operators import nabla_u_matrix
@@ -117,15 +117,17 @@ def fullres_sphere_experiment(
 
 def convergence_slopes(table: pd.DataFrame, value: str = "angle_error") -> pd.DataFrame:
     """Least-squares slope of ``log value`` against ``log h`` per method (rows with
-    at least two levels; :func:`covder.experiments.convergence.fit_slopes`): columns
+    at least two levels; :func:`covder.experiments.convergence.loglog_slope`): columns
     ``method, levels, slope, first, last`` (the coarsest and the finest value)."""
-    fit = fit_slopes(table.dropna(subset=["h", value]), ["method"], value,
-                     sort_groups=False, min_points=2, ends=True)
-    if fit.empty:
-        return pd.DataFrame(columns=["method", "levels", "slope", "first", "last"])
-    return pd.DataFrame({"method": fit["method"], "levels": fit["levels"],
-                         "slope": fit["slope"], "first": fit["coarsest_" + value],
-                         "last": fit["finest_" + value]})
+    rows = []
+    for method, g in table.dropna(subset=["h", value]).groupby("method", sort=False):
+        g = g.sort_values("h", ascending=False)
+        if len(g) < 2:
+            continue
+        rows.append({"method": method, "levels": len(g),
+                     "slope": loglog_slope(g["h"], g[value]),
+                     "first": float(g[value].iloc[0]), "last": float(g[value].iloc[-1])})
+    return pd.DataFrame(rows, columns=["method", "levels", "slope", "first", "last"])
 
 
 def basis_transport_row(basis: VectorBasis, t: float = 2 * np.pi, *,

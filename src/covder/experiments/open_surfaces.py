@@ -58,7 +58,7 @@ from covder.shapes.analytic import sphere_transport_reference
 __all__ = ["OPEN_SURFACES", "open_surface", "open_surface_experiment", "wall_flux"]
 
 #: the surfaces of the experiment (rows of ``results/tables/open_surfaces.csv``)
-OPEN_SURFACES = ("hemisphere", "jittered_hemisphere", "disk", "annulus", "bunny10k")
+OPEN_SURFACES = shapes.OPEN_SHAPES
 
 #: the squared Bessel zeros below 15 of the unit disk: Neumann j'_{1,1} (x2), j'_{2,1}
 #: (x2), j'_{0,1}; Dirichlet j_{0,1}, j_{1,1} (x2)
@@ -71,9 +71,8 @@ def open_surface(name: str, level: int = 6, jitter: float = 0.3, around: int = 2
     """The mesh of one of :data:`OPEN_SURFACES` (``level``: hemisphere and disk,
     ``4 * 4**level`` faces; ``around``: the annulus's ring size)."""
     if name in OPEN_SURFACES:
-        return shapes.make(name, level, seed=seed, **(
-            {"jitter": jitter} if name == "jittered_hemisphere" else
-            {"around": around} if name == "annulus" else {}))
+        extra = {"jittered_hemisphere": {"jitter": jitter}, "annulus": {"around": around}}
+        return shapes.make(name, level, seed=seed, **extra.get(name, {}))
     raise ValueError(f"unknown open surface {name!r}; choose one of {', '.join(OPEN_SURFACES)}")
 
 

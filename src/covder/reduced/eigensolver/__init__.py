@@ -52,8 +52,7 @@ inertia), :mod:`~covder.reduced.eigensolver.lanczos` (block Lanczos),
 :mod:`~covder.reduced.eigensolver.slicing` (the slices and their threads),
 :mod:`~covder.reduced.eigensolver.canonical` (*Determinism*, the final Rayleigh–Ritz
 step) and :mod:`~covder.reduced.eigensolver.arpack` (the ARPACK and dense solvers).
-The tunables re-exported here (SLICE_SIZE, SHIFT_STEP, …) are read in the submodule
-that defines them: to change one, set it there.
+The tunables (SLICE_SIZE, SHIFT_STEP, …) live in the submodule that reads them.
 """
 
 from __future__ import annotations
@@ -66,19 +65,8 @@ from threadpoolctl import threadpool_limits
 from covder.reduced.eigensolver.arpack import arpack_eigenpairs, dense_eigenpairs
 from covder.reduced.eigensolver.canonical import finish
 from covder.reduced.eigensolver.job import CLUSTER_RTOL, EigenJob
-from covder.reduced.eigensolver.pencil import (
-    FACTOR_BACKWARD_ERROR,
-    SHIFT_STEP,
-    count_eigenvalues_below,
-)
-from covder.reduced.eigensolver.slicing import (
-    LOWEST_SHIFT,
-    LOWEST_WEIGHT,
-    MAX_THREADS,
-    MIN_SLICES,
-    SLICE_SIZE,
-    sliced_eigenpairs,
-)
+from covder.reduced.eigensolver.pencil import count_eigenvalues_below
+from covder.reduced.eigensolver.slicing import sliced_eigenpairs
 
 __all__ = [
     "SOLVERS",
@@ -90,13 +78,6 @@ __all__ = [
     "DENSE_MAX",
     "TOL_LANCZOS",
     "TOL_ARPACK",
-    "SLICE_SIZE",
-    "LOWEST_WEIGHT",
-    "LOWEST_SHIFT",
-    "MIN_SLICES",
-    "MAX_THREADS",
-    "FACTOR_BACKWARD_ERROR",
-    "SHIFT_STEP",
 ]
 
 SOLVERS = ("auto", "lanczos", "arpack", "dense")
