@@ -13,7 +13,7 @@ export PATH := $(abspath $(VENV))/bin:$(PATH)
 
 .DEFAULT_GOAL := test
 
-.PHONY: install paper smoke test test-all bench lint report cluster-test lock clean
+.PHONY: install paper smoke test test-all bench lint report cluster-test lock clean mutation
 
 install: $(SENTINEL)
 
@@ -40,6 +40,17 @@ test-all: $(SENTINEL)
 
 bench: $(SENTINEL)
 	$(VENV)/bin/covder bench
+
+# Mutation testing (issue 23; not in CI): every module of core, reduced and apps mutated by
+# cosmic-ray and run against ITS OWN tests (tests/mutation/modules.toml); report in
+# results/mutation/report.{csv,md}, reasons for survivors in tests/mutation/annotations.csv.
+# Resumes where a run stopped. One layer or module: make mutation LAYER=core,
+# make mutation MODULE=core/dec.py; JOBS=2 runs two test processes at a time;
+# MAX=N runs at most N mutants per module (a pilot).
+mutation: $(SENTINEL)
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m covder.tools.mutation \
+	  run $(if $(LAYER),--layer "$(LAYER)") $(if $(MODULE),--module "$(MODULE)") \
+	  --jobs $(or $(JOBS),1) $(if $(MAX),--max-mutants $(MAX))
 
 # ruff, then the import contracts of pyproject.toml's [tool.importlinter] (the layers;
 # uncached: a full analysis takes a second and leaves no cache folder behind)

@@ -1,0 +1,117 @@
+"""Mutation testing of covder's numerical layers (issue 23): ``make mutation``.
+
+cosmic-ray (pinned in constraints.txt) makes the mutants and keeps one session database
+per module (``results/mutation/sessions/<module>.sqlite``, readable by ``cr-report``);
+this package chooses what is mutated and runs the tests:
+
+- ``tests/mutation/modules.toml`` maps each module of ``core``, ``reduced`` and
+  ``apps`` to ITS OWN test files, and lists the operators used. A mutant of a module is
+  run against that module's tests only, so the score measures whether each module's
+  tests catch a bug in it.
+- :mod:`covder.tools.mutation.run` mutates a scratch copy of the source tree (never the
+  checkout) and runs each mutant's tests in a process forked from one that has already
+  imported numpy, scipy, pymeshlab and pytest; the mutated covder is imported afresh in
+  every test process. That saves about a second of imports per mutant against
+  ``cosmic-ray exec``, which starts a new interpreter each time (the configuration it
+  writes per module still runs with ``cosmic-ray exec`` too).
+- :mod:`covder.tools.mutation.report` writes ``results/mutation/report.csv`` and
+  ``report.md``: the score per layer and module, and every surviving mutant with its
+  file:line, diff and the reason a maintainer gave in ``tests/mutation/annotations.csv``
+  ("equivalent: ..." or "test added: tests/...::name"), matched by the module, the
+  operator and the original and mutated source line, so reasons survive reruns.
+
+The tooling lives in covder.tools rather than a script beside the tree so that ruff,
+the layer contracts and the test suite cover it like every other tool; it imports
+cosmic-ray only when it runs.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["MutationConfig", "ModuleTarget", "load_config", "CONFIG_PATH"]
+
+# relative to the repository root
+CONFIG_PATH = Path("tests/mutation/modules.toml")
+ANNOTATIONS_PATH = Path("tests/mutation/annotations.csv")
+RESULTS_PATH = Path("results/mutation")
+PACKAGE_PATH = Path("src/covder")
+
+
+@dataclass(frozen=True)
+class ModuleTarget:
+    """One module to mutate: its layer, its path under src/covder/ and its tests."""
+
+    layer: str
+    module: str
+    tests: tuple[str, ...]
+
+    @property
+    def source(self) -> Path:
+        """The module's path relative to the repository root."""
+        return PACKAGE_PATH / self.module
+
+    @property
+    def slug(self) -> str:
+        """A file-name-safe name for its session files (``core/dec.py`` -> ``core.dec``)."""
+        return self.module.removesuffix(".py").replace("/", ".")
+
+
+@dataclass(frozen=True)
+class MutationConfig:
+    """The parsed ``tests/mutation/modules.toml``."""
+
+    targets: dict[str, float]
+    modules: tuple[ModuleTarget, ...]
+    operators: tuple[str, ...]
+    pytest_args: tuple[str, ...]
+    timeout_factor: float
+    timeout_floor: float
+    preload: tuple[str, ...]
+
+    def select(self, layers: list[str] | None = None,
+               modules: list[str] | None = None) -> list[ModuleTarget]:
+        """The modules of the given layers and/or named modules (``core/dec.py`` or
+        ``covder.core.dec``); all scored layers when neither is given."""
+        if not layers and not modules:
+            layers = list(self.targets)
+        wanted = {_module_path(m) for m in modules or ()}
+        known = {t.module for t in self.modules}
+        unknown = sorted(wanted - known)
+        if unknown:
+            raise ValueError(f"not in {CONFIG_PATH}: {', '.join(unknown)} "
+                             f"(known: {', '.join(sorted(known))})")
+        bad_layers = sorted(set(layers or ()) - {t.layer for t in self.modules})
+        if bad_layers:
+            raise ValueError(f"unknown layer {', '.join(bad_layers)}; layers: "
+                             f"{', '.join(sorted({t.layer for t in self.modules}))}")
+        return [t for t in self.modules if t.layer in (layers or ()) or t.module in wanted]
+
+
+def _module_path(name: str) -> str:
+    """``covder.core.dec`` or ``src/covder/core/dec.py`` or ``core/dec.py`` ->
+    ``core/dec.py``."""
+    name = name.removeprefix("src/").removeprefix("covder/")
+    if not name.endswith(".py"):
+        name = name.removeprefix("covder.").replace(".", "/") + ".py"
+    return name
+
+
+def load_config(root: Path | str = ".") -> MutationConfig:
+    """Read ``tests/mutation/modules.toml`` under ``root`` (the repository)."""
+    data = tomllib.loads((Path(root) / CONFIG_PATH).read_text())
+    run = data.get("run", {})
+    modules = tuple(ModuleTarget(layer, module, tuple(tests))
+                    for layer, entries in data["modules"].items()
+                    for module, tests in entries.items())
+    return MutationConfig(
+        targets={k: float(v) for k, v in data["targets"].items()},
+        modules=modules,
+        operators=tuple(data["operators"]["use"]),
+        pytest_args=tuple(run.get("pytest_args", ())),
+        timeout_factor=float(run.get("timeout_factor", 3.0)),
+        timeout_floor=float(run.get("timeout_floor", 10.0)),
+        preload=tuple(run.get("preload", ())),
+    )

@@ -1,0 +1,103 @@
+"""``python -m covder.tools.mutation run|report|plan`` (``make mutation`` runs ``run``).
+
+- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N]``: run the
+  pending mutants of the selected modules (all of core, reduced, apps by default), then
+  write the report. Interrupted runs resume where they stopped.
+- ``report [--annotate]``: rewrite results/mutation/report.{csv,md} from the sessions;
+  ``--annotate`` appends the survivors not yet in tests/mutation/annotations.csv with an
+  empty reason for a maintainer to fill.
+- ``plan``: the number of mutants per module and the time a full run would take, from
+  the seconds per mutant measured so far (or the module's test time where none ran).
+- ``config MODULE``: write the module's cosmic-ray configuration (for ``cosmic-ray exec``,
+  the stock runner: slower, one interpreter per mutant).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from covder.tools.mutation import ANNOTATIONS_PATH, RESULTS_PATH, load_config
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m covder.tools.mutation",
+                                description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    for name in ("run", "plan"):
+        s = sub.add_parser(name)
+        s.add_argument("--layer", action="append", default=[],
+                       help="core, reduced, apps or shapes (repeatable)")
+        s.add_argument("--module", action="append", default=[],
+                       help="a module: core/dec.py or covder.core.dec (repeatable)")
+        if name == "run":
+            s.add_argument("--jobs", type=int, default=1, help="test processes at a time")
+            s.add_argument("--max-mutants", type=int, default=None,
+                           help="run at most this many mutants per module (a pilot)")
+    r = sub.add_parser("report")
+    r.add_argument("--annotate", action="store_true")
+    c = sub.add_parser("config")
+    c.add_argument("module")
+    c.add_argument("--out", default=None)
+    p.add_argument("--root", default=".", help="the repository (default: the current folder)")
+    return p
+
+
+def _split(values: list[str]) -> list[str]:
+    # `make mutation LAYER="core reduced"` passes one word list
+    return [w for v in values for w in v.replace(",", " ").split()]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    root = Path(args.root).resolve()
+    config = load_config(root)
+    from covder.tools.mutation import report as rep
+
+    if args.command == "run":
+        from covder.tools.mutation.run import run_modules
+
+        try:
+            targets = config.select(_split(args.layer), _split(args.module))
+        except ValueError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        run_modules(targets, config, root, jobs=args.jobs, max_mutants=args.max_mutants,
+                    log=lambda s: print(s, flush=True))
+        rep.write_report(config, root)
+        print(f"report: {RESULTS_PATH / 'report.md'}")
+        print(rep.markdown(rep.collect(config, root), config, root).split("\n## ")[0])
+        return 0
+    if args.command == "report":
+        summaries = rep.write_report(config, root)
+        if args.annotate:
+            n = rep.add_annotation_rows(summaries, root / ANNOTATIONS_PATH)
+            print(f"{n} survivors added to {ANNOTATIONS_PATH} (fill their reason)")
+        print((root / RESULTS_PATH / "report.md").read_text().split("\n## ")[0])
+        return 0
+    if args.command == "plan":
+        from covder.tools.mutation.plan import plan
+
+        try:
+            targets = config.select(_split(args.layer), _split(args.module))
+        except ValueError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        print(plan(targets, config, root))
+        return 0
+    if args.command == "config":
+        from covder.tools.mutation.plan import cosmic_ray_config
+
+        (target,) = config.select(modules=[args.module])
+        text = cosmic_ray_config(target, config)
+        if args.out:
+            Path(args.out).write_text(text)
+        else:
+            print(text, end="")
+        return 0
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,271 @@
+"""The mutation report: ``results/mutation/report.csv`` and ``report.md``.
+
+One row per mutant that ran (killed, survived, or an error of the runner); the score
+of a module or layer is killed / (killed + survived), a timeout counting as killed. A
+survivor's reason comes from ``tests/mutation/annotations.csv``, matched on (module,
+operator, original line, mutated line) so it survives reruns and line shifts.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime
+import io
+import json
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from covder.tools.mutation import (
+    ANNOTATIONS_PATH,
+    CONFIG_PATH,
+    RESULTS_PATH,
+    ModuleTarget,
+    MutationConfig,
+)
+from covder.tools.mutation.run import fingerprint, session_paths
+
+__all__ = ["Mutant", "collect", "write_report", "read_annotations", "add_annotation_rows",
+           "scores", "ANNOTATION_FIELDS", "REPORT_FIELDS"]
+
+ANNOTATION_FIELDS = ("module", "operator", "original", "mutated", "reason", "line")
+REPORT_FIELDS = ("layer", "module", "line", "operator", "status", "original", "mutated",
+                 "reason", "seconds", "diff", "job_id")
+
+
+@dataclass
+class Mutant:
+    """One mutant's outcome, with what identifies it across reruns."""
+
+    layer: str
+    module: str
+    line: int
+    operator: str
+    status: str  # killed | survived | timeout | error
+    original: str
+    mutated: str
+    diff: str
+    job_id: str
+    seconds: float | None = None
+    reason: str = ""
+
+    @property
+    def key(self) -> tuple[str, str, str, str]:
+        return (self.module, self.operator, self.original, self.mutated)
+
+
+@dataclass
+class ModuleSummary:
+    target: ModuleTarget
+    mutants: list[Mutant] = field(default_factory=list)
+    pending: int = 0
+    stale: bool = False
+    ran: bool = False
+    timing: dict = field(default_factory=dict)
+
+    def count(self, *statuses: str) -> int:
+        return sum(m.status in statuses for m in self.mutants)
+
+
+def _changed_lines(diff: str) -> tuple[str, str]:
+    old = [ln[1:].strip() for ln in diff.splitlines()
+           if ln.startswith("-") and not ln.startswith("---")]
+    new = [ln[1:].strip() for ln in diff.splitlines()
+           if ln.startswith("+") and not ln.startswith("+++")]
+    return " / ".join(old), " / ".join(new)
+
+
+def _seconds(output: str | None) -> float | None:
+    # the runner's first output line: "[exit 1, 3.2 s]" or "[timeout, 40.0 s]"
+    head = (output or "").split("\n", 1)[0]
+    if head.startswith("[") and head.endswith(" s]"):
+        try:
+            return float(head.rsplit(", ", 1)[1].removesuffix(" s]"))
+        except (IndexError, ValueError):
+            return None
+    return None
+
+
+def read_annotations(path: Path) -> dict[tuple[str, str, str, str], str]:
+    """(module, operator, original, mutated) -> reason, from the annotations file."""
+    if not path.exists():
+        return {}
+    with path.open(newline="") as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return {(r["module"], r["operator"], r["original"], r["mutated"]): r["reason"]
+                for r in rows if r.get("reason")}
+
+
+def collect(config: MutationConfig, root: Path, results: Path | None = None,
+            annotations: Path | None = None) -> list[ModuleSummary]:
+    """Every configured module's outcome from its session (empty if never run)."""
+    from cosmic_ray.work_db import WorkDB, use_db
+    from cosmic_ray.work_item import TestOutcome, WorkerOutcome
+
+    root = Path(root)
+    results = root / RESULTS_PATH if results is None else Path(results)
+    notes = read_annotations(root / ANNOTATIONS_PATH if annotations is None else annotations)
+    summaries = []
+    for target in config.modules:
+        summary = ModuleSummary(target)
+        summaries.append(summary)
+        db_path, meta_path = session_paths(target, results)
+        if not db_path.exists():
+            continue
+        summary.ran = True
+        meta = json.loads(meta_path.read_text()) if meta_path.exists() else {}
+        summary.timing = meta.get("timing", {})
+        now = fingerprint(target, root, config.operators)
+        summary.stale = any(meta.get(k) != now[k] for k in ("source", "tests", "operators"))
+        with use_db(str(db_path), WorkDB.Mode.open) as db:
+            done = db.completed_work_items
+            summary.pending = len(db.pending_work_items)
+        for item, result in done:
+            if result.worker_outcome in (WorkerOutcome.SKIPPED, WorkerOutcome.NO_TEST):
+                continue
+            spec = item.mutations[0]
+            original, mutated = _changed_lines(result.diff or "")
+            if result.worker_outcome != WorkerOutcome.NORMAL:
+                status = "error"
+            elif result.test_outcome == TestOutcome.SURVIVED:
+                status = "survived"
+            elif (result.output or "").startswith("[timeout"):
+                status = "timeout"
+            else:
+                status = "killed"
+            mutant = Mutant(target.layer, target.module, spec.start_pos[0],
+                            spec.operator_name.removeprefix("core/"), status, original,
+                            mutated, result.diff or "", item.job_id, _seconds(result.output))
+            mutant.reason = notes.get(mutant.key, "")
+            summary.mutants.append(mutant)
+        summary.mutants.sort(key=lambda m: (m.line, m.operator, m.mutated))
+    return summaries
+
+
+def _score(killed: int, survived: int) -> float | None:
+    return killed / (killed + survived) if killed + survived else None
+
+
+def scores(summaries: list[ModuleSummary]) -> dict[str, dict]:
+    """Per layer: modules run / configured, killed, survived, score."""
+    out: dict[str, dict] = {}
+    for s in summaries:
+        row = out.setdefault(s.target.layer, {"modules": 0, "run": 0, "killed": 0,
+                                              "survived": 0, "pending": 0})
+        row["modules"] += 1
+        row["run"] += s.ran and s.pending == 0
+        row["killed"] += s.count("killed", "timeout")
+        row["survived"] += s.count("survived")
+        row["pending"] += s.pending
+    for row in out.values():
+        row["score"] = _score(row["killed"], row["survived"])
+    return out
+
+
+def _commit(root: Path) -> str:
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, check=True,
+                              capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, capture_output=True, text=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return head + (" (with uncommitted changes)" if dirty else "")
+
+
+def _pct(x: float | None) -> str:
+    return "–" if x is None else f"{100 * x:.1f} %"
+
+
+def markdown(summaries: list[ModuleSummary], config: MutationConfig, root: Path) -> str:
+    """The report as Markdown: scores per layer and module, then every survivor."""
+    today = datetime.date.today().isoformat()
+    lines = [f"# Mutation report ({today}, commit {_commit(root)})", "",
+             f"Each module's mutants run against its own tests ({CONFIG_PATH}); score = "
+             "killed / (killed + survived). Reasons: " f"{ANNOTATIONS_PATH}.", "",
+             "| layer | modules complete | mutants | killed | survived | score | target |",
+             "|---|---|---|---|---|---|---|"]
+    for layer, row in scores(summaries).items():
+        target = config.targets.get(layer)
+        met = "" if target is None or row["score"] is None else (
+            " ✓" if row["score"] >= target else " ✗")
+        lines.append(f"| {layer} | {row['run']} / {row['modules']} | "
+                     f"{row['killed'] + row['survived']} | {row['killed']} | "
+                     f"{row['survived']} | {_pct(row['score'])}{met} | "
+                     f"{_pct(target) if target else '–'} |")
+    lines += ["", "| module | mutants | killed | survived | pending | score | s / mutant "
+              "| tests |", "|---|---|---|---|---|---|---|---|"]
+    for s in summaries:
+        if not s.ran:
+            continue
+        k, sv = s.count("killed", "timeout"), s.count("survived")
+        t = s.timing
+        per = (f"{t['seconds'] / t['mutants_run']:.1f}" if t.get("mutants_run") else "–")
+        stale = " (stale: the code or tests changed since)" if s.stale else ""
+        lines.append(f"| {s.target.module}{stale} | {k + sv} | {k} | {sv} | {s.pending} | "
+                     f"{_pct(_score(k, sv))} | {per} | {' '.join(s.target.tests)} |")
+    lines += ["", "## Surviving mutants", ""]
+    for s in summaries:
+        survivors = [m for m in s.mutants if m.status in ("survived", "error")]
+        if not survivors:
+            continue
+        lines.append(f"### {s.target.module}")
+        lines.append("")
+        for m in survivors:
+            reason = m.reason or "**no reason yet** (tests/mutation/annotations.csv)"
+            lines += [f"- `src/covder/{m.module}:{m.line}` {m.operator} ({m.status}): "
+                      f"{reason}", "", "  ```diff"]
+            lines += [f"  {ln}" for ln in m.diff.splitlines()
+                      if not ln.startswith(("---", "+++", "@@"))]
+            lines += ["  ```", ""]
+    return "\n".join(lines) + "\n"
+
+
+def write_report(config: MutationConfig, root: Path, results: Path | None = None
+                 ) -> list[ModuleSummary]:
+    """Write report.csv and report.md under results/mutation/; returns the summaries."""
+    root = Path(root)
+    results = root / RESULTS_PATH if results is None else Path(results)
+    summaries = collect(config, root, results)
+    results.mkdir(parents=True, exist_ok=True)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, REPORT_FIELDS, lineterminator="\n")
+    writer.writeheader()
+    for s in summaries:
+        for m in s.mutants:
+            writer.writerow({"layer": m.layer, "module": m.module, "line": m.line,
+                             "operator": m.operator, "status": m.status,
+                             "original": m.original, "mutated": m.mutated,
+                             "reason": m.reason, "seconds": m.seconds, "diff": m.diff,
+                             "job_id": m.job_id})
+    from covder.core.io import atomic_path
+
+    with atomic_path(results / "report.csv") as tmp:
+        Path(tmp).write_text(buf.getvalue())
+    with atomic_path(results / "report.md") as tmp:
+        Path(tmp).write_text(markdown(summaries, config, root))
+    return summaries
+
+
+def add_annotation_rows(summaries: list[ModuleSummary], path: Path) -> int:
+    """Append a row with an empty reason for each survivor the file does not list yet;
+    returns how many were added."""
+    known: set[tuple[str, str, str, str]] = set()
+    if path.exists():
+        with path.open(newline="") as f:
+            known = {(r["module"], r["operator"], r["original"], r["mutated"])
+                     for r in csv.DictReader(ln for ln in f if not ln.startswith("#"))}
+    new = [m for s in summaries for m in s.mutants
+           if m.status == "survived" and m.key not in known]
+    if not new:
+        return 0
+    exists = path.exists()
+    with path.open("a", newline="") as f:
+        writer = csv.DictWriter(f, ANNOTATION_FIELDS, lineterminator="\n")
+        if not exists:
+            writer.writeheader()
+        for m in new:
+            writer.writerow({"module": m.module, "operator": m.operator,
+                             "original": m.original, "mutated": m.mutated, "reason": "",
+                             "line": m.line})
+    return len(new)
