@@ -349,3 +349,32 @@ def test_coefficients_and_field_are_inverse(sphere_vector_basis, rng):
         vb.field(a[:5])
     with pytest.raises(ValueError, match="V is not tangent"):
         vb.coefficients(vb.mesh.face_normals)
+
+
+@pytest.mark.parametrize("dual", ["circumcentric", "barycentric"])
+def test_each_form_is_built_with_the_basis_dual(icosphere, dual):
+    # Before the Gram re-orthonormalisation (one_forms = L⁻¹ formsᵀ) every column is an
+    # eigenform of the 1-form pencil of the basis's own dual: exact ones d0φ/√λ are
+    # closed, co-exact ones ⋆1⁻¹ d1ᵀ f/√λ co-closed (d0ᵀ ⋆1 ω = 0) for THAT dual's ⋆1.
+    # The Gram-Cholesky step keeps any wrong form orthonormal, so only this sees a ⋆1
+    # of the other dual (or ⋆1 instead of ⋆1⁻¹). On icosphere(2) the two duals' ⋆1
+    # differ by up to 23 % (measured).
+    m = icosphere(2)
+    vb = covder.VectorBasis(m, 30, n_scalar=None, dual=dual, construction="hodge")
+    assert vb.dual == dual
+    raw = (vb.cholesky @ vb.one_forms).T  # (E, 30), the eigenforms as computed
+    K1, M1 = dec.laplacian1_pencil(m, dual)
+    R = K1 @ raw - (M1 @ raw) * vb.eigenvalues
+    rel = np.linalg.norm(R, axis=0) / np.linalg.norm(K1 @ raw, axis=0)
+    assert rel.max() < 1e-9  # measured 7e-13 / 1e-12 (the eigensolver's residual)
+    star1 = dec.star1(m, dual).diagonal()
+    other = dec.star1(m, "barycentric" if dual == "circumcentric" else "circumcentric")
+    co = vb.kinds == COEXACT
+    ex = vb.kinds == EXACT
+    scale = np.abs(star1[:, None] * raw).max()
+    # measured 5e-16 / 8e-16 (co-closed), 4e-16 (closed), relative
+    assert np.abs(dec.d0(m).T @ (star1[:, None] * raw[:, co])).max() < 1e-12 * scale
+    assert np.abs(dec.d1(m) @ raw[:, ex]).max() < 1e-12 * np.abs(raw).max()
+    # the check discriminates: the other dual's ⋆1 does not make them co-closed
+    wrong = np.abs(dec.d0(m).T @ (other.diagonal()[:, None] * raw[:, co])).max()
+    assert wrong > 1e-2 * scale  # measured 0.21 / 0.25

@@ -307,3 +307,22 @@ def test_p1_shape_operator_on_badly_shaped_meshes(name, surface, bound):
                                   covder.ScalarBasis(mesh, 200), n_scalar=300)
     assert row["rmse_rel_covder"] < bound
     assert row["rmse_rel_covder"] < row["rmse_rel_covder_face"] < row["rmse_rel_lagrange"]
+
+
+def test_face_frames_are_right_handed_about_the_outward_normal(sphere3):
+    # (e1, e2, n) with n the outward face normal: e2 = n × e1, so det[e1, e2, n] = +1
+    # (a left-handed frame, e2 = e1 × n, passes every other test of this file: measured)
+    mesh, sb = sphere3
+    E = shape_operator(mesh, sb).frames
+    n = mesh.face_normals
+    assert np.all(np.einsum("fc,fc->f", n, mesh.barycenters) > 0)  # outward
+    det = np.einsum("fc,fc->f", np.cross(E[:, 0], E[:, 1]), n)
+    np.testing.assert_allclose(det, 1.0, atol=1e-12)
+    np.testing.assert_allclose(np.einsum("fkc,flc->fkl", E, E),
+                               np.broadcast_to(np.eye(2), (mesh.n_faces, 2, 2)), atol=1e-12)
+    # the same with a frame the caller gives
+    U = mesh.project_to_faces(np.tile([0.3, -0.2, 1.0], (mesh.n_faces, 1)))
+    keep = np.linalg.norm(U, axis=1) > 0.1
+    Ef = shape_operator(mesh, sb, frame=np.where(keep[:, None], U, E[:, 0])).frames
+    np.testing.assert_allclose(np.einsum("fc,fc->f", np.cross(Ef[:, 0], Ef[:, 1]), n), 1.0,
+                               atol=1e-12)

@@ -229,3 +229,53 @@ def test_moved_shifts_keep_the_counts_consistent(ico3_pencils, monkeypatch):
     p = pencil.Pencil(EigenJob(K, M, 250, 1 / mesh.total_area, mesh.barycenters))
     c = 50.0
     assert p.count_below(c)[0] == c + 0.1 * max(c, p.scale)
+
+
+# These two call the block routine and the public entry directly; when the eigensolver
+# package is reorganised, point them at the new block routine (the Factor-like object
+# passed in is the only interface they rely on: .p.n, .c, .apply).
+class _RecordingFactor:
+    """A Factor that keeps a copy of every block the Lanczos process applies it to: the
+    Lanczos blocks Q_0, Q_1, … in order."""
+
+    def __init__(self, f):
+        self.f, self.p, self.c, self.blocks = f, f.p, f.c, []
+
+    def apply(self, Y):
+        self.blocks.append(np.array(Y))
+        return self.f.apply(Y)
+
+
+def test_lanczos_blocks_are_orthonormal_before_rayleigh_ritz(ico3_pencils):
+    # Each new block is orthogonalised twice against the current one (the local second
+    # Gram-Schmidt pass) and semi-orthogonal (≤ √ε) to all earlier ones (partial
+    # reorthogonalisation); Rayleigh-Ritz cannot repair what is lost here.
+    # Measured on the face pencil of icosphere(3), 40 pairs, seed 0: adjacent blocks
+    # 4e-16 (1.8 ε), whole basis 1.5e-10; without the local pass: 4e-15 (18 ε).
+    mesh, (K, M), _ = ico3_pencils
+    p = pencil.Pencil(EigenJob(K, M, 60, 1 / mesh.total_area, mesh.barycenters))
+    f = _RecordingFactor(p.factor(1.0))
+    lam, Y = lanczos.block_lanczos(f, 0.5, 1e6, 40, seed=0, tol=1e-12,
+                                   locked=np.empty((p.n, 0)))
+    assert lam.size == 40
+    B = f.blocks
+    eps = np.finfo(np.float64).eps
+    adjacent = max(np.abs(B[i].T @ B[i + 1]).max() for i in range(len(B) - 1))
+    assert adjacent < 8 * eps
+    Q = np.hstack(B)
+    assert np.abs(Q.T @ Q - np.eye(Q.shape[1])).max() < np.sqrt(eps)
+    assert np.abs(Y.T @ Y - np.eye(40)).max() < 1e-9  # measured 2.4e-11
+
+
+def test_eigenvectors_have_the_solver_tolerance_residual(ico3_pencils):
+    # the relative residual ‖Kx − λMx‖_{M⁻¹} / max(λ, λ_1) of every returned pair, at the
+    # default tolerance (TOL_LANCZOS = 1e-12): measured 1.1e-10 on the face pencil of
+    # icosphere(3), k = 100; with a tolerance 1e4 looser: 1.6e-8. Eigenvalues and
+    # orthonormality are quadratically better, so they cannot see the tolerance.
+    mesh, (K, M), _ = ico3_pencils
+    w, X = smallest_eigenpairs(K, M, 100, scale=1 / mesh.total_area, points=mesh.barycenters,
+                               solver="lanczos")
+    Md = M.diagonal()
+    R = K @ X - (Md[:, None] * X) * w
+    r = np.sqrt((R**2 / Md[:, None]).sum(axis=0)) / np.maximum(w, w[1])
+    assert r.max() < 1e-9

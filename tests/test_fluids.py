@@ -412,6 +412,28 @@ def test_counter_rotating_pair_travels_intact(model):
 
 
 # --------------------------------------------------------------------------- plots
+def _assert_drawn(path, fmt, n_frames=1, size=None, min_ink=0.05, min_colours=20):
+    """The frames of the image at ``path`` as RGB arrays, after checking its format, its
+    frame count and size, and that every frame has something drawn on it: at least
+    ``min_ink`` of its pixels differ from its most common colour, in at least
+    ``min_colours`` colours (a colour map, not a blank or single-colour canvas)."""
+    from PIL import Image, ImageSequence
+
+    with Image.open(path) as im:
+        assert im.format == fmt
+        assert getattr(im, "n_frames", 1) == n_frames
+        if size is not None:
+            assert im.size == size
+        out = [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(im)]
+    for rgb in out:
+        flat = rgb.reshape(-1, 3)
+        colours, counts = np.unique(flat, axis=0, return_counts=True)
+        ink = np.any(flat != colours[np.argmax(counts)], axis=1).mean()
+        assert ink >= min_ink, f"{path.name}: only {ink:.1%} of the pixels are drawn"
+        assert len(colours) >= min_colours, f"{path.name}: only {len(colours)} colours"
+    return out
+
+
 def test_figures_and_animation(model, tmp_path):
     from covder.plots import fluids as fluid_plots
 
@@ -419,11 +441,14 @@ def test_figures_and_animation(model, tmp_path):
                                                    n_frames=4, periods=0.1)
     out = tmp_path / "fig13.png"
     fluid_plots.fig13_periodic(frames, summary, arrays, out, dpi=40)
-    assert out.stat().st_size > 1000
+    _assert_drawn(out, "PNG")
     gif = tmp_path / "flow.gif"
     fluid_plots.animate_vorticity(arrays["vertices"], arrays["faces"], arrays["times"],
                                   arrays["vorticity_RK45"], gif, max_frames=3, size=2.0, dpi=30)
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+    frames_rgb = _assert_drawn(gif, "GIF", n_frames=3, size=(60, 60))
+    # the vorticity moves: consecutive frames differ
+    assert all(np.any(a != b) for a, b in zip(frames_rgb, frames_rgb[1:], strict=False))
     assert sorted(os.listdir(tmp_path)) == ["fig13.png", "flow.gif"]  # no temporaries left
     fr, sm, ar = fluids_exp.vortex_flow(model, "counter-rotating pair", (1, 0, 0), (0, 0, 1), 1.0,
                                     0.2, n_frames=3)
@@ -437,5 +462,34 @@ def test_figures_and_animation(model, tmp_path):
     steady2 = steady.assign(level=4, h=steady["h"] / 2, residual=steady["residual"] / 4)
     fluid_plots.fig_steady_states(pd.concat([steady, steady2]), tmp_path / "steady.png",
                                   dpi=40)
-    assert (tmp_path / "pair.png").exists() and (tmp_path / "steady.png").exists()
+    _assert_drawn(tmp_path / "pair.png", "PNG")
+    _assert_drawn(tmp_path / "steady.png", "PNG")
     assert fluid_plots.view_towards((0, 0, 1))[0] == pytest.approx(89.0)
+
+
+@functools.cache
+def _torus_model():
+    t = covder.shapes.torus(0)  # 256 faces, genus 1
+    return fluids.FluidModel.build(covder.VectorBasis(t, 24, n_scalar=40))
+
+
+def test_divergence_free_subspace_is_orthonormal_on_a_torus():
+    # the harmonic columns are re-orthogonalised against the curl subspace before they
+    # join it: ‖QᵀQ − I‖ measured 8.9e-16; without that step 0.0197
+    m = _torus_model()
+    Q = m.subspace
+    assert Q.shape == (24, 12) and m.harmonic.shape[1] == 2
+    assert np.abs(Q.T @ Q - np.eye(Q.shape[1])).max() < 1e-12
+
+
+def test_energy_is_conserved_on_a_genus_one_surface():
+    # exponential-skew is orthogonal step by step on the divergence-free subspace, also
+    # with the harmonic fields in it: measured drift 3.1e-15 over t = 2 (4e-5 when the
+    # harmonic columns are not orthogonal to the rest)
+    m = _torus_model()
+    a0 = m.subspace @ np.random.default_rng(3).normal(size=m.subspace.shape[1])
+    a0 /= np.linalg.norm(a0)
+    sim = fluids.simulate(m, a0, 2.0, 11, "exponential-skew", keep_vorticity=False)
+    assert np.abs(sim.diagnostics["energy_ratio"] - 1).max() < 1e-12
+    # and the flow moved: the harmonic part is transported, not frozen
+    assert np.linalg.norm(sim.coefficients[-1] - a0) > 1e-3

@@ -431,3 +431,37 @@ def test_nabla_u_of_a_divergence_free_field_is_nearly_skew(sphere_vector_basis, 
     a = basis.coefficients(sphere_fields["V"])
     ratio = np.linalg.norm(expm(2 * np.pi * C) @ a) / np.linalg.norm(a)
     assert abs(ratio - 1) <= 2e-4  # measured 1.35e-4
+
+
+# --------------------------------------------------------------------------- the rotation J
+def test_rotate_90_turns_counter_clockwise_about_the_outward_normal(two_triangles, icosphere):
+    # by hand: face 0 = (0, 1, 2) of the z = 0 plane is counter-clockwise seen from +z,
+    # so its normal is +z and J e_x = n × e_x = e_y, J e_y = -e_x
+    m = two_triangles()
+    assert np.allclose(m.face_normals[0], [0.0, 0.0, 1.0])
+    X = np.zeros((m.n_faces, 3))
+    X[0] = [1.0, 0.0, 0.0]
+    np.testing.assert_allclose(covder.operators.rotate_90(m, X)[0], [0.0, 1.0, 0.0],
+                               atol=1e-15)
+    X[0] = [0.0, 1.0, 0.0]
+    np.testing.assert_allclose(covder.operators.rotate_90(m, X)[0], [-1.0, 0.0, 0.0],
+                               atol=1e-15)
+    # on the sphere, whose face normals point outwards: (X, JX, n) is right-handed and
+    # J∘J = -1 on tangent fields
+    s = icosphere(2)
+    X = _tangent_field(s, np.random.default_rng(7))
+    JX = covder.operators.rotate_90(s, X)
+    n = s.face_normals
+    assert np.all(np.einsum("fc,fc->f", n, s.barycenters) > 0)  # outward
+    det = np.einsum("fc,fc->f", np.cross(X, JX), n)
+    np.testing.assert_allclose(det, np.einsum("fc,fc->f", X, X), rtol=1e-12)
+    np.testing.assert_allclose(covder.operators.rotate_90(s, JX), -X, atol=1e-15)
+    # on the unit sphere J ∇z = p × e_z = (y, -x, 0): the clockwise rotation seen from +z
+    grad_z = s.project_to_faces(np.tile([0.0, 0.0, 1.0], (s.n_faces, 1)))
+    b = s.barycenters
+    ref = s.project_to_faces(np.stack([b[:, 1], -b[:, 0], np.zeros(s.n_faces)], axis=1))
+    Jg = covder.operators.rotate_90(s, grad_z)
+    cos = np.einsum("fc,fc->f", Jg, ref) / (np.linalg.norm(Jg, axis=1)
+                                              * np.linalg.norm(ref, axis=1) + 1e-300)
+    keep = np.abs(b[:, 2]) < 0.9  # away from the poles, where both vanish
+    assert cos[keep].min() > 0.99

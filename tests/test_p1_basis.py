@@ -210,3 +210,19 @@ def test_bochner_energies_need_a_p1_basis():
 def test_remeshing_a_thin_scan_repairs_non_manifold_vertices():
     cow = shapes.remeshed(shapes.sample_scan("cow"), 0.035)
     assert cow.closed and cow.n_faces > 5000  # a valid closed Mesh (measured 6,750 faces)
+
+
+def test_vertex_function_is_the_p1_function_of_the_coefficients(rough_bases, rough):
+    # vertex_function(c) = vertex_eigenvectors L⁻ᵀ c must equal vertex_functions @ c, and
+    # its face averages (the exact L² projection of a P1 function on face constants)
+    # must be the face function Φ c the coefficients stand for. Measured on the rough
+    # sphere: 8e-16 and 6e-16 relative; a solve with L instead of Lᵀ: 4e-3
+    sb, _ = rough_bases
+    c = np.random.default_rng(5).normal(size=(sb.size, 3))
+    v = sb.vertex_function(c)
+    assert v.shape == (rough.n_vertices, 3)
+    scale = np.abs(v).max()
+    np.testing.assert_allclose(v, sb.vertex_functions @ c, atol=1e-12 * scale)
+    np.testing.assert_allclose(dec.face_averaging(rough) @ v, sb.function(c),
+                               atol=1e-12 * scale)
+    np.testing.assert_allclose(sb.vertex_function(c[:, 0]), v[:, 0], atol=1e-14 * scale)
