@@ -12,8 +12,26 @@ from covder.plots import base as plotting
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
-def _is_png(path) -> bool:
-    return path.exists() and path.stat().st_size > 1000 and path.read_bytes()[:8] == PNG_SIGNATURE
+def _drawn_png(path, size=None, min_ink=0.05, min_colours=50) -> np.ndarray:
+    """The image at ``path`` as an (h, w, 3) array after checking that it is a PNG of
+    ``size`` (w, h) pixels with something drawn on it: at least ``min_ink`` of its
+    pixels differ from the background (its most common colour) and it holds at least
+    ``min_colours`` distinct colours (a colour map, not only black lines)."""
+    from PIL import Image
+
+    assert path.read_bytes()[:8] == PNG_SIGNATURE
+    with Image.open(path) as im:
+        assert im.format == "PNG"
+        if size is not None:
+            assert im.size == size
+        rgb = np.asarray(im.convert("RGB"))
+    flat = rgb.reshape(-1, 3)
+    colours, counts = np.unique(flat, axis=0, return_counts=True)
+    background = colours[np.argmax(counts)]
+    ink = np.any(flat != background, axis=1).mean()
+    assert ink >= min_ink, f"only {ink:.1%} of the pixels are drawn"
+    assert len(colours) >= min_colours, f"only {len(colours)} colours"
+    return rgb
 
 
 def _tangent_field(mesh, seed=0):
@@ -66,14 +84,23 @@ def test_plot_face_field_and_function(tmp_path, sphere):
     fig = Figure(figsize=(6, 3))
     a1 = fig.add_subplot(1, 2, 1, projection="3d")
     a2 = fig.add_subplot(1, 2, 2, projection="3d")
-    sm = plotting.plot_face_field(a1, sphere.vertices, sphere.faces, _tangent_field(sphere),
-                                  n_arrows=50, title="U")
-    assert sm.norm.vmin == 0 and sm.norm.vmax > 0
-    sm = plotting.plot_face_function(a2, sphere.vertices, sphere.faces,
-                                     sphere.barycenters[:, 2], title="z")
-    assert sm.norm.vmin == -sm.norm.vmax  # symmetric range for signed functions
-    fig.savefig(tmp_path / "panels.png")
-    assert _is_png(tmp_path / "panels.png")
+    U = _tangent_field(sphere)
+    sm = plotting.plot_face_field(a1, sphere.vertices, sphere.faces, U, n_arrows=50,
+                                  title="U")
+    # the colour range is the field's norm range, from 0
+    assert sm.norm.vmin == 0
+    assert sm.norm.vmax == pytest.approx(np.linalg.norm(U, axis=1).max())
+    assert a1.get_title() == "U"
+    z = sphere.barycenters[:, 2]
+    sm = plotting.plot_face_function(a2, sphere.vertices, sphere.faces, z, title="z")
+    # symmetric range for signed functions, just covering the values
+    assert sm.norm.vmin == -sm.norm.vmax == pytest.approx(-np.abs(z).max())
+    fig.savefig(tmp_path / "panels.png", dpi=50)
+    rgb = _drawn_png(tmp_path / "panels.png", size=(300, 150))
+    # the signed function is drawn with both ends of its diverging map: the right panel
+    # holds reddish and bluish pixels
+    right = rgb[:, 150:].reshape(-1, 3).astype(int)
+    assert np.any(right[:, 0] - right[:, 2] > 80) and np.any(right[:, 2] - right[:, 0] > 80)
 
 
 def test_plot_face_field_rejects_a_wrong_shape(sphere):
@@ -90,7 +117,7 @@ def test_fig03_writes_a_png(tmp_path, sphere):
               "reference": 0.5 * U, "ours": 0.45 * U}
     out = tmp_path / "sub" / "fig03.png"
     plotting.fig03(_sphere_table(), fields, out, n_scalar=25, dpi=60)
-    assert _is_png(out)
+    _drawn_png(out)
     assert [p.name for p in out.parent.iterdir()] == ["fig03.png"]  # no temporary left
 
 
@@ -103,5 +130,5 @@ def test_fig04_writes_a_png(tmp_path, sphere):
     slopes = pd.DataFrame({"property": range(3, 8), "slope": [0.0, 1.3, 1.7, 2.0, 2.3]})
     out = tmp_path / "fig04.png"
     plotting.fig04(table, fields, out, slopes=slopes, n_scalar=100, dpi=60)
-    assert _is_png(out)
+    _drawn_png(out)
 
