@@ -246,3 +246,89 @@ def test_whitney_sharp_by_hand_on_one_triangle():
     # a unit 1-form on edge (1, 2) alone (edge index 2): the Whitney field
     # lambda_1 grad lambda_2 - lambda_2 grad lambda_1 at the barycenter is (-1, 1, 0) / 3
     np.testing.assert_allclose(W @ np.array([0.0, 0.0, 1.0]), [-1 / 3, 1 / 3, 0], atol=1e-15)
+
+
+# ------------------------------------------------------------- by hand on a flat kite
+def _kite(apex_d):
+    """Two faces on the chord A(0,0)-B(2,0): ABC with C = (1, 0.6), obtuse at C (118°),
+    and BAD with D = (1, apex_d)."""
+    v = np.array([[0.0, 0, 0], [2.0, 0, 0], [1.0, 0.6, 0], [1.0, apex_d, 0]])
+    return covder.Mesh(v, np.array([[0, 1, 2], [1, 0, 3]]), closed=False)
+
+
+def _cot(p, q, r):
+    """cot of the angle at p in the triangle p, q, r."""
+    u, w = q - p, r - p
+    return float(u @ w / np.linalg.norm(np.cross(u, w)))
+
+
+def _angle(p, q, r):
+    u, w = q - p, r - p
+    return float(np.degrees(np.arccos(u @ w / np.linalg.norm(u) / np.linalg.norm(w))))
+
+
+def test_triangulation_quality_by_hand():
+    for apex_d, non_delaunay in ((-3.0, 0), (-0.8, 1)):
+        m = _kite(apex_d)
+        A, B, C, D = m.vertices
+        q = dec.triangulation_quality(m)
+        angles = [_angle(A, B, C), _angle(B, C, A), _angle(C, A, B),
+                  _angle(A, B, D), _angle(B, D, A), _angle(D, A, B)]
+        obtuse = (max(angles[:3]) > 90) + (max(angles[3:]) > 90)
+        # the shared edge AB: cot C + cot D (< 0 for apex_d = -0.8, where D is at 103°);
+        # the boundary edges have one positive cotangent each
+        assert (_cot(C, A, B) + _cot(D, A, B) < 0) == bool(non_delaunay)
+        assert q["faces"] == 2
+        assert q["obtuse_fraction"] == obtuse / 2
+        assert q["non_delaunay_edges"] == q["nonpositive_cotan_edges"] == non_delaunay
+        assert q["min_angle_deg"] == pytest.approx(min(angles), rel=1e-12)
+        assert q["max_angle_deg"] == pytest.approx(max(angles), rel=1e-12)
+        assert q["area_ratio"] == pytest.approx(abs(apex_d) / 0.6, rel=1e-12)
+    assert dec.resolve_dual(_kite(-3.0), "auto") == "circumcentric"
+    assert dec.resolve_dual(_kite(-0.8), "auto") == "barycentric"
+
+
+def test_mixed_voronoi_areas_by_hand_on_the_kite():
+    # star0: barycentric = a third of each incident face; circumcentric = the mixed areas
+    # of Meyer et al.: Voronoi on the acute face, A/2 at an obtuse corner and A/4 at the
+    # other two of an obtuse face
+    m = _kite(-3.0)
+    A, B, C, D = m.vertices
+    a1, a2 = m.face_areas  # ABC (obtuse at C), BAD (acute)
+    np.testing.assert_allclose(dec.star0(m, "barycentric").diagonal(),
+                               [(a1 + a2) / 3, (a1 + a2) / 3, a1 / 3, a2 / 3], rtol=1e-12)
+
+    def vor(p, q, r):  # Voronoi area at p of the acute triangle p, q, r
+        return (np.sum((q - p) ** 2) * _cot(r, p, q) + np.sum((r - p) ** 2) * _cot(q, r, p)) / 8
+
+    ref = [a1 / 4 + vor(A, B, D), a1 / 4 + vor(B, D, A), a1 / 2, vor(D, A, B)]
+    np.testing.assert_allclose(dec.star0(m, "circumcentric").diagonal(), ref, rtol=1e-12)
+    assert sum(ref) == pytest.approx(a1 + a2, rel=1e-12)
+
+
+def test_hodge_laplacian_is_the_pencil_quotient(icosphere):
+    m = icosphere(1)
+    for degree, pencil in enumerate((dec.laplacian0_pencil, dec.laplacian1_pencil,
+                                     dec.laplacian2_pencil)):
+        K, M = pencil(m)
+        L = dec.hodge_laplacian(m, degree)
+        assert L.shape == K.shape
+        np.testing.assert_allclose(L.toarray(), (K.toarray().T / M.diagonal()).T,
+                                   rtol=1e-12, atol=1e-12 * abs(L).max())
+
+
+def test_p1_gradient_and_face_averaging_of_linear_functions(random_sphere, rng):
+    m = random_sphere
+    a = rng.normal(size=3)
+    phi = m.vertices @ a  # a linear function: its P1 gradient is P_face(a) on each face
+    G = dec.p1_gradient(m)
+    assert G.shape == (3 * m.n_faces, m.n_vertices) and G.nnz == 9 * m.n_faces
+    np.testing.assert_allclose((G @ phi).reshape(-1, 3),
+                               m.project_to_faces(np.tile(a, (m.n_faces, 1))), atol=1e-12)
+    np.testing.assert_allclose(G.toarray(), (dec.whitney_sharp(m) @ dec.d0(m)).toarray(),
+                               atol=1e-12)
+    A = dec.face_averaging(m)
+    assert A.shape == (m.n_faces, m.n_vertices) and A.nnz == 3 * m.n_faces
+    np.testing.assert_allclose(A @ np.ones(m.n_vertices), 1.0, rtol=1e-15)
+    np.testing.assert_allclose(A @ phi, m.barycenters @ a, atol=1e-13)  # exact for P1
+    assert dec.whitney_sharp_coefficients(m).shape == (m.n_faces, 3, 3)
