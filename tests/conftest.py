@@ -36,6 +36,18 @@ import yaml  # noqa: E402
 import covder  # noqa: E402
 from covder import shapes  # noqa: E402
 
+try:  # property-based tests: one shared, bounded profile (make test stays fast)
+    from hypothesis import HealthCheck, settings  # noqa: E402
+
+    # derandomize: the same examples on every run (reproducible, like the seeded tests);
+    # no example database, so a checkout stays clean
+    settings.register_profile(
+        "covder", max_examples=15, deadline=None, derandomize=True, database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    settings.load_profile(os.environ.get("COVDER_HYPOTHESIS_PROFILE", "covder"))
+except ImportError:  # the library alone, without the dev extra
+    pass
+
 
 @functools.cache
 def _icosphere(level: int) -> covder.Mesh:
