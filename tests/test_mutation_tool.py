@@ -104,6 +104,7 @@ def tiny_repo(tmp_path):
     return root
 
 
+@pytest.mark.slow  # ~25 forked pytest runs: 5 s of CPU, 18-48 s on a loaded machine
 def test_a_run_on_a_tiny_package(tiny_repo):
     root = tiny_repo
     config = mutation.load_config(root)
