@@ -32,6 +32,7 @@ slow exact paths run only on a mesh that fails a check, to name the culprits.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -46,7 +47,7 @@ from covder.core.validation import (
     validated_arrays,
 )
 
-__all__ = ["Mesh", "MeshError", "OpenMeshError", "cross_rows"]
+__all__ = ["Mesh", "MeshError", "OpenMeshError", "MeshComponent", "cross_rows"]
 
 
 def _sorted_half_edges(
@@ -111,6 +112,30 @@ def _signed_volume(p0: NDArray, x1: NDArray, x2: NDArray) -> float:
     return float(np.einsum("ij,ij->i", p0, q).sum() / 6.0)
 
 
+@dataclass(frozen=True)
+class MeshComponent:
+    """One connected component of a :class:`Mesh` (:attr:`Mesh.components`).
+
+    ``faces`` (k,) int64 are its face indices in the mesh, increasing; ``genus`` is
+    ``(2 - euler_characteristic - boundary_loops) / 2``; ``area`` in length² units."""
+
+    index: int
+    faces: NDArray[np.int64]
+    n_vertices: int
+    n_edges: int
+    n_faces: int
+    boundary_loops: int
+    euler_characteristic: int
+    genus: int
+    area: float
+
+
+def _per_face_volume(v: NDArray[np.float64], f: NDArray[np.int64]) -> NDArray[np.float64]:
+    """(m,) the faces' terms p0 . (p1 x p2) / 6 of the enclosed volume."""
+    p0, p1, p2 = (v[f[:, k]] for k in range(3))
+    return np.einsum("ij,ij->i", p0, cross_rows(p1, p2)) / 6.0
+
+
 class Mesh:
     """A validated, consistently oriented triangle mesh.
 
@@ -125,8 +150,8 @@ class Mesh:
         paper's operators (Hodge Laplacians with no boundary conditions, the
         divergence-free projection) assume it.
     orient_outward : bool, default True
-        On a closed surface, flip all faces if the enclosed volume is negative so
-        normals point outward.
+        On a closed surface, flip the faces of every connected component whose
+        enclosed volume is negative, so normals point outward.
     min_area_ratio : float, default 1e-12
         Faces with area below ``min_area_ratio * mean_edge_length**2`` are rejected
         as degenerate.
@@ -166,8 +191,8 @@ class Mesh:
                 f"degenerate faces (area <= {tol:.3g}): {id_list(bad)}; e.g. face {bad[0]} "
                 f"has area {area[bad[0]]:.3g}"
             )
-        if closed and orient_outward and self.signed_volume < 0:
-            self._flip()
+        if closed and orient_outward:
+            self._orient_components_outward()
 
     # ------------------------------------------------------------------ topology
     # Why it is built this way: the edge table is one sort of the 3m half-edge keys
@@ -232,17 +257,47 @@ class Mesh:
         check_vertex_fans(m, twin, tail, deg)
         return rep
 
-    def _flip(self) -> None:
-        """Reverse every face, (i, j, k) -> (i, k, j). The edge table is unchanged;
-        half-edge k of the flipped face is the reverse of half-edge [0, 2, 1][k]."""
+    def _orient_components_outward(self) -> None:
+        """Flip every component whose enclosed volume is negative (one connected
+        component: the whole mesh, from the volume computed with the geometry)."""
+        if self.n_components == 1:
+            if self.signed_volume < 0:
+                self._flip()
+            return
+        vol = np.bincount(self.face_components, weights=_per_face_volume(self._v, self._f),
+                          minlength=self.n_components)
+        inward = np.flatnonzero(vol < 0)
+        if inward.size:
+            self._flip(np.isin(self.face_components, inward))
+
+    def _flip(self, faces: NDArray[np.bool_] | None = None) -> None:
+        """Reverse every face (or the ``faces`` mask: whole components), (i, j, k) ->
+        (i, k, j). The edge table is unchanged; half-edge k of the flipped face is the
+        reverse of half-edge [0, 2, 1][k]."""
         perm = [0, 2, 1]
-        self._f = np.ascontiguousarray(self._f[:, perm])
+        if faces is None:
+            self._f = np.ascontiguousarray(self._f[:, perm])
+            self._face_edges = np.ascontiguousarray(self._face_edges[:, perm])
+            self._face_edge_signs = np.ascontiguousarray(-self._face_edge_signs[:, perm])
+            self._edge_faces = np.ascontiguousarray(self._edge_faces[:, ::-1])
+            self._face_neighbors = np.ascontiguousarray(self._face_neighbors[:, perm])
+        else:
+            rows = np.flatnonzero(faces)
+            # a component's edges belong to it alone: swap their two faces
+            edges = np.flatnonzero(faces[np.max(self._edge_faces, axis=1)])
+            f, fe, fs, nb, ef = (np.array(a) for a in (
+                self._f, self._face_edges, self._face_edge_signs, self._face_neighbors,
+                self._edge_faces))
+            f[rows] = f[rows][:, perm]
+            fe[rows] = fe[rows][:, perm]
+            fs[rows] = -fs[rows][:, perm]
+            nb[rows] = nb[rows][:, perm]
+            ef[edges] = ef[edges][:, ::-1]
+            self._f, self._face_edges, self._face_edge_signs = f, fe, fs
+            self._face_neighbors, self._edge_faces = nb, ef
         self._f.setflags(write=False)
-        self._face_edges = np.ascontiguousarray(self._face_edges[:, perm])
-        self._face_edge_signs = np.ascontiguousarray(-self._face_edge_signs[:, perm])
-        self._edge_faces = np.ascontiguousarray(self._edge_faces[:, ::-1])
-        self._face_neighbors = np.ascontiguousarray(self._face_neighbors[:, perm])
-        for name in ("face_normals", "face_areas", "_cross", "_cross_norm", "signed_volume"):
+        for name in ("face_normals", "face_areas", "_cross", "_cross_norm", "signed_volume",
+                     "barycenters", "cotangents"):
             self.__dict__.pop(name, None)
         self._build_geometry(None, volume=False)
 
@@ -296,9 +351,94 @@ class Mesh:
 
     @property
     def genus(self) -> int:
-        """Genus of a connected surface, (2 - chi - b) / 2 with b boundary loops
-        (``(2 - chi) / 2`` on a closed one)."""
-        return (2 - self.euler_characteristic - len(self.boundary_loops)) // 2
+        """The total genus Σ gᵢ over the connected components: (2c - χ - b) / 2 with
+        c components and b boundary loops (``(2 - χ) / 2`` on a closed connected
+        surface); 2 · genus is the number of harmonic fields. Per component:
+        :attr:`components`."""
+        return (2 * self.n_components - self.euler_characteristic
+                - len(self.boundary_loops)) // 2
+
+    # ------------------------------------------------------------------ components
+    # Why the vertex graph: its edge table is sorted by first vertex, so its CSR
+    # matrix needs no sort (one bincount), and it has E entries against the face
+    # graph's 3m. With every vertex fan validated as one fan, vertex-connected and
+    # edge-connected faces are the same thing.
+    @cached_property
+    def _component_labels(self) -> tuple[int, NDArray[np.int64], NDArray[np.int64]]:
+        """(c, vertex labels, face labels), components ranked by face count (largest
+        first; ties: the one holding the lowest face index)."""
+        n, m = self.n_vertices, self.n_faces
+        e = self._edges
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        ptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(e[:, 0], minlength=n), out=ptr[1:])
+        g = csr_matrix((np.ones(e.shape[0], dtype=np.int8), e[:, 1], ptr), shape=(n, n))
+        count, vlab = connected_components(g, directed=True, connection="weak")
+        if count == 1:
+            return 1, np.zeros(n, dtype=np.int64), np.zeros(m, dtype=np.int64)
+        flab = vlab[self._f[:, 0]]
+        sizes = np.bincount(flab, minlength=count)
+        _, first = np.unique(flab, return_index=True)
+        rank = np.empty(count, dtype=np.int64)
+        rank[np.lexsort((first, -sizes))] = np.arange(count)
+        return int(count), rank[vlab], rank[flab]
+
+    @property
+    def n_components(self) -> int:
+        """The number of connected components."""
+        return self._component_labels[0]
+
+    @property
+    def vertex_components(self) -> NDArray[np.int64]:
+        """(n,) int64 component of each vertex (the order of :attr:`components`)."""
+        return self._component_labels[1]
+
+    @property
+    def face_components(self) -> NDArray[np.int64]:
+        """(m,) int64 component of each face: 0 is the component with the most faces
+        (ties: the one holding the lowest face index), then decreasing size."""
+        return self._component_labels[2]
+
+    @cached_property
+    def edge_components(self) -> NDArray[np.int64]:
+        """(E,) int64 component of each edge."""
+        return self.vertex_components[self._edges[:, 0]]
+
+    @cached_property
+    def components(self) -> tuple[MeshComponent, ...]:
+        """The connected components, largest first (:attr:`face_components`), each
+        with its faces, counts, boundary loops, Euler characteristic and genus."""
+        c = self.n_components
+        nv = np.bincount(self.vertex_components, minlength=c)
+        ne = np.bincount(self.edge_components, minlength=c)
+        nf = np.bincount(self.face_components, minlength=c)
+        nb = np.bincount([int(self.vertex_components[lp[0]]) for lp in self.boundary_loops],
+                         minlength=c)
+        area = np.bincount(self.face_components, weights=self.face_areas, minlength=c)
+        faces = (np.split(np.argsort(self.face_components, kind="stable"), np.cumsum(nf)[:-1])
+                 if c > 1 else [np.arange(self.n_faces)])
+        out = []
+        for i in range(c):
+            chi = int(nv[i] - ne[i] + nf[i])
+            out.append(MeshComponent(
+                index=i, faces=faces[i], n_vertices=int(nv[i]), n_edges=int(ne[i]),
+                n_faces=int(nf[i]), boundary_loops=int(nb[i]), euler_characteristic=chi,
+                genus=(2 - chi - int(nb[i])) // 2, area=float(area[i])))
+        return tuple(out)
+
+    def component_mesh(self, index: int) -> Mesh:
+        """Component ``index`` (of :attr:`components`) as a Mesh of its own: its faces
+        in their order, its vertices in theirs, closed if this mesh is."""
+        if not 0 <= int(index) < self.n_components:
+            raise ValueError(f"component index must be in 0..{self.n_components - 1}; "
+                             f"got {index}")
+        f = self._f[self.face_components == int(index)]
+        used = np.flatnonzero(self.vertex_components == int(index))
+        remap = np.full(self.n_vertices, -1, dtype=np.int64)
+        remap[used] = np.arange(used.size)
+        return Mesh(self._v[used], remap[f], closed=self.closed, orient_outward=False)
 
     @cached_property
     def boundary_loops(self) -> tuple[NDArray[np.int64], ...]:
@@ -507,7 +647,8 @@ class Mesh:
         return np.asarray(f, dtype=np.float64)
 
     def __repr__(self) -> str:
+        parts = f", components={self.n_components}" if self.n_components > 1 else ""
         return (
             f"Mesh(n_vertices={self.n_vertices}, n_faces={self.n_faces}, "
-            f"n_edges={self.n_edges}, genus={self.genus if self.closed else '?'})"
+            f"n_edges={self.n_edges}, genus={self.genus if self.closed else '?'}{parts})"
         )

@@ -14,7 +14,8 @@ from threadpoolctl import threadpool_limits
 
 from covder.core import dec
 from covder.core.mesh import Mesh
-from covder.reduced.eigensolver import smallest_eigenpairs
+from covder.reduced.components import component_eigenpairs
+from covder.reduced.eigensolver import EigenJob, smallest_eigenpairs
 
 EXACT, COEXACT, HARMONIC = 0, 1, 2
 KIND_NAMES = {EXACT: "exact", COEXACT: "co-exact", HARMONIC: "harmonic"}
@@ -78,20 +79,28 @@ def stiffness_orthogonal(mesh: Mesh, X: NDArray[np.float64], w: NDArray[np.float
 
 
 def boundary_harmonic_fields(mesh: Mesh, rotated: bool) -> NDArray[np.float64]:
-    """(b - 1, m, 3) L²-orthonormal fields ``J∇h`` (``rotated``) or ``∇h`` of the P1
-    harmonic functions h_i (``K h = 0`` at the interior vertices) equal to 1 on
-    boundary loop i ≥ 1 and 0 on the others; combinations orthonormalised by the
-    Cholesky factor of ``h_iᵀ K h_j``."""
+    """(Σ (bᵢ - 1), m, 3) L²-orthonormal fields ``J∇h`` (``rotated``) or ``∇h`` of the
+    P1 harmonic functions h (``K h = 0`` at the interior vertices) equal to 1 on one
+    boundary loop and 0 on the others, for every loop but the first (longest) of its
+    component; combinations orthonormalised by the Cholesky factor of ``h_iᵀ K h_j``.
+    Closed components of an open mesh carry none (h = 0 there)."""
     import scipy.sparse.linalg as spla
 
-    loops = mesh.boundary_loops
-    nh = len(loops) - 1
-    if nh <= 0:
+    comp = mesh.vertex_components
+    loops, seen = [], set()
+    for loop in mesh.boundary_loops:  # longest first: a component's first is its longest
+        c = int(comp[loop[0]])
+        if c in seen:
+            loops.append(loop)
+        seen.add(c)
+    nh = len(loops)
+    if nh == 0:
         return np.zeros((0, mesh.n_faces, 3))
     K = sp.csr_matrix(dec.cotan_stiffness(mesh))
-    inner = np.flatnonzero(~mesh.boundary_vertex_mask)
+    closed = np.array([c.boundary_loops == 0 for c in mesh.components])
+    inner = np.flatnonzero(~mesh.boundary_vertex_mask & ~closed[comp])
     H = np.zeros((mesh.n_vertices, nh))
-    for i, loop in enumerate(loops[1:]):
+    for i, loop in enumerate(loops):
         H[loop, i] = 1.0
     rhs = -(K[inner] @ H)
     H[inner] = spla.splu(sp.csc_matrix(K[inner][:, inner])).solve(np.asarray(rhs))
@@ -115,7 +124,13 @@ def p1_harmonic_fields(mesh: Mesh, dual: str, count: int, solver: str) -> NDArra
     K = dec.cotan_stiffness(mesh)
     rhs = G.T @ (a3[:, None] * H)
     u = np.zeros((mesh.n_vertices, count))
-    u[1:] = spla.splu(sp.csc_matrix(K[1:, 1:])).solve(rhs[1:])  # u_0 = 0 fixes the constant
+    # one vertex pinned per component (u = 0 there) fixes its constant; on a connected
+    # mesh vertex 0
+    free = np.ones(mesh.n_vertices, dtype=bool)
+    free[np.unique(mesh.vertex_components, return_index=True)[1]] = False
+    free = np.flatnonzero(free)
+    K = sp.csr_matrix(K)
+    u[free] = spla.splu(sp.csc_matrix(K[free][:, free])).solve(rhs[free])
     H = H - G @ u
     Gram = H.T @ (a3[:, None] * H)
     L = np.linalg.cholesky(0.5 * (Gram + Gram.T))
@@ -185,11 +200,21 @@ def whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
 
 def harmonic_forms(mesh: Mesh, dual: str, count: int, solver: str = "auto"
                    ) -> NDArray[np.float64]:
-    """(E, count) ⋆1-orthonormal harmonic 1-forms: the kernel of the 1-form pencil."""
+    """(E, count) ⋆1-orthonormal harmonic 1-forms: the kernel of the 1-form pencil
+    (count = 2 · genus); on several components the 2gᵢ forms of each component, in
+    the order of :attr:`covder.Mesh.components`."""
     K1, M1 = dec.laplacian1_pencil(mesh, dual)
     # 2g eigenpairs at λ = 0: a few ARPACK iterations converge to round-off, which
     # the spectrum slicer (built for hundreds of pairs) does not try to reach
-    w, X = smallest_eigenpairs(K1, M1, count, scale=1.0 / mesh.total_area,
-                               points=mesh.edge_midpoints,
-                               solver="arpack" if solver == "auto" else solver)
-    return X
+    solver = "arpack" if solver == "auto" else solver
+    if mesh.n_components == 1:
+        w, X = smallest_eigenpairs(K1, M1, count, scale=1.0 / mesh.total_area,
+                                   points=mesh.edge_midpoints, solver=solver)
+        return X
+    genus = np.array([2 * c.genus for c in mesh.components])
+    if count != genus.sum():
+        raise ValueError(f"a mesh of {mesh.n_components} components has {genus.sum()} "
+                         f"harmonic forms; asked for {count}")
+    job = EigenJob(K1, M1, count, 1.0 / mesh.total_area, mesh.edge_midpoints)
+    return component_eigenpairs(mesh, [job], [mesh.edge_components], solver=solver,
+                                counts=[genus])[0][1]

@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 
 from covder.core import dec
 from covder.core.mesh import Mesh
-from covder.reduced.eigensolver import smallest_eigenpairs
+from covder.reduced.components import component_eigenpairs
+from covder.reduced.eigensolver import EigenJob
 
 # the public module's logger: callers (make bench) listen to covder.reduced.basis
 log = logging.getLogger("covder.reduced.basis")
@@ -50,20 +51,30 @@ def resolve_construction(mesh: Mesh, construction: str = "auto", dual: str = "au
 def p1_eigenpairs(mesh: Mesh, k: int, solver: str, boundary: str = "neumann"
                   ) -> tuple[NDArray, NDArray]:
     """The k smallest eigenpairs of the P1 pencil, M-orthonormal: Neumann (the
-    constant first) or Dirichlet (the pencil of the interior vertices, zero on the
-    boundary)."""
+    components' constants first) or Dirichlet (the pencil of the interior vertices,
+    zero on the boundary; a closed component keeps its constant). On several
+    components, solved component by component (:mod:`covder.reduced.components`)."""
     K, M = dec.p1_pencil(mesh)
     if boundary == "neumann":
-        return smallest_eigenpairs(K, M, k, scale=1.0 / mesh.total_area,
-                                   points=mesh.vertices, solver=solver)
+        job = EigenJob(K, M, k, 1.0 / mesh.total_area, mesh.vertices)
+        return component_eigenpairs(mesh, [job], [mesh.vertex_components], solver=solver)[0]
     inner = np.flatnonzero(~mesh.boundary_vertex_mask)
     Ki = sp.csr_matrix(K)[inner][:, inner]
     Mi = sp.diags(M.diagonal()[inner])
-    w, Xi = smallest_eigenpairs(Ki, Mi, k, scale=1.0 / mesh.total_area,
-                                points=mesh.vertices[inner], solver=solver)
+    job = EigenJob(Ki, Mi, k, 1.0 / mesh.total_area, mesh.vertices[inner])
+    w, Xi = component_eigenpairs(mesh, [job], [mesh.vertex_components[inner]],
+                                 solver=solver)[0]
     X = np.zeros((mesh.n_vertices, Xi.shape[1]))
     X[inner] = Xi
     return w, X
+
+
+def constant_count(mesh: Mesh, boundary: str = "neumann") -> int:
+    """How many constants the scalar pencil's kernel holds: one per connected
+    component (Neumann or closed), one per closed component (Dirichlet)."""
+    if boundary == "neumann" or mesh.closed:
+        return mesh.n_components
+    return sum(1 for c in mesh.components if c.boundary_loops == 0)
 
 
 def check_boundary(mesh: Mesh, boundary: str, allowed: tuple[str, ...], default: str) -> str:
@@ -93,6 +104,11 @@ class ScalarBasis:
     eigenvalues : (size,) float64
         Nondecreasing, eigenvalue 0 (the constant) first. Units 1 / length². For
         ``"p1"`` the P1 eigenvalues λ_i of the vertex functions behind column i.
+    n_constants : int
+        How many leading functions are constants: one per connected component (its
+        indicator function, normalised and positive; components in the order of
+        :attr:`covder.Mesh.components`), with ``boundary="dirichlet"`` one per
+        closed component. Every later function lives on one component.
     construction : str
         ``"hodge"`` or ``"p1"`` (always ``"p1"`` on an open mesh).
     boundary : str
@@ -135,8 +151,9 @@ class ScalarBasis:
             t = time.perf_counter()
             if self.construction == "hodge":
                 K, M = dec.laplacian2_pencil(mesh, self.dual)
-                w, X = smallest_eigenpairs(K, M, self.size, scale=1.0 / mesh.total_area,
-                                           points=mesh.barycenters, solver=solver)
+                job = EigenJob(K, M, self.size, 1.0 / mesh.total_area, mesh.barycenters)
+                w, X = component_eigenpairs(mesh, [job], [mesh.face_components],
+                                            solver=solver)[0]
             else:
                 w, Xv = p1_eigenpairs(mesh, self.size, solver, self.boundary)
                 X, L = _face_orthonormal(mesh, Xv)
@@ -152,6 +169,11 @@ class ScalarBasis:
             w, X = _data
         self.eigenvalues = np.asarray(w, dtype=np.float64)
         self.functions = np.asarray(X, dtype=np.float64)
+
+    @property
+    def n_constants(self) -> int:
+        """The number of leading constant functions (class docstring)."""
+        return min(self.size, constant_count(self.mesh, self.boundary))
 
     @property
     def vertex_functions(self) -> NDArray[np.float64] | None:

@@ -15,7 +15,8 @@ from numpy.typing import NDArray
 
 from covder.core import dec
 from covder.core.mesh import Mesh
-from covder.reduced.eigensolver import EigenJob, smallest_eigenpairs, smallest_eigenpairs_many
+from covder.reduced.components import component_eigenpairs
+from covder.reduced.eigensolver import EigenJob
 from covder.reduced.forms import (
     COEXACT,
     EXACT,
@@ -34,6 +35,7 @@ from covder.reduced.scalar_basis import (
     DEFAULT_N_SCALAR,
     ScalarBasis,
     check_boundary,
+    constant_count,
     p1_eigenpairs,
     resolve_construction,
 )
@@ -176,10 +178,11 @@ class VectorBasis:
         t0 = time.perf_counter()
         nd = self.size
         g = mesh.genus
+        nc = mesh.n_components  # one constant per component in each scalar problem
         scale = 1.0 / mesh.total_area
         extra = 12
-        # a closed surface has V - 1 exact and F - 1 co-exact eigenforms (plus 2g)
-        max0, max2 = mesh.n_vertices - 1, mesh.n_faces - 1
+        # a closed surface has V - c exact and F - c co-exact eigenforms (plus 2g)
+        max0, max2 = mesh.n_vertices - nc, mesh.n_faces - nc
         if nd > max0 + max2 + 2 * g:
             raise ValueError(f"VectorBasis size {nd} exceeds the {max0 + max2 + 2 * g} "
                              f"non-zero-dimensional 1-form eigenspaces of this mesh")
@@ -188,21 +191,23 @@ class VectorBasis:
         K0, M0 = dec.laplacian0_pencil(mesh, self.dual)
         K2, M2 = dec.laplacian2_pencil(mesh, self.dual)
         p0, p2 = mesh.vertices, mesh.barycenters
+        lab0, lab2 = mesh.vertex_components, mesh.face_components
         sb = self._scalar
         while True:
             if (sb is not None and sb.construction == "hodge" and sb.dual == self.dual
-                    and sb.size >= n2 + 1):
+                    and sb.size >= n2 + nc):
                 # the co-exact forms come from the 2-form eigenfunctions the scalar
                 # basis already holds: only the vertex problem is left to solve
-                w0, X0 = smallest_eigenpairs(K0, M0, n0 + 1, scale=scale, points=p0,
-                                             solver=self.solver)
-                w2, X2 = sb.eigenvalues[: n2 + 1], sb.functions[:, : n2 + 1]
+                (w0, X0), = component_eigenpairs(mesh, [EigenJob(K0, M0, n0 + nc, scale, p0)],
+                                                 [lab0], solver=self.solver)
+                w2, X2 = sb.eigenvalues[: n2 + nc], sb.functions[:, : n2 + nc]
             else:
                 # the vertex and face problems share the solver's threads
-                (w0, X0), (w2, X2) = smallest_eigenpairs_many(
-                    [EigenJob(K0, M0, n0 + 1, scale, p0), EigenJob(K2, M2, n2 + 1, scale, p2)],
+                (w0, X0), (w2, X2) = component_eigenpairs(
+                    mesh, [EigenJob(K0, M0, n0 + nc, scale, p0),
+                           EigenJob(K2, M2, n2 + nc, scale, p2)], [lab0, lab2],
                     solver=self.solver)
-            w0, X0, w2, X2 = w0[1:], X0[:, 1:], w2[1:], X2[:, 1:]  # drop the constants
+            w0, X0, w2, X2 = w0[nc:], X0[:, nc:], w2[nc:], X2[:, nc:]  # drop the constants
             lam = np.concatenate([np.zeros(2 * g), w0, w2])
             kinds = np.concatenate([np.full(2 * g, HARMONIC), np.full(w0.size, EXACT),
                                     np.full(w2.size, COEXACT)])
@@ -252,18 +257,19 @@ class VectorBasis:
         t0 = time.perf_counter()
         nd = self.size
         g2 = 2 * mesh.genus
-        maxp = mesh.n_vertices - 1
+        nc = mesh.n_components  # one constant per component
+        maxp = mesh.n_vertices - nc
         if nd > 2 * maxp + g2:
             raise ValueError(f"VectorBasis size {nd} exceeds the {2 * maxp + g2} fields of "
                              f"the P1 construction on this mesh")
         npairs = min(maxp, -(-(nd - g2) // 2) + 12)
         sb = self._scalar
         while True:
-            if (sb is not None and sb.construction == "p1" and sb.size >= npairs + 1):
-                w, X = sb.eigenvalues[: npairs + 1], sb.vertex_eigenvectors[:, : npairs + 1]
+            if (sb is not None and sb.construction == "p1" and sb.size >= npairs + nc):
+                w, X = sb.eigenvalues[: npairs + nc], sb.vertex_eigenvectors[:, : npairs + nc]
             else:
-                w, X = p1_eigenpairs(mesh, npairs + 1, self.solver)
-            w, X = w[1:], X[:, 1:]  # drop the constant
+                w, X = p1_eigenpairs(mesh, npairs + nc, self.solver)
+            w, X = w[nc:], X[:, nc:]  # drop the constants
             # ∇φ and J∇φ of the same φ: the co-exact fields share the exact ones' columns
             lam, kinds, index, key, order = p1_order(g2, w, w, 0, nd)
             # the exact list must reach past the cut (or be complete), else a field
@@ -293,11 +299,15 @@ class VectorBasis:
                              f"conditions are not built); genus-0 surfaces with any number "
                              f"of boundary loops are")
         nd = self.size
-        nh = len(mesh.boundary_loops) - 1
+        # one harmonic field per boundary loop beyond the first of its component
+        nh = sum(max(c.boundary_loops - 1, 0) for c in mesh.components)
         ex_bc, co_bc = (("neumann", "dirichlet") if self.boundary == "tangential"
                         else ("dirichlet", "neumann"))
         n_inner = int(np.sum(~mesh.boundary_vertex_mask))
-        cap = {"neumann": mesh.n_vertices - 1, "dirichlet": n_inner}
+        # the constants in each pencil's kernel (closed components keep theirs in both)
+        drop = {bc: constant_count(mesh, bc) for bc in ("neumann", "dirichlet")}
+        cap = {"neumann": mesh.n_vertices - drop["neumann"],
+               "dirichlet": n_inner - drop["dirichlet"]}
         if nd > cap[ex_bc] + cap[co_bc] + nh:
             raise ValueError(f"VectorBasis size {nd} exceeds the "
                              f"{cap[ex_bc] + cap[co_bc] + nh} fields of the P1 construction "
@@ -307,10 +317,11 @@ class VectorBasis:
         while True:
             pairs = {}
             for bc in (ex_bc, co_bc):
-                extra = 1 if bc == "neumann" else 0  # the constant, dropped
+                extra = drop[bc]  # the constants, dropped
                 if (bc == "neumann" and sb is not None and sb.construction == "p1"
-                        and sb.boundary == "neumann" and sb.size >= want[bc] + 1):
-                    w, X = sb.eigenvalues[: want[bc] + 1], sb.vertex_eigenvectors[:, : want[bc] + 1]
+                        and sb.boundary == "neumann" and sb.size >= want[bc] + extra):
+                    w = sb.eigenvalues[: want[bc] + extra]
+                    X = sb.vertex_eigenvectors[:, : want[bc] + extra]
                 else:
                     w, X = p1_eigenpairs(mesh, want[bc] + extra, self.solver, bc)
                 pairs[bc] = (w[extra:], X[:, extra:])

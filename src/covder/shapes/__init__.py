@@ -2,7 +2,8 @@
 
 Generators (:mod:`~covder.shapes.generated`: icosphere, ellipsoid, torus, pymeshlab's
 scans), badly shaped triangulations of the sphere and the ellipsoid
-(:mod:`~covder.shapes.rough`), open surfaces (:mod:`~covder.shapes.open`), surfaces of
+(:mod:`~covder.shapes.rough`), open surfaces (:mod:`~covder.shapes.open`), meshes of
+several components (:mod:`~covder.shapes.multi`), surfaces of
 revolution and the oloid, one registry of named shapes (:func:`make`), and the exact
 quantities on the analytic ones (:mod:`covder.analytic`, i.e.
 :mod:`covder.shapes.analytic`).
@@ -22,6 +23,7 @@ from covder.shapes.generated import (
     torus,
     torus_grid,
 )
+from covder.shapes.multi import SPECK_CENTER, disjoint_union, sphere_with_speck, two_spheres
 from covder.shapes.open import annulus, disk, hemisphere, octasphere, submesh
 from covder.shapes.registry import (
     ELLIPSOID_AXES,
@@ -53,4 +55,5 @@ __all__ = [
     "flipped_ellipsoid", "uv_ellipsoid", "ROUGH_SPHERES", "irregular_sphere", "face_angles_ok",
     "submesh", "sample_open_scan", "OPEN_SCANS", "octasphere", "hemisphere", "disk", "annulus",
     "Profile", "wavy_profile", "surface_of_revolution",
+    "disjoint_union", "two_spheres", "sphere_with_speck", "SPECK_CENTER",
 ]

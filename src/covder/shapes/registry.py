@@ -11,7 +11,7 @@ from collections.abc import Callable
 
 from covder.core.mesh import Mesh, MeshError
 from covder.shapes import generated as gen
-from covder.shapes import rough
+from covder.shapes import multi, rough
 from covder.shapes.oloid import oloid
 from covder.shapes.open import annulus, disk, hemisphere
 from covder.shapes.revolution import wavy_vase
@@ -68,6 +68,9 @@ SHAPES: dict[str, Builder] = {
     "disk": _levelled(disk),
     "annulus": lambda level=0, seed=0, around=256: annulus(around, 0.5),
     **{name: _fixed(lambda name=name: gen.sample_open_scan(name)) for name in gen.OPEN_SCANS},
+    # several connected components (issue 22)
+    "two_spheres": _levelled(multi.two_spheres),
+    "sphere_speck": _levelled(multi.sphere_with_speck),
 }
 
 #: The analytic surface each sphere / ellipsoid triangulation samples.
@@ -105,4 +108,8 @@ def face_count(shape: str, level: int) -> int | None:
     if shape == "torus":
         n, k = gen.torus_grid(level)
         return 2 * n * k
+    if shape == "two_spheres":
+        return 2 * 20 * 4 ** int(level)
+    if shape == "sphere_speck":
+        return 20 * 4 ** int(level) + 20
     return None

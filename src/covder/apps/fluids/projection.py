@@ -53,7 +53,8 @@ class CurlProjection:
     rotated_gradients : (N, F, 3) float64
         ``Z_a``, tangent to the faces.
     stiffness : (N, N) float64
-        ``K_ab = ∫⟨Z_a, Z_b⟩`` (PSD, row and column 0 zero).
+        ``K_ab = ∫⟨Z_a, Z_b⟩`` (PSD; zero rows and columns for the constants, one per
+        component).
     """
 
     def __init__(self, scalar: ScalarBasis, poisson: str = "galerkin",
@@ -84,8 +85,9 @@ class CurlProjection:
                              f"{mesh.n_faces}")
         #: the stream functions of the Z_a (module docstring); ``scalar`` when closed
         self.stream = stream
-        # the constant (function 0 of a Neumann basis) has no rotated gradient
-        self._skip = 1 if stream.boundary == "neumann" else 0
+        # the constants (one per component of a Neumann basis, the leading functions)
+        # have no rotated gradient
+        self._skip = stream.n_constants
         Phi = scalar.functions
         self._gradients: NDArray[np.float64] | None = None
         # curl "p1": Z = (J∇ hat functions) @ vertex functions, kept factored so that the
@@ -108,8 +110,8 @@ class CurlProjection:
                                            shape=(mesh.n_faces, mesh.n_vertices)))
             self._jgrad = parts
             self._vertex_functions = np.array(stream.vertex_functions, dtype=np.float64)
-            if self._skip:
-                self._vertex_functions[:, 0] = 0.0  # the constant: its gradient is round-off
+            # the constants: their gradients are round-off
+            self._vertex_functions[:, :self._skip] = 0.0
             Z = np.stack([J @ self._vertex_functions for J in parts], axis=2)  # (F, N, 3)
             Z = Z.transpose(1, 0, 2)
         else:
@@ -149,7 +151,7 @@ class CurlProjection:
         return X.reshape(X.shape[0], -1)
 
     def _poisson_matrix(self) -> NDArray[np.float64]:
-        """(N, N) S with ``s = S ω`` solving ``Δs = -ω`` (constant skipped)."""
+        """(N, N) S with ``s = S ω`` solving ``Δs = -ω`` (the constants skipped)."""
         N = self.stream.size
         k = self._skip
         S = np.zeros((N, N))

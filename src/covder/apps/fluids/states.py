@@ -247,8 +247,8 @@ def point_vortex_state(
     sb = model.stream_basis  # Φ on a closed mesh; the Dirichlet stream basis with walls
     omega = sb.functions[f].T @ g
     omega *= np.exp(-sb.eigenvalues * smoothing)
-    if sb.boundary == "neumann":
-        omega[0] = 0.0  # the mean (no flow); a Dirichlet basis has no constant
+    # each component's mean (no flow); a Dirichlet basis of an open mesh has none
+    omega[:sb.n_constants] = 0.0
     return model.vorticity_state(omega)
 
 
