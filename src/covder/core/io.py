@@ -18,8 +18,13 @@ import numpy as np
 
 from covder.core.mesh import Mesh, MeshError
 from covder.core.meshlab import pymeshlab_module
+from covder.core.repair import WELD_TOLERANCE, RepairReport, repair_mesh
 
-__all__ = ["load_mesh", "save_mesh", "atomic_path", "save_npz", "load_npz"]
+__all__ = ["load_mesh", "save_mesh", "read_mesh_arrays", "atomic_path", "save_npz",
+           "load_npz", "COMPONENTS"]
+
+#: what ``load_mesh(components=...)`` keeps
+COMPONENTS = ("all", "largest")
 
 log = logging.getLogger(__name__)
 
@@ -61,20 +66,10 @@ def load_npz(path: str | os.PathLike) -> dict[str, np.ndarray]:
         return {k: (z[k].item() if z[k].ndim == 0 else z[k]) for k in z.files}
 
 
-def load_mesh(path: str | os.PathLike, *, closed: bool = True) -> Mesh:
-    """Read a triangle mesh in any format pymeshlab reads and validate it.
-
-    Unreferenced vertices (common in scans) are removed, and a log message says how
-    many. Duplicate vertices are *not* merged: a surface that needs merging to be
-    closed is reported as open, so the user decides.
-
-    Raises
-    ------
-    MeshError
-        Missing, empty or unreadable file, a file with no faces, or any failure of
-        :class:`~covder.mesh.Mesh` validation (the message names the file).
-    """
-
+def read_mesh_arrays(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, int]:
+    """``(vertices (n, 3) float64, faces (m, 3) int64, removed)`` of a mesh file in any
+    format pymeshlab reads, unreferenced vertices removed (``removed`` of them; logged),
+    not validated. MeshError: missing, empty or unreadable file, no faces."""
     path = Path(path)
     if not path.exists():
         raise MeshError(f"{path}: no such file")
@@ -97,11 +92,64 @@ def load_mesh(path: str | os.PathLike, *, closed: bool = True) -> Mesh:
     removed = n_before - m.vertex_number()
     if removed:
         log.warning("%s: removed %d unreferenced vertices", path, removed)
+    return (np.asarray(m.vertex_matrix(), dtype=np.float64),
+            np.asarray(m.face_matrix(), dtype=np.int64), removed)
+
+
+def load_mesh(
+    path: str | os.PathLike, *, closed: bool = True, components: str = "all",
+    repair: bool = False, weld_tolerance: float = WELD_TOLERANCE,
+    min_component_faces: int = 0,
+) -> Mesh:
+    """Read a triangle mesh in any format pymeshlab reads and validate it.
+
+    Unreferenced vertices (common in scans) are removed, and a log message says how
+    many. Nothing else is changed unless asked: a mesh that needs repair is refused
+    with a :class:`MeshError` naming the defect.
+
+    Parameters
+    ----------
+    closed : bool
+        Require a closed surface (:class:`~covder.core.mesh.Mesh`).
+    components : "all" or "largest"
+        Keep every connected component, or only the one with the most faces (the
+        others are dropped, and a log message says how many).
+    repair : bool
+        Repair the mesh first (:func:`covder.core.repair.repair_mesh`: weld coincident
+        vertices within ``weld_tolerance`` × the mean edge length, remove zero-area
+        and duplicate faces, split or drop non-manifold edges and vertices, orient the
+        faces coherently); a warning logs what changed, counted per kind.
+    min_component_faces : int
+        With ``repair``, drop the components of fewer faces (0: keep all).
+
+    Raises
+    ------
+    MeshError
+        Missing, empty or unreadable file, a file with no faces, or any failure of
+        :class:`~covder.core.mesh.Mesh` validation (the message names the file).
+    """
+    if components not in COMPONENTS:
+        raise ValueError(f"components must be one of {COMPONENTS}; got {components!r}")
+    if min_component_faces and not repair:
+        raise ValueError("min_component_faces is a repair step: pass repair=True")
+    path = Path(path)
+    v, f, _ = read_mesh_arrays(path)
+    report: RepairReport | None = None
     try:
-        return Mesh(np.asarray(m.vertex_matrix(), dtype=np.float64),
-                    np.asarray(m.face_matrix(), dtype=np.int64), closed=closed)
+        if repair:
+            v, f, report = repair_mesh(v, f, weld_tolerance=weld_tolerance,
+                                       min_component_faces=min_component_faces)
+            log.warning("%s: repaired: %s", path, report)
+        mesh = Mesh(v, f, closed=closed)
     except MeshError as exc:
-        raise type(exc)(f"{path}: {exc}") from None
+        done = f" (after the repair: {report})" if report is not None else ""
+        raise type(exc)(f"{path}: {exc}{done}") from None
+    if components == "largest" and mesh.n_components > 1:
+        kept = mesh.components[0]
+        log.warning("%s: kept the largest of %d components (%d of %d faces)", path,
+                    mesh.n_components, kept.n_faces, mesh.n_faces)
+        mesh = mesh.component_mesh(0)
+    return mesh
 
 
 def save_mesh(mesh: Mesh, path: str | os.PathLike) -> None:

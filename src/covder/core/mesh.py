@@ -41,9 +41,13 @@ from numpy.typing import NDArray
 from covder.core.validation import (
     MeshError,
     OpenMeshError,
+    UnweldedMeshError,
+    check_duplicate_faces,
     check_vertex_fans,
+    coincident_vertices,
     general_topology,
     id_list,
+    repair_hint,
     validated_arrays,
 )
 
@@ -181,15 +185,28 @@ class Mesh:
         self._f.setflags(write=False)
         self.closed = closed
 
-        rep = self._build_topology(closed)
+        try:
+            rep = self._build_topology(closed)
+        except OpenMeshError as exc:
+            welded = coincident_vertices(v, f)
+            if welded:
+                raise UnweldedMeshError(
+                    f"{exc}: {welded} vertices coincide with others (an unwelded export, "
+                    f"every face with its own vertices?){repair_hint('welds them')}"
+                ) from None
+            raise OpenMeshError(f"{exc} (closed=False accepts an open surface)") from None
         self._build_geometry(rep, volume=closed and orient_outward)
         area = self.face_areas
         tol = min_area_ratio * self.mean_edge_length**2
-        bad = np.flatnonzero(area <= tol)
+        if not (np.isfinite(tol) and np.isfinite(self.__dict__["_cross_norm"]).all()):
+            # coordinates beyond ~1e154: squared lengths overflow, normals would be NaN
+            raise MeshError(f"edge lengths or face areas overflow (coordinates up to "
+                            f"{np.abs(v).max():.3g}); rescale the mesh")
+        bad = np.flatnonzero(~(area > tol))
         if bad.size:
             raise MeshError(
                 f"degenerate faces (area <= {tol:.3g}): {id_list(bad)}; e.g. face {bad[0]} "
-                f"has area {area[bad[0]]:.3g}"
+                f"has area {area[bad[0]]:.3g}{repair_hint('removes them')}"
             )
         if closed and orient_outward:
             self._orient_components_outward()
@@ -242,7 +259,13 @@ class Mesh:
             nbr = twin // 3
             rep = h0
         else:
-            edges, fe, ef, nbr, twin, rep = general_topology(n, closed, order, skey, pos, signs)
+            edges, fe, ef, nbr, twin, rep = general_topology(n, closed, order, skey, pos, signs,
+                                                             f)
+        # two faces on the same three edges are one face twice (a closed two-face
+        # "pillow" passes every other check)
+        nb3 = nbr.reshape(m, 3)
+        if np.any((nb3[:, 0] == nb3[:, 1]) & (nb3[:, 1] == nb3[:, 2]) & (nb3[:, 0] >= 0)):
+            check_duplicate_faces(f)
 
         self._edges = edges
         self._face_edges = fe.reshape(m, 3)
@@ -253,7 +276,8 @@ class Mesh:
         deg = np.bincount(f.ravel(), minlength=n)
         if not deg.all():
             bad = np.flatnonzero(deg == 0)
-            raise MeshError(f"unreferenced vertices {id_list(bad)} (remove them before use)")
+            raise MeshError(f"unreferenced vertices {id_list(bad)} (remove them before use; "
+                            f"load_mesh removes them)")
         check_vertex_fans(m, twin, tail, deg)
         return rep
 

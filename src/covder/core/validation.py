@@ -1,15 +1,23 @@
 """Validation of a :class:`~covder.core.mesh.Mesh` at the door: its errors, the checks
 of the input arrays, and the checks of the combinatorics (manifold edges and vertices,
 boundary, orientation) with the general edge table that locates the offenders; every
-message names the offending face, edge or vertex."""
+message names the offending face, edge or vertex, and says so when
+``load_mesh(path, repair=True)`` / ``covder check MESH --repair OUT``
+(:mod:`covder.core.repair`) fixes the defect."""
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["MeshError", "OpenMeshError", "id_list", "validated_arrays", "general_topology",
-           "check_vertex_fans"]
+__all__ = ["MeshError", "OpenMeshError", "UnweldedMeshError", "id_list", "validated_arrays",
+           "general_topology", "check_vertex_fans", "check_duplicate_faces",
+           "duplicate_faces", "repair_hint", "coincident_vertices",
+           "WELD_TOLERANCE"]
+
+#: coincident vertices: closer than this times the mean edge length (the default of
+#: covder.core.repair's welding)
+WELD_TOLERANCE = 1e-4
 
 
 class MeshError(ValueError):
@@ -20,6 +28,26 @@ class OpenMeshError(MeshError):
     """The mesh has boundary edges where a closed surface was required
     (``Mesh(..., closed=True)``, or an operation that needs one)."""
 
+
+class UnweldedMeshError(OpenMeshError):
+    """The mesh is open because coincident vertices are not merged (an unwelded export:
+    every face with its own vertices); welding (``repair=True``) closes it."""
+
+
+def repair_hint(does: str) -> str:
+    """The end of a message for a defect that the repair fixes: what it does."""
+    return f"; load_mesh(path, repair=True) or covder check MESH --repair OUT {does}"
+
+
+def coincident_vertices(v: NDArray[np.float64], f: NDArray[np.int64],
+                        tolerance: float = WELD_TOLERANCE) -> int:
+    """How many vertices lie within ``tolerance`` times the mean face-edge length of
+    a vertex of lower index (the vertices welding would remove)."""
+    from scipy.spatial import cKDTree
+
+    h = float(np.linalg.norm(v[f[:, [1, 2, 0]]] - v[f], axis=2).mean())
+    pairs = cKDTree(v).query_pairs(tolerance * h, output_type="ndarray")
+    return int(np.unique(pairs.max(axis=1)).size) if pairs.size else 0
 
 def id_list(ids: NDArray, limit: int = 5) -> str:
     """The first ``limit`` ids, comma-separated, and how many there are in all."""
@@ -67,14 +95,25 @@ def validated_arrays(vertices: NDArray, faces: NDArray
     bad = np.flatnonzero((f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 2] == f[:, 0]))
     if bad.size:
         raise MeshError(f"faces {id_list(bad)} repeat a vertex (e.g. face {bad[0]} = "
-                        f"{f[bad[0]].tolist()})")
+                        f"{f[bad[0]].tolist()}){repair_hint('removes them')}")
     return v, f
 
 
+def duplicate_faces(f: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(duplicates, originals): faces with the vertex set of an earlier face (either
+    orientation) and that earlier face, both (d,) int64 in increasing duplicate order."""
+    key = np.sort(f, axis=1)
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    orig = first[inv.ravel()]
+    dup = np.flatnonzero(orig != np.arange(f.shape[0]))
+    return dup, orig[dup]
+
+
 def general_topology(n: int, closed: bool, order: NDArray[np.int64], skey: NDArray[np.int64],
-                     pos: NDArray[np.bool_], signs: NDArray[np.int64]) -> tuple[NDArray, ...]:
-    """The edge table of any mesh, raising on non-manifold edges, boundary edges
-    (when ``closed``) and inconsistent orientation, in that order."""
+                     pos: NDArray[np.bool_], signs: NDArray[np.int64],
+                     faces: NDArray[np.int64]) -> tuple[NDArray, ...]:
+    """The edge table of any mesh, raising on duplicate faces and non-manifold edges,
+    boundary edges (when ``closed``) and inconsistent orientation, in that order."""
     nh = order.size
     step = skey[1:] != skey[:-1]
     first = np.flatnonzero(np.r_[True, step])
@@ -87,10 +126,12 @@ def general_topology(n: int, closed: bool, order: NDArray[np.int64], skey: NDArr
     count = np.diff(np.r_[first, nh])
     bad = np.flatnonzero(count > 2)
     if bad.size:
+        check_duplicate_faces(faces)
         e = edges[bad[0]]
         raise MeshError(
             f"non-manifold edges {id_list(bad)} (shared by more than two faces); e.g. edge "
             f"{bad[0]} between vertices {e[0]} and {e[1]} is in {count[bad[0]]} faces"
+            + repair_hint("removes the faces that make them non-manifold")
         )
     boundary = np.flatnonzero(count == 1)
     if closed and boundary.size:
@@ -105,10 +146,12 @@ def general_topology(n: int, closed: bool, order: NDArray[np.int64], skey: NDArr
     same = s_sorted[i0] == s_sorted[i0 + 1]
     if np.any(same):
         bad = e_sorted[i0[same]]
-        faces = order[i0[same][0]] // 3, order[i0[same][0] + 1] // 3
+        check_duplicate_faces(faces)
+        pair = order[i0[same][0]] // 3, order[i0[same][0] + 1] // 3
         raise MeshError(
-            f"inconsistent orientation at edges {id_list(bad)}: e.g. faces {faces[0]} and "
-            f"{faces[1]} traverse edge {bad[0]} in the same direction"
+            f"inconsistent orientation at edges {id_list(bad)}: e.g. faces {pair[0]} and "
+            f"{pair[1]} traverse edge {bad[0]} in the same direction"
+            + repair_hint("orients the faces coherently")
         )
     # edge -> its (up to) two half-edges, column 0 the one traversing it a -> b
     col = (s_sorted < 0).astype(np.int64)
@@ -175,4 +218,14 @@ def check_vertex_fans(m: int, twin: NDArray, tail: NDArray, deg: NDArray) -> Non
         raise MeshError(
             f"non-manifold vertices {id_list(bad)}: their faces form more than one fan "
             f"(e.g. vertex {bad[0]} joins {per_vertex[bad[0]]} separate fans)"
+            + repair_hint("splits them")
         )
+
+
+def check_duplicate_faces(faces: NDArray[np.int64]) -> None:
+    """Raise :class:`MeshError` naming the faces that repeat an earlier face's vertices."""
+    dup, orig = duplicate_faces(faces)
+    if dup.size:
+        raise MeshError(
+            f"duplicate faces {id_list(dup)}: e.g. face {dup[0]} has the vertices of face "
+            f"{orig[0]} ({faces[orig[0]].tolist()}){repair_hint('removes them')}")

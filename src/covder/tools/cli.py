@@ -21,18 +21,68 @@ __all__ = ["main"]
 WARN_MAX_ANGLE = 170.0
 
 
+def _check_mesh(args: argparse.Namespace):
+    """The mesh ``covder check`` reports: as loaded (an open one reported as open
+    unless it is only unwelded), or repaired and written to ``--repair OUT``."""
+    from covder.core.io import load_mesh, read_mesh_arrays, save_mesh
+    from covder.core.mesh import Mesh, MeshError, OpenMeshError
+    from covder.core.repair import repair_mesh
+    from covder.core.validation import UnweldedMeshError
+
+    if args.min_component_faces and not args.repair:
+        raise ValueError("--min-component-faces is a repair step: pass --repair OUT")
+    if not args.repair:
+        try:
+            mesh = load_mesh(args.mesh, closed=not args.open, components=args.components)
+        except UnweldedMeshError:
+            raise  # its message says --repair welds it: reporting 1000s of loops would not
+        except OpenMeshError:  # report the boundary instead
+            mesh = load_mesh(args.mesh, closed=False, components=args.components)
+        return mesh
+    v, f, _ = read_mesh_arrays(args.mesh)
+    v, f, report = repair_mesh(v, f, min_component_faces=args.min_component_faces)
+    print(f"{args.mesh}: repaired: {report}")
+    try:
+        try:
+            mesh = Mesh(v, f, closed=not args.open)
+        except OpenMeshError:
+            mesh = Mesh(v, f, closed=False)
+    except MeshError as exc:
+        raise MeshError(f"{args.mesh}: after the repair ({report}): {exc}") from None
+    if args.components == "largest" and mesh.n_components > 1:
+        print(f"  kept the largest of {mesh.n_components} components "
+              f"({mesh.components[0].n_faces} of {mesh.n_faces} faces)")
+        mesh = mesh.component_mesh(0)
+    save_mesh(mesh, args.repair)
+    print(f"wrote {args.repair}")
+    return mesh
+
+
+def _print_components(mesh) -> None:
+    comps = mesh.components
+    if len(comps) == 1:
+        print("  1 connected component")
+        return
+    print(f"  {len(comps)} connected components (largest first):")
+    for c in comps[:10]:
+        loops = (f"open, {c.boundary_loops} boundary loop(s)" if c.boundary_loops
+                 else "closed")
+        print(f"    {c.index}: {c.n_faces} faces, {c.n_vertices} vertices, {loops}, genus "
+              f"{c.genus}, area {c.area:.4g}")
+    if len(comps) > 10:
+        rest = comps[10:]
+        print(f"    ... ({len(rest)} more, {sum(c.n_faces for c in rest)} faces; the largest "
+              f"{rest[0].n_faces} faces)")
+
+
 def _check(args: argparse.Namespace) -> int:
     from covder.core import dec
-    from covder.core.io import load_mesh
-    from covder.core.mesh import OpenMeshError
+    from covder.core.validation import coincident_vertices
     from covder.reduced.basis import resolve_construction
 
-    try:
-        mesh = load_mesh(args.mesh, closed=not args.open)
-    except OpenMeshError:
-        mesh = load_mesh(args.mesh, closed=False)  # report the boundary instead
+    mesh = _check_mesh(args)
     q = dec.triangulation_quality(mesh)
-    print(f"{args.mesh}: OK")
+    print(f"{args.repair or args.mesh}: OK")
     print(f"  vertices {mesh.n_vertices}, edges {mesh.n_edges}, faces {mesh.n_faces}")
     loops = mesh.boundary_loops
     if not loops:
@@ -47,6 +97,12 @@ def _check(args: argparse.Namespace) -> int:
         print("  open surfaces: P1 bases with a boundary condition (ScalarBasis "
               "boundary='neumann' or 'dirichlet', VectorBasis 'tangential' or 'normal'); "
               "closed-only operations say so")
+    _print_components(mesh)
+    if not mesh.closed and mesh.n_components > 1:
+        welded = coincident_vertices(mesh.vertices, mesh.faces)
+        if welded:
+            print(f"  note: {welded} vertices coincide with others (an unwelded export?): "
+                  "--repair OUT welds them")
     print(f"  area {mesh.total_area:.6g}, mean edge length {mesh.mean_edge_length:.6g}")
     obtuse = int(round(q["obtuse_fraction"] * mesh.n_faces))
     print(f"  quality: {obtuse} obtuse faces ({100 * q['obtuse_fraction']:.1f} %), "
@@ -136,6 +192,15 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("check", help="validate a mesh file and print its statistics")
     p.add_argument("mesh")
     p.add_argument("--open", action="store_true", help="allow boundary edges")
+    p.add_argument("--repair", metavar="OUT",
+                   help="repair the mesh first (weld coincident vertices, remove zero-area "
+                        "and duplicate faces, drop faces at non-manifold edges, split "
+                        "non-manifold vertices, orient coherently), print what changed, "
+                        "write the result to OUT and check it")
+    p.add_argument("--min-component-faces", type=int, default=0, metavar="N",
+                   help="with --repair: drop the connected components of fewer than N faces")
+    p.add_argument("--components", choices=("all", "largest"), default="all",
+                   help="keep every connected component (default) or the largest")
     p.set_defaults(func=_check)
     p = sub.add_parser("basis", help="compute (and optionally save) a VectorBasis")
     p.add_argument("mesh")
