@@ -3,7 +3,8 @@
 Generators (:mod:`~covder.shapes.generated`: icosphere, ellipsoid, torus, pymeshlab's
 scans), badly shaped triangulations of the sphere and the ellipsoid
 (:mod:`~covder.shapes.rough`), open surfaces (:mod:`~covder.shapes.open`), meshes of
-several components (:mod:`~covder.shapes.multi`), surfaces of
+several components (:mod:`~covder.shapes.multi`), the defects a repair fixes
+(:mod:`~covder.shapes.defects`: arrays, not meshes), surfaces of
 revolution and the oloid, one registry of named shapes (:func:`make`), and the exact
 quantities on the analytic ones (:mod:`covder.analytic`, i.e.
 :mod:`covder.shapes.analytic`).
@@ -12,6 +13,7 @@ quantities on the analytic ones (:mod:`covder.analytic`, i.e.
 from __future__ import annotations
 
 from covder.core.dec import triangulation_quality
+from covder.shapes import defects
 from covder.shapes.generated import (
     OPEN_SCANS,
     SCANS,
@@ -55,5 +57,5 @@ __all__ = [
     "flipped_ellipsoid", "uv_ellipsoid", "ROUGH_SPHERES", "irregular_sphere", "face_angles_ok",
     "submesh", "sample_open_scan", "OPEN_SCANS", "octasphere", "hemisphere", "disk", "annulus",
     "Profile", "wavy_profile", "surface_of_revolution",
-    "disjoint_union", "two_spheres", "sphere_with_speck", "SPECK_CENTER",
+    "disjoint_union", "two_spheres", "sphere_with_speck", "SPECK_CENTER", "defects",
 ]
