@@ -32,9 +32,33 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import yaml  # noqa: E402
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 import covder  # noqa: E402
 from covder import shapes  # noqa: E402
+
+# --------------------------------------------------------------------------- hypothesis
+# Property-based tests (tests/test_mesh_properties.py; the operators' invariants may
+# reuse these profiles): derandomised, so a run is reproducible and CI never meets an
+# example the developer did not; no example database on disk; no deadline (a loaded
+# two-core machine makes timings meaningless). "covder" (the default) keeps the
+# default suite fast: a test asks for a number of examples with ``examples(n)``,
+# which the profile scales; HYPOTHESIS_PROFILE=thorough runs 20 times as many, with
+# fresh random examples, for a fuzzing session.
+settings.register_profile(
+    "covder", max_examples=50, derandomize=True, database=None, deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+settings.register_profile("thorough", parent=settings.get_profile("covder"),
+                          max_examples=1000, derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "covder"))
+#: examples(n) multiplies n by this (1 by default, 20 with the thorough profile)
+HYPOTHESIS_SCALE = 20 if os.environ.get("HYPOTHESIS_PROFILE") == "thorough" else 1
+
+
+def examples(n: int) -> settings:
+    """``@examples(n)``: a test's hypothesis settings with n examples (times the
+    profile's scale), everything else from the loaded profile."""
+    return settings(max_examples=n * HYPOTHESIS_SCALE)
 
 
 @functools.cache

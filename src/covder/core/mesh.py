@@ -179,6 +179,10 @@ class Mesh:
         min_area_ratio: float = 1e-12,
     ) -> None:
         v, f = validated_arrays(vertices, faces)
+        if not (isinstance(min_area_ratio, (int, float, np.integer, np.floating))
+                and 0 <= min_area_ratio < np.inf):
+            raise MeshError(f"min_area_ratio must be a non-negative number; got "
+                            f"{min_area_ratio!r}")
         self._v = v
         self._f = f
         self._v.setflags(write=False)

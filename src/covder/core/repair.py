@@ -17,8 +17,10 @@ order (each a pymeshlab filter unless noted):
    (``min_area_ratio`` × h², numpy: pymeshlab's filter takes exact zeros only);
 3. ``duplicate_faces`` — faces with the vertices of another, in either orientation
    (``meshing_remove_duplicate_faces``);
-4. ``non_manifold_edge_faces`` — faces removed so that no edge has more than two
-   (``meshing_repair_non_manifold_edges``, "Remove Faces");
+4. ``non_manifold_edge_faces`` — faces removed so that no edge has more than two:
+   first those that also have a boundary edge (fins and flaps sticking out of the
+   surface; numpy), then pymeshlab's ``meshing_repair_non_manifold_edges`` ("Remove
+   Faces", which keeps the two largest faces of each edge);
 5. ``split_vertices`` — vertices added by splitting the non-manifold ones, whose
    faces form several fans (bow-ties; ``meshing_repair_non_manifold_vertices``);
 6. ``reoriented_faces`` — faces flipped to orient every component coherently
@@ -109,6 +111,25 @@ def _mean_edge_length(v: NDArray, f: NDArray) -> float:
     return float(np.linalg.norm(v[e[:, 1]] - v[e[:, 0]], axis=1).mean()) if e.size else 0.0
 
 
+def _dangling_faces(f: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Faces on a non-manifold edge that also have a boundary edge (fins and flaps
+    sticking out of a surface), found again after each removal: removing them leaves
+    the surface they stick out of whole, where pymeshlab's filter keeps the two
+    largest faces of each edge whatever they are."""
+    removed = np.zeros(f.shape[0], dtype=bool)
+    for _ in range(16):
+        live = np.flatnonzero(~removed)
+        e = np.sort(np.stack([f[live][:, [1, 2]], f[live][:, [2, 0]], f[live][:, [0, 1]]],
+                             axis=1), axis=2).reshape(-1, 2)
+        _, inv, count = np.unique(e, axis=0, return_inverse=True, return_counts=True)
+        per_face = count[inv.ravel()].reshape(-1, 3)
+        bad = np.any(per_face > 2, axis=1) & np.any(per_face == 1, axis=1)
+        if not bad.any():
+            break
+        removed[live[bad]] = True
+    return np.flatnonzero(removed)
+
+
 def _face_labels(f: NDArray[np.int64], n: int) -> NDArray[np.int64]:
     """The connected component (through shared vertices) of each face."""
     import scipy.sparse as sp
@@ -191,6 +212,11 @@ def repair_mesh(
             c["zero_area_faces"] += int(np.sum(~keep))
             ms = _meshset(v, f[keep])
     run("meshing_remove_duplicate_faces", "duplicate_faces", "f")
+    v, f = _arrays(ms)
+    fins = _dangling_faces(f)
+    if fins.size:
+        c["non_manifold_edge_faces"] += int(fins.size)
+        ms = _meshset(v, np.delete(f, fins, axis=0))
     run("meshing_repair_non_manifold_edges", "non_manifold_edge_faces", "f",
         method="Remove Faces")
     run("meshing_repair_non_manifold_vertices", "split_vertices", "+v", vertdispratio=0.0)

@@ -60,8 +60,12 @@ def validated_arrays(vertices: NDArray, faces: NDArray
                      ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Own C-contiguous float64 / int64 copies of the vertex and face arrays, after
     checking shapes, dtypes, finite coordinates, index range and repeated vertices."""
-    v = np.asarray(vertices)
-    f = np.asarray(faces)
+    try:
+        v = np.asarray(vertices)
+        f = np.asarray(faces)
+    except (ValueError, TypeError) as exc:  # ragged nested lists, unconvertible objects
+        raise MeshError(f"vertices and faces must be arrays of shape (n, 3) and (m, 3): "
+                        f"{exc}") from None
     if v.ndim != 2 or v.shape[1] != 3:
         raise MeshError(f"vertices must have shape (n, 3); got {v.shape}")
     if f.ndim != 2 or f.shape[1] != 3:
