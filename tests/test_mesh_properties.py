@@ -13,11 +13,11 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from conftest import examples
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
 import covder
+from conftest import examples
 from covder.core.repair import repair_mesh
 from covder.shapes import disjoint_union, icosphere, torus
 
