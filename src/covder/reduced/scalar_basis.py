@@ -102,7 +102,8 @@ class ScalarBasis:
     functions : (m, size) float64
         Column i is function i; ``functionsᵀ diag(area) functions = I``.
     eigenvalues : (size,) float64
-        Nondecreasing, eigenvalue 0 (the constant) first. Units 1 / length². For
+        Nondecreasing (within the eigensolver's cluster tolerance), eigenvalue 0 (the
+        constants, :attr:`n_constants`) first. Units 1 / length². For
         ``"p1"`` the P1 eigenvalues λ_i of the vertex functions behind column i.
     n_constants : int
         How many leading functions are constants: one per connected component (its
