@@ -214,7 +214,7 @@ def test_transport_on_the_sphere_ignores_the_speck(sphere_vector_basis):
     one = sphere_vector_basis
     U1, exact1 = an.sphere_transport_reference(one.mesh, t)
     ours, ref = tr.parallel_transport(b, U, U, t), tr.parallel_transport(one, U1, U1, t)
-    np.testing.assert_allclose(ours[sphere], ref, atol=1e-10 * np.abs(ref).max())  # 3e-15
+    np.testing.assert_allclose(ours[sphere], ref, atol=1e-10 * np.abs(ref).max())  # 6.5e-12
     assert _mean_angle(m, ours, exact, U, sphere) < 0.03  # measured 0.022533
 
 
