@@ -152,8 +152,11 @@ def test_vector_basis_eigenvalues_match_the_one_form_pencil(sphere_vector_basis)
     vb = sphere_vector_basis
     m = vb.mesh
     K1, M1 = dec.laplacian1_pencil(m, vb.dual)
-    w = np.sort(spla.eigsh(K1, k=60, M=M1, sigma=-0.01 / m.total_area, which="LM",
-                           return_eigenvectors=False))
+    # a fixed start vector and 10 more pairs than compared: with a random start ARPACK
+    # once missed one copy of the 5-fold cluster at 28.67 that the 60 pairs reach
+    v0 = np.random.default_rng(0).standard_normal(K1.shape[0])
+    w = np.sort(spla.eigsh(K1, k=70, M=M1, sigma=-0.01 / m.total_area, which="LM",
+                           v0=v0, return_eigenvectors=False))[:60]
     np.testing.assert_allclose(vb.eigenvalues, w, rtol=1e-8)  # measured 7e-15
     assert np.all(np.diff(vb.eigenvalues) >= 0)
 

@@ -10,6 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import covder
+from conftest import examples
 from covder import shapes
 from covder.core.operators import directional_derivative
 from covder.reduced.operators import covariant_derivative
@@ -45,6 +46,7 @@ def _random_rotation(seed):
     return q if np.linalg.det(q) > 0 else -q
 
 
+@examples(15)
 @given(meshes(), seeds, st.floats(-5.0, 5.0))
 def test_directional_derivative_of_a_constant_is_zero(mesh, seed, c):
     D = directional_derivative(mesh, _field(mesh, seed))
@@ -52,6 +54,7 @@ def test_directional_derivative_of_a_constant_is_zero(mesh, seed, c):
     assert np.abs(D @ np.full(mesh.n_faces, c)).max() <= 1e-12 * scale
 
 
+@examples(15)
 @given(meshes(), seeds, scalars, scalars)
 def test_directional_derivative_is_linear(mesh, seed, a, b):
     rng = np.random.default_rng(seed)
@@ -67,6 +70,7 @@ def test_directional_derivative_is_linear(mesh, seed, a, b):
     np.testing.assert_allclose(lhs, rhs, atol=1e-12 * (abs(a) + abs(b) + 1) * (ref + 1))
 
 
+@examples(15)
 @given(meshes(), seeds, scalars, scalars)
 def test_covariant_derivative_is_linear(mesh, seed, a, b):
     rng = np.random.default_rng(seed)
@@ -81,6 +85,7 @@ def test_covariant_derivative_is_linear(mesh, seed, a, b):
                                a * cd(mesh, U, V, None) + b * cd(mesh, U2, V, None), atol=tol)
 
 
+@examples(15)
 @given(meshes(), seeds, seeds, st.sampled_from([None, 20]))
 def test_covariant_derivative_turns_with_a_rigid_motion(mesh, seed, rot_seed, n_scalar):
     # rotating (and translating) the mesh and both fields turns ∇̃_U V the same way, at
