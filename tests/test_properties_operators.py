@@ -37,7 +37,10 @@ def _field(mesh, seed):
 
 
 seeds = st.integers(0, 2**32 - 1)
-scalars = st.floats(-3.0, 3.0, allow_nan=False)
+# no subnormals: a coefficient like 2.6e-229 makes a field whose tangency check (relative
+# to its own RMS) is all round-off
+scalars = st.floats(-3.0, 3.0, allow_nan=False, allow_subnormal=False).map(
+    lambda x: 0.0 if abs(x) < 1e-6 else x)
 
 
 def _random_rotation(seed):
