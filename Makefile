@@ -20,7 +20,7 @@ install: $(SENTINEL)
 $(SENTINEL): pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q -c constraints.txt -e '.[paper,dev,cluster]'
+	$(PIP) install -q -c constraints.txt -e '.[paper,dev,cluster,docs]'
 	touch $@
 
 paper: $(SENTINEL)

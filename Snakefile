@@ -25,6 +25,7 @@ include: "workflow/rules/fullres.smk"
 include: "workflow/rules/rough.smk"
 include: "workflow/rules/open.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/views.smk"
 include: "workflow/rules/export.smk"
 
 

@@ -281,8 +281,8 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # bases shared), full-resolution transport (2 levels, basis run, singularities,
     # table, figure), viscosity (run, table, figure); rough meshes (2 runs, table,
     # figure); open surfaces (3 runs, table, figure); make_paper_table and report_tables;
-    # the earlier Figure 16 triangle's GIF
-    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1
+    # the earlier Figure 16 triangle's GIF; the four interactive views
+    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1 + 4
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / SMOKE_RESULTS / "benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 

@@ -38,6 +38,7 @@ def transport_sphere_experiment(
     threshold: float = DEFAULT_NORM_THRESHOLD,
     scalar: ScalarBasis | None | str = "basis",
     n_lines: int = 250,
+    n_frames: int = 25,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 6: ``Γ̃_{U,t}(U)`` on the unit sphere against the exact transport, for
     the first N_D fields of ``basis`` (N_D in ``sizes``; sizes above ``basis.size``
@@ -61,7 +62,9 @@ def transport_sphere_experiment(
     Arrays (for the largest N_D): ``vertices, faces, U, exact, ours, ours_norm``
     (scalar-flown norm), ``angle_error`` (m,), ``mask`` (the faces averaged),
     ``exact_wrong_sign`` (turned by +t x), and flow lines (NaN-joined, with
-    ``*_faces``) ``lines_ours`` and ``lines_exact`` from ``n_lines`` seeds.
+    ``*_faces``) ``lines_ours`` and ``lines_exact`` from ``n_lines`` seeds, and the
+    transport at ``n_frames`` times evenly spaced in [0, t], ``frame_times`` (n,) and
+    ``frames`` (n, m, 3) float32 (the interactive view's time slider).
     """
     check_vector_basis(basis)
     mesh = basis.mesh
@@ -110,6 +113,11 @@ def transport_sphere_experiment(
                       "exact": exact, "ours": ours, "ours_norm": norm_scalar,
                       "angle_error": ang, "mask": mask,
                       "exact_wrong_sign": sphere_transport_reference(mesh, t, sign=-1.0)[1]}
+            times = np.linspace(0.0, t, n_frames)
+            coeffs = spla.expm_multiply(C, a, start=0.0, stop=t, num=n_frames, endpoint=True)
+            arrays["frame_times"] = times
+            arrays["frames"] = np.stack([mesh.project_to_faces(b.field(c))
+                                         for c in coeffs]).astype(np.float32)
             seeds = seed_faces(mesh, n_lines, 0)
             for key, X in (("lines_ours", ours), ("lines_exact", exact)):
                 arrays[key], arrays[key + "_faces"] = trace_both_ways(mesh, X, seeds, None, 150)

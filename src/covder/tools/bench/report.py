@@ -14,7 +14,7 @@ import pandas as pd
 from covder.core.io import atomic_path
 from covder.tools.bench.runner import MEMORY_METHOD
 
-__all__ = ["write_csv", "plot_scaling", "write_readme"]
+__all__ = ["write_csv", "plot_scaling", "write_readme", "TABLE_TITLES"]
 
 
 def write_csv(df: pd.DataFrame, path: str | os.PathLike) -> None:
@@ -174,6 +174,19 @@ def _cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+#: Each benchmark table (``<key>.csv``) and its heading in README.md and the docs.
+TABLE_TITLES = {"covariant_derivative": "Covariant derivative (tasks 1-2)",
+                "bases": "Bases (task 3)",
+                "eigensolvers": "Eigensolvers: spectrum-slicing Lanczos vs ARPACK and the "
+                                "textbook eigsh, one process per level",
+                "nabla_u": "nabla_u_matrix (task 5)",
+                "peers": "Peers (task 4)",
+                "fluids": "Fluids: model build, one rhs, 1000 steps (inviscid and ν = 0.05)",
+                "transport": "Beyond the paper: full-resolution transport (one turn)",
+                "curvature": "Beyond the paper: shape operator vs lagrange (ellipsoid)",
+                "connection": "Beyond the paper: connection Laplacian vs peers (sphere)"}
+
+
 def write_readme(tables: dict[str, pd.DataFrame], path: str | os.PathLike, *,
                  mode: str, elapsed: float, load: tuple[float, float]) -> None:
     """The results' ``README.md``: the run (``mode``, ``elapsed`` s, load average at
@@ -213,17 +226,7 @@ def write_readme(tables: dict[str, pd.DataFrame], path: str | os.PathLike, *,
         "given U (eq. 9). lagrange runs multi-threaded (TBB), covder single-threaded.",
         "",
     ]
-    titles = {"covariant_derivative": "Covariant derivative (tasks 1-2)",
-              "bases": "Bases (task 3)",
-              "eigensolvers": "Eigensolvers: spectrum-slicing Lanczos vs ARPACK and the "
-                              "textbook eigsh, one process per level",
-              "nabla_u": "nabla_u_matrix (task 5)",
-              "peers": "Peers (task 4)",
-              "fluids": "Fluids: model build, one rhs, 1000 steps (inviscid and ν = 0.05)",
-              "transport": "Beyond the paper: full-resolution transport (one turn)",
-              "curvature": "Beyond the paper: shape operator vs lagrange (ellipsoid)",
-              "connection": "Beyond the paper: connection Laplacian vs peers (sphere)"}
-    for key, title in titles.items():
+    for key, title in TABLE_TITLES.items():
         df = tables.get(key)
         if df is None or not len(df):
             continue

@@ -318,6 +318,25 @@ class Plan:
         """params of animate_fluid_vortices: the run's vortex configuration."""
         return self.fluids["vortices"][wildcards.run]["kind"]
 
+    def vortex_basis(self, wildcards: Any) -> str:
+        """input of view_fluid_vortices: the vector basis of the run's surface (its
+        saved coefficients are in it)."""
+        surface = self.fluids["vortices"][wildcards.run]["surface"]
+        return self.fluid_inputs(surface)["vector"]
+
+    def vortex_view_title(self, wildcards: Any) -> str:
+        """params of view_fluid_vortices: the run's figure, vortex kind and surface."""
+        spec = self.fluids["vortices"][wildcards.run]
+        surface = spec["surface"]
+        name = self.fluids["surfaces"]["scan"]["name"] if surface == "scan" else surface
+        figure = wildcards.run.split("_")[0].replace("fig", "Figure ")
+        return f"{figure}: {spec['kind']} on the {name}, velocity |V| and arrows"
+
+    def vortex_up(self, wildcards: Any) -> str:
+        """params of view_fluid_vortices: the axis drawn upwards ("y" on the scan, as
+        pymeshlab's samples are; "z" on the torus)."""
+        return "y" if self.fluids["vortices"][wildcards.run]["surface"] == "scan" else "z"
+
     def periodic_key(self) -> str:
         """The vorticity array animated for Figure 13: the last integrator's."""
         method = self.fluids["integrators"]["periodic_methods"][-1]

@@ -180,6 +180,14 @@ class Estimates:
         return self.fluid_mem_mb(self._fluid_faces(self.plan.fluid_mesh(surface)[0]),
                                  spec["vector_basis_size"], spec["n_scalar"])
 
+    def vortex_view_mem(self, wildcards: Any) -> int:
+        """view_fluid_vortices: the run's basis fields (N_D, faces, 3) twice over (loaded
+        and the velocity frames built from them)."""
+        surface = self.fluids["vortices"][wildcards.run]["surface"]
+        size = self.fluids["surfaces"][surface]["vector_basis_size"]
+        faces = self._fluid_faces(self.plan.fluid_mesh(surface)[0])
+        return int(600 + 3 * 8 * faces * 3 * size / 1e6)
+
     def vortex_runtime(self, surface: str) -> int:
         """run_fluid_vortices_{surface}: the sum over the surface's runs."""
         spec = self.fluids["surfaces"][surface]

@@ -1,5 +1,5 @@
-"""The one list of what the workflow builds: every figure, table and animation of
-``snakemake`` (rule all), by figure or study.
+"""The one list of what the workflow builds: every figure, table, animation and
+interactive view of ``snakemake`` (rule all), by figure or study.
 
 Paths are relative to the results folder (config ``results``: ``results/`` for the paper,
 ``results/smoke/`` for config/smoke.yaml). Every table (``tables/*.csv``) also gets its
@@ -58,6 +58,8 @@ PRODUCTS: dict[str, tuple[str, ...]] = {
                   "tables/beyond_viscosity_rates.csv"),
     "Rough meshes": ("figures/rough_meshes.png", "tables/rough_meshes.csv"),
     "Open surfaces": ("figures/open_surfaces.png", "tables/open_surfaces.csv"),
+    "Interactive views": ("views/fig06_parallel_transport.html", "views/fig11_smoothest.html",
+                          "views/fig15_scan_pair.html", "views/open_surfaces.html"),
     "Paper vs ours": ("tables/paper_vs_ours.csv", "tables/paper_vs_ours.md",
                       "report/tables.html"),
 }
@@ -99,12 +101,13 @@ def paper_table_inputs(root: str = "results") -> list[str]:
 
 
 # a backticked full path into one of the product folders, without placeholders or globs
-_README_PATH = re.compile(r"`(results/(?:figures|tables|animations|report)/[\w.-]+)`")
+_README_PATH = re.compile(r"`(results/(?:figures|tables|animations|report|views)/[\w.-]+)`")
 
 
 def readme_targets(text: str) -> set[str]:
     """The products a README names: every backticked ``results/figures/…``,
-    ``results/tables/…``, ``results/animations/…`` or ``results/report/…`` path written
+    ``results/tables/…``, ``results/animations/…``, ``results/report/…`` or
+    ``results/views/…`` path written
     out in full (paths with ``*``, ``{…}`` or ``<…>`` are not read). README's table of
     targets names each product this way, so the tests can compare it with
     :func:`products`."""

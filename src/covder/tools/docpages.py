@@ -1,0 +1,298 @@
+"""The documentation's generated pages: measured numbers rendered from the results, and
+the API reference's list of public names (``make docs``; docs/conf.py calls
+:func:`write_pages`).
+
+No measured number is typed into the documentation's prose: the results, speed,
+rough-mesh and open-surface pages are rendered here from ``results/tables/*.csv`` and
+``results/bench/*.csv`` each time the site is built, with each table's caption
+(:data:`covder.tools.report.TABLE_CAPTIONS`) and provenance (covder version, git commit,
+date: the table's ``.provenance.json``). A table that is not there yet is replaced by a
+note naming the ``make`` target (and the single Snakemake target) that produces it. The
+interactive views (``results/views/*.html``) are copied beside the pages and linked.
+
+:func:`api_page` lists every public name of ``covder`` (``covder.__all__``: the top-level
+names and, for each module path of the public API, its ``__all__``) for Sphinx's
+autosummary, so the reference follows the API as it is.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib
+import io
+import json
+import math
+import os
+import shutil
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from covder.core.io import atomic_path
+from covder.tools.bench.report import TABLE_TITLES as BENCH_TITLES
+from covder.tools.report import TABLE_CAPTIONS
+from covder.tools.workflow.targets import PRODUCTS, products
+
+__all__ = ["Page", "PAGES", "rst_table", "table_section", "render_page", "bench_page",
+           "views_page", "api_names", "api_page", "write_pages"]
+
+#: Tables with more columns than this (and fewer rows) are shown transposed.
+WIDE = 10
+
+
+@dataclass(frozen=True)
+class Page:
+    """A page rendered from tables: its title, an introduction (what the tables measure
+    and where the method is described; no numbers), and the table stems it shows."""
+
+    title: str
+    intro: str
+    tables: tuple[str, ...]
+
+
+def _all_tables() -> tuple[str, ...]:
+    stems = [Path(p).stem for p in products() if p.startswith("tables/") and p.endswith(".csv")]
+    first = "paper_vs_ours"
+    return (first, *[s for s in stems if s != first])
+
+
+#: The pages rendered from ``results/tables`` (file stem -> page).
+PAGES: dict[str, Page] = {
+    "results": Page(
+        "Results: every table",
+        "Every table the workflow writes, the paper-vs-ours table first: one row per "
+        "number the paper states or plots, beside the analytic value, ours and the peers'. "
+        "Each table's caption says what the paper shows and what the table measures; the "
+        "figures are in the report (``make report``) and the gallery.",
+        _all_tables()),
+    "rough_meshes": Page(
+        "Badly shaped meshes",
+        "Unit spheres and ellipsoids with obtuse, non-Delaunay and sliver triangles "
+        "(``covder.shapes.jittered_sphere`` and its siblings), vertices exactly on the "
+        "surface so the analytic references apply: the paper's Hodge bases against the "
+        "default ``construction=\"auto\"`` (P1 on these meshes) and the peers, for "
+        "transport, the covariant derivative, design, the connection spectrum and the "
+        "fluids' steady states (see :doc:`../conventions`, *Bases on any mesh*).",
+        ("rough_meshes",)),
+    "open_surfaces": Page(
+        "Open surfaces",
+        "Meshes with boundary: a hemisphere (regular and jittered), a flat disk and an "
+        "annulus against their analytic answers, and pymeshlab's open bunny scan (design, "
+        "transport, a wall-bounded Euler flow); P1 bases with the tangential boundary "
+        "condition (see :doc:`../conventions`, *Open surfaces*).",
+        ("open_surfaces",)),
+}
+
+
+def _fmt(value) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.0f}" if value.is_integer() and abs(value) < 1e6 else f"{value:.4g}"
+    return str(value)
+
+
+def rst_table(df: pd.DataFrame, *, transpose: bool | None = None) -> str:
+    """``df`` as an RST ``csv-table`` (numbers to 4 significant digits, NaN blank); wide
+    tables (more than :data:`WIDE` columns, fewer rows than columns) are transposed,
+    one column per row of ``df``, unless ``transpose`` says otherwise."""
+    if transpose is None:
+        transpose = df.shape[1] > WIDE and df.shape[0] < df.shape[1]
+    if transpose:
+        header = ["", *[f"{i + 1}" for i in range(len(df))]]
+        rows = [[str(c), *[_fmt(v) for v in df[c].tolist()]] for c in df.columns]
+    else:
+        header = [str(c) for c in df.columns]
+        rows = [[_fmt(v) for v in row] for row in df.itertuples(index=False)]
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerows([header, *rows])
+    body = "\n".join("   " + line for line in buf.getvalue().splitlines())
+    return (".. csv-table::\n   :header-rows: 1\n   :class: covder-table\n\n" + body + "\n")
+
+
+def _provenance(csv_path: Path) -> str:
+    side = csv_path.with_suffix(".provenance.json")
+    if not side.is_file():
+        return "no provenance sidecar"
+    record = json.loads(side.read_text())
+    git = record.get("git") or {}
+    commit = git.get("commit", "")[:10] or "unknown commit"
+    dirty = " with uncommitted changes" if git.get("dirty") else ""
+    version = (record.get("versions") or {}).get("covder", "?")
+    return f"covder {version}, commit ``{commit}``{dirty}, written {record.get('created', '?')}"
+
+
+def _title(text: str, char: str) -> str:
+    return f"{text}\n{char * len(text)}\n"
+
+
+def _missing(path: str, make: str, single: str) -> str:
+    return (f".. note::\n   ``{path}`` is not there yet: ``{make}`` produces it"
+            f"{single}, and the next ``make docs`` shows it here.\n")
+
+
+def table_section(tables: Path, stem: str, *, label: str = "results/tables") -> str:
+    """One table's section: heading, caption, the table, its provenance; or the note
+    saying which target produces it."""
+    path = tables / f"{stem}.csv"
+    paper, measures = TABLE_CAPTIONS.get(stem, ("", ""))
+    out = [_title(f"{stem}.csv", "-")]
+    if paper or measures:
+        out.append(" ".join(t for t in (paper, measures) if t) + "\n")
+    if not path.is_file():
+        single = (f" (alone: ``.venv/bin/snakemake --cores all {label}/{stem}.csv``)"
+                  if label == "results/tables" else "")
+        out.append(_missing(f"{label}/{stem}.csv", "make paper", single))
+        return "\n".join(out)
+    df = pd.read_csv(path)
+    if "config" in df.columns:  # the paper table's long config column: the csv has it
+        df = df.drop(columns="config")
+    out.append(rst_table(df))
+    out.append(f"*From* ``{label}/{stem}.csv`` *({_provenance(path)}).*\n")
+    return "\n".join(out)
+
+
+def render_page(page: Page, tables: str | os.PathLike) -> str:
+    """The RST of one table page, from the tables in the folder ``tables``."""
+    tables = Path(tables)
+    parts = [_title(page.title, "="), page.intro + "\n"]
+    parts += [table_section(tables, stem) for stem in page.tables]
+    return "\n".join(parts)
+
+
+def bench_page(bench: str | os.PathLike, images: str | os.PathLike | None = None) -> str:
+    """The speed page: every ``covder bench`` table in ``bench`` (``results/bench``) with
+    its heading, and ``scaling.png`` (copied into ``images``, the page's folder)."""
+    bench = Path(bench)
+    parts = [_title("Speed and memory", "="),
+             "The benchmarks of ``make bench`` (``covder bench``; ``covder bench --help`` "
+             "lists the tasks): covder against adobe-lagrange and potpourri3d and against "
+             "the textbook calls, one process per measurement, with peak memory. The "
+             "method (timers, repeats, memory, machine) is in ``results/bench/README.md`` "
+             "beside the tables and in :mod:`covder.tools.bench`.\n"]
+    found = False
+    for key, title in BENCH_TITLES.items():
+        path = bench / f"{key}.csv"
+        parts.append(_title(title, "-"))
+        if path.is_file():
+            found = True
+            parts.append(rst_table(pd.read_csv(path)))
+            parts.append(f"*From* ``results/bench/{key}.csv``.\n")
+        else:
+            parts.append(_missing(f"results/bench/{key}.csv", "make bench",
+                                  f" (alone: ``covder bench --tasks {key}``)"))
+    scaling = bench / "scaling.png"
+    if found and scaling.is_file() and images is not None:
+        shutil.copy2(scaling, Path(images) / "scaling.png")
+        parts += [_title("Scaling", "-"), ".. image:: scaling.png\n   :width: 100%\n"]
+    return "\n".join(parts)
+
+
+def views_page(views: str | os.PathLike, copy_to: str | os.PathLike | None = None) -> str:
+    """The interactive figures: each view of ``results/views`` linked (and copied into
+    ``copy_to``, served as ``views/`` at the site's root), or a note saying how to
+    build it."""
+    views = Path(views)
+    parts = [_title("Interactive figures", "="),
+             "Self-contained HTML pages of the fields on the meshes: turn and zoom with "
+             "the mouse, |V| in colour, arrows along the field, and a slider (with play) "
+             "over the transport's and the vortex run's saved frames or the design's "
+             "fields. plotly.js is embedded, so each page opens offline and can be sent "
+             "as one file. They are drawn from the experiments' saved arrays "
+             "(``covder.plots.interactive``, rules in ``workflow/rules/views.smk``); any "
+             "vortex run of Figures 14–16 has one on demand "
+             "(``.venv/bin/snakemake --cores 1 results/views/fig14_torus_pair.html``).\n"]
+    for product in PRODUCTS["Interactive views"]:
+        name = Path(product).name
+        path = views / name
+        parts.append(_title(Path(product).stem, "-"))
+        if path.is_file():
+            if copy_to is not None:
+                dest = Path(copy_to)
+                dest.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(path, dest / name)
+            size = path.stat().st_size / 1e6
+            parts.append(f"`Open {name} <../views/{name}>`__ ({size:.1f} MB).\n")
+        else:
+            parts.append(_missing(f"results/{product}", "make paper",
+                                  f" (alone: ``.venv/bin/snakemake --cores all "
+                                  f"results/{product}``)"))
+    return "\n".join(parts)
+
+
+def api_names() -> dict[str, list[str]]:
+    """The public API by section: ``"covder"`` -> the top-level names that are not
+    modules, then each module path of ``covder.__all__`` (``"covder.fluids"``, …) -> its
+    ``__all__`` (or its public names defined there, for a module without one)."""
+    import covder
+
+    top, modules = [], []
+    for name in covder.__all__:
+        if name.startswith("_"):
+            continue
+        value = getattr(covder, name)
+        (modules if isinstance(value, type(covder)) else top).append(name)
+    out = {"covder": top}
+    for name in modules:
+        mod = importlib.import_module(f"covder.{name}")
+        names = getattr(mod, "__all__", None)
+        if names is None:
+            names = [n for n, v in vars(mod).items() if not n.startswith("_")
+                     and getattr(v, "__module__", None) == mod.__name__]
+        out[f"covder.{name}"] = list(names)
+    return out
+
+
+def api_page(sections: dict[str, Sequence[str]] | None = None) -> str:
+    """The API reference's RST: per section an ``autosummary`` with a page per name."""
+    sections = api_names() if sections is None else sections
+    parts = [_title("API reference", "="),
+             "Generated from the docstrings of every public name: the top-level names of "
+             "``covder``, then each module path of the public API (the modules' layered "
+             "homes are given on each page). ``import covder`` is light; names load on "
+             "first use.\n"]
+    for section, names in sections.items():
+        if not names:
+            continue
+        parts.append(_title(f"``{section}``", "-"))
+        if section != "covder":
+            parts.append(f".. automodule:: {section}\n   :no-members:\n   :no-index:\n")
+        entries = "\n".join(f"   {section}.{n}" for n in names)
+        parts.append(".. autosummary::\n   :toctree: generated\n   :nosignatures:\n\n"
+                     + entries + "\n")
+    return "\n".join(parts)
+
+
+def _write(path: Path, text: str) -> None:
+    """Write ``text`` unless the file already holds it (Sphinx rebuilds what changed)."""
+    if path.is_file() and path.read_text() == text:
+        return
+    with atomic_path(path) as tmp:
+        Path(tmp).write_text(text)
+
+
+def write_pages(results: str | os.PathLike, out: str | os.PathLike, *,
+                pages: Iterable[str] | None = None) -> list[Path]:
+    """Render every generated page into the folder ``out`` from the results folder
+    ``results`` (its ``tables/``, ``bench/`` and ``views/``; missing ones give notes):
+    the :data:`PAGES`, ``speed.rst``, ``interactive.rst`` (views copied to
+    ``out/extra/views``: docs/conf.py serves ``out/extra`` at the site's root) and
+    ``api.rst``. The paths written."""
+    results, out = Path(results), Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for key in (pages if pages is not None else PAGES):
+        written.append(out / f"{key}.rst")
+        _write(written[-1], render_page(PAGES[key], results / "tables"))
+    for name, text in (("speed", bench_page(results / "bench", out)),
+                       ("interactive", views_page(results / "views", out / "extra" / "views")),
+                       ("api", api_page())):
+        written.append(out / f"{name}.rst")
+        _write(written[-1], text)
+    return written
