@@ -13,7 +13,7 @@ export PATH := $(abspath $(VENV))/bin:$(PATH)
 
 .DEFAULT_GOAL := test
 
-.PHONY: install paper smoke test test-all bench lint report cluster-test lock clean mutation
+.PHONY: install paper smoke test test-all bench lint report docs cluster-test lock clean mutation
 
 install: $(SENTINEL)
 
@@ -63,6 +63,14 @@ report: $(SENTINEL)
 	$(SNAKEMAKE) --cores all
 	$(SNAKEMAKE) --report results/report.html
 
+# The documentation site into docs/_build/html (Sphinx, warnings are errors): the pages
+# rendered from results/ (COVDER_RESULTS=DIR reads another results folder; missing
+# tables give notes naming their make target), the API reference, the gallery of
+# examples/ (run as scripts).
+DOCS_RESULTS ?= results
+docs: $(SENTINEL)
+	COVDER_RESULTS=$(abspath $(DOCS_RESULTS)) $(PY) -m sphinx -W --keep-going -q -b html docs docs/_build/html
+
 # A real one-node SLURM (apt-get slurm-wlm munge; needs root): a subset of the smoke
 # workflow (Figure 3's chain and Figure 6's tables, 14 jobs) through profiles/slurm and
 # locally, each job's CPUs / memory / time limit checked, tables compared; the daemons are
@@ -82,7 +90,7 @@ lock: $(SENTINEL)
 
 # Removes workflow state and generated results (keeps results/README.md); never touches .venv.
 clean:
-	rm -rf .snakemake .pytest_cache .ruff_cache
+	rm -rf .snakemake .pytest_cache .ruff_cache docs/_build docs/_generated docs/api/generated docs/gallery
 	if [ -d results ]; then \
 	  find results -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +; \
 	fi

@@ -1,4 +1,5 @@
 """Parallel transport of a vector field on a scanned surface (eq. 12 of Azencot et al.).
+=====================================================================================
 
 A constant direction V, projected onto the scan's faces, is carried for a time t along
 the flow of U = J∇h, the rotated gradient of the height h (on a surface of revolution,
@@ -31,7 +32,7 @@ def l2_norm(mesh: covder.Mesh, X: np.ndarray) -> float:
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.partition("\n")[0])
     parser.add_argument("mesh", nargs="?", help="a closed triangle mesh (default: the bunny)")
     parser.add_argument("--out", help="output directory (default: a new temporary one)")
     parser.add_argument("--size", type=int, default=30, help="fields in the basis, N_D")

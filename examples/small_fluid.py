@@ -1,4 +1,5 @@
 """A small Euler fluid on the sphere: two point vortices, a few frames, energy conservation.
+=========================================================================================
 
 The reduced fluid model of Section 5.3 (covder.fluids) on an icosphere, from two
 same-sign point vortices, integrated twice: with RK45 (the paper's ode45, energy
@@ -25,7 +26,7 @@ METHODS = ("RK45", "exponential-skew")
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.partition("\n")[0])
     parser.add_argument("--out", help="output directory (default: a new temporary one)")
     parser.add_argument("--level", type=int, default=3, help="icosphere level (20·4^L faces)")
     parser.add_argument("--size", type=int, default=40, help="fields in the basis, N_D")

@@ -1,4 +1,5 @@
 """The smoothest tangent vector field on your own mesh, for ParaView and as a picture.
+===================================================================================
 
 The minimiser of the Dirichlet energy ∫‖∇V‖² / ∫|V|² over a reduced VectorBasis
 (covder.design.smoothest_fields). Writes smoothest.vtu (the mesh with the field as cell
@@ -29,7 +30,7 @@ from covder.plots.base import colorbar, plot_face_field, save_figure
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.partition("\n")[0])
     parser.add_argument("mesh", nargs="?", help="a closed triangle mesh (default: a torus)")
     parser.add_argument("--out", help="output directory (default: a new temporary one)")
     parser.add_argument("--size", type=int, default=40, help="fields in the basis, N_D")

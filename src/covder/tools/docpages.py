@@ -201,7 +201,7 @@ def views_page(views: str | os.PathLike, copy_to: str | os.PathLike | None = Non
     views = Path(views)
     parts = [_title("Interactive figures", "="),
              "Self-contained HTML pages of the fields on the meshes: turn and zoom with "
-             "the mouse, |V| in colour, arrows along the field, and a slider (with play) "
+             "the mouse, \\|V\\| in colour, arrows along the field, and a slider (with play) "
              "over the transport's and the vortex run's saved frames or the design's "
              "fields. plotly.js is embedded, so each page opens offline and can be sent "
              "as one file. They are drawn from the experiments' saved arrays "
@@ -257,16 +257,46 @@ def api_page(sections: dict[str, Sequence[str]] | None = None) -> str:
              "``covder``, then each module path of the public API (the modules' layered "
              "homes are given on each page). ``import covder`` is light; names load on "
              "first use.\n"]
+    home = _module_homes(sections)
     for section, names in sections.items():
         if not names:
             continue
         parts.append(_title(f"``{section}``", "-"))
         if section != "covder":
             parts.append(f".. automodule:: {section}\n   :no-members:\n   :no-index:\n")
-        entries = "\n".join(f"   {section}.{n}" for n in names)
-        parts.append(".. autosummary::\n   :toctree: generated\n   :nosignatures:\n\n"
-                     + entries + "\n")
+        parts.append(f".. currentmodule:: {section}\n")
+        own = [n for n in names if (section, n) not in home]
+        if own:
+            parts.append(_autosummary(own, toctree=True))
+        elsewhere = [f"~{home[section, n]}.{n}" for n in names if (section, n) in home]
+        if elsewhere:  # the same objects, documented on their module's page
+            parts.append("Documented under their module paths:\n")
+            parts.append(_autosummary(elsewhere, toctree=False))
     return "\n".join(parts)
+
+
+def _autosummary(entries: Sequence[str], *, toctree: bool) -> str:
+    options = "   :toctree: generated\n" if toctree else ""
+    return (".. autosummary::\n" + options + "   :nosignatures:\n\n"
+            + "\n".join(f"   {e}" for e in entries) + "\n")
+
+
+def _module_homes(sections: dict[str, Sequence[str]]) -> dict[tuple[str, str], str]:
+    """(``"covder"``, name) -> the module section (relative to covder: ``"mesh"``) that
+    documents the same object, for the top-level names that a module section also
+    lists: each object gets one page (two would describe it twice)."""
+    import covder
+
+    out = {}
+    for name in sections.get("covder", ()):
+        obj = getattr(covder, name)
+        for section, names in sections.items():
+            if section != "covder" and name in names:
+                mod = importlib.import_module(section)
+                if getattr(mod, name, None) is obj:
+                    out["covder", name] = section.removeprefix("covder.")
+                    break
+    return out
 
 
 def _write(path: Path, text: str) -> None:
@@ -285,7 +315,7 @@ def write_pages(results: str | os.PathLike, out: str | os.PathLike, *,
     ``out/extra/views``: docs/conf.py serves ``out/extra`` at the site's root) and
     ``api.rst``. The paths written."""
     results, out = Path(results), Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    (out / "extra").mkdir(parents=True, exist_ok=True)
     written = []
     for key in (pages if pages is not None else PAGES):
         written.append(out / f"{key}.rst")
