@@ -13,7 +13,7 @@ export PATH := $(abspath $(VENV))/bin:$(PATH)
 
 .DEFAULT_GOAL := test
 
-.PHONY: install paper smoke test test-all bench lint report docs cluster-test lock clean mutation
+.PHONY: install paper smoke test test-all package-test bench lint report docs cluster-test lock clean mutation
 
 install: $(SENTINEL)
 
@@ -38,6 +38,11 @@ test: $(SENTINEL)
 test-all: $(SENTINEL)
 	$(PY) -m pytest -m ""
 
+# python -m build (sdist + wheel), twine check, the wheel alone in a fresh venv (no
+# extras) running covder check and an example (tests/test_packaging.py; CI runs it).
+package-test: $(SENTINEL)
+	$(PY) -m pytest -m packaging tests/test_packaging.py
+
 bench: $(SENTINEL)
 	$(VENV)/bin/covder bench
 
@@ -55,7 +60,7 @@ mutation: $(SENTINEL)
 # ruff, then the import contracts of pyproject.toml's [tool.importlinter] (the layers;
 # uncached: a full analysis takes a second and leaves no cache folder behind)
 lint: $(SENTINEL)
-	$(VENV)/bin/ruff check src tests workflow/scripts examples
+	$(VENV)/bin/ruff check src tests workflow/scripts examples docs
 	$(VENV)/bin/lint-imports --no-cache
 
 # Builds what is missing first (a no-op after make paper), then the self-contained report.

@@ -98,7 +98,26 @@ def arrow_faces(vertices: NDArray, faces: NDArray, count: int = MAX_ARROWS) -> N
 
 
 def even_steps(n: int, count: int = MAX_STEPS) -> NDArray[np.int64]:
-    """At most ``count`` indices of ``range(n)``, evenly spaced, first and last kept."""
+    """At most ``count`` indices of ``range(n)``, evenly spaced, first and last kept.
+
+    Parameters
+    ----------
+    n : int
+        Number of states (frames of a run).
+    count : int
+        Largest number of indices returned.
+
+    Returns
+    -------
+    (k,) int64 array, k = min(n, count), increasing.
+
+    Examples
+    --------
+    >>> even_steps(61, 5)
+    array([ 0, 15, 30, 45, 60])
+    >>> even_steps(3)
+    array([0, 1, 2])
+    """
     if n <= count:
         return np.arange(n)
     return np.unique(np.round(np.linspace(0, n - 1, count)).astype(np.int64))

@@ -19,10 +19,12 @@ from __future__ import annotations
 
 import csv
 import importlib
+import inspect
 import io
 import json
 import math
 import os
+import re
 import shutil
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -36,7 +38,8 @@ from covder.tools.report import TABLE_CAPTIONS
 from covder.tools.workflow.targets import PRODUCTS, products
 
 __all__ = ["Page", "PAGES", "rst_table", "table_section", "render_page", "bench_page",
-           "views_page", "api_names", "api_page", "write_pages"]
+           "views_page", "api_names", "api_page", "write_pages", "numpy_sections",
+           "docstring_coverage"]
 
 #: Tables with more columns than this (and fewer rows) are shown transposed.
 WIDE = 10
@@ -297,6 +300,54 @@ def _module_homes(sections: dict[str, Sequence[str]]) -> dict[tuple[str, str], s
                     out["covder", name] = section.removeprefix("covder.")
                     break
     return out
+
+
+_SECTION = re.compile(r"^\s*(Parameters|Returns|Yields|Raises|Examples|Notes|See Also|"
+                      r"Attributes|References)\s*\n\s*-{3,}\s*$", re.MULTILINE)
+
+
+def numpy_sections(doc: str | None) -> dict[str, str]:
+    r"""The numpy-style sections of a docstring (``"Parameters"``, ``"Examples"``, …) ->
+    their text.
+
+    Examples
+    --------
+    >>> numpy_sections("Sum.\n\nReturns\n-------\nint\n    The sum.")
+    {'Returns': '\nint\n    The sum.'}
+    """
+    if not doc:
+        return {}
+    doc = inspect.cleandoc(doc)
+    marks = list(_SECTION.finditer(doc))
+    return {m.group(1): doc[m.end():marks[i + 1].start() if i + 1 < len(marks) else None]
+            for i, m in enumerate(marks)}
+
+
+def docstring_coverage() -> pd.DataFrame:
+    """One row per public object of :func:`api_names` (each object once, by its first
+    public name): its kind and which of the numpy sections ``Parameters``, ``Returns``
+    and ``Examples`` its docstring has (``Returns`` also counts ``Yields``; a class's
+    ``Parameters`` may sit in ``__init__``), and whether its ``Examples`` hold doctests."""
+    rows, seen = [], set()
+    for section, names in api_names().items():
+        mod = importlib.import_module(section)
+        for name in names:
+            obj = getattr(mod, name)
+            if id(obj) in seen or isinstance(obj, (int, float, str, tuple, dict, frozenset)):
+                continue
+            seen.add(id(obj))
+            doc = inspect.getdoc(obj) or ""
+            parts = numpy_sections(doc)
+            if inspect.isclass(obj):
+                parts = {**numpy_sections(inspect.getdoc(obj.__init__)), **parts}
+            kind = ("class" if inspect.isclass(obj) else "function" if callable(obj)
+                    else "data")
+            rows.append({"name": f"{section}.{name}", "kind": kind, "docstring": bool(doc),
+                         "parameters": "Parameters" in parts,
+                         "returns": "Returns" in parts or "Yields" in parts,
+                         "examples": "Examples" in parts,
+                         "doctest": ">>>" in parts.get("Examples", "")})
+    return pd.DataFrame(rows)
 
 
 def _write(path: Path, text: str) -> None:

@@ -29,6 +29,18 @@ TABLE_CAPTIONS: dict[str, tuple[str, str]] = {
         "One row per claim: the paper's value, the analytic value where one exists, ours, "
         "the peers' (potpourri3d, adobe-lagrange) where run, and the configuration; rows "
         "marked 'beyond the paper' measure the paper's future-work items."),
+    "rough_meshes": (
+        "Beyond the paper (issue 12): the paper's bases assume well-shaped triangles.",
+        "Per badly shaped sphere or ellipsoid: its quality (obtuse faces, non-Delaunay "
+        "edges, smallest angle) and, per basis construction (Hodge, the default P1) and "
+        "peer, the transport, covariant-derivative, design, connection-spectrum and "
+        "steady-state errors against the analytic answers."),
+    "open_surfaces": (
+        "Beyond the paper (issue 15): the paper treats closed surfaces only.",
+        "Per open surface: its boundary loops; Neumann and Dirichlet eigenvalue errors, "
+        "transport, Killing energy, connection spectrum and steady residual against the "
+        "analytic answers; the wall-bounded Euler flow's energy drift and wall flux; the "
+        "open scan's design energies and face-to-face variation."),
     "fig02_geodesic_parallels": (
         "Figure 2: on a surface of revolution the unit field e_φ has ∇_U U = 0 exactly on "
         "the geodesic parallels.",
