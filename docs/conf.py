@@ -79,7 +79,8 @@ html_theme_options = {
     "footer_start": ["copyright"],
     "footer_end": ["sphinx-version"],
 }
-html_static_path = []
+html_static_path = ["_static"]
+html_css_files = ["covder.css"]
 # the interactive views (copied by write_pages) served at <site>/views/
 html_extra_path = [str(DOCS / "_generated" / "extra")]
 html_show_sourcelink = False

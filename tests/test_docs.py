@@ -47,9 +47,11 @@ def write_table(folder: Path, stem: str, df: pd.DataFrame, commit="0123456789abc
 # --------------------------------------------------------------------------- tables
 def test_rst_table_formats_numbers_and_transposes_wide_tables():
     df = pd.DataFrame({"mesh": ["a, b", 'say "x"'], "error": [1.23456789e-5, float("nan")],
-                       "faces": [20480, 80], "ratio": [2.0, 0.5]})
+                       "faces": [20480, 80], "ratio": [2.0, 0.5],
+                       "claim": ["|ratio − analytic| of *one*", "ref_ `x"]})
     text = dp.rst_table(df)
     assert "1.235e-05" in text and "20480" in text and '"a, b"' in text
+    assert r"\|ratio − analytic\| of \*one\*" in text  # a norm, not a substitution
     assert rst_problems(text) == []
     wide = pd.DataFrame([range(12)], columns=[f"c{i}" for i in range(12)])
     text = dp.rst_table(wide)

@@ -89,16 +89,20 @@ PAGES: dict[str, Page] = {
 }
 
 
+_MARKUP = re.compile(r"([\\*|`_])")
+
+
 def _fmt(value) -> str:
+    """One table cell: numbers to 4 significant digits (integers whole), NaN blank, text
+    with reStructuredText's inline markup characters escaped (``|x|`` is a norm here,
+    not a substitution)."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return ""
-    if isinstance(value, bool):
-        return str(value)
-    if isinstance(value, int):
+    if isinstance(value, bool | int):
         return str(value)
     if isinstance(value, float):
         return f"{value:.0f}" if value.is_integer() and abs(value) < 1e6 else f"{value:.4g}"
-    return str(value)
+    return _MARKUP.sub(r"\\\1", str(value))
 
 
 def rst_table(df: pd.DataFrame, *, transpose: bool | None = None) -> str:
@@ -109,9 +113,9 @@ def rst_table(df: pd.DataFrame, *, transpose: bool | None = None) -> str:
         transpose = df.shape[1] > WIDE and df.shape[0] < df.shape[1]
     if transpose:
         header = ["", *[f"{i + 1}" for i in range(len(df))]]
-        rows = [[str(c), *[_fmt(v) for v in df[c].tolist()]] for c in df.columns]
+        rows = [[_fmt(str(c)), *[_fmt(v) for v in df[c].tolist()]] for c in df.columns]
     else:
-        header = [str(c) for c in df.columns]
+        header = [_fmt(str(c)) for c in df.columns]
         rows = [[_fmt(v) for v in row] for row in df.itertuples(index=False)]
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerows([header, *rows])
