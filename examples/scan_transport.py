@@ -7,6 +7,8 @@ the rotation about the up axis): Γ_{U,t}(V) = exp(t ∇̃_U) V in a reduced Vec
 Writes transport.png (V as the basis sees it, and its transport) and prints the L²
 norms: U is divergence-free, so the transport keeps ∫|V|² and their ratio is close to 1.
 
+Usage::
+
     python examples/scan_transport.py [MESH] [--out DIR] [--size N] [--time T] [--up AXIS]
 
 MESH is any closed triangle mesh pymeshlab reads (.ply, .obj, .off, .stl, ...); by

@@ -8,6 +8,8 @@ step orthogonal: energy conserved to round-off). Prints each method's kinetic en
 ratio E(t) / E(0) and writes, per method, the frames' diagnostics (CSV) and the vorticity
 of every frame as cell data of one .vtu (ParaView). Needs no plotting package.
 
+Usage::
+
     python examples/small_fluid.py [--out DIR] [--level L] [--size N] [--t-end T]
 """
 

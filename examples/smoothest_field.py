@@ -6,6 +6,8 @@ The minimiser of the Dirichlet energy ∫‖∇V‖² / ∫|V|² over a reduced 
 data ``smoothest`` and its norm ``norm``: open it in ParaView, Glyph filter) and
 smoothest.png, and prints the field's energy (1 / length²; 1 on the unit sphere).
 
+Usage::
+
     python examples/smoothest_field.py [MESH] [--out DIR] [--size N] [--energy E]
 
 MESH is any closed triangle mesh pymeshlab reads; by default covder.shapes.torus(2)

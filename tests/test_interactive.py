@@ -168,18 +168,23 @@ def _pixels(png: bytes) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.int16)
 
 
-def open_view(browser, path: Path) -> dict:
-    """Load ``path``; its console errors, WebGL canvases, and screenshots of the first
-    state, of the last state (after animating to it) and of a blank page."""
-    page = browser.new_page(viewport={"width": 1100, "height": 760})
+#: two animation frames: what plotly drew for the last change is on the canvas then
+NEXT_PAINT = "() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))"
+
+
+def open_view(page, path: Path) -> dict:
+    """Load ``path`` in ``page``: its console errors, WebGL canvases, and screenshots of
+    the first state and of the last (after animating to it)."""
     errors: list[str] = []
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
+    on_console = lambda m: errors.append(m.text) if m.type == "error" else None  # noqa: E731
+    on_error = lambda e: errors.append(f"page error: {e}")  # noqa: E731
+    page.on("console", on_console)
+    page.on("pageerror", on_error)
     page.goto(path.as_uri(), wait_until="domcontentloaded", timeout=180_000)
     page.wait_for_function("() => document.querySelector('.plotly-graph-div')"
                            " && document.querySelector('.plotly-graph-div')._fullLayout",
                            timeout=180_000)
-    page.wait_for_timeout(1500)
+    page.evaluate(NEXT_PAINT)
     webgl = page.evaluate("""() => Array.from(document.querySelectorAll('canvas')).filter(
         c => { const g = c.getContext('webgl') || c.getContext('webgl2');
                return g && g.drawingBufferWidth > 0; }).length""")
@@ -191,13 +196,11 @@ def open_view(browser, path: Path) -> dict:
         page.evaluate("""(name) => Plotly.animate(document.querySelector('.plotly-graph-div'),
             [name], {frame: {duration: 0, redraw: true}, mode: 'immediate',
                      transition: {duration: 0}})""", frames[-1])
-        page.wait_for_timeout(1500)
+        page.evaluate(NEXT_PAINT)
         last = page.screenshot()
-    page.goto("about:blank")
-    blank = page.screenshot()
-    page.close()
-    return {"errors": errors, "webgl": webgl, "first": first, "last": last, "blank": blank,
-            "frames": frames}
+    page.remove_listener("console", on_console)
+    page.remove_listener("pageerror", on_error)
+    return {"errors": errors, "webgl": webgl, "first": first, "last": last, "frames": frames}
 
 
 def _changed(a: bytes, b: bytes) -> float:
@@ -210,14 +213,18 @@ def test_smoke_views_in_chromium(smoke_run, browser):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     root = wd / SMOKE_RESULTS
+    page = browser.new_page(viewport={"width": 900, "height": 640})
+    page.goto("about:blank")
+    blank = page.screenshot()
     for name in VIEWS:
         path = root / "views" / f"{name}.html"
         assert path.stat().st_size < MAX_BYTES, name
-        seen = open_view(browser, path)
+        seen = open_view(page, path)
         assert seen["errors"] == [], (name, seen["errors"])
         assert seen["webgl"] >= 1, name  # a WebGL canvas was drawn
-        # the surface covers a good part of the page (measured 9-25 % at 1100 x 760)
-        assert _changed(seen["first"], seen["blank"]) > 0.05, name
+        # the surface covers a good part of the page (measured 14-34 % at 1100 x 760)
+        assert _changed(seen["first"], blank) > 0.05, name
         assert seen["frames"], name  # every view has a slider (times, fields)
         if seen["last"] is not None:  # the slider's last state draws something else
             assert _changed(seen["first"], seen["last"]) > 0.002, name
+    page.close()

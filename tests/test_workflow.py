@@ -685,8 +685,9 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     # open surfaces (+7); the earlier Figure 16 triangle's GIF (+1); one vortex job per
     # surface (-2); Figure 7 on the cow (no irregular-sphere mesh and scalar basis, -2);
     # the cow's design scalar basis is the shared one (-1); the fluid torus's mesh and
-    # scalar basis are the shape operator's (-2); one job for Figures 14-16 (-2)
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4
+    # scalar basis are the shape operator's (-2); one job for Figures 14-16 (-2); the
+    # four interactive views (+4)
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4 + 4
     for basis in ("torus_L4/vector_300_nf200", "scan_L0/vector_300_nf1200",
                   "scan_L0/scalar_1200", "torus_L4/scalar_200"):
         assert f"results/bases/{basis}.npz" in proc.stdout
