@@ -64,7 +64,8 @@ def test_wheel_in_a_fresh_venv_without_extras(dist, tmp_path):
     run(sys.executable, "-m", "venv", venv)
     py = venv / "bin" / "python"
     wheel = next(dist.glob("*.whl"))
-    run(py, "-m", "pip", "install", "-q", "--disable-pip-version-check", "-c",
+    # no bytecode compilation: 2.4x faster here (36 s against 88 s), and not what is tested
+    run(py, "-m", "pip", "install", "-q", "--no-compile", "--disable-pip-version-check", "-c",
         ROOT / "constraints.txt", wheel)
     installed = run(py, "-m", "pip", "list", "--format=freeze").lower()
     for extra in ("matplotlib", "snakemake", "plotly", "potpourri3d", "sphinx", "pytest"):
