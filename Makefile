@@ -13,14 +13,14 @@ export PATH := $(abspath $(VENV))/bin:$(PATH)
 
 .DEFAULT_GOAL := test
 
-.PHONY: install paper smoke test test-all bench lint report cluster-test lock clean mutation
+.PHONY: install paper smoke test test-all package-test bench lint report docs cluster-test lock clean mutation
 
 install: $(SENTINEL)
 
 $(SENTINEL): pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q -c constraints.txt -e '.[paper,dev,cluster]'
+	$(PIP) install -q -c constraints.txt -e '.[paper,dev,cluster,docs]'
 	touch $@
 
 paper: $(SENTINEL)
@@ -37,6 +37,11 @@ test: $(SENTINEL)
 # Also the slow tests: convergence sweeps, the whole smoke workflow killed and resumed.
 test-all: $(SENTINEL)
 	$(PY) -m pytest -m ""
+
+# python -m build (sdist + wheel), twine check, the wheel alone in a fresh venv (no
+# extras) running covder check and an example (tests/test_packaging.py; CI runs it).
+package-test: $(SENTINEL)
+	$(PY) -m pytest -m packaging tests/test_packaging.py
 
 bench: $(SENTINEL)
 	$(VENV)/bin/covder bench
@@ -55,13 +60,21 @@ mutation: $(SENTINEL)
 # ruff, then the import contracts of pyproject.toml's [tool.importlinter] (the layers;
 # uncached: a full analysis takes a second and leaves no cache folder behind)
 lint: $(SENTINEL)
-	$(VENV)/bin/ruff check src tests workflow/scripts examples
+	$(VENV)/bin/ruff check src tests workflow/scripts examples docs
 	$(VENV)/bin/lint-imports --no-cache
 
 # Builds what is missing first (a no-op after make paper), then the self-contained report.
 report: $(SENTINEL)
 	$(SNAKEMAKE) --cores all
 	$(SNAKEMAKE) --report results/report.html
+
+# The documentation site into docs/_build/html (Sphinx, warnings are errors): the pages
+# rendered from results/ (COVDER_RESULTS=DIR reads another results folder; missing
+# tables give notes naming their make target), the API reference, the gallery of
+# examples/ (run as scripts).
+DOCS_RESULTS ?= results
+docs: $(SENTINEL)
+	COVDER_RESULTS=$(abspath $(DOCS_RESULTS)) $(PY) -m sphinx -W --keep-going -q -b html docs docs/_build/html
 
 # A real one-node SLURM (apt-get slurm-wlm munge; needs root): a subset of the smoke
 # workflow (Figure 3's chain and Figure 6's tables, 14 jobs) through profiles/slurm and
@@ -82,7 +95,7 @@ lock: $(SENTINEL)
 
 # Removes workflow state and generated results (keeps results/README.md); never touches .venv.
 clean:
-	rm -rf .snakemake .pytest_cache .ruff_cache
+	rm -rf .snakemake .pytest_cache .ruff_cache docs/_build docs/_generated docs/api/generated docs/gallery
 	if [ -d results ]; then \
 	  find results -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +; \
 	fi

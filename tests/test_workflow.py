@@ -281,8 +281,8 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # bases shared), full-resolution transport (2 levels, basis run, singularities,
     # table, figure), viscosity (run, table, figure); rough meshes (2 runs, table,
     # figure); open surfaces (3 runs, table, figure); make_paper_table and report_tables;
-    # the earlier Figure 16 triangle's GIF
-    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1
+    # the earlier Figure 16 triangle's GIF; the four interactive views
+    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1 + 4
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / SMOKE_RESULTS / "benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
@@ -685,8 +685,9 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     # open surfaces (+7); the earlier Figure 16 triangle's GIF (+1); one vortex job per
     # surface (-2); Figure 7 on the cow (no irregular-sphere mesh and scalar basis, -2);
     # the cow's design scalar basis is the shared one (-1); the fluid torus's mesh and
-    # scalar basis are the shape operator's (-2); one job for Figures 14-16 (-2)
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4
+    # scalar basis are the shape operator's (-2); one job for Figures 14-16 (-2); the
+    # four interactive views (+4)
+    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4 + 4
     for basis in ("torus_L4/vector_300_nf200", "scan_L0/vector_300_nf1200",
                   "scan_L0/scalar_1200", "torus_L4/scalar_200"):
         assert f"results/bases/{basis}.npz" in proc.stdout
