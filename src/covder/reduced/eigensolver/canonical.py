@@ -106,6 +106,10 @@ def finish(job: EigenJob, w: NDArray, X: NDArray) -> tuple[NDArray, NDArray]:
     return w[:k], X
 
 
+#: rows per block of the Rayleigh–Ritz products (no n × m temporary)
+RR_ROWS = 8192
+
+
 def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
                   pool: ThreadPoolExecutor) -> tuple[NDArray, NDArray]:
     """A final Rayleigh–Ritz step on everything found, fused with the
@@ -117,34 +121,53 @@ def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
     M-Gram is YᵀY and the stiffness is Yᵀ (D⁻¹ K D⁻¹) Y. With the Ritz coefficients V
     and the canonical transform T (:func:`_canonical_transform`, computed on the
     coefficients), the eigenvectors are D⁻¹ Y V T: the n × m block is multiplied once.
+    Every product goes row block by row block (RR_ROWS), over two fixed halves of the
+    blocks in two threads, so nothing of the size of Y is allocated but the result.
     """
-    Y = np.hstack(parts) if len(parts) > 1 else np.ascontiguousarray(parts[0])
     inv = 1.0 / p.sqp
     Ks = sp.csr_matrix(sp.diags(inv) @ p.Kp @ sp.diags(inv))
+    halves = _row_blocks(p.n)
+    m = sum(Y.shape[1] for Y in parts)
 
-    def grams(r: slice) -> tuple[NDArray, NDArray]:
-        Yr = Y[r]
-        return Yr.T @ Yr, Yr.T @ (Ks[r] @ Y)
+    def grams(blocks: list[slice]) -> tuple[NDArray, NDArray]:
+        G, Kg = np.zeros((m, m)), np.zeros((m, m))
+        for r in blocks:
+            Yr = np.hstack([Y[r] for Y in parts])
+            G += Yr.T @ Yr
+            Kg += Yr.T @ np.hstack([Ks[r] @ Y for Y in parts])
+        return G, Kg
 
     # sums over two fixed halves of the rows: the bits do not depend on the threads
-    (G0, K0), (G1, K1) = pool.map(grams, _halves(p.n))
-    G, Kg = G0 + G1, K0 + K1
-    G = 0.5 * (G + G.T)
-    Kg = 0.5 * (Kg + Kg.T)
-    lam, V = sla.eigh(Kg, G)
+    (G0, K0), (G1, K1) = pool.map(grams, halves)
+    lam, V = sla.eigh(0.5 * (K0 + K1 + (K0 + K1).T), 0.5 * (G0 + G1 + (G0 + G1).T))
     P = p.sqp[:, None] * _probes_for(lam, _probe_points(job))[p.perm]
-    C0, C1 = pool.map(lambda r: Y[r].T @ P[r], _halves(p.n))
+
+    def probes(blocks: list[slice]) -> NDArray:
+        return sum((np.hstack([Y[r] for Y in parts]).T @ P[r] for r in blocks),
+                   np.zeros((m, P.shape[1])))
+
+    C0, C1 = pool.map(probes, halves)
     T, weak = _canonical_transform(lam, V.T @ (C0 + C1))  # C = Xᵀ M P, X = D⁻¹ Y V
     k = int(job.k)
     W = V @ T[:, :k]
-    out = np.empty((p.n, k))
-    list(pool.map(lambda r: np.matmul(Y[r], W, out=out[r]), _halves(p.n)))
-    X = out[p.iperm]
-    X *= (1.0 / p.sq)[:, None]
+    X = np.empty((p.n, k))
+    scale = 1.0 / p.sq
+
+    def combine(blocks: list[slice]) -> None:
+        # rows r of X (the caller's ordering) are rows iperm[r] of Y (the pencil's)
+        for r in blocks:
+            rows = p.iperm[r]
+            np.matmul(np.hstack([Y[rows] for Y in parts]), W, out=X[r])
+            X[r] *= scale[r, None]
+
+    list(pool.map(combine, halves))
     _fix_weak_signs(X, weak)
     return lam[:k], X
 
 
-def _halves(n: int) -> list[slice]:
-    # two fixed parts whatever the number of threads: the bits must not depend on it
-    return [slice(0, n // 2), slice(n // 2, n)]
+def _row_blocks(n: int) -> list[list[slice]]:
+    """Row blocks of RR_ROWS in two fixed halves, whatever the number of threads:
+    the bits must not depend on it."""
+    blocks = [slice(a, min(a + RR_ROWS, n)) for a in range(0, n, RR_ROWS)]
+    half = (len(blocks) + 1) // 2
+    return [blocks[:half], blocks[half:]]

@@ -1,7 +1,8 @@
 """Shifted block Lanczos with partial reorthogonalisation (Grimes, Lewis & Simon 1994;
-Simon 1984) on the shift-inverted operator of one slice: Cholesky QR of the blocks,
-the block ω-recurrence that estimates the loss of orthogonality, and the eigensolve of
-the projected block tridiagonal matrix."""
+Simon 1984) on the shift-inverted operator of one slice: the Lanczos vectors in
+column chunks (:class:`KrylovBasis`), Cholesky QR of the blocks, the block
+ω-recurrence that estimates the loss of orthogonality (:class:`_Omega`), and the
+eigensolve of the projected block tridiagonal matrix."""
 
 from __future__ import annotations
 
@@ -16,6 +17,11 @@ from covder.reduced.eigensolver.pencil import Factor
 log = logging.getLogger(__name__)
 
 _EPS = np.finfo(np.float64).eps
+_SQRT_EPS = np.sqrt(_EPS)
+#: Lanczos vectors per storage chunk (a multiple of the block size)
+CHUNK = 64
+#: rows per block when the basis is combined into Ritz vectors
+ROW_BLOCK = 8192
 
 
 def _fmul(A: NDArray[np.float64], C: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -44,140 +50,130 @@ def _cholqr(W: NDArray[np.float64]) -> tuple[NDArray, NDArray] | None:
     return Q, R
 
 
-def block_lanczos(
-    f: Factor, a: float, b: float, count: int, *, seed: int, tol: float,
-    locked: NDArray[np.float64], bs: int = 8,
-) -> tuple[NDArray, NDArray]:
-    """Shifted block Lanczos with partial reorthogonalisation on
-    T = D (K − cM)⁻¹ D; returns the converged Ritz pairs with a ≤ λ < b once there
-    are ``count`` of them (or when the space is exhausted).
+class KrylovBasis:
+    """The Lanczos vectors of one slice, (n, m) in column chunks of CHUNK.
 
-    T's eigenvalues are θ = 1 / (λ − c). The projected matrix is block tridiagonal,
-    H = [[A₁, B₁ᵀ], [B₁, A₂, B₂ᵀ], …]; a Ritz pair (θ, Q s) has residual
-    ‖B_j s_j‖ (s_j the last block of s), and is accepted when that is at most
-    ``tol |θ|``.
+    The basis grows by chunks and is never copied: a contiguous basis grown by
+    doubling holds the old and the new array at once, which at a million unknowns
+    is gigabytes. The reorthogonalisation GEMMs stream the chunks (memory bound).
     """
-    n = f.p.n
-    c = f.c
-    rng = np.random.default_rng(seed)
-    nl = locked.shape[1]
-    # the basis grows on demand (a slice needs about 3 to 4 vectors per eigenpair);
-    # far beyond that something is wrong (an indefinite pencil): give up, the caller
-    # checks the inertia
-    limit = min(n - nl, 12 * count + 32 * bs)
-    limit -= limit % bs
-    cap = min(limit, max(3 * count + 8 * bs, 24 * bs))
-    cap -= cap % bs
-    if cap < bs:
-        return np.empty(0), np.empty((n, 0))
-    Q = np.empty((n, cap), order="F")  # columns contiguous: the reorthogonalisation
-    # GEMMs stream Q[:, :m] and are memory bound
+
+    def __init__(self, n: int, bs: int) -> None:
+        self.n, self.bs, self.m = n, bs, 0
+        self.chunks: list[NDArray[np.float64]] = []
+
+    def block(self, j: int) -> NDArray[np.float64]:
+        """Block j, (n, bs), a view."""
+        c, o = divmod(j * self.bs, CHUNK)
+        return self.chunks[c][:, o:o + self.bs]
+
+    def append(self, Qn: NDArray[np.float64]) -> None:
+        if self.m % CHUNK == 0:
+            self.chunks.append(np.empty((self.n, CHUNK), order="F"))
+        self.chunks[-1][:, self.m % CHUNK:self.m % CHUNK + self.bs] = Qn
+        self.m += self.bs
+
+    def _parts(self) -> list[NDArray[np.float64]]:
+        last = self.m - CHUNK * (len(self.chunks) - 1)
+        return self.chunks[:-1] + [self.chunks[-1][:, :last]] if self.chunks else []
+
+    def project_out(self, W: NDArray[np.float64]) -> None:
+        """W ← (I − Q Qᵀ) W in place, one classical Gram–Schmidt pass (every
+        coefficient from the same W)."""
+        parts = self._parts()
+        coeffs = [P.T @ W for P in parts]
+        for P, C in zip(parts, coeffs, strict=True):
+            W -= _fmul(P, C)
+
+    def combine(self, S: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Q S, (n, c) row-major, formed row block by row block."""
+        parts = self._parts()
+        out = np.empty((self.n, S.shape[1]))
+        for r in range(0, self.n, ROW_BLOCK):
+            rows = slice(r, min(r + ROW_BLOCK, self.n))
+            np.matmul(np.hstack([P[rows] for P in parts]), S, out=out[rows])
+        return out
+
+
+def _deflate(W: NDArray[np.float64], locked: NDArray[np.float64]) -> None:
+    if locked.shape[1]:
+        W -= _fmul(locked, locked.T @ W)
+
+
+def _start_block(rng: np.random.Generator, n: int, bs: int,
+                 locked: NDArray[np.float64]) -> NDArray[np.float64]:
     Z = rng.standard_normal((n, bs))
-    if nl:
-        Z -= _fmul(locked, locked.T @ Z)
-        Z -= _fmul(locked, locked.T @ Z)
-    Q[:, :bs] = _cholqr(Z)[0]
-    A_blocks: list[NDArray] = []
-    B_blocks: list[NDArray] = []
-    # ω-recurrence state: Ω_{i,j} ≈ Q_iᵀ Q_j for the last two j (stacks over i)
-    om_prev = np.zeros((0, bs, bs))
-    om_cur = np.zeros((1, bs, bs))
-    om_cur[0] = np.eye(bs)
-    norm_t = 0.0
-    force = False
-    exhausted = False
-    reorths = 0
-    th = np.empty(0)
-    S = np.empty((0, 0))
-    res = np.empty(0)
-    j = 0
-    next_check = max(2 * count, 4 * bs)
-    sqrt_eps = np.sqrt(_EPS)
-    while True:
-        lo, hi = j * bs, (j + 1) * bs
-        W = f.apply(Q[:, lo:hi])
-        if j > 0:
-            W -= _fmul(Q[:, lo - bs:lo], B_blocks[-1].T)
-        Aj = Q[:, lo:hi].T @ W
-        W -= _fmul(Q[:, lo:hi], Aj)
-        d = Q[:, lo:hi].T @ W  # local reorthogonalisation against the current block
-        W -= _fmul(Q[:, lo:hi], d)
-        Aj = 0.5 * (Aj + d + (Aj + d).T)
-        A_blocks.append(Aj)
-        norm_t = max(norm_t, np.abs(np.linalg.eigvalsh(Aj)).max())
-        if nl:
-            W -= _fmul(locked, locked.T @ W)
-        # estimate Ω_{i,j+1} = Q_iᵀ Q_{j+1} (i ≤ j − 1) before normalising W
-        qr = _cholqr(W)
-        if qr is None:
-            Bj = None
-        else:
-            Qn, Bj = qr
-        need = force
-        if Bj is not None and j >= 1 and not need:
-            om_next = _omega_step(om_prev, om_cur, A_blocks, B_blocks, Bj, norm_t, n)
-            need = np.abs(om_next).max() > sqrt_eps
-        if need or Bj is None:
-            # full reorthogonalisation of the new block: the components it removes are
-            # about √ε, so one pass suffices unless W lost most of its norm to them
-            norm0 = np.linalg.norm(W, axis=0)
-            for _ in range(2):
-                W -= _fmul(Q[:, :hi], Q[:, :hi].T @ W)
-                if nl:
-                    W -= _fmul(locked, locked.T @ W)
-                if np.all(np.linalg.norm(W, axis=0) > 0.5 * norm0):
-                    break
-                norm0 = np.linalg.norm(W, axis=0)
-            reorths += 1
-            qr = _cholqr(W)
-            if qr is None:
-                # invariant subspace: continue with a fresh random block
-                Zr = rng.standard_normal((n, bs))
-                for _ in range(2):
-                    Zr -= _fmul(Q[:, :hi], Q[:, :hi].T @ Zr)
-                    if nl:
-                        Zr -= _fmul(locked, locked.T @ Zr)
-                qz = _cholqr(Zr)
-                exhausted = qz is None  # the basis spans (numerically) everything left
-                Qn = np.zeros((n, bs)) if exhausted else qz[0]
-                Bj = np.zeros((bs, bs))
-            else:
-                Qn, Bj = qr
-            om_next = np.full((j, bs, bs), _EPS)
-            force = not force  # reorthogonalise two consecutive blocks
-        elif j == 0:
-            om_next = np.zeros((0, bs, bs))
-        B_blocks.append(Bj)
-        m = hi
-        if m + bs > cap and cap < limit:
-            cap = min(limit, 2 * cap)
-            grown = np.empty((n, cap), order="F")
-            grown[:, :m] = Q[:, :m]
-            Q = grown
-        if m >= next_check or m + bs > cap or exhausted:
-            th, S = _eig_block_tridiagonal(A_blocks, B_blocks[:-1], bs)
-            res = np.linalg.norm(Bj @ S[-bs:, :], axis=0)
-            with np.errstate(divide="ignore"):
-                lam = c + 1.0 / th
-            inside = (lam >= a) & (lam < b)
-            conv = res <= tol * np.abs(th)
-            nconv = int(np.count_nonzero(inside & conv))
-            if nconv >= count or m + bs > cap or exhausted:
-                break
-            # unconverged wanted pairs left: check again after a few more blocks
-            next_check = m + bs * max(1, (count - nconv) // (2 * bs) + 1)
-        # shift the recurrence state: Ω_{·,j} → prev, Ω_{·,j+1} → cur
-        om_prev = om_cur
-        om_cur = np.concatenate([om_next, np.full((1, bs, bs), _EPS), np.eye(bs)[None]])
-        Q[:, hi:hi + bs] = Qn
-        j += 1
-    sel = np.flatnonzero(inside & conv)
-    # wanted pairs closest to the shift first (largest |θ|)
-    sel = sel[np.argsort(-np.abs(th[sel]), kind="stable")][:count]
-    Yr = Q[:, :m] @ S[:, sel]
-    log.debug("slice [%.4g, %.4g): %d Ritz pairs from %d vectors, %d reorthogonalisations",
-              a, b, sel.size, m, reorths)
-    return c + 1.0 / th[sel], Yr
+    if locked.shape[1]:
+        _deflate(Z, locked)
+        _deflate(Z, locked)
+    return _cholqr(Z)[0]
+
+
+def _three_term(f: Factor, Q: KrylovBasis, j: int, B_prev: NDArray | None,
+                locked: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+    """W = T Q_j − Q_{j−1} B_{j−1}ᵀ − Q_j A_j (with a local reorthogonalisation
+    against Q_j) and the symmetric A_j."""
+    Qj = Q.block(j)
+    W = f.apply(Qj)
+    if B_prev is not None:
+        W -= _fmul(Q.block(j - 1), B_prev.T)
+    Aj = Qj.T @ W
+    W -= _fmul(Qj, Aj)
+    d = Qj.T @ W  # local reorthogonalisation against the current block
+    W -= _fmul(Qj, d)
+    _deflate(W, locked)
+    return W, 0.5 * (Aj + d + (Aj + d).T)
+
+
+def _reorthogonalize(W: NDArray[np.float64], Q: KrylovBasis,
+                     locked: NDArray[np.float64]) -> None:
+    """Full reorthogonalisation of the new block (in place): the components it
+    removes are about √ε, so one pass suffices unless W lost most of its norm."""
+    norm0 = np.linalg.norm(W, axis=0)
+    for _ in range(2):
+        Q.project_out(W)
+        _deflate(W, locked)
+        norm1 = np.linalg.norm(W, axis=0)
+        if np.all(norm1 > 0.5 * norm0):
+            break
+        norm0 = norm1
+
+
+def _fresh_block(rng: np.random.Generator, Q: KrylovBasis, locked: NDArray[np.float64]
+                 ) -> tuple[NDArray, bool]:
+    """A random block orthogonal to the basis (after an invariant subspace), and
+    whether the basis already spans (numerically) everything left."""
+    Z = rng.standard_normal((Q.n, Q.bs))
+    for _ in range(2):
+        Q.project_out(Z)
+        _deflate(Z, locked)
+    qz = _cholqr(Z)
+    return (np.zeros((Q.n, Q.bs)), True) if qz is None else (qz[0], False)
+
+
+class _Omega:
+    """The block ω-recurrence state: Ω_{i,j} ≈ Q_iᵀ Q_j for the last two j."""
+
+    def __init__(self, bs: int, n: int) -> None:
+        self.bs, self.n = bs, n
+        self.prev = np.zeros((0, bs, bs))
+        self.cur = np.eye(bs)[None].copy()
+        self.next = np.zeros((0, bs, bs))
+
+    def exceeded(self, A: list, B: list, Bj: NDArray, norm_t: float) -> bool:
+        """Advance the estimate to Ω_{·,j+1}; whether it exceeds √ε."""
+        self.next = _omega_step(self.prev, self.cur, A, B, Bj, norm_t, self.n)
+        return bool(np.abs(self.next).max() > _SQRT_EPS)
+
+    def reset(self, j: int) -> None:
+        """After a full reorthogonalisation of block j + 1: orthogonal to round-off."""
+        self.next = np.full((j, self.bs, self.bs), _EPS)
+
+    def shift(self) -> None:
+        """Ω_{·,j} → prev, Ω_{·,j+1} → cur."""
+        self.prev = self.cur
+        self.cur = np.concatenate([self.next, np.full((1, self.bs, self.bs), _EPS),
+                                   np.eye(self.bs)[None]])
 
 
 def _omega_step(om_prev, om_cur, A, B, Bj, norm_t, n):
@@ -215,3 +211,96 @@ def _eig_block_tridiagonal(A: list[NDArray], B: list[NDArray], bs: int):
         H[(i + 1) * bs:(i + 2) * bs, i * bs:(i + 1) * bs] = Bi
         H[i * bs:(i + 1) * bs, (i + 1) * bs:(i + 2) * bs] = Bi.T
     return np.linalg.eigh(H)
+
+
+class _Ritz:
+    """The Ritz pairs of the projected matrix and which of them are wanted: inside
+    [a, b) and converged, ‖B_j s_j‖ ≤ tol |θ| (s_j the last block of s)."""
+
+    def __init__(self, A: list, B: list, Bj: NDArray, c: float, a: float, b: float,
+                 tol: float) -> None:
+        bs = Bj.shape[0]
+        self.th, self.S = _eig_block_tridiagonal(A, B, bs)
+        res = np.linalg.norm(Bj @ self.S[-bs:, :], axis=0)
+        with np.errstate(divide="ignore"):
+            lam = c + 1.0 / self.th
+        self.good = (lam >= a) & (lam < b) & (res <= tol * np.abs(self.th))
+        self.count = int(np.count_nonzero(self.good))
+
+    def select(self, count: int) -> NDArray[np.intp]:
+        """The wanted pairs, closest to the shift first (largest |θ|)."""
+        sel = np.flatnonzero(self.good)
+        return sel[np.argsort(-np.abs(self.th[sel]), kind="stable")][:count]
+
+
+def _limit(n: int, nl: int, count: int, bs: int) -> int:
+    """The largest basis: a slice needs about 3 to 4 vectors per eigenpair; far
+    beyond that something is wrong (an indefinite pencil): give up, the caller
+    checks the inertia."""
+    limit = min(n - nl, 12 * count + 32 * bs)
+    return limit - limit % bs
+
+
+def block_lanczos(
+    f: Factor, a: float, b: float, count: int, *, seed: int, tol: float,
+    locked: NDArray[np.float64], bs: int = 8,
+) -> tuple[NDArray, NDArray]:
+    """Shifted block Lanczos with partial reorthogonalisation on
+    T = D (K − cM)⁻¹ D; returns the converged Ritz pairs with a ≤ λ < b once there
+    are ``count`` of them (or when the space is exhausted): eigenvalues (c,) and
+    D-scaled vectors (n, c), row-major.
+
+    T's eigenvalues are θ = 1 / (λ − c). The projected matrix is block tridiagonal,
+    H = [[A₁, B₁ᵀ], [B₁, A₂, B₂ᵀ], …]; a Ritz pair (θ, Q s) has residual
+    ‖B_j s_j‖ (s_j the last block of s), and is accepted when that is at most
+    ``tol |θ|``.
+    """
+    n = f.p.n
+    limit = _limit(n, locked.shape[1], count, bs)
+    if limit < bs:
+        return np.empty(0), np.empty((n, 0))
+    rng = np.random.default_rng(seed)
+    Q = KrylovBasis(n, bs)
+    Q.append(_start_block(rng, n, bs, locked))
+    A: list[NDArray] = []
+    B: list[NDArray] = []
+    omega = _Omega(bs, n)
+    norm_t, force, reorths, j = 0.0, False, 0, 0
+    next_check = max(2 * count, 4 * bs)
+    while True:
+        W, Aj = _three_term(f, Q, j, B[-1] if j else None, locked)
+        A.append(Aj)
+        norm_t = max(norm_t, np.abs(np.linalg.eigvalsh(Aj)).max())
+        qr = _cholqr(W)
+        need = force or qr is None
+        if not need and j >= 1:
+            need = omega.exceeded(A, B, qr[1], norm_t)
+        exhausted = False
+        if need:
+            _reorthogonalize(W, Q, locked)
+            reorths += 1
+            qr = _cholqr(W)
+            if qr is None:  # invariant subspace: continue with a fresh random block
+                Qn, exhausted = _fresh_block(rng, Q, locked)
+                qr = (Qn, np.zeros((bs, bs)))
+            omega.reset(j)
+            force = not force  # reorthogonalise two consecutive blocks
+        elif j == 0:
+            omega.next = np.zeros((0, bs, bs))
+        Qn, Bj = qr
+        B.append(Bj)
+        m = Q.m
+        full = m + bs > limit
+        if m >= next_check or full or exhausted:
+            ritz = _Ritz(A, B[:-1], Bj, f.c, a, b, tol)
+            if ritz.count >= count or full or exhausted:
+                break
+            # unconverged wanted pairs left: check again after a few more blocks
+            next_check = m + bs * max(1, (count - ritz.count) // (2 * bs) + 1)
+        omega.shift()
+        Q.append(Qn)
+        j += 1
+    sel = ritz.select(count)
+    log.debug("slice [%.4g, %.4g): %d Ritz pairs from %d vectors, %d reorthogonalisations",
+              a, b, sel.size, m, reorths)
+    return f.c + 1.0 / ritz.th[sel], Q.combine(ritz.S[:, sel])

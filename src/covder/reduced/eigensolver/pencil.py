@@ -73,6 +73,8 @@ class Pencil:
         # farthest from its shift
         rowsum = np.abs(self.K @ np.ones(self.n)).max()
         self.constant_kernel = bool(rowsum <= 1e-12 * abs(self.K).sum(axis=1).max())
+        #: entries of the last LDLᵀ factor (L + U): the slices' memory estimate
+        self.factor_nnz = 0
 
     def factor(self, c: float) -> Factor:
         """The LDLᵀ factor of ``K − cM`` (near c if c is unstable: :class:`Factor`)."""
@@ -105,6 +107,7 @@ class Factor:
             raise RuntimeError(f"could not factorise K - cM near c = {c:.6g}")
         self.c = c
         self.lu = lu
+        pencil.factor_nnz = int(lu.nnz)
 
     @property
     def neg(self) -> int:

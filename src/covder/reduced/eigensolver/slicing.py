@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import logging
 import os
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -15,7 +16,7 @@ from numpy.typing import NDArray
 
 from covder.reduced.eigensolver.canonical import rayleigh_ritz
 from covder.reduced.eigensolver.job import EigenJob
-from covder.reduced.eigensolver.lanczos import block_lanczos
+from covder.reduced.eigensolver.lanczos import CHUNK, block_lanczos
 from covder.reduced.eigensolver.pencil import Pencil
 
 log = logging.getLogger(__name__)
@@ -34,6 +35,14 @@ LOWEST_SHIFT = 0.6
 #: at least this many slices over all the pencils solved together, so that two cores
 #: share the work; a constant, not the core count, so the result does not depend on it
 MIN_SLICES = 2
+#: working memory (Lanczos bases, factors, Ritz vectors) that slices running side by
+#: side may hold: slices run at once only while their estimates fit in this or in the
+#: size of the eigenvectors returned, whichever is larger (a million unknowns: one at
+#: a time). The result does not depend on it: each slice is computed the same way.
+WORKSPACE_BYTES = 2 * 1024**3
+#: Lanczos vectors per eigenpair of a slice, for the memory estimate (measured: 2.4 in
+#: the lowest slice, up to 4.3 in an interior one)
+VECTORS_PER_PAIR = 4.5
 
 
 def _threads() -> int:
@@ -62,23 +71,50 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
         t1 = time.perf_counter()
         tasks = [(j, s, b[s], b[s + 1], c[s]) for j, (b, c) in enumerate(plans)
                  for s in range(len(c))]
+        gate = threading.BoundedSemaphore(_concurrency(pencils, tasks, nthreads))
+
+        def run(task: tuple) -> tuple[NDArray, NDArray]:
+            with gate:
+                return _slice_task(pencils[task[0]], *task[2:5], task[1], tol)
+
         # largest slices first, so that the threads finish together; each slice is
         # solved in one thread with single-threaded BLAS, so the result does not
         # depend on the number of threads
         order = sorted(range(len(tasks)), key=lambda i: (-tasks[i][4], i))
-        futures = {i: pool.submit(_slice_task, pencils[tasks[i][0]], *tasks[i][2:4],
-                                  tasks[i][4], tasks[i][1], tol) for i in order}
+        futures = {i: pool.submit(run, tasks[i]) for i in order}
         done = [futures[i].result() for i in range(len(tasks))]
+        del futures
         t2 = time.perf_counter()
         out = []
         for jid, (job, p) in enumerate(zip(jobs, pencils, strict=True)):
-            parts = [done[i] for i, t in enumerate(tasks) if t[0] == jid]
-            out.append(rayleigh_ritz(job, p, [r[1] for r in parts], pool))
+            parts = [done[i][1] for i, t in enumerate(tasks) if t[0] == jid]
+            count = sum(done[i][0].size for i, t in enumerate(tasks) if t[0] == jid)
+            for i, t in enumerate(tasks):  # the parts are held by `parts` alone
+                if t[0] == jid:
+                    done[i] = None
+            out.append(rayleigh_ritz(job, p, parts, pool))
+            del parts
             log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)",
-                     sum(r[0].size for r in parts), p.n, len(parts))
+                     count, p.n, len(plans[jid][1]))
     log.info("eigensolve: plan %.2f s, slices %.2f s, Rayleigh-Ritz %.2f s (%d threads)",
              t1 - t0, t2 - t1, time.perf_counter() - t2, nthreads)
     return out
+
+
+def _concurrency(pencils: list[Pencil], tasks: list[tuple], nthreads: int) -> int:
+    """How many slices may run side by side: as many as the threads, while the
+    estimated working sets of that many of the largest fit the budget
+    (WORKSPACE_BYTES or the eigenvectors returned, whichever is larger)."""
+    budget = max(WORKSPACE_BYTES, sum(8 * p.n * p.k for p in pencils))
+    need = max(_slice_bytes(pencils[t[0]], t[4]) for t in tasks)
+    return max(1, min(nthreads, int(budget // need)))
+
+
+def _slice_bytes(p: Pencil, count: int) -> int:
+    """Estimated peak bytes of one slice: its Lanczos basis, its Ritz vectors and its
+    factor (SuperLU: 8-byte values and about 4 bytes of indices an entry)."""
+    vectors = VECTORS_PER_PAIR * count + CHUNK
+    return int(8 * p.n * (vectors + count) + 12 * p.factor_nnz)
 
 
 def _plan_slices(pencils: list[Pencil], pool: ThreadPoolExecutor
