@@ -1,6 +1,7 @@
-"""Smoke tests of covder.tools.bench on tiny icospheres (levels 1-2): the tables have their
-columns and the times are positive. Most run inline; one goes through a spawned
-worker to exercise the subprocess path."""
+"""Tests of covder.tools.bench on tiny icospheres (levels 1-3): the tables have their
+columns, their derived columns (speed-ups, splits, ratios) agree with the measured
+ones, and the eigenvalue checks they report are recounted against dense LAPACK. Most
+run inline; one goes through a spawned worker to exercise the subprocess path."""
 
 from __future__ import annotations
 
@@ -9,8 +10,11 @@ import importlib.util
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.linalg as sla
 
-from covder.core import resources
+import covder
+from covder import shapes
+from covder.core import dec, resources
 from covder.tools import bench
 
 INLINE = bench.Runner("inline")
@@ -41,6 +45,13 @@ def test_covariant_derivative_table():
     assert (df[["covder_peak_mb", "lagrange_peak_mb"]] >= 0).all().all()
 
 
+def _consistent_timing(df):
+    """A best-of-three time under FAST_S, one run at or above it (repeat=True rows)."""
+    fast = df["seconds"] < resources.FAST_S
+    assert (df.loc[fast, "runs"] == resources.REPEATS).all()
+    assert (df.loc[~fast, "runs"] == 1).all()
+
+
 def test_bases_and_nabla_tables():
     df = bench.bench_bases(levels=(2,), direct_levels=(2,), n_vector=12, n_scalar=16,
                            runner=INLINE, nabla_u=True)
@@ -48,14 +59,64 @@ def test_bases_and_nabla_tables():
     tasks = set(df["task"])
     assert {"vector_basis", "scalar_basis", "laplacian1_direct", "nabla_u_matrix",
             "nabla_u_matrix_first"} <= tasks
-    assert (df["seconds"] > 0).all()
+    _consistent_timing(df[df["task"] != "nabla_u_matrix_first"])  # that one runs once
     vb = df[df["task"] == "vector_basis"].iloc[0]
-    assert vb["eigen_s"] > 0 and vb["sharp_s"] >= 0
+    # the library's own eigen / sharp split is a split of the row's time
+    assert 0 < vb["eigen_s"] and 0 <= vb["sharp_s"]
+    assert vb["eigen_s"] + vb["sharp_s"] <= vb["seconds"]
     direct = df[df["task"] == "laplacian1_direct"].iloc[0]
-    assert direct["edges"] == 480 and direct["direct_over_split"] > 0
+    assert direct["edges"] == 480
+    assert direct["direct_over_split"] == pytest.approx(direct["seconds"] / vb["seconds"])
     nab = bench.nabla_rows(df)
     assert set(nab["task"]) == {"nabla_u_matrix", "nabla_u_matrix_first"}
-    assert direct["eig_mismatches"] >= 0
+    # eig_mismatches counts what the direct (single-vector, unchecked) eigsh gets wrong:
+    # recounted here against dense LAPACK, with the split solve itself exact
+    mesh = shapes.icosphere(2)
+    K1, M1 = dec.laplacian1_pencil(mesh)
+    exact = sla.eigh(K1.toarray(), np.diag(M1.diagonal()), eigvals_only=True)[:12]
+    split = covder.VectorBasis(mesh, 12, n_scalar=None).eigenvalues
+    np.testing.assert_allclose(split, exact, rtol=1e-10)  # measured 2e-15
+    w = bench.bases._w_laplacian1_direct(level=2, size=12)["eigenvalues"]
+    missed = int(np.sum(np.abs(w - exact) > 1e-6 * exact))
+    assert direct["eig_mismatches"] == missed  # 2 here: ARPACK misses cluster copies
+    assert direct["max_rel_eig_diff"] == pytest.approx(np.max(np.abs(w - split) / split))
+
+
+def test_eigensolvers_table():
+    """The speed-ups are the baselines' times over the rows', and every solver's
+    eigenvalues equal its baseline's to 1e-10 (issue 26)."""
+    df = bench.bench_eigensolvers(levels=(3,), baseline_levels=(3,), k_scalar=30,
+                                  k_vector=40, runner=INLINE)
+    assert set(zip(df["task"], df["solver"], strict=True)) == {
+        ("scalar_basis", "textbook"), ("scalar_basis", "arpack"), ("scalar_basis", "lanczos"),
+        ("vector_basis", "arpack"), ("vector_basis", "lanczos")}
+    _consistent_timing(df[df["solver"] != "textbook"])  # the textbook call runs once
+    t = df.set_index(["task", "solver"])["seconds"]
+    for (task, solver), row in df.set_index(["task", "solver"]).iterrows():
+        assert row["speedup_textbook"] == pytest.approx(t["scalar_basis", "textbook"]
+                                                        / row["seconds"])
+        if solver == "textbook" or (task, solver) == ("vector_basis", "arpack"):
+            assert np.isnan(row["speedup"]) and np.isnan(row["max_rel_eig_diff"])
+            continue
+        base = ("scalar_basis", "textbook") if task == "scalar_basis" else (
+            "vector_basis", "arpack")
+        assert row["speedup"] == pytest.approx(t[base] / row["seconds"])
+        assert row["max_rel_eig_diff"] <= 1e-10  # measured 1e-14
+
+
+def test_scale_table():
+    """The million-face rows' bookkeeping on a small sphere: the bytes returned are
+    the basis's own array, its peak ratio is peak / returned, and the eigensolver's
+    split is part of the row's time."""
+    df = bench.bench_scale(levels=(3,), k_scalar=20, k_vector=30, runner=INLINE)
+    assert list(df["task"]) == ["scalar_basis", "vector_basis"]
+    sb, vb = df.iloc[0], df.iloc[1]
+    assert sb["returned_mb"] * 2**20 == 1280 * 20 * 8
+    assert vb["returned_mb"] * 2**20 == 30 * 1280 * 3 * 8
+    assert (df["held_mb"] >= df["returned_mb"]).all()
+    assert np.allclose(df["peak_over_returned"], df["peak_mb"] / df["returned_mb"])
+    parts = df[["plan_s", "slices_s", "rayleigh_ritz_s"]]
+    assert (parts > 0).all().all() and (parts.sum(axis=1) <= df["seconds"]).all()
 
 
 @needs_lagrange

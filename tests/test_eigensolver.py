@@ -103,15 +103,16 @@ def test_agrees_with_the_arpack_path():
     assert np.abs(X1 - X2).max() < 1e-7 * np.abs(X2).max()
 
 
-def test_slice_counts_keep_two_slices_and_do_not_depend_on_the_cores():
+def test_slice_counts_do_not_depend_on_the_cores():
     """About SLICE_SIZE eigenvalues a slice, at least MIN_SLICES over the pencils
     solved together, the largest split first; nothing depends on the core count."""
     sc = slicing._slice_counts
     size = slicing.SLICE_SIZE
-    assert sc([0.9 * size]) == [2]  # one pencil: split so that two cores share it
+    assert slicing.MIN_SLICES == 1  # one slice runs its halves in two threads
+    assert sc([0.9 * size]) == [1]
     assert sc([0.7 * size, 0.7 * size]) == [1, 1]  # a VectorBasis: one slice each
     assert sc([0.3 * size, 0.9 * size]) == [1, 1]
-    assert sc([0.2 * size, 0.4 * size]) == [1, 1]
+    assert sc([1.6 * size]) == [2]
     assert sc([4.1 * size]) == [4]
 
 

@@ -7,6 +7,8 @@ eigensolve of the projected block tridiagonal matrix."""
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable, Iterable
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import scipy.linalg as sla
@@ -22,6 +24,12 @@ _SQRT_EPS = np.sqrt(_EPS)
 CHUNK = 64
 #: rows per block when the basis is combined into Ritz vectors
 ROW_BLOCK = 8192
+
+
+def _each(pool: ThreadPoolExecutor | None, fn: Callable, args: Iterable) -> list:
+    """``[fn(a) for a in args]``, in the pool's threads if there is one (the work is
+    split the same way either way, so the bits do not depend on it)."""
+    return [fn(a) for a in args] if pool is None else list(pool.map(fn, args))
 
 
 def _fmul(A: NDArray[np.float64], C: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -55,12 +63,14 @@ class KrylovBasis:
 
     The basis grows by chunks and is never copied: a contiguous basis grown by
     doubling holds the old and the new array at once, which at a million unknowns
-    is gigabytes. The reorthogonalisation GEMMs stream the chunks (memory bound).
+    is gigabytes. The reorthogonalisation streams the chunks (memory bound), in two
+    fixed halves of the rows, side by side if there is a ``pool``.
     """
 
-    def __init__(self, n: int, bs: int) -> None:
-        self.n, self.bs, self.m = n, bs, 0
+    def __init__(self, n: int, bs: int, pool: ThreadPoolExecutor | None = None) -> None:
+        self.n, self.bs, self.m, self.pool = n, bs, 0, pool
         self.chunks: list[NDArray[np.float64]] = []
+        self.halves = [slice(0, n // 2), slice(n // 2, n)]
 
     def block(self, j: int) -> NDArray[np.float64]:
         """Block j, (n, bs), a view."""
@@ -79,19 +89,35 @@ class KrylovBasis:
 
     def project_out(self, W: NDArray[np.float64]) -> None:
         """W ← (I − Q Qᵀ) W in place, one classical Gram–Schmidt pass (every
-        coefficient from the same W)."""
+        coefficient from the same W): Qᵀ W summed over the two row halves, then each
+        half updated."""
         parts = self._parts()
-        coeffs = [P.T @ W for P in parts]
-        for P, C in zip(parts, coeffs, strict=True):
-            W -= _fmul(P, C)
+
+        def coefficients(r: slice) -> list[NDArray]:
+            return [P[r].T @ W[r] for P in parts]
+
+        C0, C1 = _each(self.pool, coefficients, self.halves)
+        coeffs = [a + b for a, b in zip(C0, C1, strict=True)]
+
+        def update(r: slice) -> None:
+            for P, C in zip(parts, coeffs, strict=True):
+                W[r] -= _fmul(P[r], C)
+
+        _each(self.pool, update, self.halves)
 
     def combine(self, S: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Q S, (n, c) row-major, formed row block by row block."""
+        """Q S, (n, c) row-major, formed row block by row block (the two halves of
+        the blocks side by side if there is a pool)."""
         parts = self._parts()
         out = np.empty((self.n, S.shape[1]))
-        for r in range(0, self.n, ROW_BLOCK):
-            rows = slice(r, min(r + ROW_BLOCK, self.n))
-            np.matmul(np.hstack([P[rows] for P in parts]), S, out=out[rows])
+        blocks = [slice(r, min(r + ROW_BLOCK, self.n)) for r in range(0, self.n, ROW_BLOCK)]
+        half = (len(blocks) + 1) // 2
+
+        def rows(bl: list[slice]) -> None:
+            for r in bl:
+                np.matmul(np.hstack([P[r] for P in parts]), S, out=out[r])
+
+        _each(self.pool, rows, [blocks[:half], blocks[half:]])
         return out
 
 
@@ -114,7 +140,7 @@ def _three_term(f: Factor, Q: KrylovBasis, j: int, B_prev: NDArray | None,
     """W = T Q_j − Q_{j−1} B_{j−1}ᵀ − Q_j A_j (with a local reorthogonalisation
     against Q_j) and the symmetric A_j."""
     Qj = Q.block(j)
-    W = f.apply(Qj)
+    W = f.apply(Qj, Q.pool)
     if B_prev is not None:
         W -= _fmul(Q.block(j - 1), B_prev.T)
     Aj = Qj.T @ W
@@ -243,7 +269,7 @@ def _limit(n: int, nl: int, count: int, bs: int) -> int:
 
 def block_lanczos(
     f: Factor, a: float, b: float, count: int, *, seed: int, tol: float,
-    locked: NDArray[np.float64], bs: int = 8,
+    locked: NDArray[np.float64], bs: int = 8, pool: ThreadPoolExecutor | None = None,
 ) -> tuple[NDArray, NDArray]:
     """Shifted block Lanczos with partial reorthogonalisation on
     T = D (K − cM)⁻¹ D; returns the converged Ritz pairs with a ≤ λ < b once there
@@ -253,14 +279,15 @@ def block_lanczos(
     T's eigenvalues are θ = 1 / (λ − c). The projected matrix is block tridiagonal,
     H = [[A₁, B₁ᵀ], [B₁, A₂, B₂ᵀ], …]; a Ritz pair (θ, Q s) has residual
     ‖B_j s_j‖ (s_j the last block of s), and is accepted when that is at most
-    ``tol |θ|``.
+    ``tol |θ|``. ``pool`` (two threads) runs the halves of the solves, of the
+    reorthogonalisation and of the Ritz vectors side by side: the same bits.
     """
     n = f.p.n
     limit = _limit(n, locked.shape[1], count, bs)
     if limit < bs:
         return np.empty(0), np.empty((n, 0))
     rng = np.random.default_rng(seed)
-    Q = KrylovBasis(n, bs)
+    Q = KrylovBasis(n, bs, pool)
     Q.append(_start_block(rng, n, bs, locked))
     A: list[NDArray] = []
     B: list[NDArray] = []

@@ -4,6 +4,8 @@ count ν(c) = #{λ < c} that Sylvester's law of inertia reads off the pivots."""
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -130,9 +132,24 @@ class Factor:
         eta = np.abs(A @ x - b).max() / (norm_a * np.abs(x).max() + np.abs(b).max())
         return bool(eta <= FACTOR_BACKWARD_ERROR)
 
-    def apply(self, Y: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``T Y = D (K − cM)⁻¹ D Y`` with D = M^½, in the pencil's ordering."""
+    def apply(self, Y: NDArray[np.float64], pool: ThreadPoolExecutor | None = None
+              ) -> NDArray[np.float64]:
+        """``T Y = D (K − cM)⁻¹ D Y`` with D = M^½, in the pencil's ordering: the
+        columns in two fixed halves (in two threads if ``pool``), so the bits do not
+        depend on whether the halves run side by side."""
         sq = self.p.sqp[:, None]
-        X = self.lu.solve(np.asfortranarray(sq * Y))
+        B = np.asfortranarray(sq * Y)
+        X = np.empty_like(B)
+        h = (B.shape[1] + 1) // 2
+
+        def solve(cols: slice) -> None:
+            X[:, cols] = self.lu.solve(B[:, cols])
+
+        halves = [slice(0, h), slice(h, B.shape[1])]
+        if pool is None:
+            for cols in halves:
+                solve(cols)
+        else:
+            list(pool.map(solve, halves))
         X *= sq
         return X

@@ -32,9 +32,12 @@ LOWEST_WEIGHT = 2.0
 #: where in the lowest slice its shift lies: nothing below it needs resolving, so the
 #: shift sits nearer the top (fewer Lanczos vectors than at the midpoint)
 LOWEST_SHIFT = 0.6
-#: at least this many slices over all the pencils solved together, so that two cores
-#: share the work; a constant, not the core count, so the result does not depend on it
-MIN_SLICES = 2
+#: at least this many slices over all the pencils solved together (a constant, not the
+#: core count, so the result does not depend on it). One: a slice's solves,
+#: reorthogonalisation and Ritz vectors run in two halves side by side, so one wide
+#: lowest slice keeps two cores busy with fewer Lanczos vectors and factorisations
+#: than two slices (the sphere's lowest 225: 488 vectors against 344 + 352)
+MIN_SLICES = 1
 #: working memory (Lanczos bases, factors, Ritz vectors) that slices running side by
 #: side may hold: slices run at once only while their estimates fit in this or in the
 #: size of the eigenvectors returned, whichever is larger (a million unknowns: one at
@@ -71,11 +74,16 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
         t1 = time.perf_counter()
         tasks = [(j, s, b[s], b[s + 1], c[s]) for j, (b, c) in enumerate(plans)
                  for s in range(len(c))]
-        gate = threading.BoundedSemaphore(_concurrency(pencils, tasks, nthreads))
+        at_once = min(_concurrency(pencils, tasks, nthreads), len(tasks))
+        gate = threading.BoundedSemaphore(at_once)
+        inner = nthreads // at_once  # threads left for the halves inside a slice
 
         def run(task: tuple) -> tuple[NDArray, NDArray]:
             with gate:
-                return _slice_task(pencils[task[0]], *task[2:5], task[1], tol)
+                if inner < 2:
+                    return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, None)
+                with ThreadPoolExecutor(2) as halves:
+                    return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, halves)
 
         # largest slices first, so that the threads finish together; each slice is
         # solved in one thread with single-threaded BLAS, so the result does not
@@ -105,9 +113,22 @@ def _concurrency(pencils: list[Pencil], tasks: list[tuple], nthreads: int) -> in
     """How many slices may run side by side: as many as the threads, while the
     estimated working sets of that many of the largest fit the budget
     (WORKSPACE_BYTES or the eigenvectors returned, whichever is larger)."""
-    budget = max(WORKSPACE_BYTES, sum(8 * p.n * p.k for p in pencils))
     need = max(_slice_bytes(pencils[t[0]], t[4]) for t in tasks)
-    return max(1, min(nthreads, int(budget // need)))
+    return max(1, min(nthreads, int(_budget(pencils) // need)))
+
+
+def _budget(pencils: list[Pencil]) -> int:
+    """Working memory the slices may hold at once: WORKSPACE_BYTES or the size of the
+    eigenvectors returned, whichever is larger."""
+    return max(WORKSPACE_BYTES, sum(8 * p.n * p.k for p in pencils))
+
+
+def _memory_slices(p: Pencil, pencils: list[Pencil]) -> int:
+    """Slices that keep one slice's Lanczos basis within the budget plus the size of
+    the result once more (a million unknowns, k = 200: two slices, one at a time;
+    more would cost a factorisation each, several seconds there)."""
+    basis = 8.0 * p.n * VECTORS_PER_PAIR * p.k
+    return max(1, int(np.ceil(basis / (_budget(pencils) + 16 * p.n * p.k))))
 
 
 def _slice_bytes(p: Pencil, count: int) -> int:
@@ -133,6 +154,7 @@ def _plan_slices(pencils: list[Pencil], pool: ThreadPoolExecutor
         want_hi = p.k + max(12, int(0.15 * p.k))
         windows.append((lo, want_lo, want_hi))
     counts = _slice_counts([0.5 * (w[1] + w[2]) for w in windows])
+    counts = [max(S, _memory_slices(p, pencils)) for p, S in zip(pencils, counts, strict=True)]
     for p, (lo, want_lo, want_hi), S in zip(pencils, windows, counts, strict=True):
         hi = 4.0 * np.pi * p.scale * want_lo * 1.05
         guesses.append((lo, want_lo, want_hi, _boundaries(lo, hi, S)))
@@ -205,10 +227,12 @@ def _bracket(p: Pencil, lo: float, hi: float, nu: int, want_lo: int, want_hi: in
     return best
 
 
-def _slice_task(p: Pencil, a: float, b: float, count: int, seed: int, tol: float):
+def _slice_task(p: Pencil, a: float, b: float, count: int, seed: int, tol: float,
+                pool: ThreadPoolExecutor | None = None):
     """All ``count`` eigenpairs with a ≤ λ < b, in the pencil's ordering; missed
     copies of repeated eigenvalues are recovered by restarting the Lanczos
-    process deflated against the pairs already found."""
+    process deflated against the pairs already found. ``pool``: two threads for the
+    halves of the Lanczos steps (the same bits without)."""
     f = p.factor(a + (LOWEST_SHIFT if seed == 0 else 0.5) * (b - a))
     lam = np.empty(0)
     Y = np.empty((p.n, 0))  # D-scaled (Euclidean-orthonormal) eigenvectors
@@ -221,7 +245,7 @@ def _slice_task(p: Pencil, a: float, b: float, count: int, seed: int, tol: float
         if need <= 0:
             break
         l_new, Y_new = block_lanczos(f, a, b, need, seed=1000 * seed + attempt, tol=tol,
-                                      locked=Y)
+                                      locked=Y, pool=pool)
         if l_new.size == 0:
             break
         lam = np.concatenate([lam, l_new])

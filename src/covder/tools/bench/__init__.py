@@ -18,6 +18,10 @@ atomically:
     default spectrum-slicing solver against the ARPACK path and the textbook
     ``eigsh`` call on the same pencil, in one process per level, with speed-ups and
     eigenvalue differences.
+``scale.csv``
+    Issue 26: ``ScalarBasis(mesh, 200)`` and ``VectorBasis(mesh, 300)`` on the
+    1,310,720-face icosphere, each in its own process: time, peak memory, the bytes
+    returned and held, the eigensolver's plan / slices / Rayleigh–Ritz split.
 ``nabla_u.csv``
     Task 5: ``nabla_u_matrix(basis, U)`` for the 300-field bases of task 3 (measured in
     the same worker process, right after the basis is built).
@@ -74,6 +78,7 @@ _NAMES = {
     "nabla_rows": "covder.tools.bench.bases",
     "bench_eigensolvers": "covder.tools.bench.eigensolvers",
     "bench_peers": "covder.tools.bench.peers",
+    "bench_scale": "covder.tools.bench.scale",
     "bench_fluids": "covder.tools.bench.apps",
     "bench_curvature": "covder.tools.bench.apps",
     "bench_connection": "covder.tools.bench.apps",

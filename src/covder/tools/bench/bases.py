@@ -29,12 +29,16 @@ class _LogCapture(logging.Handler):
 
 
 def _vector_basis_split(records: list[logging.LogRecord]) -> tuple[float, float]:
-    """(eigen, sharp) seconds from VectorBasis's log line, NaN if it is not found."""
+    """(eigen, sharp) seconds from VectorBasis's log lines, each the best over the
+    runs (as the row's time is), NaN if none is found."""
+    parts = []
     for r in records:
         if str(r.msg).startswith("VectorBasis(") and isinstance(r.args, tuple):
             with contextlib.suppress(IndexError, TypeError, ValueError):
-                return float(r.args[2]), float(r.args[3])
-    return float("nan"), float("nan")
+                parts.append((float(r.args[2]), float(r.args[3])))
+    if not parts:
+        return float("nan"), float("nan")
+    return min(p[0] for p in parts), min(p[1] for p in parts)
 
 
 def _w_bases(level: int, n_vector: int, n_scalar: int, nabla_u: bool = False) -> dict:

@@ -41,18 +41,22 @@ class Plan:
     # at level 7 they alone would take most of half an hour on two cores
     eigen_baseline_levels: Sequence[int] = (4, 5, 6)
     eigen_sizes: tuple[int, int] = (200, 300)
+    #: issue 26: the bases at a million faces, each in its own process
+    scale_levels: Sequence[int] = (8,)
 
 
 FULL = Plan((3, 4, 5, 6, 7), (4, 5, 6), (4, 5), (3, 4, 5, 6, 7), 300, 100, "fresh")
 #: small levels and bases (VectorBasis(300) needs level >= 3, and takes ~30 s there)
-QUICK = Plan((2, 3, 4), (2, 3), (2, 3), (2, 3, 4), 40, 20, "reuse", (3, 4), (3, 4), (60, 80))
-TASKS = ("covariant_derivative", "bases", "eigensolvers", "nabla_u", "peers", "fluids",
-         "curvature", "connection", "transport")
+QUICK = Plan((2, 3, 4), (2, 3), (2, 3), (2, 3, 4), 40, 20, "reuse", (3, 4), (3, 4), (60, 80),
+             (4,))
+TASKS = ("covariant_derivative", "bases", "eigensolvers", "scale", "nabla_u", "peers",
+         "fluids", "curvature", "connection", "transport")
 
 EPILOG = """tasks (each writes OUT/<task>.csv; the others' earlier CSVs are kept):
   covariant_derivative  full-resolution covariant derivative vs lagrange (tasks 1-2)
   bases                 ScalarBasis, VectorBasis, the direct 1-form solve (task 3)
   eigensolvers          spectrum slicing vs ARPACK vs the textbook eigsh (issue 11)
+  scale                 ScalarBasis(200), VectorBasis(300) at 1.3 M faces: time, peak (26)
   nabla_u               nabla_u_matrix on the task-3 bases (task 5)
   peers                 potpourri3d and lagrange operators (task 4)
   fluids                reduced Euler model: build, rhs, 1000 steps
@@ -109,6 +113,7 @@ def run(args: argparse.Namespace) -> int:
     from covder.tools.bench.eigensolvers import bench_eigensolvers
     from covder.tools.bench.peers import bench_peers
     from covder.tools.bench.report import plot_scaling, write_csv, write_readme
+    from covder.tools.bench.scale import bench_scale
 
     plan = QUICK if args.quick else FULL
     if args.blas_threads > 0:  # spawned workers inherit the environment
@@ -152,6 +157,11 @@ def run(args: argparse.Namespace) -> int:
                 plan.eigen_levels, plan.eigen_baseline_levels, *plan.eigen_sizes,
                 runner=runner)
             write_csv(df, out / "eigensolvers.csv")
+        if "scale" in args.tasks:
+            k_scalar, k_vector = plan.eigen_sizes
+            tables["scale"] = df = bench_scale(plan.scale_levels, k_scalar, k_vector,
+                                               runner=Runner("fresh"))
+            write_csv(df, out / "scale.csv")
         if "peers" in args.tasks:
             tables["peers"] = df = bench_peers(plan.peer_levels, runner)
             write_csv(df, out / "peers.csv")

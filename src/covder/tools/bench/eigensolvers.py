@@ -66,8 +66,10 @@ def bench_eigensolvers(levels: Iterable[int] = (4, 5, 6, 7),
     ``lanczos`` (``ScalarBasis(mesh, 200)``), ``vector_basis`` / ``arpack`` and
     ``lanczos`` (``VectorBasis(mesh, 300, n_scalar=None)``). ``speedup`` is the
     baseline's time over the row's (the textbook call for scalar rows, the ARPACK
-    VectorBasis for vector rows); ``max_rel_eig_diff`` the largest eigenvalue
-    difference to the same baseline, relative to max(|λ|, 1).
+    VectorBasis for vector rows); ``speedup_textbook`` the textbook call's time over
+    the row's for every row (issue 26 states the VectorBasis target so: "12× of the
+    textbook time"); ``max_rel_eig_diff`` the largest eigenvalue difference to the
+    row's baseline, relative to max(|λ|, 1).
     """
     runner = runner or Runner()
     base_levels = set(baseline_levels)
@@ -86,15 +88,18 @@ def bench_eigensolvers(levels: Iterable[int] = (4, 5, 6, 7),
             if key not in r:
                 continue
             m, w = r[key]
-            extra = {"solver": solver, "speedup": NAN, "max_rel_eig_diff": NAN}
+            extra = {"solver": solver, "speedup": NAN, "speedup_textbook": NAN,
+                     "max_rel_eig_diff": NAN}
             if base is not None and base in r:
                 mb, wb = r[base]
                 extra["speedup"] = mb.seconds / m.seconds
                 extra["max_rel_eig_diff"] = _rel_diff(w, wb)
+            if "textbook" in r:
+                extra["speedup_textbook"] = r["textbook"][0].seconds / m.seconds
             progress(f"{task} {solver} ({size})", L, m,
                       f"[speedup {extra['speedup']:.2f}, eig diff "
                       f"{extra['max_rel_eig_diff']:.1e}]")
             rows.append(basis_row(task, L, r["faces"], size, m, **extra))
     cols = ["task", "solver", "level", "faces", "size", "seconds", "runs", "peak_mb",
-            "speedup", "max_rel_eig_diff", "loadavg"]
+            "speedup", "speedup_textbook", "max_rel_eig_diff", "loadavg"]
     return pd.DataFrame(rows).reindex(columns=cols)

@@ -217,6 +217,7 @@ def write_readme(tables: dict[str, pd.DataFrame], path: str | os.PathLike, *,
               "bases": "Bases (task 3)",
               "eigensolvers": "Eigensolvers: spectrum-slicing Lanczos vs ARPACK and the "
                               "textbook eigsh, one process per level",
+              "scale": "Eigenbases at 1.3 M faces, one process each (peak above the mesh)",
               "nabla_u": "nabla_u_matrix (task 5)",
               "peers": "Peers (task 4)",
               "fluids": "Fluids: model build, one rhs, 1000 steps (inviscid and ν = 0.05)",

@@ -1,0 +1,128 @@
+"""Issue 26: the eigenbases at a million faces (``scale.csv``): ``ScalarBasis(200)``
+and ``VectorBasis(300)`` on the level-8 icosphere (1,310,720 faces), each in its own
+fresh process, with the time, the peak memory, the bytes the basis returns (and holds)
+and the eigensolver's own split of the time."""
+
+from __future__ import annotations
+
+import logging
+import re
+import sys
+from collections.abc import Iterable
+
+import numpy as np
+import pandas as pd
+
+from covder.core.resources import measure
+from covder.tools.bench.bases import basis_row
+from covder.tools.bench.runner import NAN, Runner, progress, safe_run
+
+__all__ = ["bench_scale", "held_bytes", "available_bytes"]
+
+#: a VectorBasis needs about this many times the bytes it holds at its peak (its
+#: 1-forms and fields, the eigenvectors and the transients of the Whitney Gram)
+VECTOR_PEAK_OVER_HELD = 1.5
+_GIB = 1024.0**3
+
+
+def held_bytes(basis: object) -> int:
+    """Bytes of the numpy arrays a basis object holds as attributes (the mesh and
+    the scalar basis it refers to excluded)."""
+    return int(sum(v.nbytes for k, v in vars(basis).items()
+                   if isinstance(v, np.ndarray) and k not in ("mesh", "_scalar")))
+
+
+def available_bytes() -> float:
+    """MemAvailable of /proc/meminfo in bytes (inf where there is none)."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return 1024.0 * int(line.split()[1])
+    except OSError:
+        pass
+    return float("inf")
+
+
+class _Split(logging.Handler):
+    """The eigensolver's log line 'plan %.2f s, slices %.2f s, Rayleigh-Ritz %.2f s'."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.INFO)
+        self.parts: list[tuple[float, float, float]] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        m = re.search(r"plan ([\d.]+) s, slices ([\d.]+) s, Rayleigh-Ritz ([\d.]+) s",
+                      record.getMessage())
+        if m:
+            self.parts.append(tuple(float(x) for x in m.groups()))
+
+
+def _w_scale(level: int, kind: str, size: int) -> dict:
+    """One basis at ``level`` in this (fresh) process: the mesh is set-up, the basis
+    is measured (its own peak reset)."""
+    from covder.reduced.basis import ScalarBasis, VectorBasis
+    from covder.shapes import icosphere
+
+    mesh = icosphere(level)
+    split = _Split()
+    logger = logging.getLogger("covder.reduced.eigensolver.slicing")
+    logger.addHandler(split)
+    logger.setLevel(logging.INFO)
+    try:
+        if kind == "scalar":
+            m = measure(lambda: ScalarBasis(mesh, size), keep=True, repeat=False)
+        else:
+            m = measure(lambda: VectorBasis(mesh, size, n_scalar=None), keep=True,
+                        repeat=False)
+    finally:
+        logger.removeHandler(split)
+    basis = m.result
+    m.result = None
+    returned = (basis.functions.nbytes if kind == "scalar" else basis.fields.nbytes)
+    plan, slices, rr = np.sum(split.parts, axis=0) if split.parts else (NAN,) * 3
+    return {"faces": mesh.n_faces, "m": m, "returned": returned, "held": held_bytes(basis),
+            "plan_s": plan, "slices_s": slices, "rayleigh_ritz_s": rr}
+
+
+def _vector_estimate(level: int, size: int) -> float:
+    """Bytes a VectorBasis(size) holds on the icosphere of ``level``: its fields (F × 3)
+    and 1-forms (E) per field."""
+    faces = 20 * 4**level
+    return 8.0 * size * (3 * faces + 1.5 * faces) * VECTOR_PEAK_OVER_HELD
+
+
+def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int = 300,
+                runner: Runner | None = None) -> pd.DataFrame:
+    """Issue 26: ``ScalarBasis(mesh, k_scalar)`` and ``VectorBasis(mesh, k_vector,
+    n_scalar=None)`` per level, each in its own worker. Columns: ``seconds``,
+    ``peak_mb`` (above the mesh's set-up), ``returned_mb`` (``functions`` /
+    ``fields``), ``held_mb`` (every array the basis holds), ``peak_over_returned``,
+    and the eigensolver's ``plan_s`` / ``slices_s`` / ``rayleigh_ritz_s``. A
+    VectorBasis whose estimated peak exceeds the memory available is skipped (a row of
+    NaN, and a line on stderr), not run into the out-of-memory killer."""
+    runner = runner or Runner()
+    rows: list[dict] = []
+    for L in levels:
+        for kind, size in (("scalar", k_scalar), ("vector", k_vector)):
+            task = f"{kind}_basis"
+            need = _vector_estimate(L, size) if kind == "vector" else 0.0
+            if need > available_bytes():
+                print(f"[bench] {task} level {L} skipped: needs about {need / _GIB:.1f} "
+                      f"GiB, {available_bytes() / _GIB:.1f} GiB available", file=sys.stderr)
+                continue
+            r = safe_run(runner, task, L, _w_scale, level=L, kind=kind, size=size)
+            if not r:
+                continue
+            m = r["m"]
+            extra = {"returned_mb": r["returned"] / 2**20, "held_mb": r["held"] / 2**20,
+                     "peak_over_returned": m.peak_mb * 2**20 / r["returned"],
+                     "plan_s": r["plan_s"], "slices_s": r["slices_s"],
+                     "rayleigh_ritz_s": r["rayleigh_ritz_s"]}
+            progress(f"{task} ({size})", L, m,
+                     f"[returns {extra['returned_mb']:.0f} MiB, peak/returned "
+                     f"{extra['peak_over_returned']:.2f}]")
+            rows.append(basis_row(task, L, r["faces"], size, m, **extra))
+    cols = ["task", "level", "faces", "size", "seconds", "peak_mb", "returned_mb", "held_mb",
+            "peak_over_returned", "plan_s", "slices_s", "rayleigh_ritz_s", "loadavg"]
+    return pd.DataFrame(rows).reindex(columns=cols)
