@@ -242,9 +242,9 @@ class _RecordingFactor:
     def __init__(self, f):
         self.f, self.p, self.c, self.blocks = f, f.p, f.c, []
 
-    def apply(self, Y):
+    def apply(self, Y, pool=None):
         self.blocks.append(np.array(Y))
-        return self.f.apply(Y)
+        return self.f.apply(Y, pool)
 
 
 def test_lanczos_blocks_are_orthonormal_before_rayleigh_ritz(ico3_pencils):
@@ -280,3 +280,20 @@ def test_eigenvectors_have_the_solver_tolerance_residual(ico3_pencils):
     R = K @ X - (Md[:, None] * X) * w
     r = np.sqrt((R**2 / Md[:, None]).sum(axis=0)) / np.maximum(w, w[1])
     assert r.max() < 1e-9
+
+
+def test_a_kernel_of_dimension_two_is_found_whole():
+    """Two components (two spheres' face pencils side by side): two constants in the
+    kernel. The lowest slice locks the global constant and the Lanczos process finds
+    the other; the spectrum equals LAPACK's and the basis is M-orthonormal."""
+    a, b = shapes.icosphere(3), shapes.icosphere(2)
+    (Ka, Ma), (Kb, Mb) = dec.laplacian2_pencil(a), dec.laplacian2_pencil(b)
+    K = sp.block_diag([Ka, Kb]).tocsr()
+    M = sp.diags(np.concatenate([Ma.diagonal(), Mb.diagonal()]))
+    points = np.vstack([a.barycenters, b.barycenters + 3.0])
+    w, X = smallest_eigenpairs(K, M, 60, scale=1 / (a.total_area + b.total_area),
+                               points=points, solver="lanczos")
+    wd, _ = _dense(K, M)
+    assert np.abs(w[:2]).max() < 1e-12 and w[2] > 1.0  # measured 4e-15, 2.01
+    np.testing.assert_allclose(w[2:], wd[2:60], rtol=1e-10)
+    assert np.abs(X.T @ (M.diagonal()[:, None] * X) - np.eye(60)).max() < 1e-12  # 2e-15

@@ -20,7 +20,11 @@ Solvers
     reorthogonalised only when it reaches √ε. Factorisations use SuperLU in
     symmetric mode on a METIS nested-dissection ordering (pymetis), which has a
     third of the fill of SuperLU's own COLAMD ordering on these matrices. Slices are
-    independent: on two or more cores they run side by side (see *Threads*).
+    independent: on two or more cores they run side by side, and a slice running
+    alone runs its solves and reorthogonalisation in two halves side by side (see
+    *Threads*). The Lanczos basis is kept in column chunks and never copied; a
+    pencil of a million unknowns is cut into more slices, run one at a time, so that
+    one slice's basis stays near the size of the result (*Memory*).
 ``"arpack"``
     The textbook call, ``scipy.sparse.linalg.eigsh`` in shift-invert mode below the
     spectrum, followed by the inertia count and the recovery of copies of repeated
@@ -32,7 +36,20 @@ Solvers
 Threads
 -------
 Slices run side by side in ``COVDER_THREADS`` threads (default: the available
-cores), each with single-threaded BLAS; SuperLU and BLAS release the GIL.
+cores), each with single-threaded BLAS; SuperLU and BLAS release the GIL. A slice
+with threads to spare (one pencil, one slice) splits its block solves by columns and
+its Gram–Schmidt passes, Ritz vectors and Rayleigh–Ritz products by rows into two
+fixed halves, so the bits are the same with one thread or two.
+
+Memory
+------
+A slice holds its Lanczos basis (about 2.2 to 4.3 vectors per eigenpair), its LDLᵀ
+factor and its Ritz vectors. Slices run side by side only while their estimated
+working sets fit in ``slicing.WORKSPACE_BYTES`` or in the size of the result,
+whichever is larger, and a pencil is cut into more slices when one slice's basis
+would exceed that budget plus the result's size once more. The final Rayleigh–Ritz
+step goes row block by row block, so beyond the slices' vectors it allocates only
+the result.
 
 Determinism
 -----------
