@@ -64,7 +64,8 @@ EPILOG = """tasks (each writes OUT/<task>.csv; the others' earlier CSVs are kept
   connection            connection Laplacian and its spectrum vs the peers (sphere)
   transport             full-resolution transport, one turn (sphere)
 
-The full sweep takes about ten minutes on two cores; --quick is a smoke run."""
+The full sweep takes about twenty minutes on two cores (scale alone about five);
+--quick is a smoke run."""
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
@@ -97,11 +98,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     return run(parser("python -m covder.tools.bench").parse_args(argv))
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run the tasks in ``args.tasks`` with the plan of ``args.quick``; write each
-    table, ``scaling.png`` and ``README.md`` to ``args.out``. Returns 0."""
-    import pandas as pd
-
+def _run_tasks(args: argparse.Namespace, plan: Plan, runner: Runner, out: Path,
+               tables: dict) -> None:
+    """Run each task of ``args.tasks``, writing its CSV and filling ``tables``."""
     from covder.tools.bench.apps import (
         bench_connection,
         bench_curvature,
@@ -112,8 +111,62 @@ def run(args: argparse.Namespace) -> int:
     from covder.tools.bench.covariant import bench_covariant_derivative
     from covder.tools.bench.eigensolvers import bench_eigensolvers
     from covder.tools.bench.peers import bench_peers
-    from covder.tools.bench.report import plot_scaling, write_csv, write_readme
+    from covder.tools.bench.report import write_csv
     from covder.tools.bench.scale import bench_scale
+
+    if "covariant_derivative" in args.tasks:
+        tables["covariant_derivative"] = df = bench_covariant_derivative(
+            plan.covariant_levels, runner)
+        write_csv(df, out / "covariant_derivative.csv")
+    if "bases" in args.tasks:
+        df = bench_bases(plan.basis_levels, plan.direct_levels, plan.n_vector,
+                         plan.n_scalar, runner, nabla_u="nabla_u" in args.tasks)
+        if "nabla_u" in args.tasks:
+            tables["nabla_u"] = nabla_rows(df)
+            write_csv(tables["nabla_u"], out / "nabla_u.csv")
+            df = df[~df["task"].astype(str).str.startswith("nabla_u_matrix")]
+        tables["bases"] = df = df.reset_index(drop=True)
+        write_csv(df, out / "bases.csv")
+    elif "nabla_u" in args.tasks:
+        tables["nabla_u"] = bench_nabla_u(plan.basis_levels, plan.n_vector, runner,
+                                          plan.n_scalar)
+        write_csv(tables["nabla_u"], out / "nabla_u.csv")
+    if "eigensolvers" in args.tasks:
+        tables["eigensolvers"] = df = bench_eigensolvers(
+            plan.eigen_levels, plan.eigen_baseline_levels, *plan.eigen_sizes,
+            runner=runner)
+        write_csv(df, out / "eigensolvers.csv")
+    if "scale" in args.tasks:
+        k_scalar, k_vector = plan.eigen_sizes
+        tables["scale"] = df = bench_scale(plan.scale_levels, k_scalar, k_vector,
+                                           runner=Runner("fresh"))
+        write_csv(df, out / "scale.csv")
+    if "peers" in args.tasks:
+        tables["peers"] = df = bench_peers(plan.peer_levels, runner)
+        write_csv(df, out / "peers.csv")
+    if "fluids" in args.tasks:
+        level, nv = (3, 40) if args.quick else (5, 300)
+        tables["fluids"] = df = bench_fluids(level, nv, min(49, nv), 1000)
+        write_csv(df, out / "fluids.csv")
+    if "curvature" in args.tasks:
+        tables["curvature"] = df = bench_curvature((2, 3) if args.quick else (3, 4, 5, 6),
+                                                   40 if args.quick else 200)
+        write_csv(df, out / "curvature.csv")
+    if "connection" in args.tasks:
+        tables["connection"] = df = (bench_connection(3, 40, 60, 12) if args.quick
+                                     else bench_connection(5, 300, 200, 30))
+        write_csv(df, out / "connection.csv")
+    if "transport" in args.tasks:
+        tables["transport"] = df = bench_transport((2, 3) if args.quick else (4, 5, 6))
+        write_csv(df, out / "transport.csv")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the tasks in ``args.tasks`` with the plan of ``args.quick``; write each
+    table, ``scaling.png`` and ``README.md`` to ``args.out``. Returns 0."""
+    import pandas as pd
+
+    from covder.tools.bench.report import plot_scaling, write_readme
 
     plan = QUICK if args.quick else FULL
     if args.blas_threads > 0:  # spawned workers inherit the environment
@@ -135,51 +188,7 @@ def run(args: argparse.Namespace) -> int:
 
     blas = threadpool_limits(args.blas_threads) if args.blas_threads > 0 else None
     with Runner(args.runner or plan.runner) as runner:
-        if "covariant_derivative" in args.tasks:
-            tables["covariant_derivative"] = df = bench_covariant_derivative(
-                plan.covariant_levels, runner)
-            write_csv(df, out / "covariant_derivative.csv")
-        if "bases" in args.tasks:
-            df = bench_bases(plan.basis_levels, plan.direct_levels, plan.n_vector,
-                             plan.n_scalar, runner, nabla_u="nabla_u" in args.tasks)
-            if "nabla_u" in args.tasks:
-                tables["nabla_u"] = nabla_rows(df)
-                write_csv(tables["nabla_u"], out / "nabla_u.csv")
-                df = df[~df["task"].astype(str).str.startswith("nabla_u_matrix")]
-            tables["bases"] = df = df.reset_index(drop=True)
-            write_csv(df, out / "bases.csv")
-        elif "nabla_u" in args.tasks:
-            tables["nabla_u"] = bench_nabla_u(plan.basis_levels, plan.n_vector, runner,
-                                              plan.n_scalar)
-            write_csv(tables["nabla_u"], out / "nabla_u.csv")
-        if "eigensolvers" in args.tasks:
-            tables["eigensolvers"] = df = bench_eigensolvers(
-                plan.eigen_levels, plan.eigen_baseline_levels, *plan.eigen_sizes,
-                runner=runner)
-            write_csv(df, out / "eigensolvers.csv")
-        if "scale" in args.tasks:
-            k_scalar, k_vector = plan.eigen_sizes
-            tables["scale"] = df = bench_scale(plan.scale_levels, k_scalar, k_vector,
-                                               runner=Runner("fresh"))
-            write_csv(df, out / "scale.csv")
-        if "peers" in args.tasks:
-            tables["peers"] = df = bench_peers(plan.peer_levels, runner)
-            write_csv(df, out / "peers.csv")
-        if "fluids" in args.tasks:
-            level, nv = (3, 40) if args.quick else (5, 300)
-            tables["fluids"] = df = bench_fluids(level, nv, min(49, nv), 1000)
-            write_csv(df, out / "fluids.csv")
-        if "curvature" in args.tasks:
-            tables["curvature"] = df = bench_curvature((2, 3) if args.quick else (3, 4, 5, 6),
-                                                       40 if args.quick else 200)
-            write_csv(df, out / "curvature.csv")
-        if "connection" in args.tasks:
-            tables["connection"] = df = (bench_connection(3, 40, 60, 12) if args.quick
-                                         else bench_connection(5, 300, 200, 30))
-            write_csv(df, out / "connection.csv")
-        if "transport" in args.tasks:
-            tables["transport"] = df = bench_transport((2, 3) if args.quick else (4, 5, 6))
-            write_csv(df, out / "transport.csv")
+        _run_tasks(args, plan, runner, out, tables)
     if blas is not None:
         blas.restore_original_limits()
     plot_scaling(tables, out / "scaling.png")
