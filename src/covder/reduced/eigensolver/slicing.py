@@ -74,13 +74,14 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
         t1 = time.perf_counter()
         tasks = [(j, s, b[s], b[s + 1], c[s]) for j, (b, c) in enumerate(plans)
                  for s in range(len(c))]
-        at_once = min(_concurrency(pencils, tasks, nthreads), len(tasks))
-        gate = threading.BoundedSemaphore(at_once)
-        inner = nthreads // at_once  # threads left for the halves inside a slice
+        gate = threading.BoundedSemaphore(_concurrency(pencils, tasks, nthreads))
 
+        # every slice runs its halves in two threads when there are two cores: slices
+        # of unequal size (a VectorBasis's vertex and face pencils) then share the
+        # cores until the smaller one ends, and the larger one has both after it
         def run(task: tuple) -> tuple[NDArray, NDArray]:
             with gate:
-                if inner < 2:
+                if nthreads < 2:
                     return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, None)
                 with ThreadPoolExecutor(2) as halves:
                     return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, halves)
