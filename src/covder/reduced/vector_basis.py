@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from covder.core import dec
 from covder.core.mesh import Mesh
 from covder.reduced.components import component_eigenpairs
-from covder.reduced.eigensolver import EigenJob
+from covder.reduced.eigensolver import CLUSTER_RTOL, EigenJob
 from covder.reduced.forms import (
     COEXACT,
     EXACT,
@@ -211,7 +211,10 @@ class VectorBasis:
             lam = np.concatenate([np.zeros(2 * g), w0, w2])
             kinds = np.concatenate([np.full(2 * g, HARMONIC), np.full(w0.size, EXACT),
                                     np.full(w2.size, COEXACT)])
-            order = np.lexsort((kinds, lam))[:nd]
+            comp = np.concatenate([np.zeros(2 * g, dtype=np.int64),
+                                   mesh.vertex_components[np.argmax(np.abs(X0), axis=0)],
+                                   mesh.face_components[np.argmax(np.abs(X2), axis=0)]])
+            order = _cluster_order(lam, kinds, comp)[:nd]
             # each list must extend past the cut (or be complete), else an eigenvalue
             # below the cut could be missing from it
             cut = lam[order[-1]]
@@ -466,6 +469,26 @@ class VectorBasis:
         return (f"VectorBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
                 f"n_scalar={self.n_scalar}, construction={self.construction!r}, "
                 f"dual={self.dual!r})")
+
+
+def _cluster_order(lam: NDArray[np.float64], kinds: NDArray, comp: NDArray[np.int64]
+                   ) -> NDArray[np.intp]:
+    """Candidates by eigenvalue; ties (one cluster within CLUSTER_RTOL) by kind, then
+    by rank within their component (``comp``, the component each eigenvector lives
+    on), then by component. The equal eigenvalues of identical components differ by
+    round-off: which of them falls below the cut must not depend on it, and a cluster
+    that the cut splits is shared member by member."""
+    o = np.argsort(lam, kind="stable")
+    w = lam[o]
+    scale = float(np.abs(lam).max()) if lam.size else 1.0
+    gap = np.diff(w) > CLUSTER_RTOL * np.maximum(np.abs(w[1:]), 1e-3 * scale)
+    cluster = np.empty(lam.size, dtype=np.int64)
+    cluster[o] = np.concatenate([[0], np.cumsum(gap)])
+    rank = np.zeros(lam.size, dtype=np.int64)
+    for key in set(zip(kinds.tolist(), comp.tolist(), strict=True)):
+        sel = np.flatnonzero((kinds == key[0]) & (comp == key[1]))
+        rank[sel] = np.arange(sel.size)
+    return np.lexsort((comp, rank, kinds, cluster))
 
 
 def check_vector_basis(basis: VectorBasis) -> VectorBasis:
