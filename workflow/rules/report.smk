@@ -8,6 +8,9 @@ rule make_paper_table:
     input:
         tables=P.paper_table_inputs(),
         code=covder_source("covder.tools.paper_table"),
+        # the paper's numbers (package data beside the module)
+        paper_values=os.path.join(os.path.dirname(covder_source("covder.tools.paper_table")),
+                                  "paper_values.yaml"),
     output:
         table=res("tables/paper_vs_ours.csv"),
         markdown=res("tables/paper_vs_ours.md"),

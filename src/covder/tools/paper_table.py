@@ -9,174 +9,51 @@ never typed here. :func:`to_markdown` renders the table as a pipe table.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
-__all__ = ["PAPER_VALUES", "COLUMNS", "build_paper_table", "to_markdown"]
+__all__ = ["PAPER_VALUES", "PAPER_VALUES_FILE", "COLUMNS", "load_paper_values",
+           "build_paper_table", "to_markdown"]
+
+#: where the paper's numbers live (package data, shipped with covder)
+PAPER_VALUES_FILE = Path(__file__).with_name("paper_values.yaml")
+
+_FIELDS = ("figure", "paper", "analytic", "claim")
+
+
+def load_paper_values(path: str | os.PathLike = PAPER_VALUES_FILE) -> dict[str, dict[str, Any]]:
+    """The paper's numbers: claim key -> ``{figure, paper, analytic, claim}`` from the
+    YAML data file ``path`` (:data:`PAPER_VALUES_FILE`). ``paper`` / ``analytic`` are
+    floats or None. A malformed entry raises ValueError naming it."""
+    import yaml
+
+    with open(path, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh)
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a mapping of claim keys, got {type(data).__name__}")
+    for key, spec in data.items():
+        if not isinstance(spec, dict) or set(spec) != set(_FIELDS):
+            raise ValueError(f"{path}: entry {key!r} must have exactly the fields "
+                             f"{', '.join(_FIELDS)}; got {spec!r}")
+        for f in ("paper", "analytic"):
+            v = spec[f]
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
+                raise ValueError(f"{path}: {key}.{f} must be a number or null; got {v!r}")
+            spec[f] = None if v is None else float(v)
+        if not isinstance(spec["claim"], str) or not isinstance(spec["figure"], str):
+            raise ValueError(f"{path}: {key}.claim and .figure must be text")
+    return data
+
 
 #: claim key -> paper value (None where the paper only plots a qualitative result),
-#: figure/section, analytic (continuous) value and a one-line claim text
-PAPER_VALUES: dict[str, dict[str, Any]] = {
-    "fig03_slope": dict(figure="Fig. 3", paper=None, analytic=None,
-                        claim="RMSE of ∇̃_U V on the sphere converges polynomially in h "
-                              "(log-log slope > 0)"),
-    "fig04_slope": dict(figure="Fig. 4", paper=None, analytic=None,
-                        claim="RMSE of properties 4-7 on the ellipsoid converges "
-                              "polynomially in h (slope m > 0)"),
-    "fig06_angle_error": dict(figure="Fig. 6", paper=None, analytic=0.0,
-                              claim="parallel-transport angle error decreases with N_D "
-                                    "(largest N_D)"),
-    "fig06_norm_ratio": dict(figure="Sec. 4.1", paper=1.0, analytic=1.0,
-                             claim="Γ_{U,t} (exp of a skew operator) preserves ‖U‖"),
-    "fig06_expm": dict(figure="Sec. 4.1", paper=None, analytic=0.0,
-                       claim="expm and expm_multiply give the same transport "
-                             "(relative difference)"),
-    "lemma4_skew": dict(figure="Lemma 4", paper=0.0, analytic=0.0,
-                        claim="∇̃_U is antisymmetric for divergence-free U "
-                              "(skew defect)"),
-    "bracket_uu": dict(figure="Sec. 4 ([U, U] = 0)", paper=0.0, analytic=0.0,
-                       claim="[U, U] = 0 (largest residual over the fields)"),
-    "fig02_geodesic": dict(figure="Fig. 2", paper=None, analytic=None,
-                           claim="‖∇̃_U U‖ is small on geodesic parallels (mean there; "
-                                 "analytic = exact mean)"),
-    "fig02_elsewhere": dict(figure="Fig. 2", paper=None, analytic=None,
-                            claim="‖∇̃_U U‖ away from the geodesic parallels (mean; "
-                                  "analytic = exact mean)"),
-    "fig12_ours": dict(figure="Fig. 12 / Sec. 5.2", paper=0.9515, analytic=1.0,
-                       claim="smallest Dirichlet energy on the unit sphere (ours)"),
-    "fig12_knoppel": dict(figure="Fig. 12 / Sec. 5.2", paper=1.0017, analytic=1.0,
-                          claim="smallest Dirichlet energy, Knöppel et al. 2013 "
-                                "(ours = potpourri3d peer)"),
-    "steady_killing": dict(figure="Sec. 5.3 (steady states)", paper=1e-4, analytic=0.0,
-                           claim="steady-state residual ‖P_curl(∇̃_U U)‖/‖U‖ of a "
-                                 "Killing field (order of)"),
-    "fig13_energy": dict(figure="Fig. 13", paper=0.98, analytic=1.0,
-                         claim="periodic flow keeps ≥ 98 % of the kinetic energy "
-                               "(min ratio)"),
-    "fig13_histogram": dict(figure="Fig. 13", paper=0.0, analytic=0.0,
-                            claim="vorticity histogram preserved (W1 distance / spread, "
-                                  "first vs last frame)"),
-    "fig05_killing": dict(figure="Fig. 5 / Sec. 5.2", paper=None, analytic=None,
-                          claim="as-Killing-as-possible field: Killing energy relative to a "
-                                "random field's (0 for an exact Killing field)"),
-    "fig07_smooth": dict(figure="Fig. 7", paper=None, analytic=None,
-                         claim="transport along merging flow lines stays smooth: face "
-                               "variation of Γ̃_{U,t}(U) (analytic = exact transport's, "
-                               "where known)"),
-    "fig07_merging": dict(figure="Fig. 7", paper=None, analytic=None,
-                          claim="flow lines of U merge: fraction of the traced half flow "
-                                "lines that end in a sink"),
-    "fig07_angle": dict(figure="Fig. 7", paper=None, analytic=0.0,
-                        claim="transport on an irregular mesh: mean angle error vs the "
-                              "exact transport"),
-    "fig08_bracket": dict(figure="Fig. 8 / Sec. 5.2", paper=None, analytic=0.0,
-                          claim="designed commuting field: ∫‖[U, V]‖² in the basis"),
-    "fig09_curvature": dict(figure="Fig. 9", paper=None, analytic=None,
-                            claim="as-gradient field on the Oloid flows along geodesics: "
-                                  "windowed geodesic curvature of its flow lines "
-                                  "(analytic = the exact rulings' on this mesh)"),
-    "fig09_constant_norm": dict(figure="Fig. 9 / Sec. 5.2", paper=None, analytic=None,
-                                claim="with Pottmann et al.'s constant-norm condition the "
-                                      "as-gradient field's flow lines are nearly straight: "
-                                      "windowed geodesic curvature (analytic = the exact "
-                                      "rulings' floor on this mesh)"),
-    "fig10_asymmetry": dict(figure="Fig. 10", paper=None, analytic=0.0,
-                            claim="symmetric design: asymmetry of the field under the "
-                                  "reflection"),
-    "fig11_energy": dict(figure="Fig. 11 / Sec. 5.2", paper=None, analytic=None,
-                         claim="smoothest field: Dirichlet energy (rank 0) and the "
-                               "represented fraction"),
-    "fig14_energy": dict(figure="Figs. 14-16", paper=None, analytic=1.0,
-                         claim="vortex flows conserve kinetic energy (min ratio)"),
-    # beyond the paper (issue 7): the paper's future-work items; paper value None
-    "beyond_shape_rmse": dict(figure="beyond the paper: shape operator", paper=None,
-                              analytic=0.0,
-                              claim="principal curvatures from ∇N (P1 shape operator): "
-                                    "relative RMSE on the finest mesh"),
-    "beyond_shape_slope": dict(figure="beyond the paper: shape operator", paper=None,
-                               analytic=None,
-                               claim="principal curvatures from ∇N (P1 shape operator): "
-                                     "convergence slope"),
-    "beyond_connection": dict(figure="beyond the paper: connection Laplacian", paper=None,
-                              analytic=0.0,
-                              claim="∇*∇ on the unit sphere has eigenvalues ℓ(ℓ+1) − 1: "
-                                    "largest relative error of the first 30"),
-    "beyond_viscosity_rate": dict(figure="beyond the paper: viscosity", paper=None,
-                                  analytic=None,
-                                  claim="viscous decay rate / ν of a single J∇Y_ℓ mode on "
-                                        "the sphere"),
-    "beyond_viscosity_energy": dict(figure="beyond the paper: viscosity", paper=None,
-                                    analytic=0.0,
-                                    claim="viscous energy follows the continuum solution "
-                                          "(|ratio − analytic| at the end)"),
-    "beyond_fullres_angle": dict(figure="beyond the paper: full-resolution transport",
-                                 paper=None, analytic=0.0,
-                                 claim="transport exp(t∇̃_U) at full resolution (hat "
-                                       "basis, expm_multiply) vs the reduced basis: "
-                                       "angle error of Γ_{U,2π}U"),
-    "beyond_fullres_norm": dict(figure="beyond the paper: full-resolution transport",
-                                paper=None, analytic=1.0,
-                                claim="full-resolution transport preserves ‖U‖ "
-                                      "(‖Γ_{U,2π}U‖/‖U‖)"),
-    "beyond_fullres_singular": dict(figure="beyond the paper: full-resolution transport",
-                                    paper=None, analytic=0.0,
-                                    claim="a field with many singularities (degree-16 "
-                                          "gradient): relative error of its transport"),
-    # beyond the paper (issue 12): badly shaped triangulations of the same surfaces
-    "rough_transport": dict(figure="beyond the paper: rough meshes", paper=None,
-                            analytic=0.0,
-                            claim="transport Γ_{U,π/2}U on a badly shaped unit sphere: "
-                                  "mean angle error (hodge = the paper's bases)"),
-    "rough_connection": dict(figure="beyond the paper: rough meshes", paper=None,
-                             analytic=0.0,
-                             claim="connection Laplacian ℓ = 1, 2 on a badly shaped unit "
-                                   "sphere: largest relative eigenvalue error"),
-    "rough_dirichlet": dict(figure="beyond the paper: rough meshes", paper=None,
-                            analytic=1.0,
-                            claim="smallest Dirichlet energy on a badly shaped unit sphere "
-                                  "(smoothest_fields)"),
-    "rough_steady": dict(figure="beyond the paper: rough meshes", paper=None, analytic=0.0,
-                         claim="steady-state residual of a Killing field on a badly shaped "
-                               "unit sphere"),
-    # beyond the paper (issue 15): open surfaces, against analytic answers
-    "open_eigen": dict(figure="beyond the paper: open surfaces", paper=None, analytic=0.0,
-                       claim="Neumann eigenvalues on an open surface (hemisphere: ℓ(ℓ+1), "
-                             "ℓ <= 3; disk: Bessel zeros): largest relative error"),
-    "open_transport": dict(figure="beyond the paper: open surfaces", paper=None,
-                           analytic=0.0,
-                           claim="transport of the axial rotation on the hemisphere "
-                                 "(sphere's holonomy): mean angle error"),
-    "open_connection": dict(figure="beyond the paper: open surfaces", paper=None,
-                            analytic=0.0,
-                            claim="tangential connection Laplacian on the hemisphere "
-                                  "(Bochner with the boundary term), first 15 eigenvalues: "
-                                  "largest relative error"),
-    "open_steady": dict(figure="beyond the paper: open surfaces", paper=None, analytic=None,
-                        claim="steady residual of the axial rotation with the wall "
-                              "(analytic = the closed sphere's)"),
-    "open_fluid_energy": dict(figure="beyond the paper: open surfaces", paper=None,
-                              analytic=0.0,
-                              claim="wall-bounded Euler flow on an open surface: largest "
-                                    "kinetic-energy drift (exponential-skew)"),
-    "fig14_rotation": dict(figure="Fig. 14", paper=None, analytic=None,
-                           claim="co-rotating vortex pair rotates about its center "
-                                 "(rate; analytic = planar point-vortex rate Γ/(π d²))"),
-    "fig16_triangle_shape": dict(figure="Fig. 16 (video)", paper=None, analytic=1.0,
-                                 claim="three co-rotating vortices turn as a single unit "
-                                       "(smallest shortest/longest side of the tracked "
-                                       "cores; 0 while two are merged)"),
-    "fig16_triangle_enstrophy": dict(figure="Fig. 16 (video)", paper=None, analytic=1.0,
-                                     claim="three co-rotating vortices: enstrophy at the "
-                                           "end / start (conserved by the Euler equations)"),
-    "fig16_triangle_merges": dict(figure="Fig. 16 (video)", paper=1.0, analytic=0.0,
-                                  claim="two of the three vortices merge (merge events of "
-                                        "the tracked vorticity maxima)"),
-    "fig16_triangle_separations": dict(figure="Fig. 16 (video)", paper=1.0, analytic=0.0,
-                                       claim="the merged vortices separate again "
-                                             "(re-separation events)"),
-}
+#: figure/section, analytic (continuous) value and a one-line claim text; read from
+#: :data:`PAPER_VALUES_FILE`
+PAPER_VALUES: dict[str, dict[str, Any]] = load_paper_values()
 
 COLUMNS = ["claim", "figure", "paper", "analytic", "ours", "potpourri3d", "lagrange",
            "config"]
@@ -289,7 +166,8 @@ def _fig05(t, cfg):
 
 
 def _fig07(t, cfg):
-    r = t["fig07_transport_smoothness"].iloc[0]
+    df = t["fig07_transport_smoothness"]
+    r = df.loc[df["n_d"].idxmax()] if "n_d" in df else df.iloc[0]
     mesh = str(r["mesh"]).replace("_", " ") if "mesh" in r else "irregular sphere"
     conf = f"{mesh} {int(r['faces'])} faces, N_D={int(r['n_d'])}, N_f={int(r['n_scalar'])}"
     ref = r.get("variation_reference")
@@ -298,6 +176,21 @@ def _fig07(t, cfg):
     yield _row("fig07_merging", r["sinks_U"] / r["half_lines"], conf)
     if "angle_error" in r and pd.notna(r["angle_error"]):
         yield _row("fig07_angle", r["angle_error"], conf)
+    if "variation_flow_reference" not in r:
+        return
+    u = r["variation_U"]
+    by_nd = ", ".join(f"{v / u:.2f} at N_D={int(n)}" for n, v in
+                      zip(df["n_d"], df["variation_result"], strict=True))
+    flown = r["variation_result_norm_flown"] / u
+    holds = "holds" if r["variation_result"] / u <= 1.5 else "does not hold"
+    yield _row("fig07_smooth_ratio", r["variation_result"] / u,
+               f"{conf}; {by_nd}; norm flown by D̃_U {flown:.2f}; the flow-line transport's "
+               f"best in the span {r['variation_flow_reference_projected'] / u:.2f}; ours vs "
+               f"the flow-line transport {r['angle_to_flow_reference']:.2f} rad; bar 1.5: "
+               f"{holds}", analytic=r["variation_flow_reference"] / u)
+    yield _row("fig07_norm_flown", r["norm_error_flown"],
+               f"{conf}; the transported field's own norm: {r['norm_error']:.3g}; "
+               f"{100 * r['flow_reference_stopped']:.0f} % of the flow lines stop early")
 
 
 def _fig08(t, cfg):
@@ -370,6 +263,74 @@ def _fig14(t, cfg):
         if "merges" in r and pd.notna(r["merges"]):
             yield _row("fig16_triangle_merges", r["merges"], conf, suffix=r["run"])
             yield _row("fig16_triangle_separations", r["separations"], conf, suffix=r["run"])
+            if r["merges"] >= 1 and r["separations"] >= 1:
+                yield _row("fig16_triangle_end", r["side_ratio_end"],
+                           f"{conf}; first merge at t = {r['merge_time']:g}, merged "
+                           f"{100 * r['merged_fraction']:.0f} % of the time", suffix=r["run"])
+    for _, r in df[df["kind"] == "colliding pairs"].iterrows():
+        if "t_collision" not in r or pd.isna(r["t_collision"]):
+            continue
+        conf = (f"{r['run']}: {int(r['n_faces'])} faces, separation {r['separation']:g}, "
+                f"gap {r['gap']:g}, smoothing {r['smoothing']:g}, t_end={r['t_end']:g}; "
+                f"directions before {r['direction_a_before']:.0f}° / "
+                f"{r['direction_b_before']:.0f}°, after {r['direction_upper_after']:.0f}° / "
+                f"{r['direction_lower_after']:.0f}°; partners after: {r['partners_end']}")
+        yield _row("fig16_collision_time", r["t_collision"], conf, suffix=r["run"])
+        for j in range(4):
+            if pd.notna(r.get(f"turn_{j}")):
+                yield _row("fig16_collision_turn", r[f"turn_{j}"], conf,
+                           suffix=f"{r['run']}, vortex {j}")
+
+
+def _invariance(t, cfg):
+    df = t["invariance"]
+    dv = df[df["quantity"] == "covariant_derivative"]
+    rigid = dv[dv["deformation"] == "rigid"]
+    for construction, g in rigid.groupby("construction", sort=True):
+        red, full = g[g["n_scalar"] > 0], g[g["n_scalar"] == 0]
+        tr = df[(df["deformation"] == "rigid") & (df["quantity"] == "transport")
+                & (df["construction"] == construction)]
+        conf = (f"{g['surface'].iloc[0]} {int(g['faces'].iloc[0])} faces moved by a rotation "
+                f"and translation, bases recomputed; {construction} bases "
+                f"({g['gradient'].iloc[0]} gradient)")
+        if len(red):
+            lo, hi = red["change"].min(), red["change"].max()
+            decreasing = red.sort_values("n_scalar")["change"].iloc[-1] < 0.5 * hi
+            yield _row("invariance_rigid_truncated", hi,
+                       f"{conf}; N_f {', '.join(str(int(n)) for n in red['n_scalar'])}: "
+                       f"{lo:.2g}-{hi:.2g} (transport up to {tr['change'].max():.2g}); "
+                       + ("holds" if decreasing and lo > 1e-10 else
+                          "does not hold here: round-off at every N_f, no decrease"),
+                       suffix=construction)
+        if len(full):
+            yield _row("invariance_rigid_full", full["change"].iloc[0],
+                       f"{conf}; " + ("holds" if full["change"].iloc[0] < 1e-10
+                                      else "does not hold"), suffix=construction)
+    bend = dv[dv["deformation"] == "cylinder"]
+    if not len(bend):
+        return
+    full = bend[bend["n_scalar"] == 0].sort_values("h")
+    slope_h = (float(np.polyfit(np.log(full["h"]), np.log(full["change"]), 1)[0])
+               if len(full) >= 2 else float("nan"))
+    fine = full.iloc[0]
+    yield _row("invariance_isometric_full", fine["change"],
+               f"strip of {int(fine['faces'])} faces rolled through "
+               f"{cfg.get('invariance', {}).get('cylinder', {}).get('arc_degrees', '?')}° "
+               f"onto a cylinder (exactly isometric), face operator of eq. 9; "
+               f"{', '.join(f'{c:.3g}' for c in full['change'][::-1])} at h = "
+               f"{', '.join(f'{h:.3g}' for h in full['h'][::-1])} (slope {slope_h:.2f}): "
+               + ("holds (an error, O(h))" if fine["change"] > 1e-10 else "does not hold"))
+    level = bend["level"].max()
+    for gradient, g in bend[(bend["level"] == level) & (bend["n_scalar"] > 0)].groupby(
+            "gradient", sort=True):
+        g = g.sort_values("n_scalar")
+        slope = float(np.polyfit(np.log(g["n_scalar"]), np.log(g["change"]), 1)[0])
+        yield _row("invariance_isometric_truncated", slope,
+                   f"strip of {int(g['faces'].iloc[0])} faces, P1 bases, {gradient} "
+                   f"gradient; change {', '.join(f'{c:.3g}' for c in g['change'])} at N_f "
+                   f"{', '.join(str(int(n)) for n in g['n_scalar'])}: "
+                   + ("holds (decreasing)" if slope < 0 else "does not hold"),
+                   suffix=f"{gradient} gradient")
 
 
 def _curvature(t, cfg):
@@ -506,7 +467,7 @@ PICKS: dict[str, Callable] = {
     "curvature_slopes": _curvature, "connection_spectrum": _connection,
     "beyond_viscosity_rates": _viscosity_rates, "beyond_viscosity": _viscosity_energy,
     "fullres_transport": _fullres, "fullres_singularities": _fullres_singular,
-    "rough_meshes": _rough, "open_surfaces": _open,
+    "rough_meshes": _rough, "open_surfaces": _open, "invariance": _invariance,
 }
 
 
