@@ -247,12 +247,35 @@ def test_smoothness_experiment_on_an_irregular_sphere():
     U, exact = an.sphere_transport_reference(mesh, t)
     df, arrays = transport_exp.transport_smoothness_experiment(basis, U, t, reference=exact,
                                                                n_lines=50)
-    row = df.iloc[0]
-    assert row["angle_error"] <= 0.1  # measured 0.0619 (738 faces)
+    assert df["n_d"].tolist() == [50, 60]  # the sizes below the basis, then the basis
+    row = df.set_index("n_d").loc[60]
+    assert row["angle_error"] <= 0.1  # measured 0.031 (738 faces)
     # as smooth as the exact answer up to the basis' own roughness on this mesh
-    assert row["variation_result"] <= 1.5 * row["variation_reference"]  # 0.170 vs 0.135
-    assert abs(row["norm_ratio"] - 1) <= 0.01  # measured 0.0041
+    assert row["variation_result"] <= 1.5 * row["variation_reference"]  # 0.156 vs 0.135
+    assert abs(row["norm_ratio"] - 1) <= 0.01  # measured 6.5e-5
     assert arrays["result"].shape == (mesh.n_faces, 3)
+    # the norm flown by D̃_U is the more accurate one (Section 4.3): 0.0033 vs 0.024
+    assert row["norm_error_flown_exact"] < 0.5 * row["norm_error_exact"]
+    # the flow-line transport agrees with ours and with the exact answer here (no sink
+    # stops a line within t): 0.040 rad between the two, its own variation 0.145
+    assert row["flow_reference_stopped"] == 0.0
+    assert row["angle_to_flow_reference"] < 0.08
+    assert row["variation_flow_reference"] < 1.2 * row["variation_reference"]
+
+
+def test_flow_line_transport_converges_to_the_sphere_holonomy():
+    """The reference Figure 7 compares with: trace, then carry back by hinge maps."""
+    t = np.pi / 2
+    errors = []
+    for level in (2, 3):
+        mesh = covder.shapes.icosphere(level)
+        U, exact = an.sphere_transport_reference(mesh, t)
+        out, full = transport_exp.flow_line_transport(mesh, U, U, t)
+        mask = (np.linalg.norm(U, axis=1) > 0.05) & full
+        assert full.mean() > 0.95  # measured 0.963 / 0.981 (the rest stop at a sink)
+        errors.append(measures.masked_mean(mesh, measures.angle_between(out, exact), mask))
+    assert errors[0] < 0.1  # measured 0.080 (320 faces)
+    assert errors[1] < 0.6 * errors[0]  # measured 0.035 (1,280 faces): order about 1.2
 
 
 def test_principal_axis_fields_are_tangent_and_unit_rms(icosphere):

@@ -10,7 +10,8 @@
 # lemma checks use the same sphere basis, and the Figure 6 / Figure 8 meshes and scalar
 # bases are those of Figures 3 / 4.
 # Resources: measured peaks at the full config are 520 MB / 5 s (Figure 6), 550 MB /
-# 4 s (lemma checks), 365 MB / 3 s (Figure 7), 216 MB / 2 s (Figure 8) and
+# 4 s (lemma checks), 540 MB / 15 s (Figure 7, with its flow-line transport of every
+# face), 216 MB / 2 s (Figure 8) and
 # 186 MB / 2 s (Figure 2); the estimates below are 2.5-4x that (they use the
 # icosphere face count of the level).
 FIG02, FIG06, FIG07, FIG08 = (config[f] for f in ("fig02", "fig06", "fig07", "fig08"))
@@ -134,6 +135,7 @@ rule run_transport_smoothness:
         mesh=FIG07["mesh"],
         field=FIG07["field"],
         killing_fields=FIG07["killing_fields"],
+        n_ds=FIG07["n_ds"],
     log:
         res(f"logs/run_transport_smoothness/{FIG07_SHAPE}_L{FIG07_LEVEL}.log"),
     benchmark:

@@ -1,7 +1,8 @@
 """run_transport_smoothness: Figure 7, exp(2π ∇̃_U) U on a mesh whose discrete flow
 lines merge (the raw cow, U its most Killing field; or the irregular unit sphere with
 the rotation field and its exact transport): the face-to-face variation of U and of the
-result, the merging flow lines, and the angle error where the answer is known."""
+result (also with its norm flown by D̃_U, and at smaller N_D), against the flow-line
+transport, the merging flow lines, and the angle error where the answer is known."""
 
 import covder
 from covder.apps.design import killing_fields
@@ -22,7 +23,8 @@ else:  # the most Killing field of the first fields (P1 bases: the Bochner energ
     energy = "bochner" if small.construction == "p1" and mesh.genus == 0 else "pointwise"
     U, exact = killing_fields(small, 1, energy=energy)[0][0], None
     log.info("U: the most Killing field of %r (%s energy)", small, energy)
-table, arrays = transport_smoothness_experiment(basis, U, reference=exact)
+table, arrays = transport_smoothness_experiment(basis, U, sizes=sm.params.n_ds,
+                                                reference=exact)
 table.insert(0, "mesh", sm.params.mesh)
 table.insert(1, "field", sm.params.field)
 log.info("%r, %r\n%s", mesh, basis, table.T.to_string())

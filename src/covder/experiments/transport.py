@@ -233,67 +233,216 @@ def cogradient_field(mesh: Mesh, axis: Sequence[float] | None = None) -> NDArray
     return _unit_rms(mesh, np.cross(mesh.face_normals, grad))
 
 
+def _hinge_angles(mesh: Mesh, frames: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(E,) angle α_e of the discrete Levi-Civita connection across each interior edge
+    e with faces (f, g) = ``edge_faces[e]``: the hinge map (rotation about the shared
+    edge that unfolds g onto f's plane) takes g's first frame vector to the direction
+    α_e in f's frame, so a vector at angle φ in g's frame has angle φ + α_e in f's
+    (NaN on boundary edges). ``frames`` (m, 3, 2): orthonormal face frames."""
+    ef = mesh.edge_faces
+    out = np.full(mesh.n_edges, np.nan)
+    keep = np.all(ef >= 0, axis=1)
+    f, g = ef[keep, 0], ef[keep, 1]
+    e = mesh.edges[keep]
+    d = mesh.vertices[e[:, 1]] - mesh.vertices[e[:, 0]]
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    X = _hinge(d, mesh.face_normals[f], mesh.face_normals[g], frames[g, :, 0])
+    out[keep] = np.arctan2(np.einsum("ij,ij->i", X, frames[f, :, 1]),
+                           np.einsum("ij,ij->i", X, frames[f, :, 0]))
+    return out
+
+
+def _hinge(d: NDArray, nf: NDArray, ng: NDArray, X: NDArray) -> NDArray[np.float64]:
+    """Rotate the vectors X (n, 3) about the unit axes d by the angle taking the
+    normals ng onto nf (Rodrigues)."""
+    cos = np.einsum("ij,ij->i", nf, ng)[:, None]
+    sin = np.einsum("ij,ij->i", d, np.cross(ng, nf))[:, None]
+    return X * cos + np.cross(d, X) * sin + d * np.einsum("ij,ij->i", d, X)[:, None] * (1 - cos)
+
+
+def flow_line_transport(
+    mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64], t: float,
+    *, max_steps: int = 1000,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """The classical flow-line transport ``Γ_{U,t}(V)`` that eq. 12 avoids (Section
+    4.3; Polthier and Schmies 1998): from each face's barycenter p the discrete flow
+    line of U is traced for time t (:func:`covder.core.flowlines.trace`, straight in
+    each face), and V at its end is carried back to p face by face with the discrete
+    Levi-Civita connection of the mesh (the hinge map across each edge crossed; a
+    crossing through a vertex takes the smallest rotation between the two planes).
+
+    A line that stops early (a sink where discrete lines merge, a zero, a vertex
+    loop, or ``max_steps`` faces crossed: the tracer holds (faces, max_steps) arrays,
+    and on the raw cow a line of t = 2π crosses at most 314) carries V from where it
+    stopped: the flow-line method has no answer there.
+    Exact on a polyhedral surface along the traced lines; on the icosphere of 5,120
+    faces it gives the Figure 6 transport to 0.029 rad (the basis: 0.018 rad at
+    20,480 faces). Returns the (m, 3) field and the (m,) mask of the faces whose line
+    ran the full time t."""
+    from scipy.sparse import coo_matrix
+
+    U = mesh.check_face_field(U, "U")
+    V = mesh.check_face_field(V, "V")
+    t = check_time(t)
+    n = mesh.face_normals
+    b1 = mesh.vertices[mesh.faces[:, 1]] - mesh.vertices[mesh.faces[:, 0]]
+    b1 /= np.linalg.norm(b1, axis=1, keepdims=True)
+    frames = np.stack([b1, np.cross(n, b1)], axis=2)
+    alpha = _hinge_angles(mesh, frames)
+    ef = mesh.edge_faces
+    inner = np.flatnonzero(np.all(ef >= 0, axis=1))
+    # (f, g) -> signed edge index + 1: +e where f = edge_faces[e, 0], -e for (g, f)
+    lookup = coo_matrix(
+        (np.r_[inner + 1, -(inner + 1)], (np.r_[ef[inner, 0], ef[inner, 1]],
+                                           np.r_[ef[inner, 1], ef[inner, 0]])),
+        shape=(mesh.n_faces, mesh.n_faces)).tocsr()
+    lines = trace(mesh, U, np.arange(mesh.n_faces), None, max_steps, max_time=t)
+    seqs = []
+    for i in range(len(lines)):
+        fs = lines.point_faces(i)
+        seqs.append(fs[np.r_[True, fs[1:] != fs[:-1]]])
+    start = np.cumsum([0] + [len(q) for q in seqs])
+    allf = np.concatenate(seqs)
+    a, b = allf[:-1], allf[1:]
+    same_line = np.ones(a.size, dtype=bool)
+    same_line[start[1:-1] - 1] = False  # no step from one line's end to the next's seed
+    a, b = a[same_line], b[same_line]
+    code = np.asarray(lookup[a, b]).ravel()
+    step = np.zeros(a.size)
+    hit = code != 0
+    step[hit] = np.sign(code[hit]) * alpha[np.abs(code[hit]) - 1]
+    for k in np.flatnonzero(~hit):  # through a vertex: the smallest rotation ng -> nf
+        f, g = a[k], b[k]
+        ax = np.cross(n[g], n[f])
+        s = np.linalg.norm(ax)
+        Xg = frames[g, :, 0]
+        X = Xg if s < 1e-14 else _hinge((ax / s)[None], n[f][None], n[g][None], Xg[None])[0]
+        step[k] = np.arctan2(X @ frames[f, :, 1], X @ frames[f, :, 0])
+    owner = np.repeat(np.arange(len(seqs)), [len(q) - 1 for q in seqs])
+    total = np.bincount(owner, weights=step, minlength=len(seqs))
+    last = allf[start[1:] - 1]
+    Vl = V[last]
+    phi = np.arctan2(np.einsum("ij,ij->i", Vl, frames[last, :, 1]),
+                     np.einsum("ij,ij->i", Vl, frames[last, :, 0])) + total
+    r = np.linalg.norm(Vl, axis=1)
+    out = r[:, None] * (np.cos(phi)[:, None] * frames[:, :, 0]
+                        + np.sin(phi)[:, None] * frames[:, :, 1])
+    full = np.array([s == "time" for s in lines.stops])
+    return out, full
+
+
 def transport_smoothness_experiment(
     basis: VectorBasis,
     U: NDArray[np.float64],
     t: float = 2 * np.pi,
     *,
+    sizes: Sequence[int] = (50, 100, 200),
     method: str = "expm",
     reference: NDArray[np.float64] | None = None,
     threshold: float = DEFAULT_NORM_THRESHOLD,
     n_lines: int = 150,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 7: ``Γ̃_{U,t}(U)`` on an irregular mesh and its smoothness.
+    """Figure 7: ``Γ̃_{U,t}(U)`` on an irregular mesh and its smoothness, against the
+    flow-line transport it replaces (:func:`flow_line_transport`).
 
-    One row: ``faces, n_d, n_scalar, t``; :func:`face_variation` (intrinsic) of
-    ``U``, of its projection ``U_proj`` on the basis, of the ``result``, and of the
-    roughest field in the span (``basis_last``: the last basis field) as
-    ``variation_*``; the ambient variations ``variation_U_ambient`` and
-    ``variation_result_ambient``; ``norm_ratio`` (‖Γ̃U‖ / ‖U‖; not 1 when U is not
-    divergence-free: the flow compresses area), ``skew_defect`` (‖C + Cᵀ‖ / ‖C‖),
-    ``time`` (s). With an exact ``reference`` (m, 3) also ``variation_reference``
-    and ``angle_error`` (area-weighted mean over faces with ``|U| > threshold ·
-    max |U|``). Arrays: ``vertices, faces, U, result`` (and ``reference``), and
-    ``n_lines`` flow lines of U and of the result, ``lines_U``, ``lines_result``
-    (NaN-joined, with ``*_faces``). The row's ``sinks_U`` counts how many of U's
-    ``half_lines`` (forward and backward from each seed) end in a sink: merging
-    flow lines.
+    One row per N_D (``sizes`` that fit, then ``basis.size``; the figure draws the
+    last): ``faces, n_d, n_scalar, t``; :func:`face_variation` (intrinsic) of ``U``,
+    of its projection ``U_proj``, of the ``result`` exp(t∇̃_U)U, of the result with
+    its norm flown separately by D̃_U (:func:`transport_norm`, Section 4.3:
+    ``result_norm_flown``), of the roughest field in the span (``basis_last``), of
+    the flow-line transport (``flow_reference``) and of its best approximation in the
+    span (``flow_reference_projected``) as ``variation_*``; the ambient variations
+    ``variation_U_ambient`` and ``variation_result_ambient``; ``norm_ratio`` (‖Γ̃U‖ /
+    ‖U‖; not 1 when U is not divergence-free: the flow compresses area),
+    ``skew_defect`` (‖C + Cᵀ‖ / ‖C‖), ``high_share`` (share of the result's norm in
+    the fields above U's span), ``time`` (s). Against the flow-line transport, on the
+    faces whose line ran the full time and where ``|U| > threshold · max |U|``:
+    ``angle_to_flow_reference`` (|U|-weighted mean angle, rad; the same for its
+    projection: ``angle_flow_reference_projected``, what the span can hold),
+    ``norm_error`` and ``norm_error_flown`` (mean ``| |X| - |ref| |`` over mean |U|
+    of the result and of the scalar-flown norm), and ``flow_reference_stopped``
+    (fraction of faces whose line stopped early: merged into a sink). With an exact
+    ``reference`` (m, 3) also ``variation_reference`` and ``angle_error``.
+
+    Arrays (largest N_D): ``vertices, faces, U, result, result_norm_flown,
+    flow_reference, flow_reference_full`` (and ``reference``), and ``n_lines`` flow
+    lines of U and of the result, ``lines_U``, ``lines_result`` (NaN-joined, with
+    ``*_faces``), and ``sinks_U_points`` (s, 3), where U's lines end in a sink.
+    ``sinks_U`` counts how many of U's ``half_lines`` (forward and
+    backward from each seed) end in a sink: merging flow lines.
     """
     check_vector_basis(basis)
     mesh = basis.mesh
     U = mesh.check_face_field(U, "U")
     t = check_time(t)
-    t0 = time.perf_counter()
-    C = nabla_u_matrix(basis, U)
-    result = mesh.project_to_faces(
-        basis.field(transport_coefficients(C, basis.coefficients(U), t, method)))
-    elapsed = time.perf_counter() - t0
-    row = {
-        "faces": mesh.n_faces, "n_d": basis.size,
-        "n_scalar": 0 if basis.n_scalar is None else int(basis.n_scalar), "t": t,
-        "variation_U": face_variation(mesh, U),
-        "variation_U_proj": face_variation(mesh, basis.project(U)),
-        "variation_result": face_variation(mesh, result),
-        "variation_basis_last": face_variation(mesh, basis.fields[-1]),
-        "variation_U_ambient": face_variation(mesh, U, intrinsic=False),
-        "variation_result_ambient": face_variation(mesh, result, intrinsic=False),
-        "norm_ratio": l2_norm(mesh, result) / l2_norm(mesh, U),
-        "skew_defect": float(np.linalg.norm(C + C.T) / np.linalg.norm(C)),
-        "time": elapsed,
-    }
-    arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "U": U, "result": result}
-    if reference is not None:
-        reference = mesh.check_face_field(reference, "reference")
-        nU = np.linalg.norm(U, axis=1)
-        mask = nU > threshold * nU.max()
-        row["variation_reference"] = face_variation(mesh, reference)
-        row["angle_error"] = masked_mean(mesh, angle_between(result, reference), mask)
-        arrays["reference"] = reference
+    nU = np.linalg.norm(U, axis=1)
+    a_full = basis.coefficients(U)
+    tail = np.sqrt(np.cumsum(a_full[::-1] ** 2))[::-1]
+    n_U = int(np.argmax(tail <= 1e-8 * np.linalg.norm(a_full))) or basis.size
+    flow, full = flow_line_transport(mesh, U, U, t)
+    on = full & (nU > threshold * nU.max())
+    w = mesh.face_areas * nU * on
+
+    def wmean(x: NDArray) -> float:
+        return float(np.sum(w * x) / np.sum(w))
+
+    def norm_error(X: NDArray) -> float:
+        return float(np.sum(mesh.face_areas * on * np.abs(X - np.linalg.norm(flow, axis=1)))
+                     / np.sum(mesh.face_areas * on * nU))
+
     seeds = seed_faces(mesh, n_lines, 0)
-    sinks = sum(r == "sink" for d in (1.0, -1.0)
-                for r in trace(mesh, U, seeds, None, 300, direction=d).stops)
-    row["sinks_U"] = int(sinks)
-    row["half_lines"] = 2 * len(seeds)
-    for key, X in (("lines_U", U), ("lines_result", result)):
+    halves = [trace(mesh, U, seeds, None, 300, direction=d) for d in (1.0, -1.0)]
+    ends = [h.lines[i][-1] for h in halves for i, r in enumerate(h.stops) if r == "sink"]
+    sinks = len(ends)
+    rows, arrays = [], {"sinks_U_points": np.reshape(ends, (-1, 3))}
+    for nd in sorted({int(n) for n in sizes if int(n) < basis.size} | {basis.size}):
+        b = basis.truncated(nd)
+        t0 = time.perf_counter()
+        C = nabla_u_matrix(b, U)
+        c = transport_coefficients(C, b.coefficients(U), t, method)
+        result = mesh.project_to_faces(b.field(c))
+        elapsed = time.perf_counter() - t0
+        flown = transport_norm(b, U, U, t, method)
+        direction = result / np.maximum(np.linalg.norm(result, axis=1), 1e-300)[:, None]
+        result_flown = direction * flown[:, None]
+        flow_proj = b.project(flow)
+        row = {
+            "faces": mesh.n_faces, "n_d": nd,
+            "n_scalar": 0 if b.n_scalar is None else int(b.n_scalar), "t": t,
+            "variation_U": face_variation(mesh, U),
+            "variation_U_proj": face_variation(mesh, b.project(U)),
+            "variation_result": face_variation(mesh, result),
+            "variation_result_norm_flown": face_variation(mesh, result_flown),
+            "variation_basis_last": face_variation(mesh, b.fields[-1]),
+            "variation_flow_reference": face_variation(mesh, flow),
+            "variation_flow_reference_projected": face_variation(mesh, flow_proj),
+            "variation_U_ambient": face_variation(mesh, U, intrinsic=False),
+            "variation_result_ambient": face_variation(mesh, result, intrinsic=False),
+            "norm_ratio": l2_norm(mesh, result) / l2_norm(mesh, U),
+            "skew_defect": float(np.linalg.norm(C + C.T) / np.linalg.norm(C)),
+            "high_share": float(np.linalg.norm(c[n_U:]) / np.linalg.norm(c)),
+            "angle_to_flow_reference": wmean(angle_between(result, flow)),
+            "angle_flow_reference_projected": wmean(angle_between(flow_proj, flow)),
+            "norm_error": norm_error(np.linalg.norm(result, axis=1)),
+            "norm_error_flown": norm_error(flown),
+            "flow_reference_stopped": float(1.0 - full.mean()),
+            "time": elapsed,
+            "sinks_U": int(sinks), "half_lines": 2 * len(seeds),
+        }
+        if reference is not None:
+            reference = mesh.check_face_field(reference, "reference")
+            mask = nU > threshold * nU.max()
+            row["variation_reference"] = face_variation(mesh, reference)
+            row["angle_error"] = masked_mean(mesh, angle_between(result, reference), mask)
+            nref = np.linalg.norm(reference, axis=1)
+            row["norm_error_exact"] = masked_mean(
+                mesh, np.abs(np.linalg.norm(result, axis=1) - nref), mask)
+            row["norm_error_flown_exact"] = masked_mean(mesh, np.abs(flown - nref), mask)
+            arrays["reference"] = reference
+        rows.append(row)
+        arrays.update(vertices=mesh.vertices, faces=mesh.faces, U=U, result=result,
+                      result_norm_flown=result_flown, flow_reference=flow,
+                      flow_reference_full=full)
+    for key, X in (("lines_U", U), ("lines_result", arrays["result"])):
         arrays[key], arrays[key + "_faces"] = trace_both_ways(mesh, X, seeds, None, 300)
-    return pd.DataFrame([row]), arrays
+    return pd.DataFrame(rows), arrays

@@ -17,7 +17,7 @@ fig02_geodesic     ``geodesic_parallels_experiment``: vertices, faces, U, ours_n
 fig06_transport    ``transport_sphere_experiment``: vertices, faces, U, exact, ours,
                    ours_norm, angle_error, mask, lines_ours(_faces), lines_exact(_faces)
 fig07_irregular    ``transport_smoothness_experiment``: vertices, faces, U, result,
-                   lines_U(_faces), lines_result(_faces)
+                   result_norm_flown, flow_reference, sinks_U_points, lines_U(_faces)
 fig08_grid         ``parameterization_experiment``: vertices, faces, U, V, JU,
                    iso_u_<tag>(_faces), iso_v_<tag>(_faces), seed_face
 =================  =========================================================
@@ -257,37 +257,73 @@ def fig07_irregular(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                     path: str | os.PathLike, *, dpi: int = 150,
                     view: tuple[float, float] = DEFAULT_VIEW,
                     rotation: NDArray | None = None, clip_percentile: float = 99.0) -> Figure:
-    """Figure 7: U (top) and Γ̃_{U,2π}(U) (bottom) on an irregular mesh, with flow
-    lines; the titles carry the face-to-face variation of each. ``rotation`` (3, 3)
-    turns the geometry for display only (e.g. a scan's up axis to z); the colour
-    range stops at the ``clip_percentile`` of the norms."""
-    v, f, U, R, lu, luf, lr, lrf = _get(arrays, "vertices", "faces", "U", "result", "lines_U",
-                                        "lines_U_faces", "lines_result", "lines_result_faces")
+    """Figure 7: U and its flow lines with the sinks where they merge (top), ours
+    Γ̃_{U,2π}(U) with its norm flown by D̃_U and the flow-line transport it replaces
+    (bottom), and the face-to-face variations against N_D (right). ``rotation``
+    (3, 3) turns the geometry for display only (e.g. a scan's up axis to z); the
+    colour range stops at the ``clip_percentile`` of the norms. Arrays without
+    ``result_norm_flown`` / ``flow_reference`` (older runs) draw ``result`` alone."""
+    v, f, U, R, lu, luf = _get(arrays, "vertices", "faces", "U", "result", "lines_U",
+                               "lines_U_faces")
+    Rn = arrays.get("result_norm_flown", R)
+    Fl = arrays.get("flow_reference")
+    sinks = np.asarray(arrays.get("sinks_U_points", np.zeros((0, 3))), dtype=np.float64)
     if rotation is not None:
         Q = np.asarray(rotation, dtype=np.float64)
-        v, U, R, lu, lr = (x @ Q.T for x in (v, U, R, lu, lr))
-    row = table.iloc[0]
-    fig = Figure(figsize=(11, 9), layout="constrained")
-    axes = [fig.add_subplot(2, 2, i + 1, projection="3d") for i in range(4)]
-    norm = mcolors.Normalize(0, float(np.percentile(np.concatenate(
-        [np.linalg.norm(U, axis=1), np.linalg.norm(R, axis=1)]), clip_percentile)))
-    for ax, X, L, LF, title in (
-        (axes[0], U, lu, luf, f"U (variation {row['variation_U']:.3f})"),
-        (axes[2], R, lr, lrf,
-         rf"$\tilde\Gamma_{{U,2\pi}}(U)$ (variation {row['variation_result']:.3f})"),
-    ):
-        sm = plot_face_field(ax, v, f, X, norm=norm, view=view, title=title, n_arrows=300)
-        plot_face_function(axes[axes.index(ax) + 1], v, f,
-                           np.minimum(np.linalg.norm(X, axis=1), norm.vmax),
-                           cmap="viridis", norm=norm, view=view, title="flow lines")
-        plot_polylines(axes[axes.index(ax) + 1], v, f, L, LF, view=view, color="white",
-                       linewidth=0.35)
+        v, U, Rn, lu, sinks = (x @ Q.T for x in (v, U, Rn, lu, sinks))
+        Fl = None if Fl is None else Fl @ Q.T
+    table = table.sort_values("n_d")
+    row = table.iloc[-1]
+    fig = Figure(figsize=(15, 9), layout="constrained")
+    axes = [fig.add_subplot(2, 3, i + 1, projection="3d") for i in (0, 1, 3, 4)]
+    norms = [np.linalg.norm(X, axis=1) for X in (U, Rn) + (() if Fl is None else (Fl,))]
+    norm = mcolors.Normalize(0, float(np.percentile(np.concatenate(norms), clip_percentile)))
+    u_var = row["variation_U"]
+    flown = "variation_result_norm_flown" in row and np.isfinite(row["variation_result_norm_flown"])
+    title = (rf"ours, $\tilde\Gamma_{{U,2\pi}}(U)$, norm flown by $\tilde D_U$"
+             f"\nvariation {row['variation_result_norm_flown']:.3f} "
+             f"({row['variation_result_norm_flown'] / u_var:.1f}× U's)" if flown else
+             rf"$\tilde\Gamma_{{U,2\pi}}(U)$ (variation {row['variation_result']:.3f})")
+    sm = plot_face_field(axes[0], v, f, U, norm=norm, view=view, n_arrows=300,
+                         title=f"U (variation {u_var:.3f})")
+    plot_face_function(axes[1], v, f, np.minimum(norms[0], norm.vmax), cmap="viridis",
+                       norm=norm, view=view,
+                       title=f"flow lines of U: {int(row.get('sinks_U', 0))} of "
+                             f"{int(row.get('half_lines', 0))} half lines end in a sink (red)")
+    plot_polylines(axes[1], v, f, lu, luf, view=view, color="white", linewidth=0.35)
+    if len(sinks):
+        axes[1].scatter(*(sinks * 1.01).T, s=9, c="red", depthshade=False, zorder=5)
+    plot_face_field(axes[2], v, f, Rn, norm=norm, view=view, n_arrows=300, title=title)
+    if Fl is not None:
+        stopped = row.get("flow_reference_stopped", np.nan)
+        plot_face_field(axes[3], v, f, Fl, norm=norm, view=view, n_arrows=300,
+                        title=f"flow-line transport (lines traced, hinge maps)\nvariation "
+                              f"{row['variation_flow_reference']:.3f}; {100 * stopped:.0f} % "
+                              f"of its lines stop in a sink")
     colorbar(fig, sm, axes[2:], "norm")
+    ax = fig.add_subplot(2, 3, (3, 6))
+    n_d = table["n_d"].to_numpy()
+    for col, label, style in (
+            ("variation_result", r"ours, $\exp(2\pi\tilde\nabla_U)U$", "o-"),
+            ("variation_result_norm_flown", r"ours, norm flown by $\tilde D_U$", "s-"),
+            ("variation_flow_reference", "flow-line transport", "--"),
+            ("variation_flow_reference_projected", "flow-line transport, best in the span",
+             "^-"),
+            ("variation_basis_last", "roughest field of the span", ":")):
+        if col in table:
+            ax.plot(n_d, table[col], style, label=label)
+    ax.axhline(u_var, color="k", lw=0.8, label="U")
+    ax.axhline(1.5 * u_var, color="k", lw=0.8, ls="--", label="1.5 × U's")
+    ax.set_xlabel("$N_D$")
+    ax.set_ylabel("face-to-face variation")
+    ax.legend(fontsize=8)
     extra = (f"; mean angle error to the exact transport {row['angle_error']:.3f} rad"
              if "angle_error" in row and np.isfinite(row["angle_error"]) else "")
-    fig.suptitle(f"{int(row['faces']):,} faces, $N_D$ = {int(row['n_d'])}; "
-                 f"{int(row.get('sinks_U', 0))} of {int(row.get('half_lines', 0))} half flow "
-                 f"lines of U end in a sink (merging){extra}", fontsize=10)
+    if "angle_to_flow_reference" in row and np.isfinite(row["angle_to_flow_reference"]):
+        extra += (f"; ours vs the flow-line transport {row['angle_to_flow_reference']:.2f} "
+                  f"rad (its best in the span {row['angle_flow_reference_projected']:.2f})")
+    fig.suptitle(f"{int(row['faces']):,} faces, $N_D$ = {int(row['n_d'])}, $N_f$ = "
+                 f"{int(row['n_scalar'])}, t = 2π{extra}", fontsize=10)
     save_figure(fig, path, dpi)
     return fig
 
