@@ -9,6 +9,7 @@ from snakemake.utils import validate
 
 from covder.tools.workflow import (
     FLUID_CHAIN_PRIORITY,
+    FLUID_SURFACES,
     VORTEX_RUNS,
     Estimates,
     Plan,
@@ -84,6 +85,8 @@ localrules:
     plot_rough_meshes,
     make_open_table,
     plot_open_surfaces,
+    make_invariance_table,
+    plot_invariance,
     make_paper_table,
     report_tables,
     export_vtk,

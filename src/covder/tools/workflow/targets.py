@@ -58,6 +58,7 @@ PRODUCTS: dict[str, tuple[str, ...]] = {
                   "tables/beyond_viscosity_rates.csv"),
     "Rough meshes": ("figures/rough_meshes.png", "tables/rough_meshes.csv"),
     "Open surfaces": ("figures/open_surfaces.png", "tables/open_surfaces.csv"),
+    "Section 5.1 invariance": ("figures/invariance.png", "tables/invariance.csv"),
     "Interactive views": ("views/fig06_parallel_transport.html", "views/fig11_smoothest.html",
                           "views/fig15_scan_pair.html", "views/open_surfaces.html"),
     "Paper vs ours": ("tables/paper_vs_ours.csv", "tables/paper_vs_ours.md",
