@@ -4,6 +4,7 @@ and missing or incomplete tables are skipped, never a crash."""
 from __future__ import annotations
 
 import pandas as pd
+import pytest
 
 from covder.tools.paper_table import COLUMNS, PAPER_VALUES, build_paper_table, to_markdown
 
@@ -120,3 +121,71 @@ def test_triangle_rows_come_from_the_vortex_table():
     merges = by_claim.loc[PAPER_VALUES["fig16_triangle_merges"]["claim"] + " [fig16_triangle]"]
     assert merges.ours == 0 and merges.paper == 1.0
     assert df["claim"].str.contains("fig15_scan_pair").sum() == 1  # only its energy row
+
+
+def test_the_paper_values_file_is_checked(tmp_path):
+    from covder.tools.paper_table import PAPER_VALUES_FILE, load_paper_values
+
+    assert load_paper_values(PAPER_VALUES_FILE) == PAPER_VALUES
+    assert PAPER_VALUES["fig12_ours"]["paper"] == 0.9515  # a number the paper states
+    assert PAPER_VALUES["steady_killing"]["paper"] == 1e-4
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("fig03_slope: {figure: Fig. 3, paper: many, analytic: null, claim: x}\n")
+    with pytest.raises(ValueError, match=r"fig03_slope.paper must be a number"):
+        load_paper_values(bad)
+    bad.write_text("fig03_slope: {figure: Fig. 3, paper: 1.0}\n")
+    with pytest.raises(ValueError, match="entry 'fig03_slope' must have exactly the fields"):
+        load_paper_values(bad)
+
+
+def test_issue_24_rows():
+    """Figure 7's ratio, the colliding pairs' turns, the triangle's end shape and the
+    invariance claims, each with the paper's words and a verdict computed from the
+    numbers."""
+    fig07 = pd.DataFrame({
+        "mesh": ["cow"] * 2, "faces": [5804] * 2, "n_d": [50, 300], "n_scalar": [100] * 2,
+        "variation_U": [0.066] * 2, "variation_result": [0.16, 0.30],
+        "variation_result_norm_flown": [0.17, 0.276], "sinks_U": [120] * 2,
+        "half_lines": [300] * 2, "variation_flow_reference": [0.389] * 2,
+        "variation_flow_reference_projected": [0.126, 0.24],
+        "angle_to_flow_reference": [1.8, 1.23], "norm_error": [0.59, 0.52],
+        "norm_error_flown": [0.28] * 2, "flow_reference_stopped": [0.16] * 2})
+    common = {"n_faces": 5120, "n_vector": 300, "n_scalar": 200, "method": "exponential-skew",
+              "energy_ratio_min": 1.0, "smoothing": 0.0, "enstrophy_ratio_end": 1.0}
+    vortices = pd.DataFrame([
+        {**common, "run": "pairs", "kind": "colliding pairs", "separation": 0.4, "gap": 0.5,
+         "t_end": 3.0, "t_collision": 1.15, "direction_a_before": 0.3,
+         "direction_b_before": 179.7, "direction_upper_after": 90.8,
+         "direction_lower_after": -90.9, "partners_end": "0-3 1-2", "turn_0": 90.6,
+         "turn_1": 91.1, "turn_2": 89.4, "turn_3": 88.9},
+        {**common, "run": "tri", "kind": "triangle", "separation": 0.15, "t_end": 1.0,
+         "angle_end": 3.0, "side_ratio_min": 0.0, "side_ratio_end": 0.8, "merges": 1,
+         "separations": 1, "merge_time": 0.4, "merged_fraction": 0.2}])
+    rows = []
+    for deformation, level, h in (("rigid", 4, 0.06), ("cylinder", 32, 0.08),
+                                  ("cylinder", 64, 0.04)):
+        for n in (25, 100, 0):
+            big = deformation == "cylinder"
+            rows.append({"deformation": deformation, "surface": "s", "level": level,
+                         "faces": 100, "h": h, "construction": "p1", "gradient": "p1",
+                         "n_scalar": n, "quantity": "covariant_derivative",
+                         "change": (h / (1 + n / 25) if big else 1e-13)})
+    tables = {"fig07_transport_smoothness": fig07, "fig14_16_vortices": vortices,
+              "invariance": pd.DataFrame(rows)}
+    df = build_paper_table(tables, CONFIG).set_index("claim")
+    ratio = df.loc[PAPER_VALUES["fig07_smooth_ratio"]["claim"]]
+    assert ratio.ours == pytest.approx(0.30 / 0.066) and ratio.analytic == pytest.approx(
+        0.389 / 0.066)
+    assert "does not hold" in ratio.config and "N_D=50" in ratio.config
+    assert "although the flow lines of U might split" in ratio.name  # the paper's words
+    assert df.loc[PAPER_VALUES["fig07_smooth"]["claim"]].ours == 0.30  # the largest N_D
+    turn = df.loc[PAPER_VALUES["fig16_collision_turn"]["claim"] + " [pairs, vortex 3]"]
+    assert (turn.ours, turn.paper) == (88.9, 90.0) and "0-3 1-2" in turn.config
+    assert df.loc[PAPER_VALUES["fig16_collision_time"]["claim"] + " [pairs]"].ours == 1.15
+    assert df.loc[PAPER_VALUES["fig16_triangle_end"]["claim"] + " [tri]"].ours == 0.8
+    rigid = df.loc[PAPER_VALUES["invariance_rigid_truncated"]["claim"] + " [p1]"]
+    assert rigid.ours == 1e-13 and "does not hold" in rigid.config
+    full = df.loc[PAPER_VALUES["invariance_isometric_full"]["claim"]]
+    assert full.ours == 0.04 and "slope 1.00" in full.config and "holds" in full.config
+    trunc = df.loc[PAPER_VALUES["invariance_isometric_truncated"]["claim"] + " [p1 gradient]"]
+    assert trunc.ours < 0 and "holds (decreasing)" in trunc.config
