@@ -81,6 +81,11 @@ fig07:
   # N_D and N_f of the transport.
   vector_basis_size: 300
   n_scalar: 100
+  # Smaller N_D rows of the table (truncations of the same basis). Measured on the raw
+  # cow, face-to-face variation of the result 0.160 / 0.182 / 0.253 / 0.300 at N_D 50 /
+  # 100 / 200 / 300 (U's 0.066): the exact transport of this U is itself rough, the
+  # flow-line transport 0.389 and its best approximation in the span 0.126-0.240.
+  n_ds: [50, 100, 200]
 
 # --- Figure 8: local parameterization from commuting flows (Section 4.4)
 fig08:
@@ -279,6 +284,13 @@ fluids:
       # measured; the subspace's advection tensor costs O(F r³), not O(F N² k), so a
       # large N_f is cheap. smoke: 40
       n_scalar: 1200
+    sphere:
+      # The unit sphere (icosphere level; 5: 20,480 faces, the Figure 6 mesh, whose
+      # bases N_D 300 / N_f 200 it shares): a control for what the scan's flank is too
+      # small for (Figure 16's colliding pairs). smoke: level 3, 60, 50
+      level: 5
+      vector_basis_size: 300
+      n_scalar: 200
 
   # Point-vortex experiments (covder.fluids.vortex_flow), one entry per figure panel.
   # surface: torus or scan; kind: co-rotating pair, counter-rotating pair, colliding
@@ -316,7 +328,14 @@ fluids:
       t_end: 1.0
       smoothing: 0.001
       circulation: 1.0
-    # Figure 16 (first): two counter-rotating pairs colliding head-on.
+    # Figure 16 (first): two counter-rotating pairs colliding head-on on the bunny's
+    # flank. Measured: the partners swap (0-3, 1-2) at t = 0.25, but the new pairs go on
+    # along ±e1 (turns 10 / 161 / 15 / 174 degrees), not along e2: the flank's flat part
+    # (0.5 x 0.25) has no room for it. At (0.33, 0.12, 0.54) with the mean normal over
+    # 0.05: separation 0.12 / gap 0.13 (smoothing 0.001 or 5e-4) and 0.10 / 0.12 swap at
+    # t = 0.09-0.12 and turn 2-180 degrees, never about 90; the cores' half width at
+    # N_D 300 is about 0.05, so the pairs need separations >= 0.12 and a collision
+    # needs about 3 separations of room across the direction of travel.
     # smoke: separation 0.2, t_end 0.1
     fig16_colliding_pairs:
       surface: scan
@@ -324,8 +343,23 @@ fluids:
       center: [0.25, 0.10, 0.48]
       direction: [1.0, 0.0, 0.0]
       separation: 0.1
-      t_end: 0.3
+      t_end: 0.5
       smoothing: 0.001
+      circulation: 1.0
+    # The same collision on the unit sphere, where it has room (a control, as the issue
+    # allows): pairs of separation 0.4 at ±0.5 from the center along e1. Measured at
+    # level 5: they collide and swap partners at t = 1.15 and leave along ±e2, turned by
+    # 88.9-91.1 degrees (speed 0.226 before, 0.224 after); at level 4 78.6-101.8.
+    # smoke: separation 0.8, t_end 0.2
+    fig16_colliding_pairs_sphere:
+      surface: sphere
+      kind: colliding pairs
+      center: [1.0, 0.0, 0.0]
+      direction: [0.0, 1.0, 0.0]
+      separation: 0.4
+      gap: 0.5
+      t_end: 3.0
+      smoothing: 0.0
       circulation: 1.0
     # Figure 16 (second): three co-rotating vortices on an equilateral triangle, on the
     # flattest part of the flank (x 0.4-0.5; mean-normal length 0.94 over a 0.1 ball,
@@ -351,6 +385,18 @@ fluids:
       # the raw scan's face normal at the center is 18 degrees off the mean normal over
       # 0.05: in its plane the triangle starts at side ratio 0.87 (0.97 with the mean
       # normal; 0.64 / 0.91 at the earlier placement, 36 degrees off)
+      normal_radius: 0.05
+      circulation: 1.0
+    # Figure 16 (third): three co-rotating vortices where two merge and part again
+    # (issue 24; measured values in README). smoke: separation 0.2, t_end 0.1
+    fig16_triangle_merge:
+      surface: scan
+      kind: triangle
+      center: [0.48, 0.103, 0.503]
+      direction: [1.0, 0.0, 0.0]
+      separation: 0.15
+      t_end: 1.2
+      smoothing: 0.0005
       normal_radius: 0.05
       circulation: 1.0
     # The earlier (paper-like) placement, further back over the haunch, with the
@@ -412,6 +458,36 @@ fluids:
     max_frames: 61
     # Edge of the square GIF in inches (at 90 dpi). smoke: 2.5
     size: 4.0
+
+# --- Section 5.1, limitations: invariance of ∇̃_U V and of the transport under a rigid
+# motion and an isometric bending (covder.experiments.invariance;
+# workflow/rules/invariance.smk).
+invariance:
+  # A closed mesh and its image under x -> R x + b, U and V carried by R, every basis
+  # recomputed on the image; the paper's Hodge bases (face gradient) and P1 bases (P1
+  # gradient). Measured: changes 1e-13 to 3e-12 at every N_f, 1e-15 at full resolution
+  # (the scalar eigenbasis is intrinsic and the component projection linear).
+  # smoke: level 2, n_scalars [16, 25], n_vector 20
+  rigid:
+    shape: ellipsoid
+    level: 4
+    n_scalars: [25, 50, 100, 200]
+    n_vector: 100
+    t: 1.0
+    axis: [1.0, 2.0, 3.0]
+    angle: 1.0
+    shift: [0.3, -0.2, 0.5]
+  # A flat strip and the same strip folded along its grid columns onto a polygonal
+  # cylinder (every triangle congruent: exactly isometric), U = J∇ψ, V = ∇φ carried by
+  # the differential; P1 bases (the strip is open), D̃_U with the face and the P1
+  # gradient. smoke: levels [8, 16], n_scalars [16, 25], n_vector 20
+  cylinder:
+    levels: [16, 32, 64]
+    n_scalars: [25, 50, 100, 200]
+    n_vector: 60
+    t: 0.5
+    radius: 0.5
+    arc_degrees: 270
 
 # ---------------------------------------------------------------- beyond the paper (issue 7)
 # Shape operator from the covariant derivative of the normal, and the connection

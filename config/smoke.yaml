@@ -15,7 +15,7 @@ fig04: {levels: [2, 3, 4], n_scalar: 25, vector_basis_size: 8}
 fig06: {level: 3, n_ds: [15, 30, 60], n_scalar: 50}
 # the irregular sphere with the rotation field (its exact transport); the cow is too big
 fig07: {mesh: irregular_sphere, field: rotation, level: 3, vector_basis_size: 60,
-        n_scalar: 50}
+        n_scalar: 50, n_ds: [30]}
 fig08: {level: 3, vector_basis_size: 30, n_scalar: 25, lams: [0, 1, 10]}
 
 # Vector-field design (Figures 5, 9-12) on small meshes: N_D 30, N_f 50 (= scalar_basis_size,
@@ -62,12 +62,15 @@ fluids:
   surfaces:
     torus: {level: 1, vector_basis_size: 40, n_scalar: 30}
     scan: {name: bunny, target_edge_length: 0.04, vector_basis_size: 40, n_scalar: 40}
+    sphere: {level: 3, vector_basis_size: 60, n_scalar: 50}
   vortices:
     fig14_torus_pair: {separation: 1.0, t_end: 0.5}
     fig15_scan_pair: {separation: 0.2, t_end: 0.1}
     fig16_colliding_pairs: {separation: 0.2, t_end: 0.1}
     fig16_triangle: {separation: 0.2, t_end: 0.1}
     fig16_triangle_paper: {separation: 0.2, t_end: 0.1}
+    fig16_colliding_pairs_sphere: {separation: 0.8, gap: 0.9, t_end: 0.2}
+    fig16_triangle_merge: {separation: 0.2, t_end: 0.1}
     frames: 6
   viscosity:
     viscosities: [0.0, 0.05]
@@ -132,3 +135,7 @@ open_surfaces:
   fluid_n_vector: 40
   fluid_n_scalar: 16
   drawn: bunny10k
+# Section 5.1's invariance on small meshes.
+invariance:
+  rigid: {level: 2, n_scalars: [16, 25], n_vector: 20}
+  cylinder: {levels: [8, 16], n_scalars: [16, 25], n_vector: 20}

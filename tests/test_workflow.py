@@ -53,12 +53,18 @@ TRANSPORT_TABLE_COLUMNS = {
                      "bracket_residual", "sigma_min_rel", "alignment_min", "n_null",
                      "alignment_null"],
     "fig07_transport_smoothness": ["mesh", "field", "faces", "n_d", "n_scalar", "t",
-                                   "variation_U",
-                                   "variation_U_proj", "variation_result",
-                                   "variation_basis_last", "variation_U_ambient",
-                                   "variation_result_ambient", "norm_ratio", "skew_defect",
-                                   "time", "variation_reference", "angle_error", "sinks_U",
-                                   "half_lines"],
+                                   "variation_U", "variation_U_proj", "variation_result",
+                                   "variation_result_norm_flown", "variation_basis_last",
+                                   "variation_flow_reference",
+                                   "variation_flow_reference_projected",
+                                   "variation_U_ambient", "variation_result_ambient",
+                                   "norm_ratio", "skew_defect", "high_share",
+                                   "angle_to_flow_reference",
+                                   "angle_flow_reference_projected", "norm_error",
+                                   "norm_error_flown", "flow_reference_stopped", "time",
+                                   "sinks_U", "half_lines", "variation_reference",
+                                   "angle_error", "norm_error_exact",
+                                   "norm_error_flown_exact"],
     "fig08_parameterization": ["V", "lam", "bracket_energy_mesh", "inner_energy_mesh",
                                "cos_UV", "grid_gap", "grid_points", "bracket_energy",
                                "inner_energy", "energy"],
@@ -153,8 +159,9 @@ def test_smoke_transport_tables(smoke_run):
     # measured 0.31 on the geodesic parallels vs 1.09 elsewhere (1,820 faces)
     assert fig02.loc["geodesic", "mean_ours"] < 0.5 * fig02.loc["elsewhere", "mean_ours"]
     assert (fig02["n_scalar"] == 0).all()  # full resolution
-    fig07 = tables["fig07_transport_smoothness"].iloc[0]
-    assert fig07["n_d"] == 60 and fig07["sinks_U"] > 0  # discrete flow lines merge
+    fig07 = tables["fig07_transport_smoothness"].set_index("n_d").loc[60]
+    assert tables["fig07_transport_smoothness"]["n_d"].tolist() == [30, 60]
+    assert fig07["sinks_U"] > 0  # discrete flow lines merge
     assert abs(fig07["norm_ratio"] - 1) < 0.02  # measured 0.9956
     fig08 = tables["fig08_parameterization"]
     assert fig08["V"].tolist() == ["commuting"] * 3 + ["JU"]
@@ -659,8 +666,8 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
                         "run_fluid_periodic": 1, "make_fig13_table": 1,
                         "plot_fig13_periodic": 1, "animate_fig13_periodic": 1,
                         "run_fluid_vortices_torus": 1, "run_fluid_vortices_scan": 1,
-                        "make_fluid_vortex_table": 1,
-                        "plot_fig14_16_vortices": 1, "animate_fluid_vortices": 5}.items():
+                        "run_fluid_vortices_sphere": 1, "make_fluid_vortex_table": 1,
+                        "plot_fig14_16_vortices": 1, "animate_fluid_vortices": 7}.items():
         assert stats[rule] == count, rule
     assert stats["make_paper_table"] == 1 and stats["report_tables"] == 1
     # beyond the paper: the shape operator on 4 + 4 + 4 levels (sphere, ellipsoid,
@@ -682,12 +689,19 @@ def test_the_full_config_plans_the_paper_series(full_config_plan):
     for rule, count in {"run_open_surface": 5, "make_open_table": 1,
                         "plot_open_surfaces": 1}.items():
         assert stats[rule] == count, rule
+    # Section 5.1's invariance (issue 24): two runs (the rigid one on Figure 8's
+    # ellipsoid_L4), the table, the figure
+    for rule in ("run_invariance_rigid", "run_invariance_cylinder", "make_invariance_table",
+                 "plot_invariance"):
+        assert stats[rule] == 1, rule
     # open surfaces (+7); the earlier Figure 16 triangle's GIF (+1); one vortex job per
     # surface (-2); Figure 7 on the cow (no irregular-sphere mesh and scalar basis, -2);
     # the cow's design scalar basis is the shared one (-1); the fluid torus's mesh and
     # scalar basis are the shape operator's (-2); one job for Figures 14-16 (-2); the
-    # four interactive views (+4)
-    assert stats["total"] == 91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4 + 4
+    # four interactive views (+4); issue 24: the sphere's vortex job (its bases are
+    # Figure 6's) and two GIFs (+3), the invariance rules (+4)
+    assert stats["total"] == (91 + 28 + 1 + (16 + 3 + 3) + 8 + 3 + 11 + 7 + 1 + 1 - 5 - 4
+                              + 4 + 3 + 4)
     for basis in ("torus_L4/vector_300_nf200", "scan_L0/vector_300_nf1200",
                   "scan_L0/scalar_1200", "torus_L4/scalar_200"):
         assert f"results/bases/{basis}.npz" in proc.stdout

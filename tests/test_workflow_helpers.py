@@ -79,10 +79,10 @@ def test_the_targets_are_the_products_and_every_tables_sidecar():
     assert len(targets) == len(set(targets))
     assert all(t.startswith("results/smoke/") for t in targets)
     tables = [p for p in products() if p.endswith(".csv")]
-    assert len(tables) == 32
+    assert len(tables) == 33  # issue 24 added invariance.csv
     for table in tables:
         assert f"results/smoke/{table[:-4]}.provenance.json" in targets, table
-    assert len([p for p in products() if p.startswith("figures/")]) == 22
+    assert len([p for p in products() if p.startswith("figures/")]) == 23
     assert [p for p in products() if p.startswith("animations/")] == [
         "animations/fig13_periodic.gif", *(f"animations/{r}.gif" for r in VORTEX_RUNS)]
     assert products("Figure 3") == ["figures/fig03_sphere_convergence.png",
@@ -94,7 +94,8 @@ def test_the_targets_are_the_products_and_every_tables_sidecar():
 
 def test_the_paper_table_reads_every_table_but_its_own():
     inputs = paper_table_inputs("out")
-    assert len(inputs) == 31 and "out/tables/paper_vs_ours.csv" not in inputs
+    assert len(inputs) == 32 and "out/tables/paper_vs_ours.csv" not in inputs
+    assert "out/tables/invariance.csv" in inputs
     assert "out/tables/fig03_slopes.csv" in inputs and "out/tables/open_surfaces.csv" in inputs
     assert all(p.endswith(".csv") for p in inputs)
 
@@ -231,7 +232,10 @@ def test_design_and_fluid_inputs(full):
     assert full.design_shape(Wildcards(shape="torus"))["energy"] == "pointwise"
     assert full.design_shape(Wildcards(shape="cow"))["energy"] == "bochner"
     assert full.vortex_runs("torus") == ["fig14_torus_pair"]
-    assert full.vortex_runs("scan") == list(VORTEX_RUNS[1:])
+    assert full.vortex_runs("scan") == [r for r in VORTEX_RUNS[1:] if not r.endswith("sphere")]
+    assert full.vortex_runs("sphere") == ["fig16_colliding_pairs_sphere"]
+    assert full.fluid_mesh("sphere") == ("sphere", 5)
+    assert full.fluid_inputs("sphere")["vector"] == "results/bases/sphere_L5/vector_300_nf200.npz"
     outputs = full.vortex_outputs("torus")
     assert outputs["fig14_torus_pair_fields"] == \
         "results/experiments/fluids_vortices/fig14_torus_pair_fields.npz"

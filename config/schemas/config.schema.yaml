@@ -22,8 +22,10 @@ $defs:
     required: [surface, kind, center, direction, separation, t_end]
     properties:
       surface:
-        description: Which non-spherical surface (fluids.surfaces) the vortices live on.
-        enum: [torus, scan]
+        description: >-
+          Which surface (fluids.surfaces) the vortices live on: the torus, the scan, or
+          the unit sphere (a control with room for configurations the scan is too small for).
+        enum: [torus, scan, sphere]
       kind:
         description: Vortex configuration (covder.fluids.VORTEX_KINDS).
         enum: [co-rotating pair, counter-rotating pair, colliding pairs, triangle]
@@ -63,6 +65,14 @@ $defs:
         exclusiveMinimum: 0
         maximum: 100
         default: 1.0
+      gap:
+        description: >-
+          Colliding pairs: half the distance between the two pairs' midpoints at the start
+          (null: twice the separation).
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 10
+        default: null
 
   fluids:
     description: Fluid simulation on surfaces (Section 5.3, Figures 13-16).
@@ -269,6 +279,31 @@ $defs:
                 minimum: 4
                 maximum: 2000
                 default: 1200
+          sphere:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              level:
+                description: Icosphere level of the unit sphere (4 -> 5,120 faces).
+                type: integer
+                minimum: 1
+                maximum: 7
+                default: 4
+              vector_basis_size:
+                description: N_D of the sphere's vector basis.
+                type: integer
+                minimum: 8
+                maximum: 2000
+                default: 300
+              n_scalar:
+                description: >-
+                  N_f of the sphere's scalar basis and fluid model (scalar_basis_size
+                  shares the sphere's basis with Figure 3).
+                type: integer
+                minimum: 4
+                maximum: 2000
+                default: 200
 
       vortices:
         type: object
@@ -280,6 +315,8 @@ $defs:
           fig16_colliding_pairs: {$ref: "#/$defs/vortex_experiment"}
           fig16_triangle: {$ref: "#/$defs/vortex_experiment"}
           fig16_triangle_paper: {$ref: "#/$defs/vortex_experiment"}
+          fig16_colliding_pairs_sphere: {$ref: "#/$defs/vortex_experiment"}
+          fig16_triangle_merge: {$ref: "#/$defs/vortex_experiment"}
           frames:
             description: Frames saved per vortex experiment.
             type: integer
@@ -568,6 +605,14 @@ properties:
         minimum: 1
         maximum: 2000
         default: 100
+      n_ds:
+        description: >-
+          Smaller N_D rows of the table (truncations of the basis; the figure draws
+          vector_basis_size).
+        type: array
+        items: {type: integer, minimum: 2, maximum: 1000}
+        uniqueItems: true
+        default: [50, 100, 200]
 
   fig08:
     description: Figure 8, local parameterization from commuting flows (Section 4.4).
@@ -1096,3 +1141,98 @@ properties:
         description: The surface the figure draws (its scan panels need bunny10k).
         enum: [bunny10k]
         default: bunny10k
+
+  invariance:
+    description: >-
+      The limitations of Section 5.1 measured (covder.experiments.invariance): the change
+      of ∇̃_U V and of the transport under a rigid motion and an isometric bending.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rigid:
+        description: A closed mesh and its image under a rotation and translation.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          shape:
+            description: The mesh (results/meshes/{shape}_L{level}.ply).
+            enum: [ellipsoid, sphere, spheroid, torus]
+            default: ellipsoid
+          level:
+            description: Its level (ellipsoid 4 -> 5,120 faces).
+            type: integer
+            minimum: 1
+            maximum: 6
+            default: 4
+          n_scalars:
+            description: N_f of the reduced D̃_U (full resolution is always added).
+            type: array
+            items: {type: integer, minimum: 2}
+            minItems: 1
+            uniqueItems: true
+            default: [25, 50, 100, 200]
+          n_vector:
+            description: N_D of the transport basis.
+            type: integer
+            minimum: 4
+            default: 100
+          t:
+            description: Flow time of the transport.
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0
+          axis:
+            description: Rotation axis.
+            $ref: "#/$defs/vector3"
+            default: [1.0, 2.0, 3.0]
+          angle:
+            description: Rotation angle (rad).
+            type: number
+            default: 1.0
+          shift:
+            description: Translation after the rotation.
+            $ref: "#/$defs/vector3"
+            default: [0.3, -0.2, 0.5]
+      cylinder:
+        description: A flat strip and the same strip folded onto a polygonal cylinder (exactly isometric).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          levels:
+            description: Grid columns of the strips (rows = half as many; 2 n² faces).
+            type: array
+            items: {type: integer, minimum: 4, maximum: 512}
+            minItems: 1
+            uniqueItems: true
+            default: [16, 32, 64]
+          n_scalars:
+            description: N_f of the reduced D̃_U (those up to 0.4 x the vertices; full resolution is always added).
+            type: array
+            items: {type: integer, minimum: 2}
+            minItems: 1
+            uniqueItems: true
+            default: [25, 50, 100, 200]
+          n_vector:
+            description: N_D of the transport basis.
+            type: integer
+            minimum: 4
+            default: 60
+          t:
+            description: Flow time of the transport (U of unit amplitude).
+            type: number
+            exclusiveMinimum: 0
+            default: 0.5
+          radius:
+            description: Radius of the cylinder.
+            type: number
+            exclusiveMinimum: 0
+            default: 0.5
+          arc_degrees:
+            description: Angle the strip is rolled through.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 359
+            default: 270

@@ -150,9 +150,9 @@ rule animate_fig13_periodic:
 # --------------------------------------------------------------------------- Figures 14-16
 # One job per surface runs all of its vortex experiments: they share one fluid model
 # (the bases, the projection and the subspace's advection tensor are built once). So the
-# rule is written once per surface, run_fluid_vortices_{torus,scan}; both run
+# rule is written once per surface, run_fluid_vortices_{torus,scan,sphere}; all run
 # workflow/scripts/run_fluid_vortices.py.
-for _surface in ("torus", "scan"):
+for _surface in FLUID_SURFACES:
     if not P.vortex_runs(_surface):
         continue
 
@@ -218,7 +218,12 @@ rule plot_fig14_16_vortices:
             "fig15": {"fig15_scan_pair": "Counter-rotating vortex pair on the "
                                          f"{FLUIDS['surfaces']['scan']['name']}"},
             "fig16": {"fig16_colliding_pairs": "Two colliding counter-rotating pairs",
+                      "fig16_colliding_pairs_sphere":
+                          "Two colliding counter-rotating pairs on the unit sphere "
+                          "(control: room for the collision)",
                       "fig16_triangle": "Three co-rotating vortices",
+                      "fig16_triangle_merge":
+                          "Three co-rotating vortices: two merge and part again",
                       "fig16_triangle_paper":
                           "Three co-rotating vortices, the earlier placement"},
         },

@@ -1,5 +1,5 @@
 """run_fluid_vortices_<surface>: every point-vortex experiment (Figures 14-16) on one
-surface (torus or scan), sharing one fluid model -> per run the frames and summary
+surface (torus, scan or sphere), sharing one fluid model -> per run the frames and summary
 tables and the fields (vorticity frames, tracked cores)."""
 
 from threadpoolctl import threadpool_limits
@@ -26,6 +26,7 @@ for run in sm.params.runs:
         model, spec["kind"], spec["center"], spec["direction"], spec["separation"],
         spec["t_end"], circulation=spec.get("circulation", 1.0),
         smoothing=spec.get("smoothing", 0.0), normal_radius=spec.get("normal_radius", 0.0),
+        gap=spec.get("gap"),
         n_frames=sm.params.frames,
         method=ints["vortex_method"], rtol=ints["rtol"], atol=ints["atol"],
         time_step=ints["time_step"])

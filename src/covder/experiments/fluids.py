@@ -427,6 +427,94 @@ def vortex_layout(kind: str, separation: float, gap: float | None = None
     raise ValueError(f"kind must be one of {VORTEX_KINDS}; got {kind!r}")
 
 
+def _pair_velocity(times: NDArray, uv: NDArray, keep: NDArray) -> NDArray[np.float64]:
+    """Least-squares velocity (2,) of the tangent-plane path ``uv`` (n, 2) over the
+    frames ``keep``."""
+    t = times[keep]
+    return np.array([np.polyfit(t, uv[keep, i], 1)[0] for i in range(2)])
+
+
+def _angle_deg(a: NDArray, b: NDArray) -> float:
+    """Angle between two plane vectors in degrees, in [0, 180]."""
+    c = float(a @ b / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-300))
+    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+
+
+def colliding_pairs_measures(times: NDArray, u: NDArray, v: NDArray,
+                             margin: float = 0.25) -> tuple[dict[str, NDArray], dict]:
+    """Head-on collision of two counter-rotating pairs (:func:`vortex_layout`
+    "colliding pairs": pair A = vortices 0 (+) and 1 (-) travelling +e1, pair B = 2 (+)
+    and 3 (-) travelling -e1; after a head-on collision the vortices swap partners, and
+    the upper pair 0 & 3 leaves along +e2, the lower 1 & 2 along -e2).
+
+    ``u``, ``v`` (n_frames, 4): the cores' tangent-plane coordinates. The collision is
+    the first frame at which vortex 0 is nearer to 3 than to 1 and vortex 2 nearer to 1
+    than to 3 (the partners have swapped); the directions of travel are the
+    least-squares velocities of the pairs' midpoints over the frames before
+    ``(1 - margin) t_c`` and after ``(1 + margin) t_c`` (or the last third of the run).
+    Returns per-frame columns (``pair_a_u/v``, ``pair_b_u/v``, ``upper_u/v``,
+    ``lower_u/v``: midpoints; ``u_gap``) and the summary: ``t_collision`` (NaN if
+    the partners never swap), ``partners_end`` (each vortex's nearest opposite-sign
+    vortex at the end, e.g. "0-3 1-2"), the directions (degrees from e1 in the (e1, e2)
+    plane) ``direction_a_before``, ``direction_b_before``, ``direction_upper_after``,
+    ``direction_lower_after``, the speeds, the four turn angles (each vortex's pair
+    before against its pair after: ``turn_0`` … ``turn_3``, 90 in the plane) with
+    ``turn_mean`` / ``turn_min`` / ``turn_max``, and ``axis_angle`` (incoming axis
+    A − B against the outgoing axis upper − lower)."""
+    t = np.asarray(times, dtype=np.float64)
+    P = np.stack([np.asarray(u, dtype=np.float64), np.asarray(v, dtype=np.float64)], axis=2)
+    mid = {"pair_a": 0.5 * (P[:, 0] + P[:, 1]), "pair_b": 0.5 * (P[:, 2] + P[:, 3]),
+           "upper": 0.5 * (P[:, 0] + P[:, 3]), "lower": 0.5 * (P[:, 1] + P[:, 2])}
+    cols: dict[str, NDArray] = {}
+    for k, m in mid.items():
+        cols[f"{k}_u"], cols[f"{k}_v"] = m[:, 0], m[:, 1]
+    cols["u_gap"] = mid["pair_b"][:, 0] - mid["pair_a"][:, 0]
+
+    def dist(i: int, j: int) -> NDArray:
+        return np.linalg.norm(P[:, i] - P[:, j], axis=1)
+
+    swapped = (dist(0, 3) < dist(0, 1)) & (dist(2, 1) < dist(2, 3))
+    nearest = {0: (1, 3), 2: (1, 3), 1: (0, 2), 3: (0, 2)}
+    ends = sorted({tuple(sorted((i, min(c, key=lambda j: float(dist(i, j)[-1])))))
+                   for i, c in nearest.items()})
+    summary: dict[str, float | str] = {
+        "partners_end": " ".join(f"{a}-{b}" for a, b in ends),
+        "t_collision": float("nan")}
+    nan = float("nan")
+    for k in ("direction_a_before", "direction_b_before", "direction_upper_after",
+              "direction_lower_after", "speed_before", "speed_after", "turn_0", "turn_1",
+              "turn_2", "turn_3", "turn_mean", "turn_min", "turn_max", "axis_angle"):
+        summary[k] = nan
+    if not swapped.any():
+        return cols, summary
+    tc = float(t[int(np.argmax(swapped))])
+    summary["t_collision"] = tc
+    before = t <= (1 - margin) * tc
+    after = t >= max((1 + margin) * tc, t[-1] - (t[-1] - tc) * 2 / 3)
+    if before.sum() < 2 or after.sum() < 2:
+        return cols, summary
+    vel = {"a": _pair_velocity(t, mid["pair_a"], before),
+           "b": _pair_velocity(t, mid["pair_b"], before),
+           "upper": _pair_velocity(t, mid["upper"], after),
+           "lower": _pair_velocity(t, mid["lower"], after)}
+    summary.update(
+        direction_a_before=float(np.degrees(np.arctan2(vel["a"][1], vel["a"][0]))),
+        direction_b_before=float(np.degrees(np.arctan2(vel["b"][1], vel["b"][0]))),
+        direction_upper_after=float(np.degrees(np.arctan2(vel["upper"][1], vel["upper"][0]))),
+        direction_lower_after=float(np.degrees(np.arctan2(vel["lower"][1], vel["lower"][0]))),
+        speed_before=float(0.5 * (np.linalg.norm(vel["a"]) + np.linalg.norm(vel["b"]))),
+        speed_after=float(0.5 * (np.linalg.norm(vel["upper"]) + np.linalg.norm(vel["lower"]))))
+    # each vortex: its pair before (A for 0, 1; B for 2, 3) against its pair after
+    turns = [_angle_deg(vel[b], vel[a]) for b, a in
+             (("a", "upper"), ("a", "lower"), ("b", "lower"), ("b", "upper"))]
+    for j, ang in enumerate(turns):
+        summary[f"turn_{j}"] = ang
+    summary.update(turn_mean=float(np.mean(turns)), turn_min=float(np.min(turns)),
+                   turn_max=float(np.max(turns)),
+                   axis_angle=_angle_deg(vel["a"] - vel["b"], vel["upper"] - vel["lower"]))
+    return cols, summary
+
+
 def vortex_flow(
     model: FluidModel,
     kind: str,
@@ -452,9 +540,10 @@ def vortex_flow(
     :func:`vortex_layout` ``kind`` around ``center`` (frame of :func:`tangent_frame`,
     ``e1`` along ``direction``, normal averaged over ``normal_radius``), start from
     :func:`point_vortex_state` with circulations ``± circulation``, simulate, and
-    track the cores: the pairs with :func:`track_vortices` (search radius ``radius``,
-    default ``separation / 2``), the triangle with :func:`track_cores` (maxima apart
-    by more than ``radius``, default ``separation / 4``, so that merged cores show).
+    track the cores: the single pairs with :func:`track_vortices` (search radius
+    ``radius``, default ``separation / 2``), the triangle and the colliding pairs with
+    :func:`track_cores` (maxima apart by more than ``radius``, default ``separation /
+    4``, so that merged cores show).
 
     Per frame (columns of ``frames``): time, energy_ratio, enstrophy_ratio, and for
     each vortex j its position ``x_j, y_j, z_j``, tangent-plane coordinates
@@ -465,7 +554,10 @@ def vortex_flow(
       unwrapped ``angle`` of the core-to-core vector in the (e1, e2) plane;
       for the counter-rotating pair the midpoint's ``path_length``;
     * "colliding pairs": ``v_upper`` / ``v_lower``, the e2 coordinate of the
-      midpoints of the re-formed pairs (vortices 0 & 3 and 1 & 2);
+      midpoints of the re-formed pairs (vortices 0 & 3 and 1 & 2), the midpoints of
+      the pairs before and after and ``cores``; the summary has the ``gap``, the
+      collision, the directions of travel before and after it, the turn angles and the
+      partners at the end (:func:`colliding_pairs_measures`);
     * "triangle": ``angle`` (mean unwrapped angle of the cores about their
       centroid), the sides ``side_0 .. side_2`` (core distances 0-1, 1-2, 2-0; 0 for
       merged cores), ``side_ratio`` (shortest over longest side) and ``cores``
@@ -487,7 +579,7 @@ def vortex_flow(
     a0 = point_vortex_state(model, faces, circulation * signs, smoothing)
     sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
                    n_steps=n_steps, time_step=time_step, progress=progress)
-    if kind == "triangle":
+    if kind in ("triangle", "colliding pairs"):
         r = separation / 4 if radius is None else float(radius)
         pos, peak, cores = track_cores(mesh, sim.vorticity, faces, signs, r)
     else:
@@ -525,12 +617,15 @@ def vortex_flow(
                        planar_speed=circulation / (2 * np.pi * separation),
                        peak_ratio_end=float(np.mean(np.abs(peak[-1]) / np.abs(peak[0]))))
     if kind == "colliding pairs":
-        out["v_upper"] = 0.5 * (v[:, 0] + v[:, 3])
-        out["v_lower"] = 0.5 * (v[:, 1] + v[:, 2])
-        out["u_gap"] = 0.5 * (u[:, 2] + u[:, 3]) - 0.5 * (u[:, 0] + u[:, 1])
-        summary.update(v_upper_end=float(out["v_upper"][-1]),
+        cols, measures = colliding_pairs_measures(sim.times, u, v)
+        out.update(cols)
+        out["cores"] = cores
+        out["v_upper"], out["v_lower"] = cols["upper_v"], cols["lower_v"]
+        summary.update(gap=2 * separation if gap is None else float(gap),
+                       v_upper_end=float(out["v_upper"][-1]),
                        v_lower_end=float(out["v_lower"][-1]),
-                       u_gap_min=float(out["u_gap"].min()))
+                       u_gap_min=float(out["u_gap"].min()), cores_min=int(cores.min()),
+                       **measures)
     if kind == "triangle":
         cen = pos.mean(axis=1, keepdims=True)
         q = pos - cen

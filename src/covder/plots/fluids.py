@@ -277,6 +277,13 @@ def fig_vortices(
         _colorbar(sub, sm, panels3d)
         ax = axes[-1]
         kind = summary["kind"].iloc[0]
+        if kind == "colliding pairs" and "pair_a_u" in frames:
+            _collision_paths(ax, frames, summary.iloc[0])
+            row = summary.iloc[0]
+            sub.suptitle(f"{title} ({int(row['n_faces']):,} faces, $N_D$ = "
+                         f"{int(row['n_vector'])}, $N_f$ = {int(row['n_scalar'])}, "
+                         f"{_method_label(row['method'])})", fontsize=10)
+            continue
         if "angle" in frames:
             angle = frames["angle"]
             if "cores" in frames:  # a triangle's angle only while its three cores are apart
@@ -311,6 +318,42 @@ def fig_vortices(
                      fontsize=10)
     save_figure(fig, path, dpi)
     return fig
+
+
+def _collision_paths(ax: Axes, frames: pd.DataFrame, row: pd.Series) -> None:
+    """The colliding pairs in the tangent plane (e1, e2) of the start: each core's path
+    (+ red, − blue), the incoming pairs' midpoints and the outgoing pairs' (grey), the
+    collision marked, the turn angles and partners in the title."""
+    signs = (1, -1, 1, -1)  # vortex_layout("colliding pairs")
+    tc = row.get("t_collision", np.nan)
+    at = int(np.argmin(np.abs(frames["time"] - tc))) if np.isfinite(tc) else None
+    for j, sg in enumerate(signs):
+        u, v = frames[f"u_{j}"], frames[f"v_{j}"]
+        ax.plot(u, v, color="tab:red" if sg > 0 else "tab:blue", lw=1.0)
+        ax.plot(u.iloc[0], v.iloc[0], "o", ms=3, color="k")
+        ax.annotate(str(j), (u.iloc[0], v.iloc[0]), fontsize=7, xytext=(2, 2),
+                    textcoords="offset points")
+        if at is not None:
+            ax.plot(u.iloc[at], v.iloc[at], "x", ms=5, color="k")
+    before = frames["time"] <= (tc if np.isfinite(tc) else np.inf)
+    for pair, keep, style in (("pair_a", before, "-"), ("pair_b", before, "-"),
+                              ("upper", ~before, "--"), ("lower", ~before, "--")):
+        ax.plot(frames[f"{pair}_u"][keep], frames[f"{pair}_v"][keep], style, color="0.5",
+                lw=1.4)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("$e_1$")
+    ax.set_ylabel("$e_2$")
+    ax.tick_params(labelsize=7)
+    if np.isfinite(tc) and np.isfinite(row.get("turn_0", np.nan)):
+        turns = [row[f"turn_{j}"] for j in range(4)]
+        ax.set_title(f"paths; collision (×) at t = {tc:.2f}, partners after "
+                     f"{row['partners_end']}\nturns {min(turns):.0f}°–{max(turns):.0f}° "
+                     f"(expected 90°): before {row['direction_a_before']:.0f}° / "
+                     f"{row['direction_b_before']:.0f}°, after "
+                     f"{row['direction_upper_after']:.0f}° / "
+                     f"{row['direction_lower_after']:.0f}°", fontsize=8)
+    else:
+        ax.set_title("paths; the partners never swap", fontsize=8)
 
 
 _OPERATOR_LABEL = {"none": "inviscid", "deformation": r"$2\,\mathrm{div}\,\mathrm{Def}$",

@@ -35,8 +35,9 @@ __all__ = ["Plan", "choice_pattern", "covder_source", "SCAN_FACES", "FLUID_SURFA
 #: upper bound for the fluid scan (the raw bunny has 56,172 faces; a remesh fewer).
 SCAN_FACES = {"cow": 5804, "scan": 60_000}
 
-#: The fluid experiments' non-spherical surfaces (config ``fluids.surfaces``).
-FLUID_SURFACES = ("torus", "scan")
+#: The vortex experiments' surfaces (config ``fluids.surfaces``): the torus, the scan and
+#: the unit sphere (a control with room for what the scan is too small for).
+FLUID_SURFACES = ("torus", "scan", "sphere")
 
 #: The vortex runs of Figures 14-16, their meshes and bases are the longest chain of
 #: make paper (about 3 of its minutes on two cores); they start first.
@@ -142,16 +143,19 @@ class Plan:
 
     # ------------------------------------------------------------------ meshes
     def fluid_mesh(self, surface: str) -> tuple[str, int]:
-        """(shape, level) of a fluid surface: the torus of its level, the scan (level 0)."""
-        if surface == "torus":
-            return "torus", int(self.fluids["surfaces"]["torus"]["level"])
+        """(shape, level) of a fluid surface: the torus or the sphere of its level, the
+        scan (level 0)."""
+        if surface in ("torus", "sphere"):
+            return surface, int(self.fluids["surfaces"][surface]["level"])
         if surface == "scan":
             return "scan", 0
         raise ValueError(f"unknown fluid surface {surface!r}; one of {FLUID_SURFACES}")
 
     def is_fluid_mesh(self, shape: str, level: int | str) -> bool:
-        """Whether (shape, level) is the mesh of a fluid surface."""
-        return any(self.fluid_mesh(s) == (shape, int(level)) for s in FLUID_SURFACES)
+        """Whether (shape, level) is the mesh of the torus or the scan, whose bases have
+        N_f of their own and are the longest chain (the sphere's are the shared ones of
+        Figures 3 and 6)."""
+        return any(self.fluid_mesh(s) == (shape, int(level)) for s in ("torus", "scan"))
 
     def mesh_spec(self, wildcards: Any) -> dict[str, Any]:
         """params of make_mesh: the keyword arguments of covder.shapes.make (the

@@ -120,10 +120,10 @@ class Estimates:
 
     # ------------------------------------------------------------------ fluids
     def _fluid_faces(self, shape: str) -> int:
-        """Face-count estimate of a fluid surface: exact for the torus, the raw scan's
-        count (an upper bound after remeshing) for the scan."""
-        if shape == "torus":
-            return n_faces(self.fluids["surfaces"]["torus"]["level"], "torus")
+        """Face-count estimate of a fluid surface: exact for the torus and the sphere, the
+        raw scan's count (an upper bound after remeshing) for the scan."""
+        if shape in ("torus", "sphere"):
+            return n_faces(self.fluids["surfaces"][shape]["level"], shape)
         return n_faces(0, "scan")
 
     @staticmethod

@@ -17,7 +17,8 @@ __all__ = ["PRODUCTS", "VORTEX_RUNS", "products", "all_targets", "paper_table_in
 
 #: The vortex experiments of Figures 14-16 (config ``fluids.vortices``), one GIF each.
 VORTEX_RUNS = ("fig14_torus_pair", "fig15_scan_pair", "fig16_colliding_pairs",
-               "fig16_triangle", "fig16_triangle_paper")
+               "fig16_colliding_pairs_sphere", "fig16_triangle", "fig16_triangle_merge",
+               "fig16_triangle_paper")
 
 #: Figure or study -> its products (figures, tables, animations), relative to the
 #: results folder. Tables listed here get a provenance sidecar too.
