@@ -387,15 +387,20 @@ fluids:
       # normal; 0.64 / 0.91 at the earlier placement, 36 degrees off)
       normal_radius: 0.05
       circulation: 1.0
-    # Figure 16 (third): three co-rotating vortices where two merge and part again
-    # (issue 24; measured values in README). smoke: separation 0.2, t_end 0.1
+    # Figure 16 (third): the same triangle run on past one turn, where two of the cores
+    # merge and part again (issue 24). Measured (frames every 0.01): 3 cores to t =
+    # 0.55, two share one maximum from t = 0.56, flicker between one and two maxima at
+    # 0.72-0.96, three again from t = 0.98 with side ratio 0.65-0.92 (0.92 at 1.12); run
+    # on, two merge again at 1.16 and part at 1.28. 57 frames: one every 2 steps.
+    # smoke: separation 0.2, t_end 0.1
     fig16_triangle_merge:
       surface: scan
       kind: triangle
       center: [0.48, 0.103, 0.503]
       direction: [1.0, 0.0, 0.0]
       separation: 0.15
-      t_end: 1.2
+      t_end: 1.12
+      frames: 57
       smoothing: 0.0005
       normal_radius: 0.05
       circulation: 1.0

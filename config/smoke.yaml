@@ -70,7 +70,7 @@ fluids:
     fig16_triangle: {separation: 0.2, t_end: 0.1}
     fig16_triangle_paper: {separation: 0.2, t_end: 0.1}
     fig16_colliding_pairs_sphere: {separation: 0.8, gap: 0.9, t_end: 0.2}
-    fig16_triangle_merge: {separation: 0.2, t_end: 0.1}
+    fig16_triangle_merge: {separation: 0.2, t_end: 0.1, frames: 6}
     frames: 6
   viscosity:
     viscosities: [0.0, 0.05]

@@ -65,6 +65,11 @@ $defs:
         exclusiveMinimum: 0
         maximum: 100
         default: 1.0
+      frames:
+        description: Frames saved for this run (default fluids.vortices.frames).
+        type: integer
+        minimum: 2
+        maximum: 2000
       gap:
         description: >-
           Colliding pairs: half the distance between the two pairs' midpoints at the start

@@ -27,7 +27,7 @@ for run in sm.params.runs:
         spec["t_end"], circulation=spec.get("circulation", 1.0),
         smoothing=spec.get("smoothing", 0.0), normal_radius=spec.get("normal_radius", 0.0),
         gap=spec.get("gap"),
-        n_frames=sm.params.frames,
+        n_frames=spec.get("frames", sm.params.frames),
         method=ints["vortex_method"], rtol=ints["rtol"], atol=ints["atol"],
         time_step=ints["time_step"])
     summary.insert(0, "run", run)

@@ -170,6 +170,19 @@ def _transport(basis: VectorBasis | None, mesh: Mesh, U: NDArray, V: NDArray, t:
     return parallel_transport(basis, U, V, t, C=C)
 
 
+def _on_both(meshes, Us, Vs, scalars, bases, n: int, t: float, gradient: str
+             ) -> tuple[list[NDArray], list[NDArray]]:
+    """``([∇̃_U V on each mesh], [Γ̃_{U,t}(V) on each mesh])`` with the first ``n``
+    functions of each mesh's scalar basis and its vector basis (``n`` 0: full
+    resolution)."""
+    sb = [None] * len(meshes) if n == 0 else [s.truncated(n) for s in scalars]
+    d = [_derivative(m, u, v, s, gradient)
+         for m, u, v, s in zip(meshes, Us, Vs, sb, strict=True)]
+    g = [_transport(None if n == 0 else w.with_scalar(s), m, u, v, t, gradient)
+         for w, s, m, u, v in zip(bases, sb, meshes, Us, Vs, strict=True)]
+    return d, g
+
+
 def rigid_motion_experiment(
     mesh: Mesh,
     U: NDArray[np.float64],
@@ -207,15 +220,7 @@ def rigid_motion_experiment(
         W = [VectorBasis(m, n_vector, scalar=s, construction=construction)
              for m, s in zip((mesh, image), S, strict=True)]
         for n in [int(n) for n in n_scalars] + [0]:
-            sb = [None, None] if n == 0 else [s.truncated(n) for s in S]
-            d = [_derivative(m, u, v, s, gradient) for m, u, v, s in
-                 zip((mesh, image), (U, U2), (V, V2), sb, strict=True)]
-            if n == 0:
-                g = [_transport(None, m, u, v, t, gradient) for m, u, v in
-                     zip((mesh, image), (U, U2), (V, V2), strict=True)]
-            else:
-                g = [_transport(w.with_scalar(s), m, u, v, t, gradient) for w, s, m, u, v in
-                     zip(W, sb, (mesh, image), (U, U2), (V, V2), strict=True)]
+            d, g = _on_both((mesh, image), (U, U2), (V, V2), S, W, n, t, gradient)
             base = {"deformation": "rigid", "surface": label, "level": np.nan,
                     "faces": mesh.n_faces, "h": mesh.mean_edge_length,
                     "construction": construction, "gradient": gradient, "n_scalar": n,
@@ -241,8 +246,9 @@ def isometric_bending_experiment(
     cylinder (:func:`rolled_strip`; exactly isometric), U and V of
     :func:`strip_fields` carried by the differential (:func:`face_rotations`). For
     each grid of ``levels`` columns (h = the chord), each N_f of ``n_scalars`` up to
-    0.4 × the vertices (then 0 = full resolution) and each gradient of D̃_U ("face": eq. 9; "p1":
-    the P1 functions' exact gradient; full resolution: the face operator only), on
+    0.4 × the vertices (then 0 = full resolution) and each gradient of D̃_U ("face":
+    eq. 9; "p1": the P1 functions' exact gradient; full resolution: the face operator
+    only), on
     P1 bases (Neumann scalar functions, tangential fields; the strip is open) computed
     on each mesh: rows as :func:`rigid_motion_experiment`'s with
     ``deformation="cylinder"``, ``level`` (columns) and ``surface="strip"``."""
@@ -260,16 +266,7 @@ def isometric_bending_experiment(
         W = [VectorBasis(m, n_vector, scalar=s) for m, s in zip((flat, bent), S, strict=True)]
         for n in sizes + [0]:
             for gradient in (gradients if n else ("face",)):
-                sb = [None, None] if n == 0 else [s.truncated(n) for s in S]
-                d = [_derivative(m, u, v, s, gradient) for m, u, v, s in
-                     zip((flat, bent), (U, U2), (V, V2), sb, strict=True)]
-                if n == 0:
-                    g = [_transport(None, m, u, v, t, gradient) for m, u, v in
-                         zip((flat, bent), (U, U2), (V, V2), strict=True)]
-                else:
-                    g = [_transport(w.with_scalar(s), m, u, v, t, gradient)
-                         for w, s, m, u, v in
-                         zip(W, sb, (flat, bent), (U, U2), (V, V2), strict=True)]
+                d, g = _on_both((flat, bent), (U, U2), (V, V2), S, W, n, t, gradient)
                 base = {"deformation": "cylinder", "surface": "strip", "level": level,
                         "faces": flat.n_faces, "h": flat.mean_edge_length,
                         "construction": "p1", "gradient": gradient, "n_scalar": n,
