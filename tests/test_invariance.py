@@ -45,7 +45,7 @@ def test_a_rigid_motion_changes_nothing_beyond_round_off():
     V = mesh.project_to_faces(np.stack([b[:, 1] * b[:, 2], b[:, 0] ** 2, b[:, 1]], 1))
     df = inv.rigid_motion_experiment(mesh, U, V, n_scalars=(16, 25), n_vector=20)
     assert set(df["construction"]) == {"hodge", "p1"}
-    assert set(df["gradient"]) == {"face", "p1"}
+    assert set(df["gradient"]) == {"face", "p1", "vertex"}  # vertex: full-res transport
     assert sorted(set(df["n_scalar"])) == [0, 16, 25]
     assert (df["change"] < 1e-10).all(), df
     assert (df["magnitude"] > 0.5).all()  # the fields compared are not small
@@ -61,5 +61,5 @@ def test_an_isometric_bending_changes_the_operator_by_order_h():
     full = dv.xs(0, level="n_scalar").xs("face", level="gradient")
     assert full[8] > 0.1 and full[16] > 0.05  # not invariant: 0.167, 0.082
     assert full[16] == pytest.approx(full[8] / 2, rel=0.1)  # first order in h
-    assert {"face", "p1"} <= set(df["gradient"])
+    assert set(df["gradient"]) == {"face", "p1", "vertex"}
     assert (df["change"] > 1e-3).all()

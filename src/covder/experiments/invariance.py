@@ -42,8 +42,13 @@ from covder.apps.fullres import FullResolutionOperator
 from covder.apps.transport import parallel_transport
 from covder.core.measures import l2_norm
 from covder.core.mesh import Mesh
+from covder.core.operators import directional_derivative
 from covder.reduced.basis import ScalarBasis, VectorBasis
-from covder.reduced.operators import covariant_derivative
+from covder.reduced.operators import (
+    covariant_derivative,
+    nabla_u_matrix,
+    reduced_directional_matrix,
+)
 
 __all__ = ["rotation_matrix", "moved_mesh", "flat_strip", "rolled_strip", "strip_fields",
            "relative_change", "rigid_motion_experiment", "isometric_bending_experiment"]
@@ -149,25 +154,53 @@ def relative_change(mesh: Mesh, carried: NDArray, moved: NDArray) -> float:
     return l2_norm(mesh, carried - moved) / max(l2_norm(mesh, carried), 1e-300)
 
 
+def _face_directional(scalar: ScalarBasis, U: NDArray) -> NDArray[np.float64]:
+    """(N, N) ``Φᵀ A D̃_U Φ`` with the paper's face gradient of eq. 9 whatever the
+    basis's construction (for a Hodge basis it is the library's own)."""
+    Phi = scalar.functions
+    D = directional_derivative(scalar.mesh, U)
+    return Phi.T @ (scalar.mesh.face_areas[:, None] * (D @ Phi))
+
+
+def _own_gradient(scalar: ScalarBasis) -> str:
+    """The gradient a basis's operators use: the exact P1 one for a P1 basis, the
+    paper's face gradient for a Hodge basis."""
+    return "p1" if scalar.construction == "p1" else "face"
+
+
 def _derivative(mesh: Mesh, U: NDArray, V: NDArray, scalar: ScalarBasis | None,
                 gradient: str) -> NDArray[np.float64]:
-    """∇̃_U V with the reduced scalar basis (None: full resolution, eq. 9's face
-    gradient) and the scalar gradient of D̃_U: "face" (eq. 9) or "p1"."""
+    """∇̃_U V = P_f Π D̃_U Π V (eq. 10) with the reduced scalar basis Π (None: full
+    resolution, eq. 9) and the gradient of D̃_U: the basis's own, or ``"face"``."""
     if scalar is None:
         return covariant_derivative(mesh, U, V, None)
-    return covariant_derivative(mesh, U, V, scalar, gradient=gradient)
+    Dhat = (reduced_directional_matrix(scalar, U) if gradient == _own_gradient(scalar)
+            else _face_directional(scalar, U))
+    return mesh.project_to_faces(scalar.function(Dhat @ scalar.coefficients(V)))
 
 
 def _transport(basis: VectorBasis | None, mesh: Mesh, U: NDArray, V: NDArray, t: float,
                gradient: str) -> NDArray[np.float64]:
-    """Γ̃_{U,t}(V): in ``basis`` (its scalar basis, the given gradient), or at full
-    resolution (``basis`` None: the paper's face operator, skew part)."""
+    """Γ̃_{U,t}(V) in ``basis`` (its scalar basis; the gradient of D̃_U the basis's own,
+    or ``"face"``), or at full resolution (``basis`` None: the library's sparse P1
+    transport, :class:`~covder.apps.fullres.FullResolutionOperator`)."""
     if basis is None:
-        return FullResolutionOperator(mesh, U, "face", "skew").transport(V, t)
-    from covder.reduced.operators import nabla_u_matrix
-
-    C = nabla_u_matrix(basis, U, gradient=gradient)
+        return FullResolutionOperator(mesh, U).transport(V, t)
+    if gradient == _own_gradient(basis.scalar):
+        C = nabla_u_matrix(basis, U)
+    else:  # Σ_c C_cᵀ (Φᵀ A D̃_U Φ) C_c with the face gradient (the paper's eq. 9)
+        Cc = basis.component_coefficients()
+        Dhat = _face_directional(basis.scalar, U)
+        C = sum(Cc[c].T @ Dhat @ Cc[c] for c in range(3))
     return parallel_transport(basis, U, V, t, C=C)
+
+
+def _full_transport(n: int, quantity: str) -> dict[str, str]:
+    """A full-resolution row's discretisation: eq. 9's face gradient for ∇̃_U V, the P1
+    vertex operator for the transport."""
+    if n:
+        return {}
+    return {"gradient": "vertex" if quantity == "transport" else "face"}
 
 
 def _on_both(meshes, Us, Vs, scalars, bases, n: int, t: float, gradient: str
@@ -205,7 +238,8 @@ def rigid_motion_experiment(
     "p1" for the P1 bases) and each N_f of ``n_scalars`` (then 0 = full resolution):
     rows ``deformation="rigid", surface=label, faces, h, construction, gradient,
     n_scalar, n_vector, quantity`` ("covariant_derivative" or "transport",
-    ``n_vector`` basis fields; full resolution: the face operator's skew part),
+    ``n_vector`` basis fields; full resolution: eq. 9 for ∇̃_U V, the library's sparse
+    P1 transport for Γ̃, gradient "vertex"),
     ``change`` (:func:`relative_change`), ``magnitude`` (‖X‖ / ‖V‖)."""
     R = rotation_matrix(axis, angle)
     image = moved_mesh(mesh, R, shift)
@@ -226,7 +260,7 @@ def rigid_motion_experiment(
                     "construction": construction, "gradient": gradient, "n_scalar": n,
                     "n_vector": 0 if n == 0 else int(n_vector)}
             for q, (X, X2) in (("covariant_derivative", d), ("transport", g)):
-                rows.append({**base, "quantity": q,
+                rows.append({**base, **_full_transport(n, q), "quantity": q,
                              "change": relative_change(mesh, X @ R.T, X2),
                              "magnitude": l2_norm(mesh, X) / l2_norm(mesh, V)})
     return pd.DataFrame(rows)
@@ -273,7 +307,7 @@ def isometric_bending_experiment(
                         "n_vector": 0 if n == 0 else int(n_vector)}
                 for q, (X, X2) in (("covariant_derivative", d), ("transport", g)):
                     carried = np.einsum("fij,fj->fi", T, X)
-                    rows.append({**base, "quantity": q,
+                    rows.append({**base, **_full_transport(n, q), "quantity": q,
                                  "change": relative_change(bent, carried, X2),
                                  "magnitude": l2_norm(flat, X) / l2_norm(flat, V)})
     return pd.DataFrame(rows)

@@ -21,7 +21,7 @@ from covder.plots.base import save_figure
 __all__ = ["fig_invariance"]
 
 _QUANTITY = {"covariant_derivative": r"$\tilde\nabla_U V$", "transport": r"$\tilde\Gamma_{U,t}(V)$"}
-_GRADIENT_STYLE = {"face": "-", "p1": "--"}
+_GRADIENT_STYLE = {"face": "-", "p1": "--", "vertex": ":"}
 
 
 def _slope(h: np.ndarray, y: np.ndarray) -> float:
@@ -84,8 +84,8 @@ def fig_invariance(table: pd.DataFrame, path: str | os.PathLike, *, dpi: int = 1
                   label=f"{_QUANTITY[q]} (slope {_slope(h, y):.2f})")
     ax.set_xlabel("mean edge length h")
     ax.set_ylabel("relative change at full resolution")
-    ax.set_title("(d) the isometric bending at full resolution (face operator of eq. 9)",
-                 fontsize=9)
+    ax.set_title("(d) the isometric bending at full resolution (∇̃_U V: eq. 9; "
+                 "Γ̃: the sparse P1 operator)", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     if len(full):
         ax.legend(fontsize=8)
