@@ -52,6 +52,7 @@ def test_wheel_carries_the_library_only(dist):
     assert not [n for n in names if "/tests/" in n or n.startswith(("tests/", "results/"))]
     assert f"covder-{covder.__version__}.dist-info/licenses/LICENSE" in names
     assert "covder/__init__.py" in names and "covder/tools/cli.py" in names
+    assert "covder/tools/paper_values.yaml" in names  # the paper's numbers (package data)
     meta = zipfile.ZipFile(wheel).read(f"covder-{covder.__version__}.dist-info/METADATA")
     assert b"License-Expression: MIT" in meta
     sdist = next(dist.glob("*.tar.gz"))

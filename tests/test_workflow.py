@@ -240,7 +240,7 @@ def test_smoke_fluid_tables_and_animations(smoke_run):
         assert record["config"]["fluids"]["periodic"]["level"] == 3, name
         assert record["inputs"] and all(len(i["sha256"]) == 64 for i in record["inputs"])
     assert sorted(tables["fluid_steady_states"]["level"].unique()) == [2, 3]
-    assert len(tables["fig14_16_vortices"]) == 5  # one row per vortex experiment
+    assert len(tables["fig14_16_vortices"]) == 7  # one row per vortex experiment
     for gif in FLUID_ANIMATIONS:
         data = (wd / SMOKE_RESULTS / gif).read_bytes()
         assert data[:6] in (b"GIF87a", b"GIF89a"), gif
@@ -289,7 +289,8 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     # table, figure), viscosity (run, table, figure); rough meshes (2 runs, table,
     # figure); open surfaces (3 runs, table, figure); make_paper_table and report_tables;
     # the earlier Figure 16 triangle's GIF; the four interactive views
-    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1 + 4
+    # issue 24: the sphere's vortex job, two GIFs, the four invariance rules
+    assert len(logs) == 25 + 15 + 27 + 21 + (8 + 6 + 3) + 4 + 5 + 2 + 1 + 4 + 7
     assert all(p.stat().st_size > 0 for p in logs)
     assert (wd / SMOKE_RESULTS / "benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
