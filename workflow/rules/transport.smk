@@ -10,7 +10,7 @@
 # lemma checks use the same sphere basis, and the Figure 6 / Figure 8 meshes and scalar
 # bases are those of Figures 3 / 4.
 # Resources: measured peaks at the full config are 520 MB / 5 s (Figure 6), 550 MB /
-# 4 s (lemma checks), 540 MB / 15 s (Figure 7, with its flow-line transport of every
+# 4 s (lemma checks), 490 MB / 15 s under load (Figure 7, with its flow-line transport of every
 # face), 216 MB / 2 s (Figure 8) and
 # 186 MB / 2 s (Figure 2); the estimates below are 2.5-4x that (they use the
 # icosphere face count of the level).
