@@ -17,7 +17,8 @@ __all__ = ["PRODUCTS", "VORTEX_RUNS", "products", "all_targets", "paper_table_in
 
 #: The vortex experiments of Figures 14-16 (config ``fluids.vortices``), one GIF each.
 VORTEX_RUNS = ("fig14_torus_pair", "fig15_scan_pair", "fig16_colliding_pairs",
-               "fig16_triangle", "fig16_triangle_paper")
+               "fig16_colliding_pairs_sphere", "fig16_triangle", "fig16_triangle_merge",
+               "fig16_triangle_paper")
 
 #: Figure or study -> its products (figures, tables, animations), relative to the
 #: results folder. Tables listed here get a provenance sidecar too.
@@ -58,6 +59,7 @@ PRODUCTS: dict[str, tuple[str, ...]] = {
                   "tables/beyond_viscosity_rates.csv"),
     "Rough meshes": ("figures/rough_meshes.png", "tables/rough_meshes.csv"),
     "Open surfaces": ("figures/open_surfaces.png", "tables/open_surfaces.csv"),
+    "Section 5.1 invariance": ("figures/invariance.png", "tables/invariance.csv"),
     "Interactive views": ("views/fig06_parallel_transport.html", "views/fig11_smoothest.html",
                           "views/fig15_scan_pair.html", "views/open_surfaces.html"),
     "Paper vs ours": ("tables/paper_vs_ours.csv", "tables/paper_vs_ours.md",
