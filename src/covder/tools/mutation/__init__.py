@@ -70,6 +70,7 @@ class MutationConfig:
     timeout_factor: float
     timeout_floor: float
     preload: tuple[str, ...]
+    memory_gb: float = 0.0
 
     def select(self, layers: list[str] | None = None,
                modules: list[str] | None = None) -> list[ModuleTarget]:
@@ -111,7 +112,8 @@ def load_config(root: Path | str = ".") -> MutationConfig:
         modules=modules,
         operators=tuple(data["operators"]["use"]),
         pytest_args=tuple(run.get("pytest_args", ())),
-        timeout_factor=float(run.get("timeout_factor", 3.0)),
+        timeout_factor=float(run.get("timeout_factor", 10.0)),
         timeout_floor=float(run.get("timeout_floor", 10.0)),
         preload=tuple(run.get("preload", ())),
+        memory_gb=float(run.get("memory_gb", 0.0)),
     )

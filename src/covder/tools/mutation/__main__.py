@@ -35,8 +35,14 @@ def _parser() -> argparse.ArgumentParser:
             s.add_argument("--jobs", type=int, default=1, help="test processes at a time")
             s.add_argument("--max-mutants", type=int, default=None,
                            help="run at most this many mutants per module (a pilot)")
+            s.add_argument("--full", action="store_true",
+                           help="run every mutant against the module's whole own selection "
+                                "(not only the tests that execute its line)")
+        s.add_argument("--results", default=None,
+                       help=f"the sessions and report folder (default: {RESULTS_PATH})")
     r = sub.add_parser("report")
     r.add_argument("--annotate", action="store_true")
+    r.add_argument("--results", default=None)
     c = sub.add_parser("config")
     c.add_argument("module")
     c.add_argument("--out", default=None)
@@ -53,6 +59,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     root = Path(args.root).resolve()
     config = load_config(root)
+    results = Path(getattr(args, "results", None) or root / RESULTS_PATH).resolve()
     from covder.tools.mutation import report as rep
 
     if args.command == "run":
@@ -63,18 +70,23 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
-        run_modules(targets, config, root, jobs=args.jobs, max_mutants=args.max_mutants,
-                    log=lambda s: print(s, flush=True))
-        rep.write_report(config, root)
-        print(f"report: {RESULTS_PATH / 'report.md'}")
-        print(rep.markdown(rep.collect(config, root), config, root).split("\n## ")[0])
+        try:
+            run_modules(targets, config, root, results=results, jobs=args.jobs,
+                        max_mutants=args.max_mutants, full=args.full,
+                        log=lambda s: print(s, flush=True))
+        except RuntimeError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 1
+        rep.write_report(config, root, results)
+        print(f"report: {results / 'report.md'}")
+        print((results / "report.md").read_text().split("\n## ")[0])
         return 0
     if args.command == "report":
-        summaries = rep.write_report(config, root)
+        summaries = rep.write_report(config, root, results)
         if args.annotate:
             n = rep.add_annotation_rows(summaries, root / ANNOTATIONS_PATH)
             print(f"{n} survivors added to {ANNOTATIONS_PATH} (fill their reason)")
-        print((root / RESULTS_PATH / "report.md").read_text().split("\n## ")[0])
+        print((results / "report.md").read_text().split("\n## ")[0])
         return 0
     if args.command == "plan":
         from covder.tools.mutation.plan import plan
@@ -84,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
-        print(plan(targets, config, root))
+        print(plan(targets, config, root, results))
         return 0
     if args.command == "config":
         from covder.tools.mutation.plan import cosmic_ray_config

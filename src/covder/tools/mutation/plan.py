@@ -33,25 +33,51 @@ def count_mutants(target: ModuleTarget, config: MutationConfig, root: Path) -> i
             os.chdir(cwd)
 
 
-def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path) -> str:
-    """A table: module, mutants, seconds per mutant (measured, or the unmutated test
-    time where no mutant has run yet), estimated hours with one job."""
-    rows, total = [], 0.0
+def _rate(timing: dict) -> float | None:
+    """Job-seconds per mutant measured with the coverage selection (not-covered mutants,
+    which cost nothing, included), or None."""
+    if timing.get("selection") == "coverage" and timing.get("mutants"):
+        return timing["job_seconds"] / timing["mutants"]
+    return None
+
+
+def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path,
+         results: Path | None = None, jobs: int = 2) -> str:
+    """A table: module, mutants, job-seconds per mutant (measured on the module with the
+    coverage selection, else the mean of the measured modules of its layer, else of all
+    measured modules), estimated hours with one job and with ``jobs``."""
+    results = root / RESULTS_PATH if results is None else Path(results)
+    rates: dict[str, float] = {}
+    for t in targets:
+        _, meta_path = session_paths(t, results)
+        if meta_path.exists():
+            rate = _rate(json.loads(meta_path.read_text()).get("timing", {}))
+            if rate is not None:
+                rates[t.module] = rate
+    by_layer: dict[str, list[float]] = {}
+    for t in targets:
+        if t.module in rates:
+            by_layer.setdefault(t.layer, []).append(rates[t.module])
+    everything = list(rates.values())
+    rows, total, measured_n = [], 0.0, 0
     for t in targets:
         n = count_mutants(t, config, root)
-        _, meta_path = session_paths(t, root / RESULTS_PATH)
-        timing = json.loads(meta_path.read_text()).get("timing", {}) if meta_path.exists() else {}
-        if timing.get("mutants_run"):
-            per, how = timing["seconds"] * timing.get("jobs", 1) / timing["mutants_run"], "measured"
-        elif timing.get("baseline_s"):
-            per, how = timing["baseline_s"], "unmutated test time"
+        if t.module in rates:
+            per, how = rates[t.module], "measured"
+            measured_n += n
+        elif by_layer.get(t.layer):
+            per, how = sum(by_layer[t.layer]) / len(by_layer[t.layer]), f"{t.layer} mean"
+        elif everything:
+            per, how = sum(everything) / len(everything), "mean of all measured"
         else:
-            per, how = float("nan"), "not run yet"
+            per, how = float("nan"), "nothing measured yet"
         total += n * per if per == per else 0.0
-        rows.append(f"{t.module:40s} {n:6d} {per:8.1f} s  {n * per / 3600:6.2f} h  ({how})")
-    return "\n".join([f"{'module':40s} {'mutants':>6s} {'s/mutant':>10s} {'1 job':>8s}",
-                      *rows, f"{'total (modules with a time)':40s} {'':6s} {'':10s} "
-                      f"{total / 3600:6.2f} h"])
+        rows.append(f"{t.module:40s} {n:6d} {per:8.2f} s  {n * per / 3600:6.2f} h  ({how})")
+    return "\n".join([
+        f"{'module':40s} {'mutants':>6s} {'s/mutant':>10s} {'1 job':>8s}", *rows,
+        f"{'total':40s} {'':6s} {'':10s} {total / 3600:6.2f} h with 1 job, "
+        f"{total / 3600 / jobs:.2f} h with {jobs} (measured on {measured_n} mutants; "
+        "job-seconds on this machine at the load of those runs)"])
 
 
 def cosmic_ray_config(target: ModuleTarget, config: MutationConfig) -> str:

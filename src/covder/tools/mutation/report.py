@@ -30,7 +30,10 @@ __all__ = ["Mutant", "collect", "write_report", "read_annotations", "add_annotat
 
 ANNOTATION_FIELDS = ("module", "operator", "original", "mutated", "reason", "line")
 REPORT_FIELDS = ("layer", "module", "line", "operator", "status", "original", "mutated",
-                 "reason", "seconds", "diff", "job_id")
+                 "reason", "seconds", "detail", "diff", "job_id")
+# counted as killed in a score
+KILLED = ("killed", "timeout", "crash")
+NOT_COVERED = "not covered by its module's tests"
 
 
 @dataclass
@@ -41,13 +44,14 @@ class Mutant:
     module: str
     line: int
     operator: str
-    status: str  # killed | survived | timeout | error
+    status: str  # killed | timeout | crash | survived | error
     original: str
     mutated: str
     diff: str
     job_id: str
     seconds: float | None = None
     reason: str = ""
+    detail: str = ""  # the runner's note: "killed by tests/...", "not covered ...", ...
 
     @property
     def key(self) -> tuple[str, str, str, str]:
@@ -125,18 +129,23 @@ def collect(config: MutationConfig, root: Path, results: Path | None = None,
                 continue
             spec = item.mutations[0]
             original, mutated = _changed_lines(result.diff or "")
+            head = (result.output or "").split("\n", 1)[0]
             if result.worker_outcome != WorkerOutcome.NORMAL:
                 status = "error"
             elif result.test_outcome == TestOutcome.SURVIVED:
                 status = "survived"
-            elif (result.output or "").startswith("[timeout"):
+            elif head.startswith("[timeout"):
                 status = "timeout"
+            elif head.startswith("[crash"):
+                status = "crash"
             else:
                 status = "killed"
             mutant = Mutant(target.layer, target.module, spec.start_pos[0],
                             spec.operator_name.removeprefix("core/"), status, original,
-                            mutated, result.diff or "", item.job_id, _seconds(result.output))
-            mutant.reason = notes.get(mutant.key, "")
+                            mutated, result.diff or "", item.job_id, _seconds(result.output),
+                            detail=head.strip("[]").rsplit(", ", 1)[0])
+            mutant.reason = notes.get(mutant.key, "") or (
+                NOT_COVERED if head.startswith("[" + NOT_COVERED) else "")
             summary.mutants.append(mutant)
         summary.mutants.sort(key=lambda m: (m.line, m.operator, m.mutated))
     return summaries
@@ -154,7 +163,7 @@ def scores(summaries: list[ModuleSummary]) -> dict[str, dict]:
                                               "survived": 0, "pending": 0})
         row["modules"] += 1
         row["run"] += s.ran and s.pending == 0
-        row["killed"] += s.count("killed", "timeout")
+        row["killed"] += s.count(*KILLED)
         row["survived"] += s.count("survived")
         row["pending"] += s.pending
     for row in out.values():
@@ -181,8 +190,11 @@ def markdown(summaries: list[ModuleSummary], config: MutationConfig, root: Path)
     """The report as Markdown: scores per layer and module, then every survivor."""
     today = datetime.date.today().isoformat()
     lines = [f"# Mutation report ({today}, commit {_commit(root)})", "",
-             f"Each module's mutants run against its own tests ({CONFIG_PATH}); score = "
-             "killed / (killed + survived). Reasons: " f"{ANNOTATIONS_PATH}.", "",
+             f"Each module's mutants run against the tests of its own test files "
+             f"({CONFIG_PATH}) that execute the mutated line (coverage per test); a "
+             "mutant on a line none executes survives without running. Score = killed "
+             "(a failing test, a timeout or a crash) / (killed + survived). Reasons: "
+             f"{ANNOTATIONS_PATH}.", "",
              "| layer | modules complete | mutants | killed | survived | score | target |",
              "|---|---|---|---|---|---|---|"]
     for layer, row in scores(summaries).items():
@@ -193,14 +205,14 @@ def markdown(summaries: list[ModuleSummary], config: MutationConfig, root: Path)
                      f"{row['killed'] + row['survived']} | {row['killed']} | "
                      f"{row['survived']} | {_pct(row['score'])}{met} | "
                      f"{_pct(target) if target else '–'} |")
-    lines += ["", "| module | mutants | killed | survived | pending | score | s / mutant "
+    lines += ["", "| module | mutants | killed | survived | pending | score | job-s / mutant "
               "| tests |", "|---|---|---|---|---|---|---|---|"]
     for s in summaries:
         if not s.ran:
             continue
-        k, sv = s.count("killed", "timeout"), s.count("survived")
+        k, sv = s.count(*KILLED), s.count("survived")
         t = s.timing
-        per = (f"{t['seconds'] / t['mutants_run']:.1f}" if t.get("mutants_run") else "–")
+        per = (f"{t['job_seconds'] / t['mutants']:.2f}" if t.get("mutants") else "–")
         stale = " (stale: the code or tests changed since)" if s.stale else ""
         lines.append(f"| {s.target.module}{stale} | {k + sv} | {k} | {sv} | {s.pending} | "
                      f"{_pct(_score(k, sv))} | {per} | {' '.join(s.target.tests)} |")
@@ -236,7 +248,8 @@ def write_report(config: MutationConfig, root: Path, results: Path | None = None
             writer.writerow({"layer": m.layer, "module": m.module, "line": m.line,
                              "operator": m.operator, "status": m.status,
                              "original": m.original, "mutated": m.mutated,
-                             "reason": m.reason, "seconds": m.seconds, "diff": m.diff,
+                             "reason": m.reason, "seconds": m.seconds,
+                             "detail": m.detail, "diff": m.diff,
                              "job_id": m.job_id})
     from covder.core.io import atomic_path
 

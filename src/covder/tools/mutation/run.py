@@ -10,6 +10,7 @@ afresh; the checkout itself is never modified.
 
 from __future__ import annotations
 
+import contextlib
 import difflib
 import hashlib
 import importlib
@@ -22,7 +23,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from covder.tools.mutation import (
@@ -132,63 +133,61 @@ def _forget(db_path: Path, job_ids: list[str]) -> None:
 
 
 # ----------------------------------------------------------------------------- test runs
-@dataclass
-class _Slot:
-    """One scratch copy of the tree and the test process running in it, if any."""
-
-    root: Path
-    pid: int = 0
-    started: float = 0.0
-    timeout: float = 0.0
-    log: Path | None = None
-    restore: tuple[Path, str] | None = None
-    job: tuple | None = None
-
-    def start(self, pytest_args: list[str], timeout: float) -> None:
-        fd, name = tempfile.mkstemp(prefix="mutant-", suffix=".log")
-        self.log = Path(name)
-        self.timeout, self.started = timeout, time.monotonic()
-        pid = os.fork()
-        if pid == 0:  # the test process
-            code = 3
-            try:
-                os.setpgid(0, 0)
-                os.dup2(fd, 1)
-                os.dup2(fd, 2)
-                code = _child(self.root, pytest_args)
-            finally:
-                os._exit(code)
-        os.close(fd)
-        self.pid = pid
-
-    def poll(self) -> tuple[int | None, float]:
-        """(exit code or None while running, seconds); a run past its time kills the
-        process group and counts as exit code -9."""
-        elapsed = time.monotonic() - self.started
-        pid, status = os.waitpid(self.pid, os.WNOHANG)
-        if pid == 0:
-            if elapsed <= self.timeout:
-                return None, elapsed
-            try:
-                os.killpg(self.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-            os.waitpid(self.pid, 0)
-            return -9, elapsed
-        return os.waitstatus_to_exitcode(status), elapsed
-
-    def output(self) -> str:
-        text = self.log.read_text(errors="replace") if self.log else ""
-        if self.log:
-            self.log.unlink(missing_ok=True)
-        return text[-_OUTPUT_CHARS:]
+_EXIT_WRONG_COVDER = 70
 
 
-def _child(root: Path, pytest_args: list[str]) -> int:
-    """In the forked process: forget the runner's covder, import the scratch copy's."""
-    import pytest
+class _Events:
+    """The mutant process's pytest plugin: keeps the selected tests in the given order
+    (all of them, in pytest's order, if one is missing: the mutant changed what is
+    collected) and reports each test's start and failures through a pipe."""
+
+    def __init__(self, order: list[str] | None, fd: int) -> None:
+        self.order = None if order is None else {n: i for i, n in enumerate(order)}
+        self.fd = fd
+
+    def _emit(self, kind: str, text: str = "") -> None:
+        try:
+            os.write(self.fd, f"{kind} {text}\n".encode())
+        except OSError:
+            pass
+
+    def pytest_collection_modifyitems(self, session, config, items):
+        if self.order is None:
+            return
+        if not set(self.order) <= {it.nodeid for it in items}:
+            self._emit("M")
+            return
+        keep = sorted((it for it in items if it.nodeid in self.order),
+                      key=lambda it: self.order[it.nodeid])
+        config.hook.pytest_deselected(items=[it for it in items if it.nodeid not in self.order])
+        items[:] = keep
+
+    pytest_collection_modifyitems.trylast = True  # after conftest's and -m's
+
+    def pytest_runtest_logstart(self, nodeid, location):
+        self._emit("S", nodeid)
+
+    def pytest_runtest_logreport(self, report):
+        if report.failed:
+            self._emit("F", report.nodeid)
+
+
+def _child(root: Path, memory_gb: float, main: Callable[[], int]) -> int:
+    """In the forked process: forget the runner's covder (the scratch copy's is imported
+    afresh), then ``main()`` (pytest)."""
+    import builtins
+
+    from cosmic_ray.exceptions import CosmicRayTestingException
 
     os.chdir(root)
+    if memory_gb > 0:  # a mutant asking for a huge array fails instead of swapping the host
+        import resource
+
+        limit = int(memory_gb * 2**30)
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    # what cosmic-ray's ExceptionReplacer writes in an except clause (so that a mutant
+    # means "this handler never matches", not "a NameError when an exception comes")
+    builtins.CosmicRayTestingException = CosmicRayTestingException
     sys.dont_write_bytecode = True
     os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
     src = str(root / "src")
@@ -198,28 +197,130 @@ def _child(root: Path, pytest_args: list[str]) -> int:
         del sys.modules[name]
     importlib.invalidate_caches()
     try:
-        code = int(pytest.main(pytest_args))
+        code = int(main())
         loaded = getattr(sys.modules.get("covder"), "__file__", None) or ""
         if not loaded.startswith(src):
             print(f"covder was imported from {loaded!r}, not from the scratch copy {src}")
-            return 4
+            return _EXIT_WRONG_COVDER
         return code
     finally:
         sys.stdout.flush()
         sys.stderr.flush()
 
 
-def _baseline(slot: _Slot, args: list[str], target: ModuleTarget) -> float:
-    slot.start(args, timeout=3600.0)
-    while (result := slot.poll())[0] is None:
-        time.sleep(_POLL_S)
-    code, seconds = result
-    slot.pid = 0
-    out = slot.output()
-    if code != 0:
-        raise RuntimeError(f"{target.module}: its tests fail on the unmutated code "
-                           f"(exit {code}); fix them first:\n{out}")
-    return seconds
+@dataclass
+class _Job:
+    """A mutant (or, with ``item`` None, a coverage run) and what its verdict needs."""
+
+    target: ModuleTarget | None
+    item: object = None
+    diff: str = ""
+    order: list[str] | None = None  # node ids, or None: the whole selection
+    n_tests: int = 0
+    timeouts: dict[str, float] = field(default_factory=dict)
+    collect_timeout: float = 3600.0
+    map_path: Path | None = None
+    why: str = ""  # the selection: covered | import time | full
+    test_args: tuple[str, ...] = ()
+
+
+@dataclass
+class _Slot:
+    """One scratch copy of the tree and the test process running in it, if any."""
+
+    root: Path
+    pid: int = 0
+    started: float = 0.0
+    deadline: float = 0.0
+    log: Path | None = None
+    pipe: int = -1
+    buffer: bytes = b""
+    current: str = ""
+    failed: str = ""
+    fell_back: bool = False
+    restore: tuple[Path, str] | None = None
+    job: _Job | None = None
+
+    def start(self, job: _Job, target_fn) -> None:
+        """Fork; the child runs ``target_fn(write_fd)`` and exits with its result."""
+        fd, name = tempfile.mkstemp(prefix="mutant-", suffix=".log")
+        self.log = Path(name)
+        r, w = os.pipe()
+        self.job, self.current, self.failed, self.fell_back, self.buffer = job, "", "", False, b""
+        self.started = time.monotonic()
+        self.deadline = self.started + job.collect_timeout
+        pid = os.fork()
+        if pid == 0:  # the test process
+            code = 3
+            try:
+                os.setpgid(0, 0)
+                os.close(r)
+                os.dup2(fd, 1)
+                os.dup2(fd, 2)
+                code = target_fn(w)
+            finally:
+                os._exit(code)
+        os.close(fd)
+        os.close(w)
+        os.set_blocking(r, False)
+        self.pid, self.pipe = pid, r
+
+    def _read_events(self) -> None:
+        while True:
+            try:
+                chunk = os.read(self.pipe, 65536)
+            except BlockingIOError:
+                return
+            if not chunk:
+                return
+            self.buffer += chunk
+            *lines, self.buffer = self.buffer.split(b"\n")
+            for raw in lines:
+                kind, _, text = raw.decode(errors="replace").partition(" ")
+                if kind == "S":
+                    self.current = text
+                    limit = self.job.timeouts.get(text)
+                    if limit is None:  # not in the map: the longest limit of any test
+                        limit = max(self.job.timeouts.values(), default=self.job.collect_timeout)
+                    self.deadline = time.monotonic() + limit
+                elif kind == "F" and not self.failed:
+                    self.failed = text
+                elif kind == "M":
+                    self.fell_back = True
+
+    def poll(self) -> tuple[int | str | None, float]:
+        """(exit code, "timeout", or None while running; seconds). A test past its time
+        limit gets its process group killed."""
+        self._read_events()
+        elapsed = time.monotonic() - self.started
+        pid, status = os.waitpid(self.pid, os.WNOHANG)
+        if pid == 0:
+            if time.monotonic() <= self.deadline:
+                return None, elapsed
+            self.kill()
+            return "timeout", elapsed
+        self._read_events()
+        self._close()
+        return os.waitstatus_to_exitcode(status), elapsed
+
+    def kill(self) -> None:
+        try:
+            os.killpg(self.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        os.waitpid(self.pid, 0)
+        self._close()
+
+    def _close(self) -> None:
+        if self.pipe >= 0:
+            os.close(self.pipe)
+            self.pipe = -1
+
+    def output(self) -> str:
+        text = self.log.read_text(errors="replace") if self.log else ""
+        if self.log:
+            self.log.unlink(missing_ok=True)
+        return text[-_OUTPUT_CHARS:]
 
 
 def _diff(path: str, before: str, after: str) -> str:
@@ -227,15 +328,45 @@ def _diff(path: str, before: str, after: str) -> str:
                                         fromfile=path, tofile=path, n=0))
 
 
+def _verdict(code: int | str, slot: _Slot, seconds: float):
+    """(test outcome, worker outcome, the first line of the stored output)."""
+    from cosmic_ray.work_item import TestOutcome, WorkerOutcome
+
+    where = f" in {slot.current}" if slot.current else " before the first test"
+    job = slot.job
+    if code == "timeout":
+        return (TestOutcome.KILLED, WorkerOutcome.NORMAL,
+                f"[timeout{where}, {seconds:.1f} s]")
+    if code < 0:
+        name = signal.Signals(-code).name if -code in signal.Signals._value2member_map_ else code
+        return TestOutcome.KILLED, WorkerOutcome.NORMAL, f"[crash {name}{where}, {seconds:.1f} s]"
+    if code == 0:
+        n = "all own" if job.order is None or slot.fell_back else str(job.n_tests)
+        return (TestOutcome.SURVIVED, WorkerOutcome.NORMAL,
+                f"[survived {n} tests ({job.why}), {seconds:.1f} s]")
+    if code == 1:
+        return (TestOutcome.KILLED, WorkerOutcome.NORMAL,
+                f"[killed by {slot.failed or 'a failing test'}, {seconds:.1f} s]")
+    if code == 2:  # the tests could not be collected: the mutant broke an import
+        return (TestOutcome.KILLED, WorkerOutcome.NORMAL,
+                f"[killed: collection error, {seconds:.1f} s]")
+    return (TestOutcome.INCOMPETENT, WorkerOutcome.ABNORMAL,
+            f"[error: pytest exit {code}, {seconds:.1f} s]")
+
+
+def _map_path(test_args: tuple[str, ...], results: Path) -> Path:
+    slug = hashlib.sha256("\n".join(test_args).encode()).hexdigest()[:12]
+    name = "+".join(Path(a.split("::")[0]).stem for a in test_args)[:60]
+    return results / "coverage" / f"{name}.{slug}.json"
+
+
 def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
                 results: Path | None = None, jobs: int = 1, max_mutants: int | None = None,
-                log: Callable[[str], None] = print) -> None:
+                log: Callable[[str], None] = print, full: bool = False) -> None:
     """Run every pending mutant of ``targets``, ``jobs`` test processes at a time, each in
-    its own scratch copy; ``max_mutants`` bounds the mutants run per module (a pilot)."""
-    import cosmic_ray.plugins
-    from cosmic_ray.mutating import mutate_code
-    from cosmic_ray.work_db import WorkDB, use_db
-    from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
+    its own scratch copy; ``max_mutants`` bounds the mutants run per module (a pilot).
+    ``full`` runs every mutant against the module's whole own selection instead of the
+    tests that execute its line (:mod:`covder.tools.mutation.coverage_map`)."""
     from threadpoolctl import threadpool_limits
 
     root = Path(root).resolve()
@@ -249,84 +380,206 @@ def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
     tmp = Path(tempfile.mkdtemp(prefix="covder-mutation-"))
     slots = [_Slot(scratch_copy(root, tmp / f"tree{i}")) for i in range(max(1, jobs))]
     try:
-        for target in targets:
-            db_path = _prepare_session(target, root, config, results, log)
-            args = [*config.pytest_args, *target.tests]
-            base = _baseline(slots[0], args, target)
-            timeout = config.timeout_factor * base + config.timeout_floor
-            with use_db(str(db_path), WorkDB.Mode.open) as db:
-                pending = list(db.pending_work_items)
-            pending.sort(key=lambda item: (item.mutations[0].start_pos, item.job_id))
-            if max_mutants is not None:
-                pending = pending[:max_mutants]
-            log(f"{target.module}: tests {base:.1f} s unmutated, {len(pending)} mutants to "
-                f"run (limit {timeout:.0f} s each)")
-            t0, counts = time.monotonic(), {"killed": 0, "survived": 0}
-            done = 0
-            queue = list(pending)
-            with use_db(str(db_path), WorkDB.Mode.open) as db:
-                while queue or any(s.pid for s in slots):
-                    for slot in slots:
-                        if slot.pid:
-                            code, seconds = slot.poll()
-                            if code is None:
-                                continue
-                            path, original = slot.restore
-                            path.write_text(original)
-                            item, diff = slot.job
-                            out = slot.output()
-                            outcome = TestOutcome.SURVIVED if code == 0 else TestOutcome.KILLED
-                            note = "timeout" if code == -9 else f"exit {code}"
-                            db.set_result(item.job_id, WorkResult(
-                                worker_outcome=WorkerOutcome.NORMAL, test_outcome=outcome,
-                                diff=diff, output=f"[{note}, {seconds:.1f} s]\n{out}"))
-                            counts["survived" if code == 0 else "killed"] += 1
-                            slot.pid, slot.restore, slot.job = 0, None, None
-                            done += 1
-                            if done % 25 == 0 or not queue:
-                                log(f"  {target.module}: {done}/{len(pending)} "
-                                    f"({counts['killed']} killed, {counts['survived']} "
-                                    f"survived, {time.monotonic() - t0:.0f} s)")
-                        while not slot.pid and queue:
-                            item = queue.pop(0)
-                            spec = item.mutations[0]
-                            operator = cosmic_ray.plugins.get_operator(spec.operator_name)(
-                                **(spec.operator_args or {}))
-                            path = slot.root / spec.module_path
-                            original = path.read_text()
-                            mutated = mutate_code(original, operator, spec.occurrence)
-                            if mutated is None:
-                                db.set_result(item.job_id, WorkResult(
-                                    worker_outcome=WorkerOutcome.NO_TEST))
-                                continue
-                            path.write_text(mutated)
-                            slot.restore = (path, original)
-                            slot.job = (item, _diff(str(spec.module_path), original, mutated))
-                            slot.start(args, timeout)
-                    time.sleep(_POLL_S)
-            elapsed = time.monotonic() - t0
-            _, meta_path = session_paths(target, results)
-            meta = json.loads(meta_path.read_text())
-            timing = meta.get("timing", {})
-            meta["timing"] = {
-                "baseline_s": round(base, 2),
-                "mutants_run": timing.get("mutants_run", 0) + done,
-                "seconds": round(timing.get("seconds", 0.0) + elapsed, 1),
-                "jobs": len(slots),
-            }
-            meta_path.write_text(json.dumps(meta, indent=1))
-            if done:
-                log(f"{target.module}: {done} mutants in {elapsed:.0f} s "
-                    f"({elapsed / done:.1f} s each with {len(slots)} job(s))")
+        with contextlib.ExitStack() as stack:
+            sessions = {t.module: _prepare_session(t, root, config, results, log)
+                        for t in targets}
+            maps = _coverage_maps(targets, config, root, results, slots, log)
+            _run_mutants(targets, config, results, slots, sessions, maps, stack,
+                         max_mutants, full, log)
     finally:
         for slot in slots:
             if slot.pid:
-                try:
-                    os.killpg(slot.pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
-                os.waitpid(slot.pid, 0)
+                slot.kill()
                 slot.output()
             if slot.restore:
                 slot.restore[0].write_text(slot.restore[1])
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _schedule(slots: list[_Slot], queue: list, launch, finish) -> None:
+    """Run ``queue``'s jobs on the free slots: ``launch(slot, job)`` starts one (False:
+    nothing to run), ``finish(slot, code, seconds)`` takes its result."""
+    while queue or any(s.pid for s in slots):
+        for slot in slots:
+            if slot.pid:
+                code, seconds = slot.poll()
+                if code is None:
+                    continue
+                finish(slot, code, seconds)
+                slot.pid, slot.job = 0, None
+            while not slot.pid and queue:
+                launch(slot, queue.pop(0))
+        time.sleep(_POLL_S)
+
+
+def _coverage_maps(targets, config, root, results, slots, log) -> dict:
+    """The coverage map of every distinct own selection of ``targets``: reused while the
+    sources and tests are unchanged, else recorded (the baseline run: it must pass)."""
+    from covder.tools.mutation import coverage_map as cm
+
+    groups: dict[tuple[str, ...], list[ModuleTarget]] = {}
+    for t in targets:
+        groups.setdefault(t.tests, []).append(t)
+    maps, todo = {}, []
+    for test_args in groups:
+        path = _map_path(test_args, results)
+        key = cm.map_key(test_args, config.pytest_args, root)
+        if path.exists():
+            data = json.loads(path.read_text())
+            if data.get("key") == key and data.get("exit_code") == 0:
+                maps[test_args] = cm.CoverageMap(data)
+                continue
+        todo.append(_Job(None, map_path=path, test_args=test_args))
+        todo[-1].diff = key  # carried to finish()
+    failures = []
+
+    def launch(slot, job):
+        args = [*config.pytest_args, *job.test_args]
+        job.map_path.parent.mkdir(parents=True, exist_ok=True)
+        slot.start(job, lambda fd: _child(
+            slot.root, config.memory_gb, lambda: cm.record(slot.root, args, job.map_path)))
+        log(f"coverage of {' '.join(job.test_args)} (the unmutated baseline) ...")
+
+    def finish(slot, code, seconds):
+        job, out = slot.job, slot.output()
+        names = ", ".join(t.module for t in groups[job.test_args])
+        if code != 0 or not job.map_path.exists():
+            failures.append(f"{' '.join(job.test_args)} (for {names}): exit {code}\n"
+                            f"{out[-1500:]}")
+            job.map_path.unlink(missing_ok=True)
+            return
+        data = json.loads(job.map_path.read_text())
+        data["key"], data["wall_seconds"] = job.diff, round(seconds, 1)
+        job.map_path.write_text(json.dumps(data))
+        maps[job.test_args] = cm.CoverageMap(data)
+        log(f"  {' '.join(job.test_args)}: {len(data['tests'])} tests green, "
+            f"{seconds:.0f} s under coverage")
+
+    _schedule(slots, todo, launch, finish)
+    if failures:
+        raise RuntimeError("the tests fail on the unmutated code, so no mutant of these "
+                           "modules is run (fix the tests, or leave the modules out with "
+                           "LAYER= / MODULE=):\n" + "\n".join(failures))
+    return maps
+
+
+def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mutants,
+                 full, log) -> None:
+    import cosmic_ray.plugins
+    import pytest
+    from cosmic_ray.mutating import mutate_code
+    from cosmic_ray.work_db import WorkDB, use_db
+    from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
+
+    dbs = {m: stack.enter_context(use_db(str(p), WorkDB.Mode.open))
+           for m, p in sessions.items()}
+    stats = {t.module: {"run": 0, "not_covered": 0, "job_seconds": 0.0, "killed": 0,
+                        "survived": 0, "t0": None, "pending": 0} for t in targets}
+    queue: list[_Job] = []
+    for target in targets:
+        cmap = maps[target.tests]
+        db = dbs[target.module]
+        pending = sorted(db.pending_work_items,
+                         key=lambda item: (item.mutations[0].start_pos, item.job_id))
+        if max_mutants is not None:
+            pending = pending[:max_mutants]
+        timeouts = {t["nodeid"]: config.timeout_factor * t["budget_seconds"]
+                    + config.timeout_floor for t in cmap.tests}
+        collect_timeout = config.timeout_factor * cmap.collect_seconds + config.timeout_floor
+        source = (slots[0].root / target.source).read_text()
+        st = stats[target.module]
+        for item in pending:
+            spec = item.mutations[0]
+            if full:
+                order, why = None, "full"
+            else:
+                sel = cmap.select(target.module, source, spec.start_pos[0], spec.end_pos[0])
+                order, why = [cmap.tests[i]["nodeid"] for i in sel.tests], sel.why
+                if not order:
+                    db.set_result(item.job_id, WorkResult(
+                        worker_outcome=WorkerOutcome.NORMAL,
+                        test_outcome=TestOutcome.SURVIVED, diff=_mutant_diff(spec, source),
+                        output="[not covered by its module's tests, 0.0 s]"))
+                    st["not_covered"] += 1
+                    st["survived"] += 1
+                    continue
+            queue.append(_Job(target, item, order=order, why=why,
+                              n_tests=len(order) if order else len(cmap.tests),
+                              timeouts=timeouts, collect_timeout=collect_timeout))
+            st["pending"] += 1
+        log(f"{target.module}: {len(pending)} mutants to run "
+            f"({st['not_covered']} on lines no own test executes), own tests "
+            f"{sum(t['seconds'] for t in cmap.tests):.1f} s under coverage")
+    t0 = time.monotonic()
+
+    def launch(slot, job):
+        spec = job.item.mutations[0]
+        operator = cosmic_ray.plugins.get_operator(spec.operator_name)(
+            **(spec.operator_args or {}))
+        path = slot.root / spec.module_path
+        original = path.read_text()
+        mutated = mutate_code(original, operator, spec.occurrence)
+        if mutated is None:
+            dbs[job.target.module].set_result(job.item.job_id, WorkResult(
+                worker_outcome=WorkerOutcome.NO_TEST))
+            stats[job.target.module]["pending"] -= 1
+            return
+        path.write_text(mutated)
+        slot.restore = (path, original)
+        job.diff = _diff(str(spec.module_path), original, mutated)
+        args = [*config.pytest_args, *job.target.tests]
+        slot.start(job, lambda fd: _child(slot.root, config.memory_gb, lambda: pytest.main(
+            args, plugins=[_Events(job.order, fd)])))
+        if stats[job.target.module]["t0"] is None:
+            stats[job.target.module]["t0"] = time.monotonic()
+
+    def finish(slot, code, seconds):
+        path, original = slot.restore
+        path.write_text(original)
+        slot.restore = None
+        job, out = slot.job, slot.output()
+        outcome, worker, head = _verdict(code, slot, seconds)
+        dbs[job.target.module].set_result(job.item.job_id, WorkResult(
+            worker_outcome=worker, test_outcome=outcome, diff=job.diff,
+            output=f"{head}\n{out}"))
+        st = stats[job.target.module]
+        st["run"] += 1
+        st["pending"] -= 1
+        st["job_seconds"] += seconds
+        st["killed" if outcome == TestOutcome.KILLED else "survived"] += 1
+        done = st["run"]
+        if done % 25 == 0 or not st["pending"]:
+            log(f"  {job.target.module}: {done + st['not_covered']} done ({st['killed']} "
+                f"killed, {st['survived']} survived, {time.monotonic() - t0:.0f} s)")
+
+    _schedule(slots, queue, launch, finish)
+    elapsed = time.monotonic() - t0
+    for target in targets:
+        st = stats[target.module]
+        _, meta_path = session_paths(target, results)
+        meta = json.loads(meta_path.read_text())
+        timing = meta.get("timing", {})
+        cmap = maps[target.tests]
+        n = st["run"] + st["not_covered"]
+        meta["timing"] = {
+            "own_tests_s": round(sum(t["seconds"] for t in cmap.tests), 2),
+            "mutants": timing.get("mutants", 0) + n,
+            "mutants_run": timing.get("mutants_run", 0) + st["run"],
+            "job_seconds": round(timing.get("job_seconds", 0.0) + st["job_seconds"], 1),
+            "selection": "full" if full else "coverage",
+        }
+        meta_path.write_text(json.dumps(meta, indent=1))
+        if n:
+            log(f"{target.module}: {n} mutants, {st['run']} run, {st['job_seconds']:.0f} "
+                f"job-seconds ({st['job_seconds'] / n:.2f} s a mutant)")
+    log(f"all: {elapsed:.0f} s with {len(slots)} job(s)")
+
+
+def _mutant_diff(spec, source: str) -> str:
+    """The diff of a mutant that is not run (for the report)."""
+    import cosmic_ray.plugins
+    from cosmic_ray.mutating import mutate_code
+
+    operator = cosmic_ray.plugins.get_operator(spec.operator_name)(**(spec.operator_args or {}))
+    mutated = mutate_code(source, operator, spec.occurrence)
+    return "" if mutated is None else _diff(str(spec.module_path), source, mutated)
