@@ -80,6 +80,16 @@ def scratch_copy(root: Path, dest: Path) -> Path:
         out = dest / rel
         out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(src, out)
+    # Byte code checked against a hash of the source, not its time stamp: a mutant and
+    # the restored original can have the same size and second, which a time-stamped .pyc
+    # would take for unchanged. Python keeps the hash form when it recompiles a changed
+    # file, so every test process may write byte code (and skip compiling the rest).
+    import compileall
+    import py_compile
+
+    if (dest / "src").is_dir():
+        compileall.compile_dir(dest / "src", quiet=2,
+                               invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH)
     return dest
 
 
@@ -188,8 +198,8 @@ def _child(root: Path, memory_gb: float, main: Callable[[], int]) -> int:
     # what cosmic-ray's ExceptionReplacer writes in an except clause (so that a mutant
     # means "this handler never matches", not "a NameError when an exception comes")
     builtins.CosmicRayTestingException = CosmicRayTestingException
-    sys.dont_write_bytecode = True
-    os.environ["PYTHONDONTWRITEBYTECODE"] = "1"
+    sys.dont_write_bytecode = False  # hash-checked byte code: see scratch_copy
+    os.environ["PYTHONDONTWRITEBYTECODE"] = "1"  # subprocesses: write nothing
     src = str(root / "src")
     os.environ["PYTHONPATH"] = src  # subprocesses (the CLI tests) import the copy too
     sys.path.insert(0, src)
@@ -372,7 +382,11 @@ def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
     root = Path(root).resolve()
     results = (root / RESULTS_PATH) if results is None else Path(results)
     threadpool_limits(1)  # a forked process inherits no BLAS worker threads
-    for name in config.preload:
+    from importlib.metadata import entry_points
+
+    # the pytest plugins too: every test process would import them again
+    plugins = [e.value.split(":")[0] for e in entry_points(group="pytest11")]
+    for name in [*config.preload, *plugins]:
         try:
             importlib.import_module(name)
         except ImportError:
