@@ -43,7 +43,7 @@ __all__ = ["CoverageMap", "Tracer", "mutant_lines", "import_time_lines", "COLLEC
 
 # the context of everything before the first test (imports, collection)
 COLLECT = "@collect"
-_FORMAT = 1
+_FORMAT = 2
 
 
 def _bits(indices) -> str:
@@ -202,6 +202,18 @@ def install_tracking(tracer: Tracer) -> None:
 
     functools.lru_cache, functools.cache = lru_cache, cache
     functools.cached_property = cached_property
+    # a covder module's body runs in the context "I:<module>", whichever test imports it
+    import importlib.machinery
+
+    loader = importlib.machinery.SourceFileLoader
+    real_exec = loader.exec_module
+
+    def exec_module(self, module):
+        if module.__name__ == "covder" or module.__name__.startswith("covder."):
+            return tracer.call(f"I:{module.__name__}", real_exec, self, module)
+        return real_exec(self, module)
+
+    loader.exec_module = exec_module
     real_init = subprocess.Popen.__init__
 
     def popen_init(self, *args, **kwargs):
@@ -244,23 +256,32 @@ def record(root: Path, pytest_args: list[str], out: Path) -> int:
         for n in seen:
             reach.setdefault(n, set()).add(index[t])
     everyone = set(range(len(tests)))
-    collect_seen, todo = set(), deque([COLLECT])
+    imports = [n for n in set(tracer.uses) | set(tracer.seconds) if n.startswith("I:")]
+    collect_seen, todo = set(), deque([COLLECT, "", *imports])
     while todo:
         n = todo.popleft()
         if n not in collect_seen:
             collect_seen.add(n)
             todo.extend(tracer.uses.get(n, ()))
     lines: dict[str, dict[str, str]] = {}
+    at_import: dict[str, list[int]] = {}
     for path in data.measured_files():
         if not path.startswith(prefix):
             continue
         per_line: dict[str, str] = {}
+        early: list[int] = []
         for lineno, contexts in (data.contexts_by_lineno(path) or {}).items():
             who: set[int] = set()
             for c in contexts:
-                who |= everyone if (c in collect_seen or c == "") else reach.get(c, set())
+                if c in collect_seen:
+                    who = everyone
+                    early.append(lineno)
+                    break
+                who |= reach.get(c, set())
             per_line[str(lineno)] = _bits(who)
-        lines[path[len(prefix):].replace(os.sep, "/")] = per_line
+        rel = path[len(prefix):].replace(os.sep, "/")
+        lines[rel] = per_line
+        at_import[rel] = sorted(early)
     node_seconds = {}
     for t in tests:
         own = tracer.tests[t]["seconds"]
@@ -282,6 +303,7 @@ def record(root: Path, pytest_args: list[str], out: Path) -> int:
                    "budget_seconds": round(node_seconds[t], 4),
                    "spawns": t in tracer.spawning} for t in tests],
         "lines": lines,
+        "import_lines": at_import,
     }
     tmp = out.with_suffix(".tmp")
     tmp.write_text(json.dumps(result))
@@ -297,7 +319,8 @@ def _rel(path: str, root: Path) -> str:
 
 
 # ----------------------------------------------------------------------------- using
-def import_time_lines(source: str) -> set[int]:
+@functools.lru_cache(maxsize=64)
+def import_time_lines(source: str) -> frozenset[int]:
     """The lines of ``source`` that run when the module is imported: everything outside
     a function body (module and class bodies, ``def`` lines with their defaults and
     decorators)."""
@@ -313,7 +336,7 @@ def import_time_lines(source: str) -> set[int]:
                 continue
             for i in range(start, (node.end_lineno or start) + 1):
                 inside[i] = True
-    return {i for i in range(1, n + 1) if not inside[i]}
+    return frozenset(i for i in range(1, n + 1) if not inside[i])
 
 
 @functools.lru_cache(maxsize=64)
@@ -338,12 +361,24 @@ def mutant_lines(source: str, start: int, end: int) -> tuple[int, ...]:
     return tuple(sorted(out))
 
 
+@functools.lru_cache(maxsize=64)
+def _function_bodies(source: str) -> list[tuple[int, int]]:
+    """(first, last) line of every function body in ``source``."""
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            out.append((node.body[0].lineno, node.end_lineno or node.body[0].lineno))
+    return out
+
+
 @dataclass
 class Selection:
-    """The tests a mutant runs against (indices into :attr:`CoverageMap.tests`), and why."""
+    """The tests a mutant runs against (indices into :attr:`CoverageMap.tests`), why,
+    and whether it may be applied to the warm import (:mod:`.inplace`)."""
 
     tests: list[int]
     why: str  # "covered" | "import time" | "not covered"
+    warm: bool = False
 
 
 class CoverageMap:
@@ -368,12 +403,19 @@ class CoverageMap:
         """The own tests that can see a mutant of ``module`` (``core/dec.py``) spanning
         lines ``start``..``end`` of ``source``: ordered fastest first within each test
         file, files in the order of their fastest selected test (a module-scoped
-        fixture is then set up once per file)."""
+        fixture is then set up once per file).
+
+        A line executed at import or collection time (by coverage, or statically
+        outside any function body) selects every test; so does a test that starts a
+        subprocess. ``warm`` is set when no function enclosing the mutant ran at
+        import time and no selected test starts a subprocess."""
         per_line = self.data["lines"].get(module)
         if per_line is None:  # the module is never even imported
             return Selection(self._order(set(self.spawning)), "not covered")
         lines = mutant_lines(source, start, end)
-        if set(lines) & import_time_lines(source) and any(str(n) in per_line for n in lines):
+        executed = [n for n in lines if str(n) in per_line]
+        early = set(self.data.get("import_lines", {}).get(module, ()))
+        if executed and (set(lines) & (import_time_lines(source) | early)):
             return Selection(self._order(set(range(len(self.tests)))), "import time")
         mask = 0
         for n in lines:
@@ -381,7 +423,10 @@ class CoverageMap:
         who = {i for i in range(len(self.tests)) if mask >> i & 1}
         if not who:
             return Selection(self._order(set(self.spawning)), "not covered")
-        return Selection(self._order(who | set(self.spawning)), "covered")
+        enclosing = [(a, b) for a, b in _function_bodies(source) if a <= start <= b]
+        ran_early = any(a <= n <= b for a, b in enclosing for n in early)
+        return Selection(self._order(who | set(self.spawning)), "covered",
+                         warm=not ran_early and not self.spawning)
 
     def _order(self, who: set[int]) -> list[int]:
         files: dict[str, list[int]] = {}

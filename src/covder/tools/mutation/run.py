@@ -14,6 +14,7 @@ import contextlib
 import difflib
 import hashlib
 import importlib
+import importlib.util
 import json
 import os
 import shutil
@@ -31,6 +32,8 @@ from covder.tools.mutation import (
     ModuleTarget,
     MutationConfig,
 )
+from covder.tools.mutation import coverage_map as cm
+from covder.tools.mutation.inplace import patch_module
 
 __all__ = ["scratch_copy", "run_modules", "session_paths", "fingerprint"]
 
@@ -144,6 +147,9 @@ def _forget(db_path: Path, job_ids: list[str]) -> None:
 
 # ----------------------------------------------------------------------------- test runs
 _EXIT_WRONG_COVDER = 70
+_EXIT_NO_MUTANT = 71  # cosmic-ray made no mutant at this occurrence
+_EXIT_NOT_WARM = 72  # the mutant cannot be applied to the warm import: run it fresh
+_WARM_MARK = str(Path(tempfile.gettempdir()) / "covder-mutation-")
 
 
 class _Events:
@@ -182,9 +188,11 @@ class _Events:
             self._emit("F", report.nodeid)
 
 
-def _child(root: Path, memory_gb: float, main: Callable[[], int]) -> int:
-    """In the forked process: forget the runner's covder (the scratch copy's is imported
-    afresh), then ``main()`` (pytest)."""
+def _child(root: Path, memory_gb: float, main: Callable[[], int],
+           fresh: bool = True, forget: frozenset[str] = frozenset()) -> int:
+    """In the forked process: with ``fresh``, forget the runner's covder (and the
+    modules of the warm import, ``forget``) so that pytest imports the scratch copy's
+    afresh; then ``main()`` (pytest)."""
     import builtins
 
     from cosmic_ray.exceptions import CosmicRayTestingException
@@ -202,10 +210,13 @@ def _child(root: Path, memory_gb: float, main: Callable[[], int]) -> int:
     os.environ["PYTHONDONTWRITEBYTECODE"] = "1"  # subprocesses: write nothing
     src = str(root / "src")
     os.environ["PYTHONPATH"] = src  # subprocesses (the CLI tests) import the copy too
-    sys.path.insert(0, src)
-    for name in [m for m in sys.modules if m == "covder" or m.startswith("covder.")]:
-        del sys.modules[name]
-    importlib.invalidate_caches()
+    if fresh:
+        sys.path[:] = [p for p in sys.path if not p.startswith(_WARM_MARK)]
+        sys.path.insert(0, src)
+        for name in [m for m in sys.modules
+                     if m == "covder" or m.startswith("covder.") or m in forget]:
+            del sys.modules[name]
+        importlib.invalidate_caches()
     try:
         code = int(main())
         loaded = getattr(sys.modules.get("covder"), "__file__", None) or ""
@@ -232,6 +243,9 @@ class _Job:
     map_path: Path | None = None
     why: str = ""  # the selection: covered | import time | full
     test_args: tuple[str, ...] = ()
+    warm: bool = False  # applied to the warm import (inplace) rather than a fresh one
+    source: str = ""  # the module's unmutated source
+    diff_path: Path | None = None
 
 
 @dataclass
@@ -268,6 +282,11 @@ class _Slot:
                 os.dup2(fd, 1)
                 os.dup2(fd, 2)
                 code = target_fn(w)
+            except BaseException:  # the runner's own failure, in the child: say what
+                import traceback
+
+                traceback.print_exc()
+                sys.stderr.flush()
             finally:
                 os._exit(code)
         os.close(fd)
@@ -372,11 +391,17 @@ def _map_path(test_args: tuple[str, ...], results: Path) -> Path:
 
 def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
                 results: Path | None = None, jobs: int = 1, max_mutants: int | None = None,
-                log: Callable[[str], None] = print, full: bool = False) -> None:
+                log: Callable[[str], None] = print, full: bool = False,
+                warm: bool = True) -> None:
     """Run every pending mutant of ``targets``, ``jobs`` test processes at a time, each in
     its own scratch copy; ``max_mutants`` bounds the mutants run per module (a pilot).
-    ``full`` runs every mutant against the module's whole own selection instead of the
-    tests that execute its line (:mod:`covder.tools.mutation.coverage_map`)."""
+
+    By default a mutant runs against the tests of its module's own selection that
+    execute its line (:mod:`covder.tools.mutation.coverage_map`), applied where it can
+    be to a warm import of covder and the tests (:mod:`covder.tools.mutation.inplace`).
+    ``full`` runs every mutant against the whole own selection in a fresh import (the
+    slower way the selection is checked against); ``warm=False`` keeps the selection but
+    imports every mutant afresh."""
     from threadpoolctl import threadpool_limits
 
     root = Path(root).resolve()
@@ -398,8 +423,12 @@ def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
             sessions = {t.module: _prepare_session(t, root, config, results, log)
                         for t in targets}
             maps = _coverage_maps(targets, config, root, results, slots, log)
+            hot = None
+            if warm and not full:
+                hot = stack.enter_context(_warm_import(targets, config, tmp / "warm", root,
+                                                       log))
             _run_mutants(targets, config, results, slots, sessions, maps, stack,
-                         max_mutants, full, log)
+                         max_mutants, full, hot, log)
     finally:
         for slot in slots:
             if slot.pid:
@@ -408,6 +437,96 @@ def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
             if slot.restore:
                 slot.restore[0].write_text(slot.restore[1])
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+@dataclass
+class _Warm:
+    """The warm import: its tree, and the modules it added (a fresh test process
+    forgets them)."""
+
+    root: Path
+    modules: frozenset[str]
+    conftests: dict[str, object] = field(default_factory=dict)
+
+
+class _Reuse:
+    """A meta path finder giving back modules of the warm import that pytest would
+    import again (it drops a top-level ``conftest`` from sys.modules before importing
+    it, to tell one conftest.py from another): the same object, not executed again."""
+
+    def __init__(self, modules: dict[str, object]) -> None:
+        self.modules = modules
+
+    def find_spec(self, fullname, path=None, target=None):
+        module = self.modules.get(fullname)
+        if module is None:
+            return None
+        return importlib.util.spec_from_loader(fullname, self, origin=module.__file__)
+
+    def create_module(self, spec):
+        return self.modules[spec.name]
+
+    def exec_module(self, module):
+        pass
+
+    # as a pytest plugin: in front of pytest's assertion-rewriting finder, which pytest
+    # puts first in sys.meta_path while it configures itself
+    def pytest_load_initial_conftests(self, early_config, parser, args):
+        sys.meta_path[:] = [self, *(f for f in sys.meta_path if f is not self)]
+
+    pytest_load_initial_conftests.tryfirst = True
+
+
+def _module_name(target: ModuleTarget) -> str:
+    name = "covder." + target.module.removesuffix(".py").replace("/", ".")
+    return name.removesuffix(".__init__")
+
+
+@contextlib.contextmanager
+def _warm_import(targets, config, dest: Path, root: Path, log):
+    """In the runner: import covder from a scratch tree of its own and collect the
+    selected modules' tests (pytest keeps the test modules imported), so that a mutant
+    applied in place needs neither. Yields a :class:`_Warm`, or None if the collection
+    fails (every mutant then runs fresh); restores the runner's modules afterwards."""
+    import io
+
+    import pytest
+
+    warm_root = scratch_copy(root, dest)
+    saved_modules, saved_path, cwd = dict(sys.modules), list(sys.path), os.getcwd()
+    for name in [m for m in sys.modules if m == "covder" or m.startswith("covder.")]:
+        del sys.modules[name]
+    sys.path.insert(0, str(warm_root / "src"))
+    importlib.invalidate_caches()
+    files = sorted({a for t in targets for a in t.tests})
+    buf = io.StringIO()
+    t0 = time.monotonic()
+    try:
+        os.chdir(warm_root)
+        with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+            code = pytest.main([*config.pytest_args, "--collect-only", "-q", *files])
+        for t in targets:
+            importlib.import_module(_module_name(t))
+        os.chdir(cwd)
+        if code != 0:
+            log(f"warm import: the collection failed (exit {code}); every mutant runs fresh"
+                f"\n{buf.getvalue()[-1500:]}")
+            yield None
+        else:
+            added = frozenset(n for n in sys.modules if n not in saved_modules
+                              or sys.modules[n] is not saved_modules[n])
+            log(f"warm import of covder and {len(files)} test file(s): "
+                f"{time.monotonic() - t0:.1f} s")
+            conftests = {n: sys.modules[n] for n in added
+                         if n == "conftest" or n.endswith(".conftest")}
+            yield _Warm(warm_root, added, conftests)
+    finally:
+        os.chdir(cwd)
+        for name in [n for n in sys.modules if n not in saved_modules]:
+            del sys.modules[name]
+        sys.modules.update(saved_modules)
+        sys.path[:] = saved_path
+        importlib.invalidate_caches()
 
 
 def _schedule(slots: list[_Slot], queue: list, launch, finish) -> None:
@@ -429,8 +548,6 @@ def _schedule(slots: list[_Slot], queue: list, launch, finish) -> None:
 def _coverage_maps(targets, config, root, results, slots, log) -> dict:
     """The coverage map of every distinct own selection of ``targets``: reused while the
     sources and tests are unchanged, else recorded (the baseline run: it must pass)."""
-    from covder.tools.mutation import coverage_map as cm
-
     groups: dict[tuple[str, ...], list[ModuleTarget]] = {}
     for t in targets:
         groups.setdefault(t.tests, []).append(t)
@@ -477,18 +594,40 @@ def _coverage_maps(targets, config, root, results, slots, log) -> dict:
     return maps
 
 
-def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mutants,
-                 full, log) -> None:
+def _mutant_main(job: _Job, root: Path, fd: int, args: list[str],
+                 reuse: dict | None = None) -> int:
+    """In the test process: make the mutant, apply it (in place, or on disk for the
+    fresh import), run the selected tests."""
     import cosmic_ray.plugins
     import pytest
     from cosmic_ray.mutating import mutate_code
+
+    spec = job.item.mutations[0]
+    operator = cosmic_ray.plugins.get_operator(spec.operator_name)(
+        **(spec.operator_args or {}))
+    mutated = mutate_code(job.source, operator, spec.occurrence)
+    if mutated is None:
+        return _EXIT_NO_MUTANT
+    job.diff_path.write_text(_diff(str(spec.module_path), job.source, mutated))
+    if job.warm:
+        if not patch_module(sys.modules[_module_name(job.target)], mutated):
+            return _EXIT_NOT_WARM
+    else:
+        (root / spec.module_path).write_text(mutated)
+    plugins = [_Events(job.order, fd), *([_Reuse(reuse)] if job.warm and reuse else [])]
+    return int(pytest.main(args, plugins=plugins))
+
+
+def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mutants,
+                 full, hot: _Warm | None, log) -> None:
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
 
     dbs = {m: stack.enter_context(use_db(str(p), WorkDB.Mode.open))
            for m, p in sessions.items()}
     stats = {t.module: {"run": 0, "not_covered": 0, "job_seconds": 0.0, "killed": 0,
-                        "survived": 0, "t0": None, "pending": 0} for t in targets}
+                        "survived": 0, "pending": 0, "warm": 0, "fresh": 0}
+             for t in targets}
     queue: list[_Job] = []
     for target in targets:
         cmap = maps[target.tests]
@@ -505,10 +644,11 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
         for item in pending:
             spec = item.mutations[0]
             if full:
-                order, why = None, "full"
+                order, why, warm = None, "full", False
             else:
                 sel = cmap.select(target.module, source, spec.start_pos[0], spec.end_pos[0])
                 order, why = [cmap.tests[i]["nodeid"] for i in sel.tests], sel.why
+                warm = sel.warm and hot is not None
                 if not order:
                     db.set_result(item.job_id, WorkResult(
                         worker_outcome=WorkerOutcome.NORMAL,
@@ -517,7 +657,7 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
                     st["not_covered"] += 1
                     st["survived"] += 1
                     continue
-            queue.append(_Job(target, item, order=order, why=why,
+            queue.append(_Job(target, item, order=order, why=why, warm=warm, source=source,
                               n_tests=len(order) if order else len(cmap.tests),
                               timeouts=timeouts, collect_timeout=collect_timeout))
             st["pending"] += 1
@@ -527,38 +667,43 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
     t0 = time.monotonic()
 
     def launch(slot, job):
-        spec = job.item.mutations[0]
-        operator = cosmic_ray.plugins.get_operator(spec.operator_name)(
-            **(spec.operator_args or {}))
-        path = slot.root / spec.module_path
-        original = path.read_text()
-        mutated = mutate_code(original, operator, spec.occurrence)
-        if mutated is None:
-            dbs[job.target.module].set_result(job.item.job_id, WorkResult(
-                worker_outcome=WorkerOutcome.NO_TEST))
-            stats[job.target.module]["pending"] -= 1
-            return
-        path.write_text(mutated)
-        slot.restore = (path, original)
-        job.diff = _diff(str(spec.module_path), original, mutated)
+        root = hot.root if job.warm else slot.root
+        fd, name = tempfile.mkstemp(prefix="mutant-", suffix=".diff")
+        os.close(fd)
+        job.diff_path = Path(name)
+        if not job.warm:
+            slot.restore = (slot.root / job.item.mutations[0].module_path, job.source)
         args = [*config.pytest_args, *job.target.tests]
-        slot.start(job, lambda fd: _child(slot.root, config.memory_gb, lambda: pytest.main(
-            args, plugins=[_Events(job.order, fd)])))
-        if stats[job.target.module]["t0"] is None:
-            stats[job.target.module]["t0"] = time.monotonic()
+        forget = hot.modules if hot else frozenset()
+        reuse = hot.conftests if hot else None
+        slot.start(job, lambda fd: _child(root, config.memory_gb,
+                                          lambda: _mutant_main(job, root, fd, args, reuse),
+                                          fresh=not job.warm, forget=forget))
 
     def finish(slot, code, seconds):
-        path, original = slot.restore
-        path.write_text(original)
-        slot.restore = None
+        if slot.restore:
+            path, original = slot.restore
+            path.write_text(original)
+            slot.restore = None
         job, out = slot.job, slot.output()
+        diff = job.diff_path.read_text() if job.diff_path.exists() else ""
+        job.diff_path.unlink(missing_ok=True)
+        st = stats[job.target.module]
+        if code == _EXIT_NOT_WARM:  # again, fresh
+            job.warm = False
+            queue.insert(0, job)
+            return
+        st["pending"] -= 1
+        if code == _EXIT_NO_MUTANT:
+            dbs[job.target.module].set_result(job.item.job_id, WorkResult(
+                worker_outcome=WorkerOutcome.NO_TEST))
+            return
         outcome, worker, head = _verdict(code, slot, seconds)
         dbs[job.target.module].set_result(job.item.job_id, WorkResult(
-            worker_outcome=worker, test_outcome=outcome, diff=job.diff,
+            worker_outcome=worker, test_outcome=outcome, diff=diff,
             output=f"{head}\n{out}"))
-        st = stats[job.target.module]
         st["run"] += 1
-        st["pending"] -= 1
+        st["warm" if job.warm else "fresh"] += 1
         st["job_seconds"] += seconds
         st["killed" if outcome == TestOutcome.KILLED else "survived"] += 1
         done = st["run"]
@@ -584,8 +729,9 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
         }
         meta_path.write_text(json.dumps(meta, indent=1))
         if n:
-            log(f"{target.module}: {n} mutants, {st['run']} run, {st['job_seconds']:.0f} "
-                f"job-seconds ({st['job_seconds'] / n:.2f} s a mutant)")
+            log(f"{target.module}: {n} mutants, {st['run']} run ({st['warm']} in place, "
+                f"{st['fresh']} fresh), {st['job_seconds']:.0f} job-seconds "
+                f"({st['job_seconds'] / n:.2f} s a mutant)")
     log(f"all: {elapsed:.0f} s with {len(slots)} job(s)")
 
 
