@@ -5,7 +5,9 @@ when the tests change) and the report with its annotations."""
 from __future__ import annotations
 
 import csv
+import importlib.util
 import subprocess
+import sys
 import textwrap
 from pathlib import Path
 
@@ -14,7 +16,7 @@ import pytest
 pytest.importorskip("cosmic_ray")
 
 from covder.tools import mutation  # noqa: E402
-from covder.tools.mutation import report, run  # noqa: E402
+from covder.tools.mutation import report  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -54,6 +56,99 @@ use = ["core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Div_Mul
 
 [modules.core]
 "core/tiny.py" = ["tests/test_tiny.py"]
+'''
+
+
+TOY = '''\
+import functools
+import os
+import signal
+
+LIMIT = 5 * 2
+
+
+def count_up(x):
+    while x < LIMIT:
+        x = x + 1
+    return x
+
+
+def checked(x):
+    if x > 0:
+        return x
+    os.kill(os.getpid(), signal.SIGSEGV)
+
+
+@functools.cache
+def table():
+    return [i * 3 for i in range(3)]
+
+
+class Box:
+    def __init__(self, w):
+        self.w = w
+
+    @functools.cached_property
+    def doubled(self):
+        return self.w * 2
+
+
+def unused(x):
+    return x * 2
+'''
+
+TOY_TEST = '''\
+import pytest
+
+from covder.core.toy import Box, checked, count_up, table
+
+
+@pytest.fixture(scope="module")
+def box():
+    return Box(3)
+
+
+def test_count_up():
+    assert count_up(0) == 10
+
+
+def test_checked():
+    assert checked(2) == 2
+
+
+def test_table_has_three_rows():  # the first to call table(): its length only
+    assert len(table()) == 3
+
+
+def test_table_values():  # a cache hit: the values computed for the test above
+    assert table() == [0, 3, 6]
+
+
+def test_box_is_positive(box):  # computes the cached property
+    assert box.doubled > 0
+
+
+def test_box_doubled(box):  # reads it
+    assert box.doubled == 6
+'''
+
+TOY_CONFIG = '''\
+[targets]
+core = 0.9
+
+[run]
+pytest_args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:hypothesispytest",
+               "-o", "addopts="]
+timeout_factor = 10.0
+timeout_floor = 3.0
+preload = ["pytest"]
+
+[operators]
+use = ["core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Add_Sub",
+       "core/AddNot"]
+
+[modules.core]
+"core/toy.py" = ["tests/test_toy.py"]
 '''
 
 
@@ -104,12 +199,21 @@ def tiny_repo(tmp_path):
     return root
 
 
+def _run(root: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """``python -m covder.tools.mutation ARGS`` on a scratch repository (its own process:
+    the runner imports that repository's covder and collects its tests)."""
+    out = subprocess.run([sys.executable, "-m", "covder.tools.mutation", "--root", str(root),
+                          *args], capture_output=True, text=True, timeout=600)
+    if check:
+        assert out.returncode == 0, out.stdout + out.stderr
+    return out
+
+
 @pytest.mark.slow  # ~25 forked pytest runs: 5 s of CPU, 18-48 s on a loaded machine
 def test_a_run_on_a_tiny_package(tiny_repo):
     root = tiny_repo
     config = mutation.load_config(root)
-    lines = []
-    run.run_modules(config.select(), config, root, log=lines.append)
+    _run(root, "run")
     assert (root / "src/covder/core/tiny.py").read_text() == TINY  # the checkout untouched
     summaries = report.write_report(config, root)
     (s,) = summaries
@@ -139,8 +243,7 @@ def test_a_run_on_a_tiny_package(tiny_repo):
     assert reasons["if x >= 1:"] == "equivalent: by hand"
 
     # a rerun finds nothing pending; a new test reruns only the survivors
-    lines.clear()
-    run.run_modules(config.select(), config, root, log=lines.append)
+    lines = _run(root, "run").stdout.splitlines()
     assert any("0 mutants to run" in ln for ln in lines)
     (root / "tests/test_tiny.py").write_text(TINY_TEST + textwrap.dedent('''
         from covder.core.tiny import clamp
@@ -149,8 +252,7 @@ def test_a_run_on_a_tiny_package(tiny_repo):
         def test_clamp():
             assert clamp(1) == 1 and clamp(2) == 1 and clamp(0.5) == 0.5
         '''))
-    lines.clear()
-    run.run_modules(config.select(), config, root, log=lines.append)
+    lines = _run(root, "run").stdout.splitlines()
     n_survived = sum(st == "survived" for st in got.values())
     assert any(f"{n_survived} survivors run again" in ln for ln in lines)
     (s,) = report.collect(config, root)
@@ -160,11 +262,56 @@ def test_a_run_on_a_tiny_package(tiny_repo):
     assert all(after[k] == "killed" for k, v in got.items() if v == "killed")
 
 
+@pytest.fixture
+def toy_repo(tmp_path):
+    root = tmp_path / "toy"
+    for rel, text in {"src/covder/__init__.py": "", "src/covder/core/__init__.py": "",
+                      "src/covder/core/toy.py": TOY, "tests/test_toy.py": TOY_TEST,
+                      "tests/mutation/modules.toml": TOY_CONFIG}.items():
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_text(text)
+    subprocess.run(["git", "init", "-q"], cwd=root, check=True)
+    return root
+
+
+def _verdicts(root: Path, results: str = "results/mutation") -> dict[tuple, tuple[str, str]]:
+    config = mutation.load_config(root)
+    (s,) = report.collect(config, root, root / results)
+    return {(m.line, m.operator, m.mutated): (m.status, m.detail) for m in s.mutants}
+
+
+def test_verdicts_with_the_coverage_selection(toy_repo):
+    out = _run(toy_repo, "run").stdout
+    assert "6 tests green" in out and "(1 on lines no own test executes)" in out
+    got = _verdicts(toy_repo)
+    status = {k: v[0] for k, v in got.items()}
+    assert len(got) == 7
+    endless = got[(10, "ReplaceBinaryOperator_Add_Sub", "x = x - 1")]
+    assert endless[0] == "timeout" and "in tests/test_toy.py::test_count_up" in endless[1]
+    crash = got[(15, "AddNot", "if not x > 0:")]
+    assert crash[0] == "crash" and "SIGSEGV" in crash[1]  # a segfault in the test process
+    # computed by the test that checks only the length; caught by the cache hit after it
+    assert got[(22, "ReplaceBinaryOperator_Mul_Div", "return [i / 3 for i in range(3)]")] == (
+        "killed", "killed by tests/test_toy.py::test_table_values")
+    assert got[(31, "ReplaceBinaryOperator_Mul_Div", "return self.w / 2")] == (
+        "killed", "killed by tests/test_toy.py::test_box_doubled")  # the cached property
+    assert status[(9, "AddNot", "while not x < LIMIT:")] == "killed"
+    assert status[(5, "ReplaceBinaryOperator_Mul_Div", "LIMIT = 5 / 2")] == "killed"  # import
+    assert got[(35, "ReplaceBinaryOperator_Mul_Div", "return x / 2")] == (
+        "survived", "not covered by its module's tests")
+    md = (toy_repo / "results/mutation/report.md").read_text()
+    assert "not covered by its module's tests" in md
+    assert report.scores(report.collect(mutation.load_config(toy_repo), toy_repo))[
+        "core"]["killed"] == sum(v in report.KILLED for v in status.values())
+
+
 def test_failing_tests_stop_the_run(tiny_repo):
     (tiny_repo / "tests/test_tiny.py").write_text(TINY_TEST.replace("6.0", "7.0"))
-    config = mutation.load_config(tiny_repo)
-    with pytest.raises(RuntimeError, match="fail on the unmutated code"):
-        run.run_modules(config.select(), config, tiny_repo, log=lambda s: None)
+    out = _run(tiny_repo, "run", check=False)
+    assert out.returncode == 1
+    assert "the tests fail on the unmutated code, so no mutant" in out.stderr
+    assert "tests/test_tiny.py::test_area" in out.stderr  # which test
+    assert not (tiny_repo / "results/mutation/report.md").exists()  # nothing was mutated
 
 
 def test_stock_cosmic_ray_config():
@@ -181,3 +328,142 @@ def test_stock_cosmic_ray_config():
     excluded = data["cosmic-ray"]["filters"]["operators-filter"]["exclude-operators"]
     assert "^core/ReplaceBinaryOperator_Add_Sub$" not in excluded
     assert "^core/ReplaceBinaryOperator_Add_Mod$" in excluded
+
+
+# ----------------------------------------------------------------------------- selection
+def _map(lines, import_lines=None, spawns=()):
+    from covder.tools.mutation.coverage_map import CoverageMap
+
+    tests = [{"nodeid": f"tests/test_{f}.py::t{i}", "file": f"tests/test_{f}.py",
+              "seconds": s, "budget_seconds": s, "spawns": i in spawns}
+             for i, (f, s) in enumerate([("a", 3.0), ("a", 1.0), ("b", 2.0), ("a", 0.5)])]
+    bits = {str(n): format(sum(1 << i for i in who), "x") for n, who in lines.items()}
+    return CoverageMap({"tests": tests, "collect_seconds": 1.0,
+                        "lines": {"core/m.py": bits},
+                        "import_lines": {"core/m.py": import_lines or []}})
+
+
+SOURCE = '''\
+LIMIT = 3
+
+
+def f(x):
+    y = (x +
+         LIMIT)
+    return y
+
+
+def g(x):
+    return -x
+'''
+
+
+def test_the_selection_follows_the_lines_each_test_executes():
+    from covder.tools.mutation.coverage_map import import_time_lines, mutant_lines
+
+    assert import_time_lines(SOURCE) == {1, 2, 3, 4, 8, 9, 10}  # not the bodies
+    assert mutant_lines(SOURCE, 6, 6) == (5, 6)  # a statement spans both lines
+    m = _map({1: {0, 1, 2, 3}, 4: {0, 1, 2, 3}, 5: {0, 3, 2}, 7: {0, 3, 2}, 10: {0, 1, 2, 3}})
+    s = m.select("core/m.py", SOURCE, 6, 6)
+    # test 1 does not run f; fastest first within a file, files by their fastest test
+    assert (s.why, s.tests, s.warm) == ("covered", [3, 0, 2], True)
+    assert m.select("core/m.py", SOURCE, 11, 11).why == "not covered"  # g never runs
+    assert m.select("core/m.py", SOURCE, 11, 11).tests == []
+    s = m.select("core/m.py", SOURCE, 1, 1)  # a constant: every test, imported afresh
+    assert (s.why, sorted(s.tests), s.warm) == ("import time", [0, 1, 2, 3], False)
+    assert m.select("core/other.py", SOURCE, 5, 5).why == "not covered"  # never imported
+
+
+def test_code_run_at_import_time_and_subprocess_tests_widen_the_selection():
+    m = _map({5: {2}, 7: {2}}, import_lines=[5, 7])  # f was called while importing
+    s = m.select("core/m.py", SOURCE, 5, 5)
+    assert (s.why, sorted(s.tests), s.warm) == ("import time", [0, 1, 2, 3], False)
+    m = _map({5: {2}, 7: {2}, 11: {2}}, import_lines=[7])
+    s = m.select("core/m.py", SOURCE, 11, 11)  # g did not run at import: f did
+    assert (s.why, s.tests, s.warm) == ("covered", [2], True)
+    s = m.select("core/m.py", SOURCE, 5, 5)  # inside f, which ran at import
+    assert s.why == "covered" and not s.warm
+    m = _map({5: {2}}, spawns=(1,))  # test 1 starts a subprocess coverage cannot follow
+    s = m.select("core/m.py", SOURCE, 5, 5)
+    assert (sorted(s.tests), s.warm) == ([1, 2], False)
+    assert m.select("core/m.py", SOURCE, 11, 11).tests == [1]
+
+
+# ----------------------------------------------------------------------------- in place
+PATCHABLE = '''\
+import functools
+
+
+def deco(fn):
+    @functools.wraps(fn)
+    def wrapper(*a):
+        return fn(*a) + 10
+    return wrapper
+
+
+class Box:
+    def __init__(self, w):
+        self.w = w
+
+    @functools.cached_property
+    def area(self):
+        return self.w * 2
+
+    @staticmethod
+    def half(x):
+        return x / 2
+
+
+@functools.lru_cache
+def table(n):
+    return [i * 2 for i in range(n)]
+
+
+@deco
+def shifted(x):
+    return x - 1
+
+
+def outer(x):
+    def inner(y):
+        return y * 3
+    return inner(x)
+
+
+K = 4
+'''
+
+
+@pytest.mark.parametrize("old, new, check", [
+    ("self.w * 2", "self.w / 2", lambda m: m.Box(4).area == 2.0),
+    ("x / 2", "x * 2", lambda m: m.Box.half(3) == 6),
+    ("i * 2", "i / 2", lambda m: m.table(3) == [0.0, 0.5, 1.0]),
+    ("x - 1", "x + 1", lambda m: m.shifted(1) == 12),
+    ("y * 3", "y / 3", lambda m: m.outer(3) == 1.0),
+    ("+ 10", "- 10", lambda m: m.shifted(1) == -10),
+])
+def test_a_mutant_is_applied_to_the_live_functions(tmp_path, old, new, check):
+    from covder.tools.mutation.inplace import patch_module
+
+    assert not check(_load(tmp_path))
+    module = _load(tmp_path)  # a fresh one: the cache of table() is empty
+    assert patch_module(module, PATCHABLE.replace(old, new, 1))
+    assert check(module)
+
+
+def _load(tmp_path):
+    path = tmp_path / "patchable.py"
+    path.write_text(PATCHABLE)
+    spec = importlib.util.spec_from_file_location("patchable", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_module_level_mutant_is_not_applied_in_place(tmp_path):
+    from covder.tools.mutation.inplace import patch_module
+
+    module = _load(tmp_path)
+    assert not patch_module(module, PATCHABLE.replace("K = 4", "K = 5"))
+    assert not patch_module(module, PATCHABLE)  # nothing changed
+    assert module.K == 4 and module.Box(4).area == 8

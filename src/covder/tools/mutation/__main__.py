@@ -1,13 +1,18 @@
 """``python -m covder.tools.mutation run|report|plan`` (``make mutation`` runs ``run``).
 
-- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N]``: run the
-  pending mutants of the selected modules (all of core, reduced, apps by default), then
-  write the report. Interrupted runs resume where they stopped.
+- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N] [--full]
+  [--fresh] [--results DIR]``: run the pending mutants of the selected modules (all of
+  core, reduced, apps by default), then write the report. Interrupted runs resume where
+  they stopped. Each mutant runs against the own tests that execute its line;
+  ``--full`` against all of them (to check the selection), ``--fresh`` without the
+  warm import.
 - ``report [--annotate]``: rewrite results/mutation/report.{csv,md} from the sessions;
   ``--annotate`` appends the survivors not yet in tests/mutation/annotations.csv with an
   empty reason for a maintainer to fill.
 - ``plan``: the number of mutants per module and the time a full run would take, from
   the seconds per mutant measured so far (or the module's test time where none ran).
+- ``compare DIR DIR``: the killed / survived sets of the same mutants in two results
+  folders (``run --results``), e.g. with and without ``--full``; exit 1 if they differ.
 - ``config MODULE``: write the module's cosmic-ray configuration (for ``cosmic-ray exec``,
   the stock runner: slower, one interpreter per mutant).
 """
@@ -37,12 +42,17 @@ def _parser() -> argparse.ArgumentParser:
                            help="run at most this many mutants per module (a pilot)")
             s.add_argument("--full", action="store_true",
                            help="run every mutant against the module's whole own selection "
-                                "(not only the tests that execute its line)")
+                                "(not only the tests that execute its line), imported afresh")
+            s.add_argument("--fresh", action="store_true",
+                           help="import every mutant afresh (not in place in a warm import)")
         s.add_argument("--results", default=None,
                        help=f"the sessions and report folder (default: {RESULTS_PATH})")
     r = sub.add_parser("report")
     r.add_argument("--annotate", action="store_true")
     r.add_argument("--results", default=None)
+    k = sub.add_parser("compare", help="the verdicts of two results folders, side by side")
+    k.add_argument("first")
+    k.add_argument("second")
     c = sub.add_parser("config")
     c.add_argument("module")
     c.add_argument("--out", default=None)
@@ -72,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         try:
             run_modules(targets, config, root, results=results, jobs=args.jobs,
-                        max_mutants=args.max_mutants, full=args.full,
+                        max_mutants=args.max_mutants, full=args.full, warm=not args.fresh,
                         log=lambda s: print(s, flush=True))
         except RuntimeError as err:
             print(f"error: {err}", file=sys.stderr)
@@ -98,6 +108,10 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         print(plan(targets, config, root, results))
         return 0
+    if args.command == "compare":
+        text, n = rep.compare(config, root, Path(args.first), Path(args.second))
+        print(text)
+        return 1 if n else 0
     if args.command == "config":
         from covder.tools.mutation.plan import cosmic_ray_config
 

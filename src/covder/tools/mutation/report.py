@@ -282,3 +282,33 @@ def add_annotation_rows(summaries: list[ModuleSummary], path: Path) -> int:
                              "original": m.original, "mutated": m.mutated, "reason": "",
                              "line": m.line})
     return len(new)
+
+
+def compare(config: MutationConfig, root: Path, first: Path, second: Path) -> tuple[str, int]:
+    """Killed / survived verdicts of the same mutants in two results folders (a run
+    with and one without the coverage selection, say): a table per module and every
+    mutant whose verdict differs. Returns (text, number of differing verdicts)."""
+    def verdicts(results: Path) -> dict[str, dict[tuple, str]]:
+        out: dict[str, dict[tuple, str]] = {}
+        for s in collect(config, root, results):
+            for m in s.mutants:
+                verdict = "killed" if m.status in KILLED else m.status
+                out.setdefault(m.module, {})[(m.line, m.operator, m.diff)] = verdict
+        return out
+
+    a, b = verdicts(Path(first)), verdicts(Path(second))
+    lines = [f"| module | mutants in both | killed ({first.name}) | killed ({second.name}) "
+             "| differ |", "|---|---|---|---|---|"]
+    differ = []
+    for module in sorted(set(a) & set(b)):
+        keys = set(a[module]) & set(b[module])
+        d = sorted(k for k in keys if a[module][k] != b[module][k])
+        differ += [(module, k, a[module][k], b[module][k]) for k in d]
+        lines.append(f"| {module} | {len(keys)} | "
+                     f"{sum(a[module][k] == 'killed' for k in keys)} | "
+                     f"{sum(b[module][k] == 'killed' for k in keys)} | {len(d)} |")
+    for module, (line, operator, diff), va, vb in differ:
+        changed = " / ".join(ln for ln in diff.splitlines()
+                             if ln[:1] in "+-" and ln[:3] not in ("+++", "---"))
+        lines.append(f"- {module}:{line} {operator}: {va} vs {vb}: {changed}")
+    return "\n".join(lines), len(differ)

@@ -575,8 +575,12 @@ def _coverage_maps(targets, config, root, results, slots, log) -> dict:
         job, out = slot.job, slot.output()
         names = ", ".join(t.module for t in groups[job.test_args])
         if code != 0 or not job.map_path.exists():
-            failures.append(f"{' '.join(job.test_args)} (for {names}): exit {code}\n"
-                            f"{out[-1500:]}")
+            failed = (json.loads(job.map_path.read_text()).get("failed", [])
+                      if job.map_path.exists() else [])
+            what = (f"{len(failed)} failing: {', '.join(failed)}" if failed
+                    else f"pytest exit {code}")
+            failures.append(f"{' '.join(job.test_args)} (the own tests of {names}): {what}"
+                            f"\n{out[-1500:]}")
             job.map_path.unlink(missing_ok=True)
             return
         data = json.loads(job.map_path.read_text())
