@@ -709,7 +709,8 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
         st["run"] += 1
         st["warm" if job.warm else "fresh"] += 1
         st["job_seconds"] += seconds
-        st["killed" if outcome == TestOutcome.KILLED else "survived"] += 1
+        if worker == WorkerOutcome.NORMAL:
+            st["killed" if outcome == TestOutcome.KILLED else "survived"] += 1
         done = st["run"]
         if done % 25 == 0 or not st["pending"]:
             log(f"  {job.target.module}: {done + st['not_covered']} done ({st['killed']} "
