@@ -47,15 +47,17 @@ bench: $(SENTINEL)
 	$(VENV)/bin/covder bench
 
 # Mutation testing (issue 23; not in CI): every module of core, reduced and apps mutated by
-# cosmic-ray and run against ITS OWN tests (tests/mutation/modules.toml); report in
+# cosmic-ray and run against the tests of ITS OWN test files (tests/mutation/modules.toml)
+# that execute the mutated line (coverage per test); report in
 # results/mutation/report.{csv,md}, reasons for survivors in tests/mutation/annotations.csv.
 # Resumes where a run stopped. One layer or module: make mutation LAYER=core,
 # make mutation MODULE=core/dec.py; JOBS=2 runs two test processes at a time;
-# MAX=N runs at most N mutants per module (a pilot).
+# MAX=N runs at most N mutants per module (a pilot); FULL=1 runs every mutant against
+# all of its module's own tests (the slow way, to check the selection).
 mutation: $(SENTINEL)
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m covder.tools.mutation \
 	  run $(if $(LAYER),--layer "$(LAYER)") $(if $(MODULE),--module "$(MODULE)") \
-	  --jobs $(or $(JOBS),1) $(if $(MAX),--max-mutants $(MAX))
+	  --jobs $(or $(JOBS),1) $(if $(MAX),--max-mutants $(MAX)) $(if $(FULL),--full)
 
 # ruff, then the import contracts of pyproject.toml's [tool.importlinter] (the layers;
 # uncached: a full analysis takes a second and leaves no cache folder behind)

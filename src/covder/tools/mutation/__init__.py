@@ -8,12 +8,16 @@ this package chooses what is mutated and runs the tests:
   ``apps`` to ITS OWN test files, and lists the operators used. A mutant of a module is
   run against that module's tests only, so the score measures whether each module's
   tests catch a bug in it.
-- :mod:`covder.tools.mutation.run` mutates a scratch copy of the source tree (never the
-  checkout) and runs each mutant's tests in a process forked from one that has already
-  imported numpy, scipy, pymeshlab and pytest; the mutated covder is imported afresh in
-  every test process. That saves about a second of imports per mutant against
-  ``cosmic-ray exec``, which starts a new interpreter each time (the configuration it
-  writes per module still runs with ``cosmic-ray exec`` too).
+- :mod:`covder.tools.mutation.coverage_map` runs each module's own tests once under
+  coverage with a context per test and maps every line to the own tests that can see
+  it (executing it, or using a shared fixture, cached call or cached property that
+  did); a mutant runs against those only, fastest first.
+- :mod:`covder.tools.mutation.run` runs each mutant in a process forked from one that
+  has already imported numpy, scipy, pymeshlab and pytest, with per-test time limits;
+  :mod:`covder.tools.mutation.inplace` applies a mutant inside a function body to a
+  warm import of covder and the tests, others go to a scratch copy of the tree
+  (never the checkout) imported afresh. ``cosmic-ray exec`` (one interpreter and the
+  whole test command per mutant) still runs with the configuration ``config`` writes.
 - :mod:`covder.tools.mutation.report` writes ``results/mutation/report.csv`` and
   ``report.md``: the score per layer and module, and every surviving mutant with its
   file:line, diff and the reason a maintainer gave in ``tests/mutation/annotations.csv``

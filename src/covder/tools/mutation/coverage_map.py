@@ -202,6 +202,16 @@ def install_tracking(tracer: Tracer) -> None:
 
     functools.lru_cache, functools.cache = lru_cache, cache
     functools.cached_property = cached_property
+    # a fixture asked for by name (request.getfixturevalue), not only by argument
+    from _pytest.fixtures import FixtureRequest
+
+    real_getfixturevalue = FixtureRequest.getfixturevalue
+
+    def getfixturevalue(self, argname):
+        tracer.uses.setdefault(tracer.stack[-1], set()).add(f"F:{argname}")
+        return real_getfixturevalue(self, argname)
+
+    FixtureRequest.getfixturevalue = getfixturevalue
     # a covder module's body runs in the context "I:<module>", whichever test imports it
     import importlib.machinery
 

@@ -2,10 +2,19 @@
 
 For every module: a cosmic-ray session (created once, reused while the module, its
 tests and the operator list are unchanged; only the survivors are run again when just
-the tests changed), a run of its tests on the unmutated code (it must pass: it sets
-the time limit), then every pending mutant. Each mutant is written into a scratch copy
-of the tree and its tests run in a forked process that imports the mutated covder
-afresh; the checkout itself is never modified.
+the tests changed). For every distinct own test selection: a run of its tests on the
+unmutated code under coverage (:mod:`.coverage_map`: it must pass, it maps each line to
+the tests that can see it and times every test). Then every pending mutant, from one
+queue over all modules, ``jobs`` at a time, each in a forked process:
+
+- against the own tests that execute its line, fastest first, stopping at the first
+  failure; a mutant on a line no own test executes survives without running;
+- applied in place to a warm import of covder and the tests (:mod:`.inplace`) when
+  that is exact, else written into a scratch copy of the tree and imported afresh (the
+  checkout itself is never modified);
+- killed when a test fails or the tests cannot be collected, "timeout" when a test
+  runs past ``timeout_factor`` x its baseline time + ``timeout_floor`` (the process
+  group is killed), "crash" when the process dies from a signal (a segfault).
 """
 
 from __future__ import annotations
