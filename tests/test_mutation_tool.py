@@ -39,24 +39,31 @@ def test_area():
     assert area(3.0, 4.0) == 6.0
 '''
 
-CONFIG = '''\
-[targets]
-core = 0.9
+def _config(module: str, operators: list[str], factor: float, floor: float) -> str:
+    """A modules.toml for a one-module scratch repository."""
+    name = module.removeprefix("core/").removesuffix(".py")
+    return textwrap.dedent(f'''\
+        [targets]
+        core = 0.9
 
-[run]
-pytest_args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:hypothesispytest",
-               "-o", "addopts="]
-timeout_factor = 3.0
-timeout_floor = 20.0
-preload = ["pytest"]
+        [run]
+        pytest_args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:hypothesispytest",
+                       "-o", "addopts="]
+        timeout_factor = {factor}
+        timeout_floor = {floor}
+        preload = ["pytest"]
 
-[operators]
-use = ["core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Div_Mul",
-       "core/ReplaceComparisonOperator_Gt_GtE", "core/NumberReplacer"]
+        [operators]
+        use = {operators!r}
 
-[modules.core]
-"core/tiny.py" = ["tests/test_tiny.py"]
-'''
+        [modules.core]
+        "{module}" = ["tests/test_{name}.py"]
+        ''').replace("'", '"')
+
+
+CONFIG = _config("core/tiny.py", [
+    "core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Div_Mul",
+    "core/ReplaceComparisonOperator_Gt_GtE", "core/NumberReplacer"], 3.0, 20.0)
 
 
 TOY = '''\
@@ -132,24 +139,9 @@ def test_box_doubled(box):  # reads it
     assert box.doubled == 6
 '''
 
-TOY_CONFIG = '''\
-[targets]
-core = 0.9
-
-[run]
-pytest_args = ["-x", "-q", "-p", "no:cacheprovider", "-p", "no:hypothesispytest",
-               "-o", "addopts="]
-timeout_factor = 10.0
-timeout_floor = 3.0
-preload = ["pytest"]
-
-[operators]
-use = ["core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Add_Sub",
-       "core/AddNot"]
-
-[modules.core]
-"core/toy.py" = ["tests/test_toy.py"]
-'''
+TOY_CONFIG = _config("core/toy.py", [
+    "core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Add_Sub",
+    "core/AddNot"], 10.0, 3.0)
 
 
 def test_the_repository_map_names_existing_modules_and_tests():

@@ -33,51 +33,61 @@ def count_mutants(target: ModuleTarget, config: MutationConfig, root: Path) -> i
             os.chdir(cwd)
 
 
-def _rate(timing: dict) -> float | None:
-    """Job-seconds per mutant measured with the coverage selection (not-covered mutants,
-    which cost nothing, included), or None."""
-    if timing.get("selection") == "coverage" and timing.get("mutants"):
-        return timing["job_seconds"] / timing["mutants"]
+def _rates(timing: dict) -> tuple[float, float] | None:
+    """(wall, CPU) seconds of a test process per mutant, measured with the coverage
+    selection (the not-covered mutants, which cost nothing, included), or None."""
+    if timing.get("selection") == "coverage" and timing.get("mutants") and (
+            timing.get("cpu_seconds")):
+        n = timing["mutants"]
+        return timing["job_seconds"] / n, timing["cpu_seconds"] / n
     return None
 
 
 def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path,
          results: Path | None = None, jobs: int = 2) -> str:
-    """A table: module, mutants, job-seconds per mutant (measured on the module with the
+    """A table: module, mutants, seconds per mutant (wall at the load it was measured
+    at, and CPU: a quiet machine's wall time), from the module's own run with the
     coverage selection, else the mean of the measured modules of its layer, else of all
-    measured modules), estimated hours with one job and with ``jobs``."""
+    measured modules; the totals for one job and, on a quiet machine, ``jobs``."""
     results = root / RESULTS_PATH if results is None else Path(results)
-    rates: dict[str, float] = {}
+    rates: dict[str, tuple[float, float]] = {}
     for t in targets:
         _, meta_path = session_paths(t, results)
         if meta_path.exists():
-            rate = _rate(json.loads(meta_path.read_text()).get("timing", {}))
+            rate = _rates(json.loads(meta_path.read_text()).get("timing", {}))
             if rate is not None:
                 rates[t.module] = rate
-    by_layer: dict[str, list[float]] = {}
+    by_layer: dict[str, list[tuple[float, float]]] = {}
     for t in targets:
         if t.module in rates:
             by_layer.setdefault(t.layer, []).append(rates[t.module])
-    everything = list(rates.values())
-    rows, total, measured_n = [], 0.0, 0
+
+    def mean(values):
+        return tuple(sum(v[i] for v in values) / len(values) for i in range(2))
+
+    rows, wall, cpu, measured_n = [], 0.0, 0.0, 0
     for t in targets:
         n = count_mutants(t, config, root)
         if t.module in rates:
-            per, how = rates[t.module], "measured"
+            (w, c), how = rates[t.module], "measured"
             measured_n += n
         elif by_layer.get(t.layer):
-            per, how = sum(by_layer[t.layer]) / len(by_layer[t.layer]), f"{t.layer} mean"
-        elif everything:
-            per, how = sum(everything) / len(everything), "mean of all measured"
+            (w, c), how = mean(by_layer[t.layer]), f"{t.layer} mean"
+        elif rates:
+            (w, c), how = mean(list(rates.values())), "mean of all measured"
         else:
-            per, how = float("nan"), "nothing measured yet"
-        total += n * per if per == per else 0.0
-        rows.append(f"{t.module:40s} {n:6d} {per:8.2f} s  {n * per / 3600:6.2f} h  ({how})")
+            (w, c), how = (float("nan"), float("nan")), "nothing measured yet"
+        if w == w:
+            wall, cpu = wall + n * w, cpu + n * c
+        rows.append(f"{t.module:40s} {n:6d} {w:7.2f} s {c:7.2f} s  {n * c / 3600:6.2f} h  "
+                    f"({how})")
     return "\n".join([
-        f"{'module':40s} {'mutants':>6s} {'s/mutant':>10s} {'1 job':>8s}", *rows,
-        f"{'total':40s} {'':6s} {'':10s} {total / 3600:6.2f} h with 1 job, "
-        f"{total / 3600 / jobs:.2f} h with {jobs} (measured on {measured_n} mutants; "
-        "job-seconds on this machine at the load of those runs)"])
+        f"{'module':40s} {'mutants':>6s} {'wall/mut':>9s} {'CPU/mut':>9s} {'CPU':>8s}",
+        *rows,
+        f"total: {wall / 3600:.2f} h with 1 job at the load of the measurements, "
+        f"{cpu / 3600:.2f} h of CPU: about {cpu / 3600 / jobs:.2f} h with {jobs} jobs on a "
+        f"quiet {jobs}-core machine (rates measured on {measured_n} mutants' modules; "
+        "the coverage runs, once per test selection, come on top)"])
 
 
 def cosmic_ray_config(target: ModuleTarget, config: MutationConfig) -> str:

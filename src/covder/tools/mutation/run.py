@@ -273,6 +273,7 @@ class _Slot:
     fell_back: bool = False
     restore: tuple[Path, str] | None = None
     job: _Job | None = None
+    cpu: float = 0.0  # CPU seconds of the last process (and the children it waited for)
 
     def start(self, job: _Job, target_fn) -> None:
         """Fork; the child runs ``target_fn(write_fd)`` and exits with its result."""
@@ -331,7 +332,7 @@ class _Slot:
         limit gets its process group killed."""
         self._read_events()
         elapsed = time.monotonic() - self.started
-        pid, status = os.waitpid(self.pid, os.WNOHANG)
+        pid, status, usage = os.wait4(self.pid, os.WNOHANG)
         if pid == 0:
             if time.monotonic() <= self.deadline:
                 return None, elapsed
@@ -339,6 +340,7 @@ class _Slot:
             return "timeout", elapsed
         self._read_events()
         self._close()
+        self.cpu = usage.ru_utime + usage.ru_stime
         return os.waitstatus_to_exitcode(status), elapsed
 
     def kill(self) -> None:
@@ -346,7 +348,8 @@ class _Slot:
             os.killpg(self.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
-        os.waitpid(self.pid, 0)
+        _, _, usage = os.wait4(self.pid, 0)
+        self.cpu = usage.ru_utime + usage.ru_stime
         self._close()
 
     def _close(self) -> None:
@@ -403,7 +406,8 @@ def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
                 log: Callable[[str], None] = print, full: bool = False,
                 warm: bool = True) -> None:
     """Run every pending mutant of ``targets``, ``jobs`` test processes at a time, each in
-    its own scratch copy; ``max_mutants`` bounds the mutants run per module (a pilot).
+    its own scratch copy; ``max_mutants`` bounds the mutants run per module (a pilot,
+    spread evenly over the module).
 
     By default a mutant runs against the tests of its module's own selection that
     execute its line (:mod:`covder.tools.mutation.coverage_map`), applied where it can
@@ -638,7 +642,8 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
 
     dbs = {m: stack.enter_context(use_db(str(p), WorkDB.Mode.open))
            for m, p in sessions.items()}
-    stats = {t.module: {"run": 0, "not_covered": 0, "job_seconds": 0.0, "killed": 0,
+    stats = {t.module: {"run": 0, "not_covered": 0, "job_seconds": 0.0, "cpu_seconds": 0.0,
+                        "killed": 0,
                         "survived": 0, "pending": 0, "warm": 0, "fresh": 0}
              for t in targets}
     queue: list[_Job] = []
@@ -647,8 +652,10 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
         db = dbs[target.module]
         pending = sorted(db.pending_work_items,
                          key=lambda item: (item.mutations[0].start_pos, item.job_id))
-        if max_mutants is not None:
-            pending = pending[:max_mutants]
+        if max_mutants is not None and max_mutants < len(pending):
+            # a pilot: spread over the module (its first lines are imports and constants)
+            step = len(pending) / max_mutants
+            pending = [pending[int(i * step)] for i in range(max_mutants)]
         timeouts = {t["nodeid"]: config.timeout_factor * t["budget_seconds"]
                     + config.timeout_floor for t in cmap.tests}
         collect_timeout = config.timeout_factor * cmap.collect_seconds + config.timeout_floor
@@ -718,6 +725,7 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
         st["run"] += 1
         st["warm" if job.warm else "fresh"] += 1
         st["job_seconds"] += seconds
+        st["cpu_seconds"] += slot.cpu
         if worker == WorkerOutcome.NORMAL:
             st["killed" if outcome == TestOutcome.KILLED else "survived"] += 1
         done = st["run"]
@@ -739,13 +747,15 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
             "mutants": timing.get("mutants", 0) + n,
             "mutants_run": timing.get("mutants_run", 0) + st["run"],
             "job_seconds": round(timing.get("job_seconds", 0.0) + st["job_seconds"], 1),
+            # what a quiet machine would take (BLAS is single-threaded in the tests)
+            "cpu_seconds": round(timing.get("cpu_seconds", 0.0) + st["cpu_seconds"], 1),
             "selection": "full" if full else "coverage",
         }
         meta_path.write_text(json.dumps(meta, indent=1))
         if n:
             log(f"{target.module}: {n} mutants, {st['run']} run ({st['warm']} in place, "
                 f"{st['fresh']} fresh), {st['job_seconds']:.0f} job-seconds "
-                f"({st['job_seconds'] / n:.2f} s a mutant)")
+                f"({st['job_seconds'] / n:.2f} s a mutant; CPU {st['cpu_seconds'] / n:.2f} s)")
     log(f"all: {elapsed:.0f} s with {len(slots)} job(s)")
 
 
