@@ -39,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
         if name == "run":
             s.add_argument("--jobs", type=int, default=1, help="test processes at a time")
             s.add_argument("--max-mutants", type=int, default=None,
-                           help="run at most this many mutants per module, spread over it (a pilot)")
+                           help="at most this many mutants per module, spread over it (a pilot)")
             s.add_argument("--full", action="store_true",
                            help="run every mutant against the module's whole own selection "
                                 "(not only the tests that execute its line), imported afresh")
