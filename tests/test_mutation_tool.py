@@ -141,7 +141,7 @@ def test_box_doubled(box):  # reads it
 
 TOY_CONFIG = _config("core/toy.py", [
     "core/ReplaceBinaryOperator_Mul_Div", "core/ReplaceBinaryOperator_Add_Sub",
-    "core/AddNot"], 10.0, 3.0)
+    "core/AddNot"], 10.0, 5.0)
 
 
 def test_the_repository_map_names_existing_modules_and_tests():
@@ -225,7 +225,7 @@ def test_a_run_on_a_tiny_package(tiny_repo):
     rows = list(csv.DictReader((root / "results/mutation/report.csv").open()))
     assert len(rows) == len(got) and {r["module"] for r in rows} == {"core/tiny.py"}
     md = (root / "results/mutation/report.md").read_text()
-    assert "src/covder/core/tiny.py:6" in md and "no reason yet" in md
+    assert "src/covder/core/tiny.py:6" in md and "not covered by its module's tests" in md
 
     # annotations: rows for the survivors, a reason given to one of them
     path = root / mutation.ANNOTATIONS_PATH
