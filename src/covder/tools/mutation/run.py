@@ -650,8 +650,12 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
     for target in targets:
         cmap = maps[target.tests]
         db = dbs[target.module]
+        # in source order; cosmic-ray's job ids are random, so not them (a pilot's
+        # sample is then the same in every session)
         pending = sorted(db.pending_work_items,
-                         key=lambda item: (item.mutations[0].start_pos, item.job_id))
+                         key=lambda item: (item.mutations[0].start_pos,
+                                           item.mutations[0].operator_name,
+                                           item.mutations[0].occurrence))
         if max_mutants is not None and max_mutants < len(pending):
             # a pilot: spread over the module (its first lines are imports and constants)
             step = len(pending) / max_mutants
