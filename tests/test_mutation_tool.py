@@ -91,6 +91,10 @@ def table():
     return [i * 3 for i in range(3)]
 
 
+def fresh_table():
+    return table.__wrapped__()  # the uncached function
+
+
 class Box:
     def __init__(self, w):
         self.w = w
@@ -107,7 +111,7 @@ def unused(x):
 TOY_TEST = '''\
 import pytest
 
-from covder.core.toy import Box, checked, count_up, table
+from covder.core.toy import Box, checked, count_up, fresh_table, table
 
 
 @pytest.fixture(scope="module")
@@ -129,6 +133,7 @@ def test_table_has_three_rows():  # the first to call table(): its length only
 
 def test_table_values():  # a cache hit: the values computed for the test above
     assert table() == [0, 3, 6]
+    assert fresh_table() is not table()
 
 
 def test_box_is_positive(box):  # computes the cached property
@@ -289,11 +294,11 @@ def test_verdicts_with_the_coverage_selection(toy_repo):
     # computed by the test that checks only the length; caught by the cache hit after it
     assert got[(22, "ReplaceBinaryOperator_Mul_Div", "return [i / 3 for i in range(3)]")] == (
         "killed", "killed by tests/test_toy.py::test_table_values")
-    assert got[(31, "ReplaceBinaryOperator_Mul_Div", "return self.w / 2")] == (
+    assert got[(35, "ReplaceBinaryOperator_Mul_Div", "return self.w / 2")] == (
         "killed", "killed by tests/test_toy.py::test_box_doubled")  # the cached property
     assert status[(9, "AddNot", "while not x < LIMIT:")] == "killed"
     assert status[(5, "ReplaceBinaryOperator_Mul_Div", "LIMIT = 5 / 2")] == "killed"  # import
-    assert got[(35, "ReplaceBinaryOperator_Mul_Div", "return x / 2")] == (
+    assert got[(39, "ReplaceBinaryOperator_Mul_Div", "return x / 2")] == (
         "survived", "not covered by its module's tests")
     md = (toy_repo / "results/mutation/report.md").read_text()
     assert "not covered by its module's tests" in md

@@ -170,6 +170,7 @@ def install_tracking(tracer: Tracer) -> None:
         for name in ("cache_info", "cache_clear", "cache_parameters"):
             if hasattr(cached, name):
                 setattr(wrapper, name, getattr(cached, name))
+        wrapper.__wrapped__ = cached.__wrapped__  # the uncached function, as functools has it
         return wrapper
 
     def lru_cache(maxsize=128, typed=False):
