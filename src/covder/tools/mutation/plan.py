@@ -65,9 +65,10 @@ def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path,
     def mean(values):
         return tuple(sum(v[i] for v in values) / len(values) for i in range(2))
 
-    rows, wall, cpu, measured_n = [], 0.0, 0.0, 0
+    rows, wall, cpu, measured_n, all_n = [], 0.0, 0.0, 0, 0
     for t in targets:
         n = count_mutants(t, config, root)
+        all_n += n
         if t.module in rates:
             (w, c), how = rates[t.module], "measured"
             measured_n += n
@@ -86,8 +87,8 @@ def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path,
         *rows,
         f"total: {wall / 3600:.2f} h with 1 job at the load of the measurements, "
         f"{cpu / 3600:.2f} h of CPU: about {cpu / 3600 / jobs:.2f} h with {jobs} jobs on a "
-        f"quiet {jobs}-core machine (rates measured on {measured_n} mutants' modules; "
-        "the coverage runs, once per test selection, come on top)"])
+        f"quiet {jobs}-core machine (measured rates: modules with {measured_n} of the "
+        f"{all_n} mutants; the coverage runs, once per test selection, come on top)"])
 
 
 def cosmic_ray_config(target: ModuleTarget, config: MutationConfig) -> str:
