@@ -215,6 +215,8 @@ def test_a_run_on_a_tiny_package(tiny_repo):
     _run(root, "run", "--full", "--results", str(root / "results/full"))
     same = _run(root, "compare", str(root / "results/mutation"), str(root / "results/full"))
     assert "| core/tiny.py | 9 | 4 | 4 | 0 |" in same.stdout
+    plan = _run(root, "plan").stdout  # the rate measured by the first run
+    assert "core/tiny.py" in plan and "(measured)" in plan
     assert (root / "src/covder/core/tiny.py").read_text() == TINY  # the checkout untouched
     summaries = report.write_report(config, root)
     (s,) = summaries
@@ -302,8 +304,6 @@ def test_verdicts_with_the_coverage_selection(toy_repo):
         "survived", "not covered by its module's tests")
     md = (toy_repo / "results/mutation/report.md").read_text()
     assert "not covered by its module's tests" in md
-    plan = _run(toy_repo, "plan").stdout
-    assert "core/toy.py" in plan and "(measured)" in plan
     assert report.scores(report.collect(mutation.load_config(toy_repo), toy_repo))[
         "core"]["killed"] == sum(v in report.KILLED for v in status.values())
 
