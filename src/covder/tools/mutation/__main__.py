@@ -1,13 +1,18 @@
 """``python -m covder.tools.mutation run|report|plan`` (``make mutation`` runs ``run``).
 
-- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N]``: run the
-  pending mutants of the selected modules (all of core, reduced, apps by default), then
-  write the report. Interrupted runs resume where they stopped.
+- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N] [--full]
+  [--fresh] [--results DIR]``: run the pending mutants of the selected modules (all of
+  core, reduced, apps by default), then write the report. Interrupted runs resume where
+  they stopped. Each mutant runs against the own tests that execute its line;
+  ``--full`` against all of them (to check the selection), ``--fresh`` without the
+  warm import.
 - ``report [--annotate]``: rewrite results/mutation/report.{csv,md} from the sessions;
   ``--annotate`` appends the survivors not yet in tests/mutation/annotations.csv with an
   empty reason for a maintainer to fill.
 - ``plan``: the number of mutants per module and the time a full run would take, from
   the seconds per mutant measured so far (or the module's test time where none ran).
+- ``compare DIR DIR``: the killed / survived sets of the same mutants in two results
+  folders (``run --results``), e.g. with and without ``--full``; exit 1 if they differ.
 - ``config MODULE``: write the module's cosmic-ray configuration (for ``cosmic-ray exec``,
   the stock runner: slower, one interpreter per mutant).
 """
@@ -34,9 +39,20 @@ def _parser() -> argparse.ArgumentParser:
         if name == "run":
             s.add_argument("--jobs", type=int, default=1, help="test processes at a time")
             s.add_argument("--max-mutants", type=int, default=None,
-                           help="run at most this many mutants per module (a pilot)")
+                           help="at most this many mutants per module, spread over it (a pilot)")
+            s.add_argument("--full", action="store_true",
+                           help="run every mutant against the module's whole own selection "
+                                "(not only the tests that execute its line), imported afresh")
+            s.add_argument("--fresh", action="store_true",
+                           help="import every mutant afresh (not in place in a warm import)")
+        s.add_argument("--results", default=None,
+                       help=f"the sessions and report folder (default: {RESULTS_PATH})")
     r = sub.add_parser("report")
     r.add_argument("--annotate", action="store_true")
+    r.add_argument("--results", default=None)
+    k = sub.add_parser("compare", help="the verdicts of two results folders, side by side")
+    k.add_argument("first")
+    k.add_argument("second")
     c = sub.add_parser("config")
     c.add_argument("module")
     c.add_argument("--out", default=None)
@@ -53,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     root = Path(args.root).resolve()
     config = load_config(root)
+    results = Path(getattr(args, "results", None) or root / RESULTS_PATH).resolve()
     from covder.tools.mutation import report as rep
 
     if args.command == "run":
@@ -63,18 +80,23 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
-        run_modules(targets, config, root, jobs=args.jobs, max_mutants=args.max_mutants,
-                    log=lambda s: print(s, flush=True))
-        rep.write_report(config, root)
-        print(f"report: {RESULTS_PATH / 'report.md'}")
-        print(rep.markdown(rep.collect(config, root), config, root).split("\n## ")[0])
+        try:
+            run_modules(targets, config, root, results=results, jobs=args.jobs,
+                        max_mutants=args.max_mutants, full=args.full, warm=not args.fresh,
+                        log=lambda s: print(s, flush=True))
+        except RuntimeError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 1
+        rep.write_report(config, root, results)
+        print(f"report: {results / 'report.md'}")
+        print((results / "report.md").read_text().split("\n## ")[0])
         return 0
     if args.command == "report":
-        summaries = rep.write_report(config, root)
+        summaries = rep.write_report(config, root, results)
         if args.annotate:
             n = rep.add_annotation_rows(summaries, root / ANNOTATIONS_PATH)
             print(f"{n} survivors added to {ANNOTATIONS_PATH} (fill their reason)")
-        print((root / RESULTS_PATH / "report.md").read_text().split("\n## ")[0])
+        print((results / "report.md").read_text().split("\n## ")[0])
         return 0
     if args.command == "plan":
         from covder.tools.mutation.plan import plan
@@ -84,8 +106,12 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
-        print(plan(targets, config, root))
+        print(plan(targets, config, root, results))
         return 0
+    if args.command == "compare":
+        text, n = rep.compare(config, root, Path(args.first), Path(args.second))
+        print(text)
+        return 1 if n else 0
     if args.command == "config":
         from covder.tools.mutation.plan import cosmic_ray_config
 

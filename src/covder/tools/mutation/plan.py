@@ -33,25 +33,62 @@ def count_mutants(target: ModuleTarget, config: MutationConfig, root: Path) -> i
             os.chdir(cwd)
 
 
-def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path) -> str:
-    """A table: module, mutants, seconds per mutant (measured, or the unmutated test
-    time where no mutant has run yet), estimated hours with one job."""
-    rows, total = [], 0.0
+def _rates(timing: dict) -> tuple[float, float] | None:
+    """(wall, CPU) seconds of a test process per mutant, measured with the coverage
+    selection (the not-covered mutants, which cost nothing, included), or None."""
+    if timing.get("selection") == "coverage" and timing.get("mutants") and (
+            timing.get("cpu_seconds")):
+        n = timing["mutants"]
+        return timing["job_seconds"] / n, timing["cpu_seconds"] / n
+    return None
+
+
+def plan(targets: list[ModuleTarget], config: MutationConfig, root: Path,
+         results: Path | None = None, jobs: int = 2) -> str:
+    """A table: module, mutants, seconds per mutant (wall at the load it was measured
+    at, and CPU: a quiet machine's wall time), from the module's own run with the
+    coverage selection, else the mean of the measured modules of its layer, else of all
+    measured modules; the totals for one job and, on a quiet machine, ``jobs``."""
+    results = root / RESULTS_PATH if results is None else Path(results)
+    rates: dict[str, tuple[float, float]] = {}
+    for t in targets:
+        _, meta_path = session_paths(t, results)
+        if meta_path.exists():
+            rate = _rates(json.loads(meta_path.read_text()).get("timing", {}))
+            if rate is not None:
+                rates[t.module] = rate
+    by_layer: dict[str, list[tuple[float, float]]] = {}
+    for t in targets:
+        if t.module in rates:
+            by_layer.setdefault(t.layer, []).append(rates[t.module])
+
+    def mean(values):
+        return tuple(sum(v[i] for v in values) / len(values) for i in range(2))
+
+    rows, wall, cpu, measured_n, all_n = [], 0.0, 0.0, 0, 0
     for t in targets:
         n = count_mutants(t, config, root)
-        _, meta_path = session_paths(t, root / RESULTS_PATH)
-        timing = json.loads(meta_path.read_text()).get("timing", {}) if meta_path.exists() else {}
-        if timing.get("mutants_run"):
-            per, how = timing["seconds"] * timing.get("jobs", 1) / timing["mutants_run"], "measured"
-        elif timing.get("baseline_s"):
-            per, how = timing["baseline_s"], "unmutated test time"
+        all_n += n
+        if t.module in rates:
+            (w, c), how = rates[t.module], "measured"
+            measured_n += n
+        elif by_layer.get(t.layer):
+            (w, c), how = mean(by_layer[t.layer]), f"{t.layer} mean"
+        elif rates:
+            (w, c), how = mean(list(rates.values())), "mean of all measured"
         else:
-            per, how = float("nan"), "not run yet"
-        total += n * per if per == per else 0.0
-        rows.append(f"{t.module:40s} {n:6d} {per:8.1f} s  {n * per / 3600:6.2f} h  ({how})")
-    return "\n".join([f"{'module':40s} {'mutants':>6s} {'s/mutant':>10s} {'1 job':>8s}",
-                      *rows, f"{'total (modules with a time)':40s} {'':6s} {'':10s} "
-                      f"{total / 3600:6.2f} h"])
+            (w, c), how = (float("nan"), float("nan")), "nothing measured yet"
+        if w == w:
+            wall, cpu = wall + n * w, cpu + n * c
+        rows.append(f"{t.module:40s} {n:6d} {w:7.2f} s {c:7.2f} s  {n * c / 3600:6.2f} h  "
+                    f"({how})")
+    return "\n".join([
+        f"{'module':40s} {'mutants':>6s} {'wall/mut':>9s} {'CPU/mut':>9s} {'CPU':>8s}",
+        *rows,
+        f"total: {wall / 3600:.2f} h with 1 job at the load of the measurements, "
+        f"{cpu / 3600:.2f} h of CPU: about {cpu / 3600 / jobs:.2f} h with {jobs} jobs on a "
+        f"quiet {jobs}-core machine (measured rates: modules with {measured_n} of the "
+        f"{all_n} mutants; the coverage runs, once per test selection, come on top)"])
 
 
 def cosmic_ray_config(target: ModuleTarget, config: MutationConfig) -> str:
