@@ -185,22 +185,10 @@ design:
 # Fluid simulation on surfaces (Section 5.3, Figures 13-16; workflow/rules/fluids.smk).
 # Smoke-sized values (config/smoke.yaml) are in each comment as "smoke: ...".
 fluids:
-  # The divergence-free projection of eq. 13, shared by every fluid experiment.
-  model:
-    # Discrete rotated gradient J∇φ behind the weak curl and the Poisson solve:
-    # "auto" (the one matching the bases' construction: "whitney" for the paper's
-    # Hodge bases, "p1" for P1 bases), "whitney" (♯ of the co-exact 1-form ⋆1⁻¹d1ᵀφ: an
-    # exact projector in a Hodge vector basis), "p1" (J∇φ of the P1 functions: exact in
-    # a P1 vector basis) or "face_gradient" (J∇̃φ, the paper's face gradient; shrinks
-    # the flow by 16-75 % on irregular scans). smoke: auto
-    curl: auto
-    # Poisson solve of Δs = -ω: "galerkin" (stiffness of the rotated gradients: an
-    # exact L² projection) or "spectral" (divide by the eigenvalues). smoke: galerkin
-    poisson: galerkin
-    # Gradient of the scalar functions in D̃_U: "auto" (the exact P1 gradient for P1
-    # bases, which makes ∇̃_U exactly skew for their divergence-free fields; the paper's
-    # face gradient for Hodge bases), "face" or "p1". smoke: auto
-    gradient: auto
+  # (The fluid model follows the bases' construction: the P1 gradient and J∇φ of the P1
+  # functions for P1 bases, the face gradient and the Whitney rotated gradients for the
+  # paper's Hodge bases, and a Galerkin Poisson solve; the paper's variants are
+  # ablations of the steady-state table, fluids.steady.curls / fluids.steady.poisson.)
 
   # Time integrators (covder.fluids.simulate).
   integrators:
@@ -228,9 +216,15 @@ fluids:
     # Degrees ℓ of the analytic steady fields J∇Y_ℓ (and of the basis's J∇̃φ).
     # smoke: [2]
     degrees: [2, 3]
-    # Rotated-gradient variants compared in the table (see model.curl).
-    # smoke: [whitney]
+    # Rotated-gradient variants compared in the table: the bases' own ("whitney" for the
+    # Hodge icospheres; "auto" names it by the construction) and the paper's J∇̃φ
+    # ("face_gradient", which shrinks the flow by 16-75 % on irregular scans). The
+    # figure draws the first. smoke: [whitney]
     curls: [whitney, face_gradient]
+    # Poisson solves compared: "galerkin" (the library's: the stiffness of the rotated
+    # gradients, an exact L² projection) and the paper's "spectral" (divide by the
+    # eigenvalues). smoke: [galerkin]
+    poisson: [galerkin]
 
   # The periodic solution on the sphere (Figure 13).
   periodic:

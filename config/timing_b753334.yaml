@@ -8,9 +8,8 @@ design:
   shapes:
     cow: {level: 0, n_fields: 100, n_scalar: 600, energy: bochner}  # pointwise refuses with the P1 basis
 fluids:
-  model:
-    curl: whitney
-    gradient: face
+  # (b753334's fluids.model {curl: whitney, gradient: face} on the scan is no longer a
+  # setting: the model follows the bases' construction, issue 22)
   surfaces:
     torus:
       level: 2

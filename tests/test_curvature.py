@@ -118,7 +118,7 @@ def test_vertex_normals_exact_on_sphere():
 
 def test_p1_sphere():
     mesh = shapes.icosphere(3)
-    S = shape_operator(mesh, 100)
+    S = shape_operator(mesh, covder.ScalarBasis(mesh, 100, construction="p1"))
     assert S.n_scalar == 100
     # measured 4.25e-4 (face-based in the Hodge basis: 6.30e-3); asymmetry 7.7e-9
     assert _rmse(mesh, S, "sphere") < 5.5e-4
@@ -142,21 +142,30 @@ def test_p1_torus_beats_face_based_and_lagrange():
     def k2_error(S):
         return np.sqrt(np.sum(a * (S.k2 - r2) ** 2) / np.sum(a * r2**2))
 
-    face = shape_operator(mesh, covder.ScalarBasis(mesh, 200), normals="face", gradient="face")
-    assert k2_error(face) > 3 * k2_error(shape_operator(mesh, 200))
+    hodge = covder.ScalarBasis(mesh, 200)  # the acute torus: Hodge, the face-based variant
+    assert hodge.construction == "hodge"
+    face = shape_operator(mesh, hodge)
+    p1 = shape_operator(mesh, covder.ScalarBasis(mesh, 200, construction="p1"))
+    assert k2_error(face) > 3 * k2_error(p1)
 
 
-def test_option_errors(sphere3):
+def test_removed_options_name_their_replacement(sphere3):
     mesh, sb = sphere3
-    with pytest.raises(ValueError, match="normals must be"):
-        shape_operator(mesh, sb, normals="corner")
-    with pytest.raises(ValueError, match="needs a P1 scalar basis"):
-        shape_operator(mesh, sb, gradient="p1")  # a Hodge basis has no P1 functions
-    with pytest.raises(ValueError, match="normals='vertex'"):
-        shape_operator(mesh, None, gradient="p1")
-    # vertex normals at full resolution: the P1 gradient of the P1 normal, symmetric
-    S = shape_operator(mesh, None, normals="vertex")
-    assert S.asymmetry.max() < 1e-6 and _rmse(mesh, S, "sphere") < 0.1
+    with pytest.raises(TypeError, match="follows the scalar basis"):
+        shape_operator(mesh, sb, normals="vertex")
+    with pytest.raises(TypeError, match="follows the scalar basis"):
+        shape_operator(mesh, sb, gradient="p1")
+    with pytest.raises(TypeError, match="construction='p1'"):
+        shape_operator(mesh, 100, construction="p1")
+
+
+def test_face_based_ablation_equals_the_hodge_default(sphere3):
+    from covder.experiments.ablations import face_shape_operator
+
+    mesh, sb = sphere3  # a Hodge basis: shape_operator is the face-based variant
+    assert sb.construction == "hodge"
+    np.testing.assert_array_equal(face_shape_operator(mesh, sb).matrices,
+                                  shape_operator(mesh, sb).matrices)
 
 
 # --------------------------------------------------------------------------- invariants

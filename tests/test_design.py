@@ -81,14 +81,15 @@ def test_energy_forms_are_symmetric_psd_and_satisfy_the_2x2_identity(sphere_ener
 
 def test_pointwise_energy_is_independent_of_the_face_frames(sphere_basis, sphere_energies,
                                                            monkeypatch, rng):
-    frames = energies._face_frames
+    frames = energies.face_frames
 
     def rotated(mesh):
-        e1, e2 = frames(mesh)
+        e1, e2 = frames(mesh).transpose(1, 0, 2)
         t = rng.uniform(0, 2 * np.pi, mesh.n_faces)[:, None]
-        return np.cos(t) * e1 + np.sin(t) * e2, -np.sin(t) * e1 + np.cos(t) * e2
+        return np.stack([np.cos(t) * e1 + np.sin(t) * e2, -np.sin(t) * e1 + np.cos(t) * e2],
+                        axis=1)
 
-    monkeypatch.setattr(energies, "_face_frames", rotated)
+    monkeypatch.setattr(energies, "face_frames", rotated)
     E = design.energy_matrices(sphere_basis)
     scale = np.abs(sphere_energies.killing).max()
     for name in ("dirichlet", "killing", "antisymmetric"):
@@ -142,8 +143,10 @@ def test_field_energies_is_the_rayleigh_quotient(sphere_basis, sphere_energies, 
 
 
 def test_operator_energy_is_the_rescaled_norm_of_nabla_v_matrix(sphere_basis):
+    from covder.experiments.ablations import operator_energy_matrices
+
     b = sphere_basis.truncated(16)
-    Eo = design.operator_energy_matrices(b)
+    Eo = operator_energy_matrices(b)
     scale = 2 * b.mesh.total_area / b.size
     for i in (0, 5):
         C = covder.nabla_v_matrix(b, b.fields[i])
@@ -151,8 +154,11 @@ def test_operator_energy_is_the_rescaled_norm_of_nabla_v_matrix(sphere_basis):
         assert abs(Eo.killing[i, i] - scale * np.sum((C + C.T) ** 2)) < 1e-10
     # the k × k Hilbert–Schmidt norm loses the part of ∇̃_{Ψ_i} V outside the span:
     # its rescaled minimum is well below 1 (measured 0.794 for k = 60)
-    w = design.smoothest_fields(sphere_basis, 1, energy="operator")[1]
+    w = design.smoothest_fields(sphere_basis, 1,
+                                energies=operator_energy_matrices(sphere_basis))[1]
     assert 0.7 < w[0] < 0.9
+    with pytest.raises(ValueError, match="ablations.operator_energy_matrices"):
+        design.smoothest_fields(sphere_basis, 1, energy="operator")
 
 
 # =========================================================================== Killing

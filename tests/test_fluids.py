@@ -24,6 +24,10 @@ from covder.core.dec import barycentric_gradients
 from covder.experiments import fluids as fluids_exp
 from covder.shapes import analytic as an
 
+#: the rotated gradients compared: the Hodge bases' (whitney), the P1 bases' (p1) and the
+#: paper's J∇̃φ on a Hodge basis (face_gradient, an ablation)
+CURL_VARIANTS = ("whitney", "p1", "face_gradient")
+
 
 @functools.cache
 def _model(curl: str = "whitney", n_scalar: int = 36, harmonic: bool = True):
@@ -35,7 +39,14 @@ def _model(curl: str = "whitney", n_scalar: int = 36, harmonic: bool = True):
         vb = covder.VectorBasis(_icosphere(3), 60, scalar=sb, construction="p1")
     else:
         vb = covder.VectorBasis(_icosphere(3), 60, scalar=_scalar_basis(3, 100))
-    return fluids.FluidModel.build(vb, n_scalar, curl=curl, harmonic=harmonic)
+    sb = vb.scalar.truncated(n_scalar)
+    return fluids.FluidModel.build(vb, sb, harmonic=harmonic,
+                                   projection=fluids_exp.curl_projection_variant(sb, curl))
+
+
+def _mesh_rhs(P, U):
+    """The Euler right-hand side -P_curl(∇̃_U U) on the mesh (eq. 13)."""
+    return -P.project(covder.covariant_derivative(P.mesh, U, U, P.scalar))
 
 
 @pytest.fixture(scope="module")
@@ -52,9 +63,9 @@ def p1_scalar_basis(icosphere):
 
 @pytest.fixture(scope="module")
 def projection(sphere_scalar_basis, p1_scalar_basis):
-    return {c: fluids.CurlProjection(
-        (p1_scalar_basis if c == "p1" else sphere_scalar_basis(3, 100)).truncated(36), curl=c)
-        for c in fluids.CURLS}
+    return {c: fluids_exp.curl_projection_variant(
+        (p1_scalar_basis if c == "p1" else sphere_scalar_basis(3, 100)).truncated(36), c)
+        for c in CURL_VARIANTS}
 
 
 def _l2(mesh, X):
@@ -84,7 +95,7 @@ def test_p1_curl_factored_products_equal_the_dense_sums(icosphere, projection):
 
 
 # --------------------------------------------------------------------------- conventions
-@pytest.mark.parametrize("curl", fluids.CURLS)
+@pytest.mark.parametrize("curl", CURL_VARIANTS)
 def test_vorticity_of_a_rotation_is_twice_its_angular_speed(icosphere, projection, curl):
     # counter-clockwise rotation Ω e_z × x of the unit sphere: ω = 2 Ω z
     m = icosphere(3)
@@ -101,7 +112,7 @@ def test_vorticity_of_a_rotation_is_twice_its_angular_speed(icosphere, projectio
     # (measured 5.4e-5: J uses the face normal, the sampled rotation the sphere's)
 
 
-@pytest.mark.parametrize("curl", fluids.CURLS)
+@pytest.mark.parametrize("curl", CURL_VARIANTS)
 def test_curl_of_rotated_gradient_is_the_laplacian(icosphere, projection, curl):
     # U = J∇ψ has vorticity Δψ = -λψ; for a degree-2 harmonic λ = 6. ψ is recovered
     # from U by the Poisson solve, so this also checks Δs = -ω's sign.
@@ -117,8 +128,9 @@ def test_curl_of_rotated_gradient_is_the_laplacian(icosphere, projection, curl):
 
 
 def test_poisson_solvers_agree_on_eigenfunctions(sphere_scalar_basis):
-    P = {p: fluids.CurlProjection(sphere_scalar_basis(3, 100).truncated(36), p)
-         for p in fluids.POISSON}
+    P = {p: fluids_exp.curl_projection_variant(sphere_scalar_basis(3, 100).truncated(36),
+                                               poisson=p)
+         for p in fluids_exp.POISSON}
     # the Whitney sharp's L² Gram differs from ⋆1 by ~14 % at level 3: K ≈ diag(λ)
     lam = P["spectral"].scalar.eigenvalues[1:]
     k = np.diag(P["galerkin"].stiffness)[1:]
@@ -127,7 +139,7 @@ def test_poisson_solvers_agree_on_eigenfunctions(sphere_scalar_basis):
 
 
 # --------------------------------------------------------------------------- projection
-@pytest.mark.parametrize("curl", fluids.CURLS)
+@pytest.mark.parametrize("curl", CURL_VARIANTS)
 def test_projection_is_idempotent_and_self_adjoint(icosphere, projection, rng, curl):
     m = icosphere(3)
     P = projection[curl]
@@ -176,9 +188,9 @@ def test_basis_projection_with_face_gradient_is_only_nearly_idempotent():
 def test_killing_field_is_steady(sphere_scalar_basis):
     sb = sphere_scalar_basis(3, 100)
     U = fluids.killing_field(sb.mesh, (0.3, 0.5, 0.8))
-    res = {curl: fluids.steady_state_residual(fluids.CurlProjection(sb.truncated(49),
-                                                                    curl=curl), U)
-           for curl in fluids.CURLS if curl != "p1"}
+    res = {curl: fluids.steady_state_residual(
+        fluids_exp.curl_projection_variant(sb.truncated(49), curl), U)
+        for curl in ("whitney", "face_gradient")}
     # measured 1.03e-3 (whitney) and 6.6e-5 (face_gradient) at level 3, N_f = 49; both
     # fall like h² (levels 3-5: 1.03e-3, 2.5e-4, 6.3e-5 for whitney)
     assert res["whitney"] < 2e-3
@@ -210,13 +222,14 @@ def test_eigenvalue_groups(sphere_scalar_basis):
 
 
 # --------------------------------------------------------------------------- reduced model
-@pytest.mark.parametrize("curl", fluids.CURLS)
+@pytest.mark.parametrize("curl", CURL_VARIANTS)
 def test_reduced_rhs_equals_mesh_euler_rhs(rng, curl):
     model = _model(curl)
     vb = model.basis
     a = rng.normal(size=model.size)
     r = model.rhs(a)
-    mesh_rhs = vb.coefficients(fluids.euler_rhs(vb, vb.field(a), curl=curl))
+    P = fluids_exp.curl_projection_variant(model.scalar, curl)
+    mesh_rhs = vb.coefficients(_mesh_rhs(P, vb.field(a)))
     scale = np.abs(r).max()
     assert np.abs(r - mesh_rhs).max() / scale < 1e-12  # measured ~3e-15
     T = model.tensor()
@@ -248,7 +261,7 @@ def test_harmonic_fields_on_a_torus():
     assert with_h.harmonic.shape == (24, 2) and without.harmonic.shape == (24, 0)
     assert with_h.subspace.shape[1] == without.subspace.shape[1] + 2
     a = np.random.default_rng(1).normal(size=24)
-    mesh_rhs = vb.coefficients(fluids.euler_rhs(vb, vb.field(a)))
+    mesh_rhs = vb.coefficients(_mesh_rhs(fluids.CurlProjection(vb.scalar), vb.field(a)))
     np.testing.assert_allclose(without.rhs(a), mesh_rhs, atol=1e-12 * np.abs(mesh_rhs).max())
     # the harmonic part is -Hᵀ ∇̃_U U
     h = np.flatnonzero(vb.kinds == 2)
@@ -257,12 +270,14 @@ def test_harmonic_fields_on_a_torus():
 
 
 # --------------------------------------------------------------------------- simulate
-def test_simulate_api(model, caplog):
+def test_simulate_api(model, caplog, monkeypatch):
+    from covder.apps.fluids import integrate
+
     a0, _ = fluids.periodic_initial_state(model)
     seen = []
+    monkeypatch.setattr(integrate, "PROGRESS_EVERY", 0.0)  # report at every evaluation
     with caplog.at_level(logging.INFO, logger="covder.apps.fluids"):
-        sim = fluids.simulate(model, a0, 1.0, 6, "RK45", progress=lambda t, e: seen.append(t),
-                              progress_every=0.0)
+        sim = fluids.simulate(model, a0, 1.0, 6, "RK45", progress=lambda t, e: seen.append(t))
     k, F = model.size, model.basis.mesh.n_faces
     assert sim.times.shape == (6,) and sim.times[-1] == 1.0
     assert sim.coefficients.shape == (6, k)
@@ -307,7 +322,8 @@ def test_energy_is_conserved(model):
 
 
 def test_periodic_flow_rotates_the_vorticity(model):
-    frames, summary, arrays = fluids_exp.periodic_flow(model, ("RK45",), n_frames=7, periods=0.5)
+    frames, summary, arrays = fluids_exp.periodic_flow(model, ("RK45",), n_frames=7,
+                                                       periods=0.5).rotation()
     row = summary.iloc[0]
     assert row["period"] == pytest.approx(3 * np.pi)  # ℓ = 2: rate (1 - 2/6) Ω
     # measured at level 3: misfit 0.016 (fit alone 0.014), angle error 0.017 rad, W1/spread 5e-3
@@ -352,7 +368,8 @@ def test_point_vortices_and_tracking(model):
     w = model.vorticity(a0)
     assert w[faces[0]] > 0 > w[faces[1]]
     assert abs(mesh.face_areas @ w) < 1e-10
-    pos, peak = fluids.track_vortices(mesh, np.stack([w, w]), faces, [1, -1], 0.3)
+    pos, peak, cores = fluids.track_cores(mesh, np.stack([w, w]), faces, [1, -1], 0.3)
+    assert cores.tolist() == [2, 2]
     assert pos.shape == (2, 2, 3) and peak[0, 0] > 0 > peak[0, 1]
     assert np.linalg.norm(pos[0, 0] - mesh.barycenters[faces[0]]) < 0.15
 
@@ -438,7 +455,7 @@ def test_figures_and_animation(model, tmp_path):
     from covder.plots import fluids as fluid_plots
 
     frames, summary, arrays = fluids_exp.periodic_flow(model, ("RK45", "exponential-skew"),
-                                                   n_frames=4, periods=0.1)
+                                                       n_frames=4, periods=0.1).rotation()
     out = tmp_path / "fig13.png"
     fluid_plots.fig13_periodic(frames, summary, arrays, out, dpi=40)
     _assert_drawn(out, "PNG")

@@ -23,6 +23,7 @@ import pytest
 import covder
 from covder.apps import fluids
 from covder.experiments import fluids as fluids_exp
+from covder.experiments.ablations import hodge_viscous_form
 from covder.tools import bench
 
 
@@ -65,7 +66,7 @@ def test_viscous_matrix_is_symmetric_psd_with_rotations_in_its_kernel(model):
         a = model.basis.coefficients(fluids.killing_field(model.basis.mesh, axis))
         assert a @ K @ a / (a @ a) < 1e-4  # measured 4.0e-5 for each axis
     # the Hodge form is PSD too, and damps the rotations at 2 (ℓ(ℓ+1))
-    wh = np.linalg.eigvalsh(model.viscous_subspace_matrix("hodge"))
+    wh = np.linalg.eigvalsh(hodge_viscous_form(model))
     assert wh[0] == pytest.approx(2.0, rel=0.01)  # measured 2.0078
 
 
@@ -73,8 +74,8 @@ def test_deformation_is_hodge_minus_twice_the_curvature_on_the_sphere(model):
     # Bochner: for divergence-free U, ∫2|Def U|² = ∫ω² - 2∫K_G|U|², K_G = 1 on the unit
     # sphere. This checks the factor ½ of the Killing form on every complete group
     # ℓ <= 4 (24 modes), not only the three degrees of the decay test.
-    wd = np.linalg.eigvalsh(model.viscous_subspace_matrix("deformation"))[:24]
-    wh = np.linalg.eigvalsh(model.viscous_subspace_matrix("hodge"))[:24]
+    wd = np.linalg.eigvalsh(model.viscous_subspace_matrix())[:24]
+    wh = np.linalg.eigvalsh(hodge_viscous_form(model))[:24]
     assert np.max(np.abs(wd - (wh - 2.0)) / wh) < 0.03  # measured 0.020 (ℓ = 4)
 
 
@@ -126,11 +127,13 @@ def test_hodge_viscosity_damps_rotations(model):
 
 def test_rate_coefficients():
     assert [fluids.viscous_rate_coefficient(ell) for ell in (1, 2, 3)] == [0.0, 4.0, 10.0]
-    assert [fluids.viscous_rate_coefficient(ell, "hodge") for ell in (1, 2, 3)] == [2, 6, 12]
+    assert [fluids_exp.rate_coefficient(ell, "hodge") for ell in (1, 2, 3)] == [2, 6, 12]
     with pytest.raises(ValueError, match="degree"):
         fluids.viscous_rate_coefficient(0)
     with pytest.raises(ValueError, match="operator"):
-        fluids.viscous_rate_coefficient(2, "laplace")
+        fluids_exp.rate_coefficient(2, "laplace")
+    with pytest.raises(TypeError, match="hodge_viscous_form"):
+        fluids.viscous_rate_coefficient(2, operator="hodge")
 
 
 def test_exponential_integrator_treats_the_viscous_term_exactly(model):
@@ -156,7 +159,7 @@ def test_energy_decays_monotonically(model, method):
     sim = fluids.simulate(model, a0, 3.0, 31, method, viscosity=0.02, keep_vorticity=False)
     e = sim.diagnostics["energy"].to_numpy()
     assert (np.diff(e) < 0).all()
-    assert sim.info["viscosity"] == 0.02 and sim.info["viscous_operator"] == "deformation"
+    assert sim.info["viscosity"] == 0.02 and sim.info["viscous_form"] == "deformation"
 
 
 def test_skew_exponential_energy_is_monotone_per_step(model):
@@ -177,7 +180,7 @@ def test_zero_viscosity_is_the_inviscid_code(method):
     plain = fluids.simulate(fresh, a0, 1.0, 6, method, keep_vorticity=False)
     zero = fluids.simulate(fresh, a0, 1.0, 6, method, viscosity=0.0, keep_vorticity=False)
     np.testing.assert_array_equal(plain.coefficients, zero.coefficients)
-    assert not fresh._viscous  # nothing built for ν = 0
+    assert fresh._viscous is None  # nothing built for ν = 0
     assert "viscosity" not in zero.info
     if method == "exponential-skew":  # energy conserved to round-off (measured 1.9e-15)
         assert (abs(zero.diagnostics["energy_ratio"] - 1) < 1e-12).all()
@@ -187,7 +190,7 @@ def test_zero_viscosity_is_the_inviscid_code(method):
     ({"viscosity": -0.1}, "viscosity"), ({"viscosity": np.nan}, "viscosity"),
     ({"viscosity": np.inf}, "viscosity"), ({"viscosity": "much"}, "viscosity"),
     ({"viscosity": None}, "viscosity"),
-    ({"viscosity": 0.1, "viscous_operator": "laplace"}, "viscous_operator"),
+    ({"viscosity": 0.1, "viscous_form": np.eye(2)}, "viscous_form"),
 ])
 def test_simulate_rejects_bad_viscosity(model, kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -195,12 +198,15 @@ def test_simulate_rejects_bad_viscosity(model, kwargs, message):
 
 
 def test_bad_viscous_inputs(model):
-    with pytest.raises(ValueError, match="viscous_operator"):
-        model.viscous_matrix("laplace")
+    with pytest.raises(TypeError, match="hodge_viscous_form"):
+        model.viscous_matrix(operator="hodge")
+    with pytest.raises(TypeError, match="hodge_viscous_form"):
+        fluids.simulate(model, np.ones(model.size), 1.0, 3, viscosity=0.1,
+                        viscous_operator="hodge")
     with pytest.raises(ValueError, match="viscosity"):
         fluids_exp.viscous_decay_rates(model, (2,), viscosity=0.0)
     with pytest.raises(ValueError, match="viscosities"):
-        fluids_exp.viscous_periodic_flow(model, (0.0, -1.0))
+        fluids_exp.periodic_flow(model, viscosities=(0.0, -1.0))
     from conftest import _scalar_basis
 
     with pytest.raises(ValueError, match="viscous_scalar"):
@@ -209,8 +215,9 @@ def test_bad_viscous_inputs(model):
 
 # --------------------------------------------------------------------------- experiment
 def test_viscous_periodic_flow(model, tmp_path):
-    frames, arrays = fluids_exp.viscous_periodic_flow(model, (0.0, 0.05), n_frames=11,
-                                                   periods=0.5, n_snapshots=2)
+    frames, arrays = fluids_exp.periodic_flow(model, ("exponential-skew",),
+                                              viscosities=(0.0, 0.05), n_frames=11,
+                                              periods=0.5).decay(n_snapshots=2)
     assert isinstance(frames, pd.DataFrame)
     runs = frames.groupby(["operator", "viscosity"]).tail(1).set_index("operator")
     assert set(runs.index) == {"none", "deformation", "hodge"}

@@ -7,14 +7,15 @@ import pytest
 import scipy.sparse as sp
 
 from covder.apps.fullres import (
-    METHODS,
     FullResolutionOperator,
+    frame_blocks,
     full_resolution_advection,
-    full_resolution_nabla_u,
     full_resolution_transport,
+    p1_advection_matrices,
     skew_part,
-    vertex_nabla_u,
 )
+from covder.experiments.ablations import FULLRES_METHODS as METHODS
+from covder.experiments.ablations import full_resolution_variant as variant
 from covder.experiments.fullres import convergence_slopes, fullres_sphere_experiment, singular_field
 from covder.experiments.transport import cogradient_field, projected_rotation_field
 from covder.reduced.operators import covariant_derivative
@@ -47,22 +48,22 @@ def _field(mesh, seed):
 @pytest.mark.parametrize("disc,stab,mass", SETUPS)
 def test_skew_in_area_inner_product_exactly(egg, disc, stab, mass):
     mesh, U = egg
-    assert FullResolutionOperator(mesh, U, disc, stab, mass).skew_defect() < 1e-14
+    assert variant(mesh, U, disc, stab, mass).skew_defect() < 1e-14
 
 
 @pytest.mark.parametrize("disc", ["face", "vertex"])
 def test_unstabilised_is_not_skew(egg, disc):
     # measured 0.143 (face) and 0.078 (vertex) on this mesh and field
     mesh, U = egg
-    assert FullResolutionOperator(mesh, U, disc, "none").skew_defect() > 0.05
+    assert variant(mesh, U, disc, "none", "corrected").skew_defect() > 0.05
 
 
 def test_skew_of_c_is_c_of_skew_d(sphere3):
     # ½(C − M⁻¹CᵀM) with M = diag(area ⊗ 1₂) equals C built from the skew part of
     # D̃_U (module docstring); measured 1.8e-15
     U, _ = sphere_transport_reference(sphere3)
-    C0 = full_resolution_nabla_u(sphere3, U, "none")
-    Cs = full_resolution_nabla_u(sphere3, U, "skew")
+    C0 = variant(sphere3, U, "face", "none", "lumped").matrix
+    Cs = variant(sphere3, U, "face", "skew", "lumped").matrix
     diff = skew_part(C0, np.repeat(sphere3.face_areas, 2)) - Cs
     assert abs(diff).max() < 1e-12 * abs(Cs).max()
 
@@ -71,7 +72,9 @@ def test_vertex_operator_is_skew_for_a_discrete_cogradient(egg):
     # U = J∇ψ with ψ piecewise linear has continuous normal flux and no divergence:
     # ∫ φ_i ⟨U, ∇φ_j⟩ is then antisymmetric without stabilisation (measured 1.4e-15)
     mesh, _ = egg
-    N, _, _ = vertex_nabla_u(mesh, cogradient_field(mesh), "none")
+    N, _ = p1_advection_matrices(mesh, cogradient_field(mesh))
+    assert abs(N + N.T).max() < 1e-12 * abs(N).max()
+    N = variant(mesh, cogradient_field(mesh), "vertex", "none", "corrected").matrix
     assert abs(N + N.T).max() < 1e-12 * abs(N).max()
 
 
@@ -79,7 +82,7 @@ def test_face_operator_is_the_papers_at_full_resolution(sphere3):
     # stabilise="none": the frame matrix reproduces eq. 10 with n_scalar=None (4.5e-15)
     U, _ = sphere_transport_reference(sphere3)
     V = _field(sphere3, 1)
-    op = FullResolutionOperator(sphere3, U, "face", "none")
+    op = variant(sphere3, U, "face", "none", "lumped")
     W = covariant_derivative(sphere3, U, V, n_scalar=None)
     assert np.abs(op.field(op.apply(op.coefficients(V))) - W).max() < 1e-12 * np.abs(W).max()
 
@@ -88,7 +91,7 @@ def test_face_operator_is_the_papers_at_full_resolution(sphere3):
 @pytest.mark.parametrize("disc,stab,mass", SETUPS)
 def test_norm_is_conserved(egg, disc, stab, mass):
     mesh, U = egg
-    op = FullResolutionOperator(mesh, U, disc, stab, mass)
+    op = variant(mesh, U, disc, stab, mass)
     a = op.coefficients(mesh.project_to_faces(np.random.default_rng(3).normal(size=(
         mesh.n_faces, 3))))
     c = op.transport_coefficients(a, 2 * np.pi)
@@ -110,7 +113,7 @@ def test_unstabilised_face_transport_grows():
                                             ("vertex", "none", "corrected")])
 def test_derivative_at_zero_is_nabla_u(sphere3, disc, stab, mass):
     U, _ = sphere_transport_reference(sphere3)
-    op = FullResolutionOperator(sphere3, U, disc, stab, mass)
+    op = variant(sphere3, U, disc, stab, mass)
     a = op.coefficients(_field(sphere3, 2))
     eps = 1e-4
     fd = (op.transport_coefficients(a, eps) - op.transport_coefficients(a, -eps)) / (2 * eps)
@@ -119,21 +122,32 @@ def test_derivative_at_zero_is_nabla_u(sphere3, disc, stab, mass):
     assert np.linalg.norm(fd - ref) < 1e-5 * np.linalg.norm(ref)
 
 
-@pytest.mark.parametrize("disc", ["face", "vertex"])
-def test_transport_is_linear(sphere3, disc):
+def test_transport_is_linear(sphere3):
     U, _ = sphere_transport_reference(sphere3)
     V, W = _field(sphere3, 4), _field(sphere3, 5)
     t = 1.3
-    lhs = full_resolution_transport(sphere3, U, 2.0 * V - 0.5 * W, t, discretisation=disc)
-    rhs = (2.0 * full_resolution_transport(sphere3, U, V, t, discretisation=disc)
-           - 0.5 * full_resolution_transport(sphere3, U, W, t, discretisation=disc))
+    lhs = full_resolution_transport(sphere3, U, 2.0 * V - 0.5 * W, t)
+    rhs = (2.0 * full_resolution_transport(sphere3, U, V, t)
+           - 0.5 * full_resolution_transport(sphere3, U, W, t))
     assert np.abs(lhs - rhs).max() < 1e-10 * np.abs(lhs).max()
+
+
+def test_the_library_operator_is_the_vertex_skew_corrected_variant(sphere3):
+    U, _ = sphere_transport_reference(sphere3)
+    op, ref = FullResolutionOperator(sphere3, U), variant(sphere3, U, "vertex", "skew",
+                                                          "corrected")
+    assert abs(op.matrix - ref.matrix).max() == 0
+    a = op.coefficients(_field(sphere3, 6))
+    np.testing.assert_array_equal(op.apply(a), ref.apply(a))
+    assert op.parts.on_vertices and op.parts.skew and op.mass is None
+    N, M = p1_advection_matrices(sphere3, U)
+    assert abs(frame_blocks(0.5 * (N - N.T), op.frames) - op.matrix).max() < 1e-16
 
 
 def test_chebyshev_matches_expm_multiply(sphere3):
     # measured 7e-14 relative at level 4
     U, _ = sphere_transport_reference(sphere3)
-    op = FullResolutionOperator(sphere3, U, "vertex", "skew", "consistent")
+    op = variant(sphere3, U, "vertex", "skew", "consistent")
     a = op.coefficients(U)
     c1 = op.transport_coefficients(a, 2 * np.pi, method="chebyshev")
     c2 = op.transport_coefficients(a, 2 * np.pi, method="expm_multiply")
@@ -174,20 +188,16 @@ def test_convergence_slope():
     assert 1.0 < slopes["face-skew"] < 1.4
 
 
-@pytest.mark.parametrize("disc,mass,tol", [("face", "corrected", 0.02),
-                                           ("vertex", "corrected", 0.008),
-                                           ("vertex", "consistent", 0.008),
-                                           ("vertex", "lumped", 0.008)])
-def test_advection_of_a_height_function(sphere3, disc, mass, tol):
+def test_advection_of_a_height_function(sphere3):
     # f = z advected along U = x × e_x for t = 1: exact f ∘ Φ^t, Φ^t the rotation by
-    # -t about e_x. Measured RMS error: face 0.0145, vertex 0.0053 / 0.0053 / 0.0057
+    # -t about e_x. Measured RMS error 0.0053 (the paper's face operator: 0.0145)
     U, _ = sphere_transport_reference(sphere3)
     x = an.face_points(sphere3, an.UNIT_SPHERE)
     t = 1.0
     c, s = np.cos(-t), np.sin(-t)
     exact = (x @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]]).T)[:, 2]
-    g = full_resolution_advection(sphere3, U, x[:, 2], t, discretisation=disc, mass=mass)
-    assert np.sqrt(np.sum(sphere3.face_areas * (g - exact) ** 2) / sphere3.total_area) < tol
+    g = full_resolution_advection(sphere3, U, x[:, 2], t)
+    assert np.sqrt(np.sum(sphere3.face_areas * (g - exact) ** 2) / sphere3.total_area) < 0.008
 
 
 def test_rotation_reference_reduces_to_figure_6(sphere3):
@@ -212,11 +222,15 @@ def test_rotation_reference_derivative_is_covariant_derivative(sphere3):
 def test_bad_input(sphere3):
     U, _ = sphere_transport_reference(sphere3)
     with pytest.raises(ValueError, match="stabilise"):
-        full_resolution_nabla_u(sphere3, U, "symmetric")
+        variant(sphere3, U, "face", "symmetric", "lumped")
     with pytest.raises(ValueError, match="discretisation"):
-        FullResolutionOperator(sphere3, U, "edge")
+        variant(sphere3, U, "edge", "skew", "lumped")
     with pytest.raises(ValueError, match="mass"):
-        FullResolutionOperator(sphere3, U, "vertex", mass="heavy")
+        variant(sphere3, U, "vertex", "skew", "heavy")
+    with pytest.raises(TypeError, match="full_resolution_variant"):
+        FullResolutionOperator(sphere3, U, mass="consistent")
+    with pytest.raises(TypeError, match="full_resolution_variant"):
+        full_resolution_transport(sphere3, U, U, 1.0, discretisation="face")
     with pytest.raises(ValueError, match="shape"):
         full_resolution_transport(sphere3, U[:-1], U, 1.0)
     with pytest.raises(ValueError, match="not tangent"):
@@ -224,8 +238,8 @@ def test_bad_input(sphere3):
     with pytest.raises(ValueError, match="finite"):
         full_resolution_transport(sphere3, U, U, np.inf)
     with pytest.raises(ValueError, match="mesh"):
-        full_resolution_nabla_u(np.zeros((3, 3)), U)
-    op = FullResolutionOperator(sphere3, U, "vertex", "none")
+        FullResolutionOperator(np.zeros((3, 3)), U)
+    op = variant(sphere3, U, "vertex", "none", "corrected")
     with pytest.raises(ValueError, match="chebyshev"):
         op.transport_coefficients(op.coefficients(U), 1.0, method="chebyshev")
     with pytest.raises(ValueError, match="coefficients"):

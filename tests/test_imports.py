@@ -134,17 +134,38 @@ def test_every_public_name_resolves():
 
 
 def test_readme_module_paths():
-    import covder.apps.fluids as fluids
+    """The public modules ``covder.<name>`` are plain modules (no import hook) that
+    re-export exactly the public names of their layered home: the same objects."""
+    import importlib
+    import sys
+
     import covder.fluids
     from covder.design import smoothest_fields
 
-    assert covder.fluids is fluids
-    assert callable(covder.fluids.FluidModel.build) and covder.fluids.simulate is fluids.simulate
-    assert covder.fluids.__spec__.name == "covder.apps.fluids"  # not the alias
+    assert not any(type(f).__module__.startswith("covder") for f in sys.meta_path)
+    assert covder.fluids.__spec__.name == "covder.fluids"
+    assert callable(covder.fluids.FluidModel.build)
+    assert covder.fluids.simulate is covder.apps.fluids.simulate
     assert smoothest_fields is covder.apps.design.smoothest_fields
     mesh = covder.shapes.icosphere(1)
     star0 = covder.dec.star0(mesh)
     assert star0.shape == (mesh.n_vertices, mesh.n_vertices)
     assert star0.diagonal().sum() == pytest.approx(mesh.total_area)
     for name, target in covder.MODULES.items():
-        assert getattr(covder, name).__name__ == target
+        public, home = getattr(covder, name), importlib.import_module(target)
+        if public is home:  # covder.shapes is its own package
+            continue
+        assert public.__name__ == f"covder.{name}"
+        assert set(home.__all__) <= set(public.__all__), name
+        for item in public.__all__:
+            assert getattr(public, item) is getattr(home, item, None) or name == "operators"
+    assert covder.operators.averaging_matrix is covder.averaging_matrix  # face operators too
+
+
+def test_removed_names_say_what_replaces_them():
+    import covder.fluids
+
+    with pytest.raises(AttributeError, match="FluidModel.rhs"):
+        covder.fluids.euler_rhs  # noqa: B018
+    with pytest.raises(AttributeError, match="track_cores"):
+        covder.fluids.track_vortices  # noqa: B018

@@ -192,14 +192,11 @@ def test_covariant_derivative_is_tangent(l2_fields, rng, reduced):
     assert np.abs(normal).max() <= 1e-14 * np.abs(W).max()
 
 
-def test_covariant_derivative_matrix_matches_the_function(l2_fields, rng):
-    m, _ = l2_fields
-    U, V = _tangent_field(m, rng), _tangent_field(m, rng)
-    C = covder.covariant_derivative_matrix(m, U)
-    assert isinstance(C, sp.csr_matrix) and C.shape == (3 * m.n_faces, 3 * m.n_faces)
-    expected = covder.covariant_derivative(m, U, V, n_scalar=None)
-    np.testing.assert_allclose((C @ V.ravel()).reshape(-1, 3), expected, rtol=0,
-                               atol=1e-13 * np.abs(expected).max())  # measured 3.6e-15 abs
+def test_removed_entry_points_name_their_replacement():
+    with pytest.raises(AttributeError, match="FullResolutionOperator"):
+        covder.covariant_derivative_matrix  # noqa: B018
+    with pytest.raises(AttributeError, match="FullResolutionOperator"):
+        covder.full_resolution_nabla_u  # noqa: B018
 
 
 def test_covariant_derivative_accepts_an_int_or_a_basis(l2_fields, rng):
@@ -329,9 +326,8 @@ def test_nabla_u_matrix_acts_on_coefficients(sphere_vector_basis, sphere_fields,
     W = covder.covariant_derivative(basis.mesh, U, basis.field(a), n_scalar=basis.scalar)
     c = basis.coefficients(W)
     np.testing.assert_allclose(C @ a, c, rtol=0, atol=1e-10 * np.linalg.norm(c))  # 2e-15
-    np.testing.assert_array_equal(covder.nabla_u_matrix(basis, U, convention="paper"), C.T)
-    with pytest.raises(ValueError, match="convention must be 'action' or 'paper'"):
-        covder.nabla_u_matrix(basis, U, convention="transpose")
+    with pytest.raises(TypeError, match=r"convention=\.\.\.\) was removed.*C\.T"):
+        covder.nabla_u_matrix(basis, U, convention="paper")
 
 
 def test_nabla_u_matrix_at_full_resolution(icosphere, rng):
@@ -352,7 +348,6 @@ def test_nabla_v_matrix_acts_on_coefficients(sphere_vector_basis, sphere_fields,
     W = covder.covariant_derivative(basis.mesh, basis.field(a), V, n_scalar=basis.scalar)
     c = basis.coefficients(W)
     np.testing.assert_allclose(N @ a, c, rtol=0, atol=1e-10 * np.linalg.norm(c))  # 2e-15
-    np.testing.assert_array_equal(covder.nabla_v_matrix(basis, V, convention="paper"), N.T)
     with pytest.raises(ValueError, match="V is not tangent"):
         covder.nabla_v_matrix(basis, V + basis.mesh.face_normals)
 
@@ -402,8 +397,8 @@ def test_transport_direction_matches_the_covariant_derivative(sphere_vector_basi
     target = basis.coefficients(covder.covariant_derivative(m, U, V, n_scalar=basis.scalar))
     reference = basis.coefficients(an.covariant_derivative_reference(m, S2, ROT_X, GRAD_Z))
     t = 1e-3
-    for convention, expect_match in (("action", True), ("paper", False)):
-        C = covder.nabla_u_matrix(basis, U, convention=convention)
+    C0 = covder.nabla_u_matrix(basis, U)
+    for C, expect_match in ((C0, True), (C0.T, False)):  # the paper's R_ij = C^T
         ddt = (expm(t * C) @ a - expm(-t * C) @ a) / (2 * t)
         assert np.linalg.norm(ddt - C @ a) <= 1e-6 * np.linalg.norm(C @ a)  # measured 2.3e-7
         rel = np.linalg.norm(ddt - target) / np.linalg.norm(target)

@@ -136,18 +136,20 @@ def test_sizes_beyond_the_p1_space_are_refused():
 
 # --------------------------------------------------------------------------- the P1 gradient
 def test_p1_gradient_makes_nabla_u_exactly_skew(rough_bases, rough):
-    """With the exact gradients of the P1 functions behind Φ, ∇̃_U in a P1 basis is
-    skew for every divergence-free U of the basis (Lemma 4 holds discretely), so the
-    transport keeps the L² norm to round-off; the paper's face gradient does not."""
+    """With the exact gradients of the P1 functions behind Φ (what a P1 basis uses),
+    ∇̃_U is skew for every divergence-free U of the basis (Lemma 4 holds discretely),
+    so the transport keeps the L² norm to round-off; the paper's face gradient (the
+    ablation) does not."""
     from covder.apps.transport import transport_coefficients
+    from covder.experiments.ablations import face_gradient_nabla_u
     from covder.reduced.basis import COEXACT
 
     sb, vb = rough_bases
     rng = np.random.default_rng(3)
     a = np.where(vb.kinds == COEXACT, rng.standard_normal(vb.size), 0.0)  # div-free
     U = vb.field(a)
-    C = covder.nabla_u_matrix(vb, U)  # gradient="auto": p1 for this basis
-    Cf = covder.nabla_u_matrix(vb, U, gradient="face")
+    C = covder.nabla_u_matrix(vb, U)
+    Cf = face_gradient_nabla_u(vb, U)
     assert np.abs(C + C.T).max() < 1e-12 * np.abs(C).max()  # measured 8e-16
     assert np.abs(Cf + Cf.T).max() > 1e-4 * np.abs(Cf).max()  # measured 4e-3
     c0 = vb.coefficients(U)
@@ -157,27 +159,25 @@ def test_p1_gradient_makes_nabla_u_exactly_skew(rough_bases, rough):
 
 def test_p1_gradient_is_as_accurate_as_the_face_gradient(rough_bases, rough):
     """On the rough sphere the two gradients give the same transport error (to 5 %)."""
+    import scipy.linalg as sla
+
     from covder.core.measures import angle_between
+    from covder.experiments.ablations import face_gradient_nabla_u
     from covder.shapes.analytic import sphere_transport_reference
 
     _, vb = rough_bases
     U, exact = sphere_transport_reference(rough, np.pi / 2)
     errs = []
-    for g in ("p1", "face"):
-        C = covder.nabla_u_matrix(vb, U, gradient=g)
-        import scipy.linalg as sla
-
+    for C in (covder.nabla_u_matrix(vb, U), face_gradient_nabla_u(vb, U)):
         ours = vb.field(sla.expm(np.pi / 2 * C) @ vb.coefficients(U))
         errs.append(np.sum(rough.face_areas * angle_between(ours, exact)) / rough.total_area)
     assert abs(errs[0] - errs[1]) < 0.05 * errs[1]
 
 
-def test_gradient_p1_needs_a_p1_basis():
-    hodge = covder.ScalarBasis(shapes.icosphere(2), 20)
-    from covder.reduced.operators import scalar_gradients
-
-    with pytest.raises(ValueError, match="P1 scalar basis"):
-        scalar_gradients(hodge, "p1")
+def test_removed_gradient_keyword_names_its_replacement(rough_bases):
+    _, vb = rough_bases
+    with pytest.raises(TypeError, match="follows the basis's construction"):
+        covder.nabla_u_matrix(vb, vb.fields[0], gradient="face")
 
 
 # --------------------------------------------------------------------------- Bochner

@@ -84,24 +84,6 @@ $defs:
     type: object
     additionalProperties: false
     properties:
-      model:
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          curl:
-            description: Discrete rotated gradient behind P_curl (covder.fluids.CURLS).
-            enum: [auto, whitney, p1, face_gradient]
-            default: auto
-          poisson:
-            description: Poisson solve of Δs = -ω (covder.fluids.POISSON).
-            enum: [galerkin, spectral]
-            default: galerkin
-          gradient:
-            description: Gradient of the scalar functions in D̃_U (covder.operators.GRADIENTS).
-            enum: [auto, face, p1]
-            default: auto
-
       integrators:
         type: object
         additionalProperties: false
@@ -163,12 +145,19 @@ $defs:
             uniqueItems: true
             default: [2, 3]
           curls:
-            description: Rotated-gradient variants compared in the table.
+            description: Rotated-gradient variants compared in the table (the first is drawn).
             type: array
             items: {enum: [auto, whitney, p1, face_gradient]}
             minItems: 1
             uniqueItems: true
             default: [whitney, face_gradient]
+          poisson:
+            description: Poisson solves compared in the table (galerkin, the paper's spectral).
+            type: array
+            items: {enum: [galerkin, spectral]}
+            minItems: 1
+            uniqueItems: true
+            default: [galerkin]
 
       periodic:
         type: object

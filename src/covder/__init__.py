@@ -24,15 +24,14 @@ checks it):
 - ``covder.plots``: the figures; ``covder.tools``: bench, report, tables, CLI.
 
 ``import covder`` is light: names load on first use, and it never imports pandas,
-matplotlib, snakemake or the peers (adobe-lagrange, potpourri3d).
+matplotlib, snakemake or the peers (adobe-lagrange, potpourri3d). The public modules
+(``covder.fluids``, ``covder.design``, ``covder.dec``, …; :data:`MODULES`) are thin real
+modules that re-export their layered home's public names.
 """
 
 from __future__ import annotations
 
 import importlib
-import importlib.abc
-import importlib.machinery
-import sys
 from typing import Any
 
 from covder.core.meshlab import preload_tbb
@@ -53,7 +52,6 @@ _NAMES = {
     "crouzeix_raviart_gradient": "covder.core.operators",
     "face_gradient": "covder.core.operators",
     "directional_derivative": "covder.core.operators",
-    "covariant_derivative_matrix": "covder.core.operators",
     "ScalarBasis": "covder.reduced.basis",
     "VectorBasis": "covder.reduced.basis",
     "DEFAULT_N_SCALAR": "covder.reduced.operators",
@@ -67,12 +65,12 @@ _NAMES = {
     "connection_laplacian": "covder.apps.connection",
     "smooth_field": "covder.apps.connection",
     "FullResolutionOperator": "covder.apps.fullres",
-    "full_resolution_nabla_u": "covder.apps.fullres",
     "full_resolution_transport": "covder.apps.fullres",
     "full_resolution_advection": "covder.apps.fullres",
 }
 
-#: ``covder.<name>`` module paths of the public API (README) -> where they live now
+#: the public modules ``covder.<name>`` (README): real modules (``covder/<name>.py``, or
+#: the ``covder.shapes`` package) that re-export their layered home's public names
 MODULES = {
     "shapes": "covder.shapes",
     "analytic": "covder.shapes.analytic",
@@ -96,37 +94,26 @@ MODULES = {
     "report": "covder.tools.report",
 }
 
-
-class _Aliases(importlib.abc.MetaPathFinder, importlib.abc.Loader):
-    """``import covder.fluids`` (and ``from covder.fluids import …``) give the module at
-    its layered home, the same object, so the README's module paths keep working."""
-
-    _spec: dict[str, Any] = {}
-
-    def find_spec(self, fullname, path=None, target=None):
-        if fullname.startswith("covder.") and fullname[7:] in MODULES:
-            return importlib.machinery.ModuleSpec(fullname, self)
-        return None
-
-    def create_module(self, spec):
-        module = importlib.import_module(MODULES[spec.name[7:]])
-        self._spec[spec.name] = module.__spec__
-        return module
-
-    def exec_module(self, module):
-        # module_from_spec stamped the alias spec on the real module: give it back its own
-        module.__spec__ = self._spec.pop(module.__spec__.name, module.__spec__)
-
-
-if not any(isinstance(f, _Aliases) for f in sys.meta_path):
-    sys.meta_path.append(_Aliases())
+#: removed public names -> what replaces them (issue 22: one entry point per operator)
+REMOVED = {
+    "covariant_derivative_matrix": "∇̃_U at full resolution is covder.FullResolutionOperator"
+                                   "(mesh, U) (the P1 Galerkin operator); the paper's face "
+                                   "operator is covder.experiments.ablations."
+                                   "full_resolution_variant(mesh, U, 'face', 'none', 'lumped')",
+    "full_resolution_nabla_u": "use covder.FullResolutionOperator(mesh, U) (.matrix, .apply, "
+                               ".transport); the paper's face operator is covder.experiments."
+                               "ablations.full_resolution_variant(mesh, U, 'face', 'skew', "
+                               "'lumped')",
+}
 
 
 def __getattr__(name: str) -> Any:
     if name in _NAMES:
         value = getattr(importlib.import_module(_NAMES[name]), name)
     elif name in MODULES:
-        value = importlib.import_module(MODULES[name])
+        value = importlib.import_module(f"covder.{name}")
+    elif name in REMOVED:
+        raise AttributeError(f"covder.{name} was removed: {REMOVED[name]}")
     else:
         raise AttributeError(f"module 'covder' has no attribute {name!r}")
     globals()[name] = value

@@ -20,7 +20,6 @@ rule run_fluid_steady_states:
         res("experiments/fluids_steady/sphere_L{level}.csv"),
     params:
         steady=FLUIDS["steady"],
-        poisson=FLUIDS["model"]["poisson"],
     log:
         res("logs/run_fluid_steady_states/sphere_L{level}.log"),
     benchmark:
@@ -60,8 +59,6 @@ rule plot_fluid_steady_states:
             caption="../report/fluid_steady_states.rst",
             category="Section 5.3 fluids",
         ),
-    params:
-        curl=FLUIDS["model"]["curl"],
     log:
         res("logs/plot_fluid_steady_states/fluid_steady_states.log"),
     script:
@@ -80,7 +77,6 @@ rule run_fluid_periodic:
         fields=res("experiments/fig13/sphere_L{level}_fields.npz"),
     params:
         periodic=FLUIDS["periodic"],
-        model=FLUIDS["model"],
         integrators=FLUIDS["integrators"],
     log:
         res("logs/run_fluid_periodic/sphere_L{level}.log"),
@@ -168,8 +164,7 @@ for _surface in FLUID_SURFACES:
             specs={r: dict(FLUIDS["vortices"][r]) for r in P.vortex_runs(_surface)},
             n_scalar=FLUIDS["surfaces"][_surface]["n_scalar"],
             frames=FLUIDS["vortices"]["frames"],
-            model=FLUIDS["model"],
-            integrators=FLUIDS["integrators"],
+                integrators=FLUIDS["integrators"],
         log:
             res(f"logs/run_fluid_vortices/{_surface}.log"),
         benchmark:
@@ -269,7 +264,6 @@ rule run_fluid_viscosity:
         viscosity=FLUIDS["viscosity"],
         viscous_n_scalar=P.viscosity_n_scalar(),
         periodic=FLUIDS["periodic"],
-        model=FLUIDS["model"],
         integrators=FLUIDS["integrators"],
     log:
         res("logs/run_fluid_viscosity/sphere_L{level}.log"),

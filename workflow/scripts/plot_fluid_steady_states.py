@@ -8,7 +8,6 @@ from covder.tools.provenance import log_to
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
 table = pd.read_csv(sm.input.table)
-# the table names the curl each row used ("auto" resolves to the bases' construction)
-curl = sm.params.curl if sm.params.curl in set(table["curl"]) else table["curl"].iloc[0]
-fig_steady_states(table[table["curl"] == curl], sm.output[0])
+# the library's rotated gradients: the first variant of the table (fluids.steady.curls)
+fig_steady_states(table[table["curl"] == table["curl"].iloc[0]], sm.output[0])
 log.info("wrote %s", sm.output[0])

@@ -13,11 +13,11 @@ cfg, ints = sm.params.periodic, sm.params.integrators
 mesh = load_mesh(sm.input.mesh)
 scalar = ScalarBasis.load(mesh, sm.input.scalar).truncated(int(cfg["n_scalar"]))
 vector = VectorBasis.load(mesh, sm.input.vector)
-model = FluidModel.build(vector, scalar, **sm.params.model)
+model = FluidModel.build(vector, scalar)
 frames, summary, arrays = periodic_flow(
     model, ints["periodic_methods"], degree=cfg["degree"], amplitude=cfg["amplitude"],
     periods=cfg["periods"], n_frames=cfg["frames"], seed=cfg["seed"], rtol=ints["rtol"],
-    atol=ints["atol"], time_step=ints["time_step"])
+    atol=ints["atol"], time_step=ints["time_step"]).rotation()
 log.info("%r\n%s", model.basis, summary.T.to_string())
 for df, path in ((frames, sm.output.frames), (summary, sm.output.summary)):
     write_csv(df, path)

@@ -15,7 +15,7 @@ if len(sizes) < len(cfg["n_scalars"]):
     log.warning("N_f above the basis size (%d) skipped: %s", scalar.size,
                 sorted(set(cfg["n_scalars"]) - set(sizes)))
 rows = steady_states(scalar, sizes, [d for d in cfg["degrees"] if (d + 1) ** 2 < scalar.size],
-                     poisson=[sm.params.poisson], curls=cfg["curls"],
+                     poisson=cfg["poisson"], curls=cfg["curls"],
                      level=int(sm.wildcards.level))
 log.info("%r\n%s", mesh, rows.to_string())
 write_csv(rows, sm.output[0])

@@ -15,8 +15,7 @@ mesh = load_mesh(sm.input.mesh)
 full = ScalarBasis.load(mesh, sm.input.scalar)
 model = FluidModel.build(VectorBasis.load(mesh, sm.input.vector),
                          full.truncated(int(per["n_scalar"])),
-                         viscous_scalar=full.truncated(int(sm.params.viscous_n_scalar)),
-                         **sm.params.model)
+                         viscous_scalar=full.truncated(int(sm.params.viscous_n_scalar)))
 frames, rates, arrays = viscosity_experiment(
     model, cfg["viscosities"], methods=cfg["methods"], operators=cfg["operators"],
     degrees=cfg["degrees"], rate_viscosity=cfg["rate_viscosity"], rate_t_end=cfg["rate_t_end"],

@@ -17,8 +17,7 @@ mesh = load_mesh(sm.input.mesh)
 scalar = ScalarBasis.load(mesh, sm.input.scalar).truncated(int(sm.params.n_scalar))
 # the model's mesh-sized products are large GEMMs: use the rule's threads
 with threadpool_limits(sm.threads, user_api="blas"):
-    model = FluidModel.build(VectorBasis.load(mesh, sm.input.vector), scalar,
-                             **sm.params.model)
+    model = FluidModel.build(VectorBasis.load(mesh, sm.input.vector), scalar)
     model.reduced()
 for run in sm.params.runs:
     spec = dict(sm.params.specs[run])

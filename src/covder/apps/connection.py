@@ -31,7 +31,7 @@ import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from covder.reduced.basis import VectorBasis, check_vector_basis
-from covder.reduced.energies import bochner_energy_matrices, energy_matrices
+from covder.reduced.energies import design_energies
 
 __all__ = [
     "connection_laplacian",
@@ -45,29 +45,23 @@ SMOOTHING_METHODS = ("expm", "implicit")
 
 def connection_laplacian(basis: VectorBasis, energy: str = "auto") -> NDArray[np.float64]:
     """The connection Laplacian ∇*∇ in ``basis``: (k, k) symmetric PSD,
-    ``L_ij = ∫⟨∇̃Ψ_i, ∇̃Ψ_j⟩`` (the Dirichlet/Bochner energy form of the paper's reduced
-    covariant derivative, eq. 10 with Section 5.1's Π; k = N_D). Units 1 / length²
-    (the basis is L²-orthonormal, so the eigenvalues are ∫‖∇V‖² / ∫|V|²).
+    ``L_ij = ∫⟨∇̃Ψ_i, ∇̃Ψ_j⟩`` (the Dirichlet/Bochner energy form of the reduced
+    covariant derivative, eq. 10 with Section 5.1's Π and the basis's own gradient;
+    k = N_D). Units 1 / length² (the basis is L²-orthonormal, so the eigenvalues are
+    ∫‖∇V‖² / ∫|V|²).
 
-    It is :func:`covder.design.energy_matrices` ``(basis).dirichlet`` (see this module's
-    docstring), or with ``energy="bochner"`` the Weitzenböck form of a P1 basis
-    (:func:`covder.design.bochner_energy_matrices`, with the boundary's turning angles
-    on an open mesh); ``"auto"`` is ``"bochner"`` for a tangential basis on an open
-    mesh (the pointwise Jacobian's Neumann-projected components converge slowly at the
-    boundary) and ``"pointwise"`` otherwise. Raises ValueError for something other than
-    a VectorBasis, and (from :func:`covder.design.check_sizes`) when N_D ≥ 3 (N_f - 1),
-    which guarantees spurious zero-energy fields.
+    It is the Dirichlet form of :func:`covder.design.design_energies` ``(basis,
+    energy)`` (see this module's docstring): ``"pointwise"`` the Jacobian form,
+    ``"bochner"`` the Weitzenböck form of a P1 basis (with the boundary's turning angles
+    on an open mesh), ``"auto"`` (default, as in the design solvers) the Bochner form
+    for a tangential basis on an open mesh (the pointwise Jacobian's Neumann-projected
+    components converge slowly at the boundary) and the pointwise one otherwise. Raises
+    ValueError for something other than a VectorBasis, and (from
+    :func:`covder.design.check_sizes`) when N_D ≥ 3 (N_f - 1), which guarantees spurious
+    zero-energy fields.
     """
 
-    basis = check_vector_basis(basis)
-    if energy == "auto":
-        energy = ("bochner" if not basis.mesh.closed and basis.construction == "p1"
-                  and basis.boundary == "tangential" else "pointwise")
-    if energy == "bochner":
-        return bochner_energy_matrices(basis).dirichlet
-    if energy != "pointwise":
-        raise ValueError(f"energy must be 'auto', 'pointwise' or 'bochner'; got {energy!r}")
-    return energy_matrices(basis).dirichlet
+    return design_energies(check_vector_basis(basis), energy).dirichlet
 
 
 def connection_spectrum(

@@ -49,20 +49,26 @@ the ellipsoid with N_f = 200: relative RMSE 1.5e-2 / 4.5e-3 / 1.6e-3 / 8.2e-4 at
 longer exactly symmetric (ellipsoid level 6: max relative asymmetry 1.2e-4); it is
 symmetrised (``(S + Sᵀ) / 2``) and the measured asymmetry is returned.
 
-*Reduced in a P1 basis* (the default when N_f is given as a number: ``construction="p1"``,
-``normals="vertex"``, ``gradient="p1"``): the same two-sided projection, but the normal
-is the piecewise-linear field of the vertex normals with Max's weights (``N_v ∝ Σ
-(e_a × e_b) / (|e_a|² |e_b|²)`` over the corner edge pairs: exact for vertices on a
-sphere, :func:`vertex_normals`), projected on the first N_f P1 eigenfunctions, and
-differentiated exactly (the constant gradient of each piecewise-linear function,
+*Reduced in a P1 basis* (what a P1 :class:`~covder.ScalarBasis` gives; the most accurate on
+every mesh measured, so the curvature experiments pass one: ``ScalarBasis(mesh, N_f,
+construction="p1")``): the same two-sided projection, but the normal is the
+piecewise-linear field of the vertex normals with Max's weights (``N_v ∝ Σ (e_a × e_b) /
+(|e_a|² |e_b|²)`` over the corner edge pairs: exact for vertices on a sphere,
+:func:`vertex_normals`), projected on the first N_f P1 eigenfunctions, and differentiated
+exactly (the constant gradient of each piecewise-linear function,
 :func:`covder.dec.p1_gradient`). The face-based construction above represents the
-normal by the face normals, which are the surface normal at a point that moves
-inside each face with the anisotropy of the curvature (on the torus, across the tube:
-its principal curvature across the rings, cos v / (R + r cos v), then has an error
-floor that does not fall with N_f); the vertices lie on the surface, so the P1
-normal has no such offset. Measured errors are in README ("Shape operator") and in
+normal by the face normals, which are the surface normal at a point that moves inside
+each face with the anisotropy of the curvature (on the torus, across the tube: its
+principal curvature across the rings, cos v / (R + r cos v), then has an error floor
+that does not fall with N_f); the vertices lie on the surface, so the P1 normal has no
+such offset. Measured errors are in README ("Shape operator") and in
 ``results/tables/curvature_convergence.csv``, where the face-based reduced variant is
-kept as ``covder_hodge``.
+kept as ``covder_face``.
+
+Which variant runs follows the basis (README, Conventions): a Hodge basis gives the
+face-based one (face normals, the paper's D̃), a P1 basis the P1 one, None the full
+resolution (face normals). The face-based variant in a P1 basis is an ablation
+(:func:`covder.experiments.ablations.face_shape_operator`).
 """
 
 from __future__ import annotations
@@ -72,27 +78,18 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from covder.core.checks import removed_keywords
 from covder.core.dec import face_averaging, p1_gradient
 from covder.core.mesh import Mesh, MeshError
-from covder.core.operators import face_gradient
-from covder.reduced.basis import ScalarBasis
-from covder.reduced.operators import resolve_gradient
+from covder.core.operators import face_frames, face_gradient
+from covder.reduced.basis import DEFAULT_N_SCALAR, ScalarBasis
 
 __all__ = [
     "ShapeOperator",
     "shape_operator",
-    "SHAPE_N_SCALAR",
     "vertex_normals",
-    "NORMALS",
+    "normal_jacobian",
 ]
-
-#: the normal fields :func:`shape_operator` differentiates
-NORMALS = ("auto", "face", "vertex")
-
-#: default N_f of the reduced shape operator (the P1 one is converged in N_f on the
-#: curvature table's finest torus from about this size; README "Shape operator")
-SHAPE_N_SCALAR = 300
-
 
 @dataclass(frozen=True)
 class ShapeOperator:
@@ -130,6 +127,26 @@ class ShapeOperator:
     jacobian: NDArray[np.float64]
     n_scalar: int | None
 
+    @classmethod
+    def from_jacobian(cls, mesh: Mesh, J: NDArray[np.float64], frames: NDArray[np.float64],
+                      n_scalar: int | None) -> ShapeOperator:
+        """The shape operator of the ambient Jacobian ``J[f, c, d]`` (m, 3, 3) of the
+        (projected) normal in the face ``frames`` (m, 2, 3): the 2 × 2 matrices
+        ``⟨e_a, J e_b⟩``, their asymmetry, then the symmetrised eigenpairs."""
+        m = mesh.n_faces
+        E = frames
+        M = np.einsum("fac,fcd,fbd->fab", E, J, E)  # ⟨e_a, J e_b⟩ = ⟨e_a, S(e_b)⟩
+        norm = np.linalg.norm(M, axis=(1, 2))
+        asym = np.abs(M[:, 0, 1] - M[:, 1, 0]) / np.where(norm > 0, norm, 1.0)
+        M = 0.5 * (M + M.transpose(0, 2, 1))
+        w, Q = np.linalg.eigh(M)  # ascending
+        k2, k1 = w[:, 0], w[:, 1]
+        d1 = np.einsum("fa,fai->fi", Q[:, :, 1], E)
+        big = d1[np.arange(m), np.argmax(np.abs(d1), axis=1)]
+        d1 = d1 * np.where(big < 0, -1.0, 1.0)[:, None]
+        d2 = np.cross(mesh.face_normals, d1)
+        return cls(M, E, k1, k2, d1, d2, asym, J, n_scalar)
+
     @property
     def mean_curvature(self) -> NDArray[np.float64]:
         """H = (k1 + k2) / 2 per face (1 / length; 1 on the unit sphere)."""
@@ -159,22 +176,7 @@ class ShapeOperator:
         return W - np.einsum("fc,fc->f", W, n)[:, None] * n
 
 
-def _frames(mesh: Mesh, frame: NDArray[np.float64] | None) -> NDArray[np.float64]:
-    n = mesh.face_normals
-    if frame is None:
-        p = mesh.vertices[mesh.faces]
-        e1 = p[:, 1] - p[:, 0]  # along each face's first edge
-    else:
-        e1 = mesh.check_face_field(frame, "frame")
-    norm = np.linalg.norm(e1, axis=1, keepdims=True)
-    if np.any(norm < 1e-12):
-        raise ValueError("frame has (near-)zero vectors; it must be a nowhere-zero tangent field")
-    e1 = e1 / norm
-    return np.stack([e1, np.cross(n, e1)], axis=1)
-
-
-def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None,
-                  construction: str) -> ScalarBasis | None:
+def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:
     if n_scalar is None or isinstance(n_scalar, ScalarBasis):
         if isinstance(n_scalar, ScalarBasis) and n_scalar.mesh.n_faces != mesh.n_faces:
             raise ValueError(f"the scalar basis has {n_scalar.mesh.n_faces} faces, the mesh "
@@ -183,7 +185,7 @@ def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None,
     if not isinstance(n_scalar, (int, np.integer)) or not 1 <= n_scalar <= mesh.n_faces:
         raise ValueError(f"n_scalar must be an integer in 1..{mesh.n_faces}, a ScalarBasis "
                          f"or None; got {n_scalar!r}")
-    return ScalarBasis(mesh, int(n_scalar), construction=construction)
+    return ScalarBasis(mesh, int(n_scalar))
 
 
 def vertex_normals(mesh: Mesh) -> NDArray[np.float64]:
@@ -205,63 +207,65 @@ def vertex_normals(mesh: Mesh) -> NDArray[np.float64]:
     return out / norm
 
 
-def _normal_gradients(mesh: Mesh, sb: ScalarBasis | None, normals: str,
-                      gradient: str) -> NDArray[np.float64]:
-    """(m, 3, 3) ``g[f, d, c]``: component d of the gradient of (Π) N_c in face f."""
+def normal_jacobian(mesh: Mesh, scalar: ScalarBasis | None) -> NDArray[np.float64]:
+    """(m, 3, 3) ``J[f, c, d] = ⟨∇ N_c, e_d⟩``: the ambient Jacobian of the normal that
+    :func:`shape_operator` restricts, projected on ``scalar`` after differentiation.
+
+    Follows the basis: a P1 basis differentiates the P1 field of :func:`vertex_normals`
+    exactly (``Π N`` as a P1 function); a Hodge basis, or None (full resolution),
+    the face normals with the paper's face gradient (eq. 9)."""
     m = mesh.n_faces
-    Nv = None if normals == "face" else vertex_normals(mesh)
-    if sb is None and gradient == "p1":
-        if Nv is None:
-            raise ValueError("gradient='p1' at full resolution needs normals='vertex' "
-                             "(face normals are not piecewise linear)")
-        return (p1_gradient(mesh) @ Nv).reshape(m, 3, 3)
-    N = mesh.face_normals if Nv is None else face_averaging(mesh) @ Nv  # face values
-    if sb is None:
-        return (face_gradient(mesh) @ N).reshape(m, 3, 3)
-    c = sb.coefficients(N)
-    if gradient == "p1":
-        return (p1_gradient(mesh) @ sb.vertex_function(c)).reshape(m, 3, 3)
-    return (face_gradient(mesh) @ sb.function(c)).reshape(m, 3, 3)
+    if scalar is not None and scalar.construction == "p1":
+        c = scalar.coefficients(face_averaging(mesh) @ vertex_normals(mesh))
+        g = (p1_gradient(mesh) @ scalar.vertex_function(c)).reshape(m, 3, 3)
+    else:
+        N = mesh.face_normals if scalar is None else scalar.project(mesh.face_normals)
+        g = (face_gradient(mesh) @ N).reshape(m, 3, 3)
+    J = np.ascontiguousarray(g.transpose(0, 2, 1))  # [f, component c, direction d]
+    if scalar is not None:
+        J = scalar.project(J.reshape(m, 9)).reshape(m, 3, 3)
+    return J
 
 
+@removed_keywords(
+    construction="pass a basis built with it, shape_operator(mesh, ScalarBasis(mesh, n, "
+                 "construction='p1'))",
+    normals="the normal follows the scalar basis (P1: vertex normals; Hodge or None: face "
+            "normals); face normals in a P1 basis: covder.experiments.ablations."
+            "face_shape_operator",
+    gradient="the gradient follows the scalar basis (P1: exact P1 gradient; Hodge or None: "
+             "the paper's face gradient); covder.experiments.ablations.face_shape_operator "
+             "is the face-based variant in any basis",
+)
 def shape_operator(
     mesh: Mesh,
-    n_scalar: int | ScalarBasis | None = SHAPE_N_SCALAR,
+    n_scalar: int | ScalarBasis | None = DEFAULT_N_SCALAR,
     *,
     frame: NDArray[np.float64] | None = None,
-    construction: str = "p1",
-    normals: str = "auto",
-    gradient: str = "auto",
 ) -> ShapeOperator:
     """The discrete shape operator ``S(U) = P_f Π(D_U Π N)`` of a closed mesh, per face.
 
     N is the outward unit normal field, ``D_U f = ⟨U, ∇f⟩`` a directional derivative of
-    scalar functions (the paper's ``D̃_U = ⟨U, ∇ A f⟩``, eq. 9, with face normals; the
-    exact gradient of piecewise-linear functions with vertex normals): the construction
-    of eq. 10 applied to the three components of N instead of a tangent field. Π is the
-    projection on the first N_f eigenfunctions (Section 5.1; identity when ``n_scalar is
-    None``). See the module docstring for the variants and why the P1 one is the
-    default.
+    scalar functions: the construction of eq. 10 applied to the three components of N
+    instead of a tangent field, with the scalar basis's own normal and gradient
+    (:func:`normal_jacobian`: face normals and the paper's D̃_U for a Hodge basis,
+    Max's vertex normals and the exact P1 gradient for a P1 basis). Π is the projection
+    on the first N_f eigenfunctions (Section 5.1; identity when ``n_scalar is None``).
+    See the module docstring for the variants and their accuracy.
 
     Parameters
     ----------
     mesh : Mesh
         Closed (the outward normal, and the scalar basis, need it).
-    n_scalar : int, ScalarBasis or None, default SHAPE_N_SCALAR (300)
-        N_f (a :class:`~covder.basis.ScalarBasis` of that size and ``construction`` is
-        built), or a prebuilt basis (its size is N_f), or None for full resolution.
+    n_scalar : int, ScalarBasis or None, default DEFAULT_N_SCALAR (100)
+        N_f (a :class:`~covder.ScalarBasis` of that size is built, its construction
+        picked by the mesh, as everywhere), or a prebuilt basis (its size is N_f;
+        ``ScalarBasis(mesh, 300, construction="p1")`` is the most accurate on every
+        mesh measured), or None for full resolution.
     frame : (m, 3) float64, optional
         A nowhere-zero tangent face field giving e_1 of each face frame (normalised);
         default: each face's first edge. The curvatures and :attr:`ShapeOperator.tensor`
         do not depend on it (to round-off).
-    construction : {"p1", "hodge", "auto"}, default "p1"
-        Of the basis built when ``n_scalar`` is a number (:class:`~covder.ScalarBasis`).
-    normals : {"auto", "face", "vertex"}, default "auto"
-        N as the face normals (piecewise constant) or as the P1 field of
-        :func:`vertex_normals`; ``"auto"``: ``"vertex"`` with a P1 basis, else ``"face"``.
-    gradient : {"auto", "face", "p1"}, default "auto"
-        As in :func:`covder.operators.scalar_gradients`; ``"auto"``: ``"p1"`` with a P1
-        basis (or with vertex normals at full resolution), else ``"face"``.
 
     Returns
     -------
@@ -274,7 +278,7 @@ def shape_operator(
     MeshError
         When the mesh is open.
     ValueError
-        For a bad ``n_scalar``, ``frame``, ``normals`` or ``gradient``.
+        For a bad ``n_scalar`` or ``frame``.
     """
     if not isinstance(mesh, Mesh):
         raise ValueError(f"mesh must be a covder.Mesh; got {type(mesh).__name__}")
@@ -283,34 +287,7 @@ def shape_operator(
                         "projection of the normal with no boundary condition: in a Neumann "
                         "basis it is 9 % off at the rim of a hemisphere); this one was "
                         "built with closed=False")
-    if normals not in NORMALS:
-        raise ValueError(f"normals must be one of {NORMALS}; got {normals!r}")
-    E = _frames(mesh, frame)
-    sb = _scalar_basis(mesh, n_scalar, construction)
-    p1 = sb is not None and sb.vertex_eigenvectors is not None
-    if normals == "auto":
-        normals = "vertex" if p1 else "face"
-    if sb is not None:
-        gradient = resolve_gradient(sb, gradient)
-    elif gradient == "auto":
-        gradient = "p1" if normals == "vertex" else "face"
-    elif gradient not in ("face", "p1"):
-        raise ValueError(f"gradient must be 'auto', 'face' or 'p1'; got {gradient!r}")
-    m = mesh.n_faces
-    g = _normal_gradients(mesh, sb, normals, gradient)
-    J = np.ascontiguousarray(g.transpose(0, 2, 1))  # J[f, c, d] = ⟨∇ N_c, e_d⟩
-    if sb is not None:
-        J = sb.project(J.reshape(m, 9)).reshape(m, 3, 3)
-    M = np.einsum("fac,fcd,fbd->fab", E, J, E)  # ⟨e_a, J e_b⟩ = ⟨e_a, S(e_b)⟩
-    norm = np.linalg.norm(M, axis=(1, 2))
-    asym = np.abs(M[:, 0, 1] - M[:, 1, 0]) / np.where(norm > 0, norm, 1.0)
-    M = 0.5 * (M + M.transpose(0, 2, 1))
-    w, Q = np.linalg.eigh(M)  # ascending
-    k2, k1 = w[:, 0], w[:, 1]
-    d1 = np.einsum("fa,fai->fi", Q[:, :, 1], E)
-    big = d1[np.arange(m), np.argmax(np.abs(d1), axis=1)]
-    d1 = d1 * np.where(big < 0, -1.0, 1.0)[:, None]
-    d2 = np.cross(mesh.face_normals, d1)
-    return ShapeOperator(M, E, k1, k2, d1, d2, asym, J, None if sb is None else sb.size)
-
-
+    E = face_frames(mesh, frame)
+    sb = _scalar_basis(mesh, n_scalar)
+    return ShapeOperator.from_jacobian(mesh, normal_jacobian(mesh, sb), E,
+                                       None if sb is None else sb.size)

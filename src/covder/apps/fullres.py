@@ -8,9 +8,16 @@ does that: ∇̃_U is a sparse matrix on every degree of freedom of the mesh and
 ``Γ̃_{U,t} V = exp(t ∇̃_U) V`` is evaluated by :func:`scipy.sparse.linalg.expm_multiply`
 without ever forming exp(t ∇̃_U) or any dense mesh-sized matrix.
 
-Two discretisations
--------------------
-``"face"``
+The discretisation
+------------------
+:class:`FullResolutionOperator` is the P1 Galerkin operator (``"vertex"`` below) with the
+skew stabilisation and the corrected mass: second order, an exact isometry. The paper's
+face operator, the unstabilised operators and the other masses are ablations of the
+experiments (:func:`covder.experiments.ablations.full_resolution_variant`), built from
+the public parts here (:class:`OperatorParts`, :func:`p1_advection_matrices`,
+:func:`frame_blocks`, :func:`skew_part`).
+
+``"face"`` (ablation)
     The paper's operator itself (eqs. 9-10) on piecewise-constant face fields:
     ``∇̃_U V = P_f (D̃_U v_x, D̃_U v_y, D̃_U v_z)`` with ``D̃_U = ⟨U, ∇ A ·⟩``. It is
     written in an orthonormal frame ``(b_f1, b_f2)`` of each face, 2 unknowns a face,
@@ -19,17 +26,17 @@ Two discretisations
     ``C[2f+i, 2g+j] = D̃_U[f, g] ⟨b_fi, b_gj⟩`` has exactly the same dynamics on
     tangent fields, a third fewer unknowns, no spurious normal (zero-eigenvalue)
     component, and a diagonal area inner product ``M = diag(area ⊗ 1₂)``.
-``"vertex"``
+``"vertex"`` (the library's)
     A Galerkin discretisation with piecewise-linear hat functions φ_i: a field is
     ``V = Σ_i φ_i B_i a_i`` (B_i an orthonormal frame of the vertex tangent plane,
     normal = area-weighted face normals) and the weak form of eq. 10 is
     ``N[i, j] = ∫ φ_i ⟨U, ∇φ_j⟩ B_iᵀ B_j`` (2 × 2 blocks; the extrinsic derivative of
     the ambient components, then the projection onto the tangent plane at i), with
     mass ``M[i, j] = ∫ φ_i φ_j B_iᵀ B_j``. The generator is ``C = Q N`` with Q the
-    exact inverse ``M⁻¹`` (``mass="consistent"``, sparse LU solves), the lumped
-    ``M_L⁻¹`` (``"lumped"``), or — the default, ``"corrected"`` — one Richardson
-    step ``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: a sparse matrix as accurate as M⁻¹ here,
-    so ``expm_multiply`` gets a plain sparse matrix. Face fields enter by
+    exact inverse ``M⁻¹`` ("consistent" mass, sparse LU solves), the lumped ``M_L⁻¹``
+    ("lumped"), or — the library's, "corrected" — one Richardson step
+    ``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: a sparse matrix as accurate as M⁻¹ here, so
+    ``expm_multiply`` gets a plain sparse matrix. Face fields enter by
     area-weighted averaging onto the vertices and leave by averaging the three
     corners (both O(h²) on smooth fields).
 
@@ -39,7 +46,7 @@ Neither matrix is skew in its area inner product M, so exp(t C) can grow: at 20,
 faces the unstabilised face matrix has eigenvalues with real parts up to ≈ 2.5
 (measured) and ``‖Γ̃U‖ / ‖U‖`` blows up. For a divergence-free U, ∇_U is
 skew-adjoint (Lemma 4) and the exact flow an isometry; ``stabilise="skew"`` keeps
-that property exactly by replacing C with its M-skew part
+that property exactly by replacing C with its M-skew part (always, in the library)
 
     ``C_s = ½ (C − M⁻¹ Cᵀ M)``,   i.e. ``M C_s = ½ (M C − (M C)ᵀ)``.
 
@@ -78,7 +85,6 @@ rotation field). Face fields are (m, 3) float64 tangent to their faces.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,59 +92,29 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from covder.core.checks import check_mesh, check_time
+from covder.core.checks import check_choice, check_mesh, check_time, removed_keywords
 from covder.core.dec import barycentric_gradients
 from covder.core.mesh import Mesh
-from covder.core.operators import directional_derivative
 
 __all__ = [
-    "DISCRETISATIONS",
-    "STABILISATIONS",
-    "MASSES",
-    "METHODS",
-    "face_frames",
-    "vertex_frames",
-    "skew_part",
-    "full_resolution_nabla_u",
-    "vertex_nabla_u",
     "FullResolutionOperator",
+    "OperatorParts",
     "full_resolution_transport",
     "full_resolution_advection",
+    "vertex_frames",
+    "skew_part",
+    "frame_blocks",
+    "p1_advection_matrices",
+    "lumped_inverse_mass",
+    "corrected_inverse_mass",
+    "TRANSPORT_METHODS",
 ]
 
-DISCRETISATIONS = ("face", "vertex")
-STABILISATIONS = ("none", "skew")
-MASSES = ("corrected", "consistent", "lumped")
-
-#: named (discretisation, stabilise, mass) settings of the experiment table
-METHODS: dict[str, tuple[str, str, str]] = {
-    "face-none": ("face", "none", "lumped"),
-    "face-skew": ("face", "skew", "lumped"),
-    "vertex-none": ("vertex", "none", "corrected"),
-    "vertex-skew": ("vertex", "skew", "corrected"),
-    "vertex-skew-consistent": ("vertex", "skew", "consistent"),
-    "vertex-skew-lumped": ("vertex", "skew", "lumped"),
-}
-
-
-# --------------------------------------------------------------------------- checks
-def _choice(value: str, allowed: Sequence[str], name: str) -> str:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(allowed)}; got {value!r}")
-    return value
+#: ``method`` of :meth:`FullResolutionOperator.transport_coefficients`
+TRANSPORT_METHODS = ("auto", "expm_multiply", "chebyshev")
 
 
 # --------------------------------------------------------------------------- frames
-def face_frames(mesh: Mesh) -> NDArray[np.float64]:
-    """(m, 3, 2) orthonormal frames of the face planes: ``b_1`` along the face's first
-    edge (corner 0 -> 1), ``b_2 = n × b_1`` (counter-clockwise about the outward
-    normal). Dimensionless."""
-    p = mesh.vertices[mesh.faces]
-    e1 = p[:, 1] - p[:, 0]
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    return np.stack([e1, np.cross(mesh.face_normals, e1)], axis=2)
-
-
 def vertex_frames(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``(normals (n, 3), frames (n, 3, 2))`` at the vertices: the normal is the
     area-weighted mean of the incident face normals; ``b_1`` is the coordinate axis
@@ -154,8 +130,10 @@ def vertex_frames(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]
     return nrm, np.stack([e1, np.cross(nrm, e1)], axis=2)
 
 
-def _frame_blocks(S: sp.spmatrix, B: NDArray[np.float64]) -> sp.csr_matrix:
-    """``S ⊗ frames``: the (2n, 2n) matrix with 2 × 2 blocks ``S[i, j] B_iᵀ B_j``."""
+def frame_blocks(S: sp.spmatrix, B: NDArray[np.float64]) -> sp.csr_matrix:
+    """``S ⊗ frames``: the (2n, 2n) matrix with 2 × 2 blocks ``S[i, j] B_iᵀ B_j`` for a
+    scalar (n, n) sparse S and frames B (n, 3, 2) (the columns of ``B_i`` span the
+    tangent plane at i). Units of S."""
     S = S.tocoo()
     T = np.einsum("kci,kcj->kij", B[S.row], B[S.col]) * S.data[:, None, None]
     rows = 2 * S.row[:, None, None] + np.arange(2)[None, :, None]
@@ -176,33 +154,13 @@ def skew_part(C: sp.spmatrix, weights: NDArray[np.float64]) -> sp.csr_matrix:
     return (0.5 * (C - sp.diags(1.0 / w) @ C.T @ sp.diags(w))).tocsr()
 
 
-# --------------------------------------------------------------------------- operators
-def full_resolution_nabla_u(
-    mesh: Mesh, U: NDArray[np.float64], stabilise: str = "skew"
-) -> sp.csr_matrix:
-    """The paper's covariant derivative ∇̃_U (eqs. 9-10) at full resolution, in the
-    face frames of :func:`face_frames`: (2F, 2F) sparse CSR, 16 entries per block row
-    (the face and its three edge neighbours), ``C[2f+i, 2g+j] = D̃_U[f, g] ⟨b_fi,
-    b_gj⟩`` so that ``C @ a`` are the frame coordinates of ``P_f (D̃_U ⊗ I₃) V`` for
-    ``V_f = Σ_i a[2f+i] b_fi`` (it equals ``covariant_derivative(mesh, U, V,
-    n_scalar=None)`` with ``stabilise="none"``). ``stabilise="skew"``: the
-    area-skew part :func:`skew_part` with weights ``area ⊗ 1₂`` (Lemma 4).
-    Units |U| / length.
-    """
-    check_mesh(mesh)
-    U = mesh.check_face_field(U, "U")
-    _choice(stabilise, STABILISATIONS, "stabilise")
-    D = directional_derivative(mesh, U)
-    if stabilise == "skew":
-        # skew-symmetrising D̃_U is the same as skew-symmetrising C (module docstring)
-        D = skew_part(D, mesh.face_areas)
-        D.eliminate_zeros()
-    return _frame_blocks(D, face_frames(mesh))
-
-
-def _p1_matrices(mesh: Mesh, U: NDArray[np.float64]) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Scalar P1 matrices: ``N[i, j] = ∫ φ_i ⟨U, ∇φ_j⟩`` and the consistent mass
-    ``M[i, j] = ∫ φ_i φ_j`` (both (n, n))."""
+# --------------------------------------------------------------------------- P1 matrices
+def p1_advection_matrices(mesh: Mesh, U: NDArray[np.float64]
+                          ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Scalar P1 matrices (n, n) sparse CSR: the weak directional derivative
+    ``N[i, j] = ∫ φ_i ⟨U, ∇φ_j⟩`` (units |U| · length) and the consistent mass
+    ``M[i, j] = ∫ φ_i φ_j`` (length²). ``½ (N + Nᵀ)[i, j] = ½ ∫ ⟨U, ∇(φ_i φ_j)⟩``
+    vanishes when U has continuous normal flux and no divergence."""
     F = mesh.faces
     A = mesh.face_areas
     ug = np.einsum("fc,fkc->fk", U, barycentric_gradients(mesh))  # ⟨U, ∇λ_k⟩ per face
@@ -217,117 +175,117 @@ def _p1_matrices(mesh: Mesh, U: NDArray[np.float64]) -> tuple[sp.csr_matrix, sp.
     return N, M
 
 
-def vertex_nabla_u(
-    mesh: Mesh, U: NDArray[np.float64], stabilise: str = "skew", mass: str = "corrected"
-) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix | None]:
-    """The P1 Galerkin covariant derivative on vertex fields (module docstring):
-    ``(N, M, Q)``, (2n, 2n) sparse CSR in the vertex frames of :func:`vertex_frames`;
-    the coefficients of ∇̃_U V are ``Q N a``.
+def lumped_inverse_mass(M: sp.spmatrix, block: int = 2) -> sp.csr_matrix:
+    """``M_L⁻¹`` of a scalar mass (n, n): the diagonal of inverse row sums (a third of
+    the incident faces' area for the P1 mass), each repeated ``block`` times (the frame
+    components); (block n, block n) sparse CSR, 1 / length²."""
+    return sp.diags(np.repeat(1.0 / np.asarray(M.sum(axis=1)).ravel(), block), format="csr")
 
-    * ``N[2i+a, 2j+b] = ∫ φ_i ⟨U, ∇φ_j⟩ ⟨b_ia, b_jb⟩``: the weak form of eq. 10 (the
-      derivative of the ambient components, projected on the plane at i); units
-      |U| · length. ``stabilise="skew"`` replaces N by ``½ (N − Nᵀ)`` (= ``M C_s``
-      of :func:`skew_part`; no change for U with continuous normal flux and zero
-      divergence).
-    * ``M``: the consistent mass ``∫ φ_i φ_j ⟨b_ia, b_jb⟩`` (length²).
-    * ``Q``, the inverse mass used (1 / length²): ``mass="consistent"`` returns
-      ``Q = None`` (M⁻¹ itself, applied by sparse LU solves); ``"lumped"``
-      ``Q = M_L⁻¹`` with ``M_L = diag(area_i / 3)``; ``"corrected"`` (default)
-      ``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``, one Richardson step from the lumped towards
-      the consistent inverse: sparse (2-ring), symmetric positive definite (the
-      eigenvalues of ``M_L⁻¹ M`` lie in [1/4, 1]), and as accurate as the
-      consistent mass (measured: 0.00391 vs 0.00405 rad at 5,120 faces, 0.00111 vs
-      0.00115 at 20,480; lumped 0.026 / 0.0066). With N skew, ``Q N`` is skew in
-      the inner product ``Q⁻¹``, so its exponential is an isometry of that norm.
-    """
-    check_mesh(mesh)
-    U = mesh.check_face_field(U, "U")
-    _choice(stabilise, STABILISATIONS, "stabilise")
-    _choice(mass, MASSES, "mass")
-    N, M = _p1_matrices(mesh, U)
-    if stabilise == "skew":
-        N = (0.5 * (N - N.T)).tocsr()
+
+def corrected_inverse_mass(M2: sp.spmatrix, inv_lumped: sp.spmatrix) -> sp.csr_matrix:
+    """``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: one Richardson step from the lumped towards the
+    consistent inverse of M (sparse, 2-ring, symmetric positive definite: the
+    eigenvalues of ``M_L⁻¹ M`` lie in [1/4, 1]); measured as accurate as ``M⁻¹`` for the
+    transport (0.00391 vs 0.00405 rad at 5,120 faces, 0.00111 vs 0.00115 at 20,480;
+    lumped 0.026 / 0.0066)."""
+    return (2.0 * inv_lumped - inv_lumped @ M2 @ inv_lumped).tocsr()
+
+
+@dataclass(frozen=True)
+class OperatorParts:
+    """What a :class:`FullResolutionOperator` is made of (its ablations build their own).
+
+    ``matrix``: on face frames (``on_vertices=False``) the generator C itself, with
+    ``mass`` the diagonal area inner product; on vertex frames the weak form N, the
+    generator being ``Q N`` with ``Q = inverse_mass`` (or ``M⁻¹`` by sparse LU solves
+    when ``inverse_mass`` is None, ``mass`` then the consistent M). ``mass``: the
+    inner product the skew transport conserves (None: ``Q⁻¹``). ``frames`` (m or n,
+    3, 2); ``skew``: the matrix is skew in that inner product (stabilised)."""
+
+    matrix: sp.csr_matrix
+    frames: NDArray[np.float64]
+    on_vertices: bool
+    skew: bool
+    mass: sp.csr_matrix | None
+    inverse_mass: sp.csr_matrix | None = None
+
+
+def _p1_parts(mesh: Mesh, U: NDArray[np.float64]) -> OperatorParts:
+    """The library's operator: P1 Galerkin, skew, corrected mass (module docstring)."""
+    N, M = p1_advection_matrices(mesh, U)
+    N = (0.5 * (N - N.T)).tocsr()
     B = vertex_frames(mesh)[1]
-    M2 = _frame_blocks(M, B)
-    inv_lumped = sp.diags(np.repeat(1.0 / np.asarray(M.sum(axis=1)).ravel(), 2), format="csr")
-    if mass == "lumped":
-        Q = inv_lumped
-    elif mass == "corrected":
-        Q = (2.0 * inv_lumped - inv_lumped @ M2 @ inv_lumped).tocsr()
-    else:
-        Q = None
-    return _frame_blocks(N, B), M2, Q
+    Q = corrected_inverse_mass(frame_blocks(M, B), lumped_inverse_mass(M))
+    return OperatorParts(frame_blocks(N, B), B, on_vertices=True, skew=True, mass=None,
+                         inverse_mass=Q)
 
 
 # --------------------------------------------------------------------------- the object
-@dataclass
-class _Setup:
-    discretisation: str
-    stabilise: str
-    mass: str
+DISCRETISATION_REMOVED = ("the library's full-resolution operator is the P1 Galerkin one, "
+                          "skew-stabilised with the corrected mass; the paper's face operator, "
+                          "the unstabilised one and the other masses are ablations: "
+                          "covder.experiments.ablations.full_resolution_variant")
 
 
 class FullResolutionOperator:
     """∇̃_U at full resolution for one direction field U, ready to apply and to
-    exponentiate (expm_multiply only; nothing dense of mesh size is formed).
+    exponentiate (expm_multiply or Chebyshev; nothing dense of mesh size is formed):
+    the P1 Galerkin operator on vertex fields, skew-stabilised (an exact isometry,
+    Lemma 4), with the corrected inverse mass (module docstring). Second order.
 
     Parameters
     ----------
     mesh : Mesh
     U : (m, 3) float64 face field tangent to the faces.
-    discretisation : "face" (the paper's eqs. 9-10, 2F unknowns) or "vertex" (P1
-        Galerkin, 2n unknowns; default, second order).
-    stabilise : "skew" (default; exact isometry, Lemma 4) or "none".
-    mass : "corrected" (default), "consistent" or "lumped" (:func:`vertex_nabla_u`);
-        only for ``"vertex"`` (the face discretisation's mass is the diagonal area
-        matrix).
 
     Attributes
     ----------
-    ``matrix`` (the sparse C for ``"face"``, N for ``"vertex"``), ``mass`` (the
-    sparse (size, size) inner product conserved by the skew transport; None for
-    ``"corrected"``, whose inner product is Q⁻¹), ``size`` (unknowns), ``frames``
-    ((m or n, 3, 2)), ``time_assemble`` (s).
+    ``matrix`` (the sparse weak form N, 2n × 2n; C itself for an ablation on face
+    frames), ``mass`` (the sparse inner product conserved by the skew transport; None
+    for the corrected mass, whose inner product is Q⁻¹), ``size`` (unknowns),
+    ``frames`` ((n or m, 3, 2)), ``parts`` (:class:`OperatorParts`), ``time_assemble``
+    (s). The experiments' variants: :meth:`from_parts`.
     """
 
-    def __init__(self, mesh: Mesh, U: NDArray[np.float64], discretisation: str = "vertex",
-                 stabilise: str = "skew", mass: str = "corrected") -> None:
+    @removed_keywords(stabilise=DISCRETISATION_REMOVED, discretisation=DISCRETISATION_REMOVED,
+                      mass=DISCRETISATION_REMOVED)
+    def __init__(self, mesh: Mesh, U: NDArray[np.float64]) -> None:
         check_mesh(mesh)
         U = mesh.check_face_field(U, "U")
-        _choice(discretisation, DISCRETISATIONS, "discretisation")
-        _choice(stabilise, STABILISATIONS, "stabilise")
-        _choice(mass, MASSES, "mass")
         t0 = time.perf_counter()
+        self._setup(mesh, _p1_parts(mesh, U), t0)
+
+    @classmethod
+    def from_parts(cls, mesh: Mesh, parts: OperatorParts,
+                   t0: float | None = None) -> FullResolutionOperator:
+        """An operator of any sparse discretisation (:class:`OperatorParts`; the
+        experiments' ablations, :func:`covder.experiments.ablations.full_resolution_variant`);
+        ``t0`` the ``perf_counter`` at which its assembly began (for ``time_assemble``)."""
+        op = cls.__new__(cls)
+        op._setup(check_mesh(mesh), parts, time.perf_counter() if t0 is None else t0)
+        return op
+
+    def _setup(self, mesh: Mesh, parts: OperatorParts, t0: float) -> None:
         self._rho: float | None = None
         self._lu = None
-        self._Q = None
+        self._Q = parts.inverse_mass
         self.mesh = mesh
-        self.setup = _Setup(discretisation, stabilise, mass)
-        if discretisation == "face":
-            self.matrix = full_resolution_nabla_u(mesh, U, stabilise)
-            self.frames = face_frames(mesh)
-            self._w = np.repeat(mesh.face_areas, 2)
-            self.mass = sp.diags(self._w, format="csr")
+        self.parts = parts
+        self.matrix = parts.matrix
+        self.frames = parts.frames
+        self.mass = parts.mass
+        if not parts.on_vertices:
             self._gen: sp.spmatrix | spla.LinearOperator = self.matrix
+        elif parts.inverse_mass is None:  # consistent: C = M⁻¹ N by sparse LU solves
+            self._lu = spla.splu(parts.mass.tocsc())
+            n = self.matrix.shape[0]
+            Nt = self.matrix.T.tocsr()
+            self._gen = spla.LinearOperator(
+                (n, n), dtype=np.float64,
+                matvec=lambda x: self._lu.solve(self.matrix @ x),
+                rmatvec=lambda x: Nt @ self._lu.solve(x, trans="T"))
         else:
-            self.matrix, M, Q = vertex_nabla_u(mesh, U, stabilise, mass)
-            self.frames = vertex_frames(mesh)[1]
-            if Q is None:  # consistent: C = M⁻¹ N by sparse LU solves
-                self.mass = M
-                self._lu = spla.splu(M.tocsc())
-                n = self.matrix.shape[0]
-                Nt = self.matrix.T.tocsr()
-                self._gen = spla.LinearOperator(
-                    (n, n), dtype=np.float64,
-                    matvec=lambda x: self._lu.solve(self.matrix @ x),
-                    rmatvec=lambda x: Nt @ self._lu.solve(x, trans="T"))
-            else:
-                self._Q = Q
-                self._gen = (Q @ self.matrix).tocsr()
-                if mass == "lumped":
-                    self.mass = sp.diags(1.0 / Q.diagonal(), format="csr")
-                else:
-                    self.mass = None  # the conserved norm is Q⁻¹: see norm()
+            self._gen = (parts.inverse_mass @ self.matrix).tocsr()
         self.size = int(self.matrix.shape[0])
         self.time_assemble = time.perf_counter() - t0
 
@@ -338,7 +296,7 @@ class FullResolutionOperator:
         in each vertex frame (``"vertex"``)."""
         mesh = self.mesh
         V = mesh.check_face_field(V, "V")
-        if self.setup.discretisation == "face":
+        if not self.parts.on_vertices:
             return np.einsum("fci,fc->fi", self.frames, V).ravel()
         acc = np.zeros((mesh.n_vertices, 3))
         wsum = np.zeros(mesh.n_vertices)
@@ -354,7 +312,7 @@ class FullResolutionOperator:
         if a.shape != (self.size,):
             raise ValueError(f"coefficients must have shape ({self.size},); got {a.shape}")
         X = np.einsum("kci,ki->kc", self.frames, a.reshape(-1, 2))
-        if self.setup.discretisation == "face":
+        if not self.parts.on_vertices:
             return X
         return self.mesh.project_to_faces(X[self.mesh.faces].mean(axis=1))
 
@@ -379,7 +337,7 @@ class FullResolutionOperator:
 
     def skew_defect(self) -> float:
         """``‖MC + (MC)ᵀ‖_F / ‖MC‖_F``: 0 (to round-off) after ``stabilise="skew"``."""
-        MC = self.matrix if self.setup.discretisation == "vertex" else self.mass @ self.matrix
+        MC = self.matrix if self.parts.on_vertices else self.mass @ self.matrix
         return float(sp.linalg.norm(MC + MC.T) / sp.linalg.norm(MC))
 
     def spectral_radius(self) -> float:
@@ -407,18 +365,18 @@ class FullResolutionOperator:
         expm_multiply otherwise).
         """
         t = check_time(t)
-        _choice(method, ("auto", "expm_multiply", "chebyshev"), "method")
+        check_choice(method, TRANSPORT_METHODS, "method")
         a = np.asarray(a, dtype=np.float64)
         if a.shape != (self.size,):
             raise ValueError(f"coefficients must have shape ({self.size},); got {a.shape}")
         if num is not None and int(num) < 2:
             raise ValueError(f"num must be at least 2; got {num}")
-        skew = self.setup.stabilise == "skew"
+        skew = self.parts.skew
         if method == "auto":
             method = "chebyshev" if skew and self._lu is not None else "expm_multiply"
         if method == "chebyshev":
             if not skew:
-                raise ValueError("method='chebyshev' needs stabilise='skew' (an M-skew C)")
+                raise ValueError("method='chebyshev' needs a skew operator (an M-skew C)")
             return self._chebyshev(a, t, num)
         # C_s is M-skew, so trace(C_s) = 0; for the others the shift only affects cost
         trace = 0.0 if isinstance(self._gen, spla.LinearOperator) else None
@@ -459,66 +417,43 @@ class FullResolutionOperator:
         return self.field(self.transport_coefficients(self.coefficients(V), t))
 
     def __repr__(self) -> str:
-        s = self.setup
-        return (f"FullResolutionOperator({s.discretisation}, stabilise={s.stabilise}, "
-                f"mass={s.mass}, size={self.size})")
+        where = "vertex" if self.parts.on_vertices else "face"
+        return (f"FullResolutionOperator({where}, skew={self.parts.skew}, size={self.size})")
 
 
+@removed_keywords(stabilise=DISCRETISATION_REMOVED, discretisation=DISCRETISATION_REMOVED,
+                  mass=DISCRETISATION_REMOVED)
 def full_resolution_transport(
-    mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64], t: float,
-    stabilise: str = "skew", *, discretisation: str = "vertex", mass: str = "corrected",
+    mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64], t: float
 ) -> NDArray[np.float64]:
     """Parallel transport ``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12) of the face field V
-    (m, 3) along U (m, 3) for time t, with the sparse full-resolution ∇̃_U and
-    expm_multiply: V at ``Φ^t_U(p)`` carried back to p. Returns (m, 3) float64.
-    See :class:`FullResolutionOperator` for the options."""
-    op = FullResolutionOperator(mesh, U, discretisation, stabilise, mass)
-    return op.transport(V, t)
+    (m, 3) along U (m, 3) for time t, with the sparse full-resolution ∇̃_U of
+    :class:`FullResolutionOperator` and expm_multiply: V at ``Φ^t_U(p)`` carried back to
+    p. Returns (m, 3) float64."""
+    return FullResolutionOperator(mesh, U).transport(V, t)
 
 
+@removed_keywords(stabilise=DISCRETISATION_REMOVED, discretisation=DISCRETISATION_REMOVED,
+                  mass=DISCRETISATION_REMOVED)
 def full_resolution_advection(
-    mesh: Mesh, U: NDArray[np.float64], f: NDArray[np.float64], t: float,
-    stabilise: str = "skew", *, discretisation: str = "vertex", mass: str = "corrected",
+    mesh: Mesh, U: NDArray[np.float64], f: NDArray[np.float64], t: float
 ) -> NDArray[np.float64]:
-    """Advection of a face function along U: ``f ∘ Φ^t_U ≈ exp(t D̃_U) f``, the scalar
-    analogue of :func:`full_resolution_transport` (solves ∂_t g = ⟨U, ∇g⟩,
-    g(0) = f). ``"face"``: D̃_U of eq. 9 (its area-skew part with
-    ``stabilise="skew"``); ``"vertex"``: the P1 Galerkin ``Q N`` of
-    :func:`vertex_nabla_u` (scalar version) on the area-weighted vertex average of
-    f, returned as the mean of the three corners. (m,) float64 in the units of f.
-    """
+    """Advection of a face function along U: ``f ∘ Φ^t_U ≈ exp(t D_U) f``, the scalar
+    analogue of :func:`full_resolution_transport` (solves ∂_t g = ⟨U, ∇g⟩, g(0) = f):
+    the skew P1 Galerkin ``Q N`` (:func:`p1_advection_matrices`, corrected inverse mass)
+    on the area-weighted vertex average of f, returned as the mean of the three corners.
+    (m,) float64 in the units of f."""
     check_mesh(mesh)
     U = mesh.check_face_field(U, "U")
     f = mesh.check_face_function(f, "f")
     t = check_time(t)
-    _choice(discretisation, DISCRETISATIONS, "discretisation")
-    _choice(stabilise, STABILISATIONS, "stabilise")
-    _choice(mass, MASSES, "mass")
-    if discretisation == "face":
-        D = directional_derivative(mesh, U)
-        if stabilise == "skew":
-            D = skew_part(D, mesh.face_areas)
-        return spla.expm_multiply(t * D, f)
-    N, M = _p1_matrices(mesh, U)
-    if stabilise == "skew":
-        N = (0.5 * (N - N.T)).tocsr()
+    N, M = p1_advection_matrices(mesh, U)
+    N = (0.5 * (N - N.T)).tocsr()
     wsum = np.zeros(mesh.n_vertices)
     acc = np.zeros(mesh.n_vertices)
     for k in range(3):
         np.add.at(acc, mesh.faces[:, k], f * mesh.face_areas)
         np.add.at(wsum, mesh.faces[:, k], mesh.face_areas)
-    g = acc / wsum
-    inv_lumped = sp.diags(1.0 / np.asarray(M.sum(axis=1)).ravel())
-    if mass == "consistent":
-        lu = spla.splu(M.tocsc())
-        Nt = N.T.tocsr()
-        op = spla.LinearOperator(N.shape, dtype=np.float64,
-                                 matvec=lambda x: lu.solve(N @ x),
-                                 rmatvec=lambda x: Nt @ lu.solve(x, trans="T"))
-        out = spla.expm_multiply(t * op, g, traceA=0.0)
-    else:
-        Q = inv_lumped if mass == "lumped" else 2.0 * inv_lumped - inv_lumped @ M @ inv_lumped
-        out = spla.expm_multiply(t * (Q @ N).tocsr(), g)
+    Q = corrected_inverse_mass(M, lumped_inverse_mass(M, block=1))
+    out = spla.expm_multiply(t * (Q @ N).tocsr(), acc / wsum)
     return out[mesh.faces].mean(axis=1)
-
-

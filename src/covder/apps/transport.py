@@ -41,7 +41,6 @@ from covder.core.mesh import Mesh
 from covder.core.operators import directional_derivative
 from covder.reduced.basis import ScalarBasis, VectorBasis, check_vector_basis
 from covder.reduced.operators import nabla_u_matrix, reduced_directional_matrix
-from covder.shapes.rough import irregular_sphere
 
 __all__ = [
     "METHODS",
@@ -51,7 +50,6 @@ __all__ = [
     "scalar_derivative_matrix",
     "transport_norm",
     "face_variation",
-    "irregular_sphere",
 ]
 
 METHODS = ("expm", "expm_multiply")
@@ -151,18 +149,16 @@ def parallel_transport(
 
 
 def scalar_derivative_matrix(
-    mesh: Mesh, U: NDArray[np.float64], scalar: ScalarBasis | None, gradient: str = "auto"
+    mesh: Mesh, U: NDArray[np.float64], scalar: ScalarBasis | None
 ) -> NDArray[np.float64] | sp.csr_matrix:
     """D̃_U (eq. 9) on face functions in a ScalarBasis Φ, action convention: the
-    (N_f, N_f) dense ``D̂ = Φᵀ diag(area) D̃_U Φ`` maps the coefficients ``c`` of f
-    (``f = Φ c``) to those of ``Π D̃_U f`` (Φ is area-orthonormal, so the
-    coefficients of g are ``Φᵀ diag(area) g``). With ``scalar=None``: the sparse
-    (F, F) full-resolution D̃_U itself. ``gradient``: see
-    :func:`covder.operators.scalar_gradients`."""
+    (N_f, N_f) dense ``D̂ = Φᵀ diag(area) D̃_U Φ`` of
+    :func:`covder.operators.reduced_directional_matrix` (the basis's own gradient) maps
+    the coefficients ``c`` of f (``f = Φ c``) to those of ``Π D̃_U f``. With
+    ``scalar=None``: the sparse (F, F) full-resolution D̃_U itself."""
     if scalar is None:
         return directional_derivative(mesh, U)
-
-    return reduced_directional_matrix(scalar, U, gradient)
+    return reduced_directional_matrix(scalar, U)
 
 
 def transport_norm(

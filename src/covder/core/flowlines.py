@@ -242,146 +242,184 @@ def trace(
     if not (max_length > 0 and max_time > 0):
         raise ValueError(f"max_length and max_time must be positive; got {max_length}, "
                          f"{max_time}")
-    max_steps = int(max_steps)
     f0, lam0 = _parse_seeds(mesh, seeds)
-    s = f0.size
     Xd = float(direction) * X
-    speed_all = np.linalg.norm(Xd, axis=1)
-    if min_norm is None:
-        min_norm = 1e-6 * float(speed_all.max())
-    grads = barycentric_gradients(mesh)  # (m, k, 3)
-    rates_all = np.einsum("fkc,fc->fk", grads, Xd)  # dλ_k/dt in each face
-    F = mesh.faces
-    V = mesh.vertices
-    fe = mesh.face_edges
-    ef = mesh.edge_faces
-    cap = np.inf if step_length is None else float(step_length)
-    order = np.argsort(F.ravel(), kind="stable")
-    vf_idx = order // 3  # faces around each vertex, grouped by vertex
-    vf_ptr = np.searchsorted(F.ravel()[order], np.arange(mesh.n_vertices + 1))
-
-    pts = np.zeros((s, max_steps + 1, 3))
-    tim = np.zeros((s, max_steps + 1))
-    lng = np.zeros((s, max_steps + 1))
-    fcs = np.zeros((s, max_steps), dtype=np.int64)
-    n = np.zeros(s, dtype=np.int64)  # segments so far
-    stop = np.full(s, "", dtype=object)
-    face = f0.copy()
-    lam = lam0.copy()
-    pts[:, 0] = np.einsum("sk,skc->sc", lam, V[F[face]])
-    zero_hops = np.zeros(s, dtype=np.int64)
-    left_seed = np.zeros(s, dtype=np.int64)  # faces entered since the seed face
-    active = np.ones(s, dtype=bool)
-
-    # a seed on a singular face stops at once
-    sing = speed_all[face] <= min_norm
-    stop[sing] = "singular"
-    active &= ~sing
-
-    for _ in range(max_steps):
-        idx = np.flatnonzero(active)
+    speed = np.linalg.norm(Xd, axis=1)
+    ctx = _Field(mesh, np.einsum("fkc,fc->fk", barycentric_gradients(mesh), Xd), speed,
+                 1e-6 * float(speed.max()) if min_norm is None else float(min_norm),
+                 float(direction), np.inf if step_length is None else float(step_length),
+                 float(max_length), float(max_time), bool(stop_on_return), f0)
+    st = _Lines.start(ctx, lam0, int(max_steps))
+    for _ in range(int(max_steps)):
+        idx = np.flatnonzero(st.active)
         if idx.size == 0:
             break
-        f = face[idx]
-        lm = lam[idx]
-        rate = rates_all[f]  # (a, 3)
-        speed = speed_all[f]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tk = np.where(rate < 0, lm / -rate, np.inf)
-        k = np.argmin(tk, axis=1)
-        t_exit = tk[np.arange(idx.size), k]
-        # limits on this step, in time
-        t_len = (max_length - lng[idx, n[idx]]) / speed
-        t_tim = max_time - np.abs(tim[idx, n[idx]])
-        t_cap = cap / speed
-        t_lim = np.minimum(np.minimum(t_len, t_tim), t_cap)
-        cross = t_exit <= t_lim
-        dt = np.where(cross, t_exit, t_lim)
-        lm_new = lm + dt[:, None] * rate
-        ci = np.flatnonzero(cross)
-        lm_new[ci, k[ci]] = 0.0
-        lm_new = np.clip(lm_new, 0.0, None)
-        lm_new /= lm_new.sum(axis=1, keepdims=True)
-        p_new = np.einsum("sk,skc->sc", lm_new, V[F[f]])
-        j = n[idx]
-        fcs[idx, j] = f
-        pts[idx, j + 1] = p_new
-        tim[idx, j + 1] = tim[idx, j] + float(direction) * dt
-        lng[idx, j + 1] = lng[idx, j] + dt * speed
-        n[idx] = j + 1
-        lam[idx] = lm_new
+        _step(ctx, st, idx)
+    st.stop[st.active] = "steps"
+    return st.result(f0)
 
-        # stops by limit (no crossing)
-        nc = ~cross
-        for reason, hit in (("length", t_len <= t_lim), ("time", t_tim <= t_lim)):
-            sel = idx[nc & hit & (stop[idx] == "")]
-            stop[sel] = reason
-        done = idx[nc & ((t_len <= t_lim) | (t_tim <= t_lim))]
-        active[done] = False
 
-        # crossings
-        ii = idx[ci]
-        if ii.size:
-            fc = f[ci]
-            kc = k[ci]
-            e = fe[fc, kc]
-            pair = ef[e]
-            g = np.where(pair[:, 0] == fc, pair[:, 1], pair[:, 0])
-            boundary = g < 0
-            stop[ii[boundary]] = "boundary"
-            active[ii[boundary]] = False
-            ok = ~boundary
-            ii, fc, kc, g = ii[ok], fc[ok], kc[ok], g[ok]
-            zero = (dt[ci][ok] * speed_all[fc]) <= 1e-14 * mesh.mean_edge_length
-            zero_hops[ii] = np.where(zero, zero_hops[ii] + 1, 0)
-            # carry the barycentric coordinates of the two shared vertices over
-            lm_f = lam[ii]
-            lm_g = np.zeros_like(lm_f)
-            Fg = F[g]
-            for off in (1, 2):
-                corner = (kc + off) % 3
-                vert = F[fc, corner]
-                pos = np.argmax(Fg == vert[:, None], axis=1)
-                lm_g[np.arange(ii.size), pos] = lm_f[np.arange(ii.size), corner]
-            opp = np.argmax(_shared(Fg, F[fc], kc), axis=1)  # g's corner off the edge
-            sink = rates_all[g, opp] <= 0.0
-            # through a vertex: continue in the face of its fan that the flow enters
-            r = np.arange(ii.size)
-            carried = np.minimum(lm_f[r, (kc + 1) % 3], lm_f[r, (kc + 2) % 3])
-            for q in np.flatnonzero(carried <= 1e-12):
-                c = (kc[q] + 1) % 3 if lm_f[q, (kc[q] + 1) % 3] > 0.5 else (kc[q] + 2) % 3
-                h, pos = _enter_from_vertex(F, vf_ptr, vf_idx, rates_all, F[fc[q], c], fc[q])
-                if h < 0:
-                    sink[q] = True
-                    continue
-                sink[q] = False
-                g[q] = h
-                lm_g[q] = 0.0
-                lm_g[q, pos] = 1.0
-            stop[ii[sink]] = "sink"
-            singular = speed_all[g] <= min_norm
-            stop[ii[sink]] = "sink"
-            stop[ii[~sink & singular]] = "singular"
-            many = zero_hops[ii] > _MAX_ZERO_HOPS
-            stop[ii[~sink & ~singular & many]] = "vertex"
-            go = ~sink & ~singular & ~many
-            left_seed[ii[go]] += 1
-            back = go & (g == f0[ii]) & (left_seed[ii] >= 3) & stop_on_return
-            stop[ii[back]] = "closed"
-            halt = ~go | back
-            active[ii[halt]] = False
-            move = ii[go & ~back]
-            face[move] = g[go & ~back]
-            lam[move] = lm_g[go & ~back]
-    stop[active] = "steps"
+@dataclass
+class _Field:
+    """What :func:`trace` keeps fixed: the mesh, the field's barycentric rates
+    ``dλ_k/dt`` (m, 3) and speeds (m,) in the traced direction, and the limits."""
 
-    out_l, out_f, out_t, out_s = [], [], [], []
-    for i in range(s):
-        out_l.append(pts[i, : n[i] + 1].copy())
-        out_f.append(fcs[i, : n[i]].copy())
-        out_t.append(tim[i, : n[i] + 1].copy())
-        out_s.append(lng[i, : n[i] + 1].copy())
-    return FlowLines(out_l, out_f, out_t, out_s, [str(r) for r in stop], f0)
+    mesh: Mesh
+    rates: NDArray[np.float64]
+    speed: NDArray[np.float64]
+    min_norm: float
+    direction: float
+    cap: float
+    max_length: float
+    max_time: float
+    stop_on_return: bool
+    seeds: NDArray[np.int64]
+
+    def __post_init__(self) -> None:
+        F = self.mesh.faces
+        order = np.argsort(F.ravel(), kind="stable")
+        self.vf_idx = order // 3  # faces around each vertex, grouped by vertex
+        self.vf_ptr = np.searchsorted(F.ravel()[order], np.arange(self.mesh.n_vertices + 1))
+
+
+@dataclass
+class _Lines:
+    """The lines being traced, advanced together (numpy over lines)."""
+
+    pts: NDArray[np.float64]  # (s, max_steps + 1, 3)
+    tim: NDArray[np.float64]
+    lng: NDArray[np.float64]
+    fcs: NDArray[np.int64]  # (s, max_steps)
+    n: NDArray[np.int64]  # segments so far
+    stop: NDArray
+    face: NDArray[np.int64]
+    lam: NDArray[np.float64]
+    zero_hops: NDArray[np.int64]
+    left_seed: NDArray[np.int64]  # faces entered since the seed face
+    active: NDArray[np.bool_]
+
+    @classmethod
+    def start(cls, ctx: _Field, lam0: NDArray[np.float64], max_steps: int) -> _Lines:
+        s = ctx.seeds.size
+        mesh = ctx.mesh
+        st = cls(np.zeros((s, max_steps + 1, 3)), np.zeros((s, max_steps + 1)),
+                 np.zeros((s, max_steps + 1)), np.zeros((s, max_steps), dtype=np.int64),
+                 np.zeros(s, dtype=np.int64), np.full(s, "", dtype=object), ctx.seeds.copy(),
+                 lam0.copy(), np.zeros(s, dtype=np.int64), np.zeros(s, dtype=np.int64),
+                 np.ones(s, dtype=bool))
+        st.pts[:, 0] = np.einsum("sk,skc->sc", st.lam, mesh.vertices[mesh.faces[st.face]])
+        # a seed on a singular face stops at once
+        sing = ctx.speed[st.face] <= ctx.min_norm
+        st.stop[sing] = "singular"
+        st.active &= ~sing
+        return st
+
+    def result(self, f0: NDArray[np.int64]) -> FlowLines:
+        n = self.n
+        s = n.size
+        return FlowLines([self.pts[i, : n[i] + 1].copy() for i in range(s)],
+                         [self.fcs[i, : n[i]].copy() for i in range(s)],
+                         [self.tim[i, : n[i] + 1].copy() for i in range(s)],
+                         [self.lng[i, : n[i] + 1].copy() for i in range(s)],
+                         [str(r) for r in self.stop], f0)
+
+
+def _step(ctx: _Field, st: _Lines, idx: NDArray[np.int64]) -> None:
+    """One segment of every active line ``idx``: to its face's exit edge or to a limit."""
+    mesh = ctx.mesh
+    f = st.face[idx]
+    lm = st.lam[idx]
+    rate = ctx.rates[f]  # (a, 3)
+    speed = ctx.speed[f]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tk = np.where(rate < 0, lm / -rate, np.inf)
+    k = np.argmin(tk, axis=1)
+    t_exit = tk[np.arange(idx.size), k]
+    # limits on this step, in time
+    t_len = (ctx.max_length - st.lng[idx, st.n[idx]]) / speed
+    t_tim = ctx.max_time - np.abs(st.tim[idx, st.n[idx]])
+    t_cap = ctx.cap / speed
+    t_lim = np.minimum(np.minimum(t_len, t_tim), t_cap)
+    cross = t_exit <= t_lim
+    dt = np.where(cross, t_exit, t_lim)
+    lm_new = lm + dt[:, None] * rate
+    ci = np.flatnonzero(cross)
+    lm_new[ci, k[ci]] = 0.0
+    lm_new = np.clip(lm_new, 0.0, None)
+    lm_new /= lm_new.sum(axis=1, keepdims=True)
+    p_new = np.einsum("sk,skc->sc", lm_new, mesh.vertices[mesh.faces[f]])
+    j = st.n[idx]
+    st.fcs[idx, j] = f
+    st.pts[idx, j + 1] = p_new
+    st.tim[idx, j + 1] = st.tim[idx, j] + ctx.direction * dt
+    st.lng[idx, j + 1] = st.lng[idx, j] + dt * speed
+    st.n[idx] = j + 1
+    st.lam[idx] = lm_new
+
+    # stops by limit (no crossing)
+    nc = ~cross
+    for reason, hit in (("length", t_len <= t_lim), ("time", t_tim <= t_lim)):
+        sel = idx[nc & hit & (st.stop[idx] == "")]
+        st.stop[sel] = reason
+    done = idx[nc & ((t_len <= t_lim) | (t_tim <= t_lim))]
+    st.active[done] = False
+    if ci.size:
+        _cross(ctx, st, idx[ci], f[ci], k[ci], dt[ci])
+
+
+def _cross(ctx: _Field, st: _Lines, ii: NDArray[np.int64], fc: NDArray[np.int64],
+           kc: NDArray[np.int64], dt: NDArray[np.float64]) -> None:
+    """Lines ``ii`` crossed the edge opposite corner ``kc`` of their faces ``fc``:
+    continue in the neighbour, or stop (boundary, sink, singular, vertex, closed)."""
+    mesh = ctx.mesh
+    F = mesh.faces
+    e = mesh.face_edges[fc, kc]
+    pair = mesh.edge_faces[e]
+    g = np.where(pair[:, 0] == fc, pair[:, 1], pair[:, 0])
+    boundary = g < 0
+    st.stop[ii[boundary]] = "boundary"
+    st.active[ii[boundary]] = False
+    ok = ~boundary
+    ii, fc, kc, g = ii[ok], fc[ok], kc[ok], g[ok]
+    zero = (dt[ok] * ctx.speed[fc]) <= 1e-14 * mesh.mean_edge_length
+    st.zero_hops[ii] = np.where(zero, st.zero_hops[ii] + 1, 0)
+    # carry the barycentric coordinates of the two shared vertices over
+    lm_f = st.lam[ii]
+    lm_g = np.zeros_like(lm_f)
+    Fg = F[g]
+    r = np.arange(ii.size)
+    for off in (1, 2):
+        corner = (kc + off) % 3
+        vert = F[fc, corner]
+        pos = np.argmax(Fg == vert[:, None], axis=1)
+        lm_g[r, pos] = lm_f[r, corner]
+    opp = np.argmax(_shared(Fg, F[fc], kc), axis=1)  # g's corner off the edge
+    sink = ctx.rates[g, opp] <= 0.0
+    # through a vertex: continue in the face of its fan that the flow enters
+    carried = np.minimum(lm_f[r, (kc + 1) % 3], lm_f[r, (kc + 2) % 3])
+    for q in np.flatnonzero(carried <= 1e-12):
+        c = (kc[q] + 1) % 3 if lm_f[q, (kc[q] + 1) % 3] > 0.5 else (kc[q] + 2) % 3
+        h, pos = _enter_from_vertex(F, ctx.vf_ptr, ctx.vf_idx, ctx.rates, F[fc[q], c], fc[q])
+        if h < 0:
+            sink[q] = True
+            continue
+        sink[q] = False
+        g[q] = h
+        lm_g[q] = 0.0
+        lm_g[q, pos] = 1.0
+    singular = ctx.speed[g] <= ctx.min_norm
+    st.stop[ii[sink]] = "sink"
+    st.stop[ii[~sink & singular]] = "singular"
+    many = st.zero_hops[ii] > _MAX_ZERO_HOPS
+    st.stop[ii[~sink & ~singular & many]] = "vertex"
+    go = ~sink & ~singular & ~many
+    st.left_seed[ii[go]] += 1
+    back = go & (g == ctx.seeds[ii]) & (st.left_seed[ii] >= 3) & ctx.stop_on_return
+    st.stop[ii[back]] = "closed"
+    st.active[ii[~go | back]] = False
+    move = go & ~back
+    st.face[ii[move]] = g[move]
+    st.lam[ii[move]] = lm_g[move]
 
 
 def trace_both_ways(mesh: Mesh, X: NDArray[np.float64], seeds, step_length=None,

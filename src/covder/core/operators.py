@@ -19,14 +19,9 @@ __all__ = [
     "crouzeix_raviart_gradient",
     "face_gradient",
     "directional_derivative",
-    "covariant_derivative_matrix",
-    "tangent_projection_matrix",
     "rotate_90",
-    "GRADIENTS",
+    "face_frames",
 ]
-
-#: gradients of the scalar basis behind the reduced D̃_U (see :func:`scalar_gradients`)
-GRADIENTS = ("auto", "face", "p1")
 
 
 def averaging_matrix(mesh: Mesh) -> sp.csr_matrix:
@@ -127,28 +122,23 @@ def _directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix
     return D
 
 
-def tangent_projection_matrix(mesh: Mesh) -> sp.csr_matrix:
-    """(3F, 3F) block-diagonal projection P_f = I - n nᵀ onto each face plane."""
-    n = mesh.face_normals
-    m = mesh.n_faces
-    P = np.eye(3)[None] - n[:, :, None] * n[:, None, :]
-    rows = (3 * np.arange(m)[:, None, None] + np.arange(3)[None, :, None]).repeat(3, axis=2)
-    cols = (3 * np.arange(m)[:, None, None] + np.arange(3)[None, None, :]).repeat(3, axis=1)
-    return sp.csr_matrix((P.ravel(), (rows.ravel(), cols.ravel())), shape=(3 * m, 3 * m))
+def face_frames(mesh: Mesh, frame: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+    """(m, 2, 3) orthonormal frames ``(e_1, e_2 = n × e_1)`` of the face planes
+    (counter-clockwise about the outward normal): e_1 along ``frame`` (a nowhere-zero
+    tangent face field, normalised), by default along each face's first edge (corner
+    0 -> 1). Dimensionless."""
+    if frame is None:
+        p = mesh.vertices[mesh.faces]
+        e1 = p[:, 1] - p[:, 0]
+    else:
+        e1 = mesh.check_face_field(frame, "frame")
+    norm = np.linalg.norm(e1, axis=1, keepdims=True)
+    if np.any(norm < 1e-12):
+        raise ValueError("frame has (near-)zero vectors; it must be a nowhere-zero tangent field")
+    e1 = e1 / norm
+    return np.stack([e1, np.cross(mesh.face_normals, e1)], axis=1)
 
 
 def rotate_90(mesh: Mesh, X: NDArray[np.float64]) -> NDArray[np.float64]:
     """J X: each face vector turned by +π/2 about the outward face normal (n × X)."""
     return np.cross(mesh.face_normals, X)
-
-
-def covariant_derivative_matrix(
-    mesh: Mesh, U: NDArray[np.float64]
-) -> sp.csr_matrix:
-    """Full-resolution ∇̃_U as a sparse (3F, 3F) matrix on flattened face fields:
-    ``P (D̃_U ⊗ I_3)``. Not skew-symmetric in general (see the notes on the
-    full-resolution transport)."""
-    D = directional_derivative(mesh, U)
-    return (tangent_projection_matrix(mesh) @ sp.kron(D, sp.eye(3), format="csr")).tocsr()
-
-

@@ -8,8 +8,9 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
-from covder.apps.curvature import SHAPE_N_SCALAR, shape_operator
+from covder.apps.curvature import shape_operator
 from covder.core.mesh import Mesh
+from covder.experiments.ablations import face_shape_operator
 from covder.experiments.convergence import loglog_slope
 from covder.experiments.peers import lagrange_principal_curvatures
 from covder.reduced.basis import ScalarBasis
@@ -51,7 +52,7 @@ def curvature_experiment(
     surface: Ellipsoid | Torus,
     scalar: ScalarBasis | None,
     *,
-    n_scalar: int = SHAPE_N_SCALAR,
+    n_scalar: int = 300,
     peers: bool = True,
 ) -> tuple[dict, dict[str, NDArray]]:
     """Principal curvatures of one mesh against the analytic ones: covder's default
@@ -82,12 +83,13 @@ def curvature_experiment(
     t = time.perf_counter()
     p1 = ScalarBasis(mesh, min(int(n_scalar), mesh.n_vertices), construction="p1")
     row["seconds_basis"] = time.perf_counter() - t
-    variants = [("covder", p1, {}), ("covder_full", None, {})]
-    if scalar is not None:
-        variants.append(("covder_face", scalar, {"normals": "face", "gradient": "face"}))
-    for name, sb, opts in variants:
+    variants = [("covder", lambda: shape_operator(mesh, p1)),
+                ("covder_full", lambda: shape_operator(mesh, None))]
+    if scalar is not None:  # the paper's D̃ of the face normals, in any basis
+        variants.append(("covder_face", lambda: face_shape_operator(mesh, scalar)))
+    for name, run in variants:
         t = time.perf_counter()
-        S = shape_operator(mesh, sb, **opts)
+        S = run()
         row[f"seconds_{name}"] = time.perf_counter() - t
         row[f"rmse_rel_{name}"] = relative_rmse(a, S.k1, S.k2, r1, r2)
         row[f"max_abs_{name}"] = float(max(np.abs(S.k1 - r1).max(), np.abs(S.k2 - r2).max()))

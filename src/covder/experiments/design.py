@@ -29,12 +29,9 @@ from covder.core.mesh import Mesh
 from covder.core.operators import rotate_90
 from covder.core.progress import track
 from covder.experiments import peers as peer_mod
+from covder.experiments.ablations import operator_energy_matrices
 from covder.reduced.basis import ScalarBasis, VectorBasis
-from covder.reduced.energies import (
-    energy_matrices,
-    field_energies,
-    operator_energy_matrices,
-)
+from covder.reduced.energies import energy_matrices, field_energies
 from covder.shapes import oloid
 
 #: the paper's smallest Dirichlet energy on the unit sphere (Section 5.2)

@@ -4,15 +4,16 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from covder.apps.fluids import (
-    VISCOUS_OPERATORS,
     VORTEX_KINDS,
     CurlProjection,
     FluidModel,
+    Simulation,
     SphereRotation,
     eigenvalue_group,
     harmonic_stream_field,
@@ -27,11 +28,45 @@ from covder.apps.fluids import (
     steady_state_residual,
     tangent_frame,
     track_cores,
-    track_vortices,
     viscous_rate_coefficient,
     vorticity_histogram_distance,
 )
+from covder.experiments.ablations import (
+    face_rotated_gradients,
+    hodge_rate_coefficient,
+    hodge_viscous_form,
+    spectral_poisson_matrix,
+)
 from covder.reduced.basis import ScalarBasis
+
+#: the viscous operators the viscosity experiment compares: the library's deformation
+#: (Killing) operator and, for contrast, the Hodge Laplacian (an ablation)
+VISCOUS_OPERATORS = ("deformation", "hodge")
+#: the rotated gradients and Poisson solves the steady-state table compares: the basis's
+#: own (its construction's name: "whitney" for a Hodge basis, "p1" for a P1 one) and the
+#: paper's J∇̃φ ("face_gradient"); the Galerkin solve and the paper's "spectral" one
+CURLS = ("auto", "whitney", "p1", "face_gradient")
+POISSON = ("galerkin", "spectral")
+
+
+def curl_projection_variant(scalar: ScalarBasis, curl: str = "auto",
+                            poisson: str = "galerkin") -> CurlProjection:
+    """A :class:`~covder.fluids.CurlProjection` of the steady-state table: ``curl``
+    "auto" (or the basis's own, "whitney" / "p1") or the paper's "face_gradient"
+    (:func:`~covder.experiments.ablations.face_rotated_gradients`); ``poisson``
+    "galerkin" or the paper's "spectral"
+    (:func:`~covder.experiments.ablations.spectral_poisson_matrix`)."""
+    if curl not in CURLS:
+        raise ValueError(f"curl must be one of {CURLS}; got {curl!r}")
+    if poisson not in POISSON:
+        raise ValueError(f"poisson must be one of {POISSON}; got {poisson!r}")
+    own = "p1" if scalar.construction == "p1" else "whitney"
+    if curl not in ("auto", own, "face_gradient"):
+        raise ValueError(f"curl={curl!r} needs a {'P1' if curl == 'p1' else 'Hodge'} scalar "
+                         f"basis; this one is {scalar.construction!r}")
+    Z = face_rotated_gradients(scalar) if curl == "face_gradient" else None
+    S = spectral_poisson_matrix(scalar) if poisson == "spectral" else None
+    return CurlProjection(scalar, rotated_gradients=Z, poisson_matrix=S)
 
 
 def steady_states(
@@ -73,19 +108,214 @@ def steady_states(
             raise ValueError(f"n_scalar {n} exceeds the scalar basis ({scalar.size})")
         for curl in curls:
             for method in poisson:
-                P = CurlProjection(scalar.truncated(int(n)), method, curl)
+                sb = scalar.truncated(int(n))
+                P = curl_projection_variant(sb, curl, method)
+                name_of_curl = P.curl if P.curl != "given" else curl
                 for (name, ell), U in fields.items():
                     rows.append({"level": level, "n_faces": mesh.n_faces,
                                  "h": mesh.mean_edge_length, "n_scalar": int(n),
-                                 "curl": P.curl, "poisson": method, "field": name,
+                                 "curl": name_of_curl, "poisson": method, "field": name,
                                  "degree": ell, "residual": steady_state_residual(P, U)})
     return pd.DataFrame(rows)
+
+
+def viscous_form_of(model: FluidModel, operator: str) -> NDArray[np.float64] | None:
+    """The ``viscous_form`` of :func:`covder.fluids.simulate` for a viscous ``operator``
+    of :data:`VISCOUS_OPERATORS`: None (the library's deformation form) or the Hodge
+    ablation."""
+    if operator not in VISCOUS_OPERATORS:
+        raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
+    return hodge_viscous_form(model) if operator == "hodge" else None
+
+
+def rate_coefficient(degree: int, operator: str) -> float:
+    """Analytic velocity decay rate over ν of a degree-ℓ mode on the unit sphere under the
+    viscous ``operator`` (:func:`covder.fluids.viscous_rate_coefficient`,
+    :func:`~covder.experiments.ablations.hodge_rate_coefficient`)."""
+    if operator not in VISCOUS_OPERATORS:
+        raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
+    return (hodge_rate_coefficient(degree) if operator == "hodge"
+            else viscous_rate_coefficient(degree))
+
+
+@dataclass
+class PeriodicFlow:
+    """The runs of :func:`periodic_flow`: the initial state ``a0`` and its ``info``
+    (:func:`periodic_initial_state`), ``t_end``, and per run ``(operator, ν, method,
+    Simulation)`` (operator "none" for the inviscid runs). Its measures:
+    :meth:`rotation` (Figure 13) and :meth:`decay` (the viscosity study)."""
+
+    model: FluidModel
+    a0: NDArray[np.float64]
+    info: dict
+    t_end: float
+    axis: NDArray[np.float64]
+    omega: float
+    degree: int
+    amplitude: float
+    runs: list[tuple[str, float, str, Simulation]]
+
+    def rotation(self, fit_degree: int | None = None):
+        """Figure 13, per frame and inviscid run: the energy ratios, enstrophy; the
+        best-fit rotation angle θ(t) of ω(0) onto ω(t) (:class:`SphereRotation`, fit
+        degree ``degree + 2`` unless given) against the prediction ``(1 - 2/λ) Ω t``,
+        with the relative misfit ``‖ω(t) - ω(0)∘R_{-θ}‖ / ‖ω(t)‖`` (and, for contrast,
+        without rotation). Per method: the Wasserstein distance of the last frame's
+        vorticity histogram from the first.
+
+        Returns
+        -------
+        frames : DataFrame, one row per frame and method (method, time, energy_ratio,
+            norm_ratio, enstrophy_ratio, angle, predicted_angle, angle_error, misfit,
+            misfit_unrotated)
+        summary : DataFrame, one row per method (energy ratio extremes, the paper's
+            ratio, histogram distance, worst misfit, angle error, steps, evaluations,
+            wall time, ...)
+        arrays : dict of arrays for the figure (vertices, faces, times, axis, methods,
+            and per method ``vorticity_{tag}`` (n_frames, F) float32 and
+            ``coefficients_{tag}``, tag = :func:`method_tag`)
+        """
+        import pandas as pd
+
+        model, info = self.model, self.info
+        mesh = model.basis.mesh
+        runs = [(method, sim) for op, _, method, sim in self.runs if op == "none"]
+        rot = None
+        frames, summary = [], []
+        arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                      "axis": info["axis"], "indices": info["indices"],
+                                      "methods": np.array([m for m, _ in runs])}
+        for method, sim in runs:
+            vort = sim.vorticity.astype(np.float64)
+            if rot is None:
+                rot = SphereRotation(mesh, vort[0], info["axis"],
+                                     fit_degree if fit_degree is not None else self.degree + 2)
+                arrays["times"] = sim.times
+            fr = _rotation_frames(method, sim, vort, rot, info["rotation_rate"])
+            w1, w1_rel = vorticity_histogram_distance(mesh, vort[0], vort[-1])
+            summary.append({
+                "method": method, "n_faces": mesh.n_faces, "h": mesh.mean_edge_length,
+                "n_vector": model.size, "n_scalar": model.n_scalar, "degree": self.degree,
+                "amplitude": self.amplitude, "t_end": self.t_end, "period": info["period"],
+                "energy_ratio_min": fr["energy_ratio"].min(),
+                "energy_ratio_max": fr["energy_ratio"].max(),
+                "energy_ratio_end": fr["energy_ratio"].iloc[-1],
+                "norm_ratio_min": fr["norm_ratio"].min(),
+                "norm_ratio_max": fr["norm_ratio"].max(),
+                "enstrophy_ratio_end": fr["enstrophy_ratio"].iloc[-1],
+                "wasserstein": w1, "wasserstein_relative": w1_rel,
+                "misfit_max": fr["misfit"].max(), "misfit_fit": rot.fit_residual,
+                "misfit_unrotated_max": fr["misfit_unrotated"].max(),
+                "angle_error_max": fr["angle_error"].abs().max(),
+                "n_steps": sim.n_steps, "nfev": sim.nfev, "wall_seconds": sim.wall_seconds,
+            })
+            frames.append(fr)
+            tag = method_tag(method)
+            arrays[f"vorticity_{tag}"] = sim.vorticity
+            arrays[f"coefficients_{tag}"] = sim.coefficients
+        return pd.concat(frames, ignore_index=True), pd.DataFrame(summary), arrays
+
+    def decay(self, n_snapshots: int = 4):
+        """The viscosity study, per frame and run: the energy against the continuum
+        solution. The vorticity equation gains ``ν(Δω + 2ω)`` ("deformation", ``2 div
+        Def``) or ``νΔω`` ("hodge"); the perturbation stays in its eigenspace while it
+        rotates, so its energy decays as ``exp(-2ν c_ℓ t)`` and the rotation's as
+        ``exp(-2ν c_1 t)``, c = :func:`rate_coefficient`: with the deformation operator
+        the rigid rotation keeps its energy and the flow relaxes to it; the Hodge
+        Laplacian damps it too. The two parts are measured by splitting the state: the
+        rotation part is the component along the initial rotation's coefficients, the
+        perturbation the rest.
+
+        Returns
+        -------
+        frames : DataFrame, one row per frame and run: surface, n_faces, n_vector,
+            n_scalar, operator ("none" for ν = 0), method, viscosity, time, energy,
+            energy_ratio, energy_ratio_analytic (the continuum curve from the discrete
+            initial split), rotation_energy_ratio, perturbation_energy_ratio, enstrophy,
+            enstrophy_ratio; and per run (repeated): rotation_rate / perturbation_rate
+            (measured, :func:`_log_rate`) with their ``*_analytic``, monotone (energy
+            never rose by more than 1e-12 of its start).
+        arrays : dict: vertices, faces, times, snapshot_index (frame indices), runs
+            (names ``{operator}_{method_tag}_nu{ν:g}``) and per run
+            ``vorticity_{run}`` (n_snapshots, F) float32.
+        """
+        import pandas as pd
+
+        model = self.model
+        mesh = model.basis.mesh
+        aK = model.basis.coefficients(killing_field(mesh, self.axis, self.omega))
+        kdir = model.subspace @ (model.subspace.T @ aK)
+        kdir /= np.linalg.norm(kdir)
+        n_frames = self.runs[0][3].times.size
+        snaps = sorted({int(round(i)) for i in np.linspace(0, n_frames - 1, n_snapshots)})
+        frames, names = [], []
+        arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
+                                      "snapshot_index": np.array(snaps)}
+        for op, nu, method, sim in self.runs:
+            frames.append(_decay_frames(model, op, nu, method, sim, kdir, self.degree))
+            name = f"{op}_{method_tag(method)}_nu{nu:g}"
+            names.append(name)
+            arrays[f"vorticity_{name}"] = sim.vorticity[snaps]
+            arrays.setdefault("times", sim.times)
+        arrays["runs"] = np.array(names)
+        return pd.concat(frames, ignore_index=True), arrays
+
+
+def _rotation_frames(method: str, sim: Simulation, vort: NDArray, rot: SphereRotation,
+                     rate: float):
+    import pandas as pd
+
+    d = sim.diagnostics
+    rows = []
+    for n, t in enumerate(sim.times):
+        pred = (rate * t) % (2 * np.pi)
+        theta, misfit = rot.best_angle(vort[n])
+        err = (theta - pred + np.pi) % (2 * np.pi) - np.pi
+        rows.append({"method": method, "time": t,
+                     "energy_ratio": d["energy_ratio"][n],
+                     "norm_ratio": d["norm_ratio"][n],
+                     "enstrophy_ratio": d["enstrophy"][n] / d["enstrophy"][0],
+                     "angle": theta, "predicted_angle": pred, "angle_error": err,
+                     "misfit": misfit,
+                     "misfit_unrotated": rot.relative_misfit(vort[n] - vort[0], vort[n])})
+    return pd.DataFrame(rows)
+
+
+def _decay_frames(model: FluidModel, op: str, nu: float, method: str, sim: Simulation,
+                  kdir: NDArray, degree: int):
+    import pandas as pd
+
+    mesh = model.basis.mesh
+    A = sim.coefficients
+    d = sim.diagnostics
+    e = d["energy"].to_numpy()
+    ek = (A @ kdir) ** 2
+    ep = e - ek
+    pert = ep[0] > 1e-12 * e[0]  # amplitude 0: no perturbation to measure
+    ck = 0.0 if op == "none" else nu * rate_coefficient(1, op)
+    cp = 0.0 if op == "none" else nu * rate_coefficient(degree, op)
+    analytic = (ek[0] * np.exp(-2 * ck * sim.times) + ep[0] * np.exp(-2 * cp * sim.times))
+    return pd.DataFrame({
+        "surface": "sphere", "n_faces": mesh.n_faces, "n_vector": model.size,
+        "n_scalar": model.n_scalar, "operator": op, "method": method,
+        "viscosity": nu, "time": sim.times, "energy": e, "energy_ratio": e / e[0],
+        "energy_ratio_analytic": analytic / e[0],
+        "rotation_energy_ratio": ek / ek[0],
+        "perturbation_energy_ratio": ep / ep[0] if pert else np.nan,
+        "enstrophy": d["enstrophy"].to_numpy(),
+        "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy(),
+        "rotation_rate": _log_rate(sim.times, ek), "rotation_rate_analytic": ck,
+        "perturbation_rate": _log_rate(sim.times, ep) if pert else np.nan,
+        "perturbation_rate_analytic": cp,
+        "monotone": bool(np.all(np.diff(e) <= 1e-12 * e[0]))})
 
 
 def periodic_flow(
     model: FluidModel,
     methods: list[str] | tuple[str, ...] = ("RK45", "exponential-skew"),
     *,
+    viscosities: list[float] | tuple[float, ...] = (0.0,),
+    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
     degree: int = 2,
     amplitude: float = 0.5,
     periods: float = 1.0,
@@ -97,11 +327,13 @@ def periodic_flow(
     atol: float = 1e-9,
     n_steps: int | None = None,
     time_step: float | None = None,
-    fit_degree: int | None = None,
     progress: Callable[[float, float], None] | None = None,
-):
-    """The periodic solution on the unit sphere (Figure 13), integrated by each of
-    ``methods`` over ``periods`` periods of the vorticity's rotation.
+) -> PeriodicFlow:
+    """The periodic solution on the unit sphere (Figure 13) over ``periods`` periods of
+    the vorticity's rotation, integrated by each of ``methods`` for each ν of
+    ``viscosities`` (0: the inviscid run, once per method; any other ν once per viscous
+    operator of ``operators``); :meth:`PeriodicFlow.rotation` and
+    :meth:`PeriodicFlow.decay` measure the runs.
 
     Why it is periodic: write ``U = J∇ψ``, ``ω = Δψ``, ``ψ = ψ₀ + ψ₁`` with
     ``U₀ = J∇ψ₀`` the rotation Ω about the axis (``ω₀ = 2Ω z``, z along the axis) and
@@ -109,83 +341,28 @@ def periodic_flow(
     ``⟨J∇ψ₁, ∇ψ₁⟩`` vanish, and ``⟨J∇ψ₁, ∇ω₀⟩ = 2⟨U₀, ∇ψ₁⟩``; so
     ``∂ψ₁/∂t = -(1 - 2/λ) ⟨U₀, ∇ψ₁⟩``: ψ₁, and with it ω, turns rigidly about the
     axis at the rate ``(1 - 2/λ) Ω`` while the energy stays fixed.
-
-    Measures per frame and method: the energy ratios, enstrophy; the best-fit
-    rotation angle θ(t) of ω(0) onto ω(t) (:class:`SphereRotation`, fit degree
-    ``degree + 2`` unless given) against the prediction ``(1 - 2/λ) Ω t``, with the
-    relative misfit ``‖ω(t) - ω(0)∘R_{-θ}‖ / ‖ω(t)‖`` (and, for contrast, without
-    rotation). Per method: the Wasserstein distance of the last frame's vorticity
-    histogram from the first.
-
-    Returns
-    -------
-    frames : DataFrame, one row per frame and method (method, time, energy_ratio,
-        norm_ratio, enstrophy_ratio, angle, predicted_angle, angle_error, misfit,
-        misfit_unrotated)
-    summary : DataFrame, one row per method (energy ratio extremes, the paper's
-        ratio, histogram distance, worst misfit, angle error, steps, evaluations,
-        wall time, ...)
-    arrays : dict of arrays for the figure (vertices, faces, times, axis, methods,
-        and per method ``vorticity_{tag}`` (n_frames, F) float32 and
-        ``coefficients_{tag}``, tag = :func:`method_tag`)
     """
-    import pandas as pd
-
     if not periods > 0:
         raise ValueError(f"periods must be positive; got {periods}")
-    mesh = model.basis.mesh
     a0, info = periodic_initial_state(model, degree, amplitude, axis=axis, omega=omega,
                                       seed=seed)
     t_end = float(periods) * info["period"]
-    rot = None
-    frames, summary = [], []
-    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
-                                  "axis": info["axis"], "indices": info["indices"],
-                                  "methods": np.array(list(methods))}
-    for method in methods:
-        sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
-                       n_steps=n_steps, time_step=time_step, progress=progress)
-        vort = sim.vorticity.astype(np.float64)
-        if rot is None:
-            rot = SphereRotation(mesh, vort[0], info["axis"],
-                                 fit_degree if fit_degree is not None else degree + 2)
-            arrays["times"] = sim.times
-        d = sim.diagnostics
-        rows = []
-        for n, t in enumerate(sim.times):
-            pred = (info["rotation_rate"] * t) % (2 * np.pi)
-            theta, misfit = rot.best_angle(vort[n])
-            err = (theta - pred + np.pi) % (2 * np.pi) - np.pi
-            rows.append({"method": method, "time": t,
-                         "energy_ratio": d["energy_ratio"][n],
-                         "norm_ratio": d["norm_ratio"][n],
-                         "enstrophy_ratio": d["enstrophy"][n] / d["enstrophy"][0],
-                         "angle": theta, "predicted_angle": pred, "angle_error": err,
-                         "misfit": misfit,
-                         "misfit_unrotated": rot._rel(vort[n] - vort[0], vort[n])})
-        fr = pd.DataFrame(rows)
-        w1, w1_rel = vorticity_histogram_distance(mesh, vort[0], vort[-1])
-        summary.append({
-            "method": method, "n_faces": mesh.n_faces, "h": mesh.mean_edge_length,
-            "n_vector": model.size, "n_scalar": model.n_scalar, "degree": degree,
-            "amplitude": amplitude, "t_end": t_end, "period": info["period"],
-            "energy_ratio_min": fr["energy_ratio"].min(),
-            "energy_ratio_max": fr["energy_ratio"].max(),
-            "energy_ratio_end": fr["energy_ratio"].iloc[-1],
-            "norm_ratio_min": fr["norm_ratio"].min(),
-            "norm_ratio_max": fr["norm_ratio"].max(),
-            "enstrophy_ratio_end": fr["enstrophy_ratio"].iloc[-1],
-            "wasserstein": w1, "wasserstein_relative": w1_rel,
-            "misfit_max": fr["misfit"].max(), "misfit_fit": rot.fit_residual,
-            "misfit_unrotated_max": fr["misfit_unrotated"].max(),
-            "angle_error_max": fr["angle_error"].abs().max(),
-            "n_steps": sim.n_steps, "nfev": sim.nfev, "wall_seconds": sim.wall_seconds,
-        })
-        frames.append(fr)
-        tag = method_tag(method)
-        arrays[f"vorticity_{tag}"] = sim.vorticity
-        arrays[f"coefficients_{tag}"] = sim.coefficients
-    return pd.concat(frames, ignore_index=True), pd.DataFrame(summary), arrays
+    settings: list[tuple[str, float]] = []
+    for nu in viscosities:
+        nu = float(nu)
+        if not (np.isfinite(nu) and nu >= 0):
+            raise ValueError(f"viscosities must be finite and non-negative; got {nu}")
+        settings += [("none", 0.0)] if nu == 0 else [(op, nu) for op in operators]
+    runs = []
+    for op, nu in settings:
+        form = None if op == "none" else viscous_form_of(model, op)
+        for method in methods:
+            sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
+                           n_steps=n_steps, time_step=time_step, viscosity=nu,
+                           viscous_form=form, progress=progress)
+            runs.append((op, nu, method, sim))
+    return PeriodicFlow(model, a0, info, t_end, np.asarray(axis, dtype=np.float64),
+                        float(omega), int(degree), float(amplitude), runs)
 
 
 def _log_rate(times: NDArray, energy: NDArray) -> float:
@@ -214,9 +391,9 @@ def viscous_decay_rates(
     degree ℓ the rotation about ``axis`` (ℓ = 1, :func:`killing_field`) or ``J∇Y_ℓ``
     (:func:`harmonic_stream_field`), both steady Euler flows, simulated with viscosity
     ν for each method and viscous operator. The measured rate is the log-energy slope
-    (:func:`_log_rate`, velocity rate); the analytic one ν ×
-    :func:`viscous_rate_coefficient`. ``rayleigh_rate`` is ν ``b₀ᵀK_Q b₀ / |b₀|²`` of the
-    initial state (the operator's value, without time stepping).
+    (:func:`_log_rate`, velocity rate); the analytic one ν × :func:`rate_coefficient`.
+    ``rayleigh_rate`` is ν ``b₀ᵀK_Q b₀ / |b₀|²`` of the initial state (the operator's
+    value, without time stepping).
 
     Returns a DataFrame, one row per (operator, method, degree): surface, n_faces, h,
     n_vector, n_scalar, operator, method, degree, viscosity, t_end, analytic_rate,
@@ -232,6 +409,7 @@ def viscous_decay_rates(
         raise ValueError(f"viscosity must be positive and finite; got {viscosity}")
     mesh = model.basis.mesh
     Q = model.subspace
+    forms = {op: viscous_form_of(model, op) for op in operators}
     rows = []
     for ell in degrees:
         U = killing_field(mesh, axis) if int(ell) == 1 else harmonic_stream_field(mesh, ell)
@@ -239,13 +417,13 @@ def viscous_decay_rates(
         b0 = Q.T @ a0
         projected = float(np.linalg.norm(b0) / np.linalg.norm(a0))
         for op in operators:
-            Kq = model.viscous_subspace_matrix(op)
+            Kq = model.viscous_subspace_matrix() if forms[op] is None else forms[op]
             rayleigh = float(b0 @ Kq @ b0 / (b0 @ b0))
-            coef = viscous_rate_coefficient(ell, op)
+            coef = rate_coefficient(ell, op)
             for method in methods:
                 sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
                                time_step=time_step, keep_vorticity=False,
-                               viscosity=viscosity, viscous_operator=op)
+                               viscosity=viscosity, viscous_form=forms[op])
                 e = sim.diagnostics["energy"].to_numpy()
                 rate = _log_rate(sim.times, e)
                 analytic = viscosity * coef
@@ -267,111 +445,6 @@ def viscous_decay_rates(
     return pd.DataFrame(rows)
 
 
-def viscous_periodic_flow(
-    model: FluidModel,
-    viscosities: list[float] | tuple[float, ...] = (0.0, 0.01, 0.05),
-    *,
-    methods: list[str] | tuple[str, ...] = ("exponential-skew",),
-    operators: list[str] | tuple[str, ...] = VISCOUS_OPERATORS,
-    degree: int = 2,
-    amplitude: float = 0.5,
-    periods: float = 1.0,
-    n_frames: int = 41,
-    n_snapshots: int = 4,
-    axis: NDArray | tuple = (0.0, 0.0, 1.0),
-    omega: float = 1.0,
-    seed: int = 0,
-    rtol: float = 1e-6,
-    atol: float = 1e-9,
-    time_step: float | None = None,
-):
-    """The periodic sphere flow of Figure 13 (:func:`periodic_initial_state`: the
-    rotation U₀ plus a degree-ℓ perturbation) with viscosity, for each ν in
-    ``viscosities`` (0 = the inviscid run, once per method), viscous operator and method.
-
-    Continuum solution: the vorticity equation gains ``ν(Δω + 2ω)`` ("deformation",
-    ``2 div Def``) or ``νΔω`` ("hodge"); the perturbation stays in its eigenspace
-    while it rotates (:func:`periodic_flow`), so its energy decays as
-    ``exp(-2ν c_ℓ t)`` and the rotation's as ``exp(-2ν c_1 t)``, c =
-    :func:`viscous_rate_coefficient`: with the deformation operator the rigid rotation
-    keeps its energy and the flow relaxes to it; the Hodge Laplacian damps it too.
-    The two parts are measured by splitting the state: the rotation part is the
-    component along the initial rotation's coefficients, the perturbation the rest.
-
-    Returns
-    -------
-    frames : DataFrame, one row per frame and run: surface, n_faces, n_vector, n_scalar,
-        operator ("none" for ν = 0), method, viscosity, time, energy, energy_ratio,
-        energy_ratio_analytic (the continuum curve from the discrete initial split),
-        rotation_energy_ratio, perturbation_energy_ratio, enstrophy, enstrophy_ratio;
-        and per run (repeated): rotation_rate / perturbation_rate (measured,
-        :func:`_log_rate`) with their ``*_analytic``, monotone (energy never rose by
-        more than 1e-12 of its start).
-    arrays : dict: vertices, faces, times, snapshot_index (frame indices), runs (names
-        ``{operator}_{method_tag}_nu{ν:g}``) and per run ``vorticity_{run}``
-        (n_snapshots, F) float32.
-    """
-    import pandas as pd
-
-    if not periods > 0:
-        raise ValueError(f"periods must be positive; got {periods}")
-    mesh = model.basis.mesh
-    a0, info = periodic_initial_state(model, degree, amplitude, axis=axis, omega=omega,
-                                      seed=seed)
-    aK = model.basis.coefficients(killing_field(mesh, axis, omega))
-    kdir = model.subspace @ (model.subspace.T @ aK)
-    kdir /= np.linalg.norm(kdir)
-    t_end = float(periods) * info["period"]
-    snaps = sorted({int(round(i)) for i in np.linspace(0, n_frames - 1, n_snapshots)})
-    runs: list[tuple[str, float]] = []
-    for nu in viscosities:
-        nu = float(nu)
-        if not (np.isfinite(nu) and nu >= 0):
-            raise ValueError(f"viscosities must be finite and non-negative; got {nu}")
-        runs += [("none", 0.0)] if nu == 0 else [(op, nu) for op in operators]
-    frames = []
-    arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
-                                  "snapshot_index": np.array(snaps)}
-    names = []
-    for op, nu in runs:
-        for method in methods:
-            sim = simulate(model, a0, t_end, n_frames, method, rtol=rtol, atol=atol,
-                           time_step=time_step, viscosity=nu,
-                           viscous_operator="deformation" if op == "none" else op)
-            A = sim.coefficients
-            d = sim.diagnostics
-            e = d["energy"].to_numpy()
-            ek = (A @ kdir) ** 2
-            ep = e - ek
-            pert = ep[0] > 1e-12 * e[0]  # amplitude 0: no perturbation to measure
-            if op == "none":
-                ck = cp = 0.0
-            else:
-                ck = nu * viscous_rate_coefficient(1, op)
-                cp = nu * viscous_rate_coefficient(degree, op)
-            analytic = (ek[0] * np.exp(-2 * ck * sim.times) + ep[0] * np.exp(-2 * cp * sim.times))
-            fr = pd.DataFrame({
-                "surface": "sphere", "n_faces": mesh.n_faces, "n_vector": model.size,
-                "n_scalar": model.n_scalar, "operator": op, "method": method,
-                "viscosity": nu, "time": sim.times, "energy": e, "energy_ratio": e / e[0],
-                "energy_ratio_analytic": analytic / e[0],
-                "rotation_energy_ratio": ek / ek[0],
-                "perturbation_energy_ratio": ep / ep[0] if pert else np.nan,
-                "enstrophy": d["enstrophy"].to_numpy(),
-                "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy(),
-                "rotation_rate": _log_rate(sim.times, ek), "rotation_rate_analytic": ck,
-                "perturbation_rate": _log_rate(sim.times, ep) if pert else np.nan,
-                "perturbation_rate_analytic": cp,
-                "monotone": bool(np.all(np.diff(e) <= 1e-12 * e[0]))})
-            frames.append(fr)
-            name = f"{op}_{method_tag(method)}_nu{nu:g}"
-            names.append(name)
-            arrays[f"vorticity_{name}"] = sim.vorticity[snaps]
-            arrays.setdefault("times", sim.times)
-    arrays["runs"] = np.array(names)
-    return pd.concat(frames, ignore_index=True), arrays
-
-
 def viscosity_experiment(
     model: FluidModel,
     viscosities: list[float] | tuple[float, ...] = (0.0, 0.01, 0.05),
@@ -382,14 +455,18 @@ def viscosity_experiment(
     rate_viscosity: float = 0.05,
     rate_t_end: float = 1.0,
     rate_frames: int = 11,
+    n_snapshots: int = 4,
     **periodic,
 ):
-    """The workflow's viscosity run: :func:`viscous_periodic_flow` (``viscosities``,
-    ``methods``, ``operators`` and the keyword arguments ``periodic``) and
-    :func:`viscous_decay_rates` (``degrees`` at ``rate_viscosity`` up to
-    ``rate_t_end``, same methods and operators). Returns ``(frames, rates, arrays)``."""
-    frames, arrays = viscous_periodic_flow(model, viscosities, methods=methods,
-                                           operators=operators, **periodic)
+    """The workflow's viscosity run: :func:`periodic_flow` (``viscosities``,
+    ``methods``, ``operators`` and the keyword arguments ``periodic``) measured by
+    :meth:`PeriodicFlow.decay` (``n_snapshots``), and :func:`viscous_decay_rates`
+    (``degrees`` at ``rate_viscosity`` up to ``rate_t_end``, same methods and operators).
+    Returns ``(frames, rates, arrays)``."""
+    periodic.setdefault("n_frames", 41)
+    flow = periodic_flow(model, methods, viscosities=viscosities, operators=operators,
+                         **periodic)
+    frames, arrays = flow.decay(n_snapshots)
     step = {k: periodic[k] for k in ("rtol", "atol", "time_step") if k in periodic}
     rates = viscous_decay_rates(model, degrees, rate_viscosity, rate_t_end, methods=methods,
                                 operators=operators, n_frames=rate_frames, **step)
@@ -540,10 +617,9 @@ def vortex_flow(
     :func:`vortex_layout` ``kind`` around ``center`` (frame of :func:`tangent_frame`,
     ``e1`` along ``direction``, normal averaged over ``normal_radius``), start from
     :func:`point_vortex_state` with circulations ``± circulation``, simulate, and
-    track the cores: the single pairs with :func:`track_vortices` (search radius
-    ``radius``, default ``separation / 2``), the triangle and the colliding pairs with
-    :func:`track_cores` (maxima apart by more than ``radius``, default ``separation /
-    4``, so that merged cores show).
+    track the cores with :func:`track_cores` (maxima apart by more than ``radius``:
+    default ``separation / 2`` for the single pairs, ``separation / 4`` for the triangle
+    and the colliding pairs, so that merged cores show).
 
     Per frame (columns of ``frames``): time, energy_ratio, enstrophy_ratio, and for
     each vortex j its position ``x_j, y_j, z_j``, tangent-plane coordinates
@@ -584,7 +660,7 @@ def vortex_flow(
         pos, peak, cores = track_cores(mesh, sim.vorticity, faces, signs, r)
     else:
         r = separation / 2 if radius is None else float(radius)
-        pos, peak = track_vortices(mesh, sim.vorticity, faces, signs, r)
+        pos, peak, _ = track_cores(mesh, sim.vorticity, faces, signs, r)
     d = sim.diagnostics
     out: dict[str, NDArray] = {"time": sim.times, "energy_ratio": d["energy_ratio"].to_numpy(),
                                "enstrophy_ratio": (d["enstrophy"] / d["enstrophy"][0]).to_numpy()}
@@ -606,7 +682,8 @@ def vortex_flow(
         rate = float(np.polyfit(sim.times, ang, 1)[0])
         # two point vortices Γ at distance d in the plane turn at Γ / (π d²)
         summary.update(angle_end=float(ang[-1] - ang[0]), rotation_rate=rate,
-                       planar_rate=circulation / (np.pi * s0**2))
+                       planar_rate=(circulation / (np.pi * s0**2) if sep[0] > 0
+                                    else float("nan")))  # merged at once: no planar rate
     if kind == "counter-rotating pair":
         mid = 0.5 * (pos[:, 0] + pos[:, 1])
         path = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(mid, axis=0), axis=1))]

@@ -11,12 +11,13 @@ import pandas as pd
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from covder.apps.fullres import METHODS, FullResolutionOperator
 from covder.apps.transport import DEFAULT_NORM_THRESHOLD
 from covder.core.checks import check_mesh, check_time
 from covder.core.measures import angle_between, l2_norm, masked_mean
 from covder.core.mesh import Mesh
 from covder.core.resources import measure
+from covder.experiments.ablations import FULLRES_METHODS as METHODS
+from covder.experiments.ablations import full_resolution_variant
 from covder.experiments.convergence import loglog_slope
 from covder.experiments.transport import transport_sphere_experiment
 from covder.reduced.basis import VectorBasis
@@ -73,7 +74,7 @@ def fullres_sphere_experiment(
         disc, stab, mass = METHODS[name]
 
         def run(disc=disc, stab=stab, mass=mass):
-            op = FullResolutionOperator(mesh, U, disc, stab, mass)
+            op = full_resolution_variant(mesh, U, disc, stab, mass)
             t0 = time.perf_counter()
             a0 = op.coefficients(U)
             # one exponential action through the history's times: its last value is
@@ -260,7 +261,7 @@ def fullres_singularity_experiment(
         if name not in METHODS:
             raise ValueError(f"unknown method {name!r}; known: {', '.join(METHODS)}")
         t0 = time.perf_counter()
-        op = FullResolutionOperator(mesh, U, *METHODS[name])
+        op = full_resolution_variant(mesh, U, *METHODS[name])
         a = op.coefficients(V)
         ours = op.field(op.transport_coefficients(a, t))
         add(name, ours, op.field(a), time.perf_counter() - t0)

@@ -1,6 +1,6 @@
 """Parallel-transport experiments: the sphere against the exact transport (Figure 6),
-the irregular sphere (Figure 7), the lemmas' checks, the scalar-basis study and the
-smoothness of transported fields on scans."""
+the irregular sphere (Figure 7), the lemmas' checks and the smoothness of transported
+fields on scans."""
 
 from __future__ import annotations
 
@@ -122,39 +122,6 @@ def transport_sphere_experiment(
             for key, X in (("lines_ours", ours), ("lines_exact", exact)):
                 arrays[key], arrays[key + "_faces"] = trace_both_ways(mesh, X, seeds, None, 150)
     return pd.DataFrame(rows), arrays
-
-
-def scalar_basis_study(
-    basis: VectorBasis,
-    scalar: ScalarBasis,
-    n_scalars: Sequence[int | None] = (50, 100, 200, None),
-    t: float = 2 * np.pi,
-    *,
-    threshold: float = DEFAULT_NORM_THRESHOLD,
-) -> pd.DataFrame:
-    """Figure 6 at the full N_D of ``basis`` for several scalar-basis sizes N_f of
-    the reduced operator (truncations of ``scalar``; None = full resolution). Rows:
-    ``n_scalar`` (0 = full), ``angle_error``, ``norm_ratio``, ``skew_defect``
-    (‖C + Cᵀ‖ / ‖C‖), ``max_real_eig`` (largest real part of C's eigenvalues)."""
-    check_vector_basis(basis)
-    mesh = basis.mesh
-    U, exact = sphere_transport_reference(mesh, t)
-    mask = np.linalg.norm(U, axis=1) > threshold
-    rows = []
-    for ns in n_scalars:
-        if ns is not None and ns > scalar.size:
-            continue
-        b = basis.with_scalar(None if ns is None else scalar.truncated(int(ns)))
-        C = nabla_u_matrix(b, U)
-        ours = mesh.project_to_faces(b.field(sla.expm(t * C) @ b.coefficients(U)))
-        rows.append({
-            "n_d": basis.size, "n_scalar": 0 if ns is None else int(ns),
-            "angle_error": masked_mean(mesh, angle_between(ours, exact), mask),
-            "norm_ratio": l2_norm(mesh, ours) / l2_norm(mesh, U),
-            "skew_defect": float(np.linalg.norm(C + C.T) / np.linalg.norm(C)),
-            "max_real_eig": float(np.linalg.eigvals(C).real.max()),
-        })
-    return pd.DataFrame(rows)
 
 
 # --------------------------------------------------------------------------- lemmas

@@ -11,8 +11,11 @@ The pointwise Jacobian
 ----------------------
 The paper's reduced covariant derivative (eq. 10 with the scalar basis Φ of Section
 5.1) is ``∇̃_U V = P_f Π(D̃_U Π v_c)_c``: project each ambient component ``v_c`` of V on
-Φ, differentiate it with ``D̃_U f = ⟨∇̃f, U⟩`` (``∇̃ = ∇ A``, :func:`covder.face_gradient`),
-project again, then onto the face. Taking for U the three tangential coordinate
+Φ, differentiate it with ``D̃_U f = ⟨∇̃f, U⟩``, project again, then onto the face. The
+gradient ∇̃ is the basis's own (:func:`covder.operators.scalar_gradients`): the paper's
+``∇ A`` (:func:`covder.face_gradient`) for a Hodge basis, the exact gradient of the P1
+functions for a P1 one — the gradient of ∇̃_U, so these energies are those of the
+library's covariant derivative in either construction. Taking for U the three tangential coordinate
 directions ``E_d = P_f e_d`` (the gradients of x, y, z; ``Σ_d E_d E_dᵀ = P_f``, a
 Parseval frame of every tangent plane, smooth and defined everywhere) gives the
 *ambient Jacobian*
@@ -45,16 +48,16 @@ piecewise-constant components (no Π): that converges like h (sphere smallest en
 1.0074 / 1.0036 / 1.0016 at levels 3 / 4 / 5) against h² with the reduced Jacobian
 (0.9956 / 0.9989 / 0.99972, N_f = 100).
 
-The paper's 0.9515
-------------------
-The paper minimises the Frobenius (Hilbert–Schmidt) norm of the k × k *matrix* of ∇V in
-the basis, ``C[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (:func:`covder.nabla_v_matrix`). Since
-``Σ_i Ψ_i Ψ_iᵀ ≈ (k / 2·area) P`` on average, ``‖C‖² ≈ (k / 2·area) ∫‖∇V‖²`` less
-the part of each ``∇̃_{Ψ_i} V`` outside the span of the basis, which is lost.
-:func:`operator_energy_matrices` builds these forms scaled by ``2·area / k``; on the unit
-sphere its smallest value is 0.66–0.89 (it depends on k), below the analytic 1 —
-the paper's "energy loss incurred by our projection on the basis". The pointwise
-form has no such loss.
+Two energy forms (``energy=`` of the design solvers and of the connection Laplacian)
+------------------------------------------------------------------------------------
+``"pointwise"`` is the Jacobian form above (:func:`energy_matrices`), for any basis;
+``"bochner"`` the Weitzenböck form of a P1 basis (:func:`bochner_energy_matrices`: no
+scalar basis, so nothing to converge in N_f; right for raw scans and for open surfaces,
+where the components' Neumann projection converges slowly at the boundary);
+``"auto"`` (the default everywhere, :func:`resolve_energy`) is ``"bochner"`` for a
+tangential P1 basis of an open mesh and ``"pointwise"`` otherwise. The paper's own
+energy, the Hilbert–Schmidt norm of the k × k matrix of ∇V (its 0.9515 on the sphere),
+is an ablation: :func:`covder.experiments.ablations.operator_energy_matrices`.
 """
 
 from __future__ import annotations
@@ -65,29 +68,49 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from covder.core.checks import check_choice
 from covder.core.dec import star0
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
-from covder.core.operators import face_gradient
+from covder.core.operators import face_frames, face_gradient
 from covder.reduced.basis import COEXACT, HARMONIC, ScalarBasis, VectorBasis
+from covder.reduced.operators import scalar_gradients
+
+#: the energy forms of the design solvers and the connection Laplacian (module docstring)
+ENERGIES = ("auto", "pointwise", "bochner")
+
+
+def resolve_energy(basis: VectorBasis, energy: str = "auto") -> str:
+    """``"pointwise"`` or ``"bochner"``: the form ``energy`` stands for in ``basis``
+    (``"auto"``: Bochner for a tangential P1 basis of an open mesh, else pointwise)."""
+    if energy == "operator":
+        raise ValueError("energy='operator' (the paper's Hilbert-Schmidt energy) is an "
+                         "ablation: pass energies=covder.experiments.ablations."
+                         "operator_energy_matrices(basis)")
+    check_choice(energy, ENERGIES, "energy")
+    if energy != "auto":
+        return energy
+    open_tangential = (not basis.mesh.closed and basis.construction == "p1"
+                       and basis.boundary == "tangential")
+    return "bochner" if open_tangential else "pointwise"
+
+
+def design_energies(basis: VectorBasis, energy: str = "auto") -> EnergyMatrices:
+    """The :class:`EnergyMatrices` of ``basis`` in the form ``energy`` (module docstring):
+    :func:`energy_matrices` or :func:`bochner_energy_matrices`."""
+    if resolve_energy(basis, energy) == "bochner":
+        return bochner_energy_matrices(basis)
+    return energy_matrices(basis)
 
 
 # =========================================================================== Jacobians
-def _face_frames(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """(m, 3) × 2: e1 along each face's first edge, e2 = n × e1."""
-    p = mesh.vertices[mesh.faces]
-    e1 = p[:, 1] - p[:, 0]
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    return e1, np.cross(mesh.face_normals, e1)
-
-
 def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64]
                            ) -> NDArray[np.float64]:
     """(N_f, 9 s): scalar coefficients of J_cd for s fields with component coefficients
     ``comp`` (3, N_f, s), column block ``3 c + d``."""
     Phi = sb.functions
     a = sb.mesh.face_areas
-    Gphi = (face_gradient(mesh) @ Phi).reshape(mesh.n_faces, 3, sb.size)
+    Gphi = scalar_gradients(sb)  # the basis's own gradient (covder.operators)
     Dh = [Phi.T @ (a[:, None] * Gphi[:, d, :]) for d in range(3)]  # Π ∂_d on Φ
     return np.concatenate([Dh[d] @ comp[c] for c in range(3) for d in range(3)], axis=1)
 
@@ -99,7 +122,7 @@ def _tangent_jacobians(
     """Yield ``(faces, M)`` over face chunks, M (2, 2, mb, s) with
     ``M[a, b] = ⟨e_b, J e_a⟩``. Reduced (``sb``, ``comp`` (3, N_f, s)) or full
     resolution (``fields`` (s, m, 3))."""
-    e1, e2 = _face_frames(mesh)
+    e1, e2 = (np.ascontiguousarray(e) for e in face_frames(mesh).transpose(1, 0, 2))
     m = mesh.n_faces
     if sb is not None:
         B = _jacobian_coefficients(mesh, sb, comp)
@@ -230,58 +253,12 @@ def frame_dirichlet_matrix(basis: VectorBasis, E1: NDArray[np.float64]) -> NDArr
             Q += sum(W[:, c].T @ (a[:, None] * W[:, c]) for c in range(3))
             continue
         Phi = sb.functions
-        Gphi = (face_gradient(mesh) @ Phi).reshape(mesh.n_faces, 3, sb.size)
-        Dh = Phi.T @ (a[:, None] * np.einsum("fd,fdq->fq", E, Gphi))
+        Dh = Phi.T @ (a[:, None] * np.einsum("fd,fdq->fq", E, scalar_gradients(sb)))
         Cc = basis.component_coefficients()
         B = [Dh @ Cc[c] for c in range(3)]
         N = sum(n[:, c:c + 1] * (Phi @ B[c]) for c in range(3))
         Q += sum(B[c].T @ B[c] for c in range(3)) - N.T @ (a[:, None] * N)
     return 0.5 * (Q + Q.T)
-
-
-def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMatrices:
-    """The paper's energies: Frobenius norms of the k × k operator matrix of ∇V.
-
-    With ``C(V)[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (:func:`covder.nabla_v_matrix`, action
-    convention): ``dirichlet`` ≙ ``‖C‖_F²``, ``killing`` ≙ ``‖C + Cᵀ‖_F²``,
-    ``antisymmetric`` ≙ ``‖C - Cᵀ‖_F²``, each multiplied by ``2·area / k`` so that a
-    field resolved by the basis would score its pointwise energy if nothing of
-    ``∇̃_{Ψ_i} V`` left the span (see the module docstring). Needs a scalar basis.
-
-    Built from the tensor ``X[j, i, l] = ∫⟨∇̃_{Ψ_i} Ψ_l, Ψ_j⟩`` (``X[:, i, :]`` is
-    :func:`covder.nabla_u_matrix` of Ψ_i): cost m·N_f²·k multiply-adds and k³ doubles
-    of memory (k = 200: 64 MB). Measured 2.0 s at 1,280 faces (k = 200, N_f = 100)."""
-    mesh = basis.mesh
-    sb = basis.scalar
-    if sb is None:
-        raise ValueError("operator_energy_matrices needs a reduced basis (n_scalar)")
-    check_sizes(basis.size, basis.n_scalar)
-    k = basis.size
-    a = mesh.face_areas
-    m = mesh.n_faces
-    Phi = sb.functions
-    nf = sb.size
-    Gphi = (face_gradient(mesh) @ Phi).reshape(m, 3, nf)
-    Cc = basis.component_coefficients()
-    aPhi = a[:, None] * Phi
-    X = np.empty((k, k, k))
-    for i0 in range(0, k, chunk):
-        i1 = min(k, i0 + chunk)
-        H = np.einsum("fdq,ifd->fiq", Gphi, basis.fields[i0:i1])  # D̃_{Ψ_i} Φ_q
-        T = (aPhi.T @ H.reshape(m, -1)).reshape(nf, i1 - i0, nf)  # Φᵀ A D̃_{Ψ_i} Φ
-        for ii in range(i1 - i0):
-            X[:, i0 + ii, :] = sum(Cc[c].T @ T[:, ii, :] @ Cc[c] for c in range(3))
-    Xf = X.reshape(k * k, k)  # row (j, i), column l: C(Ψ_l)[j, i]
-    XT = X.transpose(1, 0, 2).reshape(k * k, k)
-    scale = 2.0 * mesh.total_area / k
-    D = scale * (Xf.T @ Xf)
-    S = Xf + XT
-    K = scale * (S.T @ S)
-    S = Xf - XT
-    R = scale * (S.T @ S)
-    rep = sum(Cc[c].T @ Cc[c] for c in range(3))
-    sym = lambda Y: 0.5 * (Y + Y.T)  # noqa: E731
-    return EnergyMatrices(sym(D), sym(K), sym(R), sym(rep), basis.n_scalar)
 
 
 def curvature_density(mesh: Mesh) -> NDArray[np.float64]:

@@ -177,6 +177,14 @@ class ScalarBasis:
         return min(self.size, constant_count(self.mesh, self.boundary))
 
     @property
+    def discretisation(self) -> str:
+        """What every operator of this basis follows (README, Conventions): ``"hodge,
+        <dual> dual"`` (the paper's face gradient, eq. 9) or ``"p1"`` (the exact
+        gradient of the P1 functions), with ``", <boundary>"`` on an open mesh."""
+        rec = f"hodge, {self.dual} dual" if self.construction == "hodge" else "p1"
+        return rec if self.mesh.closed else f"{rec}, {self.boundary}"
+
+    @property
     def vertex_functions(self) -> NDArray[np.float64] | None:
         """``"p1"``: (n, size) the P1 functions whose face averages are ``functions``
         (``vertex_eigenvectors @ L⁻ᵀ``); None for ``"hodge"``."""

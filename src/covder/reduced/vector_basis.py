@@ -366,6 +366,17 @@ class VectorBasis:
 
     # -- representation
     @property
+    def discretisation(self) -> str:
+        """What every operator of this basis follows: the scalar basis's
+        :attr:`~covder.ScalarBasis.discretisation` (``"full resolution"`` without one:
+        the face gradient of the fields' piecewise-constant components); on an open
+        mesh with the fields' ``boundary`` condition."""
+        sb = self.scalar
+        rec = ("full resolution" if sb is None else "p1" if sb.construction == "p1"
+               else f"hodge, {sb.dual} dual")
+        return rec if self.mesh.closed else f"{rec}, {self.boundary}"
+
+    @property
     def scalar(self) -> ScalarBasis | None:
         """The ScalarBasis used for the reduced directional derivative (None = full)."""
         if self._scalar is None and self.n_scalar is not None:

@@ -31,14 +31,16 @@ from covder.apps.design.symmetry import (
     symmetry_matrix,
 )
 from covder.reduced.energies import (
+    ENERGIES,
     EnergyMatrices,
     bochner_energy_matrices,
     check_sizes,
     curvature_density,
+    design_energies,
     energy_matrices,
     field_energies,
     frame_dirichlet_matrix,
-    operator_energy_matrices,
+    resolve_energy,
 )
 
 __all__ = [
@@ -46,6 +48,6 @@ __all__ = [
     "ConstantNormField", "constant_norm_fields", "norm_deviation", "energies_of",
     "MIN_REPRESENTED", "Reflection", "reflection_plane", "reflect_field", "symmetry_matrix",
     "rotate_into", "turning_angles", "geodesic_curvature", "EnergyMatrices", "energy_matrices",
-    "frame_dirichlet_matrix", "operator_energy_matrices", "curvature_density",
-    "bochner_energy_matrices", "field_energies", "check_sizes",
+    "frame_dirichlet_matrix", "curvature_density", "bochner_energy_matrices",
+    "field_energies", "check_sizes", "design_energies", "resolve_energy", "ENERGIES",
 ]

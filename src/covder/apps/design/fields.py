@@ -30,12 +30,7 @@ from numpy.typing import NDArray
 
 from covder.core.mesh import Mesh
 from covder.reduced.basis import VectorBasis
-from covder.reduced.energies import (
-    EnergyMatrices,
-    bochner_energy_matrices,
-    energy_matrices,
-    operator_energy_matrices,
-)
+from covder.reduced.energies import EnergyMatrices, design_energies
 
 __all__ = [
     "smoothest_fields",
@@ -93,19 +88,16 @@ def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64]
     return w, A
 
 
-def energies_of(basis: VectorBasis, energies: EnergyMatrices | None, energy: str
-                 ) -> EnergyMatrices:
+def energies_of(basis: VectorBasis, energies: EnergyMatrices | None, energy: str = "auto"
+                ) -> EnergyMatrices:
+    """``energies`` (checked against ``basis``) or, when None, the basis's
+    :func:`~covder.design.design_energies` in the form ``energy`` ("auto", "pointwise"
+    or "bochner")."""
     if energies is not None:
         if energies.size != basis.size:
             raise ValueError(f"energies are for {energies.size} fields, basis has {basis.size}")
         return energies
-    if energy == "pointwise":
-        return energy_matrices(basis)
-    if energy == "operator":
-        return operator_energy_matrices(basis)
-    if energy == "bochner":
-        return bochner_energy_matrices(basis)
-    raise ValueError(f"energy must be 'pointwise', 'operator' or 'bochner'; got {energy!r}")
+    return design_energies(basis, energy)
 
 
 def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -137,7 +129,7 @@ def _aligned(Q: NDArray[np.float64], basis: VectorBasis, alignment: float
 
 
 def smoothest_fields(
-    basis: VectorBasis, count: int = 1, *, energy: str = "pointwise",
+    basis: VectorBasis, count: int = 1, *, energy: str = "auto",
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
     alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -147,8 +139,9 @@ def smoothest_fields(
     ----------
     basis : VectorBasis (with a scalar basis for the reduced Jacobian, or full)
     count : int
-    energy : "pointwise" (default; :func:`energy_matrices`) or "operator" (the paper's
-        rescaled Hilbert–Schmidt norm; :func:`operator_energy_matrices`).
+    energy : "auto" (default), "pointwise" or "bochner": the energy form
+        (:mod:`covder.reduced.energies`; "auto" is the Bochner form for a tangential P1
+        basis of an open mesh, the pointwise Jacobian form otherwise).
     energies : prebuilt EnergyMatrices (skips assembly)
     min_represented : float
         Refuse minimisers whose represented fraction ``∫|ΠV|² / ∫|V|²`` is lower.
@@ -172,16 +165,15 @@ def smoothest_fields(
 
 
 def killing_fields(
-    basis: VectorBasis, count: int = 1, *, energy: str = "pointwise",
+    basis: VectorBasis, count: int = 1, *, energy: str = "auto",
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
     alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """As-Killing-as-possible fields (Figure 5): minimisers of
-    ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²`` (``energy="operator"``: the paper's ``‖C + Cᵀ‖_F²``,
-    rescaled). Returns ``(fields (count, m, 3), energies (count,))`` as
-    :func:`smoothest_fields`. An exact Killing field scores 0; on the unit sphere three
-    do, and the next value is 4 (the gradients of linear functions). ``alignment`` as
-    in :func:`smoothest_fields`."""
+    ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²`` (``energy`` as in :func:`smoothest_fields`). Returns
+    ``(fields (count, m, 3), energies (count,))`` as :func:`smoothest_fields`. An exact
+    Killing field scores 0; on the unit sphere three do, and the next value is 4 (the
+    gradients of linear functions). ``alignment`` as in :func:`smoothest_fields`."""
     E = energies_of(basis, energies, energy)
     w, A = _lowest(_aligned(E.killing, basis, alignment), count, E.represented,
                    min_represented, "killing_fields", _negative_floor(basis))
@@ -191,7 +183,7 @@ def killing_fields(
 def as_gradient_fields(
     basis: VectorBasis, count: int = 1, *, smoothness: float = 1e-2,
     symmetry: NDArray[np.float64] | None = None, symmetry_weight: float = 0.0,
-    energy: str = "pointwise", energies: EnergyMatrices | None = None,
+    energy: str = "auto", energies: EnergyMatrices | None = None,
     min_represented: float = MIN_REPRESENTED, alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """As-gradient-as-possible fields (Figures 9 and 10): minimisers of
@@ -260,7 +252,7 @@ class ConstantNormField:
 
 def constant_norm_fields(
     basis: VectorBasis, *, smoothness: float = 1e-2, norm_weight: float = 1.0,
-    start: NDArray[np.float64] | None = None, energy: str = "pointwise",
+    start: NDArray[np.float64] | None = None, energy: str = "auto",
     energies: EnergyMatrices | None = None, tol: float = 1e-6, max_iterations: int = 2000,
     min_represented: float = MIN_REPRESENTED,
 ) -> ConstantNormField:
@@ -314,7 +306,6 @@ def constant_norm_fields(
         raise ValueError(f"tol must be > 0 and max_iterations >= 1; got {tol}, "
                          f"{max_iterations}")
     k = basis.size
-    mesh = basis.mesh
     Q = E.antisymmetric + smoothness * E.dirichlet
     if start is None:
         a = basis.coefficients(as_gradient_fields(basis, 1, smoothness=smoothness,
@@ -324,11 +315,31 @@ def constant_norm_fields(
         a = np.asarray(start, dtype=np.float64)
         if a.shape != (k,) or not np.all(np.isfinite(a)) or not np.any(a):
             raise ValueError(f"start must be a finite non-zero ({k},) coefficient vector")
-    a = a / np.linalg.norm(a)
-    mu = float(norm_weight)
+    a, V, history, it, converged = _alternate(basis, Q, a / np.linalg.norm(a),
+                                              float(norm_weight), tol, int(max_iterations))
+    mass = float(a @ a)
+    rho = float(a @ E.represented @ a) / mass
+    if rho < min_represented:
+        raise ValueError(f"constant_norm_fields: only {rho:.3f} of the result's L2 mass is "
+                         f"represented by the scalar basis (need >= {min_represented}); use "
+                         f"more scalar functions (N_f) or fewer fields (N_D)")
+    a_unit = a / np.sqrt(mass)
+    return ConstantNormField(
+        field=basis.field(a_unit), coefficients=a_unit, objective=np.asarray(history),
+        antisymmetric=float(a_unit @ E.antisymmetric @ a_unit),
+        dirichlet=float(a_unit @ E.dirichlet @ a_unit),
+        norm_deviation=norm_deviation(basis.mesh, V), iterations=it, converged=converged)
+
+
+def _alternate(basis: VectorBasis, Q: NDArray[np.float64], a: NDArray[np.float64], mu: float,
+               tol: float, max_iterations: int
+               ) -> tuple[NDArray, NDArray, list[float], int, bool]:
+    """The alternating minimisation of :func:`constant_norm_fields` from the unit
+    coefficients ``a``: ``(a, V(a), objective history, solves, converged)``."""
+    mesh = basis.mesh
     c = 1.0 / np.sqrt(mesh.total_area)
     area = mesh.face_areas[:, None]
-    factor = sla.cho_factor(Q + mu * np.eye(k))
+    factor = sla.cho_factor(Q + mu * np.eye(basis.size))
 
     def nearest(a):
         V = basis.field(a)
@@ -342,7 +353,7 @@ def constant_norm_fields(
     history = [objective(a, V, U)]
     converged = False
     it = 0
-    while it < int(max_iterations):
+    while it < max_iterations:
         a_new = sla.cho_solve(factor, mu * basis.coefficients(U))
         it += 1
         step = np.linalg.norm(a_new - a) / max(np.linalg.norm(a_new), 1e-300)
@@ -355,17 +366,6 @@ def constant_norm_fields(
     if not converged:
         log.warning("constant_norm_fields: no convergence in %d iterations (last relative "
                     "step %.3g > tol %.3g)", it, step, tol)
-    mass = float(a @ a)
-    rho = float(a @ E.represented @ a) / mass
-    if rho < min_represented:
-        raise ValueError(f"constant_norm_fields: only {rho:.3f} of the result's L2 mass is "
-                         f"represented by the scalar basis (need >= {min_represented}); use "
-                         f"more scalar functions (N_f) or fewer fields (N_D)")
-    a_unit = a / np.sqrt(mass)
-    return ConstantNormField(
-        field=basis.field(a_unit), coefficients=a_unit, objective=np.asarray(history),
-        antisymmetric=float(a_unit @ E.antisymmetric @ a_unit),
-        dirichlet=float(a_unit @ E.dirichlet @ a_unit), norm_deviation=norm_deviation(mesh, V),
-        iterations=it, converged=converged)
+    return a, V, history, it, converged
 
 

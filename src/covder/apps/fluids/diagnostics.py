@@ -6,18 +6,26 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from covder.apps.fluids.model import VISCOUS_OPERATORS, euler_rhs
+from covder.apps.fluids.model import VISCOUS_REMOVED
 from covder.apps.fluids.projection import CurlProjection
+from covder.core.checks import removed_keywords
 from covder.core.mesh import Mesh
 from covder.reduced.basis import ScalarBasis
+from covder.reduced.operators import covariant_derivative
 
 
 def steady_state_residual(
     projection: CurlProjection, U: NDArray[np.float64]
 ) -> float:
-    """``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` (area-weighted means) on the mesh."""
-    r = euler_rhs(projection.scalar, U, projection=projection)
-    return mean_norm(projection.mesh, r) / mean_norm(projection.mesh, U)
+    """``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` (area-weighted means) on the mesh, for any
+    tangent face field U (m, 3): the Euler right-hand side of eq. 13 evaluated on the
+    mesh, ∇̃_U U with the projection's scalar basis (:func:`covder.covariant_derivative`),
+    then P_curl. For U in a vector basis, :meth:`FluidModel.rhs` gives the same
+    right-hand side in coefficients."""
+    mesh = projection.mesh
+    U = mesh.check_face_field(U, "U")
+    W = projection.project(covariant_derivative(mesh, U, U, projection.scalar))
+    return mean_norm(mesh, W) / mean_norm(mesh, U)
 
 
 def _clusters(eigenvalues: NDArray[np.float64], rtol: float = 0.05) -> list[tuple[int, int]]:
@@ -60,73 +68,16 @@ def vorticity_histogram_distance(
 
 
 # --------------------------------------------------------------------------- viscosity
-def viscous_rate_coefficient(degree: int, operator: str = "deformation") -> float:
+@removed_keywords(operator=VISCOUS_REMOVED + " (its rate: ℓ(ℓ+1))")
+def viscous_rate_coefficient(degree: int) -> float:
     """Analytic decay rate over ν of the velocity of a divergence-free mode of degree ℓ
-    on the unit sphere (``U = J∇Y_ℓ``; the rotations are ℓ = 1): ``ℓ(ℓ+1) - 2`` for
-    ``2 div Def`` ("deformation": ``-∇*∇ + K_G``, Bochner eigenvalue ``ℓ(ℓ+1) - 1``,
-    Gauss curvature 1) and ``ℓ(ℓ+1)`` for the Hodge Laplacian ("hodge"). The kinetic
-    energy decays at twice the rate."""
+    on the unit sphere (``U = J∇Y_ℓ``; the rotations are ℓ = 1) under ``2 div Def``
+    (the deformation operator, ``-∇*∇ + K_G``: Bochner eigenvalue ``ℓ(ℓ+1) - 1``, Gauss
+    curvature 1): ``ℓ(ℓ+1) - 2``. The kinetic energy decays at twice the rate."""
     ell = int(degree)
     if ell < 1:
         raise ValueError(f"degree must be at least 1; got {degree}")
-    if operator not in VISCOUS_OPERATORS:
-        raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
-    lam = ell * (ell + 1.0)
-    return lam - 2.0 if operator == "deformation" else lam
-
-
-def track_vortices(
-    mesh: Mesh,
-    vorticity: NDArray,
-    start_faces: NDArray | list,
-    signs: NDArray | list,
-    radius: float,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Follow vortex cores through frames of a vorticity function.
-
-    In each frame, vortex j is the extremum (maximum if ``signs[j] > 0``, minimum
-    otherwise) of ω among the faces within ``radius`` of its previous position (the
-    barycenter of ``start_faces[j]`` at frame 0); its position is the centroid of
-    the faces within ``radius`` of that extremum, weighted by area times the part of
-    ``sign · ω`` above half the peak (a sub-face estimate of the core). Faces within
-    ``radius / 2`` of a core already found in the frame are not searched again, so
-    two cores do not collapse onto one when their vortices merge.
-
-    Returns ``positions`` (n_frames, n_vortices, 3) and ``peaks`` (n_frames,
-    n_vortices) (signed extreme vorticity).
-    """
-    from scipy.spatial import cKDTree
-
-    V = np.asarray(vorticity, dtype=np.float64)
-    bary = mesh.barycenters
-    tree = cKDTree(bary)
-    s = np.sign(np.asarray(signs, dtype=np.float64))
-    prev = bary[np.asarray(start_faces, dtype=np.int64)]
-    n, nv = V.shape[0], prev.shape[0]
-    pos = np.empty((n, nv, 3))
-    peak = np.empty((n, nv))
-    for t in range(n):
-        claimed: list[NDArray] = []
-        for j in range(nv):
-            near = np.asarray(tree.query_ball_point(prev[j], radius), dtype=np.int64)
-            if near.size == 0:
-                near = np.array([tree.query(prev[j])[1]])
-            if claimed:  # cores already found this frame keep their faces (no collapse)
-                d = np.min(np.linalg.norm(bary[near, None] - np.array(claimed)[None], axis=2),
-                           axis=1)
-                if np.any(d > radius / 2):
-                    near = near[d > radius / 2]
-            w = s[j] * V[t, near]
-            top = near[int(np.argmax(w))]
-            core = np.asarray(tree.query_ball_point(bary[top], radius), dtype=np.int64)
-            wc = s[j] * V[t, core]
-            wc = np.clip(wc - 0.5 * wc.max(), 0, None) * mesh.face_areas[core]
-            p = (wc @ bary[core]) / wc.sum() if wc.sum() > 0 else bary[top]
-            pos[t, j] = p
-            peak[t, j] = V[t, top]
-            prev[j] = p
-            claimed.append(p)
-    return pos, peak
+    return ell * (ell + 1.0) - 2.0
 
 
 def vorticity_maxima(

@@ -1,5 +1,24 @@
 """Time integration of the reduced Euler (and viscous) model: explicit Runge–Kutta or
-exponential integrators, with energy diagnostics and progress."""
+exponential integrators (:func:`simulate`), with energy diagnostics and progress.
+
+Methods
+-------
+``"RK45"``, ``"DOP853"``
+    :func:`scipy.integrate.solve_ivp` (Dormand–Prince 5(4), the paper's ode45; and
+    8(5,3)) on the full k-dimensional model, adaptive steps with ``rtol``/``atol``
+    (and at most ``max_step``).
+``"exponential"``
+    The exponential integrator the paper proposes: the velocity is advected by
+    ``exp(-h B(U))`` where ``B(U) = P_curl ∇̃_U`` in the basis
+    (:meth:`FluidModel.curl_advection`) restricted to the divergence-free
+    subspace Q, with ``U`` taken at the step's midpoint (``iterations``
+    fixed-point sweeps of ``b₁ = exp(-h B((b₀ + b₁)/2)) b₀``): second order and
+    time-symmetric. ``n_steps`` fixed steps, or steps of at most ``time_step``
+    (default: 0.01 time units), at least 4 per frame.
+``"exponential-skew"``
+    The same with B replaced by its skew-symmetric part, so every step is an
+    orthogonal map: kinetic energy is conserved to round-off.
+"""
 
 from __future__ import annotations
 
@@ -12,13 +31,17 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from covder.apps.fluids.model import VISCOUS_OPERATORS, FluidModel
+from covder.apps.fluids.model import VISCOUS_REMOVED, FluidModel
+from covder.core.checks import check_choice, removed_keywords
 from covder.core.progress import Bar
 
 # --------------------------------------------------------------------------- time stepping
 log = logging.getLogger(__name__)
 
 METHODS = ("RK45", "DOP853", "exponential", "exponential-skew")
+
+#: wall seconds between progress reports (log lines and ``progress`` calls)
+PROGRESS_EVERY = 10.0
 
 
 @dataclass
@@ -92,6 +115,11 @@ class _Progress:
             self.progress(float(t), e)
 
 
+@removed_keywords(
+    viscous_operator=VISCOUS_REMOVED,
+    project="the initial state is always projected on the divergence-free subspace",
+    progress_every=f"progress is logged every PROGRESS_EVERY = {PROGRESS_EVERY:g} s",
+)
 def simulate(
     model: FluidModel,
     a0: NDArray[np.float64],
@@ -101,144 +129,67 @@ def simulate(
     *,
     rtol: float = 1e-6,
     atol: float = 1e-9,
+    max_step: float = np.inf,
     n_steps: int | None = None,
     time_step: float | None = None,
-    max_step: float = np.inf,
     iterations: int = 2,
-    project: bool = True,
+    viscosity: float = 0.0,
+    viscous_form: NDArray[np.float64] | None = None,
     keep_vorticity: bool = True,
     progress: Callable[[float, float], None] | None = None,
-    progress_every: float = 10.0,
-    viscosity: float = 0.0,
-    viscous_operator: str = "deformation",
 ) -> Simulation:
     """Integrate ``da/dt = model.rhs(a) - ν K a`` from ``a0`` to ``t_end``.
 
-    ``viscosity`` ν ≥ 0 (length² / time) and ``viscous_operator`` ("deformation":
-    ``2 div Def U``, the Killing operator; "hodge": the Hodge Laplacian) choose the
-    viscous term K = :meth:`FluidModel.viscous_matrix` (module docstring,
-    "Viscosity"); ν = 0 (default) is the inviscid Euler equation (eq. 13), computed by
-    exactly the same code as without the argument.
+    ``viscosity`` ν ≥ 0 (length² / time) scales the viscous term K = Q K_Q Qᵀ, K_Q the
+    deformation (Killing) form :meth:`FluidModel.viscous_subspace_matrix` (module
+    docstring, "Viscosity") or ``viscous_form``, any symmetric PSD (r, r) form on the
+    divergence-free subspace (the Hodge ablation of the experiments); ν = 0 (default)
+    is the inviscid Euler equation (eq. 13), computed by exactly the same code as
+    without the argument.
 
-    Methods
-    -------
-    ``"RK45"``, ``"DOP853"``
-        :func:`scipy.integrate.solve_ivp` (Dormand–Prince 5(4), the paper's ode45; and
-        8(5,3)) on the full k-dimensional model, adaptive steps with ``rtol``/``atol``
-        (and at most ``max_step``).
-    ``"exponential"``
-        The exponential integrator the paper proposes: the velocity is advected by
-        ``exp(-h B(U))`` where ``B(U) = P_curl ∇̃_U`` in the basis
-        (:meth:`FluidModel.curl_advection`) restricted to the divergence-free
-        subspace Q, with ``U`` taken at the step's midpoint (``iterations``
-        fixed-point sweeps of ``b₁ = exp(-h B((b₀ + b₁)/2)) b₀``): second order and
-        time-symmetric. ``n_steps`` fixed steps, or steps of at most ``time_step``
-        (default: 0.01 time units), at least 4 per frame.
-    ``"exponential-skew"``
-        The same with B replaced by its skew-symmetric part, so every step is an
-        orthogonal map: kinetic energy is conserved to round-off.
-
-    With ν > 0 the exponential methods exponentiate ``B + ν K_Q`` (the viscous term
+    Methods (RK45, DOP853, exponential, exponential-skew): see the module docstring. With
+    ν > 0 the exponential methods exponentiate ``B + ν K_Q`` (the viscous term
     exactly; with the skew B every step is a contraction, so the energy decreases
     monotonically), and RK45 / DOP853 add ``-ν K a`` to the right-hand side.
 
-    ``project`` replaces a0 by its orthogonal projection on the divergence-free
-    subspace first (the removed fraction is logged); the exponential methods always
-    work in that subspace. Progress: ``progress(t, energy)`` and a log line every
-    ``progress_every`` wall seconds. Only the frames touch mesh-sized arrays (the
-    norm ratio and the vorticity field); a step does ``O(k N²)`` work.
+    a0 is replaced by its orthogonal projection on the divergence-free subspace first
+    (the removed fraction is logged). Progress: ``progress(t, energy)`` and a log line
+    every :data:`PROGRESS_EVERY` wall seconds. Only the frames touch mesh-sized arrays
+    (the norm ratio and the vorticity field); a step does ``O(k N²)`` work.
 
     Returns
     -------
     Simulation
     """
     import pandas as pd
-    from scipy.integrate import solve_ivp
 
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}; got {method!r}")
-    a0 = np.asarray(a0, dtype=np.float64)
-    if a0.shape != (model.size,):
-        raise ValueError(f"a0 must have shape ({model.size},); got {a0.shape}")
-    if not np.all(np.isfinite(a0)):
-        raise ValueError("a0 has non-finite entries")
-    if not (np.isfinite(t_end) and t_end > 0):
-        raise ValueError(f"t_end must be positive and finite; got {t_end}")
-    try:
-        viscosity = float(viscosity)
-    except (TypeError, ValueError):
-        raise ValueError(f"viscosity must be a number; got {viscosity!r}") from None
-    if not (np.isfinite(viscosity) and viscosity >= 0):
-        raise ValueError(f"viscosity must be finite and non-negative; got {viscosity}")
-    if viscous_operator not in VISCOUS_OPERATORS:
-        raise ValueError(f"viscous_operator must be one of {VISCOUS_OPERATORS}; "
-                         f"got {viscous_operator!r}")
-    # the viscous form on the subspace, or None: ν = 0 runs exactly the inviscid code
-    Kq = model.viscous_subspace_matrix(viscous_operator) if viscosity > 0 else None
-    n_frames = int(n_frames)
-    if n_frames < 2:
-        raise ValueError(f"n_frames must be at least 2; got {n_frames}")
+    check_choice(method, METHODS, "method")
+    a0, n_frames = _checked_start(model, a0, t_end, n_frames)
+    Kq = _viscous_form(model, viscosity, viscous_form)
     Q = model.subspace
-    if project or method.startswith("exponential"):
-        b0 = Q.T @ a0
-        pa = Q @ b0
-        lost = float(np.linalg.norm(a0 - pa) / max(np.linalg.norm(a0), 1e-300))
-        log.info("initial state projected on the divergence-free subspace: "
-                 "removed %.3g of its norm", lost)
-        a0 = pa
-    e0 = float(a0 @ a0)
+    b0 = Q.T @ a0
+    pa = Q @ b0
+    lost = float(np.linalg.norm(a0 - pa) / max(np.linalg.norm(a0), 1e-300))
+    log.info("initial state projected on the divergence-free subspace: "
+             "removed %.3g of its norm", lost)
+    a0 = pa
     times = np.linspace(0.0, float(t_end), n_frames)
-    report = _Progress(progress, float(t_end), e0, progress_every)
+    report = _Progress(progress, float(t_end), float(a0 @ a0), PROGRESS_EVERY)
     t_start = time.perf_counter()
     info: dict = {"method": method}
     if Kq is not None:
-        info.update(viscosity=viscosity, viscous_operator=viscous_operator)
+        info.update(viscosity=float(viscosity),
+                    viscous_form="deformation" if viscous_form is None else "given")
     if method in ("RK45", "DOP853"):
-        nfev = 0
-
-        def f(t, a):
-            nonlocal nfev
-            nfev += 1
-            report(t, a)
-            if Kq is None:
-                return model.rhs(a)
-            return model.rhs(a) - viscosity * (Q @ (Kq @ (Q.T @ a)))
-
-        sol = solve_ivp(f, (0.0, float(t_end)), a0, method=method, t_eval=times,
-                        rtol=rtol, atol=atol, max_step=max_step)
-        if sol.status != 0:
-            raise RuntimeError(f"solve_ivp ({method}) failed: {sol.message}")
-        A = sol.y.T
-        n_acc = _accepted_steps(method, sol.nfev)
+        A, nfev, n_acc = _integrate_ivp(model, a0, times, method, (rtol, atol, max_step),
+                                        float(viscosity), Kq, report)
         info.update(rtol=rtol, atol=atol, max_step=max_step)
     else:
-        R = model.reduced()
-        skew = method == "exponential-skew"
         per_frame = _steps_per_frame(t_end, n_frames, n_steps, time_step)
         h = float(t_end) / ((n_frames - 1) * per_frame)
-        b = Q.T @ a0
-        B = np.empty((n_frames, b.size))
-        B[0] = b
-        nfev = 0
-        if Kq is None:
-            generator = R.generator
-        else:
-            nuK = viscosity * Kq
-
-            def generator(b, skew):
-                return R.generator(b, skew) + nuK
-
-        for fr in range(1, n_frames):
-            for s in range(per_frame):
-                b1 = sla.expm(-h * generator(b, skew)) @ b
-                nfev += 1
-                for _ in range(iterations):
-                    b1 = sla.expm(-h * generator(0.5 * (b + b1), skew)) @ b
-                    nfev += 1
-                b = b1
-                report(times[fr - 1] + (s + 1) * h, b)
-            B[fr] = b
-        A = B @ Q.T
+        A, nfev = _integrate_exponential(model, a0, times, h, per_frame, iterations,
+                                         method == "exponential-skew",
+                                         None if Kq is None else float(viscosity) * Kq, report)
         n_acc = (n_frames - 1) * per_frame
         info.update(step=h, iterations=iterations)
     wall = time.perf_counter() - t_start
@@ -249,6 +200,97 @@ def simulate(
     return Simulation(times=times, coefficients=A, diagnostics=pd.DataFrame(diag),
                       vorticity=vort, method=method, n_steps=n_acc, nfev=nfev,
                       wall_seconds=wall, info=info)
+
+
+def _checked_start(model: FluidModel, a0: NDArray, t_end: float, n_frames: int
+                   ) -> tuple[NDArray[np.float64], int]:
+    a0 = np.asarray(a0, dtype=np.float64)
+    if a0.shape != (model.size,):
+        raise ValueError(f"a0 must have shape ({model.size},); got {a0.shape}")
+    if not np.all(np.isfinite(a0)):
+        raise ValueError("a0 has non-finite entries")
+    if not (np.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be positive and finite; got {t_end}")
+    if int(n_frames) < 2:
+        raise ValueError(f"n_frames must be at least 2; got {n_frames}")
+    return a0, int(n_frames)
+
+
+def _viscous_form(model: FluidModel, viscosity: float, form: NDArray | None
+                  ) -> NDArray[np.float64] | None:
+    """The (r, r) viscous form on the subspace, or None: ν = 0 runs exactly the
+    inviscid code."""
+    try:
+        nu = float(viscosity)
+    except (TypeError, ValueError):
+        raise ValueError(f"viscosity must be a number; got {viscosity!r}") from None
+    if not (np.isfinite(nu) and nu >= 0):
+        raise ValueError(f"viscosity must be finite and non-negative; got {nu}")
+    if nu == 0:
+        return None
+    if form is None:
+        return model.viscous_subspace_matrix()
+    r = model.subspace.shape[1]
+    form = np.asarray(form, dtype=np.float64)
+    if form.shape != (r, r):
+        raise ValueError(f"viscous_form must be ({r}, {r}) (the divergence-free subspace); "
+                         f"got {form.shape}")
+    return form
+
+
+def _integrate_ivp(model: FluidModel, a0: NDArray, times: NDArray, method: str,
+                   tolerances: tuple[float, float, float], viscosity: float,
+                   Kq: NDArray | None, report: _Progress) -> tuple[NDArray, int, int]:
+    """solve_ivp on the full model: (frames (n, k), evaluations, accepted steps)."""
+    from scipy.integrate import solve_ivp
+
+    rtol, atol, max_step = tolerances
+    Q = model.subspace
+    nfev = 0
+
+    def f(t, a):
+        nonlocal nfev
+        nfev += 1
+        report(t, a)
+        if Kq is None:
+            return model.rhs(a)
+        return model.rhs(a) - viscosity * (Q @ (Kq @ (Q.T @ a)))
+
+    sol = solve_ivp(f, (0.0, float(times[-1])), a0, method=method, t_eval=times,
+                    rtol=rtol, atol=atol, max_step=max_step)
+    if sol.status != 0:
+        raise RuntimeError(f"solve_ivp ({method}) failed: {sol.message}")
+    return sol.y.T, nfev, _accepted_steps(method, sol.nfev)
+
+
+def _integrate_exponential(model: FluidModel, a0: NDArray, times: NDArray, h: float,
+                           per_frame: int, iterations: int, skew: bool,
+                           nuK: NDArray | None, report: _Progress) -> tuple[NDArray, int]:
+    """The exponential integrators on the subspace: (frames (n, k), evaluations)."""
+    R = model.reduced()
+    Q = model.subspace
+    b = Q.T @ a0
+    B = np.empty((times.size, b.size))
+    B[0] = b
+    nfev = 0
+    if nuK is None:
+        generator = R.generator
+    else:
+
+        def generator(b, skew):
+            return R.generator(b, skew) + nuK
+
+    for fr in range(1, times.size):
+        for s in range(per_frame):
+            b1 = sla.expm(-h * generator(b, skew)) @ b
+            nfev += 1
+            for _ in range(iterations):
+                b1 = sla.expm(-h * generator(0.5 * (b + b1), skew)) @ b
+                nfev += 1
+            b = b1
+            report(times[fr - 1] + (s + 1) * h, b)
+        B[fr] = b
+    return B @ Q.T, nfev
 
 
 def method_tag(method: str) -> str:

@@ -16,9 +16,10 @@ Sign conventions (tested in ``tests/test_fluids.py``)
   rotation ``Ω e_z × x`` of the unit sphere has vorticity ``+2Ω z``.
 * The curl is taken weakly against the scalar basis,
   ``ω_a = ∫ curl(X) φ_a = -∫⟨X, Z_a⟩`` with ``Z_a`` the discrete ``J∇φ_a``; the
-  vorticity function is ``Σ ω_a φ_a``. Two discrete ``Z_a`` are offered (``curl=``):
+  vorticity function is ``Σ ω_a φ_a``. ``Z_a`` follows the scalar basis's construction
+  (:class:`CurlProjection`):
 
-  ``"whitney"``
+  ``"whitney"`` (a Hodge basis)
       ``Z_a = -♯(⋆1⁻¹ d1ᵀ φ_a)``: the co-exact 1-form of the face function φ_a
       (DEC, the same construction as the co-exact fields of
       :class:`~covder.VectorBasis`), turned into a face field by the Whitney sharp.
@@ -26,27 +27,24 @@ Sign conventions (tested in ``tests/test_fluids.py``)
       face, as in Polthier and Preuss (2003). The fields Z_a are then exactly the
       basis's co-exact fields, so P_curl restricted to the vector basis is an exact
       orthogonal projector, on any mesh.
-  ``"p1"``
+  ``"p1"`` (a P1 basis)
       ``Z_a = J∇φ_a`` with φ_a the piecewise-linear function behind the face function
       of a P1 :class:`~covder.ScalarBasis` (its ``vertex_functions``): exactly the
       co-exact fields of a P1 :class:`~covder.VectorBasis`, so P_curl restricted to
       that basis is again an exact orthogonal projector, on any triangulation.
-      ``"auto"`` (the default) picks ``"p1"`` for a P1 scalar basis, ``"whitney"``
-      otherwise.
-  ``"face_gradient"``
-      ``Z_a = J∇̃φ_a`` with the paper's gradient of face functions
-      ``∇̃ = ∇_CR A`` (:func:`covder.face_gradient`): the Polthier–Preuss rotation on
-      edges (circulation around each edge's diamond) tested against ``A φ_a``. It
-      kills piecewise-linear gradient fields exactly, but ``∇̃`` of a face function
-      carries O(h^0.5) face-to-face noise; on irregular scans (pymeshlab's cow) the
-      squared cosines between span Z and the vector basis drop to 0.25-0.84, so the
-      "projection" shrinks the flow.
-* Poisson solve ("Δs = -ω", Δ the PSD Laplacian): ``poisson="galerkin"`` (default)
-  solves ``K s = -ω`` with the stiffness ``K_ab = ∫⟨Z_a, Z_b⟩``, which makes
-  ``P_curl X = Σ s_a Z_a`` the exact L²-orthogonal projection of face fields onto
-  ``span{Z_a}`` (idempotent, self-adjoint); ``poisson="spectral"`` divides by the
-  basis eigenvalues, ``s_a = -ω_a / λ_a`` (the paper's wording). The constant
-  (a = 0) is skipped in both.
+
+  The paper's ``Z_a = J∇̃φ_a`` with the face gradient ``∇̃ = ∇_CR A`` is an ablation
+  (:func:`covder.experiments.ablations.face_rotated_gradients`): the Polthier–Preuss
+  rotation on edges tested against ``A φ_a``. It kills piecewise-linear gradient fields
+  exactly, but ``∇̃`` of a face function carries O(h^0.5) face-to-face noise; on
+  irregular scans (pymeshlab's cow) the squared cosines between span Z and the vector
+  basis drop to 0.25-0.84, so the "projection" shrinks the flow.
+* Poisson solve ("Δs = -ω", Δ the PSD Laplacian): ``K s = -ω`` with the stiffness
+  ``K_ab = ∫⟨Z_a, Z_b⟩``, which makes ``P_curl X = Σ s_a Z_a`` the exact L²-orthogonal
+  projection of face fields onto ``span{Z_a}`` (idempotent, self-adjoint); dividing by
+  the basis eigenvalues, ``s_a = -ω_a / λ_a`` (the paper's wording), is an ablation
+  (:func:`covder.experiments.ablations.spectral_poisson_matrix`). The constant (a = 0)
+  is skipped in both.
 * Kinetic energy is ``∫‖U‖²`` (no factor ½); for ``U = Σ a_i Ψ_i`` it is ``|a|²``.
 * On surfaces of genus g > 0 the 2g harmonic fields are divergence-free too; the
   paper's ``J∇s`` misses them, :class:`FluidModel` adds them (``harmonic=True``).
@@ -95,10 +93,12 @@ the design module) and returned as ``Q K_Q Qᵀ`` (:meth:`FluidModel.viscous_mat
 For divergence-free U, ``∫2|Def U|² = ∫ω² - 2∫K_G|U|²`` (Bochner; K_G the Gauss
 curvature), so on the unit sphere ``2 div Def(J∇Y_ℓ) = -(ℓ(ℓ+1) - 2) J∇Y_ℓ``: the
 rotations (ℓ = 1, Killing fields) are not damped, ℓ = 2 decays at 4ν, ℓ = 3 at 10ν
-(the energy at twice those rates). For contrast ``viscous_operator="hodge"`` uses the
-Hodge Laplacian, ``aᵀ K a = ∫ω²`` (vorticity on Φ; for divergence-free U the Hodge
-energy is the enstrophy), i.e. the vorticity equation ``∂ω/∂t = ... + νΔω``: rate
-ν ℓ(ℓ+1), which wrongly damps the rigid rotation at 2ν on the sphere.
+(the energy at twice those rates). For contrast the Hodge Laplacian, ``aᵀ K a = ∫ω²``
+(vorticity on Φ; for divergence-free U the Hodge energy is the enstrophy), i.e. the
+vorticity equation ``∂ω/∂t = ... + νΔω``, gives the rate ν ℓ(ℓ+1), which wrongly damps
+the rigid rotation at 2ν on the sphere; it is an ablation
+(:func:`covder.experiments.ablations.hodge_viscous_form`, passed to
+:func:`simulate` as ``viscous_form``).
 
 The linear term is treated exactly by the exponential integrators: it joins the
 generator, ``b₁ = exp(-h (B((b₀+b₁)/2) + ν K_Q)) b₀`` (the same midpoint iteration).
@@ -119,56 +119,21 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from covder.apps.fluids.projection import CurlProjection, curl_projection
+from covder.apps.fluids.projection import CURL_REMOVED, POISSON_REMOVED, CurlProjection
+from covder.core.checks import removed_keywords
 from covder.reduced.basis import HARMONIC, ScalarBasis, VectorBasis
 from covder.reduced.energies import energy_matrices
-from covder.reduced.operators import covariant_derivative, resolve_gradient, scalar_gradients
+from covder.reduced.operators import GRADIENT_REMOVED, scalar_gradients
 
-__all__ = [
-    "FluidModel",
-    "euler_rhs",
-    "VISCOUS_OPERATORS",
-]
+__all__ = ["FluidModel"]
 
 log = logging.getLogger(__name__)
 
-#: viscous terms of :func:`simulate` (module docstring, "Viscosity")
-VISCOUS_OPERATORS = ("deformation", "hodge")
-
-
-def euler_rhs(
-    basis: VectorBasis | ScalarBasis,
-    U: NDArray[np.float64],
-    *,
-    projection: CurlProjection | None = None,
-    poisson: str = "galerkin",
-    curl: str = "auto",
-    gradient: str = "auto",
-) -> NDArray[np.float64]:
-    """The Euler right-hand side ``-P_curl(∇̃_U U)`` (eq. 13) on the mesh: (F, 3).
-
-    ``∇̃_U U`` is :func:`covder.covariant_derivative` with the basis's scalar basis
-    (``basis.scalar``; a :class:`~covder.ScalarBasis` may be passed directly), and
-    P_curl is :class:`CurlProjection` (built here from ``poisson`` and ``curl``
-    unless ``projection`` is given). The result lies in ``span{Z_a}`` (the rotated
-    gradients); it is not projected on the vector basis. Mesh-sized work: inside a
-    time loop use :class:`FluidModel`, whose :meth:`~FluidModel.rhs` equals the
-    basis coefficients of this (to round-off; ``harmonic=False`` on genus > 0).
-
-    Parameters
-    ----------
-    basis : VectorBasis (with a scalar basis) or ScalarBasis
-    U : (F, 3) float64, tangent to the faces (checked)
-    projection : CurlProjection, optional
-    poisson : "galerkin" or "spectral"
-    curl : "auto", "whitney", "p1" or "face_gradient" (see :class:`CurlProjection`)
-    gradient : "auto", "face" or "p1": the gradient in D̃_U, as :meth:`FluidModel.build`
-    """
-    P = projection if projection is not None else curl_projection(basis, poisson, curl)
-    mesh = P.mesh
-    U = mesh.check_face_field(U, "U")
-    W = covariant_derivative(mesh, U, U, P.scalar, gradient=gradient)
-    return -P.project(W)
+#: what replaces the removed viscous-operator keywords
+VISCOUS_REMOVED = ("the viscous term is the deformation (Killing) operator 2 div Def; the "
+                   "Hodge Laplacian, for contrast, is an ablation: "
+                   "simulate(..., viscous_form=covder.experiments.ablations.hodge_viscous_form"
+                   "(model))")
 
 
 # --------------------------------------------------------------------------- reduced
@@ -197,6 +162,28 @@ def _directional_tensor(
     return out
 
 
+def _scalar_of(basis: VectorBasis, scalar: ScalarBasis | int | None,
+               viscous_scalar: ScalarBasis | None) -> ScalarBasis:
+    """The scalar basis Φ of :meth:`FluidModel.build` (checked)."""
+    if scalar is None or isinstance(scalar, (int, np.integer)):
+        sb = basis.scalar
+        if sb is None:
+            raise ValueError("the basis has no scalar basis: pass scalar=ScalarBasis(...)")
+        if scalar is not None:
+            sb = sb.truncated(int(scalar))
+    else:
+        sb = scalar
+    if sb.mesh.n_faces != basis.mesh.n_faces:
+        raise ValueError(f"the scalar basis has {sb.mesh.n_faces} faces, the vector "
+                         f"basis {basis.mesh.n_faces}")
+    if sb.size < 2:
+        raise ValueError("the fluid model needs at least 2 scalar functions")
+    if viscous_scalar is not None and viscous_scalar.mesh.n_faces != basis.mesh.n_faces:
+        raise ValueError(f"viscous_scalar has {viscous_scalar.mesh.n_faces} faces, the "
+                         f"vector basis {basis.mesh.n_faces}")
+    return sb
+
+
 @dataclass
 class FluidModel:
     """The Euler equations (eq. 13) reduced to a :class:`~covder.VectorBasis`.
@@ -216,8 +203,6 @@ class FluidModel:
         Computed on first use (``O(F N² k)``): the right-hand side of the solve_ivp
         methods needs it; the exponential methods use the advection tensor of the
         divergence-free subspace instead (``O(F r³)``, built directly from the mesh).
-    gradient : str
-        The resolved gradient of the scalar functions in D̃_U, "face" or "p1".
     components : (3, N, k) float64
         ``C_c = Φᵀ A_f Ψ^(c)``: scalar coefficients of the fields' ambient components.
     curl_components : (3, N, N) float64
@@ -251,37 +236,38 @@ class FluidModel:
     stream_fields: NDArray[np.float64]
     poisson: NDArray[np.float64]
     harmonic: NDArray[np.float64]
-    poisson_method: str = "galerkin"
     threshold: float = 0.5
     left: NDArray[np.float64] = field(default=None, repr=False)
     projection_eigenvalues: NDArray[np.float64] = field(default=None, repr=False)
     subspace: NDArray[np.float64] = field(default=None, repr=False)
     build_seconds: float = 0.0
     viscous_scalar: ScalarBasis | None = field(default=None, repr=False)
-    gradient: str = "face"
     stream: ScalarBasis | None = field(default=None, repr=False)
-    _viscous: dict = field(default_factory=dict, repr=False)
+    _viscous: NDArray[np.float64] | None = field(default=None, repr=False)
     _directional: NDArray[np.float64] | None = field(default=None, repr=False)
     _reduced: _Reduced | None = field(default=None, repr=False)
 
     # -- construction
     @classmethod
+    @removed_keywords(curl=CURL_REMOVED, poisson=POISSON_REMOVED, gradient=GRADIENT_REMOVED)
     def build(
         cls,
         basis: VectorBasis,
         scalar: ScalarBasis | int | None = None,
         *,
-        poisson: str = "galerkin",
-        curl: str = "auto",
         harmonic: bool = True,
         threshold: float = 0.5,
         viscous_scalar: ScalarBasis | None = None,
-        gradient: str = "auto",
         stream: ScalarBasis | None = None,
+        projection: CurlProjection | None = None,
     ) -> FluidModel:
         """Precompute the reduced model: the projection, the components and the
         subspace, ``O(F N k)``; the directional tensor (``O(F N² k)``) and the subspace's
         advection tensor (``O(F r³)``) are computed when a method first needs them.
+        Everything follows the scalar basis Φ's construction: its gradient in D̂_i
+        (:func:`covder.operators.scalar_gradients`; for a P1 basis D̂_i is exactly skew
+        for every divergence-free field, so the advection generator on the subspace is
+        skew by construction) and its rotated gradients in P_curl (:class:`CurlProjection`).
 
         Parameters
         ----------
@@ -290,7 +276,6 @@ class FluidModel:
             The scalar basis Φ (None: ``basis.scalar``; an int truncates it). A vector
             basis saved with another ``n_scalar`` can be reused: only the fields are
             taken from it.
-        poisson : "galerkin" or "spectral"
         harmonic : bool
             Add the harmonic fields to the divergence-free projection (genus > 0).
         threshold : float in (0, 1)
@@ -303,60 +288,39 @@ class FluidModel:
             level 3, N_f = 36, ℓ = 5: 7.7-7.9 instead of 28; with 64 functions
             26.0-26.2, the lower groups unchanged to 3e-4), so pass a larger basis
             (on the same mesh) when the top modes matter.
-        gradient : "auto", "face" or "p1"
-            Gradient of the scalar functions in the directional tensor D̂_i
-            (:func:`covder.operators.scalar_gradients`): "auto" is the exact P1 gradient
-            for a P1 scalar basis — then D̂_i is exactly skew for every divergence-free
-            field, so the advection generator on the subspace is skew by construction —
-            and the paper's face gradient ∇̃ = ∇_CR A otherwise.
         stream : ScalarBasis, optional
             The stream functions of P_curl (:class:`CurlProjection`; default: Φ on a
             closed mesh, a Dirichlet P1 basis of Φ's size on an open one).
+        projection : CurlProjection, optional
+            A prebuilt P_curl on Φ (the experiments' ablations; ``stream`` is then
+            its own).
         """
         if not 0.0 < threshold < 1.0:
             raise ValueError(f"threshold must be in (0, 1); got {threshold}")
-        if scalar is None or isinstance(scalar, (int, np.integer)):
-            sb = basis.scalar
-            if sb is None:
-                raise ValueError("the basis has no scalar basis: pass scalar=ScalarBasis(...)")
-            if scalar is not None:
-                sb = sb.truncated(int(scalar))
-        else:
-            sb = scalar
-        if sb.mesh.n_faces != basis.mesh.n_faces:
-            raise ValueError(f"the scalar basis has {sb.mesh.n_faces} faces, the vector "
-                             f"basis {basis.mesh.n_faces}")
-        if sb.size < 2:
-            raise ValueError("the fluid model needs at least 2 scalar functions")
-        if viscous_scalar is not None and viscous_scalar.mesh.n_faces != basis.mesh.n_faces:
-            raise ValueError(f"viscous_scalar has {viscous_scalar.mesh.n_faces} faces, the "
-                             f"vector basis {basis.mesh.n_faces}")
+        sb = _scalar_of(basis, scalar, viscous_scalar)
         t0 = time.perf_counter()
         mesh = basis.mesh
         basis = basis.with_scalar(sb)  # the same fields, with Φ as their scalar basis
-        P = CurlProjection(sb, poisson, curl, stream=stream)
+        if projection is None:
+            projection = CurlProjection(sb, stream=stream)
+        elif projection.scalar is not sb:
+            raise ValueError("projection must be built on the model's scalar basis")
+        P = projection
         a = mesh.face_areas
         wPhiT = (sb.functions * a[:, None]).T  # (N, F)
         Cc = np.stack([wPhiT @ basis.fields[:, :, c].T for c in range(3)])  # (3, N, k)
         E = np.stack([P.component_products(wPhiT, c) for c in range(3)])  # (3, N, N)
         M = sum(P.component_products(basis.fields[:, :, c] * a, c) for c in range(3))  # (k, N)
-        H = np.zeros((basis.size, 0))
-        if harmonic:
-
-            H = np.eye(basis.size)[:, basis.kinds == HARMONIC]
-
-        # "p1" (auto for a P1 scalar basis): the exact gradients of the P1 functions, so
-        # every D̂_i of a divergence-free field is exactly skew (Lemma 4 discretely)
+        H = np.eye(basis.size)[:, basis.kinds == HARMONIC] if harmonic else np.zeros(
+            (basis.size, 0))
         model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
                     stream_fields=M, poisson=P.poisson_matrix, harmonic=H,
-                    poisson_method=poisson, threshold=threshold,
-                    viscous_scalar=viscous_scalar, gradient=resolve_gradient(sb, gradient),
-                    stream=P.stream)
+                    threshold=threshold, viscous_scalar=viscous_scalar, stream=P.stream)
         model._init_derived()
         model.build_seconds = time.perf_counter() - t0
         log.info("FluidModel(k=%d, N_f=%d, F=%d, %s): built in %.2f s; divergence-free "
-                 "subspace r = %d (%d harmonic)", basis.size, sb.size, mesh.n_faces, poisson,
-                 model.build_seconds, model.subspace.shape[1], H.shape[1])
+                 "subspace r = %d (%d harmonic)", basis.size, sb.size, mesh.n_faces,
+                 sb.discretisation, model.build_seconds, model.subspace.shape[1], H.shape[1])
         return model
 
     def _init_derived(self) -> None:
@@ -376,10 +340,10 @@ class FluidModel:
         self.subspace = np.ascontiguousarray(Q)
 
     def scalar_gradients(self) -> NDArray[np.float64]:
-        """(F, 3, N): the gradients of the scalar functions in D̃_U (:attr:`gradient`;
-        recomputed, cheap: one sparse product)."""
-
-        return scalar_gradients(self.scalar, self.gradient)
+        """(F, 3, N): the gradients of the scalar functions in D̃_U (the scalar basis's
+        own, :func:`covder.operators.scalar_gradients`; recomputed, cheap: one sparse
+        product)."""
+        return scalar_gradients(self.scalar)
 
     @property
     def directional(self) -> NDArray[np.float64]:
@@ -446,8 +410,10 @@ class FluidModel:
     # -- the equation
     def rhs(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
         """``da/dt`` = coefficients of ``-P_curl(∇̃_U U)`` for ``U = Ψ a``: (k,) -> (k,).
-        Cost ``O(k N²)``; equals the Ψ-coefficients of :func:`euler_rhs` (to
-        round-off) when ``harmonic`` is off or the surface has genus 0."""
+        Cost ``O(k N²)``; equals the Ψ-coefficients of the mesh-level
+        ``-P_curl(∇̃_U U)`` (:func:`~covder.fluids.steady_state_residual` measures its
+        norm for any field) to round-off when ``harmonic`` is off or the surface has
+        genus 0."""
         Dm = self.directional_matrix(a)
         return -sum(self.left[c] @ (Dm @ (self.components[c] @ a)) for c in range(3))
 
@@ -457,46 +423,37 @@ class FluidModel:
         return _advection_tensor(self, np.eye(self.size)).transpose(1, 0, 2)
 
     # -- viscosity
-    def viscous_subspace_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
+    @removed_keywords(operator=VISCOUS_REMOVED)
+    def viscous_subspace_matrix(self) -> NDArray[np.float64]:
         """The viscous form on the divergence-free subspace Q, (r, r) symmetric PSD:
-        ``bᵀ K_Q b = ∫ 2|Def U|² = ½∫‖∇U + ∇Uᵀ‖²`` for ``U = Ψ Q b`` ("deformation")
-        or ``∫ω²`` ("hodge"); units |U|² / length² (module docstring, "Viscosity").
-        Cached. "deformation" is half the Killing form of
+        ``bᵀ K_Q b = ∫ 2|Def U|² = ½∫‖∇U + ∇Uᵀ‖²`` for ``U = Ψ Q b``; units |U|² /
+        length² (module docstring, "Viscosity"). Cached. Half the Killing form of
         :func:`covder.design.energy_matrices` of the r fields ``Ψ Q`` with the reduced
         Jacobian on :attr:`viscous_scalar` (default Φ; one mesh-sized pass,
-        ``O(F N r)``); "hodge" is ``Qᵀ M Mᵀ Q`` from the vorticity coefficients
-        ``-Mᵀ a``."""
-        if operator not in VISCOUS_OPERATORS:
-            raise ValueError(f"viscous_operator must be one of {VISCOUS_OPERATORS}; "
-                             f"got {operator!r}")
-        if operator not in self._viscous:
+        ``O(F N r)``)."""
+        if self._viscous is None:
             t0 = time.perf_counter()
             Q = self.subspace
-            if operator == "hodge":
-                W = self.stream_fields.T @ Q  # (N, r): vorticity coefficients (sign irrelevant)
-                K = W.T @ W
-            else:
+            b = self.basis
+            sb = self.scalar if self.viscous_scalar is None else self.viscous_scalar
+            # the subspace's fields as a basis of their own: energy_matrices reads only
+            # the fields and their scalar-basis components (r <= N_f - 1 + 2 genus, so
+            # its N_D < 3 (N_f - 1) check passes even when k > 3 (N_f - 1))
+            sub = VectorBasis.from_fields(b.mesh, np.einsum("kr,kfc->rfc", Q, b.fields),
+                                          scalar=sb)
+            K = 0.5 * energy_matrices(sub).killing
+            self._viscous = 0.5 * (K + K.T)
+            log.info("viscous form on the %d-dimensional subspace: %.2f s", Q.shape[1],
+                     time.perf_counter() - t0)
+        return self._viscous
 
-                b = self.basis
-                sb = self.scalar if self.viscous_scalar is None else self.viscous_scalar
-                # the subspace's fields as a basis of their own: energy_matrices reads only
-                # the fields and their scalar-basis components (r <= N_f - 1 + 2 genus, so
-                # its N_D < 3 (N_f - 1) check passes even when k > 3 (N_f - 1))
-                sub = VectorBasis.from_fields(b.mesh, np.einsum("kr,kfc->rfc", Q, b.fields),
-                                              scalar=sb)
-                K = 0.5 * energy_matrices(sub).killing
-            self._viscous[operator] = 0.5 * (K + K.T)
-            log.info("viscous form %s on the %d-dimensional subspace: %.2f s", operator,
-                     Q.shape[1], time.perf_counter() - t0)
-        return self._viscous[operator]
-
-    def viscous_matrix(self, operator: str = "deformation") -> NDArray[np.float64]:
+    @removed_keywords(operator=VISCOUS_REMOVED)
+    def viscous_matrix(self) -> NDArray[np.float64]:
         """K (k, k), symmetric PSD, of the viscous term ``da/dt = ... - ν K a``:
-        ``Q K_Q Qᵀ`` (:meth:`viscous_subspace_matrix`), so ``aᵀ K a = ∫2|Def U|²``
-        ("deformation") or ``∫ω²`` ("hodge") for divergence-free ``U = Ψ a``, and K
-        vanishes off the divergence-free subspace."""
+        ``Q K_Q Qᵀ`` (:meth:`viscous_subspace_matrix`), so ``aᵀ K a = ∫2|Def U|²`` for
+        divergence-free ``U = Ψ a``, and K vanishes off the divergence-free subspace."""
         Q = self.subspace
-        return Q @ self.viscous_subspace_matrix(operator) @ Q.T
+        return Q @ self.viscous_subspace_matrix() @ Q.T
 
     # -- diagnostics
     def vorticity_coefficients(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -517,11 +474,6 @@ class FluidModel:
     def velocity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
         """The face field ``U = Ψ a`` (F, 3) (mesh-sized)."""
         return self.basis.field(a)
-
-    def stream_state(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Basis coefficients (k,) of ``J∇̃ s`` for a stream function s with scalar
-        coefficients (N,)."""
-        return self.stream_fields @ s
 
     def vorticity_state(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
         """Basis coefficients (k,) of the flow ``J∇̃ s``, ``Δs = -ω``, whose vorticity
@@ -571,7 +523,7 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     tmp = np.empty((mesh.n_faces, r))
     for c in range(3):
         A = (Phi @ (Q.T @ model.left[c]).T) * w  # (F, r)
-        g = scalar_gradients(model.scalar, model.gradient, model.components[c] @ Q)
+        g = scalar_gradients(model.scalar, model.components[c] @ Q)
         H = [np.ascontiguousarray(g[:, d, :]) for d in range(3)]  # (F, r) each
         for i in range(r):
             np.multiply(P[0][:, i, None], H[0], out=W)

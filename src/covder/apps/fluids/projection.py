@@ -1,5 +1,5 @@
 """The divergence-free projection P_curl of face fields onto rotated gradients of a
-ScalarBasis (Section 5.3), Galerkin or spectral Poisson solves."""
+ScalarBasis (Section 5.3): the basis's own rotated gradients, a Galerkin Poisson solve."""
 
 from __future__ import annotations
 
@@ -8,12 +8,17 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.core import dec
-from covder.core.operators import face_gradient
+from covder.core.checks import removed_keywords
 from covder.reduced.basis import ScalarBasis, VectorBasis
 
-POISSON = ("galerkin", "spectral")
-
-CURLS = ("auto", "whitney", "p1", "face_gradient")
+#: what replaces the removed keywords of the projection and the fluid model
+CURL_REMOVED = ("the rotated gradients follow the scalar basis's construction ('p1': J∇φ "
+                "of its P1 functions, 'hodge': the Whitney sharp of the co-exact 1-form); "
+                "the paper's J∇̃φ is an ablation, rotated_gradients="
+                "covder.experiments.ablations.face_rotated_gradients(scalar)")
+POISSON_REMOVED = ("the Poisson solve is the Galerkin one (an exact L² projection); the "
+                   "paper's spectral solve is an ablation, poisson_matrix="
+                   "covder.experiments.ablations.spectral_poisson_matrix(scalar)")
 
 
 # --------------------------------------------------------------------------- mesh level
@@ -27,29 +32,28 @@ class CurlProjection:
     Parameters
     ----------
     scalar : ScalarBasis
-    poisson : "galerkin" or "spectral"
-        How ``Δs = -ω`` is solved.
-    curl : "auto", "whitney", "p1" or "face_gradient"
-        Which discrete ``Z_a``: the Whitney sharp of the co-exact 1-form
-        ``-⋆1⁻¹ d1ᵀ φ_a``, ``J∇φ_a`` of the P1 functions behind a P1 scalar basis, or
-        ``J∇̃φ_a`` with the paper's face gradient; "auto": "p1" for a P1 scalar
-        basis, else "whitney".
+        Its construction picks the discrete ``Z_a`` (:attr:`curl`): ``J∇φ_a`` of the P1
+        functions behind a P1 basis (``"p1"``), the Whitney sharp of the co-exact 1-form
+        ``-⋆1⁻¹ d1ᵀ φ_a`` for a Hodge one (``"whitney"``): in both, exactly the co-exact
+        fields of the vector basis of the same construction.
     stream : ScalarBasis, optional
-        The stream functions whose rotated gradients are the Z_a (P1, curl "p1"); by
-        default ``scalar`` on a closed mesh. On an open mesh the default is a
-        Dirichlet P1 basis of the same size (``scalar`` itself if it is one): ψ = 0
-        on the boundary makes every ``J∇ψ`` tangent to it, so P_curl projects onto
-        the divergence-free fields with a no-penetration wall (U·n = 0); the flows
-        circulating around the other boundary loops are the vector basis's harmonic
-        fields (``harmonic=True`` in :class:`FluidModel`). Vorticity coefficients are
-        then taken against the stream functions (``ω_a = ∫ curl(X) ψ_a``, no boundary
-        term since ψ_a = 0 there).
+        The stream functions whose rotated gradients are the Z_a (P1); by default
+        ``scalar`` on a closed mesh. On an open mesh the default is a Dirichlet P1 basis
+        of the same size (``scalar`` itself if it is one): ψ = 0 on the boundary makes
+        every ``J∇ψ`` tangent to it, so P_curl projects onto the divergence-free fields
+        with a no-penetration wall (U·n = 0); the flows circulating around the other
+        boundary loops are the vector basis's harmonic fields (``harmonic=True`` in
+        :class:`FluidModel`). Vorticity coefficients are then taken against the stream
+        functions (``ω_a = ∫ curl(X) ψ_a``, no boundary term since ψ_a = 0 there).
+    rotated_gradients : (N, F, 3) float64, optional
+        Other ``Z_a`` (the ablations of :mod:`covder.experiments.ablations`; :attr:`curl`
+        is then ``"given"``).
+    poisson_matrix : (N, N) float64, optional
+        Another ``S`` (default: the Galerkin solve ``S = -K⁺`` of the stiffness, which
+        makes P_curl the exact L²-orthogonal projection onto ``span{Z_a}``).
 
     Attributes
     ----------
-    gradients : (F, 3, N) float64
-        ``∇̃ φ_a`` (:func:`covder.face_gradient`), tangent to the faces; the
-        directional derivative ``D̃_U φ_a = ⟨∇̃φ_a, U⟩`` (eq. 9) uses them.
     rotated_gradients : (N, F, 3) float64
         ``Z_a``, tangent to the faces.
     stiffness : (N, N) float64
@@ -57,20 +61,15 @@ class CurlProjection:
         component).
     """
 
-    def __init__(self, scalar: ScalarBasis, poisson: str = "galerkin",
-                 curl: str = "auto", *, stream: ScalarBasis | None = None) -> None:
-        if poisson not in POISSON:
-            raise ValueError(f"poisson must be one of {POISSON}; got {poisson!r}")
-        if curl not in CURLS:
-            raise ValueError(f"curl must be one of {CURLS}; got {curl!r}")
-        if curl == "auto":
-            curl = "p1" if scalar.construction == "p1" else "whitney"
-        if curl == "p1" and scalar.construction != "p1":
-            raise ValueError("curl='p1' needs a P1 scalar basis (construction='p1'); got "
-                             f"construction={scalar.construction!r}")
+    @removed_keywords(curl=CURL_REMOVED, poisson=POISSON_REMOVED)
+    def __init__(self, scalar: ScalarBasis, *, stream: ScalarBasis | None = None,
+                 rotated_gradients: NDArray[np.float64] | None = None,
+                 poisson_matrix: NDArray[np.float64] | None = None) -> None:
+        curl = ("given" if rotated_gradients is not None
+                else "p1" if scalar.construction == "p1" else "whitney")
         self.scalar = scalar
         self.mesh = scalar.mesh
-        self.poisson = poisson
+        #: the discrete rotated gradients: "p1", "whitney" or "given"
         self.curl = curl
         mesh = self.mesh
         if stream is None:
@@ -79,7 +78,8 @@ class CurlProjection:
                 n_inner = int(np.sum(~mesh.boundary_vertex_mask))
                 stream = ScalarBasis(mesh, min(scalar.size, n_inner), boundary="dirichlet")
         if stream is not scalar and (stream.construction != "p1" or curl != "p1"):
-            raise ValueError("a separate stream basis needs P1 bases and curl='p1'")
+            raise ValueError("a separate stream basis needs P1 bases (and their rotated "
+                             "gradients)")
         if stream.mesh.n_faces != mesh.n_faces:
             raise ValueError(f"the stream basis has {stream.mesh.n_faces} faces, the mesh "
                              f"{mesh.n_faces}")
@@ -89,13 +89,14 @@ class CurlProjection:
         # have no rotated gradient
         self._skip = stream.n_constants
         Phi = scalar.functions
-        self._gradients: NDArray[np.float64] | None = None
         # curl "p1": Z = (J∇ hat functions) @ vertex functions, kept factored so that the
         # (N, N) products below cost O(V N²) instead of O(F N²)
         self._jgrad: list[sp.csr_matrix] | None = None
-        if curl == "face_gradient":
-            Z = np.cross(mesh.face_normals[:, :, None], self.gradients, axis=1)  # J = n ×
-            Z = Z.transpose(2, 0, 1)
+        if rotated_gradients is not None:
+            Z = np.asarray(rotated_gradients, dtype=np.float64)
+            if Z.shape != (stream.size, mesh.n_faces, 3):
+                raise ValueError(f"rotated_gradients must have shape ({stream.size}, "
+                                 f"{mesh.n_faces}, 3); got {Z.shape}")
         elif curl == "p1":
 
             G = dec.p1_gradient(mesh).tocoo()
@@ -128,15 +129,8 @@ class CurlProjection:
             Zw = self._flat(self.rotated_gradients)
             a3 = np.repeat(mesh.face_areas, 3)
             self.stiffness = (Zw * a3) @ Zw.T
-        self._solver = self._poisson_matrix()
-
-    @property
-    def gradients(self) -> NDArray[np.float64]:
-        """(F, 3, N) ``∇̃ φ_a`` (computed on first use)."""
-        if self._gradients is None:
-            self._gradients = (face_gradient(self.mesh) @ self.scalar.functions).reshape(
-                self.mesh.n_faces, 3, -1)
-        return self._gradients
+        self._solver = self._poisson_matrix() if poisson_matrix is None else np.asarray(
+            poisson_matrix, dtype=np.float64)
 
     def component_products(self, W: NDArray[np.float64], c: int) -> NDArray[np.float64]:
         """(n, N) ``Σ_f W[i, f] (Z_b)_c(f)`` for (n, F) face weights W and component c
@@ -151,16 +145,12 @@ class CurlProjection:
         return X.reshape(X.shape[0], -1)
 
     def _poisson_matrix(self) -> NDArray[np.float64]:
-        """(N, N) S with ``s = S ω`` solving ``Δs = -ω`` (the constants skipped)."""
+        """(N, N) Galerkin S with ``s = S ω`` solving ``K s = -ω`` (the constants skipped)."""
         N = self.stream.size
         k = self._skip
         S = np.zeros((N, N))
-        if N == k:
-            return S
-        if self.poisson == "galerkin":
+        if N > k:
             S[k:, k:] = -np.linalg.inv(self.stiffness[k:, k:])
-        else:
-            S[k:, k:] = -np.diag(1.0 / self.stream.eigenvalues[k:])
         return S
 
     @property
@@ -192,11 +182,9 @@ class CurlProjection:
         return self.rotated_gradient(self.stream_coefficients(self.vorticity_coefficients(X)))
 
 
-def curl_projection(basis: VectorBasis | ScalarBasis, poisson: str,
-                     curl: str) -> CurlProjection:
+def curl_projection(basis: VectorBasis | ScalarBasis) -> CurlProjection:
+    """The :class:`CurlProjection` of a ScalarBasis, or of a VectorBasis's scalar basis."""
     sb = basis if isinstance(basis, ScalarBasis) else basis.scalar
     if sb is None:
         raise ValueError("the fluid solver needs a reduced scalar basis (VectorBasis n_scalar)")
-    return CurlProjection(sb, poisson, curl)
-
-
+    return CurlProjection(sb)

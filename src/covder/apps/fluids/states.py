@@ -72,8 +72,8 @@ def periodic_initial_state(
     α is a seeded random direction scaled so that ``‖Σ α_i J∇̃φ_i‖ = amplitude ‖U₀‖``
     (L² norms of the basis projections).
 
-    In the continuum (see the module's derivation in :func:`periodic_flow`) ``U₀`` is
-    steady and the stream function of the second part is carried by the rotation
+    In the continuum (derivation: :func:`covder.experiments.fluids.periodic_flow`) ``U₀``
+    is steady and the stream function of the second part is carried by the rotation
     ``(1 - 2/λ) U₀``, λ = ℓ(ℓ + 1): the vorticity turns rigidly about ``axis`` at the
     angular speed ``(1 - 2/λ) Ω``.
 
@@ -135,7 +135,7 @@ class SphereRotation:
         sw = np.sqrt(self.area)[:, None]
         coef, *_ = np.linalg.lstsq(B * sw, f * sw[:, 0], rcond=None)
         fit = B @ coef
-        self.fit_residual = self._rel(f - fit, f)
+        self.fit_residual = self.relative_misfit(f - fit, f)
         self.P = np.zeros((degree + 1, mesh.n_faces))
         self.Q = np.zeros((degree + 1, mesh.n_faces))
         for (m, j, part), c, col in zip(keys, coef, cols, strict=True):
@@ -145,7 +145,8 @@ class SphereRotation:
             self.Q[m] += c * (other if part == 0 else -other)
         self.m = np.arange(degree + 1)
 
-    def _rel(self, d: NDArray, f: NDArray) -> float:
+    def relative_misfit(self, d: NDArray, f: NDArray) -> float:
+        """``‖d‖ / ‖f‖`` in the area-weighted L² norm of face functions (dimensionless)."""
         return float(np.sqrt(self.area @ d**2 / max(self.area @ f**2, 1e-300)))
 
     def rotated(self, theta: float) -> NDArray[np.float64]:

@@ -69,7 +69,7 @@ def bench_curvature(levels: Iterable[int] = (3, 4, 5, 6), n_scalar: int = 200) -
             ("covder", f"shape_operator P1 N_f={p1.size}", partial(shape_operator, mesh, p1),
              mesh.face_areas, rf1, rf2),
             ("covder", f"shape_operator face-based N_f={sb.size}",
-             partial(shape_operator, mesh, sb, normals="face", gradient="face"),
+             partial(shape_operator, mesh, sb),  # a Hodge basis: the face-based variant
              mesh.face_areas, rf1, rf2),
             ("covder", "shape_operator full", partial(shape_operator, mesh, None),
              mesh.face_areas, rf1, rf2),
@@ -187,7 +187,7 @@ def benchmark(
     tasks = [("simulate", 0.0)]
     if viscosity > 0:
         t0 = time.perf_counter()
-        model.viscous_subspace_matrix("deformation")
+        model.viscous_subspace_matrix()
         rows.append({"task": "viscous_form", "method": "", **base, "n_steps": 0, "nfev": 0,
                      "seconds": time.perf_counter() - t0, "energy_drift": np.nan})
         tasks.append(("simulate_viscous", float(viscosity)))

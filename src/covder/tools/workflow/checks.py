@@ -11,7 +11,7 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["check_keys", "check_values", "unknown_keys", "MOVED"]
+__all__ = ["check_keys", "check_values", "unknown_keys", "MOVED", "REMOVED"]
 
 #: The flat keys of Figures 2-8 before they moved into a block per figure (an old
 #: --configfile overlay is told where each went).
@@ -26,6 +26,14 @@ MOVED = {
     "fig07_vector_basis_size": "fig07.vector_basis_size", "fig07_n_scalar": "fig07.n_scalar",
     "fig08_level": "fig08.level", "fig08_vector_basis_size": "fig08.vector_basis_size",
     "fig08_n_scalar": "fig08.n_scalar", "fig08_lams": "fig08.lams",
+}
+
+#: Keys that are no longer settings, and why (issue 22: the discretisation follows the
+#: bases; the paper's variants are ablations of the experiments that compare them).
+REMOVED = {
+    "fluids.model": "the fluid model follows the bases' construction (gradient, rotated "
+                    "gradients) and solves Poisson by Galerkin; the steady-state table "
+                    "compares the paper's variants: fluids.steady.curls, fluids.steady.poisson",
 }
 
 
@@ -68,6 +76,9 @@ def check_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
     for dotted, known in unknown:
         if dotted in MOVED:
             hints.append(f"{dotted!r} (now {MOVED[dotted]!r})")
+            continue
+        if dotted in REMOVED:
+            hints.append(f"{dotted!r} (removed: {REMOVED[dotted]})")
             continue
         parent, _, key = dotted.rpartition(".")
         close = difflib.get_close_matches(key, known, n=1)
