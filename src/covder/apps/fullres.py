@@ -45,7 +45,7 @@ Stabilisation
 Neither matrix is skew in its area inner product M, so exp(t C) can grow: at 20,480
 faces the unstabilised face matrix has eigenvalues with real parts up to ≈ 2.5
 (measured) and ``‖Γ̃U‖ / ‖U‖`` blows up. For a divergence-free U, ∇_U is
-skew-adjoint (Lemma 4) and the exact flow an isometry; ``stabilise="skew"`` keeps
+skew-adjoint (Lemma 4) and the exact flow an isometry; the skew stabilisation keeps
 that property exactly by replacing C with its M-skew part (always, in the library)
 
     ``C_s = ½ (C − M⁻¹ Cᵀ M)``,   i.e. ``M C_s = ½ (M C − (M C)ᵀ)``.
@@ -319,7 +319,7 @@ class FullResolutionOperator:
     def norm(self, a: NDArray[np.float64]) -> float:
         """The operator's own L² norm ``sqrt(aᵀ M a)`` (length · |V|), the one the
         skew transport conserves exactly: M = diag(area) (``"face"``), the consistent
-        or lumped mass, or ``Q⁻¹`` for ``mass="corrected"`` (by conjugate gradients
+        or lumped mass, or ``Q⁻¹`` for the corrected mass (by conjugate gradients
         to 1e-12; Q is well conditioned)."""
         a = np.asarray(a, dtype=np.float64)
         if self.mass is not None:
@@ -336,7 +336,7 @@ class FullResolutionOperator:
         return self._gen @ np.asarray(a, dtype=np.float64)
 
     def skew_defect(self) -> float:
-        """``‖MC + (MC)ᵀ‖_F / ‖MC‖_F``: 0 (to round-off) after ``stabilise="skew"``."""
+        """``‖MC + (MC)ᵀ‖_F / ‖MC‖_F``: 0 (to round-off) for a skew operator."""
         MC = self.matrix if self.parts.on_vertices else self.mass @ self.matrix
         return float(sp.linalg.norm(MC + MC.T) / sp.linalg.norm(MC))
 
@@ -356,7 +356,7 @@ class FullResolutionOperator:
         spaced times from 0 to t.
 
         ``method``: ``"expm_multiply"`` (Al-Mohy & Higham 2011, scipy; any C),
-        ``"chebyshev"`` (only for ``stabilise="skew"``: C is M-skew with spectrum in
+        ``"chebyshev"`` (only for a skew operator: C is M-skew with spectrum in
         ``i[-ρ, ρ]``, and ``exp(tC) = J₀(τ) + 2 Σ_k J_k(τ) W_k`` with ``τ = tρ``,
         ``W_{k+1} = (2/ρ) C W_k + W_{k-1}`` (Jacobi–Anger; real arithmetic), about
         ``τ`` products: for the consistent mass every product is a sparse solve,

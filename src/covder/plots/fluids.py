@@ -377,7 +377,7 @@ def fig_viscosity(
     dpi: int = 150,
 ) -> Figure:
     """Viscous against inviscid flow on the unit sphere, from the saved results of
-    :func:`covder.experiments.fluids.viscous_periodic_flow` (``frames``, ``arrays``) and
+    :meth:`covder.experiments.fluids.PeriodicFlow.decay` (``frames``, ``arrays``) and
     :func:`covder.experiments.fluids.viscous_decay_rates` (``rates``).
 
     Top: vorticity snapshots of the inviscid run and of the largest ν with each
