@@ -58,20 +58,21 @@ def _callables(module):
                     yield f"{module.__name__}.{name}.{attr}", func
 
 
-def selector_keywords() -> dict[str, set[str]]:
-    """Qualified name -> its selector keywords, over the public API (module docstring)."""
-    found: dict[str, set[str]] = {}
+def _selectors():
+    """(qualified name, [selector parameters]) over the public API (module docstring)."""
     for module in public_modules():
         for qual, obj in _callables(module):
             try:
                 params = inspect.signature(obj).parameters.values()
             except (TypeError, ValueError):
                 continue
-            keys = {p.name for p in params if isinstance(p.default, str)
-                    and p.annotation in ("str", str) and p.name not in LABELS}
-            if keys:
-                found[qual] = keys
-    return found
+            yield qual, [p for p in params if isinstance(p.default, str)
+                         and p.annotation in ("str", str) and p.name not in LABELS]
+
+
+def selector_keywords() -> dict[str, set[str]]:
+    """Qualified name -> its selector keywords."""
+    return {qual: {p.name for p in params} for qual, params in _selectors() if params}
 
 
 def test_at_most_six_selector_keywords():
@@ -88,15 +89,9 @@ def test_one_default_per_selector():
     """One spelling for one idea: a selector has the same default in every signature
     (``method`` names the integrator of different tools and is exempt)."""
     defaults: dict[str, set[str]] = {}
-    for module in public_modules():
-        for _, obj in _callables(module):
-            try:
-                params = inspect.signature(obj).parameters.values()
-            except (TypeError, ValueError):
-                continue
-            for p in params:
-                if p.name in SELECTORS and isinstance(p.default, str):
-                    defaults.setdefault(p.name, set()).add(p.default)
+    for _, params in _selectors():
+        for p in params:
+            defaults.setdefault(p.name, set()).add(p.default)
     mixed = {k: v for k, v in defaults.items() if len(v) > 1 and k not in {"method", "boundary"}}
     assert mixed == {}
     # boundary: "neumann" for scalar functions, "tangential" for vector fields

@@ -2,21 +2,10 @@
 Compare two runs' result tables: the reproducibility check behind the robustness tests
 and the SLURM-vs-local cluster test.
 
-The code lives in the layered package; this module re-exports its public names with
-plain imports (no import hook)."""
+The code lives in the layered package; this module re-exports its public names
+(``__all__``) with a plain import, no import hook."""
 
 from __future__ import annotations
 
-from covder.tools.compare import (
-    TIMING_COLUMNS,
-    compare_table_dirs,
-    compare_tables,
-    is_timing_column,
-)
-
-__all__ = [
-    "TIMING_COLUMNS",
-    "is_timing_column",
-    "compare_tables",
-    "compare_table_dirs",
-]
+from covder.tools.compare import *  # noqa: F403  (its __all__)
+from covder.tools.compare import __all__  # noqa: F401

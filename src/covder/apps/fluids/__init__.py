@@ -27,7 +27,7 @@ from covder.apps.fluids.integrate import (
     simulate,
 )
 from covder.apps.fluids.model import FluidModel
-from covder.apps.fluids.projection import CurlProjection, curl_projection
+from covder.apps.fluids.projection import CurlProjection
 from covder.apps.fluids.states import (
     VORTEX_KINDS,
     SphereRotation,
@@ -40,7 +40,7 @@ from covder.apps.fluids.states import (
 )
 
 __all__ = [
-    "CurlProjection", "curl_projection", "FluidModel", "Simulation", "simulate",
+    "CurlProjection", "FluidModel", "Simulation", "simulate",
     "steady_state_residual", "killing_field", "harmonic_stream_field", "eigenvalue_group",
     "mean_norm", "periodic_initial_state", "SphereRotation", "vorticity_histogram_distance",
     "tangent_frame", "place_vortices", "point_vortex_state", "vorticity_maxima",
@@ -52,6 +52,7 @@ __all__ = [
 REMOVED = {
     "euler_rhs": "the Euler right-hand side is FluidModel.rhs (in basis coefficients); "
                  "steady_state_residual measures it on the mesh for any field",
+    "curl_projection": "CurlProjection(scalar) (a VectorBasis's: CurlProjection(basis.scalar))",
     "track_vortices": "track_cores follows the cores of every configuration (pairs too)",
     "VISCOUS_OPERATORS": "the viscous term is the deformation operator; the Hodge one is "
                          "covder.experiments.ablations.hodge_viscous_form",

@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from covder.core import dec
 from covder.core.checks import removed_keywords
-from covder.reduced.basis import ScalarBasis, VectorBasis
+from covder.reduced.basis import ScalarBasis
 
 #: what replaces the removed keywords of the projection and the fluid model
 CURL_REMOVED = ("the rotated gradients follow the scalar basis's construction ('p1': J∇φ "
@@ -180,11 +180,3 @@ class CurlProjection:
     def project(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
         """``P_curl X = J ∇̃ s``, ``Δs = -curl X``: (F, 3) -> (F, 3)."""
         return self.rotated_gradient(self.stream_coefficients(self.vorticity_coefficients(X)))
-
-
-def curl_projection(basis: VectorBasis | ScalarBasis) -> CurlProjection:
-    """The :class:`CurlProjection` of a ScalarBasis, or of a VectorBasis's scalar basis."""
-    sb = basis if isinstance(basis, ScalarBasis) else basis.scalar
-    if sb is None:
-        raise ValueError("the fluid solver needs a reduced scalar basis (VectorBasis n_scalar)")
-    return CurlProjection(sb)
