@@ -15,9 +15,10 @@ The paper's reduced covariant derivative (eq. 10 with the scalar basis Φ of Sec
 gradient ∇̃ is the basis's own (:func:`covder.operators.scalar_gradients`): the paper's
 ``∇ A`` (:func:`covder.face_gradient`) for a Hodge basis, the exact gradient of the P1
 functions for a P1 one — the gradient of ∇̃_U, so these energies are those of the
-library's covariant derivative in either construction. Taking for U the three tangential coordinate
-directions ``E_d = P_f e_d`` (the gradients of x, y, z; ``Σ_d E_d E_dᵀ = P_f``, a
-Parseval frame of every tangent plane, smooth and defined everywhere) gives the
+library's covariant derivative in either construction. Taking for U the three
+tangential coordinate directions ``E_d = P_f e_d`` (the gradients of x, y, z;
+``Σ_d E_d E_dᵀ = P_f``, a Parseval frame of every tangent plane, smooth and defined
+everywhere) gives the
 *ambient Jacobian*
 
     J_cd = Π(⟨∇̃ Π v_c, e_d⟩),      column d of J = ∇̃_{E_d} V before P_f,

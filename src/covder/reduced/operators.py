@@ -185,7 +185,8 @@ def nabla_v_matrix(basis: VectorBasis, V: NDArray[np.float64]) -> NDArray[np.flo
     g = g.transpose(0, 2, 1)  # [f, component c, direction d]: the gradient of v_c
     Q = np.zeros((basis.size, basis.size))
     for c in range(3):
-        H = np.einsum("fd,kfd->fk", g[:, c], basis.fields)  # D_{Ψ_i} v_c, column i
+        gc = np.ascontiguousarray(g[:, c])  # (F, 3), as einsum summed it before issue 22
+        H = np.einsum("fd,kfd->fk", gc, basis.fields)  # D_{Ψ_i} v_c, column i
         if sb is None:
             Q += (H * a[:, None]).T @ basis.fields[:, :, c].T
         else:
