@@ -27,7 +27,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 import covder
-from covder.design import smoothest_fields
+from covder.design import bochner_energy_matrices, energy_matrices, smoothest_fields
 from covder.plots.base import colorbar, plot_face_field, save_figure
 
 
@@ -36,7 +36,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("mesh", nargs="?", help="a closed triangle mesh (default: a torus)")
     parser.add_argument("--out", help="output directory (default: a new temporary one)")
     parser.add_argument("--size", type=int, default=40, help="fields in the basis, N_D")
-    parser.add_argument("--energy", choices=("auto", "pointwise", "bochner"), default="auto")
+    parser.add_argument("--energy", choices=("auto", "pointwise", "bochner"), default="auto",
+                        help="the energy form; auto: Bochner for a genus-0 P1 basis (raw "
+                             "scans), pointwise otherwise")
     args = parser.parse_args(argv)
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="covder-smoothest-"))
     out.mkdir(parents=True, exist_ok=True)
@@ -46,7 +48,8 @@ def main(argv: list[str] | None = None) -> None:
     energy = args.energy
     if energy == "auto":
         energy = "bochner" if basis.construction == "p1" and mesh.genus == 0 else "pointwise"
-    fields, energies = smoothest_fields(basis, 1, energy=energy)
+    forms = bochner_energy_matrices(basis) if energy == "bochner" else energy_matrices(basis)
+    fields, energies = smoothest_fields(basis, 1, energies=forms)
     V = fields[0]  # (m, 3), ∫|V|² = 1
 
     vtu = out / "smoothest.vtu"

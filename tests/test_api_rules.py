@@ -29,7 +29,7 @@ README_TOOLS = ("covder.tools.export", "covder.tools.compare")
 #: parameters that name an output rather than select a behaviour
 LABELS = {"name", "note", "prefix"}
 #: the selector keywords the library keeps, and the idea each names (README, API)
-SELECTORS = {"construction", "boundary", "dual", "solver", "energy", "method"}
+SELECTORS = {"construction", "boundary", "dual", "solver", "method", "components"}
 
 
 def public_modules() -> list:
@@ -78,7 +78,7 @@ def selector_keywords() -> dict[str, set[str]]:
 def test_at_most_six_selector_keywords():
     found = selector_keywords()
     counts = Counter(k for keys in found.values() for k in keys)
-    # measured: dual 10, energy 8, method 6, solver 5, construction 3, boundary 3 (35
+    # measured: dual 10, method 6, solver 5, boundary 4, construction 3, components 1 (29
     # signatures; main at 4d10f87: 16 keywords in 68)
     assert set(counts) <= SELECTORS, {k: [q for q, v in found.items() if k in v]
                                       for k in set(counts) - SELECTORS}

@@ -236,11 +236,9 @@ def test_operator_identities_on_two_spheres_with_defaults(rng):
     assert max(_identities(b, rng)) <= 1e-12
 
 
-@pytest.mark.xfail(strict=True, reason="issue 22 seam: nabla_v_matrix uses the face gradient")
 def test_operator_identities_on_a_p1_two_component_mesh_with_defaults(rng):
-    # a jittered sphere (P1 by default) and a speck: measured 0.27 / 0.51 / 0.37 with
-    # the defaults, 1.4e-15 / 7.3e-16 / 5.6e-16 with the face gradient in both
-    # operators (the seam, not the components)
+    # a jittered sphere (P1 by default) and a speck: measured 1.1e-15 / 1.0e-15 / 7.4e-16
+    # (0.27 / 0.51 / 0.37 before issue 22, when nabla_v_matrix used the face gradient)
     speck = covder.Mesh(shapes.icosphere(0).vertices * 0.05, shapes.icosphere(0).faces)
     m = shapes.disjoint_union([shapes.jittered_sphere(3), speck], [(0, 0, 0), (0, 0, 1.5)])
     b = covder.VectorBasis(m, 60)

@@ -157,7 +157,7 @@ def test_operator_energy_is_the_rescaled_norm_of_nabla_v_matrix(sphere_basis):
     w = design.smoothest_fields(sphere_basis, 1,
                                 energies=operator_energy_matrices(sphere_basis))[1]
     assert 0.7 < w[0] < 0.9
-    with pytest.raises(ValueError, match="ablations.operator_energy_matrices"):
+    with pytest.raises(TypeError, match="ablations.operator_energy_matrices"):
         design.smoothest_fields(sphere_basis, 1, energy="operator")
 
 

@@ -1,5 +1,6 @@
 """The operators' identities with every option at its default, on the icosphere, on badly
-shaped spheres and on an open hemisphere, in both constructions (issue 22, item 2).
+shaped spheres, on an open hemisphere and on meshes of two components (two spheres; a
+jittered sphere and a floating icosahedron), in both constructions (issue 22, item 2).
 
 A basis records its discretisation and every operator follows it, so for fields of the
 basis the discrete identities that hold by construction hold to round-off:
@@ -34,12 +35,16 @@ MESHES = {
     "uv": lambda: shapes.uv_sphere(3),
     "graded": lambda: shapes.graded_sphere(3),
     "hemisphere": lambda: shapes.hemisphere(4),
+    "two_spheres": lambda: shapes.two_spheres(2),
+    "jittered_speck": lambda: shapes.disjoint_union(
+        [shapes.jittered_sphere(3), shapes.icosphere(0)], [(0, 0, 0), (0, 0, 3)]),
 }
 #: (mesh, construction): the default ("auto": Hodge on the icosphere and the graded
 #: sphere, P1 on the others) and the other construction where it applies
 CASES = [("icosphere", "auto"), ("icosphere", "p1"), ("jittered", "auto"),
          ("jittered", "hodge"), ("flipped", "auto"), ("uv", "auto"), ("graded", "auto"),
-         ("graded", "p1"), ("hemisphere", "auto")]
+         ("graded", "p1"), ("hemisphere", "auto"), ("two_spheres", "auto"),
+         ("jittered_speck", "auto")]
 RTOL = 1e-12
 
 
@@ -59,9 +64,8 @@ def _rel(a, b) -> float:
 def test_bracket_identities_to_round_off(mesh_name, construction):
     basis = _basis(mesh_name, construction)
     mesh, sb = basis.mesh, basis.scalar
-    assert basis.construction == ("p1" if mesh_name in ("jittered", "flipped", "uv",
-                                                         "hemisphere") else "hodge"
-                                  ) or construction != "auto"
+    p1 = ("jittered", "flipped", "uv", "hemisphere", "jittered_speck")
+    assert basis.construction == ("p1" if mesh_name in p1 else "hodge") or construction != "auto"
     rng = np.random.default_rng(0)
     a, b = rng.standard_normal((2, basis.size))
     U, V = basis.field(a), basis.field(b)

@@ -240,7 +240,7 @@ def test_bochner_energy_with_boundary_term(hemi):
     assert np.max(np.abs(w[:15] - ref) / ref) < 5e-3
     # Gauss-Bonnet with the boundary term: Σ area κ = 2π χ = 2π
     assert abs(np.sum(hemi.face_areas * design.curvature_density(hemi)) - 2 * np.pi) < 1e-9
-    F, val = design.smoothest_fields(vb, 3, energy="bochner")
+    F, val = design.smoothest_fields(vb, 3)  # a tangential open basis: the Bochner form
     assert np.allclose(val, 1.0, atol=2e-3)
 
 

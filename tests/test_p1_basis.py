@@ -195,7 +195,7 @@ def test_bochner_energies_on_a_rough_sphere(rough_bases):
     assert 4.9 < w[6] < 5.1
     k = np.linalg.eigvalsh(E.killing)[:4]
     assert np.all(np.abs(k[:3]) < 0.02) and k[3] > 3.5  # next: the gradients, 4
-    F, e = design.killing_fields(vb, 3, energy="bochner")
+    F, e = design.killing_fields(vb, 3, energies=E)
     assert np.all(np.abs(e) < 0.02)
 
 

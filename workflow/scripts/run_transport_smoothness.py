@@ -7,6 +7,7 @@ transport, the merging flow lines, and the angle error where the answer is known
 import covder
 from covder.apps.design import killing_fields
 from covder.core.io import save_npz
+from covder.experiments.design import energy_forms
 from covder.experiments.transport import transport_smoothness_experiment
 from covder.shapes.analytic import sphere_transport_reference
 from covder.tools.provenance import log_to, write_table
@@ -21,7 +22,7 @@ if sm.params.field == "rotation":
 else:  # the most Killing field of the first fields (P1 bases: the Bochner energy)
     small = basis.truncated(int(sm.params.killing_fields))
     energy = "bochner" if small.construction == "p1" and mesh.genus == 0 else "pointwise"
-    U, exact = killing_fields(small, 1, energy=energy)[0][0], None
+    U, exact = killing_fields(small, 1, energies=energy_forms(small, energy))[0][0], None
     log.info("U: the most Killing field of %r (%s energy)", small, energy)
 table, arrays = transport_smoothness_experiment(basis, U, sizes=sm.params.n_ds,
                                                 reference=exact)

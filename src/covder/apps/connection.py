@@ -30,8 +30,9 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
+from covder.core.checks import removed_keywords
 from covder.reduced.basis import VectorBasis, check_vector_basis
-from covder.reduced.energies import design_energies
+from covder.reduced.energies import ENERGY_REMOVED, design_energies
 
 __all__ = [
     "connection_laplacian",
@@ -43,25 +44,26 @@ __all__ = [
 SMOOTHING_METHODS = ("expm", "implicit")
 
 
-def connection_laplacian(basis: VectorBasis, energy: str = "auto") -> NDArray[np.float64]:
+@removed_keywords(energy=ENERGY_REMOVED)
+def connection_laplacian(basis: VectorBasis) -> NDArray[np.float64]:
     """The connection Laplacian ∇*∇ in ``basis``: (k, k) symmetric PSD,
     ``L_ij = ∫⟨∇̃Ψ_i, ∇̃Ψ_j⟩`` (the Dirichlet/Bochner energy form of the reduced
     covariant derivative, eq. 10 with Section 5.1's Π and the basis's own gradient;
     k = N_D). Units 1 / length² (the basis is L²-orthonormal, so the eigenvalues are
     ∫‖∇V‖² / ∫|V|²).
 
-    It is the Dirichlet form of :func:`covder.design.design_energies` ``(basis,
-    energy)`` (see this module's docstring): ``"pointwise"`` the Jacobian form,
-    ``"bochner"`` the Weitzenböck form of a P1 basis (with the boundary's turning angles
-    on an open mesh), ``"auto"`` (default, as in the design solvers) the Bochner form
-    for a tangential basis on an open mesh (the pointwise Jacobian's Neumann-projected
-    components converge slowly at the boundary) and the pointwise one otherwise. Raises
-    ValueError for something other than a VectorBasis, and (from
-    :func:`covder.design.check_sizes`) when N_D ≥ 3 (N_f - 1), which guarantees spurious
-    zero-energy fields.
+    It is the Dirichlet form of :func:`covder.design.design_energies` (see this
+    module's docstring), which follows the basis: the Weitzenböck form of a P1 basis
+    (with the boundary's turning angles) for a tangential basis on an open mesh (the
+    pointwise Jacobian's Neumann-projected components converge slowly at the
+    boundary), the pointwise Jacobian form otherwise; the other form is
+    ``design.bochner_energy_matrices(basis).dirichlet`` /
+    ``design.energy_matrices(basis).dirichlet``. Raises ValueError for something other
+    than a VectorBasis, and (from :func:`covder.design.check_sizes`) when N_D ≥ 3
+    (N_f - 1), which guarantees spurious zero-energy fields.
     """
 
-    return design_energies(check_vector_basis(basis), energy).dirichlet
+    return design_energies(check_vector_basis(basis)).dirichlet
 
 
 def connection_spectrum(

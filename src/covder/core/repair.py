@@ -165,11 +165,7 @@ def repair_mesh(
     readable as a triangle mesh (shapes, finite coordinates, indices in range):
     :class:`MeshError` otherwise."""
     v, f = _readable(vertices, faces)
-    if not (weld_tolerance >= 0 and np.isfinite(weld_tolerance)):
-        raise ValueError(f"weld_tolerance must be a non-negative number; got {weld_tolerance}")
-    if not (isinstance(min_component_faces, (int, np.integer)) and min_component_faces >= 0):
-        raise ValueError(f"min_component_faces must be a non-negative integer; got "
-                         f"{min_component_faces!r}")
+    _check_tolerances(weld_tolerance, min_component_faces)
     rep = RepairReport()
     rep.vertices = (v.shape[0], 0)
     rep.faces = (f.shape[0], 0)
@@ -203,14 +199,7 @@ def repair_mesh(
         # faces whose corners merged (needle slivers) are dropped by the filter itself
         c["zero_area_faces"] += nf - ms.current_mesh().face_number()
     run("meshing_remove_null_faces", "zero_area_faces", "f")
-    v, f = _arrays(ms)
-    if f.size:
-        p = v[f]
-        area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-        keep = area > min_area_ratio * _mean_edge_length(v, f) ** 2
-        if not keep.all():
-            c["zero_area_faces"] += int(np.sum(~keep))
-            ms = _meshset(v, f[keep])
+    ms = _without_tiny_faces(ms, c, min_area_ratio)
     run("meshing_remove_duplicate_faces", "duplicate_faces", "f")
     v, f = _arrays(ms)
     fins = _dangling_faces(f)
@@ -240,6 +229,28 @@ def repair_mesh(
     if f.shape[0] == 0:
         raise MeshError(f"no faces are left after the repair ({rep})")
     return v, f, rep
+
+
+def _check_tolerances(weld_tolerance: float, min_component_faces: int) -> None:
+    if not (weld_tolerance >= 0 and np.isfinite(weld_tolerance)):
+        raise ValueError(f"weld_tolerance must be a non-negative number; got {weld_tolerance}")
+    if not (isinstance(min_component_faces, (int, np.integer)) and min_component_faces >= 0):
+        raise ValueError(f"min_component_faces must be a non-negative integer; got "
+                         f"{min_component_faces!r}")
+
+
+def _without_tiny_faces(ms, counts: dict, min_area_ratio: float):
+    """The mesh set without the faces below the Mesh's degenerate-area tolerance (counted
+    as zero-area faces); ``ms`` itself when there are none."""
+    v, f = _arrays(ms)
+    if f.size:
+        p = v[f]
+        area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+        keep = area > min_area_ratio * _mean_edge_length(v, f) ** 2
+        if not keep.all():
+            counts["zero_area_faces"] += int(np.sum(~keep))
+            return _meshset(v, f[keep])
+    return ms
 
 
 def _readable(vertices: NDArray, faces: NDArray) -> tuple[NDArray[np.float64], NDArray[np.int64]]:

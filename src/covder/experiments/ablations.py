@@ -184,10 +184,10 @@ def face_rotated_gradients(scalar: ScalarBasis) -> NDArray[np.float64]:
 
 def spectral_poisson_matrix(stream: ScalarBasis) -> NDArray[np.float64]:
     """(N, N) ``S = -diag(1 / λ)`` of the stream basis's eigenvalues (the paper's
-    "divide by the eigenvalues"; the constant of a Neumann basis skipped), for
+    "divide by the eigenvalues"; the constants of a Neumann basis skipped), for
     ``CurlProjection(..., poisson_matrix=...)``; the library's Galerkin solve inverts
     the stiffness of the rotated gradients instead."""
-    k = 1 if stream.boundary == "neumann" else 0
+    k = stream.n_constants  # the constants (one per component of a Neumann basis)
     S = np.zeros((stream.size, stream.size))
     S[k:, k:] = -np.diag(1.0 / stream.eigenvalues[k:])
     return S

@@ -14,7 +14,6 @@ from numpy.typing import NDArray
 from covder.apps.design import (
     as_gradient_fields,
     constant_norm_fields,
-    energies_of,
     geodesic_curvature,
     killing_fields,
     norm_deviation,
@@ -31,8 +30,20 @@ from covder.core.progress import track
 from covder.experiments import peers as peer_mod
 from covder.experiments.ablations import operator_energy_matrices
 from covder.reduced.basis import ScalarBasis, VectorBasis
-from covder.reduced.energies import energy_matrices, field_energies
+from covder.reduced.energies import bochner_energy_matrices, energy_matrices, field_energies
 from covder.shapes import oloid
+
+#: the energy forms the design configs name (``design.shapes.<shape>.energy``)
+ENERGY_FORMS = {"pointwise": energy_matrices, "bochner": bochner_energy_matrices}
+
+
+def energy_forms(basis: VectorBasis, energy: str = "pointwise"):
+    """The :class:`~covder.design.EnergyMatrices` of ``basis`` in the form ``energy`` a
+    design config names ("pointwise" or "bochner", :data:`ENERGY_FORMS`)."""
+    if energy not in ENERGY_FORMS:
+        raise ValueError(f"energy must be one of {', '.join(ENERGY_FORMS)}; got {energy!r}")
+    return ENERGY_FORMS[energy](basis)
+
 
 #: the paper's smallest Dirichlet energy on the unit sphere (Section 5.2)
 PAPER_ENERGY = 0.9515
@@ -149,7 +160,7 @@ def killing_experiment(
     ``ratio = energy / random_energy`` and ``ratio_to_next`` (energy / next energy),
     and, when ``operator_fields`` > 0, ``operator_energy`` (the paper's ‖C + Cᵀ‖²,
     rescaled, on that many fields). ``arrays``: vertices, faces, fields (count, m, 3)."""
-    E = energies_of(basis, None, energy)
+    E = energy_forms(basis, energy)
     F, w = killing_fields(basis, count + 1, energies=E)
     rnd = _random_unit_energy(E.killing, seed)
     op = np.full(count, np.nan)
@@ -175,7 +186,7 @@ def smoothest_experiment(mesh: Mesh, basis: VectorBasis, shape: str, *, count: i
     (``energy`` as in :func:`killing_experiment`), represented fractions and
     face-to-face variations (:func:`covder.transport.face_variation` of V and |V|)."""
 
-    E = energies_of(basis, None, energy)
+    E = energy_forms(basis, energy)
     F, w = smoothest_fields(basis, count, energies=E)
     rows = [{"shape": shape, "faces": mesh.n_faces, "n_fields": basis.size,
              "n_scalar": basis.n_scalar, "construction": basis.construction,
@@ -325,7 +336,7 @@ def symmetry_experiment(
     :func:`killing_experiment`; each row also has the face-to-face variation of V and
     of |V|."""
 
-    E = energies_of(basis, None, energy)
+    E = energy_forms(basis, energy)
     R = reflection_plane(mesh, normal)
     S = symmetry_matrix(basis, R)
     rows, fields = [], []

@@ -49,16 +49,17 @@ piecewise-constant components (no Π): that converges like h (sphere smallest en
 1.0074 / 1.0036 / 1.0016 at levels 3 / 4 / 5) against h² with the reduced Jacobian
 (0.9956 / 0.9989 / 0.99972, N_f = 100).
 
-Two energy forms (``energy=`` of the design solvers and of the connection Laplacian)
-------------------------------------------------------------------------------------
+Two energy forms
+----------------
 ``"pointwise"`` is the Jacobian form above (:func:`energy_matrices`), for any basis;
 ``"bochner"`` the Weitzenböck form of a P1 basis (:func:`bochner_energy_matrices`: no
 scalar basis, so nothing to converge in N_f; right for raw scans and for open surfaces,
-where the components' Neumann projection converges slowly at the boundary);
-``"auto"`` (the default everywhere, :func:`resolve_energy`) is ``"bochner"`` for a
-tangential P1 basis of an open mesh and ``"pointwise"`` otherwise. The paper's own
-energy, the Hilbert–Schmidt norm of the k × k matrix of ∇V (its 0.9515 on the sphere),
-is an ablation: :func:`covder.experiments.ablations.operator_energy_matrices`.
+where the components' Neumann projection converges slowly at the boundary). The design
+solvers and the connection Laplacian follow the basis (:func:`design_energies`,
+:func:`energy_form`: Bochner for a tangential P1 basis of an open mesh, pointwise
+otherwise); the other form is passed as ``energies=``. The paper's own energy, the
+Hilbert–Schmidt norm of the k × k matrix of ∇V (its 0.9515 on the sphere), is an
+ablation: :func:`covder.experiments.ablations.operator_energy_matrices`.
 """
 
 from __future__ import annotations
@@ -69,7 +70,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from covder.core.checks import check_choice
 from covder.core.dec import star0
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
@@ -77,29 +77,27 @@ from covder.core.operators import face_frames, face_gradient
 from covder.reduced.basis import COEXACT, HARMONIC, ScalarBasis, VectorBasis
 from covder.reduced.operators import scalar_gradients
 
-#: the energy forms of the design solvers and the connection Laplacian (module docstring)
-ENERGIES = ("auto", "pointwise", "bochner")
+#: what replaces the removed ``energy=`` keyword (its message)
+ENERGY_REMOVED = ("the energy form follows the basis (design_energies: the Bochner form for a "
+                  "tangential P1 basis of an open mesh, the pointwise Jacobian otherwise); "
+                  "for the other form pass energies=bochner_energy_matrices(basis) or "
+                  "energies=energy_matrices(basis); the paper's Hilbert-Schmidt energy is "
+                  "covder.experiments.ablations.operator_energy_matrices")
 
 
-def resolve_energy(basis: VectorBasis, energy: str = "auto") -> str:
-    """``"pointwise"`` or ``"bochner"``: the form ``energy`` stands for in ``basis``
-    (``"auto"``: Bochner for a tangential P1 basis of an open mesh, else pointwise)."""
-    if energy == "operator":
-        raise ValueError("energy='operator' (the paper's Hilbert-Schmidt energy) is an "
-                         "ablation: pass energies=covder.experiments.ablations."
-                         "operator_energy_matrices(basis)")
-    check_choice(energy, ENERGIES, "energy")
-    if energy != "auto":
-        return energy
+def energy_form(basis: VectorBasis) -> str:
+    """The energy form ``basis`` follows: ``"bochner"`` for a tangential P1 basis of an
+    open mesh (its Neumann-projected components converge slowly at the boundary),
+    ``"pointwise"`` otherwise (module docstring)."""
     open_tangential = (not basis.mesh.closed and basis.construction == "p1"
                        and basis.boundary == "tangential")
     return "bochner" if open_tangential else "pointwise"
 
 
-def design_energies(basis: VectorBasis, energy: str = "auto") -> EnergyMatrices:
-    """The :class:`EnergyMatrices` of ``basis`` in the form ``energy`` (module docstring):
-    :func:`energy_matrices` or :func:`bochner_energy_matrices`."""
-    if resolve_energy(basis, energy) == "bochner":
+def design_energies(basis: VectorBasis) -> EnergyMatrices:
+    """The :class:`EnergyMatrices` of ``basis`` in its form (:func:`energy_form`):
+    :func:`bochner_energy_matrices` or :func:`energy_matrices`."""
+    if energy_form(basis) == "bochner":
         return bochner_energy_matrices(basis)
     return energy_matrices(basis)
 
@@ -305,9 +303,9 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
         raise ValueError("bochner_energy_matrices does not handle harmonic fields "
                          "(genus > 0)")
     if not basis.mesh.closed and basis.boundary != "tangential":
-        raise ValueError("energy='bochner' on an open mesh needs boundary='tangential' "
+        raise ValueError("the Bochner energy on an open mesh needs boundary='tangential' "
                          "(its boundary term is the one of fields tangent to the "
-                         "boundary); use energy='pointwise'")
+                         "boundary); use the pointwise energy_matrices(basis)")
     mesh = basis.mesh
     k = basis.size
     F = basis.fields.reshape(k, -1)

@@ -31,16 +31,15 @@ from covder.apps.design.symmetry import (
     symmetry_matrix,
 )
 from covder.reduced.energies import (
-    ENERGIES,
     EnergyMatrices,
     bochner_energy_matrices,
     check_sizes,
     curvature_density,
     design_energies,
+    energy_form,
     energy_matrices,
     field_energies,
     frame_dirichlet_matrix,
-    resolve_energy,
 )
 
 __all__ = [
@@ -49,5 +48,5 @@ __all__ = [
     "MIN_REPRESENTED", "Reflection", "reflection_plane", "reflect_field", "symmetry_matrix",
     "rotate_into", "turning_angles", "geodesic_curvature", "EnergyMatrices", "energy_matrices",
     "frame_dirichlet_matrix", "curvature_density", "bochner_energy_matrices",
-    "field_energies", "check_sizes", "design_energies", "resolve_energy", "ENERGIES",
+    "field_energies", "check_sizes", "design_energies", "energy_form",
 ]

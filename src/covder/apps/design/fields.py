@@ -28,9 +28,10 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
+from covder.core.checks import removed_keywords
 from covder.core.mesh import Mesh
 from covder.reduced.basis import VectorBasis
-from covder.reduced.energies import EnergyMatrices, design_energies
+from covder.reduced.energies import ENERGY_REMOVED, EnergyMatrices, design_energies
 
 __all__ = [
     "smoothest_fields",
@@ -81,23 +82,21 @@ def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64]
             f"{what}: minimiser {i} (energy {w[i]:.4g}) has only {rho[i]:.3f} of its L2 "
             f"mass represented by the scalar basis (need >= {min_represented}): a spurious "
             f"low-energy mode; use more scalar functions (N_f), fewer fields (N_D), or "
-            f"energy='bochner' with a P1 basis (no scalar basis)")
+            f"energies=bochner_energy_matrices(basis) with a P1 basis (no scalar basis)")
     # deterministic signs: the largest-magnitude coefficient positive
     idx = np.argmax(np.abs(A), axis=0)
     A = A * np.sign(A[idx, np.arange(A.shape[1])])
     return w, A
 
 
-def energies_of(basis: VectorBasis, energies: EnergyMatrices | None, energy: str = "auto"
-                ) -> EnergyMatrices:
-    """``energies`` (checked against ``basis``) or, when None, the basis's
-    :func:`~covder.design.design_energies` in the form ``energy`` ("auto", "pointwise"
-    or "bochner")."""
+def energies_of(basis: VectorBasis, energies: EnergyMatrices | None) -> EnergyMatrices:
+    """``energies`` (checked against ``basis``) or, when None, the basis's own
+    :func:`~covder.design.design_energies`."""
     if energies is not None:
         if energies.size != basis.size:
             raise ValueError(f"energies are for {energies.size} fields, basis has {basis.size}")
         return energies
-    return design_energies(basis, energy)
+    return design_energies(basis)
 
 
 def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -128,8 +127,9 @@ def _aligned(Q: NDArray[np.float64], basis: VectorBasis, alignment: float
     return Q + alignment * boundary_alignment_matrix(basis) if alignment else Q
 
 
+@removed_keywords(energy=ENERGY_REMOVED)
 def smoothest_fields(
-    basis: VectorBasis, count: int = 1, *, energy: str = "auto",
+    basis: VectorBasis, count: int = 1, *,
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
     alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -139,10 +139,11 @@ def smoothest_fields(
     ----------
     basis : VectorBasis (with a scalar basis for the reduced Jacobian, or full)
     count : int
-    energy : "auto" (default), "pointwise" or "bochner": the energy form
-        (:mod:`covder.reduced.energies`; "auto" is the Bochner form for a tangential P1
-        basis of an open mesh, the pointwise Jacobian form otherwise).
-    energies : prebuilt EnergyMatrices (skips assembly)
+    energies : EnergyMatrices, optional
+        The energy forms (default: the basis's own, :func:`design_energies`: the Bochner
+        form for a tangential P1 basis of an open mesh, the pointwise Jacobian
+        otherwise; pass ``bochner_energy_matrices(basis)`` or ``energy_matrices(basis)``
+        for the other, a prebuilt one to skip the assembly).
     min_represented : float
         Refuse minimisers whose represented fraction ``∫|ΠV|² / ∫|V|²`` is lower.
     alignment : float >= 0
@@ -158,32 +159,34 @@ def smoothest_fields(
         level 5 with N_f = 100.
 
     Raises ValueError on spurious modes (:func:`check_sizes`, ``min_represented``)."""
-    E = energies_of(basis, energies, energy)
+    E = energies_of(basis, energies)
     w, A = _lowest(_aligned(E.dirichlet, basis, alignment), count, E.represented,
                    min_represented, "smoothest_fields", _negative_floor(basis))
     return _fields(basis, A), w
 
 
+@removed_keywords(energy=ENERGY_REMOVED)
 def killing_fields(
-    basis: VectorBasis, count: int = 1, *, energy: str = "auto",
+    basis: VectorBasis, count: int = 1, *,
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
     alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """As-Killing-as-possible fields (Figure 5): minimisers of
-    ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²`` (``energy`` as in :func:`smoothest_fields`). Returns
+    ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²`` (``energies`` as in :func:`smoothest_fields`). Returns
     ``(fields (count, m, 3), energies (count,))`` as :func:`smoothest_fields`. An exact
     Killing field scores 0; on the unit sphere three do, and the next value is 4 (the
     gradients of linear functions). ``alignment`` as in :func:`smoothest_fields`."""
-    E = energies_of(basis, energies, energy)
+    E = energies_of(basis, energies)
     w, A = _lowest(_aligned(E.killing, basis, alignment), count, E.represented,
                    min_represented, "killing_fields", _negative_floor(basis))
     return _fields(basis, A), w
 
 
+@removed_keywords(energy=ENERGY_REMOVED)
 def as_gradient_fields(
     basis: VectorBasis, count: int = 1, *, smoothness: float = 1e-2,
     symmetry: NDArray[np.float64] | None = None, symmetry_weight: float = 0.0,
-    energy: str = "auto", energies: EnergyMatrices | None = None,
+    energies: EnergyMatrices | None = None,
     min_represented: float = MIN_REPRESENTED, alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """As-gradient-as-possible fields (Figures 9 and 10): minimisers of
@@ -200,7 +203,7 @@ def as_gradient_fields(
 
     Returns ``(fields (count, m, 3), values (count,))`` with the minimised objective's
     values (1 / length²)."""
-    E = energies_of(basis, energies, energy)
+    E = energies_of(basis, energies)
     if not smoothness >= 0 or not symmetry_weight >= 0:
         raise ValueError(f"smoothness and symmetry_weight must be >= 0; got {smoothness}, "
                          f"{symmetry_weight}")
@@ -250,10 +253,11 @@ class ConstantNormField:
     converged: bool
 
 
+@removed_keywords(energy=ENERGY_REMOVED)
 def constant_norm_fields(
     basis: VectorBasis, *, smoothness: float = 1e-2, norm_weight: float = 1.0,
-    start: NDArray[np.float64] | None = None, energy: str = "auto",
-    energies: EnergyMatrices | None = None, tol: float = 1e-6, max_iterations: int = 2000,
+    start: NDArray[np.float64] | None = None, energies: EnergyMatrices | None = None,
+    tol: float = 1e-6, max_iterations: int = 2000,
     min_represented: float = MIN_REPRESENTED,
 ) -> ConstantNormField:
     """An as-gradient field of (nearly) constant norm: an approximate geodesic vector
@@ -290,7 +294,7 @@ def constant_norm_fields(
     norm_weight : float > 0, μ (1 / length²)
     start : (k,) starting coefficients; default the plain as-gradient minimiser
         (:func:`as_gradient_fields` with the same ``smoothness``). Deterministic.
-    energy, energies : as :func:`as_gradient_fields`
+    energies : as :func:`as_gradient_fields`
     tol, max_iterations : the convergence criterion above
     min_represented : refuse a result whose represented fraction ``∫|ΠV|² / ∫|V|²``
         is lower (a spurious mode, see the module docstring)
@@ -298,7 +302,7 @@ def constant_norm_fields(
     Returns
     -------
     :class:`ConstantNormField` (field (m, 3) float64 with ``∫|V|² = 1``)."""
-    E = energies_of(basis, energies, energy)
+    E = energies_of(basis, energies)
     if not smoothness >= 0 or not norm_weight > 0:
         raise ValueError(f"smoothness must be >= 0 and norm_weight > 0; got {smoothness}, "
                          f"{norm_weight}")
