@@ -337,7 +337,7 @@ def test_boundary_alignment_and_lie_bracket():
 
 
 def test_connection_laplacian_and_point_vortices_on_open_meshes():
-    """connection_laplacian picks the Bochner form on an open tangential basis (measured
+    """connection_laplacian follows an open tangential basis: the Bochner form (measured
     0.9992 x3 at 4,096 faces; pointwise 0.93-1.0005); a point vortex's state has its
     vorticity in the Dirichlet stream basis and keeps off the wall."""
     from covder.apps.connection import connection_laplacian
@@ -348,8 +348,8 @@ def test_connection_laplacian_and_point_vortices_on_open_meshes():
     vb = covder.VectorBasis(h, 40, n_scalar=100)
     w = np.linalg.eigvalsh(connection_laplacian(vb))
     assert np.allclose(w[:3], 1.0, atol=2e-3)
-    with pytest.raises(ValueError, match="energy must be"):
-        connection_laplacian(vb, "spectral")
+    with pytest.raises(TypeError, match="follows the basis"):
+        connection_laplacian(vb, energy="pointwise")
     model = FluidModel.build(covder.VectorBasis(h, 60, n_scalar=30))
     top = int(np.argmax(h.barycenters[:, 2]))
     a = point_vortex_state(model, [top], [1.0], smoothing=0.01)
