@@ -13,8 +13,8 @@ basis the discrete identities that hold by construction hold to round-off:
   locality ``∇̃_{fU} V = f ∇̃_U V`` where it is exact, at full resolution;
 * Lemma 4, ``∇̃_U`` skew for every divergence-free U of a P1 basis (for the paper's Hodge
   bases it holds to the discretisation error only: the area-weighted averaging of eq. 9
-  and the barycentric Whitney fields have no exact product rule; measured 2.4e-2 / 2.1e-2
-  on the level-3 icosphere / graded sphere, falling with h).
+  and the barycentric Whitney fields have no exact product rule; measured 1.7e-2 / 4.1e-3
+  / 1.0e-3 on the icospheres of levels 3 / 4 / 5: order h²).
 """
 
 from __future__ import annotations
@@ -108,6 +108,6 @@ def test_lemma_4(mesh_name, construction):
     if basis.construction == "p1":
         assert skew < RTOL  # measured ≤ 9.5e-16
     else:  # the paper's discretisation: the discretisation error (module docstring)
-        # measured 2.4e-2 (icosphere), 2.1e-2 (graded), 0.12 (jittered: the barycentric
-        # dual of a Hodge basis on an obtuse mesh)
+        # measured 1.7e-2 (icosphere), 5.3e-2 (graded), 4.2e-2 (two spheres of level 2),
+        # 0.12 (jittered: the barycentric dual of a Hodge basis on an obtuse mesh)
         assert 1e-4 < skew < 0.3
