@@ -98,9 +98,6 @@ def test_one_default_per_selector():
     assert defaults["boundary"] <= {"neumann", "tangential"}
 
 
-#: layers excluded from the 80-line rule until their owner splits them
-#: (reduced/eigensolver: block_lanczos, helper eigen)
-EXCLUDED = ("reduced/eigensolver",)
 MAX_LINES = 80
 
 
@@ -112,8 +109,6 @@ def long_functions() -> list[tuple[str, str, int]]:
     for layer in ("core", "shapes", "reduced", "apps"):
         for path in sorted((root / layer).rglob("*.py")):
             rel = path.relative_to(root).as_posix()
-            if rel.startswith(EXCLUDED):
-                continue
             for node in ast.walk(ast.parse(path.read_text())):
                 if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                     n = node.end_lineno - node.lineno + 1

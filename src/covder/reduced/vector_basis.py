@@ -224,21 +224,8 @@ class VectorBasis:
                 break
             n0 = min(2 * n0, max0) if grow0 else n0
             n2 = min(2 * n2, max2) if grow2 else n2
-        S1 = dec.star1(mesh, self.dual).diagonal()
-        D0, D1 = dec.d0(mesh), dec.d1(mesh)
-        forms = np.zeros((mesh.n_edges, nd))
-        ex = order[kinds[order] == EXACT] - 2 * g
-        co = order[kinds[order] == COEXACT] - 2 * g - w0.size
-        cols_ex = np.flatnonzero(kinds[order] == EXACT)
-        cols_co = np.flatnonzero(kinds[order] == COEXACT)
-        Y = D0 @ X0[:, ex]
-        Y *= 1.0 / np.sqrt(w0[ex])
-        forms[:, cols_ex] = Y
-        Y = D1.T.tocsr() @ X2[:, co]
-        Y *= (1.0 / S1)[:, None]
-        Y *= 1.0 / np.sqrt(w2[co])
-        forms[:, cols_co] = Y
-        del Y
+        forms = _exact_coexact_forms(mesh, self.dual, (w0, X0), (w2, X2), kinds[order],
+                                     order - 2 * g)
         cols_h = np.flatnonzero(kinds[order] == HARMONIC)
         if cols_h.size:
             forms[:, cols_h] = harmonic_forms(mesh, self.dual, 2 * g,
@@ -500,6 +487,28 @@ def _cluster_order(lam: NDArray[np.float64], kinds: NDArray, comp: NDArray[np.in
         sel = np.flatnonzero((kinds == key[0]) & (comp == key[1]))
         rank[sel] = np.arange(sel.size)
     return np.lexsort((comp, rank, kinds, cluster))
+
+
+def _exact_coexact_forms(mesh: Mesh, dual: str, vertex: tuple[NDArray, NDArray],
+                         face: tuple[NDArray, NDArray], kinds: NDArray, index: NDArray
+                         ) -> NDArray[np.float64]:
+    """(E, k) the ⋆1-orthonormal 1-forms ``d0 φ / √λ`` (exact: vertex eigenpairs) and
+    ``⋆1⁻¹ d1ᵀ f / √λ`` (co-exact: face eigenpairs) of the basis's columns of those
+    kinds; ``index`` numbers the candidates of both lists in turn (harmonic columns
+    stay zero)."""
+    (w0, X0), (w2, X2) = vertex, face
+    S1 = dec.star1(mesh, dual).diagonal()
+    forms = np.zeros((mesh.n_edges, kinds.size))
+    ex = index[kinds == EXACT]
+    co = index[kinds == COEXACT] - w0.size
+    Y = dec.d0(mesh) @ X0[:, ex]
+    Y *= 1.0 / np.sqrt(w0[ex])
+    forms[:, np.flatnonzero(kinds == EXACT)] = Y
+    Y = dec.d1(mesh).T.tocsr() @ X2[:, co]
+    Y *= (1.0 / S1)[:, None]
+    Y *= 1.0 / np.sqrt(w2[co])
+    forms[:, np.flatnonzero(kinds == COEXACT)] = Y
+    return forms
 
 
 def check_vector_basis(basis: VectorBasis) -> VectorBasis:
