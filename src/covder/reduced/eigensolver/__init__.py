@@ -92,6 +92,7 @@ __all__ = [
     "count_eigenvalues_below",
     "EigenJob",
     "CLUSTER_RTOL",
+    "DENSE_FRACTION",
     "DENSE_MAX",
     "TOL_LANCZOS",
     "TOL_ARPACK",
@@ -100,6 +101,11 @@ __all__ = [
 SOLVERS = ("auto", "lanczos", "arpack", "dense")
 #: problems with at most this many unknowns are solved densely
 DENSE_MAX = 600
+#: and so are problems asking for at least 1 / DENSE_FRACTION of their spectrum: the
+#: lowest slice (twice as wide, with a margin for clusters) can then reach the top of
+#: the spectrum, where a Krylov space of the whole pencil cannot be deflated (300 of
+#: a 642-vertex sphere's P1 pencil: 641 of 642 found in the one slice)
+DENSE_FRACTION = 4
 #: default relative residual of a Ritz pair of the shifted operator: the block Lanczos
 #: method converges fast at the end, so 1e-12 costs few vectors more than 1e-10 and
 #: makes the eigenvectors of different runs (other k, other slices) agree to ~1e-13
@@ -171,7 +177,7 @@ def _solve_jobs(jobs: list[EigenJob], tol: float, solver: str) -> list[tuple[NDA
         n, k = job.K.shape[0], int(job.k)
         use = solver
         if solver == "auto":
-            use = "dense" if (n <= DENSE_MAX or k >= n - 1) else "lanczos"
+            use = "dense" if (n <= DENSE_MAX or k * DENSE_FRACTION >= n) else "lanczos"
         if use == "dense" or k >= n - 1:
             results[i] = finish(job, *dense_eigenpairs(job))
         elif use == "arpack":
