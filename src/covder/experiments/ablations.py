@@ -52,11 +52,41 @@ FULLRES_METHODS: dict[str, tuple[str, str, str]] = {
 
 
 def face_gradient_nabla_u(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.float64]:
-    """∇̃_U in ``basis`` (k, k, action convention, as :func:`covder.nabla_u_matrix`) with
-    the paper's face gradient in D̃_U whatever the basis's construction:
+    """∇̃_U in a basis with the paper's face gradient, whatever the basis's construction.
+
+    The (k, k) matrix in the action convention of :func:`covder.nabla_u_matrix`,
     ``Σ_c C_cᵀ (Φᵀ A D̃_U Φ) C_c``. Equal to :func:`covder.nabla_u_matrix` for a Hodge
     basis; for a P1 basis it is not skew for divergence-free U (Lemma 4 fails at the
-    discretisation error). Needs a reduced scalar basis."""
+    discretisation error).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        A reduced vector basis of k fields (built with ``n_scalar``).
+    U : (F, 3) ndarray
+        The tangent face field U.
+
+    Returns
+    -------
+    (k, k) ndarray
+        ``C[j, i] = ∫⟨∇̃_U Ψ_i, Ψ_j⟩``: coefficients a ↦ C a.
+
+    Raises
+    ------
+    ValueError
+        If ``basis`` has no reduced scalar basis.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import face_gradient_nabla_u
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=10)
+    >>> C = face_gradient_nabla_u(basis, basis.fields[0])
+    >>> C.shape
+    (10, 10)
+    >>> bool(np.allclose(C, covder.nabla_u_matrix(basis, basis.fields[0])))  # a Hodge basis
+    True
+    """
     sb = basis.scalar
     if sb is None:
         raise ValueError("face_gradient_nabla_u needs a reduced basis (n_scalar)")
@@ -68,9 +98,10 @@ def face_gradient_nabla_u(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray
 
 
 def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMatrices:
-    """The paper's energies (Section 5.2, its 0.9515 on the sphere): Frobenius norms of
-    the k × k operator matrix of ∇V, where the library's design energies are pointwise
-    (:mod:`covder.reduced.energies`).
+    """The paper's design energies: Frobenius norms of the k × k operator matrix of ∇V.
+
+    Section 5.2 (its 0.9515 on the sphere), where the library's design energies are
+    pointwise (:mod:`covder.reduced.energies`).
 
     With ``C(V)[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (:func:`covder.nabla_v_matrix`, action
     convention): ``dirichlet`` ≙ ``‖C‖_F²``, ``killing`` ≙ ``‖C + Cᵀ‖_F²``,
@@ -78,13 +109,41 @@ def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMat
     field resolved by the basis would score its pointwise energy if nothing of
     ``∇̃_{Ψ_i} V`` left the span: since ``Σ_i Ψ_i Ψ_iᵀ ≈ (k / 2·area) P`` on average,
     ``‖C‖² ≈ (k / 2·area) ∫‖∇V‖²`` less the part of each ``∇̃_{Ψ_i} V`` outside the
-    span, which is lost. On the unit sphere the smallest value is 0.66–0.89 (it depends
-    on k), below the analytic 1 — the paper's "energy loss incurred by our projection
-    on the basis"; the pointwise form has no such loss. Needs a scalar basis.
+    span, which is lost. On the unit sphere the smallest value lies below the analytic 1
+    (it depends on k) — the paper's "energy loss incurred by our projection on the
+    basis"; the pointwise form has no such loss.
 
     Built from the tensor ``X[j, i, l] = ∫⟨∇̃_{Ψ_i} Ψ_l, Ψ_j⟩`` (``X[:, i, :]`` is
     :func:`covder.nabla_u_matrix` of Ψ_i): cost m·N_f²·k multiply-adds and k³ doubles
-    of memory (k = 200: 64 MB). Measured 2.0 s at 1,280 faces (k = 200, N_f = 100)."""
+    of memory (k = 200: 64 MB).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        A reduced vector basis of k fields (built with ``n_scalar``).
+    chunk : int, optional
+        Basis fields whose derivatives are formed at once (memory m·chunk·N_f).
+
+    Returns
+    -------
+    EnergyMatrices
+        The (k, k) quadratic forms ``dirichlet``, ``killing``, ``antisymmetric`` and
+        ``represented`` on coefficient vectors.
+
+    Raises
+    ------
+    ValueError
+        If ``basis`` has no reduced scalar basis, or its sizes do not fit.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import operator_energy_matrices
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=10)
+    >>> E = operator_energy_matrices(basis)
+    >>> E.dirichlet.shape, bool(np.allclose(E.killing, E.killing.T))
+    ((10, 10), True)
+    """
     mesh = basis.mesh
     sb = basis.scalar
     if sb is None:
@@ -119,10 +178,33 @@ def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMat
 
 
 def face_shape_operator(mesh: Mesh, scalar: ScalarBasis) -> ShapeOperator:
-    """The face-based shape operator ``P_f Π(D̃_U Π N)`` (the paper's D̃ of the face
-    normals, eq. 9) in ``scalar`` whatever its construction: what
-    :func:`covder.shape_operator` computes for a Hodge basis, here also in a P1 one (the
-    curvature table's ``covder_face`` column on every mesh)."""
+    """The face-based shape operator ``P_f Π(D̃_U Π N)`` in any scalar basis.
+
+    The paper's D̃ (eq. 9) of the face normals: what :func:`covder.shape_operator`
+    computes for a Hodge basis, here also in a P1 one (the curvature table's
+    ``covder_face`` column on every mesh).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (F faces).
+    scalar : ScalarBasis
+        The basis Π projects into (any construction).
+
+    Returns
+    -------
+    ShapeOperator
+        The Weingarten map per face (``.k1``, ``.k2``, ``.mean_curvature``, … of shape (F,)).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import face_shape_operator
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> S = face_shape_operator(mesh, covder.ScalarBasis(mesh, 10))
+    >>> S.k1.shape, round(float(S.mean_curvature.mean()), 1)  # the unit sphere: H = 1
+    ((80,), 1.0)
+    """
     m = mesh.n_faces
     g = (face_gradient(mesh) @ scalar.project(mesh.face_normals)).reshape(m, 3, 3)
     J = np.ascontiguousarray(g.transpose(0, 2, 1))
@@ -132,12 +214,46 @@ def face_shape_operator(mesh: Mesh, scalar: ScalarBasis) -> ShapeOperator:
 
 def full_resolution_variant(mesh: Mesh, U: NDArray[np.float64], discretisation: str,
                             stabilise: str, mass: str) -> FullResolutionOperator:
-    """A full-resolution ∇̃_U of the ablation table (:mod:`covder.apps.fullres`,
-    :data:`FULLRES_METHODS`): ``discretisation`` "face" (the paper's eqs. 9–10 on face
-    frames, 2F unknowns, area mass) or "vertex" (P1 Galerkin, 2n unknowns), ``stabilise``
-    "skew" (the area-skew part, Lemma 4) or "none", ``mass`` "corrected", "consistent"
-    or "lumped" (vertex only). "vertex", "skew", "corrected" is the library's
-    :class:`~covder.FullResolutionOperator` itself."""
+    """A full-resolution ∇̃_U of the ablation table (:data:`FULLRES_METHODS`).
+
+    See :mod:`covder.apps.fullres`. ``discretisation`` "face" (the paper's eqs. 9–10 on
+    face frames, 2F unknowns, area mass) or "vertex" (P1 Galerkin, 2n unknowns);
+    ``stabilise`` "skew" (the area-skew part, Lemma 4) or "none"; ``mass``
+    "corrected", "consistent" or "lumped" (vertex only). "vertex", "skew", "corrected" is
+    the library's :class:`~covder.FullResolutionOperator` itself.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (F faces, n vertices).
+    U : (F, 3) ndarray
+        The tangent face field U.
+    discretisation : {"face", "vertex"}
+        Where the unknowns live.
+    stabilise : {"none", "skew"}
+        Whether the advection matrix is replaced by its skew part.
+    mass : {"corrected", "consistent", "lumped"}
+        The vertex mass matrix's inverse (ignored for "face").
+
+    Returns
+    -------
+    FullResolutionOperator
+        The operator of size 2F ("face") or 2n ("vertex").
+
+    Raises
+    ------
+    ValueError
+        If ``U`` is not a face field of ``mesh`` or a choice is unknown.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import full_resolution_variant
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> U = covder.VectorBasis(mesh, 4, n_scalar=10).fields[0]
+    >>> full_resolution_variant(mesh, U, "face", "skew", "lumped")
+    FullResolutionOperator(face, skew=True, size=160)
+    """
     check_mesh(mesh)
     U = mesh.check_face_field(U, "U")
     check_choice(discretisation, ("face", "vertex"), "discretisation")
@@ -172,10 +288,30 @@ def full_resolution_variant(mesh: Mesh, U: NDArray[np.float64], discretisation: 
 
 # --------------------------------------------------------------------------- fluids
 def face_rotated_gradients(scalar: ScalarBasis) -> NDArray[np.float64]:
-    """(N, F, 3) the paper's rotated gradients ``Z_a = J∇̃φ_a = n × ∇ A φ_a`` (eq. 9's
-    face gradient), for ``CurlProjection(scalar, rotated_gradients=...)``: the
-    Polthier–Preuss rotation on edges; on irregular scans it shrinks the flow
-    (:mod:`covder.apps.fluids.model`)."""
+    """The paper's rotated gradients ``Z_a = J∇̃φ_a = n × ∇ A φ_a`` (eq. 9's face gradient).
+
+    For ``CurlProjection(scalar, rotated_gradients=...)``: the Polthier–Preuss rotation
+    on edges; on irregular scans it shrinks the flow (:mod:`covder.apps.fluids.model`).
+
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        N face functions φ_a.
+
+    Returns
+    -------
+    (N, F, 3) ndarray
+        One tangent face field per basis function.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import face_rotated_gradients
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> Z = face_rotated_gradients(covder.ScalarBasis(mesh, 10))
+    >>> Z.shape, bool(np.allclose(np.einsum("afd,fd->af", Z, mesh.face_normals), 0))
+    ((10, 80, 3), True)
+    """
     mesh = scalar.mesh
     G = (face_gradient(mesh) @ scalar.functions).reshape(mesh.n_faces, 3, -1)
     Z = np.cross(mesh.face_normals[:, :, None], G, axis=1)  # J = n ×
@@ -183,10 +319,31 @@ def face_rotated_gradients(scalar: ScalarBasis) -> NDArray[np.float64]:
 
 
 def spectral_poisson_matrix(stream: ScalarBasis) -> NDArray[np.float64]:
-    """(N, N) ``S = -diag(1 / λ)`` of the stream basis's eigenvalues (the paper's
-    "divide by the eigenvalues"; the constants of a Neumann basis skipped), for
-    ``CurlProjection(..., poisson_matrix=...)``; the library's Galerkin solve inverts
-    the stiffness of the rotated gradients instead."""
+    """``S = -diag(1 / λ)`` of the stream basis's eigenvalues (the paper's Poisson solve).
+
+    The paper's "divide by the eigenvalues", the constants of a Neumann basis skipped,
+    for ``CurlProjection(..., poisson_matrix=...)``; the library's Galerkin solve inverts
+    the stiffness of the rotated gradients instead.
+
+    Parameters
+    ----------
+    stream : ScalarBasis
+        The stream-function basis of N functions.
+
+    Returns
+    -------
+    (N, N) ndarray
+        Diagonal; zero on the constants.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import spectral_poisson_matrix
+    >>> sb = covder.ScalarBasis(covder.shapes.icosphere(1), 10)
+    >>> S = spectral_poisson_matrix(sb)
+    >>> S.shape, float(S[0, 0]), bool(np.allclose(S[1, 1], -1 / sb.eigenvalues[1]))
+    ((10, 10), 0.0, True)
+    """
     k = stream.n_constants  # the constants (one per component of a Neumann basis)
     S = np.zeros((stream.size, stream.size))
     S[k:, k:] = -np.diag(1.0 / stream.eigenvalues[k:])
@@ -194,20 +351,65 @@ def spectral_poisson_matrix(stream: ScalarBasis) -> NDArray[np.float64]:
 
 
 def hodge_viscous_form(model: FluidModel) -> NDArray[np.float64]:
-    """(r, r) ``bᵀ K b = ∫ω²`` of ``U = Ψ Q b`` (the Hodge Laplacian's energy on
-    divergence-free fields, the enstrophy: ``Qᵀ M Mᵀ Q`` from the vorticity
-    coefficients ``-Mᵀ a``), for ``simulate(..., viscous_form=...)``: the vorticity
-    equation's ``νΔω``, which wrongly damps the rigid rotation (rate
-    :func:`hodge_rate_coefficient`)."""
+    """``bᵀ K b = ∫ω²``: the enstrophy as a viscous form on ``U = Ψ Q b``.
+
+    The Hodge Laplacian's energy on divergence-free fields (``Qᵀ M Mᵀ Q`` from the
+    vorticity coefficients ``-Mᵀ a``), for ``simulate(..., viscous_form=...)``: the
+    vorticity equation's ``νΔω``, which wrongly damps the rigid rotation (rate
+    :func:`hodge_rate_coefficient`).
+
+    Parameters
+    ----------
+    model : FluidModel
+        A reduced fluid model with an r-dimensional divergence-free subspace.
+
+    Returns
+    -------
+    (r, r) ndarray
+        Symmetric positive semi-definite.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.ablations import hodge_viscous_form
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=10)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> K = hodge_viscous_form(model)
+    >>> K.shape == (model.subspace.shape[1],) * 2, bool(np.allclose(K, K.T))
+    (True, True)
+    """
     W = model.stream_fields.T @ model.subspace  # (N, r); the sign is irrelevant
     K = W.T @ W
     return 0.5 * (K + K.T)
 
 
 def hodge_rate_coefficient(degree: int) -> float:
-    """Analytic velocity decay rate over ν of a degree-ℓ mode on the unit sphere under
-    the Hodge Laplacian: ``ℓ(ℓ+1)`` (the deformation operator's is ``ℓ(ℓ+1) - 2``,
-    :func:`covder.fluids.viscous_rate_coefficient`)."""
+    """Analytic velocity decay rate over ν of a degree-ℓ mode under the Hodge Laplacian.
+
+    On the unit sphere: ``ℓ(ℓ+1)`` (the deformation operator's is ``ℓ(ℓ+1) - 2``,
+    :func:`covder.fluids.viscous_rate_coefficient`).
+
+    Parameters
+    ----------
+    degree : int
+        The spherical-harmonic degree ℓ ≥ 1.
+
+    Returns
+    -------
+    float
+        ``ℓ(ℓ+1)``.
+
+    Raises
+    ------
+    ValueError
+        If ``degree`` < 1.
+
+    Examples
+    --------
+    >>> from covder.experiments.ablations import hodge_rate_coefficient
+    >>> hodge_rate_coefficient(2)
+    6.0
+    """
     ell = int(degree)
     if ell < 1:
         raise ValueError(f"degree must be at least 1; got {degree}")
