@@ -32,7 +32,28 @@ __all__ = [
 
 
 def rmse(mesh: Mesh, X: NDArray[np.float64]) -> float:
-    """Area-weighted root mean square of a face function (m,) or field (m, 3)."""
+    """Area-weighted root mean square of a face function or face field.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (F faces).
+    X : (F,) or (F, 3) ndarray
+        The function or field.
+
+    Returns
+    -------
+    float
+        ``sqrt(Σ_f a_f |X_f|² / Σ_f a_f)``.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.convergence import rmse
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> rmse(mesh, np.full(mesh.n_faces, 2.0))
+    2.0
+    """
     a = mesh.face_areas
     sq = X**2 if X.ndim == 1 else np.sum(X**2, axis=1)
     return float(np.sqrt(np.sum(a * sq) / a.sum()))
@@ -51,11 +72,42 @@ def sphere_convergence_level(
     mesh: Mesh, scalar: ScalarBasis, n_scalars: list[int], level: int,
     n_ours: int = DEFAULT_N_SCALAR,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 3 on one unit-sphere mesh: ∇̃_U V against the analytic ∇_U V for every
-    pair of :data:`SPHERE_PAIRS`, at full resolution and for each reduced N_f in
-    ``n_scalars`` (truncations of ``scalar``). Returns rows (level, faces, h, pair,
-    n_scalar [0 = full], rmse, rel_rmse) and the fields of the paper pair (U, V,
-    reference, ours) with ours at N_f = ``n_ours`` (capped at the basis size)."""
+    """Figure 3 on one unit-sphere mesh: ∇̃_U V against the analytic ∇_U V.
+
+    For every pair of :data:`SPHERE_PAIRS`, at full resolution and for each reduced N_f
+    in ``n_scalars`` (truncations of ``scalar``).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A unit-sphere mesh.
+    scalar : ScalarBasis
+        The largest scalar basis; the sizes ``n_scalars`` are its truncations.
+    n_scalars : list of int
+        The reduced sizes N_f (those above ``scalar.size`` skipped).
+    level : int
+        The mesh's level (written in the rows).
+    n_ours : int, optional
+        N_f of the saved field ``ours`` (capped at the basis size).
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        level, faces, h, pair, n_scalar (0 = full resolution), rmse, rel_rmse.
+    fields : dict of str to (F, 3) ndarray
+        The paper pair's U, V, reference and ours.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.convergence import sphere_convergence_level
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> rows, fields = sphere_convergence_level(mesh, covder.ScalarBasis(mesh, 10), [10], 1)
+    >>> rows[["pair", "n_scalar"]].values.tolist()
+    [['paper', 0], ['paper', 10], ['generic', 0], ['generic', 10]]
+    >>> sorted(fields)
+    ['U', 'V', 'ours', 'reference']
+    """
     rows, fields = [], {}
     settings = [None, *[n for n in n_scalars if n <= scalar.size]]
     pairs = track(SPHERE_PAIRS.items(), f"Figure 3, level {level}",
@@ -80,10 +132,32 @@ def sphere_convergence_level(
 
 
 def select_property_fields(basis: VectorBasis) -> dict[str, int]:
-    """Indices of the Figure 4 fields in ``basis``: the paper uses eigen 1-forms 4, 3
-    and 1 as U, V, W. Forms 3 and 4 are an exact / co-exact pair with nearly equal
-    eigenvalues whose order can swap between levels, so they are chosen by kind: U is
-    the co-exact and V the exact member of the first pair after form 1, W is form 1."""
+    """Indices of the Figure 4 fields U, V, W in ``basis``.
+
+    The paper uses eigen 1-forms 4, 3 and 1 as U, V, W. Forms 3 and 4 are an exact /
+    co-exact pair with nearly equal eigenvalues whose order can swap between levels, so
+    they are chosen by kind: U is the co-exact and V the exact member of the first pair
+    after form 1, W is form 1.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        A Hodge basis (its ``kinds``), of at least four fields.
+
+    Returns
+    -------
+    dict of str to int
+        ``{"U": …, "V": …, "W": 0}``.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.convergence import select_property_fields
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=10)
+    >>> idx = select_property_fields(basis)
+    >>> sorted(idx), idx["W"]
+    (['U', 'V', 'W'], 0)
+    """
     kinds = basis.kinds
     ex = next(i for i in range(2, basis.size) if kinds[i] == EXACT)
     co = next(i for i in range(2, basis.size) if kinds[i] == COEXACT)
@@ -94,11 +168,43 @@ def ellipsoid_properties_level(
     mesh: Mesh, vector: VectorBasis, scalar: ScalarBasis, level: int,
     f_index: int = 7, g_index: int = 9,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 4 on one mesh: RMSE of LHS − RHS of properties 3–7 (eqs. 3–7) with the
-    reduced covariant derivative in ``scalar``. f, g are scalar eigenfunctions
+    """Figure 4 on one mesh: RMSE of LHS − RHS of properties 3–7 (eqs. 3–7).
+
+    With the reduced covariant derivative in ``scalar``. f, g are scalar eigenfunctions
     ``f_index``, ``g_index`` (0-based; the paper's eighth and tenth), U, V, W the
-    fields of :func:`select_property_fields`. Rows: level, faces, h, property,
-    rmse, rel_rmse (relative to the RMS of the equation's first RHS term)."""
+    fields of :func:`select_property_fields`.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    vector : VectorBasis
+        The basis U, V, W are taken from.
+    scalar : ScalarBasis
+        The scalar basis of ∇̃ and of f, g (more than ``g_index`` functions).
+    level : int
+        The mesh's level (written in the rows).
+    f_index, g_index : int, optional
+        The scalar eigenfunctions f and g.
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        level, faces, h, property, rmse, rel_rmse (relative to the RMS of the equation's
+        first RHS term).
+    fields : dict of str to ndarray
+        U, V, W (F, 3) and f, g (F,).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.convergence import ellipsoid_properties_level
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> vector = covder.VectorBasis(mesh, 10, n_scalar=10)
+    >>> rows, fields = ellipsoid_properties_level(mesh, vector, vector.scalar, 1)
+    >>> rows["property"].tolist(), bool(rows.loc[0, "rel_rmse"] < 1e-12)  # (3) is exact
+    ([3, 4, 5, 6, 7], True)
+    """
     idx = select_property_fields(vector)
     U, V, W = (vector.fields[idx[k]] for k in ("U", "V", "W"))
     f = scalar.functions[:, f_index]
@@ -140,8 +246,26 @@ def ellipsoid_properties_level(
 
 
 def loglog_slope(h: NDArray[np.float64], y: NDArray[np.float64]) -> float:
-    """Least-squares slope of ``log y`` against ``log h`` (the convergence order when y
-    is an error and h the mean edge length); NaN with fewer than two points."""
+    """Least-squares slope of ``log y`` against ``log h``.
+
+    The convergence order when y is an error and h the mean edge length.
+
+    Parameters
+    ----------
+    h, y : array_like
+        Positive values of equal length.
+
+    Returns
+    -------
+    float
+        The slope; NaN with fewer than two points.
+
+    Examples
+    --------
+    >>> from covder.experiments.convergence import loglog_slope
+    >>> round(loglog_slope([0.1, 0.05, 0.025], [0.02, 0.005, 0.00125]), 6)
+    2.0
+    """
     h, y = np.asarray(h, dtype=np.float64), np.asarray(y, dtype=np.float64)
     if h.size < 2:
         return float("nan")
@@ -149,9 +273,33 @@ def loglog_slope(h: NDArray[np.float64], y: NDArray[np.float64]) -> float:
 
 
 def fit_slopes(df: pd.DataFrame, by: list[str], y: str = "rmse") -> pd.DataFrame:
-    """Least-squares slope of log(y) against log(h) for each group of ``by``
-    (:func:`loglog_slope` over the rows with y > 0): columns ``by``, ``slope``,
-    ``levels`` and ``finest_<y>`` (y at the smallest h)."""
+    """Least-squares slope of log(y) against log(h) for each group of ``by``.
+
+    :func:`loglog_slope` over the rows with y > 0.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Rows with a column ``h``, the column ``y`` and the columns ``by``.
+    by : list of str
+        The grouping columns.
+    y : str, optional
+        The error column.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``by``, ``slope``, ``levels`` and ``finest_<y>`` (y at the smallest h).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from covder.experiments.convergence import fit_slopes
+    >>> df = pd.DataFrame({"pair": ["a"] * 3, "h": [0.1, 0.05, 0.025],
+    ...                    "rmse": [0.01, 0.005, 0.0025]})
+    >>> fit_slopes(df, ["pair"]).round(6).to_dict("records")
+    [{'pair': 'a', 'slope': 1.0, 'levels': 3, 'finest_rmse': 0.0025}]
+    """
     out = []
     for key, grp in df.groupby(by, sort=True):
         grp = grp.sort_values("h")

@@ -21,15 +21,64 @@ from covder.shapes.analytic import Ellipsoid, Torus, principal_curvatures_refere
 def relative_rmse(weights: NDArray[np.float64], k1: NDArray[np.float64],
                   k2: NDArray[np.float64], r1: NDArray[np.float64],
                   r2: NDArray[np.float64]) -> float:
-    """Relative RMSE of principal curvatures against a reference, weighted (face or
-    vertex areas): ``sqrt(Σ w ((k1 - r1)² + (k2 - r2)²) / Σ w (r1² + r2²))``."""
+    """Weighted relative RMSE of principal curvatures against a reference.
+
+    ``sqrt(Σ w ((k1 - r1)² + (k2 - r2)²) / Σ w (r1² + r2²))``, the weights being face or
+    vertex areas.
+
+    Parameters
+    ----------
+    weights : (n,) ndarray
+        Areas of the sample points.
+    k1, k2 : (n,) ndarray
+        The measured principal curvatures.
+    r1, r2 : (n,) ndarray
+        The reference ones.
+
+    Returns
+    -------
+    float
+        The relative error (0 when equal).
+
+    Examples
+    --------
+    >>> from covder.experiments.curvature import relative_rmse
+    >>> w, one = np.ones(4), np.ones(4)
+    >>> relative_rmse(w, 1.1 * one, 1.1 * one, one, one)
+    0.1
+    """
     num = np.sum(weights * ((k1 - r1) ** 2 + (k2 - r2) ** 2))
     return float(np.sqrt(num / np.sum(weights * (r1**2 + r2**2))))
 
 
 def reference_surface(shape: str, axes=(1.0, 0.85, 0.7)) -> Ellipsoid | Torus:
-    """The analytic surface of a ``covder.shapes.make`` name: 'sphere' (the unit
-    sphere), 'ellipsoid' (``axes``) or 'torus' (R = 1, r = 0.4)."""
+    """The analytic surface of a ``covder.shapes.make`` name.
+
+    'sphere' (the unit sphere), 'ellipsoid' (``axes``) or 'torus' (R = 1, r = 0.4).
+
+    Parameters
+    ----------
+    shape : {"sphere", "ellipsoid", "torus"}
+        The shape's name.
+    axes : tuple of float, optional
+        The ellipsoid's semi-axes.
+
+    Returns
+    -------
+    Ellipsoid or Torus
+        The analytic surface (:mod:`covder.shapes.analytic`).
+
+    Raises
+    ------
+    ValueError
+        If ``shape`` has no analytic curvature.
+
+    Examples
+    --------
+    >>> from covder.experiments.curvature import reference_surface
+    >>> type(reference_surface("torus")).__name__
+    'Torus'
+    """
     if shape == "sphere":
         return Ellipsoid()
     if shape == "ellipsoid":
@@ -41,7 +90,26 @@ def reference_surface(shape: str, axes=(1.0, 0.85, 0.7)) -> Ellipsoid | Torus:
 
 
 def vertex_areas(mesh: Mesh) -> NDArray[np.float64]:
-    """(n,) barycentric vertex areas (a third of each incident face)."""
+    """Barycentric vertex areas: a third of each incident face.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (n vertices).
+
+    Returns
+    -------
+    (n,) ndarray
+        Summing to the total area.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.curvature import vertex_areas
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> bool(np.isclose(vertex_areas(mesh).sum(), mesh.total_area))
+    True
+    """
     va = np.zeros(mesh.n_vertices)
     np.add.at(va, mesh.faces.ravel(), np.repeat(mesh.face_areas / 3.0, 3))
     return va
@@ -55,11 +123,12 @@ def curvature_experiment(
     n_scalar: int = 300,
     peers: bool = True,
 ) -> tuple[dict, dict[str, NDArray]]:
-    """Principal curvatures of one mesh against the analytic ones: covder's default
-    (:func:`shape_operator` with a P1 basis of ``n_scalar`` functions, vertex normals
-    and the P1 gradient), covder's face-based reduced variant (the paper's D̃ of the
-    face normals in ``scalar``; skipped when None), covder at full resolution, and
-    adobe-lagrange's vertex-based ``polyddg.compute_principal_curvatures``.
+    """Principal curvatures of one mesh against the analytic ones, by every method.
+
+    covder's default (:func:`~covder.shape_operator` with a P1 basis of ``n_scalar``
+    functions, vertex normals and the P1 gradient), covder's face-based reduced variant
+    (the paper's D̃ of the face normals in ``scalar``; skipped when None), covder at full
+    resolution, and adobe-lagrange's vertex-based ``polyddg.compute_principal_curvatures``.
 
     Fairness: covder's values are per face, compared at each face's surface point (the
     barycenter mapped onto the surface); lagrange's are per vertex, compared at the
@@ -69,9 +138,36 @@ def curvature_experiment(
     the scalar basis, whose eigensolve is timed separately as ``seconds_basis``;
     lagrange: operator assembly and curvature computation from the mesh).
 
-    Returns ``(row, arrays)``: ``row`` has faces, h, rmse_rel and max_abs errors of every
-    method, seconds, the asymmetry (RMS and max); ``arrays`` the per-face and per-vertex
-    curvatures and references (for the figure).
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    surface : Ellipsoid or Torus
+        Its analytic surface (:func:`reference_surface`).
+    scalar : ScalarBasis or None
+        The basis of the face-based variant (None skips it).
+    n_scalar : int, optional
+        The size of the P1 basis of covder's default (capped at the vertex count).
+    peers : bool, optional
+        Whether to run lagrange (its package needed).
+
+    Returns
+    -------
+    row : dict
+        faces, h, rmse_rel and max_abs errors of every method, seconds, the asymmetry (RMS
+        and max).
+    arrays : dict of str to ndarray
+        The per-face and per-vertex curvatures and references (for the figure).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.curvature import curvature_experiment, reference_surface
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> row, arrays = curvature_experiment(mesh, reference_surface("sphere"), None,
+    ...                                    n_scalar=20, peers=False)
+    >>> row["faces"], row["rmse_rel_covder"] < 0.1, arrays["k1_covder"].shape
+    (80, True, (80,))
     """
 
     r1, r2, _, _ = principal_curvatures_reference(surface, mesh.barycenters)
@@ -114,9 +210,32 @@ def curvature_experiment(
 
 def curvature_slopes(table, methods=("covder", "covder_face", "covder_full",
                                      "lagrange")):
-    """Least-squares log-log slopes of ``rmse_rel_<method>`` against h per shape (and
-    the level range they span; :func:`covder.experiments.convergence.loglog_slope`): a
-    pandas DataFrame with columns shape, method, levels, slope, rmse_rel_finest."""
+    """Least-squares log-log slopes of ``rmse_rel_<method>`` against h per shape.
+
+    With the level range they span (:func:`covder.experiments.convergence.loglog_slope`);
+    methods missing from ``table`` or with fewer than two levels are skipped.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows of :func:`curvature_experiment` with columns shape and level.
+    methods : sequence of str, optional
+        The methods whose ``rmse_rel_<method>`` columns are fitted.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns shape, method, levels, slope, rmse_rel_finest.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from covder.experiments.curvature import curvature_slopes
+    >>> table = pd.DataFrame({"shape": ["sphere"] * 2, "level": [1, 2], "h": [0.2, 0.1],
+    ...                       "rmse_rel_covder": [0.04, 0.01]})
+    >>> curvature_slopes(table).round(3).to_dict("records")
+    [{'shape': 'sphere', 'method': 'covder', 'levels': '1-2', 'slope': 2.0, 'rmse_rel_finest': 0.01}]
+    """
     import pandas as pd
 
     rows = []
