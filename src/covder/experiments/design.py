@@ -38,8 +38,34 @@ ENERGY_FORMS = {"pointwise": energy_matrices, "bochner": bochner_energy_matrices
 
 
 def energy_forms(basis: VectorBasis, energy: str = "pointwise"):
-    """The :class:`~covder.design.EnergyMatrices` of ``basis`` in the form ``energy`` a
-    design config names ("pointwise" or "bochner", :data:`ENERGY_FORMS`)."""
+    """The design energies of ``basis`` in the form a design config names.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        The basis the energies are quadratic forms on.
+    energy : {"pointwise", "bochner"}, optional
+        :data:`ENERGY_FORMS`: the reduced ambient Jacobian, or the P1 bases' Bochner form.
+
+    Returns
+    -------
+    EnergyMatrices
+        The (k, k) forms ``dirichlet``, ``killing``, ``antisymmetric``, ``represented``
+        (:class:`~covder.design.EnergyMatrices`).
+
+    Raises
+    ------
+    ValueError
+        If ``energy`` is not a name of :data:`ENERGY_FORMS`.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.design import energy_forms
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=40)
+    >>> energy_forms(basis).dirichlet.shape
+    (10, 10)
+    """
     if energy not in ENERGY_FORMS:
         raise ValueError(f"energy must be one of {', '.join(ENERGY_FORMS)}; got {energy!r}")
     return ENERGY_FORMS[energy](basis)
@@ -58,10 +84,51 @@ PAPER_KNOPPEL_ENERGY = 1.0017
 def load_design_basis(
     mesh_path, scalar_path, vector_path, n_fields: int, n_scalar: int | None = None,
 ) -> tuple[Mesh, ScalarBasis, VectorBasis]:
-    """``(mesh, scalar, basis)`` for a design experiment from saved files: the mesh, the
-    scalar basis (all of it is returned), and the saved vector basis truncated to
-    ``n_fields`` and re-bound to the first ``n_scalar`` scalar functions (default: all;
-    the N_f saved with the vector basis is not used — the fields do not depend on it)."""
+    """``(mesh, scalar, basis)`` for a design experiment from saved files.
+
+    The mesh, the scalar basis (all of it is returned), and the saved vector basis
+    truncated to ``n_fields`` and re-bound to the first ``n_scalar`` scalar functions
+    (default: all; the N_f saved with the vector basis is not used — the fields do not
+    depend on it).
+
+    Parameters
+    ----------
+    mesh_path, scalar_path, vector_path : str or os.PathLike
+        The mesh file and the saved bases (:meth:`ScalarBasis.save`, :meth:`VectorBasis.save`).
+    n_fields : int
+        The vector basis's size after truncation.
+    n_scalar : int, optional
+        The scalar functions the vector basis uses (default: all saved).
+
+    Returns
+    -------
+    mesh : Mesh
+    scalar : ScalarBasis
+        The whole saved scalar basis.
+    basis : VectorBasis
+        ``n_fields`` fields bound to ``n_scalar`` scalar functions.
+
+    Raises
+    ------
+    ValueError
+        If the saved vector basis has fewer than ``n_fields`` fields.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import covder
+    >>> from covder.experiments.design import load_design_basis
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=20)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     paths = [os.path.join(tmp, name) for name in ("m.ply", "s.npz", "v.npz")]
+    ...     covder.save_mesh(mesh, paths[0])
+    ...     basis.scalar.save(paths[1])
+    ...     basis.save(paths[2])
+    ...     _, scalar, loaded = load_design_basis(*paths, 6, n_scalar=12)
+    >>> scalar.size, loaded.size, loaded.n_scalar
+    (20, 6, 12)
+    """
 
     mesh = load_mesh(mesh_path)
     scalar = ScalarBasis.load(mesh, scalar_path)
@@ -87,17 +154,53 @@ def sphere_dirichlet_experiment(
 ) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, NDArray]]:
     """Figure 12 on one unit-sphere level: our smoothest field beside the peers'.
 
-    Returns ``(row, sweep, arrays)``. ``row`` (one row) holds the table columns
-    ``level, faces, paper, paper_knoppel, analytic, ours, potpourri3d, lagrange`` and
-    ``ours_second`` (the 7th value, analytic 5), ``ours_six_mean``, ``ours_operator``
-    (the paper-style rescaled Hilbert–Schmidt minimum on the first
-    ``operator_fields`` fields), ``potpourri3d_own`` / ``lagrange_own`` (each peer's
-    own eigenvalue), the peers' represented fractions and timings. A peer's "ours"
-    value is the phase average ``(E(V) + E(JV)) / 2`` of its unit field V and the
-    quarter-turn JV (its own energy is phase invariant; ours differs between the
-    Killing and gradient triplets by ~5e-4). ``sweep`` has one row per N_f of
-    ``n_scalars`` (re-projections of ``scalar``, which must be at least that large):
-    the six smallest energies. ``arrays``: vertices, faces and the fields drawn."""
+    A peer's "ours" value is the phase average ``(E(V) + E(JV)) / 2`` of its unit field
+    V and the quarter-turn JV (its own energy is phase invariant; ours differs slightly
+    between the Killing and gradient triplets).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A unit-sphere mesh.
+    basis : VectorBasis
+        The design basis (with a scalar basis).
+    level : int
+        The mesh's level (written in the row).
+    count : int, optional
+        How many smoothest fields (the 7th is ``ours_second``, analytic 5).
+    operator_fields : int, optional
+        Fields of the paper-style rescaled Hilbert–Schmidt minimum ``ours_operator``
+        (0 skips it).
+    n_scalars : tuple of int, optional
+        The N_f of the sweep (re-projections of ``scalar``).
+    scalar : ScalarBasis, optional
+        The scalar basis of the sweep (at least as large as ``n_scalars``).
+    peers : tuple of str, optional
+        Which of "potpourri3d" and "lagrange" to run (their packages needed).
+
+    Returns
+    -------
+    row : pandas.DataFrame
+        One row: ``level, faces, paper, paper_knoppel, analytic, ours`` and
+        ``ours_second``, ``ours_six_mean``, ``ours_operator``, ``potpourri3d_own`` /
+        ``lagrange_own`` (each peer's own eigenvalue), the peers' represented fractions and
+        timings.
+    sweep : pandas.DataFrame
+        One row per N_f of ``n_scalars``: the six smallest energies.
+    arrays : dict of str to ndarray
+        vertices, faces and the fields drawn.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.design import sphere_dirichlet_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=40)
+    >>> row, sweep, arrays = sphere_dirichlet_experiment(mesh, basis, 1, operator_fields=0,
+    ...                                                  peers=())
+    >>> row.loc[0, ["faces", "paper", "analytic"]].tolist(), sweep.empty
+    ([80.0, 0.9515, 1.0], True)
+    """
     import time
 
 
@@ -153,13 +256,48 @@ def killing_experiment(
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """Figure 5 on one shape: the ``count`` most Killing fields.
 
-    ``energy``: "pointwise" (the reduced ambient Jacobian) or "bochner" (P1 bases:
-    :func:`bochner_energy_matrices`). One row per rank: ``energy``
-    (``∫‖∇V + ∇Vᵀ‖² / ∫|V|²``),
-    ``random_energy`` (a random unit-L² field of the same basis, seeded),
-    ``ratio = energy / random_energy`` and ``ratio_to_next`` (energy / next energy),
-    and, when ``operator_fields`` > 0, ``operator_energy`` (the paper's ‖C + Cᵀ‖²,
-    rescaled, on that many fields). ``arrays``: vertices, faces, fields (count, m, 3)."""
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    basis : VectorBasis
+        The design basis.
+    shape : str
+        The shape's name (written in the rows).
+    count : int, optional
+        How many fields.
+    seed : int, optional
+        The seed of the random reference field.
+    operator_fields : int, optional
+        When > 0, also ``operator_energy`` (the paper's ‖C + Cᵀ‖², rescaled) on that
+        many fields.
+    energy : {"pointwise", "bochner"}, optional
+        The reduced ambient Jacobian, or (P1 bases) :func:`bochner_energy_matrices`.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per rank: ``energy`` (``∫‖∇V + ∇Vᵀ‖² / ∫|V|²``), ``random_energy`` (a
+        random unit-L² field of the same basis, seeded), ``ratio = energy /
+        random_energy``, ``ratio_to_next`` (energy / next energy), ``operator_energy``.
+    arrays : dict of str to ndarray
+        vertices, faces, fields (count, m, 3), energies and the first fields' flow lines.
+
+    Raises
+    ------
+    ValueError
+        If ``energy`` is unknown.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.design import killing_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> table, arrays = killing_experiment(mesh, covder.VectorBasis(mesh, 6, n_scalar=40),
+    ...                                    "sphere", count=1)
+    >>> bool(table.loc[0, "ratio"] < 0.01), arrays["fields"].shape  # a rotation
+    (True, (1, 80, 3))
+    """
     E = energy_forms(basis, energy)
     F, w = killing_fields(basis, count + 1, energies=E)
     rnd = _random_unit_energy(E.killing, seed)
@@ -182,9 +320,46 @@ def killing_experiment(
 def smoothest_experiment(mesh: Mesh, basis: VectorBasis, shape: str, *, count: int = 2,
                          energy: str = "pointwise"
                          ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 11 on one shape: the ``count`` smoothest fields, their Dirichlet energies
-    (``energy`` as in :func:`killing_experiment`), represented fractions and
-    face-to-face variations (:func:`covder.transport.face_variation` of V and |V|)."""
+    """Figure 11 on one shape: the ``count`` smoothest fields.
+
+    Their Dirichlet energies, represented fractions and face-to-face variations
+    (:func:`covder.transport.face_variation` of V and |V|).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    basis : VectorBasis
+        The design basis.
+    shape : str
+        The shape's name (written in the rows).
+    count : int, optional
+        How many fields.
+    energy : {"pointwise", "bochner"}, optional
+        As in :func:`killing_experiment`.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per rank: energy, variation, variation_norm, represented, …
+    arrays : dict of str to ndarray
+        vertices, faces, fields, energies and each field's flow lines.
+
+    Raises
+    ------
+    ValueError
+        If ``energy`` is unknown.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.design import smoothest_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> table, arrays = smoothest_experiment(mesh, covder.VectorBasis(mesh, 10, n_scalar=40),
+    ...                                      "sphere")
+    >>> table["rank"].tolist(), arrays["fields"].shape
+    ([0, 1], (2, 80, 3))
+    """
 
     E = energy_forms(basis, energy)
     F, w = smoothest_fields(basis, count, energies=E)
@@ -246,13 +421,56 @@ def oloid_experiment(
     (:func:`covder.shapes.oloid.ruling_field`: the straight rulings, a geodesic field — its
     flow lines measure the discretisation floor). Flow lines are traced both ways from
     ``n_seeds`` area-uniform faces farther than ``crease_margin`` mean edge lengths from
-    the creases; turns within that margin are excluded. One row per field: the three
-    energies, :func:`norm_deviation`, the length-weighted means of the windowed and raw
-    geodesic curvature (:func:`geodesic_curvature`), ``floor_ratio`` (windowed
-    curvature over the ruling field's), and for the constant-norm rows ``norm_weight``,
-    ``iterations``, ``converged`` and the final ``objective``. ``arrays``: the fields,
-    the developed vertices, every field's flow lines in 3-D and developed
-    (NaN-separated), and each constant-norm run's objective history."""
+    the creases; turns within that margin are excluded.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        An Oloid mesh (``covder.shapes.make("oloid", level)``).
+    basis : VectorBasis
+        The design basis.
+    smoothness : tuple of float, optional
+        The as-gradient fields' smoothness weights.
+    norm_weights : tuple of float, optional
+        The constant-norm fields' weights μ (empty: none).
+    norm_smoothness : float, optional
+        The constant-norm fields' tie-breaker.
+    n_seeds : int, optional
+        Flow-line seeds (before the crease margin removes some).
+    seed : int, optional
+        The seeds' random seed.
+    crease_margin : float, optional
+        Distance from the creases, in mean edge lengths, where lines are not measured.
+    window : float, optional
+        The window of the windowed geodesic curvature.
+    max_steps : int, optional
+        Steps per flow line.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per field: the three energies, :func:`norm_deviation`, the length-weighted
+        means of the windowed and raw geodesic curvature (:func:`geodesic_curvature`),
+        ``floor_ratio`` (windowed curvature over the ruling field's), and for the
+        constant-norm rows ``norm_weight``, ``iterations``, ``converged`` and the final
+        ``objective``.
+    arrays : dict of str to ndarray
+        The fields, the developed vertices, every field's flow lines in 3-D and developed
+        (NaN-separated), and each constant-norm run's objective history.
+
+    Examples
+    --------
+    The Oloid's development alone takes seconds, so this example is not run:
+
+    >>> import covder
+    >>> from covder.experiments.design import oloid_experiment
+    >>> mesh = covder.shapes.make("oloid", 1)
+    >>> table, arrays = oloid_experiment(mesh, covder.VectorBasis(mesh, 6, n_scalar=30),
+    ...                                  smoothness=(1e-2,), norm_weights=(), n_seeds=10,
+    ...                                  crease_margin=0.5)  # doctest: +SKIP
+    >>> table["field"].tolist()  # doctest: +SKIP
+    ['as_gradient_0.01', 'smoothest', 'killing', 'ruling']
+    """
 
     E = energy_matrices(basis)
     h = mesh.mean_edge_length
@@ -325,16 +543,53 @@ def symmetry_experiment(
     smoothness: float = 1e-2, normal: NDArray[np.float64] | None = None,
     energy: str = "pointwise",
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 10: the trade-off between the as-gradient energy and the reflection
-    symmetry ``∫|V - SV|²`` for each weight (:func:`as_gradient_fields` with
+    """Figure 10: the trade-off between the as-gradient energy and the reflection symmetry.
+
+    The symmetry energy ``∫|V - SV|²`` for each weight (:func:`as_gradient_fields` with
     :func:`symmetry_matrix`; the plane from :func:`reflection_plane`, started from
-    ``normal`` if given). One row per weight: as-gradient, Dirichlet and asymmetry
-    energies of the unit field. On an exactly symmetric mesh the energies commute
-    with S and any positive weight jumps to the best symmetric field; an approximately
-    symmetric scan gives a gradual trade-off (measured on the cow: asymmetry
-    0.31 / 0.13 / 0.04 / 0.03 at weights 0 / 1 / 10 / 100). ``energy`` as in
-    :func:`killing_experiment`; each row also has the face-to-face variation of V and
-    of |V|."""
+    ``normal`` if given). On an exactly symmetric mesh the energies commute with S and
+    any positive weight jumps to the best symmetric field; an approximately symmetric
+    scan (the cow) gives a gradual trade-off.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    basis : VectorBasis
+        The design basis.
+    weights : tuple of float, optional
+        The symmetry weights.
+    smoothness : float, optional
+        The as-gradient field's smoothness weight.
+    normal : (3,) ndarray, optional
+        The reflection plane's starting normal.
+    energy : {"pointwise", "bochner"}, optional
+        As in :func:`killing_experiment`.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per weight: objective, as-gradient (antisymmetric), Dirichlet and asymmetry
+        energies of the unit field, and the face-to-face variation of V and of |V|.
+    arrays : dict of str to ndarray
+        vertices, faces, fields (one per weight), weights, plane_normal, plane_offset and
+        the flow lines.
+
+    Raises
+    ------
+    ValueError
+        If ``energy`` is unknown.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.design import symmetry_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> table, arrays = symmetry_experiment(mesh, covder.VectorBasis(mesh, 10, n_scalar=40),
+    ...                                     weights=(0.0, 1.0))
+    >>> table["weight"].tolist(), bool(table.loc[1, "asymmetry"] < 1e-6), arrays["fields"].shape
+    ([0.0, 1.0], True, (2, 80, 3))
+    """
 
     E = energy_forms(basis, energy)
     R = reflection_plane(mesh, normal)
