@@ -51,11 +51,37 @@ POISSON = ("galerkin", "spectral")
 
 def curl_projection_variant(scalar: ScalarBasis, curl: str = "auto",
                             poisson: str = "galerkin") -> CurlProjection:
-    """A :class:`~covder.fluids.CurlProjection` of the steady-state table: ``curl``
-    "auto" (or the basis's own, "whitney" / "p1") or the paper's "face_gradient"
-    (:func:`~covder.experiments.ablations.face_rotated_gradients`); ``poisson``
-    "galerkin" or the paper's "spectral"
-    (:func:`~covder.experiments.ablations.spectral_poisson_matrix`)."""
+    """A :class:`~covder.fluids.CurlProjection` of the steady-state table.
+
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        The stream-function basis.
+    curl : {"auto", "whitney", "p1", "face_gradient"}, optional
+        "auto" (or the basis's own, "whitney" / "p1") or the paper's "face_gradient"
+        (:func:`~covder.experiments.ablations.face_rotated_gradients`).
+    poisson : {"galerkin", "spectral"}, optional
+        The library's Galerkin solve or the paper's "spectral"
+        (:func:`~covder.experiments.ablations.spectral_poisson_matrix`).
+
+    Returns
+    -------
+    CurlProjection
+        The projection onto divergence-free fields.
+
+    Raises
+    ------
+    ValueError
+        If ``curl`` or ``poisson`` is unknown, or ``curl`` needs the other construction.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.fluids import curl_projection_variant
+    >>> scalar = covder.ScalarBasis(covder.shapes.icosphere(1), 20)
+    >>> type(curl_projection_variant(scalar, "face_gradient", "spectral")).__name__
+    'CurlProjection'
+    """
     if curl not in CURLS:
         raise ValueError(f"curl must be one of {CURLS}; got {curl!r}")
     if poisson not in POISSON:
@@ -80,7 +106,8 @@ def steady_states(
     discrete: bool = True,
     level: int | None = None,
 ):
-    """Steady-state residuals on the unit sphere (Section 5.3):
+    """Steady-state residuals on the unit sphere (Section 5.3).
+
     ``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` on the mesh, with N_f = each of ``n_scalars``,
     for the Killing field ``axis × x`` (field "killing"), for ``J ∇Y`` with Y a
     spherical harmonic of each degree (:func:`harmonic_stream_field`, field
@@ -88,9 +115,44 @@ def steady_states(
     each degree's group of the scalar basis (field "J grad phi"; the paper's choice,
     but ``∇̃`` of a face function is noisy — O(h^0.5) — so this field is rough).
 
-    ``scalar`` is the largest scalar basis: it is truncated for each N_f, and the
-    discrete φ come from it. Returns a DataFrame with columns level, n_faces, h,
-    n_scalar, poisson, field, degree, residual.
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        The largest scalar basis: it is truncated for each N_f, and the discrete φ come
+        from it.
+    n_scalars : sequence of int, optional
+        The sizes N_f.
+    degrees : sequence of int, optional
+        The spherical-harmonic degrees.
+    axis : (3,) array_like, optional
+        The Killing field's axis.
+    poisson : sequence of str, optional
+        The Poisson solves (:func:`curl_projection_variant`).
+    curls : sequence of str, optional
+        The rotated gradients (:func:`curl_projection_variant`).
+    discrete : bool, optional
+        Whether to add the "J grad phi" fields.
+    level : int, optional
+        The mesh's level (written in the rows).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns level, n_faces, h, n_scalar, poisson, field, degree, residual.
+
+    Raises
+    ------
+    ValueError
+        If a size of ``n_scalars`` exceeds the scalar basis.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.fluids import steady_states
+    >>> scalar = covder.ScalarBasis(covder.shapes.icosphere(1), 20)
+    >>> table = steady_states(scalar, n_scalars=(16,), degrees=(2,), discrete=False)
+    >>> table["field"].tolist(), bool(table.loc[0, "residual"] < 1e-12)  # a rotation is steady
+    (['killing', 'J grad Y'], True)
     """
     import pandas as pd
 
@@ -120,18 +182,72 @@ def steady_states(
 
 
 def viscous_form_of(model: FluidModel, operator: str) -> NDArray[np.float64] | None:
-    """The ``viscous_form`` of :func:`covder.fluids.simulate` for a viscous ``operator``
-    of :data:`VISCOUS_OPERATORS`: None (the library's deformation form) or the Hodge
-    ablation."""
+    """The ``viscous_form`` of :func:`covder.fluids.simulate` for a viscous ``operator``.
+
+    Parameters
+    ----------
+    model : FluidModel
+        The reduced fluid model (an r-dimensional subspace).
+    operator : {"deformation", "hodge"}
+        A name of :data:`VISCOUS_OPERATORS`.
+
+    Returns
+    -------
+    (r, r) ndarray or None
+        None (the library's deformation form) or the Hodge ablation
+        (:func:`~covder.experiments.ablations.hodge_viscous_form`).
+
+    Raises
+    ------
+    ValueError
+        If ``operator`` is unknown.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> fx.viscous_form_of(model, "deformation") is None
+    True
+    >>> K = fx.viscous_form_of(model, "hodge")
+    >>> K.shape == (model.subspace.shape[1],) * 2
+    True
+    """
     if operator not in VISCOUS_OPERATORS:
         raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
     return hodge_viscous_form(model) if operator == "hodge" else None
 
 
 def rate_coefficient(degree: int, operator: str) -> float:
-    """Analytic velocity decay rate over ν of a degree-ℓ mode on the unit sphere under the
-    viscous ``operator`` (:func:`covder.fluids.viscous_rate_coefficient`,
-    :func:`~covder.experiments.ablations.hodge_rate_coefficient`)."""
+    """Analytic velocity decay rate over ν of a degree-ℓ mode on the unit sphere.
+
+    Under the viscous ``operator`` (:func:`covder.fluids.viscous_rate_coefficient`,
+    :func:`~covder.experiments.ablations.hodge_rate_coefficient`).
+
+    Parameters
+    ----------
+    degree : int
+        The spherical-harmonic degree ℓ ≥ 1.
+    operator : {"deformation", "hodge"}
+        A name of :data:`VISCOUS_OPERATORS`.
+
+    Returns
+    -------
+    float
+        ``ℓ(ℓ+1) - 2`` (deformation) or ``ℓ(ℓ+1)`` (hodge).
+
+    Raises
+    ------
+    ValueError
+        If ``operator`` is unknown.
+
+    Examples
+    --------
+    >>> from covder.experiments.fluids import rate_coefficient
+    >>> rate_coefficient(2, "deformation"), rate_coefficient(2, "hodge")
+    (4.0, 6.0)
+    """
     if operator not in VISCOUS_OPERATORS:
         raise ValueError(f"operator must be one of {VISCOUS_OPERATORS}; got {operator!r}")
     return (hodge_rate_coefficient(degree) if operator == "hodge"
@@ -140,10 +256,44 @@ def rate_coefficient(degree: int, operator: str) -> float:
 
 @dataclass
 class PeriodicFlow:
-    """The runs of :func:`periodic_flow`: the initial state ``a0`` and its ``info``
-    (:func:`periodic_initial_state`), ``t_end``, and per run ``(operator, ν, method,
-    Simulation)`` (operator "none" for the inviscid runs). Its measures:
-    :meth:`rotation` (Figure 13) and :meth:`decay` (the viscosity study)."""
+    """The runs of :func:`periodic_flow` and their measures.
+
+    The initial state ``a0`` and its ``info`` (:func:`periodic_initial_state`),
+    ``t_end``, and per run ``(operator, ν, method, Simulation)`` (operator "none" for the
+    inviscid runs). Its measures: :meth:`rotation` (Figure 13) and :meth:`decay` (the
+    viscosity study).
+
+    Parameters
+    ----------
+    model : FluidModel
+        The reduced model the runs used.
+    a0 : (k,) ndarray
+        The initial coefficients.
+    info : dict
+        What :func:`periodic_initial_state` says of ``a0``.
+    t_end : float
+        The end time.
+    axis : (3,) ndarray
+        The rotation axis.
+    omega : float
+        The rotation's angular speed Ω.
+    degree : int
+        The perturbation's degree ℓ.
+    amplitude : float
+        The perturbation's amplitude.
+    runs : list of (str, float, str, Simulation)
+        ``(operator, ν, method, simulation)`` per run.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> flow = fx.periodic_flow(model, ("exponential-skew",), n_frames=3, periods=0.1)
+    >>> [run[:3] for run in flow.runs]
+    [('none', 0.0, 'exponential-skew')]
+    """
 
     model: FluidModel
     a0: NDArray[np.float64]
@@ -156,24 +306,42 @@ class PeriodicFlow:
     runs: list[tuple[str, float, str, Simulation]]
 
     def rotation(self, fit_degree: int | None = None):
-        """Figure 13, per frame and inviscid run: the energy ratios, enstrophy; the
-        best-fit rotation angle θ(t) of ω(0) onto ω(t) (:class:`SphereRotation`, fit
-        degree ``degree + 2`` unless given) against the prediction ``(1 - 2/λ) Ω t``,
-        with the relative misfit ``‖ω(t) - ω(0)∘R_{-θ}‖ / ‖ω(t)‖`` (and, for contrast,
-        without rotation). Per method: the Wasserstein distance of the last frame's
-        vorticity histogram from the first.
+        """Figure 13: the rotation of the vorticity, per frame and inviscid run.
+
+        The energy ratios, enstrophy; the best-fit rotation angle θ(t) of ω(0) onto ω(t)
+        (:class:`SphereRotation`, fit degree ``degree + 2`` unless given) against the
+        prediction ``(1 - 2/λ) Ω t``, with the relative misfit ``‖ω(t) - ω(0)∘R_{-θ}‖ /
+        ‖ω(t)‖`` (and, for contrast, without rotation). Per method: the Wasserstein distance
+        of the last frame's vorticity histogram from the first.
+
+        Parameters
+        ----------
+        fit_degree : int, optional
+            The degree of the rotation fit (default ``degree + 2``).
 
         Returns
         -------
-        frames : DataFrame, one row per frame and method (method, time, energy_ratio,
-            norm_ratio, enstrophy_ratio, angle, predicted_angle, angle_error, misfit,
-            misfit_unrotated)
-        summary : DataFrame, one row per method (energy ratio extremes, the paper's
-            ratio, histogram distance, worst misfit, angle error, steps, evaluations,
-            wall time, ...)
-        arrays : dict of arrays for the figure (vertices, faces, times, axis, methods,
-            and per method ``vorticity_{tag}`` (n_frames, F) float32 and
-            ``coefficients_{tag}``, tag = :func:`method_tag`)
+        frames : pandas.DataFrame
+            One row per frame and method (method, time, energy_ratio, norm_ratio,
+            enstrophy_ratio, angle, predicted_angle, angle_error, misfit, misfit_unrotated).
+        summary : pandas.DataFrame
+            One row per method (energy ratio extremes, the paper's ratio, histogram distance,
+            worst misfit, angle error, steps, evaluations, wall time, ...).
+        arrays : dict of str to ndarray
+            For the figure: vertices, faces, times, axis, methods, and per method
+            ``vorticity_{tag}`` (n_frames, F) float32 and ``coefficients_{tag}``, tag =
+            :func:`method_tag`.
+
+        Examples
+        --------
+        >>> import covder
+        >>> from covder.experiments import fluids as fx
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> flow = fx.periodic_flow(model, ("exponential-skew",), n_frames=3, periods=0.1)
+        >>> frames, summary, arrays = flow.rotation(fit_degree=2)
+        >>> len(frames), len(summary)
+        (3, 1)
         """
         import pandas as pd
 
@@ -216,28 +384,46 @@ class PeriodicFlow:
         return pd.concat(frames, ignore_index=True), pd.DataFrame(summary), arrays
 
     def decay(self, n_snapshots: int = 4):
-        """The viscosity study, per frame and run: the energy against the continuum
-        solution. The vorticity equation gains ``ν(Δω + 2ω)`` ("deformation", ``2 div
-        Def``) or ``νΔω`` ("hodge"); the perturbation stays in its eigenspace while it
-        rotates, so its energy decays as ``exp(-2ν c_ℓ t)`` and the rotation's as
-        ``exp(-2ν c_1 t)``, c = :func:`rate_coefficient`: with the deformation operator
-        the rigid rotation keeps its energy and the flow relaxes to it; the Hodge
-        Laplacian damps it too. The two parts are measured by splitting the state: the
-        rotation part is the component along the initial rotation's coefficients, the
-        perturbation the rest.
+        """The viscosity study: the energy per frame and run against the continuum solution.
+
+        The vorticity equation gains ``ν(Δω + 2ω)`` ("deformation", ``2 div Def``) or
+        ``νΔω`` ("hodge"); the perturbation stays in its eigenspace while it rotates, so its
+        energy decays as ``exp(-2ν c_ℓ t)`` and the rotation's as ``exp(-2ν c_1 t)``, c =
+        :func:`rate_coefficient`: with the deformation operator the rigid rotation keeps its
+        energy and the flow relaxes to it; the Hodge Laplacian damps it too. The two parts
+        are measured by splitting the state: the rotation part is the component along the
+        initial rotation's coefficients, the perturbation the rest.
+
+        Parameters
+        ----------
+        n_snapshots : int, optional
+            Vorticity frames saved per run.
 
         Returns
         -------
-        frames : DataFrame, one row per frame and run: surface, n_faces, n_vector,
-            n_scalar, operator ("none" for ν = 0), method, viscosity, time, energy,
-            energy_ratio, energy_ratio_analytic (the continuum curve from the discrete
-            initial split), rotation_energy_ratio, perturbation_energy_ratio, enstrophy,
-            enstrophy_ratio; and per run (repeated): rotation_rate / perturbation_rate
-            (measured, :func:`_log_rate`) with their ``*_analytic``, monotone (energy
-            never rose by more than 1e-12 of its start).
-        arrays : dict: vertices, faces, times, snapshot_index (frame indices), runs
-            (names ``{operator}_{method_tag}_nu{ν:g}``) and per run
-            ``vorticity_{run}`` (n_snapshots, F) float32.
+        frames : pandas.DataFrame
+            One row per frame and run: surface, n_faces, n_vector, n_scalar, operator ("none"
+            for ν = 0), method, viscosity, time, energy, energy_ratio, energy_ratio_analytic
+            (the continuum curve from the discrete initial split), rotation_energy_ratio,
+            perturbation_energy_ratio, enstrophy, enstrophy_ratio; and per run (repeated):
+            rotation_rate / perturbation_rate (measured, ``_log_rate``) with their
+            ``*_analytic``, monotone (energy never rose by more than 1e-12 of its start).
+        arrays : dict of str to ndarray
+            vertices, faces, times, snapshot_index (frame indices), runs (names
+            ``{operator}_{method_tag}_nu{ν:g}``) and per run ``vorticity_{run}``
+            (n_snapshots, F) float32.
+
+        Examples
+        --------
+        >>> import covder
+        >>> from covder.experiments import fluids as fx
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> flow = fx.periodic_flow(model, ("exponential-skew",), viscosities=(0.05,),
+        ...                         operators=("deformation",), n_frames=3, periods=0.1)
+        >>> frames, arrays = flow.decay(n_snapshots=2)
+        >>> frames["operator"].unique().tolist(), [str(run) for run in arrays["runs"]]
+        (['deformation'], ['deformation_exponential_skew_nu0.05'])
         """
         import pandas as pd
 
@@ -329,11 +515,12 @@ def periodic_flow(
     time_step: float | None = None,
     progress: Callable[[float, float], None] | None = None,
 ) -> PeriodicFlow:
-    """The periodic solution on the unit sphere (Figure 13) over ``periods`` periods of
-    the vorticity's rotation, integrated by each of ``methods`` for each ν of
-    ``viscosities`` (0: the inviscid run, once per method; any other ν once per viscous
-    operator of ``operators``); :meth:`PeriodicFlow.rotation` and
-    :meth:`PeriodicFlow.decay` measure the runs.
+    """The periodic solution on the unit sphere (Figure 13), integrated by each method.
+
+    Over ``periods`` periods of the vorticity's rotation, integrated by each of
+    ``methods`` for each ν of ``viscosities`` (0: the inviscid run, once per method; any
+    other ν once per viscous operator of ``operators``); :meth:`PeriodicFlow.rotation`
+    and :meth:`PeriodicFlow.decay` measure the runs.
 
     Why it is periodic: write ``U = J∇ψ``, ``ω = Δψ``, ``ψ = ψ₀ + ψ₁`` with
     ``U₀ = J∇ψ₀`` the rotation Ω about the axis (``ω₀ = 2Ω z``, z along the axis) and
@@ -341,6 +528,53 @@ def periodic_flow(
     ``⟨J∇ψ₁, ∇ψ₁⟩`` vanish, and ``⟨J∇ψ₁, ∇ω₀⟩ = 2⟨U₀, ∇ψ₁⟩``; so
     ``∂ψ₁/∂t = -(1 - 2/λ) ⟨U₀, ∇ψ₁⟩``: ψ₁, and with it ω, turns rigidly about the
     axis at the rate ``(1 - 2/λ) Ω`` while the energy stays fixed.
+
+    Parameters
+    ----------
+    model : FluidModel
+        A reduced fluid model on a unit sphere.
+    methods : sequence of str, optional
+        The time integrators (:func:`covder.fluids.simulate`).
+    viscosities : sequence of float, optional
+        The viscosities ν ≥ 0.
+    operators : sequence of str, optional
+        The viscous operators of the runs with ν > 0 (:data:`VISCOUS_OPERATORS`).
+    degree, amplitude : optional
+        The perturbation ψ₁'s degree and amplitude.
+    periods : float, optional
+        How many periods of the rotation of ω to integrate (> 0).
+    n_frames : int, optional
+        Frames saved per run.
+    axis : (3,) array_like, optional
+        The rotation axis.
+    omega : float, optional
+        The rotation's angular speed Ω.
+    seed : int, optional
+        The seed of the perturbation's spherical-harmonic mix.
+    rtol, atol, n_steps, time_step : optional
+        The integrators' accuracy or fixed steps (:func:`covder.fluids.simulate`).
+    progress : callable, optional
+        Called with (t, t_end) while integrating.
+
+    Returns
+    -------
+    PeriodicFlow
+        The initial state and the runs.
+
+    Raises
+    ------
+    ValueError
+        If ``periods`` is not positive or a viscosity is negative or not finite.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> flow = fx.periodic_flow(model, ("exponential-skew",), n_frames=3, periods=0.1)
+    >>> len(flow.runs), flow.degree, flow.a0.shape
+    (1, 2, (10,))
     """
     if not periods > 0:
         raise ValueError(f"periods must be positive; got {periods}")
@@ -387,21 +621,61 @@ def viscous_decay_rates(
     atol: float = 1e-12,
     time_step: float | None = None,
 ):
-    """Decay of single steady modes under viscosity on the unit sphere: for each
-    degree ℓ the rotation about ``axis`` (ℓ = 1, :func:`killing_field`) or ``J∇Y_ℓ``
-    (:func:`harmonic_stream_field`), both steady Euler flows, simulated with viscosity
-    ν for each method and viscous operator. The measured rate is the log-energy slope
-    (:func:`_log_rate`, velocity rate); the analytic one ν × :func:`rate_coefficient`.
+    """Decay of single steady modes under viscosity on the unit sphere.
+
+    For each degree ℓ the rotation about ``axis`` (ℓ = 1, :func:`killing_field`) or
+    ``J∇Y_ℓ`` (:func:`harmonic_stream_field`), both steady Euler flows, simulated with
+    viscosity ν for each method and viscous operator. The measured rate is the
+    log-energy slope (velocity rate); the analytic one ν × :func:`rate_coefficient`.
     ``rayleigh_rate`` is ν ``b₀ᵀK_Q b₀ / |b₀|²`` of the initial state (the operator's
     value, without time stepping).
 
-    Returns a DataFrame, one row per (operator, method, degree): surface, n_faces, h,
-    n_vector, n_scalar, operator, method, degree, viscosity, t_end, analytic_rate,
-    measured_rate, rayleigh_rate, relative_error (measured vs analytic; NaN where the
-    analytic rate is 0), rate_coefficient (measured / ν), analytic_coefficient,
-    energy_ratio_end, monotone (energy never increased beyond round-off, 1e-12 of
-    its start), projected (fraction of
-    the sampled field's norm in the divergence-free subspace), n_steps.
+    Parameters
+    ----------
+    model : FluidModel
+        A reduced fluid model on a unit sphere.
+    degrees : sequence of int, optional
+        The modes' degrees ℓ.
+    viscosity : float, optional
+        ν > 0.
+    t_end : float, optional
+        The end time.
+    methods : sequence of str, optional
+        The time integrators.
+    operators : sequence of str, optional
+        The viscous operators (:data:`VISCOUS_OPERATORS`).
+    axis : (3,) array_like, optional
+        The axis of the rotation and of the harmonics.
+    n_frames : int, optional
+        Frames per run the rate is fitted on.
+    rtol, atol, time_step : optional
+        The integrators' accuracy or fixed step.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (operator, method, degree): surface, n_faces, h, n_vector, n_scalar,
+        operator, method, degree, viscosity, t_end, analytic_rate, measured_rate,
+        rayleigh_rate, relative_error (measured vs analytic; NaN where the analytic rate
+        is 0), rate_coefficient (measured / ν), analytic_coefficient, energy_ratio_end,
+        monotone (energy never increased beyond round-off, 1e-12 of its start), projected
+        (fraction of the sampled field's norm in the divergence-free subspace), n_steps.
+
+    Raises
+    ------
+    ValueError
+        If ``viscosity`` is not positive and finite.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> rates = fx.viscous_decay_rates(model, degrees=(1,), t_end=0.1, n_frames=3,
+    ...                                operators=("deformation",))
+    >>> rates.loc[0, ["degree", "analytic_rate"]].tolist()  # the deformation form keeps rotations
+    [1, 0.0]
     """
     import pandas as pd
 
@@ -458,11 +732,53 @@ def viscosity_experiment(
     n_snapshots: int = 4,
     **periodic,
 ):
-    """The workflow's viscosity run: :func:`periodic_flow` (``viscosities``,
-    ``methods``, ``operators`` and the keyword arguments ``periodic``) measured by
-    :meth:`PeriodicFlow.decay` (``n_snapshots``), and :func:`viscous_decay_rates`
-    (``degrees`` at ``rate_viscosity`` up to ``rate_t_end``, same methods and operators).
-    Returns ``(frames, rates, arrays)``."""
+    """The workflow's viscosity run: the periodic flow's decay and the single modes' rates.
+
+    :func:`periodic_flow` (``viscosities``, ``methods``, ``operators`` and the keyword
+    arguments ``periodic``) measured by :meth:`PeriodicFlow.decay` (``n_snapshots``), and
+    :func:`viscous_decay_rates` (``degrees`` at ``rate_viscosity`` up to
+    ``rate_t_end``, same methods and operators).
+
+    Parameters
+    ----------
+    model : FluidModel
+        A reduced fluid model on a unit sphere.
+    viscosities : sequence of float, optional
+        The periodic flow's viscosities.
+    methods, operators : sequence of str, optional
+        The time integrators and viscous operators of every run.
+    degrees : sequence of int, optional
+        The single modes of :func:`viscous_decay_rates`.
+    rate_viscosity, rate_t_end : float, optional
+        Their viscosity and end time.
+    rate_frames : int, optional
+        Their frames.
+    n_snapshots : int, optional
+        Vorticity frames saved per periodic run.
+    **periodic
+        Further keyword arguments of :func:`periodic_flow`.
+
+    Returns
+    -------
+    frames : pandas.DataFrame
+        :meth:`PeriodicFlow.decay`'s frames.
+    rates : pandas.DataFrame
+        :func:`viscous_decay_rates`'s rows.
+    arrays : dict of str to ndarray
+        :meth:`PeriodicFlow.decay`'s arrays.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> frames, rates, arrays = fx.viscosity_experiment(
+    ...     model, (0.05,), operators=("deformation",), degrees=(1,), rate_t_end=0.1,
+    ...     rate_frames=3, n_snapshots=2, n_frames=3, periods=0.1)
+    >>> len(frames), len(rates)
+    (3, 1)
+    """
     periodic.setdefault("n_frames", 41)
     flow = periodic_flow(model, methods, viscosities=viscosities, operators=operators,
                          **periodic)
@@ -475,8 +791,9 @@ def viscosity_experiment(
 
 def vortex_layout(kind: str, separation: float, gap: float | None = None
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(offsets (n, 2), signs (n,))`` of a vortex configuration in a tangent frame
-    (e1, e2), d = ``separation``:
+    """Offsets and signs of a vortex configuration in a tangent frame (e1, e2).
+
+    With d = ``separation``:
 
     * "co-rotating pair": +1 at (∓d/2, 0); the pair turns counter-clockwise.
     * "counter-rotating pair": +1 at (0, d/2), -1 at (0, -d/2); travels along +e1.
@@ -485,6 +802,34 @@ def vortex_layout(kind: str, separation: float, gap: float | None = None
       the vortices swap partners and leave along ±e2.
     * "triangle": three +1 vortices on an equilateral triangle of side d centred at
       the origin; they turn together counter-clockwise.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`VORTEX_KINDS` (above).
+    separation : float
+        d > 0.
+    gap : float, optional
+        The colliding pairs' half distance (default 2d).
+
+    Returns
+    -------
+    offsets : (n, 2) ndarray
+        The vortices' (e1, e2) coordinates.
+    signs : (n,) ndarray
+        Their circulations' signs.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is unknown or ``separation`` not positive.
+
+    Examples
+    --------
+    >>> from covder.experiments.fluids import vortex_layout
+    >>> offsets, signs = vortex_layout("counter-rotating pair", 0.4)
+    >>> offsets.tolist(), signs.tolist()
+    ([[0.0, 0.2], [0.0, -0.2]], [1.0, -1.0])
     """
     d = float(separation)
     if not d > 0:
@@ -519,25 +864,55 @@ def _angle_deg(a: NDArray, b: NDArray) -> float:
 
 def colliding_pairs_measures(times: NDArray, u: NDArray, v: NDArray,
                              margin: float = 0.25) -> tuple[dict[str, NDArray], dict]:
-    """Head-on collision of two counter-rotating pairs (:func:`vortex_layout`
-    "colliding pairs": pair A = vortices 0 (+) and 1 (-) travelling +e1, pair B = 2 (+)
-    and 3 (-) travelling -e1; after a head-on collision the vortices swap partners, and
-    the upper pair 0 & 3 leaves along +e2, the lower 1 & 2 along -e2).
+    """Head-on collision of two counter-rotating pairs: when and how the partners swap.
 
-    ``u``, ``v`` (n_frames, 4): the cores' tangent-plane coordinates. The collision is
-    the first frame at which vortex 0 is nearer to 3 than to 1 and vortex 2 nearer to 1
-    than to 3 (the partners have swapped); the directions of travel are the
-    least-squares velocities of the pairs' midpoints over the frames before
+    :func:`vortex_layout` "colliding pairs": pair A = vortices 0 (+) and 1 (-) travelling
+    +e1, pair B = 2 (+) and 3 (-) travelling -e1; after a head-on collision the vortices
+    swap partners, and the upper pair 0 & 3 leaves along +e2, the lower 1 & 2 along -e2.
+    The collision is the first frame at which vortex 0 is nearer to 3 than to 1 and
+    vortex 2 nearer to 1 than to 3 (the partners have swapped); the directions of travel
+    are the least-squares velocities of the pairs' midpoints over the frames before
     ``(1 - margin) t_c`` and after ``(1 + margin) t_c`` (or the last third of the run).
-    Returns per-frame columns (``pair_a_u/v``, ``pair_b_u/v``, ``upper_u/v``,
-    ``lower_u/v``: midpoints; ``u_gap``) and the summary: ``t_collision`` (NaN if
-    the partners never swap), ``partners_end`` (each vortex's nearest opposite-sign
-    vortex at the end, e.g. "0-3 1-2"), the directions (degrees from e1 in the (e1, e2)
-    plane) ``direction_a_before``, ``direction_b_before``, ``direction_upper_after``,
-    ``direction_lower_after``, the speeds, the four turn angles (each vortex's pair
-    before against its pair after: ``turn_0`` … ``turn_3``, 90 in the plane) with
-    ``turn_mean`` / ``turn_min`` / ``turn_max``, and ``axis_angle`` (incoming axis
-    A − B against the outgoing axis upper − lower)."""
+
+    Parameters
+    ----------
+    times : (n_frames,) ndarray
+        The frames' times.
+    u, v : (n_frames, 4) ndarray
+        The cores' tangent-plane coordinates.
+    margin : float, optional
+        The fraction of t_c around the collision left out of the fits.
+
+    Returns
+    -------
+    columns : dict of str to (n_frames,) ndarray
+        ``pair_a_u/v``, ``pair_b_u/v``, ``upper_u/v``, ``lower_u/v`` (midpoints) and
+        ``u_gap``.
+    summary : dict
+        ``t_collision`` (NaN if the partners never swap), ``partners_end`` (each vortex's
+        nearest opposite-sign vortex at the end, e.g. "0-3 1-2"), the directions (degrees
+        from e1 in the (e1, e2) plane) ``direction_a_before``, ``direction_b_before``,
+        ``direction_upper_after``, ``direction_lower_after``, the speeds, the four turn
+        angles (each vortex's pair before against its pair after: ``turn_0`` …
+        ``turn_3``, 90 in the plane) with ``turn_mean`` / ``turn_min`` / ``turn_max``, and
+        ``axis_angle`` (incoming axis A − B against the outgoing axis upper − lower).
+
+    Examples
+    --------
+    Two pairs that meet at t = 1 and swap partners:
+
+    >>> import numpy as np
+    >>> from covder.experiments.fluids import colliding_pairs_measures
+    >>> t = np.linspace(0.0, 2.0, 21)
+    >>> s = np.clip(t - 1.0, 0.0, None)
+    >>> x = np.clip(1.0 - t, 0.0, None)
+    >>> u = np.stack([-x - 0.05 * s, -x + 0.05 * s, x - 0.05 * s, x + 0.05 * s], axis=1)
+    >>> v = np.stack([0.2 + s, -0.2 - s, 0.2 + s, -0.2 - s], axis=1)
+    >>> v[:, 2], v[:, 3] = -v[:, 2], -v[:, 3]
+    >>> columns, summary = colliding_pairs_measures(t, u, v)
+    >>> summary["partners_end"], round(summary["direction_upper_after"])
+    ('0-3 1-2', 90)
+    """
     t = np.asarray(times, dtype=np.float64)
     P = np.stack([np.asarray(u, dtype=np.float64), np.asarray(v, dtype=np.float64)], axis=2)
     mid = {"pair_a": 0.5 * (P[:, 0] + P[:, 1]), "pair_b": 0.5 * (P[:, 2] + P[:, 3]),
@@ -613,13 +988,15 @@ def vortex_flow(
     time_step: float | None = None,
     progress: Callable[[float, float], None] | None = None,
 ):
-    """Point-vortex configurations on a surface (Figures 14-16): place
-    :func:`vortex_layout` ``kind`` around ``center`` (frame of :func:`tangent_frame`,
-    ``e1`` along ``direction``, normal averaged over ``normal_radius``), start from
-    :func:`point_vortex_state` with circulations ``± circulation``, simulate, and
-    track the cores with :func:`track_cores` (maxima apart by more than ``radius``:
-    default ``separation / 2`` for the single pairs, ``separation / 4`` for the triangle
-    and the colliding pairs, so that merged cores show).
+    """Point-vortex configurations on a surface (Figures 14-16).
+
+    Place :func:`vortex_layout` ``kind`` around ``center`` (frame of
+    :func:`tangent_frame`, ``e1`` along ``direction``, normal averaged over
+    ``normal_radius``), start from :func:`point_vortex_state` with circulations
+    ``± circulation``, simulate, and track the cores with :func:`track_cores` (maxima
+    apart by more than ``radius``: default ``separation / 2`` for the single pairs,
+    ``separation / 4`` for the triangle and the colliding pairs, so that merged cores
+    show).
 
     Per frame (columns of ``frames``): time, energy_ratio, enstrophy_ratio, and for
     each vortex j its position ``x_j, y_j, z_j``, tangent-plane coordinates
@@ -642,8 +1019,63 @@ def vortex_flow(
       ``merged_fraction`` of the frames, gives the initial ``side_ratio_start``, and
       ``angle_end`` / ``rotation_rate`` up to the first merge (NaN if merged at once).
 
-    Returns ``frames`` (DataFrame), ``summary`` (one-row DataFrame) and ``arrays``
-    (vertices, faces, times, vorticity frames, positions, start faces, signs).
+    Parameters
+    ----------
+    model : FluidModel
+        The reduced fluid model on the surface.
+    kind : str
+        The configuration (:func:`vortex_layout`).
+    center : (3,) array_like
+        A point near the surface the layout is centred at.
+    direction : (3,) array_like
+        The direction of e1 (projected onto the tangent plane).
+    separation : float
+        The layout's d.
+    t_end : float
+        The end time.
+    circulation : float, optional
+        The vortices' circulation magnitude.
+    gap : float, optional
+        The colliding pairs' half distance.
+    n_frames : int, optional
+        Frames saved.
+    method : str, optional
+        The time integrator.
+    smoothing : float, optional
+        The initial vorticity's smoothing (:func:`point_vortex_state`).
+    radius : float, optional
+        The core tracker's separation of maxima (default above).
+    normal_radius : float, optional
+        The radius the frame's normal is averaged over.
+    rtol, atol, n_steps, time_step : optional
+        The integrator's accuracy or fixed steps.
+    progress : callable, optional
+        Called with (t, t_end) while integrating.
+
+    Returns
+    -------
+    frames : pandas.DataFrame
+        One row per frame (above).
+    summary : pandas.DataFrame
+        One row: the configuration, the model's sizes and the measures above.
+    arrays : dict of str to ndarray
+        vertices, faces, times, vorticity frames, positions, start faces, signs, …
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is unknown or ``separation`` not positive.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> frames, summary, arrays = fx.vortex_flow(model, "counter-rotating pair", (0, 0, 1),
+    ...                                          (1, 0, 0), 0.6, 0.1, n_frames=3)
+    >>> len(frames), summary.loc[0, "kind"], arrays["signs"].tolist()
+    (3, 'counter-rotating pair', [1.0, -1.0])
     """
     import pandas as pd
 
