@@ -675,7 +675,7 @@ def viscous_decay_rates(
     >>> rates = fx.viscous_decay_rates(model, degrees=(1,), t_end=0.1, n_frames=3,
     ...                                operators=("deformation",))
     >>> rates.loc[0, ["degree", "analytic_rate"]].tolist()  # the deformation form keeps rotations
-    [1, 0.0]
+    [1.0, 0.0]
     """
     import pandas as pd
 

@@ -35,27 +35,61 @@ def fullres_sphere_experiment(
     history: int | None = 41,
     measure_memory: bool = True,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 6 at full resolution: ``Γ̃_{U,t}(U)`` on the unit sphere for each
-    method of :data:`METHODS` against :func:`covder.analytic.sphere_transport_reference`
+    """Figure 6 at full resolution: ``Γ̃_{U,t}(U)`` on the unit sphere for each method.
+
+    Each method of :data:`METHODS` against :func:`covder.analytic.sphere_transport_reference`
     (U = (0, z, -y)), with the same angle and norm definitions as
     :func:`covder.experiments.transport.transport_sphere_experiment`.
 
-    Rows (one per method): ``faces, vertices, h`` (mean edge length), ``method,
-    discretisation, stabilise, mass, dofs, t``, ``angle_error`` (area-weighted mean
-    angle, rad, over faces with ``|U| > threshold``; default
-    :data:`covder.transport.DEFAULT_NORM_THRESHOLD`), ``angle_error_max``,
-    ``norm_ratio`` (‖Γ̃U‖ / ‖U‖ of the face fields, L²), ``norm_ratio_operator``
-    (the same in the operator's own mass norm: 1 to round-off for skew),
-    ``norm_ratio_max`` (largest operator-norm ratio over ``history`` times in
-    [0, t]; NaN with ``history`` 0 or None), ``skew_defect``, ``time_assemble``,
-    ``time_transport`` (s: the exponential action to t, through the ``history``
-    times when they are asked for), ``peak_mb`` (peak memory
-    of assembly + transport above the baseline, MiB, :func:`covder.core.resources.measure`;
-    NaN without ``measure_memory``).
+    Parameters
+    ----------
+    mesh : Mesh
+        A unit-sphere mesh.
+    methods : sequence of str, optional
+        Names of :data:`METHODS` (:data:`~covder.experiments.ablations.FULLRES_METHODS`).
+    t : float, optional
+        The transport time (2π: one turn).
+    threshold : float, optional
+        Faces with ``|U|`` above it are averaged (default
+        :data:`covder.transport.DEFAULT_NORM_THRESHOLD`).
+    history : int, optional
+        Times in [0, t] the operator-norm ratio is recorded at (0 or None: none).
+    measure_memory : bool, optional
+        Whether to measure the peak memory (:func:`covder.core.resources.measure`).
 
-    Arrays: ``vertices, faces, U, exact, times, mask`` (the faces averaged) and per
-    method ``<method>__result`` (m, 3), ``<method>__angle_error`` (m,),
-    ``<method>__norm_history`` (history,).
+    Returns
+    -------
+    rows : pandas.DataFrame
+        One per method: ``faces, vertices, h`` (mean edge length), ``method,
+        discretisation, stabilise, mass, dofs, t``, ``angle_error`` (area-weighted mean
+        angle, rad, over faces with ``|U| > threshold``), ``angle_error_max``,
+        ``norm_ratio`` (‖Γ̃U‖ / ‖U‖ of the face fields, L²), ``norm_ratio_operator`` (the
+        same in the operator's own mass norm: 1 to round-off for skew),
+        ``norm_ratio_max`` (largest operator-norm ratio over ``history`` times in [0, t];
+        NaN with ``history`` 0 or None), ``skew_defect``, ``time_assemble``,
+        ``time_transport`` (s: the exponential action to t, through the ``history`` times
+        when they are asked for), ``peak_mb`` (peak memory of assembly + transport above
+        the baseline, MiB; NaN without ``measure_memory``).
+    arrays : dict of str to ndarray
+        ``vertices, faces, U, exact, times, mask`` (the faces averaged) and per method
+        ``<method>__result`` (m, 3), ``<method>__angle_error`` (m,),
+        ``<method>__norm_history`` (history,).
+
+    Raises
+    ------
+    ValueError
+        If a method is unknown.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.fullres import fullres_sphere_experiment
+    >>> rows, arrays = fullres_sphere_experiment(covder.shapes.icosphere(1), ("face-skew",),
+    ...                                          history=3, measure_memory=False)
+    >>> rows.loc[0, "method"], int(rows.loc[0, "dofs"])
+    ('face-skew', 160)
+    >>> round(float(rows.loc[0, "norm_ratio_operator"]), 9)  # skew: the norm is kept
+    1.0
     """
 
     check_mesh(mesh)
@@ -117,9 +151,31 @@ def fullres_sphere_experiment(
 
 
 def convergence_slopes(table: pd.DataFrame, value: str = "angle_error") -> pd.DataFrame:
-    """Least-squares slope of ``log value`` against ``log h`` per method (rows with
-    at least two levels; :func:`covder.experiments.convergence.loglog_slope`): columns
-    ``method, levels, slope, first, last`` (the coarsest and the finest value)."""
+    """Least-squares slope of ``log value`` against ``log h`` per method.
+
+    Rows with at least two levels; :func:`covder.experiments.convergence.loglog_slope`.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows with columns method, h and ``value``.
+    value : str, optional
+        The column fitted.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``method, levels, slope, first, last`` (the coarsest and the finest value).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from covder.experiments.fullres import convergence_slopes
+    >>> table = pd.DataFrame({"method": ["face-skew"] * 2, "h": [0.2, 0.1],
+    ...                       "angle_error": [0.08, 0.02]})
+    >>> convergence_slopes(table).round(3).to_dict("records")
+    [{'method': 'face-skew', 'levels': 2, 'slope': 2.0, 'first': 0.08, 'last': 0.02}]
+    """
     rows = []
     for method, g in table.dropna(subset=["h", value]).groupby("method", sort=False):
         g = g.sort_values("h", ascending=False)
@@ -133,15 +189,40 @@ def convergence_slopes(table: pd.DataFrame, value: str = "angle_error") -> pd.Da
 
 def basis_transport_row(basis: VectorBasis, t: float = 2 * np.pi, *,
                         history: int = 41) -> pd.DataFrame:
-    """The reduced-basis reference row of the full-resolution table, same run:
-    :func:`covder.experiments.transport.transport_sphere_experiment` at N_D = ``basis.size``
-    (its ``angle_error`` and ``norm_ratio``; the N_f is ``basis.n_scalar``), and the
-    time and peak memory (:func:`covder.core.resources.measure`) of the transport alone:
-    ``nabla_u_matrix`` + ``expm_multiply`` + the field. Columns as in
-    :func:`fullres_sphere_experiment` (``method`` = ``"basis N_D=<k>"``,
-    ``dofs`` = N_D; the basis is orthonormal, so the operator norm is the coefficient
-    norm, recorded at ``history`` times for ``norm_ratio_max``; ``skew_defect`` is
-    ‖C + Cᵀ‖_F / ‖C‖_F of the (N_D, N_D) matrix)."""
+    """The reduced-basis reference row of the full-resolution table, same run.
+
+    :func:`covder.experiments.transport.transport_sphere_experiment` at N_D =
+    ``basis.size`` (its ``angle_error`` and ``norm_ratio``; the N_f is
+    ``basis.n_scalar``), and the time and peak memory
+    (:func:`covder.core.resources.measure`) of the transport alone: ``nabla_u_matrix`` +
+    ``expm_multiply`` + the field.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        A basis on a unit-sphere mesh.
+    t : float, optional
+        The transport time.
+    history : int, optional
+        Times the coefficient norm is recorded at for ``norm_ratio_max``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row, columns as in :func:`fullres_sphere_experiment` (``method`` =
+        ``"basis N_D=<k>"``, ``dofs`` = N_D; the basis is orthonormal, so the operator
+        norm is the coefficient norm; ``skew_defect`` is ‖C + Cᵀ‖_F / ‖C‖_F of the
+        (N_D, N_D) matrix).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.fullres import basis_transport_row
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> row = basis_transport_row(basis, history=3)
+    >>> row.loc[0, "method"], int(row.loc[0, "dofs"])
+    ('basis N_D=10', 10)
+    """
 
     t = check_time(t)
     mesh = basis.mesh
@@ -178,9 +259,34 @@ def basis_transport_row(basis: VectorBasis, t: float = 2 * np.pi, *,
 
 
 def fullres_table(parts: Sequence[pd.DataFrame]) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The table ``fullres_transport`` (the rows of :func:`fullres_sphere_experiment`
-    and :func:`basis_transport_row` with a ``level`` column, log4(faces / 20)) and
-    its :func:`convergence_slopes` of the angle error over the levels."""
+    """The table ``fullres_transport`` and its convergence slopes.
+
+    The rows of :func:`fullres_sphere_experiment` and :func:`basis_transport_row` with a
+    ``level`` column (log4(faces / 20)) and their :func:`convergence_slopes` of the
+    angle error over the levels.
+
+    Parameters
+    ----------
+    parts : sequence of pandas.DataFrame
+        The rows of every level and method.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        The rows with ``level`` first.
+    slopes : pandas.DataFrame
+        :func:`convergence_slopes` of ``angle_error``.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.fullres import fullres_sphere_experiment, fullres_table
+    >>> rows, _ = fullres_sphere_experiment(covder.shapes.icosphere(1), ("face-skew",),
+    ...                                     history=3, measure_memory=False)
+    >>> table, slopes = fullres_table([rows])
+    >>> table.loc[0, ["level", "faces"]].tolist(), slopes.empty  # one level: no slope
+    ([1, 80], True)
+    """
     table = pd.concat(list(parts), ignore_index=True)
     table.insert(0, "level", np.round(np.log(table["faces"] / 20) / np.log(4)).astype(int))
     table = table.sort_values(["method", "level"], kind="stable").reset_index(drop=True)
@@ -189,10 +295,35 @@ def fullres_table(parts: Sequence[pd.DataFrame]) -> tuple[pd.DataFrame, pd.DataF
 
 # --------------------------------------------------------------------------- many singularities
 def singular_field(degree: int) -> Callable[[NDArray], NDArray]:
-    """The ambient gradient of ``f(x) = Re((x₀ + i x₁)^d) + Re((x₁ + i x₂)^d) +
-    Re((x₂ + i x₀)^d)`` (d = ``degree`` ≥ 1): its tangent part on the unit sphere is
-    a gradient field with many zeros (critical points of f) — far more than a basis
-    of 300 eigenfields (spherical degree ≤ 11) can resolve once d ≳ 12."""
+    """A gradient field with many zeros: the ambient gradient of a sum of harmonic polynomials.
+
+    ``f(x) = Re((x₀ + i x₁)^d) + Re((x₁ + i x₂)^d) + Re((x₂ + i x₀)^d)`` (d = ``degree``):
+    its tangent part on the unit sphere is a gradient field with many zeros (critical
+    points of f) — far more than a basis of 300 eigenfields (spherical degree ≤ 11) can
+    resolve once d ≳ 12.
+
+    Parameters
+    ----------
+    degree : int
+        d ≥ 1.
+
+    Returns
+    -------
+    callable
+        ``(n, 3) points -> (n, 3)`` ambient gradients ∇f.
+
+    Raises
+    ------
+    ValueError
+        If ``degree`` < 1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.experiments.fullres import singular_field
+    >>> singular_field(3)(np.array([[0.6, 0.8, 0.0]])).round(2)
+    array([[-0.84, -0.96, -1.08]])
+    """
     d = int(degree)
     if d < 1:
         raise ValueError(f"degree must be at least 1; got {degree}")
@@ -220,18 +351,50 @@ def fullres_singularity_experiment(
     t: float = 2 * np.pi,
     methods: Sequence[str] = ("vertex-skew", "vertex-skew-consistent"),
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Transport of a many-singularity field (:func:`singular_field` of ``degree``)
-    along the rotation U = (0, z, -y) on the unit sphere for time t, full
-    resolution (``methods`` of :data:`METHODS`) against the reduced basis
-    (``basis``, if given: eq. 12 in its N_D fields) and the exact answer
-    (:func:`rotation_transport_reference`).
+    """Transport of a many-singularity field along the rotation U = (0, z, -y).
 
-    Rows: ``method, faces, degree, t``, ``relative_error`` (‖ours − exact‖ / ‖exact‖,
-    L²), ``angle_error`` (area-weighted mean angle over faces where both |U| and
-    |exact| exceed 0.05 / 0.2 of their maxima: away from V's zeros, where its angle
-    is undefined), ``norm_ratio``, ``projection_error`` (‖V − Π V‖ / ‖V‖ of the
-    method's own representation: what the basis or the hat functions can hold),
-    ``time`` (s). Arrays: ``vertices, faces, U, V, exact`` and ``<method>__result``.
+    :func:`singular_field` of ``degree`` on the unit sphere for time t, full resolution
+    (``methods`` of :data:`METHODS`) against the reduced basis (``basis``, if given:
+    eq. 12 in its N_D fields) and the exact answer (:func:`rotation_transport_reference`).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A unit-sphere mesh.
+    basis : VectorBasis, optional
+        The reduced basis compared (None: full resolution only).
+    degree : int, optional
+        The field's degree d.
+    t : float, optional
+        The transport time.
+    methods : sequence of str, optional
+        Names of :data:`METHODS`.
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        ``method, faces, degree, t``, ``relative_error`` (‖ours − exact‖ / ‖exact‖, L²),
+        ``angle_error`` (area-weighted mean angle over faces where both |U| and |exact|
+        exceed 0.05 / 0.2 of their maxima: away from V's zeros, where its angle is
+        undefined), ``norm_ratio``, ``projection_error`` (‖V − Π V‖ / ‖V‖ of the method's
+        own representation: what the basis or the hat functions can hold), ``time`` (s).
+    arrays : dict of str to ndarray
+        ``vertices, faces, U, V, exact`` and ``<method>__result``.
+
+    Raises
+    ------
+    ValueError
+        If a method is unknown or ``degree`` < 1.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.fullres import fullres_singularity_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> rows, arrays = fullres_singularity_experiment(
+    ...     mesh, covder.VectorBasis(mesh, 10, n_scalar=20), degree=3, methods=("vertex-skew",))
+    >>> rows["method"].tolist()
+    ['basis N_D=10', 'vertex-skew']
     """
 
     check_mesh(mesh)

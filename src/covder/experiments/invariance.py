@@ -55,7 +55,29 @@ __all__ = ["rotation_matrix", "moved_mesh", "flat_strip", "rolled_strip", "strip
 
 
 def rotation_matrix(axis: Sequence[float], angle: float) -> NDArray[np.float64]:
-    """(3, 3) rotation by ``angle`` (rad) about ``axis`` (Rodrigues)."""
+    """The rotation by ``angle`` about ``axis`` (Rodrigues' formula).
+
+    Parameters
+    ----------
+    axis : (3,) sequence of float
+        The axis (any non-zero length).
+    angle : float
+        The angle, rad (counter-clockwise about ``axis``).
+
+    Returns
+    -------
+    (3, 3) ndarray
+        An orthogonal matrix of determinant 1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.experiments.invariance import rotation_matrix
+    >>> rotation_matrix((0, 0, 1), np.pi / 2).round(6) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
     a = np.asarray(axis, dtype=np.float64)
     a = a / np.linalg.norm(a)
     K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
@@ -63,7 +85,32 @@ def rotation_matrix(axis: Sequence[float], angle: float) -> NDArray[np.float64]:
 
 
 def moved_mesh(mesh: Mesh, R: NDArray, b: Sequence[float] = (0.0, 0.0, 0.0)) -> Mesh:
-    """The image of ``mesh`` under ``x ↦ R x + b`` (same faces)."""
+    """The image of ``mesh`` under ``x ↦ R x + b`` (same faces).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    R : (3, 3) ndarray
+        A rotation.
+    b : (3,) sequence of float, optional
+        The translation.
+
+    Returns
+    -------
+    Mesh
+        The moved copy.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.experiments.invariance import moved_mesh, rotation_matrix
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> moved = moved_mesh(mesh, rotation_matrix((1, 2, 3), 1.0), (0.3, 0.0, 0.0))
+    >>> bool(np.allclose(moved.face_areas, mesh.face_areas))
+    True
+    """
     return Mesh(mesh.vertices @ np.asarray(R).T + np.asarray(b, dtype=np.float64),
                 mesh.faces, closed=mesh.closed)
 
@@ -88,9 +135,39 @@ def _columns(n: int, radius: float, arc: float) -> tuple[float, float]:
 
 def flat_strip(n: int, radius: float = 0.5, arc: float = 1.5 * math.pi,
                aspect: float = 0.5) -> Mesh:
-    """The flat strip that :func:`rolled_strip` folds: an n × ⌈aspect n⌉ grid of
-    rectangles (alternating diagonals) in the plane z = 0, its columns one chord
-    ``2 r sin(arc / 2n)`` wide, its rows of the same spacing. Open mesh."""
+    """The flat strip that :func:`rolled_strip` folds.
+
+    An n × ⌈aspect n⌉ grid of rectangles (alternating diagonals) in the plane z = 0, its
+    columns one chord ``2 r sin(arc / 2n)`` wide, its rows of the same spacing. Open mesh.
+
+    Parameters
+    ----------
+    n : int
+        Columns (≥ 2).
+    radius : float, optional
+        The cylinder's radius r.
+    arc : float, optional
+        The angle the rolled strip covers, rad.
+    aspect : float, optional
+        Rows per column.
+
+    Returns
+    -------
+    Mesh
+        2 n ⌈aspect n⌉ triangles.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` < 2.
+
+    Examples
+    --------
+    >>> from covder.experiments.invariance import flat_strip
+    >>> strip = flat_strip(4)
+    >>> strip.n_faces, strip.n_vertices
+    (16, 15)
+    """
     n = int(n)
     if n < 2:
         raise ValueError(f"the strip needs at least 2 columns; got {n}")
@@ -105,12 +182,42 @@ def flat_strip(n: int, radius: float = 0.5, arc: float = 1.5 * math.pi,
 
 def rolled_strip(n: int, radius: float = 0.5, arc: float = 1.5 * math.pi,
                  aspect: float = 0.5) -> Mesh:
-    """:func:`flat_strip` folded along its grid columns onto the polygonal cylinder of
-    ``radius`` (axis along y), over the angle ``arc``: column k goes to angle
-    ``k · arc / n``. Each grid rectangle stays flat with the same side lengths, so
-    every triangle is congruent to its flat original: the two meshes are exactly
-    isometric as piecewise-flat surfaces (same faces, edge lengths equal to
-    round-off)."""
+    """:func:`flat_strip` folded along its grid columns onto a polygonal cylinder.
+
+    The cylinder has ``radius`` (axis along y) and the strip covers the angle ``arc``:
+    column k goes to angle ``k · arc / n``. Each grid rectangle stays flat with the same
+    side lengths, so every triangle is congruent to its flat original: the two meshes
+    are exactly isometric as piecewise-flat surfaces (same faces, edge lengths equal to
+    round-off).
+
+    Parameters
+    ----------
+    n : int
+        Columns (≥ 2).
+    radius : float, optional
+        The cylinder's radius.
+    arc : float, optional
+        The angle covered, rad.
+    aspect : float, optional
+        Rows per column.
+
+    Returns
+    -------
+    Mesh
+        The same faces as ``flat_strip(n, radius, arc, aspect)``.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` < 2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.experiments.invariance import flat_strip, rolled_strip
+    >>> bool(np.allclose(rolled_strip(4).face_areas, flat_strip(4).face_areas))
+    True
+    """
     flat = flat_strip(n, radius, arc, aspect)
     _, step = _columns(int(n), radius, arc)
     ny1 = flat.n_vertices // (int(n) + 1)
@@ -133,9 +240,28 @@ def face_rotations(flat: Mesh, bent: Mesh) -> NDArray[np.float64]:
 
 
 def strip_fields(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Smooth fields (U, V) on the flat strip (face fields, (m, 3)): U = J∇ψ with
-    ψ = sin(πx/L) sin(πy/W) (divergence-free, tangent to the boundary), V = ∇φ with
-    φ = cos(2πx/L) cos(πy/W) + x y / (L W), at the barycenters."""
+    """Smooth fields (U, V) on the flat strip, at the barycenters.
+
+    U = J∇ψ with ψ = sin(πx/L) sin(πy/W) (divergence-free, tangent to the boundary),
+    V = ∇φ with φ = cos(2πx/L) cos(πy/W) + x y / (L W).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A :func:`flat_strip`.
+
+    Returns
+    -------
+    U, V : (F, 3) ndarray
+        Face fields in the plane z = 0.
+
+    Examples
+    --------
+    >>> from covder.experiments.invariance import flat_strip, strip_fields
+    >>> U, V = strip_fields(flat_strip(4))
+    >>> U.shape, float(abs(U[:, 2]).max())
+    ((16, 3), 0.0)
+    """
     v = mesh.vertices
     L, W = float(np.ptp(v[:, 0])), float(np.ptp(v[:, 1]))
     x, y = mesh.barycenters[:, 0] - v[:, 0].min(), mesh.barycenters[:, 1] - v[:, 1].min()
@@ -150,7 +276,29 @@ def strip_fields(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
 
 
 def relative_change(mesh: Mesh, carried: NDArray, moved: NDArray) -> float:
-    """``‖carried − moved‖ / ‖carried‖`` (area-weighted L² on ``mesh``)."""
+    """``‖carried − moved‖ / ‖carried‖``, area-weighted L² on ``mesh``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface the fields live on (F faces).
+    carried, moved : (F, 3) ndarray
+        The result carried over from the original mesh and the one computed on the image.
+
+    Returns
+    -------
+    float
+        The relative change.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.experiments.invariance import relative_change
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> round(relative_change(mesh, np.ones((80, 3)), 1.1 * np.ones((80, 3))), 12)
+    0.1
+    """
     return l2_norm(mesh, carried - moved) / max(l2_norm(mesh, carried), 1e-300)
 
 
@@ -230,17 +378,49 @@ def rigid_motion_experiment(
     shift: Sequence[float] = (0.3, -0.2, 0.5),
     label: str = "mesh",
 ) -> pd.DataFrame:
-    """∇̃_U V and Γ̃_{U,t}(V) on ``mesh`` and on its image under the rotation by
-    ``angle`` about ``axis`` followed by the translation ``shift`` (U, V carried by the
-    rotation), every basis recomputed on the image.
+    """∇̃_U V and Γ̃_{U,t}(V) on ``mesh`` and on its image under a rigid motion.
 
-    For each construction (its gradient: "face" for the Hodge bases, the paper's;
-    "p1" for the P1 bases) and each N_f of ``n_scalars`` (then 0 = full resolution):
-    rows ``deformation="rigid", surface=label, faces, h, construction, gradient,
-    n_scalar, n_vector, quantity`` ("covariant_derivative" or "transport",
-    ``n_vector`` basis fields; full resolution: eq. 9 for ∇̃_U V, the library's sparse
-    P1 transport for Γ̃, gradient "vertex"),
-    ``change`` (:func:`relative_change`), ``magnitude`` (‖X‖ / ‖V‖)."""
+    The rotation by ``angle`` about ``axis`` followed by the translation ``shift`` (U, V
+    carried by the rotation), every basis recomputed on the image.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    U, V : (F, 3) ndarray
+        The tangent face fields.
+    n_scalars : sequence of int, optional
+        The N_f (then 0 = full resolution).
+    n_vector : int, optional
+        The transport's basis fields.
+    t : float, optional
+        The transport time.
+    constructions : sequence of str, optional
+        The bases' constructions ("hodge": the face gradient; "p1": the P1 gradient).
+    axis, angle, shift : optional
+        The rigid motion.
+    label : str, optional
+        The surface's name in the rows.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows ``deformation="rigid", surface=label, faces, h, construction, gradient,
+        n_scalar, n_vector, quantity`` ("covariant_derivative" or "transport"; full
+        resolution: eq. 9 for ∇̃_U V, the library's sparse P1 transport for Γ̃, gradient
+        "vertex"), ``change`` (:func:`relative_change`), ``magnitude`` (‖X‖ / ‖V‖).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.invariance import rigid_motion_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> U, V = covder.VectorBasis(mesh, 2, n_scalar=10).fields
+    >>> table = rigid_motion_experiment(mesh, U, V, n_scalars=(10,), n_vector=6)
+    >>> full = table[table.n_scalar == 0]
+    >>> len(table), bool((full["change"] < 1e-12).all())  # full resolution is invariant
+    (8, True)
+    """
     R = rotation_matrix(axis, angle)
     image = moved_mesh(mesh, R, shift)
     U = mesh.check_face_field(U, "U")
@@ -276,16 +456,43 @@ def isometric_bending_experiment(
     radius: float = 0.5,
     arc: float = 1.5 * math.pi,
 ) -> pd.DataFrame:
-    """∇̃_U V and Γ̃_{U,t}(V) on the flat strip and on the same strip rolled onto a
-    cylinder (:func:`rolled_strip`; exactly isometric), U and V of
-    :func:`strip_fields` carried by the differential (:func:`face_rotations`). For
-    each grid of ``levels`` columns (h = the chord), each N_f of ``n_scalars`` up to
-    0.4 × the vertices (then 0 = full resolution) and each gradient of D̃_U ("face":
-    eq. 9; "p1": the P1 functions' exact gradient; full resolution: the face operator
-    only), on
-    P1 bases (Neumann scalar functions, tangential fields; the strip is open) computed
-    on each mesh: rows as :func:`rigid_motion_experiment`'s with
-    ``deformation="cylinder"``, ``level`` (columns) and ``surface="strip"``."""
+    """∇̃_U V and Γ̃_{U,t}(V) on the flat strip and on the same strip rolled onto a cylinder.
+
+    :func:`rolled_strip` is exactly isometric; U and V of :func:`strip_fields` are carried
+    by the differential (:func:`face_rotations`). For each grid of ``levels`` columns (h =
+    the chord), each N_f of ``n_scalars`` up to 0.4 × the vertices (then 0 = full
+    resolution) and each gradient of D̃_U ("face": eq. 9; "p1": the P1 functions' exact
+    gradient; full resolution: the face operator only), on P1 bases (Neumann scalar
+    functions, tangential fields; the strip is open) computed on each mesh.
+
+    Parameters
+    ----------
+    levels : sequence of int, optional
+        The grids' columns.
+    n_scalars : sequence of int, optional
+        The N_f.
+    n_vector : int, optional
+        The transport's basis fields.
+    t : float, optional
+        The transport time.
+    gradients : sequence of str, optional
+        "face" and / or "p1".
+    radius, arc : float, optional
+        The cylinder (:func:`rolled_strip`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows as :func:`rigid_motion_experiment`'s with ``deformation="cylinder"``,
+        ``level`` (columns) and ``surface="strip"``.
+
+    Examples
+    --------
+    >>> from covder.experiments.invariance import isometric_bending_experiment
+    >>> table = isometric_bending_experiment((4,), n_scalars=(5,), n_vector=4)
+    >>> table[["gradient", "n_scalar", "quantity"]].values.tolist()[:2]
+    [['face', 5, 'covariant_derivative'], ['face', 5, 'transport']]
+    """
     rows = []
     for level in [int(n) for n in levels]:
         flat, bent = flat_strip(level, radius, arc), rolled_strip(level, radius, arc)
