@@ -68,8 +68,39 @@ _DISK_DIRICHLET = np.array([2.40482556, 3.83170597, 3.83170597]) ** 2
 
 def open_surface(name: str, level: int = 6, jitter: float = 0.3, around: int = 256,
                  seed: int = 0) -> Mesh:
-    """The mesh of one of :data:`OPEN_SURFACES` (``level``: hemisphere and disk,
-    ``4 * 4**level`` faces; ``around``: the annulus's ring size)."""
+    """The mesh of one of :data:`OPEN_SURFACES`.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`OPEN_SURFACES` (hemisphere, jittered_hemisphere, disk, annulus or
+        an open scan).
+    level : int, optional
+        The hemisphere's and disk's level: ``4 * 4**level`` faces.
+    jitter : float, optional
+        The jittered hemisphere's tangential jitter (fraction of the edge length).
+    around : int, optional
+        The annulus's ring size.
+    seed : int, optional
+        The jitter's seed.
+
+    Returns
+    -------
+    Mesh
+        An open mesh.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not an open surface.
+
+    Examples
+    --------
+    >>> from covder.experiments.open_surfaces import open_surface
+    >>> mesh = open_surface("hemisphere", level=1)
+    >>> mesh.n_faces, len(mesh.boundary_loops)
+    (16, 1)
+    """
     if name in OPEN_SURFACES:
         extra = {"jittered_hemisphere": {"jitter": jitter}, "annulus": {"around": around}}
         return shapes.make(name, level, seed=seed, **extra.get(name, {}))
@@ -268,16 +299,50 @@ def _sizes(name: str, cfg: dict) -> tuple[int, int, int]:
 
 def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
                             ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """The row of one open surface (module docstring) and its arrays: the mesh, its
-    boundary loops (NaN-separated closed polylines), the fluid run's final velocity
-    and vorticity, and the surface's own fields (hemisphere: the transport's angle
-    error; scan: the smoothest and most Killing fields with flow lines).
+    """The row of one open surface (module docstring) and its arrays.
 
-    ``cfg`` holds ``level``, ``jitter``, ``annulus_around``, ``n_vector`` /
-    ``n_scalar`` (transport), ``transport_time``, ``design_n_vector`` /
-    ``design_n_scalar``, ``fluid_n_vector`` / ``fluid_n_scalar``, ``fluid_t_end``,
-    ``fluid_time_step``, ``scan_transport_time``, ``scan_alignment`` and ``seed``
-    (``config/config.yaml``, ``open_surfaces``)."""
+    Parameters
+    ----------
+    name : str
+        A name of :data:`OPEN_SURFACES`.
+    cfg : dict
+        ``level``, ``jitter``, ``annulus_around``, ``n_vector`` / ``n_scalar``
+        (transport), ``transport_time``, ``design_n_vector`` / ``design_n_scalar``,
+        ``fluid_n_vector`` / ``fluid_n_scalar``, ``fluid_t_end``, ``fluid_time_step``,
+        ``scan_transport_time``, ``scan_alignment`` and ``seed`` (``config/config.yaml``,
+        ``open_surfaces``).
+    peers : bool, optional
+        Whether to run lagrange and potpourri3d beside covder (their packages needed).
+
+    Returns
+    -------
+    row : pandas.DataFrame
+        One row: surface, faces, vertices, loops, genus, boundary_length,
+        obtuse_fraction, the eigenvalue errors, the fluid's measures, …
+    arrays : dict of str to ndarray
+        The mesh, its boundary loops (NaN-separated closed polylines), the fluid run's
+        final velocity and vorticity, and the surface's own fields (hemisphere: the
+        transport's angle error; scan: the smoothest and most Killing fields with flow
+        lines).
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not an open surface.
+
+    Examples
+    --------
+    >>> from covder.experiments.open_surfaces import open_surface_experiment
+    >>> cfg = dict(level=2, jitter=0.3, annulus_around=16, n_vector=8, n_scalar=8,
+    ...            transport_time=1.0, design_n_vector=6, design_n_scalar=8,
+    ...            fluid_n_vector=6, fluid_n_scalar=8, fluid_t_end=0.1,
+    ...            fluid_time_step=0.05, scan_transport_time=0.5, scan_alignment=1.0, seed=0)
+    >>> row, arrays = open_surface_experiment("disk", cfg, peers=False)
+    >>> row.loc[0, "surface"], int(row.loc[0, "faces"]), int(row.loc[0, "loops"])
+    ('disk', 64, 1)
+    >>> sorted(arrays)
+    ['faces', 'fluid_velocity', 'fluid_vorticity', 'loops', 'vertices']
+    """
     t0 = time.perf_counter()
     mesh = open_surface(name, int(cfg["level"]), float(cfg["jitter"]),
                         int(cfg["annulus_around"]), int(cfg["seed"]))

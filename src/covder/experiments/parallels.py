@@ -35,26 +35,55 @@ def geodesic_parallels_experiment(
     n_lines: int = 300,
     seed: int = 0,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 2: ‖∇̃_U U‖ for U = :func:`around_field` against the exact geodesic
-    curvature of the parallels.
+    """Figure 2: ‖∇̃_U U‖ for U = :func:`around_field` against the exact geodesic curvature.
 
-    ``basis_or_scalar``: the reduced directional derivative's scalar basis (a
-    ScalarBasis, its size N_f, a VectorBasis whose ``scalar`` is used, or None for
-    full resolution). ``profile``: the profile the mesh was built from (default
-    :func:`wavy_profile`). The faces a geodesic parallel crosses (their vertices'
-    heights straddle it) are "on" it; faces within ``cap`` (in z) of a pole are left
-    out of every statistic (U is singular at the poles, ‖∇_U U‖ → ∞).
+    The faces a geodesic parallel crosses (their vertices' heights straddle it) are "on"
+    it; faces within ``cap`` (in z) of a pole are left out of every statistic (U is
+    singular at the poles, ‖∇_U U‖ → ∞).
 
-    Rows, one per region ("geodesic <z>" for each geodesic parallel, "geodesic"
-    for all of them, "elsewhere", "all"): ``faces`` (count), ``mean_ours``,
-    ``mean_exact`` (area-weighted means of ‖∇̃_U U‖ and of the exact norm),
-    ``rmse_norm`` (of the norm difference), ``rel_rmse_vector`` (RMSE of the
-    vector difference over the RMSE of the exact field on all faces), and
-    ``mean_cos_UW`` (mean |⟨U, ∇̃_U U⟩| / ‖∇̃_U U‖, 0 when orthogonal), plus
-    ``n_scalar`` and ``total_faces``. Arrays: ``vertices, faces, U, ours, exact,
-    ours_norm, exact_norm, geodesic_z, geodesic_r, keep``, and ``lines``,
-    ``lines_faces``: ``n_lines`` flow lines of ∇̃_U U (both ways from
-    area-uniform seeds, :func:`covder.flowlines.trace_both_ways`).
+    Parameters
+    ----------
+    mesh : Mesh
+        A surface of revolution about z (``covder.shapes.make("revolution", level)``).
+    basis_or_scalar : VectorBasis, ScalarBasis, int or None, optional
+        The reduced directional derivative's scalar basis (a ScalarBasis, its size N_f, a
+        VectorBasis whose ``scalar`` is used, or None for full resolution).
+    profile : Profile, optional
+        The profile the mesh was built from (default :func:`wavy_profile`).
+    cap : float, optional
+        The polar caps left out, in z.
+    n_lines : int, optional
+        Flow lines of ∇̃_U U drawn.
+    seed : int, optional
+        The flow lines' seeds' seed.
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        One per region ("geodesic <z>" for each geodesic parallel, "geodesic" for all of
+        them, "elsewhere", "all"): ``faces`` (count), ``mean_ours``, ``mean_exact``
+        (area-weighted means of ‖∇̃_U U‖ and of the exact norm), ``rmse_norm`` (of the
+        norm difference), ``rel_rmse_vector`` (RMSE of the vector difference over the
+        RMSE of the exact field on all faces), and ``mean_cos_UW`` (mean |⟨U, ∇̃_U U⟩| /
+        ‖∇̃_U U‖, 0 when orthogonal), plus ``n_scalar`` and ``total_faces``.
+    arrays : dict of str to ndarray
+        ``vertices, faces, U, ours, exact, ours_norm, exact_norm, geodesic_z, geodesic_r,
+        keep``, and ``lines``, ``lines_faces``: ``n_lines`` flow lines of ∇̃_U U (both
+        ways from area-uniform seeds, :func:`covder.flowlines.trace_both_ways`).
+
+    Raises
+    ------
+    ValueError
+        If ``basis_or_scalar`` is of another type.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.parallels import geodesic_parallels_experiment
+    >>> mesh = covder.shapes.make("revolution", 1)
+    >>> rows, arrays = geodesic_parallels_experiment(mesh, 20, n_lines=5)
+    >>> rows["region"].tolist()[-3:], int(rows["total_faces"].iloc[0])
+    (['geodesic', 'elsewhere', 'all'], 36)
     """
     profile = wavy_profile() if profile is None else profile
     sb = _as_scalar(mesh, basis_or_scalar)

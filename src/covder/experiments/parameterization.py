@@ -22,28 +22,54 @@ def parameterization_experiment(
     spacing: float | None = None,
     n_scalar_check: int | ScalarBasis | None = 100,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 8: commuting fields V for each λ in ``lams``, their energies, and the
-    commutator gap of the flow grid, against the baseline V = J U / ‖J U‖ (U turned
-    by π/2, which has the same orthogonality but does not commute).
+    """Figure 8: commuting fields V for each λ, their energies and the flow grid's gap.
 
-    ``seed_face`` defaults to the face of largest |U| among those where the last
-    λ's |V| is at least half its maximum; ``spacing`` (a flow time) defaults to
-    ``1.8 h / median |U|`` (about two faces per grid step).
+    The commuting fields V for each λ in ``lams`` against the baseline V = J U / ‖J U‖
+    (U turned by π/2, which has the same orthogonality but does not commute).
 
-    Rows (one per λ, plus ``V = "JU"`` with lam NaN): ``V`` ("commuting" or "JU"),
-    ``lam``, ``bracket_energy``, ``inner_energy``,
-    ``energy`` (in the basis), ``bracket_energy_mesh``, ``inner_energy_mesh``
-    (:func:`bracket_energy`), ``cos_UV`` (area-weighted mean |⟨U, V⟩| / (|U||V|)),
-    ``grid_gap`` (mean distance between the UV and VU grid points over the mean cell
-    size), ``grid_points`` (how many of the (2n+1)² points both orders reached).
-    Arrays: ``vertices, faces, U, V`` (of the last λ), ``JU``, ``seed_face``, and
-    per V (tag ``lam<λ>`` or ``JU``): ``iso_u_<tag>``, ``iso_v_<tag>`` (polylines
-    joined with NaN rows, :func:`covder.flowlines.join_polylines`) with their
-    ``*_faces``, and ``grid_uv_<tag>``, ``grid_vu_<tag>``.
+    Parameters
+    ----------
+    basis : VectorBasis
+        The basis V is sought in.
+    U : (F, 3) ndarray
+        The given field.
+    lams : tuple of float, optional
+        The weights λ of the orthogonality term.
+    seed_face : int, optional
+        The grid's seed face (default: the face of largest |U| among those where the last
+        λ's |V| is at least half its maximum).
+    n_lines : int, optional
+        Grid lines each way of the seed ((2n+1)² grid points).
+    spacing : float, optional
+        The grid's flow time per step (default ``1.8 h / median |U|``: about two faces).
+    n_scalar_check : int, ScalarBasis or None, optional
+        The scalar basis of the mesh-level energies (an N_f, built once, or a ScalarBasis
+        such as ``basis.scalar`` to skip the eigensolve; None = full resolution).
 
-    ``n_scalar_check``: the scalar basis of the mesh-level energies (an N_f, built
-    once, or a ScalarBasis such as ``basis.scalar`` to skip the eigensolve; None =
-    full resolution).
+    Returns
+    -------
+    rows : pandas.DataFrame
+        One per λ, plus ``V = "JU"`` with lam NaN: ``V`` ("commuting" or "JU"), ``lam``,
+        ``bracket_energy``, ``inner_energy``, ``energy`` (in the basis),
+        ``bracket_energy_mesh``, ``inner_energy_mesh`` (:func:`bracket_energy`),
+        ``cos_UV`` (area-weighted mean |⟨U, V⟩| / (|U||V|)), ``grid_gap`` (mean distance
+        between the UV and VU grid points over the mean cell size), ``grid_points`` (how
+        many of the (2n+1)² points both orders reached).
+    arrays : dict of str to ndarray
+        ``vertices, faces, U, V`` (of the last λ), ``JU``, ``seed_face``, and per V (tag
+        ``lam<λ>`` or ``JU``): ``iso_u_<tag>``, ``iso_v_<tag>`` (polylines joined with NaN
+        rows, :func:`covder.flowlines.join_polylines`) with their ``*_faces``, and
+        ``grid_uv_<tag>``, ``grid_vu_<tag>``.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.parameterization import parameterization_experiment
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> rows, arrays = parameterization_experiment(basis, basis.fields[0], (0.0, 1.0),
+    ...                                            n_lines=2, n_scalar_check=basis.scalar)
+    >>> rows["V"].tolist(), arrays["V"].shape
+    (['commuting', 'commuting', 'JU'], (80, 3))
     """
     mesh = basis.mesh
     U = mesh.check_face_field(U, "U")

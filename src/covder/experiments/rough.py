@@ -77,7 +77,37 @@ METHODS = ("hodge", "auto")
 
 
 def rough_mesh(name: str, level: int = 5, seed: int = 0) -> tuple[str, Mesh]:
-    """(surface, mesh) of a :data:`ROUGH_MESHES` entry (built by :func:`covder.shapes.make`)."""
+    """The surface kind and the mesh of a :data:`ROUGH_MESHES` entry.
+
+    Built by :func:`covder.shapes.make`.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`ROUGH_MESHES`.
+    level : int, optional
+        The mesh's level.
+    seed : int, optional
+        The seed of the jittered and flipped meshes.
+
+    Returns
+    -------
+    surface : str
+        "sphere" or "ellipsoid".
+    mesh : Mesh
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not in :data:`ROUGH_MESHES`.
+
+    Examples
+    --------
+    >>> from covder.experiments.rough import rough_mesh
+    >>> surface, mesh = rough_mesh("jittered_sphere", 1)
+    >>> surface, mesh.n_faces
+    ('sphere', 80)
+    """
     if name not in ROUGH_MESHES:
         raise ValueError(f"unknown rough mesh {name!r}; choose one of {', '.join(ROUGH_MESHES)}")
     return shapes.SURFACE_OF[name], shapes.make(name, level, seed=seed)
@@ -197,11 +227,54 @@ def rough_mesh_experiment(
     n_design: int = 200, n_design_scalar: int = 100, n_steady: int = 100,
     n_steady_low: int = 49,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """One mesh of :data:`ROUGH_MESHES` (module docstring): rows (one per method:
-    covder's ``methods`` and, with ``peers``, lagrange and potpourri3d where they
-    compute the same quantity) with the mesh's quality (:func:`covder.dec.
-    triangulation_quality`) and the measured quantities; arrays: vertices, faces and
-    the π/2 transport's angle error per face for each covder method (spheres)."""
+    """One mesh of :data:`ROUGH_MESHES`: its quality and every measured quantity per method.
+
+    See the module docstring for the quantities.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`ROUGH_MESHES`.
+    level : int, optional
+        The mesh's level.
+    seed : int, optional
+        The seed of the jittered and flipped meshes.
+    methods : tuple of str, optional
+        covder's constructions compared (:data:`METHODS`).
+    peers : bool, optional
+        Whether to add lagrange and potpourri3d where they compute the same quantity.
+    n_vector, n_scalar : int, optional
+        The transport's and connection spectrum's basis sizes (n_vector ≥ 16).
+    n_derivative : int, optional
+        N_f of the covariant derivative.
+    n_design, n_design_scalar : int, optional
+        The design basis's sizes.
+    n_steady, n_steady_low : int, optional
+        N_f of the steady-state residuals.
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        One per method, with the mesh's quality (:func:`covder.dec.triangulation_quality`)
+        and the measured quantities.
+    arrays : dict of str to ndarray
+        vertices, faces, area and the π/2 transport's angle error per face for each covder
+        method (spheres).
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not in :data:`ROUGH_MESHES`.
+
+    Examples
+    --------
+    >>> from covder.experiments.rough import rough_mesh_experiment
+    >>> rows, arrays = rough_mesh_experiment(
+    ...     "jittered_sphere", 1, peers=False, n_vector=16, n_scalar=20, n_derivative=10,
+    ...     n_design=10, n_design_scalar=20, n_steady=16, n_steady_low=9)
+    >>> rows["method"].tolist(), sorted(arrays)
+    (['covder hodge', 'covder auto'], ['angle_error_auto', 'angle_error_hodge', 'area', 'faces', 'vertices'])
+    """
 
     surface, mesh = rough_mesh(name, level, seed)
     q = triangulation_quality(mesh)
