@@ -71,8 +71,17 @@ PEERS = ("potpourri3d", "lagrange")
 
 
 class PeerImportError(ImportError):
-    """adobe-lagrange cannot be loaded into this process: pymeshlab's TBB was mapped
-    first (pymeshlab imported before covder and lagrange)."""
+    """adobe-lagrange cannot be loaded into this process: pymeshlab's TBB was mapped first.
+
+    Raised by :func:`lagrange_module` when pymeshlab was imported before covder and
+    lagrange; its message names the cause and the fix (an ``ImportError``).
+
+    Examples
+    --------
+    >>> from covder.experiments.peers import PeerImportError
+    >>> issubclass(PeerImportError, ImportError)
+    True
+    """
 
 
 #: what :class:`PeerImportError` says
@@ -86,9 +95,25 @@ TBB_CLASH_MESSAGE = (
 def lagrange_module() -> ModuleType:
     """The ``lagrange`` module (adobe-lagrange).
 
-    Raises :class:`PeerImportError` (an ``ImportError``) naming the cause and the fix
-    when pymeshlab's TBB, mapped first, keeps lagrange from loading; any other import
-    failure (lagrange not installed) is re-raised as it is."""
+    Returns
+    -------
+    module
+        ``lagrange``.
+
+    Raises
+    ------
+    PeerImportError
+        An ``ImportError`` naming the cause and the fix when pymeshlab's TBB, mapped
+        first, keeps lagrange from loading.
+    ImportError
+        Any other import failure (lagrange not installed), re-raised as it is.
+
+    Examples
+    --------
+    >>> from covder.experiments.peers import lagrange_module
+    >>> lagrange_module().__name__
+    'lagrange'
+    """
     try:
         import lagrange
     except ImportError as exc:
@@ -103,11 +128,29 @@ def lagrange_module() -> ModuleType:
 class PeerField:
     """A peer's smoothest field.
 
-    ``vertex_field`` (n, 3): the eigenvector as R³ vectors tangent to the peer's vertex
-    frames; ``face_field`` (m, 3): :func:`vertex_to_face_field` of it, scaled to
-    ``∫|V|² = 1`` over the faces; ``eigenvalue``: the peer's own energy (its
-    generalised eigenvalue, ∫‖∇V‖² / ∫|V|² in its discretisation, 1 / length²);
-    ``seconds``: wall time of the peer's assembly and solve."""
+    Parameters
+    ----------
+    name : str
+        The peer ("potpourri3d" or "lagrange").
+    vertex_field : (n, 3) ndarray
+        The eigenvector as R³ vectors tangent to the peer's vertex frames.
+    face_field : (m, 3) ndarray
+        :func:`vertex_to_face_field` of it, scaled to ``∫|V|² = 1`` over the faces.
+    eigenvalue : float
+        The peer's own energy (its generalised eigenvalue, ∫‖∇V‖² / ∫|V|² in its
+        discretisation, 1 / length²).
+    seconds : float
+        Wall time of the peer's assembly and solve.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> field = peers.potpourri3d_smoothest(mesh)
+    >>> field.name, field.vertex_field.shape, field.face_field.shape
+    ('potpourri3d', (42, 3), (80, 3))
+    """
 
     name: str
     vertex_field: NDArray[np.float64]
@@ -117,10 +160,38 @@ class PeerField:
 
 
 def vertex_to_face_field(mesh: Mesh, X: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Face field from a vertex field X (n, 3) (R³ vectors): the mean of each face's
-    three corner vectors, projected onto the face plane. (m, 3), tangent. For a smooth
-    tangent field sampled at the vertices the result differs from the field at the
-    barycenter by O(h²)."""
+    """Face field from a vertex field: the mean of each face's corners, projected to the face.
+
+    For a smooth tangent field sampled at the vertices the result differs from the field
+    at the barycenter by O(h²).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (n vertices, m faces).
+    X : (n, 3) ndarray
+        R³ vectors at the vertices.
+
+    Returns
+    -------
+    (m, 3) ndarray
+        Tangent to the faces.
+
+    Raises
+    ------
+    ValueError
+        If ``X`` has another shape or non-finite values.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.experiments.peers import vertex_to_face_field
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> V = vertex_to_face_field(mesh, np.tile([0.0, 0.0, 1.0], (mesh.n_vertices, 1)))
+    >>> V.shape, bool(np.allclose(np.sum(V * mesh.face_normals, axis=1), 0))
+    ((80, 3), True)
+    """
     X = np.asarray(X, dtype=np.float64)
     if X.shape != (mesh.n_vertices, 3):
         raise ValueError(f"vertex field must have shape ({mesh.n_vertices}, 3); got {X.shape}")
@@ -176,8 +247,29 @@ def _smallest(K: sp.spmatrix, M: sp.spmatrix, area: float) -> tuple[float, NDArr
 
 
 def potpourri3d_smoothest(mesh: Mesh) -> PeerField:
-    """The smallest eigenvector of potpourri3d's connection Laplacian (cotan weights,
-    ``use_intrinsic_delaunay=False``) with the barycentric vertex areas as mass."""
+    """The smallest eigenvector of potpourri3d's connection Laplacian.
+
+    Cotan weights, ``use_intrinsic_delaunay=False``, with the barycentric vertex areas as
+    mass.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+
+    Returns
+    -------
+    PeerField
+        Named "potpourri3d".
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> round(peers.potpourri3d_smoothest(mesh).eigenvalue, 2)  # the unit sphere: 1
+    1.0
+    """
     import potpourri3d as pp3d
 
     t = time.perf_counter()
@@ -205,10 +297,33 @@ def _lagrange_mesh(mesh: Mesh):
 
 
 def lagrange_smoothest(mesh: Mesh, beta: float = 1.0) -> PeerField:
-    """The smallest eigenvector of adobe-lagrange's polyddg connection Laplacian
-    (``beta``: its stabilisation weight, default as in
-    ``compute_smooth_direction_field``) with the lumped 0-form inner product as mass,
-    mapped to R³ by the transpose of ``vertex_tangent_coordinates()``."""
+    """The smallest eigenvector of adobe-lagrange's polyddg connection Laplacian.
+
+    ``beta`` is its stabilisation weight (default as in
+    ``compute_smooth_direction_field``); the mass is the lumped 0-form inner product;
+    the eigenvector is mapped to R³ by the transpose of ``vertex_tangent_coordinates()``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    beta : float, optional
+        lagrange's stabilisation weight.
+
+    Returns
+    -------
+    PeerField
+        Named "lagrange".
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> field = peers.lagrange_smoothest(mesh)
+    >>> field.name, field.face_field.shape
+    ('lagrange', (80, 3))
+    """
     lagrange = lagrange_module()
 
     t = time.perf_counter()
@@ -226,8 +341,28 @@ def lagrange_smoothest(mesh: Mesh, beta: float = 1.0) -> PeerField:
 
 
 def lagrange_direction_field(mesh: Mesh) -> NDArray[np.float64]:
-    """adobe-lagrange's own ``compute_smooth_direction_field(mesh, ops, nrosy=1)``:
-    (n, 3) unit vertex vectors (the normalised smallest eigenvector)."""
+    """adobe-lagrange's own ``compute_smooth_direction_field(mesh, ops, nrosy=1)``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (n vertices).
+
+    Returns
+    -------
+    (n, 3) ndarray
+        Unit vertex vectors (the normalised smallest eigenvector).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> import numpy as np
+    >>> D = peers.lagrange_direction_field(mesh)
+    >>> D.shape, bool(np.allclose(np.linalg.norm(D, axis=1), 1))
+    ((42, 3), True)
+    """
     lagrange = lagrange_module()
 
     sm = _lagrange_mesh(mesh)
@@ -239,8 +374,26 @@ def lagrange_direction_field(mesh: Mesh) -> NDArray[np.float64]:
 # --------------------------------------------------------------------------- curvature
 @dataclass(frozen=True)
 class PeerCurvatures:
-    """adobe-lagrange's per-vertex principal curvatures: ``kmin <= kmax`` (n,),
-    directions (n, 3), ``seconds`` for the operators and the curvatures."""
+    """adobe-lagrange's per-vertex principal curvatures.
+
+    Parameters
+    ----------
+    kmin, kmax : (n,) ndarray
+        The principal curvatures, ``kmin <= kmax``.
+    dmin, dmax : (n, 3) ndarray
+        Their directions.
+    seconds : float
+        Wall time of the operators and the curvatures.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> curv = peers.lagrange_principal_curvatures(mesh)
+    >>> curv.kmin.shape, bool((curv.kmin <= curv.kmax).all())
+    ((42,), True)
+    """
 
     kmin: NDArray[np.float64]
     kmax: NDArray[np.float64]
@@ -250,10 +403,30 @@ class PeerCurvatures:
 
 
 def lagrange_principal_curvatures(mesh: Mesh) -> PeerCurvatures:
-    """``lagrange.polyddg.compute_principal_curvatures(mesh, ops)`` (the eigenvalues of
-    its per-vertex adjoint shape operator; positive on a convex mesh with outward
-    normals, like covder's), timed from the mesh: building ``DifferentialOperators``
-    and the curvatures."""
+    """``lagrange.polyddg.compute_principal_curvatures(mesh, ops)``, timed from the mesh.
+
+    The eigenvalues of its per-vertex adjoint shape operator (positive on a convex mesh
+    with outward normals, like covder's); the time covers building
+    ``DifferentialOperators`` and the curvatures.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+
+    Returns
+    -------
+    PeerCurvatures
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> curv = peers.lagrange_principal_curvatures(mesh)
+    >>> bool((curv.kmin > 0).all())  # convex
+    True
+    """
     lagrange = lagrange_module()
 
     sm = _lagrange_mesh(mesh)
@@ -268,10 +441,30 @@ def lagrange_principal_curvatures(mesh: Mesh) -> PeerCurvatures:
 # --------------------------------------------------------------------------- spectra
 @dataclass(frozen=True)
 class PeerSpectrum:
-    """The smallest generalised eigenvalues of a peer's connection (or scalar) Laplacian, counted
-    as real eigenvalues (a complex eigenvalue of potpourri3d's Hermitian operator on
-    ``z = x + i y`` stands for the two real fields z and i z, so it is listed twice);
-    ascending, 1 / length². ``seconds``: assembly and eigensolve."""
+    """The smallest generalised eigenvalues of a peer's connection (or scalar) Laplacian.
+
+    Counted as real eigenvalues (a complex eigenvalue of potpourri3d's Hermitian operator
+    on ``z = x + i y`` stands for the two real fields z and i z, so it is listed twice);
+    ascending, 1 / length².
+
+    Parameters
+    ----------
+    name : str
+        The peer.
+    eigenvalues : (count,) ndarray
+        Ascending.
+    seconds : float
+        Assembly and eigensolve.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> spectrum = peers.potpourri3d_connection_spectrum(mesh, 4)
+    >>> spectrum.name, spectrum.eigenvalues.shape
+    ('potpourri3d', (4,))
+    """
 
     name: str
     eigenvalues: NDArray[np.float64]
@@ -285,9 +478,31 @@ def _smallest_k(K: sp.spmatrix, M: sp.spmatrix, k: int, area: float) -> NDArray[
 
 
 def potpourri3d_connection_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
-    """The ``count`` smallest real eigenvalues of potpourri3d's connection Laplacian
-    (``MeshVectorHeatSolver(..., use_intrinsic_delaunay=False)``, cotan weights) with the
-    barycentric vertex areas as mass (``count / 2`` complex eigenpairs, each twice)."""
+    """The ``count`` smallest real eigenvalues of potpourri3d's connection Laplacian.
+
+    ``MeshVectorHeatSolver(..., use_intrinsic_delaunay=False)``, cotan weights, with the
+    barycentric vertex areas as mass (``count / 2`` complex eigenpairs, each twice).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    count : int
+        How many real eigenvalues.
+
+    Returns
+    -------
+    PeerSpectrum
+        Named "potpourri3d".
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> peers.potpourri3d_connection_spectrum(mesh, 4).eigenvalues.round(2)  # sphere: ℓ(ℓ+1) - 1
+    array([1., 1., 1., 1.])
+    """
     import potpourri3d as pp3d
 
     t = time.perf_counter()
@@ -303,9 +518,34 @@ def potpourri3d_connection_spectrum(mesh: Mesh, count: int) -> PeerSpectrum:
 
 
 def lagrange_connection_spectrum(mesh: Mesh, count: int, beta: float = 1.0) -> PeerSpectrum:
-    """The ``count`` smallest eigenvalues of adobe-lagrange's polyddg
-    ``connection_laplacian(beta)`` (real, 2n × 2n) with the lumped 0-form inner
-    product ⊗ I₂ as mass."""
+    """The ``count`` smallest eigenvalues of adobe-lagrange's polyddg connection Laplacian.
+
+    ``connection_laplacian(beta)`` (real, 2n × 2n) with the lumped 0-form inner product ⊗
+    I₂ as mass.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    count : int
+        How many eigenvalues.
+    beta : float, optional
+        lagrange's stabilisation weight.
+
+    Returns
+    -------
+    PeerSpectrum
+        Named "lagrange".
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments import peers
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> spectrum = peers.lagrange_connection_spectrum(mesh, 4)
+    >>> spectrum.name, spectrum.eigenvalues.shape
+    ('lagrange', (4,))
+    """
     lagrange = lagrange_module()
 
     t = time.perf_counter()

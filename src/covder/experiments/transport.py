@@ -40,31 +40,63 @@ def transport_sphere_experiment(
     n_lines: int = 250,
     n_frames: int = 25,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 6: ``Γ̃_{U,t}(U)`` on the unit sphere against the exact transport, for
-    the first N_D fields of ``basis`` (N_D in ``sizes``; sizes above ``basis.size``
-    are skipped), U = (0, z, -y). ``scalar``: the reduced scalar basis of the
-    operator (``"basis"``: ``basis.scalar``; a ScalarBasis; None: full resolution).
-    Measured at 20,480 faces, N_D = 300: N_f = 100 gives 0.021 rad, N_f >= 150
-    0.0177 rad, the best-approximation floor (0.0176).
+    """Figure 6: ``Γ̃_{U,t}(U)`` on the unit sphere against the exact transport.
 
-    Rows (one per N_D): ``n_d, faces, n_scalar`` (0 = full resolution), ``t``,
-    ``angle_error`` (area-weighted mean angle in rad between ours and the exact
-    answer over faces with ``|U| > threshold``), ``angle_error_max``,
-    ``best_angle_error`` (the same for ``basis.project(exact)``: what the basis can
-    represent), ``angle_error_transposed`` (exponentiating the paper-convention
-    matrix Cᵀ: the transposition mistake), ``norm_ratio`` (‖Γ̃U‖ / ‖U‖, L²),
-    ``norm_error_vector`` and ``norm_error_scalar`` (area-weighted mean of
-    ``| |Γ̃U| - |U| |`` over the same faces, for the norm of the transported field and
-    for the norm flown with D̃_U by :func:`transport_norm`), ``expm_multiply_rel``
-    (relative difference of the two methods' coefficients), ``time_assemble``,
-    ``time_expm``, ``time_expm_multiply`` (s).
+    For the first N_D fields of ``basis`` (N_D in ``sizes``; sizes above ``basis.size``
+    are skipped), U = (0, z, -y).
 
-    Arrays (for the largest N_D): ``vertices, faces, U, exact, ours, ours_norm``
-    (scalar-flown norm), ``angle_error`` (m,), ``mask`` (the faces averaged),
-    ``exact_wrong_sign`` (turned by +t x), and flow lines (NaN-joined, with
-    ``*_faces``) ``lines_ours`` and ``lines_exact`` from ``n_lines`` seeds, and the
-    transport at ``n_frames`` times evenly spaced in [0, t], ``frame_times`` (n,) and
-    ``frames`` (n, m, 3) float32 (the interactive view's time slider).
+    Parameters
+    ----------
+    basis : VectorBasis
+        A basis on a unit-sphere mesh.
+    sizes : sequence of int, optional
+        The N_D.
+    t : float, optional
+        The transport time (2π: one turn).
+    threshold : float, optional
+        Faces with ``|U|`` above it are averaged.
+    scalar : ScalarBasis, None or "basis", optional
+        The reduced scalar basis of the operator (``"basis"``: ``basis.scalar``; None:
+        full resolution).
+    n_lines : int, optional
+        Flow lines drawn.
+    n_frames : int, optional
+        Times in [0, t] of the saved frames (the interactive view's time slider).
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        One per N_D: ``n_d, faces, n_scalar`` (0 = full resolution), ``t``,
+        ``angle_error`` (area-weighted mean angle in rad between ours and the exact answer
+        over faces with ``|U| > threshold``), ``angle_error_max``, ``best_angle_error``
+        (the same for ``basis.project(exact)``: what the basis can represent),
+        ``angle_error_transposed`` (exponentiating the paper-convention matrix Cᵀ: the
+        transposition mistake), ``norm_ratio`` (‖Γ̃U‖ / ‖U‖, L²), ``norm_error_vector`` and
+        ``norm_error_scalar`` (area-weighted mean of ``| |Γ̃U| - |U| |`` over the same
+        faces, for the norm of the transported field and for the norm flown with D̃_U by
+        :func:`transport_norm`), ``expm_multiply_rel`` (relative difference of the two
+        methods' coefficients), ``time_assemble``, ``time_expm``, ``time_expm_multiply``
+        (s).
+    arrays : dict of str to ndarray
+        For the largest N_D: ``vertices, faces, U, exact, ours, ours_norm`` (scalar-flown
+        norm), ``angle_error`` (m,), ``mask`` (the faces averaged), ``exact_wrong_sign``
+        (turned by +t x), flow lines (NaN-joined, with ``*_faces``) ``lines_ours`` and
+        ``lines_exact`` from ``n_lines`` seeds, and the transport at ``n_frames`` times
+        evenly spaced in [0, t], ``frame_times`` (n,) and ``frames`` (n, m, 3) float32.
+
+    Raises
+    ------
+    ValueError
+        If no size fits the basis.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.transport import transport_sphere_experiment
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 16, n_scalar=20)
+    >>> rows, arrays = transport_sphere_experiment(basis, (10, 16), n_lines=5, n_frames=3)
+    >>> rows[["n_d", "n_scalar"]].values.tolist(), arrays["frames"].shape
+    ([[10, 20], [16, 20]], (3, 80, 3))
     """
     check_vector_basis(basis)
     mesh = basis.mesh
@@ -141,6 +173,30 @@ def lemma_checks(
       number of singular values below ``null_rtol`` σ_max, and ``alignment_null``,
       the norm of the projection of â on their right singular vectors (1 = a lies
       in the near-null space).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        A reduced basis (with a scalar basis).
+    U : (F, 3) ndarray
+        The field.
+    null_rtol : float, optional
+        The near-null threshold relative to σ_max.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row: n_d, n_scalar and the measures above.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.transport import lemma_checks, projected_rotation_field
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> U = projected_rotation_field(mesh, axis=(1, 0, 0), center=(0, 0, 0))
+    >>> row = lemma_checks(covder.VectorBasis(mesh, 16, n_scalar=20), U)
+    >>> int(row.loc[0, "n_d"]), bool(row.loc[0, "skew_defect"] < 0.1)
+    (16, True)
     """
     check_vector_basis(basis)
     U = basis.mesh.check_face_field(U, "U")
@@ -165,8 +221,28 @@ def lemma_checks(
 
 # --------------------------------------------------------------------------- Figure 7
 def principal_axis(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(centroid (3,), unit axis (3,))``: the vertices' mean and the direction of
-    their largest variance (the long axis of a scan)."""
+    """The vertices' mean and the direction of their largest variance (a scan's long axis).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+
+    Returns
+    -------
+    centroid : (3,) ndarray
+    axis : (3,) ndarray
+        A unit vector (its sign is the eigensolver's).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.experiments.transport import principal_axis
+    >>> centroid, axis = principal_axis(covder.shapes.make("ellipsoid", 1))
+    >>> np.abs(axis).round(3)  # the ellipsoid's longest semi-axis is along x
+    array([1., 0., 0.])
+    """
     v = mesh.vertices
     c = v.mean(axis=0)
     _, vec = np.linalg.eigh(np.cov((v - c).T))
@@ -179,10 +255,35 @@ def _unit_rms(mesh: Mesh, X: NDArray) -> NDArray[np.float64]:
 
 def projected_rotation_field(mesh: Mesh, axis: Sequence[float] | None = None,
                              center: Sequence[float] | None = None) -> NDArray[np.float64]:
-    """The rotation field ``(x - c) × axis`` at the barycenters projected onto the faces,
-    scaled to unit RMS norm (default axis and center: :func:`principal_axis`). Not
-    divergence-free on a general surface; its discrete flow lines merge at sinks.
-    (m, 3)."""
+    """The rotation field ``(x - c) × axis`` at the barycenters projected onto the faces.
+
+    Scaled to unit RMS norm. Not divergence-free on a general surface; its discrete flow
+    lines merge at sinks.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (m faces).
+    axis : (3,) sequence of float, optional
+        The rotation axis (default: :func:`principal_axis`).
+    center : (3,) sequence of float, optional
+        A point on it (default: the vertices' centroid).
+
+    Returns
+    -------
+    (m, 3) ndarray
+        A tangent face field.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.experiments.transport import projected_rotation_field
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> U = projected_rotation_field(mesh, axis=(0, 0, 1), center=(0, 0, 0))
+    >>> U.shape, round(float(np.sqrt(np.sum(mesh.face_areas[:, None] * U**2) / mesh.total_area)), 6)
+    ((80, 3), 1.0)
+    """
     c0, a0 = principal_axis(mesh)
     c = c0 if center is None else np.asarray(center, dtype=np.float64)
     a = a0 if axis is None else np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)
@@ -190,9 +291,33 @@ def projected_rotation_field(mesh: Mesh, axis: Sequence[float] | None = None,
 
 
 def cogradient_field(mesh: Mesh, axis: Sequence[float] | None = None) -> NDArray[np.float64]:
-    """``J ∇φ`` for the piecewise-linear height ``φ = ⟨x, axis⟩`` (default axis:
-    :func:`principal_axis`): divergence-free, its flow lines are the level sets of
-    φ (they never merge). Unit RMS norm, (m, 3)."""
+    """``J ∇φ`` for the piecewise-linear height ``φ = ⟨x, axis⟩``.
+
+    Divergence-free, its flow lines are the level sets of φ (they never merge). Unit RMS
+    norm.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (m faces).
+    axis : (3,) sequence of float, optional
+        The height's direction (default: :func:`principal_axis`).
+
+    Returns
+    -------
+    (m, 3) ndarray
+        A tangent face field.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.experiments.transport import cogradient_field
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> W = cogradient_field(mesh, axis=(0, 0, 1))
+    >>> W.shape, bool(np.allclose(W[:, 2], 0))  # turning about z: horizontal
+    ((80, 3), True)
+    """
 
     a = principal_axis(mesh)[1] if axis is None else np.asarray(axis, dtype=np.float64)
     phi = mesh.vertices @ a
@@ -231,21 +356,49 @@ def flow_line_transport(
     mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64], t: float,
     *, max_steps: int = 1000,
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """The classical flow-line transport ``Γ_{U,t}(V)`` that eq. 12 avoids (Section
-    4.3; Polthier and Schmies 1998): from each face's barycenter p the discrete flow
-    line of U is traced for time t (:func:`covder.core.flowlines.trace`, straight in
+    """The classical flow-line transport ``Γ_{U,t}(V)`` that eq. 12 avoids.
+
+    Section 4.3; Polthier and Schmies 1998: from each face's barycenter p the discrete
+    flow line of U is traced for time t (:func:`covder.core.flowlines.trace`, straight in
     each face), and V at its end is carried back to p face by face with the discrete
     Levi-Civita connection of the mesh (the hinge map across each edge crossed; a
     crossing through a vertex takes the smallest rotation between the two planes).
 
-    A line that stops early (a sink where discrete lines merge, a zero, a vertex
-    loop, or ``max_steps`` faces crossed: the tracer holds (faces, max_steps) arrays,
-    and on the raw cow a line of t = 2π crosses at most 314) carries V from where it
-    stopped: the flow-line method has no answer there.
-    Exact on a polyhedral surface along the traced lines; on the icosphere of 5,120
-    faces it gives the Figure 6 transport to 0.029 rad (the basis: 0.018 rad at
-    20,480 faces). Returns the (m, 3) field and the (m,) mask of the faces whose line
-    ran the full time t."""
+    A line that stops early (a sink where discrete lines merge, a zero, a vertex loop,
+    or ``max_steps`` faces crossed: the tracer holds (faces, max_steps) arrays) carries V
+    from where it stopped: the flow-line method has no answer there. Exact on a
+    polyhedral surface along the traced lines.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (m faces).
+    U : (m, 3) ndarray
+        The flow's field.
+    V : (m, 3) ndarray
+        The field transported.
+    t : float
+        The flow time.
+    max_steps : int, optional
+        Faces a line may cross.
+
+    Returns
+    -------
+    field : (m, 3) ndarray
+        The transported field.
+    full : (m,) bool ndarray
+        The faces whose line ran the full time t.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.transport import cogradient_field, flow_line_transport
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> W = cogradient_field(mesh, axis=(0, 0, 1))
+    >>> field, full = flow_line_transport(mesh, W, W, 0.5)
+    >>> field.shape, bool(full.all())
+    ((80, 3), True)
+    """
     from scipy.sparse import coo_matrix
 
     U = mesh.check_face_field(U, "U")
@@ -309,34 +462,68 @@ def transport_smoothness_experiment(
     threshold: float = DEFAULT_NORM_THRESHOLD,
     n_lines: int = 150,
 ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
-    """Figure 7: ``Γ̃_{U,t}(U)`` on an irregular mesh and its smoothness, against the
-    flow-line transport it replaces (:func:`flow_line_transport`).
+    """Figure 7: ``Γ̃_{U,t}(U)`` on an irregular mesh and its smoothness.
 
-    One row per N_D (``sizes`` that fit, then ``basis.size``; the figure draws the
-    last): ``faces, n_d, n_scalar, t``; :func:`face_variation` (intrinsic) of ``U``,
-    of its projection ``U_proj``, of the ``result`` exp(t∇̃_U)U, of the result with
-    its norm flown separately by D̃_U (:func:`transport_norm`, Section 4.3:
-    ``result_norm_flown``), of the roughest field in the span (``basis_last``), of
-    the flow-line transport (``flow_reference``) and of its best approximation in the
-    span (``flow_reference_projected``) as ``variation_*``; the ambient variations
-    ``variation_U_ambient`` and ``variation_result_ambient``; ``norm_ratio`` (‖Γ̃U‖ /
-    ‖U‖; not 1 when U is not divergence-free: the flow compresses area),
-    ``skew_defect`` (‖C + Cᵀ‖ / ‖C‖), ``high_share`` (share of the result's norm in
-    the fields above U's span), ``time`` (s). Against the flow-line transport, on the
-    faces whose line ran the full time and where ``|U| > threshold · max |U|``:
-    ``angle_to_flow_reference`` (|U|-weighted mean angle, rad; the same for its
-    projection: ``angle_flow_reference_projected``, what the span can hold),
-    ``norm_error`` and ``norm_error_flown`` (mean ``| |X| - |ref| |`` over mean |U|
-    of the result and of the scalar-flown norm), and ``flow_reference_stopped``
-    (fraction of faces whose line stopped early: merged into a sink). With an exact
-    ``reference`` (m, 3) also ``variation_reference`` and ``angle_error``.
+    Against the flow-line transport it replaces (:func:`flow_line_transport`).
 
-    Arrays (largest N_D): ``vertices, faces, U, result, result_norm_flown,
-    flow_reference, flow_reference_full`` (and ``reference``), and ``n_lines`` flow
-    lines of U and of the result, ``lines_U``, ``lines_result`` (NaN-joined, with
-    ``*_faces``), and ``sinks_U_points`` (s, 3), where U's lines end in a sink.
-    ``sinks_U`` counts how many of U's ``half_lines`` (forward and
-    backward from each seed) end in a sink: merging flow lines.
+    Parameters
+    ----------
+    basis : VectorBasis
+        The basis (the last N_D is its size).
+    U : (m, 3) ndarray
+        The field transported along itself.
+    t : float, optional
+        The transport time.
+    sizes : sequence of int, optional
+        The smaller N_D (those that fit).
+    method : str, optional
+        The exponential's method ("expm").
+    reference : (m, 3) ndarray, optional
+        An exact answer.
+    threshold : float, optional
+        Faces with ``|U| > threshold · max |U|`` are compared.
+    n_lines : int, optional
+        Flow lines drawn.
+
+    Returns
+    -------
+    rows : pandas.DataFrame
+        One per N_D (``sizes`` that fit, then ``basis.size``; the figure draws the last):
+        ``faces, n_d, n_scalar, t``; :func:`face_variation` (intrinsic) of ``U``, of its
+        projection ``U_proj``, of the ``result`` exp(t∇̃_U)U, of the result with its norm
+        flown separately by D̃_U (:func:`transport_norm`, Section 4.3:
+        ``result_norm_flown``), of the roughest field in the span (``basis_last``), of
+        the flow-line transport (``flow_reference``) and of its best approximation in the
+        span (``flow_reference_projected``) as ``variation_*``; the ambient variations
+        ``variation_U_ambient`` and ``variation_result_ambient``; ``norm_ratio`` (‖Γ̃U‖ /
+        ‖U‖; not 1 when U is not divergence-free: the flow compresses area),
+        ``skew_defect`` (‖C + Cᵀ‖ / ‖C‖), ``high_share`` (share of the result's norm in
+        the fields above U's span), ``time`` (s). Against the flow-line transport, on the
+        faces whose line ran the full time and where ``|U| > threshold · max |U|``:
+        ``angle_to_flow_reference`` (|U|-weighted mean angle, rad; the same for its
+        projection: ``angle_flow_reference_projected``, what the span can hold),
+        ``norm_error`` and ``norm_error_flown`` (mean ``| |X| - |ref| |`` over mean |U|
+        of the result and of the scalar-flown norm), and ``flow_reference_stopped``
+        (fraction of faces whose line stopped early: merged into a sink). With an exact
+        ``reference`` also ``variation_reference`` and ``angle_error``. ``sinks_U``
+        counts how many of U's ``half_lines`` (forward and backward from each seed) end
+        in a sink: merging flow lines.
+    arrays : dict of str to ndarray
+        Largest N_D: ``vertices, faces, U, result, result_norm_flown, flow_reference,
+        flow_reference_full`` (and ``reference``), and ``n_lines`` flow lines of U and
+        of the result, ``lines_U``, ``lines_result`` (NaN-joined, with ``*_faces``), and
+        ``sinks_U_points`` (s, 3), where U's lines end in a sink.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.experiments.transport import cogradient_field, transport_smoothness_experiment
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 16, n_scalar=20)
+    >>> rows, arrays = transport_smoothness_experiment(basis, cogradient_field(mesh, (0, 0, 1)),
+    ...                                                0.5, sizes=(10,), n_lines=5)
+    >>> rows["n_d"].tolist(), arrays["result"].shape
+    ([10, 16], (80, 3))
     """
     check_vector_basis(basis)
     mesh = basis.mesh
