@@ -86,10 +86,50 @@ def plot_convergence(
 
     ``slopes`` (columns ``by`` + ``slope``, as :func:`covder.experiments.convergence.fit_slopes`
     returns) — or a ``slope`` column of ``df`` itself — adds ``m = slope`` to each
-    legend label. ``label(key)`` and ``style(key)`` (line keyword arguments) customise
-    each group, ``key`` being the tuple of its ``by`` values. Groups whose ``y`` is
-    never positive are skipped (they cannot be drawn on a log axis). Returns the
-    line of each group.
+    legend label. Groups whose ``y`` is never positive are skipped (they cannot be drawn
+    on a log axis).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes drawn on.
+    df : pandas.DataFrame
+        Rows with the columns ``by``, ``x`` and ``y``.
+    by : sequence of str
+        The grouping columns.
+    slopes : pandas.DataFrame, optional
+        The fitted slopes per group.
+    x, y : str, optional
+        The columns drawn.
+    label : callable, optional
+        ``label(key)``: the legend label of a group, ``key`` the tuple of its ``by`` values.
+    style : callable, optional
+        ``style(key)``: the group's line keyword arguments.
+
+    Returns
+    -------
+    dict of tuple to Line2D
+        The line of each group.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from covder.plots.base import plot_convergence
+    >>> df = pd.DataFrame({"pair": ["a", "a", "b", "b"], "h": [0.2, 0.1, 0.2, 0.1],
+    ...                    "rmse": [0.04, 0.01, 0.0, 0.0]})
+    >>> fig, ax = plt.subplots()
+    >>> sorted(plot_convergence(ax, df, ["pair"]))  # "b" is never positive
+    [('a',)]
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig.savefig(path, dpi=40)
+    ...     os.path.getsize(path) > 0
+    True
+    >>> plt.close(fig)
     """
     by = list(by)
     m = _slope_lookup(df, by, slopes)
@@ -182,10 +222,51 @@ def plot_face_function(
     view: tuple[float, float] = DEFAULT_VIEW,
     title: str | None = None,
 ) -> ScalarMappable:
-    """Draw a face function (m,) on a 3-D Axes as flat face colours.
+    """Draw a face function on a 3-D Axes as flat face colours.
 
-    ``symmetric`` centres the colour range on 0 (for eigenfunctions); ``norm``
-    overrides the range. Returns the ScalarMappable for a colour bar.
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+        A 3-D axes.
+    vertices : (n, 3) ndarray
+    faces : (m, 3) int ndarray
+    values : (m,) ndarray
+        The face function.
+    cmap : str, optional
+        The colour map.
+    norm : matplotlib.colors.Normalize, optional
+        Overrides the range.
+    symmetric : bool, optional
+        Centre the colour range on 0 (for eigenfunctions).
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.cm.ScalarMappable
+        For a colour bar.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.base import plot_face_function
+    >>> import matplotlib.pyplot as plt
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fig = plt.figure()
+    >>> ax = fig.add_subplot(projection="3d")
+    >>> sm = plot_face_function(ax, mesh.vertices, mesh.faces, mesh.barycenters[:, 2])
+    >>> bool(sm.norm.vmin == -sm.norm.vmax)  # symmetric about 0
+    True
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig.savefig(path, dpi=40)
+    ...     os.path.getsize(path) > 0
+    True
+    >>> plt.close(fig)
     """
     v, f, tri, normals, _ = _face_geometry(vertices, faces)
     values = np.asarray(values, dtype=np.float64)
@@ -217,14 +298,58 @@ def plot_face_field(
     view: tuple[float, float] = DEFAULT_VIEW,
     title: str | None = None,
 ) -> ScalarMappable:
-    """Draw a face vector field (m, 3) on a 3-D Axes: its norm as face colour and
-    black arrows at about ``n_arrows`` / 2 visible faces spread evenly over the
-    surface.
+    """Draw a face vector field on a 3-D Axes: its norm as face colour and black arrows.
 
-    Arrow lengths are proportional to the norm, the longest ``arrow_length`` times
-    the surface's largest extent; arrows are centred on their face's barycenter.
-    ``norm`` fixes the colour range (share one between panels to compare them).
-    Returns the ScalarMappable for a colour bar.
+    The arrows sit at about ``n_arrows`` / 2 visible faces spread evenly over the
+    surface. Arrow lengths are proportional to the norm, the longest ``arrow_length``
+    times the surface's largest extent; arrows are centred on their face's barycenter.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+        A 3-D axes.
+    vertices : (n, 3) ndarray
+    faces : (m, 3) int ndarray
+    field : (m, 3) ndarray
+        The face field.
+    n_arrows : int, optional
+        About twice the arrows drawn.
+    arrow_length : float, optional
+        The longest arrow over the surface's largest extent.
+    cmap : str, optional
+        The colour map of the norm.
+    norm : matplotlib.colors.Normalize, optional
+        Fixes the colour range (share one between panels to compare them).
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.cm.ScalarMappable
+        For a colour bar.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.base import plot_face_field
+    >>> import matplotlib.pyplot as plt
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fig = plt.figure()
+    >>> ax = fig.add_subplot(projection="3d")
+    >>> U = covder.VectorBasis(mesh, 2, n_scalar=10).fields[0]
+    >>> sm = plot_face_field(ax, mesh.vertices, mesh.faces, U, n_arrows=40)
+    >>> bool(sm.norm.vmax > 0)
+    True
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig.savefig(path, dpi=40)
+    ...     os.path.getsize(path) > 0
+    True
+    >>> plt.close(fig)
     """
     v, f, tri, normals, bary = _face_geometry(vertices, faces)
     field = np.asarray(field, dtype=np.float64)
@@ -283,11 +408,44 @@ def fig03(
 ) -> Figure:
     """Figure 3: convergence of ∇̃_U V to the analytic ∇_U V on the unit sphere.
 
-    ``table``: the rows of :func:`covder.experiments.convergence.sphere_convergence_level` for
-    all levels (columns level, faces, h, pair, n_scalar, rmse). ``fields``:
-    ``vertices``, ``faces``, ``U``, ``V``, ``reference``, ``ours`` of the densest
-    mesh. ``slopes``: :func:`~covder.experiments.convergence.fit_slopes` by (pair, n_scalar);
-    ``n_scalar`` the N_f of "ours", for its title. Writes ``path``.
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.convergence.sphere_convergence_level` for all
+        levels (columns level, faces, h, pair, n_scalar, rmse).
+    fields : mapping of str to ndarray
+        ``vertices``, ``faces``, ``U``, ``V``, ``reference``, ``ours`` of the densest mesh.
+    path : str or os.PathLike
+        The image written.
+    slopes : pandas.DataFrame, optional
+        :func:`~covder.experiments.convergence.fit_slopes` by (pair, n_scalar).
+    n_scalar : int, optional
+        The N_f of "ours", for its title.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.convergence import sphere_convergence_level
+    >>> from covder.plots.base import fig03
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> rows, fields = sphere_convergence_level(mesh, covder.ScalarBasis(mesh, 10), [10], 1)
+    >>> fields.update(vertices=mesh.vertices, faces=mesh.faces)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig03(rows, fields, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
     """
     fig = Figure(figsize=(14.5, 6.4), layout="constrained")
     left, right = fig.subfigures(1, 2, width_ratios=[1.05, 1.0], wspace=0.02)
@@ -344,11 +502,47 @@ def fig04(
 ) -> Figure:
     """Figure 4: Properties 4–7 of the covariant derivative under refinement.
 
-    ``table``: the rows of :func:`covder.experiments.convergence.ellipsoid_properties_level` for
-    all levels (columns level, faces, h, property, rmse). Property 3 (exact by
-    construction) is stated as its largest RMSE instead of drawn. ``fields``:
-    ``vertices``, ``faces``, ``U``, ``V``, ``W``, ``f``, ``g`` of the densest mesh.
-    ``slopes``: :func:`~covder.experiments.convergence.fit_slopes` by property. Writes ``path``.
+    Property 3 (exact by construction) is stated as its largest RMSE instead of drawn.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.convergence.ellipsoid_properties_level` for
+        all levels (columns level, faces, h, property, rmse).
+    fields : mapping of str to ndarray
+        ``vertices``, ``faces``, ``U``, ``V``, ``W``, ``f``, ``g`` of the densest mesh.
+    path : str or os.PathLike
+        The image written.
+    slopes : pandas.DataFrame, optional
+        :func:`~covder.experiments.convergence.fit_slopes` by property.
+    n_scalar : int, optional
+        The N_f, for the title.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.convergence import ellipsoid_properties_level
+    >>> from covder.plots.base import fig04
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> vector = covder.VectorBasis(mesh, 10, n_scalar=10)
+    >>> rows, fields = ellipsoid_properties_level(mesh, vector, vector.scalar, 1)
+    >>> fields.update(vertices=mesh.vertices, faces=mesh.faces)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig04(rows, fields, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
     """
     fig = Figure(figsize=(15.5, 6.4), layout="constrained")
     left, right = fig.subfigures(1, 2, width_ratios=[1.0, 1.25], wspace=0.02)
