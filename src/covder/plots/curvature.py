@@ -64,9 +64,54 @@ def beyond_shape_operator(
     table: pd.DataFrame, slopes: pd.DataFrame | None, arrays: Mapping[str, NDArray],
     path: str | os.PathLike, *, dpi: int = 130,
 ) -> None:
-    """Principal curvatures on the drawn mesh (``arrays`` from
-    :func:`covder.experiments.curvature.curvature_experiment`), covder's and lagrange's absolute
-    errors, and the convergence of ``table`` (with ``slopes``)."""
+    """Principal curvatures on the drawn mesh, the methods' errors and their convergence.
+
+    covder's and lagrange's absolute errors, and the convergence of ``table`` (with
+    ``slopes``).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows of :func:`covder.experiments.curvature.curvature_experiment` with columns
+        shape and level.
+    slopes : pandas.DataFrame or None
+        :func:`~covder.experiments.curvature.curvature_slopes` of ``table``.
+    arrays : mapping of str to ndarray
+        The drawn mesh's arrays of :func:`~covder.experiments.curvature.curvature_experiment`
+        (with the peers: lagrange's vertex curvatures).
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> import covder
+    >>> from covder.experiments.curvature import curvature_experiment, curvature_slopes, reference_surface
+    >>> from covder.plots.curvature import beyond_shape_operator
+    >>> rows = []
+    >>> for level in (1, 2):
+    ...     mesh = covder.shapes.icosphere(level)
+    ...     row, arrays = curvature_experiment(mesh, reference_surface("sphere"), None,
+    ...                                        n_scalar=20, peers=True)
+    ...     rows.append({"shape": "sphere", "level": level, **row})
+    >>> table = pd.DataFrame(rows)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = beyond_shape_operator(table, curvature_slopes(table), arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f = arrays["vertices"], arrays["faces"]
     fig = Figure(figsize=(17, 4.6))
     # a spacer column keeps the convergence panel's y label off the 3-D panels
@@ -110,10 +155,51 @@ def beyond_connection_laplacian(
     table: pd.DataFrame, smoothing: pd.DataFrame, arrays: Mapping[str, NDArray],
     path: str | os.PathLike, *, dpi: int = 130,
 ) -> None:
-    """The spectrum table of :func:`covder.experiments.connection.connection_spectrum_experiment`
-    (eigenvalues and relative errors against ℓ(ℓ + 1) - 1) and the noisy / smoothed
-    fields of :func:`covder.experiments.connection.smoothing_experiment` (``arrays``: vertices,
-    faces, noisy, smoothed_t*; ``smoothing``: its rows)."""
+    """The connection Laplacian's spectrum against ℓ(ℓ + 1) - 1 and the smoothed fields.
+
+    The spectrum table of :func:`covder.experiments.connection.connection_spectrum_experiment`
+    (eigenvalues and relative errors) and the noisy / smoothed fields of
+    :func:`covder.experiments.connection.smoothing_experiment`.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The spectrum table.
+    smoothing : pandas.DataFrame
+        The smoothing rows.
+    arrays : mapping of str to ndarray
+        vertices, faces, noisy, smoothed_t* (of the smoothing experiment).
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> import covder
+    >>> from covder.experiments import connection
+    >>> from covder.plots.curvature import beyond_connection_laplacian
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=10)
+    >>> table, _ = connection.connection_spectrum_experiment(basis, 6)
+    >>> rows, arrays = connection.smoothing_experiment(basis, basis.fields[0], [0.01])
+    >>> arrays.update(vertices=mesh.vertices, faces=mesh.faces)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = beyond_connection_laplacian(table, pd.DataFrame(rows), arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     fig = Figure(figsize=(15, 4.4))
     gs = fig.add_gridspec(1, 4, width_ratios=[1.2, 1.2, 1, 1], wspace=0.25)
     ax = fig.add_subplot(gs[0, 0])

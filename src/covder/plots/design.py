@@ -44,9 +44,58 @@ def draw_field_with_lines(
     title: str | None = None, cmap: str = "viridis", line_color: str = "w",
     rotation: NDArray | None = None,
 ):
-    """A face field on a 3-D Axes: its norm as colour, flow lines on top (or black
-    arrows when no lines are given). ``rotation`` (3 × 3, det +1) turns everything for
-    display. Returns the ScalarMappable."""
+    """A face field on a 3-D Axes: its norm as colour, flow lines on top.
+
+    Black arrows are drawn when no lines are given.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+        A 3-D axes.
+    vertices : (n, 3) ndarray
+    faces : (m, 3) int ndarray
+    field : (m, 3) ndarray
+        The face field.
+    lines : (k, 3) ndarray, optional
+        NaN-separated flow-line points.
+    line_faces : (k,) int ndarray, optional
+        Each point's face (-1 on separators).
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    title : str, optional
+    cmap : str, optional
+        The norm's colour map.
+    line_color : str, optional
+    rotation : (3, 3) ndarray, optional
+        A rotation (det +1) applied to everything for display.
+
+    Returns
+    -------
+    matplotlib.cm.ScalarMappable
+        For a colour bar.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.design import draw_field_with_lines
+    >>> import matplotlib.pyplot as plt
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fig = plt.figure()
+    >>> ax = fig.add_subplot(projection="3d")
+    >>> U = covder.VectorBasis(mesh, 2, n_scalar=10).fields[0]
+    >>> sm = draw_field_with_lines(ax, mesh.vertices, mesh.faces, U)
+    >>> bool(sm.norm.vmax > 0)
+    True
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig.savefig(path, dpi=40)
+    ...     os.path.getsize(path) > 0
+    True
+    >>> plt.close(fig)
+    """
     if rotation is not None:
         vertices = np.asarray(vertices) @ rotation.T
         field = np.asarray(field) @ rotation.T
@@ -69,9 +118,44 @@ def _colorbar(fig, sm, ax, label):
 # --------------------------------------------------------------------------- Figure 5
 def fig05_killing(table: pd.DataFrame, arrays: Mapping[str, Mapping[str, NDArray]],
                   path: str | os.PathLike, *, dpi: int = 150) -> None:
-    """Figure 5: the most Killing field of each shape (``arrays[shape]`` from
-    :func:`covder.experiments.design.killing_experiment`), titled with its energy and its ratio to a
-    random unit field's."""
+    """Figure 5: the most Killing field of each shape.
+
+    Titled with its energy and its ratio to a random unit field's.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.design.killing_experiment` of every shape.
+    arrays : mapping of str to mapping
+        Per shape, its arrays of :func:`~covder.experiments.design.killing_experiment`.
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.experiments.design import killing_experiment
+    >>> from covder.plots.design import fig05_killing
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=40)
+    >>> table, arrays = killing_experiment(mesh, basis, "sphere", count=1)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig05_killing(table, {"sphere": arrays}, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     shapes = list(arrays)
     fig = Figure(figsize=(3.0 * len(shapes), 3.4), layout="constrained")
     for j, shape in enumerate(shapes):
@@ -104,11 +188,55 @@ def _developed_lines(ax, uv: NDArray, patch: NDArray, color: str, lw: float = 0.
 def fig09_oloid(table: pd.DataFrame, arrays: Mapping[str, NDArray], path: str | os.PathLike,
                 *, field: str = "as_gradient_0.01", constant_norm: str | None = "constant_norm_1",
                 reference: str = "ruling", dpi: int = 150) -> None:
-    """Figure 9: the paper's as-gradient field ``field`` and its constant-norm variant
+    """Figure 9: as-gradient fields on the Oloid and their flow lines' straightness.
+
+    The paper's as-gradient field ``field`` and its constant-norm variant
     ``constant_norm`` (None: not drawn) on the Oloid, their flow lines on the isometric
     development beside the straight rulings (the reference geodesic field, whose
     curvature is the discretisation floor), and the windowed geodesic curvature of
-    every field's flow lines against that floor."""
+    every field's flow lines against that floor.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.design.oloid_experiment`.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    field : str, optional
+        The as-gradient row drawn.
+    constant_norm : str or None, optional
+        The constant-norm row drawn.
+    reference : str, optional
+        The reference row (the rulings).
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    The Oloid experiment alone takes seconds (its development), so this example is not
+    run:
+
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.design import oloid_experiment
+    >>> from covder.plots.design import fig09_oloid
+    >>> mesh = covder.shapes.make("oloid", 1)
+    >>> table, arrays = oloid_experiment(mesh, covder.VectorBasis(mesh, 6, n_scalar=30),
+    ...                                  smoothness=(1e-2,), norm_weights=(), n_seeds=10,
+    ...                                  crease_margin=0.5)  # doctest: +SKIP
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig09_oloid(table, arrays, path, constant_norm=None, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f = arrays["vertices"], arrays["faces"]
     uv, patch = arrays["developed"], arrays["patch"]
     drawn = [field] + ([constant_norm] if constant_norm else [])
@@ -164,8 +292,46 @@ def fig09_oloid(table: pd.DataFrame, arrays: Mapping[str, NDArray], path: str | 
 # --------------------------------------------------------------------------- Figure 10
 def fig10_symmetry(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                    path: str | os.PathLike, *, shape: str = "cow", dpi: int = 150) -> None:
-    """Figure 10: the as-gradient field for each symmetry weight, and the trade-off
-    curve (asymmetry against as-gradient energy)."""
+    """Figure 10: the as-gradient field for each symmetry weight and the trade-off curve.
+
+    The curve is the asymmetry against the as-gradient energy.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.design.symmetry_experiment`.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    shape : str, optional
+        The shape's name, for the title.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.experiments.design import symmetry_experiment
+    >>> from covder.plots.design import fig10_symmetry
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=40)
+    >>> table, arrays = symmetry_experiment(mesh, basis, weights=(0.0, 1.0))
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig10_symmetry(table, arrays, path, shape="sphere", dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     w = np.asarray(arrays["weights"])
     n = w.size
     fig = Figure(figsize=(2.8 * n + 3.2, 3.4), layout="constrained")
@@ -196,7 +362,44 @@ def fig10_symmetry(table: pd.DataFrame, arrays: Mapping[str, NDArray],
 # --------------------------------------------------------------------------- Figure 11
 def fig11_smoothest(table: pd.DataFrame, arrays: Mapping[str, Mapping[str, NDArray]],
                     path: str | os.PathLike, *, per_shape: int = 2, dpi: int = 150) -> None:
-    """Figure 11: the ``per_shape`` smoothest fields of each shape."""
+    """Figure 11: the ``per_shape`` smoothest fields of each shape.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.design.smoothest_experiment` of every shape.
+    arrays : mapping of str to mapping
+        Per shape, its arrays.
+    path : str or os.PathLike
+        The image written.
+    per_shape : int, optional
+        Fields drawn per shape.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.experiments.design import smoothest_experiment
+    >>> from covder.plots.design import fig11_smoothest
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=40)
+    >>> table, arrays = smoothest_experiment(mesh, basis, "sphere")
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig11_smoothest(table, {"sphere": arrays}, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     shapes = list(arrays)
     fig = Figure(figsize=(2.8 * len(shapes) * per_shape, 3.4), layout="constrained")
     col = 0
@@ -219,8 +422,47 @@ def fig11_smoothest(table: pd.DataFrame, arrays: Mapping[str, Mapping[str, NDArr
 # --------------------------------------------------------------------------- Figure 12
 def fig12_sphere(table: pd.DataFrame, arrays: Mapping[str, NDArray], path: str | os.PathLike,
                  *, peers: Sequence[str] = ("potpourri3d", "lagrange"), dpi: int = 150) -> None:
-    """Figure 12: our smoothest field on the densest sphere beside the peers', and the
-    Dirichlet energies against the face count with the paper's values."""
+    """Figure 12: our smoothest field on the densest sphere beside the peers'.
+
+    And the Dirichlet energies against the face count with the paper's values.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.design.sphere_dirichlet_experiment` of every
+        level.
+    arrays : mapping of str to ndarray
+        The densest level's arrays.
+    path : str or os.PathLike
+        The image written.
+    peers : sequence of str, optional
+        The peers drawn.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.experiments.design import sphere_dirichlet_experiment
+    >>> from covder.plots.design import fig12_sphere
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=40)
+    >>> row, _, arrays = sphere_dirichlet_experiment(mesh, basis, 1, operator_fields=0)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig12_sphere(row, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     names = ["ours", *[p for p in peers if p in arrays]]
     fig = Figure(figsize=(3.0 * len(names) + 4.5, 3.6), layout="constrained")
     gs = fig.add_gridspec(1, len(names) + 2)
