@@ -50,8 +50,26 @@ VORTICITY_CMAP = "RdBu_r"
 
 # --------------------------------------------------------------------------- helpers
 def view_towards(normal: NDArray | Sequence[float], lift: float = 20.0) -> tuple[float, float]:
-    """(elevation, azimuth) in degrees of a camera looking at a surface point with
-    outward ``normal`` from outside, raised by ``lift`` degrees."""
+    """The camera angles looking at a surface point from outside, raised by ``lift``.
+
+    Parameters
+    ----------
+    normal : (3,) array_like
+        The point's outward normal.
+    lift : float, optional
+        Degrees added to the elevation.
+
+    Returns
+    -------
+    (float, float)
+        (elevation, azimuth) in degrees.
+
+    Examples
+    --------
+    >>> from covder.plots.fluids import view_towards
+    >>> tuple(round(a, 6) for a in view_towards((1.0, 0.0, 0.0)))
+    (20.0, 0.0)
+    """
     n = np.asarray(normal, dtype=np.float64)
     n = n / np.linalg.norm(n)
     elev = float(np.degrees(np.arcsin(np.clip(n[2], -1, 1))))
@@ -100,9 +118,51 @@ def plot_vorticity(
     title: str | None = None,
     points: NDArray | None = None,
 ) -> ScalarMappable:
-    """Draw a vorticity face function (F,) on a 3-D Axes (symmetric red-blue scale;
-    ``norm`` fixes it, default ±99.5 % quantile of |ω|). ``points`` (n, 3), e.g.
-    tracked vortex cores, are drawn on top. Returns the ScalarMappable."""
+    """Draw a vorticity face function on a 3-D Axes (symmetric red-blue scale).
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+        A 3-D axes.
+    vertices : (n, 3) ndarray
+    faces : (F, 3) int ndarray
+    vorticity : (F,) ndarray
+        ω per face.
+    norm : matplotlib.colors.Normalize, optional
+        Fixes the scale (default ±99.5 % quantile of |ω|).
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    title : str, optional
+    points : (k, 3) ndarray, optional
+        Points drawn on top, e.g. tracked vortex cores.
+
+    Returns
+    -------
+    matplotlib.cm.ScalarMappable
+        For a colour bar.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.fluids import plot_vorticity
+    >>> import matplotlib.pyplot as plt
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fig = plt.figure()
+    >>> ax = fig.add_subplot(projection="3d")
+    >>> sm = plot_vorticity(ax, mesh.vertices, mesh.faces, mesh.barycenters[:, 2],
+    ...                     points=mesh.vertices[:2])
+    >>> bool(sm.norm.vmin == -sm.norm.vmax)
+    True
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig.savefig(path, dpi=40)
+    ...     os.path.getsize(path) > 0
+    True
+    >>> plt.close(fig)
+    """
     values = np.asarray(vorticity, dtype=np.float64)
     if values.shape != (np.asarray(faces).shape[0],):
         raise ValueError(f"vorticity must have shape ({np.asarray(faces).shape[0]},); "
@@ -131,10 +191,45 @@ def _snapshots(n_frames: int, count: int) -> list[int]:
 # --------------------------------------------------------------------------- figures
 def fig_steady_states(table: pd.DataFrame, path: str | os.PathLike, *,
                       target: float = 5e-5, dpi: int = 150) -> Figure:
-    """Steady-state residuals ``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` against the mean edge
-    length: the Killing field for each N_f (left), and every field at the largest
-    N_f (right). ``table``: rows of :func:`covder.experiments.fluids.steady_states` for all
-    levels. ``target``: drawn as a dotted line."""
+    """Steady-state residuals ``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` against the mean edge length.
+
+    The Killing field for each N_f (left), and every field at the largest N_f (right).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows of :func:`covder.experiments.fluids.steady_states` for all levels.
+    path : str or os.PathLike
+        The image written.
+    target : float, optional
+        Drawn as a dotted line.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> import covder
+    >>> from covder.experiments.fluids import steady_states
+    >>> from covder.plots.fluids import fig_steady_states
+    >>> table = pd.concat([steady_states(covder.ScalarBasis(covder.shapes.icosphere(level), 20),
+    ...                                  n_scalars=(16,), degrees=(2,), level=level)
+    ...                    for level in (1, 2)])
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig_steady_states(table, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
 
     fig = Figure(figsize=(11.5, 4.6), layout="constrained")
     left, right = fig.subplots(1, 2)
@@ -176,11 +271,53 @@ def fig13_periodic(
     view: tuple[float, float] = SPHERE_VIEW,
     dpi: int = 150,
 ) -> Figure:
-    """Figure 13: the periodic flow on the sphere. Top: vorticity snapshots of
-    ``method`` (default: the last of the summary's methods). Bottom: the kinetic
-    energy ratio and the paper's ratio ∫‖U(t)‖/∫‖U(0)‖ for every method; the
-    vorticity histograms of the first and last frames; the best-fit rotation angle
-    against the prediction (1 - 2/λ)Ωt with the misfit after rotating."""
+    """Figure 13: the periodic flow on the sphere.
+
+    Top: vorticity snapshots of ``method`` (default: the last of the summary's methods).
+    Bottom: the kinetic energy ratio and the paper's ratio ∫‖U(t)‖/∫‖U(0)‖ for every
+    method; the vorticity histograms of the first and last frames; the best-fit rotation
+    angle against the prediction (1 - 2/λ)Ωt with the misfit after rotating.
+
+    Parameters
+    ----------
+    frames, summary : pandas.DataFrame
+        :meth:`covder.experiments.fluids.PeriodicFlow.rotation`'s tables.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    method : str, optional
+        The run whose snapshots are drawn.
+    n_snapshots : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.fluids import fig13_periodic
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> flow = fx.periodic_flow(model, ("exponential-skew",), n_frames=3, periods=0.1)
+    >>> frames, summary, arrays = flow.rotation(fit_degree=2)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig13_periodic(frames, summary, arrays, path, n_snapshots=2, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
 
     methods = list(summary["method"])
     method = methods[-1] if method is None else method
@@ -246,13 +383,51 @@ def fig_vortices(
     view: tuple[float, float] | None = None,
     dpi: int = 150,
 ) -> Figure:
-    """Figures 14-16: for each ``(title, frames, summary, arrays)`` of
-    :func:`covder.experiments.fluids.vortex_flow`, a row of vorticity snapshots with the tracked
-    cores' paths so far, and a plot of the configuration's measure over time (pair
-    angle and separation, path length, pair midpoints, triangle angle, shape and
-    number of distinct cores)
-    with the peak vorticities. The camera looks at the start region unless ``view``
-    is given."""
+    """Figures 14-16: vorticity snapshots and the configuration's measure per vortex run.
+
+    For each ``(title, frames, summary, arrays)`` of
+    :func:`covder.experiments.fluids.vortex_flow`, a row of vorticity snapshots with the
+    tracked cores' paths so far, and a plot of the configuration's measure over time
+    (pair angle and separation, path length, pair midpoints, triangle angle, shape and
+    number of distinct cores) with the peak vorticities. The camera looks at the start
+    region unless ``view`` is given.
+
+    Parameters
+    ----------
+    panels : sequence of (str, DataFrame, DataFrame, mapping)
+        One row of the figure per run.
+    path : str or os.PathLike
+        The image written.
+    n_snapshots : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.fluids import fig_vortices
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> run = fx.vortex_flow(model, "counter-rotating pair", (0, 0, 1), (1, 0, 0), 0.6, 0.1,
+    ...                      n_frames=3)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig_vortices([("pair", *run)], path, n_snapshots=2, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     fig = Figure(figsize=(3.0 * (n_snapshots + 1.3), 3.3 * len(panels)), layout="constrained")
     rows = fig.subfigures(len(panels), 1) if len(panels) > 1 else [fig]
     for sub, (title, frames, summary, arrays) in zip(rows, panels, strict=True):
@@ -376,16 +551,57 @@ def fig_viscosity(
     view: tuple[float, float] = SPHERE_VIEW,
     dpi: int = 150,
 ) -> Figure:
-    """Viscous against inviscid flow on the unit sphere, from the saved results of
-    :meth:`covder.experiments.fluids.PeriodicFlow.decay` (``frames``, ``arrays``) and
-    :func:`covder.experiments.fluids.viscous_decay_rates` (``rates``).
+    """Viscous against inviscid flow on the unit sphere.
 
-    Top: vorticity snapshots of the inviscid run and of the largest ν with each
-    viscous operator (``method``, default the first of the frames; one colour scale,
-    the inviscid first frame's). Bottom: the energy ratio of every run against the
-    continuum curve (dashed); the rotation and perturbation parts of the energy (log
+    From the saved results of :meth:`covder.experiments.fluids.PeriodicFlow.decay`
+    (``frames``, ``arrays``) and :func:`covder.experiments.fluids.viscous_decay_rates`
+    (``rates``). Top: vorticity snapshots of the inviscid run and of the largest ν with
+    each viscous operator (``method``, default the first of the frames; one colour
+    scale, the inviscid first frame's). Bottom: the energy ratio of every run against
+    the continuum curve (dashed); the rotation and perturbation parts of the energy (log
     scale; the deformation operator keeps the rotation); the single-mode decay rates
-    over ν against ℓ(ℓ+1) - 2 (deformation) and ℓ(ℓ+1) (Hodge)."""
+    over ν against ℓ(ℓ+1) - 2 (deformation) and ℓ(ℓ+1) (Hodge).
+
+    Parameters
+    ----------
+    frames : pandas.DataFrame
+    rates : pandas.DataFrame
+    arrays : mapping of str to ndarray
+        The three results of :func:`covder.experiments.fluids.viscosity_experiment`.
+    path : str or os.PathLike
+        The image written.
+    method : str, optional
+        The integrator whose runs are drawn.
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.plots.fluids import fig_viscosity
+    >>> import covder
+    >>> from covder.experiments import fluids as fx
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> frames, rates, arrays = fx.viscosity_experiment(
+    ...     model, (0.0, 0.05), operators=("deformation",), degrees=(1, 2), rate_t_end=0.1,
+    ...     rate_frames=3, n_snapshots=2, n_frames=3, periods=0.1)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig_viscosity(frames, rates, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
 
     methods = list(dict.fromkeys(frames["method"]))
     method = methods[0] if method is None else method
@@ -470,10 +686,52 @@ def animate_vorticity(
     size: float = 4.0,
     dpi: int = 90,
 ) -> None:
-    """Write a GIF of the vorticity frames (n, F) through matplotlib's PillowWriter,
-    atomically (temporary file, then rename). The surface is built once and only
-    recoloured per frame; the colour scale is fixed by the first frame.
-    ``max_frames`` subsamples evenly."""
+    """Write a GIF of the vorticity frames through matplotlib's PillowWriter, atomically.
+
+    A temporary file, then a rename. The surface is built once and only recoloured per
+    frame; the colour scale is fixed by the first frame.
+
+    Parameters
+    ----------
+    vertices : (n, 3) ndarray
+    faces : (F, 3) int ndarray
+    times : (k,) ndarray
+        The frames' times (in the titles).
+    vorticity : (k, F) ndarray
+        ω per frame and face.
+    path : str or os.PathLike
+        The GIF written.
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    fps : int, optional
+    max_frames : int, optional
+        Subsamples the frames evenly.
+    title : str, optional
+    size : float, optional
+        The figure's size, inches.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.plots.fluids import animate_vorticity
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> z = mesh.barycenters[:, 2]
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "vorticity.gif")
+    ...     animate_vorticity(mesh.vertices, mesh.faces, np.arange(2.0), np.stack([z, -z]),
+    ...                       path, size=1.5, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     from matplotlib.animation import PillowWriter
 
     V = np.asarray(vorticity)

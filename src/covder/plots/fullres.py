@@ -45,11 +45,58 @@ def fullres_transport_figure(
     singular: pd.DataFrame, singular_arrays: Mapping[str, NDArray],
     path: str | os.PathLike, *, dpi: int = 150, view: tuple[float, float] = (20.0, 25.0),
 ) -> Figure:
-    """Top: mean angle error of Γ̃_{U,2π}(U) against the mean edge length per method
-    (the reduced basis as stars), the operator norm ratio over t at the drawn level
-    (log scale: the unstabilised face operator grows), and the angle error of
-    vertex-skew on the sphere. Bottom: the many-singularity field V, its exact
-    transport, and each method's result (full resolution and the basis)."""
+    """The full-resolution transport: errors per method and the many-singularity field.
+
+    Top: mean angle error of Γ̃_{U,2π}(U) against the mean edge length per method (the
+    reduced basis as stars), the operator norm ratio over t at the drawn level (log
+    scale: the unstabilised face operator grows), and the angle error of vertex-skew on
+    the sphere. Bottom: the many-singularity field V, its exact transport, and each
+    method's result (full resolution and the basis).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`covder.experiments.fullres.fullres_table`'s table.
+    arrays : mapping of str to ndarray
+        The drawn level's arrays of :func:`~covder.experiments.fullres.fullres_sphere_experiment`.
+    singular : pandas.DataFrame
+        The rows of :func:`~covder.experiments.fullres.fullres_singularity_experiment`.
+    singular_arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments import fullres
+    >>> from covder.plots.fullres import fullres_transport_figure
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 10, n_scalar=20)
+    >>> rows, arrays = fullres.fullres_sphere_experiment(mesh, ("vertex-skew",), history=3,
+    ...                                                  measure_memory=False)
+    >>> table, _ = fullres.fullres_table([rows, fullres.basis_transport_row(basis, history=3)])
+    >>> singular, singular_arrays = fullres.fullres_singularity_experiment(
+    ...     mesh, basis, degree=3, methods=("vertex-skew",))
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fullres_transport_figure(table, arrays, singular, singular_arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     fig = Figure(figsize=(16, 9.2), layout="constrained")
     upper, lower = fig.subfigures(2, 1, hspace=0.03, height_ratios=[1.0, 1.05])
     ax_err = upper.add_subplot(1, 3, 1)

@@ -55,7 +55,44 @@ def _against_nf(ax, t: pd.DataFrame, groups: list[str], label) -> None:
 
 
 def fig_invariance(table: pd.DataFrame, path: str | os.PathLike, *, dpi: int = 130) -> Figure:
-    """Write the figure (module docstring) to ``path``; returns it."""
+    """Write the invariance figure (module docstring) to ``path``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.invariance.rigid_motion_experiment` and
+        :func:`~covder.experiments.invariance.isometric_bending_experiment` together.
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> import covder
+    >>> from covder.experiments import invariance
+    >>> from covder.plots.invariance import fig_invariance
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> U, V = covder.VectorBasis(mesh, 2, n_scalar=10).fields
+    >>> table = pd.concat([
+    ...     invariance.rigid_motion_experiment(mesh, U, V, n_scalars=(10,), n_vector=6),
+    ...     invariance.isometric_bending_experiment((4,), n_scalars=(5,), n_vector=4)])
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig_invariance(table, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     fig = Figure(figsize=(13, 9.5), layout="constrained")
     axes = [fig.add_subplot(2, 2, i + 1) for i in range(4)]
     rigid = table[table["deformation"] == "rigid"]

@@ -46,8 +46,44 @@ def _loops(ax, points: NDArray[np.float64]) -> None:
 def fig_open_surfaces(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                       path: str | os.PathLike, *, scan: str = "bunny10k",
                       dpi: int = 120) -> None:
-    """The figure (module docstring): ``arrays`` of the scan's row
-    (:func:`covder.experiments.open_surfaces.open_surface_experiment`), ``table`` every row."""
+    """The open-surfaces figure (module docstring).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Every surface's row of :func:`covder.experiments.open_surfaces.open_surface_experiment`.
+    arrays : mapping of str to ndarray
+        The scan's arrays (its smoothest and most Killing fields with their flow lines,
+        the fluid's vorticity, the boundary loops).
+    path : str or os.PathLike
+        The image written.
+    scan : str, optional
+        The scan's name, for the titles.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    An open scan's experiment takes seconds, so this example is not run:
+
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pandas as pd
+    >>> import yaml
+    >>> from covder.experiments.open_surfaces import open_surface_experiment
+    >>> from covder.plots.open_surfaces import fig_open_surfaces
+    >>> cfg = yaml.safe_load(open("config/config.yaml"))["open_surfaces"]  # doctest: +SKIP
+    >>> row, arrays = open_surface_experiment("bunny10k", cfg)  # doctest: +SKIP
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig_open_surfaces(row, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f = arrays["vertices"] @ _UP.T, arrays["faces"]
     loops = arrays["loops"] @ _UP.T
     fig = Figure(figsize=(17, 4.8))

@@ -62,8 +62,44 @@ def fig_rough_meshes(
     table: pd.DataFrame, arrays: Mapping[str, NDArray], path: str | os.PathLike, *,
     mesh_name: str = "jittered_sphere", dpi: int = 130,
 ) -> None:
-    """Write the figure (module docstring). ``arrays`` are the saved arrays of
-    ``mesh_name`` (vertices, faces, angle_error_hodge, angle_error_auto)."""
+    """Write the rough-meshes figure (module docstring).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.rough.rough_mesh_experiment` of every mesh.
+    arrays : mapping of str to ndarray
+        The saved arrays of ``mesh_name`` (vertices, faces, area, angle_error_hodge,
+        angle_error_auto).
+    path : str or os.PathLike
+        The image written.
+    mesh_name : str, optional
+        The mesh drawn.
+    dpi : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from covder.experiments.rough import rough_mesh_experiment
+    >>> from covder.plots.rough import fig_rough_meshes
+    >>> table, arrays = rough_mesh_experiment(
+    ...     "jittered_sphere", 1, peers=False, n_vector=16, n_scalar=20, n_derivative=10,
+    ...     n_design=10, n_design_scalar=20, n_steady=16, n_steady_low=9)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig_rough_meshes(table, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     table = table.copy()
     table["e1_error"] = (table["dirichlet_e1"] - 1.0).abs().where(
         table["surface"] == "sphere")

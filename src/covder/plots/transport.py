@@ -77,9 +77,56 @@ def plot_polylines(
     lift: float = 0.004,
     zorder: int = 3,
 ) -> Line3DCollection:
-    """Draw NaN-separated polylines (n, 3) lying on a surface: segments whose two
-    points' faces (``point_faces``, -1 on separators) face the camera, lifted by
-    ``lift`` times the surface's extent along those faces' normals."""
+    """Draw NaN-separated polylines lying on a surface, those facing the camera.
+
+    Segments whose two points' faces face the camera are drawn, lifted by ``lift``
+    times the surface's extent along those faces' normals.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+        A 3-D axes.
+    vertices : (n, 3) ndarray
+    faces : (m, 3) int ndarray
+    points : (k, 3) ndarray
+        NaN-separated polylines.
+    point_faces : (k,) int ndarray
+        Each point's face (-1 on separators).
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    color : optional
+    linewidth : float, optional
+    lift : float, optional
+    zorder : int, optional
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.art3d.Line3DCollection
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from covder.plots.transport import plot_polylines
+    >>> import matplotlib.pyplot as plt
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fig = plt.figure()
+    >>> ax = fig.add_subplot(projection="3d")
+    >>> points = np.vstack([mesh.barycenters[:2], [np.nan] * 3])
+    >>> lines = plot_polylines(ax, mesh.vertices, mesh.faces, points, np.array([0, 1, -1]),
+    ...                        view=(0.0, 0.0))
+    >>> type(lines).__name__
+    'Line3DCollection'
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     fig.savefig(path, dpi=40)
+    ...     os.path.getsize(path) > 0
+    True
+    >>> plt.close(fig)
+    """
     pts = np.asarray(points, dtype=np.float64)
     pf = np.asarray(point_faces, dtype=np.int64)
     if pts.shape != (pf.size, 3):
@@ -144,9 +191,46 @@ def _get(arrays: Mapping[str, NDArray], *keys: str) -> list[NDArray]:
 def fig02_geodesic(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                    path: str | os.PathLike, *, dpi: int = 150,
                    view: tuple[float, float] = (12.0, -60.0)) -> Figure:
-    """Figure 2: U = e_φ on the surface of revolution, ‖∇̃_U U‖ with the geodesic
-    parallels in red, the flow lines of ∇̃_U U, and ‖∇̃_U U‖ against height beside
-    the exact geodesic curvature |r'| / (r sqrt(1 + r'²))."""
+    """Figure 2: U = e_φ on the surface of revolution and ‖∇̃_U U‖ against the exact.
+
+    ‖∇̃_U U‖ with the geodesic parallels in red, the flow lines of ∇̃_U U, and ‖∇̃_U U‖
+    against height beside the exact geodesic curvature |r'| / (r sqrt(1 + r'²)).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.parallels.geodesic_parallels_experiment`.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.parallels import geodesic_parallels_experiment
+    >>> from covder.plots.transport import fig02_geodesic
+    >>> rows, arrays = geodesic_parallels_experiment(covder.shapes.make("revolution", 1), 20,
+    ...                                              n_lines=5)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig02_geodesic(rows, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f, U, ours, exact, keep, zg, rg, lines, lf = _get(
         arrays, "vertices", "faces", "U", "ours_norm", "exact_norm", "keep", "geodesic_z",
         "geodesic_r", "lines", "lines_faces")
@@ -199,9 +283,45 @@ def fig02_geodesic(table: pd.DataFrame, arrays: Mapping[str, NDArray],
 def fig06_transport(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                     path: str | os.PathLike, *, dpi: int = 150,
                     view: tuple[float, float] = (20.0, 25.0)) -> Figure:
-    """Figure 6: U = (0, z, -y), the exact Γ_{U,2π}(U), ours, and the mean angle
-    error against N_D (with the basis' best approximation and the transposed-matrix
-    mistake)."""
+    """Figure 6: U = (0, z, -y), the exact Γ_{U,2π}(U), ours, and the angle error against N_D.
+
+    With the basis' best approximation and the transposed-matrix mistake.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.transport.transport_sphere_experiment`.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.transport import transport_sphere_experiment
+    >>> from covder.plots.transport import fig06_transport
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 16, n_scalar=20)
+    >>> rows, arrays = transport_sphere_experiment(basis, (10, 16), n_lines=5, n_frames=3)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig06_transport(rows, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f, U, exact, ours, onorm, ang, mask = _get(
         arrays, "vertices", "faces", "U", "exact", "ours", "ours_norm", "angle_error", "mask")
     fig = Figure(figsize=(16, 8.6), layout="constrained")
@@ -257,12 +377,54 @@ def fig07_irregular(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                     path: str | os.PathLike, *, dpi: int = 150,
                     view: tuple[float, float] = DEFAULT_VIEW,
                     rotation: NDArray | None = None, clip_percentile: float = 99.0) -> Figure:
-    """Figure 7: U and its flow lines with the sinks where they merge (top), ours
-    Γ̃_{U,2π}(U) with its norm flown by D̃_U and the flow-line transport it replaces
-    (bottom), and the face-to-face variations against N_D (right). ``rotation``
-    (3, 3) turns the geometry for display only (e.g. a scan's up axis to z); the
-    colour range stops at the ``clip_percentile`` of the norms. Arrays without
-    ``result_norm_flown`` / ``flow_reference`` (older runs) draw ``result`` alone."""
+    """Figure 7: the transport on an irregular mesh against the flow-line transport.
+
+    U and its flow lines with the sinks where they merge (top), ours Γ̃_{U,2π}(U) with
+    its norm flown by D̃_U and the flow-line transport it replaces (bottom), and the
+    face-to-face variations against N_D (right). Arrays without ``result_norm_flown`` /
+    ``flow_reference`` (older runs) draw ``result`` alone.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.transport.transport_smoothness_experiment`.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    dpi : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+    rotation : (3, 3) ndarray, optional
+        Turns the geometry for display only (e.g. a scan's up axis to z).
+    clip_percentile : float, optional
+        The colour range stops at this percentile of the norms.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.transport import cogradient_field, transport_smoothness_experiment
+    >>> from covder.plots.transport import fig07_irregular
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> basis = covder.VectorBasis(mesh, 16, n_scalar=20)
+    >>> rows, arrays = transport_smoothness_experiment(basis, cogradient_field(mesh, (0, 0, 1)),
+    ...                                                0.5, sizes=(10,), n_lines=5)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig07_irregular(rows, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f, U, R, lu, luf = _get(arrays, "vertices", "faces", "U", "result", "lines_U",
                                "lines_U_faces")
     Rn = arrays.get("result_norm_flown", R)
@@ -332,9 +494,49 @@ def fig07_irregular(table: pd.DataFrame, arrays: Mapping[str, NDArray],
 def fig08_grid(table: pd.DataFrame, arrays: Mapping[str, NDArray],
                path: str | os.PathLike, *, tag: str | None = None, dpi: int = 150,
                view: tuple[float, float] | None = None) -> Figure:
-    """Figure 8: U, the commuting V, and the grid of their flow lines around the seed
-    face (blue: iso-u = V lines, orange: iso-v = U lines), beside the grid of U and
-    JU for comparison. ``tag``: which λ (``"lam1"``); default the largest λ."""
+    """Figure 8: U, the commuting V, and the grid of their flow lines around the seed face.
+
+    Blue: iso-u = V lines, orange: iso-v = U lines; beside the grid of U and JU for
+    comparison.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows of :func:`covder.experiments.parameterization.parameterization_experiment`.
+    arrays : mapping of str to ndarray
+        Its arrays.
+    path : str or os.PathLike
+        The image written.
+    tag : str, optional
+        Which λ (``"lam1"``); default the largest λ.
+    dpi : int, optional
+    view : (float, float), optional
+        The camera's (elevation, azimuth), degrees.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import covder
+    >>> from covder.experiments.parameterization import parameterization_experiment
+    >>> from covder.plots.transport import fig08_grid
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 10, n_scalar=20)
+    >>> rows, arrays = parameterization_experiment(basis, basis.fields[0], (0.0, 1.0),
+    ...                                            n_lines=2, n_scalar_check=basis.scalar)
+
+    Drawing the whole figure takes seconds (its layout), so it is not run here:
+
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     path = os.path.join(tmp, "fig.png")
+    ...     _ = fig08_grid(rows, arrays, path, dpi=30)
+    ...     os.path.getsize(path) > 0
+    True
+    """
     v, f, U, V, JU = _get(arrays, "vertices", "faces", "U", "V", "JU")
     if tag is None:
         tags = sorted({k[6:] for k in arrays if k.startswith("iso_u_lam")
