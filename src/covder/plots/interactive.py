@@ -45,11 +45,36 @@ _LEVELS = 255  # colour levels: uint8
 class Panel:
     """One surface of a view and the states the slider steps through.
 
-    ``fields``: one face field (m, 3) per state; ``lines``: per state, NaN-separated flow
-    line points (k, 3) or None; ``outline``: NaN-separated polylines drawn in every state
-    (an open mesh's boundary loops); ``up``: the axis drawn upwards (pymeshlab's sample
-    scans are "y" up); ``look_at``: a surface point the camera starts facing (default:
-    from the (1, 1, 0.6) direction)."""
+    Parameters
+    ----------
+    title : str
+        The panel's title.
+    vertices : (n, 3) ndarray
+    faces : (m, 3) int ndarray
+    fields : sequence of (m, 3) ndarray
+        One face field per state.
+    lines : sequence of (k, 3) ndarray or None, optional
+        Per state, NaN-separated flow line points or None.
+    outline : (k, 3) ndarray, optional
+        NaN-separated polylines drawn in every state (an open mesh's boundary loops).
+    up : str, optional
+        The axis drawn upwards (pymeshlab's sample scans are "y" up).
+    look_at : (3,) ndarray, optional
+        A surface point the camera starts facing (default: from the (1, 1, 0.6)
+        direction).
+    arrows : (k,) int ndarray, optional
+        The faces arrows are drawn at (default :func:`arrow_faces`).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fields = covder.VectorBasis(mesh, 2, n_scalar=10).fields
+    >>> panel = iv.Panel("sphere", mesh.vertices, mesh.faces, list(fields))
+    >>> len(panel.fields), panel.up
+    (2, 'z')
+    """
 
     title: str
     vertices: NDArray[np.float64]
@@ -63,8 +88,28 @@ class Panel:
 
 
 def vertex_values(vertices: NDArray, faces: NDArray, face_values: NDArray) -> NDArray:
-    """Area-weighted average of per-face values at the vertices: (m,) or (n, m) -> (nv,)
-    or (n, nv)."""
+    """Area-weighted average of per-face values at the vertices.
+
+    Parameters
+    ----------
+    vertices : (nv, 3) ndarray
+    faces : (m, 3) int ndarray
+    face_values : (m,) or (n, m) ndarray
+
+    Returns
+    -------
+    (nv,) or (n, nv) ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> values = iv.vertex_values(mesh.vertices, mesh.faces, np.full(mesh.n_faces, 2.0))
+    >>> values.shape, bool(np.allclose(values, 2.0))
+    ((42,), True)
+    """
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     x = np.asarray(face_values, dtype=np.float64)
@@ -82,9 +127,31 @@ def vertex_values(vertices: NDArray, faces: NDArray, face_values: NDArray) -> ND
 
 
 def arrow_faces(vertices: NDArray, faces: NDArray, count: int = MAX_ARROWS) -> NDArray:
-    """About ``count`` faces (at most) spread evenly over the surface, whatever its shape:
-    the first face of each occupied cell of a cubic grid whose spacing gives about
-    ``count`` cells on the surface (deterministic)."""
+    """About ``count`` faces (at most) spread evenly over the surface, whatever its shape.
+
+    The first face of each occupied cell of a cubic grid whose spacing gives about
+    ``count`` cells on the surface (deterministic).
+
+    Parameters
+    ----------
+    vertices : (n, 3) ndarray
+    faces : (m, 3) int ndarray
+    count : int, optional
+
+    Returns
+    -------
+    (k,) int ndarray
+        Face indices, increasing, k ≤ ``count``.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> faces = iv.arrow_faces(mesh.vertices, mesh.faces, 20)
+    >>> len(faces) <= 20, faces[:4].tolist()
+    (True, [0, 1, 4, 6])
+    """
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     bary = v[f].mean(axis=1)
@@ -113,6 +180,7 @@ def even_steps(n: int, count: int = MAX_STEPS) -> NDArray[np.int64]:
 
     Examples
     --------
+    >>> from covder.plots.interactive import even_steps
     >>> even_steps(61, 5)
     array([ 0, 15, 30, 45, 60])
     >>> even_steps(3)
@@ -176,12 +244,51 @@ def _panel_state(p: Panel, k: int, top: float, length: float) -> list[dict]:
 def surface_view(panels: Sequence[Panel], labels: Sequence[str], *, title: str,
                  slider: str = "", colour_label: str = "|V|", max_arrows: int = MAX_ARROWS,
                  shared_scale: bool = True):
-    """A plotly figure of ``panels`` side by side (one 3-D scene each) with a slider over
-    the states named ``labels`` (one per state, every panel the same count) and a play
-    button when there are several. Colour: ``|V|`` averaged to the vertices, one scale
-    per panel over all its states (``shared_scale``: the frames of one run) or one per
-    state (fields of different sizes); arrows (lines with two barbs): the field at up to
-    ``max_arrows`` faces, the longest 0.8 of the distance between arrows."""
+    """A plotly figure of ``panels`` side by side with a slider over the states.
+
+    One 3-D scene per panel, a slider over the states named ``labels`` (one per state,
+    every panel the same count) and a play button when there are several. Colour:
+    ``|V|`` averaged to the vertices, one scale per panel over all its states
+    (``shared_scale``: the frames of one run) or one per state (fields of different
+    sizes); arrows (lines with two barbs): the field at up to ``max_arrows`` faces, the
+    longest 0.8 of the distance between arrows.
+
+    Parameters
+    ----------
+    panels : sequence of Panel
+    labels : sequence of str
+        The states' names.
+    title : str
+        The page's title.
+    slider : str, optional
+        The slider's label.
+    colour_label : str, optional
+        The colour bar's label.
+    max_arrows : int, optional
+    shared_scale : bool, optional
+        One colour scale per panel over its states (else one per state).
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One frame per state.
+
+    Raises
+    ------
+    ValueError
+        If a panel has not one field per label.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fields = covder.VectorBasis(mesh, 2, n_scalar=10).fields
+    >>> panel = iv.Panel("sphere", mesh.vertices, mesh.faces, list(fields))
+    >>> fig = iv.surface_view([panel], ["first", "second"], title="two fields", slider="field")
+    >>> len(fig.frames)
+    2
+    """
     import plotly.graph_objects as go
 
     n = len(labels)
@@ -276,7 +383,29 @@ def _camera(p: Panel) -> dict:
 
 def write_view(fig, path: str | os.PathLike) -> int:
     """Write ``fig`` as one self-contained HTML page (plotly.js embedded), atomically.
-    Its size in bytes."""
+
+    Parameters
+    ----------
+    fig : plotly.graph_objects.Figure
+    path : str or os.PathLike
+        The page written.
+
+    Returns
+    -------
+    int
+        Its size in bytes.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import plotly.graph_objects as go
+    >>> from covder.plots.interactive import write_view
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "view.html")
+    ...     size = write_view(go.Figure(), path)
+    ...     size == os.path.getsize(path) > 0
+    True
+    """
     with atomic_path(path, suffix=".html") as tmp:
         fig.write_html(tmp, include_plotlyjs=True, full_html=True, auto_play=False,
                        config={"displaylogo": False, "responsive": True})
@@ -285,9 +414,29 @@ def write_view(fig, path: str | os.PathLike) -> int:
 
 # --------------------------------------------------------------------------- the figures
 def fig06_view(arrays: Mapping[str, NDArray]):
-    """Figure 6: ``Γ̃_{U,t}(U) = exp(t ∇̃_U) U`` on the unit sphere, one state per saved
-    time (``frame_times``, ``frames`` of :func:`covder.experiments.transport.
-    transport_sphere_experiment`)."""
+    """Figure 6: ``Γ̃_{U,t}(U) = exp(t ∇̃_U) U`` on the unit sphere, one state per saved time.
+
+    Parameters
+    ----------
+    arrays : mapping of str to ndarray
+        ``vertices``, ``faces``, ``frame_times``, ``frames`` of
+        :func:`covder.experiments.transport.transport_sphere_experiment`.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> from covder.experiments.transport import transport_sphere_experiment
+    >>> basis = covder.VectorBasis(mesh, 16, n_scalar=20)
+    >>> _, arrays = transport_sphere_experiment(basis, (16,), n_lines=5, n_frames=3)
+    >>> len(iv.fig06_view(arrays).frames)
+    3
+    """
     times = np.asarray(arrays["frame_times"], dtype=np.float64)
     keep = even_steps(times.size)
     frames = np.asarray(arrays["frames"])
@@ -300,9 +449,30 @@ def fig06_view(arrays: Mapping[str, NDArray]):
 
 
 def fig11_view(shapes: Mapping[str, Mapping[str, NDArray]]):
-    """Figure 11: the smoothest fields of each shape (``fields`` (count, m, 3) and
-    ``energies`` of :func:`covder.experiments.design.smoothest_experiment`), one panel per
-    shape; the slider steps through the fields in order of energy."""
+    """Figure 11: the smoothest fields of each shape, one panel per shape.
+
+    The slider steps through the fields in order of energy.
+
+    Parameters
+    ----------
+    shapes : mapping of str to mapping
+        Per shape, ``fields`` (count, m, 3) and ``energies`` (and vertices, faces) of
+        :func:`covder.experiments.design.smoothest_experiment`.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> from covder.experiments.design import smoothest_experiment
+    >>> _, arrays = smoothest_experiment(mesh, covder.VectorBasis(mesh, 10, n_scalar=40), "sphere")
+    >>> len(iv.fig11_view({"sphere": arrays}).frames)
+    2
+    """
     count = min(len(a["fields"]) for a in shapes.values())
     panels = [Panel(name, a["vertices"], a["faces"], [a["fields"][k] for k in range(count)])
               for name, a in shapes.items()]
@@ -315,10 +485,43 @@ def fig11_view(shapes: Mapping[str, Mapping[str, NDArray]]):
 
 
 def vortex_view(arrays: Mapping[str, NDArray], fields: NDArray, title: str, up: str = "z"):
-    """A vortex run of Figures 14–16: the velocity ``Σ a_i(t) Ψ_i`` of each saved frame
-    (``coefficients`` (n, k) and ``times`` of the run's ``*_fields.npz``; ``fields`` the
-    run's VectorBasis fields (k, m, 3)), subsampled to at most :data:`MAX_STEPS` frames;
-    the camera starts facing the vortices' starting ``positions``."""
+    """A vortex run of Figures 14–16: the velocity ``Σ a_i(t) Ψ_i`` of each saved frame.
+
+    Subsampled to at most :data:`MAX_STEPS` frames; the camera starts facing the
+    vortices' starting ``positions``.
+
+    Parameters
+    ----------
+    arrays : mapping of str to ndarray
+        ``coefficients`` (n, k), ``times`` (and vertices, faces, positions) of the run's
+        ``*_fields.npz``.
+    fields : (k, m, 3) ndarray
+        The run's VectorBasis fields.
+    title : str
+    up : str, optional
+        The axis drawn upwards.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+
+    Raises
+    ------
+    ValueError
+        If the coefficients do not fit the fields.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.plots import interactive as iv
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> fields = covder.VectorBasis(mesh, 4, n_scalar=10).fields
+    >>> arrays = {"vertices": mesh.vertices, "faces": mesh.faces,
+    ...           "coefficients": np.eye(4)[:3], "times": np.arange(3.0)}
+    >>> len(iv.vortex_view(arrays, fields, "three frames").frames)
+    3
+    """
     times = np.asarray(arrays["times"], dtype=np.float64)
     coeffs = np.asarray(arrays["coefficients"], dtype=np.float64)
     fields = np.asarray(fields)
@@ -335,10 +538,42 @@ def vortex_view(arrays: Mapping[str, NDArray], fields: NDArray, title: str, up: 
 
 
 def open_scan_view(arrays: Mapping[str, NDArray], name: str = "open bunny", up: str = "y"):
-    """The open scan of the open-surfaces study (``field_smoothest``,
-    ``field_killing`` with their flow lines ``lines_*``, the wall-bounded Euler flow's
-    final ``fluid_velocity``, the boundary ``loops``; arrays of
-    :func:`covder.experiments.open_surfaces.open_surface_experiment`)."""
+    """The open scan of the open-surfaces study: its fields and the wall-bounded flow.
+
+    ``field_smoothest``, ``field_killing`` with their flow lines ``lines_*``, the
+    wall-bounded Euler flow's final ``fluid_velocity``, the boundary ``loops``.
+
+    Parameters
+    ----------
+    arrays : mapping of str to ndarray
+        The scan's arrays of
+        :func:`covder.experiments.open_surfaces.open_surface_experiment`.
+    name : str, optional
+        The panel's title.
+    up : str, optional
+        The axis drawn upwards.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Three states.
+
+    Examples
+    --------
+    Arrays of the same names on a small open mesh:
+
+    >>> import numpy as np
+    >>> from covder.experiments.open_surfaces import open_surface
+    >>> from covder.plots import interactive as iv
+    >>> import covder
+    >>> mesh = open_surface("disk", level=2)
+    >>> V = covder.VectorBasis(mesh, 2, n_scalar=10).fields
+    >>> arrays = {"vertices": mesh.vertices, "faces": mesh.faces, "field_smoothest": V[0],
+    ...           "field_killing": V[1], "fluid_velocity": V[0],
+    ...           "loops": mesh.vertices[mesh.boundary_loops[0]]}
+    >>> len(iv.open_scan_view(arrays, up="z").frames)
+    3
+    """
     states = [("smoothest field", arrays["field_smoothest"], arrays.get("lines_smoothest")),
               ("most Killing field", arrays["field_killing"], arrays.get("lines_killing")),
               ("wall-bounded flow", arrays["fluid_velocity"], None)]
