@@ -183,7 +183,35 @@ def _bench(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Parse ``argv`` (default ``sys.argv[1:]``), run the command; its exit status."""
+    """The ``covder`` command line: parse ``argv``, run the command, return its exit status.
+
+    Commands: ``check``, ``basis``, ``export-vtk``, ``compare-tables``, ``bench``
+    (``covder --help`` and ``covder COMMAND --help`` describe their options).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success, non-zero with a one-line message on bad input.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import covder
+    >>> from covder.tools.cli import main
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "sphere.ply")
+    ...     covder.save_mesh(covder.shapes.icosphere(1), path)
+    ...     main(["check", path])
+    /...sphere.ply: OK
+      vertices 42, edges 120, faces 80
+    ...
+    0
+    """
     # only the standard library and the bench runner: the options, not the tasks
     from covder.tools.bench import command as bench
 

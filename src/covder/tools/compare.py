@@ -28,7 +28,27 @@ TIMING_BY_TABLE = {"fig07_transport_smoothness": {"time"}, "fullres_singularitie
 
 
 def is_timing_column(table: str, column: str) -> bool:
-    """Whether ``column`` of table ``table`` (its file stem) is a wall-clock measurement."""
+    """Whether ``column`` of table ``table`` is a wall-clock measurement.
+
+    Timing columns differ between runs and are not compared.
+
+    Parameters
+    ----------
+    table : str
+        The table's file stem.
+    column : str
+        The column's name.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> from covder.tools.compare import is_timing_column
+    >>> is_timing_column("fig06_transport", "time_expm"), is_timing_column("fig06_transport", "angle_error")
+    (True, False)
+    """
     return bool(TIMING_COLUMNS.match(column)) or column in TIMING_BY_TABLE.get(table, ())
 
 
@@ -42,6 +62,30 @@ def compare_tables(a: pd.DataFrame, b: pd.DataFrame, name: str = "table",
     slope fitted through such values) differ without hiding a relative change of an
     ordinary value. Other columns must be identical. Shapes and column names must
     match.
+
+    Parameters
+    ----------
+    a, b : pandas.DataFrame
+        The two versions.
+    name : str, optional
+        The table's name in the lines.
+    rtol, atol, ctol : float, optional
+        The tolerances above.
+
+    Returns
+    -------
+    list of str
+        One line per difference.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from covder.tools.compare import compare_tables
+    >>> a = pd.DataFrame({"x": [1.0, 2.0]})
+    >>> compare_tables(a, a.copy())
+    []
+    >>> compare_tables(a, pd.DataFrame({"x": [1.0, 2.1]}), "demo")
+    ['demo.x: 1 value(s) differ, first at row 1: 2.0 vs 2.1']
     """
     problems: list[str] = []
     if list(a.columns) != list(b.columns):
@@ -75,8 +119,32 @@ def compare_table_dirs(a: str | os.PathLike, b: str | os.PathLike, rtol: float =
                        atol: float = 0.0, ctol: float = 0.0) -> tuple[int, list[str]]:
     """Compare every ``*.csv`` in directory ``a`` with the same file in ``b``.
 
-    Returns (number of tables compared, difference lines). A table present in only one
-    directory is a difference.
+    A table present in only one directory is a difference.
+
+    Parameters
+    ----------
+    a, b : str or os.PathLike
+        The two results/tables directories.
+    rtol, atol, ctol : float, optional
+        The tolerances of :func:`compare_tables`.
+
+    Returns
+    -------
+    count : int
+        The number of tables compared.
+    lines : list of str
+        The differences.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import pandas as pd
+    >>> from covder.tools.compare import compare_table_dirs
+    >>> with tempfile.TemporaryDirectory() as a, tempfile.TemporaryDirectory() as b:
+    ...     pd.DataFrame({"x": [1.0]}).to_csv(os.path.join(a, "t.csv"), index=False)
+    ...     pd.DataFrame({"x": [1.0]}).to_csv(os.path.join(b, "t.csv"), index=False)
+    ...     compare_table_dirs(a, b)
+    (1, [])
     """
     a, b = Path(a), Path(b)
     names_a = {p.name for p in a.glob("*.csv")}

@@ -50,9 +50,34 @@ def save_fields(
 ) -> None:
     """Write a triangle mesh with face (cell) and vertex (point) fields to ``path``.
 
-    ``mesh`` is a :class:`covder.Mesh` or a ``(vertices (n, 3), faces (m, 3))`` pair.
-    Each cell field has shape (m,) or (m, 3); each point field (n,) or (n, 3) — a
-    (k, 2) field is padded to 3 components. The format follows the extension (meshio).
+    A (k, 2) field is padded to 3 components. The format follows the extension (meshio).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file written (``.vtu``, ``.vtk``, ``.xdmf``, …).
+    mesh : Mesh or (vertices (n, 3), faces (m, 3))
+    cell_data : mapping of str to array_like, optional
+        Face fields, each (m,) or (m, 3).
+    point_data : mapping of str to array_like, optional
+        Vertex fields, each (n,) or (n, 3).
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.tools.export import save_fields
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "sphere.vtu")
+    ...     save_fields(path, mesh, {"height": mesh.barycenters[:, 2]})
+    ...     os.path.getsize(path) > 0
+    True
     """
     import meshio  # imported here: only exporting needs it
 
@@ -83,6 +108,27 @@ def fields_of_npz(
     (k, m[, 3]) — several fields or a time series — becomes ``name_0 … name_{k-1}``.
     Everything else (flow-line polylines, scalars, indices) is not mesh data and is
     skipped. When n == m a 1-D/(·, 3) array is taken as a face field.
+
+    Parameters
+    ----------
+    arrays : mapping of str to ndarray
+        The saved arrays.
+    n_vertices, n_faces : int
+        The mesh's n and m.
+
+    Returns
+    -------
+    cell_data, point_data : dict of str to ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.tools.export import fields_of_npz
+    >>> arrays = {"U": np.zeros((80, 3)), "f": np.zeros(42), "frames": np.zeros((2, 80, 3)),
+    ...           "lines": np.zeros((5, 3))}
+    >>> cells, points = fields_of_npz(arrays, 42, 80)
+    >>> sorted(cells), sorted(points)
+    (['U', 'frames_0', 'frames_1'], ['f'])
     """
     cell: dict[str, NDArray] = {}
     point: dict[str, NDArray] = {}
@@ -106,8 +152,32 @@ def npz_to_vtk(npz: str | os.PathLike, out: str | os.PathLike,
                mesh: str | os.PathLike | Mesh | None = None) -> tuple[int, int]:
     """Export an experiment's ``.npz`` (``vertices``, ``faces`` and fields) to ``out``.
 
-    When the ``.npz`` holds no mesh, pass ``mesh`` (a mesh file or a :class:`Mesh`).
-    Returns the numbers of (cell, point) fields written.
+    Parameters
+    ----------
+    npz : str or os.PathLike
+        The saved arrays (:func:`fields_of_npz` picks the fields).
+    out : str or os.PathLike
+        The mesh file written (meshio's format by extension).
+    mesh : str, os.PathLike or Mesh, optional
+        The mesh, when the ``.npz`` holds none.
+
+    Returns
+    -------
+    (int, int)
+        The numbers of cell and point fields written.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.tools.export import npz_to_vtk
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     npz = os.path.join(tmp, "run.npz")
+    ...     np.savez(npz, vertices=mesh.vertices, faces=mesh.faces, U=np.zeros((80, 3)))
+    ...     npz_to_vtk(npz, os.path.join(tmp, "run.vtu"))
+    (1, 0)
     """
     with np.load(npz, allow_pickle=False) as z:
         arrays = {k: z[k] for k in z.files}

@@ -27,9 +27,31 @@ _FIELDS = ("figure", "paper", "analytic", "claim")
 
 
 def load_paper_values(path: str | os.PathLike = PAPER_VALUES_FILE) -> dict[str, dict[str, Any]]:
-    """The paper's numbers: claim key -> ``{figure, paper, analytic, claim}`` from the
-    YAML data file ``path`` (:data:`PAPER_VALUES_FILE`). ``paper`` / ``analytic`` are
-    floats or None. A malformed entry raises ValueError naming it."""
+    """The paper's numbers, read from the YAML data file ``path``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The data file (:data:`PAPER_VALUES_FILE`).
+
+    Returns
+    -------
+    dict of str to dict
+        Claim key -> ``{figure, paper, analytic, claim}``; ``paper`` / ``analytic`` are
+        floats or None.
+
+    Raises
+    ------
+    ValueError
+        If an entry is malformed (naming it).
+
+    Examples
+    --------
+    >>> from covder.tools.paper_table import load_paper_values
+    >>> values = load_paper_values()
+    >>> sorted(values["fig03_slope"])
+    ['analytic', 'claim', 'figure', 'paper']
+    """
     import yaml
 
     with open(path, encoding="utf-8") as fh:
@@ -473,9 +495,29 @@ PICKS: dict[str, Callable] = {
 
 def build_paper_table(tables: Mapping[str, pd.DataFrame],
                       config: Mapping[str, Any]) -> pd.DataFrame:
-    """The paper-vs-ours table from the workflow's tables (name -> DataFrame, name =
-    the CSV's stem). Missing or empty tables, and tables lacking a needed column, are
-    skipped; rows whose "ours" is not finite are dropped."""
+    """The paper-vs-ours table from the workflow's tables.
+
+    Missing or empty tables, and tables lacking a needed column, are skipped; rows whose
+    "ours" is not finite are dropped.
+
+    Parameters
+    ----------
+    tables : mapping of str to pandas.DataFrame
+        Name (the CSV's stem) -> table.
+    config : mapping
+        The workflow's resolved config.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per claim reached.
+
+    Examples
+    --------
+    >>> from covder.tools.paper_table import build_paper_table
+    >>> build_paper_table({}, {}).empty  # no tables yet: no rows
+    True
+    """
     rows: list[dict[str, Any]] = []
     for name, pick in PICKS.items():
         df = tables.get(name)
@@ -498,7 +540,27 @@ def _fmt(value: Any) -> str:
 
 
 def to_markdown(df: pd.DataFrame) -> str:
-    """``df`` as a GitHub pipe table (numbers to 5 significant digits, NaN blank)."""
+    """``df`` as a GitHub pipe table (numbers to 5 significant digits, NaN blank).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> from covder.tools.paper_table import to_markdown
+    >>> print(to_markdown(pd.DataFrame({"a": [1.234567, np.nan], "b": ["x", "y"]})))
+    | a | b |
+    |---|---|
+    | 1.2346 | x |
+    |  | y |
+    """
     lines = ["| " + " | ".join(map(str, df.columns)) + " |",
              "|" + "|".join("---" for _ in df.columns) + "|"]
     for row in df.itertuples(index=False):

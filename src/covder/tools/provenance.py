@@ -37,8 +37,34 @@ PACKAGES = ("covder", "numpy", "scipy", "pandas", "matplotlib", "pymeshlab", "sn
 
 
 def log_to(path: str | os.PathLike, level: int = logging.INFO) -> logging.Logger:
-    """Route logging (``level`` and up), :mod:`warnings` and an uncaught exception's
-    traceback to ``path`` (truncated); returns the ``covder.workflow`` logger."""
+    """Route logging, :mod:`warnings` and an uncaught exception's traceback to ``path``.
+
+    The file is truncated first.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The log file (a rule's ``log:``).
+    level : int, optional
+        The lowest level logged.
+
+    Returns
+    -------
+    logging.Logger
+        The ``covder.workflow`` logger.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import pandas as pd
+    >>> from covder.tools import provenance
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "rule.log")
+    ...     log = provenance.log_to(path)
+    ...     log.info("hello")
+    ...     "hello" in open(path).read()
+    True
+    """
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     logging.basicConfig(filename=os.fspath(path), filemode="w", level=level, force=True,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
@@ -57,8 +83,25 @@ def log_to(path: str | os.PathLike, level: int = logging.INFO) -> logging.Logger
 
 
 def git_commit(directory: str | os.PathLike = ".") -> dict[str, Any] | None:
-    """``{"commit": sha, "dirty": bool}`` of the git work tree at ``directory``, or None
-    when there is no git, no repository or no commit yet."""
+    """``{"commit": sha, "dirty": bool}`` of the git work tree at ``directory``.
+
+    Parameters
+    ----------
+    directory : str or os.PathLike, optional
+
+    Returns
+    -------
+    dict or None
+        None when there is no git, no repository or no commit yet.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from covder.tools.provenance import git_commit
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     git_commit(tmp) is None  # not a repository
+    True
+    """
     def run(*args: str) -> str:
         return subprocess.run(["git", "-C", os.fspath(directory), *args], check=True,
                               capture_output=True, text=True, timeout=10).stdout.strip()
@@ -72,8 +115,26 @@ def git_commit(directory: str | os.PathLike = ".") -> dict[str, Any] | None:
 
 
 def package_versions(dists: Iterable[str] = PACKAGES) -> dict[str, str | None]:
-    """The installed version of each distribution (None where it is not installed): the
-    one place covder collects versions (provenance records, the benchmark README)."""
+    """The installed version of each distribution (None where it is not installed).
+
+    The one place covder collects versions (provenance records, the benchmark README).
+
+    Parameters
+    ----------
+    dists : iterable of str, optional
+        Distribution names (default :data:`PACKAGES`).
+
+    Returns
+    -------
+    dict of str to str or None
+
+    Examples
+    --------
+    >>> from covder.tools.provenance import package_versions
+    >>> versions = package_versions(["numpy", "no-such-distribution"])
+    >>> versions["no-such-distribution"], isinstance(versions["numpy"], str)
+    (None, True)
+    """
     out: dict[str, str | None] = {}
     for dist in dists:
         try:
@@ -107,9 +168,31 @@ def provenance(
     inputs: Iterable[str | os.PathLike] = (),
     directory: str | os.PathLike = ".",
 ) -> dict[str, Any]:
-    """The provenance record of a result: creation time (UTC), Python and package
-    versions (:data:`PACKAGES`), the git commit of ``directory`` (None outside a
-    repository), the resolved ``config`` and each input's size and SHA-256."""
+    """The provenance record of a result.
+
+    Creation time (UTC), Python and package versions (:data:`PACKAGES`), the git commit
+    of ``directory`` (None outside a repository), the resolved ``config`` and each
+    input's size and SHA-256.
+
+    Parameters
+    ----------
+    config : mapping, optional
+        The resolved config.
+    inputs : iterable of path, optional
+        The input files.
+    directory : str or os.PathLike, optional
+        The git work tree.
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> from covder.tools.provenance import provenance
+    >>> sorted(provenance({"level": 1}))
+    ['config', 'created', 'git', 'inputs', 'platform', 'python', 'versions']
+    """
     return {
         "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "python": platform.python_version(),
@@ -123,7 +206,22 @@ def provenance(
 
 
 def sidecar_path(result: str | os.PathLike) -> Path:
-    """``results/tables/x.csv`` -> ``results/tables/x.provenance.json``."""
+    """The provenance sidecar's path of a result.
+
+    Parameters
+    ----------
+    result : str or os.PathLike
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> from covder.tools.provenance import sidecar_path
+    >>> str(sidecar_path("results/tables/x.csv"))
+    'results/tables/x.provenance.json'
+    """
     result = Path(result)
     return result.with_name(result.stem + ".provenance.json")
 
@@ -134,8 +232,29 @@ def write_provenance(
     inputs: Iterable[str | os.PathLike] = (),
     directory: str | os.PathLike = ".",
 ) -> Path:
-    """Write :func:`provenance` as the sidecar of ``result`` (atomically); returns its
-    path."""
+    """Write :func:`provenance` as the sidecar of ``result``, atomically.
+
+    Parameters
+    ----------
+    result : str or os.PathLike
+        The result the record describes.
+    config, inputs, directory : optional
+        As in :func:`provenance`.
+
+    Returns
+    -------
+    pathlib.Path
+        The sidecar's path (:func:`sidecar_path`).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import pandas as pd
+    >>> from covder.tools import provenance
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     provenance.write_provenance(os.path.join(tmp, "x.csv")).name
+    'x.provenance.json'
+    """
     record = {"result": os.fspath(result), **provenance(config, inputs, directory)}
     path = sidecar_path(result)
     with atomic_path(path) as tmp, open(tmp, "w") as fh:
@@ -145,8 +264,30 @@ def write_provenance(
 
 
 def write_csv(table: pd.DataFrame, path: str | os.PathLike) -> Path:
-    """Write ``table`` to ``path`` as csv without its index, atomically (temporary file +
-    rename: a killed job leaves no truncated table); returns ``path``."""
+    r"""Write ``table`` to ``path`` as csv without its index, atomically.
+
+    A temporary file, then a rename: a killed job leaves no truncated table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+    path : str or os.PathLike
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import pandas as pd
+    >>> from covder.tools import provenance
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = provenance.write_csv(pd.DataFrame({"a": [1]}), os.path.join(tmp, "x.csv"))
+    ...     path.read_text()
+    'a\n1\n'
+    """
     with atomic_path(path) as tmp:
         table.to_csv(tmp, index=False)
     return Path(path)
@@ -160,8 +301,38 @@ def write_table(
     inputs: Iterable[str | os.PathLike],
     directory: str | os.PathLike = ".",
 ) -> Path:
-    """A result table: ``table`` as csv at ``path`` (:func:`write_csv`), then its
-    provenance sidecar (:func:`write_provenance` of ``config`` and ``inputs``); returns
-    the sidecar's path."""
+    """A result table: ``table`` as csv at ``path``, then its provenance sidecar.
+
+    :func:`write_csv`, then :func:`write_provenance` of ``config`` and ``inputs``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+    path : str or os.PathLike
+        The csv written.
+    config : mapping or None
+        The resolved config.
+    inputs : iterable of path
+        The input files.
+    directory : str or os.PathLike, optional
+        The git work tree.
+
+    Returns
+    -------
+    pathlib.Path
+        The sidecar's path.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import pandas as pd
+    >>> from covder.tools import provenance
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = os.path.join(tmp, "x.csv")
+    ...     sidecar = provenance.write_table(pd.DataFrame({"a": [1]}), path, config={},
+    ...                                      inputs=[])
+    ...     sorted(os.listdir(tmp))
+    ['x.csv', 'x.provenance.json']
+    """
     write_csv(table, path)
     return write_provenance(path, config=config, inputs=inputs, directory=directory)

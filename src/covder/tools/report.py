@@ -162,9 +162,35 @@ def _provenance_html(record: dict) -> str:
 
 def render_tables_html(tables: Iterable[str | os.PathLike], out: str | os.PathLike,
                        max_rows: int = 200) -> None:
-    """Write one HTML page with every table (csv paths; paper_vs_ours first), its caption
-    from :data:`TABLE_CAPTIONS` and its provenance. Long tables show ``max_rows`` rows
-    (the csv has all)."""
+    """Write one HTML page with every table, its caption and its provenance.
+
+    paper_vs_ours first; captions from :data:`TABLE_CAPTIONS`. Long tables show
+    ``max_rows`` rows (the csv has all).
+
+    Parameters
+    ----------
+    tables : iterable of path
+        The csv files.
+    out : str or os.PathLike
+        The page written.
+    max_rows : int, optional
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import pandas as pd
+    >>> from covder.tools.report import render_tables_html
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     csv = os.path.join(tmp, "fig03_sphere_convergence.csv")
+    ...     pd.DataFrame({"level": [1], "rmse": [0.1]}).to_csv(csv, index=False)
+    ...     render_tables_html([csv], os.path.join(tmp, "tables.html"))
+    ...     "fig03_sphere_convergence" in open(os.path.join(tmp, "tables.html")).read()
+    True
+    """
     paths = sorted((Path(p) for p in tables), key=lambda p: (p.stem != "paper_vs_ours", p.stem))
     parts = ["<html><head><meta charset='utf-8'><style>"
              "body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
