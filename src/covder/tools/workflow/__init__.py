@@ -50,11 +50,39 @@ __all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY", 
 
 
 def build_mesh(shape: str, level: int, spec: Mapping[str, Any] | None = None) -> Mesh:
-    """The mesh ``meshes/{shape}_L{level}.ply``: :func:`covder.shapes.make` with the
-    keyword arguments ``spec`` (``axes`` of the ellipsoid), or for ``shape == "scan"``
-    the fluid experiments' scan, ``spec`` being config ``fluids.surfaces.scan``: the
-    user's ``file`` (validated by covder.load_mesh: a MeshError names what is wrong) or
-    the pymeshlab sample ``name``, remeshed when ``target_edge_length`` > 0."""
+    """The mesh ``meshes/{shape}_L{level}.ply`` of rule make_mesh.
+
+    :func:`covder.shapes.make` with the keyword arguments ``spec`` (``axes`` of the
+    ellipsoid), or for ``shape == "scan"`` the fluid experiments' scan, ``spec`` being
+    config ``fluids.surfaces.scan``: the user's ``file`` (validated by covder.load_mesh)
+    or the pymeshlab sample ``name``, remeshed when ``target_edge_length`` > 0.
+
+    Parameters
+    ----------
+    shape : str
+        A name of :data:`covder.shapes.SHAPES` or "scan".
+    level : int
+        The level (ignored by the scan).
+    spec : mapping, optional
+        The shape's keyword arguments, or the scan's config.
+
+    Returns
+    -------
+    Mesh
+
+    Raises
+    ------
+    covder.MeshError
+        If the user's scan file is not a usable mesh (the message names what is wrong).
+    ValueError
+        If ``shape`` is unknown.
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import build_mesh
+    >>> build_mesh("ellipsoid", 1, {"axes": [1.0, 0.8, 0.6]}).vertices.max(axis=0).round(3)
+    array([1. , 0.8, 0.6])
+    """
     spec = dict(spec or {})
     if shape != "scan":
         if "axes" in spec:

@@ -49,8 +49,37 @@ def _resolve(schema: Mapping[str, Any], root: Mapping[str, Any]) -> Mapping[str,
 
 def unknown_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any], prefix: str = "",
                  root: Mapping[str, Any] | None = None) -> list[tuple[str, list[str]]]:
-    """``(dotted key, known keys at its level)`` for every key of ``cfg`` the schema does
-    not know, at any depth where the schema lists ``properties`` and allows no others."""
+    """Every key of ``cfg`` the schema does not know, with the known keys at its level.
+
+    At any depth where the schema lists ``properties`` and allows no others.
+
+    Parameters
+    ----------
+    cfg : mapping
+        The config (or a block of it).
+    schema : mapping
+        The schema (or the block's).
+    prefix : str, optional
+        The dotted path of ``cfg``'s block.
+    root : mapping, optional
+        The whole schema (for ``$ref``; default ``schema``).
+
+    Returns
+    -------
+    list of (str, list of str)
+        ``(dotted key, known keys at its level)``.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import yaml
+    >>> import covder
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> schema = yaml.safe_load((root / "config/schemas/config.schema.yaml").read_text())
+    >>> from covder.tools.workflow import unknown_keys
+    >>> unknown_keys({"fig03": {"level": 1}}, schema)
+    [('fig03.level', ['levels', 'n_scalars', 'n_scalar_default'])]
+    """
     root = schema if root is None else root
     schema = _resolve(schema, root)
     props = schema.get("properties")
@@ -66,9 +95,42 @@ def unknown_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any], prefix: str 
 
 
 def check_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
-    """Fail on an unknown (e.g. misspelt) key: ``config: unknown key 'fig03.level' (did
-    you mean 'fig03.levels'?); known keys of fig03: ...``; a key of :data:`MOVED`: ``unknown
-    key 'fig06_level' (now 'fig06.level')``."""
+    """Fail on an unknown (e.g. misspelt) key of the config, with a hint.
+
+    ``config: unknown key 'fig03.level' (did you mean 'fig03.levels'?); known keys of
+    fig03: ...``; a key of :data:`MOVED`: ``unknown key 'fig06_level' (now
+    'fig06.level')``.
+
+    Parameters
+    ----------
+    cfg : mapping
+        The user's config.
+    schema : mapping
+        The config's JSON schema (config/schemas/config.schema.yaml).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ValueError
+        On the first unknown key, in one line.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import yaml
+    >>> import covder
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> schema = yaml.safe_load((root / "config/schemas/config.schema.yaml").read_text())
+    >>> from covder.tools.workflow import check_keys
+    >>> check_keys({"fig03": {"levels": [1, 2]}}, schema)
+    >>> check_keys({"fig03": {"level": 1}}, schema)
+    Traceback (most recent call last):
+    ...
+    ValueError: config: unknown key 'fig03.level' (did you mean 'fig03.levels'?); known keys of fig03: levels, n_scalars, n_scalar_default
+    """
     unknown = unknown_keys(cfg, schema)
     if not unknown:
         return
@@ -96,7 +158,40 @@ def _fits(cfg: Mapping[str, Any], key: str, value: int, size: int) -> None:
 
 
 def check_values(cfg: Mapping[str, Any]) -> None:
-    """The cross-key checks, on the validated config (defaults filled in)."""
+    """The cross-key checks the schema cannot make, on the validated config.
+
+    Sizes that must fit ``scalar_basis_size``, the scan file's existence, the drawn
+    levels being among the computed ones.
+
+    Parameters
+    ----------
+    cfg : mapping
+        The validated config (defaults filled in).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ValueError
+        On the first failed check, in one line naming the keys.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import yaml
+    >>> import covder
+    >>> from covder.tools.workflow import check_values
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> cfg = yaml.safe_load((root / "config/config.yaml").read_text())
+    >>> check_values(cfg)
+    >>> cfg["fig02"]["n_scalar"] = cfg["scalar_basis_size"] + 1
+    >>> check_values(cfg)
+    Traceback (most recent call last):
+    ...
+    ValueError: config: fig02.n_scalar (...) exceeds scalar_basis_size (...)
+    """
     size = cfg["scalar_basis_size"]
     for key in ("fig02.n_scalar", "fig03.n_scalar_default", "fig04.n_scalar",
                 "fig06.n_scalar", "fig07.n_scalar", "fig08.n_scalar"):

@@ -72,12 +72,44 @@ _PAPER_TABLE = "Paper vs ours"
 
 
 def sidecar(table: str) -> str:
-    """``tables/x.csv`` -> ``tables/x.provenance.json``."""
+    """The provenance sidecar of a table path: ``tables/x.csv`` -> ``tables/x.provenance.json``.
+
+    Parameters
+    ----------
+    table : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import sidecar
+    >>> sidecar("tables/x.csv")
+    'tables/x.provenance.json'
+    """
     return re.sub(r"\.csv$", ".provenance.json", table)
 
 
 def products(*groups: str) -> list[str]:
-    """The products of ``groups`` (keys of :data:`PRODUCTS`; none: all), without sidecars."""
+    """The products of ``groups`` (keys of :data:`PRODUCTS`; none: all), without sidecars.
+
+    Parameters
+    ----------
+    *groups : str
+        Keys of :data:`PRODUCTS`.
+
+    Returns
+    -------
+    list of str
+        Paths relative to the results folder.
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import products
+    >>> products()[:2]
+    ['figures/fig02_geodesic_parallels.png', 'tables/fig02_geodesic_parallels.csv']
+    """
     unknown = set(groups) - set(PRODUCTS)
     if unknown:
         raise KeyError(f"unknown product group(s) {sorted(unknown)}; known: {list(PRODUCTS)}")
@@ -85,7 +117,24 @@ def products(*groups: str) -> list[str]:
 
 
 def all_targets(root: str = "results") -> list[str]:
-    """Every target of rule all under ``root``: the products and each table's sidecar."""
+    """Every target of rule all under ``root``: the products and each table's sidecar.
+
+    Parameters
+    ----------
+    root : str, optional
+        The results folder.
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import all_targets, products
+    >>> targets = all_targets("out")
+    >>> "out/tables/fig02_geodesic_parallels.provenance.json" in targets, len(targets) > len(products())
+    (True, True)
+    """
     out = []
     for p in products():
         out.append(p)
@@ -95,8 +144,27 @@ def all_targets(root: str = "results") -> list[str]:
 
 
 def paper_table_inputs(root: str = "results") -> list[str]:
-    """Every table (csv) the paper-vs-ours table and the report's tables page read: all
-    of them but the paper-vs-ours table's own."""
+    """Every table the paper-vs-ours table and the report's tables page read.
+
+    All of them but the paper-vs-ours table's own.
+
+    Parameters
+    ----------
+    root : str, optional
+        The results folder.
+
+    Returns
+    -------
+    list of str
+        csv paths.
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import paper_table_inputs
+    >>> tables = paper_table_inputs()
+    >>> tables[0], any("paper_vs_ours" in t for t in tables)
+    ('results/tables/fig02_geodesic_parallels.csv', False)
+    """
     own = set(PRODUCTS[_PAPER_TABLE])
     return [f"{root}/{p}" for p in products() if p.startswith("tables/")
             and p.endswith(".csv") and p not in own]
@@ -107,10 +175,26 @@ _README_PATH = re.compile(r"`(results/(?:figures|tables|animations|report|views)
 
 
 def readme_targets(text: str) -> set[str]:
-    """The products a README names: every backticked ``results/figures/…``,
-    ``results/tables/…``, ``results/animations/…``, ``results/report/…`` or
-    ``results/views/…`` path written
-    out in full (paths with ``*``, ``{…}`` or ``<…>`` are not read). README's table of
-    targets names each product this way, so the tests can compare it with
-    :func:`products`."""
+    """The products a README names, written out in full in backticks.
+
+    Every backticked ``results/figures/…``, ``results/tables/…``, ``results/animations/…``,
+    ``results/report/…`` or ``results/views/…`` path (paths with ``*``, ``{…}`` or
+    ``<…>`` are not read). README's table of targets names each product this way, so the
+    tests can compare it with :func:`products`.
+
+    Parameters
+    ----------
+    text : str
+        The README's text.
+
+    Returns
+    -------
+    set of str
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import readme_targets
+    >>> readme_targets("`results/figures/fig03_sphere_convergence.png` and `results/tables/*.csv`")
+    {'results/figures/fig03_sphere_convergence.png'}
+    """
     return set(_README_PATH.findall(text))
