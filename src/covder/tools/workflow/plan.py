@@ -45,21 +45,65 @@ FLUID_CHAIN_PRIORITY = 10
 
 
 def choice_pattern(choices: Iterable[Any]) -> str:
-    """Regex matching exactly one of ``choices`` (for wildcard_constraints)."""
+    r"""Regex matching exactly one of ``choices`` (for wildcard_constraints).
+
+    Parameters
+    ----------
+    choices : iterable
+        The allowed values (formatted with ``str``).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import choice_pattern
+    >>> choice_pattern(["sphere", "bunny10k", "a.b"])
+    'sphere|bunny10k|a\\.b'
+    """
     return "|".join(re.escape(str(c)) for c in choices)
 
 
 def mesh_shapes() -> tuple[str, ...]:
-    """Every ``{shape}`` of a mesh path: covder.shapes.SHAPES and the fluid ``scan``."""
+    """Every ``{shape}`` of a mesh path: covder.shapes.SHAPES and the fluid ``scan``.
+
+    Returns
+    -------
+    tuple of str
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import mesh_shapes
+    >>> mesh_shapes()[0], mesh_shapes()[-1]
+    ('sphere', 'scan')
+    """
     return (*SHAPES, "scan")
 
 
 def n_faces(level: int | str, shape: str | None = None) -> int:
-    """Face count of level ``level`` of ``shape``: the icosahedron's subdivision (sphere,
-    ellipsoid, spheroid) unless ``shape`` is a scan (its fixed count, :data:`SCAN_FACES`)
-    or the torus (covder.shapes.torus); an upper bound for the other shapes (level 5:
-    irregular_sphere 12,344 faces, revolution 7,300; level 4: oloid about 4,800), used
-    for the scalar-basis cap and the resource estimates."""
+    """Face count of level ``level`` of ``shape``.
+
+    The icosahedron's subdivision (sphere, ellipsoid, spheroid) unless ``shape`` is a
+    scan (its fixed count, :data:`SCAN_FACES`) or the torus (covder.shapes.torus); an
+    upper bound for the other shapes, used for the scalar-basis cap and the resource
+    estimates.
+
+    Parameters
+    ----------
+    level : int or str
+    shape : str, optional
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import n_faces
+    >>> n_faces(2), n_faces(0, "cow")
+    (320, 5804)
+    """
     if shape in SCAN_FACES:
         return SCAN_FACES[shape]
     exact = face_count(shape, int(level)) if shape is not None else None
@@ -67,9 +111,35 @@ def n_faces(level: int | str, shape: str | None = None) -> int:
 
 
 def covder_source(module: str) -> str:
-    """Path of covder module ``module`` (``"covder.plots.transport"``), found without
-    importing it. A figure rule lists its drawing code as an input, so restyling
-    redraws (and only redraws)."""
+    """Path of covder module ``module``, found without importing it.
+
+    A figure rule lists its drawing code as an input, so restyling redraws (and only
+    redraws).
+
+    Parameters
+    ----------
+    module : str
+        A dotted module name, ``"covder.plots.transport"``.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    RuntimeError
+        If covder is not importable.
+    ValueError
+        If ``module`` is not a covder module.
+    FileNotFoundError
+        If there is no such module.
+
+    Examples
+    --------
+    >>> from covder.tools.workflow import covder_source
+    >>> covder_source("covder.plots.transport").endswith("covder/plots/transport.py")
+    True
+    """
     spec = importlib.util.find_spec("covder")
     if spec is None or not spec.submodule_search_locations:
         raise RuntimeError("covder is not importable here: pip install -e . first")
@@ -89,7 +159,24 @@ def _get(wildcards: Any, name: str, default: Any = None) -> Any:
 
 
 class Plan:
-    """Paths, basis sizes and rule functions of the workflow for one validated config."""
+    """Paths, basis sizes and rule functions of the workflow for one validated config.
+
+    Parameters
+    ----------
+    config : mapping
+        The validated config (``config/config.yaml`` with the schema's defaults).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import yaml
+    >>> import covder
+    >>> from covder.tools.workflow import Plan
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> plan = Plan(yaml.safe_load((root / "config/config.yaml").read_text()))
+    >>> plan.mesh("sphere", 3)
+    'results/meshes/sphere_L3.ply'
+    """
 
     def __init__(self, config: Mapping[str, Any]):
         self.config = config

@@ -20,7 +20,26 @@ def _shape(wildcards: Any, shape: str | None) -> str | None:
 
 
 class Estimates:
-    """The resource estimates of the workflow of one :class:`Plan`."""
+    """The resource estimates of the workflow of one :class:`Plan`.
+
+    Memory (MB) and wall time (minutes) per job, for the rules' ``resources:``.
+
+    Parameters
+    ----------
+    plan : Plan
+        The workflow's plan.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import yaml
+    >>> import covder
+    >>> from covder.tools.workflow import Estimates, Plan
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> est = Estimates(Plan(yaml.safe_load((root / "config/config.yaml").read_text())))
+    >>> est.mem_mb(1) >= 500
+    True
+    """
 
     def __init__(self, plan: Plan):
         self.plan = plan
