@@ -75,7 +75,7 @@ def unknown_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any], prefix: str 
     >>> import yaml
     >>> import covder
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> schema = yaml.safe_load((root / "config/schemas/config.schema.yaml").read_text())
+    >>> schema = yaml.load((root / "config/schemas/config.schema.yaml").read_text(), yaml.CSafeLoader)
     >>> from covder.tools.workflow import unknown_keys
     >>> unknown_keys({"fig03": {"level": 1}}, schema)
     [('fig03.level', ['levels', 'n_scalars', 'n_scalar_default'])]
@@ -123,7 +123,7 @@ def check_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
     >>> import yaml
     >>> import covder
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> schema = yaml.safe_load((root / "config/schemas/config.schema.yaml").read_text())
+    >>> schema = yaml.load((root / "config/schemas/config.schema.yaml").read_text(), yaml.CSafeLoader)
     >>> from covder.tools.workflow import check_keys
     >>> check_keys({"fig03": {"levels": [1, 2]}}, schema)
     >>> check_keys({"fig03": {"level": 1}}, schema)
@@ -184,7 +184,7 @@ def check_values(cfg: Mapping[str, Any]) -> None:
     >>> import covder
     >>> from covder.tools.workflow import check_values
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> cfg = yaml.safe_load((root / "config/config.yaml").read_text())
+    >>> cfg = yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader)
     >>> check_values(cfg)
     >>> cfg["fig02"]["n_scalar"] = cfg["scalar_basis_size"] + 1
     >>> check_values(cfg)

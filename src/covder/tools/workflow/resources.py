@@ -36,7 +36,7 @@ class Estimates:
     >>> import covder
     >>> from covder.tools.workflow import Estimates, Plan
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> est = Estimates(Plan(yaml.safe_load((root / "config/config.yaml").read_text())))
+    >>> est = Estimates(Plan(yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader)))
     >>> est.mem_mb(1) >= 500
     True
     """
