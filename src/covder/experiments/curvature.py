@@ -234,7 +234,8 @@ def curvature_slopes(table, methods=("covder", "covder_face", "covder_full",
     >>> table = pd.DataFrame({"shape": ["sphere"] * 2, "level": [1, 2], "h": [0.2, 0.1],
     ...                       "rmse_rel_covder": [0.04, 0.01]})
     >>> curvature_slopes(table).round(3).to_dict("records")
-    [{'shape': 'sphere', 'method': 'covder', 'levels': '1-2', 'slope': 2.0, 'rmse_rel_finest': 0.01}]
+    [{'shape': 'sphere', 'method': 'covder', 'levels': '1-2', 'slope': 2.0,
+      'rmse_rel_finest': 0.01}]
     """
     import pandas as pd
 

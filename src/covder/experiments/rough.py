@@ -273,7 +273,8 @@ def rough_mesh_experiment(
     ...     "jittered_sphere", 1, peers=False, n_vector=16, n_scalar=20, n_derivative=10,
     ...     n_design=10, n_design_scalar=20, n_steady=16, n_steady_low=9)
     >>> rows["method"].tolist(), sorted(arrays)
-    (['covder hodge', 'covder auto'], ['angle_error_auto', 'angle_error_hodge', 'area', 'faces', 'vertices'])
+    (['covder hodge', 'covder auto'],
+     ['angle_error_auto', 'angle_error_hodge', 'area', 'faces', 'vertices'])
     """
 
     surface, mesh = rough_mesh(name, level, seed)

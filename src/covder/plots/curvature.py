@@ -94,7 +94,8 @@ def beyond_shape_operator(
     >>> matplotlib.use("Agg")
     >>> import pandas as pd
     >>> import covder
-    >>> from covder.experiments.curvature import curvature_experiment, curvature_slopes, reference_surface
+    >>> from covder.experiments.curvature import (curvature_experiment, curvature_slopes,
+    ...                                           reference_surface)
     >>> from covder.plots.curvature import beyond_shape_operator
     >>> rows = []
     >>> for level in (1, 2):

@@ -46,8 +46,8 @@ def is_timing_column(table: str, column: str) -> bool:
     Examples
     --------
     >>> from covder.tools.compare import is_timing_column
-    >>> is_timing_column("fig06_transport", "time_expm"), is_timing_column("fig06_transport", "angle_error")
-    (True, False)
+    >>> [is_timing_column("fig06_transport", c) for c in ("time_expm", "angle_error")]
+    [True, False]
     """
     return bool(TIMING_COLUMNS.match(column)) or column in TIMING_BY_TABLE.get(table, ())
 

@@ -75,7 +75,8 @@ def unknown_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any], prefix: str 
     >>> import yaml
     >>> import covder
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> schema = yaml.load((root / "config/schemas/config.schema.yaml").read_text(), yaml.CSafeLoader)
+    >>> text = (root / "config/schemas/config.schema.yaml").read_text()
+    >>> schema = yaml.load(text, yaml.CSafeLoader)
     >>> from covder.tools.workflow import unknown_keys
     >>> unknown_keys({"fig03": {"level": 1}}, schema)
     [('fig03.level', ['levels', 'n_scalars', 'n_scalar_default'])]
@@ -123,13 +124,14 @@ def check_keys(cfg: Mapping[str, Any], schema: Mapping[str, Any]) -> None:
     >>> import yaml
     >>> import covder
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> schema = yaml.load((root / "config/schemas/config.schema.yaml").read_text(), yaml.CSafeLoader)
+    >>> text = (root / "config/schemas/config.schema.yaml").read_text()
+    >>> schema = yaml.load(text, yaml.CSafeLoader)
     >>> from covder.tools.workflow import check_keys
     >>> check_keys({"fig03": {"levels": [1, 2]}}, schema)
     >>> check_keys({"fig03": {"level": 1}}, schema)
     Traceback (most recent call last):
     ...
-    ValueError: config: unknown key 'fig03.level' (did you mean 'fig03.levels'?); known keys of fig03: levels, n_scalars, n_scalar_default
+    ValueError: config: unknown key 'fig03.level' (did you mean 'fig03.levels'?); known keys ...
     """
     unknown = unknown_keys(cfg, schema)
     if not unknown:

@@ -437,7 +437,7 @@ class Plan:
 
     # ------------------------------------------------------------------ meshes
     def fluid_mesh(self, surface: str) -> tuple[str, int]:
-        """(shape, level) of a fluid surface: the torus or the sphere of its level, the scan (level 0).
+        """(shape, level) of a fluid surface: the torus, the sphere or the scan (level 0).
 
         Parameters
         ----------
@@ -688,7 +688,7 @@ class Plan:
         return self.scalar_basis(wildcards.shape, wildcards.level)
 
     def shared_scalar(self, shape: str):
-        """Input function of rules with a ``{level}`` wildcard on one shape: its shared scalar basis.
+        """Input function of rules with a ``{level}`` wildcard: the shape's shared scalar basis.
 
         Parameters
         ----------
@@ -946,7 +946,8 @@ class Plan:
         >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
         >>> plan = Plan(yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader))
         >>> shape = next(iter(plan.design["shapes"]))
-        >>> {"level", "n_fields", "n_scalar", "energy"} <= set(plan.design_shape(SimpleNamespace(shape=shape)))
+        >>> params = plan.design_shape(SimpleNamespace(shape=shape))
+        >>> {"level", "n_fields", "n_scalar", "energy"} <= set(params)
         True
         """
         return {"energy": "pointwise", **self.design["shapes"][wildcards.shape]}

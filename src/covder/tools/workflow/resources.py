@@ -36,7 +36,8 @@ class Estimates:
     >>> import covder
     >>> from covder.tools.workflow import Estimates, Plan
     >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
-    >>> est = Estimates(Plan(yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader)))
+    >>> config = yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader)
+    >>> est = Estimates(Plan(config))
     >>> est.mem_mb(1) >= 500
     True
     """
@@ -374,7 +375,7 @@ class Estimates:
                            shape=shape) + 500
 
     def design_runtime(self, wildcards: Any) -> int:
-        """Wall time of run_design_killing / run_design_smoothest: :meth:`runtime_min` of the shape's level.
+        """Wall time of run_design_killing / run_design_smoothest (its level's runtime_min).
 
         Parameters
         ----------
@@ -458,7 +459,8 @@ class Estimates:
         >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
         >>> config = yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader)
         >>> est = Estimates(Plan(config))
-        >>> est.fullres_runtime(SimpleNamespace(level="6")) > est.fullres_runtime(SimpleNamespace(level="3"))
+        >>> fine, coarse = SimpleNamespace(level="6"), SimpleNamespace(level="3")
+        >>> est.fullres_runtime(fine) > est.fullres_runtime(coarse)
         True
         """
         return 5 + n_faces(wildcards.level) // 4000

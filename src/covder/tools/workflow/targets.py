@@ -132,8 +132,10 @@ def all_targets(root: str = "results") -> list[str]:
     --------
     >>> from covder.tools.workflow import all_targets, products
     >>> targets = all_targets("out")
-    >>> "out/tables/fig02_geodesic_parallels.provenance.json" in targets, len(targets) > len(products())
-    (True, True)
+    >>> "out/tables/fig02_geodesic_parallels.provenance.json" in targets
+    True
+    >>> len(targets) > len(products())
+    True
     """
     out = []
     for p in products():
