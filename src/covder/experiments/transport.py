@@ -517,11 +517,12 @@ def transport_smoothness_experiment(
     Examples
     --------
     >>> import covder
-    >>> from covder.experiments.transport import cogradient_field, transport_smoothness_experiment
+    >>> from covder.experiments.transport import (projected_rotation_field,
+    ...                                          transport_smoothness_experiment)
     >>> mesh = covder.shapes.icosphere(1)
     >>> basis = covder.VectorBasis(mesh, 16, n_scalar=20)
-    >>> rows, arrays = transport_smoothness_experiment(basis, cogradient_field(mesh, (0, 0, 1)),
-    ...                                                0.5, sizes=(10,), n_lines=5)
+    >>> U = projected_rotation_field(mesh, (0, 0, 1), (0.9, 0, 0))  # lines merge at sinks
+    >>> rows, arrays = transport_smoothness_experiment(basis, U, 0.5, sizes=(10,), n_lines=5)
     >>> rows["n_d"].tolist(), arrays["result"].shape
     ([10, 16], (80, 3))
     """

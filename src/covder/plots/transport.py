@@ -410,12 +410,13 @@ def fig07_irregular(table: pd.DataFrame, arrays: Mapping[str, NDArray],
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> import covder
-    >>> from covder.experiments.transport import cogradient_field, transport_smoothness_experiment
+    >>> from covder.experiments.transport import (projected_rotation_field,
+    ...                                          transport_smoothness_experiment)
     >>> from covder.plots.transport import fig07_irregular
     >>> mesh = covder.shapes.icosphere(1)
     >>> basis = covder.VectorBasis(mesh, 16, n_scalar=20)
-    >>> rows, arrays = transport_smoothness_experiment(basis, cogradient_field(mesh, (0, 0, 1)),
-    ...                                                0.5, sizes=(10,), n_lines=5)
+    >>> U = projected_rotation_field(mesh, (0, 0, 1), (0.9, 0, 0))  # lines merge at sinks
+    >>> rows, arrays = transport_smoothness_experiment(basis, U, 0.5, sizes=(10,), n_lines=5)
 
     Drawing the whole figure takes seconds (its layout), so it is not run here:
 
