@@ -323,7 +323,7 @@ def smoothest_experiment(mesh: Mesh, basis: VectorBasis, shape: str, *, count: i
     """Figure 11 on one shape: the ``count`` smoothest fields.
 
     Their Dirichlet energies, represented fractions and face-to-face variations
-    (:func:`covder.transport.face_variation` of V and |V|).
+    (:func:`covder.transport.face_variation` of V and ``|V|``).
 
     Parameters
     ----------
@@ -570,7 +570,7 @@ def symmetry_experiment(
     -------
     table : pandas.DataFrame
         One row per weight: objective, as-gradient (antisymmetric), Dirichlet and asymmetry
-        energies of the unit field, and the face-to-face variation of V and of |V|.
+        energies of the unit field, and the face-to-face variation of V and of ``|V|``.
     arrays : dict of str to ndarray
         vertices, faces, fields (one per weight), weights, plane_normal, plane_offset and
         the flow lines.

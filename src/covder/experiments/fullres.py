@@ -374,7 +374,7 @@ def fullres_singularity_experiment(
     -------
     rows : pandas.DataFrame
         ``method, faces, degree, t``, ``relative_error`` (‖ours − exact‖ / ‖exact‖, L²),
-        ``angle_error`` (area-weighted mean angle over faces where both |U| and |exact|
+        ``angle_error`` (area-weighted mean angle over faces where both ``|U|`` and ``|exact|``
         exceed 0.05 / 0.2 of their maxima: away from V's zeros, where its angle is
         undefined), ``norm_ratio``, ``projection_error`` (‖V − Π V‖ / ‖V‖ of the method's
         own representation: what the basis or the hat functions can hold), ``time`` (s).

@@ -64,7 +64,7 @@ def geodesic_parallels_experiment(
         them, "elsewhere", "all"): ``faces`` (count), ``mean_ours``, ``mean_exact``
         (area-weighted means of ‖∇̃_U U‖ and of the exact norm), ``rmse_norm`` (of the
         norm difference), ``rel_rmse_vector`` (RMSE of the vector difference over the
-        RMSE of the exact field on all faces), and ``mean_cos_UW`` (mean |⟨U, ∇̃_U U⟩| /
+        RMSE of the exact field on all faces), and ``mean_cos_UW`` (mean ``|⟨U, ∇̃_U U⟩|`` /
         ‖∇̃_U U‖, 0 when orthogonal), plus ``n_scalar`` and ``total_faces``.
     arrays : dict of str to ndarray
         ``vertices, faces, U, ours, exact, ours_norm, exact_norm, geodesic_z, geodesic_r,

@@ -36,8 +36,8 @@ def parameterization_experiment(
     lams : tuple of float, optional
         The weights λ of the orthogonality term.
     seed_face : int, optional
-        The grid's seed face (default: the face of largest |U| among those where the last
-        λ's |V| is at least half its maximum).
+        The grid's seed face (default: the face of largest ``|U|`` among those where the last
+        λ's ``|V|`` is at least half its maximum).
     n_lines : int, optional
         Grid lines each way of the seed ((2n+1)² grid points).
     spacing : float, optional
@@ -52,7 +52,7 @@ def parameterization_experiment(
         One per λ, plus ``V = "JU"`` with lam NaN: ``V`` ("commuting" or "JU"), ``lam``,
         ``bracket_energy``, ``inner_energy``, ``energy`` (in the basis),
         ``bracket_energy_mesh``, ``inner_energy_mesh`` (:func:`bracket_energy`),
-        ``cos_UV`` (area-weighted mean |⟨U, V⟩| / (|U||V|)), ``grid_gap`` (mean distance
+        ``cos_UV`` (area-weighted mean ``|⟨U, V⟩| / (|U||V|)``), ``grid_gap`` (mean distance
         between the UV and VU grid points over the mean cell size), ``grid_points`` (how
         many of the (2n+1)² points both orders reached).
     arrays : dict of str to ndarray

@@ -167,7 +167,7 @@ def lemma_checks(
       part of C's eigenvalues relative to its spectral radius (≤ 0 for exact skew).
     * With B = ``lie_bracket_matrix(basis, U)`` and a = ``basis.coefficients(U)``:
       ``bracket_residual`` = ‖B a‖ / (σ_max ‖a‖) (0 when a is a singular vector of
-      value 0), ``sigma_min_rel`` = σ_min / σ_max, ``alignment_min`` = |⟨v_min, â⟩|
+      value 0), ``sigma_min_rel`` = σ_min / σ_max, ``alignment_min`` = ``|⟨v_min, â⟩|``
       for the right singular vector v_min of σ_min, and — because a Killing field
       commutes with a whole family (f(x) U + g(x) ∇x on the sphere) — ``n_null``, the
       number of singular values below ``null_rtol`` σ_max, and ``alignment_null``,
@@ -500,9 +500,9 @@ def transport_smoothness_experiment(
         ``skew_defect`` (‖C + Cᵀ‖ / ‖C‖), ``high_share`` (share of the result's norm in
         the fields above U's span), ``time`` (s). Against the flow-line transport, on the
         faces whose line ran the full time and where ``|U| > threshold · max |U|``:
-        ``angle_to_flow_reference`` (|U|-weighted mean angle, rad; the same for its
+        ``angle_to_flow_reference`` (``|U|``-weighted mean angle, rad; the same for its
         projection: ``angle_flow_reference_projected``, what the span can hold),
-        ``norm_error`` and ``norm_error_flown`` (mean ``| |X| - |ref| |`` over mean |U|
+        ``norm_error`` and ``norm_error_flown`` (mean ``| |X| - |ref| |`` over mean ``|U|``
         of the result and of the scalar-flown norm), and ``flow_reference_stopped``
         (fraction of faces whose line stopped early: merged into a sink). With an exact
         ``reference`` also ``variation_reference`` and ``angle_error``. ``sinks_U``

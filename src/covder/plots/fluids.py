@@ -129,7 +129,7 @@ def plot_vorticity(
     vorticity : (F,) ndarray
         ω per face.
     norm : matplotlib.colors.Normalize, optional
-        Fixes the scale (default ±99.5 % quantile of |ω|).
+        Fixes the scale (default ±99.5 % quantile of ``|ω|``).
     view : (float, float), optional
         The camera's (elevation, azimuth), degrees.
     title : str, optional

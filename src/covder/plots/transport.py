@@ -194,7 +194,7 @@ def fig02_geodesic(table: pd.DataFrame, arrays: Mapping[str, NDArray],
     """Figure 2: U = e_φ on the surface of revolution and ‖∇̃_U U‖ against the exact.
 
     ‖∇̃_U U‖ with the geodesic parallels in red, the flow lines of ∇̃_U U, and ‖∇̃_U U‖
-    against height beside the exact geodesic curvature |r'| / (r sqrt(1 + r'²)).
+    against height beside the exact geodesic curvature ``|r'| / (r sqrt(1 + r'²))``.
 
     Parameters
     ----------

@@ -56,7 +56,7 @@ def compare_tables(a: pd.DataFrame, b: pd.DataFrame, name: str = "table",
                    rtol: float = 1e-10, atol: float = 0.0, ctol: float = 0.0) -> list[str]:
     """Differences between two versions of one table, as readable lines (empty: equal).
 
-    Numeric columns agree when |a − b| ≤ atol + ctol·S + rtol·max(|a|, |b|), S the
+    Numeric columns agree when ``|a − b| ≤ atol + ctol·S + rtol·max(|a|, |b|)``, S the
     column's largest magnitude in either table (NaN equals NaN): ``ctol`` lets values
     at round-off level in a column of O(1) values (an analytically zero residual, the
     slope fitted through such values) differ without hiding a relative change of an
