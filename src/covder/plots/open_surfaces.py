@@ -72,12 +72,17 @@ def fig_open_surfaces(table: pd.DataFrame, arrays: Mapping[str, NDArray],
     >>> import os, tempfile
     >>> import matplotlib
     >>> matplotlib.use("Agg")
-    >>> import pandas as pd
+    >>> from pathlib import Path
     >>> import yaml
+    >>> import covder
     >>> from covder.experiments.open_surfaces import open_surface_experiment
     >>> from covder.plots.open_surfaces import fig_open_surfaces
-    >>> cfg = yaml.safe_load(open("config/config.yaml"))["open_surfaces"]  # doctest: +SKIP
-    >>> row, arrays = open_surface_experiment("bunny10k", cfg)  # doctest: +SKIP
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> config = yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader)
+    >>> cfg = {**config["open_surfaces"], "n_vector": 40, "n_scalar": 40,
+    ...        "design_n_vector": 40, "design_n_scalar": 100, "fluid_n_vector": 40,
+    ...        "fluid_n_scalar": 16, "fluid_t_end": 0.2}
+    >>> row, arrays = open_surface_experiment("bunny10k", cfg, peers=False)  # doctest: +SKIP
     >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
     ...     path = os.path.join(tmp, "fig.png")
     ...     fig_open_surfaces(row, arrays, path, dpi=30)
