@@ -13,7 +13,7 @@ Conventions of the rows (all dimensionless but for the times and energies):
   Laplacians (natural condition) as ``neumann_error_<peer>``.
 * ``transport_*``: Γ̃_{U,t}U of the axial rotation against the sphere's holonomy
   (:func:`covder.analytic.sphere_transport_reference`), mean angle (rad) over faces
-  with |U| > 0.1, the basis's best approximation, and the L² norm ratio; on the scan
+  with ``|U| > 0.1``, the basis's best approximation, and the L² norm ratio; on the scan
   U is its most Killing field, with no exact answer: the face-to-face variation of the
   result and its norm ratio.
 * ``connection_error_*``: the tangential connection Laplacian's first 15 eigenvalues
@@ -26,7 +26,7 @@ Conventions of the rows (all dimensionless but for the times and energies):
   Dirichlet energy.
 * ``energy_drift_*``: ``max |E(t)/E(0) − 1|`` of a random divergence-free state of RMS
   speed 1 (exponential-skew and RK45);
-  ``wall_flux``: the flow's largest normal component on the boundary edges over |U|.
+  ``wall_flux``: the flow's largest normal component on the boundary edges over ``|U|``.
 """
 
 from __future__ import annotations

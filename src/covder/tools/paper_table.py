@@ -2,7 +2,7 @@
 
 :data:`PAPER_VALUES` holds the paper's own numbers (constants of the paper, with the
 figure/section they come from and the analytic value); every "ours" number is read
-by :func:`build_paper_table` from the workflow's saved tables (results/tables/*.csv),
+by :func:`build_paper_table` from the workflow's saved tables (``results/tables/*.csv``),
 never typed here. :func:`to_markdown` renders the table as a pipe table.
 """
 

@@ -1,4 +1,4 @@
-"""Helpers of the Snakemake workflow (Snakefile, workflow/rules/*.smk), in plain Python so
+"""Helpers of the Snakemake workflow (Snakefile, ``workflow/rules/*.smk``), in plain Python so
 that they are tested (tests/test_workflow_helpers.py) and the rule files hold rules only.
 
 * :mod:`~covder.tools.workflow.targets`: the one list of the workflow's products
