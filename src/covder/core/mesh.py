@@ -78,8 +78,30 @@ def _sorted_half_edges(
 
 
 def cross_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``np.cross`` of two (m, 3) arrays, column by column: the same operations in the
-    same order (so the same bits), into a C-contiguous (m, 3) result."""
+    """``np.cross`` of two (m, 3) arrays, column by column.
+
+    The same operations in the same order as ``np.cross`` (so the same bits), into a
+    C-contiguous (m, 3) result.
+
+    Parameters
+    ----------
+    a, b : (m, 3) numpy.ndarray of float64
+        The row vectors.
+
+    Returns
+    -------
+    numpy.ndarray
+        (m, 3) float64, ``a[i] × b[i]`` per row.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.mesh import cross_rows
+    >>> a = np.random.default_rng(0).normal(size=(5, 3))
+    >>> b = np.random.default_rng(1).normal(size=(5, 3))
+    >>> bool(np.array_equal(cross_rows(a, b), np.cross(a, b)))
+    True
+    """
     out = np.empty(a.shape)
     a0, a1, a2 = a[:, 0], a[:, 1], a[:, 2]
     b0, b1, b2 = b[:, 0], b[:, 1], b[:, 2]
@@ -121,7 +143,32 @@ class MeshComponent:
     """One connected component of a :class:`Mesh` (:attr:`Mesh.components`).
 
     ``faces`` (k,) int64 are its face indices in the mesh, increasing; ``genus`` is
-    ``(2 - euler_characteristic - boundary_loops) / 2``; ``area`` in length² units."""
+    ``(2 - euler_characteristic - boundary_loops) / 2``; ``area`` in length² units.
+
+    Parameters
+    ----------
+    index : int
+        Its rank among the components (0: the most faces).
+    faces : (k,) numpy.ndarray of int64
+        Its face indices in the mesh, increasing.
+    n_vertices, n_edges, n_faces : int
+        Its counts.
+    boundary_loops : int
+        Its number of boundary loops (0 when closed).
+    euler_characteristic : int
+        V - E + F of the component.
+    genus : int
+        ``(2 - euler_characteristic - boundary_loops) / 2``.
+    area : float
+        Its area (length²).
+
+    Examples
+    --------
+    >>> from covder.shapes import two_spheres
+    >>> first = two_spheres(1).components[0]
+    >>> first.index, first.n_faces, first.genus, first.boundary_loops
+    (0, 80, 0, 0)
+    """
 
     index: int
     faces: NDArray[np.int64]
@@ -142,6 +189,9 @@ def _per_face_volume(v: NDArray[np.float64], f: NDArray[np.int64]) -> NDArray[np
 
 class Mesh:
     """A validated, consistently oriented triangle mesh.
+
+    Immutable after construction; derived quantities (areas, normals, the edge table,
+    the components) are computed once and cached.
 
     Parameters
     ----------
@@ -165,8 +215,31 @@ class Mesh:
     MeshError
         On wrong shapes or dtypes, non-finite coordinates, indices out of range, a
         face repeating a vertex, non-manifold edges, boundary edges when ``closed``
-        is True, inconsistent orientation, unreferenced vertices, non-manifold
-        vertices (faces forming more than one fan, e.g. bow-ties) or degenerate faces.
+        is True (:class:`OpenMeshError`; :class:`~covder.core.validation.UnweldedMeshError`
+        when coincident vertices explain them), inconsistent orientation, unreferenced
+        vertices, non-manifold vertices (faces forming more than one fan, e.g. bow-ties)
+        or degenerate faces.
+
+    Examples
+    --------
+    A tetrahedron given inward is turned outward:
+
+    >>> import numpy as np
+    >>> from covder import Mesh
+    >>> v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    >>> f = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    >>> tet = Mesh(v, f[:, ::-1])
+    >>> tet
+    Mesh(n_vertices=4, n_faces=4, n_edges=6, genus=0)
+    >>> round(tet.signed_volume, 6)
+    0.166667
+
+    An open surface needs ``closed=False``:
+
+    >>> Mesh(v, f[:3])
+    Traceback (most recent call last):
+    ...
+    covder.core.validation.OpenMeshError: the surface is open: 3 boundary edges ...
     """
 
     def __init__(
@@ -332,57 +405,210 @@ class Mesh:
     # ------------------------------------------------------------------ basic data
     @property
     def vertices(self) -> NDArray[np.float64]:
-        """(n, 3) float64 vertex positions (read-only)."""
+        """(n, 3) float64 vertex positions (read-only).
+
+        Returns
+        -------
+        numpy.ndarray
+            (n, 3) float64, not writeable.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.vertices.shape, mesh.vertices.flags.writeable
+        ((42, 3), False)
+        """
         return self._v
 
     @property
     def faces(self) -> NDArray[np.int64]:
-        """(m, 3) int64 vertex indices, consistently oriented (read-only)."""
+        """(m, 3) int64 vertex indices, consistently oriented (read-only).
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) int64, counter-clockwise seen from outside.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.faces.shape, mesh.faces.dtype
+        ((80, 3), dtype('int64'))
+        """
         return self._f
 
     @property
     def n_vertices(self) -> int:
+        """The number of vertices n.
+
+        Returns
+        -------
+        int
+            n.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.n_vertices
+        42
+        """
         return int(self._v.shape[0])
 
     @property
     def n_faces(self) -> int:
+        """The number of faces m.
+
+        Returns
+        -------
+        int
+            m.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.n_faces
+        80
+        """
         return int(self._f.shape[0])
 
     @property
     def n_edges(self) -> int:
+        """The number of edges E.
+
+        Returns
+        -------
+        int
+            E.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.n_edges
+        120
+        """
         return int(self._edges.shape[0])
 
     @property
     def edges(self) -> NDArray[np.int64]:
-        """(E, 2) int64 vertex pairs ``(a, b)`` with ``a < b``; orientation a -> b."""
+        """(E, 2) int64 vertex pairs ``(a, b)`` with ``a < b``; orientation a -> b.
+
+        Returns
+        -------
+        numpy.ndarray
+            (E, 2) int64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> e = mesh.edges
+        >>> e.shape, bool((e[:, 0] < e[:, 1]).all())
+        ((120, 2), True)
+        """
         return self._edges
 
     @property
     def face_edges(self) -> NDArray[np.int64]:
-        """(m, 3) int64: ``face_edges[f, k]`` is the edge opposite corner ``k`` of face ``f``."""
+        """(m, 3) int64: ``face_edges[f, k]`` is the edge opposite corner ``k`` of face ``f``.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) int64 edge indices.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> f, k = 0, 0
+        >>> a, b = sorted(mesh.faces[f, [1, 2]])
+        >>> mesh.edges[mesh.face_edges[f, k]].tolist() == [a, b]
+        True
+        """
         return self._face_edges
 
     @property
     def face_edge_signs(self) -> NDArray[np.int64]:
-        """(m, 3) ±1: orientation of ``face_edges`` relative to the face boundary."""
+        """(m, 3) ±1: orientation of ``face_edges`` relative to the face boundary.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) int64; +1 where the face runs along the edge a -> b.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> import numpy as np
+        >>> s = mesh.face_edge_signs
+        >>> sorted(np.unique(s).tolist()), int(s.sum())  # each edge once each way
+        ([-1, 1], 0)
+        """
         return self._face_edge_signs
 
     @property
     def edge_faces(self) -> NDArray[np.int64]:
-        """(E, 2) int64 faces of each edge; column 0 runs along the edge a -> b, column 1
-        against it; -1 marks a missing face on a boundary edge."""
+        """(E, 2) int64 faces of each edge.
+
+        Returns
+        -------
+        numpy.ndarray
+            (E, 2) int64; column 0 runs along the edge a -> b, column 1 against it; -1 marks a
+            missing face on a boundary edge.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.edge_faces.shape, int(mesh.edge_faces.min())
+        ((120, 2), 0)
+        """
         return self._edge_faces
 
     @property
     def euler_characteristic(self) -> int:
+        """The Euler characteristic χ = V - E + F.
+
+        Returns
+        -------
+        int
+            χ (2 on a sphere).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.euler_characteristic
+        2
+        """
         return self.n_vertices - self.n_edges + self.n_faces
 
     @property
     def genus(self) -> int:
-        """The total genus Σ gᵢ over the connected components: (2c - χ - b) / 2 with
-        c components and b boundary loops (``(2 - χ) / 2`` on a closed connected
-        surface); 2 · genus is the number of harmonic fields. Per component:
-        :attr:`components`."""
+        """The total genus Σ gᵢ over the connected components.
+
+        ``(2 - χ) / 2`` on a closed connected surface; 2 · genus is the number of harmonic
+        fields. Per component: :attr:`components`.
+
+        Returns
+        -------
+        int
+            (2c - χ - b) / 2 with c components and b boundary loops.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import torus
+        >>> mesh.genus, torus(0).genus
+        (0, 1)
+        """
         return (2 * self.n_components - self.euler_characteristic
                 - len(self.boundary_loops)) // 2
 
@@ -415,29 +641,101 @@ class Mesh:
 
     @property
     def n_components(self) -> int:
-        """The number of connected components."""
+        """The number of connected components.
+
+        Returns
+        -------
+        int
+            c ≥ 1.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import two_spheres
+        >>> mesh.n_components, two_spheres(1).n_components
+        (1, 2)
+        """
         return self._component_labels[0]
 
     @property
     def vertex_components(self) -> NDArray[np.int64]:
-        """(n,) int64 component of each vertex (the order of :attr:`components`)."""
+        """(n,) int64 component of each vertex (the order of :attr:`components`).
+
+        Returns
+        -------
+        numpy.ndarray
+            (n,) int64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import two_spheres
+        >>> import numpy as np
+        >>> np.bincount(two_spheres(1).vertex_components).tolist()
+        [42, 42]
+        """
         return self._component_labels[1]
 
     @property
     def face_components(self) -> NDArray[np.int64]:
-        """(m,) int64 component of each face: 0 is the component with the most faces
-        (ties: the one holding the lowest face index), then decreasing size."""
+        """(m,) int64 component of each face.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m,) int64: 0 is the component with the most faces (ties: the one holding the
+            lowest face index), then decreasing size.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import sphere_with_speck
+        >>> import numpy as np
+        >>> np.bincount(sphere_with_speck(1).face_components).tolist()
+        [80, 20]
+        """
         return self._component_labels[2]
 
     @cached_property
     def edge_components(self) -> NDArray[np.int64]:
-        """(E,) int64 component of each edge."""
+        """(E,) int64 component of each edge.
+
+        Returns
+        -------
+        numpy.ndarray
+            (E,) int64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import sphere_with_speck
+        >>> import numpy as np
+        >>> np.bincount(sphere_with_speck(1).edge_components).tolist()
+        [120, 30]
+        """
         return self.vertex_components[self._edges[:, 0]]
 
     @cached_property
     def components(self) -> tuple[MeshComponent, ...]:
-        """The connected components, largest first (:attr:`face_components`), each
-        with its faces, counts, boundary loops, Euler characteristic and genus."""
+        """The connected components, largest first (:attr:`face_components`).
+
+        Returns
+        -------
+        tuple of MeshComponent
+            Each with its faces, counts, boundary loops, Euler characteristic and genus.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import sphere_with_speck
+        >>> [(c.n_faces, c.genus) for c in sphere_with_speck(1).components]
+        [(80, 0), (20, 0)]
+        """
         c = self.n_components
         nv = np.bincount(self.vertex_components, minlength=c)
         ne = np.bincount(self.edge_components, minlength=c)
@@ -457,8 +755,31 @@ class Mesh:
         return tuple(out)
 
     def component_mesh(self, index: int) -> Mesh:
-        """Component ``index`` (of :attr:`components`) as a Mesh of its own: its faces
-        in their order, its vertices in theirs, closed if this mesh is."""
+        """Component ``index`` (of :attr:`components`) as a Mesh of its own.
+
+        Its faces in their order, its vertices in theirs, closed if this mesh is.
+
+        Parameters
+        ----------
+        index : int
+            The component, 0 ≤ index < :attr:`n_components`.
+
+        Returns
+        -------
+        Mesh
+            The component alone.
+
+        Raises
+        ------
+        ValueError
+            If ``index`` is out of range.
+
+        Examples
+        --------
+        >>> from covder.shapes import sphere_with_speck
+        >>> sphere_with_speck(1).component_mesh(1)
+        Mesh(n_vertices=12, n_faces=20, n_edges=30, genus=0)
+        """
         if not 0 <= int(index) < self.n_components:
             raise ValueError(f"component index must be in 0..{self.n_components - 1}; "
                              f"got {index}")
@@ -470,10 +791,25 @@ class Mesh:
 
     @cached_property
     def boundary_loops(self) -> tuple[NDArray[np.int64], ...]:
-        """The boundary as closed vertex loops, each (k,) int64 with the surface on
-        its left (the direction its faces run along it), starting at its smallest
-        vertex index; ordered longest first (then by first vertex).
-        Empty on a closed mesh."""
+        """The boundary as closed vertex loops; empty on a closed mesh.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Each (k,) int64 with the surface on its left (the direction its faces run along
+            it), starting at its smallest vertex index; ordered longest first (then by first
+            vertex).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import hemisphere
+        >>> mesh.boundary_loops
+        ()
+        >>> [len(loop) for loop in hemisphere(1).boundary_loops]
+        [8]
+        """
         open_edges = self.boundary_edges
         if open_edges.size == 0:
             return ()
@@ -505,15 +841,49 @@ class Mesh:
 
     @cached_property
     def boundary_edges(self) -> NDArray[np.int64]:
-        """(E_b,) int64 indices of the edges with one face (empty on a closed mesh)."""
+        """Indices of the edges with one face (empty on a closed mesh).
+
+        Returns
+        -------
+        numpy.ndarray
+            (E_b,) int64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import hemisphere
+        >>> mesh.boundary_edges.size, hemisphere(1).boundary_edges.size
+        (0, 8)
+        """
         ef = self._edge_faces
         return np.flatnonzero((ef[:, 0] < 0) | (ef[:, 1] < 0))
 
     def boundary_edge_normals(self) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-        """``(faces, normals)`` of :attr:`boundary_edges`: (E_b,) the face of each
-        boundary edge and (E_b, 3) the edge's unit normal in that face's plane
-        (``n_f × e``, up to orientation: the squared normal component of a field is
-        what uses it)."""
+        """``(faces, normals)`` of :attr:`boundary_edges`.
+
+        Each boundary edge's face and the edge's unit normal in that face's plane
+        (``n_f × e``, up to orientation: the squared normal component of a field is what
+        uses it).
+
+        Returns
+        -------
+        faces : numpy.ndarray
+            (E_b,) int64, the face of each boundary edge.
+        normals : numpy.ndarray
+            (E_b, 3) float64 unit vectors in the face planes, orthogonal to the edges.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.shapes import disk
+        >>> mesh = disk(2)
+        >>> f, nu = mesh.boundary_edge_normals()
+        >>> nu.shape, bool(np.allclose(np.abs(nu[:, :2]).sum(axis=1) > 0, True))
+        ((16, 3), True)
+        >>> bool(np.allclose(np.linalg.norm(nu, axis=1), 1.0))
+        True
+        """
         e = self.boundary_edges
         f = self._edge_faces[e].max(axis=1)
         d = self._v[self._edges[e, 1]] - self._v[self._edges[e, 0]]
@@ -522,14 +892,40 @@ class Mesh:
 
     @cached_property
     def boundary_vertex_mask(self) -> NDArray[np.bool_]:
-        """(n,) bool: the vertices on the boundary (all False on a closed mesh)."""
+        """(n,) bool: the vertices on the boundary (all False on a closed mesh).
+
+        Returns
+        -------
+        numpy.ndarray
+            (n,) bool.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> from covder.shapes import hemisphere
+        >>> int(mesh.boundary_vertex_mask.sum()), int(hemisphere(1).boundary_vertex_mask.sum())
+        (0, 8)
+        """
         mask = np.zeros(self.n_vertices, dtype=bool)
         for loop in self.boundary_loops:
             mask[loop] = True
         return mask
 
     def boundary_loop_lengths(self) -> NDArray[np.float64]:
-        """(b,) float64 length of each of :attr:`boundary_loops` (length units)."""
+        """The length of each of :attr:`boundary_loops` (length units).
+
+        Returns
+        -------
+        numpy.ndarray
+            (b,) float64, in the order of :attr:`boundary_loops`.
+
+        Examples
+        --------
+        >>> from covder.shapes import disk
+        >>> [round(float(x), 3) for x in disk(3).boundary_loop_lengths()]  # a 32-gon in the unit circle
+        [6.273]
+        """
         v = self._v
         return np.array([float(np.linalg.norm(v[np.roll(lp, -1)] - v[lp], axis=1).sum())
                          for lp in self.boundary_loops])
@@ -572,48 +968,169 @@ class Mesh:
 
     @property
     def face_neighbors(self) -> NDArray[np.int64]:
-        """(m, 3) int64: ``face_neighbors[f, k]`` is the face across the edge opposite
-        corner ``k`` of face ``f`` (the other face of ``face_edges[f, k]``); -1 on a
-        boundary edge."""
+        """(m, 3) int64 face across each edge of each face.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) int64: ``face_neighbors[f, k]`` is the other face of ``face_edges[f, k]``
+            (the edge opposite corner ``k``); -1 on a boundary edge.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> nb = mesh.face_neighbors
+        >>> nb.shape, int(nb.min())
+        ((80, 3), 0)
+        """
         return self._face_neighbors
 
     @cached_property
     def face_areas(self) -> NDArray[np.float64]:
-        """(m,) float64 triangle areas (length² units)."""
+        """(m,) float64 triangle areas (length² units).
+
+        Returns
+        -------
+        numpy.ndarray
+            (m,) float64, all positive.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> round(float(mesh.face_areas.sum()), 4)  # the unit sphere's 4π from below
+        11.6659
+        """
         return 0.5 * self.__dict__["_cross_norm"]
 
     @cached_property
     def face_normals(self) -> NDArray[np.float64]:
-        """(m, 3) float64 unit normals (outward on closed surfaces)."""
+        """(m, 3) float64 unit normals (outward on closed surfaces).
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) float64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> import numpy as np
+        >>> n = mesh.face_normals
+        >>> bool(np.allclose(np.linalg.norm(n, axis=1), 1)), bool((np.einsum("ij,ij->i", n, mesh.barycenters) > 0).all())
+        (True, True)
+        """
         return self._face_cross() / self.__dict__["_cross_norm"][:, None]
 
     @cached_property
     def barycenters(self) -> NDArray[np.float64]:
-        """(m, 3) float64 face barycenters."""
+        """(m, 3) float64 face barycenters.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) float64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> import numpy as np
+        >>> bool(np.allclose(mesh.barycenters, mesh.vertices[mesh.faces].mean(axis=1)))
+        True
+        """
         return self._v[self._f].mean(axis=1)
 
     @cached_property
     def edge_lengths(self) -> NDArray[np.float64]:
-        """(E,) float64 edge lengths."""
+        """(E,) float64 edge lengths.
+
+        Returns
+        -------
+        numpy.ndarray
+            (E,) float64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.edge_lengths.shape
+        (120,)
+        """
         return np.linalg.norm(self._v[self._edges[:, 1]] - self._v[self._edges[:, 0]], axis=1)
 
     @cached_property
     def edge_midpoints(self) -> NDArray[np.float64]:
-        """(E, 3) float64 edge midpoints."""
+        """(E, 3) float64 edge midpoints.
+
+        Returns
+        -------
+        numpy.ndarray
+            (E, 3) float64.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.edge_midpoints.shape
+        (120, 3)
+        """
         return 0.5 * (self._v[self._edges[:, 0]] + self._v[self._edges[:, 1]])
 
     @property
     def mean_edge_length(self) -> float:
-        """Mean edge length h (the abscissa of the paper's convergence plots)."""
+        """Mean edge length h (the abscissa of the paper's convergence plots).
+
+        Returns
+        -------
+        float
+            h (length units).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> round(mesh.mean_edge_length, 4)
+        0.5823
+        """
         return float(self.edge_lengths.mean())
 
     @property
     def total_area(self) -> float:
+        """The surface area, the sum of the face areas (length²).
+
+        Returns
+        -------
+        float
+            The area.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> round(mesh.total_area, 4)
+        11.6659
+        """
         return float(self.face_areas.sum())
 
     @cached_property
     def signed_volume(self) -> float:
-        """Enclosed volume (positive when normals point outward on a closed surface)."""
+        """Enclosed volume (positive when normals point outward on a closed surface).
+
+        Returns
+        -------
+        float
+            Σ p0 · (p1 × p2) / 6 over the faces (length³).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> round(mesh.signed_volume, 4)  # the unit ball's 4π/3 from below
+        3.6587
+        """
         v, f = self._v, self._f
         vt = np.ascontiguousarray(v.T)
         return _signed_volume(np.take(v, f[:, 0], axis=0), np.take(vt, f[:, 1], axis=1),
@@ -621,7 +1138,20 @@ class Mesh:
 
     @cached_property
     def cotangents(self) -> NDArray[np.float64]:
-        """(m, 3) float64 cotangent of each face's angle at corner k."""
+        """(m, 3) float64 cotangent of each face's angle at corner k.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) float64 (negative at obtuse corners).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> bool((mesh.cotangents > 0).all())  # the icosphere is acute
+        True
+        """
         p = self._v[self._f]
         out = np.empty((self.n_faces, 3))
         dbl = 2.0 * self.face_areas
@@ -632,7 +1162,27 @@ class Mesh:
         return out
 
     def project_to_faces(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Project an (m, 3) ambient field onto each face's plane."""
+        """Project an (m, 3) ambient field onto each face's plane.
+
+        Parameters
+        ----------
+        X : (m, 3) numpy.ndarray of float64
+            One ambient vector per face.
+
+        Returns
+        -------
+        numpy.ndarray
+            (m, 3) float64, ``X - ⟨X, n⟩ n`` per face (tangent to the faces).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> T = mesh.project_to_faces(np.tile([0.0, 0.0, 1.0], (mesh.n_faces, 1)))
+        >>> bool(np.allclose(np.einsum("ij,ij->i", T, mesh.face_normals), 0.0))
+        True
+        """
         n = self.face_normals
         return X - np.einsum("ij,ij->i", X, n)[:, None] * n
 
@@ -641,9 +1191,41 @@ class Mesh:
     ) -> NDArray[np.float64]:
         """Validate an (m, 3) face vector field: shape, finiteness, tangency.
 
-        Tangency is tested relative to the field's RMS magnitude: the normal
-        component may be at most ``rtol`` times it (round-off level for fields built
-        with :meth:`project_to_faces`).
+        Tangency is tested relative to the field's RMS magnitude: the normal component may
+        be at most ``rtol`` times it (round-off level for fields built with
+        :meth:`project_to_faces`).
+
+        Parameters
+        ----------
+        X : (m, 3) array_like
+            The face field.
+        name : str, default "field"
+            Its name in the error messages.
+        rtol : float, default 1e-6
+            The largest normal component allowed, relative to the RMS of |X|.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``X`` as (m, 3) float64.
+
+        Raises
+        ------
+        ValueError
+            On a wrong shape, non-finite values or a normal component above ``rtol``; the
+            message names the faces.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.check_face_field(mesh.project_to_faces(mesh.barycenters + 1.0)).shape
+        (80, 3)
+        >>> mesh.check_face_field(mesh.face_normals, "U")
+        Traceback (most recent call last):
+        ...
+        ValueError: U is not tangent to the faces: normal component up to 1.00e+00 of its RMS ...
         """
         X = np.asarray(X)
         if X.shape != (self.n_faces, 3):
@@ -667,6 +1249,37 @@ class Mesh:
         return X
 
     def check_face_function(self, f: NDArray, name: str = "function") -> NDArray[np.float64]:
+        """Validate an (m,) face function: shape and finiteness.
+
+        Parameters
+        ----------
+        f : (m,) array_like
+            One value per face.
+        name : str, default "function"
+            Its name in the error messages.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``f`` as (m,) float64.
+
+        Raises
+        ------
+        ValueError
+            On a wrong shape or non-finite values.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(1)
+        >>> mesh.check_face_function(np.ones(80)).dtype
+        dtype('float64')
+        >>> mesh.check_face_function(np.ones(3), "phi")
+        Traceback (most recent call last):
+        ...
+        ValueError: phi must have shape (80,); got (3,)
+        """
         f = np.asarray(f)
         if f.shape != (self.n_faces,):
             raise ValueError(f"{name} must have shape ({self.n_faces},); got {f.shape}")

@@ -36,7 +36,12 @@ def preload_tbb() -> None:
     """Map adobe-lagrange's TBB globally if lagrange is installed and pymeshlab not loaded.
 
     A no-op when pymeshlab is already imported (its TBB is then resident) or lagrange
-    is absent; it never imports either package.
+    is absent; it never imports either package. Safe to call any number of times.
+
+    Examples
+    --------
+    >>> from covder.core.meshlab import preload_tbb
+    >>> preload_tbb()  # returns None whatever is installed
     """
     if "pymeshlab" in sys.modules or "lagrange" in sys.modules:
         return
@@ -49,7 +54,20 @@ def preload_tbb() -> None:
 
 
 def pymeshlab_module() -> ModuleType:
-    """The ``pymeshlab`` module, imported after :func:`preload_tbb`."""
+    """The ``pymeshlab`` module, imported after :func:`preload_tbb`.
+
+    Returns
+    -------
+    types.ModuleType
+        ``pymeshlab``.
+
+    Examples
+    --------
+    >>> from covder.core.meshlab import pymeshlab_module
+    >>> pml = pymeshlab_module()
+    >>> pml.__name__, hasattr(pml, "MeshSet")
+    ('pymeshlab', True)
+    """
     preload_tbb()
     import pymeshlab
 
@@ -57,7 +75,31 @@ def pymeshlab_module() -> ModuleType:
 
 
 def mesh_from_meshset(ms) -> Mesh:
-    """The current mesh of a ``pymeshlab.MeshSet`` as a validated :class:`Mesh`."""
+    """The current mesh of a ``pymeshlab.MeshSet`` as a validated :class:`Mesh`.
+
+    Parameters
+    ----------
+    ms : pymeshlab.MeshSet
+        A mesh set with a current mesh (closed: the Mesh's default validation).
+
+    Returns
+    -------
+    Mesh
+        Its vertices (float64) and faces (int64), validated and oriented outward.
+
+    Raises
+    ------
+    MeshError
+        If the current mesh fails :class:`Mesh` validation.
+
+    Examples
+    --------
+    >>> from covder.core.meshlab import mesh_from_meshset, pymeshlab_module
+    >>> ms = pymeshlab_module().MeshSet()
+    >>> ms.create_sphere(subdiv=1)
+    >>> mesh_from_meshset(ms)
+    Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)
+    """
     m = ms.current_mesh()
     return Mesh(np.asarray(m.vertex_matrix(), dtype=np.float64),
                 np.asarray(m.face_matrix(), dtype=np.int64))

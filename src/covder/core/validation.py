@@ -21,28 +21,126 @@ WELD_TOLERANCE = 1e-4
 
 
 class MeshError(ValueError):
-    """A mesh failed validation; the message names the problem and where it is."""
+    """A mesh failed validation; the message names the problem and where it is.
+
+    A ``ValueError``, so callers that catch bad input generally catch it too.
+
+    Parameters
+    ----------
+    *args : str
+        The message (as for any exception).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder import Mesh, MeshError
+    >>> try:
+    ...     Mesh(np.zeros((3, 3)), [[0, 1, 1]])
+    ... except MeshError as exc:
+    ...     print(str(exc).split(";")[0])
+    faces 0 repeat a vertex (e.g. face 0 = [0, 1, 1])
+    """
 
 
 class OpenMeshError(MeshError):
-    """The mesh has boundary edges where a closed surface was required
-    (``Mesh(..., closed=True)``, or an operation that needs one)."""
+    """The mesh has boundary edges where a closed surface was required.
+
+    Raised by ``Mesh(..., closed=True)`` or an operation that needs a closed surface.
+
+    Parameters
+    ----------
+    *args : str
+        The message (as for any exception).
+
+    Examples
+    --------
+    >>> from covder import Mesh, OpenMeshError
+    >>> from covder.shapes import hemisphere
+    >>> h = hemisphere(1)
+    >>> try:
+    ...     Mesh(h.vertices, h.faces)
+    ... except OpenMeshError as exc:
+    ...     print(str(exc).split(";")[0])
+    the surface is open: 8 boundary edges (e.g. edge 0 between vertices 0 and 5)
+    """
 
 
 class UnweldedMeshError(OpenMeshError):
-    """The mesh is open because coincident vertices are not merged (an unwelded export:
-    every face with its own vertices); welding (``repair=True``) closes it."""
+    """The mesh is open because coincident vertices are not merged.
+
+    An unwelded export: every face with its own vertices; welding (``repair=True``)
+    closes it.
+
+    Parameters
+    ----------
+    *args : str
+        The message (as for any exception).
+
+    Examples
+    --------
+    >>> from covder import Mesh
+    >>> from covder.core.validation import UnweldedMeshError
+    >>> from covder.shapes import icosphere
+    >>> from covder.shapes.defects import unwelded
+    >>> v, f = unwelded(icosphere(0))
+    >>> try:
+    ...     Mesh(v, f)
+    ... except UnweldedMeshError as exc:
+    ...     print("coincide" in str(exc))
+    True
+    """
 
 
 def repair_hint(does: str) -> str:
-    """The end of a message for a defect that the repair fixes: what it does."""
+    """The end of a message for a defect that the repair fixes: what it does.
+
+    Parameters
+    ----------
+    does : str
+        What the repair does to the defect ("removes them").
+
+    Returns
+    -------
+    str
+        ``"; load_mesh(path, repair=True) or covder check MESH --repair OUT " + does``.
+
+    Examples
+    --------
+    >>> from covder.core.validation import repair_hint
+    >>> repair_hint("removes them")
+    '; load_mesh(path, repair=True) or covder check MESH --repair OUT removes them'
+    """
     return f"; load_mesh(path, repair=True) or covder check MESH --repair OUT {does}"
 
 
 def coincident_vertices(v: NDArray[np.float64], f: NDArray[np.int64],
                         tolerance: float = WELD_TOLERANCE) -> int:
-    """How many vertices lie within ``tolerance`` times the mean face-edge length of
-    a vertex of lower index (the vertices welding would remove)."""
+    """How many vertices lie within ``tolerance`` × the mean face-edge length of a vertex
+    of lower index (the vertices welding would remove).
+
+    Parameters
+    ----------
+    v : (n, 3) numpy.ndarray of float64
+        Vertex positions.
+    f : (m, 3) numpy.ndarray of int64
+        Faces (for the mean edge length).
+    tolerance : float, default WELD_TOLERANCE
+        Relative to the mean face-edge length.
+
+    Returns
+    -------
+    int
+        The number of vertices that coincide with an earlier one.
+
+    Examples
+    --------
+    >>> from covder.core.validation import coincident_vertices
+    >>> from covder.shapes import icosphere
+    >>> from covder.shapes.defects import unwelded
+    >>> s = icosphere(0)
+    >>> coincident_vertices(s.vertices, s.faces), coincident_vertices(*unwelded(s))
+    (0, 48)
+    """
     from scipy.spatial import cKDTree
 
     h = float(np.linalg.norm(v[f[:, [1, 2, 0]]] - v[f], axis=2).mean())
@@ -50,7 +148,28 @@ def coincident_vertices(v: NDArray[np.float64], f: NDArray[np.int64],
     return int(np.unique(pairs.max(axis=1)).size) if pairs.size else 0
 
 def id_list(ids: NDArray, limit: int = 5) -> str:
-    """The first ``limit`` ids, comma-separated, and how many there are in all."""
+    """The first ``limit`` ids, comma-separated, and how many there are in all.
+
+    Parameters
+    ----------
+    ids : array_like of int
+        The ids (any shape; flattened).
+    limit : int, default 5
+        How many to show.
+
+    Returns
+    -------
+    str
+        E.g. ``"3, 4, 5, 6, 7, ... (10 in all)"``.
+
+    Examples
+    --------
+    >>> from covder.core.validation import id_list
+    >>> id_list([4, 8])
+    '4, 8'
+    >>> id_list(range(10))
+    '0, 1, 2, 3, 4, ... (10 in all)'
+    """
     ids = np.asarray(ids).ravel()
     shown = ", ".join(str(int(i)) for i in ids[:limit])
     return shown + (f", ... ({ids.size} in all)" if ids.size > limit else "")
@@ -58,8 +177,42 @@ def id_list(ids: NDArray, limit: int = 5) -> str:
 
 def validated_arrays(vertices: NDArray, faces: NDArray
                      ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """Own C-contiguous float64 / int64 copies of the vertex and face arrays, after
-    checking shapes, dtypes, finite coordinates, index range and repeated vertices."""
+    """Own C-contiguous float64 / int64 copies of the vertex and face arrays, checked.
+
+    Checks shapes, dtypes (float faces holding whole numbers are accepted), finite
+    coordinates, index range and faces repeating a vertex.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array_like
+        Vertex positions, n ≥ 3.
+    faces : (m, 3) array_like
+        Vertex indices of the triangles, m ≥ 1.
+
+    Returns
+    -------
+    vertices : numpy.ndarray
+        (n, 3) float64 copy.
+    faces : numpy.ndarray
+        (m, 3) int64 copy.
+
+    Raises
+    ------
+    MeshError
+        On any failed check; the message names the offending vertices or faces.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.validation import validated_arrays
+    >>> v, f = validated_arrays([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0.0, 1.0, 2.0]])
+    >>> v.dtype, f.dtype
+    (dtype('float64'), dtype('int64'))
+    >>> validated_arrays(np.zeros((3, 3)), [[0, 1, 3]])
+    Traceback (most recent call last):
+    ...
+    covder.core.validation.MeshError: faces 0 index vertices outside 0..2
+    """
     try:
         v = np.asarray(vertices)
         f = np.asarray(faces)
@@ -104,8 +257,28 @@ def validated_arrays(vertices: NDArray, faces: NDArray
 
 
 def duplicate_faces(f: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """(duplicates, originals): faces with the vertex set of an earlier face (either
-    orientation) and that earlier face, both (d,) int64 in increasing duplicate order."""
+    """Faces with the vertex set of an earlier face (either orientation), and that face.
+
+    Parameters
+    ----------
+    f : (m, 3) numpy.ndarray of int64
+        The faces.
+
+    Returns
+    -------
+    duplicates : numpy.ndarray
+        (d,) int64, increasing.
+    originals : numpy.ndarray
+        (d,) int64, the earlier face each duplicate repeats.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.validation import duplicate_faces
+    >>> dup, orig = duplicate_faces(np.array([[0, 1, 2], [1, 2, 3], [2, 1, 0]]))
+    >>> dup.tolist(), orig.tolist()
+    ([2], [0])
+    """
     key = np.sort(f, axis=1)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     orig = first[inv.ravel()]
@@ -116,8 +289,59 @@ def duplicate_faces(f: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np
 def general_topology(n: int, closed: bool, order: NDArray[np.int64], skey: NDArray[np.int64],
                      pos: NDArray[np.bool_], signs: NDArray[np.int64],
                      faces: NDArray[np.int64]) -> tuple[NDArray, ...]:
-    """The edge table of any mesh, raising on duplicate faces and non-manifold edges,
-    boundary edges (when ``closed``) and inconsistent orientation, in that order."""
+    """The edge table of any mesh, raising on its combinatorial defects.
+
+    The general (slow) path of :class:`~covder.core.mesh.Mesh` construction, taken when
+    the sorted half-edge keys are not a closed, consistently oriented manifold: it
+    raises on duplicate faces and non-manifold edges, boundary edges (when ``closed``)
+    and inconsistent orientation, in that order.
+
+    Parameters
+    ----------
+    n : int
+        The number of vertices.
+    closed : bool
+        Refuse boundary edges.
+    order : (3m,) numpy.ndarray of int64
+        The half-edges sorted by key (half-edge ``3 f + k`` is opposite corner k of f).
+    skey : (3m,) numpy.ndarray of int64
+        Their sorted keys ``min * n + max``.
+    pos : (3m,) numpy.ndarray of bool
+        Whether each half-edge runs along its edge's orientation (a -> b).
+    signs : (m, 3) numpy.ndarray of int64
+        ±1, ``pos`` as signs.
+    faces : (m, 3) numpy.ndarray of int64
+        The faces (for the duplicate-face message).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(edges (E, 2), face_edges (3m,), edge_faces (E, 2), neighbours (3m,),
+        twins (3m,), one half-edge per edge (E,))``; -1 marks a missing face or twin.
+
+    Raises
+    ------
+    MeshError
+        Duplicate faces, non-manifold edges, inconsistent orientation.
+    OpenMeshError
+        Boundary edges when ``closed``.
+
+    Examples
+    --------
+    A single triangle: three boundary edges, each with one face.
+
+    >>> import numpy as np
+    >>> from covder.core.validation import general_topology
+    >>> f = np.array([[0, 1, 2]])
+    >>> tail, head = f[:, [1, 2, 0]].ravel(), f[:, [2, 0, 1]].ravel()
+    >>> key = np.minimum(tail, head) * 3 + np.maximum(tail, head)
+    >>> order = np.argsort(key, kind="stable")
+    >>> pos = tail < head
+    >>> out = general_topology(3, False, order, key[order], pos,
+    ...                        np.where(pos, 1, -1).reshape(1, 3), f)
+    >>> out[0].tolist(), out[2].tolist()
+    ([[0, 1], [0, 2], [1, 2]], [[0, -1], [-1, 0], [0, -1]])
+    """
     nh = order.size
     step = skey[1:] != skey[:-1]
     first = np.flatnonzero(np.r_[True, step])
@@ -169,8 +393,37 @@ def general_topology(n: int, closed: bool, order: NDArray[np.int64], skey: NDArr
 
 
 def check_vertex_fans(m: int, twin: NDArray, tail: NDArray, deg: NDArray) -> None:
-    """Raise :class:`MeshError` on vertices whose faces form more than one fan (m faces;
-    twin, tail per half-edge, deg per vertex)."""
+    """Raise :class:`MeshError` on vertices whose faces form more than one fan.
+
+    The faces around a manifold vertex form one fan (a cycle, or a path from a boundary
+    edge); a bow-tie vertex joins two or more.
+
+    Parameters
+    ----------
+    m : int
+        The number of faces.
+    twin : (3m,) numpy.ndarray of int64
+        The opposite half-edge of each half-edge (-1 on the boundary).
+    tail : (3m,) numpy.ndarray of int64
+        The vertex each half-edge leaves.
+    deg : (n,) numpy.ndarray of int64
+        The number of faces at each vertex.
+
+    Raises
+    ------
+    MeshError
+        Naming the non-manifold vertices and their fan counts.
+
+    Examples
+    --------
+    >>> from covder import Mesh, MeshError
+    >>> from covder.shapes.defects import bow_tie
+    >>> try:
+    ...     Mesh(*bow_tie(0))
+    ... except MeshError as exc:
+    ...     print(str(exc).split(":")[0])
+    non-manifold vertices 4
+    """
     # The faces around a manifold vertex form one fan. Around vertex v, the
     # outgoing half-edge h is followed by rot(h) = twin(prev(h)), prev(h) being the
     # half-edge before h in its face (it ends at v). rot is injective; its orbits
@@ -227,7 +480,28 @@ def check_vertex_fans(m: int, twin: NDArray, tail: NDArray, deg: NDArray) -> Non
 
 
 def check_duplicate_faces(faces: NDArray[np.int64]) -> None:
-    """Raise :class:`MeshError` naming the faces that repeat an earlier face's vertices."""
+    """Raise :class:`MeshError` naming the faces that repeat an earlier face's vertices.
+
+    Parameters
+    ----------
+    faces : (m, 3) numpy.ndarray of int64
+        The faces.
+
+    Raises
+    ------
+    MeshError
+        If any face has the vertex set of an earlier one (either orientation).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.validation import check_duplicate_faces
+    >>> check_duplicate_faces(np.array([[0, 1, 2], [1, 2, 3]]))  # none: returns None
+    >>> check_duplicate_faces(np.array([[0, 1, 2], [2, 0, 1]]))
+    Traceback (most recent call last):
+    ...
+    covder.core.validation.MeshError: duplicate faces 1: e.g. face 1 has the vertices of face 0 ...
+    """
     dup, orig = duplicate_faces(faces)
     if dup.size:
         raise MeshError(
