@@ -47,7 +47,7 @@ _MAX_ZERO_HOPS = 12
 
 @dataclass
 class FlowLines:
-    """Traced flow lines.
+    """Traced flow lines (what :func:`trace` returns); ``len()`` is the number of lines.
 
     Attributes
     ----------
@@ -63,6 +63,26 @@ class FlowLines:
         Arc length at each point.
     stops : list of str
         Why each line stopped (one of :data:`STOP_REASONS`).
+    seed_faces : (s,) int64
+        The face each line started in.
+
+    Parameters
+    ----------
+    lines, faces, times, lengths, stops, seed_faces
+        The attributes above.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.flowlines import trace
+    >>> from covder.shapes import disk
+    >>> mesh = disk(2)  # the flat unit disk, 64 faces
+    >>> X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))  # constant: straight lines
+    >>> lines = trace(mesh, X, [40])  # from the barycenter (0.083, 0.083, 0) of face 40
+    >>> len(lines), lines.stops
+    (1, ['boundary'])
+    >>> lines.lines[0].shape, round(float(lines.lengths[0][-1]), 4)
+    ((8, 3), 0.9001)
     """
 
     lines: list[NDArray[np.float64]]
@@ -76,25 +96,106 @@ class FlowLines:
         return len(self.lines)
 
     def point_faces(self, i: int) -> NDArray[np.int64]:
-        """(n_i,) a face holding each point of line ``i`` (the face it was reached in;
-        the seed's face for the seed): ``[f_0, f_0, f_1, ..., f_{n-2}]``."""
+        """A face holding each point of line ``i``: ``[f_0, f_0, f_1, ..., f_{n-2}]``.
+
+        The face a point was reached in; the seed's face for the seed.
+
+        Parameters
+        ----------
+        i : int
+            The line.
+
+        Returns
+        -------
+        numpy.ndarray
+            (n_i,) int64.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.core.flowlines import trace
+        >>> from covder.shapes import disk
+        >>> mesh = disk(2)  # the flat unit disk, 64 faces
+        >>> X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))  # constant: straight lines
+        >>> lines = trace(mesh, X, [40])  # from the barycenter (0.083, 0.083, 0) of face 40
+        >>> lines.point_faces(0).tolist()
+        [40, 40, 56, 8, 28, 32, 48, 0]
+        """
         f = self.faces[i]
         if f.size == 0:
             return np.full(len(self.lines[i]), self.seed_faces[i], dtype=np.int64)
         return np.concatenate([f[:1], f])
 
     def joined(self, min_points: int = 2) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-        """All lines with at least ``min_points`` points in one (n, 3) array separated by
-        NaN rows, and the matching (n,) faces (-1 on separators) — the storage format of
-        the experiments' plotting arrays."""
+        """All lines with at least ``min_points`` points in one NaN-separated array.
+
+        The storage format of the experiments' plotting arrays (:func:`join_polylines`).
+
+        Parameters
+        ----------
+        min_points : int, default 2
+            Shorter lines are left out.
+
+        Returns
+        -------
+        points : numpy.ndarray
+            (n, 3) float64, the lines one after the other, NaN rows between them.
+        faces : numpy.ndarray
+            (n,) int64, the face of each point, -1 on the separators.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.core.flowlines import trace
+        >>> from covder.shapes import disk
+        >>> mesh = disk(2)  # the flat unit disk, 64 faces
+        >>> X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))  # constant: straight lines
+        >>> lines = trace(mesh, X, [40])  # from the barycenter (0.083, 0.083, 0) of face 40
+        >>> two = trace(mesh, X, [40, 0])
+        >>> points, faces = two.joined()
+        >>> points.shape, int(np.isnan(points[:, 0]).sum()), int((faces == -1).sum())
+        ((11, 3), 1, 1)
+        """
         return join_polylines([(p, self.point_faces(i)) for i, p in enumerate(self.lines)
                                if len(p) >= min_points])
 
     def sample(self, i: int, times: NDArray[np.float64]
                ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-        """Points of line ``i`` at flow times ``times`` (within the traced range; the
-        position is linear in time inside each segment): ``(faces (s,), points (s, 3))``,
-        ready to seed :func:`trace`."""
+        """Points of line ``i`` at flow times ``times``, ready to seed :func:`trace`.
+
+        Within the traced range; the position is linear in time inside each segment.
+
+        Parameters
+        ----------
+        i : int
+            The line.
+        times : (s,) array_like of float
+            Flow times in the line's range (negative for a backward line).
+
+        Returns
+        -------
+        faces : numpy.ndarray
+            (s,) int64, the face of each point.
+        points : numpy.ndarray
+            (s, 3) float64.
+
+        Raises
+        ------
+        ValueError
+            If a time lies outside the traced range.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.core.flowlines import trace
+        >>> from covder.shapes import disk
+        >>> mesh = disk(2)  # the flat unit disk, 64 faces
+        >>> X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))  # constant: straight lines
+        >>> lines = trace(mesh, X, [40])  # from the barycenter (0.083, 0.083, 0) of face 40
+        >>> faces, points = lines.sample(0, [0.0, 0.25])  # |X| = 1: time is length
+        >>> faces.tolist(), np.round(points[:, 0], 4).tolist()
+        ([40, 8], [0.0833, 0.3333])
+        """
         tt = self.times[i]
         s = np.asarray(times, dtype=np.float64)
         sgn = 1.0 if tt[-1] >= tt[0] else -1.0
@@ -114,8 +215,28 @@ class FlowLines:
 
 def join_polylines(parts: Sequence[tuple[NDArray, NDArray]]
                    ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """Join ``(points (n_i, 3), faces (n_i,))`` pairs into one NaN-separated (n, 3)
-    array and its (n,) faces (-1 on the separators)."""
+    """Join ``(points, faces)`` pairs into one NaN-separated array and its faces.
+
+    Parameters
+    ----------
+    parts : sequence of (points, faces)
+        Each polyline's (n_i, 3) points and (n_i,) faces.
+
+    Returns
+    -------
+    points : numpy.ndarray
+        (n, 3) float64, NaN rows between the parts (none after the last).
+    faces : numpy.ndarray
+        (n,) int64, -1 on the separators.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.flowlines import join_polylines
+    >>> points, faces = join_polylines([(np.zeros((2, 3)), [0, 0]), (np.ones((3, 3)), [1, 1, 1])])
+    >>> points.shape, faces.tolist()
+    ((6, 3), [0, 0, -1, 1, 1, 1])
+    """
     if not parts:
         return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
     pts, fcs = [], []
@@ -127,8 +248,35 @@ def join_polylines(parts: Sequence[tuple[NDArray, NDArray]]
 
 def barycentric_coordinates(mesh: Mesh, faces: NDArray[np.int64],
                             points: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(s, 3) barycentric coordinates of points (s, 3) in the given faces (s,) after
-    orthogonal projection onto each face's plane (they sum to one)."""
+    """(s, 3) barycentric coordinates of points in the given faces.
+
+    After orthogonal projection onto each face's plane; they sum to one.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The triangle mesh.
+    faces : (s,) numpy.ndarray of int64
+        One face per point.
+    points : (s, 3) numpy.ndarray of float64
+        The points.
+
+    Returns
+    -------
+    numpy.ndarray
+        (s, 3) float64, the coordinates of each point for its face's corners.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.flowlines import barycentric_coordinates
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(1)
+    >>> f = np.array([0, 1])
+    >>> lam = barycentric_coordinates(mesh, f, mesh.vertices[mesh.faces[f, 0]])
+    >>> np.round(lam, 12).tolist()  # a face's first corner
+    [[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+    """
     g = barycentric_gradients(mesh)[faces]  # (s, k, 3)
     d = points - mesh.barycenters[faces]
     return 1.0 / 3.0 + np.einsum("skc,sc->sk", g, d)
@@ -136,8 +284,36 @@ def barycentric_coordinates(mesh: Mesh, faces: NDArray[np.int64],
 
 def seed_faces(mesh: Mesh, count: int, rng: np.random.Generator | int | None = None
                ) -> NDArray[np.int64]:
-    """``count`` face indices drawn with probability proportional to area (uniform
-    on the surface), with replacement. ``rng``: a Generator or a seed."""
+    """``count`` face indices drawn with probability proportional to area, with replacement.
+
+    Uniform on the surface.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The triangle mesh.
+    count : int
+        How many faces (≥ 0).
+    rng : numpy.random.Generator or int, optional
+        A generator or a seed (None: fresh entropy).
+
+    Returns
+    -------
+    numpy.ndarray
+        (count,) int64 face indices.
+
+    Raises
+    ------
+    ValueError
+        If ``count`` is negative.
+
+    Examples
+    --------
+    >>> from covder.core.flowlines import seed_faces
+    >>> from covder.shapes import icosphere
+    >>> seed_faces(icosphere(2), 4, rng=0).tolist()
+    [203, 85, 12, 4]
+    """
     if int(count) < 0:
         raise ValueError(f"count must be non-negative; got {count}")
     rng = np.random.default_rng(rng)
@@ -147,8 +323,33 @@ def seed_faces(mesh: Mesh, count: int, rng: np.random.Generator | int | None = N
 
 def seed_points(mesh: Mesh, count: int, rng: np.random.Generator | int | None = None
                 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-    """``count`` points uniform on the surface: ``(faces (count,), points (count, 3))``
-    (area-weighted faces, uniform points inside each)."""
+    """``count`` points uniform on the surface (area-weighted faces, uniform points inside each).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The triangle mesh.
+    count : int
+        How many points (≥ 0).
+    rng : numpy.random.Generator or int, optional
+        A generator or a seed (None: fresh entropy).
+
+    Returns
+    -------
+    faces : numpy.ndarray
+        (count,) int64.
+    points : numpy.ndarray
+        (count, 3) float64, each on its face.
+
+    Examples
+    --------
+    >>> from covder.core.flowlines import barycentric_coordinates, seed_points
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> faces, points = seed_points(mesh, 3, rng=0)
+    >>> points.shape, bool((barycentric_coordinates(mesh, faces, points) >= 0).all())
+    ((3, 3), True)
+    """
     rng = np.random.default_rng(rng)
     f = seed_faces(mesh, count, rng)
     r1, r2 = rng.random(int(count)), rng.random(int(count))
@@ -206,31 +407,58 @@ def trace(
 ) -> FlowLines:
     """Flow lines of the piecewise-constant face field ``X`` from ``seeds``.
 
+    Exact in barycentric coordinates (module docstring): every crossing point lies on
+    its edge; a line stops at a boundary, a zero of the field, a sink, a vertex it
+    cannot leave, its seed face (``stop_on_return``) or a limit.
+
     Parameters
     ----------
-    mesh : Mesh (open or closed)
-    X : (m, 3) float64
+    mesh : Mesh
+        The triangle mesh (open or closed).
+    X : (m, 3) numpy.ndarray of float64
         Face field tangent to the faces (checked).
-    seeds : (s,) int face indices (start at barycenters), or a pair
-        ``(faces (s,), points (s, 3))`` of points on those faces.
+    seeds : (s,) int, or (faces (s,), points (s, 3))
+        Face indices (the lines start at their barycenters), or a pair of faces and
+        points on those faces.
     step_length : float, optional
         Cap on one segment's length (adds points inside large faces, e.g. for even
         sampling); None: one segment per face crossed.
-    max_steps : int
+    max_steps : int, default 200
         Maximum number of segments per line.
-    max_length, max_time : float
+    max_length, max_time : float, default inf
         Stop after this arc length / flow time (the last segment is cut to fit).
-    direction : +1 or -1
+    direction : {1, -1}
         Trace along X or against it (backward in time).
     min_norm : float, optional
         Faces with ``|X| <= min_norm`` are singular; default ``1e-6 max |X|``.
-    stop_on_return : bool
+    stop_on_return : bool, default False
         Stop a line that re-enters its seed face (closed flow lines).
 
     Returns
     -------
-    FlowLines with ``lines`` (n_i, 3), ``faces`` (n_i - 1,), ``times``, ``lengths``,
-    ``stops``.
+    FlowLines
+        With ``lines`` (n_i, 3), ``faces`` (n_i - 1,), ``times``, ``lengths``, ``stops``.
+
+    Raises
+    ------
+    ValueError
+        On a field that is not a tangent face field, bad seeds (out of range, points off
+        their faces), a direction other than ±1, or non-positive limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.flowlines import trace
+    >>> from covder.shapes import disk
+    >>> mesh = disk(2)  # the flat unit disk, 64 faces
+    >>> X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))  # constant: straight lines
+    >>> lines = trace(mesh, X, [40])  # from the barycenter (0.083, 0.083, 0) of face 40
+    >>> lines.stops, np.round(lines.lines[0][-1], 4).tolist()
+    (['boundary'], [0.9834, 0.0833, 0.0])
+    >>> bool(np.allclose(lines.lines[0][:, 1], 1 / 12))  # a straight line along x
+    True
+    >>> trace(mesh, X, [40], max_length=0.25).stops
+    ['length']
     """
     X = mesh.check_face_field(X, "X")
     if direction not in (1, -1, 1.0, -1.0):
@@ -424,10 +652,46 @@ def _cross(ctx: _Field, st: _Lines, ii: NDArray[np.int64], fc: NDArray[np.int64]
 
 def trace_both_ways(mesh: Mesh, X: NDArray[np.float64], seeds, step_length=None,
                     max_steps: int = 200, **kwargs) -> tuple[NDArray, NDArray]:
-    """Trace forward and backward from each seed and join the halves: the
-    NaN-separated ``(points (n, 3), faces (n,))`` of :func:`join_polylines`, one
-    polyline per seed (lines of a single point dropped). ``kwargs`` go to
-    :func:`trace` (except ``direction``)."""
+    """Trace forward and backward from each seed and join the halves.
+
+    The NaN-separated ``(points (n, 3), faces (n,))`` of :func:`join_polylines`, one
+    polyline per seed (lines of a single point dropped).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The triangle mesh.
+    X : (m, 3) numpy.ndarray of float64
+        Face field tangent to the faces.
+    seeds : (s,) int, or (faces (s,), points (s, 3))
+        As for :func:`trace`.
+    step_length : float, optional
+        As for :func:`trace`.
+    max_steps : int, default 200
+        Per direction.
+    **kwargs
+        Further keywords of :func:`trace` (except ``direction``).
+
+    Returns
+    -------
+    points : numpy.ndarray
+        (n, 3) float64, the polylines from the backward end to the forward end.
+    faces : numpy.ndarray
+        (n,) int64, -1 on the separators.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core.flowlines import trace
+    >>> from covder.shapes import disk
+    >>> mesh = disk(2)  # the flat unit disk, 64 faces
+    >>> X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))  # constant: straight lines
+    >>> lines = trace(mesh, X, [40])  # from the barycenter (0.083, 0.083, 0) of face 40
+    >>> from covder.core.flowlines import trace_both_ways
+    >>> points, faces = trace_both_ways(mesh, X, [40])
+    >>> np.round(points[[0, -1], 0], 4).tolist()  # rim to rim through the seed
+    [-0.9834, 0.9834]
+    """
     fwd = trace(mesh, X, seeds, step_length, max_steps, direction=1.0, **kwargs)
     bwd = trace(mesh, X, seeds, step_length, max_steps, direction=-1.0, **kwargs)
     parts = []

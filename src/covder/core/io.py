@@ -34,7 +34,36 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None) -> Iterator[
     """Yield a temporary path next to ``path``; rename it onto ``path`` on success.
 
     The temporary keeps the destination's extension (writers such as pymeshlab and
-    matplotlib choose the format from it). On error it is removed.
+    matplotlib choose the format from it) and gets ordinary file permissions. On error
+    it is removed and ``path`` is left as it was: a killed process never leaves a
+    half-written file under the final name.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The destination; its folder is created if missing.
+    suffix : str, optional
+        The temporary's extension (default: ``path``'s last suffix).
+
+    Yields
+    ------
+    str
+        The temporary path to write to.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from covder.core.io import atomic_path
+    >>> folder = tempfile.mkdtemp()
+    >>> target = os.path.join(folder, "out.txt")
+    >>> with atomic_path(target) as tmp:
+    ...     with open(tmp, "w") as fh:
+    ...         _ = fh.write("done")
+    ...     print(os.path.exists(target))
+    False
+    >>> from pathlib import Path
+    >>> Path(target).read_text()
+    'done'
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -54,22 +83,100 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None) -> Iterator[
 
 
 def save_npz(path: str | os.PathLike, *, compress: bool = True, **arrays) -> None:
-    """Write arrays to an ``.npz`` atomically (compressed unless told otherwise:
-    large bases are faster to write and read raw)."""
+    """Write arrays to an ``.npz`` atomically (:func:`atomic_path`).
+
+    Compressed unless told otherwise: large bases are faster to write and read raw.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The destination file.
+    compress : bool, default True
+        ``numpy.savez_compressed`` or ``numpy.savez``.
+    **arrays : array_like
+        The arrays, by name.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> from covder.core.io import load_npz, save_npz
+    >>> path = os.path.join(tempfile.mkdtemp(), "a.npz")
+    >>> save_npz(path, x=np.arange(3), level=2)
+    >>> sorted(load_npz(path))
+    ['level', 'x']
+    """
     with atomic_path(path, suffix=".npz") as tmp:
         (np.savez_compressed if compress else np.savez)(tmp, **arrays)
 
 
 def load_npz(path: str | os.PathLike) -> dict[str, np.ndarray]:
-    """Read every array of an ``.npz`` into a dict (0-d arrays become Python scalars)."""
+    """Read every array of an ``.npz`` into a dict (0-d arrays become Python scalars).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (no pickled objects are read).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray or scalar
+        Each array by name.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> from covder.core.io import load_npz, save_npz
+    >>> path = os.path.join(tempfile.mkdtemp(), "a.npz")
+    >>> save_npz(path, x=np.arange(3), level=2)
+    >>> data = load_npz(path)
+    >>> data["x"].tolist(), data["level"]
+    ([0, 1, 2], 2)
+    """
     with np.load(path, allow_pickle=False) as z:
         return {k: (z[k].item() if z[k].ndim == 0 else z[k]) for k in z.files}
 
 
 def read_mesh_arrays(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, int]:
-    """``(vertices (n, 3) float64, faces (m, 3) int64, removed)`` of a mesh file in any
-    format pymeshlab reads, unreferenced vertices removed (``removed`` of them; logged),
-    not validated. MeshError: missing, empty or unreadable file, no faces."""
+    """The arrays of a mesh file in any format pymeshlab reads, not validated.
+
+    Unreferenced vertices are removed (logged).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The mesh file.
+
+    Returns
+    -------
+    vertices : numpy.ndarray
+        (n, 3) float64.
+    faces : numpy.ndarray
+        (m, 3) int64.
+    removed : int
+        The number of unreferenced vertices removed.
+
+    Raises
+    ------
+    MeshError
+        Missing, empty or unreadable file, or a file with no faces.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from covder.core.io import read_mesh_arrays, save_mesh
+    >>> from covder.shapes import icosphere
+    >>> path = os.path.join(tempfile.mkdtemp(), "s.ply")
+    >>> save_mesh(icosphere(1), path)
+    >>> v, f, removed = read_mesh_arrays(path)
+    >>> v.shape, f.shape, removed
+    ((42, 3), (80, 3), 0)
+    >>> read_mesh_arrays(path + ".missing")
+    Traceback (most recent call last):
+    ...
+    covder.core.validation.MeshError: ...: no such file
+    """
     path = Path(path)
     if not path.exists():
         raise MeshError(f"{path}: no such file")
@@ -109,24 +216,47 @@ def load_mesh(
 
     Parameters
     ----------
-    closed : bool
+    path : str or os.PathLike
+        The mesh file (.ply, .obj, .off, .stl, ...).
+    closed : bool, default True
         Require a closed surface (:class:`~covder.core.mesh.Mesh`).
-    components : "all" or "largest"
+    components : {"all", "largest"}, default "all"
         Keep every connected component, or only the one with the most faces (the
         others are dropped, and a log message says how many).
-    repair : bool
+    repair : bool, default False
         Repair the mesh first (:func:`covder.core.repair.repair_mesh`: weld coincident
         vertices within ``weld_tolerance`` × the mean edge length, remove zero-area
         and duplicate faces, split or drop non-manifold edges and vertices, orient the
         faces coherently); a warning logs what changed, counted per kind.
-    min_component_faces : int
+    weld_tolerance : float, default WELD_TOLERANCE
+        With ``repair``, the welding distance relative to the mean edge length.
+    min_component_faces : int, default 0
         With ``repair``, drop the components of fewer faces (0: keep all).
+
+    Returns
+    -------
+    Mesh
+        The validated mesh.
 
     Raises
     ------
     MeshError
         Missing, empty or unreadable file, a file with no faces, or any failure of
         :class:`~covder.core.mesh.Mesh` validation (the message names the file).
+    ValueError
+        An unknown ``components``, or ``min_component_faces`` without ``repair``.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from covder import load_mesh, save_mesh
+    >>> from covder.shapes import sphere_with_speck
+    >>> path = os.path.join(tempfile.mkdtemp(), "scan.ply")
+    >>> save_mesh(sphere_with_speck(1), path)
+    >>> load_mesh(path).n_components
+    2
+    >>> load_mesh(path, components="largest")
+    Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)
     """
     if components not in COMPONENTS:
         raise ValueError(f"components must be one of {COMPONENTS}; got {components!r}")
@@ -153,8 +283,30 @@ def load_mesh(
 
 
 def save_mesh(mesh: Mesh, path: str | os.PathLike) -> None:
-    """Write ``mesh`` in the format named by the extension (.ply, .obj, .off, ...),
-    atomically, at double precision where the format allows."""
+    """Write ``mesh`` in the format named by the extension (.ply, .obj, .off, ...).
+
+    Atomically (:func:`atomic_path`), at double precision where the format allows
+    (binary PLY).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh.
+    path : str or os.PathLike
+        The destination; its extension picks the format.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> from covder import load_mesh, save_mesh
+    >>> from covder.shapes import icosphere
+    >>> path = os.path.join(tempfile.mkdtemp(), "s.ply")
+    >>> mesh = icosphere(1)
+    >>> save_mesh(mesh, path)
+    >>> bool(np.array_equal(load_mesh(path).vertices, mesh.vertices))
+    True
+    """
 
     pml = pymeshlab_module()
     ms = pml.MeshSet()

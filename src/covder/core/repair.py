@@ -67,8 +67,24 @@ _LABELS = {
 
 @dataclass
 class RepairReport:
-    """What :func:`repair_mesh` changed: ``counts[kind]`` for each of
-    :data:`REPAIR_KINDS`, and the sizes before and after."""
+    """What :func:`repair_mesh` changed; ``str()`` gives a one-line summary.
+
+    Parameters
+    ----------
+    counts : dict of str to int
+        ``counts[kind]`` for each of :data:`REPAIR_KINDS` (default: all 0).
+    vertices : (int, int)
+        The vertex counts before and after.
+    faces : (int, int)
+        The face counts before and after.
+
+    Examples
+    --------
+    >>> from covder.core.repair import RepairReport
+    >>> report = RepairReport(vertices=(10, 10), faces=(16, 16))
+    >>> str(report)
+    '10 -> 10 vertices, 16 -> 16 faces: nothing to repair'
+    """
 
     counts: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REPAIR_KINDS, 0))
     vertices: tuple[int, int] = (0, 0)
@@ -76,6 +92,23 @@ class RepairReport:
 
     @property
     def changed(self) -> bool:
+        """Whether any repair step changed the mesh.
+
+        Returns
+        -------
+        bool
+            True if any count is non-zero.
+
+        Examples
+        --------
+        >>> from covder.core.repair import RepairReport
+        >>> report = RepairReport()
+        >>> report.changed
+        False
+        >>> report.counts["duplicate_faces"] = 2
+        >>> report.changed
+        True
+        """
         return any(self.counts.values())
 
     def __str__(self) -> str:
@@ -156,14 +189,56 @@ def repair_mesh(
     vertices: NDArray, faces: NDArray, *, weld_tolerance: float = WELD_TOLERANCE,
     min_component_faces: int = 0, min_area_ratio: float = 1e-12,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64], RepairReport]:
-    """Repair a triangle mesh given as arrays (module docstring): ``(vertices (n', 3)
-    float64, faces (m', 3) int64, report)``.
+    """Repair a triangle mesh given as arrays (the steps: module docstring).
 
-    ``weld_tolerance`` is relative to the mean edge length; ``min_component_faces``
-    drops the components with fewer faces (0: keep all); ``min_area_ratio`` is the
-    degenerate-face tolerance of :class:`~covder.core.mesh.Mesh`. The input must be
-    readable as a triangle mesh (shapes, finite coordinates, indices in range):
-    :class:`MeshError` otherwise."""
+    The input must be readable as a triangle mesh (shapes, finite coordinates, indices
+    in range); faces repeating a vertex are accepted (and removed).
+
+    Parameters
+    ----------
+    vertices : (n, 3) array_like of float
+        Vertex positions.
+    faces : (m, 3) array_like of int
+        Triangles.
+    weld_tolerance : float, default WELD_TOLERANCE
+        Vertices closer than this times the mean edge length are merged (0: no welding).
+    min_component_faces : int, default 0
+        Drop the components with fewer faces (0: keep all).
+    min_area_ratio : float, default 1e-12
+        The degenerate-face tolerance of :class:`~covder.core.mesh.Mesh` (faces below
+        ``min_area_ratio * h²`` are removed).
+
+    Returns
+    -------
+    vertices : numpy.ndarray
+        (n', 3) float64.
+    faces : numpy.ndarray
+        (m', 3) int64.
+    report : RepairReport
+        What changed, counted per kind.
+
+    Raises
+    ------
+    MeshError
+        Unreadable input, a pymeshlab filter failure, or no faces left.
+    ValueError
+        A negative or non-finite ``weld_tolerance``, or a ``min_component_faces`` that is
+        not a non-negative integer.
+
+    Examples
+    --------
+    An unwelded export becomes one closed surface again:
+
+    >>> from covder import Mesh
+    >>> from covder.core.repair import repair_mesh
+    >>> from covder.shapes import icosphere
+    >>> from covder.shapes.defects import unwelded
+    >>> v, f, report = repair_mesh(*unwelded(icosphere(1)))
+    >>> report.counts["welded_vertices"], Mesh(v, f)
+    (198, Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0))
+    >>> print(report)
+    240 -> 42 vertices, 80 -> 80 faces: welded 198 coincident vertices
+    """
     v, f = _readable(vertices, faces)
     _check_tolerances(weld_tolerance, min_component_faces)
     rep = RepairReport()
