@@ -86,9 +86,40 @@ OPEN_SHAPES = ("hemisphere", "jittered_hemisphere", "disk", "annulus", *gen.OPEN
 
 
 def make(shape: str, level: int = 0, seed: int = 0, **kwargs) -> Mesh:
-    """Build the named shape of :data:`SHAPES` at ``level`` (subdivision level; the scans
-    and the annulus ignore it) with ``seed`` for the randomised triangulations; extra
-    keyword arguments go to the generator (e.g. ``axes=`` of ``ellipsoid``)."""
+    """Build the named shape of :data:`SHAPES` at ``level``.
+
+    The scans and the annulus ignore ``level``; ``seed`` drives the randomised
+    triangulations; extra keyword arguments go to the generator.
+
+    Parameters
+    ----------
+    shape : str
+        A name of :data:`SHAPES`.
+    level : int, default 0
+        Subdivision level.
+    seed : int, default 0
+        Seed of the randomised triangulations (ignored by the others).
+    **kwargs
+        Passed to the generator (e.g. ``axes=`` of ``ellipsoid``).
+
+    Returns
+    -------
+    Mesh
+        The shape.
+
+    Raises
+    ------
+    MeshError
+        If ``shape`` is not a name of :data:`SHAPES`.
+
+    Examples
+    --------
+    >>> from covder.shapes import make
+    >>> make("torus", 0)
+    Mesh(n_vertices=128, n_faces=256, n_edges=384, genus=1)
+    >>> make("jittered_sphere", 1, seed=2).n_faces
+    80
+    """
     if shape not in SHAPES:
         raise MeshError(f"unknown shape {shape!r}; choose one of {', '.join(SHAPES)}")
     return SHAPES[shape](int(level), seed=int(seed), **kwargs)
@@ -101,8 +132,31 @@ SUBDIVIDED = ("sphere", "icosphere", "ellipsoid", "spheroid", "jittered_sphere",
 
 
 def face_count(shape: str, level: int) -> int | None:
-    """The exact face count of ``make(shape, level)`` where it is known without building
-    the mesh (the subdivided spheres and ellipsoids, the torus), else None."""
+    """The exact face count of ``make(shape, level)`` where it is known without building the mesh.
+
+    Known for the subdivided spheres and ellipsoids, the torus and the multi-component
+    spheres; None otherwise.
+
+    Parameters
+    ----------
+    shape : str
+        A name of :data:`SHAPES`.
+    level : int
+        Subdivision level.
+
+    Returns
+    -------
+    int or None
+        The face count, or None.
+
+    Examples
+    --------
+    >>> from covder.shapes import face_count, make
+    >>> face_count("sphere", 2), face_count("torus", 0), face_count("cow", 0)
+    (320, 256, None)
+    >>> face_count("sphere_speck", 1) == make("sphere_speck", 1).n_faces
+    True
+    """
     if shape in SUBDIVIDED:
         return 20 * 4 ** int(level)
     if shape == "torus":
