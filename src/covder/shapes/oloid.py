@@ -79,9 +79,29 @@ def _t_of_s(s: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def ruling_angles(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Circle angles ``(s, t)`` of the ruling with parameter ``v ∈ [0, 1]`` (any shape):
+    """Circle angles ``(s, t)`` of the ruling with parameter ``v ∈ [0, 1]`` (any shape).
+
     ``s ∈ [π/3, π]`` on C1, ``t ∈ [0, 2π/3]`` on C2, with ``s + t = π/3 + 4πv/3``.
-    Solved by bisection (``s + t(s)`` increases with ``s``) to round-off."""
+    Solved by bisection (``s + t(s)`` increases with ``s``) to round-off.
+
+    Parameters
+    ----------
+    v : array_like of float
+        Ruling parameters (clipped to [0, 1]).
+
+    Returns
+    -------
+    s, t : numpy.ndarray
+        Of ``v``'s shape, in radians.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes.oloid import ruling_angles
+    >>> s, t = ruling_angles(np.array([0.0, 0.5, 1.0]))
+    >>> np.round(s / np.pi, 6).tolist(), np.round(t / np.pi, 6).tolist()
+    ([0.333333, 0.5, 1.0], [0.0, 0.5, 0.666667])
+    """
     v = np.clip(np.asarray(v, dtype=np.float64), 0.0, 1.0)
     target = np.pi / 3 + 4 * np.pi / 3 * v
     lo = np.full(v.shape, np.pi / 3)
@@ -99,8 +119,30 @@ def ruling_angles(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[
 
 def ruling_points(v: NDArray[np.float64], patch: tuple[int, int] = (1, 1)
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """End points ``p1`` (on C1) and ``p2`` (on C2), each ``(*v.shape, 3)``, of the
-    rulings ``v`` of ``patch = (σ_y, σ_z)``."""
+    """End points ``p1`` (on C1) and ``p2`` (on C2) of the rulings ``v`` of ``patch``.
+
+    Parameters
+    ----------
+    v : array_like of float
+        Ruling parameters in [0, 1].
+    patch : (int, int), default (1, 1)
+        ``(σ_y, σ_z)``, one of :data:`PATCHES`.
+
+    Returns
+    -------
+    p1, p2 : numpy.ndarray
+        Each ``(*v.shape, 3)`` float64.
+
+    Examples
+    --------
+    Every ruling has length √3:
+
+    >>> import numpy as np
+    >>> from covder.shapes.oloid import ruling_points
+    >>> p1, p2 = ruling_points(np.array([0.0, 0.5, 1.0]))
+    >>> np.round(np.linalg.norm(p2 - p1, axis=1), 12).tolist()
+    [1.732050807569, 1.732050807569, 1.732050807569]
+    """
     sy, sz = patch
     s, t = ruling_angles(v)
     z = np.zeros_like(s)
@@ -121,14 +163,41 @@ def _orient_outward(v: NDArray[np.float64], f: NDArray[np.int64]) -> NDArray[np.
 
 
 def ruled_mesh(n_rulings: int = 120, n_along: int = 48) -> Mesh:
-    """The exact ruled triangulation: each patch is an ``n_rulings × n_along`` grid in
-    ``(v, u)``, every quad between two neighbouring rulings split along its shorter
-    diagonal, duplicate vertices on the shared rulings and arcs merged.
+    """The exact ruled triangulation of the Oloid.
+
+    Each patch is an ``n_rulings × n_along`` grid in ``(v, u)``, every quad between two
+    neighbouring rulings split along its shorter diagonal, duplicate vertices on the
+    shared rulings and arcs merged.
 
     Neighbouring rulings are coplanar to O(Δv²), so the angle defect at vertices off
     the creases is round-off small (measured ≤ 6e-9 for 40 × 30, ≤ 5e-12 for
     240 × 80), but the triangles near the four arc end points are needles (minimum
-    angle 0.001°–0.1°). Use :func:`oloid` for computations."""
+    angle 0.001°–0.1°). Use :func:`oloid` for computations.
+
+    Parameters
+    ----------
+    n_rulings : int, default 120
+        Rulings per patch (≥ 2).
+    n_along : int, default 48
+        Segments along each ruling (≥ 1).
+
+    Returns
+    -------
+    Mesh
+        Closed, outward, genus 0.
+
+    Raises
+    ------
+    ValueError
+        On fewer than 2 rulings or 1 segment.
+
+    Examples
+    --------
+    >>> from covder.shapes.oloid import AREA, ruled_mesh
+    >>> mesh = ruled_mesh(24, 8)
+    >>> mesh.n_faces, round(mesh.total_area / AREA, 4)
+    (1536, 0.9984)
+    """
     if n_rulings < 2 or n_along < 1:
         raise ValueError(f"need n_rulings >= 2 and n_along >= 1; got {n_rulings}, {n_along}")
     v = np.linspace(0.0, 1.0, int(n_rulings) + 1)
@@ -166,9 +235,28 @@ def ruled_mesh(n_rulings: int = 120, n_along: int = 48) -> Mesh:
 
 
 def target_edge_length(level: int) -> float:
-    """The mean edge length of the icosphere of ``level`` (the Oloid and the unit sphere
-    have the same area, so equal edge lengths give similar face counts): 1.2086 / 2^L
-    to 0.2 % for L = 2..6 (measured 0.1507 / 0.0755 / 0.0378 at levels 3 / 4 / 5)."""
+    """The mean edge length of the icosphere of ``level``.
+
+    The Oloid and the unit sphere have the same area, so equal edge lengths give similar
+    face counts: 1.2086 / 2^L to 0.2 % for L = 2..6 (measured 0.1507 / 0.0755 / 0.0378 at
+    levels 3 / 4 / 5).
+
+    Parameters
+    ----------
+    level : int
+        The icosphere level.
+
+    Returns
+    -------
+    float
+        ``1.2086 / 2**level``.
+
+    Examples
+    --------
+    >>> from covder.shapes.oloid import target_edge_length
+    >>> target_edge_length(4)
+    0.0755375
+    """
     return 1.2086 / 2.0 ** int(level)
 
 
@@ -183,6 +271,30 @@ def oloid(level: int = 4, iterations: int = 10) -> Mesh:
     a few per cent of the faces obtuse (so the bases use the barycentric dual), area
     low by 3e-4 relative, mean |angle defect| at vertices more than 2h from the creases
     3e-5 (the sphere at that edge length has 2.8e-3 per vertex).
+
+    Parameters
+    ----------
+    level : int, default 4
+        Resolution level, 1 to 6.
+    iterations : int, default 10
+        Remeshing iterations.
+
+    Returns
+    -------
+    Mesh
+        Closed, genus 0.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is outside 1..6.
+
+    Examples
+    --------
+    >>> from covder.shapes import make
+    >>> mesh = make("oloid", 1)
+    >>> mesh.genus, mesh.n_faces > 100
+    (0, True)
     """
 
     if not 1 <= int(level) <= 6:
@@ -195,8 +307,27 @@ def oloid(level: int = 4, iterations: int = 10) -> Mesh:
 
 # --------------------------------------------------------------------------- checks
 def crease_distance(points: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(n,) distance of points (n, 3) to the nearer crease arc (the arc of C1 with
-    ``cos s <= 1/2`` or the arc of C2 with ``cos t >= -1/2``)."""
+    """Distance of points to the nearer crease arc.
+
+    The arc of C1 with ``cos s <= 1/2`` or the arc of C2 with ``cos t >= -1/2``.
+
+    Parameters
+    ----------
+    points : (n, 3) array_like of float
+        The points.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n,) float64.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes.oloid import crease_distance
+    >>> np.round(crease_distance([[-1.5, 0.0, 0.0], [0.0, 0.0, 0.0]]), 6).tolist()
+    [0.0, 0.866025]
+    """
     x = np.asarray(points, dtype=np.float64)
 
     def arc(centre, normal_axis, other_axis, sign):
@@ -220,9 +351,32 @@ def crease_distance(points: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def developability(mesh: Mesh, margin: float = 2.0) -> dict[str, float]:
-    """Angle-defect statistics of an Oloid mesh: at vertices farther than
-    ``margin × mean edge length`` from the creases (``interior_*``, should be ≈ 0) and
-    the total near the creases (≈ 4π), plus the area error."""
+    """Angle-defect statistics of an Oloid mesh.
+
+    At vertices farther than ``margin × mean edge length`` from the creases
+    (``interior_*``, should be ≈ 0) and the total near the creases (≈ 4π), plus the area
+    error.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A mesh of the Oloid.
+    margin : float, default 2.0
+        The distance from the creases, in mean edge lengths, that counts as interior.
+
+    Returns
+    -------
+    dict of str to float
+        ``interior_max_abs_defect``, ``interior_mean_abs_defect``, ``interior_vertices``,
+        ``crease_total_defect``, ``total_defect``, ``area_relative_error``.
+
+    Examples
+    --------
+    >>> from covder.shapes.oloid import developability, ruled_mesh
+    >>> d = developability(ruled_mesh(24, 8))
+    >>> d["interior_max_abs_defect"] < 1e-6, round(d["crease_total_defect"], 4)  # 4π
+    (True, 12.5664)
+    """
     d = angle_defects(mesh)
     far = crease_distance(mesh.vertices) > margin * mesh.mean_edge_length
     return {
@@ -255,7 +409,22 @@ class Development:
     ``v`` (n,) ruling parameters; ``ends[k]`` (n, 2, 2): the developed end points
     ``(d1, d2)`` of the rulings of patch ``PATCHES[k]``, glued in order (patch k+1 is
     attached to patch k along their shared end ruling; patch 3 and patch 0 meet along
-    the cut)."""
+    the cut).
+
+    Parameters
+    ----------
+    v : (n,) numpy.ndarray of float64
+        Ruling parameters.
+    ends : (4, n, 2, 2) numpy.ndarray of float64
+        The developed ruling ends per patch.
+
+    Examples
+    --------
+    >>> from covder.shapes.oloid import development
+    >>> dev = development(201)
+    >>> dev.v.shape, dev.ends.shape
+    ((201,), (4, 201, 2, 2))
+    """
 
     v: NDArray[np.float64]
     ends: NDArray[np.float64]
@@ -295,7 +464,29 @@ def development(n: int = 4001) -> Development:
     """Develop the four patches (strip by strip, ``n`` rulings each) and glue them.
 
     Mirrored patches (an odd number of reflections of patch (+, +)) develop to the
-    mirror image of its development, so orientation is preserved throughout."""
+    mirror image of its development, so orientation is preserved throughout.
+
+    Parameters
+    ----------
+    n : int, default 4001
+        Rulings per patch.
+
+    Returns
+    -------
+    Development
+        The glued development.
+
+    Examples
+    --------
+    Developed rulings keep their length √3:
+
+    >>> import numpy as np
+    >>> from covder.shapes.oloid import development
+    >>> dev = development(201)
+    >>> d = np.linalg.norm(dev.ends[:, :, 1] - dev.ends[:, :, 0], axis=-1)
+    >>> bool(np.allclose(d, np.sqrt(3)))
+    True
+    """
     v = np.linspace(0.0, 1.0, int(n))
     base = _develop_patch(v)
     ends = np.empty((4, v.size, 2, 2))
@@ -366,9 +557,36 @@ def develop(points: NDArray[np.float64], dev: Development | None = None
     ``(1 - u) d1_k(v) + u d2_k(v)`` (developed rulings are straight, developed strips
     planar). Distances along the surface inside one patch, and across the shared
     rulings, are preserved to the grid resolution; the creases and the cut (patch 3 to
-    patch 0) open up. Points are located by :func:`_locate` (nearest grid sample, then
-    Gauss–Newton), so mesh vertices that the remeshing moved off the surface by O(h²)
-    are mapped to their nearest surface point."""
+    patch 0) open up. Points are located by nearest grid sample, then Gauss–Newton, so
+    mesh vertices that the remeshing moved off the surface by O(h²) are mapped to their
+    nearest surface point.
+
+    Parameters
+    ----------
+    points : (n, 3) numpy.ndarray of float64
+        Points on (or within O(h²) of) the Oloid.
+    dev : Development, optional
+        The development to use (default: :func:`development`).
+
+    Returns
+    -------
+    uv : numpy.ndarray
+        (n, 2) float64 developed positions.
+    patch : numpy.ndarray
+        (n,) int64, the index in :data:`PATCHES` of each point's patch.
+
+    Examples
+    --------
+    Two points on one ruling keep their distance:
+
+    >>> import numpy as np
+    >>> from covder.shapes.oloid import develop, development, ruling_points
+    >>> p1, p2 = ruling_points(np.array([0.3]))
+    >>> pts = np.vstack([0.7 * p1 + 0.3 * p2, 0.2 * p1 + 0.8 * p2])
+    >>> uv, patch = develop(pts, development(201))
+    >>> round(float(np.linalg.norm(uv[0] - uv[1])), 6), patch.tolist()
+    (0.866025, [0, 0])
+    """
     dev = development() if dev is None else dev
     patch, v, u = _locate(points)
     out = np.empty((patch.size, 2))
@@ -381,9 +599,30 @@ def develop(points: NDArray[np.float64], dev: Development | None = None
 
 
 def ruling_field(mesh: Mesh) -> NDArray[np.float64]:
-    """(m, 3) the unit direction of the ruling through each face's barycenter (from C1
-    to C2), projected onto the face: a geodesic field of the smooth Oloid (its flow
-    lines are the straight rulings), the reference for flow-line straightness."""
+    """(m, 3) the unit direction of the ruling through each face's barycenter, on the face.
+
+    From C1 to C2, projected onto the face: a geodesic field of the smooth Oloid (its
+    flow lines are the straight rulings), the reference for flow-line straightness.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A mesh of the Oloid.
+
+    Returns
+    -------
+    numpy.ndarray
+        (m, 3) float64 unit vectors tangent to the faces.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes.oloid import ruled_mesh, ruling_field
+    >>> mesh = ruled_mesh(12, 4)
+    >>> R = ruling_field(mesh)
+    >>> R.shape, bool(np.allclose(np.linalg.norm(R, axis=1), 1.0))
+    ((384, 3), True)
+    """
     patch, v, _ = _locate(mesh.barycenters)
     d = np.empty((patch.size, 3))
     for k in range(4):

@@ -15,8 +15,33 @@ from covder.shapes.rough import (
 # Test surfaces with boundary (issue 15): the analytic answers of the closed sphere hold
 # on the hemisphere with the boundary condition that keeps the mode even across the rim.
 def submesh(mesh: Mesh, faces: NDArray) -> Mesh:
-    """The open mesh of the selected faces (a boolean mask or indices), unreferenced
-    vertices dropped (their order kept)."""
+    """The open mesh of the selected faces, unreferenced vertices dropped (their order kept).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh.
+    faces : (m,) bool or (k,) int array_like
+        A face mask or face indices.
+
+    Returns
+    -------
+    Mesh
+        The selected faces as an open mesh (``closed=False``).
+
+    Raises
+    ------
+    MeshError
+        If the selection is not a valid mesh (e.g. a non-manifold vertex).
+
+    Examples
+    --------
+    >>> from covder.shapes import icosphere, submesh
+    >>> mesh = icosphere(1)
+    >>> cap = submesh(mesh, mesh.barycenters[:, 2] > 0.5)
+    >>> cap.n_faces, len(cap.boundary_loops)
+    (22, 1)
+    """
     f = mesh.faces[np.asarray(faces)]
     used = np.unique(f)
     remap = np.full(mesh.n_vertices, -1, dtype=np.int64)
@@ -38,9 +63,33 @@ def _midpoint_subdivide(v: NDArray, f: NDArray) -> tuple[NDArray, NDArray]:
 
 
 def octasphere(level: int) -> Mesh:
-    """The unit sphere from the regular octahedron, midpoint-subdivided ``level``
-    times and projected (``8 * 4**level`` faces). Its equator z = 0 is a cycle of
-    edges, so :func:`hemisphere` has its rim exactly on the great circle."""
+    """The unit sphere from the regular octahedron, midpoint-subdivided ``level`` times and
+    projected (``8 * 4**level`` faces).
+
+    Its equator z = 0 is a cycle of edges, so :func:`hemisphere` has its rim exactly on
+    the great circle.
+
+    Parameters
+    ----------
+    level : int
+        Subdivision level, 0 to 7.
+
+    Returns
+    -------
+    Mesh
+        Closed, outward, vertices on the unit sphere.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is outside 0..7.
+
+    Examples
+    --------
+    >>> from covder.shapes import octasphere
+    >>> octasphere(1)
+    Mesh(n_vertices=18, n_faces=32, n_edges=48, genus=0)
+    """
     if not (0 <= int(level) <= 7):
         raise ValueError(f"octasphere level must be in 0..7; got {level}")
     v = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]],
@@ -54,11 +103,43 @@ def octasphere(level: int) -> Mesh:
 
 
 def hemisphere(level: int = 6, jitter: float = 0.0, seed: int = 0) -> Mesh:
-    """The upper unit hemisphere z ≥ 0 of :func:`octasphere` (``4 * 4**level`` faces,
-    6: 16,384), its rim the equator. ``jitter`` > 0 moves the interior vertices
+    """The upper unit hemisphere z ≥ 0 of :func:`octasphere`, its rim the equator.
+
+    ``4 * 4**level`` faces (level 6: 16,384). ``jitter`` > 0 moves the interior vertices
     tangentially by up to that fraction of the local edge length (seeded; kept on the
     sphere, faces with angles under 5° undone) — a badly shaped triangulation of the
-    same surface."""
+    same surface.
+
+    Parameters
+    ----------
+    level : int, default 6
+        Subdivision level of the octasphere.
+    jitter : float, default 0.0
+        Tangential displacement of the interior vertices, in local edge lengths.
+    seed : int, default 0
+        Seed of the jitter.
+
+    Returns
+    -------
+    Mesh
+        Open (one boundary loop), vertices on the unit sphere.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is outside 0..7.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import hemisphere
+    >>> h = hemisphere(2)
+    >>> h.n_faces, len(h.boundary_loops), bool(np.allclose(h.vertices[h.boundary_loops[0], 2], 0))
+    (64, 1, True)
+    >>> rough = hemisphere(2, jitter=0.3)
+    >>> bool(np.allclose(np.linalg.norm(rough.vertices, axis=1), 1.0))
+    True
+    """
     s = octasphere(level)
     upper = np.all(s.vertices[s.faces][:, :, 2] > -1e-12, axis=1)
     h = submesh(s, upper)
@@ -81,8 +162,36 @@ def hemisphere(level: int = 6, jitter: float = 0.0, seed: int = 0) -> Mesh:
 
 
 def disk(level: int = 6) -> Mesh:
-    """The flat unit disk in the plane z = 0: :func:`hemisphere` mapped by the
-    azimuthal equidistant projection (radius ∝ polar angle), rim the unit circle."""
+    """The flat unit disk in the plane z = 0, rim the unit circle.
+
+    :func:`hemisphere` mapped by the azimuthal equidistant projection (radius ∝ polar
+    angle), so it has the hemisphere's faces.
+
+    Parameters
+    ----------
+    level : int, default 6
+        Subdivision level (``4 * 4**level`` faces).
+
+    Returns
+    -------
+    Mesh
+        Open, flat, rim vertices exactly on the unit circle.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is outside 0..7.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import disk
+    >>> d = disk(2)
+    >>> d.n_faces, float(np.abs(d.vertices[:, 2]).max())
+    (64, 0.0)
+    >>> bool(np.allclose(np.linalg.norm(d.vertices[d.boundary_loops[0]], axis=1), 1.0))
+    True
+    """
     h = hemisphere(level)
     x = h.vertices
     theta = np.arccos(np.clip(x[:, 2], -1, 1))
@@ -96,9 +205,35 @@ def disk(level: int = 6) -> Mesh:
 
 
 def annulus(n_around: int = 256, inner_radius: float = 0.5) -> Mesh:
-    """The flat annulus inner_radius ≤ r ≤ 1 in z = 0 on a polar grid (``n_around``
-    vertices per ring, rings spaced for nearly equilateral triangles, alternate rings
-    shifted by half a step), both boundary circles exact."""
+    """The flat annulus inner_radius ≤ r ≤ 1 in z = 0 on a polar grid.
+
+    ``n_around`` vertices per ring, rings spaced for nearly equilateral triangles,
+    alternate rings shifted by half a step, both boundary circles exact; normals +z.
+
+    Parameters
+    ----------
+    n_around : int, default 256
+        Vertices per ring (≥ 8).
+    inner_radius : float, default 0.5
+        The inner radius, in (0, 1).
+
+    Returns
+    -------
+    Mesh
+        Open, two boundary loops (the outer one first).
+
+    Raises
+    ------
+    ValueError
+        If ``inner_radius`` is not in (0, 1) or ``n_around`` < 8.
+
+    Examples
+    --------
+    >>> from covder.shapes import annulus
+    >>> a = annulus(16, 0.5)
+    >>> a.n_faces, [round(float(x), 4) for x in a.boundary_loop_lengths()]
+    (96, [6.2429, 3.1214])
+    """
     if not (0 < inner_radius < 1) or int(n_around) < 8:
         raise ValueError(f"need 0 < inner_radius < 1 and n_around >= 8; got {inner_radius}, "
                          f"{n_around}")

@@ -13,8 +13,30 @@ from covder.core.mesh import Mesh
 
 @dataclass(frozen=True)
 class Profile:
-    """A radius profile ``r(z)`` on ``[z0, z1]`` with ``r(z0) = r(z1) = 0`` and its
-    derivative ``dr(z)``; both vectorised over z."""
+    """A radius profile ``r(z)`` on ``[z0, z1]`` with ``r(z0) = r(z1) = 0``, and its derivative.
+
+    Both ``r`` and ``dr`` are vectorised over z.
+
+    Parameters
+    ----------
+    r : callable
+        ``r(z)``, the radius at height z.
+    dr : callable
+        ``r'(z)``.
+    z0, z1 : float
+        The poles (where r vanishes).
+
+    Examples
+    --------
+    The unit sphere's profile:
+
+    >>> import numpy as np
+    >>> from covder.shapes import Profile
+    >>> sphere = Profile(lambda z: np.sqrt(np.clip(1 - z * z, 0, None)),
+    ...                  lambda z: -z / np.sqrt(np.clip(1 - z * z, 1e-300, None)), -1.0, 1.0)
+    >>> float(sphere.r(np.array(0.6)))
+    0.8
+    """
 
     r: Callable[[NDArray], NDArray]
     dr: Callable[[NDArray], NDArray]
@@ -22,8 +44,28 @@ class Profile:
     z1: float
 
     def geodesic_heights(self, samples: int = 4001) -> NDArray[np.float64]:
-        """Heights z of the interior critical points of r (the geodesic parallels),
-        by sign changes of r' on a fine grid refined with bisection."""
+        """Heights z of the interior critical points of r (the geodesic parallels).
+
+        By sign changes of r' on a fine grid refined with bisection (exact zeros on the
+        grid are kept).
+
+        Parameters
+        ----------
+        samples : int, default 4001
+            Grid points on ``[z0, z1]``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The heights, increasing.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.shapes import wavy_profile
+        >>> np.round(wavy_profile().geodesic_heights(), 3).tolist()
+        [-0.916, -0.52, 0.0, 0.52, 0.916]
+        """
         z = np.linspace(self.z0, self.z1, samples)[1:-1]
         sg = np.sign(self.dr(z))
         out = list(z[sg == 0])  # exact zeros on the grid (e.g. z = 0 by symmetry)
@@ -43,10 +85,41 @@ class Profile:
 
 def wavy_profile(height: float = 1.5, radius: float = 0.75, amplitude: float = 0.25,
                  waves: float = 3.0) -> Profile:
-    """``r(z) = radius · sqrt(1 - u²) · (1 + amplitude · cos(waves π u))``, ``u = z /
-    height``, on ``[-height, height]``: a closed, smooth (sphere-like caps) vase with
-    alternating bulges and necks. The defaults give five geodesic parallels: bulges
-    at z = 0 and ±0.916, necks at ±0.520."""
+    """A closed, smooth vase profile with alternating bulges and necks.
+
+    ``r(z) = radius · sqrt(1 - u²) · (1 + amplitude · cos(waves π u))``, ``u = z /
+    height``, on ``[-height, height]`` (sphere-like caps). The defaults give five
+    geodesic parallels: bulges at z = 0 and ±0.916, necks at ±0.520.
+
+    Parameters
+    ----------
+    height : float, default 1.5
+        Half the height (> 0).
+    radius : float, default 0.75
+        The radius at z = 0 without waves (> 0).
+    amplitude : float, default 0.25
+        The waves' relative amplitude, in [0, 1).
+    waves : float, default 3.0
+        The number of half-waves over the height.
+
+    Returns
+    -------
+    Profile
+        On ``[-height, height]``.
+
+    Raises
+    ------
+    ValueError
+        On a non-positive height or radius, or an amplitude outside [0, 1).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import wavy_profile
+    >>> p = wavy_profile()
+    >>> p.z0, p.z1, float(p.r(np.array(0.0)))
+    (-1.5, 1.5, 0.9375)
+    """
     if not (0 <= amplitude < 1) or height <= 0 or radius <= 0:
         raise ValueError("need height > 0, radius > 0 and 0 <= amplitude < 1")
 
@@ -97,6 +170,35 @@ def surface_of_revolution(profile: Profile, n_theta: int, n_z: int) -> Mesh:
     so that triangles stay near equilateral, consecutive rings offset by half a
     step, and the bands between rings triangulated by angle order; fans close the
     poles. Validated (closed, manifold, oriented outward) by :class:`Mesh`.
+
+    Parameters
+    ----------
+    profile : Profile
+        The radius profile (vanishing at its ends, positive in between).
+    n_theta : int
+        Vertices on the widest ring (≥ 6).
+    n_z : int
+        Intervals along the meridian (≥ 3).
+
+    Returns
+    -------
+    Mesh
+        Closed, genus 0.
+
+    Raises
+    ------
+    ValueError
+        On too few vertices or rings, or a profile that does not vanish at its ends.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import Profile, surface_of_revolution
+    >>> sphere = Profile(lambda z: np.sqrt(np.clip(1 - z * z, 0, None)),
+    ...                  lambda z: -z / np.sqrt(np.clip(1 - z * z, 1e-300, None)), -1.0, 1.0)
+    >>> mesh = surface_of_revolution(sphere, 24, 12)
+    >>> mesh.genus, round(mesh.total_area, 3)  # 4π = 12.566
+    (0, 12.356)
     """
     n_theta, n_z = int(n_theta), int(n_z)
     if n_theta < 6 or n_z < 3:
@@ -132,10 +234,32 @@ def surface_of_revolution(profile: Profile, n_theta: int, n_z: int) -> Mesh:
 
 
 def wavy_vase(level: int) -> Mesh:
-    """The Figure 2 vase: :func:`covder.shapes.revolution.surface_of_revolution` of
-    :func:`~covder.shapes.revolution.wavy_profile` with ``3 * 2**level`` vertices around the
-    widest ring and ``2**(level + 1)`` rings (level 5: 96 x 64, 7,300 faces; about
-    four times the faces per level)."""
+    """The Figure 2 vase: :func:`surface_of_revolution` of :func:`wavy_profile`.
+
+    ``3 * 2**level`` vertices around the widest ring and ``2**(level + 1)`` rings
+    (level 5: 96 x 64, 7,300 faces; about four times the faces per level).
+
+    Parameters
+    ----------
+    level : int
+        Resolution level, 1 to 7.
+
+    Returns
+    -------
+    Mesh
+        Closed, genus 0.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is outside 1..7.
+
+    Examples
+    --------
+    >>> from covder.shapes import wavy_vase
+    >>> wavy_vase(2)
+    Mesh(n_vertices=60, n_faces=116, n_edges=174, genus=0)
+    """
     if not (1 <= int(level) <= 7):
         raise ValueError(f"wavy_vase level must be in 1..7; got {level}")
     return surface_of_revolution(wavy_profile(), 3 * 2 ** int(level), 2 ** (int(level) + 1))

@@ -14,8 +14,30 @@ from covder.shapes.generated import icosphere, remeshed
 
 
 def face_angles_ok(v: NDArray, f: NDArray, min_angle: float) -> NDArray:
-    """(m,) bool: the face is outward oriented on a star-shaped surface around 0 and
-    all its angles are at least ``min_angle`` degrees."""
+    """(m,) bool: the face is outward oriented on a star-shaped surface around 0 and all its
+    angles are at least ``min_angle`` degrees.
+
+    Parameters
+    ----------
+    v : (n, 3) numpy.ndarray of float64
+        Vertex positions.
+    f : (m, 3) numpy.ndarray of int64
+        Faces.
+    min_angle : float
+        The smallest angle allowed (degrees).
+
+    Returns
+    -------
+    numpy.ndarray
+        (m,) bool.
+
+    Examples
+    --------
+    >>> from covder.shapes import face_angles_ok, icosphere
+    >>> s = icosphere(1)
+    >>> int(face_angles_ok(s.vertices, s.faces, 50).sum()), int(face_angles_ok(s.vertices, s.faces[:, ::-1], 5).sum())
+    (80, 0)
+    """
     p = v[f]
     cr = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     ok = np.einsum("ij,ij->i", cr, p.mean(axis=1)) > 0
@@ -39,17 +61,55 @@ def _random_rotation(seed: int) -> NDArray:
 
 def jittered_sphere(level: int = 5, amount: float = 0.37, seed: int = 0,
                     min_angle: float = 5.0) -> Mesh:
-    """The icosphere of ``level`` with every vertex moved along the surface: a random
-    tangent displacement, uniform in a disc of radius ``amount`` times the vertex's mean
-    edge length, then re-projected onto the unit sphere (same connectivity, vertices
-    exactly on the sphere). Displacements that would fold a face or make an angle
-    below ``min_angle`` degrees are halved (repeatedly) at that face's vertices.
+    """The icosphere of ``level`` with every vertex moved along the surface.
+
+    A random tangent displacement, uniform in a disc of radius ``amount`` times the
+    vertex's mean edge length, then re-projected onto the unit sphere (same
+    connectivity, vertices exactly on the sphere). Displacements that would fold a face
+    or make an angle below ``min_angle`` degrees are halved (repeatedly) at that face's
+    vertices.
 
     The issue-12 benchmark is ``jittered_sphere(5)`` (measured with
     :func:`triangulation_quality`): 20,480 faces, 24.1 % obtuse, 1,156 non-Delaunay
     edges, smallest angle 9.0°, largest 153.7°, area ratio 24 (seed 1: 24.0 %, 1,151,
     10.6°). ``amount=0.2``: 2.9 % obtuse, 48 non-Delaunay edges, smallest angle 28°.
-    The obtuse fraction hardly depends on the level (24.7 / 22.8 / 23.8 % at 2 / 3 / 4)."""
+    The obtuse fraction hardly depends on the level (24.7 / 22.8 / 23.8 % at 2 / 3 / 4).
+
+    Parameters
+    ----------
+    level : int, default 5
+        Icosphere level.
+    amount : float, default 0.37
+        Displacement radius in mean incident edge lengths (≥ 0).
+    seed : int, default 0
+        Seed of the displacements.
+    min_angle : float, default 5.0
+        The smallest angle allowed (degrees).
+
+    Returns
+    -------
+    Mesh
+        Closed, ``20 * 4**level`` faces, vertices on the unit sphere.
+
+    Raises
+    ------
+    ValueError
+        If ``amount`` is negative.
+    MeshError
+        If folded faces cannot be avoided.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import jittered_sphere
+    >>> from covder.shapes import triangulation_quality
+    >>> mesh = jittered_sphere(2)
+    >>> q = triangulation_quality(mesh)
+    >>> mesh.n_faces, round(q["obtuse_fraction"], 3), q["non_delaunay_edges"]
+    (320, 0.247, 16)
+    >>> bool(np.allclose(np.linalg.norm(mesh.vertices, axis=1), 1.0))
+    True
+    """
     if not amount >= 0:
         raise ValueError(f"amount must be >= 0; got {amount}")
     s = icosphere(level)
@@ -126,13 +186,44 @@ def _flip_edges(v: NDArray, f: NDArray, fraction: float, seed: int,
 
 def flipped_sphere(level: int = 5, fraction: float = 0.1, seed: int = 0,
                    min_angle: float = 5.0) -> Mesh:
-    """The icosphere of ``level`` with about ``fraction`` of its edges flipped at
-    random (each face in at most one flip; flips creating an existing edge, a folded
-    face or an angle below ``min_angle`` degrees are skipped). Vertices are the
-    icosphere's (exactly on the unit sphere); a flip turns two near-equilateral faces
-    into two 30-30-120 faces with a non-Delaunay edge, so the default (10 % of the
-    edges) gives 30 % obtuse faces at every level; level 5 (measured): 3,072
-    non-Delaunay edges, smallest angle 18.0°, largest 143.9°, area ratio 2.2."""
+    """The icosphere of ``level`` with about ``fraction`` of its edges flipped at random.
+
+    Each face in at most one flip; flips creating an existing edge, a folded face or an
+    angle below ``min_angle`` degrees are skipped. Vertices are the icosphere's (exactly
+    on the unit sphere); a flip turns two near-equilateral faces into two 30-30-120 faces
+    with a non-Delaunay edge, so the default (10 % of the edges) gives 30 % obtuse faces
+    at every level; level 5 (measured): 3,072 non-Delaunay edges, smallest angle 18.0°,
+    largest 143.9°, area ratio 2.2.
+
+    Parameters
+    ----------
+    level : int, default 5
+        Icosphere level.
+    fraction : float, default 0.1
+        The fraction of edges to flip, in [0, 0.5].
+    seed : int, default 0
+        Seed of the choice.
+    min_angle : float, default 5.0
+        The smallest angle allowed (degrees).
+
+    Returns
+    -------
+    Mesh
+        Closed, ``20 * 4**level`` faces.
+
+    Raises
+    ------
+    ValueError
+        If ``fraction`` is outside [0, 0.5].
+
+    Examples
+    --------
+    >>> from covder.shapes import flipped_sphere
+    >>> from covder.shapes import triangulation_quality
+    >>> q = triangulation_quality(flipped_sphere(2))
+    >>> q["faces"], q["obtuse_fraction"], q["non_delaunay_edges"]
+    (320, 0.3, 48)
+    """
     if not 0 <= fraction <= 0.5:
         raise ValueError(f"fraction must be in [0, 0.5]; got {fraction}")
     s = icosphere(level)
@@ -141,18 +232,45 @@ def flipped_sphere(level: int = 5, fraction: float = 0.1, seed: int = 0,
 
 
 def uv_sphere(level: int = 5, seed: int | None = 0) -> Mesh:
-    """A latitude-longitude unit sphere with pole fans (slivers at the poles, right or
-    obtuse faces elsewhere) of exactly ``20 * 4**level`` faces and ``10 * 4**level + 2``
-    vertices, like the icosphere of ``level`` (``4 * 2**level`` meridians, ``2.5 *
-    2**level + 1`` latitude bands; level >= 1). Each quad is split along a random
-    diagonal (``seed``; None: always the same diagonal) and the whole sphere is turned
-    by a random rotation of the same seed (None: poles on ±z), so no symmetry axis of
-    the test fields lines up with the grid.
+    """A latitude-longitude unit sphere with pole fans, as many faces as the icosphere.
+
+    Slivers at the poles, right or obtuse faces elsewhere; exactly ``20 * 4**level``
+    faces and ``10 * 4**level + 2`` vertices, like the icosphere of ``level`` (``4 *
+    2**level`` meridians, ``2.5 * 2**level + 1`` latitude bands; level >= 1). Each quad
+    is split along a random diagonal (``seed``; None: always the same diagonal) and the
+    whole sphere is turned by a random rotation of the same seed (None: poles on ±z), so
+    no symmetry axis of the test fields lines up with the grid.
 
     Level 5 (measured): 20,480 faces, 49.5 % obtuse (by at most 1.4°: the cells are
     cyclic trapezoids, so the diagonal's cotan weight is 0 up to round-off: 4,996 edges
     with weight < 0, 10,112 with weight ≤ 0), smallest angle 2.8° (the pole fans),
-    area ratio 26."""
+    area ratio 26.
+
+    Parameters
+    ----------
+    level : int, default 5
+        Resolution level, 1 to 7.
+    seed : int or None, default 0
+        Seed of the diagonals and the rotation; None: fixed diagonals, poles on ±z.
+
+    Returns
+    -------
+    Mesh
+        Closed, vertices on the unit sphere.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is outside 1..7.
+
+    Examples
+    --------
+    >>> from covder.shapes import uv_sphere
+    >>> uv_sphere(1)
+    Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)
+    >>> uv_sphere(1, seed=None).vertices[0].tolist()  # the north pole
+    [0.0, 0.0, 1.0]
+    """
     lv = int(level)
     if not 1 <= lv <= 7:
         raise ValueError(f"uv_sphere level must be in 1..7; got {level}")
@@ -183,11 +301,13 @@ def uv_sphere(level: int = 5, seed: int | None = 0) -> Mesh:
 
 def graded_sphere(level: int = 5, ratio: float = 2.0, seed: int = 0,
                   conformal: bool = True) -> Mesh:
-    """The icosphere of ``level`` with its vertices pulled toward one pole (a random
-    direction of ``seed``) by a smooth map of the sphere onto itself, so the triangle
-    sizes grade smoothly: edge lengths near that pole shrink by about ``ratio`` and
-    grow by about ``ratio`` at the opposite pole (areas by ``ratio²``; an area ratio of
-    about ``ratio⁴`` between the two ends).
+    """The icosphere of ``level`` with its vertices pulled toward one pole, so the triangle
+    sizes grade smoothly.
+
+    The pole is a random direction of ``seed``; a smooth map of the sphere onto itself
+    shrinks edge lengths near that pole by about ``ratio`` and grows them by about
+    ``ratio`` at the opposite pole (areas by ``ratio²``; an area ratio of about
+    ``ratio⁴`` between the two ends).
 
     ``conformal=True``: the Möbius dilation ``w -> w / ratio`` of the stereographic
     coordinate, which keeps angles (the faces stay near-equilateral: mixed sizes
@@ -197,7 +317,37 @@ def graded_sphere(level: int = 5, ratio: float = 2.0, seed: int = 0,
 
     Level 5, ratio 2 (measured): conformal: 0 obtuse faces, angles 53.3-72.8°, area
     ratio 18 (all cotan weights positive: grading only); ``conformal=False``: 0 obtuse,
-    44.7-82.8°, area ratio 19 (ratio 3: 1.0 % obtuse, 108 non-Delaunay edges)."""
+    44.7-82.8°, area ratio 19 (ratio 3: 1.0 % obtuse, 108 non-Delaunay edges).
+
+    Parameters
+    ----------
+    level : int, default 5
+        Icosphere level.
+    ratio : float, default 2.0
+        The edge-length ratio toward each end (≥ 1).
+    seed : int, default 0
+        Seed of the pole's direction.
+    conformal : bool, default True
+        The Möbius dilation (True) or the colatitude map (False).
+
+    Returns
+    -------
+    Mesh
+        Closed, vertices on the unit sphere, the icosphere's faces.
+
+    Raises
+    ------
+    ValueError
+        If ``ratio`` is below 1.
+
+    Examples
+    --------
+    >>> from covder.shapes import graded_sphere
+    >>> from covder.shapes import triangulation_quality
+    >>> q = triangulation_quality(graded_sphere(2))
+    >>> q["obtuse_fraction"], round(q["area_ratio"], 1)
+    (0.0, 15.5)
+    """
     if not ratio >= 1:
         raise ValueError(f"ratio must be >= 1; got {ratio}")
     s = icosphere(level)
@@ -227,23 +377,114 @@ def _to_ellipsoid(mesh: Mesh, axes) -> Mesh:
 
 def jittered_ellipsoid(level: int = 5, amount: float = 0.37, seed: int = 0,
                        axes: tuple[float, float, float] = (1.0, 0.85, 0.7)) -> Mesh:
-    """:func:`jittered_sphere` scaled by ``axes`` (vertices exactly on the ellipsoid
-    ``Σ x_i² / a_i² = 1``; :func:`ellipsoid` is the well-shaped control). Level 5
-    (measured): 28.5 % obtuse, 1,695 non-Delaunay edges, smallest angle 7.0°."""
+    """:func:`jittered_sphere` scaled by ``axes``.
+
+    Vertices exactly on the ellipsoid ``Σ x_i² / a_i² = 1``; :func:`ellipsoid` is the
+    well-shaped control. Level 5 (measured): 28.5 % obtuse, 1,695 non-Delaunay edges,
+    smallest angle 7.0°.
+
+    Parameters
+    ----------
+    level : int, default 5
+        Icosphere level.
+    amount : float, default 0.37
+        As for :func:`jittered_sphere`.
+    seed : int, default 0
+        Seed of the displacements.
+    axes : (float, float, float), default (1.0, 0.85, 0.7)
+        The semi-axes.
+
+    Returns
+    -------
+    Mesh
+        Closed, ``20 * 4**level`` faces.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` are not three positive finite numbers.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import jittered_ellipsoid
+    >>> mesh = jittered_ellipsoid(2)
+    >>> a = np.array([1.0, 0.85, 0.7])
+    >>> mesh.n_faces, bool(np.allclose(np.sum((mesh.vertices / a) ** 2, axis=1), 1.0))
+    (320, True)
+    """
     return _to_ellipsoid(jittered_sphere(level, amount, seed), axes)
 
 
 def flipped_ellipsoid(level: int = 5, fraction: float = 0.1, seed: int = 0,
                       axes: tuple[float, float, float] = (1.0, 0.85, 0.7)) -> Mesh:
     """:func:`flipped_sphere` scaled by ``axes`` (vertices exactly on the ellipsoid).
-    Level 5 (measured): 30.0 % obtuse, 3,072 non-Delaunay edges, smallest angle 13.4°."""
+
+    Level 5 (measured): 30.0 % obtuse, 3,072 non-Delaunay edges, smallest angle 13.4°.
+
+    Parameters
+    ----------
+    level : int, default 5
+        Icosphere level.
+    fraction : float, default 0.1
+        As for :func:`flipped_sphere`.
+    seed : int, default 0
+        Seed of the flips.
+    axes : (float, float, float), default (1.0, 0.85, 0.7)
+        The semi-axes.
+
+    Returns
+    -------
+    Mesh
+        Closed, ``20 * 4**level`` faces.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` are not three positive finite numbers.
+
+    Examples
+    --------
+    >>> from covder.shapes import flipped_ellipsoid
+    >>> from covder.shapes import triangulation_quality
+    >>> q = triangulation_quality(flipped_ellipsoid(2))
+    >>> q["obtuse_fraction"], q["non_delaunay_edges"]
+    (0.3, 48)
+    """
     return _to_ellipsoid(flipped_sphere(level, fraction, seed), axes)
 
 
 def uv_ellipsoid(level: int = 5, seed: int | None = 0,
                  axes: tuple[float, float, float] = (1.0, 0.85, 0.7)) -> Mesh:
     """:func:`uv_sphere` scaled by ``axes`` (vertices exactly on the ellipsoid).
-    Level 5 (measured): 51.7 % obtuse, 5,080 non-Delaunay edges, smallest angle 2.3°."""
+
+    Level 5 (measured): 51.7 % obtuse, 5,080 non-Delaunay edges, smallest angle 2.3°.
+
+    Parameters
+    ----------
+    level : int, default 5
+        Resolution level, 1 to 7.
+    seed : int or None, default 0
+        As for :func:`uv_sphere`.
+    axes : (float, float, float), default (1.0, 0.85, 0.7)
+        The semi-axes.
+
+    Returns
+    -------
+    Mesh
+        Closed, ``20 * 4**level`` faces.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` are not three positive finite numbers.
+
+    Examples
+    --------
+    >>> from covder.shapes import uv_ellipsoid
+    >>> uv_ellipsoid(1)
+    Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)
+    """
     return _to_ellipsoid(uv_sphere(level, seed), axes)
 
 
@@ -256,11 +497,35 @@ ROUGH_SPHERES = {
 
 
 def irregular_sphere(level: int = 4, scale: float = 1.3, iterations: int = 3) -> Mesh:
-    """An irregular unit sphere: :func:`covder.shapes.remeshed` of the icosphere of
-    ``level`` at ``scale`` times its mean edge length with few ``iterations`` (so the
+    """An irregular unit sphere: :func:`covder.shapes.remeshed` of the icosphere of ``level``.
+
+    Remeshed at ``scale`` times its mean edge length with few ``iterations`` (so the
     remeshing does not settle into a regular pattern), vertices pushed back onto the
     unit sphere so the exact transport applies. At the defaults: 2,860 faces, edge
-    lengths' coefficient of variation 0.14, 80 obtuse corners (barycentric dual)."""
+    lengths' coefficient of variation 0.14, 80 obtuse corners (barycentric dual).
+
+    Parameters
+    ----------
+    level : int, default 4
+        Level of the icosphere remeshed.
+    scale : float, default 1.3
+        Target edge length over the icosphere's mean edge length.
+    iterations : int, default 3
+        Remeshing iterations.
+
+    Returns
+    -------
+    Mesh
+        Closed, vertices on the unit sphere.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import irregular_sphere
+    >>> mesh = irregular_sphere(2)
+    >>> mesh.n_faces, bool(np.allclose(np.linalg.norm(mesh.vertices, axis=1), 1.0))
+    (198, True)
+    """
 
     s = icosphere(level)
     m = remeshed(s, scale * s.mean_edge_length, iterations)
