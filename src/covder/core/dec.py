@@ -618,7 +618,7 @@ def cotan_stiffness(mesh: Mesh) -> sp.csr_matrix:
     >>> import numpy as np
     >>> from covder.shapes import flipped_sphere
     >>> from covder.core.dec import cotan_stiffness
-    >>> K = cotan_stiffness(flipped_sphere(2))  # has negative cotan weights
+    >>> K = cotan_stiffness(flipped_sphere(1))  # has negative cotan weights
     >>> bool(np.linalg.eigvalsh(K.toarray()).min() > -1e-12)
     True
     """
@@ -648,13 +648,13 @@ def p1_pencil(mesh: Mesh) -> tuple[sp.csr_matrix, sp.dia_matrix]:
     Examples
     --------
     >>> import numpy as np
-    >>> import scipy.linalg
     >>> from covder.shapes import icosphere
     >>> from covder.core.dec import p1_pencil
-    >>> K, M = p1_pencil(icosphere(2))
-    >>> lam = scipy.linalg.eigh(K.toarray(), M.toarray(), eigvals_only=True)
-    >>> np.round(lam[1:4], 1)  # ℓ(ℓ + 1) = 2 on the unit sphere
-    array([2.0, 2.0, 2.0])
+    >>> K, M = p1_pencil(icosphere(1))
+    >>> s = 1.0 / np.sqrt(M.diagonal())  # M is diagonal: K φ = λ M φ made symmetric
+    >>> lam = np.linalg.eigvalsh(s[:, None] * K.toarray() * s[None, :])
+    >>> bool(abs(lam[0]) < 1e-10), np.round(lam[1:4], 1).tolist()  # ℓ(ℓ + 1) = 2 (ℓ = 1)
+    (True, [2.0, 2.0, 2.0])
     """
     return cotan_stiffness(mesh), star0(mesh, "barycentric")
 

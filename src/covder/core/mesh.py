@@ -923,7 +923,7 @@ class Mesh:
         Examples
         --------
         >>> from covder.shapes import disk
-        >>> [round(float(x), 3) for x in disk(3).boundary_loop_lengths()]  # a 32-gon in the unit circle
+        >>> [round(float(x), 3) for x in disk(3).boundary_loop_lengths()]  # a 32-gon
         [6.273]
         """
         v = self._v
@@ -1019,7 +1019,8 @@ class Mesh:
         >>> mesh = icosphere(1)
         >>> import numpy as np
         >>> n = mesh.face_normals
-        >>> bool(np.allclose(np.linalg.norm(n, axis=1), 1)), bool((np.einsum("ij,ij->i", n, mesh.barycenters) > 0).all())
+        >>> outward = np.einsum("ij,ij->i", n, mesh.barycenters) > 0
+        >>> bool(np.allclose(np.linalg.norm(n, axis=1), 1)), bool(outward.all())
         (True, True)
         """
         return self._face_cross() / self.__dict__["_cross_norm"][:, None]

@@ -532,7 +532,8 @@ class Torus:
         --------
         >>> import numpy as np
         >>> from covder.shapes.analytic import Torus
-        >>> k1, k2, d1, d2 = Torus().principal_curvatures(np.array([[1.4, 0.0, 0.0], [0.6, 0.0, 0.0]]))
+        >>> x = np.array([[1.4, 0.0, 0.0], [0.6, 0.0, 0.0]])
+        >>> k1, k2, d1, d2 = Torus().principal_curvatures(x)
         >>> np.round(k1, 4).tolist(), np.round(k2, 4).tolist()  # outer and inner equator
         ([2.5, 2.5], [0.7143, -1.6667])
         """

@@ -35,8 +35,10 @@ def face_angles_ok(v: NDArray, f: NDArray, min_angle: float) -> NDArray:
     --------
     >>> from covder.shapes import face_angles_ok, icosphere
     >>> s = icosphere(1)
-    >>> int(face_angles_ok(s.vertices, s.faces, 50).sum()), int(face_angles_ok(s.vertices, s.faces[:, ::-1], 5).sum())
-    (80, 0)
+    >>> int(face_angles_ok(s.vertices, s.faces, 50).sum())  # all angles above 50°
+    80
+    >>> int(face_angles_ok(s.vertices, s.faces[:, ::-1], 5).sum())  # inward
+    0
     """
     p = v[f]
     cr = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
