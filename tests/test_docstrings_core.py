@@ -1,8 +1,9 @@
 """Every public object of covder.core and covder.shapes keeps a numpy-style docstring
-(issue 25): the functions and classes of each module's ``__all__`` and the public methods
-and properties of those classes have ``Parameters`` (where they take parameters),
-``Returns`` / ``Yields`` (where they return something), ``Raises`` (where their own code
-raises) and an ``Examples`` section holding a doctest (run by ``--doctest-modules``)."""
+(issue 25): the functions and classes of each module's ``__all__`` (or, without one, the
+public names it defines) and the public methods and properties of those classes have
+``Parameters`` (where they take parameters), ``Returns`` / ``Yields`` (where they return
+something), ``Raises`` (where their own code raises) and an ``Examples`` section holding
+a doctest (run by ``--doctest-modules``)."""
 
 from __future__ import annotations
 
@@ -49,12 +50,17 @@ def _members(cls: type) -> list[tuple[str, object]]:
 
 def public_objects() -> dict[str, object]:
     """``"module.qualname"`` -> object for every function and class of the ``__all__`` of
-    core's and shapes' modules that lives there (each once, by its defining module), and
-    their public methods and properties."""
+    core's and shapes' modules (of a module without one: the public names it defines)
+    that lives there (each once, by its defining module), and their public methods and
+    properties."""
     out: dict[str, object] = {}
     for modname in _modules():
         mod = importlib.import_module(modname)
-        for name in getattr(mod, "__all__", ()):
+        names = getattr(mod, "__all__", None)
+        if names is None:  # a module without __all__: the public names it defines
+            names = [n for n, v in vars(mod).items() if not n.startswith("_")
+                     and getattr(v, "__module__", None) == modname]
+        for name in names:
             obj = getattr(mod, name)
             if not (inspect.isfunction(obj) or inspect.isclass(obj)):
                 continue
@@ -125,7 +131,8 @@ def test_the_walk_finds_the_api():
     assert "covder.core.mesh.Mesh.face_areas" in OBJECTS
     assert "covder.shapes.generated.icosphere" in OBJECTS
     assert "covder.shapes.analytic.Ellipsoid.normal" in OBJECTS
-    assert len(OBJECTS) >= 160
+    assert "covder.core.checks.check_choice" in OBJECTS  # a module without __all__
+    assert len(OBJECTS) >= 170
 
 
 @pytest.mark.parametrize("name", sorted(OBJECTS))

@@ -12,7 +12,7 @@ Two dual constructions are offered:
     but ⋆1 has non-positive entries on edges opposite obtuse angles (real scans),
     which makes the Hodge Laplacians' pencils indefinite.
 ``"barycentric"``
-    Dual edges through face barycenters and edge midpoints, ⋆1 = |dual| / |primal| > 0
+    Dual edges through face barycenters and edge midpoints, ⋆1 = ``|dual| / |primal|`` > 0
     always, and barycentric vertex areas. Robust on any mesh; first-order.
 ``"auto"`` (default)
     circumcentric when every cotan weight is positive, barycentric otherwise.

@@ -12,14 +12,20 @@ coordinates of the two shared vertices carry over to the neighbour unchanged.
 
 A line stops at:
 
-``"boundary"``  an edge with one face;
-``"singular"``  a face with ``|X| <= min_norm`` (a zero of the field);
-``"sink"``      a crossing into a face whose vector points back into the shared edge
-                (the two faces push against each other: a discrete sink line);
-``"vertex"``    repeated zero-length hops around a vertex;
-``"closed"``    (``stop_on_return=True``) the line re-enters its seed face after
-                leaving it through at least two other faces;
-``"length"``, ``"time"``, ``"steps"``  the limits.
+``"boundary"``
+    an edge with one face;
+``"singular"``
+    a face with ``|X| <= min_norm`` (a zero of the field);
+``"sink"``
+    a crossing into a face whose vector points back into the shared edge (the two
+    faces push against each other: a discrete sink line);
+``"vertex"``
+    repeated zero-length hops around a vertex;
+``"closed"``
+    (``stop_on_return=True``) the line re-enters its seed face after leaving it
+    through at least two other faces;
+``"length"``, ``"time"``, ``"steps"``
+    the limits.
 
 The tracer advances all lines together (numpy over lines), so a few hundred lines
 of a few hundred steps take a fraction of a second on 20k faces.
@@ -57,7 +63,7 @@ class FlowLines:
     faces : list of (n_i - 1,) int64
         The face of each segment (``faces[i][j]`` holds ``lines[i][j:j+2]``).
     times : list of (n_i,) float64
-        Flow time at each point (length / |X| summed over the segments); negative
+        Flow time at each point (length / ``|X|`` summed over the segments); negative
         when traced backwards.
     lengths : list of (n_i,) float64
         Arc length at each point.

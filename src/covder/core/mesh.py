@@ -1203,7 +1203,7 @@ class Mesh:
         name : str, default "field"
             Its name in the error messages.
         rtol : float, default 1e-6
-            The largest normal component allowed, relative to the RMS of |X|.
+            The largest normal component allowed, relative to the RMS of ``|X|``.
 
         Returns
         -------

@@ -150,7 +150,7 @@ def directional_derivative(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
     """The directional derivative of face functions D̃_U f = ⟨∇ A f, U⟩ (eq. 9): (F, F) sparse.
 
     CSR with exactly four stored entries a row (the face and its three edge
-    neighbours; on a boundary edge the face itself). Units: |U| / length.
+    neighbours; on a boundary edge the face itself). Units: ``|U|`` / length.
 
     Assembled directly from the stencil (no sparse-sparse product): row f holds
     ``c_fk A[e_k, g]`` for the faces g of its edges e_k, with ``c_fk = ⟨-2∇λ_k, U_f⟩

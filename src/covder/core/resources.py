@@ -21,7 +21,27 @@ REPEATS = 3
 # =========================================================================== measuring
 @dataclass
 class Measurement:
-    """One timed call: best wall time over ``runs`` calls, peak memory in MiB."""
+    """One timed call: best wall time over ``runs`` calls, peak memory in MiB.
+
+    Parameters
+    ----------
+    seconds : float
+        The best wall time (s).
+    runs : int
+        How many calls were timed.
+    peak_mb : float
+        Peak resident memory above the start, MiB.
+    children_peak_mb : float
+        Peak resident memory of child processes above the start, MiB (0 if none).
+    result : object, optional
+        The last result (``measure(keep=True)``).
+
+    Examples
+    --------
+    >>> from covder.core.resources import Measurement
+    >>> Measurement(seconds=0.5, runs=3, peak_mb=12.0, children_peak_mb=0.0).runs
+    3
+    """
 
     seconds: float
     runs: int
@@ -67,6 +87,28 @@ def measure(fn: Callable[[], Any], *, keep: bool = False, repeat: bool = True) -
     The first call's result is dropped before the next call, so repeats do not stack
     up memory. ``keep`` returns the last result in ``Measurement.result``; ``repeat``
     False forces a single run (for calls whose first run differs, e.g. cold caches).
+    A call faster than ``FAST_S`` is run ``REPEATS`` times and the best time kept.
+
+    Parameters
+    ----------
+    fn : callable
+        The call, without arguments.
+    keep : bool, default False
+        Keep the last result.
+    repeat : bool, default True
+        Repeat fast calls.
+
+    Returns
+    -------
+    Measurement
+        Best time, number of runs, peak memory.
+
+    Examples
+    --------
+    >>> from covder.core.resources import measure
+    >>> m = measure(lambda: sum(range(1000)), keep=True)
+    >>> m.runs, m.result, m.seconds >= 0.0
+    (3, 499500, True)
     """
     gc.collect()
     _malloc_trim()

@@ -331,7 +331,7 @@ def covariant_derivative_reference(
 
     Eq. 2, ``∇_U V = P (J_V U)``, by a complex step on the smooth extension of V
     (exact to round-off for these analytic fields); projected onto the faces (the
-    discrete result's space) unless told otherwise. (m, 3), units |U| |V| / length.
+    discrete result's space) unless told otherwise. (m, 3), units ``|U| |V|`` / length.
 
     Parameters
     ----------
@@ -393,7 +393,7 @@ def ellipsoid_principal_curvatures(
     """Exact principal curvatures and directions of ``surface`` at the points x.
 
     The points must be on the surface (use :meth:`Ellipsoid.to_surface` first). The
-    level set F(x) = Σ x_i²/a_i² = 1 has the outward normal n = ∇F/|∇F| and the
+    level set F(x) = Σ x_i²/a_i² = 1 has the outward normal ``n = ∇F / |∇F|`` and the
     shape operator ``S = dn = P ∇²F P / |∇F| = P diag(1/a_i²) P / |x/a²|`` on the tangent
     plane (P = I - n nᵀ): positive curvatures for the outward normal (1, 1 on the unit
     sphere). At the four umbilics (k1 = k2) the directions are arbitrary.

@@ -269,7 +269,7 @@ def oloid(level: int = 4, iterations: int = 10) -> Mesh:
     length :func:`target_edge_length` of ``level``. Measured at level 4 (h = 0.0755,
     about 4,600 faces) and at h = 0.04 (16,714 faces): minimum angle 13°–19°,
     a few per cent of the faces obtuse (so the bases use the barycentric dual), area
-    low by 3e-4 relative, mean |angle defect| at vertices more than 2h from the creases
+    low by 3e-4 relative, mean ``|angle defect|`` at vertices more than 2h from the creases
     3e-5 (the sphere at that edge length has 2.8e-3 per vertex).
 
     Parameters
