@@ -103,7 +103,9 @@ MAX_LINES = 80
 
 def long_functions() -> list[tuple[str, str, int]]:
     """(file, function, lines) of every function over MAX_LINES lines (def line to last
-    line, docstring included) in core, shapes, reduced and apps."""
+    line, its docstring not counted: the numpy-style sections and doctests issue 25 asks
+    of every public function are documentation, not code) in core, shapes, reduced and
+    apps."""
     root = Path(covder.__file__).parent
     out = []
     for layer in ("core", "shapes", "reduced", "apps"):
@@ -112,6 +114,10 @@ def long_functions() -> list[tuple[str, str, int]]:
             for node in ast.walk(ast.parse(path.read_text())):
                 if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                     n = node.end_lineno - node.lineno + 1
+                    doc = node.body[0]
+                    if (isinstance(doc, ast.Expr) and isinstance(doc.value, ast.Constant)
+                            and isinstance(doc.value.value, str)):
+                        n -= doc.end_lineno - doc.lineno + 1
                     if n > MAX_LINES:
                         out.append((rel, node.name, n))
     return out
