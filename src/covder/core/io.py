@@ -54,7 +54,8 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None) -> Iterator[
     --------
     >>> import os, tempfile
     >>> from covder.core.io import atomic_path
-    >>> folder = tempfile.mkdtemp()
+    >>> tmp_dir = tempfile.TemporaryDirectory()
+    >>> folder = tmp_dir.name
     >>> target = os.path.join(folder, "out.txt")
     >>> with atomic_path(target) as tmp:
     ...     with open(tmp, "w") as fh:
@@ -64,6 +65,7 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None) -> Iterator[
     >>> from pathlib import Path
     >>> Path(target).read_text()
     'done'
+    >>> tmp_dir.cleanup()
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -101,10 +103,12 @@ def save_npz(path: str | os.PathLike, *, compress: bool = True, **arrays) -> Non
     >>> import os, tempfile
     >>> import numpy as np
     >>> from covder.core.io import load_npz, save_npz
-    >>> path = os.path.join(tempfile.mkdtemp(), "a.npz")
+    >>> tmp_dir = tempfile.TemporaryDirectory()
+    >>> path = os.path.join(tmp_dir.name, "a.npz")
     >>> save_npz(path, x=np.arange(3), level=2)
     >>> sorted(load_npz(path))
     ['level', 'x']
+    >>> tmp_dir.cleanup()
     """
     with atomic_path(path, suffix=".npz") as tmp:
         (np.savez_compressed if compress else np.savez)(tmp, **arrays)
@@ -128,11 +132,13 @@ def load_npz(path: str | os.PathLike) -> dict[str, np.ndarray]:
     >>> import os, tempfile
     >>> import numpy as np
     >>> from covder.core.io import load_npz, save_npz
-    >>> path = os.path.join(tempfile.mkdtemp(), "a.npz")
+    >>> tmp_dir = tempfile.TemporaryDirectory()
+    >>> path = os.path.join(tmp_dir.name, "a.npz")
     >>> save_npz(path, x=np.arange(3), level=2)
     >>> data = load_npz(path)
     >>> data["x"].tolist(), data["level"]
     ([0, 1, 2], 2)
+    >>> tmp_dir.cleanup()
     """
     with np.load(path, allow_pickle=False) as z:
         return {k: (z[k].item() if z[k].ndim == 0 else z[k]) for k in z.files}
@@ -167,7 +173,8 @@ def read_mesh_arrays(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, i
     >>> import os, tempfile
     >>> from covder.core.io import read_mesh_arrays, save_mesh
     >>> from covder.shapes import icosphere
-    >>> path = os.path.join(tempfile.mkdtemp(), "s.ply")
+    >>> tmp_dir = tempfile.TemporaryDirectory()
+    >>> path = os.path.join(tmp_dir.name, "s.ply")
     >>> save_mesh(icosphere(1), path)
     >>> v, f, removed = read_mesh_arrays(path)
     >>> v.shape, f.shape, removed
@@ -176,6 +183,7 @@ def read_mesh_arrays(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray, i
     Traceback (most recent call last):
     ...
     covder.core.validation.MeshError: ...: no such file
+    >>> tmp_dir.cleanup()
     """
     path = Path(path)
     if not path.exists():
@@ -251,12 +259,14 @@ def load_mesh(
     >>> import os, tempfile
     >>> from covder import load_mesh, save_mesh
     >>> from covder.shapes import sphere_with_speck
-    >>> path = os.path.join(tempfile.mkdtemp(), "scan.ply")
+    >>> tmp_dir = tempfile.TemporaryDirectory()
+    >>> path = os.path.join(tmp_dir.name, "scan.ply")
     >>> save_mesh(sphere_with_speck(1), path)
     >>> load_mesh(path).n_components
     2
     >>> load_mesh(path, components="largest")
     Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)
+    >>> tmp_dir.cleanup()
     """
     if components not in COMPONENTS:
         raise ValueError(f"components must be one of {COMPONENTS}; got {components!r}")
@@ -301,11 +311,13 @@ def save_mesh(mesh: Mesh, path: str | os.PathLike) -> None:
     >>> import numpy as np
     >>> from covder import load_mesh, save_mesh
     >>> from covder.shapes import icosphere
-    >>> path = os.path.join(tempfile.mkdtemp(), "s.ply")
+    >>> tmp_dir = tempfile.TemporaryDirectory()
+    >>> path = os.path.join(tmp_dir.name, "s.ply")
     >>> mesh = icosphere(1)
     >>> save_mesh(mesh, path)
     >>> bool(np.array_equal(load_mesh(path).vertices, mesh.vertices))
     True
+    >>> tmp_dir.cleanup()
     """
 
     pml = pymeshlab_module()
