@@ -86,8 +86,9 @@ def check_mesh(mesh: Mesh) -> Mesh:
 
 
 def check_choice(value: str, allowed: tuple[str, ...], name: str) -> str:
-    """``value`` if it is one of ``allowed``; a ``ValueError`` naming ``name`` and the choices
-    otherwise (the one message of every selector keyword).
+    """``value`` if it is one of ``allowed``; a ``ValueError`` naming the choices otherwise.
+
+    The one message of every selector keyword.
 
     Parameters
     ----------

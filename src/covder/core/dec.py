@@ -350,10 +350,9 @@ def laplacian0_pencil(mesh: Mesh, dual: str = "auto") -> tuple[sp.csr_matrix, sp
 
 
 def laplacian2_pencil(mesh: Mesh, dual: str = "auto") -> tuple[sp.csr_matrix, sp.dia_matrix]:
-    """(K2, M2) of the 2-form Hodge Laplacian written on face *functions* f (the 2-form is
-    ``area * f``).
+    """(K2, M2) of the 2-form Hodge Laplacian written on face *functions* f.
 
-    ``K2 = d1 ⋆1⁻¹ d1ᵀ``, ``M2 = diag(area)`` (length²); eigenpairs of
+    The 2-form is ``area * f``. ``K2 = d1 ⋆1⁻¹ d1ᵀ``, ``M2 = diag(area)`` (length²); eigenpairs of
     ``K2 f = λ M2 f`` are area-orthonormal face functions, eigenvalues in 1 / length².
 
     Parameters

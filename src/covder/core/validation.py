@@ -115,8 +115,9 @@ def repair_hint(does: str) -> str:
 
 def coincident_vertices(v: NDArray[np.float64], f: NDArray[np.int64],
                         tolerance: float = WELD_TOLERANCE) -> int:
-    """How many vertices lie within ``tolerance`` × the mean face-edge length of a vertex
-    of lower index (the vertices welding would remove).
+    """How many vertices coincide with a vertex of lower index (welding would remove them).
+
+    Coincide: closer than ``tolerance`` × the mean face-edge length.
 
     Parameters
     ----------

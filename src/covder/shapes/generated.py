@@ -29,8 +29,9 @@ __all__ = [
 
 
 def icosphere(level: int) -> Mesh:
-    """Unit sphere by ``level`` midpoint subdivisions of the icosahedron, vertices pushed to
-    the sphere: ``20 * 4**level`` faces, all acute.
+    """Unit sphere by ``level`` midpoint subdivisions of the icosahedron.
+
+    Vertices pushed to the sphere: ``20 * 4**level`` faces, all acute.
 
     Parameters
     ----------

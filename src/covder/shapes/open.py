@@ -63,11 +63,10 @@ def _midpoint_subdivide(v: NDArray, f: NDArray) -> tuple[NDArray, NDArray]:
 
 
 def octasphere(level: int) -> Mesh:
-    """The unit sphere from the regular octahedron, midpoint-subdivided ``level`` times and
-    projected (``8 * 4**level`` faces).
+    """The unit sphere from the regular octahedron, midpoint-subdivided ``level`` times.
 
-    Its equator z = 0 is a cycle of edges, so :func:`hemisphere` has its rim exactly on
-    the great circle.
+    The vertices projected onto the sphere, ``8 * 4**level`` faces. Its equator z = 0
+    is a cycle of edges, so :func:`hemisphere` has its rim exactly on the great circle.
 
     Parameters
     ----------

@@ -14,8 +14,9 @@ from covder.shapes.generated import icosphere, remeshed
 
 
 def face_angles_ok(v: NDArray, f: NDArray, min_angle: float) -> NDArray:
-    """(m,) bool: the face is outward oriented on a star-shaped surface around 0 and all its
-    angles are at least ``min_angle`` degrees.
+    """(m,) bool: the face is outward and all its angles are at least ``min_angle`` degrees.
+
+    Outward: on a surface star-shaped around the origin.
 
     Parameters
     ----------
@@ -303,13 +304,12 @@ def uv_sphere(level: int = 5, seed: int | None = 0) -> Mesh:
 
 def graded_sphere(level: int = 5, ratio: float = 2.0, seed: int = 0,
                   conformal: bool = True) -> Mesh:
-    """The icosphere of ``level`` with its vertices pulled toward one pole, so the triangle
-    sizes grade smoothly.
+    """The icosphere of ``level`` with its vertices pulled toward one pole: graded sizes.
 
-    The pole is a random direction of ``seed``; a smooth map of the sphere onto itself
-    shrinks edge lengths near that pole by about ``ratio`` and grows them by about
-    ``ratio`` at the opposite pole (areas by ``ratio²``; an area ratio of about
-    ``ratio⁴`` between the two ends).
+    The triangle sizes grade smoothly. The pole is a random direction of ``seed``; a
+    smooth map of the sphere onto itself shrinks edge lengths near that pole by about
+    ``ratio`` and grows them by about ``ratio`` at the opposite pole (areas by
+    ``ratio²``; an area ratio of about ``ratio⁴`` between the two ends).
 
     ``conformal=True``: the Möbius dilation ``w -> w / ratio`` of the stereographic
     coordinate, which keeps angles (the faces stay near-equilateral: mixed sizes
