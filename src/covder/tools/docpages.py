@@ -37,22 +37,76 @@ from covder.tools.bench.report import TABLE_TITLES as BENCH_TITLES
 from covder.tools.report import TABLE_CAPTIONS
 from covder.tools.workflow.targets import PRODUCTS, products
 
-__all__ = ["Page", "PAGES", "rst_table", "table_section", "render_page", "bench_page",
+__all__ = ["Summary", "Page", "PAGES", "MEASURED", "measured_numbers", "rst_table",
+           "table_section", "summary_section", "render_page", "bench_page",
            "views_page", "api_names", "api_page", "write_pages", "numpy_sections",
            "docstring_coverage"]
 
 #: Tables with more columns than this (and fewer rows) are shown transposed.
 WIDE = 10
 
+#: What a measured number looks like in prose: a speed or size ratio (``4.6×``), a time
+#: (``0.043 s``, ``12 ms``, ``3 min``), a memory size (``243 MiB``), a value with three
+#: or more decimals or in exponent notation with a decimal mantissa (``0.0177``,
+#: ``5.03e-4``), an angle in radians (``0.02 rad``) or a percentage with decimals
+#: (``0.056 %``). Settings and definitions (``N_f = 100``, ``1e-10``, ``20·4^L``) do not
+#: match.
+MEASURED = re.compile(
+    r"(?<![\w.])(?:"
+    r"\d+(?:\.\d+)?\s?×"
+    r"|\d+(?:\.\d+)?\s?(?:ms|s|min|h)\b(?![-'’])"
+    r"|\d+(?:[.,]\d+)?\s?(?:KiB|MiB|GiB|kB|MB|GB)\b"
+    r"|\d+\.\d+e[-+−]?\d+"
+    r"|\d*\.\d{3,}"
+    r"|\d+(?:\.\d+)?\s?rad\b"
+    r"|\d+\.\d+\s?%"
+    r")")
+
+
+def measured_numbers(text: str) -> list[str]:
+    """The measured-looking numbers (:data:`MEASURED`) in the prose of ``text``: fenced
+    code blocks (Markdown ````` ```) and inline code (backticks) are skipped, since
+    commands and their settings are not measurements.
+
+    Examples
+    --------
+    >>> measured_numbers("covder is 11× faster: 0.043 s against 0.49 s.")
+    ['11×', '0.043 s', '0.49 s']
+    >>> measured_numbers("`make bench` writes results/bench/; N_f = 100 by default.")
+    []
+    """
+    prose = re.sub(r"^```.*?^```", "", text, flags=re.MULTILINE | re.DOTALL)
+    prose = re.sub(r"`[^`\n]*`", "", prose)
+    return [m.group(0) for m in MEASURED.finditer(prose)]
+
+
+@dataclass(frozen=True)
+class Summary:
+    """A compact view of one table, rendered from it at build time: the rows whose
+    ``rows`` columns hold one of the listed values and whose ``require`` columns hold a
+    value, the ``columns`` among them that the table has, and a text saying what the
+    view measures and how to read it (no numbers: they are the table's)."""
+
+    title: str
+    stem: str
+    columns: tuple[str, ...]
+    text: str
+    rows: tuple[tuple[str, tuple], ...] = ()
+    require: tuple[str, ...] = ()
+
 
 @dataclass(frozen=True)
 class Page:
     """A page rendered from tables: its title, an introduction (what the tables measure
-    and where the method is described; no numbers), and the table stems it shows."""
+    and where the method is described; no numbers), compact :class:`Summary` views,
+    and the table stems it shows in full (``group``: (stem, column) pairs, each table
+    split into one sub-table per value of its column)."""
 
     title: str
     intro: str
     tables: tuple[str, ...]
+    summaries: tuple[Summary, ...] = ()
+    group: tuple[tuple[str, str], ...] = ()
 
 
 def _all_tables() -> tuple[str, ...]:
@@ -61,15 +115,22 @@ def _all_tables() -> tuple[str, ...]:
     return (first, *[s for s in stems if s != first])
 
 
+#: The sphere rows of the rough-meshes table: the methods compared on each mesh.
+_ROUGH_SPHERES = ("icosphere", "jittered_sphere", "flipped_sphere", "uv_sphere",
+                  "graded_sphere")
+
 #: The pages rendered from ``results/tables`` (file stem -> page).
 PAGES: dict[str, Page] = {
     "results": Page(
         "Results: every table",
-        "Every table the workflow writes, the paper-vs-ours table first: one row per "
-        "number the paper states or plots, beside the analytic value, ours and the peers'. "
-        "Each table's caption says what the paper shows and what the table measures; the "
-        "figures are in the report (``make report``) and the gallery.",
-        _all_tables()),
+        "Every table the workflow writes, the paper-vs-ours table first, split by figure: "
+        "one row per number the paper states or plots, beside the analytic value, ours "
+        "and the peers'. Each table's caption says what the paper shows and what the "
+        "table measures; the figures are in the report (``make report``) and the "
+        "gallery. :doc:`findings` reads the figures whose outcome the paper's words do "
+        "not settle.",
+        _all_tables(),
+        group=(("paper_vs_ours", "figure"),)),
     "rough_meshes": Page(
         "Badly shaped meshes",
         "Unit spheres and ellipsoids with obtuse, non-Delaunay and sliver triangles "
@@ -78,14 +139,154 @@ PAGES: dict[str, Page] = {
         "default ``construction=\"auto\"`` (P1 on these meshes) and the peers, for "
         "transport, the covariant derivative, design, the connection spectrum and the "
         "fluids' steady states (see :doc:`../conventions`, *Bases on any mesh*).",
-        ("rough_meshes",)),
+        ("rough_meshes",),
+        summaries=(
+            Summary(
+                "The unit spheres at a glance", "rough_meshes",
+                ("mesh", "obtuse_pct", "non_delaunay_edges", "method", "construction",
+                 "transport_error", "norm_ratio", "dirichlet_e1", "connection_error",
+                 "steady_residual", "steady_residual_low"),
+                "Per mesh (its share of obtuse faces and its non-Delaunay edges), the "
+                "paper's Hodge bases (``covder hodge``: on a bad mesh the "
+                "barycentric-dual fallback) against the default (``covder auto``) and "
+                "the peers: the transport's mean angle error and norm ratio, the "
+                "smoothest field's Dirichlet energy (analytic 1; blank where design "
+                "refuses a spurious mode), the connection spectrum's largest relative "
+                "error (ℓ = 1, 2) and a Killing field's steady residual at two N_f. "
+                "On the icosphere and the graded sphere every cotan weight is positive, "
+                "so ``auto`` keeps the Hodge bases there.",
+                rows=(("mesh", _ROUGH_SPHERES),)),
+            Summary(
+                "The ellipsoids", "rough_meshes",
+                ("mesh", "obtuse_pct", "method", "construction", "dirichlet_e1",
+                 "connection_l1", "connection_l2"),
+                "The ellipsoid (1, 0.85, 0.7) has no closed-form spectrum: a good basis "
+                "on a bad triangulation gives the acute ellipsoid's values, which the "
+                "first rows hold, and the peers' beside them.",
+                rows=(("surface", ("ellipsoid",)),)),
+        )),
     "open_surfaces": Page(
         "Open surfaces",
         "Meshes with boundary: a hemisphere (regular and jittered), a flat disk and an "
         "annulus against their analytic answers, and pymeshlab's open bunny scan (design, "
         "transport, a wall-bounded Euler flow); P1 bases with the tangential boundary "
         "condition (see :doc:`../conventions`, *Open surfaces*).",
-        ("open_surfaces",)),
+        ("open_surfaces",),
+        summaries=(
+            Summary(
+                "Analytic checks", "open_surfaces",
+                ("surface", "faces", "loops", "obtuse_fraction", "neumann_error",
+                 "dirichlet_error", "transport_error", "transport_best",
+                 "transport_norm_ratio", "killing_ratio"),
+                "Neumann and Dirichlet eigenvalues against ℓ(ℓ + 1) on the hemisphere "
+                "(multiplicities ℓ + 1 and ℓ) and the Bessel zeros on the disk; the "
+                "transport of the axial rotation for one turn against the sphere's "
+                "holonomy, beside the basis's best approximation of the exact answer; "
+                "the axial rotation's Killing energy over a random field's.",
+                require=("neumann_error",)),
+            Summary(
+                "Connection spectrum and the peers", "open_surfaces",
+                ("surface", "connection_error_bochner", "connection_error_pointwise",
+                 "peer_first_potpourri3d", "peer_first_lagrange",
+                 "neumann_error_potpourri3d", "neumann_error_lagrange",
+                 "harmonic_correlation"),
+                "The hemisphere's connection spectrum with tangential fields is 1, 5, "
+                "11: the Bochner form (the default there) takes the boundary term "
+                "−∮κ_g\\|V\\|² through the boundary's turning angles, where the pointwise "
+                "Jacobian in a Neumann scalar basis converges slowly (ambient "
+                "components odd across the rim). The peers' connection Laplacians take "
+                "the free boundary condition, a different problem, so their first "
+                "eigenvalue is not 1; their cotan Laplacians give covder's Neumann "
+                "eigenvalues (the same P1 pencil). The annulus's harmonic field is "
+                "compared with e_θ / r.",
+                require=("surface",)),
+            Summary(
+                "Fluids with a wall", "open_surfaces",
+                ("surface", "steady_residual", "steady_residual_closed",
+                 "energy_drift_skew", "energy_drift_rk45", "wall_flux"),
+                "The no-penetration wall (stream functions from a Dirichlet P1 basis): "
+                "the axial rotation's steady residual against the closed sphere's, the "
+                "energy drift of an Euler flow (exponential-skew: round-off; RK45) and "
+                "the flow through the rim.",
+                require=("energy_drift_skew",)),
+            Summary(
+                "The open bunny scan", "open_surfaces",
+                ("surface", "smoothest_variation", "killing_variation",
+                 "as_gradient_variation", "transport_variation", "transport_norm_ratio",
+                 "smoothest_boundary_normal", "aligned_boundary_normal",
+                 "smoothest_energy", "aligned_energy"),
+                "Designed fields on a raw open scan (five holes): their face-to-face "
+                "variation, the most Killing field transported along itself, and the "
+                "boundary-alignment term (``alignment=``) turning the smoothest field "
+                "along the boundary (∮⟨V, ν⟩² before and after, and the energy it costs).",
+                require=("smoothest_variation",)),
+        )),
+    "findings": Page(
+        "Findings: what the measurements say",
+        "The figures whose outcome the paper's words do not settle, read from their "
+        "tables: what was asked, what the rows show, and the measured cause where a bar "
+        "is not reached. Every number is in the tables below and on :doc:`results`.",
+        (),
+        summaries=(
+            Summary(
+                "Figure 7: transport along merging flow lines",
+                "fig07_transport_smoothness",
+                ("mesh", "field", "faces", "n_d", "n_scalar", "t", "variation_U",
+                 "variation_result", "variation_basis_last", "norm_ratio", "sinks_U",
+                 "half_lines"),
+                "The raw cow's most Killing field U, whose discrete flow lines merge "
+                "(``sinks_U`` of ``half_lines`` end in a sink), transported along itself "
+                "for one turn. Asked: the face-to-face variation of Γ̃_{U,2π}(U) within "
+                "one and a half times U's. Not reached, and a correct transport of this U cannot reach "
+                "it: parallel transport turns U by the geodesic curvature accumulated "
+                "along each flow line, which differs from line to line, so the exact "
+                "answer is rougher than U — on the unit sphere too, where it is known, "
+                "and the flow-line transport it replaces is rougher still. Flying the "
+                "norm separately by D̃_U (as the paper does on the sphere), fewer fields, "
+                "the skew part alone or a larger N_f were measured (issue 24's note) and "
+                "do not change this."),
+            Summary(
+                "Figure 9: geodesic fields on the Oloid", "fig09_oloid_geodesic",
+                ("field", "smoothness", "norm_weight", "window_curvature",
+                 "median_window_curvature", "norm_deviation", "iterations", "floor_ratio"),
+                "The paper minimises the as-gradient energy alone, which vanishes on "
+                "every gradient field; the plain minimisers' flow lines bend because \\|V\\| "
+                "varies across them (for a gradient field ∇_V V = ½∇\\|V\\|²). Pottmann et "
+                "al.'s geodesic fields are gradients of constant norm, so "
+                "``design.constant_norm_fields`` adds μ·dist²(V, {\\|V\\| = c}) and "
+                "alternates the pointwise renormalisation with one linear solve. "
+                "``floor_ratio`` is the windowed geodesic curvature over the exact "
+                "rulings' on this mesh (the floor); a large μ buys norm with curl, so "
+                "the curvature rises again past the best weight."),
+            Summary(
+                "Figures 14–16: vortices", "fig14_16_vortices",
+                ("run", "kind", "n_faces", "n_vector", "n_scalar", "t_end",
+                 "energy_ratio_min", "enstrophy_ratio_end", "separation_min",
+                 "separation_max", "side_ratio_min", "side_ratio_end", "cores_min",
+                 "merges", "separations"),
+                "Vortex cores are tracked as distinct vorticity maxima "
+                "(``covder.fluids.track_cores``), so a merge shows as fewer cores and a "
+                "side ratio of 0. The triangle's merges come from the ground: where the "
+                "bunny's flank bends the triangle stretches and two wide cores overlap "
+                "into one maximum, and as it turns on they part (``merges``, "
+                "``separations``). The colliding pairs on the flank swap partners but "
+                "have no room to turn by 90°: the new pairs need about three separations "
+                "of flat ground; on the unit sphere (the control) the same "
+                "configuration turns by 90° (``fig16_colliding_pairs_sphere``)."),
+            Summary(
+                "Section 5.1: invariance", "invariance",
+                ("deformation", "surface", "faces", "h", "construction", "gradient",
+                 "n_scalar", "quantity", "change"),
+                "Rigid motions (the mesh rotated and shifted, every basis recomputed on "
+                "the moved mesh) and an isometric bending (a flat strip folded onto a "
+                "polygonal cylinder, every triangle congruent). The paper expects a loss "
+                "of invariance with a truncated basis under rigid motions; it does not "
+                "occur here, since the scalar eigenbasis is intrinsic and projecting the "
+                "ambient components on it commutes with the rotation (what is left is "
+                "the eigensolver's round-off). Under bending the averaging A leaves a "
+                "first-order change at full resolution that vanishes with h, and a "
+                "truncated basis's change falls with N_f, as the paper says."),
+        )),
 }
 
 
@@ -144,32 +345,85 @@ def _missing(path: str, make: str, single: str) -> str:
             f"{single}, and the next ``make docs`` shows it here.\n")
 
 
-def table_section(tables: Path, stem: str, *, label: str = "results/tables") -> str:
-    """One table's section: heading, caption, the table, its provenance; or the note
-    saying which target produces it."""
+def _read(tables: Path, stem: str) -> pd.DataFrame | None:
+    path = tables / f"{stem}.csv"
+    return pd.read_csv(path) if path.is_file() else None
+
+
+def _missing_table(stem: str, label: str) -> str:
+    single = (f" (alone: ``.venv/bin/snakemake --cores all {label}/{stem}.csv``)"
+              if label == "results/tables" else "")
+    return _missing(f"{label}/{stem}.csv", "make paper", single)
+
+
+#: RST section underlines, outermost first (a page's title is ``=``)
+_LEVELS = "-~^"
+
+
+def table_section(tables: Path, stem: str, *, label: str = "results/tables",
+                  group_by: str | None = None, level: int = 0) -> str:
+    """One table's section (its heading underlined with ``_LEVELS[level]``): caption,
+    the table (``group_by``: one sub-table per value of that column, in the order they
+    first appear), its provenance; or the note saying which target produces it."""
     path = tables / f"{stem}.csv"
     paper, measures = TABLE_CAPTIONS.get(stem, ("", ""))
-    out = [_title(f"{stem}.csv", "-")]
+    out = [_title(f"{stem}.csv", _LEVELS[level])]
     if paper or measures:
         out.append(" ".join(t for t in (paper, measures) if t) + "\n")
-    if not path.is_file():
-        single = (f" (alone: ``.venv/bin/snakemake --cores all {label}/{stem}.csv``)"
-                  if label == "results/tables" else "")
-        out.append(_missing(f"{label}/{stem}.csv", "make paper", single))
+    df = _read(tables, stem)
+    if df is None:
+        out.append(_missing_table(stem, label))
         return "\n".join(out)
-    df = pd.read_csv(path)
     if "config" in df.columns:  # the paper table's long config column: the csv has it
         df = df.drop(columns="config")
-    out.append(rst_table(df))
+    if group_by is not None and group_by in df.columns:
+        for value, part in df.groupby(group_by, sort=False, dropna=False):
+            out.append(_title(_fmt(value) or "(none)", _LEVELS[level + 1]))
+            out.append(rst_table(part.drop(columns=group_by).dropna(axis=1, how="all")))
+    else:
+        out.append(rst_table(df))
     out.append(f"*From* ``{label}/{stem}.csv`` *({_provenance(path)}).*\n")
     return "\n".join(out)
 
 
+def summary_section(tables: Path, summary: Summary) -> str:
+    """One :class:`Summary`: its heading and text, then its rows and columns of the
+    table, rendered now; or the note naming the target when the table (or every row or
+    column it asks for) is not there."""
+    out = [_title(summary.title, "-"), summary.text + "\n"]
+    df = _read(tables, summary.stem)
+    if df is None:
+        out.append(_missing_table(summary.stem, "results/tables"))
+        return "\n".join(out)
+    for column, values in summary.rows:
+        if column in df.columns:
+            df = df[df[column].isin(values)]
+    for column in summary.require:
+        if column in df.columns:
+            df = df[df[column].notna()]
+    columns = [c for c in summary.columns if c in df.columns]
+    if df.empty or not columns:
+        out.append(f".. note::\n   ``results/tables/{summary.stem}.csv`` has none of these "
+                   f"rows or columns yet: ``make paper`` rewrites it.\n")
+        return "\n".join(out)
+    out.append(rst_table(df[columns], transpose=False))
+    out.append(f"*From* ``results/tables/{summary.stem}.csv`` "
+               f"*({_provenance(tables / f'{summary.stem}.csv')}).*\n")
+    return "\n".join(out)
+
+
 def render_page(page: Page, tables: str | os.PathLike) -> str:
-    """The RST of one table page, from the tables in the folder ``tables``."""
+    """The RST of one table page, from the tables in the folder ``tables``: the
+    introduction, the summaries, then each table in full."""
     tables = Path(tables)
+    groups = dict(page.group)
     parts = [_title(page.title, "="), page.intro + "\n"]
-    parts += [table_section(tables, stem) for stem in page.tables]
+    parts += [summary_section(tables, s) for s in page.summaries]
+    if page.summaries and page.tables:
+        parts.append(_title("The tables in full", "-"))
+    level = 1 if page.summaries and page.tables else 0
+    parts += [table_section(tables, stem, group_by=groups.get(stem), level=level)
+              for stem in page.tables]
     return "\n".join(parts)
 
 
