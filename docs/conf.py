@@ -139,6 +139,20 @@ def _list_preformatted(app, exception):
                 f"preformatted (listed in {path})")
 
 
+#: pages other branches add (docs/performance.rst, scans.rst, mutation.rst): listed in
+#: index.rst where they belong, and left out of its toctrees while their file is not
+#: there, so the strict build passes whichever branch lands first
+OPTIONAL_PAGES = ("performance", "scans", "mutation")
+
+
+def _drop_missing_pages(app, docname, source):
+    if docname == "index":
+        for page in OPTIONAL_PAGES:
+            if not (DOCS / f"{page}.rst").is_file():
+                source[0] = source[0].replace(f"\n   {page}\n", "\n")
+
+
 def setup(app):
+    app.connect("source-read", _drop_missing_pages)
     app.connect("autodoc-process-docstring", _preformat_invalid, priority=900)
     app.connect("build-finished", _list_preformatted)

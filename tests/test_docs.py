@@ -18,7 +18,7 @@ import pytest
 
 from conftest import SMOKE_RESULTS
 from covder.tools import docpages as dp
-from covder.tools.workflow.targets import PRODUCTS
+from covder.tools.workflow.targets import PRODUCTS, products, readme_targets
 
 ROOT = Path(__file__).resolve().parents[1]
 # Sphinx's roles and directives are not docutils'; their "unknown" messages are not errors
@@ -90,6 +90,40 @@ def test_paper_table_drops_the_config_column(tmp_path):
     assert "0.99" in text and "fig03.levels" not in text
 
 
+def test_summaries_render_their_rows_and_columns_from_the_table(tmp_path):
+    tables = tmp_path / "tables"
+    write_table(tables, "rough_meshes", pd.DataFrame({
+        "mesh": ["icosphere", "jittered_sphere", "jittered_ellipsoid"],
+        "surface": ["sphere", "sphere", "ellipsoid"], "method": ["covder auto"] * 3,
+        "transport_error": [4.6e-3, 6.83e-3, 9.9e-3], "seconds": [1.0, 2.0, 3.0]}))
+    summary = dp.PAGES["rough_meshes"].summaries[0]
+    text = dp.summary_section(tables, summary)
+    assert "0.00683" in text and r"jittered\_sphere" in text
+    assert "ellipsoid" not in text  # not a row of the sphere summary
+    assert "seconds" not in text  # not one of its columns
+    assert rst_problems(text) == []
+    # a table without the summary's rows says so instead of an empty table
+    write_table(tables, "fig07_transport_smoothness", pd.DataFrame({"other": [1]}))
+    empty = dp.summary_section(tables, dp.PAGES["findings"].summaries[0])
+    assert "has none of these rows or columns yet: ``make paper``" in empty
+    missing = dp.summary_section(tables, dp.PAGES["findings"].summaries[1])
+    assert "``results/tables/fig09_oloid_geodesic.csv`` is not there yet: ``make paper``" \
+        in missing
+
+
+def test_paper_table_is_split_by_figure(tmp_path):
+    write_table(tmp_path, "paper_vs_ours", pd.DataFrame(
+        {"claim": ["a", "b", "c"], "figure": ["Fig. 3", "Fig. 6", "Fig. 3"],
+         "paper": [None, 0.9515, None], "ours": [1.33, 0.9997, 1.2]}))
+    text = dp.table_section(tmp_path, "paper_vs_ours", group_by="figure")
+    assert text.index("Fig. 3\n~~~~~~") < text.index("Fig. 6\n~~~~~~")
+    fig3 = text[text.index("Fig. 3\n"):text.index("Fig. 6\n")]
+    assert "1.33" in fig3 and "1.2" in fig3 and "paper" not in fig3  # its empty column
+    assert rst_problems(text) == []
+    page = dp.render_page(dp.PAGES["results"], tmp_path)
+    assert "Fig. 6\n~~~~~~" in page and rst_problems(page) == []
+
+
 def test_bench_page_and_scaling_image(tmp_path):
     bench = tmp_path / "bench"
     bench.mkdir()
@@ -132,12 +166,35 @@ def test_api_page_lists_every_public_name_once():
     assert "   ~mesh.Mesh\n" in page
 
 
+def test_removed_names_are_read_from_the_library():
+    """The docs' list of removed keywords and names is what the library raises: each
+    row's message is the TypeError / AttributeError a call with it gives."""
+    import covder
+
+    df = dp.removed_names()
+    keys = set(df["removed"])
+    assert {"energy=", "gradient=", "convention=", "stabilise=", "curl=",
+            "covder.covariant_derivative_matrix", "covder.fluids.track_vortices"} <= keys
+    row = df[(df["removed"] == "energy=")
+             & df["where"].str.contains("covder.design.smoothest_fields")].iloc[0]
+    basis = covder.VectorBasis(covder.shapes.icosphere(1), 4, n_scalar=8)
+    with pytest.raises(TypeError, match="energy=...\\) was removed") as err:
+        covder.design.smoothest_fields(basis, energy="pointwise")
+    assert row["replacement"] in str(err.value)
+    with pytest.raises(AttributeError) as err:
+        covder.full_resolution_nabla_u  # noqa: B018
+    text = df[df["removed"] == "covder.full_resolution_nabla_u"]["replacement"].iloc[0]
+    assert text in str(err.value)
+    page = dp.removed_page()
+    assert "``energy=``" in page and rst_problems(page) == []
+
+
 def test_write_pages_writes_each_page_once(tmp_path):
     out = tmp_path / "gen"
     written = dp.write_pages(tmp_path / "no-results", out)
     names = {p.name for p in written}
-    assert names == {"results.rst", "rough_meshes.rst", "open_surfaces.rst", "speed.rst",
-                     "interactive.rst", "api.rst"}
+    assert names == {"results.rst", "rough_meshes.rst", "open_surfaces.rst", "findings.rst",
+                     "speed.rst", "interactive.rst", "api.rst", "removed_names.inc"}
     stamp = {p: p.stat().st_mtime_ns for p in written}
     dp.write_pages(tmp_path / "no-results", out)  # unchanged pages are not rewritten
     assert {p: p.stat().st_mtime_ns for p in written} == stamp
@@ -187,12 +244,111 @@ def test_pages_from_the_smoke_tables(smoke_run, tmp_path):
     assert proc.returncode == 0, proc.stdout[-5000:]
     results = wd / SMOKE_RESULTS
     dp.write_pages(results, tmp_path)
-    for name in ("results", "rough_meshes", "open_surfaces", "interactive"):
+    for name in ("results", "rough_meshes", "open_surfaces", "findings", "interactive"):
         text = (tmp_path / f"{name}.rst").read_text()
-        assert "not there yet" not in text, name
+        assert "not there yet" not in text and "has none of these" not in text, name
         assert rst_problems(text) == [], name
     rough = pd.read_csv(results / "tables/rough_meshes.csv")
     text = (tmp_path / "rough_meshes.rst").read_text()
     assert dp.rst_table(rough).strip() in text
     for product in PRODUCTS["Interactive views"]:
         assert (tmp_path / "extra" / product).is_file()
+
+
+# --------------------------------------------------------------------------- README
+README = (ROOT / "README.md").read_text()
+#: README sections that other helpers own (issue 25: the mutation-testing section is
+#: rewritten by its own branch), left out of the measured-number check
+FOREIGN_SECTIONS = ("### Mutation testing",)
+#: the hand-written pages of the site (the generated ones are checked through PAGES;
+#: performance.rst, scans.rst and mutation.rst belong to other branches)
+OWN_PAGES = ("index", "getting_started", "library", "conventions", "discretisations",
+             "workflow", "robustness", "layout", "citing")
+
+
+def _without_sections(text: str, headings) -> str:
+    out, skip = [], None
+    for line in text.splitlines():
+        level = len(line) - len(line.lstrip("#")) if line.startswith("#") else 0
+        if skip is not None and level and level <= skip:
+            skip = None
+        if line.strip() in headings:
+            skip = level
+        if skip is None:
+            out.append(line)
+    return "\n".join(out)
+
+
+def test_readme_is_short():
+    """Issue 25: README is what covder is, the commands, the library in five lines, the
+    API table, the selectors, the figure list and links; the rest is in the docs."""
+    assert len(README.splitlines()) <= 200, len(README.splitlines())
+
+
+def test_measured_numbers_are_recognised():
+    """The check below can fail: the measured prose README had before issue 25 (speed
+    ratios, seconds, memory, errors) is caught, settings and definitions are not."""
+    before = ("full-resolution ∇̃_U assembly: 0.043 s against 0.49 s, 11× faster; peak "
+              "memory 1,183 MiB; mean angle error 0.0177 rad, RMSE 5.03e-4, the "
+              "connection spectrum 0.056 % off; `make paper` took 262 s (0.61×)")
+    assert dp.measured_numbers(before) == ["0.043 s", "0.49 s", "11×", "1,183 MiB",
+                                           "0.0177", "5.03e-4", "0.056", "262 s", "0.61×"]
+    settings = ("reduced N_f = 100 by default; compares to 1e-10 relative; `covder bench "
+                "--tasks eigensolvers`; icosphere(L) has 20·4^L faces; Figs. 14–16, "
+                "eq. 12, Python ≥ 3.11, (m, 3) arrays, k × k matrices, doi 10.1145/2723158")
+    assert dp.measured_numbers(settings) == []
+    # literals and code blocks are commands, not prose
+    assert dp.measured_numbers("`0.5 s`\n```\nsleep 0.5s 2×\n```\n") == []
+
+
+def test_readme_has_no_measured_number():
+    """Measured numbers live in the tables and the pages rendered from them (issue 25):
+    none is typed into README's prose (its code blocks and literals are commands)."""
+    found = dp.measured_numbers(_without_sections(README, FOREIGN_SECTIONS))
+    assert not found, f"measured numbers in README: {found}"
+    assert "### Mutation testing" in README  # the foreign section is still where it was
+
+
+def test_docs_prose_has_no_measured_number():
+    """Neither the generated pages' own text (introductions, summaries) nor the
+    hand-written pages carry a measured number: they come from the tables."""
+    texts = {key: [page.intro, *[s.text for s in page.summaries]]
+             for key, page in dp.PAGES.items()}
+    texts.update({name: [(ROOT / "docs" / f"{name}.rst").read_text()] for name in OWN_PAGES})
+    found = {k: dp.measured_numbers("\n".join(v).replace("``", "`")) for k, v in texts.items()}
+    assert not any(found.values()), {k: v for k, v in found.items() if v}
+
+
+def test_docs_workflow_page_lists_every_product():
+    """The docs' table of targets (docs/workflow.rst) names every product of PRODUCTS
+    with its rule, as README's figure list does."""
+    named = readme_targets((ROOT / "docs" / "workflow.rst").read_text())
+    assert named == {f"results/{p}" for p in products()}
+
+
+def test_readme_api_table_names_one_path_per_name():
+    """README's API table shows each public name by one path: no name appears both as
+    ``covder.X`` and as ``covder.<module>.X`` of the same object."""
+    import importlib
+    import re
+
+    import covder
+
+    table = README[README.index("## Public API"):README.index("## Selector keywords")]
+    paths = set(re.findall(r"`(covder(?:\.\w+)+)", table))
+    by_object: dict[int, set[str]] = {}
+    for path in paths:
+        parts = path.split(".")
+        for cut in range(len(parts) - 1, 0, -1):
+            try:
+                obj = importlib.import_module(".".join(parts[:cut]))
+            except ImportError:
+                continue
+            for attr in parts[cut:]:
+                obj = getattr(obj, attr)
+            break
+        if not isinstance(obj, type(covder)):
+            by_object.setdefault(id(obj), set()).add(path)
+    twice = [sorted(p) for p in by_object.values() if len(p) > 1]
+    assert not twice, f"one object under two paths in README: {twice}"
+    assert len(by_object) > 30

@@ -39,7 +39,8 @@ from covder.tools.workflow.targets import PRODUCTS, products
 
 __all__ = ["Summary", "Page", "PAGES", "MEASURED", "measured_numbers", "rst_table",
            "table_section", "summary_section", "render_page", "bench_page",
-           "views_page", "api_names", "api_page", "write_pages", "numpy_sections",
+           "views_page", "api_names", "api_page", "removed_names", "removed_page",
+           "write_pages", "numpy_sections",
            "docstring_coverage"]
 
 #: Tables with more columns than this (and fewer rows) are shown transposed.
@@ -48,16 +49,16 @@ WIDE = 10
 #: What a measured number looks like in prose: a speed or size ratio (``4.6×``), a time
 #: (``0.043 s``, ``12 ms``, ``3 min``), a memory size (``243 MiB``), a value with three
 #: or more decimals or in exponent notation with a decimal mantissa (``0.0177``,
-#: ``5.03e-4``), an angle in radians (``0.02 rad``) or a percentage with decimals
-#: (``0.056 %``). Settings and definitions (``N_f = 100``, ``1e-10``, ``20·4^L``) do not
-#: match.
+#: ``5.03e-4``; not a DOI's ``10.1145/…``), an angle in radians (``0.02 rad``) or a
+#: percentage with decimals (``0.056 %``). Settings and definitions (``N_f = 100``,
+#: ``1e-10``, ``20·4^L``) do not match.
 MEASURED = re.compile(
     r"(?<![\w.])(?:"
     r"\d+(?:\.\d+)?\s?×"
     r"|\d+(?:\.\d+)?\s?(?:ms|s|min|h)\b(?![-'’])"
     r"|\d+(?:[.,]\d+)?\s?(?:KiB|MiB|GiB|kB|MB|GB)\b"
     r"|\d+\.\d+e[-+−]?\d+"
-    r"|\d*\.\d{3,}"
+    r"|\d*\.\d{3,}(?![\d/])"
     r"|\d+(?:\.\d+)?\s?rad\b"
     r"|\d+\.\d+\s?%"
     r")")
@@ -237,8 +238,8 @@ PAGES: dict[str, Page] = {
                 "The raw cow's most Killing field U, whose discrete flow lines merge "
                 "(``sinks_U`` of ``half_lines`` end in a sink), transported along itself "
                 "for one turn. Asked: the face-to-face variation of Γ̃_{U,2π}(U) within "
-                "one and a half times U's. Not reached, and a correct transport of this U cannot reach "
-                "it: parallel transport turns U by the geodesic curvature accumulated "
+                "one and a half times U's. Not reached, and a correct transport of this U "
+                "cannot reach it: parallel transport turns U by the geodesic curvature accumulated "
                 "along each flow line, which differs from line to line, so the exact "
                 "answer is rougher than U — on the unit sphere too, where it is known, "
                 "and the flow-line transport it replaces is rougher still. Flying the "
@@ -560,6 +561,75 @@ def _module_homes(sections: dict[str, Sequence[str]]) -> dict[tuple[str, str], s
     return out
 
 
+def _removed_keywords(func) -> list[tuple[str, str]]:
+    """(keyword, what replaces it) of every ``covder.core.checks.removed_keywords``
+    wrapper around ``func`` (read from the wrappers' closures: the messages a call with
+    the keyword raises)."""
+    out = []
+    while callable(func):
+        try:
+            free = inspect.getclosurevars(func).nonlocals
+        except TypeError:
+            break
+        if not ("replacements" in free and "func" in free):
+            break
+        out += list(free["replacements"].items())
+        func = free["func"]
+    return out
+
+
+def removed_names() -> pd.DataFrame:
+    """Every removed keyword and name of the public API and what replaces it, read from
+    the library itself (the messages it raises), so the documentation's list cannot
+    drift from the code: one row per removed keyword or name, with the public callables
+    that refuse it (``where``) and the replacement's text."""
+    import covder
+
+    rows: dict[tuple[str, str], list[str]] = {}
+    seen = set()
+
+    def visit(qual: str, obj) -> None:
+        func = getattr(obj, "__func__", obj)
+        if id(func) in seen:
+            return
+        seen.add(id(func))
+        for key, text in _removed_keywords(func):
+            rows.setdefault((f"{key}=", text), []).append(qual.removesuffix(".__init__"))
+
+    for section, names in api_names().items():
+        mod = importlib.import_module(section)
+        for name in names:
+            obj = getattr(mod, name)
+            visit(f"{section}.{name}", obj)
+            if inspect.isclass(obj):
+                for attr, member in vars(obj).items():
+                    if not attr.startswith("_") or attr == "__init__":
+                        visit(f"{section}.{name}.{attr}", member)
+        # a module path's removed names are its layered home's (its __getattr__ raises)
+        home = (covder if section == "covder" else
+                importlib.import_module(covder.MODULES[section.removeprefix("covder.")]))
+        removed = getattr(home, "REMOVED", None)
+        if isinstance(removed, dict):
+            for name, text in removed.items():
+                rows.setdefault((f"{section}.{name}", text), []).append("")
+    return pd.DataFrame([{"removed": key, "where": ", ".join(w for w in where if w),
+                          "replacement": text} for (key, text), where in rows.items()])
+
+
+def removed_page() -> str:
+    """The removed keywords and names (:func:`removed_names`) as an RST list-table, to
+    be included by docs/discretisations.rst."""
+    df = removed_names()
+    lines = [".. list-table::", "   :header-rows: 1", "   :widths: 18 32 50", "",
+             "   * - removed", "     - refused by", "     - what replaces it"]
+    for row in df.itertuples(index=False):
+        where = (", ".join(f"``{w}``" for w in row.where.split(", ")) if row.where
+                 else "the name (an ``AttributeError``)")
+        lines += [f"   * - ``{row.removed}``", f"     - {where}",
+                  f"     - {_fmt(row.replacement)}"]
+    return "\n".join(lines) + "\n"
+
+
 _SECTION = re.compile(r"^\s*(Parameters|Returns|Yields|Raises|Examples|Notes|See Also|"
                       r"Attributes|References)\s*\n\s*-{3,}\s*$", re.MULTILINE)
 
@@ -634,4 +704,7 @@ def write_pages(results: str | os.PathLike, out: str | os.PathLike, *,
                        ("api", api_page())):
         written.append(out / f"{name}.rst")
         _write(written[-1], text)
+    # included by discretisations.rst, not a page of its own (hence not .rst)
+    written.append(out / "removed_names.inc")
+    _write(written[-1], removed_page())
     return written
