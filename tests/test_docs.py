@@ -138,6 +138,29 @@ def test_bench_page_and_scaling_image(tmp_path):
     assert page.count("not there yet") == len(dp.BENCH_TITLES) - 1
 
 
+def test_speed_page_sums_the_workflow_jobs_per_rule(tmp_path):
+    bench = tmp_path / "benchmarks"
+    header = "s\th:m:s\tmax_rss\tcpu_time\n"
+    for rule, name, s, rss, cpu in (("make_mesh", "a", 2.0, 100.0, 1.5),
+                                    ("make_mesh", "sub/b", 3.0, 150.0, 2.5),
+                                    ("run_x", "c", 10.0, 90.0, 9.0)):
+        path = bench / rule / f"{name}.tsv"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(header + f"{s}\t0:00:0{int(s)}\t{rss}\t{cpu}\n")
+    table = dp.jobs_table(bench)
+    assert table["rule"].tolist() == ["run_x", "make_mesh", "all rules"]
+    mesh = table.iloc[1]
+    assert (mesh["jobs"], mesh["wall_s"], mesh["longest_s"], mesh["cpu_s"],
+            mesh["max_rss_mb"]) == (2, 5.0, 3.0, 4.0, 150.0)
+    assert table.iloc[-1]["wall_s"] == 15.0 and table.iloc[-1]["jobs"] == 3
+    page = dp.bench_page(tmp_path / "bench", None, bench)
+    assert "The workflow's jobs" in page and "all rules" in page
+    assert rst_problems(page) == []
+    assert dp.jobs_table(tmp_path / "none") is None
+    assert "``results/benchmarks/`` is not there yet: ``make paper``" in dp.jobs_section(
+        tmp_path / "none")
+
+
 def test_views_page_copies_and_links_the_views(tmp_path):
     views = tmp_path / "views"
     views.mkdir()

@@ -1,18 +1,22 @@
-"""The documentation's generated pages: measured numbers rendered from the results, and
-the API reference's list of public names (``make docs``; docs/conf.py calls
-:func:`write_pages`).
+"""The documentation's generated pages: measured numbers rendered from the results, the
+removed names read from the library, and the API reference's list of public names
+(``make docs``; docs/conf.py calls :func:`write_pages`).
 
-No measured number is typed into the documentation's prose: the results, speed,
-rough-mesh and open-surface pages are rendered here from ``results/tables/*.csv`` and
-``results/bench/*.csv`` each time the site is built, with each table's caption
-(:data:`covder.tools.report.TABLE_CAPTIONS`) and provenance (covder version, git commit,
-date: the table's ``.provenance.json``). A table that is not there yet is replaced by a
-note naming the ``make`` target (and the single Snakemake target) that produces it. The
-interactive views (``results/views/*.html``) are copied beside the pages and linked.
+No measured number is typed into the documentation's prose or README (tests/test_docs.py
+checks both with :func:`measured_numbers`): the results, findings, speed, rough-mesh and
+open-surface pages are rendered here from ``results/tables/*.csv``, ``results/bench/*.csv``
+and Snakemake's ``results/benchmarks/`` each time the site is built, with each table's
+caption (:data:`covder.tools.report.TABLE_CAPTIONS`) and provenance (covder version, git
+commit, date: the table's ``.provenance.json``). A page's :class:`Summary` views pick
+rows and columns of a table and say, in words, how to read them; the paper-vs-ours table
+is split by figure. A table that is not there yet is replaced by a note naming the
+``make`` target (and the single Snakemake target) that produces it. The interactive
+views (``results/views/*.html``) are copied beside the pages and linked.
 
-:func:`api_page` lists every public name of ``covder`` (``covder.__all__``: the top-level
-names and, for each module path of the public API, its ``__all__``) for Sphinx's
-autosummary, so the reference follows the API as it is.
+:func:`removed_names` reads the removed keywords and names, with what replaces them,
+from the messages the library raises; :func:`api_page` lists every public name of
+``covder`` (``covder.__all__``: the top-level names and, for each module path of the
+public API, its ``__all__``) for Sphinx's autosummary. Both follow the API as it is.
 """
 
 from __future__ import annotations
@@ -38,10 +42,9 @@ from covder.tools.report import TABLE_CAPTIONS
 from covder.tools.workflow.targets import PRODUCTS, products
 
 __all__ = ["Summary", "Page", "PAGES", "MEASURED", "measured_numbers", "rst_table",
-           "table_section", "summary_section", "render_page", "bench_page",
-           "views_page", "api_names", "api_page", "removed_names", "removed_page",
-           "write_pages", "numpy_sections",
-           "docstring_coverage"]
+           "table_section", "summary_section", "render_page", "bench_page", "jobs_table",
+           "jobs_section", "views_page", "api_names", "api_page", "removed_names",
+           "removed_page", "write_pages", "numpy_sections", "docstring_coverage"]
 
 #: Tables with more columns than this (and fewer rows) are shown transposed.
 WIDE = 10
@@ -428,9 +431,54 @@ def render_page(page: Page, tables: str | os.PathLike) -> str:
     return "\n".join(parts)
 
 
-def bench_page(bench: str | os.PathLike, images: str | os.PathLike | None = None) -> str:
+def jobs_table(benchmarks: str | os.PathLike) -> pd.DataFrame | None:
+    """The workflow's jobs per rule, from Snakemake's ``benchmark:`` files
+    (``results/benchmarks/<rule>/….tsv``): jobs, wall seconds (total and the longest
+    job), CPU seconds and the largest resident memory (MB), the rules with the most
+    wall time first and a total row last; None when there are no such files."""
+    rows = []
+    for path in sorted(Path(benchmarks).glob("*/**/*.tsv")):
+        df = pd.read_csv(path, sep="\t")
+        if not df.empty and "s" in df.columns:
+            rule = path.relative_to(benchmarks).parts[0]
+            rows.append({"rule": rule, "s": float(df["s"].iloc[-1]),
+                         "cpu_time": float(df.get("cpu_time", pd.Series([math.nan])).iloc[-1]),
+                         "max_rss": float(df.get("max_rss", pd.Series([math.nan])).iloc[-1])})
+    if not rows:
+        return None
+    jobs = pd.DataFrame(rows)
+    out = jobs.groupby("rule").agg(jobs=("s", "size"), wall_s=("s", "sum"),
+                                   longest_s=("s", "max"), cpu_s=("cpu_time", "sum"),
+                                   max_rss_mb=("max_rss", "max"))
+    out = out.sort_values("wall_s", ascending=False).reset_index()
+    total = {"rule": "all rules", "jobs": int(out["jobs"].sum()),
+             "wall_s": out["wall_s"].sum(), "longest_s": out["longest_s"].max(),
+             "cpu_s": out["cpu_s"].sum(), "max_rss_mb": out["max_rss_mb"].max()}
+    return pd.concat([out, pd.DataFrame([total])], ignore_index=True)
+
+
+def jobs_section(benchmarks: str | os.PathLike) -> str:
+    """The speed page's section on ``make paper``'s own cost (:func:`jobs_table`), or
+    the note naming the target that writes the benchmark files."""
+    parts = [_title("The workflow's jobs", "-"),
+             "What each rule of the last ``make paper`` cost, summed over its jobs from "
+             "Snakemake's ``benchmark:`` files. The wall times depend on the machine's "
+             "load while the run went (jobs run two at a time on two cores): compare runs "
+             "by their CPU seconds, or time two versions in one sitting.\n"]
+    table = jobs_table(benchmarks)
+    if table is None:
+        parts.append(_missing("results/benchmarks/", "make paper", ""))
+    else:
+        parts += [rst_table(table, transpose=False),
+                  "*From* ``results/benchmarks/*/*.tsv``.\n"]
+    return "\n".join(parts)
+
+
+def bench_page(bench: str | os.PathLike, images: str | os.PathLike | None = None,
+               benchmarks: str | os.PathLike | None = None) -> str:
     """The speed page: every ``covder bench`` table in ``bench`` (``results/bench``) with
-    its heading, and ``scaling.png`` (copied into ``images``, the page's folder)."""
+    its heading, ``scaling.png`` (copied into ``images``, the page's folder) and, given
+    ``benchmarks`` (``results/benchmarks``), the workflow's own job times."""
     bench = Path(bench)
     parts = [_title("Speed and memory", "="),
              "The benchmarks of ``make bench`` (``covder bench``; ``covder bench --help`` "
@@ -453,6 +501,8 @@ def bench_page(bench: str | os.PathLike, images: str | os.PathLike | None = None
     if found and scaling.is_file() and images is not None:
         shutil.copy2(scaling, Path(images) / "scaling.png")
         parts += [_title("Scaling", "-"), ".. image:: scaling.png\n   :width: 100%\n"]
+    if benchmarks is not None:
+        parts.append(jobs_section(benchmarks))
     return "\n".join(parts)
 
 
@@ -699,7 +749,7 @@ def write_pages(results: str | os.PathLike, out: str | os.PathLike, *,
     for key in (pages if pages is not None else PAGES):
         written.append(out / f"{key}.rst")
         _write(written[-1], render_page(PAGES[key], results / "tables"))
-    for name, text in (("speed", bench_page(results / "bench", out)),
+    for name, text in (("speed", bench_page(results / "bench", out, results / "benchmarks")),
                        ("interactive", views_page(results / "views", out / "extra" / "views")),
                        ("api", api_page())):
         written.append(out / f"{name}.rst")
