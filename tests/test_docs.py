@@ -105,7 +105,7 @@ def test_summaries_render_their_rows_and_columns_from_the_table(tmp_path):
     # a table without the summary's rows says so instead of an empty table
     write_table(tables, "fig07_transport_smoothness", pd.DataFrame({"other": [1]}))
     empty = dp.summary_section(tables, dp.PAGES["findings"].summaries[0])
-    assert "has none of these rows or columns yet: ``make paper``" in empty
+    assert "has none of these rows or columns (the run's configuration" in empty
     missing = dp.summary_section(tables, dp.PAGES["findings"].summaries[1])
     assert "``results/tables/fig09_oloid_geodesic.csv`` is not there yet: ``make paper``" \
         in missing
@@ -269,11 +269,13 @@ def test_pages_from_the_smoke_tables(smoke_run, tmp_path):
     dp.write_pages(results, tmp_path)
     for name in ("results", "rough_meshes", "open_surfaces", "findings", "interactive"):
         text = (tmp_path / f"{name}.rst").read_text()
-        assert "not there yet" not in text and "has none of these" not in text, name
+        assert "not there yet" not in text, name
         assert rst_problems(text) == [], name
     rough = pd.read_csv(results / "tables/rough_meshes.csv")
     text = (tmp_path / "rough_meshes.rst").read_text()
     assert dp.rst_table(rough).strip() in text
+    spheres = dp.summary_section(results / "tables", dp.PAGES["rough_meshes"].summaries[0])
+    assert spheres in text and "has none of these" not in spheres  # smoke's two spheres
     for product in PRODUCTS["Interactive views"]:
         assert (tmp_path / "extra" / product).is_file()
 

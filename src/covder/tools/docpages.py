@@ -408,7 +408,8 @@ def summary_section(tables: Path, summary: Summary) -> str:
     columns = [c for c in summary.columns if c in df.columns]
     if df.empty or not columns:
         out.append(f".. note::\n   ``results/tables/{summary.stem}.csv`` has none of these "
-                   f"rows or columns yet: ``make paper`` rewrites it.\n")
+                   f"rows or columns (the run's configuration has none; ``make paper`` "
+                   f"runs the full set).\n")
         return "\n".join(out)
     out.append(rst_table(df[columns], transpose=False))
     out.append(f"*From* ``results/tables/{summary.stem}.csv`` "
