@@ -334,11 +334,14 @@ def test_readme_has_no_measured_number():
     assert "### Mutation testing" in README  # the foreign section is still where it was
 
 
-def test_docs_prose_has_no_measured_number():
-    """Neither the generated pages' own text (introductions, summaries) nor the
-    hand-written pages carry a measured number: they come from the tables."""
+def test_docs_prose_has_no_measured_number(tmp_path):
+    """Neither the generated pages' own text (introductions, summaries; the speed and
+    views pages without their results) nor the hand-written pages carry a measured
+    number: they come from the tables."""
     texts = {key: [page.intro, *[s.text for s in page.summaries]]
              for key, page in dp.PAGES.items()}
+    texts["speed"] = [dp.bench_page(tmp_path / "bench", None, tmp_path / "benchmarks")]
+    texts["interactive"] = [dp.views_page(tmp_path / "views")]
     texts.update({name: [(ROOT / "docs" / f"{name}.rst").read_text()] for name in OWN_PAGES})
     found = {k: dp.measured_numbers("\n".join(v).replace("``", "`")) for k, v in texts.items()}
     assert not any(found.values()), {k: v for k, v in found.items() if v}
