@@ -10,6 +10,7 @@ and shows the figures each one writes.
 
 from __future__ import annotations
 
+import inspect
 import os
 import shutil
 import sys
@@ -116,6 +117,35 @@ def _rst_problems(text: str, env) -> list[str]:
             and not any(s in line for s in _SPHINX_ONLY)]
 
 
+def _home_attr_doc(name: str, obj) -> list[str]:
+    """The ``#:`` comment documenting the module-level value ``name`` (``covder.shapes.SHAPES``)
+    where it is defined: the public module re-exports it, so autodoc finds no comment
+    there and would show the docstring of the value's type (``dict``'s) instead."""
+    import importlib
+    import pkgutil
+
+    from sphinx.pycode import ModuleAnalyzer
+
+    modname, _, attr = name.rpartition(".")
+    home = covder.MODULES.get(modname.removeprefix("covder."), modname)
+    package = importlib.import_module(home)
+    names = [home] + [m.name for m in pkgutil.walk_packages(
+        getattr(package, "__path__", []), home + ".")]
+    for candidate in names:
+        mod = importlib.import_module(candidate)
+        if getattr(mod, attr, None) is obj:
+            docs = ModuleAnalyzer.for_module(candidate).find_attr_docs()
+            if ("", attr) in docs:
+                return list(docs["", attr])
+    return []
+
+
+def _data_docstring(app, what, name, obj, options, lines):
+    type_doc = inspect.cleandoc(type(obj).__doc__ or "")
+    if what in ("data", "attribute") and type_doc and "\n".join(lines).strip() == type_doc:
+        lines[:] = _home_attr_doc(name, obj)
+
+
 def _preformat_invalid(app, what, name, obj, options, lines):
     problems = _rst_problems("\n".join(lines), app.env) if lines else []
     if problems and not STRICT:
@@ -154,5 +184,6 @@ def _drop_missing_pages(app, docname, source):
 
 def setup(app):
     app.connect("source-read", _drop_missing_pages)
+    app.connect("autodoc-process-docstring", _data_docstring, priority=100)
     app.connect("autodoc-process-docstring", _preformat_invalid, priority=900)
     app.connect("build-finished", _list_preformatted)
