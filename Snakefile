@@ -28,6 +28,7 @@ include: "workflow/rules/invariance.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/views.smk"
 include: "workflow/rules/export.smk"
+include: "workflow/rules/scans.smk"
 
 
 # Every product (covder.tools.workflow.PRODUCTS, with each table's provenance sidecar).

@@ -632,3 +632,46 @@ open_surfaces:
   peers: true
   # The surface the figure draws.
   drawn: bunny10k
+
+# ---------------------------------------------------------------- your own scans (issue 25)
+# Your meshes through the paper's figures (docs/scans.rst; workflow/rules/scans.smk): each
+# entry `name: path/to/mesh.ply` (any format pymeshlab reads), or `name: {file: path,
+# repair: true, components: largest, ...}` with any key of scan_defaults, runs the design
+# (Figures 5, 10, 11), the transport (Figure 7) and, closed, the vortex runs (Figures
+# 15-16) or, open, the open-surface panels (with config open_surfaces's sizes), into
+# results/scans/{name}/. Each file is loaded and checked (covder check) before any job.
+# Build them with `snakemake scans` (make scans); rule all does not. Example:
+# config/scan_example.yaml.
+scans: {}
+
+# Settings of every scan (an entry's own keys win).
+scan_defaults:
+  # Repair the mesh first (weld, drop degenerate / duplicate faces, split non-manifold
+  # vertices and edges, orient: covder check --repair); false refuses such a mesh.
+  repair: false
+  # Keep every connected component ("all": more than one is refused) or the largest.
+  components: all
+  # N_D and N_f of the scan's bases (design, transport and fluids share them).
+  n_fields: 100
+  n_scalar: 200
+  # Design energy form: auto (bochner on P1 bases of a closed genus-0 mesh, as the cow's
+  # Figures 5, 10, 11; pointwise otherwise), pointwise or bochner.
+  energy: auto
+  # Fields of Figure 5 (most Killing) and Figure 11 (smoothest).
+  killing_count: 4
+  smoothest_count: 2
+  # Figure 10: symmetry weights (1 / length^2) and the Dirichlet tie-breaker (the cow's).
+  symmetry_weights: [0, 1, 10, 100]
+  symmetry_smoothness: 0.01
+  # Figure 7: smaller N_D rows of the transport table (truncations of the basis).
+  transport_n_ds: [50]
+  # Figures 15-16 (closed scans): vortex separation d as a fraction of sqrt(area)
+  # (Figure 15's 0.12 on the bunny), time to travel this many separations (t = 2π k d²),
+  # core smoothing in units of d², frames; the center (default: the flattest spot over
+  # 2 d) and e1 (default: the long axis) as [x, y, z].
+  vortex_separation: 0.12
+  vortex_travel: 4.0
+  vortex_smoothing: 0.07
+  vortex_frames: 31
+  vortex_center: null
+  vortex_direction: null

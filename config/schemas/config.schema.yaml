@@ -1230,3 +1230,94 @@ properties:
             exclusiveMinimum: 0
             maximum: 359
             default: 270
+  scans:
+    description: >-
+      Your own meshes through the paper's figures (docs/scans.rst): name -> mesh path, or
+      name -> {file: path, and any key of scan_defaults}. Checked further (each file loaded
+      and validated, unknown keys named) by covder.tools.workflow.check_scans.
+    type: object
+    default: {}
+    propertyNames:
+      pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"
+    additionalProperties:
+      type: [string, object]
+  scan_defaults:
+    description: Settings of every scan of `scans` (an entry's own keys win).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      repair:
+        description: Repair the mesh first (covder check --repair); false refuses such a mesh.
+        type: boolean
+        default: false
+      components:
+        description: Keep every connected component (more than one is refused) or the largest.
+        enum: [all, largest]
+        default: all
+      n_fields:
+        description: N_D of the scan's vector basis.
+        type: integer
+        minimum: 4
+        default: 100
+      n_scalar:
+        description: N_f of the scan's scalar basis.
+        type: integer
+        minimum: 4
+        default: 200
+      energy:
+        description: Design energy form (auto - bochner on P1 bases of a closed genus-0 mesh).
+        enum: [auto, pointwise, bochner]
+        default: auto
+      killing_count:
+        description: Most Killing fields of Figure 5.
+        type: integer
+        minimum: 1
+        default: 4
+      smoothest_count:
+        description: Smoothest fields of Figure 11.
+        type: integer
+        minimum: 1
+        default: 2
+      symmetry_weights:
+        description: Figure 10's symmetry weights (1 / length^2).
+        type: array
+        items: {type: number, minimum: 0}
+        minItems: 1
+        default: [0, 1, 10, 100]
+      symmetry_smoothness:
+        description: Figure 10's Dirichlet tie-breaker.
+        type: number
+        minimum: 0
+        default: 0.01
+      transport_n_ds:
+        description: Smaller N_D rows of the Figure 7 table.
+        type: array
+        items: {type: integer, minimum: 1}
+        default: [50]
+      vortex_separation:
+        description: Vortex separation as a fraction of sqrt(area).
+        $ref: "#/$defs/positive"
+        default: 0.12
+      vortex_travel:
+        description: Simulated time in separations travelled by the planar pair (t = 2π k d²).
+        $ref: "#/$defs/positive"
+        default: 4.0
+      vortex_smoothing:
+        description: Heat-kernel smoothing of the vortex cores in units of d².
+        type: number
+        minimum: 0
+        default: 0.07
+      vortex_frames:
+        description: Frames saved per vortex run.
+        type: integer
+        minimum: 2
+        default: 31
+      vortex_center:
+        description: The vortices' center (default - the flattest spot over two separations).
+        oneOf: [{type: "null"}, {$ref: "#/$defs/vector3"}]
+        default: null
+      vortex_direction:
+        description: e1 of the vortices' frame (default - the mesh's long axis).
+        oneOf: [{type: "null"}, {$ref: "#/$defs/vector3"}]
+        default: null

@@ -13,6 +13,7 @@ from covder.tools.workflow import (
     VORTEX_RUNS,
     Estimates,
     Plan,
+    ScanPlan,
     check_keys,
     check_values,
     choice_pattern,

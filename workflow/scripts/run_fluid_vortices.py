@@ -7,8 +7,8 @@ from threadpoolctl import threadpool_limits
 from covder import ScalarBasis, VectorBasis, load_mesh
 from covder.apps.fluids import FluidModel
 from covder.core.io import save_npz
-from covder.experiments.fluids import vortex_flow
 from covder.tools.provenance import log_to, write_csv
+from covder.tools.workflow.scans import run_vortex_experiments
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
@@ -19,17 +19,9 @@ scalar = ScalarBasis.load(mesh, sm.input.scalar).truncated(int(sm.params.n_scala
 with threadpool_limits(sm.threads, user_api="blas"):
     model = FluidModel.build(VectorBasis.load(mesh, sm.input.vector), scalar)
     model.reduced()
-for run in sm.params.runs:
-    spec = dict(sm.params.specs[run])
-    frames, summary, arrays = vortex_flow(
-        model, spec["kind"], spec["center"], spec["direction"], spec["separation"],
-        spec["t_end"], circulation=spec.get("circulation", 1.0),
-        smoothing=spec.get("smoothing", 0.0), normal_radius=spec.get("normal_radius", 0.0),
-        gap=spec.get("gap"),
-        n_frames=spec.get("frames", sm.params.frames),
-        method=ints["vortex_method"], rtol=ints["rtol"], atol=ints["atol"],
-        time_step=ints["time_step"])
-    summary.insert(0, "run", run)
+specs = {run: sm.params.specs[run] for run in sm.params.runs}
+for run, frames, summary, arrays in run_vortex_experiments(model, specs, ints,
+                                                           sm.params.frames):
     log.info("%s: %r\n%s", run, mesh, summary.T.to_string())
     for df, key in ((frames, "frames"), (summary, "summary")):
         write_csv(df, sm.output[f"{run}_{key}"])

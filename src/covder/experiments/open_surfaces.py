@@ -297,14 +297,15 @@ def _sizes(name: str, cfg: dict) -> tuple[int, int, int]:
     return max(nf, int(cfg["design_n_scalar"])), nf, max(kf, int(cfg["design_n_vector"]))
 
 
-def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
+def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True,
+                            mesh: Mesh | None = None
                             ) -> tuple[pd.DataFrame, dict[str, NDArray]]:
     """The row of one open surface (module docstring) and its arrays.
 
     Parameters
     ----------
     name : str
-        A name of :data:`OPEN_SURFACES`.
+        A name of :data:`OPEN_SURFACES` (with ``mesh``: any name for the row).
     cfg : dict
         ``level``, ``jitter``, ``annulus_around``, ``n_vector`` / ``n_scalar``
         (transport), ``transport_time``, ``design_n_vector`` / ``design_n_scalar``,
@@ -313,6 +314,9 @@ def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
         ``open_surfaces``).
     peers : bool, optional
         Whether to run lagrange and potpourri3d beside covder (their packages needed).
+    mesh : Mesh, optional
+        Run on this open mesh instead (a user's scan, named ``name``): the scan's
+        checks, never the analytic ones.
 
     Returns
     -------
@@ -344,8 +348,10 @@ def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
     ['faces', 'fluid_velocity', 'fluid_vorticity', 'loops', 'vertices']
     """
     t0 = time.perf_counter()
-    mesh = open_surface(name, int(cfg["level"]), float(cfg["jitter"]),
-                        int(cfg["annulus_around"]), int(cfg["seed"]))
+    analytic = mesh is None
+    if analytic:
+        mesh = open_surface(name, int(cfg["level"]), float(cfg["jitter"]),
+                            int(cfg["annulus_around"]), int(cfg["seed"]))
 
     q = triangulation_quality(mesh)
     row: dict = {"surface": name, "faces": mesh.n_faces, "vertices": mesh.n_vertices,
@@ -357,12 +363,13 @@ def open_surface_experiment(name: str, cfg: dict, *, peers: bool = True
     for loop in mesh.boundary_loops:
         pts += [mesh.vertices[np.append(loop, loop[0])], np.full((1, 3), np.nan)]
     arrays["loops"] = np.concatenate(pts)
-    bases = _Bases(mesh, *_sizes(name, cfg))
-    if name in ("hemisphere", "jittered_hemisphere"):
+    kind = name if analytic else "scan"
+    bases = _Bases(mesh, *_sizes(kind, cfg))
+    if kind in ("hemisphere", "jittered_hemisphere"):
         extra, arr = _hemisphere(bases, int(cfg["level"]), cfg, peers)
-    elif name == "disk":
+    elif kind == "disk":
         extra, arr = _spectra(bases, "disk", peers), {}
-    elif name == "annulus":
+    elif kind == "annulus":
         extra, arr = _annulus(bases), {}
     else:
         extra, arr = _scan(bases, cfg)

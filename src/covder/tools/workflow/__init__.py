@@ -7,6 +7,8 @@ that they are tested (tests/test_workflow_helpers.py) and the rule files hold ru
 * :mod:`~covder.tools.workflow.plan`: :class:`Plan`, the paths under the results folder,
   the basis sizes and the rules' input / params functions.
 * :mod:`~covder.tools.workflow.resources`: :class:`Estimates`, memory and time per job.
+* :mod:`~covder.tools.workflow.scans`: your own scans through the figures (config
+  ``scans``): :class:`ScanPlan`, :func:`check_scans`, :func:`scan_targets`.
 * :func:`build_mesh`: the one mesh builder of rule make_mesh.
 
 Import names from here, not the module itself: ``workflow`` is Snakemake's own global
@@ -33,6 +35,7 @@ from covder.tools.workflow.plan import (
     n_faces,
 )
 from covder.tools.workflow.resources import Estimates
+from covder.tools.workflow.scans import ScanPlan, check_scans, scan_targets
 from covder.tools.workflow.targets import (
     PRODUCTS,
     VORTEX_RUNS,
@@ -44,9 +47,10 @@ from covder.tools.workflow.targets import (
 )
 
 __all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY", "SCAN_FACES",
-           "Plan", "Estimates", "all_targets", "build_mesh", "check_keys", "check_values",
+           "Plan", "ScanPlan", "Estimates", "all_targets", "build_mesh", "check_keys",
+           "check_scans", "check_values",
            "choice_pattern", "covder_source", "mesh_shapes", "n_faces", "paper_table_inputs",
-           "products", "readme_targets", "sidecar", "unknown_keys"]
+           "products", "readme_targets", "scan_targets", "sidecar", "unknown_keys"]
 
 
 def build_mesh(shape: str, level: int, spec: Mapping[str, Any] | None = None) -> Mesh:

@@ -227,3 +227,7 @@ def check_values(cfg: Mapping[str, Any]) -> None:
     if int(f["figure_level"]) not in [int(level) for level in f["levels"]]:
         raise ValueError(f"config: fullres.figure_level ({f['figure_level']}) is not one "
                          f"of fullres.levels {f['levels']}")
+
+    from covder.tools.workflow.scans import check_scans
+
+    check_scans(cfg)  # each of your scans loads (covder check) and fits its bases

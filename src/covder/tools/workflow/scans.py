@@ -1,0 +1,363 @@
+"""Your own scans through the paper's figures (issue 25; workflow/rules/scans.smk,
+docs/scans.rst): config ``scans: {name: path}`` (or ``{name: {file: path, repair: true,
+...}}``) runs the design experiments of Figures 5, 10 and 11, the transport of Figure 7
+and, on a closed mesh, the vortex runs of Figures 15-16 (on an open one the open-surface
+panels) on each listed mesh, into ``results/scans/{name}/``.
+
+The functions here are the rules' helpers: the config check that loads every scan before
+any job (:func:`check_scans`: a bad path or an unusable mesh stops the workflow with a
+one-line message), the per-scan settings (:func:`scan_specs`), the mesh as the rules see
+it (:func:`load_scan`), the energy form, the vortex placement, the design experiments of
+one scan and the paths of its products.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import math
+import os
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+__all__ = ["SCAN_RUNS", "ScanPlan", "check_scans", "flattest_face", "load_scan",
+           "read_scan_mesh", "run_vortex_experiments", "scan_design", "scan_energy",
+           "scan_is_open", "scan_killing_field", "scan_products", "scan_specs",
+           "scan_targets", "scan_vortex_specs"]
+
+#: The vortex runs on a closed scan: Figure 15's counter-rotating pair and Figure 16's
+#: colliding pairs and co-rotating triangle -> their vortex configuration.
+SCAN_RUNS = {"fig15_pair": "counter-rotating pair",
+             "fig16_colliding_pairs": "colliding pairs",
+             "fig16_triangle": "triangle"}
+
+#: The keys a scan entry may set besides ``file``: every key of config ``scan_defaults``.
+_ENTRY_KEYS = ("file",)
+
+
+def scan_specs(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """``{name: settings}`` of config ``scans``: an entry ``name: path`` or ``name: {file:
+    path, ...}`` over config ``scan_defaults`` (the entry's keys win)."""
+    defaults = dict(config.get("scan_defaults") or {})
+    out = {}
+    for name, entry in (config.get("scans") or {}).items():
+        entry = {"file": entry} if isinstance(entry, str) else dict(entry or {})
+        out[str(name)] = {**defaults, **entry}
+    return out
+
+
+def _read(path: str, repair: bool, components: str):
+    """The mesh of a scan file: loaded (open or closed, as it is) and validated."""
+    from covder.core.io import load_mesh
+    from covder.core.mesh import Mesh
+
+    mesh = load_mesh(path, closed=False, components=components, repair=repair)
+    if not mesh.boundary_loops:  # closed: the closed Mesh (the Hodge bases are possible)
+        mesh = Mesh(mesh.vertices, mesh.faces, closed=True)
+    return mesh
+
+
+@functools.lru_cache(maxsize=16)
+def _read_cached(path: str, mtime: float, repair: bool, components: str):
+    return _read(path, repair, components)
+
+
+def read_scan_mesh(path: str | os.PathLike):
+    """A scan's checked mesh file (``scans/{name}/mesh.ply``) as the rules use it:
+    closed when it has no boundary, open otherwise."""
+    return _read(os.fspath(path), False, "all")
+
+
+def load_scan(spec: Mapping[str, Any]):
+    """The :class:`~covder.core.mesh.Mesh` of one scan's settings: its ``file`` read by
+    :func:`covder.load_mesh` with ``repair`` and ``components``; closed (``Mesh(closed=
+    True)``) when it has no boundary, open otherwise.
+
+    Raises
+    ------
+    MeshError
+        The file is missing, unreadable or fails validation (the message names it).
+    """
+    path = os.fspath(spec["file"])
+    return _read_cached(path, os.path.getmtime(path) if os.path.exists(path) else 0.0,
+                        bool(spec.get("repair", False)), str(spec.get("components", "all")))
+
+
+def scan_is_open(spec: Mapping[str, Any]) -> bool:
+    """Whether the scan's mesh has a boundary (then it gets the open-surface panels
+    instead of the vortex runs)."""
+    return bool(load_scan(spec).boundary_loops)
+
+
+def _unknown_keys(name: str, entry: Mapping[str, Any], known: list[str]) -> None:
+    for key in entry:
+        if key not in known:
+            close = difflib.get_close_matches(str(key), known, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ValueError(f"config: unknown key 'scans.{name}.{key}'{hint}; known keys of "
+                             f"a scan: {', '.join(known)}")
+
+
+def _check_entry(name: str, spec: Mapping[str, Any]) -> None:
+    """The checks of one scan that do not need its mesh."""
+    if not spec.get("file"):
+        raise ValueError(f"config: scans.{name}: no mesh file (write `{name}: path/to/mesh.ply`"
+                         f" or `{name}: {{file: path/to/mesh.ply}}`)")
+    if not isinstance(spec["repair"], bool):
+        raise ValueError(f"config: scans.{name}.repair must be true or false; got "
+                         f"{spec['repair']!r}")
+    if spec["components"] not in ("all", "largest"):
+        raise ValueError(f"config: scans.{name}.components must be 'all' or 'largest'; got "
+                         f"{spec['components']!r}")
+    path = os.fspath(spec["file"])
+    if not os.path.isfile(path):
+        raise ValueError(f"config: scans.{name}.file: no such mesh file {path!r} (relative "
+                         f"paths are from {os.getcwd()})")
+
+
+def check_scans(config: Mapping[str, Any]) -> None:
+    """Check every scan of config ``scans`` before any job: each entry's keys, its file,
+    and that its mesh passes :func:`covder.load_mesh` (``covder check``) with the
+    entry's ``repair`` / ``components``, has one connected component and enough faces for
+    its bases (more than N_f + 2 and 3 N_D). Raises ValueError with a one-line message
+    ``config: scans.NAME: ...``."""
+    from covder.core.mesh import MeshError
+
+    specs = scan_specs(config)
+    known = [*_ENTRY_KEYS, *(config.get("scan_defaults") or {})]
+    for name, entry in (config.get("scans") or {}).items():
+        if isinstance(entry, Mapping):
+            _unknown_keys(name, entry, known)
+        elif not isinstance(entry, str):
+            raise ValueError(f"config: scans.{name}: a mesh path or a mapping with `file:`; "
+                             f"got {entry!r}")
+    for name, spec in specs.items():
+        _check_entry(name, spec)
+        try:
+            mesh = load_scan(spec)
+        except MeshError as exc:
+            hint = "" if spec["repair"] else f" (or set scans.{name}.repair: true)"
+            raise ValueError(f"config: scans.{name}: {' '.join(str(exc).split())}{hint}"
+                             ) from None
+        if mesh.n_components > 1:
+            raise ValueError(f"config: scans.{name}: {mesh.n_components} connected components"
+                             f" ({mesh.components[0].n_faces} faces in the largest); set "
+                             f"scans.{name}.components: largest")
+        need = max(int(spec["n_scalar"]) + 3, 3 * int(spec["n_fields"]), 100)
+        if mesh.n_faces < need:
+            raise ValueError(f"config: scans.{name}: {mesh.n_faces} faces, too few for its "
+                             f"bases (n_scalar {spec['n_scalar']}, n_fields {spec['n_fields']}:"
+                             f" at least {need} faces)")
+
+
+def scan_energy(basis, energy: str = "auto") -> str:
+    """The design energy form of a scan: ``energy`` unless "auto", which is "bochner"
+    for P1 bases of a closed genus-0 mesh (there the pointwise minimisers circle thin
+    parts, measured on the cow: config design.shapes.cow) and "pointwise" otherwise."""
+    if energy != "auto":
+        return energy
+    mesh = basis.mesh
+    closed = not mesh.boundary_loops
+    return "bochner" if basis.construction == "p1" and closed and mesh.genus == 0 \
+        else "pointwise"
+
+
+def scan_design(mesh, basis, name: str, spec: Mapping[str, Any]
+                ) -> dict[str, tuple[pd.DataFrame, dict[str, NDArray]]]:
+    """The design experiments of Figures 5, 11 and 10 on one scan, ``{"fig05": (rows,
+    arrays), "fig11": ..., "fig10": ...}``: :func:`~covder.experiments.design.
+    killing_experiment`, :func:`~covder.experiments.design.smoothest_experiment` and
+    :func:`~covder.experiments.design.symmetry_experiment` with the scan's settings
+    (``killing_count``, ``smoothest_count``, ``symmetry_weights``,
+    ``symmetry_smoothness``, ``energy``)."""
+    from covder.experiments.design import (
+        killing_experiment,
+        smoothest_experiment,
+        symmetry_experiment,
+    )
+
+    energy = scan_energy(basis, spec["energy"])
+    return {  # the order of the rule's outputs
+        "fig05": killing_experiment(mesh, basis, name, count=int(spec["killing_count"]),
+                                    energy=energy),
+        "fig11": smoothest_experiment(mesh, basis, name, count=int(spec["smoothest_count"]),
+                                      energy=energy),
+        "fig10": symmetry_experiment(mesh, basis,
+                                     weights=tuple(float(w) for w in spec["symmetry_weights"]),
+                                     smoothness=float(spec["symmetry_smoothness"]),
+                                     energy=energy),
+    }
+
+
+def scan_killing_field(basis, energy: str = "auto") -> NDArray[np.float64]:
+    """Figure 7's U on a scan: its most Killing field (energy form :func:`scan_energy`),
+    as run_transport_smoothness takes on the cow. (m, 3)."""
+    from covder.apps.design import killing_fields
+    from covder.experiments.design import energy_forms
+
+    form = scan_energy(basis, energy)
+    return killing_fields(basis, 1, energies=energy_forms(basis, form))[0][0]
+
+
+def flattest_face(mesh, radius: float, candidates: int = 400) -> int:
+    """The face whose neighbourhood (barycenters within ``radius``) is flattest: the
+    largest length of its area-weighted mean normal over its area, among ``candidates``
+    faces evenly spread over the face indices (ties to the lowest index). Room for a
+    vortex configuration of that size."""
+    from scipy.spatial import cKDTree
+
+    x = mesh.barycenters
+    w = mesh.face_areas[:, None] * mesh.face_normals
+    faces = np.unique(np.linspace(0, mesh.n_faces - 1, min(candidates, mesh.n_faces)
+                                  ).astype(np.int64))
+    near = cKDTree(x).query_ball_point(x[faces], float(radius))
+    flat = [np.linalg.norm(w[n].sum(0)) / mesh.face_areas[n].sum() for n in near]
+    return int(faces[int(np.argmax(flat))])
+
+
+def scan_vortex_specs(mesh, spec: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """``{run: vortex spec}`` of :data:`SCAN_RUNS` on a closed scan, as config
+    ``fluids.vortices`` entries (:func:`covder.fluids.vortex_flow`'s arguments). The
+    separation is ``vortex_separation`` × √area (Figure 15's 0.12 on the bunny); the
+    time lets the planar pair travel ``vortex_travel`` separations (t = 2π k d² / Γ);
+    the smoothing is ``vortex_smoothing`` × d²; the center is ``vortex_center`` or the
+    flattest spot over 2 separations (:func:`flattest_face`), e1 ``vortex_direction`` or
+    the mesh's long axis; the mean normal over one separation sets the frame."""
+    from covder.experiments.transport import principal_axis
+
+    d = float(spec["vortex_separation"]) * math.sqrt(mesh.total_area)
+    center = spec.get("vortex_center")
+    if center is None:
+        center = mesh.barycenters[flattest_face(mesh, 2 * d)]
+    direction = spec.get("vortex_direction")
+    if direction is None:
+        direction = principal_axis(mesh)[1]
+    t_end = float(spec["vortex_travel"]) * 2 * math.pi * d**2
+    base = {"center": [float(c) for c in center], "direction": [float(c) for c in direction],
+            "separation": d, "t_end": t_end, "smoothing": float(spec["vortex_smoothing"]) * d**2,
+            "normal_radius": d, "circulation": 1.0}
+    return {run: {"surface": "scan", "kind": kind, **base} for run, kind in SCAN_RUNS.items()}
+
+
+def scan_products(is_open: bool) -> list[str]:
+    """The products of one scan, relative to its folder ``scans/{name}/``: the checked
+    mesh and its report, the tables and the figures (Figures 5, 7, 10, 11 and, closed,
+    15-16 or, open, the open-surface panels)."""
+    out = ["mesh.ply", "check.txt", "tables/fig05_killing.csv", "tables/fig10_symmetry.csv",
+           "tables/fig11_smoothest.csv", "tables/fig07_transport.csv",
+           "figures/fig05_killing.png", "figures/fig07_transport.png",
+           "figures/fig10_symmetry.png", "figures/fig11_smoothest.png"]
+    if is_open:
+        out += ["tables/open_surface.csv", "figures/open_surface.png"]
+    else:
+        out += ["tables/fig15_16_vortices.csv", "figures/fig15_pair.png",
+                "figures/fig16_vortices.png"]
+    return out
+
+
+def scan_targets(config: Mapping[str, Any]) -> list[str]:
+    """Every product of every scan (rule ``scans``), under the results folder."""
+    root = str(config.get("results", "results")).rstrip("/")
+    return [f"{root}/scans/{name}/{p}" for name, spec in scan_specs(config).items()
+            for p in scan_products(scan_is_open(spec))]
+
+
+def run_vortex_experiments(model, specs: Mapping[str, Mapping[str, Any]],
+                           integrators: Mapping[str, Any], frames: int
+                           ) -> Iterator[tuple[str, pd.DataFrame, pd.DataFrame, dict]]:
+    """``(run, frames, summary, arrays)`` one run at a time (a run's arrays can be
+    written before the next starts): :func:`covder.fluids.vortex_flow` of each
+    vortex spec (config ``fluids.vortices`` entries: kind, center, direction,
+    separation, t_end, and optionally circulation, smoothing, normal_radius, gap,
+    frames) on one fluid model, with the integrator settings of config
+    ``fluids.integrators``; each summary starts with its ``run``. Shared by the vortex
+    runs of Figures 14-16 and of the scans."""
+    from covder.experiments.fluids import vortex_flow
+
+    for run, spec in specs.items():
+        fr, summary, arrays = vortex_flow(
+            model, spec["kind"], spec["center"], spec["direction"], spec["separation"],
+            spec["t_end"], circulation=spec.get("circulation", 1.0),
+            smoothing=spec.get("smoothing", 0.0), normal_radius=spec.get("normal_radius", 0.0),
+            gap=spec.get("gap"), n_frames=spec.get("frames", frames),
+            method=integrators["vortex_method"], rtol=integrators["rtol"],
+            atol=integrators["atol"], time_step=integrators["time_step"])
+        summary.insert(0, "run", run)
+        yield run, fr, summary, arrays
+
+
+def _name(wildcards: Any) -> str:
+    return str(wildcards.scan)
+
+
+class ScanPlan:
+    """The rules' functions of workflow/rules/scans.smk for one validated config: paths
+    under ``scans/{name}/``, and the input / params functions of a job's ``wildcards``."""
+
+    def __init__(self, config: Mapping[str, Any]):
+        self.config = config
+        self.root = str(config.get("results", "results")).rstrip("/")
+        self.specs = scan_specs(config)
+
+    def path(self, what: str) -> str:
+        """``scans/{scan}/what`` under the results folder (``{scan}`` left a wildcard)."""
+        return f"{self.root}/scans/{{scan}}/{what}"
+
+    def names(self) -> list[str]:
+        """The scans' names (config ``scans``)."""
+        return list(self.specs)
+
+    def names_pattern(self) -> str:
+        """The wildcard constraint of ``{scan}``: one of the names (never matches when
+        there are none)."""
+        import re
+
+        return "|".join(re.escape(n) for n in self.specs) or "(?!)"
+
+    def file(self, wildcards: Any) -> list[str]:
+        """Input function: [the scan's file] (editing it reruns the scan)."""
+        return [os.fspath(self.specs[_name(wildcards)]["file"])]
+
+    def spec(self, wildcards: Any) -> dict[str, Any]:
+        """params: the scan's settings (:func:`scan_specs`)."""
+        return dict(self.specs[_name(wildcards)])
+
+    def targets(self) -> list[str]:
+        """Every product of every scan (:func:`scan_targets`)."""
+        return scan_targets(self.config)
+
+    def open_names(self, is_open: bool) -> list[str]:
+        """The names of the open (or closed) scans."""
+        return [n for n, s in self.specs.items() if scan_is_open(s) == is_open]
+
+    def _faces(self, wildcards: Any) -> int:
+        return int(load_scan(self.specs[_name(wildcards)]).n_faces)
+
+    def mem_mb(self, wildcards: Any) -> int:
+        """resources: memory of a scan's basis or experiment job, from its face count
+        and basis sizes (about six mesh-sized arrays of N_f + 3 N_D columns)."""
+        s = self.specs[_name(wildcards)]
+        columns = int(s["n_scalar"]) + 3 * int(s["n_fields"])
+        return 1000 + int(6 * 8 * self._faces(wildcards) * columns / 1e6)
+
+    def runtime(self, wildcards: Any) -> int:
+        """resources: minutes of a scan's basis or experiment job (10 + 1 per 1,000
+        faces; measured well under it on the 10,796-face airplane)."""
+        return 10 + self._faces(wildcards) // 1000
+
+    def vortex_files(self) -> dict[str, str]:
+        """Outputs of run_scan_vortices: ``{run}_{frames,summary,fields}`` per run of
+        :data:`SCAN_RUNS`."""
+        return {f"{r}_{what}": self.path(f"experiments/{r}_{what}.{ext}") for r in SCAN_RUNS
+                for what, ext in (("frames", "csv"), ("summary", "csv"), ("fields", "npz"))}
+
+    @staticmethod
+    def vortex_panels() -> dict[str, dict[str, str]]:
+        """params of plot_scan_vortices: figure -> {run: panel title}."""
+        return {"fig15": {"fig15_pair": "Counter-rotating vortex pair"},
+                "fig16": {"fig16_colliding_pairs": "Two colliding counter-rotating pairs",
+                          "fig16_triangle": "Three co-rotating vortices"}}
