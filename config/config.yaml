@@ -651,9 +651,14 @@ scan_defaults:
   repair: false
   # Keep every connected component ("all": more than one is refused) or the largest.
   components: all
-  # N_D and N_f of the scan's bases (design, transport and fluids share them).
+  # N_D and N_f of the design (Figures 5, 10, 11) and the transport (Figure 7), as the
+  # cow's; and of the fluid (Figures 15-16: point vortices need many fields, the
+  # bunny's N_D 300). One basis of the larger sizes is computed, each experiment takes
+  # its truncation.
   n_fields: 100
   n_scalar: 200
+  fluid_n_fields: 300
+  fluid_n_scalar: 600
   # Design energy form: auto (bochner on P1 bases of a closed genus-0 mesh, as the cow's
   # Figures 5, 10, 11; pointwise otherwise), pointwise or bochner.
   energy: auto
@@ -666,10 +671,11 @@ scan_defaults:
   # Figure 7: smaller N_D rows of the transport table (truncations of the basis).
   transport_n_ds: [50]
   # Figures 15-16 (closed scans): vortex separation d as a fraction of sqrt(area)
-  # (Figure 15's 0.12 on the bunny), time to travel this many separations (t = 2π k d²),
+  # (Figure 15's bunny: 0.12; 0.2 resolves the pair at N_D 300 on the 10,796-face
+  # airplane, where 0.12 is one blob), time to travel this many separations (t = 2π k d²),
   # core smoothing in units of d², frames; the center (default: the flattest spot over
   # 2 d) and e1 (default: the long axis) as [x, y, z].
-  vortex_separation: 0.12
+  vortex_separation: 0.2
   vortex_travel: 4.0
   vortex_smoothing: 0.07
   vortex_frames: 31

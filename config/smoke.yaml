@@ -141,5 +141,5 @@ invariance:
   cylinder: {levels: [8, 16], n_scalars: [16, 25], n_vector: 20}
 # Your own scans (none listed, as in config.yaml) with the smallest sizes that work.
 scans: {}
-scan_defaults: {n_fields: 20, n_scalar: 40, killing_count: 2, transport_n_ds: [10],
-                vortex_frames: 6, vortex_travel: 0.5}
+scan_defaults: {n_fields: 20, n_scalar: 40, fluid_n_fields: 20, fluid_n_scalar: 40,
+                killing_count: 2, transport_n_ds: [10], vortex_frames: 6, vortex_travel: 0.5}

@@ -1265,6 +1265,16 @@ properties:
         type: integer
         minimum: 4
         default: 200
+      fluid_n_fields:
+        description: N_D of the scan's fluid model (Figures 15-16).
+        type: integer
+        minimum: 4
+        default: 300
+      fluid_n_scalar:
+        description: N_f of the scan's fluid model.
+        type: integer
+        minimum: 4
+        default: 600
       energy:
         description: Design energy form (auto - bochner on P1 bases of a closed genus-0 mesh).
         enum: [auto, pointwise, bochner]
@@ -1298,7 +1308,7 @@ properties:
       vortex_separation:
         description: Vortex separation as a fraction of sqrt(area).
         $ref: "#/$defs/positive"
-        default: 0.12
+        default: 0.2
       vortex_travel:
         description: Simulated time in separations travelled by the planar pair (t = 2π k d²).
         $ref: "#/$defs/positive"

@@ -4,15 +4,14 @@ provenance, arrays)."""
 
 from covder.core.io import save_npz
 from covder.experiments.transport import transport_smoothness_experiment
-from covder.reduced.basis import ScalarBasis, VectorBasis
 from covder.tools.provenance import log_to, write_table
-from covder.tools.workflow.scans import read_scan_mesh, scan_killing_field
+from covder.tools.workflow.scans import load_scan_bases, scan_killing_field
 
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
 spec = sm.params.spec
-mesh = read_scan_mesh(sm.input.mesh)
-basis = VectorBasis.load(mesh, sm.input.vector, scalar=ScalarBasis.load(mesh, sm.input.scalar))
+mesh, _, basis = load_scan_bases(sm.input.mesh, sm.input.scalar, sm.input.vector,
+                                 spec["n_fields"], spec["n_scalar"])
 U = scan_killing_field(basis, spec["energy"])
 table, arrays = transport_smoothness_experiment(basis, U, sizes=spec["transport_n_ds"])
 table.insert(0, "mesh", sm.wildcards.scan)

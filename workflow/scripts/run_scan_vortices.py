@@ -7,10 +7,9 @@ import pandas as pd
 
 from covder.apps.fluids import FluidModel
 from covder.core.io import save_npz
-from covder.reduced.basis import ScalarBasis, VectorBasis
 from covder.tools.provenance import log_to, write_csv, write_table
 from covder.tools.workflow.scans import (
-    read_scan_mesh,
+    load_scan_bases,
     run_vortex_experiments,
     scan_vortex_specs,
 )
@@ -18,9 +17,9 @@ from covder.tools.workflow.scans import (
 sm = snakemake  # noqa: F821  (injected by snakemake)
 log = log_to(sm.log[0])
 spec = sm.params.spec
-mesh = read_scan_mesh(sm.input.mesh)
-scalar = ScalarBasis.load(mesh, sm.input.scalar)
-model = FluidModel.build(VectorBasis.load(mesh, sm.input.vector), scalar)
+mesh, scalar, basis = load_scan_bases(sm.input.mesh, sm.input.scalar, sm.input.vector,
+                                      spec["fluid_n_fields"], spec["fluid_n_scalar"])
+model = FluidModel.build(basis, scalar)
 specs = scan_vortex_specs(mesh, spec)
 log.info("%r; vortex runs %s", mesh, specs)
 summaries = []

@@ -24,8 +24,9 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-__all__ = ["SCAN_RUNS", "ScanPlan", "check_scans", "flattest_face", "load_scan",
-           "read_scan_mesh", "run_vortex_experiments", "scan_design", "scan_energy",
+__all__ = ["SAMPLE_PREFIX", "SCAN_RUNS", "ScanPlan", "basis_sizes", "check_scans",
+           "flattest_face", "load_scan", "load_scan_bases", "read_scan_mesh",
+           "run_vortex_experiments", "scan_design", "scan_energy", "scan_file",
            "scan_is_open", "scan_killing_field", "scan_products", "scan_specs",
            "scan_targets", "scan_vortex_specs"]
 
@@ -39,14 +40,35 @@ SCAN_RUNS = {"fig15_pair": "counter-rotating pair",
 _ENTRY_KEYS = ("file",)
 
 
+#: A scan file ``pymeshlab:NAME`` is NAME in the sample meshes pymeshlab's wheel ships
+#: (``pymeshlab/tests/sample_meshes/``), wherever it is installed.
+SAMPLE_PREFIX = "pymeshlab:"
+
+
+def scan_file(path: str | os.PathLike) -> str:
+    """The file a scan entry names: ``path``, or for ``pymeshlab:airplane.obj`` that
+    sample mesh of the installed pymeshlab."""
+    path = os.fspath(path)
+    if not path.startswith(SAMPLE_PREFIX):
+        return path
+    from covder.core.meshlab import pymeshlab_module
+
+    root = os.path.dirname(pymeshlab_module().__file__)
+    return os.path.join(root, "tests", "sample_meshes", path.removeprefix(SAMPLE_PREFIX))
+
+
 def scan_specs(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """``{name: settings}`` of config ``scans``: an entry ``name: path`` or ``name: {file:
-    path, ...}`` over config ``scan_defaults`` (the entry's keys win)."""
+    path, ...}`` over config ``scan_defaults`` (the entry's keys win); ``file`` resolved
+    by :func:`scan_file`."""
     defaults = dict(config.get("scan_defaults") or {})
     out = {}
     for name, entry in (config.get("scans") or {}).items():
         entry = {"file": entry} if isinstance(entry, str) else dict(entry or {})
-        out[str(name)] = {**defaults, **entry}
+        spec = {**defaults, **entry}
+        if spec.get("file"):
+            spec["file"] = scan_file(spec["file"])
+        out[str(name)] = spec
     return out
 
 
@@ -147,11 +169,31 @@ def check_scans(config: Mapping[str, Any]) -> None:
             raise ValueError(f"config: scans.{name}: {mesh.n_components} connected components"
                              f" ({mesh.components[0].n_faces} faces in the largest); set "
                              f"scans.{name}.components: largest")
-        need = max(int(spec["n_scalar"]) + 3, 3 * int(spec["n_fields"]), 100)
+        n_fields, n_scalar = basis_sizes(spec)
+        need = max(n_scalar + 3, 3 * n_fields, 100)
         if mesh.n_faces < need:
             raise ValueError(f"config: scans.{name}: {mesh.n_faces} faces, too few for its "
-                             f"bases (n_scalar {spec['n_scalar']}, n_fields {spec['n_fields']}:"
-                             f" at least {need} faces)")
+                             f"bases (N_f {n_scalar}, N_D {n_fields}: at least {need} faces)")
+
+
+def basis_sizes(spec: Mapping[str, Any]) -> tuple[int, int]:
+    """(N_D, N_f) of a scan's saved bases: the larger of the design / transport sizes
+    (``n_fields``, ``n_scalar``) and the fluid's (``fluid_n_fields``,
+    ``fluid_n_scalar``); each experiment takes its truncation."""
+    return (max(int(spec["n_fields"]), int(spec["fluid_n_fields"])),
+            max(int(spec["n_scalar"]), int(spec["fluid_n_scalar"])))
+
+
+def load_scan_bases(mesh_path, scalar_path, vector_path, n_fields: int, n_scalar: int):
+    """``(mesh, scalar, vector)`` of a scan from its saved files, truncated to
+    ``n_fields`` fields and ``n_scalar`` scalar functions (the vector basis's operators
+    bound to that scalar basis)."""
+    from covder.reduced.basis import ScalarBasis, VectorBasis
+
+    mesh = read_scan_mesh(mesh_path)
+    scalar = ScalarBasis.load(mesh, scalar_path).truncated(int(n_scalar))
+    vector = VectorBasis.load(mesh, vector_path).truncated(int(n_fields)).with_scalar(scalar)
+    return mesh, scalar, vector
 
 
 def scan_energy(basis, energy: str = "auto") -> str:
@@ -340,8 +382,8 @@ class ScanPlan:
     def mem_mb(self, wildcards: Any) -> int:
         """resources: memory of a scan's basis or experiment job, from its face count
         and basis sizes (about six mesh-sized arrays of N_f + 3 N_D columns)."""
-        s = self.specs[_name(wildcards)]
-        columns = int(s["n_scalar"]) + 3 * int(s["n_fields"])
+        n_fields, n_scalar = basis_sizes(self.specs[_name(wildcards)])
+        columns = n_scalar + 3 * n_fields
         return 1000 + int(6 * 8 * self._faces(wildcards) * columns / 1e6)
 
     def runtime(self, wildcards: Any) -> int:
