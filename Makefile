@@ -13,7 +13,7 @@ export PATH := $(abspath $(VENV))/bin:$(PATH)
 
 .DEFAULT_GOAL := test
 
-.PHONY: install paper smoke test test-all package-test bench lint report docs cluster-test lock clean mutation
+.PHONY: install paper smoke scans test test-all package-test bench lint report docs cluster-test lock clean mutation
 
 install: $(SENTINEL)
 
@@ -28,6 +28,13 @@ paper: $(SENTINEL)
 
 smoke: $(SENTINEL)
 	$(SNAKEMAKE) --cores all --configfile config/smoke.yaml
+
+# Your own meshes (config `scans`, docs/scans.rst) through the paper's figures, into
+# results/scans/{name}/; e.g. make scans SCANS=config/scan_example.yaml
+SCANS ?= config/scan_example.yaml
+scans: $(SENTINEL)
+	$(SNAKEMAKE) scans --cores all --configfile $(SCANS)
+	$(SNAKEMAKE) scans --configfile $(SCANS) --report results/scans/report.html
 
 # The default suite (pytest's addopts: -m "not slow"); the smoke workflow it runs end to
 # end starts in the background at the first test (tests/conftest.py).
