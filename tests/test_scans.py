@@ -223,6 +223,10 @@ def test_too_few_faces_several_components_and_unknown_keys_are_refused(meshes):
     check_scans(_config({"two": {"file": str(meshes / "two.ply"), "components": "largest"}}))
     text = _refusal(_config({"blob": {"file": str(meshes / "blob.ply"), "repiar": True}}))
     assert "unknown key 'scans.blob.repiar' (did you mean 'repair'?)" in text
+    text = _refusal(_config({"blob": {"file": str(meshes / "blob.ply"), "n_fields": "many"}}))
+    assert "scans.blob.n_fields must be like scan_defaults.n_fields (20); got 'many'" in text
+    text = _refusal(_config({"blob": {"file": str(meshes / "blob.ply"), "repair": "yes"}}))
+    assert "scans.blob.repair must be true or false; got 'yes'" in text
 
 
 def test_no_scans_is_the_default_and_passes_the_checks():

@@ -124,6 +124,25 @@ def _unknown_keys(name: str, entry: Mapping[str, Any], known: list[str]) -> None
                              f"a scan: {', '.join(known)}")
 
 
+def _check_types(name: str, entry: Mapping[str, Any], defaults: Mapping[str, Any]) -> None:
+    """An entry's value of a scan_defaults key has the default's type (a number for a
+    number, a list for a list; the schema checks the defaults themselves)."""
+    for key, value in entry.items():
+        default = defaults.get(key)
+        if default is None or key in ("repair", "components"):
+            continue
+        if isinstance(default, bool):
+            ok = isinstance(value, bool)
+        elif isinstance(default, (int, float)):
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool) and (
+                isinstance(value, int) or not isinstance(default, int))
+        else:
+            ok = isinstance(value, type(default))
+        if not ok:
+            raise ValueError(f"config: scans.{name}.{key} must be like scan_defaults.{key} "
+                             f"({default!r}); got {value!r}")
+
+
 def _check_entry(name: str, spec: Mapping[str, Any]) -> None:
     """The checks of one scan that do not need its mesh."""
     if not spec.get("file"):
@@ -154,6 +173,7 @@ def check_scans(config: Mapping[str, Any]) -> None:
     for name, entry in (config.get("scans") or {}).items():
         if isinstance(entry, Mapping):
             _unknown_keys(name, entry, known)
+            _check_types(name, entry, config.get("scan_defaults") or {})
         elif not isinstance(entry, str):
             raise ValueError(f"config: scans.{name}: a mesh path or a mapping with `file:`; "
                              f"got {entry!r}")
