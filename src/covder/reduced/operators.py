@@ -66,6 +66,7 @@ def covariant_derivative(
     Parameters
     ----------
     mesh : Mesh
+        The surface; m = ``mesh.n_faces``.
     U, V : (m, 3) float64
         Face vector fields, tangent to their faces (checked).
     n_scalar : int, ScalarBasis or None
@@ -75,11 +76,37 @@ def covariant_derivative(
         An integer N_f (a :class:`~covder.ScalarBasis` of that size is built, its
         construction picked by the mesh) or a prebuilt ScalarBasis: the reduced
         setting of Section 5.1, ``Π D̃_U Π v_c`` with the basis's own D̃_U (module
-        docstring). The default (``DEFAULT_N_SCALAR``) is the accurate setting.
+        docstring): it follows the scalar basis's construction (``"hodge"``: the
+        paper's face gradient; ``"p1"``: the exact gradient of its P1 functions).
+        The default (``DEFAULT_N_SCALAR``) is the accurate setting.
 
     Returns
     -------
-    (m, 3) float64, tangent to the faces; units |U| |V| / length.
+    (m, 3) float64
+        ∇̃_U V, tangent to the faces; units |U| |V| / length.
+
+    Raises
+    ------
+    ValueError
+        When U or V is not an (m, 3) field tangent to the faces.
+    TypeError
+        For the removed keyword ``gradient=`` (the message names the replacement).
+
+    Examples
+    --------
+    On the unit sphere the rotation field U = x × e_z has ∇_U U = −(x, y, 0)
+    tangentially; 20 scalar functions reach it to a few per cent:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> W = covder.covariant_derivative(mesh, U, U, n_scalar=20)
+    >>> W.shape
+    (320, 3)
+    >>> exact = -mesh.project_to_faces(mesh.barycenters * [1.0, 1.0, 0.0])
+    >>> bool(np.linalg.norm(W - exact) < 0.05 * np.linalg.norm(exact))
+    True
     """
     U = mesh.check_face_field(U, "U")
     V = mesh.check_face_field(V, "V")
@@ -97,20 +124,45 @@ def covariant_derivative(
 # --------------------------------------------------------------------------- in a basis
 def scalar_gradients(scalar: ScalarBasis,
                      coefficients: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
-    """(F, 3, N) gradients of the functions of ``scalar`` that D̃_U differentiates; with
-    ``coefficients`` (N, r), the (F, 3, r) gradients of the r functions ``Φ c`` (the
-    sparse gradient applied to the combinations: no (F, 3, N) array). Tangent to the
-    faces, units 1 / length.
+    """The gradients of a ScalarBasis's functions that D̃_U differentiates.
 
     ``"hodge"``: the paper's ``∇̃ φ = ∇_CR A φ`` of the face values (eq. 9).
     ``"p1"``: the exact gradient of the piecewise-linear function behind each face
-    function (``vertex_functions``). With it the bilinear form
+    function (``vertex_functions``). The gradient follows the basis's construction
+    (``scalar.construction``). With it the bilinear form
     ``Σ_T area_T φ̄_a ⟨U_T, ∇φ_b⟩`` is exactly skew for every U whose normal component
     is continuous across the edges — every ``J∇ψ`` of a P1 ψ, i.e. every
     divergence-free field of a P1 :class:`~covder.VectorBasis` on a genus-0 surface
     (on a triangle ``∫⟨U, ∇(fg)⟩ = area (ḡ⟨U,∇f⟩ + f̄⟨U,∇g⟩)`` for P1 f, g; summed,
     the edge fluxes cancel): Lemma 4 holds discretely, so ``exp(t ∇̃_U)`` is orthogonal
-    and the transport keeps the L² norm to round-off."""
+    and the transport keeps the L² norm to round-off.
+
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        The basis Φ of N functions on the F faces of ``scalar.mesh``.
+    coefficients : (N, r) float64, optional
+        Combinations ``Φ c`` to differentiate instead of the basis functions: the
+        sparse gradient is applied to the combinations (no (F, 3, N) array).
+
+    Returns
+    -------
+    (F, 3, N) or (F, 3, r) float64
+        Tangent to the faces, units 1 / length.
+
+    Examples
+    --------
+    The first function of a closed mesh's basis is the constant: its gradient is zero.
+
+    >>> import numpy as np
+    >>> import covder
+    >>> scalar = covder.ScalarBasis(covder.shapes.icosphere(2), 10)
+    >>> g = covder.operators.scalar_gradients(scalar)
+    >>> g.shape
+    (320, 3, 10)
+    >>> bool(np.abs(g[:, :, 0]).max() < 1e-10), bool(np.abs(g[:, :, 1]).max() > 0.1)
+    (True, True)
+    """
     mesh = scalar.mesh
     if scalar.construction == "p1":
         G, X = p1_gradient(mesh), scalar.vertex_functions
@@ -124,10 +176,47 @@ def scalar_gradients(scalar: ScalarBasis,
 @removed_keywords(gradient=GRADIENT_REMOVED)
 def reduced_directional_matrix(scalar: ScalarBasis, U: NDArray[np.float64]
                                ) -> NDArray[np.float64]:
-    """D̃_U (eq. 9) in a ScalarBasis Φ: the (N, N) ``D̂ = Φᵀ diag(area) D̃_U Φ``, which
-    maps the coefficients c of ``f = Φ c`` to those of ``Π D̃_U f`` (action convention),
-    with the basis's gradient (:func:`scalar_gradients`); for a Hodge basis it is the
-    paper's eq. 9 exactly. Units |U| / length."""
+    """D̃_U (eq. 9) in a ScalarBasis Φ: the (N, N) matrix ``D̂ = Φᵀ diag(area) D̃_U Φ``.
+
+    It maps the coefficients c of ``f = Φ c`` to those of ``Π D̃_U f`` (action
+    convention), with the basis's gradient (:func:`scalar_gradients`): it follows the
+    scalar basis's construction; for a Hodge basis it is the paper's eq. 9 exactly.
+
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        The basis Φ (N functions).
+    U : (m, 3) float64
+        A face field tangent to ``scalar.mesh``.
+
+    Returns
+    -------
+    (N, N) float64
+        Units |U| / length.
+
+    Raises
+    ------
+    ValueError
+        When U is not a tangent (m, 3) face field.
+
+    Examples
+    --------
+    A rotation field is divergence-free, so D̃_U is (close to) skew; constants have
+    derivative zero (the first column):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> scalar = covder.ScalarBasis(mesh, 10)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> D = covder.operators.reduced_directional_matrix(scalar, U)
+    >>> D.shape
+    (10, 10)
+    >>> bool(np.abs(D[:, 0]).max() < 1e-10)
+    True
+    >>> bool(np.linalg.norm(D + D.T) < 0.05 * np.linalg.norm(D))
+    True
+    """
     mesh = scalar.mesh
     Phi = scalar.functions
     if scalar.construction != "p1":
@@ -140,16 +229,53 @@ def reduced_directional_matrix(scalar: ScalarBasis, U: NDArray[np.float64]
 
 @removed_keywords(gradient=GRADIENT_REMOVED, convention=CONVENTION_REMOVED)
 def nabla_u_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The operator ∇̃_U (fixed direction U, Section 4.3) in a VectorBasis: (k, k)
-    float64 with ``C[j, i] = ∫⟨∇̃_U Ψ_i, Ψ_j⟩``, so that the coefficients of ∇̃_U V are
-    ``C @ a`` for ``V = Σ a_i Ψ_i``; this is the matrix to exponentiate for parallel
-    transport (eq. 12; the paper's ``R_ij`` is ``Cᵀ``). Units |U| / length.
+    """The operator ∇̃_U (fixed direction U, Section 4.3) as a (k, k) matrix in a VectorBasis.
 
-    With a reduced scalar basis Φ (``basis.scalar``) only N_f × N_f work touches the
+    ``C[j, i] = ∫⟨∇̃_U Ψ_i, Ψ_j⟩``, so that the coefficients of ∇̃_U V are ``C @ a``
+    for ``V = Σ a_i Ψ_i``; this is the matrix to exponentiate for parallel
+    transport (eq. 12; the paper's ``R_ij`` is ``Cᵀ``).
+
+    It follows the basis's construction (``basis.discretisation``, README's table):
+    with a reduced scalar basis Φ (``basis.scalar``) only N_f × N_f work touches the
     mesh: ``C = Σ_c C_cᵀ D̂ C_c`` with ``D̂`` of :func:`reduced_directional_matrix` and
     ``C_c`` the scalar coefficients of the fields' component c (the face projection
     drops out against tangent Ψ_j). For a P1 basis C is exactly skew for every
-    divergence-free U of the basis (Lemma 4, :func:`scalar_gradients`).
+    divergence-free U of the basis (Lemma 4, :func:`scalar_gradients`). Without a
+    scalar basis the face operator D̃_U acts on the piecewise-constant components.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields Ψ_i.
+    U : (m, 3) float64
+        The direction field, tangent to ``basis.mesh``.
+
+    Returns
+    -------
+    (k, k) float64
+        Units |U| / length.
+
+    Raises
+    ------
+    ValueError
+        When U is not a tangent (m, 3) face field.
+    TypeError
+        For the removed keywords ``gradient=`` and ``convention=``.
+
+    Examples
+    --------
+    A rotation of the sphere is a Killing field: ∇̃_U is skew (Lemma 4):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 8, n_scalar=20)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> C = covder.nabla_u_matrix(basis, U)
+    >>> C.shape
+    (8, 8)
+    >>> bool(np.linalg.norm(C + C.T) < 1e-12 * np.linalg.norm(C))
+    True
     """
     mesh = basis.mesh
     if basis.scalar is None:
@@ -165,15 +291,51 @@ def nabla_u_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.flo
 
 @removed_keywords(convention=CONVENTION_REMOVED)
 def nabla_v_matrix(basis: VectorBasis, V: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The operator ∇̃V (fixed field V, direction varies; Section 4.2) in a
-    VectorBasis: (k, k) float64, ``C[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (action convention,
-    as :func:`nabla_u_matrix`). Its symmetric part is the Killing operator K_V, its
-    antisymmetric part G_V. Units |V| / length.
+    """The operator ∇̃V (fixed field V, direction varies; Section 4.2) as a (k, k) matrix.
+
+    ``C[j, i] = ∫⟨∇̃_{Ψ_i} V, Ψ_j⟩`` (action convention, as :func:`nabla_u_matrix`).
+    Its symmetric part is the Killing operator K_V, its antisymmetric part G_V.
 
     The Jacobian of V's components is taken with the basis's gradient
-    (:func:`scalar_gradients` of ``Π v_c``), the one ∇̃_U uses, so that
-    ``nabla_v_matrix(V) @ b`` is ``nabla_u_matrix(Ψ b) @ coefficients(V)`` for V in
-    the span: ``∇̃_{Ψ b} V`` either way."""
+    (:func:`scalar_gradients` of ``Π v_c``), the one ∇̃_U uses: it follows the
+    basis's construction, so that ``nabla_v_matrix(V) @ b`` is
+    ``nabla_u_matrix(Ψ b) @ coefficients(V)`` for V in the span: ``∇̃_{Ψ b} V``
+    either way.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields Ψ_i.
+    V : (m, 3) float64
+        The fixed field, tangent to ``basis.mesh``.
+
+    Returns
+    -------
+    (k, k) float64
+        Units |V| / length.
+
+    Raises
+    ------
+    ValueError
+        When V is not a tangent (m, 3) face field.
+    TypeError
+        For the removed keyword ``convention=``.
+
+    Examples
+    --------
+    ``∇̃V`` applied to the coefficients of U is ``∇̃_U V`` of :func:`nabla_u_matrix`:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> a, b = np.linspace(1.0, 2.0, 8), np.linspace(-1.0, 1.0, 8)
+    >>> U, V = basis.field(a), basis.field(b)
+    >>> G = covder.nabla_v_matrix(basis, V)
+    >>> G.shape
+    (8, 8)
+    >>> bool(np.allclose(G @ a, covder.nabla_u_matrix(basis, U) @ b))
+    True
+    """
     mesh = basis.mesh
     V = mesh.check_face_field(V, "V")
     a = mesh.face_areas
@@ -196,8 +358,45 @@ def nabla_v_matrix(basis: VectorBasis, V: NDArray[np.float64]) -> NDArray[np.flo
 
 @removed_keywords(convention=CONVENTION_REMOVED)
 def lie_bracket_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The Lie bracket [U, ·] = ∇̃_U · − ∇̃_· U (Section 4.4) in a VectorBasis: (k, k),
+    """The Lie bracket [U, ·] = ∇̃_U · − ∇̃_· U (Section 4.4) as a (k, k) matrix.
+
     ``nabla_u_matrix(U) - nabla_v_matrix(U)`` (action convention). Both terms use the
-    basis's gradient, so ``[U, U] = 0`` and ``[U, V] = −[V, U]`` to round-off for
-    fields of the basis. Units |U| / length."""
+    basis's gradient (they follow its construction), so ``[U, U] = 0`` and
+    ``[U, V] = −[V, U]`` to round-off for fields of the basis.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields Ψ_i.
+    U : (m, 3) float64
+        A face field tangent to ``basis.mesh``.
+
+    Returns
+    -------
+    (k, k) float64
+        The coefficients of [U, V] are ``B @ a`` for ``V = Σ a_i Ψ_i``; units
+        |U| / length.
+
+    Raises
+    ------
+    ValueError
+        When U is not a tangent (m, 3) face field.
+    TypeError
+        For the removed keyword ``convention=``.
+
+    Examples
+    --------
+    ``[U, U] = 0`` and ``[U, V] = −[V, U]`` to round-off:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> a, b = np.linspace(1.0, 2.0, 8), np.linspace(-1.0, 1.0, 8)
+    >>> BU = covder.lie_bracket_matrix(basis, basis.field(a))
+    >>> BV = covder.lie_bracket_matrix(basis, basis.field(b))
+    >>> bool(np.linalg.norm(BU @ a) < 1e-12 * np.linalg.norm(BU))
+    True
+    >>> bool(np.allclose(BU @ b, -(BV @ a), atol=1e-12 * np.linalg.norm(BU)))
+    True
+    """
     return nabla_u_matrix(basis, U) - nabla_v_matrix(basis, U)
