@@ -46,21 +46,52 @@ SMOOTHING_METHODS = ("expm", "implicit")
 
 @removed_keywords(energy=ENERGY_REMOVED)
 def connection_laplacian(basis: VectorBasis) -> NDArray[np.float64]:
-    """The connection Laplacian ∇*∇ in ``basis``: (k, k) symmetric PSD,
-    ``L_ij = ∫⟨∇̃Ψ_i, ∇̃Ψ_j⟩`` (the Dirichlet/Bochner energy form of the reduced
-    covariant derivative, eq. 10 with Section 5.1's Π and the basis's own gradient;
-    k = N_D). Units 1 / length² (the basis is L²-orthonormal, so the eigenvalues are
-    ∫‖∇V‖² / ∫|V|²).
+    """The connection Laplacian ∇*∇ in ``basis``: (k, k) symmetric PSD, ``L_ij = ∫⟨∇̃Ψ_i, ∇̃Ψ_j⟩``.
+
+    The Dirichlet/Bochner energy form of the reduced covariant derivative (eq. 10
+    with Section 5.1's Π and the basis's own gradient; k = N_D). Units 1 / length²
+    (the basis is L²-orthonormal, so the eigenvalues are ∫‖∇V‖² / ∫|V|²).
 
     It is the Dirichlet form of :func:`covder.design.design_energies` (see this
-    module's docstring), which follows the basis: the Weitzenböck form of a P1 basis
-    (with the boundary's turning angles) for a tangential basis on an open mesh (the
-    pointwise Jacobian's Neumann-projected components converge slowly at the
-    boundary), the pointwise Jacobian form otherwise; the other form is
+    module's docstring), which follows the basis's construction: the Weitzenböck form
+    of a P1 basis (with the boundary's turning angles) for a tangential basis on an
+    open mesh (the pointwise Jacobian's Neumann-projected components converge slowly
+    at the boundary), the pointwise Jacobian form otherwise; the other form is
     ``design.bochner_energy_matrices(basis).dirichlet`` /
-    ``design.energy_matrices(basis).dirichlet``. Raises ValueError for something other
-    than a VectorBasis, and (from :func:`covder.design.check_sizes`) when N_D ≥ 3
-    (N_f - 1), which guarantees spurious zero-energy fields.
+    ``design.energy_matrices(basis).dirichlet``.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields.
+
+    Returns
+    -------
+    (k, k) float64
+        Symmetric positive semi-definite.
+
+    Raises
+    ------
+    ValueError
+        For something other than a VectorBasis, and (from
+        :func:`covder.design.check_sizes`) when N_D ≥ 3 (N_f - 1), which guarantees
+        spurious zero-energy fields.
+    TypeError
+        For the removed keyword ``energy=``.
+
+    Examples
+    --------
+    On the unit sphere the smallest eigenvalue of ∇*∇ is 1, six times (the
+    Killing and the conformal Killing fields):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 6, n_scalar=20)
+    >>> L = covder.connection_laplacian(basis)
+    >>> L.shape, bool(np.allclose(L, L.T))
+    ((6, 6), True)
+    >>> np.round(np.linalg.eigvalsh(L), 1)
+    array([1., 1., 1., 1., 1., 1.])
     """
 
     return design_energies(check_vector_basis(basis)).dirichlet
@@ -69,10 +100,42 @@ def connection_laplacian(basis: VectorBasis) -> NDArray[np.float64]:
 def connection_spectrum(
     basis: VectorBasis, count: int | None = None, L: NDArray[np.float64] | None = None
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The ``count`` (default all) smallest eigenpairs of :func:`connection_laplacian`:
-    eigenvalues (count,) ascending, coefficient vectors (k, count) orthonormal (each
-    with its largest-magnitude entry positive, for determinism). Pass ``L`` to reuse
-    an assembled matrix."""
+    """The ``count`` smallest eigenpairs of :func:`connection_laplacian`.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields.
+    count : int, optional
+        How many pairs, 1..k (default all k).
+    L : (k, k) float64, optional
+        A connection Laplacian already assembled, to reuse.
+
+    Returns
+    -------
+    eigenvalues : (count,) float64
+        Ascending; units 1 / length².
+    vectors : (k, count) float64
+        Orthonormal coefficient vectors, each with its largest-magnitude entry
+        positive (for determinism); ``basis.field(vectors[:, i])`` is the i-th
+        eigenfield.
+
+    Raises
+    ------
+    ValueError
+        When ``count`` is outside 1..k.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 6, n_scalar=20)
+    >>> w, X = covder.connection.connection_spectrum(basis, 3)
+    >>> np.round(w, 1), X.shape
+    (array([1., 1., 1.]), (6, 3))
+    >>> bool(np.allclose(X.T @ X, np.eye(3)))
+    True
+    """
     L = connection_laplacian(basis) if L is None else np.asarray(L, dtype=np.float64)
     k = L.shape[0]
     count = k if count is None else int(count)
@@ -92,9 +155,46 @@ def smooth_field(
     The field is projected on the basis (``a = ∫⟨V, Ψ_i⟩``; what lies outside the span
     is dropped — itself a low-pass filter), its coefficients multiplied by
     ``expm(-t L)`` (``method="expm"``, exact flow in the basis) or ``(I + t L)⁻¹``
-    (``"implicit"``, one backward Euler step, unconditionally stable), and mapped back:
-    (m, 3) tangent face field, same units as V. ``t`` (length²) ≥ 0; t = 0 returns the
-    projection. ``L``: a precomputed :func:`connection_laplacian`.
+    (``"implicit"``, one backward Euler step, unconditionally stable), and mapped back.
+    L follows the basis's construction (:func:`connection_laplacian`).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields.
+    V : (m, 3) float64
+        A face field tangent to ``basis.mesh``.
+    t : float
+        Time (length²), ≥ 0; t = 0 returns the projection.
+    method : {"expm", "implicit"}
+        The exact exponential or one implicit Euler step.
+    L : (k, k) float64, optional
+        A precomputed :func:`connection_laplacian`.
+
+    Returns
+    -------
+    (m, 3) float64
+        The smoothed tangent face field, same units as V.
+
+    Raises
+    ------
+    ValueError
+        For a negative or non-finite ``t``, an unknown ``method``, an ``L`` of the
+        wrong shape, or a V that is not a tangent face field.
+
+    Examples
+    --------
+    The six fields of eigenvalue 1 decay by ``exp(-t)``:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 6, n_scalar=20)
+    >>> V = basis.field(np.ones(6))
+    >>> S = covder.smooth_field(basis, V, 0.5)
+    >>> S.shape
+    (320, 3)
+    >>> round(float(np.linalg.norm(S) / np.linalg.norm(V)), 2)
+    0.61
     """
     basis = check_vector_basis(basis)
     t = float(t)

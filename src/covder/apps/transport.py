@@ -77,12 +77,47 @@ def _check_matrix(C: NDArray, k: int) -> NDArray[np.float64]:
 def transport_operator(
     basis: VectorBasis, U: NDArray[np.float64], t: float, *, C: NDArray | None = None
 ) -> NDArray[np.float64]:
-    """The discrete parallel transport ``Γ̃_{U,t} = exp(t ∇̃_U)`` (eq. 12) as a dense
-    (k, k) float64 matrix acting on coefficient columns (action convention:
-    coefficients of ``Γ̃ V`` are ``Γ̃ @ a``).
+    """The discrete parallel transport ``Γ̃_{U,t} = exp(t ∇̃_U)`` (eq. 12) as a dense matrix.
 
-    ``U``: (m, 3) face field tangent to ``basis.mesh``. ``C``: a precomputed
-    ``nabla_u_matrix(basis, U)`` (action convention) to skip its assembly.
+    It acts on coefficient columns (action convention: the coefficients of ``Γ̃ V``
+    are ``Γ̃ @ a``); ∇̃_U is :func:`covder.nabla_u_matrix`, which follows the basis's
+    construction.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields.
+    U : (m, 3) float64
+        Face field tangent to ``basis.mesh``.
+    t : float
+        Flow time, in length / |U|.
+    C : (k, k) float64, optional
+        A precomputed ``nabla_u_matrix(basis, U)`` (action convention) to skip its
+        assembly.
+
+    Returns
+    -------
+    (k, k) float64
+        ``expm(t C)``; orthogonal when C is skew (a Killing U, Lemma 4).
+
+    Raises
+    ------
+    ValueError
+        For something other than a VectorBasis, a non-finite ``t``, a U that is not
+        a tangent face field, or a C of the wrong shape.
+
+    Examples
+    --------
+    Along a rotation of the sphere the transport is an isometry:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 6, n_scalar=20)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> G = covder.transport.transport_operator(basis, U, 1.0)
+    >>> G.shape, bool(np.allclose(G.T @ G, np.eye(6)))
+    ((6, 6), True)
     """
     check_vector_basis(basis)
     t = check_time(t)
@@ -95,9 +130,42 @@ def transport_operator(
 def transport_coefficients(
     C: NDArray[np.float64], a: NDArray[np.float64], t: float, method: str = "expm"
 ) -> NDArray[np.float64]:
-    """``exp(t C) a`` for a (k, k) matrix C and coefficients a (k,): ``"expm"`` forms
-    the dense exponential (scipy's scaling and squaring), ``"expm_multiply"`` only its
-    action (Al-Mohy & Higham 2011), which never forms exp(t C)."""
+    """``exp(t C) a`` for a (k, k) matrix C and coefficients a.
+
+    Parameters
+    ----------
+    C : (k, k) float64
+        Typically :func:`covder.nabla_u_matrix` (action convention).
+    a : (k,) float64
+        Coefficients in the basis C acts on.
+    t : float
+        Flow time.
+    method : {"expm", "expm_multiply"}
+        ``"expm"`` forms the dense exponential (scipy's scaling and squaring),
+        ``"expm_multiply"`` only its action (Al-Mohy & Higham 2011), which never
+        forms exp(t C).
+
+    Returns
+    -------
+    (k,) float64
+        The transported coefficients.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method``, a non-finite ``t`` or a C that is not (k, k).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.transport import transport_coefficients
+    >>> C = np.array([[0.0, -1.0], [1.0, 0.0]])  # a rotation generator
+    >>> np.round(transport_coefficients(C, np.array([1.0, 0.0]), np.pi / 2), 6) + 0.0
+    array([0., 1.])
+    >>> b = transport_coefficients(C, np.array([1.0, 0.0]), 1.0, "expm_multiply")
+    >>> bool(np.allclose(b, [np.cos(1.0), np.sin(1.0)]))
+    True
+    """
     method = _check_method(method)
     t = check_time(t)
     a = np.asarray(a, dtype=np.float64)
@@ -118,6 +186,9 @@ def parallel_transport(
 ) -> NDArray[np.float64]:
     """Discrete parallel transport ``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12).
 
+    ∇̃_U is :func:`covder.nabla_u_matrix`, which follows the basis's construction
+    (``basis.discretisation``).
+
     Parameters
     ----------
     basis : VectorBasis
@@ -136,9 +207,30 @@ def parallel_transport(
 
     Returns
     -------
-    (m, 3) float64: ``basis.field(exp(t C) a)``, in the span of the basis. It is
-    V carried *backwards* along the flow: ``Γ_{U,t}(V)(p)`` is V at ``Φ^t_U(p)``
-    transported to p.
+    (m, 3) float64
+        ``basis.field(exp(t C) a)``, in the span of the basis. It is V carried
+        *backwards* along the flow: ``Γ_{U,t}(V)(p)`` is V at ``Φ^t_U(p)``
+        transported to p.
+
+    Raises
+    ------
+    ValueError
+        For something other than a VectorBasis, U or V not tangent face fields, a
+        non-finite ``t`` or an unknown ``method``.
+
+    Examples
+    --------
+    Transport along a rotation keeps the L² norm:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 6, n_scalar=20)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> V = basis.field(np.linspace(1.0, 2.0, 6))
+    >>> W = covder.parallel_transport(basis, U, V, 1.0)
+    >>> W.shape, bool(np.isclose(np.linalg.norm(W), np.linalg.norm(V)))
+    ((320, 3), True)
     """
     check_vector_basis(basis)
     mesh = basis.mesh
@@ -151,11 +243,40 @@ def parallel_transport(
 def scalar_derivative_matrix(
     mesh: Mesh, U: NDArray[np.float64], scalar: ScalarBasis | None
 ) -> NDArray[np.float64] | sp.csr_matrix:
-    """D̃_U (eq. 9) on face functions in a ScalarBasis Φ, action convention: the
-    (N_f, N_f) dense ``D̂ = Φᵀ diag(area) D̃_U Φ`` of
-    :func:`covder.operators.reduced_directional_matrix` (the basis's own gradient) maps
-    the coefficients ``c`` of f (``f = Φ c``) to those of ``Π D̃_U f``. With
-    ``scalar=None``: the sparse (F, F) full-resolution D̃_U itself."""
+    """D̃_U (eq. 9) on face functions, reduced in a ScalarBasis Φ or at full resolution.
+
+    Action convention: the (N_f, N_f) dense ``D̂ = Φᵀ diag(area) D̃_U Φ`` of
+    :func:`covder.operators.reduced_directional_matrix` (the basis's own gradient: it
+    follows the scalar basis's construction) maps the coefficients ``c`` of f
+    (``f = Φ c``) to those of ``Π D̃_U f``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    U : (m, 3) float64
+        A tangent face field.
+    scalar : ScalarBasis or None
+        The basis Φ; None for the full-resolution operator.
+
+    Returns
+    -------
+    (N_f, N_f) float64 or sparse (F, F) csr_matrix
+        ``D̂``, or with ``scalar=None`` the sparse full-resolution D̃_U itself. Units
+        |U| / length.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.transport import scalar_derivative_matrix
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> scalar_derivative_matrix(mesh, U, covder.ScalarBasis(mesh, 10)).shape
+    (10, 10)
+    >>> scalar_derivative_matrix(mesh, U, None).shape
+    (320, 320)
+    """
     if scalar is None:
         return directional_derivative(mesh, U)
     return reduced_directional_matrix(scalar, U)
@@ -170,16 +291,55 @@ def transport_norm(
     *,
     scalar: ScalarBasis | None | str = "basis",
 ) -> NDArray[np.float64]:
-    """The norm of the transported field flown separately with D̃_U on functions
-    (Section 4.3): parallel transport keeps lengths, so
-    ``|Γ_{U,t}(V)|(p) = |V|(Φ^t_U(p)) = (exp(t D_U) |V|)(p)``.
+    """The norm of the transported field, flown separately with D̃_U on functions (Section 4.3).
 
-    ``|V|`` (a face function) is projected on the scalar basis Φ and flown by
-    ``exp(t D̂)``, D̂ from :func:`scalar_derivative_matrix` (action convention).
-    ``scalar``: ``"basis"`` (default) uses ``basis.scalar``; a ScalarBasis uses that
-    one; None the sparse full-resolution D̃_U (``expm_multiply`` only — the dense
-    exponential of an F × F matrix is not formed). Returns the (m,) float64 face
-    function ``Φ exp(t D̂) Φᵀ A |V|``.
+    Parallel transport keeps lengths, so
+    ``|Γ_{U,t}(V)|(p) = |V|(Φ^t_U(p)) = (exp(t D_U) |V|)(p)``. ``|V|`` (a face
+    function) is projected on the scalar basis Φ and flown by ``exp(t D̂)``, D̂ from
+    :func:`scalar_derivative_matrix` (action convention; the scalar basis's own
+    gradient).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        Its ``scalar`` basis is the default Φ.
+    U, V : (m, 3) float64
+        Tangent face fields: the flow and the transported field.
+    t : float
+        Flow time.
+    method : {"expm", "expm_multiply"}
+        The exponential of D̂ or only its action.
+    scalar : "basis", ScalarBasis or None
+        ``"basis"`` (default) uses ``basis.scalar``; a ScalarBasis uses that one;
+        None the sparse full-resolution D̃_U (``expm_multiply`` only — the dense
+        exponential of an F × F matrix is not formed).
+
+    Returns
+    -------
+    (m,) float64
+        The face function ``Φ exp(t D̂) Φᵀ A |V|``, units of |V|.
+
+    Raises
+    ------
+    ValueError
+        For something other than a VectorBasis, a ``scalar`` that is none of the
+        three, a scalar basis of another mesh, a non-finite ``t``, an unknown
+        ``method`` or fields that are not tangent.
+
+    Examples
+    --------
+    |U| of a rotation field is invariant under its own flow (here to the
+    resolution of 20 scalar functions):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 6, n_scalar=20)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> n0 = covder.transport.transport_norm(basis, U, U, 0.0)
+    >>> n1 = covder.transport.transport_norm(basis, U, U, 1.0)
+    >>> n1.shape, round(float(np.linalg.norm(n1 - n0) / np.linalg.norm(n0)), 2)
+    ((320,), 0.04)
     """
     check_vector_basis(basis)
     mesh = basis.mesh
@@ -202,14 +362,41 @@ def transport_norm(
 
 
 def face_variation(mesh: Mesh, X: NDArray[np.float64], *, intrinsic: bool = True) -> float:
-    """Smoothness of a face field: mean over interior edges of ``|X_f - R X_g|`` (the
-    two faces of the edge) divided by the area-weighted mean of ``|X|``.
+    """Smoothness of a face field: the mean jump across interior edges over the mean norm.
 
-    ``intrinsic=True`` (default): R is the hinge map — the rotation about the shared
-    edge that unfolds g onto f's plane (the discrete Levi-Civita connection across
-    the edge), so the bending of a bumpy mesh does not count as variation;
-    ``False``: R = I (ambient jump). Dimensionless; ~ h |∇X| / |X| for a smooth
-    field, O(1) for noise."""
+    The mean over interior edges of ``|X_f - R X_g|`` (the two faces of the edge)
+    divided by the area-weighted mean of ``|X|``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    X : (m, 3) float64
+        A face field.
+    intrinsic : bool
+        ``True`` (default): R is the hinge map — the rotation about the shared
+        edge that unfolds g onto f's plane (the discrete Levi-Civita connection
+        across the edge), so the bending of a bumpy mesh does not count as
+        variation; ``False``: R = I (ambient jump).
+
+    Returns
+    -------
+    float
+        Dimensionless; ~ h |∇X| / |X| for a smooth field, O(1) for noise.
+
+    Examples
+    --------
+    A smooth rotation field varies little, random vectors a lot:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.transport import face_variation
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> noise = mesh.project_to_faces(np.random.default_rng(0).normal(size=(320, 3)))
+    >>> bool(face_variation(mesh, U) < 0.2 < 1.0 < face_variation(mesh, noise))
+    True
+    """
     X = np.asarray(X, dtype=np.float64)
     ef = mesh.edge_faces
     keep = np.all(ef >= 0, axis=1)
