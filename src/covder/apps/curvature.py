@@ -115,6 +115,21 @@ class ShapeOperator:
         The ambient Jacobian ``J[f, c, d]`` of the (projected) normal: ``S(U) = P_f J U``.
     n_scalar : int or None
         N_f of the reduced derivative (None: full resolution).
+
+    Parameters
+    ----------
+    matrices, frames, k1, k2, d1, d2, asymmetry, jacobian, n_scalar
+        The attributes above, in this order (a frozen dataclass; usually built by
+        :func:`shape_operator` or :meth:`from_jacobian`).
+
+    Examples
+    --------
+    >>> import covder
+    >>> S = covder.shape_operator(covder.shapes.icosphere(2), 20)
+    >>> S.matrices.shape, S.k1.shape, S.d1.shape, S.n_scalar
+    ((320, 2, 2), (320,), (320, 3), 20)
+    >>> bool((S.k1 >= S.k2).all())
+    True
     """
 
     matrices: NDArray[np.float64]
@@ -130,9 +145,41 @@ class ShapeOperator:
     @classmethod
     def from_jacobian(cls, mesh: Mesh, J: NDArray[np.float64], frames: NDArray[np.float64],
                       n_scalar: int | None) -> ShapeOperator:
-        """The shape operator of the ambient Jacobian ``J[f, c, d]`` (m, 3, 3) of the
-        (projected) normal in the face ``frames`` (m, 2, 3): the 2 × 2 matrices
-        ``⟨e_a, J e_b⟩``, their asymmetry, then the symmetrised eigenpairs."""
+        """The shape operator of the ambient Jacobian of the (projected) normal.
+
+        The 2 × 2 matrices ``⟨e_a, J e_b⟩`` in the face frames, their asymmetry, then
+        the eigenpairs of the symmetrised matrices.
+
+        Parameters
+        ----------
+        mesh : Mesh
+            The surface (m faces).
+        J : (m, 3, 3) float64
+            ``J[f, c, d]``, as :func:`normal_jacobian` returns it (1 / length).
+        frames : (m, 2, 3) float64
+            Orthonormal face frames (e_1, e_2 = n × e_1).
+        n_scalar : int or None
+            Recorded as :attr:`n_scalar`.
+
+        Returns
+        -------
+        ShapeOperator
+
+        Examples
+        --------
+        The Jacobian of the unit sphere's normal is the tangential projector:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> from covder.curvature import ShapeOperator
+        >>> from covder.core.operators import face_frames
+        >>> mesh = covder.shapes.icosphere(1)
+        >>> n = mesh.face_normals
+        >>> J = np.eye(3) - n[:, :, None] * n[:, None, :]
+        >>> S = ShapeOperator.from_jacobian(mesh, J, face_frames(mesh), None)
+        >>> bool(np.allclose(S.k1, 1.0) and np.allclose(S.k2, 1.0))
+        True
+        """
         m = mesh.n_faces
         E = frames
         M = np.einsum("fac,fcd,fbd->fab", E, J, E)  # ⟨e_a, J e_b⟩ = ⟨e_a, S(e_b)⟩
@@ -149,24 +196,90 @@ class ShapeOperator:
 
     @property
     def mean_curvature(self) -> NDArray[np.float64]:
-        """H = (k1 + k2) / 2 per face (1 / length; 1 on the unit sphere)."""
+        """H = (k1 + k2) / 2 per face: (m,) float64, 1 / length (1 on the unit sphere).
+
+        Returns
+        -------
+        (m,) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> S = covder.shape_operator(covder.shapes.icosphere(2), 20)
+        >>> bool(np.allclose(S.mean_curvature, 1.0, atol=0.02))
+        True
+        """
         return 0.5 * (self.k1 + self.k2)
 
     @property
     def gaussian_curvature(self) -> NDArray[np.float64]:
-        """K = k1 k2 per face (1 / length²)."""
+        """K = k1 k2 per face: (m,) float64, 1 / length² (1 on the unit sphere).
+
+        Returns
+        -------
+        (m,) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> S = covder.shape_operator(covder.shapes.icosphere(2), 20)
+        >>> bool(np.allclose(S.gaussian_curvature, 1.0, atol=0.05))
+        True
+        """
         return self.k1 * self.k2
 
     @property
     def tensor(self) -> NDArray[np.float64]:
-        """(m, 3, 3) the symmetrised S as an ambient tangent tensor ``Eᵀ S E``
-        (frame-independent)."""
+        """The symmetrised S as an ambient tangent tensor ``Eᵀ S E`` (frame-independent).
+
+        Returns
+        -------
+        (m, 3, 3) float64
+            Symmetric per face; 1 / length.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> T = covder.shape_operator(covder.shapes.icosphere(2), 20).tensor
+        >>> T.shape, bool(np.allclose(T, T.transpose(0, 2, 1)))
+        ((320, 3, 3), True)
+        """
         E = self.frames
         return np.einsum("fai,fab,fbj->fij", E, self.matrices, E)
 
     def apply(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
-        """S(U) = P_f J U (unsymmetrised, i.e. the derivative of the normal itself) for a
-        tangent face field U (m, 3): (m, 3), tangent, units |U| / length."""
+        """S(U) = P_f J U (unsymmetrised: the derivative of the normal itself) for a tangent face field.
+
+        Parameters
+        ----------
+        U : (m, 3) float64
+            A tangent face field.
+
+        Returns
+        -------
+        (m, 3) float64
+            Tangent, units |U| / length.
+
+        Raises
+        ------
+        ValueError
+            When U is not of shape (m, 3).
+
+        Examples
+        --------
+        On the unit sphere S is the identity on tangent vectors:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> S = covder.shape_operator(mesh, covder.ScalarBasis(mesh, 20, construction="p1"))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> bool(np.linalg.norm(S.apply(U) - U) < 0.01 * np.linalg.norm(U))
+        True
+        """
         U = np.asarray(U, dtype=np.float64)
         if U.shape != (self.jacobian.shape[0], 3):
             raise ValueError(f"U must be a face field of shape ({self.jacobian.shape[0]}, 3); "
@@ -189,10 +302,41 @@ def _scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis
 
 
 def vertex_normals(mesh: Mesh) -> NDArray[np.float64]:
-    """(n, 3) unit outward vertex normals with Max's weights (N. Max, "Weights for
-    computing vertex normals from facet normals", 1999): ``Σ (e_a × e_b) / (|e_a|²
-    |e_b|²)`` over each vertex's corners, e_a, e_b the corner's two edges in the face's
-    order. Exact when the vertex and its neighbours lie on a sphere (dimensionless)."""
+    """Unit outward vertex normals with Max's weights.
+
+    N. Max, "Weights for computing vertex normals from facet normals", 1999:
+    ``Σ (e_a × e_b) / (|e_a|² |e_b|²)`` over each vertex's corners, e_a, e_b the
+    corner's two edges in the face's order. Exact when the vertex and its neighbours
+    lie on a sphere.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (n vertices).
+
+    Returns
+    -------
+    (n, 3) float64
+        Unit vectors (dimensionless).
+
+    Raises
+    ------
+    MeshError
+        When a vertex normal vanishes (the faces around a vertex cancel: the mesh
+        folds onto itself there).
+
+    Examples
+    --------
+    On an icosphere (vertices on the unit sphere) the normal is the position:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.curvature import vertex_normals
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> N = vertex_normals(mesh)
+    >>> N.shape, bool(np.allclose(N, mesh.vertices))
+    ((162, 3), True)
+    """
     p = mesh.vertices[mesh.faces]
     out = np.zeros((mesh.n_vertices, 3))
     for k in range(3):
@@ -208,12 +352,40 @@ def vertex_normals(mesh: Mesh) -> NDArray[np.float64]:
 
 
 def normal_jacobian(mesh: Mesh, scalar: ScalarBasis | None) -> NDArray[np.float64]:
-    """(m, 3, 3) ``J[f, c, d] = ⟨∇ N_c, e_d⟩``: the ambient Jacobian of the normal that
-    :func:`shape_operator` restricts, projected on ``scalar`` after differentiation.
+    """The ambient Jacobian ``J[f, c, d] = ⟨∇ N_c, e_d⟩`` of the normal, projected on ``scalar``.
 
-    Follows the basis: a P1 basis differentiates the P1 field of :func:`vertex_normals`
-    exactly (``Π N`` as a P1 function); a Hodge basis, or None (full resolution),
-    the face normals with the paper's face gradient (eq. 9)."""
+    The Jacobian that :func:`shape_operator` restricts, projected on ``scalar`` after
+    differentiation. It follows the basis's construction: a P1 basis differentiates
+    the P1 field of :func:`vertex_normals` exactly (``Π N`` as a P1 function); a Hodge
+    basis, or None (full resolution), the face normals with the paper's face gradient
+    (eq. 9).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (m faces).
+    scalar : ScalarBasis or None
+        The projection Π; None for full resolution.
+
+    Returns
+    -------
+    (m, 3, 3) float64
+        1 / length.
+
+    Examples
+    --------
+    On the unit sphere J is close to the tangential projector ``I - n nᵀ``:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.curvature import normal_jacobian
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> J = normal_jacobian(mesh, covder.ScalarBasis(mesh, 20, construction="p1"))
+    >>> n = mesh.face_normals
+    >>> P = np.eye(3) - n[:, :, None] * n[:, None, :]
+    >>> J.shape, bool(np.linalg.norm(J - P) < 0.02 * np.linalg.norm(P))
+    ((320, 3, 3), True)
+    """
     m = mesh.n_faces
     if scalar is not None and scalar.construction == "p1":
         c = scalar.coefficients(face_averaging(mesh) @ vertex_normals(mesh))
@@ -244,6 +416,8 @@ def shape_operator(
     frame: NDArray[np.float64] | None = None,
 ) -> ShapeOperator:
     """The discrete shape operator ``S(U) = P_f Π(D_U Π N)`` of a closed mesh, per face.
+
+    It follows the scalar basis's construction (README's discretisation table).
 
     N is the outward unit normal field, ``D_U f = ⟨U, ∇f⟩`` a directional derivative of
     scalar functions: the construction of eq. 10 applied to the three components of N
@@ -279,6 +453,23 @@ def shape_operator(
         When the mesh is open.
     ValueError
         For a bad ``n_scalar`` or ``frame``.
+    TypeError
+        For the removed keywords ``construction=``, ``normals=`` and ``gradient=``.
+
+    Examples
+    --------
+    Both principal curvatures of the unit sphere are 1; a P1 basis (Max's vertex
+    normals, the exact P1 gradient) is the more accurate:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> S = covder.shape_operator(mesh, covder.ScalarBasis(mesh, 20, construction="p1"))
+    >>> bool(np.allclose(S.k1, 1.0, atol=0.01) and np.allclose(S.k2, 1.0, atol=0.01))
+    True
+    >>> face_based = covder.shape_operator(mesh, 20)  # a Hodge basis: face normals
+    >>> bool(np.allclose(face_based.mean_curvature, 1.0, atol=0.02))
+    True
     """
     if not isinstance(mesh, Mesh):
         raise ValueError(f"mesh must be a covder.Mesh; got {type(mesh).__name__}")
