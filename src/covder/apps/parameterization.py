@@ -46,11 +46,34 @@ __all__ = [
 class CommutingField:
     """Result of :func:`commuting_field`.
 
-    ``field`` (m, 3) V with ``∫‖V‖² = 1``; ``coefficients`` (k,) its coefficients;
-    ``energy`` = ``bracket_energy + lam * inner_energy`` (the minimised value, in
-    the basis); ``bracket_energy`` = aᵀBᵀBa; ``inner_energy`` = aᵀQa;
-    ``eigenvalues`` the smallest few eigenvalues of the energy matrix (on the
-    complement of U when λ = 0); ``lam``.
+    Parameters
+    ----------
+    field : (m, 3) float64
+        V, with ``∫‖V‖² = 1``.
+    coefficients : (k,) float64
+        Its coefficients a in the basis.
+    energy : float
+        ``bracket_energy + lam * inner_energy``: the minimised value, in the basis.
+    bracket_energy : float
+        ``aᵀBᵀBa`` (∫‖[U, V]‖² of the bracket's projection on the basis).
+    inner_energy : float
+        ``aᵀQa`` (∫⟨U, V⟩²).
+    eigenvalues : (≤ n_eigenvalues,) float64
+        The smallest few eigenvalues of the energy matrix (on the complement of U
+        when λ = 0).
+    lam : float
+        The weight λ used.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 8, n_scalar=20)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> result = covder.parameterization.commuting_field(basis, U)
+    >>> type(result).__name__, result.coefficients.shape, result.lam
+    ('CommutingField', (8,), 1.0)
     """
 
     field: NDArray[np.float64]
@@ -63,8 +86,37 @@ class CommutingField:
 
 
 def inner_product_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``Q_ij = ∫⟨U, Ψ_i⟩⟨U, Ψ_j⟩`` (k, k), symmetric PSD: ``aᵀ Q a = ∫⟨U, V⟩²`` for
-    ``V = Σ a_i Ψ_i``. Units |U|² (the Ψ are L²-normalised)."""
+    """``Q_ij = ∫⟨U, Ψ_i⟩⟨U, Ψ_j⟩``: the orthogonality term of Figure 8 in a basis.
+
+    ``aᵀ Q a = ∫⟨U, V⟩²`` for ``V = Σ a_i Ψ_i``.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k orthonormal fields Ψ_i.
+    U : (m, 3) float64
+        A tangent face field.
+
+    Returns
+    -------
+    (k, k) float64
+        Symmetric PSD; units |U|² (the Ψ are L²-normalised).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.parameterization import inner_product_matrix
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 8, n_scalar=20)
+    >>> U = basis.field(np.linspace(1.0, 2.0, 8))
+    >>> Q = inner_product_matrix(basis, U)
+    >>> a = np.linspace(-1.0, 1.0, 8)
+    >>> V = basis.field(a)
+    >>> exact = np.sum(mesh.face_areas * np.einsum("fc,fc->f", U, V) ** 2)
+    >>> Q.shape, bool(np.isclose(a @ Q @ a, exact))
+    ((8, 8), True)
+    """
     H = np.einsum("fc,kfc->fk", U, basis.fields)
     return (H * basis.mesh.face_areas[:, None]).T @ H
 
@@ -72,22 +124,53 @@ def inner_product_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[
 def commuting_field(
     basis: VectorBasis, U: NDArray[np.float64], lam: float = 1.0, *, n_eigenvalues: int = 6
 ) -> CommutingField:
-    """The unit field V in ``basis`` minimising ``∫‖[U, V]‖² + λ ∫⟨U, V⟩²``
-    (Section 4.4, Figure 8).
+    """The unit field V in ``basis`` minimising ``∫‖[U, V]‖² + λ ∫⟨U, V⟩²`` (Section 4.4, Figure 8).
+
+    The bracket is :func:`covder.lie_bracket_matrix`, which follows the basis's
+    construction.
 
     Parameters
     ----------
-    basis : VectorBasis (its reduced scalar basis enters through
-        :func:`covder.lie_bracket_matrix`).
-    U : (m, 3) float64 face field tangent to ``basis.mesh``.
+    basis : VectorBasis
+        Its reduced scalar basis enters through :func:`covder.lie_bracket_matrix`.
+    U : (m, 3) float64
+        Face field tangent to ``basis.mesh``.
     lam : float >= 0
         Weight of the orthogonality term (units 1 / length², like the bracket
         energy over |U|²). With ``lam = 0`` U itself is excluded (it has zero
         bracket energy): the minimum is taken over V ⟂ U in coefficients.
+    n_eigenvalues : int
+        How many of the smallest eigenvalues to keep in the result.
 
     Returns
     -------
     CommutingField
+        V (unit L² norm, turning from U counter-clockwise: ``∫⟨V, J U⟩ ≥ 0``), its
+        coefficients and energies.
+
+    Raises
+    ------
+    ValueError
+        For something other than a VectorBasis, a U that is not a tangent face
+        field, or a negative or non-finite ``lam``.
+
+    Examples
+    --------
+    The rotation about the z axis commutes with the gradient of z, which is also
+    orthogonal to it: the minimum is (nearly) zero, and V is ±∇z / ‖∇z‖.
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 8, n_scalar=20)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> result = covder.parameterization.commuting_field(basis, U, lam=1.0)
+    >>> result.field.shape, bool(result.energy < 1e-4)
+    ((320, 3), True)
+    >>> grad_z = mesh.project_to_faces(np.tile([0.0, 0.0, 1.0], (320, 1)))
+    >>> cosine = np.sum(mesh.face_areas * np.einsum("fc,fc->f", result.field, grad_z))
+    >>> bool(abs(cosine) / np.sqrt(np.sum(mesh.face_areas[:, None] * grad_z**2)) > 0.99)
+    True
     """
     if not isinstance(basis, VectorBasis):
         raise ValueError(f"basis must be a covder.VectorBasis; got {type(basis).__name__}")
@@ -116,10 +199,49 @@ def commuting_field(
 
 def bracket_energy(mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64],
                    n_scalar: int | ScalarBasis | None = 100) -> tuple[float, float]:
-    """Mesh-level energies of a pair, independent of any vector basis:
+    """Mesh-level energies of a pair, independent of any vector basis.
+
     ``(∫‖[U, V]‖², ∫⟨U, V⟩²)`` with ``[U, V] = ∇̃_U V - ∇̃_V U``
-    (:func:`covder.covariant_derivative`, ``n_scalar`` as there; an integer N_f
-    builds its ScalarBasis once for both terms — pass a ScalarBasis to reuse one)."""
+    (:func:`covder.covariant_derivative`, which follows the scalar basis's
+    construction).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    U, V : (m, 3) float64
+        Tangent face fields.
+    n_scalar : int, ScalarBasis or None
+        As in :func:`covder.covariant_derivative`; an integer N_f builds its
+        ScalarBasis once for both terms — pass a ScalarBasis to reuse one.
+
+    Returns
+    -------
+    bracket : float
+        ∫‖[U, V]‖², units |U|² |V|² / length² · area.
+    inner : float
+        ∫⟨U, V⟩², units |U|² |V|² · area.
+
+    Raises
+    ------
+    ValueError
+        When U or V is not a tangent face field.
+
+    Examples
+    --------
+    A field commutes with itself; two rotations about different axes do not:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.parameterization import bracket_energy
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> Uz = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> Ux = mesh.project_to_faces(np.cross(mesh.barycenters, [1.0, 0.0, 0.0]))
+    >>> bracket_energy(mesh, Uz, Uz, 20)[0]
+    0.0
+    >>> bool(bracket_energy(mesh, Uz, Ux, 20)[0] > 1.0)
+    True
+    """
     n_scalar = as_scalar_basis(mesh, n_scalar)
     W = covariant_derivative(mesh, U, V, n_scalar) - covariant_derivative(mesh, V, U, n_scalar)
     a = mesh.face_areas
@@ -176,11 +298,48 @@ def grid_lines(
     V-samples (iso-v lines), each traced for time ``n s`` both ways with
     :func:`covder.flowlines.trace`.
 
-    Returns a dict: ``iso_u`` and ``iso_v`` (lists of ``(points (n_i, 3), faces
-    (n_i,))`` polylines),
-    ``grid_uv`` and ``grid_vu`` ((2n+1, 2n+1, 3) arrays, NaN where a line stopped
-    early), ``gap`` ((2n+1, 2n+1) distances between the two orders), ``cell``
-    (the mean distance between neighbouring grid points, for scale).
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    U, V : (m, 3) float64
+        Tangent face fields (the two flows).
+    seed_face : int
+        The face whose barycenter is the grid's origin.
+    n_lines : int
+        n ≥ 1: the grid has 2n + 1 points along each direction.
+    spacing : float
+        The flow time s between grid points (> 0).
+    max_steps : int
+        Face crossings allowed per traced line.
+
+    Returns
+    -------
+    dict
+        ``iso_u`` and ``iso_v`` (lists of ``(points (n_i, 3), faces (n_i,))``
+        polylines), ``grid_uv`` and ``grid_vu`` ((2n+1, 2n+1, 3) arrays, NaN where a
+        line stopped early), ``gap`` ((2n+1, 2n+1) distances between the two orders),
+        ``cell`` (the mean distance between neighbouring grid points, for scale).
+
+    Raises
+    ------
+    ValueError
+        For a ``seed_face`` outside the mesh, ``n_lines < 1`` or ``spacing ≤ 0``, or
+        fields that are not tangent.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.parameterization import grid_lines
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> V = mesh.project_to_faces(np.tile([0.0, 0.0, 1.0], (320, 1)))
+    >>> grid = grid_lines(mesh, U, V, 0, n_lines=2, spacing=0.05)
+    >>> sorted(grid)
+    ['cell', 'gap', 'grid_uv', 'grid_vu', 'iso_u', 'iso_v']
+    >>> grid["grid_uv"].shape, grid["gap"].shape
+    ((5, 5, 3), (5, 5))
     """
     U = mesh.check_face_field(U, "U")
     V = mesh.check_face_field(V, "V")
