@@ -116,9 +116,35 @@ TRANSPORT_METHODS = ("auto", "expm_multiply", "chebyshev")
 
 # --------------------------------------------------------------------------- frames
 def vertex_frames(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(normals (n, 3), frames (n, 3, 2))`` at the vertices: the normal is the
-    area-weighted mean of the incident face normals; ``b_1`` is the coordinate axis
-    least aligned with it projected onto the tangent plane, ``b_2 = n × b_1``."""
+    """Normals and orthonormal tangent frames at the vertices.
+
+    The normal is the area-weighted mean of the incident face normals; ``b_1`` is the
+    coordinate axis least aligned with it projected onto the tangent plane,
+    ``b_2 = n × b_1``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (n vertices).
+
+    Returns
+    -------
+    normals : (n, 3) float64
+        Unit vertex normals.
+    frames : (n, 3, 2) float64
+        Columns ``b_1``, ``b_2`` of each vertex's frame (dimensionless).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.fullres import vertex_frames
+    >>> normals, frames = vertex_frames(covder.shapes.icosphere(2))
+    >>> normals.shape, frames.shape
+    ((162, 3), (162, 3, 2))
+    >>> bool(np.allclose(np.einsum("vc,vci->vi", normals, frames), 0.0))
+    True
+    """
     nrm = np.zeros((mesh.n_vertices, 3))
     w = mesh.face_normals * mesh.face_areas[:, None]
     for k in range(3):
@@ -131,9 +157,36 @@ def vertex_frames(mesh: Mesh) -> tuple[NDArray[np.float64], NDArray[np.float64]]
 
 
 def frame_blocks(S: sp.spmatrix, B: NDArray[np.float64]) -> sp.csr_matrix:
-    """``S ⊗ frames``: the (2n, 2n) matrix with 2 × 2 blocks ``S[i, j] B_iᵀ B_j`` for a
-    scalar (n, n) sparse S and frames B (n, 3, 2) (the columns of ``B_i`` span the
-    tangent plane at i). Units of S."""
+    """``S ⊗ frames``: a scalar sparse matrix lifted to tangent vectors in vertex frames.
+
+    The (2n, 2n) matrix with 2 × 2 blocks ``S[i, j] B_iᵀ B_j`` (the columns of
+    ``B_i`` span the tangent plane at i).
+
+    Parameters
+    ----------
+    S : (n, n) sparse matrix
+        A scalar matrix (e.g. the P1 mass or weak derivative).
+    B : (n, 3, 2) float64
+        Frames, as :func:`vertex_frames` returns them.
+
+    Returns
+    -------
+    (2n, 2n) scipy.sparse.csr_matrix
+        Units of S.
+
+    Examples
+    --------
+    The identity lifts to the identity (the frames are orthonormal):
+
+    >>> import numpy as np
+    >>> import scipy.sparse as sp
+    >>> import covder
+    >>> from covder.fullres import frame_blocks, vertex_frames
+    >>> B = vertex_frames(covder.shapes.icosphere(1))[1]
+    >>> I2 = frame_blocks(sp.identity(42), B)
+    >>> I2.shape, bool(np.allclose(I2.toarray(), np.eye(84)))
+    ((84, 84), True)
+    """
     S = S.tocoo()
     T = np.einsum("kci,kcj->kij", B[S.row], B[S.col]) * S.data[:, None, None]
     rows = 2 * S.row[:, None, None] + np.arange(2)[None, :, None]
@@ -144,9 +197,40 @@ def frame_blocks(S: sp.spmatrix, B: NDArray[np.float64]) -> sp.csr_matrix:
 
 
 def skew_part(C: sp.spmatrix, weights: NDArray[np.float64]) -> sp.csr_matrix:
-    """The skew-adjoint part ``½ (C − W⁻¹ Cᵀ W)`` of C in the inner product
-    ``W = diag(weights)`` (weights > 0): ``W C_s`` is exactly antisymmetric, so
-    ``exp(t C_s)`` is a W-isometry. Same shape and units as C."""
+    """The skew-adjoint part ``½ (C − W⁻¹ Cᵀ W)`` of C in the inner product ``W = diag(weights)``.
+
+    ``W C_s`` is exactly antisymmetric, so ``exp(t C_s)`` is a W-isometry (the
+    stabilisation of the module docstring).
+
+    Parameters
+    ----------
+    C : (n, n) sparse matrix
+        A generator.
+    weights : (n,) float64
+        Positive weights of the inner product.
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_matrix
+        Same shape and units as C.
+
+    Raises
+    ------
+    ValueError
+        When ``weights`` is not n positive numbers.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import scipy.sparse as sp
+    >>> from covder.fullres import skew_part
+    >>> C = sp.csr_matrix(np.array([[1.0, 2.0], [0.0, 3.0]]))
+    >>> w = np.array([1.0, 2.0])
+    >>> Cs = skew_part(C, w)
+    >>> WC = np.diag(w) @ Cs.toarray()
+    >>> bool(np.allclose(WC, -WC.T))
+    True
+    """
     w = np.asarray(weights, dtype=np.float64)
     if w.shape != (C.shape[0],) or not np.all(w > 0):
         raise ValueError(f"weights must be {C.shape[0]} positive numbers; got shape {w.shape}")
@@ -157,10 +241,41 @@ def skew_part(C: sp.spmatrix, weights: NDArray[np.float64]) -> sp.csr_matrix:
 # --------------------------------------------------------------------------- P1 matrices
 def p1_advection_matrices(mesh: Mesh, U: NDArray[np.float64]
                           ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Scalar P1 matrices (n, n) sparse CSR: the weak directional derivative
+    """The scalar P1 matrices of the weak directional derivative and the mass.
+
     ``N[i, j] = ∫ φ_i ⟨U, ∇φ_j⟩`` (units |U| · length) and the consistent mass
     ``M[i, j] = ∫ φ_i φ_j`` (length²). ``½ (N + Nᵀ)[i, j] = ½ ∫ ⟨U, ∇(φ_i φ_j)⟩``
-    vanishes when U has continuous normal flux and no divergence."""
+    vanishes when U has continuous normal flux and no divergence.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (n vertices).
+    U : (m, 3) float64
+        A tangent face field.
+
+    Returns
+    -------
+    N : (n, n) scipy.sparse.csr_matrix
+        The weak derivative.
+    M : (n, n) scipy.sparse.csr_matrix
+        The consistent mass.
+
+    Examples
+    --------
+    The mass sums to the area; constants have zero derivative:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.fullres import p1_advection_matrices
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> N, M = p1_advection_matrices(mesh, U)
+    >>> N.shape, bool(np.isclose(M.sum(), mesh.total_area))
+    ((162, 162), True)
+    >>> bool(np.allclose(N @ np.ones(162), 0.0))
+    True
+    """
     F = mesh.faces
     A = mesh.face_areas
     ug = np.einsum("fc,fkc->fk", U, barycentric_gradients(mesh))  # ⟨U, ∇λ_k⟩ per face
@@ -176,18 +291,72 @@ def p1_advection_matrices(mesh: Mesh, U: NDArray[np.float64]
 
 
 def lumped_inverse_mass(M: sp.spmatrix, block: int = 2) -> sp.csr_matrix:
-    """``M_L⁻¹`` of a scalar mass (n, n): the diagonal of inverse row sums (a third of
-    the incident faces' area for the P1 mass), each repeated ``block`` times (the frame
-    components); (block n, block n) sparse CSR, 1 / length²."""
+    """``M_L⁻¹`` of a scalar mass: the diagonal of inverse row sums, repeated per frame component.
+
+    The row sum is a third of the incident faces' area for the P1 mass; each entry is
+    repeated ``block`` times (the frame components).
+
+    Parameters
+    ----------
+    M : (n, n) sparse matrix
+        A scalar mass matrix.
+    block : int
+        Components per vertex (2 for tangent vectors in frames, 1 for functions).
+
+    Returns
+    -------
+    (block n, block n) scipy.sparse.csr_matrix
+        Diagonal, 1 / length².
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.fullres import lumped_inverse_mass, p1_advection_matrices
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> M = p1_advection_matrices(mesh, np.zeros((320, 3)))[1]
+    >>> L = lumped_inverse_mass(M)
+    >>> L.shape, bool(np.isclose(np.sum(1.0 / L.diagonal()), 2 * mesh.total_area))
+    ((324, 324), True)
+    """
     return sp.diags(np.repeat(1.0 / np.asarray(M.sum(axis=1)).ravel(), block), format="csr")
 
 
 def corrected_inverse_mass(M2: sp.spmatrix, inv_lumped: sp.spmatrix) -> sp.csr_matrix:
-    """``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: one Richardson step from the lumped towards the
-    consistent inverse of M (sparse, 2-ring, symmetric positive definite: the
-    eigenvalues of ``M_L⁻¹ M`` lie in [1/4, 1]); measured as accurate as ``M⁻¹`` for the
-    transport (0.00391 vs 0.00405 rad at 5,120 faces, 0.00111 vs 0.00115 at 20,480;
-    lumped 0.026 / 0.0066)."""
+    """``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: one Richardson step from the lumped towards the consistent inverse.
+
+    Sparse (2-ring), symmetric positive definite: the eigenvalues of ``M_L⁻¹ M`` lie
+    in [1/4, 1]. As accurate as ``M⁻¹`` for the transport (module docstring), and a
+    plain sparse matrix for ``expm_multiply``.
+
+    Parameters
+    ----------
+    M2 : sparse matrix
+        The mass (in frames: ``frame_blocks(M, B)``).
+    inv_lumped : sparse matrix
+        Its lumped inverse, :func:`lumped_inverse_mass`, of the same shape.
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix
+        Same shape as M2; 1 / length².
+
+    Examples
+    --------
+    Q is closer to the consistent inverse than the lumped one is:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.fullres import corrected_inverse_mass, lumped_inverse_mass
+    >>> from covder.fullres import p1_advection_matrices
+    >>> M = p1_advection_matrices(covder.shapes.icosphere(1), np.zeros((80, 3)))[1]
+    >>> L = lumped_inverse_mass(M, block=1)
+    >>> Q = corrected_inverse_mass(M, L)
+    >>> exact = np.linalg.inv(M.toarray())
+    >>> err = lambda A: np.linalg.norm(A.toarray() - exact)
+    >>> bool(err(Q) < err(L))
+    True
+    """
     return (2.0 * inv_lumped - inv_lumped @ M2 @ inv_lumped).tocsr()
 
 
@@ -195,12 +364,34 @@ def corrected_inverse_mass(M2: sp.spmatrix, inv_lumped: sp.spmatrix) -> sp.csr_m
 class OperatorParts:
     """What a :class:`FullResolutionOperator` is made of (its ablations build their own).
 
-    ``matrix``: on face frames (``on_vertices=False``) the generator C itself, with
-    ``mass`` the diagonal area inner product; on vertex frames the weak form N, the
-    generator being ``Q N`` with ``Q = inverse_mass`` (or ``M⁻¹`` by sparse LU solves
-    when ``inverse_mass`` is None, ``mass`` then the consistent M). ``mass``: the
-    inner product the skew transport conserves (None: ``Q⁻¹``). ``frames`` (m or n,
-    3, 2); ``skew``: the matrix is skew in that inner product (stabilised)."""
+    Parameters
+    ----------
+    matrix : scipy.sparse.csr_matrix
+        On face frames (``on_vertices=False``) the generator C itself, with ``mass``
+        the diagonal area inner product; on vertex frames the weak form N, the
+        generator being ``Q N`` with ``Q = inverse_mass`` (or ``M⁻¹`` by sparse LU
+        solves when ``inverse_mass`` is None, ``mass`` then the consistent M).
+    frames : (m or n, 3, 2) float64
+        The face or vertex frames of the unknowns.
+    on_vertices : bool
+        Vertex (P1) or face unknowns.
+    skew : bool
+        The matrix is skew in the inner product (stabilised).
+    mass : scipy.sparse.csr_matrix or None
+        The inner product the skew transport conserves (None: ``Q⁻¹``).
+    inverse_mass : scipy.sparse.csr_matrix or None
+        Q, when the generator is ``Q N`` with a sparse Q.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> parts = covder.FullResolutionOperator(mesh, U).parts
+    >>> parts.on_vertices, parts.skew, parts.matrix.shape, parts.mass is None
+    (True, True, (324, 324), True)
+    """
 
     matrix: sp.csr_matrix
     frames: NDArray[np.float64]
@@ -228,23 +419,54 @@ DISCRETISATION_REMOVED = ("the library's full-resolution operator is the P1 Gale
 
 
 class FullResolutionOperator:
-    """∇̃_U at full resolution for one direction field U, ready to apply and to
-    exponentiate (expm_multiply or Chebyshev; nothing dense of mesh size is formed):
-    the P1 Galerkin operator on vertex fields, skew-stabilised (an exact isometry,
-    Lemma 4), with the corrected inverse mass (module docstring). Second order.
+    """∇̃_U at full resolution for one direction field U, ready to apply and to exponentiate.
+
+    By expm_multiply or Chebyshev; nothing dense of mesh size is formed: the P1
+    Galerkin operator on vertex fields, skew-stabilised (an exact isometry, Lemma 4),
+    with the corrected inverse mass (module docstring). Second order. It takes no
+    basis, so no construction to follow (README's table, "none").
 
     Parameters
     ----------
     mesh : Mesh
-    U : (m, 3) float64 face field tangent to the faces.
+        The surface.
+    U : (m, 3) float64
+        Face field tangent to the faces.
 
     Attributes
     ----------
-    ``matrix`` (the sparse weak form N, 2n × 2n; C itself for an ablation on face
-    frames), ``mass`` (the sparse inner product conserved by the skew transport; None
-    for the corrected mass, whose inner product is Q⁻¹), ``size`` (unknowns),
-    ``frames`` ((n or m, 3, 2)), ``parts`` (:class:`OperatorParts`), ``time_assemble``
-    (s). The experiments' variants: :meth:`from_parts`.
+    matrix : scipy.sparse.csr_matrix
+        The sparse weak form N, 2n × 2n (C itself for an ablation on face frames).
+    mass : scipy.sparse.csr_matrix or None
+        The sparse inner product conserved by the skew transport; None for the
+        corrected mass, whose inner product is Q⁻¹.
+    size : int
+        Unknowns (2 per vertex).
+    frames : (n or m, 3, 2) float64
+        The frames of the unknowns.
+    parts : OperatorParts
+        What it is made of; the experiments' variants: :meth:`from_parts`.
+    time_assemble : float
+        Seconds spent assembling.
+
+    Raises
+    ------
+    ValueError
+        For something other than a Mesh, or a U that is not a tangent face field.
+    TypeError
+        For the removed keywords ``stabilise=``, ``discretisation=`` and ``mass=``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> op = covder.FullResolutionOperator(mesh, U)
+    >>> op
+    FullResolutionOperator(vertex, skew=True, size=324)
+    >>> op.skew_defect() < 1e-14
+    True
     """
 
     @removed_keywords(stabilise=DISCRETISATION_REMOVED, discretisation=DISCRETISATION_REMOVED,
@@ -258,9 +480,35 @@ class FullResolutionOperator:
     @classmethod
     def from_parts(cls, mesh: Mesh, parts: OperatorParts,
                    t0: float | None = None) -> FullResolutionOperator:
-        """An operator of any sparse discretisation (:class:`OperatorParts`; the
-        experiments' ablations, :func:`covder.experiments.ablations.full_resolution_variant`);
-        ``t0`` the ``perf_counter`` at which its assembly began (for ``time_assemble``)."""
+        """An operator of any sparse discretisation (:class:`OperatorParts`).
+
+        The experiments' ablations use it
+        (:func:`covder.experiments.ablations.full_resolution_variant`).
+
+        Parameters
+        ----------
+        mesh : Mesh
+            The surface.
+        parts : OperatorParts
+            The matrices.
+        t0 : float, optional
+            The ``perf_counter`` at which its assembly began (for ``time_assemble``).
+
+        Returns
+        -------
+        FullResolutionOperator
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> same = covder.FullResolutionOperator.from_parts(mesh, op.parts)
+        >>> same.size == op.size, bool(np.allclose(same.apply(np.ones(324)), op.apply(np.ones(324))))
+        (True, True)
+        """
         op = cls.__new__(cls)
         op._setup(check_mesh(mesh), parts, time.perf_counter() if t0 is None else t0)
         return op
@@ -291,9 +539,36 @@ class FullResolutionOperator:
 
     # ------------------------------------------------------------------ conversions
     def coefficients(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
-        """(size,) coordinates of a face field V (m, 3): its frame coordinates
-        (``"face"``), or the area-weighted average of the incident faces' vectors
-        in each vertex frame (``"vertex"``)."""
+        """Coordinates of a face field in the operator's unknowns.
+
+        Its frame coordinates (face unknowns), or the area-weighted average of the
+        incident faces' vectors in each vertex frame (vertex unknowns).
+
+        Parameters
+        ----------
+        V : (m, 3) float64
+            A tangent face field.
+
+        Returns
+        -------
+        (size,) float64
+
+        Raises
+        ------
+        ValueError
+            When V is not a tangent face field.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> a = op.coefficients(U)
+        >>> a.shape, bool(np.linalg.norm(op.field(a) - U) < 0.05 * np.linalg.norm(U))
+        ((324,), True)
+        """
         mesh = self.mesh
         V = mesh.check_face_field(V, "V")
         if not self.parts.on_vertices:
@@ -306,8 +581,35 @@ class FullResolutionOperator:
         return np.einsum("vci,vc->vi", self.frames, acc / wsum[:, None]).ravel()
 
     def field(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The (m, 3) face field of coordinates ``a`` (``"vertex"``: the mean of the
-        three corner vectors, projected onto the face)."""
+        """The (m, 3) face field of coordinates ``a``.
+
+        Vertex unknowns: the mean of the three corner vectors, projected onto the face.
+
+        Parameters
+        ----------
+        a : (size,) float64
+            Coordinates.
+
+        Returns
+        -------
+        (m, 3) float64
+            Tangent to the faces.
+
+        Raises
+        ------
+        ValueError
+            When ``a`` does not have shape (size,).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> op.field(np.zeros(op.size)).shape
+        (320, 3)
+        """
         a = np.asarray(a, dtype=np.float64)
         if a.shape != (self.size,):
             raise ValueError(f"coefficients must have shape ({self.size},); got {a.shape}")
@@ -317,10 +619,33 @@ class FullResolutionOperator:
         return self.mesh.project_to_faces(X[self.mesh.faces].mean(axis=1))
 
     def norm(self, a: NDArray[np.float64]) -> float:
-        """The operator's own L² norm ``sqrt(aᵀ M a)`` (length · |V|), the one the
-        skew transport conserves exactly: M = diag(area) (``"face"``), the consistent
-        or lumped mass, or ``Q⁻¹`` for the corrected mass (by conjugate gradients
-        to 1e-12; Q is well conditioned)."""
+        """The operator's own L² norm ``sqrt(aᵀ M a)``, the one the skew transport conserves exactly.
+
+        M = diag(area) (face unknowns), the consistent or lumped mass, or ``Q⁻¹`` for the
+        corrected mass (by conjugate gradients to 1e-12; Q is well conditioned).
+
+        Parameters
+        ----------
+        a : (size,) float64
+            Coordinates.
+
+        Returns
+        -------
+        float
+            Units length · |V|.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> a = op.coefficients(U)
+        >>> b = op.transport_coefficients(a, 1.0)
+        >>> bool(np.isclose(op.norm(b), op.norm(a), rtol=1e-10))
+        True
+        """
         a = np.asarray(a, dtype=np.float64)
         if self.mass is not None:
             return float(np.sqrt(a @ (self.mass @ a)))
@@ -332,17 +657,75 @@ class FullResolutionOperator:
 
     # ------------------------------------------------------------------ action
     def apply(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Coordinates of ∇̃_U V for coordinates ``a`` of V: ``C a`` (``M⁻¹ N a``)."""
+        """Coordinates of ∇̃_U V for coordinates ``a`` of V: ``C a`` (``M⁻¹ N a``).
+
+        Parameters
+        ----------
+        a : (size,) float64
+            Coordinates of V.
+
+        Returns
+        -------
+        (size,) float64
+            Units |U| |V| / length.
+
+        Examples
+        --------
+        For the rotation about z, ∇_U U = −(x, y, 0) tangentially:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> W = op.field(op.apply(op.coefficients(U)))
+        >>> exact = -mesh.project_to_faces(mesh.barycenters * [1.0, 1.0, 0.0])
+        >>> bool(np.linalg.norm(W - exact) < 0.1 * np.linalg.norm(exact))
+        True
+        """
         return self._gen @ np.asarray(a, dtype=np.float64)
 
     def skew_defect(self) -> float:
-        """``‖MC + (MC)ᵀ‖_F / ‖MC‖_F``: 0 (to round-off) for a skew operator."""
+        """``‖MC + (MC)ᵀ‖_F / ‖MC‖_F``: 0 (to round-off) for a skew operator.
+
+        Returns
+        -------
+        float
+            Dimensionless.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> op.skew_defect()
+        0.0
+        """
         MC = self.matrix if self.parts.on_vertices else self.mass @ self.matrix
         return float(sp.linalg.norm(MC + MC.T) / sp.linalg.norm(MC))
 
     def spectral_radius(self) -> float:
-        """ρ(C) (1 / time), by ARPACK (largest magnitude, relative tolerance 1e-3);
-        for the skew C it bounds the imaginary eigenvalues ±iρ. Cached."""
+        """ρ(C) by ARPACK (largest magnitude, relative tolerance 1e-3); cached.
+
+        For the skew C it bounds the imaginary eigenvalues ±iρ.
+
+        Returns
+        -------
+        float
+            1 / time.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> bool(1.0 < op.spectral_radius() < 10.0)
+        True
+        """
         if self._rho is None:
             ev = spla.eigs(self._gen, k=1, which="LM", tol=1e-3, v0=np.ones(self.size),
                            return_eigenvectors=False)
@@ -352,17 +735,49 @@ class FullResolutionOperator:
     def transport_coefficients(self, a: NDArray[np.float64], t: float, *,
                                num: int | None = None,
                                method: str = "auto") -> NDArray[np.float64]:
-        """``exp(t C) a``; with ``num`` the (num, size) values at ``num`` equally
-        spaced times from 0 to t.
+        """``exp(t C) a``, or its values at ``num`` equally spaced times from 0 to t.
 
-        ``method``: ``"expm_multiply"`` (Al-Mohy & Higham 2011, scipy; any C),
-        ``"chebyshev"`` (only for a skew operator: C is M-skew with spectrum in
-        ``i[-ρ, ρ]``, and ``exp(tC) = J₀(τ) + 2 Σ_k J_k(τ) W_k`` with ``τ = tρ``,
-        ``W_{k+1} = (2/ρ) C W_k + W_{k-1}`` (Jacobi–Anger; real arithmetic), about
-        ``τ`` products: for the consistent mass every product is a sparse solve,
-        and expm_multiply's 1-norm estimates of M⁻¹N cost ~6 τ of them, measured)
-        or ``"auto"`` (Chebyshev for the skew consistent-mass vertex operator,
-        expm_multiply otherwise).
+        Parameters
+        ----------
+        a : (size,) float64
+            Coordinates of V.
+        t : float
+            Flow time.
+        num : int, optional
+            At least 2: the values at ``num`` times ``linspace(0, t, num)``.
+        method : {"auto", "expm_multiply", "chebyshev"}
+            ``"expm_multiply"`` (Al-Mohy & Higham 2011, scipy; any C),
+            ``"chebyshev"`` (only for a skew operator: C is M-skew with spectrum in
+            ``i[-ρ, ρ]``, and ``exp(tC) = J₀(τ) + 2 Σ_k J_k(τ) W_k`` with ``τ = tρ``,
+            ``W_{k+1} = (2/ρ) C W_k + W_{k-1}`` (Jacobi–Anger; real arithmetic), about
+            ``τ`` products: for the consistent mass every product is a sparse solve,
+            and expm_multiply's 1-norm estimates of M⁻¹N cost several τ of them)
+            or ``"auto"`` (Chebyshev for the skew consistent-mass vertex operator,
+            expm_multiply otherwise).
+
+        Returns
+        -------
+        (size,) or (num, size) float64
+
+        Raises
+        ------
+        ValueError
+            For a non-finite ``t``, an unknown ``method``, ``a`` of the wrong shape,
+            ``num < 2``, or ``"chebyshev"`` on an operator that is not skew.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> a = op.coefficients(U)
+        >>> op.transport_coefficients(a, 1.0).shape, op.transport_coefficients(a, 1.0, num=3).shape
+        ((324,), (3, 324))
+        >>> c = op.transport_coefficients(a, 1.0, method="chebyshev")
+        >>> bool(np.allclose(c, op.transport_coefficients(a, 1.0)))
+        True
         """
         t = check_time(t)
         check_choice(method, TRANSPORT_METHODS, "method")
@@ -413,7 +828,30 @@ class FullResolutionOperator:
         return x if num is None else np.stack(out)
 
     def transport(self, V: NDArray[np.float64], t: float) -> NDArray[np.float64]:
-        """``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12) as an (m, 3) face field."""
+        """``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12) as an (m, 3) face field.
+
+        Parameters
+        ----------
+        V : (m, 3) float64
+            A tangent face field.
+        t : float
+            Flow time.
+
+        Returns
+        -------
+        (m, 3) float64
+            Tangent to the faces, units of V.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> op = covder.FullResolutionOperator(mesh, U)
+        >>> op.transport(U, 0.5).shape
+        (320, 3)
+        """
         return self.field(self.transport_coefficients(self.coefficients(V), t))
 
     def __repr__(self) -> str:
@@ -426,10 +864,42 @@ class FullResolutionOperator:
 def full_resolution_transport(
     mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64], t: float
 ) -> NDArray[np.float64]:
-    """Parallel transport ``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12) of the face field V
-    (m, 3) along U (m, 3) for time t, with the sparse full-resolution ∇̃_U of
-    :class:`FullResolutionOperator` and expm_multiply: V at ``Φ^t_U(p)`` carried back to
-    p. Returns (m, 3) float64."""
+    """Parallel transport ``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12) at full resolution.
+
+    The face field V is carried along U for time t with the sparse full-resolution
+    ∇̃_U of :class:`FullResolutionOperator` and expm_multiply: V at ``Φ^t_U(p)``
+    carried back to p. No basis is involved.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    U, V : (m, 3) float64
+        Tangent face fields: the flow and the transported field.
+    t : float
+        Flow time.
+
+    Returns
+    -------
+    (m, 3) float64
+        Tangent to the faces, units of V.
+
+    Raises
+    ------
+    ValueError
+        For fields that are not tangent or a non-finite ``t``.
+    TypeError
+        For the removed keywords ``stabilise=``, ``discretisation=`` and ``mass=``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> covder.full_resolution_transport(mesh, U, U, 0.5).shape
+    (320, 3)
+    """
     return FullResolutionOperator(mesh, U).transport(V, t)
 
 
@@ -438,11 +908,49 @@ def full_resolution_transport(
 def full_resolution_advection(
     mesh: Mesh, U: NDArray[np.float64], f: NDArray[np.float64], t: float
 ) -> NDArray[np.float64]:
-    """Advection of a face function along U: ``f ∘ Φ^t_U ≈ exp(t D_U) f``, the scalar
-    analogue of :func:`full_resolution_transport` (solves ∂_t g = ⟨U, ∇g⟩, g(0) = f):
-    the skew P1 Galerkin ``Q N`` (:func:`p1_advection_matrices`, corrected inverse mass)
-    on the area-weighted vertex average of f, returned as the mean of the three corners.
-    (m,) float64 in the units of f."""
+    """Advection of a face function along U: ``f ∘ Φ^t_U ≈ exp(t D_U) f``.
+
+    The scalar analogue of :func:`full_resolution_transport` (solves
+    ∂_t g = ⟨U, ∇g⟩, g(0) = f): the skew P1 Galerkin ``Q N``
+    (:func:`p1_advection_matrices`, corrected inverse mass) on the area-weighted
+    vertex average of f, returned as the mean of the three corners.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    U : (m, 3) float64
+        A tangent face field.
+    f : (m,) float64
+        A face function.
+    t : float
+        Flow time.
+
+    Returns
+    -------
+    (m,) float64
+        In the units of f.
+
+    Raises
+    ------
+    ValueError
+        For a U that is not tangent, an f of the wrong shape or a non-finite ``t``.
+    TypeError
+        For the removed keywords ``stabilise=``, ``discretisation=`` and ``mass=``.
+
+    Examples
+    --------
+    The height z is invariant under the rotation about the z axis:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> z = mesh.barycenters[:, 2]
+    >>> g = covder.full_resolution_advection(mesh, U, z, 1.0)
+    >>> g.shape, bool(np.abs(g - z).max() < 0.05)
+    ((320,), True)
+    """
     check_mesh(mesh)
     U = mesh.check_face_field(U, "U")
     f = mesh.check_face_function(f, "f")
