@@ -90,8 +90,34 @@ def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64]
 
 
 def energies_of(basis: VectorBasis, energies: EnergyMatrices | None) -> EnergyMatrices:
-    """``energies`` (checked against ``basis``) or, when None, the basis's own
-    :func:`~covder.design.design_energies`."""
+    """``energies`` checked against ``basis``, or the basis's own design energies when None.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k fields.
+    energies : EnergyMatrices or None
+        Prebuilt forms (checked to be of size k), or None for
+        :func:`~covder.design.design_energies` (which follows the basis's
+        construction).
+
+    Returns
+    -------
+    EnergyMatrices
+
+    Raises
+    ------
+    ValueError
+        When ``energies`` are for another number of fields.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> covder.design.energies_of(basis, None).size
+    8
+    """
     if energies is not None:
         if energies.size != basis.size:
             raise ValueError(f"energies are for {energies.size} fields, basis has {basis.size}")
@@ -104,13 +130,38 @@ def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def boundary_alignment_matrix(basis: VectorBasis) -> NDArray[np.float64]:
-    """(k, k) symmetric PSD ``B_ij = Σ_e |e| ⟨Ψ_i, ν_e⟩⟨Ψ_j, ν_e⟩`` over the boundary
-    edges e of an open mesh (ν_e the in-plane unit normal of e in its face, Ψ the
-    fields in that face): ``aᵀ B a = ∮ ⟨V, ν⟩² ds``, the squared normal component of
-    ``V = Σ a_i Ψ_i`` along the boundary (units 1 / length for an L²-unit field). The
-    ``alignment`` weight of the design solvers adds it to their energy, turning the
-    fields along the boundary (the tangential basis's gradients satisfy V·ν = 0 only
-    weakly)."""
+    """The boundary term ``B_ij = Σ_e |e| ⟨Ψ_i, ν_e⟩⟨Ψ_j, ν_e⟩`` over the boundary edges of an open mesh.
+
+    ν_e is the in-plane unit normal of e in its face, Ψ the fields in that face:
+    ``aᵀ B a = ∮ ⟨V, ν⟩² ds``, the squared normal component of ``V = Σ a_i Ψ_i``
+    along the boundary. The ``alignment`` weight of the design solvers adds it to
+    their energy, turning the fields along the boundary (the tangential basis's
+    gradients satisfy V·ν = 0 only weakly).
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k fields on an open mesh.
+
+    Returns
+    -------
+    (k, k) float64
+        Symmetric PSD; units 1 / length for an L²-unit field.
+
+    Raises
+    ------
+    ValueError
+        When the mesh has no boundary.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.hemisphere(2), 8, n_scalar=20)
+    >>> B = covder.design.boundary_alignment_matrix(basis)
+    >>> B.shape, bool(np.allclose(B, B.T)), bool(np.linalg.eigvalsh(B).min() > -1e-12)
+    ((8, 8), True, True)
+    """
     mesh = basis.mesh
     if not mesh.boundary_edges.size:
         raise ValueError("boundary alignment needs an open mesh (this one has no boundary)")
@@ -135,10 +186,15 @@ def smoothest_fields(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The ``count`` smoothest fields: minimisers of ``∫‖∇V‖² / ∫|V|²`` over the span.
 
+    The energies default to the basis's own (:func:`covder.design.design_energies`),
+    which follow its construction.
+
     Parameters
     ----------
-    basis : VectorBasis (with a scalar basis for the reduced Jacobian, or full)
+    basis : VectorBasis
+        With a scalar basis for the reduced Jacobian, or full resolution.
     count : int
+        How many fields, 1..k.
     energies : EnergyMatrices, optional
         The energy forms (default: the basis's own, :func:`design_energies`: the Bochner
         form for a tangential P1 basis of an open mesh, the pointwise Jacobian
@@ -152,13 +208,31 @@ def smoothest_fields(
 
     Returns
     -------
-    fields : (count, m, 3) float64, each with ``∫|V|² = 1``
-    energies : (count,) float64, nondecreasing, units 1 / length². On the unit sphere
-        the analytic values are 1 (six-fold: three Killing fields and three gradients
-        of linear functions) and then 5; measured 0.99972 / 1.00023 (three each) at
-        level 5 with N_f = 100.
+    fields : (count, m, 3) float64
+        Each with ``∫|V|² = 1``; signs fixed (the largest coefficient positive).
+    energies : (count,) float64
+        Nondecreasing, units 1 / length². On the unit sphere the analytic values
+        are 1 (six-fold: three Killing fields and three gradients of linear
+        functions) and then 5.
 
-    Raises ValueError on spurious modes (:func:`check_sizes`, ``min_represented``)."""
+    Raises
+    ------
+    ValueError
+        On spurious modes (:func:`check_sizes`, ``min_represented``), a negative
+        minimiser of the Bochner form, ``count`` outside 1..k, or a negative
+        ``alignment``.
+    TypeError
+        For the removed keyword ``energy=``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> fields, energies = covder.design.smoothest_fields(basis, 6)
+    >>> fields.shape, np.round(energies, 1)
+    ((6, 320, 3), array([1., 1., 1., 1., 1., 1.]))
+    """
     E = energies_of(basis, energies)
     w, A = _lowest(_aligned(E.dirichlet, basis, alignment), count, E.represented,
                    min_represented, "smoothest_fields", _negative_floor(basis))
@@ -171,11 +245,50 @@ def killing_fields(
     energies: EnergyMatrices | None = None, min_represented: float = MIN_REPRESENTED,
     alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """As-Killing-as-possible fields (Figure 5): minimisers of
-    ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²`` (``energies`` as in :func:`smoothest_fields`). Returns
-    ``(fields (count, m, 3), energies (count,))`` as :func:`smoothest_fields`. An exact
-    Killing field scores 0; on the unit sphere three do, and the next value is 4 (the
-    gradients of linear functions). ``alignment`` as in :func:`smoothest_fields`."""
+    """As-Killing-as-possible fields (Figure 5): minimisers of ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²``.
+
+    An exact Killing field scores 0; on the unit sphere three do, and the next value
+    is 4 (the gradients of linear functions). The energies default to the basis's own (:func:`covder.design.design_energies`),
+    which follow its construction.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        As :func:`smoothest_fields`.
+    count : int
+        How many fields, 1..k.
+    energies : EnergyMatrices, optional
+        As in :func:`smoothest_fields`.
+    min_represented : float
+        As in :func:`smoothest_fields`.
+    alignment : float >= 0
+        As in :func:`smoothest_fields`.
+
+    Returns
+    -------
+    fields : (count, m, 3) float64
+        Each with ``∫|V|² = 1``.
+    energies : (count,) float64
+        Nondecreasing, units 1 / length².
+
+    Raises
+    ------
+    ValueError
+        As :func:`smoothest_fields`.
+    TypeError
+        For the removed keyword ``energy=``.
+
+    Examples
+    --------
+    The three rotations of the sphere, then a gradient:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> fields, energies = covder.design.killing_fields(basis, 4)
+    >>> np.round(energies, 1) + 0.0
+    array([0. , 0. , 0. , 3.9])
+    """
     E = energies_of(basis, energies)
     w, A = _lowest(_aligned(E.killing, basis, alignment), count, E.represented,
                    min_represented, "killing_fields", _negative_floor(basis))
@@ -189,7 +302,9 @@ def as_gradient_fields(
     energies: EnergyMatrices | None = None,
     min_represented: float = MIN_REPRESENTED, alignment: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """As-gradient-as-possible fields (Figures 9 and 10): minimisers of
+    """As-gradient-as-possible fields (Figures 9 and 10).
+
+    Minimisers of
 
         ( ∫‖∇V - (∇V)ᵀ‖²  +  smoothness · ∫‖∇V‖²  +  symmetry_weight · ∫|V - S V|² ) / ∫|V|².
 
@@ -197,12 +312,56 @@ def as_gradient_fields(
     selects nothing (in the paper the choice is left to the discretisation error);
     the small ``smoothness`` term picks the smoothest near-gradient fields
     (``smoothness → 0``: the gradient ∇f minimising ``∫‖∇∇f‖² / ∫|∇f|²``), which on a
-    developable surface are nearly geodesic. ``symmetry`` is the k × k form of
-    :func:`symmetry_matrix` (units: none, so ``symmetry_weight`` is in 1 / length²);
-    ``alignment`` as in :func:`smoothest_fields`.
+    developable surface are nearly geodesic. The energies default to the basis's own (:func:`covder.design.design_energies`),
+    which follow its construction.
 
-    Returns ``(fields (count, m, 3), values (count,))`` with the minimised objective's
-    values (1 / length²)."""
+    Parameters
+    ----------
+    basis : VectorBasis
+        As :func:`smoothest_fields`.
+    count : int
+        How many fields, 1..k.
+    smoothness : float >= 0
+        The Dirichlet tie-breaker weight (dimensionless).
+    symmetry : (k, k) float64, optional
+        The form of :func:`symmetry_matrix` (units: none, so ``symmetry_weight`` is
+        in 1 / length²).
+    symmetry_weight : float >= 0
+        Its weight; non-zero needs ``symmetry``.
+    energies : EnergyMatrices, optional
+        As in :func:`smoothest_fields`.
+    min_represented : float
+        As in :func:`smoothest_fields`.
+    alignment : float >= 0
+        As in :func:`smoothest_fields`.
+
+    Returns
+    -------
+    fields : (count, m, 3) float64
+        Each with ``∫|V|² = 1``.
+    values : (count,) float64
+        The minimised objective's values (1 / length²).
+
+    Raises
+    ------
+    ValueError
+        For negative weights, a ``symmetry`` of the wrong shape, a
+        ``symmetry_weight`` without ``symmetry``, and as :func:`smoothest_fields`.
+    TypeError
+        For the removed keyword ``energy=``.
+
+    Examples
+    --------
+    The gradients of the linear functions score ``smoothness`` times their Dirichlet
+    energy 1:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> fields, values = covder.design.as_gradient_fields(basis, 3, smoothness=1e-2)
+    >>> fields.shape, np.round(values, 2)
+    ((3, 320, 3), array([0.01, 0.01, 0.01]))
+    """
     E = energies_of(basis, energies)
     if not smoothness >= 0 or not symmetry_weight >= 0:
         raise ValueError(f"smoothness and symmetry_weight must be >= 0; got {smoothness}, "
@@ -222,9 +381,34 @@ def as_gradient_fields(
 
 
 def norm_deviation(mesh: Mesh, V: NDArray[np.float64]) -> float:
-    """Relative spread of the norm of a face field V (m, 3): the area-weighted standard
-    deviation of |V| over the faces divided by its area-weighted mean (0 for a
-    constant-norm field; dimensionless)."""
+    """Relative spread of the norm of a face field.
+
+    The area-weighted standard deviation of |V| over the faces divided by its
+    area-weighted mean (0 for a constant-norm field).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    V : (m, 3) float64
+        A face field.
+
+    Returns
+    -------
+    float
+        Dimensionless.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> round(covder.design.norm_deviation(mesh, U), 2)
+    0.28
+    >>> covder.design.norm_deviation(mesh, 2.0 * mesh.face_normals)
+    0.0
+    """
     a = mesh.face_areas
     n = np.linalg.norm(V, axis=1)
     mean = float(np.sum(a * n) / mesh.total_area)
@@ -235,13 +419,35 @@ def norm_deviation(mesh: Mesh, V: NDArray[np.float64]) -> float:
 class ConstantNormField:
     """The result of :func:`constant_norm_fields`.
 
-    ``field`` (m, 3) is ``V = Σ a_i Ψ_i`` scaled to ``∫|V|² = 1``; ``coefficients``
-    (k,) its coefficients. ``objective`` (iterations + 1,) is the alternating
-    objective ``G(a, U)`` after each half-step pair (non-increasing; 1 / length² at the
-    target norm), ``antisymmetric`` and ``dirichlet`` are the Rayleigh quotients
-    ``∫‖∇V - ∇Vᵀ‖² / ∫|V|²`` and ``∫‖∇V‖² / ∫|V|²`` of the result, ``norm_deviation``
-    its :func:`norm_deviation`, ``iterations`` the linear solves done and
-    ``converged`` whether the step criterion was met within ``max_iterations``."""
+    Parameters
+    ----------
+    field : (m, 3) float64
+        ``V = Σ a_i Ψ_i`` scaled to ``∫|V|² = 1``.
+    coefficients : (k,) float64
+        Its coefficients.
+    objective : (iterations + 1,) float64
+        The alternating objective ``G(a, U)`` after each half-step pair
+        (non-increasing; 1 / length² at the target norm).
+    antisymmetric : float
+        ``∫‖∇V - ∇Vᵀ‖² / ∫|V|²`` of the result (1 / length²).
+    dirichlet : float
+        ``∫‖∇V‖² / ∫|V|²`` of the result (1 / length²).
+    norm_deviation : float
+        Its :func:`norm_deviation`.
+    iterations : int
+        The linear solves done.
+    converged : bool
+        Whether the step criterion was met within ``max_iterations``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> result = covder.design.constant_norm_fields(basis, tol=1e-4)
+    >>> type(result).__name__, result.field.shape, result.coefficients.shape
+    ('ConstantNormField', (320, 3), (8,))
+    """
 
     field: NDArray[np.float64]
     coefficients: NDArray[np.float64]
@@ -260,9 +466,10 @@ def constant_norm_fields(
     tol: float = 1e-6, max_iterations: int = 2000,
     min_represented: float = MIN_REPRESENTED,
 ) -> ConstantNormField:
-    """An as-gradient field of (nearly) constant norm: an approximate geodesic vector
-    field in the sense of Pottmann et al. [2010] (Section 4.2: ∇V symmetric *and* |V|
-    constant), by alternating minimisation in the reduced basis.
+    """An as-gradient field of (nearly) constant norm, by alternating minimisation.
+
+    An approximate geodesic vector field in the sense of Pottmann et al. [2010]
+    (Section 4.2: ∇V symmetric *and* |V| constant), in the reduced basis.
 
     With ``V(a) = Σ a_i Ψ_i`` (orthonormal basis, so ``∫|V|² = aᵀa``), the as-gradient
     form ``Q = antisymmetric + smoothness · dirichlet`` of :func:`as_gradient_fields`
@@ -286,22 +493,55 @@ def constant_norm_fields(
     the ones whose norm varies least, which on a developable surface is what keeps
     their flow lines straight in the development. In a truncated basis |V| cannot be
     exactly constant, so μ trades the residual curl against the norm spread.
+    The energies default to the basis's own (:func:`covder.design.design_energies`),
+    which follow its construction.
 
     Parameters
     ----------
-    basis : VectorBasis (reduced or full resolution, as :func:`as_gradient_fields`)
-    smoothness : float ≥ 0, the Dirichlet tie-breaker weight s in Q (dimensionless)
-    norm_weight : float > 0, μ (1 / length²)
-    start : (k,) starting coefficients; default the plain as-gradient minimiser
+    basis : VectorBasis
+        Reduced or full resolution, as :func:`as_gradient_fields`.
+    smoothness : float ≥ 0
+        The Dirichlet tie-breaker weight s in Q (dimensionless).
+    norm_weight : float > 0
+        μ (1 / length²).
+    start : (k,) float64, optional
+        Starting coefficients; default the plain as-gradient minimiser
         (:func:`as_gradient_fields` with the same ``smoothness``). Deterministic.
-    energies : as :func:`as_gradient_fields`
-    tol, max_iterations : the convergence criterion above
-    min_represented : refuse a result whose represented fraction ``∫|ΠV|² / ∫|V|²``
-        is lower (a spurious mode, see the module docstring)
+    energies : EnergyMatrices, optional
+        As :func:`as_gradient_fields`.
+    tol : float > 0
+        The relative step of the convergence criterion above.
+    max_iterations : int ≥ 1
+        The most linear solves.
+    min_represented : float
+        Refuse a result whose represented fraction ``∫|ΠV|² / ∫|V|²`` is lower (a
+        spurious mode, see the module docstring).
 
     Returns
     -------
-    :class:`ConstantNormField` (field (m, 3) float64 with ``∫|V|² = 1``)."""
+    ConstantNormField
+        The field (m, 3) float64 with ``∫|V|² = 1``, its coefficients, the
+        objective's history and the diagnostics.
+
+    Raises
+    ------
+    ValueError
+        For ``smoothness < 0``, ``norm_weight ≤ 0``, ``tol ≤ 0``,
+        ``max_iterations < 1``, a bad ``start``, or a spurious result.
+    TypeError
+        For the removed keyword ``energy=``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> result = covder.design.constant_norm_fields(basis, tol=1e-4)
+    >>> result.converged, bool(np.all(np.diff(result.objective) <= 1e-12))
+    (True, True)
+    >>> bool(result.antisymmetric < 1e-6)
+    True
+    """
     E = energies_of(basis, energies)
     if not smoothness >= 0 or not norm_weight > 0:
         raise ValueError(f"smoothness must be >= 0 and norm_weight > 0; got {smoothness}, "
