@@ -18,15 +18,47 @@ def turning_angles(mesh: Mesh, points: NDArray[np.float64], faces: NDArray[np.in
                    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
     """Intrinsic turning of a polyline on the mesh (a traced flow line).
 
-    ``points`` (n, 3), ``faces`` (n - 1,): segment j lies in face ``faces[j]``. The
-    direction of each segment is carried into the previous segment's face by the
+    The direction of each segment is carried into the previous segment's face by the
     minimal rotation between their normals (the unfolding across a shared edge) and
     the signed angle about that face's outward normal is the turning there (positive:
     counter-clockwise). A geodesic of the mesh has zero turning at every edge.
+    Zero-length segments (through vertices) are dropped first.
 
-    Returns ``(angles (t,), lengths (t,), faces (t,))``: the turning angles, the arc
-    length attributed to each (half of each adjacent segment) and the face before the
-    turn. Zero-length segments (through vertices) are dropped first."""
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    points : (n, 3) float64
+        The polyline's points.
+    faces : (n - 1,) int64
+        Segment j lies in face ``faces[j]``.
+
+    Returns
+    -------
+    angles : (t,) float64
+        The turning angles (radians).
+    lengths : (t,) float64
+        The arc length attributed to each (half of each adjacent segment).
+    faces : (t,) int64
+        The face before each turn.
+
+    Examples
+    --------
+    A circle of latitude z turns by its geodesic curvature z / √(1 − z²) per unit
+    length (clockwise along the rotation about z):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.design import turning_angles
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> line = covder.flowlines.trace(mesh, U, [194], max_steps=400, max_time=2 * np.pi)
+    >>> angles, lengths, faces = turning_angles(mesh, line.lines[0], line.faces[0])
+    >>> angles.shape == lengths.shape == faces.shape
+    True
+    >>> round(float(angles.sum() / lengths.sum()), 2)
+    -0.69
+    """
     p = np.asarray(points, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     d = p[1:] - p[:-1]
@@ -53,12 +85,43 @@ def geodesic_curvature(
     that zig-zag. The *windowed* curvature ``|Θ(s + w) - Θ(s)| / w`` of the cumulative
     turning Θ(s) over arc-length windows of length ``window`` (sampled every w / 2)
     averages the zig-zag out and keeps the systematic bending; it is the number to
-    compare (a circle of radius r scores 1 / r, a geodesic 0).
+    compare (a circle of radius r scores 1 / r, a geodesic 0). Needs pandas.
 
-    Turns in faces flagged by ``exclude`` (m,) (e.g. near the Oloid's creases) split a
-    line into separate runs. One row per run at least ``window`` long: ``line``,
-    ``length``, ``turns``, ``mean_abs_curvature`` (Σ|θ| / length), ``net_curvature``
-    (|Σθ| / length) and ``window_curvature`` (mean over the windows), 1 / length."""
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    lines : FlowLines
+        Traced lines (:func:`covder.flowlines.trace`).
+    exclude : (m,) bool, optional
+        Turns in flagged faces (e.g. near the Oloid's creases) split a line into
+        separate runs.
+    window : float
+        The arc-length window w (length).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per run at least ``window`` long: ``line``, ``length``, ``turns``,
+        ``mean_abs_curvature`` (Σ|θ| / length), ``net_curvature`` (|Σθ| / length) and
+        ``window_curvature`` (mean over the windows), 1 / length.
+
+    Examples
+    --------
+    The circle of latitude z ≈ 0.54 has geodesic curvature z / √(1 − z²) ≈ 0.64:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.design import geodesic_curvature
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> lines = covder.flowlines.trace(mesh, U, [194], max_steps=400, max_time=2 * np.pi)
+    >>> table = geodesic_curvature(mesh, lines)
+    >>> list(table.columns)
+    ['line', 'length', 'turns', 'mean_abs_curvature', 'net_curvature', 'window_curvature']
+    >>> round(float(table.window_curvature[0]), 2)
+    0.69
+    """
     rows = []
     for i in range(len(lines)):
         ang, ln, fc = turning_angles(mesh, lines.lines[i], lines.faces[i])
