@@ -86,17 +86,65 @@ ENERGY_REMOVED = ("the energy form follows the basis (design_energies: the Bochn
 
 
 def energy_form(basis: VectorBasis) -> str:
-    """The energy form ``basis`` follows: ``"bochner"`` for a tangential P1 basis of an
-    open mesh (its Neumann-projected components converge slowly at the boundary),
-    ``"pointwise"`` otherwise (module docstring)."""
+    """The energy form ``basis`` follows.
+
+    ``"bochner"`` for a tangential P1 basis of an open mesh (its Neumann-projected
+    components converge slowly at the boundary), ``"pointwise"`` otherwise (module
+    docstring): read from the basis's construction and boundary, never asked.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        The basis.
+
+    Returns
+    -------
+    str
+        ``"bochner"`` or ``"pointwise"``.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.design import energy_form
+    >>> energy_form(covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20))
+    'pointwise'
+    >>> energy_form(covder.VectorBasis(covder.shapes.hemisphere(2), 8, n_scalar=20))
+    'bochner'
+    """
     open_tangential = (not basis.mesh.closed and basis.construction == "p1"
                        and basis.boundary == "tangential")
     return "bochner" if open_tangential else "pointwise"
 
 
 def design_energies(basis: VectorBasis) -> EnergyMatrices:
-    """The :class:`EnergyMatrices` of ``basis`` in its form (:func:`energy_form`):
-    :func:`bochner_energy_matrices` or :func:`energy_matrices`."""
+    """The :class:`EnergyMatrices` of ``basis`` in its own form (:func:`energy_form`).
+
+    :func:`bochner_energy_matrices` or :func:`energy_matrices`: the design solvers'
+    and the connection Laplacian's default, following the basis's construction.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        The basis.
+
+    Returns
+    -------
+    EnergyMatrices
+
+    Raises
+    ------
+    ValueError
+        As :func:`energy_matrices` or :func:`bochner_energy_matrices`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> E = covder.design.design_energies(basis)
+    >>> E.size, E.n_scalar
+    (8, 20)
+    """
     if energy_form(basis) == "bochner":
         return bochner_energy_matrices(basis)
     return energy_matrices(basis)
@@ -154,7 +202,27 @@ class EnergyMatrices:
     For ``V = Σ a_i Ψ_i``: ``∫‖∇V‖² = aᵀ dirichlet a``, ``∫‖∇V + ∇Vᵀ‖² = aᵀ killing a``,
     ``∫‖∇V - ∇Vᵀ‖² = aᵀ antisymmetric a`` (see the module docstring; units
     |V|² / length²), and ``∫|ΠV|² = aᵀ represented a`` (the mass the reduced Jacobian
-    sees; the identity at full resolution)."""
+    sees; the identity at full resolution).
+
+    Parameters
+    ----------
+    dirichlet, killing, antisymmetric : (k, k) float64
+        The three energy forms.
+    represented : (k, k) float64
+        The represented mass.
+    n_scalar : int or None
+        N_f of the scalar basis they were assembled with (None: full resolution or
+        the Bochner form).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> E = covder.design.energy_matrices(basis)
+    >>> E.dirichlet.shape, bool(np.allclose(E.killing, E.killing.T))
+    ((8, 8), True)
+    """
 
     dirichlet: NDArray[np.float64]
     killing: NDArray[np.float64]
@@ -164,17 +232,75 @@ class EnergyMatrices:
 
     @property
     def size(self) -> int:
+        """k, the number of fields the forms are for.
+
+        Returns
+        -------
+        int
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+        >>> covder.design.energy_matrices(basis).size
+        8
+        """
         return int(self.dirichlet.shape[0])
 
     def energy(self, name: str) -> NDArray[np.float64]:
-        """The matrix called ``name`` ('dirichlet', 'killing' or 'antisymmetric')."""
+        """The matrix called ``name``.
+
+        Parameters
+        ----------
+        name : {"dirichlet", "killing", "antisymmetric"}
+            The energy.
+
+        Returns
+        -------
+        (k, k) float64
+
+        Raises
+        ------
+        ValueError
+            For another name.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+        >>> E = covder.design.energy_matrices(basis)
+        >>> E.energy("killing") is E.killing
+        True
+        """
         if name not in ("dirichlet", "killing", "antisymmetric"):
             raise ValueError(f"unknown energy {name!r}; choose dirichlet, killing or "
                              f"antisymmetric")
         return getattr(self, name)
 
     def truncated(self, size: int) -> EnergyMatrices:
-        """The forms of the leading ``size`` fields (spans are nested)."""
+        """The forms of the leading ``size`` fields (spans are nested).
+
+        Parameters
+        ----------
+        size : int
+            How many leading fields.
+
+        Returns
+        -------
+        EnergyMatrices
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+        >>> E = covder.design.energy_matrices(basis)
+        >>> E3 = E.truncated(3)
+        >>> E3.size, bool(np.array_equal(E3.dirichlet, E.dirichlet[:3, :3]))
+        (3, True)
+        """
         s = slice(0, int(size))
         return EnergyMatrices(self.dirichlet[s, s], self.killing[s, s],
                               self.antisymmetric[s, s], self.represented[s, s], self.n_scalar)
@@ -184,16 +310,45 @@ def energy_matrices(basis: VectorBasis, *, weights: NDArray[np.float64] | None =
                     chunk: int = 2048) -> EnergyMatrices:
     """Assemble the pointwise Dirichlet, Killing and as-gradient forms of ``basis``.
 
-    Cost: one (m × N_f)(N_f × 9k) product and four (k × m)(m × k) Grams, in face
-    chunks of ``chunk`` (memory ~ 13 · chunk · k doubles). Measured 2.4 s at 5,120
-    faces (k = 300, N_f = 200) and 3.6 s at 20,480 faces (k = 300, N_f = 200), one
-    thread.
+    The Jacobian uses the basis's own gradient (it follows the construction,
+    :func:`covder.operators.scalar_gradients`). Cost: one (m × N_f)(N_f × 9k)
+    product and four (k × m)(m × k) Grams, in face chunks of ``chunk`` (memory
+    ~ 13 · chunk · k doubles).
 
-    ``weights`` (m,), optional: non-negative per-face weights multiplying the area in
-    the three energy integrals (not in ``represented``), e.g. 0 near the creases of a
-    developable surface to let a field turn there freely.
+    Parameters
+    ----------
+    basis : VectorBasis
+        k fields, with a scalar basis (reduced Jacobian) or without (full
+        resolution).
+    weights : (m,) float64, optional
+        Non-negative per-face weights multiplying the area in the three energy
+        integrals (not in ``represented``), e.g. 0 near the creases of a developable
+        surface to let a field turn there freely.
+    chunk : int
+        Faces per chunk.
 
-    Raises ValueError (:func:`check_sizes`) when N_D ≥ 3 (N_f - 1)."""
+    Returns
+    -------
+    EnergyMatrices
+        Units 1 / length² per unit ``∫|V|²``.
+
+    Raises
+    ------
+    ValueError
+        When N_D ≥ 3 (N_f - 1) (:func:`check_sizes`), or for negative or misshapen
+        ``weights``.
+
+    Examples
+    --------
+    On the unit sphere the smallest Dirichlet energies are 1 (six-fold):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> E = covder.design.energy_matrices(basis)
+    >>> np.round(np.linalg.eigvalsh(E.dirichlet)[:6], 1)
+    array([1., 1., 1., 1., 1., 1.])
+    """
     mesh = basis.mesh
     k = basis.size
     check_sizes(k, basis.n_scalar)
@@ -230,13 +385,43 @@ def energy_matrices(basis: VectorBasis, *, weights: NDArray[np.float64] | None =
 
 
 def frame_dirichlet_matrix(basis: VectorBasis, E1: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The Dirichlet form from an orthonormal *frame field* instead of the Parseval
-    frame: ``Σ_{a=1,2} ∫⟨∇̃_{E_a} Ψ_i, ∇̃_{E_a} Ψ_j⟩`` with ``E_2 = n × E_1`` and the
-    library's reduced ∇̃ (Π applied after ``D̃_{E_a}``). (k, k).
+    """The Dirichlet form from an orthonormal *frame field* instead of the Parseval frame.
 
-    ``E1`` (m, 3) must be a unit tangent face field. At full resolution this equals
-    :func:`energy_matrices`' Dirichlet form exactly; with a scalar basis it depends on
-    the frame (see the module docstring). Provided to measure that dependence."""
+    ``Σ_{a=1,2} ∫⟨∇̃_{E_a} Ψ_i, ∇̃_{E_a} Ψ_j⟩`` with ``E_2 = n × E_1`` and the
+    library's reduced ∇̃ (Π applied after ``D̃_{E_a}``; the basis's own gradient). At
+    full resolution this equals :func:`energy_matrices`' Dirichlet form exactly;
+    with a scalar basis it depends on the frame (see the module docstring). Provided
+    to measure that dependence.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        k fields.
+    E1 : (m, 3) float64
+        A unit tangent face field.
+
+    Returns
+    -------
+    (k, k) float64
+        Symmetric; 1 / length².
+
+    Raises
+    ------
+    ValueError
+        When E1 is not a tangent face field.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(2), 8, n_scalar=20)
+    >>> mesh = basis.mesh
+    >>> E1 = mesh.project_to_faces(np.cross(mesh.barycenters, [0.3, 0.4, 1.0]))
+    >>> E1 /= np.linalg.norm(E1, axis=1, keepdims=True)
+    >>> Q = covder.design.frame_dirichlet_matrix(basis, E1)
+    >>> Q.shape, bool(np.allclose(Q, Q.T))
+    ((8, 8), True)
+    """
     mesh = basis.mesh
     E1 = mesh.check_face_field(E1, "E1")
     n = mesh.face_normals
@@ -261,11 +446,33 @@ def frame_dirichlet_matrix(basis: VectorBasis, E1: NDArray[np.float64]) -> NDArr
 
 
 def curvature_density(mesh: Mesh) -> NDArray[np.float64]:
-    """(m,) κ_f: the mean over the face's corners of the vertex curvature density
-    K_v / A_v (barycentric vertex area A_v): K_v the angle defect ``2π − Σθ`` at an
-    interior vertex, the boundary's turning angle ``π − Σθ`` (its geodesic curvature
-    times length) at a boundary vertex; ``Σ_f area_f κ_f = Σ_v K_v = 2π χ`` exactly
-    (Gauss–Bonnet, with the boundary term on an open mesh)."""
+    """The per-face Gaussian curvature density κ_f, Gauss–Bonnet exact.
+
+    The mean over the face's corners of the vertex curvature density K_v / A_v
+    (barycentric vertex area A_v): K_v the angle defect ``2π − Σθ`` at an interior
+    vertex, the boundary's turning angle ``π − Σθ`` (its geodesic curvature times
+    length) at a boundary vertex; ``Σ_f area_f κ_f = Σ_v K_v = 2π χ`` exactly
+    (Gauss–Bonnet, with the boundary term on an open mesh).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (open or closed).
+
+    Returns
+    -------
+    (m,) float64
+        1 / length².
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> kappa = covder.design.curvature_density(mesh)
+    >>> kappa.shape, round(float(np.sum(mesh.face_areas * kappa) / (2 * np.pi)), 12)
+    ((320,), 2.0)
+    """
 
     defects = angle_defects(mesh)
     defects[mesh.boundary_vertex_mask] -= np.pi
@@ -273,9 +480,9 @@ def curvature_density(mesh: Mesh) -> NDArray[np.float64]:
 
 
 def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
-    """The pointwise design energies of a P1 basis from the Weitzenböck identity,
-    without an ambient Jacobian or a scalar basis (beyond the paper; issue 12).
+    """The pointwise design energies of a P1 basis from the Weitzenböck identity.
 
+    Without an ambient Jacobian or a scalar basis (beyond the paper; issue 12).
     For ``V = ∇α + J∇β`` on a closed surface, ``∫‖∇V‖² = ∫(div V)² + (curl V)² −
     ∫K|V|²``; on an open one, for V tangent to the boundary (``boundary="tangential"``),
     the boundary adds ``−∮ κ_g |V|²`` (on the unit disk the rotation's ∫‖∇V‖² = 2π is
@@ -292,9 +499,35 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
     and ``represented`` is the identity (nothing is projected). The form sees the mesh
     only through λ and the angle defects, so it has no scalar-basis size to converge
     in. On a coarse thin part with concentrated curvature (a raw scan's tail) mesh-scale
-    co-exact combinations can make it indefinite; the solvers refuse negative
-    minimisers (:func:`_negative_floor`). Harmonic fields of a closed surface (genus > 0)
-    are not covered."""
+    co-exact combinations can make it indefinite; the design solvers refuse negative
+    minimisers. Harmonic fields of a closed surface (genus > 0) are not covered.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        A P1 basis (``construction="p1"``), tangential on an open mesh.
+
+    Returns
+    -------
+    EnergyMatrices
+        ``n_scalar`` None; units 1 / length² per unit ``∫|V|²``.
+
+    Raises
+    ------
+    ValueError
+        For a Hodge basis, harmonic fields of a closed surface, or an open mesh's
+        basis that is not tangential.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> basis = covder.VectorBasis(mesh, 8, n_scalar=20, construction="p1")
+    >>> E = covder.design.bochner_energy_matrices(basis)
+    >>> np.round(np.linalg.eigvalsh(E.dirichlet)[:6], 1), E.n_scalar
+    (array([1., 1., 1., 1., 1., 1.]), None)
+    """
 
     if basis.construction != "p1":
         raise ValueError("bochner_energy_matrices needs a P1 VectorBasis "
@@ -322,12 +555,46 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
 def field_energies(
     mesh: Mesh, V: NDArray[np.float64], scalar: ScalarBasis | None, *, chunk: int = 4096
 ) -> dict[str, float]:
-    """The pointwise energies of any face field V (m, 3), e.g. a peer's result, with
-    the same reduced Jacobian as :func:`energy_matrices` (components projected on
-    ``scalar``; None = full resolution), each divided by ``∫|V|²``:
-    ``{"dirichlet", "killing", "antisymmetric", "represented"}`` (the last is
-    ``∫|ΠV|² / ∫|V|²``). For V in the span of a basis this is its Rayleigh quotient
-    in :func:`energy_matrices` exactly."""
+    """The pointwise energies of any face field (e.g. a peer's result), per unit ``∫|V|²``.
+
+    With the same reduced Jacobian as :func:`energy_matrices` (components projected
+    on ``scalar``; the scalar basis's own gradient). For V in the span of a basis
+    this is its Rayleigh quotient in :func:`energy_matrices` exactly.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    V : (m, 3) float64
+        A tangent face field (tangency checked to 1e-5).
+    scalar : ScalarBasis or None
+        The projection Π; None for full resolution.
+    chunk : int
+        Faces per chunk.
+
+    Returns
+    -------
+    dict
+        ``{"dirichlet", "killing", "antisymmetric", "represented"}``, each divided
+        by ``∫|V|²`` (1 / length²; the last is ``∫|ΠV|² / ∫|V|²``, dimensionless).
+
+    Raises
+    ------
+    ValueError
+        When V is not a tangent face field.
+
+    Examples
+    --------
+    A rotation of the sphere is a Killing field (Dirichlet energy 1, curl² = 2):
+
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> e = covder.design.field_energies(mesh, U, covder.ScalarBasis(mesh, 20))
+    >>> {name: round(value, 1) for name, value in e.items()}
+    {'dirichlet': 1.0, 'killing': 0.0, 'antisymmetric': 4.1, 'represented': 1.0}
+    """
     V = mesh.check_face_field(V, "V", rtol=1e-5)
     a = mesh.face_areas
     mass = float(np.sum(a[:, None] * V * V))
@@ -353,10 +620,36 @@ def field_energies(
 def check_sizes(n_fields: int, n_scalar: int | None) -> None:
     """Refuse a VectorBasis / ScalarBasis size pair with guaranteed spurious zero modes.
 
-    Raises ValueError when ``n_fields ≥ 3 (n_scalar - 1)``: the ``n_fields``
-    coefficients then map to at most ``3 (n_scalar - 1)`` non-constant component
-    coefficients, so some field has a constant (or zero) projected Jacobian and zero
-    energy. ``n_scalar=None`` (full resolution) is always accepted."""
+    When ``n_fields ≥ 3 (n_scalar - 1)`` the ``n_fields`` coefficients map to at
+    most ``3 (n_scalar - 1)`` non-constant component coefficients, so some field has
+    a constant (or zero) projected Jacobian and zero energy. ``n_scalar=None`` (full
+    resolution) is always accepted.
+
+    Parameters
+    ----------
+    n_fields : int
+        N_D.
+    n_scalar : int or None
+        N_f.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ValueError
+        When ``n_fields ≥ 3 (n_scalar - 1)``, naming a size that works.
+
+    Examples
+    --------
+    >>> from covder.design import check_sizes
+    >>> check_sizes(8, 20)
+    >>> check_sizes(60, 20)
+    Traceback (most recent call last):
+        ...
+    ValueError: N_D = 60 vector fields with N_f = 20 scalar functions: ...
+    """
     if n_scalar is None:
         return
     if n_fields >= 3 * (n_scalar - 1):
