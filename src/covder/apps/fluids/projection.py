@@ -28,6 +28,8 @@ class CurlProjection:
     Built once from a :class:`~covder.ScalarBasis` Φ (N functions): the discrete
     rotated gradients ``Z_a ≈ J∇φ_a`` (F × 3 each; ``Z_0 = 0``) and their stiffness.
     ``P_curl X = Σ s_a Z_a`` with ``s = S ω``, ``ω_a = -∫⟨X, Z_a⟩`` (module docstring).
+    The ``Z_a`` follow the scalar basis's construction (README's discretisation
+    table).
 
     Parameters
     ----------
@@ -59,6 +61,27 @@ class CurlProjection:
     stiffness : (N, N) float64
         ``K_ab = ∫⟨Z_a, Z_b⟩`` (PSD; zero rows and columns for the constants, one per
         component).
+
+    Raises
+    ------
+    ValueError
+        For a separate stream basis that is not P1, bases of another mesh, or
+        ``rotated_gradients`` of the wrong shape.
+    TypeError
+        For the removed keywords ``curl=`` and ``poisson=``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+    >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    >>> P.curl, P.rotated_gradients.shape, P.stiffness.shape
+    ('whitney', (10, 320, 3), (10, 10))
+    >>> X = P.project(U + mesh.project_to_faces(np.tile([0.0, 0.0, 1.0], (320, 1))))
+    >>> bool(np.allclose(P.project(X), X))
+    True
     """
 
     @removed_keywords(curl=CURL_REMOVED, poisson=POISSON_REMOVED)
@@ -133,9 +156,33 @@ class CurlProjection:
             poisson_matrix, dtype=np.float64)
 
     def component_products(self, W: NDArray[np.float64], c: int) -> NDArray[np.float64]:
-        """(n, N) ``Σ_f W[i, f] (Z_b)_c(f)`` for (n, F) face weights W and component c
-        (the area is not included). For the P1 curl the sum runs through the factored
-        ``Z = (J∇λ) V``: O(F n + V n N) instead of O(F n N)."""
+        """``Σ_f W[i, f] (Z_b)_c(f)`` for face weights W and component c (the area is not included).
+
+        For the P1 curl the sum runs through the factored ``Z = (J∇λ) V``:
+        O(F n + V n N) instead of O(F n N).
+
+        Parameters
+        ----------
+        W : (n, F) float64
+            Face weights.
+        c : int
+            The ambient component, 0..2.
+
+        Returns
+        -------
+        (n, N) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> W = np.eye(320)[:2]
+        >>> bool(np.allclose(P.component_products(W, 0), P.rotated_gradients[:, :2, 0].T))
+        True
+        """
         if self._jgrad is not None:
             return (self._jgrad[c].T @ W.T).T @ self._vertex_functions
         return W @ self.rotated_gradients[:, :, c].T
@@ -155,28 +202,162 @@ class CurlProjection:
 
     @property
     def poisson_matrix(self) -> NDArray[np.float64]:
-        """(N, N): stream-function coefficients ``s = S ω`` of ``Δs = -ω``."""
+        """S: the stream-function coefficients ``s = S ω`` of ``Δs = -ω``.
+
+        Returns
+        -------
+        (N, N) float64
+            Zero on the constants; units length².
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> S = P.poisson_matrix
+        >>> S.shape, bool(np.allclose(S[0], 0.0))
+        ((10, 10), True)
+        """
         return self._solver
 
     def vorticity_coefficients(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Scalar-basis coefficients (N,) of ``curl X`` for an (F, 3) field:
-        ``ω_a = -∫⟨X, J∇̃φ_a⟩`` (weak; only X's tangent part counts). ``ω_0 = 0``."""
+        """Scalar-basis coefficients of ``curl X``: ``ω_a = -∫⟨X, J∇̃φ_a⟩`` (weak).
+
+        Only X's tangent part counts. ``ω_0 = 0``.
+
+        Parameters
+        ----------
+        X : (F, 3) float64
+            A face field.
+
+        Returns
+        -------
+        (N,) float64
+            Units |X| · length (coefficients of a 1 / length function, L²-normalised).
+
+        Examples
+        --------
+        The rotation U = x × e_z turns clockwise seen from +z: vorticity −2z, in the
+        ℓ = 1 functions only:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> w = P.vorticity_coefficients(U)
+        >>> w.shape, bool(np.allclose(w[4:], 0.0, atol=1e-12)), bool(abs(w[0]) < 1e-12)
+        ((10,), True, True)
+        """
         a = self.mesh.face_areas
         return -np.einsum("afc,fc->a", self.rotated_gradients, a[:, None] * X)
 
     def vorticity(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The vorticity function (F,) ``Σ ω_a φ_a`` of an (F, 3) face field (φ_a the
-        stream functions)."""
+        """The vorticity function ``Σ ω_a φ_a`` of a face field (φ_a the stream functions).
+
+        Parameters
+        ----------
+        X : (F, 3) float64
+            A face field.
+
+        Returns
+        -------
+        (F,) float64
+            1 / time for a velocity field.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> w = P.vorticity(U)
+        >>> z = mesh.barycenters[:, 2]
+        >>> bool(np.linalg.norm(w + 2 * z) < 0.05 * np.linalg.norm(2 * z))
+        True
+        """
         return self.stream.function(self.vorticity_coefficients(X))
 
     def stream_coefficients(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Coefficients of s with ``Δs = -ω`` from vorticity coefficients ω (N,)."""
+        """Coefficients of s with ``Δs = -ω`` from vorticity coefficients ω.
+
+        Parameters
+        ----------
+        omega : (N,) float64
+            Vorticity coefficients.
+
+        Returns
+        -------
+        (N,) float64
+            ``poisson_matrix @ omega``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> s = P.stream_coefficients(P.vorticity_coefficients(U))
+        >>> bool(np.allclose(P.rotated_gradient(s), P.project(U)))
+        True
+        """
         return self._solver @ omega
 
     def rotated_gradient(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``J ∇̃ s`` (F, 3) of a scalar-basis function with coefficients s (N,)."""
+        """``J ∇̃ s`` of a scalar-basis function with coefficients s.
+
+        Parameters
+        ----------
+        s : (N,) float64
+            Coefficients.
+
+        Returns
+        -------
+        (F, 3) float64
+            Tangent, divergence-free.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> P.rotated_gradient(np.eye(10)[1]).shape
+        (320, 3)
+        """
         return np.einsum("a,afc->fc", s, self.rotated_gradients)
 
     def project(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``P_curl X = J ∇̃ s``, ``Δs = -curl X``: (F, 3) -> (F, 3)."""
+        """``P_curl X = J ∇̃ s``, ``Δs = -curl X``.
+
+        Parameters
+        ----------
+        X : (F, 3) float64
+            A face field.
+
+        Returns
+        -------
+        (F, 3) float64
+            Its divergence-free part in ``span{Z_a}``.
+
+        Examples
+        --------
+        A rotation is divergence-free and kept; a gradient is removed:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.icosphere(2)
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+        >>> bool(np.linalg.norm(P.project(U) - U) < 0.01 * np.linalg.norm(U))
+        True
+        >>> grad_z = mesh.project_to_faces(np.tile([0.0, 0.0, 1.0], (320, 1)))
+        >>> bool(np.linalg.norm(P.project(grad_z)) < 1e-12)
+        True
+        """
         return self.rotated_gradient(self.stream_coefficients(self.vorticity_coefficients(X)))
