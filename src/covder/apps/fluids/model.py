@@ -188,16 +188,26 @@ def _scalar_of(basis: VectorBasis, scalar: ScalarBasis | int | None,
 class FluidModel:
     """The Euler equations (eq. 13) reduced to a :class:`~covder.VectorBasis`.
 
-    Build with :meth:`FluidModel.build`. The state is the coefficient vector a (k,) of
-    ``U = Σ a_i Ψ_i``; :meth:`rhs` is ``da/dt = -Σ_ij a_i a_j T[:, i, j]`` with T the
-    coefficients of ``P_curl(∇̃_{Ψ_i} Ψ_j)`` (module docstring), evaluated in the
-    factored form ``-Σ_c L_c D̂(U) C_c a``. Only :meth:`build`, :meth:`velocity`,
-    :meth:`vorticity` and the diagnostics of :func:`simulate` touch mesh-sized arrays.
+    Build with :meth:`FluidModel.build`, which follows the scalar basis's
+    construction (README's discretisation table). The state is the coefficient
+    vector a (k,) of ``U = Σ a_i Ψ_i``; :meth:`rhs` is
+    ``da/dt = -Σ_ij a_i a_j T[:, i, j]`` with T the coefficients of
+    ``P_curl(∇̃_{Ψ_i} Ψ_j)`` (module docstring), evaluated in the factored form
+    ``-Σ_c L_c D̂(U) C_c a``. Only :meth:`build`, :meth:`velocity`, :meth:`vorticity`
+    and the diagnostics of :func:`simulate` touch mesh-sized arrays.
+
+    Parameters
+    ----------
+    basis, scalar, components, curl_components, stream_fields, poisson, harmonic, threshold
+        The attributes below (a dataclass; :meth:`build` computes them, the
+        remaining fields are derived).
 
     Attributes
     ----------
-    basis : VectorBasis (k fields)
-    scalar : ScalarBasis (N functions), used both for ∇̃ and for P_curl
+    basis : VectorBasis
+        k fields.
+    scalar : ScalarBasis
+        N functions, used both for ∇̃ and for P_curl.
     directional : (k, N, N) float64
         ``D̂_i = Φᵀ A_f D̃_{Ψ_i} Φ``: the reduced directional derivative along Ψ_i.
         Computed on first use (``O(F N² k)``): the right-hand side of the solve_ivp
@@ -227,6 +237,15 @@ class FluidModel:
         span J∇̃Φ), plus the harmonic columns.
     viscous_scalar : ScalarBasis or None
         Scalar basis of the deformation viscous form (None: Φ); see :meth:`build`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> model.size, model.n_scalar, model.subspace.shape
+    (8, 16, (8, 3))
     """
 
     basis: VectorBasis
@@ -261,10 +280,11 @@ class FluidModel:
         stream: ScalarBasis | None = None,
         projection: CurlProjection | None = None,
     ) -> FluidModel:
-        """Precompute the reduced model: the projection, the components and the
-        subspace, ``O(F N k)``; the directional tensor (``O(F N² k)``) and the subspace's
-        advection tensor (``O(F r³)``) are computed when a method first needs them.
-        Everything follows the scalar basis Φ's construction: its gradient in D̂_i
+        """Precompute the reduced model: the projection, the components and the subspace.
+
+        ``O(F N k)``; the directional tensor (``O(F N² k)``) and the subspace's advection
+        tensor (``O(F r³)``) are computed when a method first needs them. Everything
+        follows the scalar basis Φ's construction: its gradient in D̂_i
         (:func:`covder.operators.scalar_gradients`; for a P1 basis D̂_i is exactly skew
         for every divergence-free field, so the advection generator on the subspace is
         skew by construction) and its rotated gradients in P_curl (:class:`CurlProjection`).
@@ -272,6 +292,7 @@ class FluidModel:
         Parameters
         ----------
         basis : VectorBasis
+            k fields.
         scalar : ScalarBasis, int or None
             The scalar basis Φ (None: ``basis.scalar``; an int truncates it). A vector
             basis saved with another ``n_scalar`` can be reused: only the fields are
@@ -284,16 +305,38 @@ class FluidModel:
             The scalar basis of the reduced Jacobian in the deformation (Killing)
             viscous form (:meth:`viscous_subspace_matrix`); default Φ. The form of a
             degree-ℓ field needs its components, of degree ℓ + 1, resolved: with Φ
-            alone the top eigenvalue group of the subspace is under-damped (sphere
-            level 3, N_f = 36, ℓ = 5: 7.7-7.9 instead of 28; with 64 functions
-            26.0-26.2, the lower groups unchanged to 3e-4), so pass a larger basis
-            (on the same mesh) when the top modes matter.
+            alone the top eigenvalue group of the subspace is under-damped, so pass a
+            larger basis (on the same mesh) when the top modes matter.
         stream : ScalarBasis, optional
             The stream functions of P_curl (:class:`CurlProjection`; default: Φ on a
             closed mesh, a Dirichlet P1 basis of Φ's size on an open one).
         projection : CurlProjection, optional
             A prebuilt P_curl on Φ (the experiments' ablations; ``stream`` is then
             its own).
+
+        Returns
+        -------
+        FluidModel
+
+        Raises
+        ------
+        ValueError
+            For a ``threshold`` outside (0, 1), a basis without a scalar basis and no
+            ``scalar``, bases of different meshes, fewer than 2 scalar functions, or a
+            ``projection`` on another scalar basis.
+        TypeError
+            For the removed keywords ``curl=``, ``poisson=`` and ``gradient=``.
+
+        Examples
+        --------
+        On the sphere with 8 fields the divergence-free subspace is the three rotations:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.subspace.shape, np.round(model.projection_eigenvalues[:4], 2) + 0.0
+        ((8, 3), array([1., 1., 1., 0.]))
         """
         if not 0.0 < threshold < 1.0:
             raise ValueError(f"threshold must be in (0, 1); got {threshold}")
@@ -340,14 +383,44 @@ class FluidModel:
         self.subspace = np.ascontiguousarray(Q)
 
     def scalar_gradients(self) -> NDArray[np.float64]:
-        """(F, 3, N): the gradients of the scalar functions in D̃_U (the scalar basis's
-        own, :func:`covder.operators.scalar_gradients`; recomputed, cheap: one sparse
-        product)."""
+        """The gradients of the scalar functions in D̃_U (the scalar basis's own).
+
+        :func:`covder.operators.scalar_gradients`, following the construction;
+        recomputed, cheap: one sparse product.
+
+        Returns
+        -------
+        (F, 3, N) float64
+            1 / length.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.scalar_gradients().shape
+        (80, 3, 16)
+        """
         return scalar_gradients(self.scalar)
 
     @property
     def directional(self) -> NDArray[np.float64]:
-        """(k, N, N) ``D̂_i`` (class docstring), computed on first use and cached."""
+        """``D̂_i`` (class docstring), computed on first use and cached.
+
+        Returns
+        -------
+        (k, N, N) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.directional.shape
+        (8, 16, 16)
+        """
         if self._directional is None:
             t0 = time.perf_counter()
             self._directional = _directional_tensor(self.basis, self.scalar,
@@ -357,9 +430,25 @@ class FluidModel:
         return self._directional
 
     def reduced(self) -> _Reduced:
-        """The model on its divergence-free subspace (cached): the exponential
-        methods' generator from the advection tensor ``T[i, l, j]``, built directly
-        from the mesh arrays (:func:`_advection_tensor`)."""
+        """The model on its divergence-free subspace (cached).
+
+        The exponential methods' generator from the advection tensor ``T[i, l, j]``,
+        built directly from the mesh arrays.
+
+        Returns
+        -------
+        _Reduced
+            With ``Q`` (k, r) and ``T`` (r, r, r).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.reduced().T.shape
+        (3, 3, 3)
+        """
         if self._reduced is None:
             self._reduced = _Reduced.of(self)
         return self._reduced
@@ -367,70 +456,256 @@ class FluidModel:
     # -- sizes
     @property
     def size(self) -> int:
-        """k, the number of basis fields (length of a state vector)."""
+        """k, the number of basis fields (length of a state vector).
+
+        Returns
+        -------
+        int
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.size
+        8
+        """
         return self.basis.size
 
     @property
     def n_scalar(self) -> int:
-        """N, the number of scalar functions."""
+        """N, the number of scalar functions.
+
+        Returns
+        -------
+        int
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.n_scalar
+        16
+        """
         return self.scalar.size
 
     # -- linear pieces
     @property
     def projection(self) -> NDArray[np.float64]:
-        """P_curl in the basis, (k, k): ``-M S Mᵀ + H Hᵀ`` (``M K⁺ Mᵀ + H Hᵀ`` for the
-        Galerkin solve), the coefficients of ``P_curl(Ψ w)`` projected back on Ψ.
-        Symmetric; the curl part's eigenvalues lie in [0, 1] for the Galerkin solve.
-        Not exactly idempotent (span J∇̃Φ is not inside span Ψ): see :attr:`projector`."""
+        """P_curl in the basis: ``-M S Mᵀ + H Hᵀ`` (``M K⁺ Mᵀ + H Hᵀ`` for the Galerkin solve).
+
+        The coefficients of ``P_curl(Ψ w)`` projected back on Ψ. Symmetric; the curl
+        part's eigenvalues lie in [0, 1] for the Galerkin solve. Not exactly idempotent
+        (span J∇̃Φ is not inside span Ψ): see :attr:`projector`.
+
+        Returns
+        -------
+        (k, k) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> P = model.projection
+        >>> P.shape, bool(np.allclose(P, P.T))
+        ((8, 8), True)
+        """
         M, H = self.stream_fields, self.harmonic
         return -M @ self.poisson @ M.T + H @ H.T
 
     @property
     def projector(self) -> NDArray[np.float64]:
-        """``Q Qᵀ`` (k, k): the exact orthogonal projector on :attr:`subspace`."""
+        """``Q Qᵀ``: the exact orthogonal projector on :attr:`subspace`.
+
+        Returns
+        -------
+        (k, k) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> P = model.projector
+        >>> bool(np.allclose(P @ P, P)), round(float(np.trace(P)), 6)
+        (True, 3.0)
+        """
         Q = self.subspace
         return Q @ Q.T
 
     def directional_matrix(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``D̂(U) = Σ_i a_i D̂_i`` (N, N) for ``U = Ψ a``: ``D̃_U`` on scalar coefficients."""
+        """``D̂(U) = Σ_i a_i D̂_i`` for ``U = Ψ a``: ``D̃_U`` on scalar coefficients.
+
+        Parameters
+        ----------
+        a : (k,) float64
+            Coefficients of U.
+
+        Returns
+        -------
+        (N, N) float64
+            Units |U| / length.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.directional_matrix(np.ones(8)).shape
+        (16, 16)
+        """
         return np.tensordot(a, self.directional, axes=1)
 
     def advection(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """∇̃_U in the basis for ``U = Ψ a`` (k, k), ``Σ_c C_cᵀ D̂(U) C_c``: the same
-        matrix as :func:`covder.nabla_u_matrix` (convention "action")."""
+        """∇̃_U in the basis for ``U = Ψ a``: ``Σ_c C_cᵀ D̂(U) C_c``.
+
+        The same matrix as :func:`covder.nabla_u_matrix` (convention "action").
+
+        Parameters
+        ----------
+        a : (k,) float64
+            Coefficients of U.
+
+        Returns
+        -------
+        (k, k) float64
+            Units |U| / length.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> a = np.linspace(1.0, 2.0, 8)
+        >>> bool(np.allclose(model.advection(a), covder.nabla_u_matrix(basis, basis.field(a))))
+        True
+        """
         Dm = self.directional_matrix(a)
         return sum(self.components[c].T @ Dm @ self.components[c] for c in range(3))
 
     def curl_advection(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``B(U)`` (k, k) with ``B v`` the coefficients of ``P_curl(∇̃_U Ψv)``;
-        ``rhs(a) = -B(Ψa) a``."""
+        """``B(U)`` with ``B v`` the coefficients of ``P_curl(∇̃_U Ψv)``; ``rhs(a) = -B(Ψa) a``.
+
+        Parameters
+        ----------
+        a : (k,) float64
+            Coefficients of U.
+
+        Returns
+        -------
+        (k, k) float64
+            Units |U| / length.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> a = model.subspace @ np.array([1.0, 2.0, 3.0])
+        >>> bool(np.allclose(-model.curl_advection(a) @ a, model.rhs(a)))
+        True
+        """
         Dm = self.directional_matrix(a)
         return sum(self.left[c] @ Dm @ self.components[c] for c in range(3))
 
     # -- the equation
     def rhs(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``da/dt`` = coefficients of ``-P_curl(∇̃_U U)`` for ``U = Ψ a``: (k,) -> (k,).
+        """``da/dt``: the coefficients of ``-P_curl(∇̃_U U)`` for ``U = Ψ a``.
+
         Cost ``O(k N²)``; equals the Ψ-coefficients of the mesh-level
         ``-P_curl(∇̃_U U)`` (:func:`~covder.fluids.steady_state_residual` measures its
         norm for any field) to round-off when ``harmonic`` is off or the surface has
-        genus 0."""
+        genus 0.
+
+        Parameters
+        ----------
+        a : (k,) float64
+            The state.
+
+        Returns
+        -------
+        (k,) float64
+            Units |U|² / length.
+
+        Examples
+        --------
+        A rigid rotation of the sphere is a steady flow:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> a = basis.coefficients(covder.fluids.killing_field(basis.mesh))
+        >>> bool(np.linalg.norm(model.rhs(a)) < 1e-12 * np.linalg.norm(a))
+        True
+        """
         Dm = self.directional_matrix(a)
         return -sum(self.left[c] @ (Dm @ (self.components[c] @ a)) for c in range(3))
 
     def tensor(self) -> NDArray[np.float64]:
-        """T (k, k, k) with ``T[:, i, j]`` the coefficients of ``P_curl(∇̃_{Ψ_i} Ψ_j)``,
-        so that ``rhs(a) = -einsum('lij,i,j->l', T, a, a)``. Memory 8 k³ bytes."""
+        """The advection tensor T, ``T[:, i, j]`` the coefficients of ``P_curl(∇̃_{Ψ_i} Ψ_j)``.
+
+        So that ``rhs(a) = -einsum('lij,i,j->l', T, a, a)``. Memory 8 k³ bytes.
+
+        Returns
+        -------
+        (k, k, k) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> T = model.tensor()
+        >>> a = model.subspace @ np.array([1.0, 2.0, 3.0])
+        >>> T.shape, bool(np.allclose(-np.einsum("lij,i,j->l", T, a, a), model.rhs(a)))
+        ((8, 8, 8), True)
+        """
         return _advection_tensor(self, np.eye(self.size)).transpose(1, 0, 2)
 
     # -- viscosity
     @removed_keywords(operator=VISCOUS_REMOVED)
     def viscous_subspace_matrix(self) -> NDArray[np.float64]:
-        """The viscous form on the divergence-free subspace Q, (r, r) symmetric PSD:
-        ``bᵀ K_Q b = ∫ 2|Def U|² = ½∫‖∇U + ∇Uᵀ‖²`` for ``U = Ψ Q b``; units |U|² /
-        length² (module docstring, "Viscosity"). Cached. Half the Killing form of
+        """The viscous form K_Q on the divergence-free subspace Q, symmetric PSD.
+
+        ``bᵀ K_Q b = ∫ 2|Def U|² = ½∫‖∇U + ∇Uᵀ‖²`` for ``U = Ψ Q b`` (module docstring,
+        "Viscosity"). Cached. Half the Killing form of
         :func:`covder.design.energy_matrices` of the r fields ``Ψ Q`` with the reduced
         Jacobian on :attr:`viscous_scalar` (default Φ; one mesh-sized pass,
-        ``O(F N r)``)."""
+        ``O(F N r)``).
+
+        Returns
+        -------
+        (r, r) float64
+            Units |U|² / length².
+
+        Raises
+        ------
+        TypeError
+            For the removed keyword ``operator=``.
+
+        Examples
+        --------
+        The rotations are Killing fields: not damped (to the discretisation error).
+
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> K = model.viscous_subspace_matrix()
+        >>> K.shape, bool(np.abs(K).max() < 1e-3)
+        ((3, 3), True)
+        """
         if self._viscous is None:
             t0 = time.perf_counter()
             Q = self.subspace
@@ -449,35 +724,157 @@ class FluidModel:
 
     @removed_keywords(operator=VISCOUS_REMOVED)
     def viscous_matrix(self) -> NDArray[np.float64]:
-        """K (k, k), symmetric PSD, of the viscous term ``da/dt = ... - ν K a``:
-        ``Q K_Q Qᵀ`` (:meth:`viscous_subspace_matrix`), so ``aᵀ K a = ∫2|Def U|²`` for
-        divergence-free ``U = Ψ a``, and K vanishes off the divergence-free subspace."""
+        """K of the viscous term ``da/dt = ... - ν K a``: ``Q K_Q Qᵀ``, symmetric PSD.
+
+        ``aᵀ K a = ∫2|Def U|²`` for divergence-free ``U = Ψ a``
+        (:meth:`viscous_subspace_matrix`), and K vanishes off the divergence-free
+        subspace.
+
+        Returns
+        -------
+        (k, k) float64
+
+        Raises
+        ------
+        TypeError
+            For the removed keyword ``operator=``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.viscous_matrix().shape
+        (8, 8)
+        """
         Q = self.subspace
         return Q @ self.viscous_subspace_matrix() @ Q.T
 
     # -- diagnostics
     def vorticity_coefficients(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Scalar coefficients of the vorticity of ``U = Ψ a``: (k,) -> (N,), or
-        (n, k) -> (n, N)."""
+        """Scalar coefficients of the vorticity of ``U = Ψ a``.
+
+        Parameters
+        ----------
+        a : (k,) or (n, k) float64
+            One state or n of them.
+
+        Returns
+        -------
+        (N,) or (n, N) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.vorticity_coefficients(np.ones(8)).shape, model.vorticity_coefficients(np.ones((2, 8))).shape
+        ((16,), (2, 16))
+        """
         return np.asarray(a) @ -self.stream_fields
 
     def vorticity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The vorticity function (F,) of ``U = Ψ a`` (mesh-sized)."""
+        """The vorticity function of ``U = Ψ a`` (mesh-sized).
+
+        Parameters
+        ----------
+        a : (k,) float64
+            The state.
+
+        Returns
+        -------
+        (F,) float64
+            1 / time.
+
+        Examples
+        --------
+        The rotation ``e_z × x`` has vorticity 2z (here to 10 %, 80 faces):
+
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> mesh = basis.mesh
+        >>> a = basis.coefficients(covder.fluids.killing_field(mesh))
+        >>> w = model.vorticity(a)
+        >>> bool(np.linalg.norm(w - 2 * mesh.barycenters[:, 2]) < 0.1 * np.linalg.norm(w))
+        True
+        """
         return self.stream_basis.function(self.vorticity_coefficients(a))
 
     @property
     def stream_basis(self) -> ScalarBasis:
-        """The stream functions of P_curl (:class:`CurlProjection`): Φ on a closed
-        mesh, a Dirichlet P1 basis on an open one (the wall)."""
+        """The stream functions of P_curl (:class:`CurlProjection`).
+
+        Φ on a closed mesh, a Dirichlet P1 basis on an open one (the wall).
+
+        Returns
+        -------
+        ScalarBasis
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.stream_basis is model.scalar
+        True
+        """
         return self.scalar if self.stream is None else self.stream
 
     def velocity(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The face field ``U = Ψ a`` (F, 3) (mesh-sized)."""
+        """The face field ``U = Ψ a`` (mesh-sized).
+
+        Parameters
+        ----------
+        a : (k,) float64
+            The state.
+
+        Returns
+        -------
+        (F, 3) float64
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> model.velocity(np.ones(8)).shape
+        (80, 3)
+        """
         return self.basis.field(a)
 
     def vorticity_state(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Basis coefficients (k,) of the flow ``J∇̃ s``, ``Δs = -ω``, whose vorticity
-        has scalar coefficients ω (N,) (its constant part is dropped)."""
+        """Basis coefficients of the flow ``J∇̃ s``, ``Δs = -ω``, whose vorticity has scalar coefficients ω.
+
+        Its constant part is dropped.
+
+        Parameters
+        ----------
+        omega : (N,) float64
+            Vorticity coefficients.
+
+        Returns
+        -------
+        (k,) float64
+
+        Examples
+        --------
+        The state of a flow's own vorticity is its curl projection:
+
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> a = np.linspace(1.0, 2.0, 8)
+        >>> b = model.vorticity_state(model.vorticity_coefficients(a))
+        >>> bool(np.allclose(b, model.projection @ a))
+        True
+        """
         return self.stream_fields @ (self.poisson @ omega)
 
 
