@@ -48,6 +48,11 @@ PROGRESS_EVERY = 10.0
 class Simulation:
     """Frames and diagnostics of :func:`simulate`.
 
+    Parameters
+    ----------
+    times, coefficients, diagnostics, vorticity, method, n_steps, nfev, wall_seconds, info
+        The attributes below (a dataclass; :func:`simulate` builds it).
+
     Attributes
     ----------
     times : (n,) float64
@@ -65,6 +70,17 @@ class Simulation:
         What ran: the integrator, its steps (for RK45 / DOP853 estimated from the
         evaluations, 6 / 12 per step, rejected steps included), right-hand-side (or
         generator) evaluations, wall time and the solver's settings.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> a0 = basis.coefficients(covder.fluids.killing_field(basis.mesh))
+    >>> sim = covder.fluids.simulate(model, a0, 1.0, 3)
+    >>> sim.times, sim.coefficients.shape, sim.vorticity.shape
+    (array([0. , 0.5, 1. ]), (3, 8), (3, 80))
     """
 
     times: NDArray[np.float64]
@@ -78,7 +94,30 @@ class Simulation:
     info: dict = field(default_factory=dict)
 
     def arrays(self, prefix: str = "") -> dict[str, NDArray]:
-        """The arrays to save (``covder.io.save_npz(path, **sim.arrays())``)."""
+        """The arrays to save (``covder.io.save_npz(path, **sim.arrays())``).
+
+        Parameters
+        ----------
+        prefix : str
+            Prepended to every key.
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``times``, ``coefficients``, ``n_steps``, ``nfev``, ``wall_seconds``,
+            ``method``, every diagnostics column and ``vorticity`` when kept.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+        >>> model = covder.fluids.FluidModel.build(basis)
+        >>> a0 = basis.coefficients(covder.fluids.killing_field(basis.mesh))
+        >>> arrays = covder.fluids.simulate(model, a0, 1.0, 3).arrays("rk_")
+        >>> sorted(arrays)[:4], arrays["rk_times"].shape
+        (['rk_coefficients', 'rk_divergence_free', 'rk_energy', 'rk_energy_ratio'], (3,))
+        """
         out = {"times": self.times, "coefficients": self.coefficients,
                "n_steps": np.array(self.n_steps), "nfev": np.array(self.nfev),
                "wall_seconds": np.array(self.wall_seconds), "method": np.array(self.method)}
@@ -155,11 +194,72 @@ def simulate(
     a0 is replaced by its orthogonal projection on the divergence-free subspace first
     (the removed fraction is logged). Progress: ``progress(t, energy)`` and a log line
     every :data:`PROGRESS_EVERY` wall seconds. Only the frames touch mesh-sized arrays
-    (the norm ratio and the vorticity field); a step does ``O(k N²)`` work.
+    (the norm ratio and the vorticity field); a step does ``O(k N²)`` work. The
+    model follows its bases' construction (:meth:`FluidModel.build`).
+
+    Parameters
+    ----------
+    model : FluidModel
+        The reduced model (k fields, divergence-free subspace Q of r dimensions).
+    a0 : (k,) float64
+        The initial state (projected on Q first).
+    t_end : float
+        The final time (> 0).
+    n_frames : int
+        Frames saved at ``linspace(0, t_end, n_frames)`` (≥ 2).
+    method : {"RK45", "DOP853", "exponential", "exponential-skew"}
+        The integrator (module docstring).
+    rtol, atol, max_step : float
+        solve_ivp's tolerances and largest step (RK45, DOP853).
+    n_steps : int, optional
+        Fixed total number of steps of the exponential methods.
+    time_step : float, optional
+        Their largest step (default 0.01; at least 4 steps per frame).
+    iterations : int
+        Midpoint fixed-point sweeps per exponential step.
+    viscosity : float
+        ν ≥ 0 (length² / time).
+    viscous_form : (r, r) float64, optional
+        Another symmetric PSD viscous form on Q.
+    keep_vorticity : bool
+        Keep each frame's vorticity function (``Simulation.vorticity``).
+    progress : callable, optional
+        ``progress(t, energy)``, called every :data:`PROGRESS_EVERY` wall seconds.
 
     Returns
     -------
     Simulation
+        Frames, diagnostics and what ran.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method``, an ``a0`` of the wrong shape or not finite, a
+        ``t_end`` that is not positive, ``n_frames < 2``, a negative viscosity, a
+        ``viscous_form`` of the wrong shape or a non-positive ``time_step``.
+    RuntimeError
+        When solve_ivp fails.
+    TypeError
+        For the removed keywords ``viscous_operator=``, ``project=`` and
+        ``progress_every=``.
+
+    Examples
+    --------
+    A rigid rotation is steady; the skew exponential integrator conserves the
+    energy to round-off:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
+    >>> model = covder.fluids.FluidModel.build(basis)
+    >>> a0 = basis.coefficients(covder.fluids.killing_field(basis.mesh))
+    >>> sim = covder.fluids.simulate(model, a0, 1.0, 3, "exponential-skew", n_steps=4)
+    >>> sim.coefficients.shape, sim.n_steps
+    ((3, 8), 4)
+    >>> bool(np.allclose(sim.diagnostics.energy_ratio, 1.0, atol=1e-12))
+    True
+    >>> bool(np.allclose(sim.coefficients[-1], sim.coefficients[0], atol=1e-10))
+    True
     """
     import pandas as pd
 
@@ -294,8 +394,24 @@ def _integrate_exponential(model: FluidModel, a0: NDArray, times: NDArray, h: fl
 
 
 def method_tag(method: str) -> str:
-    """The method's name as an identifier (for array keys): "exponential-skew" ->
-    "exponential_skew"."""
+    """The method's name as an identifier (for array keys).
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`METHODS`.
+
+    Returns
+    -------
+    str
+        ``"-"`` replaced by ``"_"``.
+
+    Examples
+    --------
+    >>> from covder.fluids import method_tag
+    >>> method_tag("exponential-skew")
+    'exponential_skew'
+    """
     return method.replace("-", "_")
 
 
