@@ -17,11 +17,43 @@ from covder.reduced.operators import covariant_derivative
 def steady_state_residual(
     projection: CurlProjection, U: NDArray[np.float64]
 ) -> float:
-    """``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` (area-weighted means) on the mesh, for any
-    tangent face field U (m, 3): the Euler right-hand side of eq. 13 evaluated on the
-    mesh, ∇̃_U U with the projection's scalar basis (:func:`covder.covariant_derivative`),
-    then P_curl. For U in a vector basis, :meth:`FluidModel.rhs` gives the same
-    right-hand side in coefficients."""
+    """``mean‖P_curl(∇̃_U U)‖ / mean‖U‖`` on the mesh, for any tangent face field.
+
+    The Euler right-hand side of eq. 13 evaluated on the mesh (area-weighted means):
+    ∇̃_U U with the projection's scalar basis (:func:`covder.covariant_derivative`,
+    following its construction), then P_curl. For U in a vector basis,
+    :meth:`FluidModel.rhs` gives the same right-hand side in coefficients.
+
+    Parameters
+    ----------
+    projection : CurlProjection
+        P_curl, with its scalar basis.
+    U : (m, 3) float64
+        A tangent face field.
+
+    Returns
+    -------
+    float
+        Units 1 / length (per unit |U|).
+
+    Raises
+    ------
+    ValueError
+        When U is not a tangent face field.
+
+    Examples
+    --------
+    A rotation and a sectoral harmonic flow are steady (to the discretisation):
+
+    >>> import covder
+    >>> from covder.fluids import CurlProjection, steady_state_residual
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> P = CurlProjection(covder.ScalarBasis(mesh, 20))
+    >>> bool(steady_state_residual(P, covder.fluids.killing_field(mesh)) < 1e-12)
+    True
+    >>> bool(steady_state_residual(P, covder.fluids.harmonic_stream_field(mesh, 2)) < 0.01)
+    True
+    """
     mesh = projection.mesh
     U = mesh.check_face_field(U, "U")
     W = projection.project(covariant_derivative(mesh, U, U, projection.scalar))
@@ -41,9 +73,40 @@ def _clusters(eigenvalues: NDArray[np.float64], rtol: float = 0.05) -> list[tupl
 
 
 def eigenvalue_group(scalar: ScalarBasis, group: int) -> NDArray[np.int64]:
-    """Indices of the scalar basis functions in eigenvalue group ``group`` (0: the
-    constant; on the unit sphere group ℓ holds the 2ℓ + 1 functions of degree ℓ,
-    eigenvalue ≈ ℓ(ℓ + 1)). Groups are runs of eigenvalues within 5 %."""
+    """Indices of the scalar basis functions in eigenvalue group ``group``.
+
+    Group 0 is the constant; on the unit sphere group ℓ holds the 2ℓ + 1 functions
+    of degree ℓ, eigenvalue ≈ ℓ(ℓ + 1). Groups are runs of eigenvalues within 5 %.
+
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        The basis.
+    group : int
+        The group, ≥ 0.
+
+    Returns
+    -------
+    (2ℓ + 1,) int64 on the sphere
+        Indices into the basis.
+
+    Raises
+    ------
+    ValueError
+        When the group is not complete in the basis (the last one may be cut).
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.fluids import eigenvalue_group
+    >>> scalar = covder.ScalarBasis(covder.shapes.icosphere(2), 20)
+    >>> eigenvalue_group(scalar, 1), eigenvalue_group(scalar, 2)
+    (array([1, 2, 3]), array([4, 5, 6, 7, 8]))
+    >>> eigenvalue_group(scalar, 4)
+    Traceback (most recent call last):
+        ...
+    ValueError: eigenvalue group 4 is not complete in a basis of 20 functions (4 complete groups)
+    """
     groups = _clusters(scalar.eigenvalues)
     if not 0 <= group < len(groups) or (group == len(groups) - 1 and group > 0):
         raise ValueError(f"eigenvalue group {group} is not complete in a basis of "
@@ -55,9 +118,35 @@ def eigenvalue_group(scalar: ScalarBasis, group: int) -> NDArray[np.int64]:
 def vorticity_histogram_distance(
     mesh: Mesh, first: NDArray[np.float64], last: NDArray[np.float64]
 ) -> tuple[float, float]:
-    """``(W₁, W₁ / spread)``: the area-weighted Wasserstein-1 distance between the
-    value distributions of two face functions, and that distance relative to the
-    first one's area-weighted standard deviation."""
+    """The area-weighted Wasserstein-1 distance between the value distributions of two face functions.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (its face areas are the weights).
+    first, last : (m,) float64
+        Two face functions (e.g. the vorticity at the first and the last frame).
+
+    Returns
+    -------
+    distance : float
+        W₁, in the units of the functions.
+    relative : float
+        W₁ over the first function's area-weighted standard deviation (NaN when it
+        is constant).
+
+    Examples
+    --------
+    A shift by 0.1 moves the distribution by 0.1:
+
+    >>> import covder
+    >>> from covder.fluids import vorticity_histogram_distance
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> z = mesh.barycenters[:, 2]
+    >>> d, relative = vorticity_histogram_distance(mesh, z, z + 0.1)
+    >>> round(d, 6), round(relative, 2)
+    (0.1, 0.18)
+    """
     from scipy.stats import wasserstein_distance
 
     a = mesh.face_areas
@@ -70,10 +159,35 @@ def vorticity_histogram_distance(
 # --------------------------------------------------------------------------- viscosity
 @removed_keywords(operator=VISCOUS_REMOVED + " (its rate: ℓ(ℓ+1))")
 def viscous_rate_coefficient(degree: int) -> float:
-    """Analytic decay rate over ν of the velocity of a divergence-free mode of degree ℓ
-    on the unit sphere (``U = J∇Y_ℓ``; the rotations are ℓ = 1) under ``2 div Def``
-    (the deformation operator, ``-∇*∇ + K_G``: Bochner eigenvalue ``ℓ(ℓ+1) - 1``, Gauss
-    curvature 1): ``ℓ(ℓ+1) - 2``. The kinetic energy decays at twice the rate."""
+    """Analytic decay rate over ν of a divergence-free mode of degree ℓ on the unit sphere.
+
+    The velocity ``U = J∇Y_ℓ`` (the rotations are ℓ = 1) under ``2 div Def`` (the
+    deformation operator, ``-∇*∇ + K_G``: Bochner eigenvalue ``ℓ(ℓ+1) - 1``, Gauss
+    curvature 1) decays at ``ℓ(ℓ+1) - 2``. The kinetic energy decays at twice the rate.
+
+    Parameters
+    ----------
+    degree : int
+        ℓ ≥ 1.
+
+    Returns
+    -------
+    float
+        The rate over ν (1 / length²).
+
+    Raises
+    ------
+    ValueError
+        For ``degree < 1``.
+    TypeError
+        For the removed keyword ``operator=``.
+
+    Examples
+    --------
+    >>> from covder.fluids import viscous_rate_coefficient
+    >>> [viscous_rate_coefficient(ell) for ell in (1, 2, 3)]
+    [0.0, 4.0, 10.0]
+    """
     ell = int(degree)
     if ell < 1:
         raise ValueError(f"degree must be at least 1; got {degree}")
@@ -87,11 +201,43 @@ def vorticity_maxima(
     threshold: float = 0.5,
     sign: float = 1.0,
 ) -> NDArray[np.int64]:
-    """Faces of the distinct maxima of ``sign · ω`` (F,): a face is kept if no face
-    whose barycenter lies within ``radius`` of its own has a larger value, its value
-    is at least ``threshold`` times the largest on the mesh, and no stronger kept
-    maximum lies within ``radius`` (plateaus count once). Two cores closer than
-    ``radius`` count as one. (n,) int64, the strongest first."""
+    """Faces of the distinct maxima of ``sign · ω``.
+
+    A face is kept if no face whose barycenter lies within ``radius`` of its own has
+    a larger value, its value is at least ``threshold`` times the largest on the
+    mesh, and no stronger kept maximum lies within ``radius`` (plateaus count once).
+    Two cores closer than ``radius`` count as one.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    vorticity : (m,) float64
+        A face function.
+    radius : float
+        The neighbourhood (length).
+    threshold : float
+        The fraction of the largest value a maximum must reach.
+    sign : float
+        +1 for maxima, −1 for minima.
+
+    Returns
+    -------
+    (n,) int64
+        The faces, the strongest first (empty when ``sign · ω`` has no positive
+        value).
+
+    Examples
+    --------
+    z² has its maxima at the two poles:
+
+    >>> import covder
+    >>> from covder.fluids import vorticity_maxima
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> faces = vorticity_maxima(mesh, mesh.barycenters[:, 2] ** 2, 0.5)
+    >>> faces.shape, mesh.barycenters[faces, 2].round(2)
+    ((2,), array([ 0.97, -0.97]))
+    """
     from scipy.spatial import cKDTree
 
     w = float(np.sign(sign)) * np.asarray(vorticity, dtype=np.float64)
@@ -132,9 +278,46 @@ def track_cores(
     ``radius`` of its maximum, weighted by area times the part of ``sign · ω`` above
     half the peak.
 
-    Returns ``positions`` (n_frames, n_vortices, 3), ``peaks`` (n_frames, n_vortices)
-    (signed vorticity at the maximum) and ``cores`` (n_frames,) int64, the number of
-    distinct maxima the vortices occupy (n_vortices while all are apart).
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    vorticity : (n_frames, m) float64
+        The vorticity of each frame.
+    start_faces : (n_vortices,) int
+        Where the vortices start.
+    signs : (n_vortices,)
+        The sign of each vortex's circulation.
+    radius : float
+        As :func:`vorticity_maxima` (length).
+    threshold : float
+        As :func:`vorticity_maxima`.
+
+    Returns
+    -------
+    positions : (n_frames, n_vortices, 3) float64
+        The cores' positions.
+    peaks : (n_frames, n_vortices) float64
+        The signed vorticity at each core's maximum.
+    cores : (n_frames,) int64
+        The number of distinct maxima the vortices occupy (n_vortices while all are
+        apart).
+
+    Examples
+    --------
+    Two steady "vortices" at the poles of z²:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.fluids import track_cores
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> w = mesh.barycenters[:, 2] ** 2
+    >>> start = [int(np.argmax(mesh.barycenters[:, 2])), int(np.argmin(mesh.barycenters[:, 2]))]
+    >>> positions, peaks, cores = track_cores(mesh, np.stack([w, w]), start, [1, 1], 0.5)
+    >>> positions.shape, cores
+    ((2, 2, 3), array([2, 2]))
+    >>> positions[0, :, 2].round(2)
+    array([ 0.92, -0.92])
     """
     from scipy.optimize import linear_sum_assignment
     from scipy.spatial import cKDTree
@@ -172,14 +355,55 @@ def track_cores(
 
 
 def merge_events(cores: NDArray, n_vortices: int) -> tuple[int, int]:
-    """``(merges, separations)``: how often the core count ``cores`` (n_frames,) of
-    :func:`track_cores` drops below ``n_vortices`` and how often it comes back. The
-    point vortices are apart before frame 0, so fewer cores at frame 0 is a merge."""
+    """How often the core count of :func:`track_cores` drops below ``n_vortices``, and comes back.
+
+    The point vortices are apart before frame 0, so fewer cores at frame 0 is a merge.
+
+    Parameters
+    ----------
+    cores : (n_frames,) int
+        The core counts.
+    n_vortices : int
+        The number of vortices.
+
+    Returns
+    -------
+    merges : int
+    separations : int
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.fluids import merge_events
+    >>> merge_events(np.array([2, 2, 1, 1, 2, 1]), 2)
+    (2, 1)
+    """
     apart = np.r_[True, np.asarray(cores) >= n_vortices]
     change = np.diff(apart.astype(np.int64))
     return int(np.sum(change < 0)), int(np.sum(change > 0))
 
 
 def mean_norm(mesh: Mesh, X: NDArray[np.float64]) -> float:
-    """Area-weighted mean of the pointwise norm of a face field, ``∫‖X‖ / area``."""
+    """Area-weighted mean of the pointwise norm of a face field, ``∫‖X‖ / area``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface.
+    X : (m, 3) float64
+        A face field.
+
+    Returns
+    -------
+    float
+        Units of |X|.
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.fluids import mean_norm
+    >>> mesh = covder.shapes.icosphere(2)
+    >>> round(mean_norm(mesh, 2.0 * mesh.face_normals), 12)
+    2.0
+    """
     return float(mesh.face_areas @ np.linalg.norm(X, axis=1) / mesh.total_area)
