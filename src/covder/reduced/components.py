@@ -51,8 +51,32 @@ def _sub_job(job: EigenJob, idx: NDArray[np.int64], k: int, area: float) -> Eige
 
 
 def kernel_components(K: sp.spmatrix, labels: NDArray[np.int64], count: int) -> NDArray[np.bool_]:
-    """(count,) whether each component's block of K has the constant in its kernel
-    (rows summing to zero, as the eigensolver's own test)."""
+    """Whether each component's block of K has the constant in its kernel.
+
+    Rows summing to zero, as the eigensolver's own test.
+
+    Parameters
+    ----------
+    K : (n, n) sparse matrix
+        A stiffness, block diagonal by component.
+    labels : (n,) int64
+        The component of each unknown.
+    count : int
+        The number of components.
+
+    Returns
+    -------
+    (count,) bool
+
+    Examples
+    --------
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.reduced.components import kernel_components
+    >>> mesh = covder.shapes.two_spheres(1)
+    >>> kernel_components(dec.cotan_stiffness(mesh), mesh.vertex_components, 2)
+    array([ True,  True])
+    """
     K = sp.csr_matrix(K)
     rowsum = np.abs(K @ np.ones(K.shape[0]))
     scale = np.asarray(abs(K).sum(axis=1)).ravel()
@@ -81,14 +105,51 @@ def component_eigenpairs(
     mesh: Mesh, jobs: list[EigenJob], labels: list[NDArray[np.int64]], *, solver: str,
     counts: list[NDArray[np.int64]] | None = None,
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
-    """:func:`~covder.eigensolver.smallest_eigenpairs_many` on a mesh of several
-    components (module docstring): for each job, the ``job.k`` smallest eigenpairs
-    of its pencil, (k,) and (n, k), each eigenvector supported on one component.
+    """:func:`~covder.eigensolver.smallest_eigenpairs_many` on a mesh of several components.
 
-    ``labels[j]`` (n_j,) is the component of each unknown of job j (vertices, faces,
-    edges, or a subset such as the interior vertices). With ``counts[j]`` (c,) given,
-    exactly that many pairs are taken from each component (the 2gᵢ harmonic forms)
-    instead of the k smallest overall."""
+    For each job, the ``job.k`` smallest eigenpairs of its pencil, each eigenvector
+    supported on one component (module docstring). With ``counts[j]`` given, exactly
+    that many pairs are taken from each component (the 2gᵢ harmonic forms) instead of
+    the k smallest overall. A connected mesh goes straight to the eigensolver.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (its components).
+    jobs : list of EigenJob
+        The pencils.
+    labels : list of (n_j,) int64
+        ``labels[j]`` is the component of each unknown of job j (vertices, faces,
+        edges, or a subset such as the interior vertices).
+    solver : str
+        The eigensolver (``"auto"``, ``"arpack"``, ``"dense"``).
+    counts : list of (c,) int64, optional
+        Pairs per component, for each job.
+
+    Returns
+    -------
+    list of (eigenvalues (k,), eigenvectors (n, k))
+        One pair of arrays per job.
+
+    Examples
+    --------
+    Two unit spheres: two constants (one per sphere, positive), then the ℓ = 1
+    functions of each:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.reduced.components import component_eigenpairs
+    >>> from covder.reduced.eigensolver import EigenJob
+    >>> mesh = covder.shapes.two_spheres(1)
+    >>> K, M = dec.p1_pencil(mesh)
+    >>> job = EigenJob(K, M, 4, 1.0 / mesh.total_area, mesh.vertices)
+    >>> [(w, X)] = component_eigenpairs(mesh, [job], [mesh.vertex_components], solver="dense")
+    >>> np.round(w, 1) + 0.0, X.shape
+    (array([0., 0., 2., 2.]), (84, 4))
+    >>> bool((X[:, :2] >= 0).all())
+    True
+    """
     c = mesh.n_components
     if c == 1:
         return smallest_eigenpairs_many(jobs, solver=solver)

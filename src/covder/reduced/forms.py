@@ -25,10 +25,45 @@ COEXACT_ORDER_PENALTY = 0.02
 
 def p1_order(n_harmonic: int, w_exact: NDArray, w_coexact: NDArray, coexact_offset: int,
              size: int) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
-    """The P1 fields' order (basis docstring): ``(lam, kinds, index, key, order)`` of
-    the candidates — n_harmonic harmonic fields, then one exact field per ``w_exact``
-    (potential columns 0..) and one co-exact per ``w_coexact`` (columns
-    ``coexact_offset``..) — and the first ``size`` of them by the ordering key."""
+    """The P1 fields' order (basis docstring) and the first ``size`` candidates by it.
+
+    The candidates are n_harmonic harmonic fields, then one exact field per
+    ``w_exact`` (potential columns 0..) and one co-exact per ``w_coexact`` (columns
+    ``coexact_offset``..); a co-exact field sorts as if its eigenvalue were
+    ``λ (1 + COEXACT_ORDER_PENALTY)``, ties by kind.
+
+    Parameters
+    ----------
+    n_harmonic : int
+        Harmonic candidates (eigenvalue 0).
+    w_exact, w_coexact : (n,) float64
+        The eigenvalues of the exact and co-exact candidates.
+    coexact_offset : int
+        The potential column of the first co-exact candidate.
+    size : int
+        How many to keep.
+
+    Returns
+    -------
+    lam : (c,) float64
+        The candidates' eigenvalues.
+    kinds : (c,) int
+        EXACT, COEXACT or HARMONIC.
+    index : (c,) int
+        Their potential columns (harmonic: their own index).
+    key : (c,) float64
+        The ordering key.
+    order : (size,) int
+        The chosen candidates, in order.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.reduced.forms import p1_order
+    >>> lam, kinds, index, key, order = p1_order(0, np.array([2.0, 6.0]), np.array([2.0, 6.0]), 2, 3)
+    >>> kinds[order], index[order]
+    (array([0, 1, 0]), array([0, 2, 1]))
+    """
     lam = np.concatenate([np.zeros(n_harmonic), w_exact, w_coexact])
     kinds = np.concatenate([np.full(n_harmonic, HARMONIC), np.full(w_exact.size, EXACT),
                             np.full(w_coexact.size, COEXACT)])
@@ -39,8 +74,35 @@ def p1_order(n_harmonic: int, w_exact: NDArray, w_coexact: NDArray, coexact_offs
 
 
 def used_potentials(X: NDArray, index: NDArray, kinds: NDArray) -> tuple[NDArray, NDArray]:
-    """The potential columns the fields (``index``, ``kinds``) use, and ``index``
-    renumbered into them (harmonic fields keep their own index)."""
+    """The potential columns the fields use, and their index renumbered into them.
+
+    Harmonic fields keep their own index.
+
+    Parameters
+    ----------
+    X : (n, p) float64
+        Potentials (P1 eigenfunctions).
+    index : (k,) int
+        The fields' potential columns (or harmonic index).
+    kinds : (k,) int
+        Their kinds.
+
+    Returns
+    -------
+    potentials : (n, u) float64
+        The u columns used, increasing.
+    index : (k,) int
+        Renumbered into them.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.reduced.forms import COEXACT, EXACT, used_potentials
+    >>> X = np.arange(12.0).reshape(3, 4)
+    >>> P, idx = used_potentials(X, np.array([3, 1, 3]), np.array([EXACT, EXACT, COEXACT]))
+    >>> P.shape, idx
+    ((3, 2), array([1, 0, 1]))
+    """
     used = np.unique(index[kinds != HARMONIC])
     remap = np.full(X.shape[1], -1)
     remap[used] = np.arange(used.size)
@@ -49,8 +111,43 @@ def used_potentials(X: NDArray, index: NDArray, kinds: NDArray) -> tuple[NDArray
 
 def p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,
               lam: NDArray, harmonic: NDArray) -> NDArray[np.float64]:
-    """(k, m, 3): ``∇φ/√λ`` (exact), ``J∇φ/√λ`` (co-exact) of the potential columns
-    ``index`` and the harmonic fields ``harmonic[index]``."""
+    """The P1 vector fields: ``∇φ/√λ`` (exact), ``J∇φ/√λ`` (co-exact) and harmonic fields.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (m faces).
+    potentials : (n, u) float64
+        P1 functions φ (vertex values).
+    index : (k,) int
+        Each field's potential column (or harmonic index).
+    kinds : (k,) int
+        EXACT, COEXACT or HARMONIC.
+    lam : (k,) float64
+        The eigenvalues λ.
+    harmonic : (h, m, 3) float64
+        The harmonic fields, indexed by ``index`` for harmonic kinds.
+
+    Returns
+    -------
+    (k, m, 3) float64
+        L²-orthonormal when φ are stiffness-orthogonal eigenfunctions.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import scipy.linalg as sla
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.reduced.forms import COEXACT, EXACT, p1_fields
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> K, M = dec.p1_pencil(mesh)
+    >>> w, X = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[1, 3])
+    >>> kinds = np.array([EXACT, EXACT, EXACT, COEXACT, COEXACT, COEXACT])
+    >>> F = p1_fields(mesh, X, np.r_[0:3, 0:3], kinds, np.r_[w, w], np.zeros((0, 80, 3)))
+    >>> F.shape, bool(np.allclose(np.einsum("kfc,lfc,f->kl", F, F, mesh.face_areas), np.eye(6)))
+    ((6, 80, 3), True)
+    """
     k = kinds.size
     out = np.empty((k, mesh.n_faces, 3))
     if potentials.shape[1]:
@@ -66,10 +163,39 @@ def p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,
 
 def stiffness_orthogonal(mesh: Mesh, X: NDArray[np.float64], w: NDArray[np.float64]
                          ) -> NDArray[np.float64]:
-    """X re-combined (lower-triangularly: leading spans kept) so that ``Xᵀ K X =
-    diag(w)`` to round-off: the canonical basis of a near-degenerate cluster (gap
-    below CLUSTER_RTOL) mixes eigenvectors of slightly different eigenvalues, whose
-    gradients are then not exactly orthogonal."""
+    """X re-combined (lower-triangularly: leading spans kept) so that ``Xᵀ K X = diag(w)`` to round-off.
+
+    The canonical basis of a near-degenerate cluster (gap below CLUSTER_RTOL) mixes
+    eigenvectors of slightly different eigenvalues, whose gradients are then not
+    exactly orthogonal.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (its cotan stiffness K).
+    X : (n, p) float64
+        P1 eigenfunctions.
+    w : (p,) float64
+        Their (positive) eigenvalues.
+
+    Returns
+    -------
+    (n, p) float64
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import scipy.linalg as sla
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.reduced.forms import stiffness_orthogonal
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> K, M = dec.p1_pencil(mesh)
+    >>> w, X = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[1, 4])
+    >>> Y = stiffness_orthogonal(mesh, X, w)
+    >>> bool(np.allclose(Y.T @ (dec.cotan_stiffness(mesh) @ Y), np.diag(w)))
+    True
+    """
     if X.shape[1] == 0:
         return X
     s = 1.0 / np.sqrt(w)
@@ -79,11 +205,37 @@ def stiffness_orthogonal(mesh: Mesh, X: NDArray[np.float64], w: NDArray[np.float
 
 
 def boundary_harmonic_fields(mesh: Mesh, rotated: bool) -> NDArray[np.float64]:
-    """(Σ (bᵢ - 1), m, 3) L²-orthonormal fields ``J∇h`` (``rotated``) or ``∇h`` of the
-    P1 harmonic functions h (``K h = 0`` at the interior vertices) equal to 1 on one
-    boundary loop and 0 on the others, for every loop but the first (longest) of its
-    component; combinations orthonormalised by the Cholesky factor of ``h_iᵀ K h_j``.
-    Closed components of an open mesh carry none (h = 0 there)."""
+    """The L²-orthonormal boundary-harmonic fields ``J∇h`` (``rotated``) or ``∇h`` of an open mesh.
+
+    h are the P1 harmonic functions (``K h = 0`` at the interior vertices) equal to
+    1 on one boundary loop and 0 on the others, for every loop but the first
+    (longest) of its component; combinations orthonormalised by the Cholesky factor
+    of ``h_iᵀ K h_j``. Closed components of an open mesh carry none (h = 0 there).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        An open mesh (m faces).
+    rotated : bool
+        ``J∇h`` (tangential bases) or ``∇h`` (normal bases).
+
+    Returns
+    -------
+    (Σ (bᵢ - 1), m, 3) float64
+        bᵢ the boundary loops of component i.
+
+    Examples
+    --------
+    An annulus has one such field, the rotation around the hole:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.reduced.forms import boundary_harmonic_fields
+    >>> mesh = covder.shapes.annulus(16)
+    >>> H = boundary_harmonic_fields(mesh, rotated=True)
+    >>> H.shape, bool(np.isclose(np.sum(mesh.face_areas[:, None] * H[0] ** 2), 1.0))
+    ((1, 96, 3), True)
+    """
     import scipy.sparse.linalg as spla
 
     comp = mesh.vertex_components
@@ -112,9 +264,36 @@ def boundary_harmonic_fields(mesh: Mesh, rotated: bool) -> NDArray[np.float64]:
 
 
 def p1_harmonic_fields(mesh: Mesh, dual: str, count: int, solver: str) -> NDArray[np.float64]:
-    """(count, m, 3) L²-orthonormal harmonic fields ``♯ω − ∇u`` of the P1 construction
-    (basis docstring): ω the DEC harmonic 1-forms of ``dual``, u the P1 potential of
-    ``♯ω``'s gradient part (``K u = Gᵀ A ♯ω``, one vertex pinned)."""
+    """The L²-orthonormal harmonic fields ``♯ω − ∇u`` of the P1 construction (basis docstring).
+
+    ω are the DEC harmonic 1-forms of ``dual``, u the P1 potential of ``♯ω``'s
+    gradient part (``K u = Gᵀ A ♯ω``, one vertex pinned per component).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A closed surface of genus g (m faces).
+    dual : str
+        The DEC dual of the harmonic forms.
+    count : int
+        2g.
+    solver : str
+        The eigensolver (:func:`harmonic_forms`).
+
+    Returns
+    -------
+    (count, m, 3) float64
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.reduced.forms import p1_harmonic_fields
+    >>> mesh = covder.shapes.torus(1)
+    >>> H = p1_harmonic_fields(mesh, "barycentric", 2, "auto")
+    >>> H.shape, bool(np.allclose(np.einsum("kfc,lfc,f->kl", H, H, mesh.face_areas), np.eye(2)))
+    ((2, 832, 3), True)
+    """
     import scipy.sparse.linalg as spla
 
     forms = harmonic_forms(mesh, dual, count, solver)  # (E, count), closed cochains
@@ -158,8 +337,34 @@ def _face_chunks(m: int) -> list[slice]:
 
 
 def sharp_fields(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(k, m, 3) Whitney sharps of the (k, E) 1-forms, face chunk by face chunk (no
-    full-size temporary)."""
+    """The Whitney sharps of many 1-forms, face chunk by face chunk (no full-size temporary).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (E edges, m faces).
+    forms : (k, E) float64
+        1-forms.
+
+    Returns
+    -------
+    (k, m, 3) float64
+        Face fields (Fisher et al. 2007, eq. 4).
+
+    Examples
+    --------
+    The sharp of ``d0 φ`` is the P1 gradient of φ:
+
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.reduced.forms import sharp_fields
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> phi = mesh.vertices[:, 2]
+    >>> S = sharp_fields(mesh, (dec.d0(mesh) @ phi)[None])
+    >>> S.shape, bool(np.allclose(S[0], (dec.p1_gradient(mesh) @ phi).reshape(-1, 3)))
+    ((1, 80, 3), True)
+    """
     Ct = _sharp_coefficients(mesh)
     formsT = np.ascontiguousarray(forms.T)
     k = forms.shape[0]
@@ -173,9 +378,35 @@ def sharp_fields(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(k, k) ``∫⟨♯ω_i, ♯ω_j⟩`` of the (E, k) 1-forms' Whitney images: per face chunk a
-    symmetric rank update, on two fixed halves of the faces in two threads with
-    single-threaded BLAS (the same bits whatever the number of cores)."""
+    """``∫⟨♯ω_i, ♯ω_j⟩`` of 1-forms' Whitney images.
+
+    Per face chunk a symmetric rank update, on two fixed halves of the faces in two
+    threads with single-threaded BLAS (the same bits whatever the number of cores).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (E edges).
+    forms : (E, k) float64
+        1-forms, one per column.
+
+    Returns
+    -------
+    (k, k) float64
+        Symmetric PSD.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.reduced.forms import harmonic_forms, sharp_fields, whitney_gram
+    >>> mesh = covder.shapes.torus(1)
+    >>> forms = harmonic_forms(mesh, "barycentric", 2)
+    >>> S = sharp_fields(mesh, forms.T)
+    >>> G = whitney_gram(mesh, forms)
+    >>> bool(np.allclose(G, np.einsum("kfc,lfc,f->kl", S, S, mesh.face_areas)))
+    True
+    """
     Ct = _sharp_coefficients(mesh)
     formsT = np.ascontiguousarray(forms)
     sq = np.sqrt(mesh.face_areas)
@@ -200,9 +431,42 @@ def whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
 
 def harmonic_forms(mesh: Mesh, dual: str, count: int, solver: str = "auto"
                    ) -> NDArray[np.float64]:
-    """(E, count) ⋆1-orthonormal harmonic 1-forms: the kernel of the 1-form pencil
-    (count = 2 · genus); on several components the 2gᵢ forms of each component, in
-    the order of :attr:`covder.Mesh.components`."""
+    """The ⋆1-orthonormal harmonic 1-forms: the kernel of the 1-form pencil.
+
+    count = 2 · genus; on several components the 2gᵢ forms of each component, in
+    the order of :attr:`covder.Mesh.components`.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A closed surface.
+    dual : str
+        The DEC dual (``"circumcentric"`` or ``"barycentric"``).
+    count : int
+        2 · genus.
+    solver : str
+        ``"auto"`` (ARPACK here), ``"arpack"`` or ``"dense"``.
+
+    Returns
+    -------
+    (E, count) float64
+
+    Raises
+    ------
+    ValueError
+        On several components, when ``count`` is not the total 2 Σ gᵢ.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.reduced.forms import harmonic_forms
+    >>> mesh = covder.shapes.torus(1)
+    >>> H = harmonic_forms(mesh, "barycentric", 2)
+    >>> H.shape, bool(np.allclose(dec.d1(mesh) @ H, 0.0, atol=1e-8))
+    ((1248, 2), True)
+    """
     K1, M1 = dec.laplacian1_pencil(mesh, dual)
     # 2g eigenpairs at λ = 0: a few ARPACK iterations converge to round-off, which
     # the spectrum slicer (built for hundreds of pairs) does not try to reach
