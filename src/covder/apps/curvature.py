@@ -251,7 +251,7 @@ class ShapeOperator:
         return np.einsum("fai,fab,fbj->fij", E, self.matrices, E)
 
     def apply(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
-        """S(U) = P_f J U (unsymmetrised: the derivative of the normal itself) for a tangent face field.
+        """S(U) = P_f J U for a tangent face field (unsymmetrised: the derivative of the normal).
 
         Parameters
         ----------

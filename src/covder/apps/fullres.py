@@ -323,7 +323,7 @@ def lumped_inverse_mass(M: sp.spmatrix, block: int = 2) -> sp.csr_matrix:
 
 
 def corrected_inverse_mass(M2: sp.spmatrix, inv_lumped: sp.spmatrix) -> sp.csr_matrix:
-    """``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: one Richardson step from the lumped towards the consistent inverse.
+    """``Q = 2 M_L⁻¹ − M_L⁻¹ M M_L⁻¹``: one Richardson step from the lumped to the exact inverse.
 
     Sparse (2-ring), symmetric positive definite: the eigenvalues of ``M_L⁻¹ M`` lie
     in [1/4, 1]. As accurate as ``M⁻¹`` for the transport (module docstring), and a
@@ -506,7 +506,8 @@ class FullResolutionOperator:
         >>> U = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
         >>> op = covder.FullResolutionOperator(mesh, U)
         >>> same = covder.FullResolutionOperator.from_parts(mesh, op.parts)
-        >>> same.size == op.size, bool(np.allclose(same.apply(np.ones(324)), op.apply(np.ones(324))))
+        >>> x = np.ones(324)
+        >>> same.size == op.size, bool(np.allclose(same.apply(x), op.apply(x)))
         (True, True)
         """
         op = cls.__new__(cls)
@@ -619,7 +620,7 @@ class FullResolutionOperator:
         return self.mesh.project_to_faces(X[self.mesh.faces].mean(axis=1))
 
     def norm(self, a: NDArray[np.float64]) -> float:
-        """The operator's own L² norm ``sqrt(aᵀ M a)``, the one the skew transport conserves exactly.
+        """The operator's own L² norm ``sqrt(aᵀ M a)``, which the skew transport conserves exactly.
 
         M = diag(area) (face unknowns), the consistent or lumped mass, or ``Q⁻¹`` for the
         corrected mass (by conjugate gradients to 1e-12; Q is well conditioned).
@@ -633,6 +634,12 @@ class FullResolutionOperator:
         -------
         float
             Units length · |V|.
+
+        Raises
+        ------
+        RuntimeError
+            When conjugate gradients on Q do not converge (Q is SPD with condition
+            number ≤ 4: not expected).
 
         Examples
         --------

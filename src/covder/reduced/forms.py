@@ -60,7 +60,8 @@ def p1_order(n_harmonic: int, w_exact: NDArray, w_coexact: NDArray, coexact_offs
     --------
     >>> import numpy as np
     >>> from covder.reduced.forms import p1_order
-    >>> lam, kinds, index, key, order = p1_order(0, np.array([2.0, 6.0]), np.array([2.0, 6.0]), 2, 3)
+    >>> w = np.array([2.0, 6.0])
+    >>> lam, kinds, index, key, order = p1_order(0, w, w, 2, 3)
     >>> kinds[order], index[order]
     (array([0, 1, 0]), array([0, 2, 1]))
     """
@@ -163,7 +164,9 @@ def p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,
 
 def stiffness_orthogonal(mesh: Mesh, X: NDArray[np.float64], w: NDArray[np.float64]
                          ) -> NDArray[np.float64]:
-    """X re-combined (lower-triangularly: leading spans kept) so that ``Xᵀ K X = diag(w)`` to round-off.
+    """X re-combined so that ``Xᵀ K X = diag(w)`` to round-off.
+
+    Lower-triangularly: the leading spans are kept.
 
     The canonical basis of a near-degenerate cluster (gap below CLUSTER_RTOL) mixes
     eigenvectors of slightly different eigenvalues, whose gradients are then not

@@ -130,7 +130,7 @@ def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def boundary_alignment_matrix(basis: VectorBasis) -> NDArray[np.float64]:
-    """The boundary term ``B_ij = Σ_e |e| ⟨Ψ_i, ν_e⟩⟨Ψ_j, ν_e⟩`` over the boundary edges of an open mesh.
+    """The boundary term ``B_ij = Σ_e |e| ⟨Ψ_i, ν_e⟩⟨Ψ_j, ν_e⟩`` over an open mesh's boundary edges.
 
     ν_e is the in-plane unit normal of e in its face, Ψ the fields in that face:
     ``aᵀ B a = ∮ ⟨V, ν⟩² ds``, the squared normal component of ``V = Σ a_i Ψ_i``
@@ -248,8 +248,8 @@ def killing_fields(
     """As-Killing-as-possible fields (Figure 5): minimisers of ``∫‖∇V + (∇V)ᵀ‖² / ∫|V|²``.
 
     An exact Killing field scores 0; on the unit sphere three do, and the next value
-    is 4 (the gradients of linear functions). The energies default to the basis's own (:func:`covder.design.design_energies`),
-    which follow its construction.
+    is 4 (the gradients of linear functions). The energies default to the basis's own
+    (:func:`covder.design.design_energies`), which follow its construction.
 
     Parameters
     ----------
@@ -312,8 +312,8 @@ def as_gradient_fields(
     selects nothing (in the paper the choice is left to the discretisation error);
     the small ``smoothness`` term picks the smoothest near-gradient fields
     (``smoothness → 0``: the gradient ∇f minimising ``∫‖∇∇f‖² / ∫|∇f|²``), which on a
-    developable surface are nearly geodesic. The energies default to the basis's own (:func:`covder.design.design_energies`),
-    which follow its construction.
+    developable surface are nearly geodesic. The energies default to the basis's own
+    (:func:`covder.design.design_energies`), which follow its construction.
 
     Parameters
     ----------

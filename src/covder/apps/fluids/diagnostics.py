@@ -118,7 +118,7 @@ def eigenvalue_group(scalar: ScalarBasis, group: int) -> NDArray[np.int64]:
 def vorticity_histogram_distance(
     mesh: Mesh, first: NDArray[np.float64], last: NDArray[np.float64]
 ) -> tuple[float, float]:
-    """The area-weighted Wasserstein-1 distance between the value distributions of two face functions.
+    """The area-weighted Wasserstein-1 distance between the values of two face functions.
 
     Parameters
     ----------

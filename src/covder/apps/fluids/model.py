@@ -199,8 +199,11 @@ class FluidModel:
     Parameters
     ----------
     basis, scalar, components, curl_components, stream_fields, poisson, harmonic, threshold
-        The attributes below (a dataclass; :meth:`build` computes them, the
-        remaining fields are derived).
+        The attributes below (a dataclass; :meth:`build` computes them).
+    left, projection_eigenvalues, subspace, build_seconds, viscous_scalar, stream
+        Derived by :meth:`build` (``projection_eigenvalues``: the eigenvalues of the
+        curl part of :attr:`projection`, descending; ``build_seconds``: its wall
+        time; ``stream``: the stream basis, None for Φ).
 
     Attributes
     ----------
@@ -770,8 +773,10 @@ class FluidModel:
         >>> import covder
         >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 8, n_scalar=16)
         >>> model = covder.fluids.FluidModel.build(basis)
-        >>> model.vorticity_coefficients(np.ones(8)).shape, model.vorticity_coefficients(np.ones((2, 8))).shape
-        ((16,), (2, 16))
+        >>> model.vorticity_coefficients(np.ones(8)).shape
+        (16,)
+        >>> model.vorticity_coefficients(np.ones((2, 8))).shape
+        (2, 16)
         """
         return np.asarray(a) @ -self.stream_fields
 
@@ -849,7 +854,7 @@ class FluidModel:
         return self.basis.field(a)
 
     def vorticity_state(self, omega: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Basis coefficients of the flow ``J∇̃ s``, ``Δs = -ω``, whose vorticity has scalar coefficients ω.
+        """Basis coefficients of the flow ``J∇̃ s``, ``Δs = -ω``, of vorticity coefficients ω.
 
         Its constant part is dropped.
 

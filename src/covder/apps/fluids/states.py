@@ -319,7 +319,9 @@ class SphereRotation:
         return np.cos(self.m * theta) @ self.P + np.sin(self.m * theta) @ self.Q
 
     def best_angle(self, g: NDArray[np.float64], n_grid: int = 720) -> tuple[float, float]:
-        """The angle in [0, 2π) minimising ``‖g - f∘R_{-θ}‖`` (area L²), and that misfit relative to ‖g‖.
+        """The angle θ in [0, 2π) minimising ``‖g - f∘R_{-θ}‖`` (area L²), and that misfit.
+
+        The misfit is relative to ‖g‖.
 
         A grid of ``n_grid`` angles refined by a bounded scalar search.
 
