@@ -50,7 +50,7 @@ def connection_laplacian(basis: VectorBasis) -> NDArray[np.float64]:
 
     The Dirichlet/Bochner energy form of the reduced covariant derivative (eq. 10
     with Section 5.1's Π and the basis's own gradient; k = N_D). Units 1 / length²
-    (the basis is L²-orthonormal, so the eigenvalues are ∫‖∇V‖² / ∫|V|²).
+    (the basis is L²-orthonormal, so the eigenvalues are ∫‖∇V‖² / ``∫|V|²``).
 
     It is the Dirichlet form of :func:`covder.design.design_energies` (see this
     module's docstring), which follows the basis's construction: the Weitzenböck form

@@ -261,7 +261,7 @@ class ShapeOperator:
         Returns
         -------
         (m, 3) float64
-            Tangent, units |U| / length.
+            Tangent, units ``|U|`` / length.
 
         Raises
         ------

@@ -243,7 +243,7 @@ def p1_advection_matrices(mesh: Mesh, U: NDArray[np.float64]
                           ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """The scalar P1 matrices of the weak directional derivative and the mass.
 
-    ``N[i, j] = ∫ φ_i ⟨U, ∇φ_j⟩`` (units |U| · length) and the consistent mass
+    ``N[i, j] = ∫ φ_i ⟨U, ∇φ_j⟩`` (units ``|U|`` · length) and the consistent mass
     ``M[i, j] = ∫ φ_i φ_j`` (length²). ``½ (N + Nᵀ)[i, j] = ½ ∫ ⟨U, ∇(φ_i φ_j)⟩``
     vanishes when U has continuous normal flux and no divergence.
 
@@ -633,7 +633,7 @@ class FullResolutionOperator:
         Returns
         -------
         float
-            Units length · |V|.
+            Units length · ``|V|``.
 
         Raises
         ------
@@ -674,7 +674,7 @@ class FullResolutionOperator:
         Returns
         -------
         (size,) float64
-            Units |U| |V| / length.
+            Units ``|U|`` ``|V|`` / length.
 
         Examples
         --------

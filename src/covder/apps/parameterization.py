@@ -100,7 +100,7 @@ def inner_product_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[
     Returns
     -------
     (k, k) float64
-        Symmetric PSD; units |U|² (the Ψ are L²-normalised).
+        Symmetric PSD; units ``|U|²`` (the Ψ are L²-normalised).
 
     Examples
     --------
@@ -137,7 +137,7 @@ def commuting_field(
         Face field tangent to ``basis.mesh``.
     lam : float >= 0
         Weight of the orthogonality term (units 1 / length², like the bracket
-        energy over |U|²). With ``lam = 0`` U itself is excluded (it has zero
+        energy over ``|U|²``). With ``lam = 0`` U itself is excluded (it has zero
         bracket energy): the minimum is taken over V ⟂ U in coefficients.
     n_eigenvalues : int
         How many of the smallest eigenvalues to keep in the result.
@@ -218,9 +218,9 @@ def bracket_energy(mesh: Mesh, U: NDArray[np.float64], V: NDArray[np.float64],
     Returns
     -------
     bracket : float
-        ∫‖[U, V]‖², units |U|² |V|² / length² · area.
+        ∫‖[U, V]‖², units ``|U|²`` ``|V|²`` / length² · area.
     inner : float
-        ∫⟨U, V⟩², units |U|² |V|² · area.
+        ∫⟨U, V⟩², units ``|U|²`` ``|V|²`` · area.
 
     Raises
     ------

@@ -14,7 +14,7 @@ Conventions
   transports backwards (for a divergence-free U it is close to ``exp(-t C)``) —
   see :func:`transport_sphere_experiment`, whose ``angle_error_transposed`` column
   measures exactly that mistake.
-* Sphere reference (do Carmo): for the rotation field ``U = x × w`` (|w| = 1; for
+* Sphere reference (do Carmo): for the rotation field ``U = x × w`` (``|w|`` = 1; for
   ``w = e_x`` the paper's ``U = (0, z, -y)``) the flow is the rotation by ``-t``
   about ``w``, the flow lines are the circles ``⟨x, w⟩ = cos θ``, and along an arc of
   angle t a parallel vector turns by ``t cos θ`` against the circle's tangent (its
@@ -90,7 +90,7 @@ def transport_operator(
     U : (m, 3) float64
         Face field tangent to ``basis.mesh``.
     t : float
-        Flow time, in length / |U|.
+        Flow time, in length / ``|U|``.
     C : (k, k) float64, optional
         A precomputed ``nabla_u_matrix(basis, U)`` (action convention) to skip its
         assembly.
@@ -263,7 +263,7 @@ def scalar_derivative_matrix(
     -------
     (N_f, N_f) float64 or sparse (F, F) csr_matrix
         ``D̂``, or with ``scalar=None`` the sparse full-resolution D̃_U itself. Units
-        |U| / length.
+        ``|U|`` / length.
 
     Examples
     --------
@@ -317,7 +317,7 @@ def transport_norm(
     Returns
     -------
     (m,) float64
-        The face function ``Φ exp(t D̂) Φᵀ A |V|``, units of |V|.
+        The face function ``Φ exp(t D̂) Φᵀ A |V|``, units of ``|V|``.
 
     Raises
     ------
@@ -328,7 +328,7 @@ def transport_norm(
 
     Examples
     --------
-    |U| of a rotation field is invariant under its own flow (here to the
+    ``|U|`` of a rotation field is invariant under its own flow (here to the
     resolution of 20 scalar functions):
 
     >>> import numpy as np
@@ -382,7 +382,7 @@ def face_variation(mesh: Mesh, X: NDArray[np.float64], *, intrinsic: bool = True
     Returns
     -------
     float
-        Dimensionless; ~ h |∇X| / |X| for a smooth field, O(1) for noise.
+        Dimensionless; ~ h ``|∇X|`` / ``|X|`` for a smooth field, O(1) for noise.
 
     Examples
     --------

@@ -201,7 +201,7 @@ class EnergyMatrices:
 
     For ``V = Σ a_i Ψ_i``: ``∫‖∇V‖² = aᵀ dirichlet a``, ``∫‖∇V + ∇Vᵀ‖² = aᵀ killing a``,
     ``∫‖∇V - ∇Vᵀ‖² = aᵀ antisymmetric a`` (see the module docstring; units
-    |V|² / length²), and ``∫|ΠV|² = aᵀ represented a`` (the mass the reduced Jacobian
+    ``|V|²`` / length²), and ``∫|ΠV|² = aᵀ represented a`` (the mass the reduced Jacobian
     sees; the identity at full resolution).
 
     Parameters

@@ -83,7 +83,7 @@ def covariant_derivative(
     Returns
     -------
     (m, 3) float64
-        ∇̃_U V, tangent to the faces; units |U| |V| / length.
+        ∇̃_U V, tangent to the faces; units ``|U|`` ``|V|`` / length.
 
     Raises
     ------
@@ -192,7 +192,7 @@ def reduced_directional_matrix(scalar: ScalarBasis, U: NDArray[np.float64]
     Returns
     -------
     (N, N) float64
-        Units |U| / length.
+        Units ``|U|`` / length.
 
     Raises
     ------
@@ -253,7 +253,7 @@ def nabla_u_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.flo
     Returns
     -------
     (k, k) float64
-        Units |U| / length.
+        Units ``|U|`` / length.
 
     Raises
     ------
@@ -312,7 +312,7 @@ def nabla_v_matrix(basis: VectorBasis, V: NDArray[np.float64]) -> NDArray[np.flo
     Returns
     -------
     (k, k) float64
-        Units |V| / length.
+        Units ``|V|`` / length.
 
     Raises
     ------
@@ -375,7 +375,7 @@ def lie_bracket_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np
     -------
     (k, k) float64
         The coefficients of [U, V] are ``B @ a`` for ``V = Σ a_i Ψ_i``; units
-        |U| / length.
+        ``|U|`` / length.
 
     Raises
     ------

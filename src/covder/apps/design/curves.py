@@ -103,7 +103,7 @@ def geodesic_curvature(
     -------
     pandas.DataFrame
         One row per run at least ``window`` long: ``line``, ``length``, ``turns``,
-        ``mean_abs_curvature`` (Σ|θ| / length), ``net_curvature`` (|Σθ| / length) and
+        ``mean_abs_curvature`` (``Σ|θ|`` / length), ``net_curvature`` (``|Σθ|`` / length) and
         ``window_curvature`` (mean over the windows), 1 / length.
 
     Examples

@@ -306,7 +306,7 @@ def as_gradient_fields(
 
     Minimisers of
 
-        ( ∫‖∇V - (∇V)ᵀ‖²  +  smoothness · ∫‖∇V‖²  +  symmetry_weight · ∫|V - S V|² ) / ∫|V|².
+    ``(∫‖∇V - (∇V)ᵀ‖² + smoothness · ∫‖∇V‖² + symmetry_weight · ∫|V - S V|²) / ∫|V|²``.
 
     ``∫‖∇V - ∇Vᵀ‖² = 2 ∫ curl² V`` vanishes on *every* gradient field, so alone it
     selects nothing (in the paper the choice is left to the discretisation error);
@@ -383,7 +383,7 @@ def as_gradient_fields(
 def norm_deviation(mesh: Mesh, V: NDArray[np.float64]) -> float:
     """Relative spread of the norm of a face field.
 
-    The area-weighted standard deviation of |V| over the faces divided by its
+    The area-weighted standard deviation of ``|V|`` over the faces divided by its
     area-weighted mean (0 for a constant-norm field).
 
     Parameters
@@ -469,14 +469,14 @@ def constant_norm_fields(
     """An as-gradient field of (nearly) constant norm, by alternating minimisation.
 
     An approximate geodesic vector field in the sense of Pottmann et al. [2010]
-    (Section 4.2: ∇V symmetric *and* |V| constant), in the reduced basis.
+    (Section 4.2: ∇V symmetric *and* ``|V|`` constant), in the reduced basis.
 
     With ``V(a) = Σ a_i Ψ_i`` (orthonormal basis, so ``∫|V|² = aᵀa``), the as-gradient
     form ``Q = antisymmetric + smoothness · dirichlet`` of :func:`as_gradient_fields`
     and the target norm ``c = area^(-1/2)`` (a unit-norm field then has ``∫|V|² = 1``),
     minimise over the coefficients a and a face field U of norm c on every face
 
-        G(a, U) = aᵀ Q a + μ ∫ |V(a) - U|²,        μ = ``norm_weight`` (1 / length²),
+        G(a, U) = aᵀ Q a + μ ∫ ``|V(a) - U|²``,        μ = ``norm_weight`` (1 / length²),
 
     i.e. the as-gradient energy plus μ times the squared L² distance of V to the
     constant-norm fields. The iteration alternates the two exact block minimisers,
@@ -491,7 +491,7 @@ def constant_norm_fields(
     solves (then ``converged`` is False and a warning is logged). The flow lines of V
     depend only on its direction; the norm term selects, among near-gradient fields,
     the ones whose norm varies least, which on a developable surface is what keeps
-    their flow lines straight in the development. In a truncated basis |V| cannot be
+    their flow lines straight in the development. In a truncated basis ``|V|`` cannot be
     exactly constant, so μ trades the residual curl against the norm spread.
     The energies default to the basis's own (:func:`covder.design.design_energies`),
     which follow its construction.

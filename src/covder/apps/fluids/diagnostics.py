@@ -34,7 +34,7 @@ def steady_state_residual(
     Returns
     -------
     float
-        Units 1 / length (per unit |U|).
+        Units 1 / length (per unit ``|U|``).
 
     Raises
     ------
@@ -396,7 +396,7 @@ def mean_norm(mesh: Mesh, X: NDArray[np.float64]) -> float:
     Returns
     -------
     float
-        Units of |X|.
+        Units of ``|X|``.
 
     Examples
     --------

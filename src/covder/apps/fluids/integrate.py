@@ -60,10 +60,10 @@ class Simulation:
     coefficients : (n, k) float64
         The state ``a(t)`` of ``U = Ψ a`` at each frame.
     diagnostics : pandas.DataFrame
-        One row per frame: ``time``, ``energy`` (∫‖U‖² = |a|²), ``energy_ratio``
+        One row per frame: ``time``, ``energy`` (∫‖U‖² = ``|a|²``), ``energy_ratio``
         (energy / energy at t = 0), ``norm_ratio`` (the paper's ∫‖U(t)‖ / ∫‖U(0)‖),
         ``enstrophy`` (∫ω²), ``total_vorticity`` (∫ω, zero by construction),
-        ``vorticity_min`` / ``vorticity_max``, ``divergence_free`` (|Q Qᵀ a| / |a|).
+        ``vorticity_min`` / ``vorticity_max``, ``divergence_free`` (``|Q Qᵀ a|`` / ``|a|``).
     vorticity : (n, F) float32 or None
         The vorticity function of each frame (``keep_vorticity``).
     method, n_steps, nfev, wall_seconds, info

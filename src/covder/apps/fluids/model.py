@@ -84,7 +84,7 @@ Surface Navier–Stokes adds ``ν P_curl(2 div Def U)``, ``Def U = K_U = ½(∇U
 (the paper's Killing operator). Tested against a divergence-free v,
 ``∫⟨2 div Def U, v⟩ = -∫ 2⟨Def U, Def v⟩``, so in the L²-orthonormal basis
 
-    da/dt = (inviscid) - ν K a,   aᵀ K a = ∫ 2|Def U|² = ½ ∫‖∇U + ∇Uᵀ‖²,
+    da/dt = (inviscid) - ν K a,   aᵀ K a = ∫ ``2|Def U|²`` = ½ ∫‖∇U + ∇Uᵀ‖²,
 
 K = ½ × the Killing form of :func:`covder.design.energy_matrices` (which is
 ``∫‖∇V + ∇Vᵀ‖²``, the full Frobenius norm), assembled on the fields of the
@@ -553,7 +553,7 @@ class FluidModel:
         Returns
         -------
         (N, N) float64
-            Units |U| / length.
+            Units ``|U|`` / length.
 
         Examples
         --------
@@ -579,7 +579,7 @@ class FluidModel:
         Returns
         -------
         (k, k) float64
-            Units |U| / length.
+            Units ``|U|`` / length.
 
         Examples
         --------
@@ -605,7 +605,7 @@ class FluidModel:
         Returns
         -------
         (k, k) float64
-            Units |U| / length.
+            Units ``|U|`` / length.
 
         Examples
         --------
@@ -637,7 +637,7 @@ class FluidModel:
         Returns
         -------
         (k,) float64
-            Units |U|² / length.
+            Units ``|U|²`` / length.
 
         Examples
         --------
@@ -690,7 +690,7 @@ class FluidModel:
         Returns
         -------
         (r, r) float64
-            Units |U|² / length².
+            Units ``|U|²`` / length².
 
         Raises
         ------

@@ -235,7 +235,7 @@ class CurlProjection:
         Returns
         -------
         (N,) float64
-            Units |X| · length (coefficients of a 1 / length function, L²-normalised).
+            Units ``|X|`` · length (coefficients of a 1 / length function, L²-normalised).
 
         Examples
         --------
