@@ -126,7 +126,10 @@ def reflection_plane(mesh: Mesh, normal: NDArray[np.float64] | None = None,
     (point-to-plane, so the match is not snapped to the vertex grid) at q, and refits
     the plane to the pairs: normal = dominant direction of ``x - q``, offset = mean of
     ``⟨(x + q)/2, n⟩``. Convergence is linear in the iterations; from the principal
-    axes it lands on the exact planes.
+    axes it lands on the exact planes. A ``normal`` started off a plane whose normal
+    is not the longest principal axis can drift to the plane normal to that axis (on
+    the ellipsoid of axes (1, 0.85, 0.7), 6° off the z plane ends on the x plane):
+    the refit favours the direction of largest spread.
 
     Parameters
     ----------
