@@ -297,3 +297,28 @@ def test_a_kernel_of_dimension_two_is_found_whole():
     assert np.abs(w[:2]).max() < 1e-12 and w[2] > 1.0  # measured 4e-15, 2.01
     np.testing.assert_allclose(w[2:], wd[2:60], rtol=1e-10)
     assert np.abs(X.T @ (M.diagonal()[:, None] * X) - np.eye(60)).max() < 1e-12  # 2e-15
+
+
+def test_spilled_bases_give_the_same_bits(monkeypatch, tmp_path):
+    """With the Lanczos bases and the Ritz vectors on disk (the regime of a million
+    unknowns, forced here by a zero workspace budget) the eigenpairs are the in-memory
+    ones bit for bit, for one pencil and for two solved together."""
+    mesh = shapes.icosphere(4)
+    K2, M2 = dec.laplacian2_pencil(mesh)
+    K0, M0 = dec.laplacian0_pencil(mesh)
+    jobs = [EigenJob(K2, M2, 150, 1 / mesh.total_area, mesh.barycenters),
+            EigenJob(K0, M0, 90, 1 / mesh.total_area, mesh.vertices)]
+    monkeypatch.setenv("COVDER_THREADS", "2")
+    ref = covder.eigensolver.smallest_eigenpairs_many(jobs)
+    p = pencil.Pencil(jobs[0])
+    assert not slicing.spills_to_disk(p, [p])
+    monkeypatch.setattr(slicing, "WORKSPACE_BYTES", 0)
+    assert slicing.spills_to_disk(p, [p])
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", None)  # TMPDIR is read again
+    got = covder.eigensolver.smallest_eigenpairs_many(jobs)
+    for (w1, X1), (w2, X2) in zip(ref, got, strict=True):
+        assert np.array_equal(w1, w2) and np.array_equal(X1, X2)
+    assert list(tmp_path.iterdir()) == []  # the spill files are gone

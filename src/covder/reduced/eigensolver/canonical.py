@@ -111,7 +111,8 @@ RR_ROWS = 8192
 
 
 def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
-                  pool: ThreadPoolExecutor) -> tuple[NDArray, NDArray]:
+                  pool: ThreadPoolExecutor, *, spill: bool = False
+                  ) -> tuple[NDArray, NDArray]:
     """A final Rayleigh–Ritz step on everything found, fused with the
     canonicalisation: exact M-orthonormality and the best eigenvalue estimates the
     subspace holds (slices are solved independently, so vectors from two slices are
@@ -123,6 +124,10 @@ def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
     coefficients), the eigenvectors are D⁻¹ Y V T: the n × m block is multiplied once.
     Every product goes row block by row block (RR_ROWS), over two fixed halves of the
     blocks in two threads, so nothing of the size of Y is allocated but the result.
+    ``spill``: once the small matrices are known, Y is written to an unlinked
+    temporary file and ``parts`` emptied before the result is allocated, which is
+    then filled from the file (Y and the result are never in memory together; the
+    same products, so the same bits).
     """
     inv = 1.0 / p.sqp
     Ks = sp.csr_matrix(sp.diags(inv) @ p.Kp @ sp.diags(inv))
@@ -150,19 +155,53 @@ def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
     T, weak = _canonical_transform(lam, V.T @ (C0 + C1))  # C = Xᵀ M P, X = D⁻¹ Y V
     k = int(job.k)
     W = V @ T[:, :k]
+    if spill:
+        rows_of = _spilled_rows(parts)
+        parts.clear()  # the caller's list: the blocks are freed before X exists
+    else:
+        def rows_of(r: slice, held: tuple = tuple(parts)) -> NDArray:
+            return np.hstack([Y[r] for Y in held])
     X = np.empty((p.n, k))
-    scale = 1.0 / p.sq
 
     def combine(blocks: list[slice]) -> None:
-        # rows r of X (the caller's ordering) are rows iperm[r] of Y (the pencil's)
+        # rows r of Y (the pencil's ordering) are rows perm[r] of X (the caller's)
         for r in blocks:
-            rows = p.iperm[r]
-            np.matmul(np.hstack([Y[rows] for Y in parts]), W, out=X[r])
-            X[r] *= scale[r, None]
+            X[p.perm[r]] = (rows_of(r) @ W) * inv[r, None]
 
     list(pool.map(combine, halves))
     _fix_weak_signs(X, weak)
     return lam[:k], X
+
+
+def _spilled_rows(parts: list[NDArray]):
+    """Write the row-major blocks ``parts`` to an unlinked temporary file; return
+    rows(r) → the (rows, m) matrix ``hstack([Y[r] for Y in parts])`` read back."""
+    import os
+    import tempfile
+
+    fh = tempfile.TemporaryFile(prefix="covder-ritz-")
+    offsets, widths = [], []
+    for Y in parts:
+        offsets.append(fh.tell())
+        widths.append(Y.shape[1])
+        fh.write(memoryview(np.ascontiguousarray(Y)).cast("B"))
+    fh.flush()
+
+    def rows(r: slice) -> NDArray:
+        out = np.empty((r.stop - r.start, sum(widths)))
+        at = 0
+        for off, w in zip(offsets, widths, strict=True):
+            block = np.empty((r.stop - r.start, w))
+            view = memoryview(block).cast("B")
+            got = os.preadv(fh.fileno(), [view], off + 8 * w * r.start)
+            if got != view.nbytes:
+                raise OSError("short read from the Rayleigh-Ritz spill file")
+            out[:, at:at + w] = block
+            at += w
+        return out
+
+    rows.file = fh  # kept open as long as rows is referenced
+    return rows
 
 
 def _row_blocks(n: int) -> list[list[slice]]:

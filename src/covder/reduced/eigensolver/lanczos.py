@@ -7,6 +7,8 @@ eigensolve of the projected block tridiagonal matrix."""
 from __future__ import annotations
 
 import logging
+import os
+import tempfile
 from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 
@@ -65,60 +67,125 @@ class KrylovBasis:
     doubling holds the old and the new array at once, which at a million unknowns
     is gigabytes. The reorthogonalisation streams the chunks (memory bound), in two
     fixed halves of the rows, side by side if there is a ``pool``.
+
+    ``spill``: full chunks are written to an unlinked temporary file and read back
+    (``preadv``, not a memory map, so they leave the resident set) whenever the
+    basis is streamed; only the chunk being filled, one read buffer and a copy of
+    the last block of the previous chunk stay in memory. The arithmetic is the same
+    either way (the same chunks, the same products, the same order), so the bits
+    are too.
     """
 
-    def __init__(self, n: int, bs: int, pool: ThreadPoolExecutor | None = None) -> None:
+    def __init__(self, n: int, bs: int, pool: ThreadPoolExecutor | None = None,
+                 spill: bool = False) -> None:
         self.n, self.bs, self.m, self.pool = n, bs, 0, pool
-        self.chunks: list[NDArray[np.float64]] = []
+        self.chunks: list[NDArray[np.float64] | None] = []
         self.halves = [slice(0, n // 2), slice(n // 2, n)]
+        self._file = tempfile.TemporaryFile(prefix="covder-lanczos-") if spill else None
+        self._buf: NDArray[np.float64] | None = None
+        self._tail: NDArray[np.float64] | None = None  # last block of the spilled chunk
 
     def block(self, j: int) -> NDArray[np.float64]:
-        """Block j, (n, bs), a view."""
+        """Block j, (n, bs), a view (j the current or the previous block)."""
         c, o = divmod(j * self.bs, CHUNK)
+        if self.chunks[c] is None:  # the previous block, its chunk on disk
+            return self._tail
         return self.chunks[c][:, o:o + self.bs]
 
     def append(self, Qn: NDArray[np.float64]) -> None:
         if self.m % CHUNK == 0:
+            if self._file is not None and self.chunks:
+                self._spill_last()
             self.chunks.append(np.empty((self.n, CHUNK), order="F"))
         self.chunks[-1][:, self.m % CHUNK:self.m % CHUNK + self.bs] = Qn
         self.m += self.bs
 
-    def _parts(self) -> list[NDArray[np.float64]]:
+    def _spill_last(self) -> None:
+        """Write the (full) last chunk to the file, keeping a copy of its last block
+        for the next three-term step."""
+        chunk = self.chunks[-1]
+        self._tail = np.array(chunk[:, CHUNK - self.bs:], order="F")
+        self._file.seek((len(self.chunks) - 1) * chunk.nbytes)
+        self._file.write(memoryview(chunk.T))  # chunk.T is C-contiguous: the F bytes
+        self._file.flush()
+        self.chunks[-1] = None
+
+    def close(self) -> None:
+        """Drop the file and the buffers (the basis is no longer needed)."""
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+        self.chunks, self._buf, self._tail = [], None, None
+
+    def _read(self, c: int, rows: slice | None = None) -> NDArray[np.float64]:
+        """Spilled chunk c (or its ``rows``), (n, CHUNK) or (rows, CHUNK), F-ordered."""
+        fd, nb = self._file.fileno(), 8 * self.n * CHUNK
+        if rows is None:
+            if self._buf is None:
+                self._buf = np.empty((self.n, CHUNK), order="F")
+            _pread(fd, self._buf.T, c * nb)
+            return self._buf
+        out = np.empty((CHUNK, rows.stop - rows.start))
+        for col in range(CHUNK):
+            _pread(fd, out[col], c * nb + 8 * (col * self.n + rows.start))
+        return out.T
+
+    def _parts(self):
+        """The chunks in order (the last one cut at m), read back if spilled; a
+        spilled chunk's array is reused by the next one."""
         last = self.m - CHUNK * (len(self.chunks) - 1)
-        return self.chunks[:-1] + [self.chunks[-1][:, :last]] if self.chunks else []
+        for c, P in enumerate(self.chunks):
+            P = self._read(c) if P is None else P
+            yield P if c < len(self.chunks) - 1 else P[:, :last]
 
     def project_out(self, W: NDArray[np.float64]) -> None:
         """W ← (I − Q Qᵀ) W in place, one classical Gram–Schmidt pass (every
         coefficient from the same W): Qᵀ W summed over the two row halves, then each
         half updated."""
-        parts = self._parts()
+        coeffs = []
+        for P in self._parts():
+            C0, C1 = _each(self.pool, lambda r, P=P: P[r].T @ W[r], self.halves)
+            coeffs.append(C0 + C1)
 
-        def coefficients(r: slice) -> list[NDArray]:
-            return [P[r].T @ W[r] for P in parts]
-
-        C0, C1 = _each(self.pool, coefficients, self.halves)
-        coeffs = [a + b for a, b in zip(C0, C1, strict=True)]
-
-        def update(r: slice) -> None:
-            for P, C in zip(parts, coeffs, strict=True):
+        for P, C in zip(self._parts(), coeffs, strict=True):
+            def update(r: slice, P=P, C=C) -> None:
                 W[r] -= _fmul(P[r], C)
 
-        _each(self.pool, update, self.halves)
+            _each(self.pool, update, self.halves)
 
-    def combine(self, S: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Q S, (n, c) row-major, formed row block by row block (the two halves of
-        the blocks side by side if there is a pool)."""
-        parts = self._parts()
-        out = np.empty((self.n, S.shape[1]))
+    def combine(self, S: NDArray[np.float64], lead: NDArray[np.float64] | None = None
+                ) -> NDArray[np.float64]:
+        """[lead, Q S], (n, l + c) row-major, formed row block by row block (the two
+        halves of the blocks side by side if there is a pool); ``lead`` (n, l) are
+        columns placed first (the locked vectors), so no second copy is made."""
+        nl = 0 if lead is None else lead.shape[1]
+        out = np.empty((self.n, nl + S.shape[1]))
+        if nl:
+            out[:, :nl] = lead
         blocks = [slice(r, min(r + ROW_BLOCK, self.n)) for r in range(0, self.n, ROW_BLOCK)]
         half = (len(blocks) + 1) // 2
+        last = self.m - CHUNK * (len(self.chunks) - 1)
 
         def rows(bl: list[slice]) -> None:
             for r in bl:
-                np.matmul(np.hstack([P[r] for P in parts]), S, out=out[r])
+                cols = [self._read(c, r) if P is None else P[r]
+                        for c, P in enumerate(self.chunks)]
+                cols[-1] = cols[-1][:, :last]
+                np.matmul(np.hstack(cols), S, out=out[r, nl:])
 
         _each(self.pool, rows, [blocks[:half], blocks[half:]])
         return out
+
+
+def _pread(fd: int, dst: NDArray[np.float64], offset: int) -> None:
+    """Fill the contiguous array ``dst`` from the file at ``offset`` (all of it)."""
+    view = memoryview(dst).cast("B")
+    done = 0
+    while done < view.nbytes:
+        got = os.preadv(fd, [view[done:]], offset + done)
+        if got <= 0:
+            raise OSError(f"short read from the Lanczos spill file at {offset + done}")
+        done += got
 
 
 def _deflate(W: NDArray[np.float64], locked: NDArray[np.float64]) -> None:
@@ -270,6 +337,7 @@ def _limit(n: int, nl: int, count: int, bs: int) -> int:
 def block_lanczos(
     f: Factor, a: float, b: float, count: int, *, seed: int, tol: float,
     locked: NDArray[np.float64], bs: int = 8, pool: ThreadPoolExecutor | None = None,
+    spill: bool = False,
 ) -> tuple[NDArray, NDArray]:
     """Shifted block Lanczos with partial reorthogonalisation on
     T = D (K − cM)⁻¹ D; returns the converged Ritz pairs with a ≤ λ < b once there
@@ -281,13 +349,16 @@ def block_lanczos(
     ‖B_j s_j‖ (s_j the last block of s), and is accepted when that is at most
     ``tol |θ|``. ``pool`` (two threads) runs the halves of the solves, of the
     reorthogonalisation and of the Ritz vectors side by side: the same bits.
+    ``spill``: the basis is kept on disk (:class:`KrylovBasis`) and the factor is
+    released (:meth:`Factor.release`) before the Ritz vectors are formed, the
+    memory-bound regime of a million unknowns; the same bits again.
     """
     n = f.p.n
     limit = _limit(n, locked.shape[1], count, bs)
     if limit < bs:
-        return np.empty(0), np.empty((n, 0))
+        return np.empty(0), np.array(locked)
     rng = np.random.default_rng(seed)
-    Q = KrylovBasis(n, bs, pool)
+    Q = KrylovBasis(n, bs, pool, spill)
     Q.append(_start_block(rng, n, bs, locked))
     A: list[NDArray] = []
     B: list[NDArray] = []
@@ -330,4 +401,9 @@ def block_lanczos(
     sel = ritz.select(count)
     log.debug("slice [%.4g, %.4g): %d Ritz pairs from %d vectors, %d reorthogonalisations",
               a, b, sel.size, m, reorths)
-    return f.c + 1.0 / ritz.th[sel], Q.combine(ritz.S[:, sel])
+    if spill:
+        f.release()
+    try:
+        return f.c + 1.0 / ritz.th[sel], Q.combine(ritz.S[:, sel], locked)
+    finally:
+        Q.close()

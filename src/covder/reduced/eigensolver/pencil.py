@@ -111,6 +111,14 @@ class Factor:
         self.lu = lu
         pencil.factor_nnz = int(lu.nnz)
 
+    def release(self) -> None:
+        """Free the factor (its memory); :meth:`refactor` makes it again."""
+        self.lu = None
+
+    def refactor(self) -> Factor:
+        """This factor, factorised again at its (accepted) shift if released."""
+        return self if self.lu is not None else Factor(self.p, self.c)
+
     @property
     def neg(self) -> int:
         """ν(c), the number of negative pivots (forming U's diagonal copies U, so only

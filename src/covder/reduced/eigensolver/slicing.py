@@ -72,6 +72,7 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
         pencils = list(pool.map(Pencil, jobs))
         plans = _plan_slices(pencils, pool)
         t1 = time.perf_counter()
+        spills = [spills_to_disk(p, pencils) for p in pencils]
         tasks = [(j, s, b[s], b[s + 1], c[s]) for j, (b, c) in enumerate(plans)
                  for s in range(len(c))]
         gate = threading.BoundedSemaphore(_concurrency(pencils, tasks, nthreads))
@@ -80,11 +81,14 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
         # of unequal size (a VectorBasis's vertex and face pencils) then share the
         # cores until the smaller one ends, and the larger one has both after it
         def run(task: tuple) -> tuple[NDArray, NDArray]:
+            spill = spills[task[0]]
             with gate:
                 if nthreads < 2:
-                    return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, None)
+                    return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, None,
+                                       spill)
                 with ThreadPoolExecutor(2) as halves:
-                    return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, halves)
+                    return _slice_task(pencils[task[0]], *task[2:5], task[1], tol, halves,
+                                       spill)
 
         # largest slices first, so that the threads finish together; each slice is
         # solved in one thread with single-threaded BLAS, so the result does not
@@ -101,7 +105,7 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
             for i, t in enumerate(tasks):  # the parts are held by `parts` alone
                 if t[0] == jid:
                     done[i] = None
-            out.append(rayleigh_ritz(job, p, parts, pool))
+            out.append(rayleigh_ritz(job, p, parts, pool, spill=spills[jid]))
             del parts
             log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)",
                      count, p.n, len(plans[jid][1]))
@@ -114,6 +118,8 @@ def _concurrency(pencils: list[Pencil], tasks: list[tuple], nthreads: int) -> in
     """How many slices may run side by side: as many as the threads, while the
     estimated working sets of that many of the largest fit the budget
     (WORKSPACE_BYTES or the eigenvectors returned, whichever is larger)."""
+    if any(spills_to_disk(p, pencils) for p in pencils):
+        return 1
     need = max(_slice_bytes(pencils[t[0]], t[4]) for t in tasks)
     return max(1, min(nthreads, int(_budget(pencils) // need)))
 
@@ -124,12 +130,16 @@ def _budget(pencils: list[Pencil]) -> int:
     return max(WORKSPACE_BYTES, sum(8 * p.n * p.k for p in pencils))
 
 
-def _memory_slices(p: Pencil, pencils: list[Pencil]) -> int:
-    """Slices that keep one slice's Lanczos basis within the budget plus the size of
-    the result once more (a million unknowns, k = 200: two slices, one at a time;
-    more would cost a factorisation each, several seconds there)."""
+def spills_to_disk(p: Pencil, pencils: list[Pencil]) -> bool:
+    """Whether the pencil's slices keep their Lanczos bases and, for the final
+    Rayleigh–Ritz step, their Ritz vectors on disk: when one slice's basis for all
+    k pairs would exceed the budget plus the size of the result once more (a
+    million unknowns, k = 200). Slicing instead would cost a factorisation and its
+    inertia count per slice, tens of seconds each there, and interior slices need
+    more vectors per eigenpair; streaming the basis from the page cache costs a
+    copy per pass."""
     basis = 8.0 * p.n * VECTORS_PER_PAIR * p.k
-    return max(1, int(np.ceil(basis / (_budget(pencils) + 16 * p.n * p.k))))
+    return bool(basis > _budget(pencils) + 16 * p.n * p.k)
 
 
 def _slice_bytes(p: Pencil, count: int) -> int:
@@ -155,7 +165,6 @@ def _plan_slices(pencils: list[Pencil], pool: ThreadPoolExecutor
         want_hi = p.k + max(12, int(0.15 * p.k))
         windows.append((lo, want_lo, want_hi))
     counts = _slice_counts([0.5 * (w[1] + w[2]) for w in windows])
-    counts = [max(S, _memory_slices(p, pencils)) for p, S in zip(pencils, counts, strict=True)]
     for p, (lo, want_lo, want_hi), S in zip(pencils, windows, counts, strict=True):
         hi = 4.0 * np.pi * p.scale * want_lo * 1.05
         guesses.append((lo, want_lo, want_hi, _boundaries(lo, hi, S)))
@@ -229,11 +238,12 @@ def _bracket(p: Pencil, lo: float, hi: float, nu: int, want_lo: int, want_hi: in
 
 
 def _slice_task(p: Pencil, a: float, b: float, count: int, seed: int, tol: float,
-                pool: ThreadPoolExecutor | None = None):
+                pool: ThreadPoolExecutor | None = None, spill: bool = False):
     """All ``count`` eigenpairs with a ≤ λ < b, in the pencil's ordering; missed
     copies of repeated eigenvalues are recovered by restarting the Lanczos
     process deflated against the pairs already found. ``pool``: two threads for the
-    halves of the Lanczos steps (the same bits without)."""
+    halves of the Lanczos steps (the same bits without); ``spill``: the Lanczos
+    basis on disk and the factor released before the Ritz vectors (:func:`block_lanczos`)."""
     f = p.factor(a + (LOWEST_SHIFT if seed == 0 else 0.5) * (b - a))
     lam = np.empty(0)
     Y = np.empty((p.n, 0))  # D-scaled (Euclidean-orthonormal) eigenvectors
@@ -245,12 +255,12 @@ def _slice_task(p: Pencil, a: float, b: float, count: int, seed: int, tol: float
         need = count - lam.size
         if need <= 0:
             break
-        l_new, Y_new = block_lanczos(f, a, b, need, seed=1000 * seed + attempt, tol=tol,
-                                      locked=Y, pool=pool)
+        f = f.refactor()
+        l_new, Y = block_lanczos(f, a, b, need, seed=1000 * seed + attempt, tol=tol,
+                                 locked=Y, pool=pool, spill=spill)
         if l_new.size == 0:
             break
         lam = np.concatenate([lam, l_new])
-        Y = np.hstack([Y, Y_new])
         if l_new.size < need:
             if attempt == 0 and seed == 0:  # the lowest slice: is the pencil PSD?
                 neg = p.factor(a).neg
