@@ -117,6 +117,7 @@ def test_scale_table():
     assert np.allclose(df["peak_over_returned"], df["peak_mb"] / df["returned_mb"])
     parts = df[["plan_s", "slices_s", "rayleigh_ritz_s"]]
     assert (parts > 0).all().all() and (parts.sum(axis=1) <= df["seconds"]).all()
+    assert not df["spilled"].any()  # 1,280 faces fit the workspace budget
 
 
 @needs_lagrange
@@ -147,3 +148,13 @@ def test_spawned_worker_and_outputs(tmp_path):
                        elapsed=1.0, load=(0.0, 0.0))
     assert "ratio" in (tmp_path / "README.md").read_text()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temporaries
+
+
+def test_scale_table_says_when_the_solver_spilled(monkeypatch):
+    """A zero workspace budget makes the scalar basis spill (the million-face
+    regime); the row says so."""
+    from covder.reduced.eigensolver import slicing
+
+    monkeypatch.setattr(slicing, "WORKSPACE_BYTES", 0)
+    df = bench.bench_scale(levels=(3,), k_scalar=20, k_vector=30, runner=INLINE)
+    assert bool(df.iloc[0]["spilled"])

@@ -22,9 +22,8 @@ Solvers
     third of the fill of SuperLU's own COLAMD ordering on these matrices. Slices are
     independent: on two or more cores they run side by side, and a slice running
     alone runs its solves and reorthogonalisation in two halves side by side (see
-    *Threads*). The Lanczos basis is kept in column chunks and never copied; a
-    pencil of a million unknowns is cut into more slices, run one at a time, so that
-    one slice's basis stays near the size of the result (*Memory*).
+    *Threads*). The Lanczos basis is kept in column chunks and never copied; at a
+    million unknowns it is kept on disk (*Memory*).
 ``"arpack"``
     The textbook call, ``scipy.sparse.linalg.eigsh`` in shift-invert mode below the
     spectrum, followed by the inertia count and the recovery of copies of repeated
@@ -46,10 +45,15 @@ Memory
 A slice holds its Lanczos basis (about 2.2 to 4.3 vectors per eigenpair), its LDLᵀ
 factor and its Ritz vectors. Slices run side by side only while their estimated
 working sets fit in ``slicing.WORKSPACE_BYTES`` or in the size of the result,
-whichever is larger, and a pencil is cut into more slices when one slice's basis
-would exceed that budget plus the result's size once more. The final Rayleigh–Ritz
-step goes row block by row block, so beyond the slices' vectors it allocates only
-the result.
+whichever is larger. A pencil whose single-slice basis would exceed that budget
+plus the result's size once more (a million unknowns) spills: its full basis
+chunks go to an unlinked temporary file and are read back (``preadv``, not a
+memory map, so they leave the resident set) whenever the basis is streamed, its
+factor is released before the Ritz vectors are formed, and its Ritz vectors go to
+disk once the final Rayleigh–Ritz matrices are known, before the result is
+allocated; the arithmetic, and so the bits, are those of the in-memory run. The
+final Rayleigh–Ritz step goes row block by row block, so beyond the slices'
+vectors it allocates only the result.
 
 Determinism
 -----------

@@ -15,17 +15,24 @@ from covder.reduced.eigensolver.job import CLUSTER_RTOL, EigenJob
 from covder.reduced.eigensolver.pencil import Pencil
 
 
-def _scalar_probes(points: NDArray[np.float64], count: int) -> NDArray[np.float64]:
-    """(n, count) smooth, generic functions of position (fixed seed)."""
+def _scalar_probes(points: NDArray[np.float64], count: int,
+                   frame: tuple[NDArray, float] | None = None) -> NDArray[np.float64]:
+    """(n, count) smooth, generic functions of position (fixed seed); ``frame``
+    (center, radius) of the whole point set when ``points`` are some of its rows."""
     rng = np.random.default_rng(20150101)
-    scale = np.linalg.norm(points - points.mean(0), axis=1).max()
-    x = (points - points.mean(0)) / scale
+    center, scale = _probe_frame(points) if frame is None else frame
+    x = (points - center) / scale
     out = np.empty((points.shape[0], count))
     for j in range(count):
         w = rng.normal(size=(3, 3)) * 1.5
         ph = rng.uniform(0, 2 * np.pi, size=3)
         out[:, j] = np.prod(np.cos(x @ w + ph), axis=1) + 0.3 * np.sin(x @ w[:, 0] + ph[0])
     return out
+
+
+def _probe_frame(points: NDArray[np.float64]) -> tuple[NDArray, float]:
+    center = points.mean(0)
+    return center, float(np.linalg.norm(points - center, axis=1).max())
 
 
 def _clusters(w: NDArray[np.float64]) -> list[tuple[int, int]]:
@@ -145,11 +152,17 @@ def rayleigh_ritz(job: EigenJob, p: Pencil, parts: list[NDArray],
     # sums over two fixed halves of the rows: the bits do not depend on the threads
     (G0, K0), (G1, K1) = pool.map(grams, halves)
     lam, V = sla.eigh(0.5 * (K0 + K1 + (K0 + K1).T), 0.5 * (G0 + G1 + (G0 + G1).T))
-    P = p.sqp[:, None] * _probes_for(lam, _probe_points(job))[p.perm]
+    points = _probe_points(job)
+    frame = _probe_frame(points)
+    nprobe = 1 + max(j - i for i, j in _clusters(lam))
 
     def probes(blocks: list[slice]) -> NDArray:
-        return sum((np.hstack([Y[r] for Y in parts]).T @ P[r] for r in blocks),
-                   np.zeros((m, P.shape[1])))
+        # row block by row block: the probes at a million unknowns are gigabytes
+        C = np.zeros((m, nprobe))
+        for r in blocks:
+            P = p.sqp[r, None] * _scalar_probes(points[p.perm[r]], nprobe, frame)
+            C += np.hstack([Y[r] for Y in parts]).T @ P
+        return C
 
     C0, C1 = pool.map(probes, halves)
     T, weak = _canonical_transform(lam, V.T @ (C0 + C1))  # C = Xᵀ M P, X = D⁻¹ Y V

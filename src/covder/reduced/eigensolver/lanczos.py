@@ -158,13 +158,16 @@ class KrylovBasis:
         """[lead, Q S], (n, l + c) row-major, formed row block by row block (the two
         halves of the blocks side by side if there is a pool); ``lead`` (n, l) are
         columns placed first (the locked vectors), so no second copy is made."""
+        last = self.m - CHUNK * (len(self.chunks) - 1)
+        if self._file is not None and self.chunks[-1] is not None:
+            self._spill_last()  # the output takes the place of the chunk and buffer
+            self._buf = self._tail = None
         nl = 0 if lead is None else lead.shape[1]
         out = np.empty((self.n, nl + S.shape[1]))
         if nl:
             out[:, :nl] = lead
         blocks = [slice(r, min(r + ROW_BLOCK, self.n)) for r in range(0, self.n, ROW_BLOCK)]
         half = (len(blocks) + 1) // 2
-        last = self.m - CHUNK * (len(self.chunks) - 1)
 
         def rows(bl: list[slice]) -> None:
             for r in bl:

@@ -41,7 +41,8 @@ MIN_SLICES = 1
 #: working memory (Lanczos bases, factors, Ritz vectors) that slices running side by
 #: side may hold: slices run at once only while their estimates fit in this or in the
 #: size of the eigenvectors returned, whichever is larger (a million unknowns: one at
-#: a time). The result does not depend on it: each slice is computed the same way.
+#: a time, spilled to disk: spills_to_disk). The result does not depend on it: each
+#: slice is computed the same way, in memory or spilled.
 WORKSPACE_BYTES = 2 * 1024**3
 #: Lanczos vectors per eigenpair of a slice, for the memory estimate (measured: 2.4 in
 #: the lowest slice, up to 4.3 in an interior one)
@@ -107,8 +108,9 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
                     done[i] = None
             out.append(rayleigh_ritz(job, p, parts, pool, spill=spills[jid]))
             del parts
-            log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)",
-                     count, p.n, len(plans[jid][1]))
+            log.info("eigensolve: %d eigenpairs of a %d-unknown pencil in %d slice(s)%s",
+                     count, p.n, len(plans[jid][1]),
+                     ", spilled to disk" if spills[jid] else "")
     log.info("eigensolve: plan %.2f s, slices %.2f s, Rayleigh-Ritz %.2f s (%d threads)",
              t1 - t0, t2 - t1, time.perf_counter() - t2, nthreads)
     return out

@@ -50,8 +50,10 @@ class _Split(logging.Handler):
     def __init__(self) -> None:
         super().__init__(logging.INFO)
         self.parts: list[tuple[float, float, float]] = []
+        self.spilled = False
 
     def emit(self, record: logging.LogRecord) -> None:
+        self.spilled |= "spilled to disk" in record.getMessage()
         m = re.search(r"plan ([\d.]+) s, slices ([\d.]+) s, Rayleigh-Ritz ([\d.]+) s",
                       record.getMessage())
         if m:
@@ -82,7 +84,8 @@ def _w_scale(level: int, kind: str, size: int) -> dict:
     returned = (basis.functions.nbytes if kind == "scalar" else basis.fields.nbytes)
     plan, slices, rr = np.sum(split.parts, axis=0) if split.parts else (NAN,) * 3
     return {"faces": mesh.n_faces, "m": m, "returned": returned, "held": held_bytes(basis),
-            "plan_s": plan, "slices_s": slices, "rayleigh_ritz_s": rr}
+            "plan_s": plan, "slices_s": slices, "rayleigh_ritz_s": rr,
+            "spilled": split.spilled}
 
 
 def _vector_estimate(level: int, size: int) -> float:
@@ -98,7 +101,8 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
     n_scalar=None)`` per level, each in its own worker. Columns: ``seconds``,
     ``peak_mb`` (above the mesh's set-up), ``returned_mb`` (``functions`` /
     ``fields``), ``held_mb`` (every array the basis holds), ``peak_over_returned``,
-    and the eigensolver's ``plan_s`` / ``slices_s`` / ``rayleigh_ritz_s``. A
+    the eigensolver's ``plan_s`` / ``slices_s`` / ``rayleigh_ritz_s`` and whether it
+    kept its Lanczos basis and Ritz vectors on disk (``spilled``). A
     VectorBasis whose estimated peak exceeds the memory available is skipped (a row of
     NaN, and a line on stderr), not run into the out-of-memory killer."""
     runner = runner or Runner()
@@ -118,11 +122,12 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
             extra = {"returned_mb": r["returned"] / 2**20, "held_mb": r["held"] / 2**20,
                      "peak_over_returned": m.peak_mb * 2**20 / r["returned"],
                      "plan_s": r["plan_s"], "slices_s": r["slices_s"],
-                     "rayleigh_ritz_s": r["rayleigh_ritz_s"]}
+                     "rayleigh_ritz_s": r["rayleigh_ritz_s"], "spilled": r["spilled"]}
             progress(f"{task} ({size})", L, m,
                      f"[returns {extra['returned_mb']:.0f} MiB, peak/returned "
                      f"{extra['peak_over_returned']:.2f}]")
             rows.append(basis_row(task, L, r["faces"], size, m, **extra))
     cols = ["task", "level", "faces", "size", "seconds", "peak_mb", "returned_mb", "held_mb",
-            "peak_over_returned", "plan_s", "slices_s", "rayleigh_ritz_s", "loadavg"]
+            "peak_over_returned", "plan_s", "slices_s", "rayleigh_ritz_s", "spilled",
+            "loadavg"]
     return pd.DataFrame(rows).reindex(columns=cols)
