@@ -68,75 +68,76 @@ class KrylovBasis:
     is gigabytes. The reorthogonalisation streams the chunks (memory bound), in two
     fixed halves of the rows, side by side if there is a ``pool``.
 
-    ``spill``: full chunks are written to an unlinked temporary file and read back
+    ``spill``: every block is written to an unlinked temporary file as it is
+    appended (in the chunks' column-major layout) and the chunks are read back
     (``preadv``, not a memory map, so they leave the resident set) whenever the
-    basis is streamed; only the chunk being filled, one read buffer and a copy of
-    the last block of the previous chunk stay in memory. The arithmetic is the same
-    either way (the same chunks, the same products, the same order), so the bits
-    are too.
+    basis is streamed; only the last two blocks (the three-term recurrence's) and
+    one read buffer stay in memory. The arithmetic is the same either way (the same
+    chunks, the same products, the same order), so the bits are too.
     """
 
     def __init__(self, n: int, bs: int, pool: ThreadPoolExecutor | None = None,
                  spill: bool = False) -> None:
         self.n, self.bs, self.m, self.pool = n, bs, 0, pool
-        self.chunks: list[NDArray[np.float64] | None] = []
+        self.chunks: list[NDArray[np.float64]] = []
         self.halves = [slice(0, n // 2), slice(n // 2, n)]
         self._file = tempfile.TemporaryFile(prefix="covder-lanczos-") if spill else None
         self._buf: NDArray[np.float64] | None = None
-        self._tail: NDArray[np.float64] | None = None  # last block of the spilled chunk
+        self._last: list[NDArray[np.float64]] = []  # spilled: the last two blocks
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.m // CHUNK)
 
     def block(self, j: int) -> NDArray[np.float64]:
-        """Block j, (n, bs), a view (j the current or the previous block)."""
+        """Block j, (n, bs), a view (spilled: j one of the last two blocks)."""
+        if self._file is not None:
+            return self._last[j - self.m // self.bs]
         c, o = divmod(j * self.bs, CHUNK)
-        if self.chunks[c] is None:  # the previous block, its chunk on disk
-            return self._tail
         return self.chunks[c][:, o:o + self.bs]
 
     def append(self, Qn: NDArray[np.float64]) -> None:
+        if self._file is not None:
+            Qn = np.asfortranarray(Qn)
+            self._file.seek(8 * self.n * self.m)  # column m of the column-major basis
+            self._file.write(memoryview(Qn.T).cast("B"))  # Qn.T is C-contiguous
+            self._last = self._last[-1:] + [Qn]
+            self.m += self.bs
+            return
         if self.m % CHUNK == 0:
-            if self._file is not None and self.chunks:
-                self._spill_last()
             self.chunks.append(np.empty((self.n, CHUNK), order="F"))
         self.chunks[-1][:, self.m % CHUNK:self.m % CHUNK + self.bs] = Qn
         self.m += self.bs
-
-    def _spill_last(self) -> None:
-        """Write the (full) last chunk to the file, keeping a copy of its last block
-        for the next three-term step."""
-        chunk = self.chunks[-1]
-        self._tail = np.array(chunk[:, CHUNK - self.bs:], order="F")
-        self._file.seek((len(self.chunks) - 1) * chunk.nbytes)
-        self._file.write(memoryview(chunk.T))  # chunk.T is C-contiguous: the F bytes
-        self._file.flush()
-        self.chunks[-1] = None
 
     def close(self) -> None:
         """Drop the file and the buffers (the basis is no longer needed)."""
         if self._file is not None:
             self._file.close()
             self._file = None
-        self.chunks, self._buf, self._tail = [], None, None
+        self.chunks, self._buf, self._last = [], None, []
+
+    def _width(self, c: int) -> int:
+        return min(CHUNK, self.m - CHUNK * c)
 
     def _read(self, c: int, rows: slice | None = None) -> NDArray[np.float64]:
-        """Spilled chunk c (or its ``rows``), (n, CHUNK) or (rows, CHUNK), F-ordered."""
-        fd, nb = self._file.fileno(), 8 * self.n * CHUNK
+        """Spilled chunk c (or its ``rows``), (n, w) or (rows, w), F-ordered."""
+        fd, w = self._file.fileno(), self._width(c)
         if rows is None:
             if self._buf is None:
                 self._buf = np.empty((self.n, CHUNK), order="F")
-            _pread(fd, self._buf.T, c * nb)
-            return self._buf
-        out = np.empty((CHUNK, rows.stop - rows.start))
-        for col in range(CHUNK):
-            _pread(fd, out[col], c * nb + 8 * (col * self.n + rows.start))
+            self._file.flush()
+            _pread(fd, self._buf[:, :w].T, 8 * self.n * CHUNK * c)
+            return self._buf[:, :w]
+        out = np.empty((w, rows.stop - rows.start))
+        for col in range(w):
+            _pread(fd, out[col], 8 * (self.n * (CHUNK * c + col) + rows.start))
         return out.T
 
     def _parts(self):
         """The chunks in order (the last one cut at m), read back if spilled; a
         spilled chunk's array is reused by the next one."""
-        last = self.m - CHUNK * (len(self.chunks) - 1)
-        for c, P in enumerate(self.chunks):
-            P = self._read(c) if P is None else P
-            yield P if c < len(self.chunks) - 1 else P[:, :last]
+        for c in range(self.n_chunks):
+            yield self._read(c) if self._file is not None else self.chunks[c][:, :self._width(c)]
 
     def project_out(self, W: NDArray[np.float64]) -> None:
         """W ← (I − Q Qᵀ) W in place, one classical Gram–Schmidt pass (every
@@ -158,10 +159,9 @@ class KrylovBasis:
         """[lead, Q S], (n, l + c) row-major, formed row block by row block (the two
         halves of the blocks side by side if there is a pool); ``lead`` (n, l) are
         columns placed first (the locked vectors), so no second copy is made."""
-        last = self.m - CHUNK * (len(self.chunks) - 1)
-        if self._file is not None and self.chunks[-1] is not None:
-            self._spill_last()  # the output takes the place of the chunk and buffer
-            self._buf = self._tail = None
+        if self._file is not None:
+            self._file.flush()
+            self._buf, self._last = None, []  # the output takes their place
         nl = 0 if lead is None else lead.shape[1]
         out = np.empty((self.n, nl + S.shape[1]))
         if nl:
@@ -171,9 +171,8 @@ class KrylovBasis:
 
         def rows(bl: list[slice]) -> None:
             for r in bl:
-                cols = [self._read(c, r) if P is None else P[r]
-                        for c, P in enumerate(self.chunks)]
-                cols[-1] = cols[-1][:, :last]
+                cols = [self._read(c, r) if self._file is not None
+                        else self.chunks[c][r, :self._width(c)] for c in range(self.n_chunks)]
                 np.matmul(np.hstack(cols), S, out=out[r, nl:])
 
         _each(self.pool, rows, [blocks[:half], blocks[half:]])
@@ -404,7 +403,8 @@ def block_lanczos(
     sel = ritz.select(count)
     log.debug("slice [%.4g, %.4g): %d Ritz pairs from %d vectors, %d reorthogonalisations",
               a, b, sel.size, m, reorths)
-    if spill:
+    if spill:  # nothing but the basis is needed now: make room for the Ritz vectors
+        del W, Qn, qr
         f.release()
     try:
         return f.c + 1.0 / ritz.th[sel], Q.combine(ritz.S[:, sel], locked)

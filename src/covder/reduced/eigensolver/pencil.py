@@ -4,6 +4,7 @@ count ν(c) = #{λ < c} that Sylvester's law of inertia reads off the pivots."""
 
 from __future__ import annotations
 
+import ctypes
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -112,8 +113,14 @@ class Factor:
         pencil.factor_nnz = int(lu.nnz)
 
     def release(self) -> None:
-        """Free the factor (its memory); :meth:`refactor` makes it again."""
+        """Free the factor (its memory); :meth:`refactor` makes it again. SuperLU
+        allocates its factor in many pieces, which the C allocator keeps for reuse
+        unless asked to return them (measured at 327,680 unknowns: 150 MiB kept)."""
         self.lu = None
+        try:
+            ctypes.CDLL("libc.so.6").malloc_trim(0)
+        except (OSError, AttributeError):  # not glibc: nothing to trim
+            pass
 
     def refactor(self) -> Factor:
         """This factor, factorised again at its (accepted) shift if released."""
