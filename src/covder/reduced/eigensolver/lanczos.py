@@ -140,15 +140,14 @@ class KrylovBasis:
             yield self._read(c) if self._file is not None else self.chunks[c][:, :self._width(c)]
 
     def project_out(self, W: NDArray[np.float64]) -> None:
-        """W ← (I − Q Qᵀ) W in place, one classical Gram–Schmidt pass (every
-        coefficient from the same W): Qᵀ W summed over the two row halves, then each
-        half updated."""
-        coeffs = []
+        """W ← (I − Q Qᵀ) W in place, one block modified Gram–Schmidt pass: chunk by
+        chunk, C = Pᵀ W summed over the two row halves, then each half updated, so
+        each chunk is read once (from disk, when spilled) and the later chunks'
+        coefficients see the earlier ones removed."""
         for P in self._parts():
             C0, C1 = _each(self.pool, lambda r, P=P: P[r].T @ W[r], self.halves)
-            coeffs.append(C0 + C1)
+            C = C0 + C1
 
-        for P, C in zip(self._parts(), coeffs, strict=True):
             def update(r: slice, P=P, C=C) -> None:
                 W[r] -= _fmul(P[r], C)
 
@@ -222,8 +221,9 @@ def _three_term(f: Factor, Q: KrylovBasis, j: int, B_prev: NDArray | None,
 
 def _reorthogonalize(W: NDArray[np.float64], Q: KrylovBasis,
                      locked: NDArray[np.float64]) -> None:
-    """Full reorthogonalisation of the new block (in place): the components it
-    removes are about √ε, so one pass suffices unless W lost most of its norm."""
+    """Full reorthogonalisation of the new block (in place, block modified
+    Gram–Schmidt): the components it removes are about √ε, so one pass suffices
+    unless W lost most of its norm."""
     norm0 = np.linalg.norm(W, axis=0)
     for _ in range(2):
         Q.project_out(W)
