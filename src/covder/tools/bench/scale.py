@@ -8,6 +8,7 @@ from __future__ import annotations
 import logging
 import re
 import sys
+import time
 from collections.abc import Iterable
 
 import numpy as np
@@ -71,6 +72,7 @@ def _w_scale(level: int, kind: str, size: int) -> dict:
     logger = logging.getLogger("covder.reduced.eigensolver.slicing")
     logger.addHandler(split)
     logger.setLevel(logging.INFO)
+    cpu0 = time.process_time()
     try:
         if kind == "scalar":
             m = measure(lambda: ScalarBasis(mesh, size), keep=True, repeat=False)
@@ -79,11 +81,13 @@ def _w_scale(level: int, kind: str, size: int) -> dict:
                         repeat=False)
     finally:
         logger.removeHandler(split)
+    cpu = time.process_time() - cpu0
     basis = m.result
     m.result = None
     returned = (basis.functions.nbytes if kind == "scalar" else basis.fields.nbytes)
     plan, slices, rr = np.sum(split.parts, axis=0) if split.parts else (NAN,) * 3
-    return {"faces": mesh.n_faces, "m": m, "returned": returned, "held": held_bytes(basis),
+    return {"faces": mesh.n_faces, "m": m, "cpu_s": cpu, "returned": returned,
+            "held": held_bytes(basis),
             "plan_s": plan, "slices_s": slices, "rayleigh_ritz_s": rr,
             "spilled": split.spilled}
 
@@ -119,7 +123,8 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
             if not r:
                 continue
             m = r["m"]
-            extra = {"returned_mb": r["returned"] / 2**20, "held_mb": r["held"] / 2**20,
+            extra = {"cpu_s": r["cpu_s"], "returned_mb": r["returned"] / 2**20,
+                     "held_mb": r["held"] / 2**20,
                      "peak_over_returned": m.peak_mb * 2**20 / r["returned"],
                      "plan_s": r["plan_s"], "slices_s": r["slices_s"],
                      "rayleigh_ritz_s": r["rayleigh_ritz_s"], "spilled": r["spilled"]}
@@ -127,7 +132,7 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
                      f"[returns {extra['returned_mb']:.0f} MiB, peak/returned "
                      f"{extra['peak_over_returned']:.2f}]")
             rows.append(basis_row(task, L, r["faces"], size, m, **extra))
-    cols = ["task", "level", "faces", "size", "seconds", "peak_mb", "returned_mb", "held_mb",
-            "peak_over_returned", "plan_s", "slices_s", "rayleigh_ritz_s", "spilled",
+    cols = ["task", "level", "faces", "size", "seconds", "cpu_s", "peak_mb", "returned_mb",
+            "held_mb", "peak_over_returned", "plan_s", "slices_s", "rayleigh_ritz_s", "spilled",
             "loadavg"]
     return pd.DataFrame(rows).reindex(columns=cols)
