@@ -118,6 +118,13 @@ def test_scale_table():
     parts = df[["plan_s", "slices_s", "rayleigh_ritz_s"]]
     assert (parts > 0).all().all() and (parts.sum(axis=1) <= df["seconds"]).all()
     assert not df["spilled"].any()  # 1,280 faces fit the workspace budget
+    from covder.reduced.eigensolver import memory
+    from covder.tools.bench.scale import icosphere_sizes
+
+    mesh = icosphere_sizes(3)
+    assert sb["estimate_mb"] * 2**20 == pytest.approx(memory.scalar_basis_bytes(mesh, 20))
+    assert vb["estimate_mb"] * 2**20 == pytest.approx(memory.vector_basis_bytes(mesh, 30))
+    assert (df["cpu_s"] > 0).all()
 
 
 @needs_lagrange

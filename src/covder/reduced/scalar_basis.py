@@ -18,6 +18,7 @@ from covder.core import dec
 from covder.core.mesh import Mesh
 from covder.reduced.components import component_eigenpairs
 from covder.reduced.eigensolver import EigenJob
+from covder.reduced.eigensolver.memory import check_memory
 
 # the public module's logger: callers (make bench) listen to covder.reduced.basis
 log = logging.getLogger("covder.reduced.basis")
@@ -31,8 +32,33 @@ SCALAR_BOUNDARIES = ("neumann", "dirichlet")
 
 def resolve_construction(mesh: Mesh, construction: str = "auto", dual: str = "auto") -> str:
     """The concrete construction (``"hodge"`` or ``"p1"``) that ``construction`` stands
-    for on ``mesh`` (basis docstring): ``"auto"`` is ``"hodge"`` when ``dual`` is
-    explicit or the circumcentric dual is positive, else ``"p1"``."""
+    for on ``mesh`` (basis docstring).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    construction : "auto", "hodge" or "p1"
+        ``"auto"`` is ``"hodge"`` when ``dual`` is explicit or the circumcentric dual
+        is positive, else ``"p1"``; always ``"p1"`` on an open mesh.
+    dual : str
+        ``"auto"``, ``"circumcentric"`` or ``"barycentric"``.
+
+    Returns
+    -------
+    str
+        ``"hodge"`` or ``"p1"``.
+
+    Raises
+    ------
+    ValueError
+        On an unknown construction, or ``"hodge"`` on an open mesh.
+
+    Examples
+    --------
+    >>> from covder.shapes import icosphere, jittered_sphere
+    >>> resolve_construction(icosphere(2)), resolve_construction(jittered_sphere(2))
+    ('hodge', 'p1')
+    """
     if construction not in CONSTRUCTIONS:
         raise ValueError(f"construction must be one of {CONSTRUCTIONS}; got {construction!r}")
     if not mesh.closed:
@@ -88,14 +114,51 @@ def check_boundary(mesh: Mesh, boundary: str, allowed: tuple[str, ...], default:
 
 
 class ScalarBasis:
-    """``size`` smooth face functions: the first eigenfunctions of the 2-form Hodge
-    Laplacian (``construction="hodge"``), or the face averages of the first P1
-    eigenfunctions, area-orthonormalised (``"p1"``); ``"auto"`` picks by the mesh
-    (basis docstring).
+    """``size`` smooth face functions orthonormal in the area-weighted inner product
+    (Section 5.1).
 
-    ``solver`` picks the eigensolver (:data:`covder.eigensolver.SOLVERS`: ``"auto"``
-    is spectrum-slicing block Lanczos, ``"arpack"`` the textbook ``eigsh`` call);
-    the result is the same to the solver tolerance.
+    The first eigenfunctions of the 2-form Hodge Laplacian ``⋆2 d1 ⋆1⁻¹ d1ᵀ``
+    (``construction="hodge"``), or the face averages of the first P1 eigenfunctions,
+    area-orthonormalised (``"p1"``); ``"auto"`` picks by the mesh (basis docstring).
+    Before any work the basis estimates its peak memory
+    (:func:`covder.reduced.eigensolver.memory.scalar_basis_bytes`) and refuses a
+    size the machine cannot hold.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    size : int
+        N_f, the number of functions (at most the faces; for ``"p1"`` the vertices).
+    dual : "auto", "circumcentric" or "barycentric"
+        The Hodge stars' dual (see :mod:`covder.dec`).
+    construction : "auto", "hodge" or "p1"
+    boundary : "neumann" or "dirichlet"
+        The condition on an open surface (closed: ``"neumann"``, none applies).
+    solver : str
+        The eigensolver (:data:`covder.eigensolver.SOLVERS`: ``"auto"`` is
+        spectrum-slicing block Lanczos, ``"arpack"`` the textbook ``eigsh`` call);
+        the result is the same to the solver tolerance.
+
+    Raises
+    ------
+    ValueError
+        On a size out of range, an unknown construction or boundary, or a boundary
+        condition on a closed mesh.
+    BasisMemoryError
+        (a ``MemoryError``) where the estimated peak exceeds the memory available:
+        the message gives the estimate and the largest size that fits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> basis = ScalarBasis(mesh, 10)
+    >>> basis.functions.shape, basis.construction, basis.eigenvalues[1:4].round(2)
+    ((320, 10), 'hodge', array([2.05, 2.05, 2.05]))
+    >>> a = mesh.face_areas
+    >>> np.allclose(basis.functions.T @ (a[:, None] * basis.functions), np.eye(10))
+    True
 
     Attributes
     ----------
@@ -149,6 +212,7 @@ class ScalarBasis:
         self.vertex_eigenvectors: NDArray | None = None
         self.cholesky: NDArray | None = None
         if _data is None:
+            check_memory("scalar", mesh, self.size, construction=self.construction)
             t = time.perf_counter()
             if self.construction == "hodge":
                 K, M = dec.laplacian2_pencil(mesh, self.dual)
@@ -194,25 +258,97 @@ class ScalarBasis:
 
     def vertex_function(self, c: NDArray[np.float64]) -> NDArray[np.float64]:
         """``"p1"``: the P1 (vertex) function(s) of coefficients, ``vertex_functions @
-        c`` without forming ``vertex_functions``: (size,) -> (n,), (size, k) -> (n, k)."""
+        c`` without forming ``vertex_functions``.
+
+        Parameters
+        ----------
+        c : (size,) or (size, k) float64
+
+        Returns
+        -------
+        (n,) or (n, k) float64
+            Vertex values.
+
+        Raises
+        ------
+        ValueError
+            On a ``"hodge"`` basis (it has no vertex functions).
+
+        Examples
+        --------
+        >>> from covder.shapes import jittered_sphere
+        >>> basis = ScalarBasis(jittered_sphere(2), 6)
+        >>> basis.construction, basis.vertex_function(np.ones(6)).shape
+        ('p1', (162,))
+        """
         if self.vertex_eigenvectors is None:
             raise ValueError("vertex_function needs a P1 basis (construction='p1'); this "
                              f"one is {self.construction!r}")
         return self.vertex_eigenvectors @ sla.solve_triangular(self.cholesky.T, c, lower=False)
 
     def coefficients(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Coefficients ``Φᵀ diag(area) f`` of face function(s) f: (m,) -> (size,),
-        (m, c) -> (size, c)."""
+        """Coefficients ``Φᵀ diag(area) f`` of face function(s) f.
+
+        Parameters
+        ----------
+        f : (m,) or (m, c) float64
+            Face values.
+
+        Returns
+        -------
+        (size,) or (size, c) float64
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = ScalarBasis(icosphere(2), 10)
+        >>> bool(np.allclose(basis.coefficients(basis.functions[:, 3]), np.eye(10)[3]))
+        True
+        """
         a = self.mesh.face_areas
         f = np.asarray(f, dtype=np.float64)
         return self.functions.T @ (a[:, None] * f if f.ndim == 2 else a * f)
 
     def function(self, c: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Face function(s) from coefficients: (size,) -> (m,), (size, c) -> (m, c)."""
+        """Face function(s) from coefficients, ``Φ c``.
+
+        Parameters
+        ----------
+        c : (size,) or (size, k) float64
+
+        Returns
+        -------
+        (m,) or (m, k) float64
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> ScalarBasis(icosphere(2), 10).function(np.ones(10)).shape
+        (320,)
+        """
         return self.functions @ c
 
     def project(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Area-orthogonal projection Π f onto the span; works column-wise on (m, c)."""
+        """Area-orthogonal projection Π f onto the span; column-wise on (m, c).
+
+        Parameters
+        ----------
+        f : (m,) or (m, c) float64
+
+        Returns
+        -------
+        (m,) or (m, c) float64
+            ``Φ Φᵀ diag(area) f``.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(2)
+        >>> basis = ScalarBasis(mesh, 4)  # the constant and x, y, z
+        >>> x = mesh.barycenters[:, 0]
+        >>> float(np.abs(basis.project(x) - x).max() / np.abs(x).max()) < 0.05
+        True
+        """
         return self.function(self.coefficients(f))
 
     def _state(self, size: int) -> dict:
@@ -227,13 +363,51 @@ class ScalarBasis:
         return out
 
     def truncated(self, size: int) -> ScalarBasis:
-        """The leading ``size`` functions (no recomputation)."""
+        """The leading ``size`` functions (no recomputation).
+
+        Parameters
+        ----------
+        size : int
+            At most :attr:`size`.
+
+        Returns
+        -------
+        ScalarBasis
+
+        Raises
+        ------
+        ValueError
+            If ``size`` exceeds this basis's.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> ScalarBasis(icosphere(2), 10).truncated(4).functions.shape
+        (320, 4)
+        """
         if size > self.size:
             raise ValueError(f"cannot truncate a {self.size}-function basis to {size}")
         return ScalarBasis(self.mesh, size, self.dual if self.mesh.closed else "auto",
                            _data=self._state(size))
 
     def save(self, path: str | os.PathLike) -> None:
+        """Write the basis to ``path`` (an uncompressed ``.npz``, atomically).
+
+        Parameters
+        ----------
+        path : str or PathLike
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(2)
+        >>> basis = ScalarBasis(mesh, 6)
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "scalar.npz"
+        >>> basis.save(path)
+        >>> np.array_equal(ScalarBasis.load(mesh, path).functions, basis.functions)
+        True
+        """
         from covder.core.io import save_npz
 
         state = self._state(self.size)
@@ -247,6 +421,26 @@ class ScalarBasis:
 
     @classmethod
     def load(cls, mesh: Mesh, path: str | os.PathLike) -> ScalarBasis:
+        """A basis written by :meth:`save`, on the mesh it was built for.
+
+        Parameters
+        ----------
+        mesh : Mesh
+        path : str or PathLike
+
+        Returns
+        -------
+        ScalarBasis
+
+        Raises
+        ------
+        ValueError
+            If the file's basis is for another number of faces.
+
+        Examples
+        --------
+        See :meth:`save`.
+        """
         from covder.core.io import load_npz
 
         z = load_npz(path)
@@ -274,7 +468,25 @@ def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDA
 
 
 def as_scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:
-    """An integer N_f as a ScalarBasis built once (a ScalarBasis or None passes)."""
+    """An integer N_f as a ScalarBasis built once (a ScalarBasis or None passes).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    n_scalar : int, ScalarBasis or None
+
+    Returns
+    -------
+    ScalarBasis or None
+
+    Examples
+    --------
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> basis = as_scalar_basis(mesh, 10)
+    >>> basis.size, as_scalar_basis(mesh, basis) is basis, as_scalar_basis(mesh, None)
+    (10, True, None)
+    """
     if n_scalar is None or isinstance(n_scalar, ScalarBasis):
         return n_scalar
     return ScalarBasis(mesh, int(n_scalar))

@@ -17,6 +17,7 @@ from covder.core import dec
 from covder.core.mesh import Mesh
 from covder.reduced.components import component_eigenpairs
 from covder.reduced.eigensolver import CLUSTER_RTOL, EigenJob
+from covder.reduced.eigensolver.memory import check_memory
 from covder.reduced.forms import (
     COEXACT,
     EXACT,
@@ -70,6 +71,29 @@ class VectorBasis:
         The eigensolver (see :class:`ScalarBasis`).
     construction : "auto", "hodge" or "p1"
         The default scalar basis is built with the same construction.
+    boundary : "tangential" or "normal"
+        The condition on an open surface (closed: ``"tangential"``, none applies).
+
+    Raises
+    ------
+    ValueError
+        On a size or ``n_scalar`` out of range, an unknown construction or boundary,
+        or a boundary condition on a closed mesh.
+    BasisMemoryError
+        (a ``MemoryError``) where the estimated peak memory
+        (:func:`covder.reduced.eigensolver.memory.vector_basis_bytes`) exceeds the
+        memory available, before any work: the message gives the estimate and the
+        largest size that fits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.shapes import icosphere
+    >>> basis = VectorBasis(icosphere(2), 20, n_scalar=None)
+    >>> basis.fields.shape, basis.construction, basis.kinds[:6]
+    ((20, 320, 3), 'hodge', array([0, 0, 0, 1, 1, 1]))
+    >>> basis.eigenvalues[:3].round(2), np.allclose(basis.gram(), np.eye(20))
+    (array([2., 2., 2.]), True)
 
     Attributes
     ----------
@@ -131,6 +155,7 @@ class VectorBasis:
         self._scalar = scalar
         self.solver = solver
         if _data is None:
+            check_memory("vector", mesh, self.size, construction=self.construction)
             _data = (self._compute_hodge() if self.construction == "hodge"
                      else self._compute_p1() if mesh.closed else self._compute_p1_open())
         self.eigenvalues = np.asarray(_data["eigenvalues"], dtype=np.float64)
@@ -161,9 +186,34 @@ class VectorBasis:
         cls, mesh: Mesh, fields: NDArray[np.float64], *, scalar: ScalarBasis | None = None,
         eigenvalues: NDArray[np.float64] | None = None, kinds: NDArray | None = None,
     ) -> VectorBasis:
-        """A basis of given fields (k, m, 3), assumed L²-orthonormal (``gram()``
-        checks it), with ``scalar`` for the reduced operators (None: full
-        resolution); eigenvalues and kinds default to NaN and -1."""
+        """A basis of given fields, assumed L²-orthonormal (``gram()`` checks it).
+
+        Parameters
+        ----------
+        mesh : Mesh
+        fields : (k, m, 3) float64
+            Tangent face fields.
+        scalar : ScalarBasis, optional
+            For the reduced operators (None: full resolution).
+        eigenvalues : (k,) float64, optional
+            Default NaN.
+        kinds : (k,) int, optional
+            Default -1 (unknown).
+
+        Returns
+        -------
+        VectorBasis
+            ``construction == "fields"``.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(2)
+        >>> hodge = VectorBasis(mesh, 6, n_scalar=None)
+        >>> basis = VectorBasis.from_fields(mesh, hodge.fields)
+        >>> basis.construction, basis.size, bool(np.allclose(basis.gram(), np.eye(6)))
+        ('fields', 6, True)
+        """
         fields = np.asarray(fields, dtype=np.float64)
         k = fields.shape[0]
         return cls(mesh, k, None if scalar is None else scalar.size, scalar=scalar,
@@ -376,7 +426,30 @@ class VectorBasis:
 
     def with_scalar(self, scalar: ScalarBasis | None) -> VectorBasis:
         """The same fields with another scalar basis for the reduced derivative
-        (``None``: full resolution); nothing is recomputed."""
+        (``None``: full resolution); nothing is recomputed.
+
+        Parameters
+        ----------
+        scalar : ScalarBasis or None
+            On the same mesh.
+
+        Returns
+        -------
+        VectorBasis
+
+        Raises
+        ------
+        ValueError
+            If the scalar basis is on a mesh of another size.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(2)
+        >>> basis = VectorBasis(mesh, 6, n_scalar=None)
+        >>> basis.with_scalar(ScalarBasis(mesh, 10)).n_scalar
+        10
+        """
         if scalar is not None and scalar.mesh.n_faces != self.mesh.n_faces:
             raise ValueError(f"the scalar basis has {scalar.mesh.n_faces} faces, the vector "
                              f"basis {self.mesh.n_faces}")
@@ -385,23 +458,92 @@ class VectorBasis:
                            _data=self._state(self.size))
 
     def coefficients(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Coefficients ``a_i = ∫⟨V, Ψ_i⟩`` of an (m, 3) field (its L² projection)."""
+        """Coefficients ``a_i = ∫⟨V, Ψ_i⟩`` of a face field (its L² projection).
+
+        Parameters
+        ----------
+        V : (m, 3) float64
+
+        Returns
+        -------
+        (size,) float64
+
+        Raises
+        ------
+        ValueError
+            If V is not an (m, 3) finite array.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None)
+        >>> bool(np.allclose(basis.coefficients(basis.fields[2]), np.eye(6)[2]))
+        True
+        """
         V = self.mesh.check_face_field(V, "V")
         return np.einsum("kfc,fc->k", self.fields, self.mesh.face_areas[:, None] * V)
 
     def field(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The field ``Σ a_i Ψ_i`` (m, 3) of a coefficient vector (size,)."""
+        """The field ``Σ a_i Ψ_i`` of a coefficient vector.
+
+        Parameters
+        ----------
+        a : (size,) float64
+
+        Returns
+        -------
+        (m, 3) float64
+
+        Raises
+        ------
+        ValueError
+            If ``a`` is not of shape (size,).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None)
+        >>> basis.field(np.eye(6)[0]).shape
+        (320, 3)
+        """
         a = np.asarray(a, dtype=np.float64)
         if a.shape != (self.size,):
             raise ValueError(f"coefficients must have shape ({self.size},); got {a.shape}")
         return np.einsum("k,kfc->fc", a, self.fields)
 
     def project(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
-        """L² projection of a face field onto the span of the basis."""
+        """L² projection of a face field onto the span of the basis.
+
+        Parameters
+        ----------
+        V : (m, 3) float64
+
+        Returns
+        -------
+        (m, 3) float64
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None)
+        >>> bool(np.allclose(basis.project(basis.fields[4]), basis.fields[4]))
+        True
+        """
         return self.field(self.coefficients(V))
 
     def gram(self) -> NDArray[np.float64]:
-        """``∫⟨Ψ_i, Ψ_j⟩`` — the identity to round-off."""
+        """``∫⟨Ψ_i, Ψ_j⟩`` — the identity to round-off.
+
+        Returns
+        -------
+        (size, size) float64
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> bool(np.allclose(VectorBasis(icosphere(2), 6, n_scalar=None).gram(), np.eye(6)))
+        True
+        """
         F = self.fields.reshape(self.size, -1)
         return (F * np.repeat(self.mesh.face_areas, 3)[None]) @ F.T
 
@@ -419,7 +561,28 @@ class VectorBasis:
         return self._component_coeffs
 
     def truncated(self, size: int) -> VectorBasis:
-        """The leading ``size`` fields (no recomputation; spans are nested)."""
+        """The leading ``size`` fields (no recomputation; spans are nested).
+
+        Parameters
+        ----------
+        size : int
+            At most :attr:`size`.
+
+        Returns
+        -------
+        VectorBasis
+
+        Raises
+        ------
+        ValueError
+            If ``size`` exceeds this basis's.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> VectorBasis(icosphere(2), 8, n_scalar=None).truncated(3).fields.shape
+        (3, 320, 3)
+        """
         if size > self.size:
             raise ValueError(f"cannot truncate a {self.size}-field basis to {size}")
         return VectorBasis(self.mesh, size, self.n_scalar, self.dual, scalar=self._scalar,
@@ -429,7 +592,23 @@ class VectorBasis:
     def save(self, path: str | os.PathLike) -> None:
         """Save to an ``.npz``: the 1-forms ("hodge"), the P1 potentials and harmonic
         fields ("p1") or the fields themselves ("fields"); the fields of the first two
-        are rebuilt on load (cheap sharps / gradients)."""
+        are rebuilt on load (cheap sharps / gradients).
+
+        Parameters
+        ----------
+        path : str or PathLike
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> from covder.shapes import icosphere
+        >>> mesh = icosphere(2)
+        >>> basis = VectorBasis(mesh, 6, n_scalar=None)
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "vector.npz"
+        >>> basis.save(path)
+        >>> bool(np.allclose(VectorBasis.load(mesh, path).fields, basis.fields))
+        True
+        """
         from covder.core.io import save_npz
 
         state = self._state(self.size)
@@ -446,8 +625,28 @@ class VectorBasis:
     def load(
         cls, mesh: Mesh, path: str | os.PathLike, scalar: ScalarBasis | None = None
     ) -> VectorBasis:
-        """Load a saved basis for ``mesh``; ``scalar`` (optional) supplies the saved
-        ScalarBasis so it is not recomputed."""
+        """Load a basis written by :meth:`save` for ``mesh``.
+
+        Parameters
+        ----------
+        mesh : Mesh
+        path : str or PathLike
+        scalar : ScalarBasis, optional
+            Supplies the saved ScalarBasis so it is not recomputed.
+
+        Returns
+        -------
+        VectorBasis
+
+        Raises
+        ------
+        ValueError
+            If the file is for another number of faces, or ``scalar`` is too small.
+
+        Examples
+        --------
+        See :meth:`save`.
+        """
         from covder.core.io import load_npz
 
         z = load_npz(path)
@@ -512,8 +711,28 @@ def _exact_coexact_forms(mesh: Mesh, dual: str, vertex: tuple[NDArray, NDArray],
 
 
 def check_vector_basis(basis: VectorBasis) -> VectorBasis:
-    """``basis`` itself if it is a :class:`VectorBasis`; a ``ValueError`` naming its type
-    otherwise."""
+    """``basis`` itself if it is a :class:`VectorBasis`.
+
+    Parameters
+    ----------
+    basis : object
+
+    Returns
+    -------
+    VectorBasis
+
+    Raises
+    ------
+    ValueError
+        Naming the type, for anything else.
+
+    Examples
+    --------
+    >>> from covder.shapes import icosphere
+    >>> basis = VectorBasis(icosphere(1), 4, n_scalar=None)
+    >>> check_vector_basis(basis) is basis
+    True
+    """
     if not isinstance(basis, VectorBasis):
         raise ValueError(f"basis must be a covder.VectorBasis; got {type(basis).__name__}")
     return basis

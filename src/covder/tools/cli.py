@@ -75,6 +75,22 @@ def _print_components(mesh) -> None:
               f"{rest[0].n_faces} faces)")
 
 
+def _print_memory(mesh, construction: str) -> None:
+    from covder.reduced.eigensolver import memory
+    from covder.reduced.scalar_basis import DEFAULT_N_SCALAR
+
+    have = memory.available_bytes()
+    parts = []
+    for name, kind, size in (("ScalarBasis", "scalar", DEFAULT_N_SCALAR),
+                             ("VectorBasis", "vector", 300)):
+        est = (memory.scalar_basis_bytes if kind == "scalar"
+               else memory.vector_basis_bytes)(mesh, size, construction)
+        parts.append(f"{name}({size}) {est / 2**30:.2f} GiB" if est >= 2**30
+                     else f"{name}({size}) {est / 2**20:.0f} MiB")
+    print(f"  memory estimate (peak above the mesh): {', '.join(parts)}; "
+          f"{have / 2**30:.1f} GiB available")
+
+
 def _check(args: argparse.Namespace) -> int:
     from covder.core import dec
     from covder.core.validation import coincident_vertices
@@ -122,6 +138,7 @@ def _check(args: argparse.Namespace) -> int:
               "this mesh, which represents smooth fields badly (transport errors 25-60x "
               "the icosphere's on such spheres); the P1 bases keep icosphere accuracy. "
               "construction='hodge' asks for the paper's bases anyway.")
+    _print_memory(mesh, construction)
     if q["max_angle_deg"] > WARN_MAX_ANGLE:
         print(f"  warning: angles up to {q['max_angle_deg']:.1f}° (> {WARN_MAX_ANGLE:.0f}°): "
               "face gradients of such slivers are inaccurate whatever the basis; "

@@ -129,14 +129,55 @@ def smallest_eigenpairs(
     tol: float | None = None,
     solver: str = "auto",
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The ``k`` smallest eigenpairs of the symmetric pencil ``K x = λ M x`` (K PSD, M
-    SPD diagonal): eigenvalues (k,) nondecreasing and eigenvectors (n, k),
-    ``Xᵀ M X = I``, clusters canonicalised and signs fixed (module docstring).
+    """The ``k`` smallest eigenpairs of the symmetric pencil ``K x = λ M x``.
 
-    ``scale`` is a typical eigenvalue magnitude (e.g. 1 / area); ``points`` (n, 3)
-    the positions of the unknowns for the probes. ``tol`` bounds the relative
-    residual of each eigenpair of the shift-inverted operator (None: TOL_LANCZOS for
-    the default solver, TOL_ARPACK for ARPACK). ``solver`` is one of :data:`SOLVERS`.
+    K is positive semidefinite (a DEC or cotan stiffness), M diagonal positive (a
+    lumped mass); the eigenpairs are M-orthonormal, ordered, with degenerate clusters
+    canonicalised and signs fixed (module docstring, *Determinism*).
+
+    Parameters
+    ----------
+    K, M : (n, n) sparse
+        Stiffness and diagonal mass.
+    k : int
+        How many eigenpairs, 1 ≤ k ≤ n.
+    scale : float
+        A typical eigenvalue magnitude (1 / area for the surface Laplacians, units
+        1 / length²): it sets the shift below the spectrum.
+    points : (n, 3) float64, optional
+        Positions of the unknowns, for the canonicalising probes.
+    tol : float, optional
+        Relative residual of each eigenpair of the shift-inverted operator (None:
+        :data:`TOL_LANCZOS` for the default solver, :data:`TOL_ARPACK` for ARPACK).
+    solver : str
+        One of :data:`SOLVERS`.
+
+    Returns
+    -------
+    eigenvalues : (k,) float64
+        Nondecreasing, units those of K / M.
+    eigenvectors : (n, k) float64
+        ``Xᵀ M X = I``.
+
+    Raises
+    ------
+    ValueError
+        On an unknown solver, K and M of different shapes, k out of range, or M not
+        diagonal positive.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from covder.core import dec
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> K, M = dec.laplacian2_pencil(mesh, "circumcentric")
+    >>> w, X = smallest_eigenpairs(K, M, 9, scale=1 / mesh.total_area,
+    ...                            points=mesh.barycenters)
+    >>> X.shape, bool(abs(w[0]) < 1e-9), w[1:].round(2)
+    ((320, 9), True, array([2.05, 2.05, 2.05, 6.09, 6.09, 6.09, 6.09, 6.09]))
+    >>> np.allclose(X.T @ M @ X, np.eye(9))
+    True
     """
     return smallest_eigenpairs_many([EigenJob(K, M, k, scale, points)], tol=tol,
                                     solver=solver)[0]
@@ -145,8 +186,39 @@ def smallest_eigenpairs(
 def smallest_eigenpairs_many(
     jobs: list[EigenJob], *, tol: float | None = None, solver: str = "auto"
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
-    """:func:`smallest_eigenpairs` for several pencils at once, sharing one pool of
-    worker processes (the vertex and face problems of a VectorBasis)."""
+    """:func:`smallest_eigenpairs` for several pencils at once (the vertex and face
+    problems of a VectorBasis), sharing the solver's threads.
+
+    Parameters
+    ----------
+    jobs : list of EigenJob
+        The pencils and how many eigenpairs of each.
+    tol, solver
+        As for :func:`smallest_eigenpairs`.
+
+    Returns
+    -------
+    list of (eigenvalues, eigenvectors)
+        One pair per job, in order: (k,) and (n, k) float64.
+
+    Raises
+    ------
+    ValueError
+        As :func:`smallest_eigenpairs`, for any job.
+
+    Examples
+    --------
+    >>> from covder.core import dec
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> K0, M0 = dec.laplacian0_pencil(mesh, "circumcentric")
+    >>> K2, M2 = dec.laplacian2_pencil(mesh, "circumcentric")
+    >>> out = smallest_eigenpairs_many([
+    ...     EigenJob(K0, M0, 4, 1 / mesh.total_area, mesh.vertices),
+    ...     EigenJob(K2, M2, 4, 1 / mesh.total_area, mesh.barycenters)])
+    >>> [X.shape for _, X in out]
+    [(162, 4), (320, 4)]
+    """
     if solver not in SOLVERS:
         raise ValueError(f"solver must be one of {SOLVERS}; got {solver!r}")
     for job in jobs:

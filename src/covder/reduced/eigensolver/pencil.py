@@ -29,9 +29,31 @@ def splu_symmetric(A: sp.spmatrix) -> spla.SuperLU:
 
 
 def count_eigenvalues_below(K: sp.spmatrix, M: sp.spmatrix, c: float) -> int | None:
-    """Number of eigenvalues of ``K x = λ M x`` below ``c`` by Sylvester's law of
-    inertia (negative pivots of an LDLᵀ factorisation of ``K - c M``); None if the
-    factorisation pivoted off the diagonal, which would void the count."""
+    """Number of eigenvalues of ``K x = λ M x`` below ``c``, by Sylvester's law of
+    inertia: the negative pivots of an LDLᵀ factorisation of ``K − c M``.
+
+    Parameters
+    ----------
+    K, M : (n, n) sparse
+        Symmetric stiffness and diagonal positive mass.
+    c : float
+        The bound, not an eigenvalue (units those of K / M).
+
+    Returns
+    -------
+    int or None
+        The count; None if the factorisation pivoted off the diagonal, which would
+        void it.
+
+    Examples
+    --------
+    >>> from covder.core import dec
+    >>> from covder.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> K, M = dec.laplacian2_pencil(mesh, "circumcentric")
+    >>> count_eigenvalues_below(K, M, 3.0)  # the constant and the three l = 1 modes
+    4
+    """
     lu = splu_symmetric(K - c * M)
     if not np.array_equal(lu.perm_r, lu.perm_c):
         return None

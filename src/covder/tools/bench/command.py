@@ -9,6 +9,7 @@ that ``covder --help`` stays fast; the tasks load when they run.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 import time
@@ -80,6 +81,9 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
                     help="OPENBLAS/OMP/MKL_NUM_THREADS for the workers (default 1: on a "
                          "shared 2-core machine threaded OpenBLAS makes small dense "
                          "LAPACK calls up to ~50x slower; 0 = inherit the environment)")
+    ap.add_argument("--scale-levels", type=int, nargs="+", metavar="L",
+                    help="icosphere levels of the scale task (default: 8, the "
+                         "1,310,720-face sphere; 5-8 check the memory model)")
     ap.add_argument("--runner", choices=Runner.MODES, default=None,
                     help="worker processes: fresh per measurement (full default), one "
                          "reused (quick default) or inline")
@@ -169,6 +173,8 @@ def run(args: argparse.Namespace) -> int:
     from covder.tools.bench.report import plot_scaling, write_readme
 
     plan = QUICK if args.quick else FULL
+    if getattr(args, "scale_levels", None):
+        plan = dataclasses.replace(plan, scale_levels=tuple(args.scale_levels))
     if args.blas_threads > 0:  # spawned workers inherit the environment
         for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             os.environ[var] = str(args.blas_threads)

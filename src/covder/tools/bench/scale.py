@@ -10,19 +10,22 @@ import re
 import sys
 import time
 from collections.abc import Iterable
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
 
 from covder.core.resources import measure
+from covder.reduced.eigensolver.memory import (
+    available_bytes,
+    scalar_basis_bytes,
+    vector_basis_bytes,
+)
 from covder.tools.bench.bases import basis_row
 from covder.tools.bench.runner import NAN, Runner, progress, safe_run
 
-__all__ = ["bench_scale", "held_bytes", "available_bytes"]
+__all__ = ["bench_scale", "held_bytes", "available_bytes", "icosphere_sizes"]
 
-#: a VectorBasis needs about this many times the bytes it holds at its peak (its
-#: 1-forms and fields, the eigenvectors and the transients of the Whitney Gram)
-VECTOR_PEAK_OVER_HELD = 1.5
 _GIB = 1024.0**3
 
 
@@ -33,16 +36,11 @@ def held_bytes(basis: object) -> int:
                    if isinstance(v, np.ndarray) and k not in ("mesh", "_scalar")))
 
 
-def available_bytes() -> float:
-    """MemAvailable of /proc/meminfo in bytes (inf where there is none)."""
-    try:
-        with open("/proc/meminfo") as fh:
-            for line in fh:
-                if line.startswith("MemAvailable:"):
-                    return 1024.0 * int(line.split()[1])
-    except OSError:
-        pass
-    return float("inf")
+def icosphere_sizes(level: int) -> SimpleNamespace:
+    """The counts of the icosphere of ``level`` (faces, edges, vertices) without
+    building it: what the memory model reads from a mesh."""
+    faces = 20 * 4**level
+    return SimpleNamespace(n_faces=faces, n_edges=3 * faces // 2, n_vertices=faces // 2 + 2)
 
 
 class _Split(logging.Handler):
@@ -85,18 +83,13 @@ def _w_scale(level: int, kind: str, size: int) -> dict:
     basis = m.result
     m.result = None
     returned = (basis.functions.nbytes if kind == "scalar" else basis.fields.nbytes)
+    estimate = (scalar_basis_bytes if kind == "scalar" else vector_basis_bytes)(
+        mesh, size, basis.construction)
     plan, slices, rr = np.sum(split.parts, axis=0) if split.parts else (NAN,) * 3
     return {"faces": mesh.n_faces, "m": m, "cpu_s": cpu, "returned": returned,
-            "held": held_bytes(basis),
+            "held": held_bytes(basis), "estimate": estimate,
             "plan_s": plan, "slices_s": slices, "rayleigh_ritz_s": rr,
             "spilled": split.spilled}
-
-
-def _vector_estimate(level: int, size: int) -> float:
-    """Bytes a VectorBasis(size) holds on the icosphere of ``level``: its fields (F × 3)
-    and 1-forms (E) per field."""
-    faces = 20 * 4**level
-    return 8.0 * size * (3 * faces + 1.5 * faces) * VECTOR_PEAK_OVER_HELD
 
 
 def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int = 300,
@@ -106,15 +99,19 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
     ``peak_mb`` (above the mesh's set-up), ``returned_mb`` (``functions`` /
     ``fields``), ``held_mb`` (every array the basis holds), ``peak_over_returned``,
     the eigensolver's ``plan_s`` / ``slices_s`` / ``rayleigh_ritz_s`` and whether it
-    kept its Lanczos basis and Ritz vectors on disk (``spilled``). A
-    VectorBasis whose estimated peak exceeds the memory available is skipped (a row of
-    NaN, and a line on stderr), not run into the out-of-memory killer."""
+    kept its Lanczos basis and Ritz vectors on disk (``spilled``), the worker's CPU
+    time (``cpu_s``: the load-independent figure on a shared machine) and the memory
+    model's estimate (``estimate_mb``, :mod:`covder.reduced.eigensolver.memory`) with
+    its ratio to the measured peak (``estimate_over_peak``). A basis whose estimated
+    peak exceeds the memory available is skipped (a line on stderr), not run into the
+    out-of-memory killer."""
     runner = runner or Runner()
     rows: list[dict] = []
     for L in levels:
         for kind, size in (("scalar", k_scalar), ("vector", k_vector)):
             task = f"{kind}_basis"
-            need = _vector_estimate(L, size) if kind == "vector" else 0.0
+            need = (scalar_basis_bytes if kind == "scalar" else vector_basis_bytes)(
+                icosphere_sizes(L), size)
             if need > available_bytes():
                 print(f"[bench] {task} level {L} skipped: needs about {need / _GIB:.1f} "
                       f"GiB, {available_bytes() / _GIB:.1f} GiB available", file=sys.stderr)
@@ -125,6 +122,8 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
             m = r["m"]
             extra = {"cpu_s": r["cpu_s"], "returned_mb": r["returned"] / 2**20,
                      "held_mb": r["held"] / 2**20,
+                     "estimate_mb": r["estimate"] / 2**20,
+                     "estimate_over_peak": r["estimate"] / 2**20 / m.peak_mb,
                      "peak_over_returned": m.peak_mb * 2**20 / r["returned"],
                      "plan_s": r["plan_s"], "slices_s": r["slices_s"],
                      "rayleigh_ritz_s": r["rayleigh_ritz_s"], "spilled": r["spilled"]}
@@ -133,6 +132,6 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
                      f"{extra['peak_over_returned']:.2f}]")
             rows.append(basis_row(task, L, r["faces"], size, m, **extra))
     cols = ["task", "level", "faces", "size", "seconds", "cpu_s", "peak_mb", "returned_mb",
-            "held_mb", "peak_over_returned", "plan_s", "slices_s", "rayleigh_ritz_s", "spilled",
-            "loadavg"]
+            "held_mb", "peak_over_returned", "estimate_mb", "estimate_over_peak", "plan_s",
+            "slices_s", "rayleigh_ritz_s", "spilled", "loadavg"]
     return pd.DataFrame(rows).reindex(columns=cols)

@@ -1,0 +1,108 @@
+"""Memory before the work (issue 23, item 5): the bases estimate their peak from the
+mesh's size and N and refuse at once where it exceeds the memory available; the
+estimate agrees with the measured peaks of ``covder bench --tasks scale``."""
+
+import numpy as np
+import pytest
+
+import covder
+from covder.reduced import scalar_basis, vector_basis
+from covder.reduced.basis import ScalarBasis, VectorBasis
+from covder.reduced.eigensolver import memory
+from covder.tools.bench.scale import icosphere_sizes
+from covder.tools.cli import main
+
+MIB = 2**20
+
+
+def _no_work(*args, **kwargs):
+    raise AssertionError("the eigensolver ran although the basis should be refused")
+
+
+@pytest.mark.parametrize("kind", ["scalar", "vector"])
+def test_a_basis_too_large_is_refused_before_any_work(monkeypatch, kind):
+    mesh = covder.shapes.icosphere(3)
+    cls, size, module = ((ScalarBasis, 200, scalar_basis) if kind == "scalar"
+                         else (VectorBasis, 300, vector_basis))
+    estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes
+    need = estimate(mesh, size)
+    have = 0.5 * (need + estimate(mesh, 1))  # more than one field needs, less than N
+    monkeypatch.setattr(memory, "available_bytes", lambda: have)
+    monkeypatch.setattr(module, "component_eigenpairs", _no_work)
+    with pytest.raises(memory.BasisMemoryError) as err:
+        cls(mesh, size, **({} if kind == "scalar" else {"n_scalar": None}))
+    e = err.value
+    assert isinstance(e, MemoryError)
+    assert e.need == pytest.approx(need) and e.available == have
+    # the largest size that fits is named, and is the largest
+    assert 0 < e.fits < size
+    assert estimate(mesh, e.fits) <= have < estimate(mesh, e.fits + 1)
+    msg = str(e)
+    assert f"largest size that fits is {e.fits}" in msg
+    assert f"{need / 2**30:.1f} GiB" in msg and f"{cls.__name__}({size})" in msg
+
+
+def test_no_size_fits_says_so(monkeypatch):
+    monkeypatch.setattr(memory, "available_bytes", lambda: 1.0)
+    with pytest.raises(memory.BasisMemoryError, match="no size fits") as err:
+        ScalarBasis(covder.shapes.icosphere(2), 10)
+    assert err.value.fits == 0
+
+
+def test_a_basis_that_fits_is_built_and_the_environment_overrides(monkeypatch):
+    mesh = covder.shapes.icosphere(2)
+    need = memory.scalar_basis_bytes(mesh, 20)
+    monkeypatch.setenv("COVDER_MEMORY_BYTES", str(1.01 * need))
+    assert memory.available_bytes() == pytest.approx(1.01 * need)
+    assert ScalarBasis(mesh, 20).functions.shape == (mesh.n_faces, 20)
+    monkeypatch.setenv("COVDER_MEMORY_BYTES", str(0.99 * need))
+    with pytest.raises(memory.BasisMemoryError):
+        ScalarBasis(mesh, 20)
+
+
+def test_the_estimate_grows_with_the_size_and_the_mesh_and_switches_to_the_spill():
+    s = [memory.scalar_basis_bytes(icosphere_sizes(L), 200) for L in (5, 6, 7, 8)]
+    assert np.all(np.diff(s) > 0)
+    # at 1.3 M unknowns the solver spills: the estimate is then near the result's bytes
+    result = 8.0 * 20 * 4**8 * 200
+    assert result < s[-1] < 2 * result
+    # a P1 basis also holds its face functions beside the vertex eigensolve
+    rough = covder.shapes.jittered_sphere(3)
+    assert memory.scalar_basis_bytes(rough, 50, "p1") > memory.eigensolve_bytes(
+        rough.n_vertices, 50)
+
+
+def test_covder_check_prints_the_estimate(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "sphere.ply"
+    mesh = covder.shapes.icosphere(3)
+    covder.save_mesh(mesh, path)
+    monkeypatch.setenv("COVDER_MEMORY_BYTES", str(8 * 2**30))
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    est = memory.scalar_basis_bytes(mesh, scalar_basis.DEFAULT_N_SCALAR) / MIB
+    assert f"ScalarBasis({scalar_basis.DEFAULT_N_SCALAR}) {est:.0f} MiB" in out
+    assert "VectorBasis(300)" in out and "8.0 GiB available" in out
+
+
+#: measured rows of ``covder bench --tasks scale --scale-levels 5 6 7 8`` (peak RSS
+#: above the mesh's set-up, MiB; one fresh process each, load 12-23, 2026-12-23,
+#: branch eigen2 at 3168c3e; the level-8 scalar row spilled to disk; the level-8
+#: VectorBasis, estimated at 17.3 GiB, was beyond the measuring session's 16 GiB).
+#: The model's coefficients were fitted to these rows (errors -3 % to +4 %); rerun
+#: the bench to refresh them: its estimate_over_peak column is this check.
+MEASURED = [
+    ("scalar", 5, 200, 212.2),
+    ("scalar", 6, 200, 675.5),
+    ("scalar", 7, 200, 2482.1),
+    ("scalar", 8, 200, 2894.6),
+    ("vector", 5, 300, 533.6),
+    ("vector", 6, 300, 1399.7),
+    ("vector", 7, 300, 4545.2),
+]
+
+
+@pytest.mark.parametrize("kind, level, size, peak_mb", MEASURED)
+def test_the_estimate_is_within_30_percent_of_the_measured_peaks(kind, level, size, peak_mb):
+    estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes
+    ratio = estimate(icosphere_sizes(level), size) / MIB / peak_mb
+    assert 0.7 <= ratio <= 1.3, ratio
