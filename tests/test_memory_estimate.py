@@ -101,8 +101,27 @@ MEASURED = [
 ]
 
 
+#: the P1 constructions on ``covder.shapes.jittered_sphere(level)`` (the same
+#: measurement, one fresh process each; ``construction="auto"`` picks P1 there)
+MEASURED_P1 = [
+    ("scalar", 5, 200, 200.7),
+    ("scalar", 6, 200, 526.6),
+    ("vector", 5, 300, 460.3),
+    ("vector", 6, 300, 1785.7),
+]
+
+
 @pytest.mark.parametrize("kind, level, size, peak_mb", MEASURED)
 def test_the_estimate_is_within_30_percent_of_the_measured_peaks(kind, level, size, peak_mb):
     estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes
     ratio = estimate(icosphere_sizes(level), size) / MIB / peak_mb
+    assert 0.7 <= ratio <= 1.3, ratio
+
+
+@pytest.mark.parametrize("kind, level, size, peak_mb", MEASURED_P1)
+def test_the_p1_estimate_is_within_30_percent_of_the_measured_peaks(kind, level, size,
+                                                                    peak_mb):
+    estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes
+    # the jittered sphere has the icosphere's counts (its vertices are moved only)
+    ratio = estimate(icosphere_sizes(level), size, "p1") / MIB / peak_mb
     assert 0.7 <= ratio <= 1.3, ratio

@@ -19,7 +19,8 @@ from __future__ import annotations
 import math
 import os
 
-__all__ = ["FILL", "BasisMemoryError", "available_bytes", "eigensolve_bytes",
+__all__ = ["FILL", "SOLVER_BASE", "IN_MEMORY_PER_RESULT", "SPILLED_PER_RESULT",
+           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "BasisMemoryError", "available_bytes", "eigensolve_bytes",
            "scalar_basis_bytes", "vector_basis_bytes", "largest_size", "check_memory"]
 
 #: entries of L + U per n log₂ n unknowns of a METIS-ordered SuperLU factor
@@ -41,6 +42,10 @@ SPILLED_PER_RESULT = 1.0
 #: 5-7: 1.29)
 VECTOR_BASE = 265 * 2**20
 VECTOR_PEAK_PER_HELD = 1.29
+#: the same for a P1 VectorBasis, whose gradients, rotated gradients and their
+#: orthonormalised copies are all field-sized (fitted to VectorBasis(300) on the
+#: jittered spheres of levels 5-6: 3.27 and 3.17 times its fields)
+P1_PEAK_PER_HELD = 3.2
 _GIB = 1024.0**3
 
 
@@ -192,9 +197,10 @@ def vector_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
         Bytes: the larger of its eigensolves (``"hodge"``: the vertex and face pencils
         of about ``size / 2 + 13`` pairs each, side by side; ``"p1"``: one P1 pencil)
         and :data:`VECTOR_BASE` plus :data:`VECTOR_PEAK_PER_HELD` times the arrays
-        it holds (fields, F × 3 per field, and for ``"hodge"`` the 1-forms, E per
-        field). A scalar basis built for the reduced operators (``n_scalar``) is
-        built later, on first use, and is not counted.
+        it holds (fields, F × 3 per field, and the 1-forms, E per field; for
+        ``"p1"`` :data:`P1_PEAK_PER_HELD` times its fields). A scalar basis built
+        for the reduced operators (``n_scalar``) is built later, on first use, and
+        is not counted.
 
     Examples
     --------
@@ -206,11 +212,10 @@ def vector_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
     k = size // 2 + 13
     if construction == "p1":
         eig = SOLVER_BASE + eigensolve_bytes(V, k)
-        held = 24.0 * F * size
-    else:
-        results = 8.0 * (V + F) * k
-        eig = SOLVER_BASE + eigensolve_bytes(V, k, results) + eigensolve_bytes(F, k, results)
-        held = 24.0 * F * size + 8.0 * E * size
+        return max(eig, P1_PEAK_PER_HELD * 24.0 * F * size)
+    results = 8.0 * (V + F) * k
+    eig = SOLVER_BASE + eigensolve_bytes(V, k, results) + eigensolve_bytes(F, k, results)
+    held = 24.0 * F * size + 8.0 * E * size
     return max(eig, VECTOR_BASE + VECTOR_PEAK_PER_HELD * held)
 
 
