@@ -21,7 +21,8 @@ import os
 
 __all__ = ["FILL", "SOLVER_BASE", "IN_MEMORY_PER_RESULT", "SPILLED_PER_RESULT",
            "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "BasisMemoryError",
-           "available_bytes", "eigensolve_bytes", "scalar_basis_bytes", "vector_basis_bytes", "largest_size", "check_memory"]
+           "available_bytes", "eigensolve_bytes", "scalar_basis_bytes", "vector_basis_bytes",
+           "largest_size", "check_memory"]
 
 #: entries of L + U per n log₂ n unknowns of a METIS-ordered SuperLU factor
 FILL = 3.1
