@@ -72,7 +72,9 @@ Modules
 inertia), :mod:`~covder.reduced.eigensolver.lanczos` (block Lanczos),
 :mod:`~covder.reduced.eigensolver.slicing` (the slices and their threads),
 :mod:`~covder.reduced.eigensolver.canonical` (*Determinism*, the final Rayleigh–Ritz
-step) and :mod:`~covder.reduced.eigensolver.arpack` (the ARPACK and dense solvers).
+step), :mod:`~covder.reduced.eigensolver.arpack` (the ARPACK and dense solvers) and
+:mod:`~covder.reduced.eigensolver.memory` (the peak-memory model by which the bases
+refuse, before any work, a size the machine cannot hold).
 The tunables (SLICE_SIZE, SHIFT_STEP, …) live in the submodule that reads them.
 """
 
