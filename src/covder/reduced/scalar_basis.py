@@ -437,9 +437,7 @@ class ScalarBasis:
         ValueError
             If the file's basis is for another number of faces.
 
-        Examples
-        --------
-        See :meth:`save`.
+        :meth:`save`'s example loads a basis back.
         """
         from covder.core.io import load_npz
 

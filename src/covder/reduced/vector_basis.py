@@ -643,9 +643,7 @@ class VectorBasis:
         ValueError
             If the file is for another number of faces, or ``scalar`` is too small.
 
-        Examples
-        --------
-        See :meth:`save`.
+        :meth:`save`'s example loads a basis back.
         """
         from covder.core.io import load_npz
 
