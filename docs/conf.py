@@ -92,11 +92,10 @@ html_show_sourcelink = False
 suppress_warnings = ["ref.python"]
 napoleon_use_ivar = True  # an Attributes section as fields, not a second description
 
-# Docstrings that are not valid reStructuredText yet (phase 2 of issue 25 rewrites them
-# in numpy style) are shown preformatted instead of failing the build, and listed in
-# _build/docstrings-preformatted.txt. COVDER_DOCS_STRICT=1 turns the fallback off: every
-# docstring must then be valid RST (the build runs with -W).
-STRICT = os.environ.get("COVDER_DOCS_STRICT") == "1"
+# Every docstring must be valid reStructuredText (the build runs with -W).
+# COVDER_DOCS_STRICT=0 shows an invalid one preformatted instead of failing the build,
+# listed in _build/docstrings-preformatted.txt (to see them all at once while editing).
+STRICT = os.environ.get("COVDER_DOCS_STRICT", "1") != "0"
 PREFORMATTED: dict[str, str] = {}
 _SPHINX_ONLY = ("Unknown interpreted text role", "No role entry", "Unknown directive type",
                 "No directive entry", 'Trying "', "undefined label")

@@ -29,6 +29,8 @@ def test_l2_norm_and_masked_mean_by_hand(two_triangles):
     assert measures.masked_mean(m, values, np.array([True, True])) == pytest.approx(4.0)
     assert measures.masked_mean(m, values, np.array([True, False])) == pytest.approx(2.0)
     assert measures.masked_mean(m, values, np.array([False, True])) == pytest.approx(5.0)
+    with pytest.raises(ValueError, match="selects no face"):  # not a silent NaN
+        measures.masked_mean(m, values, np.array([False, False]))
 
 
 def test_l2_norm_of_a_unit_field_is_the_root_of_the_area(icosphere):

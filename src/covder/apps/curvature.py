@@ -61,11 +61,11 @@ normal by the face normals, which are the surface normal at a point that moves i
 each face with the anisotropy of the curvature (on the torus, across the tube: its
 principal curvature across the rings, cos v / (R + r cos v), then has an error floor
 that does not fall with N_f); the vertices lie on the surface, so the P1 normal has no
-such offset. Measured errors are in README ("Shape operator") and in
+such offset. Measured errors are on the docs' Results page and in
 ``results/tables/curvature_convergence.csv``, where the face-based reduced variant is
 kept as ``covder_face``.
 
-Which variant runs follows the basis (README, Conventions): a Hodge basis gives the
+Which variant runs follows the basis (the docs' Conventions page): a Hodge basis gives the
 face-based one (face normals, the paper's D̃), a P1 basis the P1 one, None the full
 resolution (face normals). The face-based variant in a P1 basis is an ablation
 (:func:`covder.experiments.ablations.face_shape_operator`).
@@ -417,7 +417,7 @@ def shape_operator(
 ) -> ShapeOperator:
     """The discrete shape operator ``S(U) = P_f Π(D_U Π N)`` of a closed mesh, per face.
 
-    It follows the scalar basis's construction (README's discretisation table).
+    It follows the scalar basis's construction (the docs' Discretisations page).
 
     N is the outward unit normal field, ``D_U f = ⟨U, ∇f⟩`` a directional derivative of
     scalar functions: the construction of eq. 10 applied to the three components of N

@@ -424,7 +424,7 @@ class FullResolutionOperator:
     By expm_multiply or Chebyshev; nothing dense of mesh size is formed: the P1
     Galerkin operator on vertex fields, skew-stabilised (an exact isometry, Lemma 4),
     with the corrected inverse mass (module docstring). Second order. It takes no
-    basis, so no construction to follow (README's table, "none").
+    basis, so no construction to follow (the docs' Discretisations page, "none").
 
     Parameters
     ----------

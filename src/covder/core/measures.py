@@ -82,6 +82,11 @@ def masked_mean(mesh: Mesh, values: NDArray, mask: NDArray) -> float:
     float
         ``Σ area values / Σ area`` over the masked faces.
 
+    Raises
+    ------
+    ValueError
+        If the mask selects no face of positive area.
+
     Examples
     --------
     >>> import numpy as np
@@ -95,7 +100,10 @@ def masked_mean(mesh: Mesh, values: NDArray, mask: NDArray) -> float:
     0.52
     """
     a = mesh.face_areas * mask
-    return float(np.sum(a * values) / np.sum(a))
+    total = np.sum(a)
+    if not total > 0:  # 0/0 would be a silent NaN in a table
+        raise ValueError("masked_mean: the mask selects no face of positive area")
+    return float(np.sum(a * values) / total)
 
 
 def wall_flux(mesh: Mesh, U: NDArray[np.float64]) -> float:

@@ -1,8 +1,8 @@
 """The paper's discretisation where a basis would use another one: the ablations some
 experiments compare against, passed explicitly.
 
-The library's operators follow the discretisation their basis records (README,
-Conventions): a P1 basis differentiates its P1 functions exactly, a Hodge basis uses the
+The library's operators follow the discretisation their basis records (the docs'
+Discretisations page): a P1 basis differentiates its P1 functions exactly, a Hodge basis uses the
 paper's face gradient ``∇̃ = ∇ A`` (eq. 9). The functions here apply the paper's
 choices regardless of the basis, so an experiment can measure what the P1 one changes.
 Nothing in the library calls them.

@@ -17,8 +17,8 @@ construction, and ``∇̃_U`` is exactly skew for every divergence-free field of
 fields' components are piecewise constant and the face gradient is the only one.
 
 Matrices act on coefficient columns: ``C[j, i] = ∫⟨R(Ψ_i), Ψ_j⟩`` so that the
-coefficients of R(V) are ``C @ a`` (the paper's ``R_ij`` is ``Cᵀ``; README,
-Conventions).
+coefficients of R(V) are ``C @ a`` (the paper's ``R_ij`` is ``Cᵀ``; the docs'
+Conventions page).
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ __all__ = [
     "DEFAULT_N_SCALAR",
 ]
 
-#: what replaces the removed keywords (their message; README, Conventions)
+#: what replaces the removed keywords (their message; the docs' Discretisations page)
 GRADIENT_REMOVED = ("the gradient follows the basis's construction (basis.construction: "
                     "'p1' differentiates the P1 functions exactly, 'hodge' uses the paper's "
                     "face gradient); the paper's face gradient on a P1 basis is an ablation "
@@ -235,7 +235,7 @@ def nabla_u_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.flo
     for ``V = Σ a_i Ψ_i``; this is the matrix to exponentiate for parallel
     transport (eq. 12; the paper's ``R_ij`` is ``Cᵀ``).
 
-    It follows the basis's construction (``basis.discretisation``, README's table):
+    It follows the basis's construction (``basis.discretisation``, the docs' Discretisations page):
     with a reduced scalar basis Φ (``basis.scalar``) only N_f × N_f work touches the
     mesh: ``C = Σ_c C_cᵀ D̂ C_c`` with ``D̂`` of :func:`reduced_directional_matrix` and
     ``C_c`` the scalar coefficients of the fields' component c (the face projection

@@ -242,7 +242,7 @@ class ScalarBasis:
 
     @property
     def discretisation(self) -> str:
-        """What every operator of this basis follows (README, Conventions): ``"hodge,
+        """What every operator of this basis follows (the docs' Conventions page): ``"hodge,
         <dual> dual"`` (the paper's face gradient, eq. 9) or ``"p1"`` (the exact
         gradient of the P1 functions), with ``", <boundary>"`` on an open mesh."""
         rec = f"hodge, {self.dual} dual" if self.construction == "hodge" else "p1"
@@ -461,7 +461,13 @@ def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDA
     averages' Gram matrix (so every leading subset keeps its span)."""
     F = dec.face_averaging(mesh) @ Xv
     G = F.T @ (mesh.face_areas[:, None] * F)
-    L = np.linalg.cholesky(0.5 * (G + G.T))
+    try:
+        L = np.linalg.cholesky(0.5 * (G + G.T))
+    except np.linalg.LinAlgError:  # a coarse mesh: averaging has a kernel among them
+        raise ValueError(
+            f"the face averages of the first {Xv.shape[1]} P1 eigenfunctions are linearly "
+            f"dependent on this mesh ({mesh.n_vertices} vertices, {mesh.n_faces} faces): "
+            f"ask for fewer functions or refine the mesh") from None
     return sla.solve_triangular(L, F.T, lower=True).T, L
 
 

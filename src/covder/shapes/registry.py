@@ -42,7 +42,7 @@ def _fixed(build: Callable[[], Mesh]) -> Builder:
     return shape
 
 
-#: name -> builder(level, seed=0, **kwargs). Scans ignore level and seed.
+#: name -> ``builder(level, seed=0, **kwargs)``. Scans ignore level and seed.
 SHAPES: dict[str, Builder] = {
     "sphere": _levelled(gen.icosphere),
     "icosphere": _levelled(gen.icosphere),

@@ -200,7 +200,7 @@ def render_tables_html(tables: Iterable[str | os.PathLike], out: str | os.PathLi
     for p in paths:
         df = pd.read_csv(p)
         shown, extra = (df.head(max_rows), len(df) - max_rows) if len(df) > max_rows else (df, 0)
-        paper, ours = TABLE_CAPTIONS.get(p.stem, ("", f"{p.name}: see README.md."))
+        paper, ours = TABLE_CAPTIONS.get(p.stem, ("", f"{p.name}: see the docs' Results page."))
         parts.append(f"<h2 id='{html.escape(p.stem)}'>{html.escape(p.name)}</h2>")
         parts.append(f"<p><b>Paper:</b> {html.escape(paper)} <b>Measured:</b> "
                      f"{html.escape(ours)}</p>" if paper else f"<p>{html.escape(ours)}</p>")

@@ -189,7 +189,7 @@ class FluidModel:
     """The Euler equations (eq. 13) reduced to a :class:`~covder.VectorBasis`.
 
     Build with :meth:`FluidModel.build`, which follows the scalar basis's
-    construction (README's discretisation table). The state is the coefficient
+    construction (the docs' Discretisations page). The state is the coefficient
     vector a (k,) of ``U = Σ a_i Ψ_i``; :meth:`rhs` is
     ``da/dt = -Σ_ij a_i a_j T[:, i, j]`` with T the coefficients of
     ``P_curl(∇̃_{Ψ_i} Ψ_j)`` (module docstring), evaluated in the factored form

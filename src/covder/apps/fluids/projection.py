@@ -28,7 +28,7 @@ class CurlProjection:
     Built once from a :class:`~covder.ScalarBasis` Φ (N functions): the discrete
     rotated gradients ``Z_a ≈ J∇φ_a`` (F × 3 each; ``Z_0 = 0``) and their stiffness.
     ``P_curl X = Σ s_a Z_a`` with ``s = S ω``, ``ω_a = -∫⟨X, Z_a⟩`` (module docstring).
-    The ``Z_a`` follow the scalar basis's construction (README's discretisation
+    The ``Z_a`` follow the scalar basis's construction (the docs' Discretisations
     table).
 
     Parameters

@@ -197,7 +197,7 @@ def _plan_slices(pencils: list[Pencil], pool: ThreadPoolExecutor
 def _boundaries(lo: float, hi: float, S: int) -> list[float]:
     """S slice tops over [lo, hi], the lowest slice LOWEST_WEIGHT times as wide as the
     others: it has unwanted eigenvalues on one side only, and converges with fewer
-    Lanczos vectors per eigenpair than an interior slice (README, eigensolver)."""
+    Lanczos vectors per eigenpair than an interior slice (the docs' Performance page)."""
     total = LOWEST_WEIGHT + S - 1
     return [lo + (hi - lo) * (LOWEST_WEIGHT + s - 1) / total for s in range(1, S + 1)]
 
