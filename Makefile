@@ -59,12 +59,15 @@ bench: $(SENTINEL)
 # results/mutation/report.{csv,md}, reasons for survivors in tests/mutation/annotations.csv.
 # Resumes where a run stopped. One layer or module: make mutation LAYER=core,
 # make mutation MODULE=core/dec.py; JOBS=2 runs two test processes at a time;
-# MAX=N runs at most N mutants per module (a pilot); FULL=1 runs every mutant against
-# all of its module's own tests (the slow way, to check the selection).
+# MAX=N runs at most N mutants per module (a pilot); SAMPLE=0.05 (a fraction of every
+# module) or SAMPLE=300 (per layer, shared by module size) a seeded random sample (SEED=0);
+# FULL=1 runs every mutant against all of its module's own tests (the slow way, to check
+# the selection).
 mutation: $(SENTINEL)
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m covder.tools.mutation \
 	  run $(if $(LAYER),--layer "$(LAYER)") $(if $(MODULE),--module "$(MODULE)") \
-	  --jobs $(or $(JOBS),1) $(if $(MAX),--max-mutants $(MAX)) $(if $(FULL),--full)
+	  --jobs $(or $(JOBS),1) $(if $(MAX),--max-mutants $(MAX)) $(if $(FULL),--full) \
+	  $(if $(SAMPLE),--sample $(SAMPLE) --seed $(or $(SEED),0))
 
 # ruff, then the import contracts of pyproject.toml's [tool.importlinter] (the layers;
 # uncached: a full analysis takes a second and leaves no cache folder behind)

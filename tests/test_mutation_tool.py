@@ -184,6 +184,43 @@ def test_select_by_layer_and_module():
         config.select(["nope"])
 
 
+def test_a_sample_is_seeded_stratified_and_self_weighting():
+    from types import SimpleNamespace
+
+    from covder.tools.mutation.run import sample_items, sample_sizes
+
+    sizes = {"core/a.py": ("core", 100), "core/b.py": ("core", 33), "apps/c.py": ("apps", 7)}
+    # a count per layer, shared by module size (largest remainder), never more than there is
+    assert sample_sizes(sizes, 50) == {"core/a.py": 38, "core/b.py": 12, "apps/c.py": 7}
+    # a fraction of every module
+    assert sample_sizes(sizes, 0.1) == {"core/a.py": 10, "core/b.py": 3, "apps/c.py": 1}
+    with pytest.raises(ValueError, match="fraction"):
+        sample_sizes(sizes, 0)
+
+    def item(line, op, occ):
+        spec = SimpleNamespace(start_pos=(line, 0), operator_name=op, occurrence=occ)
+        return SimpleNamespace(mutations=[spec], job_id=f"{line}-{op}-{occ}")
+
+    items = [item(line, op, occ) for line in range(1, 41) for op in ("Add", "Not")
+             for occ in range(2)]
+    first = sample_items(items, 30, 0, "core/a.py")
+    # the same mutants whatever order the session lists them in (job ids are random)
+    assert [i.job_id for i in sample_items(items[::-1], 30, 0, "core/a.py")] == [
+        i.job_id for i in first]
+    assert len({i.job_id for i in first}) == 30
+    other = sample_items(items, 30, 1, "core/a.py")
+    assert {i.job_id for i in other} != {i.job_id for i in first}
+    # random over lines and operators: not the first 30 in source order
+    assert max(i.mutations[0].start_pos[0] for i in first) > 30
+    assert {i.mutations[0].operator_name for i in first} == {"Add", "Not"}
+
+
+def test_the_wilson_interval():
+    lo, hi = report.wilson_interval(90, 100)
+    assert (round(lo, 3), round(hi, 3)) == (0.826, 0.945)
+    assert round(report.wilson_interval(10, 10)[1], 12) == 1.0 and report.wilson_interval(0, 0) is None
+
+
 @pytest.fixture
 def tiny_repo(tmp_path):
     root = tmp_path / "repo"

@@ -1,8 +1,10 @@
 """``python -m covder.tools.mutation run|report|plan`` (``make mutation`` runs ``run``).
 
-- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N] [--full]
-  [--fresh] [--results DIR]``: run the pending mutants of the selected modules (all of
-  core, reduced, apps by default), then write the report. Interrupted runs resume where
+- ``run [--layer core] [--module core/dec.py] [--jobs 2] [--max-mutants N]
+  [--sample F|N [--seed S]] [--full] [--fresh] [--results DIR]``: run the pending
+  mutants of the selected modules (all of core, reduced, apps by default; with
+  ``--sample``, a seeded random sample of them, stratified by module), then write the
+  report. Interrupted runs resume where
   they stopped. Each mutant runs against the own tests that execute its line;
   ``--full`` against all of them (to check the selection), ``--fresh`` without the
   warm import.
@@ -40,6 +42,11 @@ def _parser() -> argparse.ArgumentParser:
             s.add_argument("--jobs", type=int, default=1, help="test processes at a time")
             s.add_argument("--max-mutants", type=int, default=None,
                            help="at most this many mutants per module, spread over it (a pilot)")
+            s.add_argument("--sample", type=float, default=None,
+                           help="a seeded random sample: a fraction (0-1) of every module's "
+                                "mutants, or a count (>= 1) per layer shared over its "
+                                "modules by size")
+            s.add_argument("--seed", type=int, default=0, help="the sample's seed")
             s.add_argument("--full", action="store_true",
                            help="run every mutant against the module's whole own selection "
                                 "(not only the tests that execute its line), imported afresh")
@@ -83,6 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             run_modules(targets, config, root, results=results, jobs=args.jobs,
                         max_mutants=args.max_mutants, full=args.full, warm=not args.fresh,
+                        sample=args.sample, seed=args.seed,
                         log=lambda s: print(s, flush=True))
         except RuntimeError as err:
             print(f"error: {err}", file=sys.stderr)

@@ -26,7 +26,7 @@ from covder.tools.mutation import (
 from covder.tools.mutation.run import fingerprint, session_paths
 
 __all__ = ["Mutant", "collect", "write_report", "read_annotations", "add_annotation_rows",
-           "scores", "ANNOTATION_FIELDS", "REPORT_FIELDS"]
+           "scores", "wilson_interval", "ANNOTATION_FIELDS", "REPORT_FIELDS"]
 
 ANNOTATION_FIELDS = ("module", "operator", "original", "mutated", "reason", "line")
 REPORT_FIELDS = ("layer", "module", "line", "operator", "status", "original", "mutated",
@@ -155,8 +155,20 @@ def _score(killed: int, survived: int) -> float | None:
     return killed / (killed + survived) if killed + survived else None
 
 
+def wilson_interval(killed: int, n: int, z: float = 1.959964) -> tuple[float, float] | None:
+    """The 95 % Wilson score interval of a binomial proportion killed / n (None for
+    n = 0): the score's uncertainty when the mutants are a random sample."""
+    if n <= 0:
+        return None
+    p = killed / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
 def scores(summaries: list[ModuleSummary]) -> dict[str, dict]:
-    """Per layer: modules run / configured, killed, survived, score."""
+    """Per layer: modules run / configured, killed, survived, pending (not run: the rest
+    of the layer when a sample ran), score and its 95 % Wilson interval."""
     out: dict[str, dict] = {}
     for s in summaries:
         row = out.setdefault(s.target.layer, {"modules": 0, "run": 0, "killed": 0,
@@ -168,6 +180,7 @@ def scores(summaries: list[ModuleSummary]) -> dict[str, dict]:
         row["pending"] += s.pending
     for row in out.values():
         row["score"] = _score(row["killed"], row["survived"])
+        row["ci"] = wilson_interval(row["killed"], row["killed"] + row["survived"])
     return out
 
 
@@ -195,15 +208,21 @@ def markdown(summaries: list[ModuleSummary], config: MutationConfig, root: Path)
              "mutant on a line none executes survives without running. Score = killed "
              "(a failing test, a timeout or a crash) / (killed + survived). Reasons: "
              f"{ANNOTATIONS_PATH}.", "",
-             "| layer | modules complete | mutants | killed | survived | score | target |",
-             "|---|---|---|---|---|---|---|"]
+             "Where mutants are pending (a sample, `--sample`), a layer's score is that of a "
+             "seeded random sample stratified by module; the 95 % interval is Wilson's "
+             "binomial interval (without the finite-population correction: conservative).",
+             "", "| layer | modules complete | mutants run | of | killed | survived | score "
+             "| 95 % interval | target |", "|---|---|---|---|---|---|---|---|---|"]
     for layer, row in scores(summaries).items():
         target = config.targets.get(layer)
         met = "" if target is None or row["score"] is None else (
             " ✓" if row["score"] >= target else " ✗")
-        lines.append(f"| {layer} | {row['run']} / {row['modules']} | "
-                     f"{row['killed'] + row['survived']} | {row['killed']} | "
-                     f"{row['survived']} | {_pct(row['score'])}{met} | "
+        n = row["killed"] + row["survived"]
+        ci = ("–" if row["ci"] is None else
+              f"{100 * row['ci'][0]:.1f}–{100 * row['ci'][1]:.1f} %")
+        lines.append(f"| {layer} | {row['run']} / {row['modules']} | {n} | "
+                     f"{n + row['pending']} | {row['killed']} | "
+                     f"{row['survived']} | {_pct(row['score'])}{met} | {ci} | "
                      f"{_pct(target) if target else '–'} |")
     lines += ["", "| module | mutants | killed | survived | pending | score | job-s / mutant "
               "| tests |", "|---|---|---|---|---|---|---|---|"]

@@ -44,7 +44,8 @@ from covder.tools.mutation import (
 from covder.tools.mutation import coverage_map as cm
 from covder.tools.mutation.inplace import patch_module
 
-__all__ = ["scratch_copy", "run_modules", "session_paths", "fingerprint"]
+__all__ = ["scratch_copy", "run_modules", "session_paths", "fingerprint", "sample_sizes",
+           "sample_items"]
 
 _POLL_S = 0.02
 # the tail of a test run's output kept in the session (the first failure is at the end)
@@ -103,6 +104,48 @@ def scratch_copy(root: Path, dest: Path) -> Path:
         compileall.compile_dir(dest / "src", quiet=2,
                                invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH)
     return dest
+
+
+# ----------------------------------------------------------------------------- samples
+def sample_sizes(sizes: dict[str, tuple[str, int]], sample: float) -> dict[str, int]:
+    """How many mutants a sample takes from each module (``sizes``: module -> (layer,
+    mutants)): a fraction of every module for ``0 < sample < 1``, or ``sample`` mutants
+    per layer for ``sample >= 1``, shared over the layer's modules in proportion to their
+    sizes (largest remainder). Either way each layer's sample is stratified by module and
+    self-weighting, so its pooled score estimates the layer's score without bias."""
+    if not sample > 0:
+        raise ValueError(f"a sample is a fraction in (0, 1) or a count >= 1, not {sample}")
+    if sample < 1:
+        return {m: min(n, round(sample * n)) for m, (_, n) in sizes.items()}
+    out: dict[str, int] = {}
+    layers = sorted({layer for layer, _ in sizes.values()})
+    for layer in layers:
+        mods = {m: n for m, (lay, n) in sizes.items() if lay == layer}
+        total = sum(mods.values())
+        want = min(total, int(sample))
+        exact = {m: want * n / total if total else 0.0 for m, n in mods.items()}
+        got = {m: int(x) for m, x in exact.items()}
+        rest = sorted(mods, key=lambda m: (got[m] - exact[m], m))  # largest remainder first
+        for m in rest[:want - sum(got.values())]:
+            got[m] += 1
+        out.update(got)
+    return out
+
+
+def _item_key(item) -> tuple:
+    spec = item.mutations[0]
+    return (spec.start_pos, spec.operator_name, spec.occurrence)
+
+
+def sample_items(items: list, k: int, seed: int, module: str) -> list:
+    """A seeded random sample of ``k`` of a module's mutants, uniform over its lines and
+    operators: the same mutants in every session (cosmic-ray's job ids are random, so
+    the items are ordered by position, operator and occurrence before drawing)."""
+    import random
+
+    ordered = sorted(items, key=_item_key)
+    rng = random.Random(f"{seed}/{module}")
+    return sorted(rng.sample(ordered, min(k, len(ordered))), key=_item_key)
 
 
 # ----------------------------------------------------------------------------- sessions
@@ -404,10 +447,12 @@ def _map_path(test_args: tuple[str, ...], results: Path) -> Path:
 def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
                 results: Path | None = None, jobs: int = 1, max_mutants: int | None = None,
                 log: Callable[[str], None] = print, full: bool = False,
-                warm: bool = True) -> None:
+                warm: bool = True, sample: float | None = None, seed: int = 0) -> None:
     """Run every pending mutant of ``targets``, ``jobs`` test processes at a time, each in
     its own scratch copy; ``max_mutants`` bounds the mutants run per module (a pilot,
-    spread evenly over the module).
+    spread evenly over the module); ``sample`` runs a seeded random sample instead
+    (:func:`sample_sizes`: a fraction of each module, or a count per layer), the same
+    mutants for the same ``seed`` in every session.
 
     By default a mutant runs against the tests of its module's own selection that
     execute its line (:mod:`covder.tools.mutation.coverage_map`), applied where it can
@@ -441,7 +486,7 @@ def run_modules(targets: list[ModuleTarget], config: MutationConfig, root: Path,
                 hot = stack.enter_context(_warm_import(targets, config, tmp / "warm", root,
                                                        log))
             _run_mutants(targets, config, results, slots, sessions, maps, stack,
-                         max_mutants, full, hot, log)
+                         max_mutants, full, hot, log, sample=sample, seed=seed)
     finally:
         for slot in slots:
             if slot.pid:
@@ -636,7 +681,8 @@ def _mutant_main(job: _Job, root: Path, fd: int, args: list[str],
 
 
 def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mutants,
-                 full, hot: _Warm | None, log) -> None:
+                 full, hot: _Warm | None, log, sample: float | None = None,
+                 seed: int = 0) -> None:
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome, WorkResult
 
@@ -647,15 +693,22 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
                         "survived": 0, "pending": 0, "warm": 0, "fresh": 0}
              for t in targets}
     queue: list[_Job] = []
+    used = set(config.operators)
+    population = {t.module: [it for it in dbs[t.module].work_items
+                             if it.mutations[0].operator_name in used] for t in targets}
+    sizes = (sample_sizes({t.module: (t.layer, len(population[t.module])) for t in targets},
+                          sample) if sample is not None else {})
     for target in targets:
         cmap = maps[target.tests]
         db = dbs[target.module]
         # in source order; cosmic-ray's job ids are random, so not them (a pilot's
         # sample is then the same in every session)
-        pending = sorted(db.pending_work_items,
-                         key=lambda item: (item.mutations[0].start_pos,
-                                           item.mutations[0].operator_name,
-                                           item.mutations[0].occurrence))
+        pending = sorted(db.pending_work_items, key=_item_key)
+        if sample is not None:
+            chosen = {it.job_id for it in sample_items(population[target.module],
+                                                       sizes[target.module], seed,
+                                                       target.module)}
+            pending = [it for it in pending if it.job_id in chosen]
         if max_mutants is not None and max_mutants < len(pending):
             # a pilot: spread over the module (its first lines are imports and constants)
             step = len(pending) / max_mutants
