@@ -193,3 +193,55 @@ def test_tracer_speed_at_level5():
     t = time.perf_counter()
     fl.trace(mesh, U, seeds, max_steps=200)
     assert time.perf_counter() - t < 2.0  # measured 0.08-0.2 s for 300 lines x 200 steps
+
+
+# --------------------------------------------------------------------------- mutation survivors
+# direct checks of what only other modules' tests (or no test) caught (issue 23)
+def test_sample_a_backward_line_and_a_one_point_line():
+    mesh = _grid(4)
+    X = np.tile([1.0, 0.3, 0.0], (mesh.n_faces, 1))
+    back = fl.trace(mesh, X, (np.array([10]), np.array([[2.2, 2.3, 0.0]])), direction=-1)
+    tt = back.times[0]
+    assert tt[-1] < tt[0] == 0.0
+    f, p = back.sample(0, [0.0, tt[-1] / 2, tt[-1]])
+    np.testing.assert_allclose(p[0], back.lines[0][0], atol=1e-14)
+    np.testing.assert_allclose(p[2], back.lines[0][-1], atol=1e-14)
+    np.testing.assert_allclose(p[1], [2.2, 2.3, 0] + tt[-1] / 2 * np.array([1.0, 0.3, 0]),
+                               atol=1e-12)
+    with pytest.raises(ValueError, match=rf"\[0, {tt[-1]:.4g}\]"):
+        back.sample(0, [tt[-1] - 1.0])
+    one = fl.FlowLines([np.array([[0.5, 0.5, 0.0]])], [np.zeros(0, np.int64)],
+                       [np.zeros(1)], [np.zeros(1)], ["steps"], np.array([3]))
+    f, p = one.sample(0, [0.0, 0.0])
+    np.testing.assert_array_equal(f, [-1, -1])
+    np.testing.assert_array_equal(p, [[0.5, 0.5, 0.0]] * 2)
+
+
+def test_argument_checks_and_their_boundaries():
+    mesh = _grid(2)
+    X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))
+    pts, fcs = fl.join_polylines([])
+    assert pts.shape == (0, 3) and fcs.shape == (0,)
+    assert fl.seed_faces(mesh, 0).shape == (0,)
+    with pytest.raises(ValueError, match="non-negative"):
+        fl.seed_faces(mesh, -1)
+    with pytest.raises(ValueError, match=rf"out of range 0\.\.{mesh.n_faces - 1}"):
+        fl.trace(mesh, X, [-1])
+    zero = fl.trace(mesh, X, [0], max_steps=0)  # allowed: the seeds alone
+    assert zero.stops == ["steps"] and len(zero.lines[0]) == 1
+    with pytest.raises(ValueError, match="must be positive"):
+        fl.trace(mesh, X, [0], max_length=0.0)
+    # seed points a round-off outside their face: barycentric coordinates clipped and
+    # renormalised to sum to one
+    p = mesh.vertices[mesh.faces[0]]
+    point = (p[0] + p[1]) / 2 + 4e-7 * (p[1] - p[2])
+    f, lam = fl._parse_seeds(mesh, (np.array([0]), point[None]))
+    assert lam.min() >= 0 and abs(lam.sum() - 1) < 1e-15
+
+
+@pytest.mark.parametrize("limit, reason", [("max_length", "length"), ("max_time", "time")])
+def test_a_line_stopped_by_a_limit_says_which(limit, reason):
+    mesh = _grid(4)
+    X = np.tile([0.5, 0.2, 0.0], (mesh.n_faces, 1))  # |X| < 1: time and length differ
+    res = fl.trace(mesh, X, [0, 5, 9], **{limit: 0.3})
+    assert res.stops == [reason] * 3

@@ -56,6 +56,8 @@ def test_wall_flux_by_hand(two_triangles):
     others = [i for i in range(len(f)) if f[i] == f[0]]
     expect = max(abs(float(nu[i] @ t)) for i in others)
     assert measures.wall_flux(m, U) == pytest.approx(expect, abs=1e-12)
+    # relative to the largest |U|: the same for a field a thousand times weaker
+    assert measures.wall_flux(m, 1e-3 * U) == pytest.approx(expect, abs=1e-12)
 
 
 @pytest.mark.parametrize("make, chi", [(lambda: shapes.icosphere(2), 2),

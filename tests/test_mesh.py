@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -596,3 +597,225 @@ def test_make_dispatches_named_shapes(icosphere):
     with pytest.raises(MeshError, match="unknown shape 'cube'"):
         shapes.make("cube")
     assert isinstance(covder.shapes.make("ellipsoid", 0), Mesh)
+
+
+# --------------------------------------------------------------------------- mutation survivors
+# Tests that make test_mesh.py itself catch the mutants of core/mesh.py that other files'
+# tests caught (issue 23; tests/mutation/annotations.csv lists them).
+def test_cross_rows_is_np_cross_bit_for_bit(rng):
+    from covder.core.mesh import cross_rows
+
+    a, b = rng.standard_normal((2, 50, 3))
+    assert np.array_equal(cross_rows(a, b), np.cross(a, b))
+
+
+def test_faces_are_read_only_also_after_reorientation(icosphere):
+    s = icosphere(1)
+    for m in (s, Mesh(s.vertices, s.faces[:, ::-1])):
+        with pytest.raises(ValueError, match="read-only"):
+            m.faces[0, 0] = 1
+
+
+def test_a_zero_area_face_is_refused_even_with_a_zero_area_ratio():
+    # area 0 is not above a tolerance of 0
+    tri = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0]], float)
+    with pytest.raises(MeshError, match="degenerate faces"):
+        Mesh(tri, np.array([[0, 1, 2]]), closed=False, min_area_ratio=0.0)
+
+
+def test_a_closed_oriented_manifold_takes_the_paired_fast_path(icosphere, monkeypatch):
+    import covder.core.mesh as mesh_mod
+
+    s = icosphere(2)
+
+    def fail(*args, **kwargs):
+        raise AssertionError("the general topology path ran on a closed oriented manifold")
+
+    monkeypatch.setattr(mesh_mod, "general_topology", fail)
+    m = Mesh(s.vertices, s.faces)
+    np.testing.assert_array_equal(m.edge_faces, s.edge_faces)
+
+
+def test_two_components_are_labelled_and_reoriented_separately(icosphere):
+    s = icosphere(1)
+    # the second sphere inside out: only its faces are flipped back
+    v = np.vstack([s.vertices, s.vertices + [3.0, 0, 0]])
+    f = np.vstack([s.faces, s.faces[:, ::-1] + s.n_vertices])
+    m = Mesh(v, f)
+    assert m.n_components == 2
+    np.testing.assert_array_equal(m.face_components, np.repeat([0, 1], s.n_faces))
+    np.testing.assert_array_equal(m.faces[:s.n_faces], s.faces)
+    inner = Mesh(s.vertices, m.faces[s.n_faces:] - s.n_vertices, orient_outward=False)
+    assert inner.signed_volume > 0
+    direct = Mesh(v, m.faces)
+    for name in ("edges", "face_edges", "face_edge_signs", "edge_faces", "face_neighbors"):
+        np.testing.assert_array_equal(getattr(m, name), getattr(direct, name), name)
+
+
+def _annulus(n: int = 12, r_in: float = 0.5):
+    """A flat annulus in z = 0 (normal +z): n vertices on each of radii r_in and 1."""
+    t = 2 * np.pi * np.arange(n) / n
+    ring = np.stack([np.cos(t), np.sin(t), 0 * t], axis=1)
+    v = np.vstack([ring, r_in * ring])  # outer 0..n-1, inner n..2n-1
+    i, j = np.arange(n), (np.arange(n) + 1) % n
+    f = np.vstack([np.stack([i, j, n + i], 1), np.stack([j, n + j, n + i], 1)])
+    return Mesh(v, f, closed=False)
+
+
+def test_boundary_loops_of_an_annulus_run_with_the_surface_on_their_left():
+    n = 12
+    m = _annulus(n)
+    outer, inner = m.boundary_loops  # the longer first
+    np.testing.assert_array_equal(outer, np.arange(n))  # counter-clockwise, from vertex 0
+    np.testing.assert_array_equal(inner, n + np.r_[0, np.arange(n - 1, 0, -1)])  # clockwise
+    side = 2 * np.sin(np.pi / n)
+    np.testing.assert_allclose(m.boundary_loop_lengths(), [n * side, n * side / 2],
+                               rtol=1e-14)
+    assert m.boundary_vertex_mask.all()
+    f, nu = m.boundary_edge_normals()
+    e = m.edges[m.boundary_edges]
+    d = m.vertices[e[:, 1]] - m.vertices[e[:, 0]]
+    np.testing.assert_allclose(np.linalg.norm(nu, axis=1), 1.0, rtol=1e-14)
+    np.testing.assert_allclose(np.einsum("ij,ij->i", nu, d), 0.0, atol=1e-14)
+    np.testing.assert_allclose(nu[:, 2], 0.0, atol=1e-14)  # in the face plane
+    assert np.all(np.isin(m.boundary_edges, m.face_edges[f]))
+
+
+def test_component_mesh_is_the_component_on_its_own():
+    s = shapes.icosphere(1)
+    two = shapes.two_spheres(1)
+    second = two.component_mesh(1)
+    np.testing.assert_array_equal(second.faces, s.faces)
+    np.testing.assert_allclose(second.vertices, s.vertices + [3.0, 0, 0])
+    with pytest.raises(ValueError, match=r"0\.\.1; got 2"):
+        two.component_mesh(2)
+
+
+def test_edge_midpoints_and_lengths_by_hand():
+    v, f = _tetrahedron()
+    m = Mesh(v, f)
+    for (a, b), mid, length in zip(m.edges, m.edge_midpoints, m.edge_lengths, strict=True):
+        np.testing.assert_allclose(mid, (v[a] + v[b]) / 2, rtol=0, atol=1e-15)
+        assert length == pytest.approx(np.linalg.norm(v[b] - v[a]), rel=1e-15)
+
+
+def test_face_field_and_function_checks(ico1):
+    m = ico1
+    np.testing.assert_array_equal(m.check_face_field(np.zeros((m.n_faces, 3))), 0.0)
+    with pytest.raises(ValueError, match="not tangent"):
+        m.check_face_field(m.face_normals)
+    with pytest.raises(ValueError, match=r"shape \(80,\)"):
+        m.check_face_function(np.zeros(79))
+    with pytest.raises(ValueError, match="non-finite"):
+        m.check_face_function(np.full(80, np.nan))
+    assert m.check_face_function(np.arange(80)).dtype == np.float64
+
+
+def test_error_messages_name_the_offending_edge_and_faces(icosphere):
+    s = icosphere(1)
+    # open, with closed=True: the first boundary edge and its two vertices
+    open_f = s.faces[1:]
+    with pytest.raises(MeshError) as err:
+        Mesh(s.vertices, open_f)
+    a, b = Mesh(s.vertices, open_f, closed=False).edges[
+        Mesh(s.vertices, open_f, closed=False).boundary_edges[0]]
+    assert f"between vertices {a} and {b}" in str(err.value)
+    # one face flipped: the message names it and one neighbour across a shared edge
+    f = s.faces.copy()
+    f[5] = f[5, ::-1]
+    with pytest.raises(MeshError, match="inconsistent orientation") as err:
+        Mesh(s.vertices, f)
+    named = {int(x) for x in str(err.value).split("e.g. faces ")[1].split(" traverse")[0]
+             .split(" and ")}
+    assert 5 in named and len(named) == 2
+    assert (set(s.face_neighbors[5]) & named)
+    # duplicate faces: the first duplicate is the example
+    f = np.vstack([s.faces, s.faces[[7, 3]]])
+    with pytest.raises(MeshError, match=rf"e\.g\. face {s.n_faces} has the vertices of face 7"):
+        Mesh(s.vertices, f)
+
+
+def test_open_mesh_edge_faces_put_the_face_running_a_to_b_first():
+    m = _annulus(8)
+    ef, sg, fe = m.edge_faces, m.face_edge_signs, m.face_edges
+    for col, sign in ((0, 1), (1, -1)):
+        has = np.flatnonzero(ef[:, col] >= 0)
+        faces = ef[has, col]
+        k = np.argmax(fe[faces] == has[:, None], axis=1)
+        np.testing.assert_array_equal(sg[faces, k], sign)
+    assert (ef < 0).sum() == m.boundary_edges.size == 16
+
+
+def test_manifold_fans_are_confirmed_without_the_graph_search(icosphere, monkeypatch):
+    import scipy.sparse
+
+    s = icosphere(2)
+
+    def fail(*args, **kwargs):
+        raise AssertionError("the exact fan count ran on a manifold mesh")
+
+    monkeypatch.setattr(scipy.sparse, "coo_matrix", fail)
+    for v, f, closed in ((s.vertices, s.faces, True),
+                         (_annulus(8).vertices, _annulus(8).faces, False)):
+        Mesh(v, f, closed=closed)
+
+
+def test_coincident_vertices_count_relative_to_the_mean_edge_length():
+    from covder.core.validation import coincident_vertices
+
+    v, f = _tetrahedron()
+    h = np.linalg.norm(v[f[:, [1, 2, 0]]] - v[f], axis=2).mean()
+    for d, count in ((0.09, 1), (0.11, 0)):
+        near = np.vstack([v, v[3] + [d * h, 0, 0]])
+        assert coincident_vertices(near, f, tolerance=0.1) == count, d
+
+
+def test_atomic_writes_leave_nothing_on_error_and_npz_compresses_on_request(tmp_path):
+    import zipfile
+
+    from covder.core.io import atomic_path, load_npz, save_npz
+
+    with pytest.raises(RuntimeError), atomic_path(tmp_path / "x.txt") as tmp:
+        Path(tmp).write_text("half")
+        raise RuntimeError("boom")
+    assert list(tmp_path.iterdir()) == []
+    for compress, kind in ((True, zipfile.ZIP_DEFLATED), (False, zipfile.ZIP_STORED)):
+        path = tmp_path / f"a{compress}.npz"
+        save_npz(path, compress=compress, a=np.zeros(100))
+        with zipfile.ZipFile(path) as z:
+            assert {i.compress_type for i in z.infolist()} == {kind}
+        assert np.array_equal(load_npz(path)["a"], np.zeros(100))
+
+
+def test_load_mesh_repairs_on_request_and_keeps_the_largest_component(tmp_path, icosphere):
+    from covder.shapes import defects
+
+    s = icosphere(1)
+    v, f = defects.unwelded(s)
+    path = tmp_path / "unwelded.obj"
+    path.write_text("".join(f"v {x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in v)
+                    + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in f))
+    with pytest.raises(MeshError, match="repair=True"):
+        load_mesh(path)
+    m = load_mesh(path, repair=True)
+    assert (m.n_vertices, m.n_faces, m.n_components) == (s.n_vertices, s.n_faces, 1)
+    save_mesh(shapes.two_spheres(1), tmp_path / "two.ply")
+    assert load_mesh(tmp_path / "two.ply").n_components == 2
+    assert load_mesh(tmp_path / "two.ply", components="largest").n_faces == s.n_faces
+
+
+def test_check_mesh_and_the_tbb_path_of_lagrange(ico1):
+    import importlib.util
+
+    from covder.core.checks import check_mesh
+    from covder.core.meshlab import _lagrange_tbb
+
+    assert check_mesh(ico1) is ico1
+    with pytest.raises(ValueError, match="got tuple"):
+        check_mesh((ico1.vertices, ico1.faces))
+    spec = importlib.util.find_spec("lagrange")
+    if spec is None:
+        assert _lagrange_tbb() is None
+    else:  # the wheel ships its TBB beside the package
+        assert Path(_lagrange_tbb()) == Path(spec.submodule_search_locations[0],
+                                             "libtbb.so.12")

@@ -460,3 +460,24 @@ def test_rotate_90_turns_counter_clockwise_about_the_outward_normal(two_triangle
                                               * np.linalg.norm(ref, axis=1) + 1e-300)
     keep = np.abs(b[:, 2]) < 0.9  # away from the poles, where both vanish
     assert cos[keep].min() > 0.99
+
+
+def test_face_frames_follow_the_first_edge_and_turn_counter_clockwise(random_sphere, rng):
+    from covder.core.operators import face_frames
+
+    m = random_sphere
+    fr = face_frames(m)
+    assert fr.shape == (m.n_faces, 2, 3)
+    p = m.vertices[m.faces]
+    e1 = (p[:, 1] - p[:, 0]) / np.linalg.norm(p[:, 1] - p[:, 0], axis=1, keepdims=True)
+    np.testing.assert_allclose(fr[:, 0], e1, atol=1e-14)
+    # orthonormal, right-handed about the outward normal: e1 x e2 = n
+    gram = np.einsum("fia,fja->fij", fr, fr)
+    np.testing.assert_allclose(gram, np.broadcast_to(np.eye(2), gram.shape), atol=1e-14)
+    np.testing.assert_allclose(np.cross(fr[:, 0], fr[:, 1]), m.face_normals, atol=1e-14)
+    # along a given field: its direction, whatever its length
+    t = np.cross(m.face_normals, rng.standard_normal((m.n_faces, 3)))
+    np.testing.assert_allclose(face_frames(m, 5.0 * t)[:, 0],
+                               t / np.linalg.norm(t, axis=1, keepdims=True), atol=1e-13)
+    with pytest.raises(ValueError, match="zero vectors"):
+        face_frames(m, 0.0 * t)

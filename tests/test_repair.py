@@ -208,3 +208,13 @@ def test_check_lists_the_components_and_drops_small_ones(tmp_path, capsys):
     assert main(["check", str(path), "--repair", str(out_path), "--components",
                  "largest"]) == 0
     assert "kept the largest of 2 components (320 of 340 faces)" in capsys.readouterr().out
+
+
+def test_a_whole_component_turned_over_is_not_counted_as_reoriented(icosphere):
+    s = icosphere(1)
+    f = s.faces[:, ::-1].copy()
+    _, _, report = repair_mesh(s.vertices, f)
+    assert report.counts["reoriented_faces"] == 0
+    f[3] = f[3, ::-1]  # one face against its (inside-out) neighbours: one to turn
+    _, _, report = repair_mesh(s.vertices, f)
+    assert report.counts["reoriented_faces"] == 1
