@@ -165,3 +165,25 @@ def test_scale_table_says_when_the_solver_spilled(monkeypatch):
     monkeypatch.setattr(slicing, "WORKSPACE_BYTES", 0)
     df = bench.bench_scale(levels=(3,), k_scalar=20, k_vector=30, runner=INLINE)
     assert bool(df.iloc[0]["spilled"])
+
+
+def test_measure_reports_the_peak_above_the_base_in_mib(monkeypatch):
+    from types import SimpleNamespace
+
+    monkeypatch.setattr(resources, "_reset_peak", lambda: True)
+    monkeypatch.setattr(resources, "_proc_status_kib", lambda field: 1000)
+    monkeypatch.setattr(resources, "_self_peak_kib", lambda: 1000 + 50 * 1024)
+    monkeypatch.setattr(resources.resource, "getrusage",
+                        lambda who: SimpleNamespace(ru_maxrss=1000 + 10 * 1024))
+    m = resources.measure(lambda: None, repeat=False)
+    assert (m.peak_mb, m.children_peak_mb, m.runs) == (50.0, 10.0, 1)
+
+
+def test_proc_status_is_none_when_proc_cannot_be_read(monkeypatch):
+    import builtins
+
+    def no_proc(*args, **kwargs):
+        raise PermissionError("no /proc here")
+
+    monkeypatch.setattr(builtins, "open", no_proc)
+    assert resources._proc_status_kib("VmRSS") is None

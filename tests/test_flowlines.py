@@ -245,3 +245,24 @@ def test_a_line_stopped_by_a_limit_says_which(limit, reason):
     X = np.tile([0.5, 0.2, 0.0], (mesh.n_faces, 1))  # |X| < 1: time and length differ
     res = fl.trace(mesh, X, [0, 5, 9], **{limit: 0.3})
     assert res.stops == [reason] * 3
+
+
+def test_a_line_through_vertices_stays_on_its_straight_path():
+    # y = x from (0.25, 0.25) passes through the grid vertices (1, 1), (2, 2), (3, 3)
+    mesh = _grid(4)
+    X = np.tile([1.0, 1.0, 0.0], (mesh.n_faces, 1))
+    res = fl.trace(mesh, X, (np.array([0]), np.array([[0.25, 0.25, 0.0]])))
+    p = res.lines[0]
+    np.testing.assert_allclose(p[:, 0], p[:, 1], atol=1e-12)
+    np.testing.assert_allclose(p[-1], [4.0, 4.0, 0.0], atol=1e-12)
+    assert res.stops == ["boundary"]
+
+
+def test_both_ways_puts_every_point_in_its_face():
+    mesh = _grid(4)
+    X = np.tile([1.0, 0.3, 0.0], (mesh.n_faces, 1))
+    pts, fcs = fl.trace_both_ways(mesh, X, (np.array([10]), np.array([[2.2, 2.3, 0.0]])))
+    ok = fcs >= 0
+    lam = fl.barycentric_coordinates(mesh, fcs[ok], pts[ok])
+    assert lam.min() > -1e-12
+    assert np.all(np.diff(pts[ok, 0]) > 0)  # one line, from its backward end forwards

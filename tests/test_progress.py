@@ -60,3 +60,14 @@ def test_log_to_routes_progress_to_the_rule_log(tmp_path, monkeypatch):
         h.flush()
     text = path.read_text()
     assert "covder.core.progress: fields: 1/1 (a)" in text
+
+
+def test_the_bar_shows_the_first_40_characters_of_the_note(monkeypatch):
+    tty = _Tty()
+    monkeypatch.setattr("sys.stderr", tty)
+    progress.enable_bars(True)
+    bar = progress.Bar("x", total=4, width=4)
+    bar.draw(1, note="n" * 39 + "ABC", force=True)
+    line = tty.getvalue()
+    assert "[#...]" in line and " 25.0% " in line
+    assert line.endswith("n" * 39 + "A")
