@@ -218,3 +218,13 @@ def test_a_whole_component_turned_over_is_not_counted_as_reoriented(icosphere):
     f[3] = f[3, ::-1]  # one face against its (inside-out) neighbours: one to turn
     _, _, report = repair_mesh(s.vertices, f)
     assert report.counts["reoriented_faces"] == 1
+
+
+def test_tiny_faces_are_measured_against_the_squared_mean_edge_length(icosphere):
+    s = icosphere(2)
+    h2 = s.mean_edge_length ** 2
+    area = s.face_areas[s.edge_faces[0]].min()
+    for factor, dropped in ((3.0, 0), (0.3, 2)):  # needles of factor * 1e-12 h^2
+        v, f = defects.with_sliver(s, factor * 1e-12 * h2 / area)
+        _, _, report = repair_mesh(v, f, weld_tolerance=0.0)
+        assert report.counts["zero_area_faces"] == dropped, factor
