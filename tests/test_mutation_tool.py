@@ -218,7 +218,8 @@ def test_a_sample_is_seeded_stratified_and_self_weighting():
 def test_the_wilson_interval():
     lo, hi = report.wilson_interval(90, 100)
     assert (round(lo, 3), round(hi, 3)) == (0.826, 0.945)
-    assert round(report.wilson_interval(10, 10)[1], 12) == 1.0 and report.wilson_interval(0, 0) is None
+    assert round(report.wilson_interval(10, 10)[1], 12) == 1.0
+    assert report.wilson_interval(0, 0) is None
 
 
 @pytest.fixture
