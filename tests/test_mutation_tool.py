@@ -215,6 +215,12 @@ def test_a_sample_is_seeded_stratified_and_self_weighting():
     assert {i.mutations[0].operator_name for i in first} == {"Add", "Not"}
 
 
+def test_a_sample_per_layer_is_parsed():
+    assert report.parse_sample("300") == 300.0
+    assert report.parse_sample("core=300, apps=0.1") == {"core": 300.0, "apps": 0.1}
+    assert report.parse_sample(None) is None
+
+
 def test_the_wilson_interval():
     lo, hi = report.wilson_interval(90, 100)
     assert (round(lo, 3), round(hi, 3)) == (0.826, 0.945)

@@ -8,7 +8,9 @@
   they stopped. Each mutant runs against the own tests that execute its line;
   ``--full`` against all of them (to check the selection), ``--fresh`` without the
   warm import.
-- ``report [--annotate]``: rewrite results/mutation/report.{csv,md} from the sessions;
+- ``report [--annotate] [--sample F|N [--seed S]]``: rewrite
+  results/mutation/report.{csv,md} from the sessions (with ``--sample``, of that
+  sample's mutants only);
   ``--annotate`` appends the survivors not yet in tests/mutation/annotations.csv with an
   empty reason for a maintainer to fill.
 - ``plan``: the number of mutants per module and the time a full run would take, from
@@ -56,6 +58,10 @@ def _parser() -> argparse.ArgumentParser:
                        help=f"the sessions and report folder (default: {RESULTS_PATH})")
     r = sub.add_parser("report")
     r.add_argument("--annotate", action="store_true")
+    r.add_argument("--sample", default=None,
+                   help="score only this seeded sample (as run --sample; per layer: "
+                        "core=300,reduced=60), the rest pending")
+    r.add_argument("--seed", type=int, default=0)
     r.add_argument("--results", default=None)
     k = sub.add_parser("compare", help="the verdicts of two results folders, side by side")
     k.add_argument("first")
@@ -95,12 +101,13 @@ def main(argv: list[str] | None = None) -> int:
         except RuntimeError as err:
             print(f"error: {err}", file=sys.stderr)
             return 1
-        rep.write_report(config, root, results)
+        rep.write_report(config, root, results, sample=args.sample, seed=args.seed)
         print(f"report: {results / 'report.md'}")
         print((results / "report.md").read_text().split("\n## ")[0])
         return 0
     if args.command == "report":
-        summaries = rep.write_report(config, root, results)
+        summaries = rep.write_report(config, root, results, sample=args.sample,
+                                     seed=args.seed)
         if args.annotate:
             n = rep.add_annotation_rows(summaries, root / ANNOTATIONS_PATH)
             print(f"{n} survivors added to {ANNOTATIONS_PATH} (fill their reason)")

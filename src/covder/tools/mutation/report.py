@@ -26,7 +26,7 @@ from covder.tools.mutation import (
 from covder.tools.mutation.run import fingerprint, session_paths
 
 __all__ = ["Mutant", "collect", "write_report", "read_annotations", "add_annotation_rows",
-           "scores", "wilson_interval", "ANNOTATION_FIELDS", "REPORT_FIELDS"]
+           "scores", "wilson_interval", "parse_sample", "ANNOTATION_FIELDS", "REPORT_FIELDS"]
 
 ANNOTATION_FIELDS = ("module", "operator", "original", "mutated", "reason", "line")
 REPORT_FIELDS = ("layer", "module", "line", "operator", "status", "original", "mutated",
@@ -101,14 +101,18 @@ def read_annotations(path: Path) -> dict[tuple[str, str, str, str], str]:
 
 
 def collect(config: MutationConfig, root: Path, results: Path | None = None,
-            annotations: Path | None = None) -> list[ModuleSummary]:
-    """Every configured module's outcome from its session (empty if never run)."""
+            annotations: Path | None = None, sample: float | None = None,
+            seed: int = 0) -> list[ModuleSummary]:
+    """Every configured module's outcome from its session (empty if never run); with
+    ``sample``, only the mutants of that seeded sample (the rest count as pending)."""
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome
 
     root = Path(root)
     results = root / RESULTS_PATH if results is None else Path(results)
     notes = read_annotations(root / ANNOTATIONS_PATH if annotations is None else annotations)
+    sample = parse_sample(sample)
+    shares = _sample_sizes(config, results, sample) if sample is not None else {}
     summaries = []
     for target in config.modules:
         summary = ModuleSummary(target)
@@ -124,6 +128,16 @@ def collect(config: MutationConfig, root: Path, results: Path | None = None,
         with use_db(str(db_path), WorkDB.Mode.open) as db:
             done = db.completed_work_items
             summary.pending = len(db.pending_work_items)
+            if sample is not None:
+                from covder.tools.mutation.run import sample_items
+
+                chosen = {it.job_id for it in sample_items(
+                    _population(config, db), shares[target.module], seed, target.module)}
+                summary.pending += sum(item.job_id not in chosen and
+                                       result.worker_outcome not in (WorkerOutcome.SKIPPED,
+                                                                     WorkerOutcome.NO_TEST)
+                                       for item, result in done)
+                done = [(item, result) for item, result in done if item.job_id in chosen]
         for item, result in done:
             if result.worker_outcome in (WorkerOutcome.SKIPPED, WorkerOutcome.NO_TEST):
                 continue
@@ -149,6 +163,42 @@ def collect(config: MutationConfig, root: Path, results: Path | None = None,
             summary.mutants.append(mutant)
         summary.mutants.sort(key=lambda m: (m.line, m.operator, m.mutated))
     return summaries
+
+
+def _population(config: MutationConfig, db) -> list:
+    used = set(config.operators)
+    return [it for it in db.work_items if it.mutations[0].operator_name in used]
+
+
+def parse_sample(text: str | float | None) -> dict[str, float] | float | None:
+    """``"300"`` -> 300.0; ``"core=300,apps=60"`` -> a sample per layer."""
+    if text is None or isinstance(text, (int, float)):
+        return text
+    if "=" not in text:
+        return float(text)
+    return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(","))}
+
+
+def _sample_sizes(config: MutationConfig, results: Path, sample) -> dict[str, int]:
+    """Each module's share of the seeded sample, as ``run --sample`` draws it for a
+    whole layer (from the sessions: modules never run are left out of the shares);
+    ``sample`` a number or {layer: number} (a layer not named: all its mutants)."""
+    from cosmic_ray.work_db import WorkDB, use_db
+
+    from covder.tools.mutation.run import sample_sizes
+
+    sizes = {}
+    for t in config.modules:
+        db_path, _ = session_paths(t, results)
+        if db_path.exists():
+            with use_db(str(db_path), WorkDB.Mode.open) as db:
+                sizes[t.module] = (t.layer, len(_population(config, db)))
+    if not isinstance(sample, dict):
+        return sample_sizes(sizes, sample)
+    out = {m: n for m, (_, n) in sizes.items()}
+    for layer, value in sample.items():
+        out.update(sample_sizes({m: v for m, v in sizes.items() if v[0] == layer}, value))
+    return out
 
 
 def _score(killed: int, survived: int) -> float | None:
@@ -252,12 +302,12 @@ def markdown(summaries: list[ModuleSummary], config: MutationConfig, root: Path)
     return "\n".join(lines) + "\n"
 
 
-def write_report(config: MutationConfig, root: Path, results: Path | None = None
-                 ) -> list[ModuleSummary]:
+def write_report(config: MutationConfig, root: Path, results: Path | None = None,
+                 sample: float | None = None, seed: int = 0) -> list[ModuleSummary]:
     """Write report.csv and report.md under results/mutation/; returns the summaries."""
     root = Path(root)
     results = root / RESULTS_PATH if results is None else Path(results)
-    summaries = collect(config, root, results)
+    summaries = collect(config, root, results, sample=sample, seed=seed)
     results.mkdir(parents=True, exist_ok=True)
     buf = io.StringIO()
     writer = csv.DictWriter(buf, REPORT_FIELDS, lineterminator="\n")
