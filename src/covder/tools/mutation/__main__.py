@@ -101,7 +101,9 @@ def main(argv: list[str] | None = None) -> int:
         except RuntimeError as err:
             print(f"error: {err}", file=sys.stderr)
             return 1
-        rep.write_report(config, root, results, sample=args.sample, seed=args.seed)
+        # the sample of the layers run; the others' verdicts as they are
+        rep.write_report(config, root, results, seed=args.seed, sample=None if args.sample
+                         is None else {t.layer: args.sample for t in targets})
         print(f"report: {results / 'report.md'}")
         print((results / "report.md").read_text().split("\n## ")[0])
         return 0
