@@ -239,11 +239,13 @@ def test_argument_checks_and_their_boundaries():
     assert lam.min() >= 0 and abs(lam.sum() - 1) < 1e-15
 
 
-@pytest.mark.parametrize("limit, reason", [("max_length", "length"), ("max_time", "time")])
-def test_a_line_stopped_by_a_limit_says_which(limit, reason):
+@pytest.mark.parametrize("limit, value, reason", [("max_length", 0.3, "length"),
+                                                  ("max_time", 0.3, "time"),
+                                                  ("max_steps", 2, "steps")])
+def test_a_line_stopped_by_a_limit_says_which(limit, value, reason):
     mesh = _grid(4)
     X = np.tile([0.5, 0.2, 0.0], (mesh.n_faces, 1))  # |X| < 1: time and length differ
-    res = fl.trace(mesh, X, [0, 5, 9], **{limit: 0.3})
+    res = fl.trace(mesh, X, [0, 5, 9], **{limit: value})
     assert res.stops == [reason] * 3
 
 

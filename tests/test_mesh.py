@@ -725,10 +725,16 @@ def test_error_messages_name_the_offending_edge_and_faces(icosphere):
     f[5] = f[5, ::-1]
     with pytest.raises(MeshError, match="inconsistent orientation") as err:
         Mesh(s.vertices, f)
-    named = {int(x) for x in str(err.value).split("e.g. faces ")[1].split(" traverse")[0]
+    msg = str(err.value)
+    named = {int(x) for x in msg.split("e.g. faces ")[1].split(" traverse")[0]
              .split(" and ")}
     assert 5 in named and len(named) == 2
-    assert (set(s.face_neighbors[5]) & named)
+    # the two faces named share the edge named (edges numbered in sorted order)
+    edge = int(msg.split("traverse edge ")[1].split()[0])
+    a, b = np.unique(np.sort(f[:, [[1, 2], [2, 0], [0, 1]]].reshape(-1, 2), axis=1),
+                     axis=0)[edge]
+    for face in named:
+        assert {a, b} <= set(f[face].tolist()), (face, a, b)
     # duplicate faces: the first duplicate is the example
     f = np.vstack([s.faces, s.faces[[7, 3]]])
     with pytest.raises(MeshError, match=rf"e\.g\. face {s.n_faces} has the vertices of face 7"):
@@ -763,9 +769,13 @@ def test_manifold_fans_are_confirmed_without_the_graph_search(icosphere, monkeyp
 def test_coincident_vertices_count_relative_to_the_mean_edge_length():
     from covder.core.validation import coincident_vertices
 
-    v, f = _tetrahedron()
+    # an icosphere with radii jittered by up to 20 % (seed 1): its three face-edge
+    # columns have means 0.7 % apart, so the window below tells them apart
+    s = shapes.icosphere(2)
+    v = s.vertices * (1 + 0.2 * np.random.default_rng(1).random((s.n_vertices, 1)))
+    f = s.faces
     h = np.linalg.norm(v[f[:, [1, 2, 0]]] - v[f], axis=2).mean()
-    for d, count in ((0.09, 1), (0.11, 0)):
+    for d, count in ((0.0997, 1), (0.1003, 0)):
         near = np.vstack([v, v[3] + [d * h, 0, 0]])
         assert coincident_vertices(near, f, tolerance=0.1) == count, d
 
