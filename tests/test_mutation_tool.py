@@ -219,6 +219,7 @@ def test_a_sample_per_layer_is_parsed():
     assert report.parse_sample("300") == 300.0
     assert report.parse_sample("core=300, apps=0.1") == {"core": 300.0, "apps": 0.1}
     assert report.parse_sample(None) is None
+    assert report.parse_sample({"core": 3.0}) == {"core": 3.0}
 
 
 def test_the_wilson_interval():

@@ -172,7 +172,7 @@ def _population(config: MutationConfig, db) -> list:
 
 def parse_sample(text: str | float | None) -> dict[str, float] | float | None:
     """``"300"`` -> 300.0; ``"core=300,apps=60"`` -> a sample per layer."""
-    if text is None or isinstance(text, (int, float)):
+    if text is None or isinstance(text, (int, float, dict)):
         return text
     if "=" not in text:
         return float(text)
