@@ -122,8 +122,8 @@ def test_scale_table():
     from covder.tools.bench.scale import icosphere_sizes
 
     mesh = icosphere_sizes(3)
-    assert sb["estimate_mb"] * 2**20 == pytest.approx(memory.scalar_basis_bytes(mesh, 20))
-    assert vb["estimate_mb"] * 2**20 == pytest.approx(memory.vector_basis_bytes(mesh, 30))
+    assert sb["estimate_mb"] * 2**20 == pytest.approx(memory.scalar_basis_bytes(mesh, 20, "hodge"))
+    assert vb["estimate_mb"] * 2**20 == pytest.approx(memory.vector_basis_bytes(mesh, 30, "hodge"))
     assert (df["cpu_s"] > 0).all()
 
 

@@ -25,8 +25,8 @@ def test_a_basis_too_large_is_refused_before_any_work(monkeypatch, kind):
     cls, size, module = ((ScalarBasis, 200, scalar_basis) if kind == "scalar"
                          else (VectorBasis, 300, vector_basis))
     estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes
-    need = estimate(mesh, size)
-    have = 0.5 * (need + estimate(mesh, 1))  # more than one field needs, less than N
+    need = estimate(mesh, size, "hodge")
+    have = 0.5 * (need + estimate(mesh, 1, "hodge"))  # more than one field needs, less than N
     monkeypatch.setattr(memory, "available_bytes", lambda: have)
     monkeypatch.setattr(module, "component_eigenpairs", _no_work)
     with pytest.raises(memory.BasisMemoryError) as err:
@@ -36,7 +36,7 @@ def test_a_basis_too_large_is_refused_before_any_work(monkeypatch, kind):
     assert e.need == pytest.approx(need) and e.available == have
     # the largest size that fits is named, and is the largest
     assert 0 < e.fits < size
-    assert estimate(mesh, e.fits) <= have < estimate(mesh, e.fits + 1)
+    assert estimate(mesh, e.fits, "hodge") <= have < estimate(mesh, e.fits + 1, "hodge")
     msg = str(e)
     assert f"largest size that fits is {e.fits}" in msg
     assert f"{need / 2**30:.1f} GiB" in msg and f"{cls.__name__}({size})" in msg
@@ -51,7 +51,7 @@ def test_no_size_fits_says_so(monkeypatch):
 
 def test_a_basis_that_fits_is_built_and_the_environment_overrides(monkeypatch):
     mesh = covder.shapes.icosphere(2)
-    need = memory.scalar_basis_bytes(mesh, 20)
+    need = memory.scalar_basis_bytes(mesh, 20, "hodge")
     monkeypatch.setenv("COVDER_MEMORY_BYTES", str(1.01 * need))
     assert memory.available_bytes() == pytest.approx(1.01 * need)
     assert ScalarBasis(mesh, 20).functions.shape == (mesh.n_faces, 20)
@@ -61,7 +61,7 @@ def test_a_basis_that_fits_is_built_and_the_environment_overrides(monkeypatch):
 
 
 def test_the_estimate_grows_with_the_size_and_the_mesh_and_switches_to_the_spill():
-    s = [memory.scalar_basis_bytes(icosphere_sizes(L), 200) for L in (5, 6, 7, 8)]
+    s = [memory.scalar_basis_bytes(icosphere_sizes(L), 200, "hodge") for L in (5, 6, 7, 8)]
     assert np.all(np.diff(s) > 0)
     # at 1.3 M unknowns the solver spills: the estimate is then near the result's bytes
     result = 8.0 * 20 * 4**8 * 200
@@ -79,7 +79,7 @@ def test_covder_check_prints_the_estimate(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("COVDER_MEMORY_BYTES", str(8 * 2**30))
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out
-    est = memory.scalar_basis_bytes(mesh, scalar_basis.DEFAULT_N_SCALAR) / MIB
+    est = memory.scalar_basis_bytes(mesh, scalar_basis.DEFAULT_N_SCALAR, "hodge") / MIB
     assert f"ScalarBasis({scalar_basis.DEFAULT_N_SCALAR}) {est:.0f} MiB" in out
     assert "VectorBasis(300)" in out and "8.0 GiB available" in out
 
@@ -114,7 +114,7 @@ MEASURED_P1 = [
 @pytest.mark.parametrize("kind, level, size, peak_mb", MEASURED)
 def test_the_estimate_is_within_30_percent_of_the_measured_peaks(kind, level, size, peak_mb):
     estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes
-    ratio = estimate(icosphere_sizes(level), size) / MIB / peak_mb
+    ratio = estimate(icosphere_sizes(level), size, "hodge") / MIB / peak_mb
     assert 0.7 <= ratio <= 1.3, ratio
 
 

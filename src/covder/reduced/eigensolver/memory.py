@@ -149,7 +149,7 @@ def eigensolve_bytes(n: int, k: int, results: float | None = None) -> float:
     return per * result + factor
 
 
-def scalar_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
+def scalar_basis_bytes(mesh, size: int, construction: str) -> float:
     """Estimated peak bytes of ``ScalarBasis(mesh, size)`` above the mesh.
 
     Parameters
@@ -172,7 +172,7 @@ def scalar_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
     Examples
     --------
     >>> from covder.shapes import icosphere
-    >>> scalar_basis_bytes(icosphere(6), 200) == SOLVER_BASE + eigensolve_bytes(81920, 200)
+    >>> scalar_basis_bytes(icosphere(6), 200, "hodge") == SOLVER_BASE + eigensolve_bytes(81920, 200)
     True
     """
     if construction == "p1":
@@ -181,7 +181,7 @@ def scalar_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
     return SOLVER_BASE + eigensolve_bytes(mesh.n_faces, size)
 
 
-def vector_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
+def vector_basis_bytes(mesh, size: int, construction: str) -> float:
     """Estimated peak bytes of ``VectorBasis(mesh, size, n_scalar=None)`` above the mesh.
 
     Parameters
@@ -206,7 +206,7 @@ def vector_basis_bytes(mesh, size: int, construction: str = "hodge") -> float:
     Examples
     --------
     >>> from covder.shapes import icosphere
-    >>> round(vector_basis_bytes(icosphere(4), 300) / 2**20)
+    >>> round(vector_basis_bytes(icosphere(4), 300, "hodge") / 2**20)
     333
     """
     F, V, E = mesh.n_faces, mesh.n_vertices, mesh.n_edges
@@ -229,8 +229,9 @@ def largest_size(estimate, mesh, available: float, upper: int, **kw) -> int:
     --------
     >>> from covder.shapes import icosphere
     >>> mesh = icosphere(4)
-    >>> n = largest_size(scalar_basis_bytes, mesh, 80 * 2**20, 5000)
-    >>> n, scalar_basis_bytes(mesh, n) <= 80 * 2**20 < scalar_basis_bytes(mesh, n + 1)
+    >>> n = largest_size(scalar_basis_bytes, mesh, 80 * 2**20, 5000, construction="hodge")
+    >>> need = [scalar_basis_bytes(mesh, m, "hodge") for m in (n, n + 1)]
+    >>> n, need[0] <= 80 * 2**20 < need[1]
     (79, True)
     """
     lo, hi = 0, int(upper)
@@ -271,7 +272,7 @@ def check_memory(kind: str, mesh, size: int, **kw) -> float:
     Examples
     --------
     >>> from covder.shapes import icosphere
-    >>> check_memory("scalar", icosphere(2), 20) < 2**30
+    >>> check_memory("scalar", icosphere(2), 20, construction="hodge") < 2**30
     True
     """
     estimate = scalar_basis_bytes if kind == "scalar" else vector_basis_bytes

@@ -111,7 +111,7 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
         for kind, size in (("scalar", k_scalar), ("vector", k_vector)):
             task = f"{kind}_basis"
             need = (scalar_basis_bytes if kind == "scalar" else vector_basis_bytes)(
-                icosphere_sizes(L), size)
+                icosphere_sizes(L), size, "hodge")  # icospheres: every cotan weight positive
             if need > available_bytes():
                 print(f"[bench] {task} level {L} skipped: needs about {need / _GIB:.1f} "
                       f"GiB, {available_bytes() / _GIB:.1f} GiB available", file=sys.stderr)
