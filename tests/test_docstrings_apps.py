@@ -14,6 +14,8 @@ import re
 
 import pytest
 
+from covder.tools.docpages import numpy_sections
+
 #: the modules whose docstrings this file checks (reduced/eigensolver, scalar_basis and
 #: vector_basis are covered with their own; reduced/basis re-exports those)
 MODULES = [
@@ -38,14 +40,10 @@ MODULES = [
 #: re-exporting packages: every name they export must be one checked above
 PACKAGES = ["covder.reduced.basis", "covder.apps.design", "covder.apps.fluids"]
 
-_SECTION = re.compile(r"^(Parameters|Returns|Yields|Raises|Examples|Notes|See Also|"
-                      r"Attributes|References)\n-{3,}$", re.MULTILINE)
 
 
 def sections(doc: str) -> dict[str, str]:
-    marks = list(_SECTION.finditer(doc))
-    return {m.group(1): doc[m.end():marks[i + 1].start() if i + 1 < len(marks) else None]
-            for i, m in enumerate(marks)}
+    return numpy_sections(doc)
 
 
 def documented_names(text: str) -> set[str]:

@@ -17,9 +17,8 @@ import pytest
 
 import covder.core
 import covder.shapes
+from covder.tools.docpages import numpy_sections
 
-_SECTION = re.compile(r"^(Parameters|Returns|Yields|Raises|Examples|Notes|See Also|Attributes|"
-                      r"References|Warns|Other Parameters)\n-{3,}$", re.MULTILINE)
 _RAISE = re.compile(r"^\s+raise\s+\w", re.MULTILINE)
 PACKAGES = (covder.core, covder.shapes)
 
@@ -119,10 +118,7 @@ def _raises(obj: object) -> bool:
 
 
 def sections(obj: object) -> dict[str, str]:
-    doc = inspect.getdoc(_function(obj)) or ""
-    marks = list(_SECTION.finditer(doc))
-    return {m.group(1): doc[m.end(): marks[i + 1].start() if i + 1 < len(marks) else None]
-            for i, m in enumerate(marks)}
+    return numpy_sections(inspect.getdoc(_function(obj)))
 
 
 def test_the_walk_finds_the_api():

@@ -61,7 +61,16 @@ def _proc_status_kib(field: str) -> int | None:
     return None
 
 
-def _malloc_trim() -> None:
+def return_free_heap() -> None:
+    """Return the C allocator's free heap to the operating system (glibc's
+    ``malloc_trim``; nothing elsewhere). Libraries that allocate in many small pieces
+    (SuperLU's factors) otherwise leave their freed memory in the process's resident
+    set.
+
+    Examples
+    --------
+    >>> return_free_heap()
+    """
     with contextlib.suppress(OSError, AttributeError):
         ctypes.CDLL("libc.so.6").malloc_trim(0)
 
@@ -111,7 +120,7 @@ def measure(fn: Callable[[], Any], *, keep: bool = False, repeat: bool = True) -
     (3, 499500, True)
     """
     gc.collect()
-    _malloc_trim()
+    return_free_heap()
     if _reset_peak():
         base = _proc_status_kib("VmRSS") or 0
     else:  # no reset: the setup's own peak is the floor (a lower bound on the task's)

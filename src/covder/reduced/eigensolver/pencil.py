@@ -4,7 +4,6 @@ count ν(c) = #{λ < c} that Sylvester's law of inertia reads off the pivots."""
 
 from __future__ import annotations
 
-import ctypes
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -12,6 +11,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
+from covder.core.resources import return_free_heap
 from covder.reduced.eigensolver.job import EigenJob
 
 #: largest acceptable backward error of a solve with an LDLᵀ factor (else the shift moves)
@@ -139,10 +139,7 @@ class Factor:
         allocates its factor in many pieces, which the C allocator keeps for reuse
         unless asked to return them (measured at 327,680 unknowns: 150 MiB kept)."""
         self.lu = None
-        try:
-            ctypes.CDLL("libc.so.6").malloc_trim(0)
-        except (OSError, AttributeError):  # not glibc: nothing to trim
-            pass
+        return_free_heap()
 
     def refactor(self) -> Factor:
         """This factor, factorised again at its (accepted) shift if released."""
