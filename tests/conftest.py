@@ -27,6 +27,7 @@ import shutil  # noqa: E402
 import signal  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
+import threading  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -157,6 +158,128 @@ def copy_workflow(dest: Path) -> Path:
     return dest
 
 
+# One interpreter with snakemake imported (and its plugin registries loaded) forks a
+# child per snakemake call of the tests: a call then costs its own work only, not the
+# interpreter's start and snakemake's imports (measured: a dry run 1.4 CPU-s forked
+# against 3.2 in a fresh process). Each child is a new process (own session, cwd,
+# argv, output file), so no state passes between calls.
+_FORK_SERVER = r"""
+import json, os, sys, traceback
+import snakemake.cli
+snakemake.cli.get_argument_parser()  # loads the plugin registries once
+out = sys.stdout
+for line in sys.stdin:
+    req = json.loads(line)
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            os.setsid()
+            fd = os.open(req["log"], os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+            os.dup2(fd, 1)
+            os.dup2(fd, 2)
+            os.chdir(req["cwd"])
+            sys.argv = ["snakemake", *req["args"]]
+            snakemake.cli.main()
+            code = 0
+        except SystemExit as e:
+            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+    out.write(json.dumps({"pid": pid}) + "\n")
+    out.flush()
+    _, status = os.waitpid(pid, 0)
+    out.write(json.dumps({"code": os.waitstatus_to_exitcode(status)}) + "\n")
+    out.flush()
+"""
+
+
+class SnakemakeServer:
+    """Runs ``snakemake ARGS`` in a directory like a fresh ``snakemake`` process would,
+    forked from one long-lived interpreter (:data:`_FORK_SERVER`); one call at a time."""
+
+    _instance: SnakemakeServer | None = None
+
+    def __init__(self):
+        self.proc = subprocess.Popen([sys.executable, "-c", _FORK_SERVER],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     text=True, start_new_session=True)
+        self.lock = threading.Lock()
+
+    @classmethod
+    def get(cls) -> SnakemakeServer:
+        if cls._instance is None or cls._instance.proc.poll() is not None:
+            cls._instance = cls()
+        return cls._instance
+
+    def _reply(self, deadline: float | None) -> dict:
+        import json
+        import select
+        import time
+
+        wait = None if deadline is None else max(deadline - time.monotonic(), 0.0)
+        ready, _, _ = select.select([self.proc.stdout], [], [], wait)
+        if not ready:
+            raise TimeoutError
+        line = self.proc.stdout.readline()
+        if not line:
+            raise RuntimeError("the snakemake fork server exited")
+        return json.loads(line)
+
+    def run(self, cwd: Path, *args: str, log: Path,
+            timeout: float | None = None) -> subprocess.CompletedProcess:
+        import json
+        import time
+
+        argv = [str(SNAKEMAKE), *args]
+        with self.lock:
+            deadline = None if timeout is None else time.monotonic() + timeout
+            self.proc.stdin.write(json.dumps({"cwd": str(cwd), "args": list(args),
+                                              "log": str(log)}) + "\n")
+            self.proc.stdin.flush()
+            pid = self._reply(deadline)["pid"]
+            try:
+                code = self._reply(deadline)["code"]
+            except TimeoutError:
+                try:
+                    os.killpg(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                self._reply(None)
+                raise subprocess.TimeoutExpired(
+                    argv, timeout, output=Path(log).read_text(errors="replace")) from None
+        return subprocess.CompletedProcess(argv, code,
+                                           stdout=Path(log).read_text(errors="replace"))
+
+    @classmethod
+    def close(cls) -> None:
+        if cls._instance is not None and cls._instance.proc.poll() is None:
+            cls._instance.proc.stdin.close()
+            cls._instance.proc.wait()
+        cls._instance = None
+
+
+def run_snakemake(cwd: Path, *args: str,
+                  timeout: float | None = 600) -> subprocess.CompletedProcess:
+    """``snakemake ARGS`` run in ``cwd`` to its end (through :class:`SnakemakeServer`);
+    stdout and stderr merged into ``.stdout``; subprocess.TimeoutExpired past ``timeout``."""
+    import tempfile
+
+    fd, log = tempfile.mkstemp(prefix="snakemake-", suffix=".log")
+    os.close(fd)
+    try:
+        return SnakemakeServer.get().run(Path(cwd), *args, log=Path(log), timeout=timeout)
+    finally:
+        os.unlink(log)
+
+
+atexit.register(SnakemakeServer.close)
+
+
 class WorkflowRun:
     """snakemake (the one next to this interpreter) started in ``wd`` in a process group
     of its own, output to ``log``; :meth:`wait` gives a CompletedProcess with the log as
@@ -220,19 +343,75 @@ def smoke_background(tmp_path_factory) -> WorkflowRun:
     return WorkflowRun(wd, *SMOKE_ARGS, log=wd / "smoke.log")
 
 
+def _smoke_followups(wd: Path) -> dict[str, list[str]]:
+    """The snakemake calls made on the finished smoke run (its work dir ``wd``) whose
+    results tests/test_workflow.py checks, by name, in the order they run: the same run
+    again (nothing to do), one experiment exported to VTK, the HTML report."""
+    npz = sorted((wd / SMOKE_RESULTS / "experiments/fig06").glob("*.npz"))
+    vtk = f"{SMOKE_RESULTS}/vtk/fig06/{npz[0].stem}.vtu" if npz else "no-fig06-npz"
+    return {"again": [*SMOKE_ARGS],
+            "vtk": [vtk, "--cores", "1", "--configfile", "config/smoke.yaml"],
+            "report": ["--configfile", "config/smoke.yaml", "--report", "report.html"]}
+
+
+class SmokeFollowups:
+    """The calls of :func:`_smoke_followups`, run one after another in a background
+    thread (through :func:`run_snakemake`), so they overlap the browser test instead of
+    following it. ``result(name)`` waits for one:
+    a CompletedProcess with the log as ``.stdout``; ``args[name]`` are its arguments."""
+
+    def __init__(self, wd: Path):
+        self.wd, self.args = wd, _smoke_followups(wd)
+        self._done = {name: threading.Event() for name in self.args}
+        self._results: dict[str, subprocess.CompletedProcess] = {}
+        self._thread = threading.Thread(target=self._run_all, daemon=True)
+        self._thread.start()
+
+    def _run_all(self) -> None:
+        for name, args in self.args.items():
+            try:
+                self._results[name] = run_snakemake(self.wd, *args, timeout=600)
+            except subprocess.TimeoutExpired as e:
+                self._results[name] = subprocess.CompletedProcess(
+                    e.cmd, -9, stdout=f"{e.output}\n[killed: still running after 600 s]")
+            self._done[name].set()
+
+    def result(self, name: str) -> subprocess.CompletedProcess:
+        if not self._done[name].wait(timeout=SMOKE_TIMEOUT):
+            raise TimeoutError(f"smoke follow-up {name!r} did not finish")
+        return self._results[name]
+
+
+def _uses(request, fixture: str) -> bool:
+    return any(fixture in getattr(item, "fixturenames", ()) for item in request.session.items)
+
+
 @pytest.fixture(scope="session")
-def smoke_run(smoke_background) -> tuple[Path, subprocess.CompletedProcess]:
-    """(work dir, finished process) of the shared smoke workflow run."""
-    return smoke_background.wd, smoke_background.wait()
+def smoke_run(request, smoke_background) -> tuple[Path, subprocess.CompletedProcess]:
+    """(work dir, finished process) of the shared smoke workflow run. When it succeeded
+    and a selected test checks the follow-up calls, they start now."""
+    proc = smoke_background.wait()
+    if proc.returncode == 0 and _uses(request, "smoke_followups"):
+        request.getfixturevalue("smoke_followups")
+    return smoke_background.wd, proc
+
+
+@pytest.fixture(scope="session")
+def smoke_followups(smoke_background) -> SmokeFollowups:
+    """The follow-up snakemake calls on the finished smoke run (:class:`SmokeFollowups`)."""
+    smoke_background.wait()
+    return SmokeFollowups(smoke_background.wd)
 
 
 def pytest_collection_modifyitems(config, items):
     # The tests that wait for the smoke run go last, after those that only use it at their
-    # end (the killed-run test), so everything else runs while it works. A stable sort:
-    # the order within each group is kept.
+    # end (the killed-run test), so everything else runs while it works; those reading the
+    # follow-up calls after all others, so the calls overlap the browser test. A stable
+    # sort: the order within each group is kept.
     def group(item):
         names = getattr(item, "fixturenames", ())
-        return ("smoke_background" in names) + ("smoke_run" in names)
+        return (("smoke_background" in names) + ("smoke_run" in names)
+                + ("smoke_followups" in names))
 
     items.sort(key=group)
 
@@ -240,8 +419,7 @@ def pytest_collection_modifyitems(config, items):
 @pytest.fixture(scope="session", autouse=True)
 def _start_the_smoke_run_early(request):
     """Starts the shared smoke run at the first test if any selected test uses it."""
-    if any("smoke_background" in getattr(item, "fixturenames", ())
-           for item in request.session.items):
+    if _uses(request, "smoke_background"):
         request.getfixturevalue("smoke_background")
     yield
     WorkflowRun.kill_all()

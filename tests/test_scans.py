@@ -22,7 +22,7 @@ import pytest
 import yaml
 
 import covder
-from conftest import ROOT, SMOKE_RESULTS, SNAKEMAKE, WorkflowRun, copy_workflow
+from conftest import ROOT, SMOKE_RESULTS, WorkflowRun, copy_workflow, run_snakemake
 from covder import shapes
 from covder.tools.workflow import check_values
 from covder.tools.workflow.scans import (
@@ -76,8 +76,7 @@ def _config(scans: dict, **defaults) -> dict:
 
 
 def _snakemake(cwd: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run([str(SNAKEMAKE), *args], cwd=cwd, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, text=True, timeout=timeout)
+    return run_snakemake(cwd, *args, timeout=timeout)
 
 
 def _job_stats(output: str) -> dict[str, int]:

@@ -20,7 +20,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT, SMOKE_ARGS, SMOKE_RESULTS, SNAKEMAKE, WorkflowRun, copy_workflow
+from conftest import (
+    ROOT,
+    SMOKE_ARGS,
+    SMOKE_RESULTS,
+    WorkflowRun,
+    copy_workflow,
+    run_snakemake,
+)
 from covder.tools import provenance
 from covder.tools.workflow import all_targets, products
 
@@ -72,9 +79,9 @@ TRANSPORT_TABLE_COLUMNS = {
 
 
 def _snakemake(cwd: Path, *args: str, timeout: float = 600) -> subprocess.CompletedProcess:
-    """Run snakemake in ``cwd``; stdout and stderr merged into ``.stdout``."""
-    return subprocess.run([str(SNAKEMAKE), *args], cwd=cwd, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, text=True, timeout=timeout)
+    """Run snakemake in ``cwd`` (conftest.run_snakemake); stdout and stderr merged into
+    ``.stdout``."""
+    return run_snakemake(cwd, *args, timeout=timeout)
 
 
 def _job_stats(output: str) -> dict[str, int]:
@@ -295,22 +302,23 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     assert (wd / SMOKE_RESULTS / "benchmarks/compute_scalar_basis/sphere_L1_50.tsv").exists()
 
 
-def test_smoke_workflow_second_run_has_nothing_to_do(smoke_run):
+def test_smoke_workflow_second_run_has_nothing_to_do(smoke_run, smoke_followups):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    again = _snakemake(wd, *SMOKE_ARGS)
+    again = smoke_followups.result("again")  # snakemake *SMOKE_ARGS once more
     assert again.returncode == 0, again.stdout[-3000:]
     assert "Nothing to be done" in again.stdout
 
 
-def test_smoke_experiment_exports_to_vtk(smoke_run):
+def test_smoke_experiment_exports_to_vtk(smoke_run, smoke_followups):
     import meshio
 
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     npz = sorted((wd / SMOKE_RESULTS / "experiments/fig06").glob("*.npz"))[0]
     target = f"{SMOKE_RESULTS}/vtk/fig06/{npz.stem}.vtu"
-    run = _snakemake(wd, target, "--cores", "1", "--configfile", "config/smoke.yaml")
+    assert smoke_followups.args["vtk"][0] == target
+    run = smoke_followups.result("vtk")  # snakemake target --cores 1 --configfile smoke
     assert run.returncode == 0, run.stdout[-3000:]
     assert "rule export_vtk" in run.stdout and "rule run_sphere_transport" not in run.stdout
     m = meshio.read(wd / target)
@@ -319,13 +327,13 @@ def test_smoke_experiment_exports_to_vtk(smoke_run):
         assert m.cell_data["U"][0].shape == z["U"].shape
 
 
-def test_smoke_report_has_every_figure_and_the_tables_page(smoke_run):
+def test_smoke_report_has_every_figure_and_the_tables_page(smoke_run, smoke_followups):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     tables = (wd / SMOKE_RESULTS / "report/tables.html").read_text()
     assert tables.index("paper_vs_ours.csv") < tables.index("fig03_slopes.csv")
     assert "Paper:</b> Figure 6" in tables and "commit" in tables
-    run = _snakemake(wd, "--configfile", "config/smoke.yaml", "--report", "report.html")
+    run = smoke_followups.result("report")  # snakemake --configfile smoke --report
     assert run.returncode == 0, run.stdout[-3000:]
     assert "(ERROR/" not in run.stdout, run.stdout[-3000:]  # every caption is valid RST
     report = (wd / "report.html").read_text(errors="replace")
@@ -532,18 +540,19 @@ def _checked(overlay: str) -> str:
     """The error text of common.smk's config checks (unknown keys, schema, cross-key) on
     config.yaml with ``overlay`` merged in as snakemake merges --configfile, or ''."""
     import yaml
-    from snakemake.utils import update_config, validate
+    from snakemake.utils import update_config
 
     from covder.tools.workflow import check_keys, check_values
+    from covder.tools.workflow.checks import load_yaml, validate_config
 
     config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     update_config(config, yaml.safe_load(overlay))
-    schema = ROOT / "config/schemas/config.schema.yaml"
+    schema = load_yaml(ROOT / "config/schemas/config.schema.yaml")
     try:
-        check_keys(config, yaml.safe_load(schema.read_text()))
-        validate(config, str(schema))
+        check_keys(config, schema)
+        validate_config(config, schema)
         check_values(config)
-    except Exception as exc:  # the checks raise ValueError, snakemake a WorkflowError
+    except ValueError as exc:
         return str(exc)
     return ""
 
