@@ -302,3 +302,56 @@ def test_build_mesh_is_the_registry_or_the_configured_scan(tmp_path):
 def test_every_product_group_is_listed_once():
     seen = [p for group in PRODUCTS.values() for p in group]
     assert len(seen) == len(set(seen))
+
+
+def test_validate_config_fills_what_snakemake_validate_fills():
+    """common.smk validates with covder's validate_config (the schema parsed once by
+    libyaml); it must leave the config exactly as snakemake.utils.validate(config, path)
+    does: the same defaults filled in, for the paper's config and the smoke overlay, and
+    the same violation refused."""
+    import copy
+
+    import yaml
+    from snakemake.utils import update_config, validate
+
+    from covder.tools.workflow.checks import load_yaml, validate_config
+
+    schema_path = ROOT / "config/schemas/config.schema.yaml"
+    schema = load_yaml(schema_path)
+    assert schema == yaml.safe_load(schema_path.read_text())
+    paper = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    smoke = copy.deepcopy(paper)
+    update_config(smoke, yaml.safe_load((ROOT / "config/smoke.yaml").read_text()))
+    for cfg in (paper, smoke, {}):
+        ours, theirs = copy.deepcopy(cfg), copy.deepcopy(cfg)
+        validate_config(ours, schema)
+        validate(theirs, str(schema_path))
+        assert ours == theirs
+    assert ours != {}  # the empty config got the schema's defaults
+    with pytest.raises(ValueError, match=r"config: fig03.levels.1: 9 is greater than"):
+        validate_config({**copy.deepcopy(paper), "fig03": {"levels": [1, 9]}}, schema)
+
+
+def test_the_scheduler_patch_fits_the_pinned_snakemake():
+    """common.smk calls single_wakeup(): the pinned snakemake's JobScheduler must still
+    have the timer method it replaces (a renamed method leaves the spin in place: this
+    fails so the work-around is looked at again on an upgrade)."""
+    import threading
+    import time
+
+    from snakemake.scheduling.job_scheduler import JobScheduler
+
+    from covder.tools.workflow.scheduler import single_wakeup
+
+    sub = type("Scheduler", (JobScheduler,), {})  # patch a subclass, not snakemake's own
+    assert single_wakeup(sub) is True
+    loop = sub.__new__(sub)
+    loop._open_jobs = threading.Semaphore(0)
+    for delay in (0.2, 0.2, 0.2, 0.05):  # the last asks for an earlier wake-up: served
+        loop._schedule_reevalutation(delay)
+    time.sleep(0.1)
+    assert loop._open_jobs.acquire(blocking=False)  # the early one fired
+    time.sleep(0.3)
+    assert loop._open_jobs.acquire(blocking=False)  # and the pending 0.2 s one, once
+    assert not loop._open_jobs.acquire(blocking=False)
+    assert single_wakeup(type("Other", (), {})) is False  # nothing to patch: left alone

@@ -4,9 +4,6 @@
 # import names from it, never the module: `workflow` is Snakemake's own global here.
 import os
 
-import yaml
-from snakemake.utils import validate
-
 from covder.tools.workflow import (
     FLUID_CHAIN_PRIORITY,
     FLUID_SURFACES,
@@ -21,14 +18,18 @@ from covder.tools.workflow import (
     mesh_shapes,
     n_faces,
 )
+from covder.tools.workflow.checks import load_yaml, validate_config
+from covder.tools.workflow.scheduler import single_wakeup
+
+# snakemake's scheduler multiplies its wake-up timers (one more per finished job) and
+# spins re-evaluating the waiting jobs; one pending wake-up is enough (see the module)
+single_wakeup()
 
 # Unknown keys first, with the closest known key (the schema's own message dumps the
-# whole schema); then types, ranges and defaults; then the cross-key checks. The
-# validate path is relative to this .smk file (snakemake resolves it against
-# current_basedir).
-with open(os.path.join(workflow.basedir, "config", "schemas", "config.schema.yaml")) as fh:
-    check_keys(config, yaml.safe_load(fh))
-validate(config, "../../config/schemas/config.schema.yaml")
+# whole schema); then types, ranges and defaults; then the cross-key checks.
+_schema = load_yaml(os.path.join(workflow.basedir, "config", "schemas", "config.schema.yaml"))
+check_keys(config, _schema)
+validate_config(config, _schema)
 check_values(config)
 
 P = Plan(config)

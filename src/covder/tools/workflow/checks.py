@@ -11,7 +11,8 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["check_keys", "check_values", "unknown_keys", "MOVED", "REMOVED"]
+__all__ = ["check_keys", "check_values", "unknown_keys", "load_yaml", "validate_config",
+           "MOVED", "REMOVED"]
 
 #: The flat keys of Figures 2-8 before they moved into a block per figure (an old
 #: --configfile overlay is told where each went).
@@ -35,6 +36,92 @@ REMOVED = {
                     "gradients) and solves Poisson by Galerkin; the steady-state table "
                     "compares the paper's variants: fluids.steady.curls, fluids.steady.poisson",
 }
+
+
+def load_yaml(path: str | os.PathLike) -> Any:
+    """A YAML file parsed with libyaml's safe loader (PyYAML's pure-Python one is some
+    ten times slower, and the config schema is read at every snakemake start).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    object
+        Its contents (dicts, lists, numbers, strings), as ``yaml.safe_load`` gives them.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import covder
+    >>> from covder.tools.workflow.checks import load_yaml
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> load_yaml(root / "config/schemas/config.schema.yaml")["$schema"]
+    'https://json-schema.org/draft/2020-12/schema'
+    """
+    import yaml
+
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    with open(path, encoding="utf-8") as fh:
+        return yaml.load(fh, Loader=loader)
+
+
+def validate_config(cfg: dict[str, Any], schema: Mapping[str, Any]) -> dict[str, Any]:
+    """Validate ``cfg`` against the JSON schema (draft 2020-12) and fill in the schema's
+    defaults, in place: what ``snakemake.utils.validate(config, path)`` does, from a
+    schema already parsed (snakemake's parses the file again with its pure-Python YAML
+    reader, the slowest step of a dry run).
+
+    Parameters
+    ----------
+    cfg : dict
+        The config; missing keys with a ``default`` in the schema are set.
+    schema : mapping
+        The schema; ``$ref`` to its own ``$defs`` only.
+
+    Returns
+    -------
+    dict
+        ``cfg``.
+
+    Raises
+    ------
+    ValueError
+        ``config: <what is wrong>`` with the offending key's path and the schema rule,
+        for the first violation.
+
+    Examples
+    --------
+    >>> from covder.tools.workflow.checks import validate_config
+    >>> schema = {"type": "object", "properties": {"n": {"type": "integer", "default": 3}}}
+    >>> validate_config({}, schema)
+    {'n': 3}
+    >>> validate_config({"n": "many"}, schema)
+    Traceback (most recent call last):
+    ...
+    ValueError: config: n: 'many' is not of type 'integer' ...
+    """
+    from jsonschema import Draft202012Validator, ValidationError, validators
+
+    properties = Draft202012Validator.VALIDATORS["properties"]
+
+    def set_defaults(validator, props, instance, node):
+        # the jsonschema FAQ's recipe, as snakemake uses it: defaults first, then the rules
+        if validator.is_type(instance, "object"):
+            for key, sub in props.items():
+                if "default" in sub:
+                    instance.setdefault(key, sub["default"])
+        yield from properties(validator, props, instance, node)
+
+    filling = validators.extend(Draft202012Validator, {"properties": set_defaults})
+    try:
+        filling(schema).validate(cfg)
+    except ValidationError as exc:
+        where = ".".join(str(p) for p in exc.absolute_path) or "(top level)"
+        raise ValueError(f"config: {where}: {exc.message}\n\n{exc}") from None
+    return cfg
 
 
 def _resolve(schema: Mapping[str, Any], root: Mapping[str, Any]) -> Mapping[str, Any]:
