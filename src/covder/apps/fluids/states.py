@@ -159,12 +159,12 @@ def periodic_initial_state(
         The initial state.
     info : dict
         ``indices``, ``eigenvalues``, ``degree``, ``lambda``, ``rotation_rate``,
-        ``period`` (2π / rotation_rate), ``axis``, ``omega``, ``amplitude``.
+        ``period`` (2π / rotation_rate; infinite for ℓ = 1), ``axis``, ``omega``, ``amplitude``.
 
     Raises
     ------
     ValueError
-        For a negative amplitude or an incomplete group.
+        For a negative amplitude, a degree below 1 or an incomplete group.
 
     Examples
     --------
@@ -178,6 +178,8 @@ def periodic_initial_state(
     """
     if not amplitude >= 0:
         raise ValueError(f"amplitude must be non-negative; got {amplitude}")
+    if int(degree) < 1:  # group 0 is the constant, which has no flow
+        raise ValueError(f"degree must be at least 1; got {degree}")
     idx = eigenvalue_group(model.scalar, int(degree))
     aK = model.basis.coefficients(killing_field(model.basis.mesh, axis, omega))
     rng = np.random.default_rng(seed)
@@ -189,8 +191,9 @@ def periodic_initial_state(
         aW[:] = 0.0
     lam = degree * (degree + 1.0)
     rate = (1.0 - 2.0 / lam) * omega
+    period = 2 * np.pi / abs(rate) if rate else np.inf  # ℓ = 1: nothing turns
     info = {"indices": idx, "eigenvalues": model.scalar.eigenvalues[idx], "degree": degree,
-            "lambda": lam, "rotation_rate": rate, "period": 2 * np.pi / abs(rate),
+            "lambda": lam, "rotation_rate": rate, "period": period,
             "axis": _unit(axis), "omega": omega, "amplitude": amplitude}
     return aK + aW, info
 
