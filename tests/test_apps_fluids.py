@@ -302,3 +302,52 @@ def test_cores_of_a_sign_without_extremum_stay_put(tiny):
     assert cores.tolist() == [1, 1]  # only the positive core is seen
     np.testing.assert_allclose(pos[:, 1], mesh.barycenters[start[1]][None].repeat(2, 0))
     assert np.all(peak[:, 1] == 0.0)
+
+
+def test_model_linear_pieces_and_the_reduced_generator(tiny):
+    Q = tiny.subspace
+    r = Q.shape[1]
+    # the basis projection -M S Mᵀ (+ H Hᵀ) has the eigenvalues kept, in descending order,
+    # and the subspace is its eigenvectors above the threshold
+    P = tiny.projection
+    w = tiny.projection_eigenvalues
+    assert np.all(np.diff(w) <= 1e-12) and np.sum(w > tiny.threshold) == r
+    np.testing.assert_allclose(P @ Q, Q * w[:r], atol=1e-12)
+    np.testing.assert_allclose(tiny.projector, Q @ Q.T, atol=1e-15)
+    np.testing.assert_allclose(Q.T @ Q, np.eye(r), atol=1e-13)
+    assert tiny.size == 8 and tiny.n_scalar == 16
+    # the directional tensor is the reduced U·∇ of the scalar basis, U = Ψ a
+    from covder.reduced.operators import reduced_directional_matrix
+
+    a = np.random.default_rng(4).normal(size=tiny.size)
+    np.testing.assert_allclose(tiny.directional_matrix(a),
+                               reduced_directional_matrix(tiny.scalar, tiny.velocity(a)),
+                               atol=1e-12)
+    # on the subspace db/dt = -G(b) b, G the reduced generator; its skew part is skew
+    R = tiny.reduced()
+    b = np.random.default_rng(5).normal(size=r)
+    np.testing.assert_allclose(-R.generator(b, False) @ b, Q.T @ tiny.rhs(Q @ b), atol=1e-12)
+    G, Gs = R.generator(b, False), R.generator(b, True)
+    np.testing.assert_allclose(Gs, 0.5 * (G - G.T), atol=1e-15)
+    np.testing.assert_allclose(Q.T @ tiny.curl_advection(Q @ b) @ Q, G, atol=1e-12)
+    # the viscous form lifted back: Q K Qᵀ
+    np.testing.assert_allclose(tiny.viscous_matrix(),
+                               Q @ tiny.viscous_subspace_matrix() @ Q.T, atol=1e-13)
+
+
+def test_vorticity_of_a_rotation_in_the_model(tiny):
+    # U = Ω axis × x has vorticity 2Ω ⟨axis, x⟩ (and no divergent part)
+    mesh = tiny.basis.mesh
+    axis = np.array([0.0, 0.6, 0.8])
+    a = tiny.basis.coefficients(fluids.killing_field(mesh, axis, 1.5))
+    w = tiny.vorticity(a)
+    from covder.shapes import analytic as an
+
+    x = an.face_points(mesh, an.UNIT_SPHERE)
+    exact = 3.0 * x @ axis
+    err = np.sqrt(mesh.face_areas @ (w - exact) ** 2 / (mesh.face_areas @ exact**2))
+    assert err < 0.08  # measured 0.043 on 80 faces
+    np.testing.assert_allclose(tiny.vorticity_coefficients(a), a @ -tiny.stream_fields)
+    # a rotation lies in the divergence-free subspace: measured 5.7e-16
+    np.testing.assert_allclose(tiny.projector @ a, a, atol=1e-12 * np.linalg.norm(a))
+    np.testing.assert_array_equal(tiny.velocity(a), tiny.basis.field(a))
