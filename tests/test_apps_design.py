@@ -175,3 +175,33 @@ def test_constant_norm_fields_stopping_and_guards(caplog):
     low = EnergyMatrices(E.dirichlet, E.killing, E.antisymmetric, 0.5 * E.represented, 20)
     with pytest.raises(ValueError, match="constant_norm_fields: only 0.500"):
         design.constant_norm_fields(basis, energies=low, start=full.coefficients)
+
+
+def test_window_curvature_is_the_cumulative_turning_over_windows_by_hand():
+    from covder.core import flowlines
+    from covder.shapes import analytic as an
+
+    mesh = shapes.icosphere(2)
+    U = an.sample_face_field(mesh, an.UNIT_SPHERE, an.rotation_field((0.0, 0.0, 1.0)))
+    seed = int(np.argmin(np.linalg.norm(mesh.barycenters - [0.8, 0.0, 0.6], axis=1)))
+    lines = flowlines.trace(mesh, U, [seed], None, 400, stop_on_return=True)
+    w = 0.3
+    row = design.geodesic_curvature(mesh, lines, window=w).iloc[0]
+    th, L, _ = design.turning_angles(mesh, lines.lines[0], lines.faces[0])
+    s = np.cumsum(L) - 0.5 * L  # each turn at the middle of its two segments
+
+    def turned(x):  # the turning of every turn at or before arc length x
+        return th[s <= x].sum()
+
+    starts = np.arange(0.0, L.sum() - w + 1e-12, 0.5 * w)
+    want = np.mean([abs(turned(a + w) - turned(a)) / w for a in starts])
+    assert row["window_curvature"] == pytest.approx(want, rel=1e-12)
+    assert row["turns"] == th.size and row["length"] == pytest.approx(L.sum())
+    assert row["net_curvature"] == pytest.approx(abs(th.sum()) / L.sum())
+    # κ_g = cot(colatitude) = 0.75 at z = 0.6: measured 0.84 on 320 faces
+    assert 0.5 < row["window_curvature"] < 1.0
+    # excluding the faces of the first half of the line splits it: shorter runs
+    ex = np.zeros(mesh.n_faces, dtype=bool)
+    ex[lines.faces[0][: len(lines.faces[0]) // 2]] = True
+    parts = design.geodesic_curvature(mesh, lines, exclude=ex, window=w)
+    assert parts["length"].sum() < L.sum()

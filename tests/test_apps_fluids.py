@@ -351,3 +351,40 @@ def test_vorticity_of_a_rotation_in_the_model(tiny):
     # a rotation lies in the divergence-free subspace: measured 5.7e-16
     np.testing.assert_allclose(tiny.projector @ a, a, atol=1e-12 * np.linalg.norm(a))
     np.testing.assert_array_equal(tiny.velocity(a), tiny.basis.field(a))
+
+
+def test_best_angle_just_below_zero_wraps_into_the_turn(icosphere):
+    mesh = icosphere(2)
+    rot = fluids.SphereRotation(mesh, mesh.barycenters[:, 0] + 0.3 * mesh.barycenters[:, 1] ** 2,
+                                (0.0, 0.0, 1.0), degree=3)
+    # the best angle is -1e-3: returned as 2π - 1e-3, in [0, 2π)
+    theta, misfit = rot.best_angle(rot.rotated(-1e-3))
+    assert 0.0 <= theta < 2 * np.pi
+    assert theta == pytest.approx(2 * np.pi - 1e-3, abs=1e-6) and misfit < 1e-6
+
+
+def test_harmonic_fields_in_the_torus_projection():
+    # genus 1: the basis projection -M S Mᵀ + H Hᵀ keeps the two harmonic fields, so it
+    # has as many eigenvalues near 1 as the subspace has columns (10 co-exact + 2)
+    m = fluids.FluidModel.build(covder.VectorBasis(covder.shapes.torus(0), 24, n_scalar=40))
+    r = m.subspace.shape[1]
+    assert m.harmonic.shape == (24, 2) and r == 12
+    w = np.linalg.eigvalsh(m.projection)
+    assert np.sum(w > 0.5) == r and np.abs(w[-r:] - 1).max() < 0.03
+    # a projector up to the curl part the reduced Poisson solve leaves in the harmonic
+    # fields: measured 0.025 on 256 faces
+    np.testing.assert_allclose(m.projection, m.projector, atol=0.03)
+    np.testing.assert_allclose(m.projection @ m.harmonic, m.harmonic, atol=0.03)
+
+
+def test_open_surface_model_streams_in_the_dirichlet_basis():
+    # with walls the stream functions vanish on the boundary: a Dirichlet basis of its own
+    vb = covder.VectorBasis(covder.shapes.hemisphere(2), 8, n_scalar=16)
+    m = fluids.FluidModel.build(vb)
+    assert m.scalar.boundary == "neumann" and m.stream_basis.boundary == "dirichlet"
+    assert m.stream_basis is m.stream and m.stream_basis is not m.scalar
+    a = np.random.default_rng(0).normal(size=m.size)
+    np.testing.assert_allclose(m.vorticity(a),
+                               m.stream.function(m.vorticity_coefficients(a)), atol=1e-14)
+    closed = _tiny_model()
+    assert closed.stream_basis is closed.scalar  # closed: the scalar basis itself

@@ -181,3 +181,20 @@ def test_advection_at_time_zero_and_of_a_constant():
                                (acc / wsum)[mesh.faces].mean(axis=1), atol=1e-14)
     with pytest.raises(ValueError, match="finite"):
         full_resolution_advection(mesh, U, f, np.nan)
+
+
+def test_transport_history_by_expm_multiply():
+    # the library operator (corrected mass, a sparse generator): expm_multiply frames
+    mesh = icosphere(2)
+    op = FullResolutionOperator(mesh, _rotation(mesh))
+    a = op.coefficients(np.cross(mesh.face_normals, _rotation(mesh, (1.0, 0.0, 0.0))))
+    t = 1.5
+    two = op.transport_coefficients(a, t, num=2)  # the start and the end
+    assert two.shape == (2, op.size)
+    np.testing.assert_array_equal(two[0], a)
+    end = op.transport_coefficients(a, t)
+    np.testing.assert_allclose(two[1], end, atol=1e-10 * np.linalg.norm(end))
+    hist = op.transport_coefficients(a, t, num=4)  # t = 0, 0.5, 1, 1.5
+    np.testing.assert_allclose(hist[1], op.transport_coefficients(a, 0.5),
+                               atol=1e-10 * np.linalg.norm(a))
+    np.testing.assert_allclose(hist[-1], end, atol=1e-10 * np.linalg.norm(end))

@@ -99,3 +99,12 @@ def test_grid_inputs_are_refused():
     for n_lines, spacing in ((0, 0.1), (2, 0.0), (2, -0.1)):
         with pytest.raises(ValueError, match="n_lines >= 1 and spacing > 0"):
             pz.grid_lines(mesh, U, U, 0, n_lines, spacing)
+
+
+def test_bracket_energy_default_scalar_basis_has_100_functions():
+    mesh = covder.shapes.icosphere(2)
+    _, U = _case()
+    V = an.sample_face_field(mesh, an.UNIT_SPHERE, an.linear_gradient_field((0.0, 0.0, 1.0)))
+    assert pz.bracket_energy(mesh, U, V) == pz.bracket_energy(mesh, U, V,
+                                                              covder.ScalarBasis(mesh, 100))
+    assert pz.bracket_energy(mesh, U, V)[0] != pz.bracket_energy(mesh, U, V, 99)[0]
