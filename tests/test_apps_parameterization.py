@@ -104,7 +104,9 @@ def test_grid_inputs_are_refused():
 def test_bracket_energy_default_scalar_basis_has_100_functions():
     mesh = covder.shapes.icosphere(2)
     _, U = _case()
-    V = an.sample_face_field(mesh, an.UNIT_SPHERE, an.linear_gradient_field((0.0, 0.0, 1.0)))
-    assert pz.bracket_energy(mesh, U, V) == pz.bracket_energy(mesh, U, V,
-                                                              covder.ScalarBasis(mesh, 100))
-    assert pz.bracket_energy(mesh, U, V)[0] != pz.bracket_energy(mesh, U, V, 99)[0]
+    # a rough field, so that every scalar function up to the 101st changes the bracket
+    V = mesh.project_to_faces(np.random.default_rng(3).normal(size=(mesh.n_faces, 3)))
+    default = pz.bracket_energy(mesh, U, V)
+    assert default == pz.bracket_energy(mesh, U, V, covder.ScalarBasis(mesh, 100))
+    for n in (99, 101):
+        assert default[0] != pytest.approx(pz.bracket_energy(mesh, U, V, n)[0], rel=1e-9)
