@@ -235,6 +235,9 @@ def test_tangent_frame_normal(icosphere):
     assert not np.allclose(nm, n)
     with pytest.raises(ValueError, match="normal to the surface"):
         fluids.tangent_frame(mesh, (0.0, 0.0, 1.0), n)
+    # only the direction of `direction` counts, however short it is
+    tiny_dir = fluids.tangent_frame(mesh, (0.0, 0.0, 1.0), 1e-12 * np.array([1.0, 0.0, 0.3]))
+    np.testing.assert_allclose(tiny_dir[1], e1, atol=1e-12)
 
 
 def test_point_vortex_state_inputs(tiny):
