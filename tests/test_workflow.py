@@ -281,7 +281,9 @@ def test_smoke_paper_vs_ours_table(smoke_run):
 def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
-    logs = list((wd / SMOKE_RESULTS / "logs").rglob("*.log"))
+    # (the VTK export is a follow-up call that may already be running: not a smoke job)
+    logs = [p for p in (wd / SMOKE_RESULTS / "logs").rglob("*.log")
+            if p.parent.name != "export_vtk"]
     # Figures 3-4: 6 meshes, 6 scalar and 3 vector bases, 3 + 3 experiments, 2 tables,
     # 2 figures; Figures 2, 6-8: 2 meshes, 1 scalar and 3 vector bases, 5 experiments
     # (with the lemma checks), 4 figures; design (Figures 5, 9-12): 3 meshes (torus,
