@@ -1,0 +1,87 @@
+"""covder.reduced.energies against analytic values on the unit sphere: a rotation
+(Killing: Dirichlet 1, Killing 0, as-gradient 4 per unit ∫|V|²) and the gradient of
+z (Hess z = −z g: Dirichlet 1, Killing 4, as-gradient 0); the matrices' Rayleigh
+quotients equal the field energies; Gauss–Bonnet for the curvature density; the
+size rule's message; weights; truncation."""
+
+import numpy as np
+import pytest
+
+import covder
+from covder.reduced import energies
+
+
+def _fields(mesh):
+    rot = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    grad = mesh.project_to_faces(np.tile([0.0, 0.0, 1.0], (mesh.n_faces, 1)))
+    return rot, grad
+
+
+@pytest.mark.parametrize("reduced", [False, True])
+def test_field_energies_of_the_sphere_killing_and_gradient_fields(icosphere,
+                                                                  sphere_scalar_basis, reduced):
+    mesh = icosphere(3)
+    sb = sphere_scalar_basis(3, 100) if reduced else None
+    rot, grad = _fields(mesh)
+    # measured on icosphere(3): within 2.3 % of the analytic values (full resolution:
+    # rotation 1.010 / 0.018 / 4.023, gradient 1.007 / 4.029 / 1e-29)
+    e = energies.field_energies(mesh, rot, sb)
+    assert e["dirichlet"] == pytest.approx(1.0, rel=0.02)
+    assert e["killing"] < 0.025
+    assert e["antisymmetric"] == pytest.approx(4.0, rel=0.02)
+    assert e["represented"] == pytest.approx(1.0, abs=1e-4 if reduced else 0)
+    e = energies.field_energies(mesh, grad, sb)
+    assert e["dirichlet"] == pytest.approx(1.0, rel=0.02)
+    assert e["killing"] == pytest.approx(4.0, rel=0.02)
+    assert e["antisymmetric"] < 1e-4
+    # chunks change nothing but the summation order
+    e2 = energies.field_energies(mesh, grad, sb, chunk=97)
+    assert e2 == pytest.approx(e, rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize("reduced", [False, True])
+def test_energy_matrices_rayleigh_quotients_are_the_field_energies(icosphere,
+                                                                   sphere_scalar_basis,
+                                                                   reduced, rng):
+    mesh = icosphere(2)
+    sb = sphere_scalar_basis(2, 40) if reduced else None
+    basis = covder.VectorBasis(mesh, 12, scalar=sb, n_scalar=None if sb is None else 40)
+    E = energies.energy_matrices(basis, chunk=101)
+    assert E.size == 12 and E.n_scalar == (40 if reduced else None)
+    for name in ("dirichlet", "killing", "antisymmetric", "represented"):
+        M = getattr(E, name)
+        assert np.array_equal(M, M.T)
+    for _ in range(2):
+        a = rng.standard_normal(12)
+        V = basis.field(a)
+        mass = float(np.sum(mesh.face_areas[:, None] * V * V))
+        e = energies.field_energies(mesh, V, sb)
+        for name in ("dirichlet", "killing", "antisymmetric", "represented"):
+            assert a @ getattr(E, name) @ a / mass == pytest.approx(e[name], rel=1e-9), name
+    # the pointwise identity |∇V|² = (|∇V + ∇Vᵀ|² + |∇V − ∇Vᵀ|²) / 4
+    np.testing.assert_allclose(E.dirichlet, 0.25 * (E.killing + E.antisymmetric), atol=1e-10)
+    # weights multiply the area of the energies, not the represented mass
+    W = energies.energy_matrices(basis, weights=np.full(mesh.n_faces, 2.0))
+    np.testing.assert_allclose(W.dirichlet, 2 * E.dirichlet, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(W.represented, E.represented, rtol=1e-12, atol=1e-14)
+    with pytest.raises(ValueError, match="non-negative"):
+        energies.energy_matrices(basis, weights=np.full(mesh.n_faces, -1.0))
+    T = E.truncated(5)
+    assert T.size == 5 and np.array_equal(T.killing, E.killing[:5, :5])
+    assert np.array_equal(T.represented, E.represented[:5, :5])
+    with pytest.raises(ValueError, match="unknown energy 'bochner'"):
+        E.energy("bochner")
+
+
+def test_curvature_density_is_one_on_the_unit_sphere_and_gauss_bonnet_exact(icosphere):
+    mesh = icosphere(3)
+    kappa = energies.curvature_density(mesh)
+    assert np.sum(mesh.face_areas * kappa) == pytest.approx(4 * np.pi, rel=1e-13)
+    assert np.abs(kappa - 1.0).max() < 0.06  # measured 1.0014 … 1.0505
+
+
+def test_the_size_rule_names_the_bound():
+    energies.check_sizes(56, 20)
+    energies.check_sizes(10**6, None)
+    with pytest.raises(ValueError, match=r"N_D >= 3 \(N_f - 1\) = 57 gives.*use N_f > 20"):
+        energies.check_sizes(57, 20)
