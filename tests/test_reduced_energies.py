@@ -85,3 +85,34 @@ def test_the_size_rule_names_the_bound():
     energies.check_sizes(10**6, None)
     with pytest.raises(ValueError, match=r"N_D >= 3 \(N_f - 1\) = 57 gives.*use N_f > 20"):
         energies.check_sizes(57, 20)
+
+
+def test_the_energy_form_follows_the_basis_and_bochner_is_analytic_on_the_sphere(icosphere):
+    hemi = covder.shapes.hemisphere(2)
+    assert energies.energy_form(covder.VectorBasis(hemi, 4, n_scalar=None)) == "bochner"
+    normal = covder.VectorBasis(hemi, 4, n_scalar=None, boundary="normal")
+    assert energies.energy_form(normal) == "pointwise"
+    with pytest.raises(ValueError, match="needs boundary='tangential'"):
+        energies.bochner_energy_matrices(normal)
+    sphere = icosphere(2)
+    hodge = covder.VectorBasis(sphere, 6, n_scalar=None, construction="hodge")
+    assert energies.energy_form(hodge) == "pointwise"
+    with pytest.raises(ValueError, match="needs a P1 VectorBasis"):
+        energies.bochner_energy_matrices(hodge)
+    torus = covder.VectorBasis(covder.shapes.torus(0), 4, n_scalar=None, construction="p1")
+    with pytest.raises(ValueError, match="harmonic fields"):
+        energies.bochner_energy_matrices(torus)
+    # the six ℓ = 1 fields of the unit sphere (K = 1, λ ≈ 2): gradients of x, y, z
+    # (Dirichlet 1, as-gradient 0, Killing 4) and rotations (1, 4, 0); measured on
+    # icosphere(2): Bochner Dirichlet 0.981 (1.9 %), the pointwise form at full
+    # resolution 1.016 / 1.033 (3.3 %)
+    p1 = covder.VectorBasis(sphere, 6, n_scalar=None, construction="p1")
+    B = energies.bochner_energy_matrices(p1)
+    ex = p1.kinds == 0
+    np.testing.assert_allclose(np.diag(B.dirichlet), 1.0, rtol=0.025)
+    np.testing.assert_allclose(np.diag(B.antisymmetric), np.where(ex, 0.0, 4.0), atol=0.08)
+    np.testing.assert_allclose(np.diag(B.killing), np.where(ex, 4.0, 0.0), atol=0.08)
+    assert np.array_equal(B.represented, np.eye(6)) and B.n_scalar is None
+    np.testing.assert_allclose(B.killing, 4 * B.dirichlet - B.antisymmetric, atol=1e-12)
+    P = energies.energy_matrices(p1)
+    np.testing.assert_allclose(np.diag(P.dirichlet), 1.0, rtol=0.04)
