@@ -276,3 +276,62 @@ def test_mixed_open_and_closed_components_keep_the_closed_constant():
     assert abs(sb.eigenvalues[0]) < 1e-10 and sb.eigenvalues[1] > 1.0
     on_sphere = mesh.face_components == mesh.face_components[np.argmax(np.abs(sb.functions[:, 0]))]
     assert np.ptp(sb.functions[on_sphere, 0]) < 1e-10 and not sb.functions[~on_sphere, 0].any()
+
+
+def test_a_p1_basis_may_have_one_function_per_vertex_and_a_saved_dual_is_kept(tmp_path):
+    mesh = shapes.icosphere(1)
+    full = covder.ScalarBasis(mesh, mesh.n_vertices, construction="p1")
+    np.testing.assert_allclose(full.functions.T @ (mesh.face_areas[:, None] * full.functions),
+                               np.eye(mesh.n_vertices), atol=1e-10)
+    assert covder.reduced.scalar_basis.resolve_construction(mesh) == "hodge"  # auto here
+    sb = covder.ScalarBasis(mesh, 5, "barycentric")
+    sb.save(tmp_path / "b.npz")
+    back = covder.ScalarBasis.load(mesh, tmp_path / "b.npz")
+    assert back.dual == "barycentric" and np.array_equal(back.functions, sb.functions)
+
+
+def _dense_open_spectra(mesh):
+    K, M = dec.p1_pencil(mesh)
+    K, M = K.toarray(), M.toarray()
+    idx = np.flatnonzero(~mesh.boundary_vertex_mask)
+    neu = sla.eigh(K, M, eigvals_only=True)[1:]
+    dir_ = sla.eigh(K[np.ix_(idx, idx)], M[np.ix_(idx, idx)], eigvals_only=True)
+    return neu, dir_
+
+
+def test_the_largest_tangential_basis_of_an_annulus_takes_every_eigenpair():
+    """Tangential: ∇ of the Neumann eigenfunctions, J∇ of the Dirichlet ones, and the
+    one boundary-harmonic field. Asking for nearly all of them forces the exact list
+    to grow past its first request (⌈(k − 1)/2⌉ + 12)."""
+    mesh = shapes.annulus(16)
+    neu, dir_ = _dense_open_spectra(mesh)
+    top = neu.size + dir_.size + 1
+    with pytest.raises(ValueError, match=f"exceeds the {top} fields"):
+        covder.VectorBasis(mesh, top + 1, n_scalar=None)
+    nd = top - 2
+    basis = covder.VectorBasis(mesh, nd, n_scalar=None)
+    lam, kinds, _, _, order = forms.p1_order(1, neu, dir_, neu.size, nd)
+    np.testing.assert_allclose(basis.eigenvalues, lam[order], rtol=1e-8, atol=1e-10)
+    assert np.array_equal(basis.kinds, kinds[order])
+    np.testing.assert_allclose(basis.gram(), np.eye(nd), atol=1e-8)
+    # a passed Neumann P1 scalar basis supplies the exact fields' potentials: the same
+    small = covder.VectorBasis(mesh, 12, n_scalar=None)
+    again = covder.VectorBasis(mesh, 12, scalar=covder.ScalarBasis(mesh, 40))
+    np.testing.assert_allclose(again.eigenvalues, small.eigenvalues, rtol=1e-10)
+    assert np.abs(again.fields - small.fields).max() < 1e-8
+
+
+def test_a_basis_of_given_fields_is_saved_with_its_fields(tmp_path, icosphere):
+    mesh = icosphere(1)
+    hodge = covder.VectorBasis(mesh, 5, n_scalar=None)
+    b = covder.VectorBasis.from_fields(mesh, hodge.fields, eigenvalues=hodge.eigenvalues,
+                                       kinds=hodge.kinds)
+    b.save(tmp_path / "f.npz")
+    back = covder.VectorBasis.load(mesh, tmp_path / "f.npz")
+    assert back.construction == "fields" and np.array_equal(back.fields, b.fields)
+    assert np.array_equal(back.eigenvalues, b.eigenvalues)
+    hodge.save(tmp_path / "h.npz")
+    with np.load(tmp_path / "h.npz") as z:
+        assert "fields" not in z.files and "one_forms" in z.files  # rebuilt on load
+    back = covder.VectorBasis.load(mesh, tmp_path / "h.npz")
+    assert np.abs(back.fields - hodge.fields).max() < 1e-14

@@ -32,6 +32,9 @@ def test_kernel_components_test_each_block_for_the_constant():
     K = sp.block_diag([path(5), path(4) + 1e-9 * sp.identity(4), 1e6 * path(3)])
     labels = np.repeat([0, 1, 2], [5, 4, 3])
     assert components.kernel_components(K, labels, 3).tolist() == [True, False, True]
+    # relative to each block's own scale, however small its entries
+    tiny = sp.block_diag([1e-20 * path(5), 1e-20 * (path(4) + 1e-9 * sp.identity(4))])
+    assert components.kernel_components(tiny, labels[:9], 2).tolist() == [True, False]
     blocks = components._blocks(np.array([1, 0, 1, 2, 0]), 3)
     assert [b.tolist() for b in blocks] == [[1, 4], [0, 2], [3]]
 
@@ -62,3 +65,23 @@ def test_a_component_short_of_the_cut_is_solved_again_with_twice_as_many(monkeyp
     assert np.all(on == 1)
     assert np.all(X[:, :2] >= 0) and np.all(X[:, :2].sum(axis=0) > 0)
     assert np.abs(X.T @ M @ X - np.eye(60)).max() < 1e-10
+
+
+def test_a_component_solved_whole_below_the_cut_is_not_grown_again(monkeypatch):
+    # icosphere(0)'s whole P1 spectrum (12 pairs, up to ~12) lies below the 40th pair
+    # of the merged list: it is asked for all 12 once, and never again
+    mesh = shapes.disjoint_union([shapes.icosphere(2), shapes.icosphere(0)],
+                                 [[0, 0, 0], [4, 0, 0]])
+    K, M = dec.p1_pencil(mesh)
+    calls = []
+    real = components.smallest_eigenpairs_many
+    monkeypatch.setattr(components, "smallest_eigenpairs_many",
+                        lambda jobs, solver: calls.append([j.k for j in jobs])
+                        or real(jobs, solver=solver))
+    job = EigenJob(K, M, 40, 1 / mesh.total_area, mesh.vertices)
+    [(w, X)] = components.component_eigenpairs(mesh, [job], [mesh.vertex_components],
+                                               solver="auto")
+    assert [12 in c for c in calls].count(True) == 1
+    wd = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    assert wd[39] > 12.0  # the small sphere is complete below the cut
+    np.testing.assert_allclose(w, wd[:40], rtol=1e-9, atol=1e-11)

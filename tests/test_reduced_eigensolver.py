@@ -194,6 +194,10 @@ def test_weak_signs_are_relative_to_the_sign_probe():
     # a sign probe of norm 1e-6: an inner product of 1e-10 still decides the sign
     T, weak = canonical._canonical_transform(w, np.array([[1e-6], [-1e-10]]))
     assert not weak.any() and np.array_equal(T, np.diag([1.0, -1.0]))
+    # the threshold is relative to the sign probe's own norm (column 0), not to its
+    # product with the other probes
+    T, weak = canonical._canonical_transform(w, np.array([[1e-6, 100.0], [-1e-12, 100.0]]))
+    assert not weak.any()
     T, weak = canonical._canonical_transform(w, np.array([[1e4], [1e-5]]))
     assert list(weak) == [False, True]
     X = np.array([[0.1, -3.0], [0.2, 1.0]])
@@ -222,6 +226,18 @@ def test_the_canonical_basis_does_not_depend_on_the_solvers_rotation(ico2_vertex
     # the signs: positive against the sign probe (probe 0)
     P = canonical._scalar_probes(mesh.vertices, 1)
     assert np.all(Xa.T @ (M.diagonal() * P[:, 0]) > 0)
+
+
+def test_the_canonical_basis_is_the_same_for_a_moved_and_scaled_mesh(ico2_vertex_pencil):
+    """The probes live in the frame (center, radius) of the point set: translating and
+    scaling the points changes nothing."""
+    mesh, K, M = ico2_vertex_pencil
+    w, X = sla.eigh(K.toarray(), M.toarray())
+    w, X = w[:25], X[:, :25]
+    a = canonical.finish(EigenJob(K, M, 16, 1.0, mesh.vertices), w, X)[1]
+    b = canonical.finish(EigenJob(K, M, 16, 1.0, 3.0 * mesh.vertices + [5.0, -2.0, 1.0]),
+                         w, X)[1]
+    assert np.abs(a - b).max() < 1e-10
 
 
 def test_probe_points_are_the_jobs_points_or_a_ramp():
@@ -304,6 +320,18 @@ def test_an_unstable_shift_moves_a_little(monkeypatch):
     assert f.neg == want
 
 
+def test_a_released_factor_is_factorised_again_at_its_shift():
+    K, M, points = _path(30)
+    p = pencil.Pencil(EigenJob(K, M, 5, 1.0, points))
+    f = p.factor(0.3)
+    assert f.refactor() is f  # held: nothing to do
+    neg = f.neg
+    f.release()
+    assert f.lu is None
+    g = f.refactor()
+    assert g is not f and g.lu is not None and g.c == f.c and g.neg == neg
+
+
 def test_the_pencil_knows_a_constant_kernel():
     K, M, points = _path(40)
     assert pencil.Pencil(EigenJob(K, M, 5, 1.0, points)).constant_kernel
@@ -332,6 +360,23 @@ def test_slice_counts_and_boundaries():
     assert slicing._slice_counts([4.6 * slicing.SLICE_SIZE, 0.2 * slicing.SLICE_SIZE]) == [5, 1]
     b = slicing._boundaries(0.0, 1.0, 3)  # the lowest slice twice as wide
     np.testing.assert_allclose(b, [0.5, 0.75, 1.0])
+
+
+def test_extra_slices_go_to_the_pencil_with_the_most_eigenvalues_per_slice(monkeypatch):
+    monkeypatch.setattr(slicing, "MIN_SLICES", 4)
+    # 100 and 60: split the first (50 | 60), then the second (50 | 30)
+    assert slicing._slice_counts([100.0, 60.0]) == [2, 2]
+    monkeypatch.setattr(slicing, "MIN_SLICES", 5)
+    assert slicing._slice_counts([100.0, 60.0]) == [3, 2]
+
+
+def test_a_first_guess_below_the_whole_spectrum_is_bracketed():
+    # no kernel and a scale 1e6 too small: Weyl's first cut has no eigenvalue below it
+    n = 700
+    K, M, points = _path(n)
+    w, _ = es.smallest_eigenpairs(K + 0.01 * sp.identity(n), M, 20, scale=1e-9,
+                                  points=points, solver="lanczos")
+    np.testing.assert_allclose(w, 0.01 + _path_eigenvalues(n)[:20], rtol=1e-10)
 
 
 def test_threads_come_from_the_environment(monkeypatch):
@@ -380,6 +425,10 @@ def test_bad_jobs_are_refused_with_what_is_wrong():
     Md = np.full(10, 0.5)
     Md[[2, 7]] = [0.0, -1.0]
     with pytest.raises(ValueError, match="M must be positive; 2 diagonal entries"):
+        es.smallest_eigenpairs(K, sp.diags(Md), 2, scale=1.0)
+    Md = np.full(10, 0.5)
+    Md[4] = 0.0  # zero alone is not positive either
+    with pytest.raises(ValueError, match="M must be positive; 1 diagonal entries"):
         es.smallest_eigenpairs(K, sp.diags(Md), 2, scale=1.0)
     with pytest.raises(ValueError, match="solver must be one of"):
         es.smallest_eigenpairs_many([EigenJob(K, M, 2, 1.0)], solver="eig")
