@@ -335,3 +335,65 @@ def test_a_basis_of_given_fields_is_saved_with_its_fields(tmp_path, icosphere):
         assert "fields" not in z.files and "one_forms" in z.files  # rebuilt on load
     back = covder.VectorBasis.load(mesh, tmp_path / "h.npz")
     assert np.abs(back.fields - hodge.fields).max() < 1e-14
+
+
+def test_an_open_surface_of_positive_genus_is_refused():
+    t = shapes.torus(0)
+    holed = covder.Mesh(t.vertices, t.faces[1:], closed=False)  # genus 1, one loop
+    with pytest.raises(ValueError, match="open surface of genus 1 is not supported"):
+        covder.VectorBasis(holed, 4, n_scalar=None)
+
+
+def test_what_a_vector_basis_reports_and_refuses(tmp_path, icosphere):
+    mesh = icosphere(1)
+    full = covder.VectorBasis(mesh, 4, n_scalar=None)
+    assert full.discretisation == "full resolution" and full.scalar is None
+    with pytest.raises(ValueError, match="component coefficients need a scalar basis"):
+        full.component_coefficients()
+    hodge = covder.VectorBasis(mesh, 4, n_scalar=10)
+    assert hodge.discretisation == f"hodge, {hodge.dual} dual"
+    assert hodge.scalar.size == 10 and hodge.scalar.dual == hodge.dual  # built when asked
+    p1 = covder.VectorBasis(mesh, 4, n_scalar=10, construction="p1")
+    assert p1.discretisation == "p1"
+    assert "n_scalar=10" in repr(p1) and "construction='p1'" in repr(p1)
+    with pytest.raises(ValueError, match="the scalar basis has 20 faces, the vector basis 80"):
+        full.with_scalar(covder.ScalarBasis(shapes.icosphere(0), 3))
+    with pytest.raises(ValueError, match="basis must be a covder.VectorBasis; got ScalarBasis"):
+        vector_basis.check_vector_basis(covder.ScalarBasis(mesh, 3))
+    with pytest.raises(ValueError, match=r"fields must have shape \(4, 80, 3\)"):
+        covder.VectorBasis.from_fields(mesh, full.fields[:, :10])
+    # the projection onto the span is idempotent and keeps the basis's own fields
+    V = mesh.project_to_faces(np.cross(mesh.barycenters, [0.0, 0.0, 1.0]))
+    P = full.project(V)
+    np.testing.assert_allclose(full.project(P), P, atol=1e-12)
+    np.testing.assert_allclose(full.project(full.fields[2]), full.fields[2], atol=1e-12)
+    # an open basis keeps its boundary condition through save and load
+    annulus = shapes.annulus(16)
+    normal = covder.VectorBasis(annulus, 6, n_scalar=None, boundary="normal")
+    assert normal.discretisation == "full resolution, normal"
+    normal.save(tmp_path / "n.npz")
+    back = covder.VectorBasis.load(annulus, tmp_path / "n.npz")
+    assert back.boundary == "normal" and np.abs(back.fields - normal.fields).max() < 1e-14
+    # a file written before the construction was saved is a hodge basis
+    hodge.save(tmp_path / "h.npz")
+    with np.load(tmp_path / "h.npz") as z:
+        old = {k: z[k] for k in z.files if k != "construction"}
+    np.savez(tmp_path / "old.npz", **old)
+    assert covder.VectorBasis.load(mesh, tmp_path / "old.npz").construction == "hodge"
+
+
+def test_what_a_scalar_basis_reports_and_refuses(icosphere):
+    from covder.reduced import scalar_basis as sbm
+
+    mesh = icosphere(1)
+    hodge = covder.ScalarBasis(mesh, 6)
+    assert hodge.vertex_functions is None
+    with pytest.raises(ValueError, match="vertex_function needs a P1 basis"):
+        hodge.vertex_function(np.ones(6))
+    w, X = hodge.eigenvalues, hodge.functions
+    again = covder.ScalarBasis(mesh, 6, _data=(w, X))  # from (eigenvalues, functions)
+    assert np.array_equal(again.functions, X) and np.array_equal(again.eigenvalues, w)
+    assert sbm.as_scalar_basis(mesh, None) is None
+    assert sbm.as_scalar_basis(mesh, hodge) is hodge
+    made = sbm.as_scalar_basis(mesh, 6)
+    assert made.size == 6 and np.array_equal(made.functions, X)

@@ -50,6 +50,8 @@ def test_cholesky_qr_is_an_orthonormal_factorisation_and_refuses_rank_deficiency
     assert np.array_equal(R, np.triu(R))
     W[:, 3] = W[:, 0]  # exactly dependent columns
     assert lanczos._cholqr(W) is None
+    W[:, 3] = 0.0  # a zero column: the Gram's Cholesky factorisation itself fails
+    assert lanczos._cholqr(W) is None
 
 
 def test_the_omega_recurrence_is_exact_for_exact_three_term_blocks(rng):
@@ -207,6 +209,14 @@ def test_weak_signs_are_relative_to_the_sign_probe():
     assert X[0, 1] == 3.0
 
 
+def test_a_cluster_the_probes_cannot_resolve_keeps_the_solvers_basis():
+    # the cluster (0, 1) sees probes 1 and 2 as zero: its block stays the identity
+    w = np.array([1.0, 1.0, 2.0])
+    C = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+    T, weak = canonical._canonical_transform(w, C)
+    assert np.array_equal(T, np.diag([1.0, -1.0, 1.0])) and not weak.any()
+
+
 def test_the_canonical_basis_does_not_depend_on_the_solvers_rotation(ico2_vertex_pencil, rng):
     """Any rotation within the clusters, and any signs, of the same eigenvectors give
     the same canonical eigenvectors (the meaning of finish)."""
@@ -330,6 +340,24 @@ def test_a_released_factor_is_factorised_again_at_its_shift():
     assert f.lu is None
     g = f.refactor()
     assert g is not f and g.lu is not None and g.c == f.c and g.neg == neg
+
+
+def test_a_pencil_that_cannot_be_factorised_stably_is_reported(monkeypatch):
+    K, M, points = _path(20)
+    p = pencil.Pencil(EigenJob(K, M, 5, 1.0, points))
+    monkeypatch.setattr(pencil.Factor, "_stable", staticmethod(lambda A, lu, attempt: False))
+    with pytest.raises(RuntimeError, match="could not factorise K - cM near c"):
+        p.factor(0.5)
+
+
+def test_a_slice_that_finds_fewer_than_its_count_is_reported(monkeypatch):
+    K, M, points = _path(50)
+    p = pencil.Pencil(EigenJob(K + 0.01 * sp.identity(50), M, 5, 1.0, points))
+    monkeypatch.setattr(slicing, "block_lanczos",
+                        lambda f, a, b, need, **kw: (np.empty(0), kw["locked"]))
+    with pytest.raises(RuntimeError, match=r"0 eigenvalues found in .* where the inertia "
+                                           r"counts 3"):
+        slicing._slice_task(p, -0.01, 0.05, 3, 1, 1e-12)
 
 
 def test_the_pencil_knows_a_constant_kernel():

@@ -40,3 +40,35 @@ def test_nothing_readable_means_no_limit(monkeypatch):
     monkeypatch.delenv("COVDER_MEMORY_BYTES", raising=False)
     monkeypatch.setattr(memory, "open", _files({}), raising=False)
     assert memory.available_bytes() == float("inf")
+
+
+def test_largest_size_is_the_exact_bisection_of_a_growing_estimate():
+    def est(mesh, s, per=10.0):
+        return per * s
+
+    for available in (0.0, 5.0, 10.0, 95.0, 1000.0, 1e9):
+        want = max([s for s in range(0, 101) if 10.0 * s <= available])
+        assert memory.largest_size(est, None, available, 100) == want
+    assert memory.largest_size(est, None, 95.0, 100, per=20.0) == 4  # keywords passed on
+
+
+def test_a_refusal_carries_the_estimate_and_the_largest_size(monkeypatch, icosphere):
+    mesh = icosphere(2)
+    need = memory.vector_basis_bytes(mesh, 40, "p1")
+    assert need >= memory.P1_PEAK_PER_HELD * 24.0 * mesh.n_faces * 40  # its fields, held
+    assert memory.vector_basis_bytes(mesh, 80, "p1") > need
+    assert memory.scalar_basis_bytes(mesh, 40, "p1") > memory.scalar_basis_bytes(mesh, 20, "p1")
+    monkeypatch.setenv("COVDER_MEMORY_BYTES", str(need - 1))
+    with pytest.raises(memory.BasisMemoryError) as err:
+        memory.check_memory("vector", mesh, 40, construction="p1")
+    e = err.value
+    assert e.need == need and e.available == need - 1 and 0 < e.fits < 40
+    assert memory.vector_basis_bytes(mesh, e.fits, "p1") <= need - 1
+    assert memory.vector_basis_bytes(mesh, e.fits + 1, "p1") > need - 1
+    assert f"the largest size that fits is {e.fits}" in str(e) and "VectorBasis(40)" in str(e)
+    monkeypatch.setenv("COVDER_MEMORY_BYTES", "1")
+    with pytest.raises(memory.BasisMemoryError, match="ScalarBasis.*no size fits") as err:
+        memory.check_memory("scalar", mesh, 10, construction="hodge")
+    assert err.value.fits == 0
+    monkeypatch.setenv("COVDER_MEMORY_BYTES", str(need))
+    assert memory.check_memory("vector", mesh, 40, construction="p1") == need
