@@ -13,6 +13,24 @@ from covder.reduced import components
 from covder.reduced.eigensolver import CLUSTER_RTOL, EigenJob
 
 
+def _solve_recorded(monkeypatch, pieces, offset, k):
+    """component_eigenpairs of the P1 pencil of ``pieces`` side by side, recording the
+    pairs asked of each component per call of the eigensolver; with the dense
+    spectrum of the whole pencil."""
+    mesh = shapes.disjoint_union(pieces, [[0, 0, 0], offset])
+    K, M = dec.p1_pencil(mesh)
+    calls = []
+    real = components.smallest_eigenpairs_many
+    monkeypatch.setattr(components, "smallest_eigenpairs_many",
+                        lambda jobs, solver: calls.append([j.k for j in jobs])
+                        or real(jobs, solver=solver))
+    job = EigenJob(K, M, k, 1 / mesh.total_area, mesh.vertices)
+    [(w, X)] = components.component_eigenpairs(mesh, [job], [mesh.vertex_components],
+                                               solver="auto")
+    wd = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    return mesh, M, calls, w, X, wd
+
+
 def test_merge_orders_by_eigenvalue_then_component_then_own_order():
     w0 = np.array([0.0, 2.0, 2.0])
     w1 = np.array([0.0, 1.0, 2.0 * (1 + 0.1 * CLUSTER_RTOL), 3.0])
@@ -40,24 +58,15 @@ def test_kernel_components_test_each_block_for_the_constant():
 
 
 def test_a_component_short_of_the_cut_is_solved_again_with_twice_as_many(monkeypatch):
-    mesh = shapes.disjoint_union([shapes.icosphere(2), shapes.ellipsoid(2, axes=(4, 0.15, 0.15))],
-                                 [[0, 0, 0], [10, 0, 0]])
-    K, M = dec.p1_pencil(mesh)
-    calls = []
-    real = components.smallest_eigenpairs_many
-    monkeypatch.setattr(components, "smallest_eigenpairs_many",
-                        lambda jobs, solver: calls.append([j.k for j in jobs])
-                        or real(jobs, solver=solver))
-    job = EigenJob(K, M, 60, 1 / mesh.total_area, mesh.vertices)
-    [(w, X)] = components.component_eigenpairs(mesh, [job], [mesh.vertex_components],
-                                               solver="auto")
+    mesh, M, calls, w, X, wd = _solve_recorded(
+        monkeypatch, [shapes.icosphere(2), shapes.ellipsoid(2, axes=(4, 0.15, 0.15))],
+        [10, 0, 0], 60)
     areas = np.array([c.area for c in mesh.components])
     first = (np.ceil(60 * areas / areas.sum()) + components.EXTRA_PAIRS).astype(int).tolist()
     assert calls[0] == first
     # one component (the sphere: 53 of its 162 pairs end below the cut) is asked again
     # for twice as many, the other is not re-solved
     assert len(calls) == 2 and len(calls[1]) == 1 and calls[1][0] in [2 * f for f in first]
-    wd = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
     np.testing.assert_allclose(w, wd[:60], rtol=1e-9, atol=1e-11)  # measured 1.2e-12
     # every eigenvector on one component; each constant its indicator, positive
     lab = mesh.vertex_components
@@ -70,18 +79,8 @@ def test_a_component_short_of_the_cut_is_solved_again_with_twice_as_many(monkeyp
 def test_a_component_solved_whole_below_the_cut_is_not_grown_again(monkeypatch):
     # icosphere(0)'s whole P1 spectrum (12 pairs, up to ~12) lies below the 40th pair
     # of the merged list: it is asked for all 12 once, and never again
-    mesh = shapes.disjoint_union([shapes.icosphere(2), shapes.icosphere(0)],
-                                 [[0, 0, 0], [4, 0, 0]])
-    K, M = dec.p1_pencil(mesh)
-    calls = []
-    real = components.smallest_eigenpairs_many
-    monkeypatch.setattr(components, "smallest_eigenpairs_many",
-                        lambda jobs, solver: calls.append([j.k for j in jobs])
-                        or real(jobs, solver=solver))
-    job = EigenJob(K, M, 40, 1 / mesh.total_area, mesh.vertices)
-    [(w, X)] = components.component_eigenpairs(mesh, [job], [mesh.vertex_components],
-                                               solver="auto")
+    _, _, calls, w, _, wd = _solve_recorded(
+        monkeypatch, [shapes.icosphere(2), shapes.icosphere(0)], [4, 0, 0], 40)
     assert [12 in c for c in calls].count(True) == 1
-    wd = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
     assert wd[39] > 12.0  # the small sphere is complete below the cut
     np.testing.assert_allclose(w, wd[:40], rtol=1e-9, atol=1e-11)
