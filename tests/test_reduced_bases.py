@@ -397,3 +397,10 @@ def test_what_a_scalar_basis_reports_and_refuses(icosphere):
     assert sbm.as_scalar_basis(mesh, hodge) is hodge
     made = sbm.as_scalar_basis(mesh, 6)
     assert made.size == 6 and np.array_equal(made.functions, X)
+
+
+@pytest.mark.parametrize("construction, top", [("hodge", 11 + 19), ("p1", 2 * 11)])
+def test_a_sphere_basis_too_large_names_its_bound(construction, top):
+    # genus 0: no harmonic fields in the bound (V − 1 exact + F − 1 co-exact, or 2 (V − 1))
+    with pytest.raises(ValueError, match=f"size {top + 1} exceeds the {top} "):
+        covder.VectorBasis(shapes.icosphere(0), top + 1, n_scalar=None, construction=construction)
