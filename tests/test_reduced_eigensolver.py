@@ -460,3 +460,44 @@ def test_bad_jobs_are_refused_with_what_is_wrong():
         es.smallest_eigenpairs(K, sp.diags(Md), 2, scale=1.0)
     with pytest.raises(ValueError, match="solver must be one of"):
         es.smallest_eigenpairs_many([EigenJob(K, M, 2, 1.0)], solver="eig")
+
+
+class _CountingPencil:
+    """A pencil stand-in for slicing._bracket: ν(c) from a given counting function,
+    recording every cut asked for."""
+
+    def __init__(self, nu, n=10_000, k=30):
+        self.nu, self.n, self.k, self.asked = nu, n, k, []
+
+    def count_below(self, c):
+        self.asked.append(c)
+        return c, int(self.nu(c))
+
+
+def test_bracketing_aims_at_the_middle_of_the_window():
+    # a linear count (Weyl's law exact): the secant step lands in the window at once
+    p = _CountingPencil(np.floor)
+    assert slicing._bracket(p, 0.0, 10.0, 10, 40, 60) == (50.0, 50)
+    assert p.asked == [50.0]
+    # too many below the first cut: the step back is the larger of the secant and the
+    # midpoint with the highest cut known to have too few (here lo)
+    p = _CountingPencil(np.floor)
+    assert slicing._bracket(p, 0.0, 200.0, 200, 40, 60) == (50.0, 50)
+    assert p.asked == [100.0, 50.0]
+    # nothing below the first cut: it grows 4x until something is
+    p = _CountingPencil(lambda c: np.floor(c - 30.0) if c > 30.0 else 0)
+    hi, nu = slicing._bracket(p, 0.0, 1.0, 0, 40, 60)
+    assert p.asked[0] == 4.0 and p.asked[1] == 16.0 and 40 <= nu <= 60
+
+
+def test_a_cluster_jumping_over_the_window_is_bracketed_below_it():
+    # ν jumps from 10 to 100 at c = 5: no cut has 40..60; the result is a cut with
+    # the fewest eigenvalues above want_lo, between the jump and the first overshoot
+    p = _CountingPencil(lambda c: 10 if c < 5.0 else 100, k=30)
+    hi, nu = slicing._bracket(p, 0.0, 4.0, 10, 40, 60)
+    assert nu == 100 and 5.0 <= hi <= 20.0
+    assert all(c >= 0 for c in p.asked) and len(p.asked) == 16
+    # when even the best count is below k, the error says so
+    p = _CountingPencil(lambda c: 10 if c < 5.0 else 20, k=30)
+    with pytest.raises(RuntimeError, match="could not bracket the 30 smallest"):
+        slicing._bracket(p, 0.0, 4.0, 10, 40, 60)
