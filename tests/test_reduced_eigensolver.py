@@ -501,3 +501,10 @@ def test_a_cluster_jumping_over_the_window_is_bracketed_below_it():
     p = _CountingPencil(lambda c: 10 if c < 5.0 else 20, k=30)
     with pytest.raises(RuntimeError, match="could not bracket the 30 smallest"):
         slicing._bracket(p, 0.0, 4.0, 10, 40, 60)
+
+
+def test_every_eigenpair_of_a_small_pencil():
+    K, M, points = _path(20)  # k = n: LAPACK, the cut at the last eigenvalue
+    w, X = es.smallest_eigenpairs(K, M, 20, scale=1.0, points=points)
+    np.testing.assert_allclose(w, _path_eigenvalues(20), atol=1e-12)
+    assert np.abs(X.T @ X - np.eye(20)).max() < 1e-12
