@@ -7,6 +7,7 @@ it mapped first) cannot be undone inside the test process.
 
 from __future__ import annotations
 
+import ast
 import importlib.util
 import subprocess
 import sys
@@ -56,6 +57,55 @@ def test_import_covder_loads_no_optional_dependency(tmp_path):
     assert lines["import"] == "[]"
     assert lines["layers"] == "['core']"  # the public names load on first use
     assert lines["use"] == "[]"
+
+
+# --------------------------------------------------------------------------- workflow jobs
+#: what a workflow job's imports must not load unless the job uses it: each job is a fresh
+#: interpreter, and these cost 0.1-1 s of start-up apiece (matplotlib only in plots,
+#: the peers and pymeshlab where they run, scipy.spatial where a k-d tree is built)
+HEAVY = ("matplotlib", "lagrange", "potpourri3d", "pymeshlab", "scipy.spatial", "yaml")
+
+
+def loaded(code: str, names, cwd) -> list[str]:
+    """The modules of ``names`` that a fresh interpreter has loaded after ``code``."""
+    probe = f"import sys\nprint(sorted(m for m in {tuple(names)!r} if m in sys.modules))"
+    return ast.literal_eval(ok(textwrap.dedent(code) + "\n" + probe, cwd).splitlines()[-1])
+
+
+def test_table_and_mesh_jobs_load_neither_pandas_nor_the_library_they_do_not_use(tmp_path):
+    # make_fig11_table, make_mesh: the helper package's other modules load on first use
+    assert loaded("""
+        import covder.tools.provenance
+        from covder.tools.workflow import build_mesh
+        """, [*HEAVY, "pandas", "covder.shapes", "covder.tools.workflow.scans",
+              "covder.tools.workflow.plan", "importlib.metadata"], tmp_path) == []
+    assert loaded("import covder.tools.workflow.stacking",
+                  [*HEAVY, "covder.reduced", "covder.experiments"], tmp_path) == []
+
+
+def test_experiment_and_plot_modules_load_no_unused_dependency(tmp_path):
+    # every experiment module (a numerical job): no peer, plot or k-d tree at import
+    assert loaded("""
+        import importlib
+        for name in ("convergence", "transport", "design", "curvature", "fullres",
+                     "open_surfaces", "rough", "fluids", "invariance", "connection",
+                     "parallels", "parameterization", "ablations", "peers"):
+            importlib.import_module("covder.experiments." + name)
+        """, HEAVY, tmp_path) == []
+    # a fluid figure needs matplotlib, not the fluid model whose output it draws
+    assert loaded("import covder.plots.fluids", ["matplotlib", "covder.apps.fluids"],
+                  tmp_path) == ["matplotlib"]
+
+
+def test_workflow_helpers_resolve_lazily():
+    import covder.tools.workflow as wf
+    from covder.tools.workflow import plan, scans
+
+    assert all(getattr(wf, name) is not None for name in wf.__all__)
+    assert wf.Plan is plan.Plan and wf.ScanPlan is scans.ScanPlan
+    assert set(wf.__all__) <= set(dir(wf))
+    with pytest.raises(AttributeError, match="'covder.tools.workflow' has no attribute 'nope'"):
+        wf.nope  # noqa: B018
 
 
 # --------------------------------------------------------------------------- import order

@@ -11,13 +11,13 @@ Nothing in the library calls them.
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.apps.curvature import ShapeOperator
-from covder.apps.fluids import FluidModel
 from covder.apps.fullres import (
     FullResolutionOperator,
     OperatorParts,
@@ -34,6 +34,9 @@ from covder.core.operators import directional_derivative, face_frames, face_grad
 from covder.reduced.basis import ScalarBasis, VectorBasis
 from covder.reduced.energies import EnergyMatrices, check_sizes
 from covder.reduced.operators import scalar_gradients
+
+if TYPE_CHECKING:  # apps.fluids only for the annotation: the fluid jobs load it anyway
+    from covder.apps.fluids import FluidModel
 
 __all__ = ["face_gradient_nabla_u", "operator_energy_matrices", "face_shape_operator",
            "full_resolution_variant", "FULLRES_METHODS", "face_rotated_gradients",

@@ -22,15 +22,14 @@ projecting the mean onto the face plane (:func:`vertex_to_face_field`); it is th
 evaluated with covder's energy (:func:`covder.design.field_energies`).
 
 pymeshlab and lagrange each bundle a TBB and only lagrange's serves both, so lagrange's
-must be mapped first: ``import covder`` does that (:func:`covder.core.meshlab.preload_tbb`)
-and this module imports lagrange at once. When pymeshlab was imported before covder and
-lagrange, no import order can recover, and :func:`lagrange_module` raises
-:class:`PeerImportError` saying so.
+must be mapped first: ``import covder`` does that (:func:`covder.core.meshlab.preload_tbb`),
+so lagrange itself is imported only when a lagrange peer runs (:func:`lagrange_module`).
+When pymeshlab was imported before covder and lagrange, no import order can recover, and
+:func:`lagrange_module` raises :class:`PeerImportError` saying so.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import sys
 import time
 from dataclasses import dataclass
@@ -43,12 +42,6 @@ from numpy.typing import NDArray
 
 from covder.core.mesh import Mesh
 from covder.reduced.eigensolver import smallest_eigenpairs
-
-if importlib.util.find_spec("lagrange") is not None:  # before pymeshlab (TBB clash)
-    try:
-        import lagrange  # noqa: F401
-    except ImportError:
-        pass  # reported, with the fix, when a lagrange peer is used (lagrange_module)
 
 __all__ = [
     "PeerImportError",

@@ -28,7 +28,6 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from numpy.typing import NDArray
 
-from covder.apps.fluids import method_tag
 from covder.core.io import atomic_path
 from covder.plots.base import colorbar, plot_convergence, save_figure, setup_3d
 
@@ -319,6 +318,8 @@ def fig13_periodic(
     True
     """
 
+    from covder.apps.fluids import method_tag  # the fluids package only where it is named
+
     methods = list(summary["method"])
     method = methods[-1] if method is None else method
     tag = method_tag(method)
@@ -602,6 +603,8 @@ def fig_viscosity(
     ...     os.path.getsize(path) > 0
     True
     """
+
+    from covder.apps.fluids import method_tag
 
     methods = list(dict.fromkeys(frames["method"]))
     method = methods[0] if method is None else method

@@ -39,7 +39,6 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
@@ -215,6 +214,8 @@ def ruled_mesh(n_rulings: int = 120, n_along: int = 48) -> Mesh:
     P = np.concatenate(pts)
     Q = np.concatenate(quads)
     # merge coincident vertices (shared rulings, arcs and the degenerate arc ends)
+    from scipy.spatial import cKDTree  # here, not at the top: it loads scipy.special
+
     pairs = cKDTree(P).query_pairs(1e-9, output_type="ndarray")
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])),
                        shape=(P.shape[0], P.shape[0]))
@@ -518,6 +519,8 @@ def _locate(points: NDArray[np.float64], n_v: int = 801, n_u: int = 201
     ug = np.linspace(0, 1, n_u)
     p1, p2 = ruling_points(vg)
     grid = (1 - ug)[None, :, None] * p1[:, None] + ug[None, :, None] * p2[:, None]
+    from scipy.spatial import cKDTree
+
     _, idx = cKDTree(grid.reshape(-1, 3)).query(q)
     v = vg[idx // n_u]
     u = ug[idx % n_u]

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import hashlib
-import importlib.metadata
 import json
 import logging
 import os
@@ -135,6 +134,8 @@ def package_versions(dists: Iterable[str] = PACKAGES) -> dict[str, str | None]:
     >>> versions["no-such-distribution"], isinstance(versions["numpy"], str)
     (None, True)
     """
+    import importlib.metadata  # ~0.1 s of email parsing: only the sidecars need it
+
     out: dict[str, str | None] = {}
     for dist in dists:
         try:

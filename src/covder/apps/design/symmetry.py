@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from covder.core.mesh import Mesh
 from covder.reduced.basis import VectorBasis
@@ -112,6 +111,8 @@ class Reflection:
         >>> pi.shape, bool(distance.max() < 1e-12), bool((pi[pi] == np.arange(320)).all())
         ((320,), True, True)
         """
+        from scipy.spatial import cKDTree  # here: it loads scipy.special, rarely needed
+
         dist, idx = cKDTree(mesh.barycenters).query(self.apply(mesh.barycenters))
         return idx.astype(np.int64), dist
 
@@ -155,6 +156,8 @@ def reflection_plane(mesh: Mesh, normal: NDArray[np.float64] | None = None,
     """
     x = mesh.vertices
     c = (mesh.barycenters * mesh.face_areas[:, None]).sum(0) / mesh.total_area
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(x)
     vn = np.zeros_like(x)
     for k in range(3):

@@ -17,40 +17,46 @@ in a Snakefile.
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from covder import shapes
-from covder.core.io import load_mesh
-from covder.core.mesh import Mesh
-from covder.tools.workflow.checks import check_keys, check_values, unknown_keys
-from covder.tools.workflow.plan import (
-    FLUID_CHAIN_PRIORITY,
-    FLUID_SURFACES,
-    SCAN_FACES,
-    Plan,
-    choice_pattern,
-    covder_source,
-    mesh_shapes,
-    n_faces,
-)
-from covder.tools.workflow.resources import Estimates
-from covder.tools.workflow.scans import ScanPlan, check_scans, scan_targets
-from covder.tools.workflow.targets import (
-    PRODUCTS,
-    VORTEX_RUNS,
-    all_targets,
-    paper_table_inputs,
-    products,
-    readme_targets,
-    sidecar,
-)
+if TYPE_CHECKING:
+    from covder.core.mesh import Mesh
+
+#: exported name -> the module that defines it; loaded on first use, so that a job
+#: importing one helper module (stacking, say) does not load the others' pandas,
+#: shapes registry and scipy (a module ``__getattr__``, not an import hook)
+_NAMES = {
+    **dict.fromkeys(("check_keys", "check_values", "unknown_keys"),
+                    "covder.tools.workflow.checks"),
+    **dict.fromkeys(("FLUID_CHAIN_PRIORITY", "FLUID_SURFACES", "SCAN_FACES", "Plan",
+                     "choice_pattern", "covder_source", "mesh_shapes", "n_faces"),
+                    "covder.tools.workflow.plan"),
+    "Estimates": "covder.tools.workflow.resources",
+    **dict.fromkeys(("ScanPlan", "check_scans", "scan_targets"), "covder.tools.workflow.scans"),
+    **dict.fromkeys(("PRODUCTS", "VORTEX_RUNS", "all_targets", "paper_table_inputs",
+                     "products", "readme_targets", "sidecar"),
+                    "covder.tools.workflow.targets"),
+}
 
 __all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY", "SCAN_FACES",
            "Plan", "ScanPlan", "Estimates", "all_targets", "build_mesh", "check_keys",
            "check_scans", "check_values",
            "choice_pattern", "covder_source", "mesh_shapes", "n_faces", "paper_table_inputs",
            "products", "readme_targets", "scan_targets", "sidecar", "unknown_keys"]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _NAMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_NAMES[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_NAMES))
 
 
 def build_mesh(shape: str, level: int, spec: Mapping[str, Any] | None = None) -> Mesh:
@@ -87,6 +93,9 @@ def build_mesh(shape: str, level: int, spec: Mapping[str, Any] | None = None) ->
     >>> build_mesh("ellipsoid", 1, {"axes": [1.0, 0.8, 0.6]}).vertices.max(axis=0).round(3)
     array([1. , 0.8, 0.6])
     """
+    from covder import shapes
+    from covder.core.io import load_mesh
+
     spec = dict(spec or {})
     if shape != "scan":
         if "axes" in spec:

@@ -10,7 +10,6 @@ from typing import Any
 
 import pandas as pd
 
-from covder.experiments.convergence import fit_slopes
 from covder.tools.provenance import write_table
 
 __all__ = ["stack_csv", "write_stacked", "write_slope_tables"]
@@ -128,6 +127,9 @@ def write_slope_tables(rows: Paths, by: Sequence[str], table_out: str | os.PathL
     ...     round(float(pd.read_csv(out)["slope"].iloc[0]), 6)
     2.0
     """
+    # the experiments layer (its bases, scipy) only for the slope tables, not every stacking
+    from covder.experiments.convergence import fit_slopes
+
     by = list(by)
     table = stack_csv(rows).sort_values([*by, "level"], ignore_index=True)
     slopes = fit_slopes(table, by)
