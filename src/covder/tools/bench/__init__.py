@@ -63,8 +63,7 @@ The names below load on first use, so that the command line's ``--help`` stays f
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from covder.tools.lazy import lazy_exports
 
 #: public name -> the submodule that defines it
 _NAMES = {
@@ -98,13 +97,4 @@ _NAMES = {
 __all__ = sorted(_NAMES)
 
 
-def __getattr__(name: str) -> Any:
-    if name not in _NAMES:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_NAMES[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_NAMES))
+__getattr__, __dir__ = lazy_exports(__name__, _NAMES)

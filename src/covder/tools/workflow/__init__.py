@@ -17,9 +17,10 @@ in a Snakefile.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
+
+from covder.tools.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from covder.core.mesh import Mesh
@@ -47,16 +48,7 @@ __all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY", 
            "products", "readme_targets", "scan_targets", "sidecar", "unknown_keys"]
 
 
-def __getattr__(name: str) -> Any:
-    if name not in _NAMES:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_NAMES[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_NAMES))
+__getattr__, __dir__ = lazy_exports(__name__, _NAMES)
 
 
 def build_mesh(shape: str, level: int, spec: Mapping[str, Any] | None = None) -> Mesh:
