@@ -61,8 +61,8 @@ def test_import_covder_loads_no_optional_dependency(tmp_path):
 
 # --------------------------------------------------------------------------- workflow jobs
 #: what a workflow job's imports must not load unless the job uses it: each job is a fresh
-#: interpreter, and these cost 0.1-1 s of start-up apiece (matplotlib only in plots,
-#: the peers and pymeshlab where they run, scipy.spatial where a k-d tree is built)
+#: interpreter whose start-up these dominate (matplotlib only in plots, the peers and
+#: pymeshlab where they run, scipy.spatial where a k-d tree is built)
 HEAVY = ("matplotlib", "lagrange", "potpourri3d", "pymeshlab", "scipy.spatial", "yaml")
 
 

@@ -134,7 +134,7 @@ def package_versions(dists: Iterable[str] = PACKAGES) -> dict[str, str | None]:
     >>> versions["no-such-distribution"], isinstance(versions["numpy"], str)
     (None, True)
     """
-    import importlib.metadata  # ~0.1 s of email parsing: only the sidecars need it
+    import importlib.metadata  # loads the email package: only the sidecars need it
 
     out: dict[str, str | None] = {}
     for dist in dists:
