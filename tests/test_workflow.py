@@ -282,8 +282,8 @@ def test_smoke_workflow_logs_every_job(smoke_run):
     wd, proc = smoke_run
     assert proc.returncode == 0, proc.stdout[-5000:]
     # (the VTK export is a follow-up call that may already be running: not a smoke job)
-    logs = [p for p in (wd / SMOKE_RESULTS / "logs").rglob("*.log")
-            if p.parent.name != "export_vtk"]
+    root = wd / SMOKE_RESULTS / "logs"
+    logs = [p for p in root.rglob("*.log") if p.relative_to(root).parts[0] != "export_vtk"]
     # Figures 3-4: 6 meshes, 6 scalar and 3 vector bases, 3 + 3 experiments, 2 tables,
     # 2 figures; Figures 2, 6-8: 2 meshes, 1 scalar and 3 vector bases, 5 experiments
     # (with the lemma checks), 4 figures; design (Figures 5, 9-12): 3 meshes (torus,
