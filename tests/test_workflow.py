@@ -544,16 +544,12 @@ def _checked(overlay: str) -> str:
     import yaml
     from snakemake.utils import update_config
 
-    from covder.tools.workflow import check_keys, check_values
-    from covder.tools.workflow.checks import load_yaml, validate_config
+    from covder.tools.workflow.checks import check_config, load_yaml
 
     config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     update_config(config, yaml.safe_load(overlay))
-    schema = load_yaml(ROOT / "config/schemas/config.schema.yaml")
     try:
-        check_keys(config, schema)
-        validate_config(config, schema)
-        check_values(config)
+        check_config(config, load_yaml(ROOT / "config/schemas/config.schema.yaml"))
     except ValueError as exc:
         return str(exc)
     return ""

@@ -11,14 +11,12 @@ from covder.tools.workflow import (
     Estimates,
     Plan,
     ScanPlan,
-    check_keys,
-    check_values,
     choice_pattern,
     covder_source,
     mesh_shapes,
     n_faces,
 )
-from covder.tools.workflow.checks import load_yaml, validate_config
+from covder.tools.workflow.checks import check_config, load_yaml
 from covder.tools.workflow.scheduler import single_wakeup
 
 # snakemake's scheduler multiplies its wake-up timers (one more per finished job) and
@@ -27,10 +25,8 @@ single_wakeup()
 
 # Unknown keys first, with the closest known key (the schema's own message dumps the
 # whole schema); then types, ranges and defaults; then the cross-key checks.
-_schema = load_yaml(os.path.join(workflow.basedir, "config", "schemas", "config.schema.yaml"))
-check_keys(config, _schema)
-validate_config(config, _schema)
-check_values(config)
+check_config(config, load_yaml(os.path.join(workflow.basedir, "config", "schemas",
+                                             "config.schema.yaml")))
 
 P = Plan(config)
 EST = Estimates(P)

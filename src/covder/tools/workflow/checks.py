@@ -11,8 +11,8 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["check_keys", "check_values", "unknown_keys", "load_yaml", "validate_config",
-           "MOVED", "REMOVED"]
+__all__ = ["check_config", "check_keys", "check_values", "unknown_keys", "load_yaml",
+           "validate_config", "MOVED", "REMOVED"]
 
 #: The flat keys of Figures 2-8 before they moved into a block per figure (an old
 #: --configfile overlay is told where each went).
@@ -121,6 +121,48 @@ def validate_config(cfg: dict[str, Any], schema: Mapping[str, Any]) -> dict[str,
     except ValidationError as exc:
         where = ".".join(str(p) for p in exc.absolute_path) or "(top level)"
         raise ValueError(f"config: {where}: {exc.message}\n\n{exc}") from None
+    return cfg
+
+
+def check_config(cfg: dict[str, Any], schema: Mapping[str, Any]) -> dict[str, Any]:
+    """Every check of the workflow's config, in the order workflow/rules/common.smk
+    runs them: unknown keys (:func:`check_keys`), then the schema's types, ranges and
+    defaults (:func:`validate_config`), then the cross-key checks (:func:`check_values`).
+
+    Parameters
+    ----------
+    cfg : dict
+        The merged config; the schema's defaults are filled in, in place.
+    schema : mapping
+        The config's JSON schema (config/schemas/config.schema.yaml, :func:`load_yaml`).
+
+    Returns
+    -------
+    dict
+        ``cfg``.
+
+    Raises
+    ------
+    ValueError
+        The first problem found, with its key.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import covder
+    >>> from covder.tools.workflow.checks import check_config, load_yaml
+    >>> root = Path(covder.__file__).parents[2]  # the repository (a source checkout)
+    >>> schema = load_yaml(root / "config/schemas/config.schema.yaml")
+    >>> cfg = load_yaml(root / "config/config.yaml")
+    >>> cfg["fig03"] = {"level": [1, 2]}
+    >>> check_config(cfg, schema)
+    Traceback (most recent call last):
+    ...
+    ValueError: config: unknown key 'fig03.level' (did you mean 'fig03.levels'?)...
+    """
+    check_keys(cfg, schema)
+    validate_config(cfg, schema)
+    check_values(cfg)
     return cfg
 
 
