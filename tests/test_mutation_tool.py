@@ -215,6 +215,67 @@ def test_a_sample_is_seeded_stratified_and_self_weighting():
     assert {i.mutations[0].operator_name for i in first} == {"Add", "Not"}
 
 
+ANNOTATED = """\
+from __future__ import annotations
+
+
+def f(x: int | None = None, *, y: tuple[int, 2] = (1,)) -> list[int | None]:
+    z: dict[str, 3] = {}
+    if x is None:
+        return [y[0] + 1, z]
+    return [x - 2]
+"""
+
+
+def test_mutants_in_type_annotations_are_not_made(tmp_path, monkeypatch):
+    """cosmic-ray mutates annotations too (the 2 and 3, the |, ...): none is kept, every
+    mutant of the code is (the default (1,), the body)."""
+    from cosmic_ray.commands import init
+    from cosmic_ray.work_db import WorkDB, use_db
+
+    (tmp_path / "m.py").write_text(ANNOTATED)
+    monkeypatch.chdir(tmp_path)
+    config = mutation.load_config(ROOT)
+    lines = ANNOTATED.splitlines()
+    # the annotations' columns, found as text (not through the ast)
+    spans = [(ln, lines[ln - 1].find(t), lines[ln - 1].find(t) + len(t)) for ln, t in (
+        (4, "int | None"), (4, "tuple[int, 2]"), (4, "list[int | None]"),
+        (5, "dict[str, 3]"))]
+    with use_db(str(tmp_path / "s.sqlite"), WorkDB.Mode.create) as db:
+        init([Path("m.py")], db, {})
+        items = [it for it in db.work_items
+                 if it.mutations[0].operator_name in config.operators]
+        kept = {it.job_id for it in mutation.mutable_items(items, config, ANNOTATED)}
+
+    def annotated(item) -> bool:
+        line, col = item.mutations[0].start_pos
+        return any(line == ln and a <= col < b for ln, a, b in spans)
+
+    assert {it.job_id for it in items if not annotated(it)} == kept
+    assert sum(map(annotated, items)) >= 4 and len(kept) >= 6
+    # without the future import the annotations are evaluated: all kept
+    plain = ANNOTATED.split("\n", 2)[2]
+    assert mutation.annotation_spans(plain) == []
+
+
+def test_the_standard_score_leaves_equivalent_mutants_out():
+    cfg = mutation.load_config(ROOT)
+    (target,) = cfg.select(modules=["core/dec.py"])
+
+    def mutant(status, reason=""):
+        return report.Mutant("core", "core/dec.py", 1, "op", status, "a", "b", "", "id",
+                             reason=reason)
+
+    s = report.ModuleSummary(target, [mutant("killed")] * 8 + [
+        mutant("survived", "equivalent: the same bits"), mutant("survived", "open"),
+        mutant("survived", "test added: tests/x.py::y")])
+    row = report.scores([s])["core"]
+    assert (row["killed"], row["survived"], row["equivalent"]) == (8, 3, 1)
+    assert row["score"] == pytest.approx(8 / 11) and row["standard"] == pytest.approx(0.8)
+    assert row["standard_ci"] == report.wilson_interval(8, 10)
+    assert "| equivalent |" in report.markdown([s], cfg, ROOT)
+
+
 def test_a_sample_per_layer_is_parsed():
     assert report.parse_sample("300") == 300.0
     assert report.parse_sample("core=300, apps=0.1") == {"core": 300.0, "apps": 0.1}
@@ -289,6 +350,9 @@ def test_a_run_on_a_tiny_package(tiny_repo):
     (s,) = report.write_report(config, root)
     reasons = {m.mutated: m.reason for m in s.mutants if m.line == 6}
     assert reasons["if x >= 1:"] == "equivalent: by hand"
+    row = report.scores([s])["core"]
+    assert row["equivalent"] == 1 and row["standard"] == pytest.approx(
+        n_killed / (len(got) - 1))
 
     # a rerun finds nothing pending; a new test reruns only the survivors
     lines = _run(root, "run").stdout.splitlines()

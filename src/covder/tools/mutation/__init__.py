@@ -24,6 +24,14 @@ this package chooses what is mutated and runs the tests:
   ("equivalent: ..." or "test added: tests/...::name"), matched by the module, the
   operator and the original and mutated source line, so reasons survive reruns.
 
+Mutants inside type annotations are not made: in a module with ``from __future__ import
+annotations`` (every covder module) an annotation is never evaluated, so such a mutant
+cannot change a result (:func:`annotation_spans`; cosmic-ray has no filter for it). The
+report gives the raw score killed / (killed + survived) and the standard mutation score
+killed / (killed + survived − equivalent), the survivors whose annotation reason starts
+``equivalent:`` left out of the denominator (Offutt's definition: an equivalent mutant
+computes what the original does, so no test can kill it).
+
 The tooling lives in covder.tools rather than a script beside the tree so that ruff,
 the layer contracts and the test suite cover it like every other tool; it imports
 cosmic-ray only when it runs.
@@ -31,11 +39,14 @@ cosmic-ray only when it runs.
 
 from __future__ import annotations
 
+import ast
 import tomllib
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["MutationConfig", "ModuleTarget", "load_config", "CONFIG_PATH"]
+__all__ = ["MutationConfig", "ModuleTarget", "load_config", "CONFIG_PATH", "annotation_spans",
+           "mutable_items"]
 
 # relative to the repository root
 CONFIG_PATH = Path("tests/mutation/modules.toml")
@@ -121,3 +132,58 @@ def load_config(root: Path | str = ".") -> MutationConfig:
         preload=tuple(run.get("preload", ())),
         memory_gb=float(run.get("memory_gb", 0.0)),
     )
+
+
+Position = tuple[int, int]  # (line from 1, column in characters from 0), as cosmic-ray's
+
+
+def annotation_spans(source: str) -> list[tuple[Position, Position]]:
+    r"""The (start, end) positions of every type annotation in ``source`` (of arguments,
+    returns and annotated assignments) when the module has ``from __future__ import
+    annotations``, so that none is evaluated; else none (an evaluated annotation can
+    fail, and a mutant of it is then killed).
+
+    Examples
+    --------
+    >>> src = "from __future__ import annotations\ndef f(x: int | None = 1) -> list[int]:\n"
+    >>> annotation_spans(src + "    y: tuple[int, 2] = (x, 2)\n")
+    [((2, 9), (2, 19)), ((2, 28), (2, 37)), ((3, 7), (3, 20))]
+    >>> annotation_spans("def f(x: int): pass\n")
+    []
+    """
+    tree = ast.parse(source)
+    future = any(isinstance(n, ast.ImportFrom) and n.module == "__future__"
+                 and any(a.name == "annotations" for a in n.names) for n in tree.body)
+    if not future:
+        return []
+    lines = source.splitlines()
+
+    def chars(line: int, col: int) -> int:  # ast's columns count UTF-8 bytes
+        return len(lines[line - 1].encode()[:col].decode(errors="ignore"))
+
+    nodes: list[ast.expr] = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            a = node.args
+            args = [*a.posonlyargs, *a.args, *a.kwonlyargs, *filter(None, (a.vararg,
+                                                                             a.kwarg))]
+            nodes += [x.annotation for x in args if x.annotation is not None]
+            if node.returns is not None:
+                nodes.append(node.returns)
+        elif isinstance(node, ast.AnnAssign):
+            nodes.append(node.annotation)
+    return sorted(((n.lineno, chars(n.lineno, n.col_offset)),
+                   (n.end_lineno, chars(n.end_lineno, n.end_col_offset))) for n in nodes)
+
+
+def mutable_items(items: Iterable, config: MutationConfig, source: str) -> list:
+    """The work items of a cosmic-ray session that are mutants of this project: of a
+    configured operator, and not inside a type annotation (:func:`annotation_spans`)."""
+    used = set(config.operators)
+    spans = annotation_spans(source)
+
+    def annotated(pos: Position) -> bool:
+        return any(start <= pos < end for start, end in spans)
+
+    return [it for it in items if it.mutations[0].operator_name in used
+            and not annotated(tuple(it.mutations[0].start_pos))]

@@ -8,7 +8,7 @@ import shlex
 import tempfile
 from pathlib import Path
 
-from covder.tools.mutation import RESULTS_PATH, ModuleTarget, MutationConfig
+from covder.tools.mutation import RESULTS_PATH, ModuleTarget, MutationConfig, mutable_items
 from covder.tools.mutation.run import session_paths
 
 __all__ = ["count_mutants", "plan", "cosmic_ray_config"]
@@ -27,8 +27,8 @@ def count_mutants(target: ModuleTarget, config: MutationConfig, root: Path) -> i
         try:
             with use_db(str(Path(tmp) / "count.sqlite"), WorkDB.Mode.create) as db:
                 init([target.source], db, {})
-                used = set(config.operators)
-                return sum(item.mutations[0].operator_name in used for item in db.work_items)
+                return len(mutable_items(db.work_items, config,
+                                         (root / target.source).read_text()))
         finally:
             os.chdir(cwd)
 

@@ -22,11 +22,13 @@ from covder.tools.mutation import (
     RESULTS_PATH,
     ModuleTarget,
     MutationConfig,
+    mutable_items,
 )
 from covder.tools.mutation.run import fingerprint, session_paths
 
 __all__ = ["Mutant", "collect", "write_report", "read_annotations", "add_annotation_rows",
-           "scores", "wilson_interval", "parse_sample", "ANNOTATION_FIELDS", "REPORT_FIELDS"]
+           "scores", "is_equivalent", "wilson_interval", "parse_sample", "ANNOTATION_FIELDS",
+           "REPORT_FIELDS"]
 
 ANNOTATION_FIELDS = ("module", "operator", "original", "mutated", "reason", "line")
 REPORT_FIELDS = ("layer", "module", "line", "operator", "status", "original", "mutated",
@@ -112,7 +114,7 @@ def collect(config: MutationConfig, root: Path, results: Path | None = None,
     results = root / RESULTS_PATH if results is None else Path(results)
     notes = read_annotations(root / ANNOTATIONS_PATH if annotations is None else annotations)
     sample = parse_sample(sample)
-    shares = _sample_sizes(config, results, sample) if sample is not None else {}
+    shares = _sample_sizes(config, root, results, sample) if sample is not None else {}
     summaries = []
     for target in config.modules:
         summary = ModuleSummary(target)
@@ -126,13 +128,17 @@ def collect(config: MutationConfig, root: Path, results: Path | None = None,
         now = fingerprint(target, root, config.operators)
         summary.stale = any(meta.get(k) != now[k] for k in ("source", "tests", "operators"))
         with use_db(str(db_path), WorkDB.Mode.open) as db:
-            done = db.completed_work_items
-            summary.pending = len(db.pending_work_items)
+            population = _population(config, db, (root / target.source).read_text())
+            mutable = {it.job_id for it in population}
+            # a session made before annotations were left out may hold their results
+            done = [(item, result) for item, result in db.completed_work_items
+                    if item.job_id in mutable]
+            summary.pending = sum(it.job_id in mutable for it in db.pending_work_items)
             if sample is not None:
                 from covder.tools.mutation.run import sample_items
 
                 chosen = {it.job_id for it in sample_items(
-                    _population(config, db), shares[target.module], seed, target.module)}
+                    population, shares[target.module], seed, target.module)}
                 summary.pending += sum(item.job_id not in chosen and
                                        result.worker_outcome not in (WorkerOutcome.SKIPPED,
                                                                      WorkerOutcome.NO_TEST)
@@ -165,9 +171,8 @@ def collect(config: MutationConfig, root: Path, results: Path | None = None,
     return summaries
 
 
-def _population(config: MutationConfig, db) -> list:
-    used = set(config.operators)
-    return [it for it in db.work_items if it.mutations[0].operator_name in used]
+def _population(config: MutationConfig, db, source: str) -> list:
+    return mutable_items(db.work_items, config, source)
 
 
 def parse_sample(text: str | float | None) -> dict[str, float] | float | None:
@@ -179,7 +184,8 @@ def parse_sample(text: str | float | None) -> dict[str, float] | float | None:
     return {k.strip(): float(v) for k, v in (p.split("=") for p in text.split(","))}
 
 
-def _sample_sizes(config: MutationConfig, results: Path, sample) -> dict[str, int]:
+def _sample_sizes(config: MutationConfig, root: Path, results: Path,
+                  sample) -> dict[str, int]:
     """Each module's share of the seeded sample, as ``run --sample`` draws it for a
     whole layer (from the sessions: modules never run are left out of the shares);
     ``sample`` a number or {layer: number} (a layer not named: all its mutants)."""
@@ -192,7 +198,8 @@ def _sample_sizes(config: MutationConfig, results: Path, sample) -> dict[str, in
         db_path, _ = session_paths(t, results)
         if db_path.exists():
             with use_db(str(db_path), WorkDB.Mode.open) as db:
-                sizes[t.module] = (t.layer, len(_population(config, db)))
+                sizes[t.module] = (t.layer, len(_population(
+                    config, db, (root / t.source).read_text())))
     if not isinstance(sample, dict):
         return sample_sizes(sizes, sample)
     out = {m: n for m, (_, n) in sizes.items()}
@@ -216,21 +223,32 @@ def wilson_interval(killed: int, n: int, z: float = 1.959964) -> tuple[float, fl
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def is_equivalent(mutant: Mutant) -> bool:
+    """A survivor whose annotation says no result can change (``equivalent: ...``)."""
+    return mutant.status == "survived" and mutant.reason.startswith("equivalent")
+
+
 def scores(summaries: list[ModuleSummary]) -> dict[str, dict]:
-    """Per layer: modules run / configured, killed, survived, pending (not run: the rest
-    of the layer when a sample ran), score and its 95 % Wilson interval."""
+    """Per layer: modules run / configured, killed, survived, of them equivalent (by
+    their annotations), pending (not run: the rest of the layer when a sample ran); the
+    raw score killed / (killed + survived) and the standard score killed / (killed +
+    survived - equivalent), each with its 95 % Wilson interval."""
     out: dict[str, dict] = {}
     for s in summaries:
         row = out.setdefault(s.target.layer, {"modules": 0, "run": 0, "killed": 0,
-                                              "survived": 0, "pending": 0})
+                                              "survived": 0, "equivalent": 0, "pending": 0})
         row["modules"] += 1
         row["run"] += s.ran and s.pending == 0
         row["killed"] += s.count(*KILLED)
         row["survived"] += s.count("survived")
+        row["equivalent"] += sum(map(is_equivalent, s.mutants))
         row["pending"] += s.pending
     for row in out.values():
-        row["score"] = _score(row["killed"], row["survived"])
-        row["ci"] = wilson_interval(row["killed"], row["killed"] + row["survived"])
+        k, sv, eq = row["killed"], row["survived"], row["equivalent"]
+        row["score"] = _score(k, sv)
+        row["ci"] = wilson_interval(k, k + sv)
+        row["standard"] = _score(k, sv - eq)
+        row["standard_ci"] = wilson_interval(k, k + sv - eq)
     return out
 
 
@@ -255,36 +273,47 @@ def markdown(summaries: list[ModuleSummary], config: MutationConfig, root: Path)
     lines = [f"# Mutation report ({today}, commit {_commit(root)})", "",
              f"Each module's mutants run against the tests of its own test files "
              f"({CONFIG_PATH}) that execute the mutated line (coverage per test); a "
-             "mutant on a line none executes survives without running. Score = killed "
-             "(a failing test, a timeout or a crash) / (killed + survived). Reasons: "
-             f"{ANNOTATIONS_PATH}.", "",
+             "mutant on a line none executes survives without running. Raw score = "
+             "killed (a failing test, a timeout or a crash) / (killed + survived); "
+             "standard score = killed / (killed + survived − equivalent), the survivors "
+             "whose reason starts `equivalent:` (no test can kill a mutant that computes "
+             f"what the original does) left out; the target applies to it. Reasons: "
+             f"{ANNOTATIONS_PATH}. Mutants inside type annotations are not made.", "",
              "Where mutants are pending (a sample, `--sample`), a layer's score is that of a "
              "seeded random sample stratified by module; the 95 % interval is Wilson's "
              "binomial interval (without the finite-population correction: conservative).",
-             "", "| layer | modules complete | mutants run | of | killed | survived | score "
-             "| 95 % interval | target |", "|---|---|---|---|---|---|---|---|---|"]
+             "", "| layer | modules complete | mutants run | of | killed | survived "
+             "| equivalent | raw score (95 %) | standard score (95 %) | target |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+
+    def ci(interval) -> str:
+        return ("" if interval is None else
+                f" ({100 * interval[0]:.1f}–{100 * interval[1]:.1f} %)")
+
     for layer, row in scores(summaries).items():
         target = config.targets.get(layer)
-        met = "" if target is None or row["score"] is None else (
-            " ✓" if row["score"] >= target else " ✗")
+        met = "" if target is None or row["standard"] is None else (
+            " ✓" if row["standard"] >= target else " ✗")
         n = row["killed"] + row["survived"]
-        ci = ("–" if row["ci"] is None else
-              f"{100 * row['ci'][0]:.1f}–{100 * row['ci'][1]:.1f} %")
         lines.append(f"| {layer} | {row['run']} / {row['modules']} | {n} | "
-                     f"{n + row['pending']} | {row['killed']} | "
-                     f"{row['survived']} | {_pct(row['score'])}{met} | {ci} | "
+                     f"{n + row['pending']} | {row['killed']} | {row['survived']} | "
+                     f"{row['equivalent']} | {_pct(row['score'])}{ci(row['ci'])} | "
+                     f"{_pct(row['standard'])}{ci(row['standard_ci'])}{met} | "
                      f"{_pct(target) if target else '–'} |")
-    lines += ["", "| module | mutants | killed | survived | pending | score | job-s / mutant "
-              "| tests |", "|---|---|---|---|---|---|---|---|"]
+    lines += ["", "| module | mutants | killed | survived | equivalent | pending | raw score "
+              "| standard score | job-s / mutant | tests |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for s in summaries:
         if not s.ran:
             continue
         k, sv = s.count(*KILLED), s.count("survived")
+        eq = sum(map(is_equivalent, s.mutants))
         t = s.timing
         per = (f"{t['job_seconds'] / t['mutants']:.2f}" if t.get("mutants") else "–")
         stale = " (stale: the code or tests changed since)" if s.stale else ""
-        lines.append(f"| {s.target.module}{stale} | {k + sv} | {k} | {sv} | {s.pending} | "
-                     f"{_pct(_score(k, sv))} | {per} | {' '.join(s.target.tests)} |")
+        lines.append(f"| {s.target.module}{stale} | {k + sv} | {k} | {sv} | {eq} | "
+                     f"{s.pending} | {_pct(_score(k, sv))} | {_pct(_score(k, sv - eq))} | "
+                     f"{per} | {' '.join(s.target.tests)} |")
     lines += ["", "## Surviving mutants", ""]
     for s in summaries:
         survivors = [m for m in s.mutants if m.status in ("survived", "error")]

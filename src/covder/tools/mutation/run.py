@@ -40,6 +40,7 @@ from covder.tools.mutation import (
     RESULTS_PATH,
     ModuleTarget,
     MutationConfig,
+    mutable_items,
 )
 from covder.tools.mutation import coverage_map as cm
 from covder.tools.mutation.inplace import patch_module
@@ -168,12 +169,14 @@ def _prepare_session(target: ModuleTarget, root: Path, config: MutationConfig, r
         try:
             with use_db(str(db_path), WorkDB.Mode.create) as db:
                 init([target.source], db, {})
-                used = set(config.operators)
+                keep = {it.job_id for it in mutable_items(
+                    db.pending_work_items, config, (root / target.source).read_text())}
                 skipped = [item.job_id for item in db.pending_work_items
-                           if item.mutations[0].operator_name not in used]
+                           if item.job_id not in keep]
                 db.set_multiple_results(skipped, WorkResult(
-                    output="operator not used", worker_outcome=WorkerOutcome.SKIPPED))
-                n = db.num_work_items - len(skipped)
+                    output="operator not used, or in a type annotation",
+                    worker_outcome=WorkerOutcome.SKIPPED))
+                n = len(keep)
         finally:
             os.chdir(cwd)
         log(f"{target.module}: new session, {n} mutants")
@@ -693,9 +696,9 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
                         "survived": 0, "pending": 0, "warm": 0, "fresh": 0}
              for t in targets}
     queue: list[_Job] = []
-    used = set(config.operators)
-    population = {t.module: [it for it in dbs[t.module].work_items
-                             if it.mutations[0].operator_name in used] for t in targets}
+    population = {t.module: mutable_items(dbs[t.module].work_items, config,
+                                          (slots[0].root / t.source).read_text())
+                  for t in targets}
     sizes = (sample_sizes({t.module: (t.layer, len(population[t.module])) for t in targets},
                           sample) if sample is not None else {})
     for target in targets:
@@ -703,7 +706,9 @@ def _run_mutants(targets, config, results, slots, sessions, maps, stack, max_mut
         db = dbs[target.module]
         # in source order; cosmic-ray's job ids are random, so not them (a pilot's
         # sample is then the same in every session)
-        pending = sorted(db.pending_work_items, key=_item_key)
+        mutable = {it.job_id for it in population[target.module]}
+        pending = sorted((it for it in db.pending_work_items if it.job_id in mutable),
+                         key=_item_key)
         if sample is not None:
             chosen = {it.job_id for it in sample_items(population[target.module],
                                                        sizes[target.module], seed,
