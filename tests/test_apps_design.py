@@ -205,3 +205,38 @@ def test_window_curvature_is_the_cumulative_turning_over_windows_by_hand():
     ex[lines.faces[0][: len(lines.faces[0]) // 2]] = True
     parts = design.geodesic_curvature(mesh, lines, exclude=ex, window=w)
     assert parts["length"].sum() < L.sum()
+
+
+def test_rotate_into_is_the_minimal_rotation_at_any_angle():
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(4)
+    n_from = rng.normal(size=(50, 3))
+    n_to = rng.normal(size=(50, 3))
+    n_from /= np.linalg.norm(n_from, axis=1)[:, None]
+    n_to /= np.linalg.norm(n_to, axis=1)[:, None]
+    d = rng.normal(size=(50, 3))
+    got = design.rotate_into(d, n_from, n_to)
+    # the rotation about n_from × n_to by the angle between them (a second construction)
+    axis = np.cross(n_from, n_to)
+    angle = np.arctan2(np.linalg.norm(axis, axis=1), np.einsum("ij,ij->i", n_from, n_to))
+    R = Rotation.from_rotvec(axis / np.linalg.norm(axis, axis=1)[:, None] * angle[:, None])
+    np.testing.assert_allclose(got, R.apply(d), atol=1e-13)
+    np.testing.assert_allclose(design.rotate_into(n_from, n_from, n_to), n_to, atol=1e-13)
+
+
+def test_turning_of_a_single_segment_is_empty():
+    mesh = _basis().mesh
+    p = mesh.barycenters[:2]
+    for points in (p, p[:1], np.vstack([p, p[1:]])):  # one segment (and a repeated point)
+        out = design.turning_angles(mesh, points, np.zeros(len(points) - 1, dtype=np.int64))
+        assert [a.shape for a in out] == [(0,), (0,), (0,)]
+        assert out[2].dtype == np.int64
+
+
+def test_the_solvers_options_are_keyword_only():
+    basis = _basis()
+    with pytest.raises(TypeError):
+        design.as_gradient_fields(basis, 1, 1e-2)
+    with pytest.raises(TypeError):
+        design.constant_norm_fields(basis, 1e-2)

@@ -391,3 +391,31 @@ def test_open_surface_model_streams_in_the_dirichlet_basis():
                                m.stream.function(m.vorticity_coefficients(a)), atol=1e-14)
     closed = _tiny_model()
     assert closed.stream_basis is closed.scalar  # closed: the scalar basis itself
+
+
+def test_the_last_progress_report_is_at_t_end_whatever_the_interval(tiny):
+    # PROGRESS_EVERY (10 wall s) is longer than the run: only the forced final report
+    seen = []
+    fluids.simulate(tiny, _start(tiny), 0.5, 3, "exponential", n_steps=4,
+                    progress=lambda t, e: seen.append(t))
+    assert seen == [0.5]
+
+
+@pytest.mark.parametrize("method", ["RK45", "DOP853"])
+def test_the_step_estimate_counts_solve_ivps_accepted_steps(tiny, method):
+    from scipy.integrate import solve_ivp
+
+    # solve_ivp without t_eval returns every accepted step: the estimate from the
+    # evaluations alone must give their number (no step rejected on this smooth flow)
+    sol = solve_ivp(lambda t, a: tiny.rhs(a), (0.0, 5.0), _start(tiny), method=method,
+                    rtol=1e-11, atol=1e-13)
+    assert sol.success and len(sol.t) - 1 >= 4
+    assert integrate._accepted_steps(method, sol.nfev) == len(sol.t) - 1
+
+
+def test_a_rotation_about_the_y_axis_is_fitted(icosphere):
+    # the frame's helper vector must not be parallel to the axis (x for this axis)
+    mesh = icosphere(2)
+    for axis in ((0.0, 1.0, 0.0), (1.0, 0.0, 0.0)):
+        R = fluids.SphereRotation(mesh, mesh.barycenters[:, 2], axis, degree=3)
+        assert np.isfinite(R.fit_residual) and R.fit_residual < 0.05

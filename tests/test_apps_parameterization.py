@@ -110,3 +110,39 @@ def test_bracket_energy_default_scalar_basis_has_100_functions():
     assert default == pz.bracket_energy(mesh, U, V, covder.ScalarBasis(mesh, 100))
     for n in (99, 101):
         assert default[0] != pytest.approx(pz.bracket_energy(mesh, U, V, n)[0], rel=1e-9)
+
+
+def test_the_commuting_field_is_its_coefficients_with_the_chosen_sign():
+    basis, U = _case()
+    mesh = basis.mesh
+    # the energy is even in U, so one of U and -U has its minimiser's sign flipped
+    for lam, W in ((0.0, U), (0.0, -U), (1.0, U), (1.0, -U)):
+        r = pz.commuting_field(basis, W, lam)
+        np.testing.assert_allclose(r.field, basis.field(r.coefficients), atol=1e-15)
+        # the sign: positive flux against the rotated field
+        JU = np.cross(mesh.face_normals, W)
+        assert np.sum(mesh.face_areas * np.einsum("fc,fc->f", r.field, JU)) > 0
+
+
+def test_iso_lines_are_continuous_and_the_cell_is_both_directions_mean_step():
+    basis, U = _case()
+    mesh = basis.mesh
+    # V = ∇z / 2: its steps are shorter than U's (the rotation about x)
+    V = 0.5 * an.sample_face_field(mesh, an.UNIT_SPHERE,
+                                   an.linear_gradient_field((0.0, 0.0, 1.0)))
+    seed = int(np.argmin(np.linalg.norm(mesh.barycenters - [0.5, 0.7, 0.4], axis=1)))
+    g = pz.grid_lines(mesh, U, V, seed, 2, 0.2)
+    uv, vu = g["grid_uv"], g["grid_vu"]
+    assert np.isfinite(uv).all() and np.isfinite(vu).all()  # every line ran its time
+    # each iso line is one polyline from its sample's -n s flow to its +n s flow: its
+    # ends are the grid's ends of that line (iso_u: uv[q, ±n]; iso_v: vu[±n, q])
+    for q, (points, faces) in enumerate(g["iso_u"]):
+        np.testing.assert_allclose(points[[0, -1]], uv[q, [0, -1]], atol=1e-12)
+        assert len(faces) == len(points)
+    for q, (points, _) in enumerate(g["iso_v"]):
+        np.testing.assert_allclose(points[[0, -1]], vu[[0, -1], q], atol=1e-12)
+    along_u = np.linalg.norm(np.diff(uv, axis=0), axis=2)
+    along_v = np.linalg.norm(np.diff(uv, axis=1), axis=2)
+    assert abs(np.nanmean(along_u) - np.nanmean(along_v)) > 0.02  # the speeds differ
+    assert g["cell"] == pytest.approx(np.nanmean(np.concatenate(
+        [along_u.ravel(), along_v.ravel()])), rel=1e-12)
