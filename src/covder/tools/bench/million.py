@@ -1,0 +1,256 @@
+"""Issue 26 item 3: a million-face scan end to end (``million.csv``).
+
+One pipeline, as a user would write it with the public API, every stage in the same
+fresh worker process (the stages hand their arrays on)::
+
+    mesh = covder.shapes.jittered_sphere(8, seed=1)           # 1,310,720 faces
+    scalar = covder.ScalarBasis(mesh, 400)                    # N_f = 400, the fluid's
+    basis = covder.VectorBasis(mesh, 300, scalar=scalar)      # reuses its eigenpairs
+    W = covder.parallel_transport(basis, U, V, 2 * np.pi)     # one turn of a rotation
+    E = covder.design.design_energies(basis)
+    fields, energies = covder.design.smoothest_fields(basis, 6, energies=E)
+    model = covder.fluids.FluidModel.build(basis, scalar=scalar)   # with D̂ (model.directional)
+    sim = covder.fluids.simulate(model, a0, 1.0, 2, "exponential-skew", n_steps=200)
+
+The mesh is the jittered icosphere (:func:`covder.shapes.jittered_sphere`, fixed seed):
+irregular as a scan is (a quarter of the faces obtuse, non-Delaunay edges, face areas
+over a factor 20, so ``construction="auto"`` picks the P1 bases, as on a raw scan) but
+with the unit sphere's analytic answers to check each stage against, nested levels
+(20·4^L faces: level 8 is the 1,310,720 faces of ``scale.csv``) to extrapolate from,
+and made in code from a seed.
+
+Each row is a stage: wall time (``seconds``) and CPU time of the process and its
+children (``cpu_s``), the peak memory above the stage's start (``peak_mb``: the RSS
+high-water mark reset at the start of the stage, :func:`covder.core.resources.measure`)
+and the process's own high-water mark during the stage (``process_peak_mb``, all
+that is held included), and a check that the result means something (``check``,
+``value``, ``reference``): the unit sphere's first eigenvalues (2), the transported
+field's L² norm against the projected one's, the smoothest energy (1 on the unit
+sphere) against a random field's of the same basis, the fluid's kinetic energy drift.
+The last row (``pipeline``) sums the stages and gives the process's peak, with the
+issue's bars (``bar_seconds`` 300, ``bar_peak_mb`` 18 GiB) and ``within_bars``.
+
+A basis whose memory estimate (:mod:`covder.reduced.eigensolver.memory`) exceeds the
+memory available is refused before any work, with a line on stderr; a stage that
+fails ends the pipeline there (its rows so far are kept).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import sys
+import time
+from collections.abc import Callable, Iterable
+
+import numpy as np
+import pandas as pd
+
+from covder.core.resources import measure
+from covder.reduced.eigensolver.memory import (
+    available_bytes,
+    scalar_basis_bytes,
+    vector_basis_bytes,
+)
+from covder.tools.bench.runner import NAN, Runner, loadavg, progress, safe_run
+from covder.tools.bench.scale import icosphere_sizes
+
+__all__ = ["bench_million", "STAGES", "BAR_SECONDS", "BAR_PEAK_MB", "SEED", "COLUMNS"]
+
+#: the pipeline's stages, in order (``stage`` column)
+STAGES = ("mesh", "scalar_basis", "vector_basis", "transport", "smoothest", "fluid_model",
+          "fluid_run")
+#: issue 26 item 3: the whole pipeline in at most five minutes ...
+BAR_SECONDS = 300.0
+#: ... with a peak of at most 18 GiB (a quarter of the 24 GiB machine left)
+BAR_PEAK_MB = 18.0 * 1024.0
+#: the jittered sphere's seed (and the random states' below)
+SEED = 1
+#: the jittered sphere resolves to the P1 bases at every level (its circumcentric dual
+#: is not positive); the memory check before the worker assumes it, the rows record it
+CONSTRUCTION = "p1"
+COLUMNS = ["stage", "call", "level", "faces", "seconds", "cpu_s", "peak_mb",
+           "process_peak_mb", "check", "value", "reference", "bar_seconds", "bar_peak_mb",
+           "within_bars", "loadavg"]
+_GIB = 1024.0**3
+
+
+def _high_water_mb() -> float:
+    """This process's RSS high-water mark (``VmHWM``), MiB; NaN where /proc has none."""
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return NAN
+
+
+def _cpu_seconds() -> float:
+    t = os.times()  # this process's threads and its waited-for children
+    return t.user + t.system + t.children_user + t.children_system
+
+
+def _energy(E: np.ndarray, b: np.ndarray) -> float:
+    """The Rayleigh quotient ``bᵀ E b / bᵀ b`` (the energy of an L²-unit field)."""
+    return float(b @ E @ b / (b @ b))
+
+
+def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path: str,
+               count: int = 6, seed: int = SEED) -> dict:
+    """The pipeline at ``level`` in this (fresh) process: one row per stage, each also
+    appended to ``rows_path`` (JSON lines) as soon as its check is done, so that a
+    worker killed in a later stage (the out-of-memory killer) leaves the earlier ones."""
+    import covder
+    from covder import analytic as an
+    from covder import design, fluids, shapes  # noqa: F401  (imported before the clock)
+
+    rows: list[dict] = []
+    state: dict = {}
+
+    def flush() -> None:
+        if rows and "flushed" not in rows[-1]:
+            with open(rows_path, "a") as fh:
+                fh.write(json.dumps(rows[-1]) + "\n")
+            rows[-1]["flushed"] = True
+
+    def stage(name: str, call: str, fn: Callable[[], object]) -> object:
+        flush()
+        cpu0 = _cpu_seconds()
+        m = measure(fn, keep=True, repeat=False)
+        rows.append({"stage": name, "call": call, "level": level,
+                     "faces": state.get("faces", NAN), "seconds": m.seconds,
+                     "cpu_s": _cpu_seconds() - cpu0, "peak_mb": m.peak_mb,
+                     "process_peak_mb": _high_water_mb(), "loadavg": loadavg()})
+        progress(f"million {name}", level, m)
+        return m.result
+
+    def check(what: str, value: float, reference: float = NAN) -> None:
+        rows[-1].update(check=what, value=float(value), reference=float(reference))
+
+    try:
+        mesh = stage("mesh", f"shapes.jittered_sphere({level}, seed={seed})",
+                     lambda: covder.shapes.jittered_sphere(level, seed=seed))
+        state["faces"] = rows[-1]["faces"] = mesh.n_faces
+        check("obtuse face fraction",
+              covder.shapes.triangulation_quality(mesh)["obtuse_fraction"])
+        scalar = stage("scalar_basis", f"ScalarBasis(mesh, {n_scalar})",
+                       lambda: covder.ScalarBasis(mesh, n_scalar))
+        check(f"λ_1 ({scalar.construction}; unit sphere: 2)", scalar.eigenvalues[1], 2.0)
+        basis = stage("vector_basis", f"VectorBasis(mesh, {n_vector}, scalar=scalar)",
+                      lambda: covder.VectorBasis(mesh, n_vector, scalar=scalar))
+        check(f"first eigenvalue ({basis.construction}; unit sphere: 2)",
+              basis.eigenvalues[0], 2.0)
+
+        # a rotation (a Killing field) about an axis off the mesh's symmetry axes, and
+        # the gradient of z, as in Figure 6
+        U = an.sample_face_field(mesh, an.UNIT_SPHERE, an.rotation_field((0.36, 0.48, 0.8)))
+        V = an.sample_face_field(mesh, an.UNIT_SPHERE, an.linear_gradient_field())
+        W = stage("transport", "parallel_transport(basis, U, V, 2π)",
+                  lambda: covder.parallel_transport(basis, U, V, 2.0 * np.pi))
+        area = mesh.face_areas
+        norm_w = np.sqrt(np.einsum("f,fc,fc->", area, W, W))
+        check("‖Γ̃V‖ / ‖ΠV‖ (a rotation keeps norms)",
+              norm_w / np.linalg.norm(basis.coefficients(V)), 1.0)
+        del U, V, W
+
+        def smoothest() -> tuple:
+            state["E"] = E = covder.design.design_energies(basis)
+            return covder.design.smoothest_fields(basis, count, energies=E)
+
+        _, w = stage("smoothest", f"design_energies + smoothest_fields(basis, {count})",
+                     smoothest)
+        rng = np.random.default_rng(seed)
+        check("smoothest energy vs a random field's (unit sphere: 1)", w[0],
+              _energy(state.pop("E").dirichlet, rng.normal(size=basis.size)))
+
+        def fluid_model():
+            model = covder.fluids.FluidModel.build(basis, scalar=scalar)
+            model.directional  # noqa: B018  (D̂, built on first use: part of the model)
+            return model
+
+        model = stage("fluid_model", f"fluids.FluidModel.build(basis, scalar) (N_f = "
+                      f"{n_scalar}) + directional", fluid_model)
+        Q = model.subspace
+        check("divergence-free subspace dimension", Q.shape[1])
+        b = rng.normal(size=Q.shape[1]) * np.exp(-np.arange(Q.shape[1]) / 10.0)
+        a0 = Q @ (b / np.linalg.norm(b))
+        sim = stage("fluid_run", f"fluids.simulate(model, a0, 1.0, 2, 'exponential-skew', "
+                    f"n_steps={n_steps})",
+                    lambda: covder.fluids.simulate(model, a0, 1.0, 2, "exponential-skew",
+                                                   n_steps=n_steps, keep_vorticity=False))
+        check(f"|E(1) / E(0) - 1| over {sim.n_steps} steps (skew: round-off)",
+              abs(sim.diagnostics["energy_ratio"].iloc[-1] - 1.0), 0.0)
+    except Exception as exc:  # a refused basis (BasisMemoryError) or a failed stage
+        failed = STAGES[len(rows)] if len(rows) < len(STAGES) else "?"
+        print(f"[bench] million level {level}: {failed} FAILED: {type(exc).__name__}: "
+              f"{exc}", file=sys.stderr, flush=True)
+    flush()
+    return {"rows": len(rows)}
+
+
+def _refusal(level: int, n_vector: int, n_scalar: int) -> str | None:
+    """Why the bases at ``level`` would not fit (None if they do)."""
+    sizes = icosphere_sizes(level)  # the jittered sphere has the icosphere's counts
+    free = available_bytes()
+    for name, need in (
+            (f"ScalarBasis({n_scalar})", scalar_basis_bytes(sizes, n_scalar, CONSTRUCTION)),
+            (f"VectorBasis({n_vector})", vector_basis_bytes(sizes, n_vector, CONSTRUCTION))):
+        if need > free:
+            return (f"{name} needs about {need / _GIB:.1f} GiB, {free / _GIB:.1f} GiB "
+                    f"available")
+    return None
+
+
+def _summary(rows: list[dict], level: int) -> dict:
+    done = [r["stage"] for r in rows]
+    complete = done == list(STAGES)
+    seconds = float(sum(r["seconds"] for r in rows))
+    peak = float(max(r["process_peak_mb"] for r in rows))
+    return {"stage": "pipeline", "call": " → ".join(done) + ("" if complete else " (stopped)"),
+            "level": level, "faces": rows[0]["faces"], "seconds": seconds,
+            "cpu_s": float(sum(r["cpu_s"] for r in rows)),
+            "peak_mb": float(max(r["peak_mb"] for r in rows)), "process_peak_mb": peak,
+            "bar_seconds": BAR_SECONDS, "bar_peak_mb": BAR_PEAK_MB,
+            "within_bars": bool(complete and seconds <= BAR_SECONDS and peak <= BAR_PEAK_MB),
+            "loadavg": loadavg()}
+
+
+def bench_million(levels: Iterable[int] = (8,), n_vector: int = 300, n_scalar: int = 400,
+                  n_steps: int = 200, runner: Runner | None = None) -> pd.DataFrame:
+    """Issue 26 item 3: the pipeline of the module docstring on the jittered sphere of
+    each level (8: 1,310,720 faces), each level in one fresh worker (``runner``,
+    default ``Runner("fresh")``), with ``n_vector`` fields, ``n_scalar`` scalar
+    functions (the fluid's N_f) and ``n_steps`` fluid steps.
+
+    Returns one row per stage (:data:`STAGES`) and a ``pipeline`` row per level,
+    columns :data:`COLUMNS` (module docstring). A level whose bases' estimated peaks
+    exceed the memory available is skipped with a line on stderr; a failed stage ends
+    its level's pipeline (the stages before it are kept, ``within_bars`` False)."""
+    runner = runner or Runner("fresh")
+    rows: list[dict] = []
+    for L in levels:
+        why = _refusal(L, n_vector, n_scalar)
+        if why:
+            print(f"[bench] million level {L} skipped: {why}", file=sys.stderr, flush=True)
+            continue
+        t0 = time.perf_counter()
+        with tempfile.TemporaryDirectory(prefix="covder-million-") as tmp:
+            path = os.path.join(tmp, "rows.jsonl")
+            open(path, "w").close()
+            safe_run(runner, "million", L, _w_million, level=L, n_vector=n_vector,
+                     n_scalar=n_scalar, n_steps=n_steps, rows_path=path)
+            with open(path) as fh:  # what the worker finished, even if it was killed
+                done = [json.loads(line) for line in fh if line.strip()]
+        for r in done:
+            r.pop("flushed", None)
+        if not done:
+            continue
+        summary = _summary(done, L)
+        progress("million pipeline", L, summary["seconds"],
+                 f"[peak {summary['process_peak_mb']:.0f} MiB; worker "
+                 f"{time.perf_counter() - t0:.0f} s; within bars: {summary['within_bars']}]")
+        rows += [*done, summary]
+    return pd.DataFrame(rows).reindex(columns=COLUMNS)
