@@ -22,6 +22,12 @@ atomically:
     Issue 26: ``ScalarBasis(mesh, 200)`` and ``VectorBasis(mesh, 300)`` on the
     1,310,720-face icosphere, each in its own process: time, peak memory, the bytes
     returned and held, the eigensolver's plan / slices / Rayleigh–Ritz split.
+``million.csv``
+    Issue 26 item 3: a 1,310,720-face jittered sphere (a scan-like mesh) through
+    ``ScalarBasis(400)``, ``VectorBasis(300)``, parallel transport, smoothest fields,
+    the fluid model and 200 steps, in one fresh process: per stage the wall and CPU
+    time, the peak memory and a check of the result; the pipeline's total against the
+    issue's bars (5 min, 18 GiB) (:mod:`~covder.tools.bench.million`).
 ``nabla_u.csv``
     Task 5: ``nabla_u_matrix(basis, U)`` for the 300-field bases of task 3 (measured in
     the same worker process, right after the basis is built).
@@ -78,6 +84,7 @@ _NAMES = {
     "bench_eigensolvers": "covder.tools.bench.eigensolvers",
     "bench_peers": "covder.tools.bench.peers",
     "bench_scale": "covder.tools.bench.scale",
+    "bench_million": "covder.tools.bench.million",
     "bench_fluids": "covder.tools.bench.apps",
     "bench_curvature": "covder.tools.bench.apps",
     "bench_connection": "covder.tools.bench.apps",

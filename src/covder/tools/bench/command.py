@@ -44,20 +44,28 @@ class Plan:
     eigen_sizes: tuple[int, int] = (200, 300)
     #: issue 26: the bases at a million faces, each in its own process
     scale_levels: Sequence[int] = (8,)
+    #: issue 26 item 3: the million-face pipeline's levels (one fresh worker each) and
+    #: its sizes: fields N_D, scalar functions N_f (the fluid's), fluid steps
+    million_levels: Sequence[int] = (8,)
+    million_sizes: tuple[int, int, int] = (300, 400, 200)
 
 
 FULL = Plan((3, 4, 5, 6, 7), (4, 5, 6), (4, 5), (3, 4, 5, 6, 7), 300, 100, "fresh")
 #: small levels and bases (VectorBasis(300) needs level >= 3, and takes ~30 s there)
 QUICK = Plan((2, 3, 4), (2, 3), (2, 3), (2, 3, 4), 40, 20, "reuse", (3, 4), (3, 4), (60, 80),
-             (4,))
-TASKS = ("covariant_derivative", "bases", "eigensolvers", "scale", "nabla_u", "peers",
-         "fluids", "curvature", "connection", "transport")
+             (4,), million_levels=(3,), million_sizes=(40, 60, 200))
+TASKS = ("covariant_derivative", "bases", "eigensolvers", "scale", "million", "nabla_u",
+         "peers", "fluids", "curvature", "connection", "transport")
 
 EPILOG = """tasks (each writes OUT/<task>.csv; the others' earlier CSVs are kept):
   covariant_derivative  full-resolution covariant derivative vs lagrange (tasks 1-2)
   bases                 ScalarBasis, VectorBasis, the direct 1-form solve (task 3)
   eigensolvers          spectrum slicing vs ARPACK vs the textbook eigsh (issue 11)
   scale                 ScalarBasis(200), VectorBasis(300) at 1.3 M faces: time, peak (26)
+  million               a 1.3 M-face jittered sphere end to end in one process (26):
+                        ScalarBasis(400), VectorBasis(300), transport, smoothest
+                        fields, fluid model and 200 steps; per stage wall and CPU
+                        time, peak memory and a check; bars 5 min, 18 GiB
   nabla_u               nabla_u_matrix on the task-3 bases (task 5)
   peers                 potpourri3d and lagrange operators (task 4)
   fluids                reduced Euler model: build, rhs, 1000 steps
@@ -84,6 +92,12 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--scale-levels", type=int, nargs="+", metavar="L",
                     help="icosphere levels of the scale task (default: 8, the "
                          "1,310,720-face sphere; 5-8 check the memory model)")
+    ap.add_argument("--million-levels", type=int, nargs="+", metavar="L",
+                    help="jittered-sphere levels of the million task (default: 8, "
+                         "1,310,720 faces; --quick: 3; 6-7 show how the stages scale)")
+    ap.add_argument("--million-sizes", type=int, nargs=3, metavar=("N_D", "N_F", "STEPS"),
+                    help="the million task's fields, scalar functions and fluid steps "
+                         "(default: 300 400 200; --quick: 40 60 200)")
     ap.add_argument("--runner", choices=Runner.MODES, default=None,
                     help="worker processes: fresh per measurement (full default), one "
                          "reused (quick default) or inline")
@@ -114,6 +128,7 @@ def _run_tasks(args: argparse.Namespace, plan: Plan, runner: Runner, out: Path,
     from covder.tools.bench.bases import bench_bases, bench_nabla_u, nabla_rows
     from covder.tools.bench.covariant import bench_covariant_derivative
     from covder.tools.bench.eigensolvers import bench_eigensolvers
+    from covder.tools.bench.million import bench_million
     from covder.tools.bench.peers import bench_peers
     from covder.tools.bench.report import write_csv
     from covder.tools.bench.scale import bench_scale
@@ -145,6 +160,12 @@ def _run_tasks(args: argparse.Namespace, plan: Plan, runner: Runner, out: Path,
         tables["scale"] = df = bench_scale(plan.scale_levels, k_scalar, k_vector,
                                            runner=Runner("fresh"))
         write_csv(df, out / "scale.csv")
+    if "million" in args.tasks:
+        # one fresh worker per level (its peak is the pipeline's), or inline (tests)
+        tables["million"] = df = bench_million(
+            plan.million_levels, *plan.million_sizes,
+            runner=runner if runner.mode == "inline" else Runner("fresh"))
+        write_csv(df, out / "million.csv")
     if "peers" in args.tasks:
         tables["peers"] = df = bench_peers(plan.peer_levels, runner)
         write_csv(df, out / "peers.csv")
@@ -175,6 +196,10 @@ def run(args: argparse.Namespace) -> int:
     plan = QUICK if args.quick else FULL
     if getattr(args, "scale_levels", None):
         plan = dataclasses.replace(plan, scale_levels=tuple(args.scale_levels))
+    if getattr(args, "million_levels", None):
+        plan = dataclasses.replace(plan, million_levels=tuple(args.million_levels))
+    if getattr(args, "million_sizes", None):
+        plan = dataclasses.replace(plan, million_sizes=tuple(args.million_sizes))
     if args.blas_threads > 0:  # spawned workers inherit the environment
         for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             os.environ[var] = str(args.blas_threads)
