@@ -81,15 +81,25 @@ def test_a_failed_stage_keeps_the_stages_before(monkeypatch, capsys):
                                     "pipeline"]
     total = _row(df, "pipeline")
     assert "(stopped)" in total["call"] and bool(total["within_bars"]) is False
-    assert "smoothest FAILED: ValueError: no smoothest field today" in capsys.readouterr().err
+    assert total["check"] == "smoothest FAILED: ValueError: no smoothest field today"
+    assert total["check"] in capsys.readouterr().err
 
 
-def test_a_basis_too_large_is_refused(monkeypatch, capsys):
-    monkeypatch.setattr(million, "available_bytes", lambda: 2.0**20)
-    df = million.bench_million((8,), 300, 400, 200, runner=INLINE)
-    assert df.empty and list(df.columns) == million.COLUMNS
-    err = capsys.readouterr().err
-    assert "million level 8 skipped: ScalarBasis(400) needs about" in err
+def test_a_stage_too_large_is_refused_before_it_starts(monkeypatch, capsys):
+    monkeypatch.setattr(million, "available_bytes", lambda: 2.0**20)  # 1 MiB free
+    df = million.bench_million((1,), 12, 20, 10, runner=INLINE)
+    assert df["stage"].tolist() == ["mesh", "pipeline"]
+    why = _row(df, "pipeline")["check"]
+    assert why.startswith("scalar_basis refused: ScalarBasis(20) needs about ")
+    assert why.endswith("GiB, 0.0 GiB available")
+    assert why in capsys.readouterr().err
+
+
+def test_the_fluid_model_estimate_is_the_measured_one():
+    # levels 4 and 5 with N_f = 400, N_D = 300 peaked 537 and 996 MiB above the bases
+    for faces, measured in ((5120, 537.2), (20480, 995.8)):
+        est = million.fluid_model_bytes(faces, 400, 300) / 2**20
+        assert measured <= est <= 1.15 * measured
 
 
 def test_the_command_writes_million_csv(tmp_path, monkeypatch):

@@ -39,8 +39,8 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Iterable
 
@@ -48,13 +48,13 @@ import numpy as np
 import pandas as pd
 
 from covder.core.resources import measure
+from covder.reduced.basis import resolve_construction
 from covder.reduced.eigensolver.memory import (
     available_bytes,
     scalar_basis_bytes,
     vector_basis_bytes,
 )
 from covder.tools.bench.runner import NAN, Runner, loadavg, progress, safe_run
-from covder.tools.bench.scale import icosphere_sizes
 
 __all__ = ["bench_million", "STAGES", "BAR_SECONDS", "BAR_PEAK_MB", "SEED", "COLUMNS"]
 
@@ -67,9 +67,6 @@ BAR_SECONDS = 300.0
 BAR_PEAK_MB = 18.0 * 1024.0
 #: the jittered sphere's seed (and the random states' below)
 SEED = 1
-#: the jittered sphere resolves to the P1 bases at every level (its circumcentric dual
-#: is not positive); the memory check before the worker assumes it, the rows record it
-CONSTRUCTION = "p1"
 COLUMNS = ["stage", "call", "level", "faces", "seconds", "cpu_s", "peak_mb",
            "process_peak_mb", "check", "value", "reference", "bar_seconds", "bar_peak_mb",
            "within_bars", "loadavg"]
@@ -98,6 +95,14 @@ def _energy(E: np.ndarray, b: np.ndarray) -> float:
     return float(b @ E @ b / (b @ b))
 
 
+class _Refused(Exception):
+    """A stage whose estimated peak exceeds the memory available (not started)."""
+
+
+def _next(rows: list[dict]) -> str:
+    return STAGES[len(rows)] if len(rows) < len(STAGES) else "?"
+
+
 def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path: str,
                count: int = 6, seed: int = SEED) -> dict:
     """The pipeline at ``level`` in this (fresh) process: one row per stage, each also
@@ -109,6 +114,12 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
 
     rows: list[dict] = []
     state: dict = {}
+
+    def stop(why: str) -> None:
+        print(f"[bench] million level {level}: {why}", file=sys.stderr, flush=True)
+        flush()
+        with open(rows_path, "a") as fh:  # the reason, for the pipeline row
+            fh.write(json.dumps({"stopped": why}) + "\n")
 
     def flush() -> None:
         if rows and "flushed" not in rows[-1]:
@@ -130,15 +141,25 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
     def check(what: str, value: float, reference: float = NAN) -> None:
         rows[-1].update(check=what, value=float(value), reference=float(reference))
 
+    def guard(what: str, need: float) -> None:
+        why = _too_large(what, need)
+        if why:
+            raise _Refused(why)
+
     try:
         mesh = stage("mesh", f"shapes.jittered_sphere({level}, seed={seed})",
                      lambda: covder.shapes.jittered_sphere(level, seed=seed))
         state["faces"] = rows[-1]["faces"] = mesh.n_faces
         check("obtuse face fraction",
               covder.shapes.triangulation_quality(mesh)["obtuse_fraction"])
+        construction = resolve_construction(mesh)
+        guard(f"ScalarBasis({n_scalar})",
+              scalar_basis_bytes(mesh, n_scalar, construction))
         scalar = stage("scalar_basis", f"ScalarBasis(mesh, {n_scalar})",
                        lambda: covder.ScalarBasis(mesh, n_scalar))
         check(f"λ_1 ({scalar.construction}; unit sphere: 2)", scalar.eigenvalues[1], 2.0)
+        guard(f"VectorBasis({n_vector})",
+              vector_basis_bytes(mesh, n_vector, construction))
         basis = stage("vector_basis", f"VectorBasis(mesh, {n_vector}, scalar=scalar)",
                       lambda: covder.VectorBasis(mesh, n_vector, scalar=scalar))
         check(f"first eigenvalue ({basis.construction}; unit sphere: 2)",
@@ -154,7 +175,6 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
         norm_w = np.sqrt(np.einsum("f,fc,fc->", area, W, W))
         check("‖Γ̃V‖ / ‖ΠV‖ (a rotation keeps norms)",
               norm_w / np.linalg.norm(basis.coefficients(V)), 1.0)
-        del U, V, W
 
         def smoothest() -> tuple:
             state["E"] = E = covder.design.design_energies(basis)
@@ -171,6 +191,8 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
             model.directional  # noqa: B018  (D̂, built on first use: part of the model)
             return model
 
+        guard(f"FluidModel(N_f = {n_scalar})",
+              fluid_model_bytes(mesh.n_faces, n_scalar, n_vector))
         model = stage("fluid_model", f"fluids.FluidModel.build(basis, scalar) (N_f = "
                       f"{n_scalar}) + directional", fluid_model)
         Q = model.subspace
@@ -183,28 +205,36 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
                                                    n_steps=n_steps, keep_vorticity=False))
         check(f"|E(1) / E(0) - 1| over {sim.n_steps} steps (skew: round-off)",
               abs(sim.diagnostics["energy_ratio"].iloc[-1] - 1.0), 0.0)
-    except Exception as exc:  # a refused basis (BasisMemoryError) or a failed stage
-        failed = STAGES[len(rows)] if len(rows) < len(STAGES) else "?"
-        print(f"[bench] million level {level}: {failed} FAILED: {type(exc).__name__}: "
-              f"{exc}", file=sys.stderr, flush=True)
+    except _Refused as exc:
+        stop(f"{_next(rows)} {exc}")
+    except Exception as exc:  # a failed stage (the library's own BasisMemoryError too)
+        stop(f"{_next(rows)} FAILED: {type(exc).__name__}: {exc}")
     flush()
     return {"rows": len(rows)}
 
 
-def _refusal(level: int, n_vector: int, n_scalar: int) -> str | None:
-    """Why the bases at ``level`` would not fit (None if they do)."""
-    sizes = icosphere_sizes(level)  # the jittered sphere has the icosphere's counts
+def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
+    """Estimated peak bytes of ``FluidModel.build(basis, scalar)`` with its D̂ above
+    what the bases hold: D̂ itself (``n_vector`` × N² doubles) and about ten
+    face-by-function arrays (the scalar gradients F × 3 × N, their per-component
+    copies, two F × N products and the weighted functions; measured 9.3 F·N doubles
+    at levels 4 and 5 with N = 400, k = 300: 537 and 996 MiB)."""
+    return 8.0 * (n_vector * n_scalar**2 + FLUID_PER_FACE_FUNCTION * n_faces * n_scalar)
+
+
+#: F × N doubles of :func:`fluid_model_bytes` (measured 9.3, rounded up)
+FLUID_PER_FACE_FUNCTION = 10.0
+
+
+def _too_large(what: str, need: float) -> str | None:
+    """A refusal (the estimate against the memory available now), or None."""
     free = available_bytes()
-    for name, need in (
-            (f"ScalarBasis({n_scalar})", scalar_basis_bytes(sizes, n_scalar, CONSTRUCTION)),
-            (f"VectorBasis({n_vector})", vector_basis_bytes(sizes, n_vector, CONSTRUCTION))):
-        if need > free:
-            return (f"{name} needs about {need / _GIB:.1f} GiB, {free / _GIB:.1f} GiB "
-                    f"available")
-    return None
+    if need <= free:
+        return None
+    return f"refused: {what} needs about {need / _GIB:.1f} GiB, {free / _GIB:.1f} GiB available"
 
 
-def _summary(rows: list[dict], level: int) -> dict:
+def _summary(rows: list[dict], level: int, stopped: str | None) -> dict:
     done = [r["stage"] for r in rows]
     complete = done == list(STAGES)
     seconds = float(sum(r["seconds"] for r in rows))
@@ -214,7 +244,8 @@ def _summary(rows: list[dict], level: int) -> dict:
             "cpu_s": float(sum(r["cpu_s"] for r in rows)),
             "peak_mb": float(max(r["peak_mb"] for r in rows)), "process_peak_mb": peak,
             "bar_seconds": BAR_SECONDS, "bar_peak_mb": BAR_PEAK_MB,
-            "within_bars": bool(complete and seconds <= BAR_SECONDS and peak <= BAR_PEAK_MB),
+            "check": stopped, "within_bars": bool(complete and seconds <= BAR_SECONDS
+                                                  and peak <= BAR_PEAK_MB),
             "loadavg": loadavg()}
 
 
@@ -232,23 +263,21 @@ def bench_million(levels: Iterable[int] = (8,), n_vector: int = 300, n_scalar: i
     runner = runner or Runner("fresh")
     rows: list[dict] = []
     for L in levels:
-        why = _refusal(L, n_vector, n_scalar)
-        if why:
-            print(f"[bench] million level {L} skipped: {why}", file=sys.stderr, flush=True)
-            continue
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="covder-million-") as tmp:
             path = os.path.join(tmp, "rows.jsonl")
             open(path, "w").close()
-            safe_run(runner, "million", L, _w_million, level=L, n_vector=n_vector,
-                     n_scalar=n_scalar, n_steps=n_steps, rows_path=path)
+            ok = safe_run(runner, "million", L, _w_million, level=L, n_vector=n_vector,
+                          n_scalar=n_scalar, n_steps=n_steps, rows_path=path)
             with open(path) as fh:  # what the worker finished, even if it was killed
                 done = [json.loads(line) for line in fh if line.strip()]
-        for r in done:
-            r.pop("flushed", None)
+        stopped = [d["stopped"] for d in done if "stopped" in d]
+        done = [d for d in done if "stopped" not in d]
         if not done:
             continue
-        summary = _summary(done, L)
+        why = (stopped[0] if stopped else None if ok else
+               f"{_next(done)}: the worker died (killed?)")
+        summary = _summary(done, L, why)
         progress("million pipeline", L, summary["seconds"],
                  f"[peak {summary['process_peak_mb']:.0f} MiB; worker "
                  f"{time.perf_counter() - t0:.0f} s; within bars: {summary['within_bars']}]")
