@@ -67,6 +67,7 @@ def test_checks_mean_something(table):
     assert sm["value"] == pytest.approx(1.0, abs=0.1)
     assert sm["value"] < 0.5 * sm["reference"]
     assert _row(table, "fluid_model")["value"] >= 3  # at least the three rotations
+    assert _row(table, "fluid_tensor")["value"] > 0
     # the skew exponential integrator conserves the energy to round-off (measured 3e-15)
     assert 0 <= _row(table, "fluid_run")["value"] < 1e-10
 
@@ -95,11 +96,15 @@ def test_a_stage_too_large_is_refused_before_it_starts(monkeypatch, capsys):
     assert why in capsys.readouterr().err
 
 
-def test_the_fluid_model_estimate_is_the_measured_one():
-    # levels 4 and 5 with N_f = 400, N_D = 300 peaked 537 and 996 MiB above the bases
-    for faces, measured in ((5120, 537.2), (20480, 995.8)):
-        est = million.fluid_model_bytes(faces, 400, 300) / 2**20
-        assert measured <= est <= 1.15 * measured
+def test_the_fluid_estimates_are_the_measured_ones():
+    # peaks measured at level 5 (20,480 faces) above the bases: the model build with
+    # (N_f, N_D) = (400, 300), (200, 300), (70, 100); the tensor with r = 143 and 48
+    for (n, k), measured in (((400, 300), 498), ((200, 300), 292), ((70, 100), 111)):
+        est = million.fluid_model_bytes(20480, n, k) / 2**20
+        assert measured <= est <= 1.15 * measured, (n, k)
+    for r, measured in ((143, 481), (48, 152)):
+        est = million.fluid_tensor_bytes(20480, r) / 2**20
+        assert measured <= est <= 1.15 * measured, r
 
 
 def test_the_command_writes_million_csv(tmp_path, monkeypatch):

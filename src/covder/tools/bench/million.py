@@ -9,7 +9,8 @@ fresh worker process (the stages hand their arrays on)::
     W = covder.parallel_transport(basis, U, V, 2 * np.pi)     # one turn of a rotation
     E = covder.design.design_energies(basis)
     fields, energies = covder.design.smoothest_fields(basis, 6, energies=E)
-    model = covder.fluids.FluidModel.build(basis, scalar=scalar)   # with D̂ (model.directional)
+    model = covder.fluids.FluidModel.build(basis, scalar=scalar)
+    model.reduced()       # the exponential integrator's tensor (simulate: on first use)
     sim = covder.fluids.simulate(model, a0, 1.0, 2, "exponential-skew", n_steps=200)
 
 The mesh is the jittered icosphere (:func:`covder.shapes.jittered_sphere`, fixed seed):
@@ -60,7 +61,7 @@ __all__ = ["bench_million", "STAGES", "BAR_SECONDS", "BAR_PEAK_MB", "SEED", "COL
 
 #: the pipeline's stages, in order (``stage`` column)
 STAGES = ("mesh", "scalar_basis", "vector_basis", "transport", "smoothest", "fluid_model",
-          "fluid_run")
+          "fluid_tensor", "fluid_run")
 #: issue 26 item 3: the whole pipeline in at most five minutes ...
 BAR_SECONDS = 300.0
 #: ... with a peak of at most 18 GiB (a quarter of the 24 GiB machine left)
@@ -186,17 +187,20 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
         check("smoothest energy vs a random field's (unit sphere: 1)", w[0],
               _energy(state.pop("E").dirichlet, rng.normal(size=basis.size)))
 
-        def fluid_model():
-            model = covder.fluids.FluidModel.build(basis, scalar=scalar)
-            model.directional  # noqa: B018  (D̂, built on first use: part of the model)
-            return model
-
-        guard(f"FluidModel(N_f = {n_scalar})",
+        guard(f"FluidModel.build (N_f = {n_scalar})",
               fluid_model_bytes(mesh.n_faces, n_scalar, n_vector))
-        model = stage("fluid_model", f"fluids.FluidModel.build(basis, scalar) (N_f = "
-                      f"{n_scalar}) + directional", fluid_model)
+        model = stage("fluid_model", f"fluids.FluidModel.build(basis, scalar=scalar) "
+                      f"(N_f = {n_scalar})",
+                      lambda: covder.fluids.FluidModel.build(basis, scalar=scalar))
         Q = model.subspace
-        check("divergence-free subspace dimension", Q.shape[1])
+        check("divergence-free subspace dimension r", Q.shape[1])
+        # the exponential integrators' (r, r, r) tensor, which simulate builds on first
+        # use: a stage of its own, so that fluid_run is the 200 steps
+        guard(f"the advection tensor (r = {Q.shape[1]})",
+              fluid_tensor_bytes(mesh.n_faces, Q.shape[1]))
+        T = stage("fluid_tensor", "model.reduced() (the advection tensor, r × r × r)",
+                  lambda: model.reduced().T)
+        check("‖T‖_F", np.linalg.norm(T))
         b = rng.normal(size=Q.shape[1]) * np.exp(-np.arange(Q.shape[1]) / 10.0)
         a0 = Q @ (b / np.linalg.norm(b))
         sim = stage("fluid_run", f"fluids.simulate(model, a0, 1.0, 2, 'exponential-skew', "
@@ -214,16 +218,21 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
 
 
 def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
-    """Estimated peak bytes of ``FluidModel.build(basis, scalar)`` with its D̂ above
-    what the bases hold: D̂ itself (``n_vector`` × N² doubles) and about ten
-    face-by-function arrays (the scalar gradients F × 3 × N, their per-component
-    copies, two F × N products and the weighted functions; measured 9.3 F·N doubles
-    at levels 4 and 5 with N = 400, k = 300: 537 and 996 MiB)."""
-    return 8.0 * (n_vector * n_scalar**2 + FLUID_PER_FACE_FUNCTION * n_faces * n_scalar)
+    """Estimated peak bytes of ``FluidModel.build(basis, scalar)`` above what the bases
+    hold: face-by-function and face-by-field arrays (the weighted functions, the
+    stream fields of P_curl, the fields' components), about F (7 N + 1.6 k + 100)
+    doubles (measured at level 5: 498, 292 and 111 MiB for (N, k) = (400, 300),
+    (200, 300) and (70, 100), which 6.6 N + 1.5 k + 98 fits; 121 MiB at level 4)."""
+    return 8.0 * n_faces * (7.0 * n_scalar + 1.6 * n_vector + 100.0)
 
 
-#: F × N doubles of :func:`fluid_model_bytes` (measured 9.3, rounded up)
-FLUID_PER_FACE_FUNCTION = 10.0
+def fluid_tensor_bytes(n_faces: int, n_subspace: int) -> float:
+    """Estimated peak bytes of ``model.reduced()`` (the exponential integrators'
+    (r, r, r) advection tensor, built on first use): the subspace's fields and the
+    gradients of their components, each F × 3 × r, their per-component copies and
+    two F × r products, about 22 F·r doubles (measured 20.1-22.3 at levels 4-5 with
+    r = 48 and 143)."""
+    return 8.0 * 22.0 * n_faces * n_subspace + 8.0 * n_subspace**3
 
 
 def _too_large(what: str, need: float) -> str | None:
