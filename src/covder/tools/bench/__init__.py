@@ -25,7 +25,8 @@ atomically:
 ``million.csv``
     Issue 26 item 3: a 1,310,720-face jittered sphere (a scan-like mesh) through
     ``ScalarBasis(400)``, ``VectorBasis(300)``, parallel transport, smoothest fields,
-    the fluid model and 200 steps, in one fresh process: per stage the wall and CPU
+    the fluid model, its advection tensor and 200 steps, in one fresh process: per
+    stage the wall and CPU
     time, the peak memory and a check of the result; the pipeline's total against the
     issue's bars (5 min, 18 GiB) (:mod:`~covder.tools.bench.million`).
 ``nabla_u.csv``

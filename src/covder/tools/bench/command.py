@@ -64,8 +64,9 @@ EPILOG = """tasks (each writes OUT/<task>.csv; the others' earlier CSVs are kept
   scale                 ScalarBasis(200), VectorBasis(300) at 1.3 M faces: time, peak (26)
   million               a 1.3 M-face jittered sphere end to end in one process (26):
                         ScalarBasis(400), VectorBasis(300), transport, smoothest
-                        fields, fluid model and 200 steps; per stage wall and CPU
-                        time, peak memory and a check; bars 5 min, 18 GiB
+                        fields, the fluid model, its advection tensor, 200 steps;
+                        per stage wall and CPU time, peak memory and a check;
+                        bars 5 min, 18 GiB (--million-levels 6 7: how it scales)
   nabla_u               nabla_u_matrix on the task-3 bases (task 5)
   peers                 potpourri3d and lagrange operators (task 4)
   fluids                reduced Euler model: build, rhs, 1000 steps

@@ -32,8 +32,18 @@ The last row (``pipeline``) sums the stages and gives the process's peak, with t
 issue's bars (``bar_seconds`` 300, ``bar_peak_mb`` 18 GiB) and ``within_bars``.
 
 A basis whose memory estimate (:mod:`covder.reduced.eigensolver.memory`) exceeds the
-memory available is refused before any work, with a line on stderr; a stage that
-fails ends the pipeline there (its rows so far are kept).
+memory available is refused before any work, and so are the fluid model and its
+tensor (:func:`fluid_model_bytes`, :func:`fluid_tensor_bytes`, measured); a refused
+or failed stage ends the pipeline there with a line on stderr and the reason in the
+``pipeline`` row's ``check``, the rows before it kept (the worker appends each row to
+a file as it goes, so even a worker the out-of-memory killer ends leaves them).
+
+Where ``basis.fields`` (k × F × 3) is read, the pipeline's cost at scale follows how
+the basis stores it: the transport reads it in ``coefficients(V)``, ``field(a)`` and
+(once per basis, cached) ``component_coefficients()``; the smoothest fields in their
+``k × F × 3`` combination; the model build in ``with_scalar`` and six per-component
+slices; the tensor in three (the subspace's fields ``ΨQ``); the run once per saved
+frame (``velocity``). The pipeline itself reads it only in the transport's check.
 """
 
 from __future__ import annotations
