@@ -96,7 +96,12 @@ def test_a_stage_too_large_is_refused_before_it_starts(monkeypatch, capsys):
     assert why in capsys.readouterr().err
 
 
-def test_the_fluid_estimates_are_the_measured_ones():
+def test_the_stage_estimates_are_the_measured_ones():
+    # transport and smoothest: 1,057 / 1,059 MiB at level 6 with N_f = 400, 532 / 534
+    # MiB at level 7 with N_f = 50
+    for faces, n, measured in ((81920, 400, 1059), (327680, 50, 534)):
+        est = million.reduced_operator_bytes(faces, n) / 2**20
+        assert measured <= est <= 1.15 * measured, (faces, n)
     # peaks measured at level 5 (20,480 faces) above the bases: the model build with
     # (N_f, N_D) = (400, 300), (200, 300), (70, 100); the tensor with r = 143 and 48
     for (n, k), measured in (((400, 300), 498), ((200, 300), 292), ((70, 100), 111)):

@@ -32,8 +32,9 @@ The last row (``pipeline``) sums the stages and gives the process's peak, with t
 issue's bars (``bar_seconds`` 300, ``bar_peak_mb`` 18 GiB) and ``within_bars``.
 
 A basis whose memory estimate (:mod:`covder.reduced.eigensolver.memory`) exceeds the
-memory available is refused before any work, and so are the fluid model and its
-tensor (:func:`fluid_model_bytes`, :func:`fluid_tensor_bytes`, measured); a refused
+memory available is refused before any work, and so are the other stages
+(:func:`reduced_operator_bytes`, :func:`fluid_model_bytes`, :func:`fluid_tensor_bytes`:
+their peaks measured at levels 4-7, proportional to the faces); a refused
 or failed stage ends the pipeline there with a line on stderr and the reason in the
 ``pipeline`` row's ``check``, the rows before it kept (the worker appends each row to
 a file as it goes, so even a worker the out-of-memory killer ends leaves them).
@@ -67,7 +68,8 @@ from covder.reduced.eigensolver.memory import (
 )
 from covder.tools.bench.runner import NAN, Runner, loadavg, progress, safe_run
 
-__all__ = ["bench_million", "STAGES", "BAR_SECONDS", "BAR_PEAK_MB", "SEED", "COLUMNS"]
+__all__ = ["bench_million", "STAGES", "BAR_SECONDS", "BAR_PEAK_MB", "SEED", "COLUMNS",
+           "reduced_operator_bytes", "fluid_model_bytes", "fluid_tensor_bytes"]
 
 #: the pipeline's stages, in order (``stage`` column)
 STAGES = ("mesh", "scalar_basis", "vector_basis", "transport", "smoothest", "fluid_model",
@@ -180,6 +182,8 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
         # the gradient of z, as in Figure 6
         U = an.sample_face_field(mesh, an.UNIT_SPHERE, an.rotation_field((0.36, 0.48, 0.8)))
         V = an.sample_face_field(mesh, an.UNIT_SPHERE, an.linear_gradient_field())
+        guard(f"the transport (N_f = {n_scalar})",
+              reduced_operator_bytes(mesh.n_faces, n_scalar))
         W = stage("transport", "parallel_transport(basis, U, V, 2π)",
                   lambda: covder.parallel_transport(basis, U, V, 2.0 * np.pi))
         area = mesh.face_areas
@@ -191,6 +195,8 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
             state["E"] = E = covder.design.design_energies(basis)
             return covder.design.smoothest_fields(basis, count, energies=E)
 
+        guard(f"the design energies (N_f = {n_scalar})",
+              reduced_operator_bytes(mesh.n_faces, n_scalar))
         _, w = stage("smoothest", f"design_energies + smoothest_fields(basis, {count})",
                      smoothest)
         rng = np.random.default_rng(seed)
@@ -227,6 +233,15 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
     return {"rows": len(rows)}
 
 
+def reduced_operator_bytes(n_faces: int, n_scalar: int) -> float:
+    """Estimated peak bytes of the transport (``nabla_u_matrix``) and of the design
+    energies in a P1 scalar basis of N functions above what the bases hold: the scalar
+    gradients F × 3 × N and an F × N product, about 4.5 F·N doubles (measured 4.2-4.3:
+    1,057 and 1,059 MiB at level 6 with N = 400, 532 and 534 MiB at level 7 with
+    N = 50)."""
+    return 8.0 * 4.5 * n_faces * n_scalar
+
+
 def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
     """Estimated peak bytes of ``FluidModel.build(basis, scalar)`` above what the bases
     hold: face-by-function and face-by-field arrays (the weighted functions, the
@@ -241,7 +256,7 @@ def fluid_tensor_bytes(n_faces: int, n_subspace: int) -> float:
     (r, r, r) advection tensor, built on first use): the subspace's fields and the
     gradients of their components, each F × 3 × r, their per-component copies and
     two F × r products, about 22 F·r doubles (measured 20.1-22.3 at levels 4-5 with
-    r = 48 and 143)."""
+    r = 48 and 143, 16-18 at levels 6-7: the estimate errs high)."""
     return 8.0 * 22.0 * n_faces * n_subspace + 8.0 * n_subspace**3
 
 
