@@ -180,8 +180,8 @@ TABLE_TITLES = {"covariant_derivative": "Covariant derivative (tasks 1-2)",
                 "eigensolvers": "Eigensolvers: spectrum-slicing Lanczos vs ARPACK and the "
                                 "textbook eigsh, one process per level",
                 "scale": "Eigenbases at 1.3 M faces, one process each (peak above the mesh)",
-                "million": "A million-face scan end to end, one process (per stage; bars "
-                           "5 min, 18 GiB)",
+                "million": "A million-face scan end to end, one process (per stage, and "
+                           "the issue's bars)",
                 "nabla_u": "nabla_u_matrix (task 5)",
                 "peers": "Peers (task 4)",
                 "fluids": "Fluids: model build, one rhs, 1000 steps (inviscid and ν = 0.05)",
