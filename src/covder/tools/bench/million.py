@@ -291,9 +291,10 @@ def bench_million(levels: Iterable[int] = (8,), n_vector: int = 300, n_scalar: i
     functions (the fluid's N_f) and ``n_steps`` fluid steps.
 
     Returns one row per stage (:data:`STAGES`) and a ``pipeline`` row per level,
-    columns :data:`COLUMNS` (module docstring). A level whose bases' estimated peaks
-    exceed the memory available is skipped with a line on stderr; a failed stage ends
-    its level's pipeline (the stages before it are kept, ``within_bars`` False)."""
+    columns :data:`COLUMNS` (module docstring). A stage whose estimated peak exceeds
+    the memory available is not started, and a stage that fails (or whose worker is
+    killed) ends its level's pipeline: a line on stderr, the reason in the pipeline
+    row's ``check``, the stages before it kept, ``within_bars`` False."""
     runner = runner or Runner("fresh")
     rows: list[dict] = []
     for L in levels:
