@@ -164,11 +164,11 @@ def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64
 
 def _tangent_jacobians(
     mesh: Mesh, sb: ScalarBasis | None, comp: NDArray[np.float64] | None,
-    fields: NDArray[np.float64] | None, chunk: int,
+    components: list[NDArray[np.float64]] | None, chunk: int,
 ) -> Iterator[tuple[slice, NDArray[np.float64]]]:
     """Yield ``(faces, M)`` over face chunks, M (2, 2, mb, s) with
     ``M[a, b] = ⟨e_b, J e_a⟩``. Reduced (``sb``, ``comp`` (3, N_f, s)) or full
-    resolution (``fields`` (s, m, 3))."""
+    resolution (``components``: the fields' three ambient components, (m, s) each)."""
     e1, e2 = (np.ascontiguousarray(e) for e in face_frames(mesh).transpose(1, 0, 2))
     m = mesh.n_faces
     if sb is not None:
@@ -176,8 +176,8 @@ def _tangent_jacobians(
         s = comp.shape[2]
     else:
         G = face_gradient(mesh)
-        s = fields.shape[0]
-        comps = [np.ascontiguousarray(fields[:, :, c].T) for c in range(3)]
+        s = components[0].shape[1]
+        comps = [np.ascontiguousarray(x) for x in components]
     for f0 in range(0, m, chunk):
         f1 = min(m, f0 + chunk)
         sl = slice(f0, f1)
@@ -364,8 +364,8 @@ def energy_matrices(basis: VectorBasis, *, weights: NDArray[np.float64] | None =
     Gp = np.zeros((k, k))
     Gm = np.zeros((k, k))
     comp = basis.component_coefficients() if sb is not None else None
-    for sl, M in _tangent_jacobians(mesh, sb, comp, basis.fields if sb is None else None,
-                                    chunk):
+    comps = None if sb is not None else [basis.component(c).T for c in range(3)]
+    for sl, M in _tangent_jacobians(mesh, sb, comp, comps, chunk):
         w = a[sl, None]
         G11 += M[0, 0].T @ (w * M[0, 0])
         G22 += M[1, 1].T @ (w * M[1, 1])
@@ -431,7 +431,7 @@ def frame_dirichlet_matrix(basis: VectorBasis, E1: NDArray[np.float64]) -> NDArr
     for E in (E1, np.cross(n, E1)):
         if sb is None:
             G = face_gradient(mesh)
-            W = np.stack([np.einsum("fdk,fd->fk", (G @ basis.fields[:, :, c].T)
+            W = np.stack([np.einsum("fdk,fd->fk", (G @ basis.component(c).T)
                                     .reshape(mesh.n_faces, 3, -1), E) for c in range(3)], 1)
             W = W - np.einsum("fck,fc->fk", W, n)[:, None, :] * n[:, :, None]
             Q += sum(W[:, c].T @ (a[:, None] * W[:, c]) for c in range(3))
@@ -541,9 +541,7 @@ def bochner_energy_matrices(basis: VectorBasis) -> EnergyMatrices:
                          "boundary); use the pointwise energy_matrices(basis)")
     mesh = basis.mesh
     k = basis.size
-    F = basis.fields.reshape(k, -1)
-    w = np.repeat(mesh.face_areas * curvature_density(mesh), 3)
-    QK = (F * w) @ F.T
+    QK = basis.gram(weights=curvature_density(mesh))
     lam = basis.eigenvalues
     D = np.diag(lam) - QK
     G = np.diag(np.where(basis.kinds == COEXACT, 2.0 * lam, 0.0))
@@ -604,7 +602,7 @@ def field_energies(
         gen = _tangent_jacobians(mesh, scalar, comp, None, chunk)
     else:
         rep = mass
-        gen = _tangent_jacobians(mesh, None, None, V[None], chunk)
+        gen = _tangent_jacobians(mesh, None, None, [V[:, c:c + 1] for c in range(3)], chunk)
     d = k = g = 0.0
     for sl, M in gen:
         w = a[sl]

@@ -4,6 +4,7 @@ fields, and the Whitney sharp of many 1-forms at once (Fisher et al. 2007, eq. 4
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -414,8 +415,6 @@ def whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
     formsT = np.ascontiguousarray(forms)
     sq = np.sqrt(mesh.face_areas)
     k = formsT.shape[1]
-    chunks = _face_chunks(mesh.n_faces)
-    half = (len(chunks) + 1) // 2
 
     def part(fs: list[slice]) -> NDArray:
         G = np.zeros((k, k))
@@ -426,10 +425,153 @@ def whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
             G += A.T @ A
         return G
 
-    with threadpool_limits(1, user_api="blas"), ThreadPoolExecutor(2) as pool:
-        G0, G1 = pool.map(part, [chunks[:half], chunks[half:]])
+    G0, G1 = _two_halves(mesh, part)
     G = G0 + G1
     return 0.5 * (G + G.T)
+
+
+def _two_halves(mesh: Mesh, part: Callable[[list[slice]], object]) -> list:
+    """``part`` on the two fixed halves of the face chunks, in two threads with
+    single-threaded BLAS (the same bits whatever the number of cores)."""
+    chunks = _face_chunks(mesh.n_faces)
+    half = (len(chunks) + 1) // 2
+    with threadpool_limits(1, user_api="blas"), ThreadPoolExecutor(2) as pool:
+        return list(pool.map(part, [chunks[:half], chunks[half:]]))
+
+
+def _two_per_row(D: sp.csr_matrix) -> tuple[NDArray, NDArray]:
+    """(n, 2) columns and values of a CSR matrix of at most two entries a row (an
+    edge's vertices in d0, its faces in d1ᵀ); a missing entry is (column 0, value 0)."""
+    nnz = np.diff(D.indptr)
+    if nnz.max(initial=0) > 2:
+        raise ValueError("an edge with more than two faces")
+    cols = np.zeros((D.shape[0], 2), dtype=np.int64)
+    vals = np.zeros((D.shape[0], 2))
+    for j in range(2):
+        has = nnz > j
+        cols[has, j] = D.indices[D.indptr[:-1][has] + j]
+        vals[has, j] = D.data[D.indptr[:-1][has] + j]
+    return cols, vals
+
+
+def hodge_frame_fields(
+    mesh: Mesh, dual: str, exact: NDArray[np.float64], coexact: NDArray[np.float64],
+    harmonic: NDArray[np.float64] | None, order: NDArray[np.intp],
+    frames: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The orthonormalised Whitney sharps of Hodge 1-forms in each face's tangent
+    frame, face chunk by face chunk: neither the (E, k) 1-forms nor the (k, m, 3)
+    ambient fields are formed.
+
+    The forms are ``d0 φ`` (exact; φ the columns of ``exact``), ``⋆1⁻¹ d1ᵀ ψ``
+    (co-exact; ψ the columns of ``coexact``) and given harmonic forms. On a face the
+    sharp of ``d0 φ`` reads φ at the face's three corners, that of ``⋆1⁻¹ d1ᵀ ψ`` ψ
+    on the face and its three neighbours, so a chunk needs only those rows. Pass 1
+    sums the Whitney Gram ``G = ∫⟨♯ω_i, ♯ω_j⟩`` (its frame coefficients are the
+    fields'); pass 2 applies ``L⁻¹`` (``G = L Lᵀ``) to each chunk's coefficients.
+    Each pass runs on the two fixed halves of the faces in two threads.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        A closed surface (V vertices, E edges, m faces).
+    dual : str
+        The DEC dual of ``⋆1``.
+    exact : (V, a) float64
+        C-ordered vertex functions (scaled as the forms are to be: ``φ / √λ``).
+    coexact : (m, b) float64
+        C-ordered face functions (``ψ / √λ``).
+    harmonic : (E, h) float64 or None
+        Harmonic 1-forms.
+    order : (a + b + h,) int
+        The basis column of each of the concatenated columns ``[exact, coexact,
+        harmonic]`` (a permutation).
+    frames : (m, 2, 3) float64
+        Orthonormal face frames (:func:`covder.core.operators.face_frames`).
+
+    Returns
+    -------
+    L : (k, k) float64
+        Lower-triangular Cholesky factor of the Gram in the basis's column order.
+    P : (k, m, 2) float64
+        ``P[i, f, a] = ⟨Ψ_i, e_a⟩`` on face f, ``Ψ = ♯(L⁻¹ ω)``: L²-orthonormal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.core.operators import face_frames
+    >>> from covder.reduced.forms import hodge_frame_fields, sharp_fields
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> phi, psi = mesh.vertices[:, :2].copy(), mesh.barycenters[:, 2:].copy()
+    >>> E = face_frames(mesh)
+    >>> L, P = hodge_frame_fields(mesh, "circumcentric", phi, psi, None, np.array([2, 0, 1]), E)
+    >>> star = dec.star1(mesh, "circumcentric").diagonal()
+    >>> forms = np.column_stack([dec.d1(mesh).T @ psi[:, 0] / star, dec.d0(mesh) @ phi])
+    >>> S = sharp_fields(mesh, np.linalg.solve(L, forms.T))
+    >>> bool(np.allclose(np.einsum("kfa,fac->kfc", P, E), S))
+    True
+    """
+    k = order.size
+    ne, nc = exact.shape[1], coexact.shape[1]
+    inverse = np.argsort(order)
+    Ct = _sharp_coefficients(mesh)
+    d0c, d0v = _two_per_row(dec.d0(mesh))
+    d1c, d1v = _two_per_row(dec.d1(mesh).T.tocsr())
+    d1v = d1v / dec.star1(mesh, dual).diagonal()[:, None]
+    faces, face_edges = mesh.faces, mesh.face_edges
+    sq = np.sqrt(mesh.face_areas)
+
+    def chunk(f: slice) -> NDArray:
+        """(c, 2, k) the frame coefficients of the forms' sharps on faces f, in the
+        concatenated order."""
+        c = f.stop - f.start
+        W = np.matmul(frames[f], Ct[f])  # (c, 2 directions, 3 edges)
+        e = face_edges[f]
+        B = np.empty((c, 2, k))
+        # exact: each edge's two vertices, on the face's corners
+        W0 = np.zeros((c, 2, 3))
+        for p in range(2):
+            hit = d0c[e, p][:, :, None] == faces[f][:, None, :]  # (c, edge, corner)
+            W0 += np.einsum("cae,ce,cev->cav", W, d0v[e, p], hit)
+        np.matmul(W0, exact[faces[f]], out=B[:, :, :ne])
+        # co-exact: each edge's two faces, its three neighbours and the face itself
+        me = np.arange(f.start, f.stop)
+        own = d1c[e] == me[:, None, None]  # (c, edge, 2)
+        W2 = np.empty((c, 2, 4))
+        W2[:, :, :3] = W * np.sum(d1v[e] * ~own, axis=2)[:, None, :]
+        W2[:, :, 3] = np.einsum("cae,ce->ca", W, np.sum(d1v[e] * own, axis=2))
+        nbr = np.column_stack([np.where(own[:, :, 0], d1c[e, 1], d1c[e, 0]), me])
+        np.matmul(W2, coexact[nbr], out=B[:, :, ne:ne + nc])
+        if k > ne + nc:
+            np.matmul(W, harmonic[e], out=B[:, :, ne + nc:])
+        return B
+
+    def gram(fs: list[slice]) -> NDArray:
+        G = np.zeros((k, k))
+        for f in fs:
+            A = chunk(f)
+            A *= sq[f, None, None]
+            A = A.reshape(-1, k)
+            G += A.T @ A
+        return G
+
+    G = sum(_two_halves(mesh, gram))
+    G = 0.5 * (G + G.T)[np.ix_(inverse, inverse)]
+    L = np.linalg.cholesky(G)
+    # L⁻¹ as a product (a GEMM, faster than a triangular solve on this machine), its
+    # columns in the concatenated order of the chunks' coefficients
+    Linv = sla.solve_triangular(L, np.eye(k), lower=True)[:, order]
+    out = np.empty((k, mesh.n_faces, 2))
+
+    def fields(fs: list[slice]) -> None:
+        for f in fs:
+            B = chunk(f).reshape(-1, k)
+            out[:, f] = (Linv @ B.T).reshape(k, -1, 2)  # Bᵀ: a transposed GEMM operand
+
+    _two_halves(mesh, fields)
+    return L, out
 
 
 def harmonic_forms(mesh: Mesh, dual: str, count: int, solver: str = "auto"

@@ -281,7 +281,7 @@ def nabla_u_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.flo
     if basis.scalar is None:
         D = directional_derivative(mesh, U)
         a = mesh.face_areas[:, None]
-        C = sum((basis.fields[:, :, c] * a.T) @ (D @ basis.fields[:, :, c].T) for c in range(3))
+        C = sum((basis.component(c) * a.T) @ (D @ basis.component(c).T) for c in range(3))
     else:
         Dhat = reduced_directional_matrix(basis.scalar, U)
         Cc = basis.component_coefficients()
@@ -348,9 +348,9 @@ def nabla_v_matrix(basis: VectorBasis, V: NDArray[np.float64]) -> NDArray[np.flo
     Q = np.zeros((basis.size, basis.size))
     for c in range(3):
         gc = np.ascontiguousarray(g[:, c])  # (F, 3), as einsum summed it before issue 22
-        H = np.einsum("fd,kfd->fk", gc, basis.fields)  # D_{Ψ_i} v_c, column i
+        H = basis.pointwise_dot(gc)  # D_{Ψ_i} v_c, column i
         if sb is None:
-            Q += (H * a[:, None]).T @ basis.fields[:, :, c].T
+            Q += (H * a[:, None]).T @ basis.component(c).T
         else:
             Q += (sb.coefficients(H)).T @ basis.component_coefficients()[c]
     return Q.T

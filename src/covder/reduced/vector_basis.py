@@ -15,15 +15,17 @@ from numpy.typing import NDArray
 
 from covder.core import dec
 from covder.core.mesh import Mesh
+from covder.core.operators import face_frames
 from covder.reduced.components import component_eigenpairs
 from covder.reduced.eigensolver import CLUSTER_RTOL, EigenJob
-from covder.reduced.eigensolver.memory import check_memory
+from covder.reduced.eigensolver.memory import check_memory, vector_storage
 from covder.reduced.forms import (
     COEXACT,
     EXACT,
     HARMONIC,
     boundary_harmonic_fields,
     harmonic_forms,
+    hodge_frame_fields,
     p1_fields,
     p1_harmonic_fields,
     p1_order,
@@ -46,6 +48,8 @@ log = logging.getLogger("covder.reduced.basis")
 
 #: boundary conditions of the vector fields on an open surface
 VECTOR_BOUNDARIES = ("tangential", "normal")
+#: fields per block where a frame-stored basis forms ambient values
+_FIELD_BLOCK = 64
 
 
 class VectorBasis:
@@ -73,6 +77,16 @@ class VectorBasis:
         The default scalar basis is built with the same construction.
     boundary : "tangential" or "normal"
         The condition on an open surface (closed: ``"tangential"``, none applies).
+    storage : "auto", "ambient" or "frames"
+        How the fields are held (:attr:`storage`): ``"ambient"`` as (size, m, 3)
+        arrays (and the 1-forms of "hodge"), ``"frames"`` as (size, m, 2)
+        coefficients in each face's tangent frame (:func:`covder.core.operators.face_frames`;
+        exact, the fields are tangent), two thirds of the fields' bytes and no
+        1-forms; "hodge" then forms them face chunk by face chunk, never holding
+        the (E, size) 1-forms. ``"auto"``: ambient unless those arrays exceed
+        :data:`covder.reduced.eigensolver.memory.AMBIENT_STORAGE_BYTES`
+        (:func:`~covder.reduced.eigensolver.memory.vector_storage`). A loaded or
+        truncated basis keeps the storage it was saved with, unless one is asked.
 
     Raises
     ------
@@ -99,6 +113,14 @@ class VectorBasis:
     ----------
     fields : (size, m, 3) float64
         Tangent face fields with ``Σ_f area_f ⟨Ψ_i, Ψ_j⟩ = δ_ij`` (to round-off).
+        With frame storage a property that forms the ambient array from
+        :attr:`frame_fields` on every access (a (size, m, 3) allocation each time);
+        the basis's own methods and :meth:`component` / :meth:`pointwise_dot` work
+        on the frame coefficients block by block.
+    storage : str
+        ``"ambient"`` or ``"frames"``, resolved.
+    frame_fields : (size, m, 2) float64 or None
+        ``"frames"``: the fields' coefficients in :attr:`face_frames`.
     eigenvalues : (size,) float64
         The 1-form eigenvalues, nondecreasing but for the P1 ordering convention
         (units 1 / length²).
@@ -107,7 +129,8 @@ class VectorBasis:
     construction : str
         ``"hodge"``, ``"p1"`` or ``"fields"`` (:meth:`from_fields`).
     one_forms : (size, E) float64 or None
-        ``"hodge"``: the 1-forms whose Whitney sharps are ``fields``.
+        ``"hodge"`` with ambient storage: the 1-forms whose Whitney sharps are
+        ``fields`` (None with frame storage).
     cholesky : (size, size) float64 or None
         ``"hodge"``: lower-triangular L with ``eigenforms = one_formsᵀ Lᵀ`` (the
         ⋆1-orthonormal eigen 1-forms are ``(L @ one_forms)`` row-wise).
@@ -133,6 +156,7 @@ class VectorBasis:
         solver: str = "auto",
         construction: str = "auto",
         boundary: str = "tangential",
+        storage: str = "auto",
         _data: dict | None = None,
     ) -> None:
         if not isinstance(size, (int, np.integer)) or size < 1:
@@ -154,18 +178,31 @@ class VectorBasis:
             raise ValueError(f"n_scalar must be in 1..{mesh.n_faces} or None; got {n_scalar}")
         self._scalar = scalar
         self.solver = solver
+        self._frames: NDArray | None = None
+        if storage == "auto" and _data is not None and "frame_fields" in _data:
+            storage = "frames"  # a loaded or truncated basis keeps its storage
+        construction_kind = "p1" if self.construction == "fields" else self.construction
+        self.storage = vector_storage(mesh, self.size, construction_kind, storage)
         if _data is None:
-            check_memory("vector", mesh, self.size, construction=self.construction)
+            check_memory("vector", mesh, self.size, construction=self.construction,
+                         storage=self.storage)
             _data = (self._compute_hodge() if self.construction == "hodge"
                      else self._compute_p1() if mesh.closed else self._compute_p1_open())
         self.eigenvalues = np.asarray(_data["eigenvalues"], dtype=np.float64)
         self.kinds = np.asarray(_data["kinds"]).astype(np.int64)
         self.one_forms = self.cholesky = self.potentials = None
         self.potential_index = self.harmonic = None
+        self.frame_fields = self._fields = None
         if self.construction == "hodge":
-            self.one_forms = _data["one_forms"]
             self.cholesky = _data["cholesky"]
-            fields = _data["fields"] if "fields" in _data else sharp_fields(mesh, self.one_forms)
+            if self.storage == "ambient":
+                self.one_forms = _data.get("one_forms")
+        if "frame_fields" in _data:
+            self._hold(frames=np.asarray(_data["frame_fields"], dtype=np.float64))
+            return
+        if self.construction == "hodge":
+            fields = (_data["fields"] if "fields" in _data
+                      else sharp_fields(mesh, _data["one_forms"]))
         elif self.construction == "p1":
             self.potentials = np.asarray(_data["potentials"], dtype=np.float64)
             self.potential_index = np.asarray(_data["potential_index"]).astype(np.int64)
@@ -175,11 +212,82 @@ class VectorBasis:
                 self.harmonic))
         else:
             fields = _data["fields"]
-        self.fields = np.asarray(fields, dtype=np.float64)
-        if self.fields.shape != (self.size, mesh.n_faces, 3):
-            raise ValueError(f"fields must have shape ({self.size}, {mesh.n_faces}, 3); got "
-                             f"{self.fields.shape}")
+        self._hold(fields=np.asarray(fields, dtype=np.float64))
+
+    def _hold(self, fields: NDArray | None = None, frames: NDArray | None = None) -> None:
+        """Keep the fields in :attr:`storage`, given ambient or in frames."""
+        m = self.mesh.n_faces
+        given, shape = (fields, 3) if frames is None else (frames, 2)
+        if given.shape != (self.size, m, shape):
+            raise ValueError(f"{'fields' if frames is None else 'frame_fields'} must have "
+                             f"shape ({self.size}, {m}, {shape}); got {given.shape}")
         self._component_coeffs: NDArray | None = None
+        if self.storage == "ambient":
+            self._fields = fields if frames is None else self._ambient(frames)
+        else:
+            self.frame_fields = frames if fields is None else np.ascontiguousarray(
+                np.einsum("kfc,fac->kfa", fields, self.face_frames))
+
+    @property
+    def face_frames(self) -> NDArray[np.float64]:
+        """(m, 2, 3) the orthonormal face frames ``(e_1, e_2 = n × e_1)`` of
+        :attr:`frame_fields` (:func:`covder.core.operators.face_frames`; cached)."""
+        if self._frames is None:
+            self._frames = face_frames(self.mesh)
+        return self._frames
+
+    def _ambient(self, frames: NDArray[np.float64]) -> NDArray[np.float64]:
+        # Σ_a P[i, f, a] e_a(f): (k, m, 2) @ per face (2, 3), field block by block
+        E = self.face_frames
+        out = np.empty(frames.shape[:2] + (3,))
+        for i in range(0, frames.shape[0], _FIELD_BLOCK):
+            out[i:i + _FIELD_BLOCK] = np.einsum("kfa,fac->kfc", frames[i:i + _FIELD_BLOCK], E)
+        return out
+
+    @property
+    def fields(self) -> NDArray[np.float64]:
+        """(size, m, 3) the tangent face fields (class docstring). With frame storage
+        formed from :attr:`frame_fields` on every access: a (size, m, 3) allocation
+        each time; :meth:`component`, :meth:`pointwise_dot` and the basis's own
+        methods do not form it."""
+        return self._fields if self.storage == "ambient" else self._ambient(self.frame_fields)
+
+    def component(self, c: int) -> NDArray[np.float64]:
+        """(size, m): the ambient component ``c`` (0, 1, 2) of every field.
+
+        A view of :attr:`fields` with ambient storage; with frame storage a new
+        (size, m) array (a third of the ambient fields).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, storage="frames")
+        >>> bool(np.allclose(basis.component(2), basis.fields[:, :, 2]))
+        True
+        """
+        if self.storage == "ambient":
+            return self._fields[:, :, c]
+        E = self.face_frames
+        P = self.frame_fields
+        return P[:, :, 0] * E[:, 0, c] + P[:, :, 1] * E[:, 1, c]
+
+    def pointwise_dot(self, W: NDArray[np.float64]) -> NDArray[np.float64]:
+        """(m, size): ``⟨W_f, Ψ_i(f)⟩`` on every face for an (m, 3) array W.
+
+        W's normal part drops out with frame storage (the fields are tangent).
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None)
+        >>> W = basis.mesh.project_to_faces(basis.mesh.barycenters[:, ::-1])
+        >>> bool(np.allclose(basis.pointwise_dot(W), np.einsum("fc,kfc->fk", W, basis.fields)))
+        True
+        """
+        if self.storage == "ambient":
+            return np.einsum("fd,kfd->fk", W, self._fields)
+        Wa = np.einsum("fc,fac->fa", W, self.face_frames)
+        return np.einsum("fa,kfa->fk", Wa, self.frame_fields)
 
     @classmethod
     def from_fields(
@@ -274,12 +382,20 @@ class VectorBasis:
                 break
             n0 = min(2 * n0, max0) if grow0 else n0
             n2 = min(2 * n2, max2) if grow2 else n2
+        cols_h = np.flatnonzero(kinds[order] == HARMONIC)
+        H = (harmonic_forms(mesh, self.dual, 2 * g, self.solver)[:, : cols_h.size]
+             if cols_h.size else None)
+        if self.storage == "frames":
+            # the eigenvectors are handed over, so that each is released once its
+            # basis columns are copied out
+            eig = [(w0, X0), (w2, X2)]
+            del w0, X0, w2, X2
+            return self._compute_hodge_frames(t0, eig, H, lam[order], kinds[order],
+                                              order - 2 * g)
         forms = _exact_coexact_forms(mesh, self.dual, (w0, X0), (w2, X2), kinds[order],
                                      order - 2 * g)
-        cols_h = np.flatnonzero(kinds[order] == HARMONIC)
         if cols_h.size:
-            forms[:, cols_h] = harmonic_forms(mesh, self.dual, 2 * g,
-                                              self.solver)[:, : cols_h.size]
+            forms[:, cols_h] = H
         t1 = time.perf_counter()
         G = whitney_gram(mesh, forms)  # the L² inner products of the Whitney images
         L = np.linalg.cholesky(G)
@@ -291,6 +407,31 @@ class VectorBasis:
                  t1 - t0, time.perf_counter() - t1)
         return {"eigenvalues": lam[order], "kinds": kinds[order], "one_forms": forms,
                 "cholesky": L, "fields": fields}
+
+    def _compute_hodge_frames(self, t0: float, eig: list, H: NDArray | None,
+                              lam: NDArray, kinds: NDArray, index: NDArray) -> dict:
+        """The Hodge fields in frames without the (E, size) 1-forms
+        (:func:`covder.reduced.forms.hodge_frame_fields`). ``eig`` holds the vertex
+        and face eigenpairs, emptied here: each eigenvector block is released once
+        the basis's columns, scaled by 1/√λ, are copied out of it."""
+        ex = index[kinds == EXACT]
+        scaled = []
+        for which, cols in ((0, ex), (1, index[kinds == COEXACT] - eig[0][0].size)):
+            w, X = eig[which]
+            eig[which] = None
+            Y = np.empty((X.shape[0], cols.size))
+            np.take(X, cols, axis=1, out=Y)
+            Y *= 1.0 / np.sqrt(w[cols])
+            scaled.append(Y)
+            del w, X
+        order = np.concatenate([np.flatnonzero(kinds == kind)
+                                for kind in (EXACT, COEXACT, HARMONIC)])
+        t1 = time.perf_counter()
+        L, frames = hodge_frame_fields(self.mesh, self.dual, scaled[0], scaled[1], H,
+                                       order, self.face_frames)
+        log.info("VectorBasis(%d) on %d faces: eigen %.2f s, sharp in frames %.2f s",
+                 kinds.size, self.mesh.n_faces, t1 - t0, time.perf_counter() - t1)
+        return {"eigenvalues": lam, "kinds": kinds, "cholesky": L, "frame_fields": frames}
 
     def _compute_p1(self) -> dict:
         mesh = self.mesh
@@ -388,11 +529,16 @@ class VectorBasis:
     def _state(self, size: int) -> dict:
         """The data of the leading ``size`` fields, as ``_data`` and ``save`` take it."""
         out = {"construction": self.construction, "eigenvalues": self.eigenvalues[:size],
-               "kinds": self.kinds[:size], "fields": self.fields[:size]}
+               "kinds": self.kinds[:size]}
+        if self.storage == "ambient":
+            out["fields"] = self._fields[:size]
+        else:
+            out["frame_fields"] = self.frame_fields[:size]
         if not self.mesh.closed:
             out["boundary"] = self.boundary
         if self.construction == "hodge":
-            out["one_forms"] = self.one_forms[:size]
+            if self.one_forms is not None:
+                out["one_forms"] = self.one_forms[:size]
             out["cholesky"] = self.cholesky[:size, :size]
         elif self.construction == "p1":
             kinds = self.kinds[:size]
@@ -455,7 +601,7 @@ class VectorBasis:
                              f"basis {self.mesh.n_faces}")
         return VectorBasis(self.mesh, self.size, None if scalar is None else scalar.size,
                            self.dual, scalar=scalar, solver=self.solver,
-                           _data=self._state(self.size))
+                           storage=self.storage, _data=self._state(self.size))
 
     def coefficients(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coefficients ``a_i = ∫⟨V, Ψ_i⟩`` of a face field (its L² projection).
@@ -481,7 +627,10 @@ class VectorBasis:
         True
         """
         V = self.mesh.check_face_field(V, "V")
-        return np.einsum("kfc,fc->k", self.fields, self.mesh.face_areas[:, None] * V)
+        if self.storage == "ambient":
+            return np.einsum("kfc,fc->k", self._fields, self.mesh.face_areas[:, None] * V)
+        Va = np.einsum("fc,fac->fa", self.mesh.face_areas[:, None] * V, self.face_frames)
+        return self.frame_fields.reshape(self.size, -1) @ Va.ravel()
 
     def field(self, a: NDArray[np.float64]) -> NDArray[np.float64]:
         """The field ``Σ a_i Ψ_i`` of a coefficient vector.
@@ -509,7 +658,10 @@ class VectorBasis:
         a = np.asarray(a, dtype=np.float64)
         if a.shape != (self.size,):
             raise ValueError(f"coefficients must have shape ({self.size},); got {a.shape}")
-        return np.einsum("k,kfc->fc", a, self.fields)
+        if self.storage == "ambient":
+            return np.einsum("k,kfc->fc", a, self._fields)
+        Pa = (a @ self.frame_fields.reshape(self.size, -1)).reshape(-1, 2)
+        return np.einsum("fa,fac->fc", Pa, self.face_frames)
 
     def project(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
         """L² projection of a face field onto the span of the basis.
@@ -531,8 +683,13 @@ class VectorBasis:
         """
         return self.field(self.coefficients(V))
 
-    def gram(self) -> NDArray[np.float64]:
-        """``∫⟨Ψ_i, Ψ_j⟩`` — the identity to round-off.
+    def gram(self, weights: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """``∫⟨Ψ_i, Ψ_j⟩`` — the identity to round-off; with ``weights`` w (one per
+        face) ``Σ_f area_f w_f ⟨Ψ_i, Ψ_j⟩_f``.
+
+        Parameters
+        ----------
+        weights : (m,) float64, optional
 
         Returns
         -------
@@ -544,8 +701,15 @@ class VectorBasis:
         >>> bool(np.allclose(VectorBasis(icosphere(2), 6, n_scalar=None).gram(), np.eye(6)))
         True
         """
-        F = self.fields.reshape(self.size, -1)
-        return (F * np.repeat(self.mesh.face_areas, 3)[None]) @ F.T
+        w = self.mesh.face_areas if weights is None else self.mesh.face_areas * weights
+        if self.storage == "ambient":
+            F = self._fields.reshape(self.size, -1)
+            return (F * np.repeat(w, 3)[None]) @ F.T
+        G = np.zeros((self.size, self.size))
+        for f in range(0, self.mesh.n_faces, 4096):  # face blocks: no field-sized copy
+            P = self.frame_fields[:, f:f + 4096].reshape(self.size, -1)
+            G += (P * np.repeat(w[f:f + 4096], 2)[None]) @ P.T
+        return 0.5 * (G + G.T)
 
     def component_coefficients(self) -> NDArray[np.float64]:
         """(3, N_f, size): scalar-basis coefficients of each ambient component of each
@@ -555,9 +719,19 @@ class VectorBasis:
             if sb is None:
                 raise ValueError("component coefficients need a scalar basis (n_scalar)")
             a = self.mesh.face_areas
-            self._component_coeffs = np.stack(
-                [sb.functions.T @ (a[:, None] * self.fields[:, :, c].T) for c in range(3)]
-            )
+            if self.storage == "ambient":
+                self._component_coeffs = np.stack(
+                    [sb.functions.T @ (a[:, None] * self._fields[:, :, c].T) for c in range(3)]
+                )
+                return self._component_coeffs
+            C = np.empty((3, sb.size, self.size))
+            E = self.face_frames
+            for i in range(0, self.size, _FIELD_BLOCK):  # field blocks: no (size, m) copy
+                P = self.frame_fields[i:i + _FIELD_BLOCK]
+                for c in range(3):
+                    comp = P[:, :, 0] * E[:, 0, c] + P[:, :, 1] * E[:, 1, c]
+                    C[c, :, i:i + _FIELD_BLOCK] = sb.functions.T @ (a[:, None] * comp.T)
+            self._component_coeffs = C
         return self._component_coeffs
 
     def truncated(self, size: int) -> VectorBasis:
@@ -586,13 +760,14 @@ class VectorBasis:
         if size > self.size:
             raise ValueError(f"cannot truncate a {self.size}-field basis to {size}")
         return VectorBasis(self.mesh, size, self.n_scalar, self.dual, scalar=self._scalar,
-                           solver=self.solver, _data=self._state(size))
+                           solver=self.solver, storage=self.storage, _data=self._state(size))
 
     # -- persistence
     def save(self, path: str | os.PathLike) -> None:
         """Save to an ``.npz``: the 1-forms ("hodge"), the P1 potentials and harmonic
         fields ("p1") or the fields themselves ("fields"); the fields of the first two
-        are rebuilt on load (cheap sharps / gradients).
+        are rebuilt on load (cheap sharps / gradients). With frame storage the frame
+        coefficients (:attr:`frame_fields`), loaded back as they are.
 
         Parameters
         ----------
@@ -612,7 +787,7 @@ class VectorBasis:
         from covder.core.io import save_npz
 
         state = self._state(self.size)
-        if self.construction != "fields":
+        if self.construction != "fields" and "fields" in state:
             del state["fields"]
         state["construction"] = np.array(self.construction)
         if "boundary" in state:
@@ -663,7 +838,7 @@ class VectorBasis:
     def __repr__(self) -> str:
         return (f"VectorBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
                 f"n_scalar={self.n_scalar}, construction={self.construction!r}, "
-                f"dual={self.dual!r})")
+                f"dual={self.dual!r}, storage={self.storage!r})")
 
 
 def _cluster_order(lam: NDArray[np.float64], kinds: NDArray, comp: NDArray[np.int64]

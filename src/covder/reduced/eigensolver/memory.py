@@ -20,8 +20,9 @@ import math
 import os
 
 __all__ = ["FILL", "SOLVER_BASE", "IN_MEMORY_PER_RESULT", "SPILLED_PER_RESULT",
-           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "BasisMemoryError",
-           "available_bytes", "eigensolve_bytes", "scalar_basis_bytes", "vector_basis_bytes",
+           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "AMBIENT_STORAGE_BYTES",
+           "VECTOR_STORAGES", "BasisMemoryError", "available_bytes", "eigensolve_bytes",
+           "scalar_basis_bytes", "vector_basis_bytes", "vector_storage", "ambient_bytes",
            "largest_size", "check_memory"]
 
 #: entries of L + U per n log₂ n unknowns of a METIS-ordered SuperLU factor
@@ -47,6 +48,13 @@ VECTOR_PEAK_PER_HELD = 1.29
 #: orthonormalised copies are all field-sized (fitted to VectorBasis(300) on the
 #: jittered spheres of levels 5-6: 3.27 and 3.17 times its fields)
 P1_PEAK_PER_HELD = 3.2
+#: a VectorBasis holds its fields in each face's tangent frame (N × F × 2, no
+#: 1-forms) where its ambient arrays (fields N × F × 3 and, for "hodge", 1-forms
+#: N × E: :func:`ambient_bytes`) would exceed this; a fixed size, not the memory
+#: available, so that the storage, and the bits, do not depend on the machine
+AMBIENT_STORAGE_BYTES = 4 * 2**30
+#: the ``storage`` values of a VectorBasis
+VECTOR_STORAGES = ("auto", "ambient", "frames")
 _GIB = 1024.0**3
 
 
@@ -181,7 +189,46 @@ def scalar_basis_bytes(mesh, size: int, construction: str) -> float:
     return SOLVER_BASE + eigensolve_bytes(mesh.n_faces, size)
 
 
-def vector_basis_bytes(mesh, size: int, construction: str) -> float:
+def ambient_bytes(mesh, size: int, construction: str) -> float:
+    """Bytes of a VectorBasis's ambient arrays: fields (24 F per field) and, for
+    ``"hodge"``, its 1-forms (8 E per field).
+
+    Examples
+    --------
+    >>> from covder.shapes import icosphere
+    >>> ambient_bytes(icosphere(2), 10, "hodge") == 8 * 10 * (3 * 320 + 480)
+    True
+    """
+    per = 3.0 * mesh.n_faces + (mesh.n_edges if construction == "hodge" else 0)
+    return 8.0 * size * per
+
+
+def vector_storage(mesh, size: int, construction: str, storage: str = "auto") -> str:
+    """How a VectorBasis holds its fields: ``"ambient"`` ((N, F, 3), and the 1-forms
+    of a Hodge basis) or ``"frames"`` ((N, F, 2) in each face's tangent frame);
+    ``"auto"`` is ambient unless :func:`ambient_bytes` exceeds
+    :data:`AMBIENT_STORAGE_BYTES`.
+
+    Raises
+    ------
+    ValueError
+        For a storage not in :data:`VECTOR_STORAGES`.
+
+    Examples
+    --------
+    >>> from covder.tools.bench.scale import icosphere_sizes
+    >>> [vector_storage(icosphere_sizes(L), 300, "hodge") for L in (7, 8)]
+    ['ambient', 'frames']
+    """
+    if storage not in VECTOR_STORAGES:
+        raise ValueError(f"storage must be one of {VECTOR_STORAGES}; got {storage!r}")
+    if storage != "auto":
+        return storage
+    big = ambient_bytes(mesh, size, construction) > AMBIENT_STORAGE_BYTES
+    return "frames" if big else "ambient"
+
+
+def vector_basis_bytes(mesh, size: int, construction: str, storage: str = "auto") -> float:
     """Estimated peak bytes of ``VectorBasis(mesh, size, n_scalar=None)`` above the mesh.
 
     Parameters
@@ -191,23 +238,31 @@ def vector_basis_bytes(mesh, size: int, construction: str) -> float:
         N_D, the number of fields.
     construction : "hodge" or "p1"
         The basis's construction, resolved (as for :func:`scalar_basis_bytes`).
+    storage : "auto", "ambient" or "frames"
+        As the basis takes it (:func:`vector_storage`).
 
     Returns
     -------
     float
         Bytes: the larger of its eigensolves (``"hodge"``: the vertex and face pencils
         of about ``size / 2 + 13`` pairs each, side by side; ``"p1"``: one P1 pencil)
-        and :data:`VECTOR_BASE` plus :data:`VECTOR_PEAK_PER_HELD` times the arrays
-        it holds (fields, F × 3 per field, and the 1-forms, E per field; for
-        ``"p1"`` :data:`P1_PEAK_PER_HELD` times its fields). A scalar basis built
-        for the reduced operators (``n_scalar``) is built later, on first use, and
-        is not counted.
+        and the forming of its fields. Ambient: :data:`VECTOR_BASE` plus
+        :data:`VECTOR_PEAK_PER_HELD` times the arrays it holds (fields, F × 3 per
+        field, and the 1-forms, E per field; for ``"p1"`` :data:`P1_PEAK_PER_HELD`
+        times its fields). Frames (``"hodge"``): :data:`VECTOR_BASE`, the two
+        eigensolves' results (V + F per pair, held while the fields are formed face
+        chunk by face chunk) and the frame coefficients (F × 2 per field); a P1
+        basis forms its ambient fields first, so its peak is the ambient one. A
+        scalar basis built for the reduced operators (``n_scalar``) is built later,
+        on first use, and is not counted.
 
     Examples
     --------
     >>> from covder.shapes import icosphere
     >>> round(vector_basis_bytes(icosphere(4), 300, "hodge") / 2**20)
     333
+    >>> round(vector_basis_bytes(icosphere(4), 300, "hodge", "frames") / 2**20)
+    298
     """
     F, V, E = mesh.n_faces, mesh.n_vertices, mesh.n_edges
     k = size // 2 + 13
@@ -216,6 +271,8 @@ def vector_basis_bytes(mesh, size: int, construction: str) -> float:
         return max(eig, P1_PEAK_PER_HELD * 24.0 * F * size)
     results = 8.0 * (V + F) * k
     eig = SOLVER_BASE + eigensolve_bytes(V, k, results) + eigensolve_bytes(F, k, results)
+    if vector_storage(mesh, size, construction, storage) == "frames":
+        return max(eig, VECTOR_BASE + results + 16.0 * F * size)
     held = 24.0 * F * size + 8.0 * E * size
     return max(eig, VECTOR_BASE + VECTOR_PEAK_PER_HELD * held)
 
@@ -256,7 +313,8 @@ def check_memory(kind: str, mesh, size: int, **kw) -> float:
     size : int
         Its size (N_f or N_D).
     **kw
-        ``construction`` (resolved), as for :func:`scalar_basis_bytes`.
+        ``construction`` (resolved), as for :func:`scalar_basis_bytes`, and for a
+        VectorBasis its ``storage``.
 
     Returns
     -------

@@ -1,7 +1,7 @@
 """Issue 26: the eigenbases at a million faces (``scale.csv``): ``ScalarBasis(200)``
 and ``VectorBasis(300)`` on the level-8 icosphere (1,310,720 faces), each in its own
-fresh process, with the time, the peak memory, the bytes the basis returns (and holds)
-and the eigensolver's own split of the time."""
+fresh process, with the time, the peak memory, the bytes the basis returns (and holds),
+the VectorBasis's storage and the eigensolver's own split of the time."""
 
 from __future__ import annotations
 
@@ -24,7 +24,8 @@ from covder.reduced.eigensolver.memory import (
 from covder.tools.bench.bases import basis_row
 from covder.tools.bench.runner import NAN, Runner, progress, safe_run
 
-__all__ = ["bench_scale", "held_bytes", "available_bytes", "icosphere_sizes"]
+__all__ = ["bench_scale", "held_bytes", "returned_bytes", "available_bytes",
+           "icosphere_sizes"]
 
 _GIB = 1024.0**3
 
@@ -59,7 +60,17 @@ class _Split(logging.Handler):
             self.parts.append(tuple(float(x) for x in m.groups()))
 
 
-def _w_scale(level: int, kind: str, size: int) -> dict:
+def returned_bytes(basis: object) -> int:
+    """Bytes of a basis's own result: a ScalarBasis's functions, a VectorBasis's
+    fields as it stores them (ambient, or the frame coefficients: reading ``fields``
+    would form the ambient array)."""
+    if hasattr(basis, "functions"):
+        return int(basis.functions.nbytes)
+    held = basis.frame_fields if basis.storage == "frames" else basis.fields
+    return int(held.nbytes)
+
+
+def _w_scale(level: int, kind: str, size: int, storage: str = "auto") -> dict:
     """One basis at ``level`` in this (fresh) process: the mesh is set-up, the basis
     is measured (its own peak reset)."""
     from covder.reduced.basis import ScalarBasis, VectorBasis
@@ -75,29 +86,32 @@ def _w_scale(level: int, kind: str, size: int) -> dict:
         if kind == "scalar":
             m = measure(lambda: ScalarBasis(mesh, size), keep=True, repeat=False)
         else:
-            m = measure(lambda: VectorBasis(mesh, size, n_scalar=None), keep=True,
-                        repeat=False)
+            m = measure(lambda: VectorBasis(mesh, size, n_scalar=None, storage=storage),
+                        keep=True, repeat=False)
     finally:
         logger.removeHandler(split)
     cpu = time.process_time() - cpu0
     basis = m.result
     m.result = None
-    returned = (basis.functions.nbytes if kind == "scalar" else basis.fields.nbytes)
-    estimate = (scalar_basis_bytes if kind == "scalar" else vector_basis_bytes)(
-        mesh, size, basis.construction)
+    returned = returned_bytes(basis)
+    estimate = (scalar_basis_bytes(mesh, size, basis.construction) if kind == "scalar"
+                else vector_basis_bytes(mesh, size, basis.construction, basis.storage))
     plan, slices, rr = np.sum(split.parts, axis=0) if split.parts else (NAN,) * 3
     return {"faces": mesh.n_faces, "m": m, "cpu_s": cpu, "returned": returned,
             "held": held_bytes(basis), "estimate": estimate,
+            "storage": getattr(basis, "storage", ""),
             "plan_s": plan, "slices_s": slices, "rayleigh_ritz_s": rr,
             "spilled": split.spilled}
 
 
 def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int = 300,
-                runner: Runner | None = None) -> pd.DataFrame:
+                runner: Runner | None = None, storage: str = "auto") -> pd.DataFrame:
     """Issue 26: ``ScalarBasis(mesh, k_scalar)`` and ``VectorBasis(mesh, k_vector,
     n_scalar=None)`` per level, each in its own worker. Columns: ``seconds``,
     ``peak_mb`` (above the mesh's set-up), ``returned_mb`` (``functions`` /
-    ``fields``), ``held_mb`` (every array the basis holds), ``peak_over_returned``,
+    the fields as stored: :func:`returned_bytes`), ``held_mb`` (every array the basis
+    holds), the VectorBasis's ``storage`` (``storage`` asks for one; "auto": the
+    basis's rule), ``peak_over_returned``,
     the eigensolver's ``plan_s`` / ``slices_s`` / ``rayleigh_ritz_s`` and whether it
     kept its Lanczos basis and Ritz vectors on disk (``spilled``), the worker's CPU
     time (``cpu_s``: the load-independent figure on a shared machine) and the memory
@@ -110,18 +124,20 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
     for L in levels:
         for kind, size in (("scalar", k_scalar), ("vector", k_vector)):
             task = f"{kind}_basis"
-            need = (scalar_basis_bytes if kind == "scalar" else vector_basis_bytes)(
-                icosphere_sizes(L), size, "hodge")  # icospheres: every cotan weight positive
+            # icospheres: every cotan weight positive, so "hodge"
+            need = (scalar_basis_bytes(icosphere_sizes(L), size, "hodge") if kind == "scalar"
+                    else vector_basis_bytes(icosphere_sizes(L), size, "hodge", storage))
             if need > available_bytes():
                 print(f"[bench] {task} level {L} skipped: needs about {need / _GIB:.1f} "
                       f"GiB, {available_bytes() / _GIB:.1f} GiB available", file=sys.stderr)
                 continue
-            r = safe_run(runner, task, L, _w_scale, level=L, kind=kind, size=size)
+            r = safe_run(runner, task, L, _w_scale, level=L, kind=kind, size=size,
+                         **({} if kind == "scalar" else {"storage": storage}))
             if not r:
                 continue
             m = r["m"]
             extra = {"cpu_s": r["cpu_s"], "returned_mb": r["returned"] / 2**20,
-                     "held_mb": r["held"] / 2**20,
+                     "held_mb": r["held"] / 2**20, "storage": r["storage"],
                      "estimate_mb": r["estimate"] / 2**20,
                      "estimate_over_peak": r["estimate"] / 2**20 / m.peak_mb,
                      "peak_over_returned": m.peak_mb * 2**20 / r["returned"],
@@ -132,6 +148,6 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
                      f"{extra['peak_over_returned']:.2f}]")
             rows.append(basis_row(task, L, r["faces"], size, m, **extra))
     cols = ["task", "level", "faces", "size", "seconds", "cpu_s", "peak_mb", "returned_mb",
-            "held_mb", "peak_over_returned", "estimate_mb", "estimate_over_peak", "plan_s",
-            "slices_s", "rayleigh_ritz_s", "spilled", "loadavg"]
+            "held_mb", "storage", "peak_over_returned", "estimate_mb", "estimate_over_peak",
+            "plan_s", "slices_s", "rayleigh_ritz_s", "spilled", "loadavg"]
     return pd.DataFrame(rows).reindex(columns=cols)
