@@ -111,6 +111,25 @@ MEASURED_P1 = [
 ]
 
 
+#: VectorBasis(300) with frame storage forced (``storage="frames"``), one fresh process
+#: each through the bench's worker (``covder.tools.bench.scale._w_scale``; peak RSS
+#: above the mesh's set-up, MiB; load 5-7, 2026-12-24, branch vstore). The model
+#: has no fitted coefficient for this path: the eigensolves' estimate, or the
+#: eigenvectors beside the frame coefficients.
+MEASURED_FRAMES = [
+    (5, 300, 381.5),
+    (6, 300, 870.0),
+]
+
+
+@pytest.mark.parametrize("level, size, peak_mb", MEASURED_FRAMES)
+def test_the_frame_storage_estimate_is_within_30_percent_of_the_measured_peaks(level, size,
+                                                                               peak_mb):
+    ratio = memory.vector_basis_bytes(icosphere_sizes(level), size, "hodge",
+                                      "frames") / MIB / peak_mb
+    assert 0.7 <= ratio <= 1.3, ratio
+
+
 @pytest.mark.parametrize("kind, level, size, peak_mb", MEASURED)
 def test_the_estimate_is_within_30_percent_of_the_measured_peaks(kind, level, size, peak_mb):
     estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes

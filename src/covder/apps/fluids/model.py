@@ -354,9 +354,9 @@ class FluidModel:
         P = projection
         a = mesh.face_areas
         wPhiT = (sb.functions * a[:, None]).T  # (N, F)
-        Cc = np.stack([wPhiT @ basis.fields[:, :, c].T for c in range(3)])  # (3, N, k)
+        Cc = np.stack([wPhiT @ basis.component(c).T for c in range(3)])  # (3, N, k)
         E = np.stack([P.component_products(wPhiT, c) for c in range(3)])  # (3, N, N)
-        M = sum(P.component_products(basis.fields[:, :, c] * a, c) for c in range(3))  # (k, N)
+        M = sum(P.component_products(basis.component(c) * a, c) for c in range(3))  # (k, N)
         H = np.eye(basis.size)[:, basis.kinds == HARMONIC] if harmonic else np.zeros(
             (basis.size, 0))
         model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
@@ -917,7 +917,7 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     mesh = model.basis.mesh
     Phi = model.scalar.functions
     r = Q.shape[1]
-    P = [np.ascontiguousarray(np.tensordot(model.basis.fields[:, :, d], Q, axes=(0, 0)))
+    P = [np.ascontiguousarray(np.tensordot(model.basis.component(d), Q, axes=(0, 0)))
          for d in range(3)]  # (F, r) each: component d of the subspace's fields
     w = mesh.face_areas[:, None]
     T = np.zeros((r, r, r))
