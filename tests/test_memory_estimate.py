@@ -113,12 +113,13 @@ MEASURED_P1 = [
 
 #: VectorBasis(300) with frame storage forced (``storage="frames"``), one fresh process
 #: each through the bench's worker (``covder.tools.bench.scale._w_scale``; peak RSS
-#: above the mesh's set-up, MiB; load 5-7, 2026-12-24, branch vstore). The model
+#: above the mesh's set-up, MiB; load 4.5-7, 2026-12-24, branch vstore). The model
 #: has no fitted coefficient for this path: the eigensolves' estimate, or the
 #: eigenvectors beside the frame coefficients.
 MEASURED_FRAMES = [
     (5, 300, 381.5),
     (6, 300, 870.0),
+    (7, 300, 2549.3),  # the model's eigensolves (3,098 MiB) lead at this level: 1.22x
 ]
 
 

@@ -99,7 +99,7 @@ def test_the_ambient_path_keeps_its_bits():
     assert np.array_equal(amb.fields, sharp_fields(amb.mesh, amb.one_forms))
 
 
-@pytest.mark.parametrize("name", ["sphere", "torus"])
+@pytest.mark.parametrize("name", ["sphere", "torus", "open"])
 def test_frame_storage_survives_save_load_and_truncation(name, tmp_path):
     amb, fr = _pair(name)
     path = tmp_path / "frames.npz"
@@ -114,9 +114,12 @@ def test_frame_storage_survives_save_load_and_truncation(name, tmp_path):
     assert t.storage == "frames" and t.frame_fields.shape[0] == 7
     assert _rel(t.fields, amb.truncated(7).fields) <= TOL
     # storage can be asked for: an ambient basis stored in frames, and back
-    again = VectorBasis(fr.mesh, fr.size, None, fr.dual, storage="ambient",
-                        _data=fr._state(fr.size))
+    again = VectorBasis.load(fr.mesh, path, storage="ambient")
     assert again.storage == "ambient" and np.array_equal(again.fields, fr.fields)
+    again.save(path)  # Hodge without 1-forms: its ambient fields are written; P1 rebuilds
+    assert _rel(VectorBasis.load(fr.mesh, path).fields, fr.fields) <= TOL
+    F = VectorBasis.from_fields(amb.mesh, amb.fields, storage="frames")
+    assert F.storage == "frames" and _rel(F.fields, amb.fields) <= TOL
 
 
 def test_the_reduced_operators_agree_between_storages(sphere_scalar_basis):

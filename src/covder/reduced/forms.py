@@ -508,7 +508,8 @@ def hodge_frame_fields(
     >>> E = face_frames(mesh)
     >>> L, P = hodge_frame_fields(mesh, "circumcentric", phi, psi, None, np.array([2, 0, 1]), E)
     >>> star = dec.star1(mesh, "circumcentric").diagonal()
-    >>> forms = np.column_stack([dec.d1(mesh).T @ psi[:, 0] / star, dec.d0(mesh) @ phi])
+    >>> d0phi = dec.d0(mesh) @ phi  # basis columns 2 and 0; the co-exact form is column 1
+    >>> forms = np.column_stack([d0phi[:, 1], dec.d1(mesh).T @ psi[:, 0] / star, d0phi[:, 0]])
     >>> S = sharp_fields(mesh, np.linalg.solve(L, forms.T))
     >>> bool(np.allclose(np.einsum("kfa,fac->kfc", P, E), S))
     True

@@ -197,6 +197,10 @@ class VectorBasis:
             self.cholesky = _data["cholesky"]
             if self.storage == "ambient":
                 self.one_forms = _data.get("one_forms")
+        elif self.construction == "p1":
+            self.potentials = np.asarray(_data["potentials"], dtype=np.float64)
+            self.potential_index = np.asarray(_data["potential_index"]).astype(np.int64)
+            self.harmonic = np.asarray(_data["harmonic"], dtype=np.float64)
         if "frame_fields" in _data:
             self._hold(frames=np.asarray(_data["frame_fields"], dtype=np.float64))
             return
@@ -204,9 +208,6 @@ class VectorBasis:
             fields = (_data["fields"] if "fields" in _data
                       else sharp_fields(mesh, _data["one_forms"]))
         elif self.construction == "p1":
-            self.potentials = np.asarray(_data["potentials"], dtype=np.float64)
-            self.potential_index = np.asarray(_data["potential_index"]).astype(np.int64)
-            self.harmonic = np.asarray(_data["harmonic"], dtype=np.float64)
             fields = (_data["fields"] if "fields" in _data else p1_fields(
                 mesh, self.potentials, self.potential_index, self.kinds, self.eigenvalues,
                 self.harmonic))
@@ -293,6 +294,7 @@ class VectorBasis:
     def from_fields(
         cls, mesh: Mesh, fields: NDArray[np.float64], *, scalar: ScalarBasis | None = None,
         eigenvalues: NDArray[np.float64] | None = None, kinds: NDArray | None = None,
+        storage: str = "auto",
     ) -> VectorBasis:
         """A basis of given fields, assumed L²-orthonormal (``gram()`` checks it).
 
@@ -307,6 +309,8 @@ class VectorBasis:
             Default NaN.
         kinds : (k,) int, optional
             Default -1 (unknown).
+        storage : "auto", "ambient" or "frames"
+            As for the constructor.
 
         Returns
         -------
@@ -325,7 +329,7 @@ class VectorBasis:
         fields = np.asarray(fields, dtype=np.float64)
         k = fields.shape[0]
         return cls(mesh, k, None if scalar is None else scalar.size, scalar=scalar,
-                   _data={"construction": "fields", "fields": fields,
+                   storage=storage, _data={"construction": "fields", "fields": fields,
                           "eigenvalues": np.full(k, np.nan) if eigenvalues is None
                           else eigenvalues,
                           "kinds": np.full(k, -1) if kinds is None else kinds})
@@ -787,7 +791,9 @@ class VectorBasis:
         from covder.core.io import save_npz
 
         state = self._state(self.size)
-        if self.construction != "fields" and "fields" in state:
+        # the fields are rebuilt on load from what "p1" and "hodge" keep (a Hodge
+        # basis moved from frames to ambient storage has no 1-forms: its fields stay)
+        if "fields" in state and (self.construction == "p1" or "one_forms" in state):
             del state["fields"]
         state["construction"] = np.array(self.construction)
         if "boundary" in state:
@@ -798,7 +804,8 @@ class VectorBasis:
 
     @classmethod
     def load(
-        cls, mesh: Mesh, path: str | os.PathLike, scalar: ScalarBasis | None = None
+        cls, mesh: Mesh, path: str | os.PathLike, scalar: ScalarBasis | None = None,
+        storage: str = "auto",
     ) -> VectorBasis:
         """Load a basis written by :meth:`save` for ``mesh``.
 
@@ -808,6 +815,9 @@ class VectorBasis:
         path : str or PathLike
         scalar : ScalarBasis, optional
             Supplies the saved ScalarBasis so it is not recomputed.
+        storage : "auto", "ambient" or "frames"
+            As for the constructor; "auto" keeps frame storage for a basis saved in
+            frames.
 
         Returns
         -------
@@ -833,7 +843,7 @@ class VectorBasis:
         data = dict(z)
         data["construction"] = str(z["construction"]) if "construction" in z else "hodge"
         return cls(mesh, z["kinds"].shape[0], None if ns <= 0 else ns, str(z["dual"]),
-                   scalar=scalar, _data=data)
+                   scalar=scalar, storage=storage, _data=data)
 
     def __repr__(self) -> str:
         return (f"VectorBasis(size={self.size}, n_faces={self.mesh.n_faces}, "
