@@ -170,3 +170,14 @@ def test_a_frame_basis_fits_where_the_ambient_one_does_not(monkeypatch):
     with pytest.raises(memory.BasisMemoryError):
         VectorBasis(mesh, 20, n_scalar=None, storage="ambient")
     assert VectorBasis(mesh, 20, n_scalar=None, storage="frames").storage == "frames"
+
+
+def test_a_fluid_model_on_a_frame_basis_is_the_ambient_one():
+    mesh = covder.shapes.icosphere(2)
+    amb = VectorBasis(mesh, 20, n_scalar=30, storage="ambient")
+    fr = VectorBasis(mesh, 20, scalar=amb.scalar, storage="frames")
+    mA, mB = (covder.fluids.FluidModel.build(b) for b in (amb, fr))
+    a = np.linspace(-1.0, 1.0, 20)
+    assert _rel(mB.directional, mA.directional) <= TOL  # measured 4.8e-16
+    assert _rel(mB.rhs(a), mA.rhs(a)) <= TOL  # measured 2.3e-15
+    assert _rel(fr.field_block(3, 9), amb.fields[3:9]) <= TOL

@@ -249,9 +249,26 @@ class VectorBasis:
     def fields(self) -> NDArray[np.float64]:
         """(size, m, 3) the tangent face fields (class docstring). With frame storage
         formed from :attr:`frame_fields` on every access: a (size, m, 3) allocation
-        each time; :meth:`component`, :meth:`pointwise_dot` and the basis's own
-        methods do not form it."""
+        each time; :meth:`field_block`, :meth:`component`, :meth:`pointwise_dot` and
+        the basis's own methods do not form it."""
         return self._fields if self.storage == "ambient" else self._ambient(self.frame_fields)
+
+    def field_block(self, start: int, stop: int) -> NDArray[np.float64]:
+        """(stop - start, m, 3): the ambient fields ``start..stop - 1``.
+
+        A view of :attr:`fields` with ambient storage; with frame storage formed
+        from those fields' frame coefficients only.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, storage="frames")
+        >>> bool(np.allclose(basis.field_block(2, 4), basis.fields[2:4]))
+        True
+        """
+        if self.storage == "ambient":
+            return self._fields[start:stop]
+        return self._ambient(self.frame_fields[start:stop])
 
     def component(self, c: int) -> NDArray[np.float64]:
         """(size, m): the ambient component ``c`` (0, 1, 2) of every field.

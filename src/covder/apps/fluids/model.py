@@ -153,7 +153,8 @@ def _directional_tensor(
     out = np.empty((basis.size, N, N))
     X = np.empty((F, N))
     tmp = np.empty((F, N))
-    for i, psi in enumerate(basis.fields):
+    for i in range(basis.size):
+        psi = basis.field_block(i, i + 1)[0]  # (F, 3); not the whole (k, F, 3) in frames
         np.multiply(psi[:, 0, None], g[0], out=X)
         for c in (1, 2):
             np.multiply(psi[:, c, None], g[c], out=tmp)
