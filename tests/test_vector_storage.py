@@ -180,4 +180,10 @@ def test_a_fluid_model_on_a_frame_basis_is_the_ambient_one():
     a = np.linspace(-1.0, 1.0, 20)
     assert _rel(mB.directional, mA.directional) <= TOL  # measured 4.8e-16
     assert _rel(mB.rhs(a), mA.rhs(a)) <= TOL  # measured 2.3e-15
+    # the subspace is a span (its basis Q may turn by round-off): K = Q K_Q Qᵀ is not
+    assert _rel(mB.viscous_matrix(), mA.viscous_matrix()) <= TOL
     assert _rel(fr.field_block(3, 9), amb.fields[3:9]) <= TOL
+    Q = np.linalg.qr(np.random.default_rng(0).standard_normal((20, 5)))[0]
+    sub = fr.combined(Q)
+    assert sub.storage == "frames" and sub.construction == "fields"
+    assert _rel(sub.fields, amb.combined(Q).fields) <= TOL

@@ -351,6 +351,47 @@ class VectorBasis:
                           else eigenvalues,
                           "kinds": np.full(k, -1) if kinds is None else kinds})
 
+    def combined(self, Q: NDArray[np.float64], *, scalar: ScalarBasis | None = None
+                 ) -> VectorBasis:
+        """The basis (:meth:`from_fields`) of the fields ``Σ_k Q[k, r] Ψ_k``, in this
+        basis's storage (with frames the ambient fields are never formed).
+
+        Parameters
+        ----------
+        Q : (size, r) float64
+            Orthonormal columns, for the result to be orthonormal.
+        scalar : ScalarBasis, optional
+            For the reduced operators of the result.
+
+        Returns
+        -------
+        VectorBasis
+            ``construction == "fields"``, r fields.
+
+        Examples
+        --------
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, storage="frames")
+        >>> Q = np.linalg.qr(np.arange(18.0).reshape(6, 3) ** 0.5)[0]
+        >>> sub = basis.combined(Q)
+        >>> sub.storage, bool(np.allclose(sub.gram(), np.eye(3)))
+        ('frames', True)
+        """
+        Q = np.asarray(Q, dtype=np.float64)
+        if Q.ndim != 2 or Q.shape[0] != self.size:
+            raise ValueError(f"Q must have shape ({self.size}, r); got {Q.shape}")
+        if self.storage == "ambient":
+            return VectorBasis.from_fields(self.mesh, np.einsum("kr,kfc->rfc", Q, self._fields),
+                                           scalar=scalar, storage="ambient")
+        r = Q.shape[1]
+        sub = VectorBasis(self.mesh, r, None if scalar is None else scalar.size,
+                          scalar=scalar, storage="frames",
+                          _data={"construction": "fields", "eigenvalues": np.full(r, np.nan),
+                                 "kinds": np.full(r, -1), "frame_fields": np.einsum(
+                                     "kr,kfa->rfa", Q, self.frame_fields)})
+        sub._frames = self._frames
+        return sub
+
     # -- construction
     def _compute_hodge(self) -> dict:
         mesh = self.mesh

@@ -718,8 +718,7 @@ class FluidModel:
             # the subspace's fields as a basis of their own: energy_matrices reads only
             # the fields and their scalar-basis components (r <= N_f - 1 + 2 genus, so
             # its N_D < 3 (N_f - 1) check passes even when k > 3 (N_f - 1))
-            sub = VectorBasis.from_fields(b.mesh, np.einsum("kr,kfc->rfc", Q, b.fields),
-                                          scalar=sb)
+            sub = b.combined(Q, scalar=sb)
             K = 0.5 * energy_matrices(sub).killing
             self._viscous = 0.5 * (K + K.T)
             log.info("viscous form on the %d-dimensional subspace: %.2f s", Q.shape[1],
