@@ -111,7 +111,7 @@ MEASURED_P1 = [
 ]
 
 
-#: VectorBasis(300) with frame storage forced (``storage="frames"``), one fresh process
+#: VectorBasis(300) with frame storage forced (``ambient_budget=0``), one fresh process
 #: each through the bench's worker (``covder.tools.bench.scale._w_scale``; peak RSS
 #: above the mesh's set-up, MiB; load 4.5-7, 2026-12-24, branch vstore). The model
 #: has no fitted coefficient for this path: the eigensolves' estimate, or the
@@ -127,7 +127,7 @@ MEASURED_FRAMES = [
 def test_the_frame_storage_estimate_is_within_30_percent_of_the_measured_peaks(level, size,
                                                                                peak_mb):
     ratio = memory.vector_basis_bytes(icosphere_sizes(level), size, "hodge",
-                                      "frames") / MIB / peak_mb
+                                      ambient_budget=0) / MIB / peak_mb
     assert 0.7 <= ratio <= 1.3, ratio
 
 

@@ -4,6 +4,7 @@ a torus (harmonic columns), a badly shaped sphere and an open mesh (P1); the amb
 storage keeps today's bits; the memory model and the bench follow the storage."""
 
 import functools
+import math
 
 import numpy as np
 import pytest
@@ -38,8 +39,8 @@ def _pair(name: str):
                                                                 "dual": "barycentric"}
     else:  # an open mesh: the P1 construction, stored in frames after it is formed
         mesh, size, kw = covder.shapes.hemisphere(2), 20, {}
-    return tuple(VectorBasis(mesh, size, n_scalar=None, storage=s, **kw)
-                 for s in ("ambient", "frames"))
+    return tuple(VectorBasis(mesh, size, n_scalar=None, ambient_budget=b, **kw)
+                 for b in (math.inf, 0))
 
 
 MESHES = ["sphere", "torus", "jittered", "open"]
@@ -92,7 +93,7 @@ def test_frame_storage_holds_the_expected_fraction(name):
 
 
 def test_the_ambient_path_keeps_its_bits():
-    """Default ("auto") storage is ambient on a small mesh and its fields are the sharps
+    """The default storage is ambient on a small mesh and its fields are the sharps
     of its 1-forms, bit for bit, as before frame storage existed."""
     amb, _ = _pair("sphere")
     assert memory.vector_storage(amb.mesh, amb.size, "hodge") == "ambient"
@@ -114,11 +115,11 @@ def test_frame_storage_survives_save_load_and_truncation(name, tmp_path):
     assert t.storage == "frames" and t.frame_fields.shape[0] == 7
     assert _rel(t.fields, amb.truncated(7).fields) <= TOL
     # storage can be asked for: an ambient basis stored in frames, and back
-    again = VectorBasis.load(fr.mesh, path, storage="ambient")
+    again = VectorBasis.load(fr.mesh, path, ambient_budget=math.inf)
     assert again.storage == "ambient" and np.array_equal(again.fields, fr.fields)
     again.save(path)  # Hodge without 1-forms: its ambient fields are written; P1 rebuilds
     assert _rel(VectorBasis.load(fr.mesh, path).fields, fr.fields) <= TOL
-    F = VectorBasis.from_fields(amb.mesh, amb.fields, storage="frames")
+    F = VectorBasis.from_fields(amb.mesh, amb.fields, ambient_budget=0)
     assert F.storage == "frames" and _rel(F.fields, amb.fields) <= TOL
 
 
@@ -148,34 +149,34 @@ def test_fields_are_formed_on_each_access_with_frames():
 
 
 def test_the_storage_rule_and_the_memory_model():
-    with pytest.raises(ValueError, match="storage must be one of"):
-        VectorBasis(covder.shapes.icosphere(1), 4, n_scalar=None, storage="disk")
-    # "auto": ambient while 8 N (3F + E) bytes fit AMBIENT_STORAGE_BYTES
+    with pytest.raises(ValueError, match="ambient_budget must be a non-negative"):
+        VectorBasis(covder.shapes.icosphere(1), 4, n_scalar=None, ambient_budget=-1.0)
+    # by default ambient while 8 N (3F + E) bytes fit AMBIENT_STORAGE_BYTES
     for level, want in ((7, "ambient"), (8, "frames")):
         assert memory.vector_storage(icosphere_sizes(level), 300, "hodge") == want
     s8 = icosphere_sizes(8)
-    frames = memory.vector_basis_bytes(s8, 300, "hodge", "frames")
-    assert frames == memory.vector_basis_bytes(s8, 300, "hodge")  # auto is frames there
+    frames = memory.vector_basis_bytes(s8, 300, "hodge", ambient_budget=0)
+    assert frames == memory.vector_basis_bytes(s8, 300, "hodge")  # the default is frames
     # issue 26 item 2: the estimate at level 8 is below its 10 GiB bar, the ambient one
     # is not
-    assert frames < 10 * 2**30 < memory.vector_basis_bytes(s8, 300, "hodge", "ambient")
+    assert frames < 10 * 2**30 < memory.vector_basis_bytes(s8, 300, "hodge", math.inf)
 
 
 def test_a_frame_basis_fits_where_the_ambient_one_does_not(monkeypatch):
     mesh = covder.shapes.icosphere(2)
-    need_f = memory.vector_basis_bytes(mesh, 20, "hodge", "frames")
-    need_a = memory.vector_basis_bytes(mesh, 20, "hodge", "ambient")
+    need_f = memory.vector_basis_bytes(mesh, 20, "hodge", ambient_budget=0)
+    need_a = memory.vector_basis_bytes(mesh, 20, "hodge", ambient_budget=math.inf)
     assert need_f < need_a
     monkeypatch.setattr(memory, "available_bytes", lambda: 0.5 * (need_f + need_a))
     with pytest.raises(memory.BasisMemoryError):
-        VectorBasis(mesh, 20, n_scalar=None, storage="ambient")
-    assert VectorBasis(mesh, 20, n_scalar=None, storage="frames").storage == "frames"
+        VectorBasis(mesh, 20, n_scalar=None, ambient_budget=math.inf)
+    assert VectorBasis(mesh, 20, n_scalar=None, ambient_budget=0).storage == "frames"
 
 
 def test_a_fluid_model_on_a_frame_basis_is_the_ambient_one():
     mesh = covder.shapes.icosphere(2)
-    amb = VectorBasis(mesh, 20, n_scalar=30, storage="ambient")
-    fr = VectorBasis(mesh, 20, scalar=amb.scalar, storage="frames")
+    amb = VectorBasis(mesh, 20, n_scalar=30, ambient_budget=math.inf)
+    fr = VectorBasis(mesh, 20, scalar=amb.scalar, ambient_budget=0)
     mA, mB = (covder.fluids.FluidModel.build(b) for b in (amb, fr))
     a = np.linspace(-1.0, 1.0, 20)
     assert _rel(mB.directional, mA.directional) <= TOL  # measured 4.8e-16

@@ -6,6 +6,7 @@ and open surfaces."""
 from __future__ import annotations
 
 import logging
+import math
 import os
 import time
 
@@ -77,16 +78,17 @@ class VectorBasis:
         The default scalar basis is built with the same construction.
     boundary : "tangential" or "normal"
         The condition on an open surface (closed: ``"tangential"``, none applies).
-    storage : "auto", "ambient" or "frames"
-        How the fields are held (:attr:`storage`): ``"ambient"`` as (size, m, 3)
-        arrays (and the 1-forms of "hodge"), ``"frames"`` as (size, m, 2)
-        coefficients in each face's tangent frame (:func:`covder.core.operators.face_frames`;
-        exact, the fields are tangent), two thirds of the fields' bytes and no
-        1-forms; "hodge" then forms them face chunk by face chunk, never holding
-        the (E, size) 1-forms. ``"auto"``: ambient unless those arrays exceed
+    ambient_budget : float, optional
+        Bytes up to which the fields are held ambient (:attr:`storage`
+        ``"ambient"``: (size, m, 3) arrays, and the 1-forms of "hodge"); above it
+        ``"frames"``: (size, m, 2) coefficients in each face's tangent frame
+        (:func:`covder.core.operators.face_frames`; exact, the fields are tangent),
+        two thirds of the fields' bytes and no 1-forms, "hodge" then forming them
+        face chunk by face chunk without the (E, size) 1-forms. Default
         :data:`covder.reduced.eigensolver.memory.AMBIENT_STORAGE_BYTES`
-        (:func:`~covder.reduced.eigensolver.memory.vector_storage`). A loaded or
-        truncated basis keeps the storage it was saved with, unless one is asked.
+        (:func:`~covder.reduced.eigensolver.memory.vector_storage`); 0 always
+        frames, ``math.inf`` always ambient. A loaded or truncated basis keeps the
+        storage it was saved with unless a budget is given.
 
     Raises
     ------
@@ -156,7 +158,7 @@ class VectorBasis:
         solver: str = "auto",
         construction: str = "auto",
         boundary: str = "tangential",
-        storage: str = "auto",
+        ambient_budget: float | None = None,
         _data: dict | None = None,
     ) -> None:
         if not isinstance(size, (int, np.integer)) or size < 1:
@@ -179,13 +181,13 @@ class VectorBasis:
         self._scalar = scalar
         self.solver = solver
         self._frames: NDArray | None = None
-        if storage == "auto" and _data is not None and "frame_fields" in _data:
-            storage = "frames"  # a loaded or truncated basis keeps its storage
+        if ambient_budget is None and _data is not None and "frame_fields" in _data:
+            ambient_budget = 0.0  # a loaded or truncated basis keeps its storage
         construction_kind = "p1" if self.construction == "fields" else self.construction
-        self.storage = vector_storage(mesh, self.size, construction_kind, storage)
+        self.storage = vector_storage(mesh, self.size, construction_kind, ambient_budget)
         if _data is None:
             check_memory("vector", mesh, self.size, construction=self.construction,
-                         storage=self.storage)
+                         ambient_budget=ambient_budget)
             _data = (self._compute_hodge() if self.construction == "hodge"
                      else self._compute_p1() if mesh.closed else self._compute_p1_open())
         self.eigenvalues = np.asarray(_data["eigenvalues"], dtype=np.float64)
@@ -214,6 +216,10 @@ class VectorBasis:
         else:
             fields = _data["fields"]
         self._hold(fields=np.asarray(fields, dtype=np.float64))
+
+    def _budget(self) -> float:
+        """The ambient budget that keeps this basis's storage."""
+        return math.inf if self.storage == "ambient" else 0.0
 
     def _hold(self, fields: NDArray | None = None, frames: NDArray | None = None) -> None:
         """Keep the fields in :attr:`storage`, given ambient or in frames."""
@@ -262,7 +268,7 @@ class VectorBasis:
         Examples
         --------
         >>> from covder.shapes import icosphere
-        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, storage="frames")
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, ambient_budget=0)
         >>> bool(np.allclose(basis.field_block(2, 4), basis.fields[2:4]))
         True
         """
@@ -279,7 +285,7 @@ class VectorBasis:
         Examples
         --------
         >>> from covder.shapes import icosphere
-        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, storage="frames")
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, ambient_budget=0)
         >>> bool(np.allclose(basis.component(2), basis.fields[:, :, 2]))
         True
         """
@@ -311,7 +317,7 @@ class VectorBasis:
     def from_fields(
         cls, mesh: Mesh, fields: NDArray[np.float64], *, scalar: ScalarBasis | None = None,
         eigenvalues: NDArray[np.float64] | None = None, kinds: NDArray | None = None,
-        storage: str = "auto",
+        ambient_budget: float | None = None,
     ) -> VectorBasis:
         """A basis of given fields, assumed L²-orthonormal (``gram()`` checks it).
 
@@ -326,7 +332,7 @@ class VectorBasis:
             Default NaN.
         kinds : (k,) int, optional
             Default -1 (unknown).
-        storage : "auto", "ambient" or "frames"
+        ambient_budget : float, optional
             As for the constructor.
 
         Returns
@@ -346,7 +352,8 @@ class VectorBasis:
         fields = np.asarray(fields, dtype=np.float64)
         k = fields.shape[0]
         return cls(mesh, k, None if scalar is None else scalar.size, scalar=scalar,
-                   storage=storage, _data={"construction": "fields", "fields": fields,
+                   ambient_budget=ambient_budget,
+                   _data={"construction": "fields", "fields": fields,
                           "eigenvalues": np.full(k, np.nan) if eigenvalues is None
                           else eigenvalues,
                           "kinds": np.full(k, -1) if kinds is None else kinds})
@@ -371,7 +378,7 @@ class VectorBasis:
         Examples
         --------
         >>> from covder.shapes import icosphere
-        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, storage="frames")
+        >>> basis = VectorBasis(icosphere(2), 6, n_scalar=None, ambient_budget=0)
         >>> Q = np.linalg.qr(np.arange(18.0).reshape(6, 3) ** 0.5)[0]
         >>> sub = basis.combined(Q)
         >>> sub.storage, bool(np.allclose(sub.gram(), np.eye(3)))
@@ -382,10 +389,10 @@ class VectorBasis:
             raise ValueError(f"Q must have shape ({self.size}, r); got {Q.shape}")
         if self.storage == "ambient":
             return VectorBasis.from_fields(self.mesh, np.einsum("kr,kfc->rfc", Q, self._fields),
-                                           scalar=scalar, storage="ambient")
+                                           scalar=scalar, ambient_budget=math.inf)
         r = Q.shape[1]
         sub = VectorBasis(self.mesh, r, None if scalar is None else scalar.size,
-                          scalar=scalar, storage="frames",
+                          scalar=scalar, ambient_budget=0.0,
                           _data={"construction": "fields", "eigenvalues": np.full(r, np.nan),
                                  "kinds": np.full(r, -1), "frame_fields": np.einsum(
                                      "kr,kfa->rfa", Q, self.frame_fields)})
@@ -663,7 +670,7 @@ class VectorBasis:
                              f"basis {self.mesh.n_faces}")
         return VectorBasis(self.mesh, self.size, None if scalar is None else scalar.size,
                            self.dual, scalar=scalar, solver=self.solver,
-                           storage=self.storage, _data=self._state(self.size))
+                           ambient_budget=self._budget(), _data=self._state(self.size))
 
     def coefficients(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coefficients ``a_i = ∫⟨V, Ψ_i⟩`` of a face field (its L² projection).
@@ -822,7 +829,8 @@ class VectorBasis:
         if size > self.size:
             raise ValueError(f"cannot truncate a {self.size}-field basis to {size}")
         return VectorBasis(self.mesh, size, self.n_scalar, self.dual, scalar=self._scalar,
-                           solver=self.solver, storage=self.storage, _data=self._state(size))
+                           solver=self.solver, ambient_budget=self._budget(),
+                           _data=self._state(size))
 
     # -- persistence
     def save(self, path: str | os.PathLike) -> None:
@@ -863,7 +871,7 @@ class VectorBasis:
     @classmethod
     def load(
         cls, mesh: Mesh, path: str | os.PathLike, scalar: ScalarBasis | None = None,
-        storage: str = "auto",
+        ambient_budget: float | None = None,
     ) -> VectorBasis:
         """Load a basis written by :meth:`save` for ``mesh``.
 
@@ -873,8 +881,8 @@ class VectorBasis:
         path : str or PathLike
         scalar : ScalarBasis, optional
             Supplies the saved ScalarBasis so it is not recomputed.
-        storage : "auto", "ambient" or "frames"
-            As for the constructor; "auto" keeps frame storage for a basis saved in
+        ambient_budget : float, optional
+            As for the constructor; by default a basis saved in frames stays in
             frames.
 
         Returns
@@ -901,7 +909,7 @@ class VectorBasis:
         data = dict(z)
         data["construction"] = str(z["construction"]) if "construction" in z else "hodge"
         return cls(mesh, z["kinds"].shape[0], None if ns <= 0 else ns, str(z["dual"]),
-                   scalar=scalar, storage=storage, _data=data)
+                   scalar=scalar, ambient_budget=ambient_budget, _data=data)
 
     def __repr__(self) -> str:
         return (f"VectorBasis(size={self.size}, n_faces={self.mesh.n_faces}, "

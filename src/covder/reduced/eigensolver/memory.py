@@ -21,7 +21,7 @@ import os
 
 __all__ = ["FILL", "SOLVER_BASE", "IN_MEMORY_PER_RESULT", "SPILLED_PER_RESULT",
            "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "AMBIENT_STORAGE_BYTES",
-           "VECTOR_STORAGES", "BasisMemoryError", "available_bytes", "eigensolve_bytes",
+           "BasisMemoryError", "available_bytes", "eigensolve_bytes",
            "scalar_basis_bytes", "vector_basis_bytes", "vector_storage", "ambient_bytes",
            "largest_size", "check_memory"]
 
@@ -53,8 +53,6 @@ P1_PEAK_PER_HELD = 3.2
 #: N × E: :func:`ambient_bytes`) would exceed this; a fixed size, not the memory
 #: available, so that the storage, and the bits, do not depend on the machine
 AMBIENT_STORAGE_BYTES = 4 * 2**30
-#: the ``storage`` values of a VectorBasis
-VECTOR_STORAGES = ("auto", "ambient", "frames")
 _GIB = 1024.0**3
 
 
@@ -203,32 +201,43 @@ def ambient_bytes(mesh, size: int, construction: str) -> float:
     return 8.0 * size * per
 
 
-def vector_storage(mesh, size: int, construction: str, storage: str = "auto") -> str:
+def vector_storage(mesh, size: int, construction: str,
+                   ambient_budget: float | None = None) -> str:
     """How a VectorBasis holds its fields: ``"ambient"`` ((N, F, 3), and the 1-forms
-    of a Hodge basis) or ``"frames"`` ((N, F, 2) in each face's tangent frame);
-    ``"auto"`` is ambient unless :func:`ambient_bytes` exceeds
-    :data:`AMBIENT_STORAGE_BYTES`.
+    of a Hodge basis) while :func:`ambient_bytes` is at most ``ambient_budget``, else
+    ``"frames"`` ((N, F, 2) in each face's tangent frame).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    size : int
+    construction : "hodge" or "p1"
+    ambient_budget : float, optional
+        Bytes; default :data:`AMBIENT_STORAGE_BYTES`. 0 always picks frames,
+        ``math.inf`` always ambient.
 
     Raises
     ------
     ValueError
-        For a storage not in :data:`VECTOR_STORAGES`.
+        For a negative or NaN budget.
 
     Examples
     --------
     >>> from covder.tools.bench.scale import icosphere_sizes
     >>> [vector_storage(icosphere_sizes(L), 300, "hodge") for L in (7, 8)]
     ['ambient', 'frames']
+    >>> vector_storage(icosphere_sizes(2), 10, "hodge", ambient_budget=0)
+    'frames'
     """
-    if storage not in VECTOR_STORAGES:
-        raise ValueError(f"storage must be one of {VECTOR_STORAGES}; got {storage!r}")
-    if storage != "auto":
-        return storage
-    big = ambient_bytes(mesh, size, construction) > AMBIENT_STORAGE_BYTES
-    return "frames" if big else "ambient"
+    budget = AMBIENT_STORAGE_BYTES if ambient_budget is None else float(ambient_budget)
+    if not budget >= 0:
+        raise ValueError(f"ambient_budget must be a non-negative number of bytes; got "
+                         f"{ambient_budget!r}")
+    return "frames" if ambient_bytes(mesh, size, construction) > budget else "ambient"
 
 
-def vector_basis_bytes(mesh, size: int, construction: str, storage: str = "auto") -> float:
+def vector_basis_bytes(mesh, size: int, construction: str,
+                       ambient_budget: float | None = None) -> float:
     """Estimated peak bytes of ``VectorBasis(mesh, size, n_scalar=None)`` above the mesh.
 
     Parameters
@@ -238,8 +247,8 @@ def vector_basis_bytes(mesh, size: int, construction: str, storage: str = "auto"
         N_D, the number of fields.
     construction : "hodge" or "p1"
         The basis's construction, resolved (as for :func:`scalar_basis_bytes`).
-    storage : "auto", "ambient" or "frames"
-        As the basis takes it (:func:`vector_storage`).
+    ambient_budget : float, optional
+        As the basis takes it: the storage follows :func:`vector_storage`.
 
     Returns
     -------
@@ -261,7 +270,7 @@ def vector_basis_bytes(mesh, size: int, construction: str, storage: str = "auto"
     >>> from covder.shapes import icosphere
     >>> round(vector_basis_bytes(icosphere(4), 300, "hodge") / 2**20)
     333
-    >>> round(vector_basis_bytes(icosphere(4), 300, "hodge", "frames") / 2**20)
+    >>> round(vector_basis_bytes(icosphere(4), 300, "hodge", ambient_budget=0) / 2**20)
     298
     """
     F, V, E = mesh.n_faces, mesh.n_vertices, mesh.n_edges
@@ -271,7 +280,7 @@ def vector_basis_bytes(mesh, size: int, construction: str, storage: str = "auto"
         return max(eig, P1_PEAK_PER_HELD * 24.0 * F * size)
     results = 8.0 * (V + F) * k
     eig = SOLVER_BASE + eigensolve_bytes(V, k, results) + eigensolve_bytes(F, k, results)
-    if vector_storage(mesh, size, construction, storage) == "frames":
+    if vector_storage(mesh, size, construction, ambient_budget) == "frames":
         return max(eig, VECTOR_BASE + results + 16.0 * F * size)
     held = 24.0 * F * size + 8.0 * E * size
     return max(eig, VECTOR_BASE + VECTOR_PEAK_PER_HELD * held)
@@ -314,7 +323,7 @@ def check_memory(kind: str, mesh, size: int, **kw) -> float:
         Its size (N_f or N_D).
     **kw
         ``construction`` (resolved), as for :func:`scalar_basis_bytes`, and for a
-        VectorBasis its ``storage``.
+        VectorBasis its ``ambient_budget``.
 
     Returns
     -------

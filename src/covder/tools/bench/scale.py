@@ -6,6 +6,7 @@ the VectorBasis's storage and the eigensolver's own split of the time."""
 from __future__ import annotations
 
 import logging
+import math
 import re
 import sys
 import time
@@ -70,7 +71,7 @@ def returned_bytes(basis: object) -> int:
     return int(held.nbytes)
 
 
-def _w_scale(level: int, kind: str, size: int, storage: str = "auto") -> dict:
+def _w_scale(level: int, kind: str, size: int, ambient_budget: float | None = None) -> dict:
     """One basis at ``level`` in this (fresh) process: the mesh is set-up, the basis
     is measured (its own peak reset)."""
     from covder.reduced.basis import ScalarBasis, VectorBasis
@@ -86,7 +87,8 @@ def _w_scale(level: int, kind: str, size: int, storage: str = "auto") -> dict:
         if kind == "scalar":
             m = measure(lambda: ScalarBasis(mesh, size), keep=True, repeat=False)
         else:
-            m = measure(lambda: VectorBasis(mesh, size, n_scalar=None, storage=storage),
+            m = measure(lambda: VectorBasis(mesh, size, n_scalar=None,
+                                            ambient_budget=ambient_budget),
                         keep=True, repeat=False)
     finally:
         logger.removeHandler(split)
@@ -95,7 +97,8 @@ def _w_scale(level: int, kind: str, size: int, storage: str = "auto") -> dict:
     m.result = None
     returned = returned_bytes(basis)
     estimate = (scalar_basis_bytes(mesh, size, basis.construction) if kind == "scalar"
-                else vector_basis_bytes(mesh, size, basis.construction, basis.storage))
+                else vector_basis_bytes(mesh, size, basis.construction,
+                                        0.0 if basis.storage == "frames" else math.inf))
     plan, slices, rr = np.sum(split.parts, axis=0) if split.parts else (NAN,) * 3
     return {"faces": mesh.n_faces, "m": m, "cpu_s": cpu, "returned": returned,
             "held": held_bytes(basis), "estimate": estimate,
@@ -105,13 +108,14 @@ def _w_scale(level: int, kind: str, size: int, storage: str = "auto") -> dict:
 
 
 def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int = 300,
-                runner: Runner | None = None, storage: str = "auto") -> pd.DataFrame:
+                runner: Runner | None = None, ambient_budget: float | None = None
+                ) -> pd.DataFrame:
     """Issue 26: ``ScalarBasis(mesh, k_scalar)`` and ``VectorBasis(mesh, k_vector,
     n_scalar=None)`` per level, each in its own worker. Columns: ``seconds``,
     ``peak_mb`` (above the mesh's set-up), ``returned_mb`` (``functions`` /
     the fields as stored: :func:`returned_bytes`), ``held_mb`` (every array the basis
-    holds), the VectorBasis's ``storage`` (``storage`` asks for one; "auto": the
-    basis's rule), ``peak_over_returned``,
+    holds), the VectorBasis's ``storage`` (``ambient_budget`` as the basis takes it;
+    0 forces frames), ``peak_over_returned``,
     the eigensolver's ``plan_s`` / ``slices_s`` / ``rayleigh_ritz_s`` and whether it
     kept its Lanczos basis and Ritz vectors on disk (``spilled``), the worker's CPU
     time (``cpu_s``: the load-independent figure on a shared machine) and the memory
@@ -126,13 +130,13 @@ def bench_scale(levels: Iterable[int] = (8,), k_scalar: int = 200, k_vector: int
             task = f"{kind}_basis"
             # icospheres: every cotan weight positive, so "hodge"
             need = (scalar_basis_bytes(icosphere_sizes(L), size, "hodge") if kind == "scalar"
-                    else vector_basis_bytes(icosphere_sizes(L), size, "hodge", storage))
+                    else vector_basis_bytes(icosphere_sizes(L), size, "hodge", ambient_budget))
             if need > available_bytes():
                 print(f"[bench] {task} level {L} skipped: needs about {need / _GIB:.1f} "
                       f"GiB, {available_bytes() / _GIB:.1f} GiB available", file=sys.stderr)
                 continue
             r = safe_run(runner, task, L, _w_scale, level=L, kind=kind, size=size,
-                         **({} if kind == "scalar" else {"storage": storage}))
+                         **({} if kind == "scalar" else {"ambient_budget": ambient_budget}))
             if not r:
                 continue
             m = r["m"]
