@@ -111,6 +111,26 @@ MEASURED_P1 = [
 ]
 
 
+#: VectorBasis(300) with frame storage forced (``ambient_budget=0``), one fresh process
+#: each through the bench's worker (``covder.tools.bench.scale._w_scale``; peak RSS
+#: above the mesh's set-up, MiB; load 4.5-7, 2026-12-24, branch vstore). The model
+#: has no fitted coefficient for this path: the eigensolves' estimate, or the
+#: eigenvectors beside the frame coefficients.
+MEASURED_FRAMES = [
+    (5, 300, 381.5),
+    (6, 300, 870.0),
+    (7, 300, 2549.3),  # the model's eigensolves (3,098 MiB) lead at this level: 1.22x
+]
+
+
+@pytest.mark.parametrize("level, size, peak_mb", MEASURED_FRAMES)
+def test_the_frame_storage_estimate_is_within_30_percent_of_the_measured_peaks(level, size,
+                                                                               peak_mb):
+    ratio = memory.vector_basis_bytes(icosphere_sizes(level), size, "hodge",
+                                      ambient_budget=0) / MIB / peak_mb
+    assert 0.7 <= ratio <= 1.3, ratio
+
+
 @pytest.mark.parametrize("kind, level, size, peak_mb", MEASURED)
 def test_the_estimate_is_within_30_percent_of_the_measured_peaks(kind, level, size, peak_mb):
     estimate = memory.scalar_basis_bytes if kind == "scalar" else memory.vector_basis_bytes

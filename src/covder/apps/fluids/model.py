@@ -153,7 +153,8 @@ def _directional_tensor(
     out = np.empty((basis.size, N, N))
     X = np.empty((F, N))
     tmp = np.empty((F, N))
-    for i, psi in enumerate(basis.fields):
+    for i in range(basis.size):
+        psi = basis.field_block(i, i + 1)[0]  # (F, 3); not the whole (k, F, 3) in frames
         np.multiply(psi[:, 0, None], g[0], out=X)
         for c in (1, 2):
             np.multiply(psi[:, c, None], g[c], out=tmp)
@@ -354,9 +355,9 @@ class FluidModel:
         P = projection
         a = mesh.face_areas
         wPhiT = (sb.functions * a[:, None]).T  # (N, F)
-        Cc = np.stack([wPhiT @ basis.fields[:, :, c].T for c in range(3)])  # (3, N, k)
+        Cc = np.stack([wPhiT @ basis.component(c).T for c in range(3)])  # (3, N, k)
         E = np.stack([P.component_products(wPhiT, c) for c in range(3)])  # (3, N, N)
-        M = sum(P.component_products(basis.fields[:, :, c] * a, c) for c in range(3))  # (k, N)
+        M = sum(P.component_products(basis.component(c) * a, c) for c in range(3))  # (k, N)
         H = np.eye(basis.size)[:, basis.kinds == HARMONIC] if harmonic else np.zeros(
             (basis.size, 0))
         model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
@@ -717,8 +718,7 @@ class FluidModel:
             # the subspace's fields as a basis of their own: energy_matrices reads only
             # the fields and their scalar-basis components (r <= N_f - 1 + 2 genus, so
             # its N_D < 3 (N_f - 1) check passes even when k > 3 (N_f - 1))
-            sub = VectorBasis.from_fields(b.mesh, np.einsum("kr,kfc->rfc", Q, b.fields),
-                                          scalar=sb)
+            sub = b.combined(Q, scalar=sb)
             K = 0.5 * energy_matrices(sub).killing
             self._viscous = 0.5 * (K + K.T)
             log.info("viscous form on the %d-dimensional subspace: %.2f s", Q.shape[1],
@@ -917,7 +917,7 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     mesh = model.basis.mesh
     Phi = model.scalar.functions
     r = Q.shape[1]
-    P = [np.ascontiguousarray(np.tensordot(model.basis.fields[:, :, d], Q, axes=(0, 0)))
+    P = [np.ascontiguousarray(np.tensordot(model.basis.component(d), Q, axes=(0, 0)))
          for d in range(3)]  # (F, r) each: component d of the subspace's fields
     w = mesh.face_areas[:, None]
     T = np.zeros((r, r, r))

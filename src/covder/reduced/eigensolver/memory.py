@@ -20,8 +20,9 @@ import math
 import os
 
 __all__ = ["FILL", "SOLVER_BASE", "IN_MEMORY_PER_RESULT", "SPILLED_PER_RESULT",
-           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "BasisMemoryError",
-           "available_bytes", "eigensolve_bytes", "scalar_basis_bytes", "vector_basis_bytes",
+           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "AMBIENT_STORAGE_BYTES",
+           "BasisMemoryError", "available_bytes", "eigensolve_bytes",
+           "scalar_basis_bytes", "vector_basis_bytes", "vector_storage", "ambient_bytes",
            "largest_size", "check_memory"]
 
 #: entries of L + U per n log₂ n unknowns of a METIS-ordered SuperLU factor
@@ -47,6 +48,11 @@ VECTOR_PEAK_PER_HELD = 1.29
 #: orthonormalised copies are all field-sized (fitted to VectorBasis(300) on the
 #: jittered spheres of levels 5-6: 3.27 and 3.17 times its fields)
 P1_PEAK_PER_HELD = 3.2
+#: a VectorBasis holds its fields in each face's tangent frame (N × F × 2, no
+#: 1-forms) where its ambient arrays (fields N × F × 3 and, for "hodge", 1-forms
+#: N × E: :func:`ambient_bytes`) would exceed this; a fixed size, not the memory
+#: available, so that the storage, and the bits, do not depend on the machine
+AMBIENT_STORAGE_BYTES = 4 * 2**30
 _GIB = 1024.0**3
 
 
@@ -181,7 +187,57 @@ def scalar_basis_bytes(mesh, size: int, construction: str) -> float:
     return SOLVER_BASE + eigensolve_bytes(mesh.n_faces, size)
 
 
-def vector_basis_bytes(mesh, size: int, construction: str) -> float:
+def ambient_bytes(mesh, size: int, construction: str) -> float:
+    """Bytes of a VectorBasis's ambient arrays: fields (24 F per field) and, for
+    ``"hodge"``, its 1-forms (8 E per field).
+
+    Examples
+    --------
+    >>> from covder.shapes import icosphere
+    >>> ambient_bytes(icosphere(2), 10, "hodge") == 8 * 10 * (3 * 320 + 480)
+    True
+    """
+    per = 3.0 * mesh.n_faces + (mesh.n_edges if construction == "hodge" else 0)
+    return 8.0 * size * per
+
+
+def vector_storage(mesh, size: int, construction: str,
+                   ambient_budget: float | None = None) -> str:
+    """How a VectorBasis holds its fields: ``"ambient"`` ((N, F, 3), and the 1-forms
+    of a Hodge basis) while :func:`ambient_bytes` is at most ``ambient_budget``, else
+    ``"frames"`` ((N, F, 2) in each face's tangent frame).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    size : int
+    construction : "hodge" or "p1"
+    ambient_budget : float, optional
+        Bytes; default :data:`AMBIENT_STORAGE_BYTES`. 0 always picks frames,
+        ``math.inf`` always ambient.
+
+    Raises
+    ------
+    ValueError
+        For a negative or NaN budget.
+
+    Examples
+    --------
+    >>> from covder.tools.bench.scale import icosphere_sizes
+    >>> [vector_storage(icosphere_sizes(L), 300, "hodge") for L in (7, 8)]
+    ['ambient', 'frames']
+    >>> vector_storage(icosphere_sizes(2), 10, "hodge", ambient_budget=0)
+    'frames'
+    """
+    budget = AMBIENT_STORAGE_BYTES if ambient_budget is None else float(ambient_budget)
+    if not budget >= 0:
+        raise ValueError(f"ambient_budget must be a non-negative number of bytes; got "
+                         f"{ambient_budget!r}")
+    return "frames" if ambient_bytes(mesh, size, construction) > budget else "ambient"
+
+
+def vector_basis_bytes(mesh, size: int, construction: str,
+                       ambient_budget: float | None = None) -> float:
     """Estimated peak bytes of ``VectorBasis(mesh, size, n_scalar=None)`` above the mesh.
 
     Parameters
@@ -191,23 +247,31 @@ def vector_basis_bytes(mesh, size: int, construction: str) -> float:
         N_D, the number of fields.
     construction : "hodge" or "p1"
         The basis's construction, resolved (as for :func:`scalar_basis_bytes`).
+    ambient_budget : float, optional
+        As the basis takes it: the storage follows :func:`vector_storage`.
 
     Returns
     -------
     float
         Bytes: the larger of its eigensolves (``"hodge"``: the vertex and face pencils
         of about ``size / 2 + 13`` pairs each, side by side; ``"p1"``: one P1 pencil)
-        and :data:`VECTOR_BASE` plus :data:`VECTOR_PEAK_PER_HELD` times the arrays
-        it holds (fields, F × 3 per field, and the 1-forms, E per field; for
-        ``"p1"`` :data:`P1_PEAK_PER_HELD` times its fields). A scalar basis built
-        for the reduced operators (``n_scalar``) is built later, on first use, and
-        is not counted.
+        and the forming of its fields. Ambient: :data:`VECTOR_BASE` plus
+        :data:`VECTOR_PEAK_PER_HELD` times the arrays it holds (fields, F × 3 per
+        field, and the 1-forms, E per field; for ``"p1"`` :data:`P1_PEAK_PER_HELD`
+        times its fields). Frames (``"hodge"``): :data:`VECTOR_BASE`, the two
+        eigensolves' results (V + F per pair, held while the fields are formed face
+        chunk by face chunk) and the frame coefficients (F × 2 per field); a P1
+        basis forms its ambient fields first, so its peak is the ambient one. A
+        scalar basis built for the reduced operators (``n_scalar``) is built later,
+        on first use, and is not counted.
 
     Examples
     --------
     >>> from covder.shapes import icosphere
     >>> round(vector_basis_bytes(icosphere(4), 300, "hodge") / 2**20)
     333
+    >>> round(vector_basis_bytes(icosphere(4), 300, "hodge", ambient_budget=0) / 2**20)
+    298
     """
     F, V, E = mesh.n_faces, mesh.n_vertices, mesh.n_edges
     k = size // 2 + 13
@@ -216,6 +280,8 @@ def vector_basis_bytes(mesh, size: int, construction: str) -> float:
         return max(eig, P1_PEAK_PER_HELD * 24.0 * F * size)
     results = 8.0 * (V + F) * k
     eig = SOLVER_BASE + eigensolve_bytes(V, k, results) + eigensolve_bytes(F, k, results)
+    if vector_storage(mesh, size, construction, ambient_budget) == "frames":
+        return max(eig, VECTOR_BASE + results + 16.0 * F * size)
     held = 24.0 * F * size + 8.0 * E * size
     return max(eig, VECTOR_BASE + VECTOR_PEAK_PER_HELD * held)
 
@@ -256,7 +322,8 @@ def check_memory(kind: str, mesh, size: int, **kw) -> float:
     size : int
         Its size (N_f or N_D).
     **kw
-        ``construction`` (resolved), as for :func:`scalar_basis_bytes`.
+        ``construction`` (resolved), as for :func:`scalar_basis_bytes`, and for a
+        VectorBasis its ``ambient_budget``.
 
     Returns
     -------
