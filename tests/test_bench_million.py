@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import covder
+from covder.apps import design as apps_design
 from covder.tools.bench import million
 from covder.tools.bench.command import main
 from covder.tools.bench.runner import Runner
@@ -76,7 +76,7 @@ def test_a_failed_stage_keeps_the_stages_before(monkeypatch, capsys):
     def broken(*args, **kwargs):
         raise ValueError("no smoothest field today")
 
-    monkeypatch.setattr(covder.design, "smoothest_fields", broken)
+    monkeypatch.setattr(apps_design, "smoothest_fields", broken)  # what the task calls
     df = million.bench_million((1,), 12, 20, 10, runner=INLINE)
     assert df["stage"].tolist() == ["mesh", "scalar_basis", "vector_basis", "transport",
                                     "pipeline"]

@@ -122,8 +122,9 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
     appended to ``rows_path`` (JSON lines) as soon as its check is done, so that a
     worker killed in a later stage (the out-of-memory killer) leaves the earlier ones."""
     import covder
-    from covder import analytic as an
-    from covder import design, fluids, shapes  # noqa: F401  (imported before the clock)
+    from covder import shapes  # noqa: F401  (imported before the clock)
+    from covder.apps import design, fluids  # the layered homes of covder.design, .fluids
+    from covder.shapes import analytic as an
 
     rows: list[dict] = []
     state: dict = {}
@@ -192,8 +193,8 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
               norm_w / np.linalg.norm(basis.coefficients(V)), 1.0)
 
         def smoothest() -> tuple:
-            state["E"] = E = covder.design.design_energies(basis)
-            return covder.design.smoothest_fields(basis, count, energies=E)
+            state["E"] = E = design.design_energies(basis)
+            return design.smoothest_fields(basis, count, energies=E)
 
         guard(f"the design energies (N_f = {n_scalar})",
               reduced_operator_bytes(mesh.n_faces, n_scalar))
@@ -207,7 +208,7 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
               fluid_model_bytes(mesh.n_faces, n_scalar, n_vector))
         model = stage("fluid_model", f"fluids.FluidModel.build(basis, scalar=scalar) "
                       f"(N_f = {n_scalar})",
-                      lambda: covder.fluids.FluidModel.build(basis, scalar=scalar))
+                      lambda: fluids.FluidModel.build(basis, scalar=scalar))
         Q = model.subspace
         check("divergence-free subspace dimension r", Q.shape[1])
         # the exponential integrators' (r, r, r) tensor, which simulate builds on first
@@ -221,7 +222,7 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
         a0 = Q @ (b / np.linalg.norm(b))
         sim = stage("fluid_run", f"fluids.simulate(model, a0, 1.0, 2, 'exponential-skew', "
                     f"n_steps={n_steps})",
-                    lambda: covder.fluids.simulate(model, a0, 1.0, 2, "exponential-skew",
+                    lambda: fluids.simulate(model, a0, 1.0, 2, "exponential-skew",
                                                    n_steps=n_steps, keep_vorticity=False))
         check(f"|E(1) / E(0) - 1| over {sim.n_steps} steps (skew: round-off)",
               abs(sim.diagnostics["energy_ratio"].iloc[-1] - 1.0), 0.0)
