@@ -404,3 +404,12 @@ def test_a_sphere_basis_too_large_names_its_bound(construction, top):
     # genus 0: no harmonic fields in the bound (V − 1 exact + F − 1 co-exact, or 2 (V − 1))
     with pytest.raises(ValueError, match=f"size {top + 1} exceeds the {top} "):
         covder.VectorBasis(shapes.icosphere(0), top + 1, n_scalar=None, construction=construction)
+
+
+def test_a_p1_basis_too_large_for_a_coarse_mesh_names_the_size_asked():
+    # 13 vertices, 16 faces: the face averages of 9 or more P1 eigenfunctions are dependent
+    mesh = shapes.hemisphere(1)
+    with pytest.raises(ValueError, match=r"the face averages of the first 11 P1 eigenfunctions "
+                                         r"are linearly dependent on this mesh \(13 vertices, "
+                                         r"16 faces\)"):
+        covder.ScalarBasis(mesh, 11)

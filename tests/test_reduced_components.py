@@ -7,6 +7,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+import covder
 from covder import shapes
 from covder.core import dec
 from covder.reduced import components
@@ -84,3 +85,23 @@ def test_a_component_solved_whole_below_the_cut_is_not_grown_again(monkeypatch):
     assert [12 in c for c in calls].count(True) == 1
     assert wd[39] > 12.0  # the small sphere is complete below the cut
     np.testing.assert_allclose(w, wd[:40], rtol=1e-9, atol=1e-11)
+
+
+def test_the_components_constants_are_positive_in_any_units():
+    """A mesh 30 times larger (its constants n / √area in sum: below 1) has the same
+    eigenpairs in its units, λ / 30² and x / 30, each constant still its positive
+    indicator; the solver returns them with either sign."""
+    base = shapes.disjoint_union([shapes.icosphere(1), shapes.icosphere(0)],
+                                 [[0, 0, 0], [4, 0, 0]])
+    out = []
+    for s in (1.0, 30.0):
+        mesh = covder.Mesh(s * base.vertices, base.faces)
+        K, M = dec.p1_pencil(mesh)
+        job = EigenJob(K, M, 12, 1 / mesh.total_area, mesh.vertices)
+        [(w, X)] = components.component_eigenpairs(mesh, [job], [mesh.vertex_components],
+                                                   solver="auto")
+        assert np.all(X[:, :2] >= 0) and np.all(X[:, :2].sum(axis=0) > 0)
+        out.append((w, X))
+    assert abs(out[1][1][:, :2].sum(axis=0)).max() < 1  # the case a sign test on −1 misses
+    np.testing.assert_allclose(out[1][0] * 30.0**2, out[0][0], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(out[1][1] * 30.0, out[0][1], atol=1e-9)

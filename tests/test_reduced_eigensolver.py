@@ -508,3 +508,105 @@ def test_every_eigenpair_of_a_small_pencil():
     w, X = es.smallest_eigenpairs(K, M, 20, scale=1.0, points=points)
     np.testing.assert_allclose(w, _path_eigenvalues(20), atol=1e-12)
     assert np.abs(X.T @ X - np.eye(20)).max() < 1e-12
+
+
+# --------------------------------------------------------------------------- limits and units
+def test_a_block_that_lost_most_of_its_norm_is_reorthogonalised_to_round_off(rng):
+    """W almost in the basis's span (the Lanczos process near an invariant subspace):
+    one Gram–Schmidt pass leaves a residual of size 1e-9 whose overlap with the basis
+    is the first pass's round-off (~ε ‖W‖, i.e. 1e-7 of the residual); the second
+    pass, taken because the first removed most of the norm, brings it to round-off."""
+    n, bs = 60, 4
+    basis, _ = np.linalg.qr(rng.standard_normal((n, 24)))
+    Q = lanczos.KrylovBasis(n, bs)
+    for j in range(4):
+        Q.append(basis[:, j * bs:(j + 1) * bs])
+    locked = basis[:, 16:24]
+    W = basis @ rng.standard_normal((24, bs)) + 1e-9 * rng.standard_normal((n, bs))
+    W = np.asfortranarray(W)
+    lanczos._reorthogonalize(W, Q, locked)
+    norms = np.linalg.norm(W, axis=0)
+    assert np.all(norms > 1e-10) and np.all(norms < 1e-8)  # the 1e-9 part is kept
+    assert np.abs(basis.T @ W / norms).max() < 50 * EPS  # measured 2e-16
+
+
+def test_the_omega_round_off_term_only_ever_enlarges_the_estimate(rng):
+    """Ω estimates the loss of orthogonality |Q_iᵀ Q_{j+1}|; the round-off term models
+    what rounding adds to it (ε ‖T‖ √n / σ_min(B_j)), so with it every entry of the
+    estimate is larger in magnitude by exactly that term, never smaller."""
+    n, bs, j = 200, 3, 4
+    A = [0.5 * (a + a.T) for a in rng.standard_normal((j + 1, bs, bs))]
+    B = [np.triu(b) + 2 * np.eye(bs) for b in rng.standard_normal((j + 1, bs, bs))]
+    cur = 1e-6 * rng.standard_normal((j + 1, bs, bs))
+    cur[-1] = np.eye(bs)
+    prev = 1e-6 * rng.standard_normal((j, bs, bs))
+    prev[-1] = np.eye(bs)
+    exact = lanczos._omega_step(prev, cur, A, B[:j], B[j], 0.0, n)
+    norm_t = 3.0
+    bounded = lanczos._omega_step(prev, cur, A, B[:j], B[j], norm_t, n)
+    noise = EPS * norm_t * np.sqrt(n) / np.abs(np.diag(B[j])).min()
+    assert np.all(exact != 0)
+    np.testing.assert_allclose(np.abs(bounded) - np.abs(exact), noise, rtol=1e-6)
+
+
+def test_a_slice_with_exactly_one_block_of_space_left_finds_its_eigenpairs():
+    """All but one block (bs = 8 dimensions) locked: the process still runs, and the
+    eigenpairs of the space left are found (fewer than a block: nothing to do)."""
+    n, bs = 60, 8
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K, M, 8, 1.0, points))
+    f = p.factor(0.1)
+    w, V = np.linalg.eigh(p.Kp.toarray())  # M = I: D-scaled = Euclidean eigenvectors
+    free = np.arange(2, 2 + bs)  # the 2nd to 9th eigenpairs are the space left
+    locked = np.delete(V, free, axis=1)
+    assert locked.shape[1] == n - bs
+    lam, Y = lanczos.block_lanczos(f, -1.0, 4.0, bs, seed=0, tol=1e-12, locked=locked, bs=bs)
+    np.testing.assert_allclose(np.sort(lam), w[free], rtol=1e-10, atol=1e-12)
+    new = Y[:, n - bs:]
+    assert np.abs(new.T @ new - np.eye(bs)).max() < 1e-10
+    assert np.abs(locked.T @ new).max() < 1e-10
+
+
+def test_the_lanczos_process_gives_up_at_its_basis_limit(monkeypatch):
+    """_limit bounds the basis (a slice that does not converge: an indefinite pencil,
+    or too few eigenvalues in the interval); the process stops there even when its
+    next scheduled convergence check lies beyond, and returns the pairs converged."""
+    n = 400
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K, M, 30, 1e-3, points))
+    f = p.factor(0.02)
+    applied = []
+    real = f.apply
+    monkeypatch.setattr(f, "apply", lambda Y, pool=None: applied.append(Y.shape[1])
+                        or real(Y, pool))
+    monkeypatch.setattr(lanczos, "_limit", lambda n, nl, count, bs: 48)
+    lam, Y = lanczos.block_lanczos(f, 0.0, 0.05, 30, seed=0, tol=1e-12,
+                                   locked=np.empty((n, 0)))
+    assert sum(applied) == 48  # six blocks: the limit, not the check at 2 × 30 = 60
+    want = _path_eigenvalues(n)
+    assert 0 < lam.size < 30
+    assert np.all(np.min(np.abs(lam[:, None] - want[None, :]), axis=1) < 1e-10)
+
+
+def test_bracketing_is_the_same_in_any_units():
+    """Counts are unitless and cuts scale with the spectrum: the bracketing of λ s asks
+    for s times the cuts asked for λ and returns s times the cut (s a power of two, so
+    the arithmetic is exact). Mixing a cut and a count (best[0] against best[1])
+    breaks this."""
+    def run(s, nu, hi, nu0):
+        p = _CountingPencil(lambda c: nu(c / s))
+        return slicing._bracket(p, 0.0, s * hi, nu0, 40, 60), p.asked
+
+    cases = [(np.floor, 200.0, 200),  # too many below the first cut: steps back
+             (lambda c: np.floor(100 * c), 2.0, 200),  # the same, 100 per unit
+             (lambda c: 10 if c < 5.0 else 100, 4.0, 10),  # a cluster over the window
+             (lambda c: 10 if c < 0.05 else 100, 0.04, 10)]
+    for nu, hi, nu0 in cases:
+        (cut, count), asked = run(1.0, nu, hi, nu0)
+        for s in (2.0**-7, 2.0**7):
+            (cut_s, count_s), asked_s = run(s, nu, hi, nu0)
+            assert count_s == count and cut_s == s * cut
+            assert asked_s == [s * c for c in asked]
+    # a cut in the window is returned as soon as it is counted
+    (cut, count), asked = run(1.0, lambda c: np.floor(100 * c), 2.0, 200)
+    assert (cut, count) == (0.5, 50) and asked == [1.0, 0.5]

@@ -4,7 +4,9 @@ overridden by COVDER_MEMORY_BYTES."""
 
 import io
 
+import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from covder.reduced.eigensolver import memory
 
@@ -72,3 +74,47 @@ def test_a_refusal_carries_the_estimate_and_the_largest_size(monkeypatch, icosph
     assert err.value.fits == 0
     monkeypatch.setenv("COVDER_MEMORY_BYTES", str(need))
     assert memory.check_memory("vector", mesh, 40, construction="p1") == need
+
+
+def test_the_models_spill_rule_is_the_solvers():
+    """memory._spills predicts slicing.spills_to_disk from the sizes alone: the two
+    agree on both sides of the boundary (about 1.1e8 unknowns × pairs for a result
+    below the workspace budget, the basis being VECTORS_PER_PAIR doubles a pair)."""
+    from types import SimpleNamespace
+
+    from covder.reduced.eigensolver import slicing
+
+    k = 200
+    for n in np.geomspace(1e5, 2e6, 41).astype(int):
+        p = SimpleNamespace(n=int(n), k=k)
+        assert memory._spills(int(n), k, 8.0 * n * k) == slicing.spills_to_disk(p, [p]), n
+    assert not memory._spills(500_000, k, 8.0 * 500_000 * k)
+    assert memory._spills(600_000, k, 8.0 * 600_000 * k)
+
+
+def test_the_models_result_and_held_terms_are_the_arrays_built(icosphere):
+    """The terms of the model that count arrays are those arrays' bytes: an
+    eigensolve's result (n × k doubles), a P1 ScalarBasis's face functions and their
+    orthonormalised copy, and the fields and 1-forms a VectorBasis holds (below the
+    fixed parts of a small mesh's estimate, nothing else moves them)."""
+    import covder
+    from covder.reduced.eigensolver import smallest_eigenpairs
+
+    n, k = 120, 9
+    main = np.full(n, 2.0)
+    main[[0, -1]] = 1.0
+    K = sp.diags([-np.ones(n - 1), main, -np.ones(n - 1)], [-1, 0, 1]).tocsr()
+    _, X = smallest_eigenpairs(K, sp.identity(n, format="dia"), k, scale=1e-3)
+    assert X.shape == (n, k)
+    grow = memory.eigensolve_bytes(n, k) - memory.eigensolve_bytes(n, 0)
+    assert grow == pytest.approx(memory.IN_MEMORY_PER_RESULT * X.nbytes, rel=1e-12)
+
+    mesh = icosphere(1)
+    sb = covder.ScalarBasis(mesh, 12, construction="p1")
+    base = memory.SOLVER_BASE + memory.eigensolve_bytes(mesh.n_vertices, 12)
+    assert memory.scalar_basis_bytes(mesh, 12, "p1") - base == pytest.approx(
+        2 * sb.functions.nbytes, rel=1e-12)
+    vb = covder.VectorBasis(mesh, 10, n_scalar=None)
+    held = vb.fields.nbytes + vb.one_forms.nbytes
+    assert memory.vector_basis_bytes(mesh, 10, "hodge") == pytest.approx(
+        memory.VECTOR_BASE + memory.VECTOR_PEAK_PER_HELD * held, rel=1e-12)
