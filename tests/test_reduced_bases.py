@@ -413,3 +413,19 @@ def test_a_p1_basis_too_large_for_a_coarse_mesh_names_the_size_asked():
                                          r"are linearly dependent on this mesh \(13 vertices, "
                                          r"16 faces\)"):
         covder.ScalarBasis(mesh, 11)
+
+
+def test_a_vector_basis_whose_vertex_list_must_grow_has_the_lowest_eigenvalues(icosphere):
+    """With the barycentric dual on icosphere(1), the vertex Laplacian's eigenvalues lie
+    below the faces' near the top: of the 55 lowest 1-form eigenvalues more than
+    55 / 2 + 12 are exact, so the vertex list is the one that must grow. The basis
+    holds the 55 lowest of the exact and co-exact spectra (dense references)."""
+    mesh = icosphere(1)
+    K0, M0 = dec.laplacian0_pencil(mesh, "barycentric")
+    K2, M2 = dec.laplacian2_pencil(mesh, "barycentric")
+    w0 = sla.eigh(K0.toarray(), M0.toarray(), eigvals_only=True)[1:]
+    w2 = sla.eigh(K2.toarray(), M2.toarray(), eigvals_only=True)[1:]
+    want = np.sort(np.concatenate([w0, w2]))[:55]
+    assert np.count_nonzero(want <= want[-1]) == 55 and np.sum(np.isin(want, w0)) > 55 // 2 + 12
+    b = covder.VectorBasis(mesh, 55, n_scalar=None, dual="barycentric")
+    np.testing.assert_allclose(np.sort(b.eigenvalues), want, rtol=1e-9)

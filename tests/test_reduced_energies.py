@@ -116,3 +116,21 @@ def test_the_energy_form_follows_the_basis_and_bochner_is_analytic_on_the_sphere
     np.testing.assert_allclose(B.killing, 4 * B.dirichlet - B.antisymmetric, atol=1e-12)
     P = energies.energy_matrices(p1)
     np.testing.assert_allclose(np.diag(P.dirichlet), 1.0, rtol=0.04)
+
+
+def test_the_reduced_frame_dirichlet_form_of_the_sphere_fields(icosphere, sphere_scalar_basis):
+    """The frame Dirichlet form with a scalar basis, for the rotation and ∇z on the unit
+    sphere (analytic Dirichlet energy 1 per unit ∫|V|², in any orthonormal frame), in
+    two frames. Measured at level 2, N_f = 40: 0.944 to 1.018 (the Parseval frame's
+    0.981 and 1.014); 0.983 to 1.004 at level 3, N_f = 100."""
+    mesh = icosphere(2)
+    basis = covder.VectorBasis(mesh, 12, scalar=sphere_scalar_basis(2, 40), n_scalar=40)
+    for d in ([0.3, 0.4, 1.0], [1.0, -0.2, 0.1]):
+        E1 = mesh.project_to_faces(np.cross(mesh.barycenters, d))
+        E1 /= np.linalg.norm(E1, axis=1, keepdims=True)
+        Q = energies.frame_dirichlet_matrix(basis, E1)
+        for V in _fields(mesh):
+            a = basis.coefficients(V)
+            W = basis.field(a)
+            mass = float(np.sum(mesh.face_areas[:, None] * W * W))
+            assert a @ Q @ a / mass == pytest.approx(1.0, rel=0.08)
