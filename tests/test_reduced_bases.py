@@ -429,3 +429,45 @@ def test_a_vector_basis_whose_vertex_list_must_grow_has_the_lowest_eigenvalues(i
     assert np.count_nonzero(want <= want[-1]) == 55 and np.sum(np.isin(want, w0)) > 55 // 2 + 12
     b = covder.VectorBasis(mesh, 55, n_scalar=None, dual="barycentric")
     np.testing.assert_allclose(np.sort(b.eigenvalues), want, rtol=1e-9)
+
+
+def test_a_p1_list_ending_inside_a_cluster_grows_to_the_whole_cluster():
+    """Ten icosahedra beside a larger sphere: a P1 eigenvalue 2 of multiplicity 30 above
+    29 lower ones. 88 fields take the 29 + 29 lower exact and co-exact fields and then
+    30 exact fields of the cluster (exact before co-exact at equal eigenvalues), more
+    than the first request of ⌈88 / 2⌉ + 12 = 56 pairs holds: the list must grow."""
+    big = covder.Mesh(3.0 * shapes.icosphere(1).vertices, shapes.icosphere(1).faces)
+    mesh = shapes.disjoint_union([big] + [shapes.icosphere(0)] * 10,
+                                 [[4.0 * i, 0, 0] for i in range(11)])
+    K, M = dec.p1_pencil(mesh)
+    w = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)[mesh.n_components:]
+    assert np.sum(np.isclose(w, 2.0)) == 30 and np.sum(w < 1.99) == 29
+    lam, kinds, _, _, order = forms.p1_order(0, w, w, 0, 88)
+    assert np.sum(kinds[order] == EXACT) == 59
+    basis = covder.VectorBasis(mesh, 88, n_scalar=None, construction="p1")
+    np.testing.assert_allclose(basis.eigenvalues, lam[order], rtol=1e-9)
+    assert np.array_equal(basis.kinds, kinds[order])
+
+
+def test_the_largest_open_basis_is_accepted_and_one_more_refused():
+    mesh = shapes.annulus(16)  # tangential: 63 Neumann + 32 Dirichlet pairs + 1 harmonic
+    with pytest.raises(ValueError, match="exceeds the 96 fields"):
+        covder.VectorBasis(mesh, 97, n_scalar=None)
+    basis = covder.VectorBasis(mesh, 96, n_scalar=None)
+    np.testing.assert_allclose(basis.gram(), np.eye(96), atol=1e-9)
+
+
+def test_a_truncated_scalar_basis_keeps_its_dual(icosphere):
+    mesh = icosphere(2)  # "auto" is circumcentric here
+    sb = covder.ScalarBasis(mesh, 10, dual="barycentric")
+    t = sb.truncated(4)
+    assert t.dual == "barycentric" and covder.ScalarBasis(mesh, 4).dual == "circumcentric"
+    assert np.array_equal(t.functions, sb.functions[:, :4])
+
+
+def test_a_saved_basis_with_one_scalar_function_loads_with_one(tmp_path, icosphere):
+    mesh = icosphere(1)
+    basis = covder.VectorBasis(mesh, 6, n_scalar=1)
+    basis.save(tmp_path / "b.npz")
+    back = covder.VectorBasis.load(mesh, tmp_path / "b.npz", scalar=covder.ScalarBasis(mesh, 10))
+    assert back.n_scalar == 1 and back.scalar.size == 1
