@@ -610,3 +610,28 @@ def test_bracketing_is_the_same_in_any_units():
     # a cut in the window is returned as soon as it is counted
     (cut, count), asked = run(1.0, lambda c: np.floor(100 * c), 2.0, 200)
     assert (cut, count) == (0.5, 50) and asked == [1.0, 0.5]
+
+
+def test_one_eigenpair_may_be_asked_for():
+    K, M, points = _path(10)
+    w, X = es.smallest_eigenpairs(K, M, 1, scale=1.0, points=points)
+    assert w.size == 1 and abs(w[0]) < 1e-12
+    np.testing.assert_allclose(np.abs(X[:, 0]), np.full(10, 10**-0.5), rtol=1e-10)
+
+
+def test_clusters_are_relative_to_each_eigenvalue_not_the_top_of_the_spectrum():
+    # 1 and 1 + 1e-5 differ by 1e-5 relative (ten times CLUSTER_RTOL) whatever lies above
+    assert canonical._clusters(np.array([1.0, 1.0 + 1e-5, 1000.0])) == [(0, 1), (1, 2), (2, 3)]
+    # near zero, the floor is 1e-3 of the spectrum's top: 0 and 1e-12 are one cluster
+    assert canonical._clusters(np.array([0.0, 1e-12, 1000.0])) == [(0, 2), (2, 3)]
+
+
+@pytest.mark.parametrize("s", [1e-6, 1e6])
+def test_arpack_recovers_whole_clusters_in_any_units(ico2_vertex_pencil, s):
+    mesh, K, M = ico2_vertex_pencil
+    w, X = arpack.arpack_eigenpairs(EigenJob(s * K, M, 6, s / mesh.total_area, mesh.vertices),
+                                    1e-10)
+    wd = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    assert w.size == 9  # 1 + 3 + 5: the cluster at the cut is whole
+    np.testing.assert_allclose(w / s, wd[:9], rtol=1e-8, atol=1e-10)
+    assert np.abs(X.T @ M @ X - np.eye(9)).max() < 1e-8

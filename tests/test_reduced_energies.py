@@ -134,3 +134,21 @@ def test_the_reduced_frame_dirichlet_form_of_the_sphere_fields(icosphere, sphere
             W = basis.field(a)
             mass = float(np.sum(mesh.face_areas[:, None] * W * W))
             assert a @ Q @ a / mass == pytest.approx(1.0, rel=0.08)
+
+
+@pytest.mark.parametrize("reduced", [False, True])
+def test_weighted_energies_add_over_a_partition_of_the_surface(icosphere, sphere_scalar_basis,
+                                                              reduced):
+    """Weights that vanish on part of the surface (an indicator: allowed, non-negative)
+    split each energy form: the northern and southern forms sum to the whole."""
+    mesh = icosphere(2)
+    sb = sphere_scalar_basis(2, 40) if reduced else None
+    basis = covder.VectorBasis(mesh, 8, scalar=sb, n_scalar=None if sb is None else 40)
+    north = (mesh.barycenters[:, 2] > 0).astype(float)
+    E = energies.energy_matrices(basis)
+    N = energies.energy_matrices(basis, weights=north)
+    S = energies.energy_matrices(basis, weights=1.0 - north)
+    for name in ("dirichlet", "killing", "antisymmetric"):
+        np.testing.assert_allclose(getattr(N, name) + getattr(S, name), getattr(E, name),
+                                   rtol=1e-10, atol=1e-12)
+        assert np.abs(getattr(N, name)).max() > 0.1 * np.abs(getattr(E, name)).max()
