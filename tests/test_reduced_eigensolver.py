@@ -635,3 +635,31 @@ def test_arpack_recovers_whole_clusters_in_any_units(ico2_vertex_pencil, s):
     assert w.size == 9  # 1 + 3 + 5: the cluster at the cut is whole
     np.testing.assert_allclose(w / s, wd[:9], rtol=1e-8, atol=1e-10)
     assert np.abs(X.T @ M @ X - np.eye(9)).max() < 1e-8
+
+
+def test_threads_default_to_the_cores_this_process_may_use_and_refuse_a_bad_setting(
+        monkeypatch):
+    monkeypatch.delenv("COVDER_THREADS", raising=False)
+    monkeypatch.setattr(slicing.os, "sched_getaffinity", lambda pid: {0, 1, 2})
+    assert slicing._threads() == 3
+    monkeypatch.setattr(slicing.os, "sched_getaffinity", lambda pid: set(range(64)))
+    assert slicing._threads() == slicing.MAX_THREADS
+    monkeypatch.setenv("COVDER_THREADS", " 2 ")
+    assert slicing._threads() == 2
+    monkeypatch.setenv("COVDER_THREADS", "two")
+    with pytest.raises(ValueError, match="COVDER_THREADS must be a positive integer; got 'two'"):
+        slicing._threads()
+
+
+def test_an_inertia_count_voided_by_pivoting_is_none_never_a_wrong_count():
+    """Sylvester's count holds for diagonal pivots only: K − cM with an exactly zero
+    diagonal (the path graph at c = 2) makes SuperLU pivot off the diagonal, and the
+    count is reported as unknown; nearby shifts count exactly."""
+    n = 21
+    K, M, _ = _path(n)
+    want = _path_eigenvalues(n)
+    assert pencil.count_eigenvalues_below(K, M, 2.0) is None
+    for c in (0.5, 2.05, 3.9):
+        assert pencil.count_eigenvalues_below(K, M, c) == int(np.sum(want < c))
+    swap = sp.csc_matrix(np.array([[0.0, 1.0], [1.0, 0.0]]))
+    assert pencil.count_eigenvalues_below(swap, sp.identity(2), 0.0) is None
