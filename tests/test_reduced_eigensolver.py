@@ -663,3 +663,25 @@ def test_an_inertia_count_voided_by_pivoting_is_none_never_a_wrong_count():
         assert pencil.count_eigenvalues_below(K, M, c) == int(np.sum(want < c))
     swap = sp.csc_matrix(np.array([[0.0, 1.0], [1.0, 0.0]]))
     assert pencil.count_eigenvalues_below(swap, sp.identity(2), 0.0) is None
+
+
+def test_the_omega_recurrence_sees_the_blocks_it_estimates(monkeypatch):
+    """At step j the ω-recurrence holds Ω_{i,j} for i = 0 … j (the last the identity: a
+    block against itself) and Ω_{i,j−1} for i = 0 … j−1, whether or not the first
+    block was reorthogonalised: its estimates are of the blocks the basis has."""
+    n = 200
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K, M, 8, 1e-3, points))
+    seen = []
+    real = lanczos._omega_step
+
+    def step(om_prev, om_cur, A, B, Bj, norm_t, n):
+        seen.append((len(A), om_prev.shape[0], om_cur.shape[0],
+                     np.array_equal(om_cur[-1], np.eye(Bj.shape[0]))))
+        return real(om_prev, om_cur, A, B, Bj, norm_t, n)
+
+    monkeypatch.setattr(lanczos, "_omega_step", step)
+    lam, _ = lanczos.block_lanczos(p.factor(0.01), 0.0, 0.02, 8, seed=0, tol=1e-12,
+                                   locked=np.empty((n, 0)))
+    assert lam.size == 8 and len(seen) > 5
+    assert all(cur == steps and prev == steps - 1 and eye for steps, prev, cur, eye in seen)
