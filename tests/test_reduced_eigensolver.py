@@ -685,3 +685,14 @@ def test_the_omega_recurrence_sees_the_blocks_it_estimates(monkeypatch):
                                    locked=np.empty((n, 0)))
     assert lam.size == 8 and len(seen) > 5
     assert all(cur == steps and prev == steps - 1 and eye for steps, prev, cur, eye in seen)
+
+
+def test_a_perfectly_conditioned_factor_is_stable_at_any_scale():
+    """The backward error ‖Ax − b‖ / (‖A‖ ‖x‖ + ‖b‖) is normwise relative: a multiple of
+    the identity is solved exactly, whatever its scale (a denominator that cancelled
+    ‖A‖ ‖x‖ against ‖b‖ would be 0 here)."""
+    for s in (1e-8, 5.0, 1e8):
+        A = sp.csc_matrix(s * sp.identity(6))
+        lu = sp.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                            options={"SymmetricMode": True})
+        assert pencil.Factor._stable(A, lu, 0)
