@@ -696,3 +696,62 @@ def test_a_perfectly_conditioned_factor_is_stable_at_any_scale():
         lu = sp.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0,
                             options={"SymmetricMode": True})
         assert pencil.Factor._stable(A, lu, 0)
+
+
+@pytest.mark.parametrize("k, below", [(10, 16), (20, 25), (30, 36), (40, 49)])
+def test_weyls_first_guess_of_the_cut_is_right_on_the_sphere(icosphere, monkeypatch, k, below):
+    """N(λ) ≈ λ / (4π scale) with scale = 1 / area: on the unit sphere (λ = ℓ(ℓ + 1),
+    multiplicity 2ℓ + 1, so N(ℓ(ℓ + 1)) = (ℓ + 1)²) the first guess already has the
+    whole clusters up to just past k below it, with no bracketing."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    mesh = icosphere(2)
+    K, M = dec.laplacian2_pencil(mesh, "circumcentric")
+    p = pencil.Pencil(EigenJob(K, M, k, 1 / mesh.total_area, mesh.barycenters))
+    monkeypatch.setattr(slicing, "_bracket", lambda *a: pytest.fail("bracketed"))
+    with ThreadPoolExecutor(1) as pool:
+        [(bounds, counts)] = slicing._plan_slices([p], pool)
+    assert counts == [below] and bounds[0] < 0 < bounds[1]
+
+
+class _MovingPencil(_CountingPencil):
+    """ν(c) = ⌊c⌋, and a factorisation near c = 50.4 unstable: its shift moves to 33
+    (below the boundary before it)."""
+
+    def __init__(self):
+        super().__init__(np.floor, n=10_000, k=60)
+        self.scale = 1 / (4 * np.pi)  # Weyl's first cut at 1.05 · 64
+
+    def count_below(self, c):
+        c = 33.0 if 50.0 < c < 51.0 else c
+        self.asked.append(c)
+        return c, int(np.floor(c))
+
+
+def test_slice_boundaries_increase_even_when_a_shift_moves_past_its_neighbour(monkeypatch):
+    from concurrent.futures import ThreadPoolExecutor
+
+    monkeypatch.setattr(slicing, "SLICE_SIZE", 20)  # three slices of the 64 to 72 wanted
+    with ThreadPoolExecutor(1) as pool:
+        [(bounds, counts)] = slicing._plan_slices([_MovingPencil()], pool)
+    assert np.all(np.diff(bounds) > 0)
+    assert sum(counts) == int(np.floor(bounds[-1])) and min(counts) >= 0
+    assert 64 <= sum(counts) <= 72
+
+
+def test_each_slice_is_solved_around_a_shift_inside_it(monkeypatch):
+    """The lowest slice's shift at LOWEST_SHIFT of its width, the others' at the middle."""
+    n = 300
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K + 0.01 * sp.identity(n), M, 12, 1e-3, points))
+    shifts = []
+    real = p.factor
+    monkeypatch.setattr(p, "factor", lambda c: shifts.append(c) or real(c))
+    want = 0.01 + _path_eigenvalues(n)
+    for seed, (a, b) in enumerate([(0.0, 0.012), (0.012, 0.03)]):
+        shifts.clear()
+        count = int(np.sum((want >= a) & (want < b)))
+        lam, _ = slicing._slice_task(p, a, b, count, seed, 1e-12)
+        np.testing.assert_allclose(np.sort(lam), want[(want >= a) & (want < b)], rtol=1e-10)
+        frac = slicing.LOWEST_SHIFT if seed == 0 else 0.5
+        assert shifts[0] == pytest.approx(a + frac * (b - a), rel=1e-12)

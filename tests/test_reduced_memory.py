@@ -118,3 +118,29 @@ def test_the_models_result_and_held_terms_are_the_arrays_built(icosphere):
     held = vb.fields.nbytes + vb.one_forms.nbytes
     assert memory.vector_basis_bytes(mesh, 10, "hodge") == pytest.approx(
         memory.VECTOR_BASE + memory.VECTOR_PEAK_PER_HELD * held, rel=1e-12)
+
+
+def test_the_vector_models_eigensolve_is_both_pencils_solved_together():
+    """A VectorBasis solves its vertex and face pencils in one call: their results share
+    the solver's workspace budget, which decides whether each spills to disk
+    (slicing.spills_to_disk over both). At ten million faces and 20 fields the
+    factors make the eigensolve the peak, and the vertex pencil spills only when
+    judged alone."""
+    from types import SimpleNamespace
+
+    from covder.reduced.eigensolver import slicing
+
+    F = 10_000_000
+    mesh = SimpleNamespace(n_faces=F, n_vertices=F // 2 + 2, n_edges=3 * F // 2)
+    size, k = 20, 20 // 2 + 13
+    pv = SimpleNamespace(n=mesh.n_vertices, k=k)
+    pf = SimpleNamespace(n=F, k=k)
+    assert slicing.spills_to_disk(pv, [pv]) and not slicing.spills_to_disk(pv, [pv, pf])
+    eig = memory.SOLVER_BASE
+    for p in (pv, pf):
+        per = (memory.SPILLED_PER_RESULT if slicing.spills_to_disk(p, [pv, pf])
+               else memory.IN_MEMORY_PER_RESULT)
+        eig += per * 8.0 * p.n * k + memory.eigensolve_bytes(p.n, 0)  # the factor alone
+    ambient = 8.0 * size * (3 * F + mesh.n_edges)  # fields and 1-forms, the most it holds
+    assert eig > memory.VECTOR_BASE + memory.VECTOR_PEAK_PER_HELD * ambient
+    assert memory.vector_basis_bytes(mesh, size, "hodge") == pytest.approx(eig, rel=1e-12)
