@@ -471,3 +471,15 @@ def test_a_saved_basis_with_one_scalar_function_loads_with_one(tmp_path, icosphe
     basis.save(tmp_path / "b.npz")
     back = covder.VectorBasis.load(mesh, tmp_path / "b.npz", scalar=covder.ScalarBasis(mesh, 10))
     assert back.n_scalar == 1 and back.scalar.size == 1
+
+
+def test_a_vector_basis_is_the_same_in_any_units(icosphere):
+    """A sphere of radius 10⁴: eigenvalues 10⁻⁸ times the unit sphere's, the same
+    kinds in the same order (the candidates' clusters are relative), fields 10⁻⁴ times."""
+    mesh = icosphere(1)
+    big = covder.Mesh(1e4 * mesh.vertices, mesh.faces)
+    a = covder.VectorBasis(mesh, 20, n_scalar=None)
+    b = covder.VectorBasis(big, 20, n_scalar=None)
+    np.testing.assert_allclose(b.eigenvalues * 1e8, a.eigenvalues, rtol=1e-8)
+    assert np.array_equal(a.kinds, b.kinds)
+    np.testing.assert_allclose(b.fields * 1e4, a.fields, atol=1e-8)

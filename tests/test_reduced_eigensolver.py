@@ -152,12 +152,19 @@ def test_the_krylov_basis_in_chunks_projects_and_combines_like_the_dense_basis(
     assert Q.chunks == [] and Q._file is None
 
 
+def _krylov_of(rng, n, bs, columns, blocks):
+    """An orthonormal (n, columns) basis and a KrylovBasis of its first ``blocks``
+    blocks."""
+    basis, _ = np.linalg.qr(rng.standard_normal((n, columns)))
+    Q = lanczos.KrylovBasis(n, bs)
+    for j in range(blocks):
+        Q.append(basis[:, j * bs:(j + 1) * bs])
+    return basis, Q
+
+
 def test_a_fresh_block_is_orthonormal_and_orthogonal_to_the_basis_and_the_locked(rng):
     n, bs = 24, 4
-    basis, _ = np.linalg.qr(rng.standard_normal((n, 20)))
-    Q = lanczos.KrylovBasis(n, bs)
-    for j in range(3):
-        Q.append(basis[:, j * bs:(j + 1) * bs])
+    basis, Q = _krylov_of(rng, n, bs, 20, 3)
     locked = basis[:, 12:16]
     Z, exhausted = lanczos._fresh_block(rng, Q, locked)
     assert not exhausted
@@ -517,10 +524,7 @@ def test_a_block_that_lost_most_of_its_norm_is_reorthogonalised_to_round_off(rng
     is the first pass's round-off (~ε ‖W‖, i.e. 1e-7 of the residual); the second
     pass, taken because the first removed most of the norm, brings it to round-off."""
     n, bs = 60, 4
-    basis, _ = np.linalg.qr(rng.standard_normal((n, 24)))
-    Q = lanczos.KrylovBasis(n, bs)
-    for j in range(4):
-        Q.append(basis[:, j * bs:(j + 1) * bs])
+    basis, Q = _krylov_of(rng, n, bs, 24, 4)
     locked = basis[:, 16:24]
     W = basis @ rng.standard_normal((24, bs)) + 1e-9 * rng.standard_normal((n, bs))
     W = np.asfortranarray(W)
@@ -755,3 +759,36 @@ def test_each_slice_is_solved_around_a_shift_inside_it(monkeypatch):
         np.testing.assert_allclose(np.sort(lam), want[(want >= a) & (want < b)], rtol=1e-10)
         frac = slicing.LOWEST_SHIFT if seed == 0 else 0.5
         assert shifts[0] == pytest.approx(a + frac * (b - a), rel=1e-12)
+
+
+def test_a_shift_unstable_five_times_is_moved_a_sixth_time(monkeypatch):
+    """Alternating sides, growing: c + s, c − s, c + 2s, … (s = SHIFT_STEP max(|c|,
+    scale)); after five refusals the sixth shift, c + 3s, is factorised."""
+    K, M, points = _path(50)
+    p = pencil.Pencil(EigenJob(K, M, 5, 1.0, points))
+    real = pencil.Factor._stable
+    monkeypatch.setattr(pencil.Factor, "_stable",
+                        staticmethod(lambda A, lu, attempt: attempt > 4 and real(A, lu, attempt)))
+    f = p.factor(0.5)
+    assert f.c == pytest.approx(0.5 + 3 * pencil.SHIFT_STEP, rel=1e-12)
+    assert f.neg == int(np.sum(_path_eigenvalues(50) < f.c))
+
+
+def test_the_spilled_rayleigh_ritz_step_reads_every_row_block(monkeypatch):
+    """With the Ritz vectors on disk, the rows are read back block by block (RR_ROWS):
+    with blocks of 7 rows the eigenpairs are the in-memory ones bit for bit."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    n = 300
+    K, M, points = _path(n)
+    job = EigenJob(K + 0.01 * sp.identity(n), M, 12, 1e-3, points)
+    p = pencil.Pencil(job)
+    want = 0.01 + _path_eigenvalues(n)
+    b = 0.5 * (want[13] + want[14])
+    _, Y = slicing._slice_task(p, 0.0, b, 14, 0, 1e-12)
+    monkeypatch.setattr(canonical, "RR_ROWS", 7)
+    with ThreadPoolExecutor(2) as pool:
+        w1, X1 = canonical.rayleigh_ritz(job, p, [Y.copy()], pool)
+        w2, X2 = canonical.rayleigh_ritz(job, p, [Y.copy()], pool, spill=True)
+    assert np.array_equal(w1, w2) and np.array_equal(X1, X2)
+    np.testing.assert_allclose(w1, want[:w1.size], rtol=1e-10)
