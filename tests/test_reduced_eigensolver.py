@@ -323,15 +323,17 @@ def test_the_factor_stability_test_refuses_a_tiny_pivot():
     assert not stable(1e-8)  # backward error ~1e-8 with a pivot of 1e-8
 
 
-def test_an_unstable_shift_moves_a_little(monkeypatch):
+@pytest.mark.parametrize("refusals, steps", [(2, -1), (5, 3)])
+def test_an_unstable_shift_moves_a_little(monkeypatch, refusals, steps):
+    """Alternating sides, growing: c + s, c − s, c + 2s, … (s = SHIFT_STEP max(|c|,
+    scale)); two refusals end at c − s, five (the sixth and last shift tried) at c + 3s."""
     K, M, points = _path(50)
     p = pencil.Pencil(EigenJob(K, M, 5, 1.0, points))
     real = pencil.Factor._stable
-    monkeypatch.setattr(pencil.Factor, "_stable",
-                        staticmethod(lambda A, lu, attempt: attempt > 1 and real(A, lu, attempt)))
+    monkeypatch.setattr(pencil.Factor, "_stable", staticmethod(
+        lambda A, lu, attempt: attempt >= refusals and real(A, lu, attempt)))
     f = p.factor(0.5)
-    # two refusals: +step, then −2 steps: c − step (SHIFT_STEP = 1e-3 of max(|c|, scale))
-    assert f.c == pytest.approx(0.5 - pencil.SHIFT_STEP * 1.0)
+    assert f.c == pytest.approx(0.5 + steps * pencil.SHIFT_STEP * 1.0, rel=1e-12)
     assert abs(f.c - 0.5) <= 1e-2 * 1.0
     want = int(np.sum(_path_eigenvalues(50) < f.c))
     assert f.neg == want
@@ -759,19 +761,6 @@ def test_each_slice_is_solved_around_a_shift_inside_it(monkeypatch):
         np.testing.assert_allclose(np.sort(lam), want[(want >= a) & (want < b)], rtol=1e-10)
         frac = slicing.LOWEST_SHIFT if seed == 0 else 0.5
         assert shifts[0] == pytest.approx(a + frac * (b - a), rel=1e-12)
-
-
-def test_a_shift_unstable_five_times_is_moved_a_sixth_time(monkeypatch):
-    """Alternating sides, growing: c + s, c − s, c + 2s, … (s = SHIFT_STEP max(|c|,
-    scale)); after five refusals the sixth shift, c + 3s, is factorised."""
-    K, M, points = _path(50)
-    p = pencil.Pencil(EigenJob(K, M, 5, 1.0, points))
-    real = pencil.Factor._stable
-    monkeypatch.setattr(pencil.Factor, "_stable",
-                        staticmethod(lambda A, lu, attempt: attempt > 4 and real(A, lu, attempt)))
-    f = p.factor(0.5)
-    assert f.c == pytest.approx(0.5 + 3 * pencil.SHIFT_STEP, rel=1e-12)
-    assert f.neg == int(np.sum(_path_eigenvalues(50) < f.c))
 
 
 def test_the_spilled_rayleigh_ritz_step_reads_every_row_block(monkeypatch):
