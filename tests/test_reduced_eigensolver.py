@@ -152,12 +152,19 @@ def test_the_krylov_basis_in_chunks_projects_and_combines_like_the_dense_basis(
     assert Q.chunks == [] and Q._file is None
 
 
+def _krylov_of(rng, n, bs, columns, blocks):
+    """An orthonormal (n, columns) basis and a KrylovBasis of its first ``blocks``
+    blocks."""
+    basis, _ = np.linalg.qr(rng.standard_normal((n, columns)))
+    Q = lanczos.KrylovBasis(n, bs)
+    for j in range(blocks):
+        Q.append(basis[:, j * bs:(j + 1) * bs])
+    return basis, Q
+
+
 def test_a_fresh_block_is_orthonormal_and_orthogonal_to_the_basis_and_the_locked(rng):
     n, bs = 24, 4
-    basis, _ = np.linalg.qr(rng.standard_normal((n, 20)))
-    Q = lanczos.KrylovBasis(n, bs)
-    for j in range(3):
-        Q.append(basis[:, j * bs:(j + 1) * bs])
+    basis, Q = _krylov_of(rng, n, bs, 20, 3)
     locked = basis[:, 12:16]
     Z, exhausted = lanczos._fresh_block(rng, Q, locked)
     assert not exhausted
@@ -316,15 +323,17 @@ def test_the_factor_stability_test_refuses_a_tiny_pivot():
     assert not stable(1e-8)  # backward error ~1e-8 with a pivot of 1e-8
 
 
-def test_an_unstable_shift_moves_a_little(monkeypatch):
+@pytest.mark.parametrize("refusals, steps", [(2, -1), (5, 3)])
+def test_an_unstable_shift_moves_a_little(monkeypatch, refusals, steps):
+    """Alternating sides, growing: c + s, c − s, c + 2s, … (s = SHIFT_STEP max(|c|,
+    scale)); two refusals end at c − s, five (the sixth and last shift tried) at c + 3s."""
     K, M, points = _path(50)
     p = pencil.Pencil(EigenJob(K, M, 5, 1.0, points))
     real = pencil.Factor._stable
-    monkeypatch.setattr(pencil.Factor, "_stable",
-                        staticmethod(lambda A, lu, attempt: attempt > 1 and real(A, lu, attempt)))
+    monkeypatch.setattr(pencil.Factor, "_stable", staticmethod(
+        lambda A, lu, attempt: attempt >= refusals and real(A, lu, attempt)))
     f = p.factor(0.5)
-    # two refusals: +step, then −2 steps: c − step (SHIFT_STEP = 1e-3 of max(|c|, scale))
-    assert f.c == pytest.approx(0.5 - pencil.SHIFT_STEP * 1.0)
+    assert f.c == pytest.approx(0.5 + steps * pencil.SHIFT_STEP * 1.0, rel=1e-12)
     assert abs(f.c - 0.5) <= 1e-2 * 1.0
     want = int(np.sum(_path_eigenvalues(50) < f.c))
     assert f.neg == want
@@ -508,3 +517,267 @@ def test_every_eigenpair_of_a_small_pencil():
     w, X = es.smallest_eigenpairs(K, M, 20, scale=1.0, points=points)
     np.testing.assert_allclose(w, _path_eigenvalues(20), atol=1e-12)
     assert np.abs(X.T @ X - np.eye(20)).max() < 1e-12
+
+
+# --------------------------------------------------------------------------- limits and units
+def test_a_block_that_lost_most_of_its_norm_is_reorthogonalised_to_round_off(rng):
+    """W almost in the basis's span (the Lanczos process near an invariant subspace):
+    one Gram–Schmidt pass leaves a residual of size 1e-9 whose overlap with the basis
+    is the first pass's round-off (~ε ‖W‖, i.e. 1e-7 of the residual); the second
+    pass, taken because the first removed most of the norm, brings it to round-off."""
+    n, bs = 60, 4
+    basis, Q = _krylov_of(rng, n, bs, 24, 4)
+    locked = basis[:, 16:24]
+    W = basis @ rng.standard_normal((24, bs)) + 1e-9 * rng.standard_normal((n, bs))
+    W = np.asfortranarray(W)
+    lanczos._reorthogonalize(W, Q, locked)
+    norms = np.linalg.norm(W, axis=0)
+    assert np.all(norms > 1e-10) and np.all(norms < 1e-8)  # the 1e-9 part is kept
+    assert np.abs(basis.T @ W / norms).max() < 50 * EPS  # measured 2e-16
+
+
+def test_the_omega_round_off_term_only_ever_enlarges_the_estimate(rng):
+    """Ω estimates the loss of orthogonality |Q_iᵀ Q_{j+1}|; the round-off term models
+    what rounding adds to it (ε ‖T‖ √n / σ_min(B_j)), so with it every entry of the
+    estimate is larger in magnitude by exactly that term, never smaller."""
+    n, bs, j = 200, 3, 4
+    A = [0.5 * (a + a.T) for a in rng.standard_normal((j + 1, bs, bs))]
+    B = [np.triu(b) + 2 * np.eye(bs) for b in rng.standard_normal((j + 1, bs, bs))]
+    cur = 1e-6 * rng.standard_normal((j + 1, bs, bs))
+    cur[-1] = np.eye(bs)
+    prev = 1e-6 * rng.standard_normal((j, bs, bs))
+    prev[-1] = np.eye(bs)
+    exact = lanczos._omega_step(prev, cur, A, B[:j], B[j], 0.0, n)
+    norm_t = 3.0
+    bounded = lanczos._omega_step(prev, cur, A, B[:j], B[j], norm_t, n)
+    noise = EPS * norm_t * np.sqrt(n) / np.abs(np.diag(B[j])).min()
+    assert np.all(exact != 0)
+    np.testing.assert_allclose(np.abs(bounded) - np.abs(exact), noise, rtol=1e-6)
+
+
+def test_a_slice_with_exactly_one_block_of_space_left_finds_its_eigenpairs():
+    """All but one block (bs = 8 dimensions) locked: the process still runs, and the
+    eigenpairs of the space left are found (fewer than a block: nothing to do)."""
+    n, bs = 60, 8
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K, M, 8, 1.0, points))
+    f = p.factor(0.1)
+    w, V = np.linalg.eigh(p.Kp.toarray())  # M = I: D-scaled = Euclidean eigenvectors
+    free = np.arange(2, 2 + bs)  # the 2nd to 9th eigenpairs are the space left
+    locked = np.delete(V, free, axis=1)
+    assert locked.shape[1] == n - bs
+    lam, Y = lanczos.block_lanczos(f, -1.0, 4.0, bs, seed=0, tol=1e-12, locked=locked, bs=bs)
+    np.testing.assert_allclose(np.sort(lam), w[free], rtol=1e-10, atol=1e-12)
+    new = Y[:, n - bs:]
+    assert np.abs(new.T @ new - np.eye(bs)).max() < 1e-10
+    assert np.abs(locked.T @ new).max() < 1e-10
+
+
+def test_the_lanczos_process_gives_up_at_its_basis_limit(monkeypatch):
+    """_limit bounds the basis (a slice that does not converge: an indefinite pencil,
+    or too few eigenvalues in the interval); the process stops there even when its
+    next scheduled convergence check lies beyond, and returns the pairs converged."""
+    n = 400
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K, M, 30, 1e-3, points))
+    f = p.factor(0.02)
+    applied = []
+    real = f.apply
+    monkeypatch.setattr(f, "apply", lambda Y, pool=None: applied.append(Y.shape[1])
+                        or real(Y, pool))
+    monkeypatch.setattr(lanczos, "_limit", lambda n, nl, count, bs: 48)
+    lam, Y = lanczos.block_lanczos(f, 0.0, 0.05, 30, seed=0, tol=1e-12,
+                                   locked=np.empty((n, 0)))
+    assert sum(applied) == 48  # six blocks: the limit, not the check at 2 × 30 = 60
+    want = _path_eigenvalues(n)
+    assert 0 < lam.size < 30
+    assert np.all(np.min(np.abs(lam[:, None] - want[None, :]), axis=1) < 1e-10)
+
+
+def test_bracketing_is_the_same_in_any_units():
+    """Counts are unitless and cuts scale with the spectrum: the bracketing of λ s asks
+    for s times the cuts asked for λ and returns s times the cut (s a power of two, so
+    the arithmetic is exact). Mixing a cut and a count (best[0] against best[1])
+    breaks this."""
+    def run(s, nu, hi, nu0):
+        p = _CountingPencil(lambda c: nu(c / s))
+        return slicing._bracket(p, 0.0, s * hi, nu0, 40, 60), p.asked
+
+    cases = [(np.floor, 200.0, 200),  # too many below the first cut: steps back
+             (lambda c: np.floor(100 * c), 2.0, 200),  # the same, 100 per unit
+             (lambda c: 10 if c < 5.0 else 100, 4.0, 10),  # a cluster over the window
+             (lambda c: 10 if c < 0.05 else 100, 0.04, 10)]
+    for nu, hi, nu0 in cases:
+        (cut, count), asked = run(1.0, nu, hi, nu0)
+        for s in (2.0**-7, 2.0**7):
+            (cut_s, count_s), asked_s = run(s, nu, hi, nu0)
+            assert count_s == count and cut_s == s * cut
+            assert asked_s == [s * c for c in asked]
+    # a cut in the window is returned as soon as it is counted
+    (cut, count), asked = run(1.0, lambda c: np.floor(100 * c), 2.0, 200)
+    assert (cut, count) == (0.5, 50) and asked == [1.0, 0.5]
+
+
+def test_one_eigenpair_may_be_asked_for():
+    K, M, points = _path(10)
+    w, X = es.smallest_eigenpairs(K, M, 1, scale=1.0, points=points)
+    assert w.size == 1 and abs(w[0]) < 1e-12
+    np.testing.assert_allclose(np.abs(X[:, 0]), np.full(10, 10**-0.5), rtol=1e-10)
+
+
+def test_clusters_are_relative_to_each_eigenvalue_not_the_top_of_the_spectrum():
+    # 1 and 1 + 1e-5 differ by 1e-5 relative (ten times CLUSTER_RTOL) whatever lies above
+    assert canonical._clusters(np.array([1.0, 1.0 + 1e-5, 1000.0])) == [(0, 1), (1, 2), (2, 3)]
+    # near zero, the floor is 1e-3 of the spectrum's top: 0 and 1e-12 are one cluster
+    assert canonical._clusters(np.array([0.0, 1e-12, 1000.0])) == [(0, 2), (2, 3)]
+
+
+@pytest.mark.parametrize("s", [1e-6, 1e6])
+def test_arpack_recovers_whole_clusters_in_any_units(ico2_vertex_pencil, s):
+    mesh, K, M = ico2_vertex_pencil
+    w, X = arpack.arpack_eigenpairs(EigenJob(s * K, M, 6, s / mesh.total_area, mesh.vertices),
+                                    1e-10)
+    wd = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)
+    assert w.size == 9  # 1 + 3 + 5: the cluster at the cut is whole
+    np.testing.assert_allclose(w / s, wd[:9], rtol=1e-8, atol=1e-10)
+    assert np.abs(X.T @ M @ X - np.eye(9)).max() < 1e-8
+
+
+def test_threads_default_to_the_cores_this_process_may_use_and_refuse_a_bad_setting(
+        monkeypatch):
+    monkeypatch.delenv("COVDER_THREADS", raising=False)
+    monkeypatch.setattr(slicing.os, "sched_getaffinity", lambda pid: {0, 1, 2})
+    assert slicing._threads() == 3
+    monkeypatch.setattr(slicing.os, "sched_getaffinity", lambda pid: set(range(64)))
+    assert slicing._threads() == slicing.MAX_THREADS
+    monkeypatch.setenv("COVDER_THREADS", " 2 ")
+    assert slicing._threads() == 2
+    monkeypatch.setenv("COVDER_THREADS", "two")
+    with pytest.raises(ValueError, match="COVDER_THREADS must be a positive integer; got 'two'"):
+        slicing._threads()
+
+
+def test_an_inertia_count_voided_by_pivoting_is_none_never_a_wrong_count():
+    """Sylvester's count holds for diagonal pivots only: K − cM with an exactly zero
+    diagonal (the path graph at c = 2) makes SuperLU pivot off the diagonal, and the
+    count is reported as unknown; nearby shifts count exactly."""
+    n = 21
+    K, M, _ = _path(n)
+    want = _path_eigenvalues(n)
+    assert pencil.count_eigenvalues_below(K, M, 2.0) is None
+    for c in (0.5, 2.05, 3.9):
+        assert pencil.count_eigenvalues_below(K, M, c) == int(np.sum(want < c))
+    swap = sp.csc_matrix(np.array([[0.0, 1.0], [1.0, 0.0]]))
+    assert pencil.count_eigenvalues_below(swap, sp.identity(2), 0.0) is None
+
+
+def test_the_omega_recurrence_sees_the_blocks_it_estimates(monkeypatch):
+    """At step j the ω-recurrence holds Ω_{i,j} for i = 0 … j (the last the identity: a
+    block against itself) and Ω_{i,j−1} for i = 0 … j−1, whether or not the first
+    block was reorthogonalised: its estimates are of the blocks the basis has."""
+    n = 200
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K, M, 8, 1e-3, points))
+    seen = []
+    real = lanczos._omega_step
+
+    def step(om_prev, om_cur, A, B, Bj, norm_t, n):
+        seen.append((len(A), om_prev.shape[0], om_cur.shape[0],
+                     np.array_equal(om_cur[-1], np.eye(Bj.shape[0]))))
+        return real(om_prev, om_cur, A, B, Bj, norm_t, n)
+
+    monkeypatch.setattr(lanczos, "_omega_step", step)
+    lam, _ = lanczos.block_lanczos(p.factor(0.01), 0.0, 0.02, 8, seed=0, tol=1e-12,
+                                   locked=np.empty((n, 0)))
+    assert lam.size == 8 and len(seen) > 5
+    assert all(cur == steps and prev == steps - 1 and eye for steps, prev, cur, eye in seen)
+
+
+def test_a_perfectly_conditioned_factor_is_stable_at_any_scale():
+    """The backward error ‖Ax − b‖ / (‖A‖ ‖x‖ + ‖b‖) is normwise relative: a multiple of
+    the identity is solved exactly, whatever its scale (a denominator that cancelled
+    ‖A‖ ‖x‖ against ‖b‖ would be 0 here)."""
+    for s in (1e-8, 5.0, 1e8):
+        A = sp.csc_matrix(s * sp.identity(6))
+        lu = sp.linalg.splu(A, permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                            options={"SymmetricMode": True})
+        assert pencil.Factor._stable(A, lu, 0)
+
+
+@pytest.mark.parametrize("k, below", [(10, 16), (20, 25), (30, 36), (40, 49)])
+def test_weyls_first_guess_of_the_cut_is_right_on_the_sphere(icosphere, monkeypatch, k, below):
+    """N(λ) ≈ λ / (4π scale) with scale = 1 / area: on the unit sphere (λ = ℓ(ℓ + 1),
+    multiplicity 2ℓ + 1, so N(ℓ(ℓ + 1)) = (ℓ + 1)²) the first guess already has the
+    whole clusters up to just past k below it, with no bracketing."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    mesh = icosphere(2)
+    K, M = dec.laplacian2_pencil(mesh, "circumcentric")
+    p = pencil.Pencil(EigenJob(K, M, k, 1 / mesh.total_area, mesh.barycenters))
+    monkeypatch.setattr(slicing, "_bracket", lambda *a: pytest.fail("bracketed"))
+    with ThreadPoolExecutor(1) as pool:
+        [(bounds, counts)] = slicing._plan_slices([p], pool)
+    assert counts == [below] and bounds[0] < 0 < bounds[1]
+
+
+class _MovingPencil(_CountingPencil):
+    """ν(c) = ⌊c⌋, and a factorisation near c = 50.4 unstable: its shift moves to 33
+    (below the boundary before it)."""
+
+    def __init__(self):
+        super().__init__(np.floor, n=10_000, k=60)
+        self.scale = 1 / (4 * np.pi)  # Weyl's first cut at 1.05 · 64
+
+    def count_below(self, c):
+        c = 33.0 if 50.0 < c < 51.0 else c
+        self.asked.append(c)
+        return c, int(np.floor(c))
+
+
+def test_slice_boundaries_increase_even_when_a_shift_moves_past_its_neighbour(monkeypatch):
+    from concurrent.futures import ThreadPoolExecutor
+
+    monkeypatch.setattr(slicing, "SLICE_SIZE", 20)  # three slices of the 64 to 72 wanted
+    with ThreadPoolExecutor(1) as pool:
+        [(bounds, counts)] = slicing._plan_slices([_MovingPencil()], pool)
+    assert np.all(np.diff(bounds) > 0)
+    assert sum(counts) == int(np.floor(bounds[-1])) and min(counts) >= 0
+    assert 64 <= sum(counts) <= 72
+
+
+def test_each_slice_is_solved_around_a_shift_inside_it(monkeypatch):
+    """The lowest slice's shift at LOWEST_SHIFT of its width, the others' at the middle."""
+    n = 300
+    K, M, points = _path(n)
+    p = pencil.Pencil(EigenJob(K + 0.01 * sp.identity(n), M, 12, 1e-3, points))
+    shifts = []
+    real = p.factor
+    monkeypatch.setattr(p, "factor", lambda c: shifts.append(c) or real(c))
+    want = 0.01 + _path_eigenvalues(n)
+    for seed, (a, b) in enumerate([(0.0, 0.012), (0.012, 0.03)]):
+        shifts.clear()
+        count = int(np.sum((want >= a) & (want < b)))
+        lam, _ = slicing._slice_task(p, a, b, count, seed, 1e-12)
+        np.testing.assert_allclose(np.sort(lam), want[(want >= a) & (want < b)], rtol=1e-10)
+        frac = slicing.LOWEST_SHIFT if seed == 0 else 0.5
+        assert shifts[0] == pytest.approx(a + frac * (b - a), rel=1e-12)
+
+
+def test_the_spilled_rayleigh_ritz_step_reads_every_row_block(monkeypatch):
+    """With the Ritz vectors on disk, the rows are read back block by block (RR_ROWS):
+    with blocks of 7 rows the eigenpairs are the in-memory ones bit for bit."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    n = 300
+    K, M, points = _path(n)
+    job = EigenJob(K + 0.01 * sp.identity(n), M, 12, 1e-3, points)
+    p = pencil.Pencil(job)
+    want = 0.01 + _path_eigenvalues(n)
+    b = 0.5 * (want[13] + want[14])
+    _, Y = slicing._slice_task(p, 0.0, b, 14, 0, 1e-12)
+    monkeypatch.setattr(canonical, "RR_ROWS", 7)
+    with ThreadPoolExecutor(2) as pool:
+        w1, X1 = canonical.rayleigh_ritz(job, p, [Y.copy()], pool)
+        w2, X2 = canonical.rayleigh_ritz(job, p, [Y.copy()], pool, spill=True)
+    assert np.array_equal(w1, w2) and np.array_equal(X1, X2)
+    np.testing.assert_allclose(w1, want[:w1.size], rtol=1e-10)
