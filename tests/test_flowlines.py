@@ -268,3 +268,24 @@ def test_both_ways_puts_every_point_in_its_face():
     lam = fl.barycentric_coordinates(mesh, fcs[ok], pts[ok])
     assert lam.min() > -1e-12
     assert np.all(np.diff(pts[ok, 0]) > 0)  # one line, from its backward end forwards
+
+
+def test_seed_shapes_and_limits_are_checked_with_their_values():
+    mesh = _grid(2)
+    X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))
+    with pytest.raises(ValueError, match=r"shapes \(s,\) and \(s, 3\); got \(2,\) and \(1, 3\)"):
+        fl.trace(mesh, X, (np.array([0, 1]), np.array([[0.2, 0.1, 0.0]])))
+    with pytest.raises(ValueError, match=r"got an array of shape \(1, 2\)"):
+        fl.trace(mesh, X, np.array([[0, 1]]))
+    with pytest.raises(ValueError, match="step_length must be positive or None; got 0.0"):
+        fl.trace(mesh, X, [0], step_length=0.0)
+    with pytest.raises(ValueError, match="max_steps must be non-negative; got -1"):
+        fl.trace(mesh, X, [0], max_steps=-1)
+    with pytest.raises(ValueError, match="must be positive; got inf, -1.0"):
+        fl.trace(mesh, X, [0], max_time=-1.0)
+    # a seed on a singular face: one point, its face from seed_faces
+    zero = fl.trace(mesh, np.zeros_like(X), [3])
+    assert zero.stops == ["singular"]
+    np.testing.assert_array_equal(zero.point_faces(0), [3])
+    assert zero.joined()[0].shape == (0, 3)  # shorter than two points: left out
+    assert zero.joined(min_points=1)[0].shape == (1, 3)
