@@ -289,3 +289,74 @@ def test_seed_shapes_and_limits_are_checked_with_their_values():
     np.testing.assert_array_equal(zero.point_faces(0), [3])
     assert zero.joined()[0].shape == (0, 3)  # shorter than two points: left out
     assert zero.joined(min_points=1)[0].shape == (1, 3)
+
+
+def test_joined_and_both_ways_drop_lines_of_one_point_only():
+    mesh = _grid(2)
+    X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))
+    X[3] = 0.0
+    one = fl.trace(mesh, X, [0, 3], max_steps=1)  # two points, and a singular seed
+    assert [len(p) for p in one.lines] == [2, 1]
+    pts, fcs = one.joined()
+    np.testing.assert_array_equal(pts, one.lines[0])
+    np.testing.assert_array_equal(fcs, [0, 0])
+    pts, fcs = fl.trace_both_ways(mesh, X, [3])
+    assert pts.shape == (0, 3) and fcs.shape == (0,)
+
+
+def test_a_time_a_round_off_before_the_start_samples_the_seed_itself(two_triangles):
+    mesh = two_triangles()
+    X = np.array([[0.0, -1.0, 0.0], [0.0, -1.0, 0.0]])
+    res = fl.trace(mesh, X, [0])
+    f, p = res.sample(0, [-1e-13, res.times[0][-1] + 1e-13])
+    np.testing.assert_array_equal(p, res.lines[0][[0, -1]])
+
+
+def test_a_line_through_a_vertex_into_a_zero_face_is_singular():
+    # y = x reaches the vertex (1, 1); the only face of its fan the flow enters is
+    # the lower face of the square [1, 2]^2, given a zero vector: the line stops there
+    mesh = _grid(4)
+    X = np.tile([1.0, 1.0, 0.0], (mesh.n_faces, 1))
+    enter = int(np.argmin(np.linalg.norm(mesh.barycenters - [4 / 3, 4 / 3, 0], axis=1)))
+    X[enter] = 0.0
+    res = fl.trace(mesh, X, (np.array([0]), np.array([[0.25, 0.25, 0.0]])))
+    assert res.stops == ["singular"]
+    np.testing.assert_allclose(res.lines[0][-1], [1.0, 1.0, 0.0], atol=1e-12)
+
+
+def test_a_line_around_a_valence_3_vertex_closes_after_three_faces():
+    # a triangle fanned around its centre, with the rotation about the centre: the line
+    # from face 0 runs through faces 1 and 2 and re-enters face 0 (stop_on_return)
+    r = 10.0
+    ang = 2 * np.pi * np.arange(3) / 3
+    v = np.vstack([np.stack([r * np.cos(ang), r * np.sin(ang), np.zeros(3)], 1), [0, 0, 0]])
+    mesh = covder.Mesh(v, [[0, 1, 3], [1, 2, 3], [2, 0, 3]], closed=False)
+    X = np.cross([0.0, 0.0, 1.0], mesh.barycenters)
+    res = fl.trace(mesh, X, [0], stop_on_return=True)
+    assert res.stops == ["closed"]
+    np.testing.assert_array_equal(res.faces[0], [0, 1, 2])
+    assert fl.trace(mesh, X, [0], max_steps=7).faces[0].tolist() == [0, 1, 2, 0, 1, 2, 0]
+
+
+def test_seeds_on_a_curved_mesh_are_on_their_faces_and_bad_ones_are_listed(icosphere):
+    mesh = icosphere(1)
+    X = np.cross(mesh.face_normals, [0.0, 0.0, 1.0])
+    faces, pts = fl.seed_points(mesh, 5, rng=1)
+    res = fl.trace(mesh, X, (faces, pts), max_steps=2)
+    np.testing.assert_allclose(np.stack([p[0] for p in res.lines]), pts, atol=1e-15)
+    with pytest.raises(ValueError, match="not on its face"):
+        fl.trace(mesh, X, (faces, pts + 1e-3 * mesh.face_normals[faces]))
+    with pytest.raises(ValueError, match=r"seeds \[0, 1, 2, 3, 4\]$"):
+        fl.trace(mesh, X, [80, 81, 82, 83, 84, 85])
+    for d in (0, 0.0, 2.0):
+        with pytest.raises(ValueError, match="direction must be"):
+            fl.trace(mesh, X, [0], direction=d)
+
+
+def test_a_face_with_speed_at_min_norm_is_singular(two_triangles):
+    # |X| <= min_norm is singular (module docstring): the line stops entering face 1
+    mesh = two_triangles()
+    X = np.array([[0.0, -1.0, 0.0], [0.0, -0.5, 0.0]])
+    res = fl.trace(mesh, X, [0], min_norm=0.5)
+    assert res.stops == ["singular"] and res.faces[0].tolist() == [0]
+    assert fl.trace(mesh, X, [0], min_norm=0.4999).stops == ["boundary"]

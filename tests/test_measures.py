@@ -76,3 +76,13 @@ def test_angle_defects_by_hand_on_the_octahedron():
                   [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]])
     d = measures.angle_defects(covder.Mesh(v, f))
     np.testing.assert_allclose(d, 2 * np.pi - 4 * np.pi / 3, rtol=1e-12)
+
+
+def test_wall_flux_is_relative_to_the_largest_face_vector():
+    d = shapes.disk(2)
+    f, nu = d.boundary_edge_normals()
+    U = np.tile([1.0, 0.0, 0.0], (d.n_faces, 1))
+    U[::2] *= 0.5  # |U| is 1 on half the faces: the scale is the largest face's |U|
+    expect = np.abs(np.einsum("ij,ij->i", U[f], nu)).max()
+    assert expect > 0.9  # the rim's normal at (1, 0, 0)
+    assert measures.wall_flux(d, U) == pytest.approx(expect, rel=1e-12)

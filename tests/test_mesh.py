@@ -829,3 +829,111 @@ def test_check_mesh_and_the_tbb_path_of_lagrange(ico1):
     else:  # the wheel ships its TBB beside the package
         assert Path(_lagrange_tbb()) == Path(spec.submodule_search_locations[0],
                                              "libtbb.so.12")
+
+
+# --------------------------------------------------------------------------- fresh checks
+# direct checks of argument and mesh validation the other tests pass through (issue 23)
+def test_min_area_ratio_must_be_finite_and_non_negative(ico1):
+    for bad in (np.inf, -1e-12, np.nan, "1e-12", None):
+        with pytest.raises(MeshError, match="min_area_ratio must be a non-negative number"):
+            Mesh(ico1.vertices, ico1.faces, min_area_ratio=bad)
+    for ok in (0, 0.0, np.float32(1e-9), np.int64(0)):
+        assert Mesh(ico1.vertices, ico1.faces, min_area_ratio=ok).n_faces == 80
+
+
+def test_vertices_must_be_real_numbers():
+    v, f = _tetrahedron()
+    for bad in (v.astype(complex), v.astype(str), np.array(v, dtype=object).astype("U8")):
+        with pytest.raises(MeshError, match="vertices must be real numbers"):
+            Mesh(bad, f)
+    with pytest.raises(MeshError, match="vertices and faces must be arrays"):
+        Mesh([[0, 0, 0], [1, 0], [0, 1, 0]], [[0, 1, 2]], closed=False)
+    with pytest.raises(MeshError, match="the mesh has no faces"):
+        Mesh(v, np.zeros((0, 3), dtype=np.int64))
+
+
+@pytest.mark.parametrize("face", [[0, 0, 1], [0, 1, 1], [1, 0, 1], [2, 2, 2]])
+def test_a_face_repeating_a_vertex_is_refused_whichever_corners(face):
+    v, f = _tetrahedron()
+    f = np.vstack([f[1:], face])
+    with pytest.raises(MeshError, match="repeat a vertex|degenerate|repeated"):
+        Mesh(v, f, closed=False)
+
+
+def test_a_pillow_is_one_face_twice():
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]])
+    with pytest.raises(MeshError, match=r"duplicate faces 1: e\.g\. face 1 has the vertices "
+                                        r"of face 0"):
+        Mesh(v, [[0, 1, 2], [0, 2, 1]])
+
+
+def test_the_open_surface_message_names_the_first_boundary_edge(ico1):
+    f = ico1.faces[3:]
+    opened = Mesh(ico1.vertices[np.unique(f)], np.searchsorted(np.unique(f), f),
+                  closed=False)
+    first = opened.boundary_edges[0]
+    assert opened.boundary_edges[1] != first
+    with pytest.raises(MeshError, match=rf"e\.g\. edge {first} between vertices "
+                                        rf"{opened.edges[first, 0]} and "
+                                        rf"{opened.edges[first, 1]}\)"):
+        Mesh(opened.vertices, opened.faces)
+
+
+def test_tangency_is_relative_to_the_field_even_when_it_is_tiny(ico1):
+    # |X| ~ 1e-4 with a normal part of 1e-7: 1e-3 of |X|, above rtol = 1e-6 of |X|
+    X = 1e-4 * np.cross(ico1.face_normals, [0.0, 0.0, 1.0])
+    ico1.check_face_field(X)
+    with pytest.raises(ValueError, match="not tangent"):
+        ico1.check_face_field(X + 1e-7 * ico1.face_normals)
+
+
+def test_repr_lists_components_only_when_there_are_several(ico1):
+    assert repr(ico1) == "Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)"
+    two = shapes.two_spheres(1)
+    assert repr(two).endswith("genus=0, components=2)")
+
+
+def test_save_mesh_writes_an_ordinary_file_with_a_dotted_name(tmp_path, ico1):
+    import os
+    import stat
+
+    path = tmp_path / "scan.v2.ply"
+    save_mesh(ico1, path)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
+    assert [p.name for p in tmp_path.iterdir()] == ["scan.v2.ply"]
+    back = load_mesh(path)
+    np.testing.assert_allclose(back.vertices, ico1.vertices)
+
+
+def test_three_components_each_get_their_own_faces(icosphere):
+    parts = [(icosphere(1), 0.0), (icosphere(0), 5.0), (icosphere(0), -5.0)]
+    v = np.vstack([m.vertices + [x, 0, 0] for m, x in parts])
+    offs = np.cumsum([0] + [m.n_vertices for m, _ in parts])
+    f = np.vstack([m.faces + o for (m, _), o in zip(parts, offs[:-1], strict=True)])
+    mesh = Mesh(v, f)
+    comps = mesh.components
+    assert [c.n_faces for c in comps] == [80, 20, 20]
+    for i, c in enumerate(comps):
+        np.testing.assert_array_equal(c.faces, np.flatnonzero(mesh.face_components == i))
+        assert type(c.genus) is int and c.genus == 0
+    np.testing.assert_array_equal(comps[1].faces, np.arange(80, 100))
+    np.testing.assert_array_equal(comps[2].faces, np.arange(100, 120))
+
+
+def test_load_npz_never_unpickles(tmp_path):
+    from covder.core.io import load_npz
+
+    np.savez(tmp_path / "obj.npz", x=np.array([{"a": 1}], dtype=object))
+    with pytest.raises(ValueError, match="allow_pickle"):
+        load_npz(tmp_path / "obj.npz")
+
+
+def test_a_bow_tie_names_only_its_own_vertex_beside_an_open_fan():
+    # vertex 3 joins two fans; vertex 1's fan (faces 0 and 1) is a path ending at the
+    # first half-edge, which the fan count must still see as one fan
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [2, 1, 0], [1, 2, 0.0]])
+    with pytest.raises(MeshError, match=r"^non-manifold vertices 3: .* \(e\.g\. vertex 3 "
+                                        r"joins 2 separate fans\)"):
+        Mesh(v, [[0, 1, 2], [2, 1, 3], [3, 4, 5]], closed=False)

@@ -71,3 +71,31 @@ def test_the_bar_shows_the_first_40_characters_of_the_note(monkeypatch):
     line = tty.getvalue()
     assert "[#...]" in line and " 25.0% " in line
     assert line.endswith("n" * 39 + "A")
+
+
+def test_track_takes_a_generator_and_a_lazy_iterable_with_its_total(caplog):
+    with caplog.at_level(logging.INFO, logger="covder.core.progress"):
+        assert list(progress.track((L for L in (1, 2)), "gen")) == [1, 2]
+    assert [r.getMessage() for r in caplog.records][:2] == ["gen: 1/2", "gen: 2/2"]
+    import itertools
+
+    seen = []
+    for x in progress.track(itertools.count(), "lazy", total=3):  # never listed
+        seen.append(x)
+        if x == 2:
+            break
+    assert seen == [0, 1, 2]
+
+
+def test_the_bar_is_full_at_most_and_full_for_an_empty_loop(monkeypatch):
+    tty = _Tty()
+    monkeypatch.setattr("sys.stderr", tty)
+    progress.enable_bars(True)
+    bar = progress.Bar("x", total=4, width=4)
+    bar.draw(10, force=True)  # past the total: full, 100 %
+    assert "[####] 100.0% " in tty.getvalue()
+    bar.draw(-1, force=True)  # before the start: empty
+    assert "[....]   0.0% " in tty.getvalue()
+    empty = progress.Bar("none", total=0, width=4)
+    empty.draw(0, force=True)
+    assert "none [####] 100.0% " in tty.getvalue()

@@ -228,3 +228,52 @@ def test_tiny_faces_are_measured_against_the_squared_mean_edge_length(icosphere)
         v, f = defects.with_sliver(s, factor * 1e-12 * h2 / area)
         _, _, report = repair_mesh(v, f, weld_tolerance=0.0)
         assert report.counts["zero_area_faces"] == dropped, factor
+
+
+# --------------------------------------------------------------------------- fresh checks
+def test_a_fin_larger_than_the_surface_faces_is_the_face_removed(icosphere):
+    # pymeshlab's own filter keeps the two largest faces of a non-manifold edge: a tall
+    # fin would stay and a face of the sphere go; the dangling-face pass removes the fin
+    s = icosphere(2)
+    V, F = defects.with_fin(s, edge=5, height=3.0)
+    v, f, report = repair_mesh(V, F)
+    assert report.counts["non_manifold_edge_faces"] == 1
+    _same_surface(covder.Mesh(v, f), s)
+
+
+def test_an_open_fan_has_no_dangling_face():
+    # three triangles around vertex 0: corners of one face and of three, but every edge
+    # in at most two faces, so nothing is non-manifold and nothing is removed
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [-1, 1, 0]])
+    F = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4]])
+    v, f, report = repair_mesh(V, F)
+    assert not report.changed
+    np.testing.assert_array_equal(f, F)
+
+
+def test_a_split_bow_tie_keeps_both_copies_of_the_vertex_in_place():
+    V, F = defects.bow_tie(1)
+    v, f, report = repair_mesh(V, F)
+    assert report.counts["split_vertices"] == 1
+    # every repaired vertex is an input vertex, and the split one appears twice
+    pts, counts = np.unique(v, axis=0, return_counts=True)
+    np.testing.assert_array_equal(pts, np.unique(V, axis=0))
+    assert sorted(counts.tolist())[-2:] == [1, 2]
+
+
+def test_the_report_reads_before_and_after(icosphere):
+    s = icosphere(2)
+    v, f, report = repair_mesh(*defects.with_duplicate_faces(s, 3))
+    assert str(report) == (f"{s.n_vertices} -> {s.n_vertices} vertices, 323 -> 320 faces: "
+                           f"removed 3 duplicate faces")
+
+
+@pytest.mark.parametrize("faces, match", [
+    (np.array([0, 1, 2]), r"faces must have shape \(m, 3\)"),
+    (np.array([[0, 1, 2, 3], [0, 0, 1, 2]]), r"got \(2, 4\)"),
+    (np.zeros((0, 3), dtype=np.int64), "no faces"),
+])
+def test_faces_that_no_repair_can_read_are_refused_with_their_shape(icosphere, faces, match):
+    s = icosphere(1)
+    with pytest.raises(covder.MeshError, match=match):
+        repair_mesh(s.vertices, faces)
