@@ -360,3 +360,76 @@ def test_a_face_with_speed_at_min_norm_is_singular(two_triangles):
     res = fl.trace(mesh, X, [0], min_norm=0.5)
     assert res.stops == ["singular"] and res.faces[0].tolist() == [0]
     assert fl.trace(mesh, X, [0], min_norm=0.4999).stops == ["boundary"]
+
+
+# --------------------------------------------------------------------------- seed-1 survivors
+def _fan3():
+    r = 10.0
+    ang = 2 * np.pi * np.arange(3) / 3
+    v = np.vstack([np.stack([r * np.cos(ang), r * np.sin(ang), np.zeros(3)], 1), [0, 0, 0]])
+    mesh = covder.Mesh(v, [[0, 1, 3], [1, 2, 3], [2, 0, 3]], closed=False)
+    return mesh, np.cross([0.0, 0.0, 1.0], mesh.barycenters)
+
+
+def test_flow_lines_made_empty_have_no_seeds():
+    empty = fl.FlowLines([], [], [], [])
+    assert (len(empty), empty.stops, empty.seed_faces.shape) == (0, [], (0,))
+    assert empty.joined()[0].shape == (0, 3)
+
+
+def test_both_ways_runs_200_steps_each_way_by_default():
+    mesh, X = _fan3()  # a line circling the centre never stops
+    pts, fcs = fl.trace_both_ways(mesh, X, [0])
+    assert pts.shape == (401, 3)
+
+
+def test_sample_within_the_round_off_slack_of_both_ends():
+    mesh = _grid(4)
+    X = np.tile([1.0, 0.3, 0.0], (mesh.n_faces, 1))
+    for d in (1, -1):
+        res = fl.trace(mesh, X, (np.array([10]), np.array([[2.2, 2.3, 0.0]])), direction=d)
+        tt = res.times[0]
+        slack = 0.9e-12 * d  # accepted: within 1e-12 of the traced range
+        f, p = res.sample(0, [tt[0] - slack, tt[-1] + slack])
+        np.testing.assert_array_equal(p, res.lines[0][[0, -1]])
+        with pytest.raises(ValueError, match="outside"):
+            res.sample(0, [tt[-1] + 3 * slack])
+
+
+def test_sample_a_line_of_one_segment():
+    mesh = _grid(2)
+    X = np.tile([1.0, 0.0, 0.0], (mesh.n_faces, 1))
+    res = fl.trace(mesh, X, [0], max_steps=1)
+    assert len(res.lines[0]) == 2
+    f, p = res.sample(0, [res.times[0][-1] / 2, res.times[0][-1]])
+    np.testing.assert_array_equal(f, [0, 0])
+    np.testing.assert_allclose(p, [res.lines[0].mean(axis=0), res.lines[0][-1]], atol=1e-15)
+
+
+def test_a_vertex_passage_into_face_0():
+    # the grid's faces renumbered so that the face y = x enters at the vertex (1, 1)
+    # (the lower face of the square [1, 2]^2) is face 0
+    grid = _grid(4)
+    into = int(np.argmin(np.linalg.norm(grid.barycenters - [4 / 3, 4 / 3, 0], axis=1)))
+    perm = np.arange(grid.n_faces)
+    perm[[0, into]] = perm[[into, 0]]
+    mesh = covder.Mesh(grid.vertices, grid.faces[perm], closed=False)
+    X = np.tile([1.0, 1.0, 0.0], (mesh.n_faces, 1))
+    seed = int(np.flatnonzero(perm == 0)[0])
+    res = fl.trace(mesh, X, (np.array([seed]), np.array([[0.25, 0.25, 0.0]])))
+    assert res.stops == ["boundary"] and 0 in res.faces[0]
+    np.testing.assert_allclose(res.lines[0][-1], [4.0, 4.0, 0.0], atol=1e-12)
+
+
+def test_a_weak_field_flowing_into_a_vertex_stops_there_as_a_sink():
+    # y = x reaches the vertex (1, 1), where every face's vector points back at it:
+    # no face of the fan is entered, whatever the field's size (the entering test is
+    # relative to it)
+    mesh = _grid(4)
+    b = mesh.barycenters
+    for scale in (1.0, 1e-6):
+        X = np.where(((b[:, 0] < 1) & (b[:, 1] < 1))[:, None], 1.0, -1.0) * [1.0, 1.0, 0.0]
+        res = fl.trace(mesh, scale * X, (np.array([0]), np.array([[0.25, 0.25, 0.0]])))
+        assert res.stops == ["sink"]
+        np.testing.assert_allclose(res.lines[0], [[0.25, 0.25, 0], [0.5, 0.5, 0], [1, 1, 0]],
+                                   atol=1e-14)

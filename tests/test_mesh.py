@@ -937,3 +937,60 @@ def test_a_bow_tie_names_only_its_own_vertex_beside_an_open_fan():
     with pytest.raises(MeshError, match=r"^non-manifold vertices 3: .* \(e\.g\. vertex 3 "
                                         r"joins 2 separate fans\)"):
         Mesh(v, [[0, 1, 2], [2, 1, 3], [3, 4, 5]], closed=False)
+
+
+# --------------------------------------------------------------------------- seed-1 survivors
+# tests written from the survivors of the fresh core sample (seed 1, issue 23)
+def test_half_edge_sort_with_vertex_ids_too_large_to_pack():
+    from covder.core.mesh import _sorted_half_edges
+
+    rng = np.random.default_rng(4)
+    for n in (50, 2**31):  # packed sort, and n * n too large for key << shift: argsort
+        tail = rng.integers(0, n, 60, dtype=np.int64)
+        head = rng.integers(0, n, 60, dtype=np.int64)
+        key = np.minimum(tail, head) * n + np.maximum(tail, head)
+        order, skey = _sorted_half_edges(tail.copy(), head.copy(), n)
+        np.testing.assert_array_equal(order, np.argsort(key, kind="stable"))
+        np.testing.assert_array_equal(skey, key[order])
+
+
+def test_a_torus_component_has_genus_one():
+    mesh = shapes.disjoint_union([shapes.torus(0), shapes.icosphere(0)])
+    assert [(c.genus, c.euler_characteristic) for c in mesh.components] == [(1, 0), (0, 2)]
+
+
+def test_the_non_manifold_edge_message_gives_the_first_edge_s_vertices(ico1):
+    h = ico1.mean_edge_length
+    v, f = ico1.vertices, ico1.faces
+    tips, extra = [], []
+    for e in (7, 60):  # two fins, on two edges
+        a, b = ico1.edges[e]
+        tips.append((v[a] + v[b]) / 2 * (1 + h))  # a tip outside the sphere
+        extra.append([a, b, ico1.n_vertices + len(tips) - 1])
+    with pytest.raises(MeshError) as err:
+        Mesh(np.vstack([v, tips]), np.vstack([f, extra]))
+    msg = str(err.value)
+    first = min(tuple(sorted(ico1.edges[e])) for e in (7, 60))
+    assert msg.startswith("non-manifold edges ")
+    assert f"between vertices {first[0]} and {first[1]} is in 3 faces" in msg
+
+
+def test_load_mesh_says_after_the_repair_only_when_it_repaired(tmp_path, ico1):
+    path = tmp_path / "open.obj"
+    f = ico1.faces[:-1]
+    path.write_text("".join(f"v {x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in ico1.vertices)
+                    + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in f))
+    with pytest.raises(MeshError) as err:
+        load_mesh(path)
+    assert "the surface is open" in str(err.value) and "after the repair" not in str(err.value)
+    with pytest.raises(MeshError, match=r"\(after the repair: 42 -> 42 vertices, 79 -> 79 "
+                                        r"faces: nothing to repair\)$"):
+        load_mesh(path, repair=True)
+
+
+def test_largest_of_one_component_is_the_mesh_itself_and_says_nothing(tmp_path, ico1, caplog):
+    save_mesh(ico1, tmp_path / "one.ply")
+    with caplog.at_level(logging.WARNING, logger="covder.core.io"):
+        m = load_mesh(tmp_path / "one.ply", components="largest")
+    assert caplog.records == []
+    assert (m.n_vertices, m.n_faces) == (42, 80)

@@ -99,3 +99,43 @@ def test_the_bar_is_full_at_most_and_full_for_an_empty_loop(monkeypatch):
     empty = progress.Bar("none", total=0, width=4)
     empty.draw(0, force=True)
     assert "none [####] 100.0% " in tty.getvalue()
+
+
+# --------------------------------------------------------------------------- seed-1 survivors
+class _Clock:
+    def __init__(self, *values):
+        self.values = list(values)
+
+    def perf_counter(self):
+        return self.values.pop(0)
+
+
+def test_the_bar_redraws_at_most_every_fifth_of_a_second_by_default(monkeypatch):
+    tty = _Tty()
+    monkeypatch.setattr("sys.stderr", tty)
+    progress.enable_bars(True)
+    monkeypatch.setattr(progress, "time", _Clock(10.0, 10.1, 10.19, 10.3, 10.4))
+    bar = progress.Bar("x", total=4)  # made at t = 10
+    bar.draw(1)  # 0.1 s later: not yet
+    bar.draw(2)  # 0.19 s: not yet
+    assert tty.getvalue() == ""
+    bar.draw(3)  # 0.3 s: drawn, 28 cells wide
+    assert tty.getvalue() == "\rx [#####################.......]  75.0%    0.3 s " + " " * 40
+    bar.draw(4)  # 0.1 s after that redraw: not yet
+    assert tty.getvalue().count("\r") == 1
+
+
+def test_track_draws_the_work_done_before_each_item_and_logs_the_loop_time(monkeypatch,
+                                                                           caplog):
+    tty = _Tty()
+    monkeypatch.setattr("sys.stderr", tty)
+    progress.enable_bars(True)
+    # the bar's start, the loop's start, its three draws, its end, the closing draw
+    monkeypatch.setattr(progress, "time", _Clock(0.0, 100.0, 101.0, 102.0, 103.0,
+                                                 102.5, 104.0))
+    with caplog.at_level(logging.INFO, logger="covder.core.progress"):
+        assert list(progress.track("abc", "letters")) == ["a", "b", "c"]
+    draws = tty.getvalue().split("\r")[1:]
+    assert [d.split("] ")[1].split("%")[0].strip() for d in draws] == ["0.0", "33.3", "66.7",
+                                                                       "100.0"]
+    assert caplog.records[-1].getMessage() == "letters: done in 2.50 s"

@@ -277,3 +277,42 @@ def test_faces_that_no_repair_can_read_are_refused_with_their_shape(icosphere, f
     s = icosphere(1)
     with pytest.raises(covder.MeshError, match=match):
         repair_mesh(s.vertices, faces)
+
+
+# --------------------------------------------------------------------------- seed-1 survivors
+def test_a_single_triangle_is_repaired_as_itself():
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    v, f, report = repair_mesh(V, [[0, 1, 2]])
+    assert not report.changed and str(report).startswith("3 -> 3 vertices, 1 -> 1 faces")
+    np.testing.assert_array_equal(f, [[0, 1, 2]])
+
+
+def test_no_faces_left_says_what_was_removed():
+    flat = np.zeros((3, 3))
+    flat[1, 0] = flat[2, 0] = 1.0  # two corners coincide: welded, and the face is gone
+    with pytest.raises(covder.MeshError) as err:
+        repair_mesh(flat, [[0, 1, 2]])
+    assert str(err.value) == ("no faces are left after the repair (3 -> 0 vertices, 1 -> 0 "
+                              "faces: welded 1 coincident vertices, removed 1 zero-area faces)")
+
+
+def test_a_pymeshlab_failure_is_a_mesh_error_naming_the_filter(icosphere, monkeypatch):
+    from covder.core import repair
+
+    class Failing:
+        def __init__(self, ms):
+            self.ms = ms
+
+        def __getattr__(self, name):
+            if name == "meshing_remove_duplicate_faces":
+                def fail(**kw):
+                    raise RuntimeError("filter crashed")
+                return fail
+            return getattr(self.ms, name)
+
+    make = repair._meshset
+    monkeypatch.setattr(repair, "_meshset", lambda v, f: Failing(make(v, f)))
+    s = icosphere(1)
+    with pytest.raises(covder.MeshError, match="^the repair failed in pymeshlab's "
+                                               "meshing_remove_duplicate_faces: filter crashed$"):
+        repair_mesh(s.vertices, s.faces)
