@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import re
 from pathlib import Path
 
 import numpy as np
@@ -994,3 +995,33 @@ def test_largest_of_one_component_is_the_mesh_itself_and_says_nothing(tmp_path, 
         m = load_mesh(tmp_path / "one.ply", components="largest")
     assert caplog.records == []
     assert (m.n_vertices, m.n_faces) == (42, 80)
+
+
+# --------------------------------------------------------------------------- exploratory sample
+# (seed 102, not scored)
+def test_components_with_boundaries_have_their_genus():
+    for mesh, loops in ((shapes.disk(2), 1), (shapes.annulus(8), 2)):
+        (c,) = mesh.components
+        assert (c.genus, c.boundary_loops, c.euler_characteristic) == (0, loops, 2 - loops)
+
+
+def test_save_npz_compresses_by_default(tmp_path):
+    import zipfile
+
+    from covder.core.io import load_npz, save_npz
+
+    save_npz(tmp_path / "z.npz", x=np.zeros(1000))
+    save_npz(tmp_path / "raw.npz", compress=False, x=np.zeros(1000))
+    with zipfile.ZipFile(tmp_path / "z.npz") as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_DEFLATED}
+    with zipfile.ZipFile(tmp_path / "raw.npz") as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_STORED}
+    np.testing.assert_array_equal(load_npz(tmp_path / "z.npz")["x"], np.zeros(1000))
+
+
+def test_the_duplicate_face_message_shows_the_repeated_face(icosphere):
+    s = icosphere(1)
+    f = np.vstack([s.faces, s.faces[[7, 3]]])
+    with pytest.raises(MeshError, match=re.escape(f"face 80 has the vertices of face 7 "
+                                                  f"({s.faces[7].tolist()})")):
+        Mesh(s.vertices, f)

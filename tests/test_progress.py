@@ -131,8 +131,8 @@ def test_track_draws_the_work_done_before_each_item_and_logs_the_loop_time(monke
     monkeypatch.setattr("sys.stderr", tty)
     progress.enable_bars(True)
     # the bar's start, the loop's start, its three draws, its end, the closing draw
-    monkeypatch.setattr(progress, "time", _Clock(0.0, 100.0, 101.0, 102.0, 103.0,
-                                                 102.5, 104.0))
+    # (the draws come faster than every 0.2 s: each item's draw is forced)
+    monkeypatch.setattr(progress, "time", _Clock(0.0, 100.0, 0.01, 0.02, 0.03, 102.5, 0.04))
     with caplog.at_level(logging.INFO, logger="covder.core.progress"):
         assert list(progress.track("abc", "letters")) == ["a", "b", "c"]
     draws = tty.getvalue().split("\r")[1:]

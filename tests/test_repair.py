@@ -316,3 +316,15 @@ def test_a_pymeshlab_failure_is_a_mesh_error_naming_the_filter(icosphere, monkey
     with pytest.raises(covder.MeshError, match="^the repair failed in pymeshlab's "
                                                "meshing_remove_duplicate_faces: filter crashed$"):
         repair_mesh(s.vertices, s.faces)
+
+
+# --------------------------------------------------------------------------- exploratory sample
+# (seed 102, not scored)
+def test_the_repair_s_edge_length_is_the_mesh_s(icosphere):
+    from covder.core.repair import _mean_edge_length
+
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 2, 0]])
+    assert _mean_edge_length(V, np.array([[0, 1, 2]])) == pytest.approx((3 + np.sqrt(5)) / 3)
+    m = covder.shapes.jittered_sphere(1)
+    assert _mean_edge_length(m.vertices, m.faces) == pytest.approx(m.mean_edge_length,
+                                                                   rel=1e-14)
