@@ -536,3 +536,14 @@ def test_lines_traced_together_are_the_lines_traced_alone():
     np.testing.assert_array_equal(both.lines[1], alone.lines[0])
     np.testing.assert_array_equal(both.faces[1], alone.faces[0])
     np.testing.assert_allclose(alone.lines[0][2], [3.0, 1.0, 0.0], atol=1e-14)
+
+
+# --------------------------------------------------------------------------- seed-2 survivors
+def test_time_and_length_through_vertices_are_those_of_the_straight_path():
+    mesh = _grid(4)
+    X = np.tile([2.0, 2.0, 0.0], (mesh.n_faces, 1))  # speed 2 sqrt 2
+    res = fl.trace(mesh, X, (np.array([0]), np.array([[0.25, 0.25, 0.0]])))
+    dist = np.linalg.norm(res.lines[0] - res.lines[0][0], axis=1)
+    np.testing.assert_allclose(res.lengths[0], dist, atol=1e-12)
+    np.testing.assert_allclose(res.times[0], dist / np.sqrt(8), atol=1e-12)
+    assert res.lengths[0][-1] == pytest.approx(3.75 * np.sqrt(2), rel=1e-13)

@@ -1025,3 +1025,35 @@ def test_the_duplicate_face_message_shows_the_repeated_face(icosphere):
     with pytest.raises(MeshError, match=re.escape(f"face 80 has the vertices of face 7 "
                                                   f"({s.faces[7].tolist()})")):
         Mesh(s.vertices, f)
+
+
+# --------------------------------------------------------------------------- seed-2 survivors
+def test_mesh_takes_its_arrays_by_keyword_and_its_options_only_by_keyword():
+    v, f = _tetrahedron()
+    assert Mesh(vertices=v, faces=f).n_faces == 4
+    with pytest.raises(TypeError):
+        Mesh(v, f, False)
+
+
+def test_an_object_numpy_cannot_convert_is_a_mesh_error():
+    class Unconvertible:
+        def __array__(self, dtype=None, copy=None):
+            raise TypeError("not an array")
+
+    v, f = _tetrahedron()
+    with pytest.raises(MeshError, match="vertices and faces must be arrays .*not an array"):
+        Mesh(Unconvertible(), f)
+
+
+def test_save_mesh_makes_the_folders_it_writes_into(tmp_path, ico1):
+    path = tmp_path / "a" / "b" / "mesh.ply"
+    save_mesh(ico1, path)
+    assert load_mesh(path).n_faces == 80
+
+
+def test_largest_component_is_logged_with_its_share(tmp_path, caplog):
+    save_mesh(shapes.sphere_with_speck(1), tmp_path / "speck.ply")
+    with caplog.at_level(logging.WARNING, logger="covder.core.io"):
+        m = load_mesh(tmp_path / "speck.ply", components="largest")
+    assert m.n_faces == 80
+    assert "kept the largest of 2 components (80 of 100 faces)" in caplog.text

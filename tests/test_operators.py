@@ -481,3 +481,13 @@ def test_face_frames_follow_the_first_edge_and_turn_counter_clockwise(random_sph
                                t / np.linalg.norm(t, axis=1, keepdims=True), atol=1e-13)
     with pytest.raises(ValueError, match="zero vectors"):
         face_frames(m, 0.0 * t)
+
+
+# --------------------------------------------------------------------------- seed-2 survivors
+def test_face_gradient_is_the_cr_gradient_of_the_average_on_open_meshes():
+    # on a boundary edge the average is the one face's value (the docstring identity
+    # ∇̃ = G_CR A, on meshes with a boundary)
+    for mesh in (covder.shapes.disk(2), covder.shapes.annulus(8)):
+        G = covder.face_gradient(mesh)
+        GA = covder.crouzeix_raviart_gradient(mesh) @ covder.averaging_matrix(mesh)
+        assert abs(G - GA).max() < 1e-12

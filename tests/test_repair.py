@@ -328,3 +328,21 @@ def test_the_repair_s_edge_length_is_the_mesh_s(icosphere):
     m = covder.shapes.jittered_sphere(1)
     assert _mean_edge_length(m.vertices, m.faces) == pytest.approx(m.mean_edge_length,
                                                                    rel=1e-14)
+
+
+# --------------------------------------------------------------------------- seed-2 survivors
+def test_a_mesh_with_no_edge_length_is_not_welded():
+    # all corners at one point: the weld tolerance would be 0, so no welding is tried;
+    # the face has no area and goes
+    with pytest.raises(covder.MeshError) as err:
+        repair_mesh(np.zeros((3, 3)), [[0, 1, 2]])
+    assert str(err.value) == ("no faces are left after the repair (3 -> 0 vertices, 1 -> 0 "
+                              "faces: removed 1 zero-area faces)")
+
+
+@pytest.mark.parametrize("bad", [-1, -20, 2.0, "3"])
+def test_min_component_faces_must_be_a_non_negative_integer(icosphere, bad):
+    s = icosphere(1)
+    with pytest.raises(ValueError, match=rf"min_component_faces must be a non-negative "
+                                         rf"integer; got {bad!r}"):
+        repair_mesh(s.vertices, s.faces, min_component_faces=bad)
