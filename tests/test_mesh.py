@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import re
 from pathlib import Path
 
 import numpy as np
@@ -829,3 +830,230 @@ def test_check_mesh_and_the_tbb_path_of_lagrange(ico1):
     else:  # the wheel ships its TBB beside the package
         assert Path(_lagrange_tbb()) == Path(spec.submodule_search_locations[0],
                                              "libtbb.so.12")
+
+
+# --------------------------------------------------------------------------- fresh checks
+# direct checks of argument and mesh validation the other tests pass through (issue 23)
+def test_min_area_ratio_must_be_finite_and_non_negative(ico1):
+    for bad in (np.inf, -1e-12, np.nan, "1e-12", None):
+        with pytest.raises(MeshError, match="min_area_ratio must be a non-negative number"):
+            Mesh(ico1.vertices, ico1.faces, min_area_ratio=bad)
+    for ok in (0, 0.0, np.float32(1e-9), np.int64(0)):
+        assert Mesh(ico1.vertices, ico1.faces, min_area_ratio=ok).n_faces == 80
+
+
+def test_vertices_must_be_real_numbers():
+    v, f = _tetrahedron()
+    for bad in (v.astype(complex), v.astype(str), np.array(v, dtype=object).astype("U8")):
+        with pytest.raises(MeshError, match="vertices must be real numbers"):
+            Mesh(bad, f)
+    with pytest.raises(MeshError, match="vertices and faces must be arrays"):
+        Mesh([[0, 0, 0], [1, 0], [0, 1, 0]], [[0, 1, 2]], closed=False)
+    with pytest.raises(MeshError, match="the mesh has no faces"):
+        Mesh(v, np.zeros((0, 3), dtype=np.int64))
+
+
+@pytest.mark.parametrize("face", [[0, 0, 1], [0, 1, 1], [1, 0, 1], [2, 2, 2]])
+def test_a_face_repeating_a_vertex_is_refused_whichever_corners(face):
+    v, f = _tetrahedron()
+    f = np.vstack([f[1:], face])
+    with pytest.raises(MeshError, match="repeat a vertex|degenerate|repeated"):
+        Mesh(v, f, closed=False)
+
+
+def test_a_pillow_is_one_face_twice():
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]])
+    with pytest.raises(MeshError, match=r"duplicate faces 1: e\.g\. face 1 has the vertices "
+                                        r"of face 0"):
+        Mesh(v, [[0, 1, 2], [0, 2, 1]])
+
+
+def test_the_open_surface_message_names_the_first_boundary_edge(ico1):
+    f = ico1.faces[3:]
+    opened = Mesh(ico1.vertices[np.unique(f)], np.searchsorted(np.unique(f), f),
+                  closed=False)
+    first = opened.boundary_edges[0]
+    assert opened.boundary_edges[1] != first
+    with pytest.raises(MeshError, match=rf"e\.g\. edge {first} between vertices "
+                                        rf"{opened.edges[first, 0]} and "
+                                        rf"{opened.edges[first, 1]}\)"):
+        Mesh(opened.vertices, opened.faces)
+
+
+def test_tangency_is_relative_to_the_field_even_when_it_is_tiny(ico1):
+    # |X| ~ 1e-4 with a normal part of 1e-7: 1e-3 of |X|, above rtol = 1e-6 of |X|
+    X = 1e-4 * np.cross(ico1.face_normals, [0.0, 0.0, 1.0])
+    ico1.check_face_field(X)
+    with pytest.raises(ValueError, match="not tangent"):
+        ico1.check_face_field(X + 1e-7 * ico1.face_normals)
+
+
+def test_repr_lists_components_only_when_there_are_several(ico1):
+    assert repr(ico1) == "Mesh(n_vertices=42, n_faces=80, n_edges=120, genus=0)"
+    two = shapes.two_spheres(1)
+    assert repr(two).endswith("genus=0, components=2)")
+
+
+def test_save_mesh_writes_an_ordinary_file_with_a_dotted_name(tmp_path, ico1):
+    import os
+    import stat
+
+    path = tmp_path / "scan.v2.ply"
+    save_mesh(ico1, path)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
+    assert [p.name for p in tmp_path.iterdir()] == ["scan.v2.ply"]
+    back = load_mesh(path)
+    np.testing.assert_allclose(back.vertices, ico1.vertices)
+
+
+def test_three_components_each_get_their_own_faces(icosphere):
+    parts = [(icosphere(1), 0.0), (icosphere(0), 5.0), (icosphere(0), -5.0)]
+    v = np.vstack([m.vertices + [x, 0, 0] for m, x in parts])
+    offs = np.cumsum([0] + [m.n_vertices for m, _ in parts])
+    f = np.vstack([m.faces + o for (m, _), o in zip(parts, offs[:-1], strict=True)])
+    mesh = Mesh(v, f)
+    comps = mesh.components
+    assert [c.n_faces for c in comps] == [80, 20, 20]
+    for i, c in enumerate(comps):
+        np.testing.assert_array_equal(c.faces, np.flatnonzero(mesh.face_components == i))
+        assert type(c.genus) is int and c.genus == 0
+    np.testing.assert_array_equal(comps[1].faces, np.arange(80, 100))
+    np.testing.assert_array_equal(comps[2].faces, np.arange(100, 120))
+
+
+def test_load_npz_never_unpickles(tmp_path):
+    from covder.core.io import load_npz
+
+    np.savez(tmp_path / "obj.npz", x=np.array([{"a": 1}], dtype=object))
+    with pytest.raises(ValueError, match="allow_pickle"):
+        load_npz(tmp_path / "obj.npz")
+
+
+def test_a_bow_tie_names_only_its_own_vertex_beside_an_open_fan():
+    # vertex 3 joins two fans; vertex 1's fan (faces 0 and 1) is a path ending at the
+    # first half-edge, which the fan count must still see as one fan
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [2, 1, 0], [1, 2, 0.0]])
+    with pytest.raises(MeshError, match=r"^non-manifold vertices 3: .* \(e\.g\. vertex 3 "
+                                        r"joins 2 separate fans\)"):
+        Mesh(v, [[0, 1, 2], [2, 1, 3], [3, 4, 5]], closed=False)
+
+
+# --------------------------------------------------------------------------- seed-1 survivors
+# tests written from the survivors of the fresh core sample (seed 1, issue 23)
+def test_half_edge_sort_with_vertex_ids_too_large_to_pack():
+    from covder.core.mesh import _sorted_half_edges
+
+    rng = np.random.default_rng(4)
+    for n in (50, 2**31):  # packed sort, and n * n too large for key << shift: argsort
+        tail = rng.integers(0, n, 60, dtype=np.int64)
+        head = rng.integers(0, n, 60, dtype=np.int64)
+        key = np.minimum(tail, head) * n + np.maximum(tail, head)
+        order, skey = _sorted_half_edges(tail.copy(), head.copy(), n)
+        np.testing.assert_array_equal(order, np.argsort(key, kind="stable"))
+        np.testing.assert_array_equal(skey, key[order])
+
+
+def test_a_torus_component_has_genus_one():
+    mesh = shapes.disjoint_union([shapes.torus(0), shapes.icosphere(0)])
+    assert [(c.genus, c.euler_characteristic) for c in mesh.components] == [(1, 0), (0, 2)]
+
+
+def test_the_non_manifold_edge_message_gives_the_first_edge_s_vertices(ico1):
+    h = ico1.mean_edge_length
+    v, f = ico1.vertices, ico1.faces
+    tips, extra = [], []
+    for e in (7, 60):  # two fins, on two edges
+        a, b = ico1.edges[e]
+        tips.append((v[a] + v[b]) / 2 * (1 + h))  # a tip outside the sphere
+        extra.append([a, b, ico1.n_vertices + len(tips) - 1])
+    with pytest.raises(MeshError) as err:
+        Mesh(np.vstack([v, tips]), np.vstack([f, extra]))
+    msg = str(err.value)
+    first = min(tuple(sorted(ico1.edges[e])) for e in (7, 60))
+    assert msg.startswith("non-manifold edges ")
+    assert f"between vertices {first[0]} and {first[1]} is in 3 faces" in msg
+
+
+def test_load_mesh_says_after_the_repair_only_when_it_repaired(tmp_path, ico1):
+    path = tmp_path / "open.obj"
+    f = ico1.faces[:-1]
+    path.write_text("".join(f"v {x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in ico1.vertices)
+                    + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in f))
+    with pytest.raises(MeshError) as err:
+        load_mesh(path)
+    assert "the surface is open" in str(err.value) and "after the repair" not in str(err.value)
+    with pytest.raises(MeshError, match=r"\(after the repair: 42 -> 42 vertices, 79 -> 79 "
+                                        r"faces: nothing to repair\)$"):
+        load_mesh(path, repair=True)
+
+
+def test_largest_of_one_component_is_the_mesh_itself_and_says_nothing(tmp_path, ico1, caplog):
+    save_mesh(ico1, tmp_path / "one.ply")
+    with caplog.at_level(logging.WARNING, logger="covder.core.io"):
+        m = load_mesh(tmp_path / "one.ply", components="largest")
+    assert caplog.records == []
+    assert (m.n_vertices, m.n_faces) == (42, 80)
+
+
+# --------------------------------------------------------------------------- exploratory sample
+# (seed 102, not scored)
+def test_components_with_boundaries_have_their_genus():
+    for mesh, loops in ((shapes.disk(2), 1), (shapes.annulus(8), 2)):
+        (c,) = mesh.components
+        assert (c.genus, c.boundary_loops, c.euler_characteristic) == (0, loops, 2 - loops)
+
+
+def test_save_npz_compresses_by_default(tmp_path):
+    import zipfile
+
+    from covder.core.io import load_npz, save_npz
+
+    save_npz(tmp_path / "z.npz", x=np.zeros(1000))
+    save_npz(tmp_path / "raw.npz", compress=False, x=np.zeros(1000))
+    with zipfile.ZipFile(tmp_path / "z.npz") as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_DEFLATED}
+    with zipfile.ZipFile(tmp_path / "raw.npz") as z:
+        assert {i.compress_type for i in z.infolist()} == {zipfile.ZIP_STORED}
+    np.testing.assert_array_equal(load_npz(tmp_path / "z.npz")["x"], np.zeros(1000))
+
+
+def test_the_duplicate_face_message_shows_the_repeated_face(icosphere):
+    s = icosphere(1)
+    f = np.vstack([s.faces, s.faces[[7, 3]]])
+    with pytest.raises(MeshError, match=re.escape(f"face 80 has the vertices of face 7 "
+                                                  f"({s.faces[7].tolist()})")):
+        Mesh(s.vertices, f)
+
+
+# --------------------------------------------------------------------------- seed-2 survivors
+def test_mesh_takes_its_arrays_by_keyword_and_its_options_only_by_keyword():
+    v, f = _tetrahedron()
+    assert Mesh(vertices=v, faces=f).n_faces == 4
+    with pytest.raises(TypeError):
+        Mesh(v, f, False)
+
+
+def test_an_object_numpy_cannot_convert_is_a_mesh_error():
+    class Unconvertible:
+        def __array__(self, dtype=None, copy=None):
+            raise TypeError("not an array")
+
+    v, f = _tetrahedron()
+    with pytest.raises(MeshError, match="vertices and faces must be arrays .*not an array"):
+        Mesh(Unconvertible(), f)
+
+
+def test_save_mesh_makes_the_folders_it_writes_into(tmp_path, ico1):
+    path = tmp_path / "a" / "b" / "mesh.ply"
+    save_mesh(ico1, path)
+    assert load_mesh(path).n_faces == 80
+
+
+def test_largest_component_is_logged_with_its_share(tmp_path, caplog):
+    save_mesh(shapes.sphere_with_speck(1), tmp_path / "speck.ply")
+    with caplog.at_level(logging.WARNING, logger="covder.core.io"):
+        m = load_mesh(tmp_path / "speck.ply", components="largest")
+    assert m.n_faces == 80
+    assert "kept the largest of 2 components (80 of 100 faces)" in caplog.text

@@ -228,3 +228,121 @@ def test_tiny_faces_are_measured_against_the_squared_mean_edge_length(icosphere)
         v, f = defects.with_sliver(s, factor * 1e-12 * h2 / area)
         _, _, report = repair_mesh(v, f, weld_tolerance=0.0)
         assert report.counts["zero_area_faces"] == dropped, factor
+
+
+# --------------------------------------------------------------------------- fresh checks
+def test_a_fin_larger_than_the_surface_faces_is_the_face_removed(icosphere):
+    # pymeshlab's own filter keeps the two largest faces of a non-manifold edge: a tall
+    # fin would stay and a face of the sphere go; the dangling-face pass removes the fin
+    s = icosphere(2)
+    V, F = defects.with_fin(s, edge=5, height=3.0)
+    v, f, report = repair_mesh(V, F)
+    assert report.counts["non_manifold_edge_faces"] == 1
+    _same_surface(covder.Mesh(v, f), s)
+
+
+def test_an_open_fan_has_no_dangling_face():
+    # three triangles around vertex 0: corners of one face and of three, but every edge
+    # in at most two faces, so nothing is non-manifold and nothing is removed
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [-1, 1, 0]])
+    F = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4]])
+    v, f, report = repair_mesh(V, F)
+    assert not report.changed
+    np.testing.assert_array_equal(f, F)
+
+
+def test_a_split_bow_tie_keeps_both_copies_of_the_vertex_in_place():
+    V, F = defects.bow_tie(1)
+    v, f, report = repair_mesh(V, F)
+    assert report.counts["split_vertices"] == 1
+    # every repaired vertex is an input vertex, and the split one appears twice
+    pts, counts = np.unique(v, axis=0, return_counts=True)
+    np.testing.assert_array_equal(pts, np.unique(V, axis=0))
+    assert sorted(counts.tolist())[-2:] == [1, 2]
+
+
+def test_the_report_reads_before_and_after(icosphere):
+    s = icosphere(2)
+    v, f, report = repair_mesh(*defects.with_duplicate_faces(s, 3))
+    assert str(report) == (f"{s.n_vertices} -> {s.n_vertices} vertices, 323 -> 320 faces: "
+                           f"removed 3 duplicate faces")
+
+
+@pytest.mark.parametrize("faces, match", [
+    (np.array([0, 1, 2]), r"faces must have shape \(m, 3\)"),
+    (np.array([[0, 1, 2, 3], [0, 0, 1, 2]]), r"got \(2, 4\)"),
+    (np.zeros((0, 3), dtype=np.int64), "no faces"),
+])
+def test_faces_that_no_repair_can_read_are_refused_with_their_shape(icosphere, faces, match):
+    s = icosphere(1)
+    with pytest.raises(covder.MeshError, match=match):
+        repair_mesh(s.vertices, faces)
+
+
+# --------------------------------------------------------------------------- seed-1 survivors
+def test_a_single_triangle_is_repaired_as_itself():
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    v, f, report = repair_mesh(V, [[0, 1, 2]])
+    assert not report.changed and str(report).startswith("3 -> 3 vertices, 1 -> 1 faces")
+    np.testing.assert_array_equal(f, [[0, 1, 2]])
+
+
+def test_no_faces_left_says_what_was_removed():
+    flat = np.zeros((3, 3))
+    flat[1, 0] = flat[2, 0] = 1.0  # two corners coincide: welded, and the face is gone
+    with pytest.raises(covder.MeshError) as err:
+        repair_mesh(flat, [[0, 1, 2]])
+    assert str(err.value) == ("no faces are left after the repair (3 -> 0 vertices, 1 -> 0 "
+                              "faces: welded 1 coincident vertices, removed 1 zero-area faces)")
+
+
+def test_a_pymeshlab_failure_is_a_mesh_error_naming_the_filter(icosphere, monkeypatch):
+    from covder.core import repair
+
+    class Failing:
+        def __init__(self, ms):
+            self.ms = ms
+
+        def __getattr__(self, name):
+            if name == "meshing_remove_duplicate_faces":
+                def fail(**kw):
+                    raise RuntimeError("filter crashed")
+                return fail
+            return getattr(self.ms, name)
+
+    make = repair._meshset
+    monkeypatch.setattr(repair, "_meshset", lambda v, f: Failing(make(v, f)))
+    s = icosphere(1)
+    with pytest.raises(covder.MeshError, match="^the repair failed in pymeshlab's "
+                                               "meshing_remove_duplicate_faces: filter crashed$"):
+        repair_mesh(s.vertices, s.faces)
+
+
+# --------------------------------------------------------------------------- exploratory sample
+# (seed 102, not scored)
+def test_the_repair_s_edge_length_is_the_mesh_s(icosphere):
+    from covder.core.repair import _mean_edge_length
+
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 2, 0]])
+    assert _mean_edge_length(V, np.array([[0, 1, 2]])) == pytest.approx((3 + np.sqrt(5)) / 3)
+    m = covder.shapes.jittered_sphere(1)
+    assert _mean_edge_length(m.vertices, m.faces) == pytest.approx(m.mean_edge_length,
+                                                                   rel=1e-14)
+
+
+# --------------------------------------------------------------------------- seed-2 survivors
+def test_a_mesh_with_no_edge_length_is_not_welded():
+    # all corners at one point: the weld tolerance would be 0, so no welding is tried;
+    # the face has no area and goes
+    with pytest.raises(covder.MeshError) as err:
+        repair_mesh(np.zeros((3, 3)), [[0, 1, 2]])
+    assert str(err.value) == ("no faces are left after the repair (3 -> 0 vertices, 1 -> 0 "
+                              "faces: removed 1 zero-area faces)")
+
+
+@pytest.mark.parametrize("bad", [-1, -20, 2.0, "3"])
+def test_min_component_faces_must_be_a_non_negative_integer(icosphere, bad):
+    s = icosphere(1)
+    with pytest.raises(ValueError, match=rf"min_component_faces must be a non-negative "
+                                         rf"integer; got {bad!r}"):
+        repair_mesh(s.vertices, s.faces, min_component_faces=bad)
