@@ -144,3 +144,20 @@ def test_the_vector_models_eigensolve_is_both_pencils_solved_together():
     ambient = 8.0 * size * (3 * F + mesh.n_edges)  # fields and 1-forms, the most it holds
     assert eig > memory.VECTOR_BASE + memory.VECTOR_PEAK_PER_HELD * ambient
     assert memory.vector_basis_bytes(mesh, size, "hodge") == pytest.approx(eig, rel=1e-12)
+
+
+@pytest.mark.parametrize("construction, per_field", [("hodge", 3 * 100 + 150),
+                                                     ("p1", 3 * 100)])
+def test_the_default_storage_is_ambient_up_to_four_gib_of_fields_and_forms(construction,
+                                                                           per_field):
+    from types import SimpleNamespace
+
+    # a mesh of 100 faces and 150 edges: 8 (3F + E) bytes a Hodge field, 8 (3F) a P1 one
+    mesh = SimpleNamespace(n_faces=100, n_edges=150, n_vertices=52)
+    fits = int(4 * 2**30 // (8 * per_field))  # the most fields whose arrays fit 4 GiB
+    assert memory.ambient_bytes(mesh, fits, construction) == 8.0 * per_field * fits
+    assert memory.vector_storage(mesh, fits, construction) == "ambient"
+    assert memory.vector_storage(mesh, fits + 1, construction) == "frames"
+    assert memory.vector_storage(mesh, fits + 1, construction, ambient_budget=np.inf) == (
+        "ambient")
+    assert memory.vector_storage(mesh, 1, construction, ambient_budget=0) == "frames"
