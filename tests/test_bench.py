@@ -117,8 +117,10 @@ def test_scale_table():
     assert np.allclose(df["peak_over_returned"], df["peak_mb"] / df["returned_mb"])
     parts = df[["plan_s", "slices_s", "rayleigh_ritz_s"]]
     # the parts come from the eigensolver's log line, rounded to 0.01 s (± 0.005 each, up
-    # to two eigensolves of three parts): at 1,280 faces a sum of 0.06 against 0.0576 s
-    assert (parts > 0).all().all() and (parts.sum(axis=1) <= df["seconds"] + 0.03).all()
+    # to two eigensolves of three parts): at 1,280 faces a sum of 0.06 against 0.0576 s;
+    # a Rayleigh-Ritz step under 5 ms (a quiet machine: 4 ms measured) is logged as 0.00
+    assert (parts >= 0).all().all() and (parts["slices_s"] > 0).all()
+    assert (parts.sum(axis=1) <= df["seconds"] + 0.03).all()
     assert not df["spilled"].any()  # 1,280 faces fit the workspace budget
     from covder.reduced.eigensolver import memory
     from covder.tools.bench.scale import icosphere_sizes
