@@ -44,16 +44,23 @@ MESHES = {
 CASES = [("icosphere", "auto"), ("icosphere", "p1"), ("jittered", "auto"),
          ("jittered", "hodge"), ("flipped", "auto"), ("uv", "auto"), ("graded", "auto"),
          ("graded", "p1"), ("hemisphere", "auto"), ("two_spheres", "auto"),
-         ("jittered_speck", "auto")]
+         ("jittered_speck", "auto"),
+         # the fields held in face frames (what a basis too large for 4 GiB does)
+         ("icosphere", "auto+frames"), ("jittered", "auto+frames"),
+         ("jittered", "hodge+frames"), ("hemisphere", "auto+frames")]
 RTOL = 1e-12
 
 
 @functools.cache
 def _basis(mesh_name: str, construction: str) -> covder.VectorBasis:
     mesh = MESHES[mesh_name]()
-    if construction == "auto":
-        return covder.VectorBasis(mesh, 60)  # every option at its default
-    return covder.VectorBasis(mesh, 60, construction=construction)
+    construction, _, storage = construction.partition("+")
+    kw = {"ambient_budget": 0} if storage == "frames" else {}
+    if construction != "auto":
+        kw["construction"] = construction
+    basis = covder.VectorBasis(mesh, 60, **kw)  # every other option at its default
+    assert basis.storage == (storage or "ambient")
+    return basis
 
 
 def _rel(a, b) -> float:
@@ -65,7 +72,8 @@ def test_bracket_identities_to_round_off(mesh_name, construction):
     basis = _basis(mesh_name, construction)
     mesh, sb = basis.mesh, basis.scalar
     p1 = ("jittered", "flipped", "uv", "hemisphere", "jittered_speck")
-    assert basis.construction == ("p1" if mesh_name in p1 else "hodge") or construction != "auto"
+    assert basis.construction == ("p1" if mesh_name in p1 else "hodge") or (
+        not construction.startswith("auto"))
     rng = np.random.default_rng(0)
     a, b = rng.standard_normal((2, basis.size))
     U, V = basis.field(a), basis.field(b)
