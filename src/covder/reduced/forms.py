@@ -413,13 +413,19 @@ def whitney_gram(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
     """
     Ct = _sharp_coefficients(mesh)
     formsT = np.ascontiguousarray(forms)
+    return _face_gram(mesh, formsT.shape[1],
+                      lambda f: _sharp_chunk(Ct, mesh.face_edges, formsT, f))
+
+
+def _face_gram(mesh: Mesh, k: int, chunk: Callable[[slice], NDArray]) -> NDArray:
+    """``Σ_f area_f A_fᵀ A_f`` (k, k), symmetrised, of the (c, d, k) arrays ``chunk(f)``
+    gives on each face chunk f (d components of k fields), by :func:`_two_halves`."""
     sq = np.sqrt(mesh.face_areas)
-    k = formsT.shape[1]
 
     def part(fs: list[slice]) -> NDArray:
         G = np.zeros((k, k))
         for f in fs:
-            A = _sharp_chunk(Ct, mesh.face_edges, formsT, f)
+            A = chunk(f)
             A *= sq[f, None, None]
             A = A.reshape(-1, k)
             G += A.T @ A
@@ -522,7 +528,6 @@ def hodge_frame_fields(
     d1c, d1v = _two_per_row(dec.d1(mesh).T.tocsr())
     d1v = d1v / dec.star1(mesh, dual).diagonal()[:, None]
     faces, face_edges = mesh.faces, mesh.face_edges
-    sq = np.sqrt(mesh.face_areas)
 
     def chunk(f: slice) -> NDArray:
         """(c, 2, k) the frame coefficients of the forms' sharps on faces f, in the
@@ -549,17 +554,7 @@ def hodge_frame_fields(
             np.matmul(W, harmonic[e], out=B[:, :, ne + nc:])
         return B
 
-    def gram(fs: list[slice]) -> NDArray:
-        G = np.zeros((k, k))
-        for f in fs:
-            A = chunk(f)
-            A *= sq[f, None, None]
-            A = A.reshape(-1, k)
-            G += A.T @ A
-        return G
-
-    G = sum(_two_halves(mesh, gram))
-    G = 0.5 * (G + G.T)[np.ix_(inverse, inverse)]
+    G = _face_gram(mesh, k, chunk)[np.ix_(inverse, inverse)]
     L = np.linalg.cholesky(G)
     # L⁻¹ as a product (a GEMM, faster than a triangular solve on this machine), its
     # columns in the concatenated order of the chunks' coefficients

@@ -281,7 +281,7 @@ def nabla_u_matrix(basis: VectorBasis, U: NDArray[np.float64]) -> NDArray[np.flo
     if basis.scalar is None:
         D = directional_derivative(mesh, U)
         a = mesh.face_areas[:, None]
-        C = sum((basis.component(c) * a.T) @ (D @ basis.component(c).T) for c in range(3))
+        C = sum((P * a.T) @ (D @ P.T) for P in map(basis.component, range(3)))
     else:
         Dhat = reduced_directional_matrix(basis.scalar, U)
         Cc = basis.component_coefficients()
