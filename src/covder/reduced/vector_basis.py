@@ -291,8 +291,11 @@ class VectorBasis:
         """
         if self.storage == "ambient":
             return self._fields[:, :, c]
+        return self._frame_component(self.frame_fields, c)
+
+    def _frame_component(self, P: NDArray[np.float64], c: int) -> NDArray[np.float64]:
+        # (j, m): ambient component c of the frame coefficients P (j, m, 2)
         E = self.face_frames
-        P = self.frame_fields
         return P[:, :, 0] * E[:, 0, c] + P[:, :, 1] * E[:, 1, c]
 
     def pointwise_dot(self, W: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -794,11 +797,10 @@ class VectorBasis:
                 )
                 return self._component_coeffs
             C = np.empty((3, sb.size, self.size))
-            E = self.face_frames
             for i in range(0, self.size, _FIELD_BLOCK):  # field blocks: no (size, m) copy
                 P = self.frame_fields[i:i + _FIELD_BLOCK]
                 for c in range(3):
-                    comp = P[:, :, 0] * E[:, 0, c] + P[:, :, 1] * E[:, 1, c]
+                    comp = self._frame_component(P, c)
                     C[c, :, i:i + _FIELD_BLOCK] = sb.functions.T @ (a[:, None] * comp.T)
             self._component_coeffs = C
         return self._component_coeffs
