@@ -90,6 +90,23 @@ def _self_peak_kib() -> int:
     return hwm if hwm is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
+def process_peak_mib() -> float:
+    """This process's resident-set high-water mark (``VmHWM``, else ``ru_maxrss``), MiB:
+    everything it holds included, since it started or :func:`measure` last reset it.
+
+    Returns
+    -------
+    float
+        MiB.
+
+    Examples
+    --------
+    >>> process_peak_mib() > 0
+    True
+    """
+    return _self_peak_kib() / 1024.0
+
+
 def measure(fn: Callable[[], Any], *, keep: bool = False, repeat: bool = True) -> Measurement:
     """Time ``fn()`` and record its peak memory above the current resident set.
 

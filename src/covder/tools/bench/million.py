@@ -59,7 +59,7 @@ from collections.abc import Callable, Iterable
 import numpy as np
 import pandas as pd
 
-from covder.core.resources import measure
+from covder.core.resources import measure, process_peak_mib
 from covder.reduced.basis import resolve_construction
 from covder.reduced.eigensolver.memory import (
     available_bytes,
@@ -84,18 +84,6 @@ COLUMNS = ["stage", "call", "level", "faces", "seconds", "cpu_s", "peak_mb",
            "process_peak_mb", "check", "value", "reference", "bar_seconds", "bar_peak_mb",
            "within_bars", "loadavg"]
 _GIB = 1024.0**3
-
-
-def _high_water_mb() -> float:
-    """This process's RSS high-water mark (``VmHWM``), MiB; NaN where /proc has none."""
-    try:
-        with open("/proc/self/status") as fh:
-            for line in fh:
-                if line.startswith("VmHWM:"):
-                    return int(line.split()[1]) / 1024.0
-    except OSError:
-        pass
-    return NAN
 
 
 def _cpu_seconds() -> float:
@@ -148,7 +136,7 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
         rows.append({"stage": name, "call": call, "level": level,
                      "faces": state.get("faces", NAN), "seconds": m.seconds,
                      "cpu_s": _cpu_seconds() - cpu0, "peak_mb": m.peak_mb,
-                     "process_peak_mb": _high_water_mb(), "loadavg": loadavg()})
+                     "process_peak_mb": process_peak_mib(), "loadavg": loadavg()})
         progress(f"million {name}", level, m)
         return m.result
 
