@@ -163,6 +163,77 @@ def p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,
     return out
 
 
+def p1_frame_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,
+                    lam: NDArray, harmonic: NDArray, frames: NDArray[np.float64]
+                    ) -> NDArray[np.float64]:
+    """The P1 fields of :func:`p1_fields` in each face's tangent frame, face chunk by
+    face chunk: neither the (3m, u) gradients nor the (k, m, 3) ambient fields are
+    formed.
+
+    On a face ``∇φ = Σ_i φ_i ∇b_i`` over its corners i, so its frame coordinates are
+    ``(a, b) = Σ_i φ_i (⟨∇b_i, e_1⟩, ⟨∇b_i, e_2⟩)``; in the right-handed frame
+    ``(e_1, e_2 = n × e_1, n)`` the co-exact ``J∇φ = n × ∇φ = a e_2 - b e_1`` is
+    ``(-b, a)``. The few harmonic fields are projected on the frames as they are.
+    The chunks are formed on the two fixed halves of the faces in two threads.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The surface (m faces).
+    potentials, index, kinds, lam, harmonic
+        As for :func:`p1_fields`.
+    frames : (m, 2, 3) float64
+        Orthonormal face frames ``(e_1, e_2 = n × e_1)``
+        (:func:`covder.core.operators.face_frames`).
+
+    Returns
+    -------
+    (k, m, 2) float64
+        ``P[i, f, a] = ⟨Ψ_i, e_a⟩`` on face f, Ψ the fields of :func:`p1_fields`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import scipy.linalg as sla
+    >>> import covder
+    >>> from covder.core import dec
+    >>> from covder.core.operators import face_frames
+    >>> from covder.reduced.forms import COEXACT, EXACT, p1_fields, p1_frame_fields
+    >>> mesh = covder.shapes.icosphere(1)
+    >>> K, M = dec.p1_pencil(mesh)
+    >>> w, X = sla.eigh(K.toarray(), M.toarray(), subset_by_index=[1, 3])
+    >>> kinds = np.array([EXACT, COEXACT, EXACT, COEXACT])
+    >>> args = (mesh, X, np.r_[0, 0, 2, 1], kinds, w[[0, 0, 2, 1]], np.zeros((0, 80, 3)))
+    >>> E = face_frames(mesh)
+    >>> P = p1_frame_fields(*args, E)
+    >>> P.shape, bool(np.allclose(np.einsum("kfa,fac->kfc", P, E), p1_fields(*args)))
+    ((4, 80, 2), True)
+    """
+    k = kinds.size
+    out = np.empty((k, mesh.n_faces, 2))
+    ex, co = np.flatnonzero(kinds == EXACT), np.flatnonzero(kinds == COEXACT)
+    ha = np.flatnonzero(kinds == HARMONIC)
+    s_ex, s_co = np.sqrt(lam[ex])[:, None], np.sqrt(lam[co])[:, None]
+    i_ex, i_co = index[ex], index[co]
+    grads = dec.barycentric_gradients(mesh)  # (m, corner, component)
+    faces = mesh.faces
+    if ha.size:
+        out[ha] = np.einsum("hfc,fac->hfa", harmonic[index[ha]], frames)
+
+    def fields(fs: list[slice]) -> None:
+        for f in fs:
+            W = np.matmul(frames[f], grads[f].transpose(0, 2, 1))  # (c, 2 dirs, 3 corners)
+            # (u, c, 2): the frame coordinates of the potentials' gradients
+            A = np.matmul(W, potentials[faces[f]]).transpose(2, 0, 1)
+            out[ex, f] = A[i_ex] / s_ex[:, :, None]
+            out[co, f, 0] = -A[i_co, :, 1] / s_co
+            out[co, f, 1] = A[i_co, :, 0] / s_co
+
+    if potentials.shape[1]:
+        _two_halves(mesh, fields)
+    return out
+
+
 def stiffness_orthogonal(mesh: Mesh, X: NDArray[np.float64], w: NDArray[np.float64]
                          ) -> NDArray[np.float64]:
     """X re-combined so that ``Xᵀ K X = diag(w)`` to round-off.

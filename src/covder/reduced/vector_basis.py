@@ -28,6 +28,7 @@ from covder.reduced.forms import (
     harmonic_forms,
     hodge_frame_fields,
     p1_fields,
+    p1_frame_fields,
     p1_harmonic_fields,
     p1_order,
     sharp_fields,
@@ -534,11 +535,23 @@ class VectorBasis:
                     else np.zeros((0, mesh.n_faces, 3)))
         kinds, lam, index = kinds[order], lam[order], index[order]
         potentials, index = used_potentials(X, index, kinds)
-        fields = p1_fields(mesh, potentials, index, kinds, lam, harmonic)
+        del X  # the eigenvectors the fields do not use
+        out = {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
+               "potential_index": index, "harmonic": harmonic,
+               **self._p1_fields(potentials, index, kinds, lam, harmonic)}
         log.info("VectorBasis(%d, p1) on %d faces: %.2f s", nd, mesh.n_faces,
                  time.perf_counter() - t0)
-        return {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
-                "potential_index": index, "harmonic": harmonic, "fields": fields}
+        return out
+
+    def _p1_fields(self, potentials: NDArray, index: NDArray, kinds: NDArray,
+                   lam: NDArray, harmonic: NDArray) -> dict:
+        """The P1 fields as :attr:`storage` keeps them: ``{"fields": (size, m, 3)}``
+        ambient, else ``{"frame_fields": (size, m, 2)}`` formed face chunk by face
+        chunk without the ambient array (:func:`covder.reduced.forms.p1_frame_fields`)."""
+        if self.storage == "frames":
+            return {"frame_fields": p1_frame_fields(self.mesh, potentials, index, kinds, lam,
+                                                    harmonic, self.face_frames)}
+        return {"fields": p1_fields(self.mesh, potentials, index, kinds, lam, harmonic)}
 
     def _compute_p1_open(self) -> dict:
         """The P1 fields of an open surface with ``self.boundary`` (basis docstring,
@@ -592,11 +605,13 @@ class VectorBasis:
         harmonic = boundary_harmonic_fields(mesh, rotated=self.boundary == "tangential")
         kinds, lam, index = kinds[order], lam[order], index[order]
         potentials, index = used_potentials(X, index, kinds)
-        fields = p1_fields(mesh, potentials, index, kinds, lam, harmonic)
+        del X, Xe, Xc, pairs
+        out = {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
+               "potential_index": index, "harmonic": harmonic,
+               **self._p1_fields(potentials, index, kinds, lam, harmonic)}
         log.info("VectorBasis(%d, p1, %s) on %d faces (open, %d loops): %.2f s", nd,
                  self.boundary, mesh.n_faces, nh + 1, time.perf_counter() - t0)
-        return {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
-                "potential_index": index, "harmonic": harmonic, "fields": fields}
+        return out
 
     def _state(self, size: int) -> dict:
         """The data of the leading ``size`` fields, as ``_data`` and ``save`` take it."""
