@@ -75,10 +75,13 @@ def p1_order(n_harmonic: int, w_exact: NDArray, w_coexact: NDArray, coexact_offs
     return lam, kinds, index, key, np.lexsort((kinds, key))[:size]
 
 
-def used_potentials(X: NDArray, index: NDArray, kinds: NDArray) -> tuple[NDArray, NDArray]:
+def used_potentials(X: NDArray, index: NDArray, kinds: NDArray, view: bool = False
+                    ) -> tuple[NDArray, NDArray]:
     """The potential columns the fields use, and their index renumbered into them.
 
-    Harmonic fields keep their own index.
+    Harmonic fields keep their own index. With ``view`` a contiguous run of columns
+    is returned as a view of X (no copy: a P1 basis reusing a scalar basis's
+    eigenvectors shares them).
 
     Parameters
     ----------
@@ -88,6 +91,8 @@ def used_potentials(X: NDArray, index: NDArray, kinds: NDArray) -> tuple[NDArray
         The fields' potential columns (or harmonic index).
     kinds : (k,) int
         Their kinds.
+    view : bool, default False
+        Return a view of X where the columns used are a contiguous run.
 
     Returns
     -------
@@ -108,7 +113,9 @@ def used_potentials(X: NDArray, index: NDArray, kinds: NDArray) -> tuple[NDArray
     used = np.unique(index[kinds != HARMONIC])
     remap = np.full(X.shape[1], -1)
     remap[used] = np.arange(used.size)
-    return X[:, used], np.where(kinds == HARMONIC, index, remap[index])
+    run = view and used.size and used[-1] - used[0] + 1 == used.size
+    P = X[:, used[0]:used[-1] + 1] if run else X[:, used]
+    return P, np.where(kinds == HARMONIC, index, remap[index])
 
 
 def p1_fields(mesh: Mesh, potentials: NDArray, index: NDArray, kinds: NDArray,

@@ -534,8 +534,10 @@ class VectorBasis:
         harmonic = (p1_harmonic_fields(mesh, self.dual, g2, self.solver) if g2
                     else np.zeros((0, mesh.n_faces, 3)))
         kinds, lam, index = kinds[order], lam[order], index[order]
-        potentials, index = used_potentials(X, index, kinds)
-        del X  # the eigenvectors the fields do not use
+        # in frames the potentials are a view of the eigenvectors where they can be
+        # (of the scalar basis's, when reused: no copy)
+        potentials, index = used_potentials(X, index, kinds, view=self.storage == "frames")
+        del X
         out = {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
                "potential_index": index, "harmonic": harmonic,
                **self._p1_fields(potentials, index, kinds, lam, harmonic)}
@@ -604,7 +606,7 @@ class VectorBasis:
         X = np.hstack([stiffness_orthogonal(mesh, Xe, we), stiffness_orthogonal(mesh, Xc, wc)])
         harmonic = boundary_harmonic_fields(mesh, rotated=self.boundary == "tangential")
         kinds, lam, index = kinds[order], lam[order], index[order]
-        potentials, index = used_potentials(X, index, kinds)
+        potentials, index = used_potentials(X, index, kinds, view=self.storage == "frames")
         del X, Xe, Xc, pairs
         out = {"eigenvalues": lam, "kinds": kinds, "potentials": potentials,
                "potential_index": index, "harmonic": harmonic,

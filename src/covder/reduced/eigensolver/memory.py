@@ -20,7 +20,8 @@ import math
 import os
 
 __all__ = ["FILL", "SOLVER_BASE", "IN_MEMORY_PER_RESULT", "SPILLED_PER_RESULT",
-           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "AMBIENT_STORAGE_BYTES",
+           "VECTOR_BASE", "VECTOR_PEAK_PER_HELD", "P1_PEAK_PER_HELD", "P1_FRAMES_PER_PAIR",
+           "AMBIENT_STORAGE_BYTES",
            "BasisMemoryError", "available_bytes", "eigensolve_bytes",
            "scalar_basis_bytes", "vector_basis_bytes", "vector_storage", "ambient_bytes",
            "largest_size", "check_memory"]
@@ -48,6 +49,13 @@ VECTOR_PEAK_PER_HELD = 1.29
 #: orthonormalised copies are all field-sized (fitted to VectorBasis(300) on the
 #: jittered spheres of levels 5-6: 3.27 and 3.17 times its fields)
 P1_PEAK_PER_HELD = 3.2
+#: a P1 VectorBasis in frames forms its (N, F, 2) coefficients face chunk by face
+#: chunk (:func:`covder.reduced.forms.p1_frame_fields`); beside them it holds the
+#: potentials (a view of the P1 eigenvectors, one vertex vector a pair) and what
+#: the eigensolve leaves in the process: this many vertex vectors a pair in all
+#: (measured on the jittered spheres of levels 5-7: 2.4-3.1 after the coefficients
+#: and a fixed SOLVER_BASE)
+P1_FRAMES_PER_PAIR = 3.0
 #: a VectorBasis holds its fields in each face's tangent frame (N × F × 2, no
 #: 1-forms) where its ambient arrays (fields N × F × 3 and, for "hodge", 1-forms
 #: N × E: :func:`ambient_bytes`) would exceed this; a fixed size, not the memory
@@ -260,10 +268,11 @@ def vector_basis_bytes(mesh, size: int, construction: str,
         field, and the 1-forms, E per field; for ``"p1"`` :data:`P1_PEAK_PER_HELD`
         times its fields). Frames (``"hodge"``): :data:`VECTOR_BASE`, the two
         eigensolves' results (V + F per pair, held while the fields are formed face
-        chunk by face chunk) and the frame coefficients (F × 2 per field); a P1
-        basis forms its ambient fields first, so its peak is the ambient one. A
-        scalar basis built for the reduced operators (``n_scalar``) is built later,
-        on first use, and is not counted.
+        chunk by face chunk) and the frame coefficients (F × 2 per field); for
+        ``"p1"`` :data:`SOLVER_BASE`, :data:`P1_FRAMES_PER_PAIR` vertex vectors a
+        pair of its eigensolve and the frame coefficients. A scalar basis built
+        for the reduced operators (``n_scalar``) is built later, on first use, and
+        is not counted.
 
     Examples
     --------
@@ -277,6 +286,8 @@ def vector_basis_bytes(mesh, size: int, construction: str,
     k = size // 2 + 13
     if construction == "p1":
         eig = SOLVER_BASE + eigensolve_bytes(V, k)
+        if vector_storage(mesh, size, construction, ambient_budget) == "frames":
+            return max(eig, SOLVER_BASE + P1_FRAMES_PER_PAIR * 8.0 * V * k + 16.0 * F * size)
         return max(eig, P1_PEAK_PER_HELD * 24.0 * F * size)
     results = 8.0 * (V + F) * k
     eig = SOLVER_BASE + eigensolve_bytes(V, k, results) + eigensolve_bytes(F, k, results)
