@@ -145,3 +145,37 @@ def test_the_p1_estimate_is_within_30_percent_of_the_measured_peaks(kind, level,
     # the jittered sphere has the icosphere's counts (its vertices are moved only)
     ratio = estimate(icosphere_sizes(level), size, "p1") / MIB / peak_mb
     assert 0.7 <= ratio <= 1.3, ratio
+
+
+#: P1 VectorBasis(300) in frames (``ambient_budget=0``) on
+#: ``covder.shapes.jittered_sphere(level)`` (``auto`` picks P1), one fresh process each
+#: (``covder.core.resources.measure``: peak RSS above the mesh; load 1.5-2.2,
+#: 2026-12-24, branch p1frames). Level 7 was run once, just before the potentials
+#: became a view of the eigenvectors (6 columns, 7.5 MiB, more held at its peak).
+MEASURED_P1_FRAMES = [
+    (5, 300, 208.8),
+    (6, 300, 605.5),
+    (7, 300, 2029.5),
+]
+
+
+@pytest.mark.parametrize("level, size, peak_mb", MEASURED_P1_FRAMES)
+def test_the_p1_frames_estimate_is_within_30_percent_of_the_measured_peaks(level, size,
+                                                                           peak_mb):
+    mesh = icosphere_sizes(level)  # the jittered sphere's counts
+    assert memory.vector_storage(mesh, size, "p1", ambient_budget=0) == "frames"
+    ratio = memory.vector_basis_bytes(mesh, size, "p1", ambient_budget=0) / MIB / peak_mb
+    assert 0.7 <= ratio <= 1.3, ratio  # measured 0.94, 0.98, 1.07
+
+
+def test_a_p1_vector_basis_in_frames_fits_beside_the_million_scalar_basis():
+    """Issue 26 item 3 at 1,310,720 faces: P1 frames by default, and its estimate
+    beside what a P1 ScalarBasis(400) holds (vertex eigenvectors and face functions)
+    stays below the task's 18 GiB, where the ambient path's did not."""
+    s8 = icosphere_sizes(8)
+    assert memory.vector_storage(s8, 300, "p1") == "frames"
+    frames = memory.vector_basis_bytes(s8, 300, "p1")
+    ambient = memory.vector_basis_bytes(s8, 300, "p1", ambient_budget=float("inf"))
+    scalar_held = 8.0 * 400 * (s8.n_vertices + s8.n_faces)
+    assert scalar_held + frames < 18 * 2**30 < scalar_held + ambient
+    assert frames < 0.35 * ambient

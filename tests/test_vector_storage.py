@@ -1,7 +1,9 @@
-"""Issue 26 item 2: a VectorBasis stored in each face's tangent frame ((N, F, 2), no
+"""Issue 26 items 2-3: a VectorBasis stored in each face's tangent frame ((N, F, 2), no
 1-forms) is the ambient basis ((N, F, 3) and the 1-forms) to round-off, on icospheres,
-a torus (harmonic columns), a badly shaped sphere and an open mesh (P1); the ambient
-storage keeps today's bits; the memory model and the bench follow the storage."""
+a torus (harmonic columns), a badly shaped sphere and open meshes; a P1 basis in
+frames is formed without its ambient fields (a jittered sphere, a P1 torus, a
+hemisphere, an annulus with its boundary-harmonic field); the ambient storage keeps
+today's bits; the memory model and the bench follow the storage."""
 
 import functools
 import math
@@ -11,6 +13,7 @@ import pytest
 
 import covder
 from covder.core.operators import face_frames
+from covder.reduced import vector_basis
 from covder.reduced.basis import VectorBasis
 from covder.reduced.eigensolver import memory
 from covder.reduced.energies import energy_matrices
@@ -19,7 +22,8 @@ from covder.reduced.operators import lie_bracket_matrix, nabla_u_matrix, nabla_v
 from covder.tools.bench.scale import held_bytes, icosphere_sizes, returned_bytes
 
 #: measured: frames against ambient fields ≤ 2.0e-15 relative (max |Δ| / max |Ψ|) on
-#: these meshes, Gram off the identity ≤ 9e-16; the bar leaves two decades
+#: these meshes (P1: ≤ 4.2e-15), Gram off the identity ≤ 9e-16 (P1 on the torus
+#: 2.6e-14, as its ambient basis); the bar leaves a decade or two
 TOL = 1e-13
 
 
@@ -37,13 +41,20 @@ def _pair(name: str):
     elif name == "jittered":  # the Hodge construction on a badly shaped sphere
         mesh, size, kw = covder.shapes.jittered_sphere(2), 40, {"construction": "hodge",
                                                                 "dual": "barycentric"}
-    else:  # an open mesh: the P1 construction, stored in frames after it is formed
+    elif name == "p1_jittered":  # a badly shaped sphere: auto picks P1
+        mesh, size, kw = covder.shapes.jittered_sphere(2), 40, {}
+    elif name == "p1_torus":  # P1 with its two harmonic fields
+        mesh, size, kw = covder.shapes.torus(0), 30, {"construction": "p1"}
+    elif name == "annulus":  # P1 with a boundary-harmonic field (two boundary loops)
+        mesh, size, kw = covder.shapes.annulus(24), 20, {}
+    else:  # an open mesh: the P1 construction
         mesh, size, kw = covder.shapes.hemisphere(2), 20, {}
     return tuple(VectorBasis(mesh, size, n_scalar=None, ambient_budget=b, **kw)
                  for b in (math.inf, 0))
 
 
-MESHES = ["sphere", "torus", "jittered", "open"]
+P1_MESHES = ["open", "p1_jittered", "p1_torus", "annulus"]
+MESHES = ["sphere", "torus", "jittered"] + P1_MESHES
 
 
 @pytest.mark.parametrize("name", MESHES)
@@ -55,8 +66,12 @@ def test_frame_storage_is_the_ambient_basis(name):
     if amb.construction == "hodge":
         assert amb.one_forms is not None and fr.one_forms is None
         assert np.allclose(fr.cholesky, amb.cholesky, rtol=0, atol=TOL)
-    if name == "torus":
-        assert np.sum(fr.kinds == 2) == 2
+    if amb.construction == "p1":
+        assert np.array_equal(fr.potentials, amb.potentials)
+        assert np.array_equal(fr.potential_index, amb.potential_index)
+        assert np.array_equal(fr.harmonic, amb.harmonic)
+    if name in ("torus", "p1_torus", "annulus"):
+        assert np.sum(fr.kinds == 2) == (1 if name == "annulus" else 2)
     assert np.array_equal(fr.eigenvalues, amb.eigenvalues)
     assert np.array_equal(fr.kinds, amb.kinds)
     assert _rel(fr.fields, amb.fields) <= TOL
@@ -70,12 +85,51 @@ def test_frame_storage_is_the_ambient_basis(name):
     assert _rel(fr.coefficients(V), amb.coefficients(V)) <= TOL
     assert _rel(fr.project(V), amb.project(V)) <= TOL
     assert _rel(fr.field(a), amb.field(a)) <= TOL
+    scale = np.abs(amb.fields).max()  # a flat mesh's z components are all zero
     for c in range(3):
-        assert _rel(fr.component(c), amb.fields[:, :, c]) <= TOL
+        assert np.abs(fr.component(c) - amb.fields[:, :, c]).max() <= TOL * scale
     W = rng.standard_normal((mesh.n_faces, 3))  # its normal part drops out in both
     assert _rel(fr.pointwise_dot(W), amb.pointwise_dot(W)) <= TOL
     w = rng.uniform(0.5, 2.0, mesh.n_faces)
     assert _rel(fr.gram(w), amb.gram(w)) <= TOL
+
+
+@pytest.mark.parametrize("name", ["p1_torus", "annulus"])
+def test_a_p1_frame_basis_never_forms_its_ambient_fields(name, monkeypatch):
+    """Frames face chunk by face chunk (forms.p1_frame_fields): the (N, F, 3) fields
+    of forms.p1_fields are never formed, and the result is the same bits."""
+    amb, fr = _pair(name)
+    assert fr.construction == "p1" and fr.storage == "frames"
+
+    def ambient(*args, **kwargs):
+        raise AssertionError("the ambient P1 fields were formed")
+
+    monkeypatch.setattr(vector_basis, "p1_fields", ambient)
+    again = VectorBasis(fr.mesh, fr.size, n_scalar=None, dual=fr.dual,
+                        construction=fr.construction, boundary=fr.boundary,
+                        ambient_budget=0)
+    assert np.array_equal(again.frame_fields, fr.frame_fields)
+    if not fr.mesh.closed:  # the exact and co-exact potentials differ (Neumann, Dirichlet)
+        return
+    # the co-exact fields are J∇φ = n × ∇φ: (-b, a) of the exact (a, b) of the same φ
+    ex = np.flatnonzero(fr.kinds == 0)
+    co = np.flatnonzero(fr.kinds == 1)
+    pairs = [(i, j) for i in ex for j in co
+             if fr.potential_index[i] == fr.potential_index[j]]
+    assert len(pairs) >= 10
+    for i, j in pairs:
+        P, Q = fr.frame_fields[i], fr.frame_fields[j]
+        assert np.array_equal(Q[:, 0], -P[:, 1]) and np.array_equal(Q[:, 1], P[:, 0])
+
+
+def test_a_p1_frame_basis_shares_the_scalar_basis_eigenvectors():
+    mesh = covder.shapes.icosphere(2)
+    sb = covder.ScalarBasis(mesh, 40, construction="p1")
+    fr = VectorBasis(mesh, 30, scalar=sb, construction="p1", ambient_budget=0)
+    amb = VectorBasis(mesh, 30, scalar=sb, construction="p1", ambient_budget=math.inf)
+    assert np.shares_memory(fr.potentials, sb.vertex_eigenvectors)  # a view, no copy
+    assert np.array_equal(fr.potentials, amb.potentials)
+    assert _rel(fr.fields, amb.fields) <= TOL
 
 
 @pytest.mark.parametrize("name", ["sphere", "torus"])
@@ -100,7 +154,7 @@ def test_the_ambient_path_keeps_its_bits():
     assert np.array_equal(amb.fields, sharp_fields(amb.mesh, amb.one_forms))
 
 
-@pytest.mark.parametrize("name", ["sphere", "torus", "open"])
+@pytest.mark.parametrize("name", ["sphere", "torus", "open", "p1_torus"])
 def test_frame_storage_survives_save_load_and_truncation(name, tmp_path):
     amb, fr = _pair(name)
     path = tmp_path / "frames.npz"
