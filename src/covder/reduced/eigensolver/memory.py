@@ -53,8 +53,8 @@ P1_PEAK_PER_HELD = 3.2
 #: chunk (:func:`covder.reduced.forms.p1_frame_fields`); beside them it holds the
 #: potentials (a view of the P1 eigenvectors, one vertex vector a pair) and what
 #: the eigensolve leaves in the process: this many vertex vectors a pair in all
-#: (measured on the jittered spheres of levels 5-7: 2.4-3.1 after the coefficients
-#: and a fixed SOLVER_BASE)
+#: (the peaks on the jittered spheres of levels 5 / 6 / 7, less the coefficients and
+#: SOLVER_BASE: 4.0 / 3.3 / 2.3; the model is within 30 % of each peak)
 P1_FRAMES_PER_PAIR = 3.0
 #: a VectorBasis holds its fields in each face's tangent frame (N × F × 2, no
 #: 1-forms) where its ambient arrays (fields N × F × 3 and, for "hodge", 1-forms
