@@ -75,7 +75,11 @@ from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
 from covder.core.operators import face_frames, face_gradient
 from covder.reduced.basis import COEXACT, HARMONIC, ScalarBasis, VectorBasis
-from covder.reduced.operators import scalar_gradients
+from covder.reduced.operators import face_chunks, scalar_gradient_factors, scalar_gradients
+
+#: faces per chunk of the sums over faces of the reduced Jacobian (its working set is
+#: a (chunk, 3, N_f) gradient block, not the (F, 3, N_f) gradients)
+FACE_CHUNK = 2048
 
 #: what replaces the removed ``energy=`` keyword (its message)
 ENERGY_REMOVED = ("the energy form follows the basis (design_energies: the Bochner form for a "
@@ -157,8 +161,13 @@ def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64
     ``comp`` (3, N_f, s), column block ``3 c + d``."""
     Phi = sb.functions
     a = sb.mesh.face_areas
-    Gphi = scalar_gradients(sb)  # the basis's own gradient (covder.operators)
-    Dh = [Phi.T @ (a[:, None] * Gphi[:, d, :]) for d in range(3)]  # Π ∂_d on Φ
+    G, X = scalar_gradient_factors(sb)  # the basis's own gradient (covder.operators)
+    Dh = np.zeros((3, sb.size, sb.size))  # Π ∂_d on Φ, summed over face chunks: no
+    for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):  # (F, 3, N) gradients
+        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, sb.size)
+        g *= a[sl, None, None]
+        Dh += (Phi[sl].T @ g.reshape(-1, 3 * sb.size)).reshape(
+            sb.size, 3, sb.size).transpose(1, 0, 2)
     return np.concatenate([Dh[d] @ comp[c] for c in range(3) for d in range(3)], axis=1)
 
 

@@ -24,6 +24,7 @@ Conventions page).
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.core.checks import removed_keywords
@@ -35,12 +36,19 @@ from covder.reduced.basis import DEFAULT_N_SCALAR, ScalarBasis, VectorBasis
 __all__ = [
     "covariant_derivative",
     "scalar_gradients",
+    "scalar_gradient_factors",
+    "face_chunks",
+    "field_faces",
     "reduced_directional_matrix",
     "nabla_u_matrix",
     "nabla_v_matrix",
     "lie_bracket_matrix",
     "DEFAULT_N_SCALAR",
 ]
+
+#: faces per chunk of the sums over faces (:func:`reduced_directional_matrix`): the
+#: working set is a (chunk, 3, N) gradient block, not the (F, 3, N) gradients
+FACE_CHUNK = 2048
 
 #: what replaces the removed keywords (their message; the docs' Discretisations page)
 GRADIENT_REMOVED = ("the gradient follows the basis's construction (basis.construction: "
@@ -163,14 +171,72 @@ def scalar_gradients(scalar: ScalarBasis,
     >>> bool(np.abs(g[:, :, 0]).max() < 1e-10), bool(np.abs(g[:, :, 1]).max() > 0.1)
     (True, True)
     """
-    mesh = scalar.mesh
-    if scalar.construction == "p1":
-        G, X = p1_gradient(mesh), scalar.vertex_functions
-    else:
-        G, X = face_gradient(mesh), scalar.functions
+    G, X = scalar_gradient_factors(scalar)
     if coefficients is not None:
         X = X @ coefficients
-    return np.asarray(G @ X).reshape(mesh.n_faces, 3, -1)
+    return np.asarray(G @ X).reshape(scalar.mesh.n_faces, 3, -1)
+
+
+def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray[np.float64]]:
+    """The factors of :func:`scalar_gradients`: ``∇̃Φ = (G @ X).reshape(F, 3, N)``.
+
+    Rows ``3 f .. 3 f + 2`` of G give face f, so a face chunk ``f0:f1`` of the gradients
+    is ``G[3 f0:3 f1] @ X``: the callers that sum over faces (:func:`face_chunks`) never
+    hold the (F, 3, N) array.
+
+    Parameters
+    ----------
+    scalar : ScalarBasis
+        The basis Φ (N functions).
+
+    Returns
+    -------
+    G : (3F, n) scipy.sparse.csr_matrix
+        ``"p1"``: the P1 gradient of vertex functions (n = V); ``"hodge"``: the paper's
+        face gradient ``∇_CR A`` (n = F). Units 1 / length.
+    X : (n, N) float64
+        ``vertex_functions`` or ``functions``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import covder
+    >>> scalar = covder.ScalarBasis(covder.shapes.icosphere(2), 10)
+    >>> G, X = covder.operators.scalar_gradient_factors(scalar)
+    >>> g = covder.operators.scalar_gradients(scalar)
+    >>> bool(np.allclose((G[30:60] @ X).reshape(10, 3, 10), g[10:20]))
+    True
+    """
+    if scalar.construction == "p1":
+        return p1_gradient(scalar.mesh), scalar.vertex_functions
+    return face_gradient(scalar.mesh), scalar.functions
+
+
+def face_chunks(n_faces: int, chunk: int) -> list[slice]:
+    """Consecutive face slices of at most ``chunk`` faces covering ``0 .. n_faces - 1``.
+
+    >>> face_chunks(5, 2)
+    [slice(0, 2, None), slice(2, 4, None), slice(4, 5, None)]
+    """
+    chunk = max(1, int(chunk))
+    return [slice(f, min(n_faces, f + chunk)) for f in range(0, n_faces, chunk)]
+
+
+def field_faces(basis: VectorBasis, faces: slice) -> NDArray[np.float64]:
+    """(k, b, 2): the basis fields on the faces ``faces`` in their face frames
+    (``basis.face_frames``), whichever the storage: a face chunk, no (k, F, 3) copy.
+
+    >>> import numpy as np
+    >>> import covder
+    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 4, n_scalar=None)
+    >>> P = field_faces(basis, slice(3, 7))
+    >>> E = basis.face_frames[3:7]
+    >>> bool(np.allclose(np.einsum("kfa,fac->kfc", P, E), basis.fields[:, 3:7]))
+    True
+    """
+    if basis.storage == "ambient":
+        return np.einsum("kfc,fac->kfa", basis.fields[:, faces], basis.face_frames[faces])
+    return basis.frame_fields[:, faces]
 
 
 @removed_keywords(gradient=GRADIENT_REMOVED)
@@ -223,8 +289,13 @@ def reduced_directional_matrix(scalar: ScalarBasis, U: NDArray[np.float64]
         D = directional_derivative(mesh, U)
         return Phi.T @ (mesh.face_areas[:, None] * (D @ Phi))
     U = mesh.check_face_field(U, "U")
-    DU = np.einsum("fdn,fd->fn", scalar_gradients(scalar), U)
-    return Phi.T @ (mesh.face_areas[:, None] * DU)
+    G, X = scalar_gradient_factors(scalar)
+    a = mesh.face_areas
+    out = np.zeros((scalar.size, scalar.size))
+    for sl in face_chunks(mesh.n_faces, FACE_CHUNK):  # no (F, 3, N) gradients
+        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, scalar.size)
+        out += Phi[sl].T @ (a[sl, None] * np.einsum("fdn,fd->fn", g, U[sl]))
+    return out
 
 
 @removed_keywords(gradient=GRADIENT_REMOVED, convention=CONVENTION_REMOVED)

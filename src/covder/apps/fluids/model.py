@@ -123,7 +123,13 @@ from covder.apps.fluids.projection import CURL_REMOVED, POISSON_REMOVED, CurlPro
 from covder.core.checks import removed_keywords
 from covder.reduced.basis import HARMONIC, ScalarBasis, VectorBasis
 from covder.reduced.energies import energy_matrices
-from covder.reduced.operators import GRADIENT_REMOVED, scalar_gradients
+from covder.reduced.operators import (
+    GRADIENT_REMOVED,
+    face_chunks,
+    field_faces,
+    scalar_gradient_factors,
+    scalar_gradients,
+)
 
 __all__ = ["FluidModel"]
 
@@ -134,6 +140,20 @@ VISCOUS_REMOVED = ("the viscous term is the deformation (Killing) operator 2 div
                    "Hodge Laplacian, for contrast, is an ablation: "
                    "simulate(..., viscous_form=covder.experiments.ablations.hodge_viscous_form"
                    "(model))")
+
+
+#: faces per chunk of the advection tensor (:func:`_advection_tensor`; measured
+#: fastest of 64-1,024 at r = 143)
+TENSOR_FACE_CHUNK = 256
+#: blocks per side of the (l, j) cut of a skew advection tensor (measured: 8 blocks
+#: 1.6x faster than the full product at r = 143)
+TENSOR_BLOCKS = 8
+#: functions or fields per block of :meth:`FluidModel.build`'s sums over faces (each
+#: block a (BUILD_BLOCK, F) array, not the (N, F) weighted functions or (k, F) components)
+BUILD_BLOCK = 32
+#: the largest relative symmetric part of the P1 advection generator taken as skew
+#: (round-off: 1.7e-15 measured on jittered and regular level-2 spheres)
+SKEW_TOLERANCE = 1e-11
 
 
 # --------------------------------------------------------------------------- reduced
@@ -354,10 +374,17 @@ class FluidModel:
             raise ValueError("projection must be built on the model's scalar basis")
         P = projection
         a = mesh.face_areas
-        wPhiT = (sb.functions * a[:, None]).T  # (N, F)
-        Cc = np.stack([wPhiT @ basis.component(c).T for c in range(3)])  # (3, N, k)
-        E = np.stack([P.component_products(wPhiT, c) for c in range(3)])  # (3, N, N)
-        M = sum(P.component_products(basis.component(c) * a, c) for c in range(3))  # (k, N)
+        Cc = basis.component_coefficients()  # (3, N, k)
+        E = np.empty((3, sb.size, P.stream.size))  # (3, N, N)
+        for n in range(0, sb.size, BUILD_BLOCK):  # function blocks: no (N, F) copy
+            wPhiT = (sb.functions[:, n:n + BUILD_BLOCK] * a[:, None]).T
+            for c in range(3):
+                E[c, n:n + BUILD_BLOCK] = P.component_products(wPhiT, c)
+        M = np.zeros((basis.size, P.stream.size))  # (k, N)
+        for i in range(0, basis.size, BUILD_BLOCK):  # field blocks: no (k, F) copy
+            psi = basis.field_block(i, i + BUILD_BLOCK)
+            for c in range(3):
+                M[i:i + BUILD_BLOCK] += P.component_products(psi[:, :, c] * a, c)
         H = np.eye(basis.size)[:, basis.kinds == HARMONIC] if harmonic else np.zeros(
             (basis.size, 0))
         model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,
@@ -910,29 +937,77 @@ class _Reduced:
 def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.float64]:
     """(r, r, r) ``T[i, l, j] = Σ_c (Qᵀ L_c D̂(ΨQ_i) C_c Q)[l, j]`` without the (k, N, N)
     directional tensor: with ``A_c = diag(area) Φ (Qᵀ L_c)ᵀ`` (F, r), the gradients of
-    the fields' components ``H_c = ∇Φ (C_c Q)`` (F, 3, r) and the fields ``P = ΨQ``
-    (F, 3, r), ``T[i, l, j] = Σ_c Σ_f A_c[f, l] ⟨P_i(f), H_c[f, :, j]⟩``: ``O(F r³ + F N r)``
-    instead of ``O(F N² k)``, so large N_f costs little (the same sums, reordered)."""
+    the fields' components ``H_c = ∇Φ (C_c Q)`` and the fields ``P = ΨQ``, both tangent
+    and so taken in the face frames (F, 2, r), ``T[i, l, j] = Σ_f Σ_a P[f, a, i]
+    Z_a[f, l, j]`` with ``Z_a[f, l, j] = Σ_c A_c[f, l] H_c[f, a, j]``.
 
-    mesh = model.basis.mesh
-    Phi = model.scalar.functions
-    r = Q.shape[1]
-    P = [np.ascontiguousarray(np.tensordot(model.basis.component(d), Q, axes=(0, 0)))
-         for d in range(3)]  # (F, r) each: component d of the subspace's fields
-    w = mesh.face_areas[:, None]
-    T = np.zeros((r, r, r))
-    W = np.empty((mesh.n_faces, r))
-    tmp = np.empty((mesh.n_faces, r))
-    for c in range(3):
-        A = (Phi @ (Q.T @ model.left[c]).T) * w  # (F, r)
-        g = scalar_gradients(model.scalar, model.components[c] @ Q)
-        H = [np.ascontiguousarray(g[:, d, :]) for d in range(3)]  # (F, r) each
-        for i in range(r):
-            np.multiply(P[0][:, i, None], H[0], out=W)
-            for d in (1, 2):
-                np.multiply(P[d][:, i, None], H[d], out=tmp)
-                W += tmp
-            T[i] += A.T @ W
+    Face chunk by face chunk (:data:`TENSOR_FACE_CHUNK`), Z is one batched product per
+    face (inner dimension the 3 components c) and T a GEMM ``(r × 2b)(2b × r²)``: the
+    inner dimension runs over the two frame coordinates a, the smallest index group
+    that can be summed over first, so ``4 F r³`` flops in all (the ``6 F r³`` of summing
+    over the three ambient components before). No (F, r) array is held.
+
+    With a P1 scalar basis each ``T[i]`` is skew in (l, j) (the generator of a
+    divergence-free field, :meth:`FluidModel.build`): (l, j) is cut into
+    :data:`TENSOR_BLOCKS` blocks and only the blocks on and above the diagonal are
+    formed (``(n + 1) / 2n`` of the flops), the diagonal blocks' skew parts kept. That
+    is checked, not assumed: the same pass forms one full generator
+    ``G(b) = Σ_i b_i T[i]`` for a fixed random b (``O(F r²)``), and if its symmetric
+    part exceeds :data:`SKEW_TOLERANCE` of it the tensor is recomputed in full."""
+    skew = model.scalar.construction == "p1"
+    T, sym = _tensor_pass(model, Q, TENSOR_BLOCKS if skew else 0)
+    if skew and sym > SKEW_TOLERANCE:
+        log.info("advection tensor: generator not skew (symmetric part %.1e): full pass",
+                 sym)
+        T, _ = _tensor_pass(model, Q, 0)
     return T
 
 
+def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int
+                 ) -> tuple[NDArray[np.float64], float]:
+    """One face-chunked pass of :func:`_advection_tensor`: T (r, r, r), in full
+    (``blocks`` 0) or skew from the upper blocks of a ``blocks × blocks`` cut of (l, j),
+    and then the relative symmetric part of a random generator (else 0)."""
+    basis = model.basis
+    mesh = basis.mesh
+    Phi = model.scalar.functions
+    area = mesh.face_areas
+    frames = basis.face_frames
+    r = Q.shape[1]
+    left = [np.ascontiguousarray((Q.T @ model.left[c]).T) for c in range(3)]  # (N, r)
+    G, X = scalar_gradient_factors(model.scalar)
+    Xc = [X @ (model.components[c] @ Q) for c in range(3)]  # the components' Φ C_c Q
+    cuts = np.linspace(0, r, max(blocks, 1) + 1).astype(int)
+    rng = [slice(cuts[p], cuts[p + 1]) for p in range(len(cuts) - 1)]
+    pairs = ([(p, q) for p in range(len(rng)) for q in range(p, len(rng))] if blocks
+             else [(0, 0)])
+    out = {pq: np.zeros((r, (rng[pq[0]].stop - rng[pq[0]].start)
+                         * (rng[pq[1]].stop - rng[pq[1]].start))) for pq in pairs}
+    probe = np.random.default_rng(0).normal(size=r)
+    Gb = np.zeros((r, r))
+    for sl in face_chunks(mesh.n_faces, TENSOR_FACE_CHUNK):
+        b = sl.stop - sl.start
+        P = np.tensordot(field_faces(basis, sl), Q, axes=(0, 0))  # (b, 2, r)
+        Pt = P.transpose(2, 1, 0).reshape(r, 2 * b)  # [i, (a, f)]
+        At = np.stack([(Phi[sl] @ left[c]) * area[sl, None] for c in range(3)],
+                      axis=2)  # (b, r, 3): A_c[f, l]
+        g = G[3 * sl.start:3 * sl.stop]
+        H = np.stack([np.einsum("fdj,fad->afj", (g @ Xc[c]).reshape(b, 3, r), frames[sl])
+                      for c in range(3)], axis=2)  # (2, b, 3, r): H_c[f, a, j]
+        for p, q in pairs:
+            Z = np.matmul(At[None, :, rng[p]], H[:, :, :, rng[q]])  # (2, b, l, j)
+            out[(p, q)] += Pt @ Z.reshape(2 * b, -1)
+        if blocks:  # the probe generator, in full: Σ_(a,f,c) (Pb A_c)[f, l] H_c[f, a, j]
+            Wl = (P @ probe).T[:, :, None, None] * np.moveaxis(At, 2, 1)[None]  # (2, b, 3, r)
+            Gb += Wl.reshape(-1, r).T @ H.reshape(-1, r)
+    if not blocks:
+        return out[(0, 0)].reshape(r, r, r), 0.0
+    T = np.empty((r, r, r))
+    for (p, q), o in out.items():
+        o = o.reshape(r, rng[p].stop - rng[p].start, rng[q].stop - rng[q].start)
+        if p == q:
+            T[:, rng[p], rng[q]] = 0.5 * (o - o.transpose(0, 2, 1))
+        else:
+            T[:, rng[p], rng[q]] = o
+            T[:, rng[q], rng[p]] = -o.transpose(0, 2, 1)
+    return T, float(np.linalg.norm(Gb + Gb.T) / max(np.linalg.norm(Gb - Gb.T), 1e-300))

@@ -136,14 +136,13 @@ class CurlProjection:
             self._vertex_functions = np.array(stream.vertex_functions, dtype=np.float64)
             # the constants: their gradients are round-off
             self._vertex_functions[:, :self._skip] = 0.0
-            Z = np.stack([J @ self._vertex_functions for J in parts], axis=2)  # (F, N, 3)
-            Z = Z.transpose(1, 0, 2)
+            Z = None  # formed on first access (rotated_gradients): (N, F, 3) is mesh-sized
         else:
             # -♯(⋆1⁻¹ d1ᵀ φ): the co-exact 1-form of φ, Whitney sharp (≈ J∇φ)
 
             beta = (dec.d1(mesh).T @ Phi) / dec.star1(mesh, scalar.dual).diagonal()[:, None]
             Z = -(dec.whitney_sharp(mesh) @ beta).T.reshape(-1, mesh.n_faces, 3)
-        self.rotated_gradients = np.ascontiguousarray(Z)  # (N, F, 3)
+        self._rotated = None if Z is None else np.ascontiguousarray(Z)  # (N, F, 3)
         if self._jgrad is not None:
             a = mesh.face_areas
             K = sum(J.T @ sp.diags(a) @ J for J in self._jgrad)  # (V, V) sparse
@@ -154,6 +153,16 @@ class CurlProjection:
             self.stiffness = (Zw * a3) @ Zw.T
         self._solver = self._poisson_matrix() if poisson_matrix is None else np.asarray(
             poisson_matrix, dtype=np.float64)
+
+    @property
+    def rotated_gradients(self) -> NDArray[np.float64]:
+        """(N, F, 3) ``Z_a`` (class docstring). For the P1 curl formed from its factors on
+        first access and cached: :meth:`component_products`, :meth:`vorticity_coefficients`
+        and :meth:`rotated_gradient` use the factors, so the model never forms it."""
+        if self._rotated is None:
+            Z = np.stack([J @ self._vertex_functions for J in self._jgrad], axis=2)
+            self._rotated = np.ascontiguousarray(Z.transpose(1, 0, 2))  # (N, F, 3)
+        return self._rotated
 
     def component_products(self, W: NDArray[np.float64], c: int) -> NDArray[np.float64]:
         """``Σ_f W[i, f] (Z_b)_c(f)`` for face weights W and component c (the area is not included).
@@ -252,6 +261,9 @@ class CurlProjection:
         ((10,), True, True)
         """
         a = self.mesh.face_areas
+        if self._jgrad is not None:
+            aX = a[:, None] * X
+            return -sum(self.component_products(aX[None, :, c], c)[0] for c in range(3))
         return -np.einsum("afc,fc->a", self.rotated_gradients, a[:, None] * X)
 
     def vorticity(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -330,6 +342,9 @@ class CurlProjection:
         >>> P.rotated_gradient(np.eye(10)[1]).shape
         (320, 3)
         """
+        if self._jgrad is not None:
+            vs = self._vertex_functions @ s
+            return np.stack([J @ vs for J in self._jgrad], axis=1)
         return np.einsum("a,afc->fc", s, self.rotated_gradients)
 
     def project(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
