@@ -150,7 +150,7 @@ TENSOR_FACE_CHUNK = 256
 TENSOR_BLOCKS = 8
 #: functions or fields per block of :meth:`FluidModel.build`'s sums over faces (each
 #: block a (BUILD_BLOCK, F) array, not the (N, F) weighted functions or (k, F) components)
-BUILD_BLOCK = 32
+BUILD_BLOCK = 16
 #: the largest relative symmetric part of the P1 advection generator taken as skew
 #: (round-off: 1.7e-15 measured on jittered and regular level-2 spheres)
 SKEW_TOLERANCE = 1e-11

@@ -133,9 +133,10 @@ class CurlProjection:
                 parts.append(sp.csr_matrix((w * G.data, (G.row // 3, G.col)),
                                            shape=(mesh.n_faces, mesh.n_vertices)))
             self._jgrad = parts
-            self._vertex_functions = np.array(stream.vertex_functions, dtype=np.float64)
-            # the constants: their gradients are round-off
-            self._vertex_functions[:, :self._skip] = 0.0
+            # the basis's own (V, N) array, not a copy (V N doubles at scale): the
+            # constants' gradients are round-off, so their columns are zeroed in the
+            # products instead (_zero_constants)
+            self._vertex_functions = np.asarray(stream.vertex_functions, dtype=np.float64)
             Z = None  # formed on first access (rotated_gradients): (N, F, 3) is mesh-sized
         else:
             # -♯(⋆1⁻¹ d1ᵀ φ): the co-exact 1-form of φ, Whitney sharp (≈ J∇φ)
@@ -146,7 +147,9 @@ class CurlProjection:
         if self._jgrad is not None:
             a = mesh.face_areas
             K = sum(J.T @ sp.diags(a) @ J for J in self._jgrad)  # (V, V) sparse
-            self.stiffness = self._vertex_functions.T @ (K @ self._vertex_functions)
+            self.stiffness = self._zero_constants(
+                self._vertex_functions.T @ (K @ self._vertex_functions))
+            self.stiffness[:self._skip] = 0.0
         else:
             Zw = self._flat(self.rotated_gradients)
             a3 = np.repeat(mesh.face_areas, 3)
@@ -160,7 +163,8 @@ class CurlProjection:
         first access and cached: :meth:`component_products`, :meth:`vorticity_coefficients`
         and :meth:`rotated_gradient` use the factors, so the model never forms it."""
         if self._rotated is None:
-            Z = np.stack([J @ self._vertex_functions for J in self._jgrad], axis=2)
+            Z = np.stack([self._zero_constants(J @ self._vertex_functions)
+                          for J in self._jgrad], axis=2)
             self._rotated = np.ascontiguousarray(Z.transpose(1, 0, 2))  # (N, F, 3)
         return self._rotated
 
@@ -193,8 +197,13 @@ class CurlProjection:
         True
         """
         if self._jgrad is not None:
-            return (self._jgrad[c].T @ W.T).T @ self._vertex_functions
+            return self._zero_constants((self._jgrad[c].T @ W.T).T @ self._vertex_functions)
         return W @ self.rotated_gradients[:, :, c].T
+
+    def _zero_constants(self, X: NDArray) -> NDArray:
+        """X (.., N) with the constants' columns zeroed (in place)."""
+        X[..., :self._skip] = 0.0
+        return X
 
     @staticmethod
     def _flat(X: NDArray) -> NDArray:
@@ -343,6 +352,8 @@ class CurlProjection:
         (320, 3)
         """
         if self._jgrad is not None:
+            s = np.array(s, dtype=np.float64)
+            s[:self._skip] = 0.0
             vs = self._vertex_functions @ s
             return np.stack([J @ vs for J in self._jgrad], axis=1)
         return np.einsum("a,afc->fc", s, self.rotated_gradients)

@@ -105,7 +105,7 @@ def _next(rows: list[dict]) -> str:
 
 
 def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path: str,
-               count: int = 6, seed: int = SEED) -> dict:
+               count: int = 6, seed: int = SEED, ambient_budget: float | None = None) -> dict:
     """The pipeline at ``level`` in this (fresh) process: one row per stage, each also
     appended to ``rows_path`` (JSON lines) as soon as its check is done, so that a
     worker killed in a later stage (the out-of-memory killer) leaves the earlier ones."""
@@ -161,9 +161,11 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
                        lambda: covder.ScalarBasis(mesh, n_scalar))
         check(f"λ_1 ({scalar.construction}; unit sphere: 2)", scalar.eigenvalues[1], 2.0)
         guard(f"VectorBasis({n_vector})",
-              vector_basis_bytes(mesh, n_vector, construction))
-        basis = stage("vector_basis", f"VectorBasis(mesh, {n_vector}, scalar=scalar)",
-                      lambda: covder.VectorBasis(mesh, n_vector, scalar=scalar))
+              vector_basis_bytes(mesh, n_vector, construction, ambient_budget))
+        budget = "" if ambient_budget is None else f", ambient_budget={ambient_budget:g}"
+        basis = stage("vector_basis", f"VectorBasis(mesh, {n_vector}, scalar=scalar{budget})",
+                      lambda: covder.VectorBasis(mesh, n_vector, scalar=scalar,
+                                                 ambient_budget=ambient_budget))
         check(f"first eigenvalue ({basis.construction}; unit sphere: 2)",
               basis.eigenvalues[0], 2.0)
 
@@ -273,11 +275,13 @@ def _summary(rows: list[dict], level: int, stopped: str | None) -> dict:
 
 
 def bench_million(levels: Iterable[int] = (8,), n_vector: int = 300, n_scalar: int = 400,
-                  n_steps: int = 200, runner: Runner | None = None) -> pd.DataFrame:
+                  n_steps: int = 200, runner: Runner | None = None,
+                  ambient_budget: float | None = None) -> pd.DataFrame:
     """Issue 26 item 3: the pipeline of the module docstring on the jittered sphere of
     each level (8: 1,310,720 faces), each level in one fresh worker (``runner``,
     default ``Runner("fresh")``), with ``n_vector`` fields, ``n_scalar`` scalar
-    functions (the fluid's N_f) and ``n_steps`` fluid steps.
+    functions (the fluid's N_f) and ``n_steps`` fluid steps; ``ambient_budget`` is the
+    VectorBasis's (0: its fields in face frames at any level, as level 8's are).
 
     Returns one row per stage (:data:`STAGES`) and a ``pipeline`` row per level,
     columns :data:`COLUMNS` (module docstring). A stage whose estimated peak exceeds
@@ -292,7 +296,8 @@ def bench_million(levels: Iterable[int] = (8,), n_vector: int = 300, n_scalar: i
             path = os.path.join(tmp, "rows.jsonl")
             open(path, "w").close()
             ok = safe_run(runner, "million", L, _w_million, level=L, n_vector=n_vector,
-                          n_scalar=n_scalar, n_steps=n_steps, rows_path=path)
+                          n_scalar=n_scalar, n_steps=n_steps, rows_path=path,
+                          ambient_budget=ambient_budget)
             with open(path) as fh:  # what the worker finished, even if it was killed
                 done = [json.loads(line) for line in fh if line.strip()]
         stopped = [d["stopped"] for d in done if "stopped" in d]
