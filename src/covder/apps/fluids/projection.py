@@ -147,8 +147,11 @@ class CurlProjection:
         if self._jgrad is not None:
             a = mesh.face_areas
             K = sum(J.T @ sp.diags(a) @ J for J in self._jgrad)  # (V, V) sparse
-            self.stiffness = self._zero_constants(
-                self._vertex_functions.T @ (K @ self._vertex_functions))
+            vf = self._vertex_functions
+            self.stiffness = np.empty((stream.size, stream.size))
+            for n in range(0, stream.size, 32):  # column blocks: no (V, N) K vf
+                self.stiffness[:, n:n + 32] = vf.T @ (K @ vf[:, n:n + 32])
+            self._zero_constants(self.stiffness)
             self.stiffness[:self._skip] = 0.0
         else:
             Zw = self._flat(self.rotated_gradients)
