@@ -97,19 +97,18 @@ def test_a_stage_too_large_is_refused_before_it_starts(monkeypatch, capsys):
 
 
 def test_the_stage_estimates_are_the_measured_ones():
-    # transport and smoothest: 1,057 / 1,059 MiB at level 6 with N_f = 400, 532 / 534
-    # MiB at level 7 with N_f = 50
-    for faces, n, measured in ((81920, 400, 1059), (327680, 50, 534)):
-        est = million.reduced_operator_bytes(faces, n) / 2**20
-        assert measured <= est <= 1.15 * measured, (faces, n)
-    # peaks measured at level 5 (20,480 faces) above the bases: the model build with
-    # (N_f, N_D) = (400, 300), (200, 300), (70, 100); the tensor with r = 143 and 48
-    for (n, k), measured in (((400, 300), 498), ((200, 300), 292), ((70, 100), 111)):
-        est = million.fluid_model_bytes(20480, n, k) / 2**20
-        assert measured <= est <= 1.15 * measured, (n, k)
-    for r, measured in ((143, 481), (48, 152)):
-        est = million.fluid_tensor_bytes(20480, r) / 2**20
-        assert measured <= est <= 1.15 * measured, r
+    # peaks above the bases measured with (N_f, N_D) = (400, 300), r = 143, after the
+    # face chunking: transport 78 / 269 MiB and design energies 193 / 207 MiB at levels
+    # 5 / 6 (20,480 / 81,920 faces); the model build 112 / 454; the tensor 115 / 329
+    for faces, measured in ((20480, 193), (81920, 269)):
+        est = million.reduced_operator_bytes(faces, 400, 300) / 2**20
+        assert measured <= est <= 1.15 * measured, faces
+    for faces, measured in ((20480, 112), (81920, 454)):
+        est = million.fluid_model_bytes(faces, 400, 300) / 2**20
+        assert measured <= est <= 1.15 * measured, faces
+    for faces, measured in ((20480, 115), (81920, 329)):
+        est = million.fluid_tensor_bytes(faces, 143) / 2**20
+        assert measured <= est <= 1.15 * measured, faces
 
 
 def test_the_command_writes_million_csv(tmp_path, monkeypatch):

@@ -4,6 +4,7 @@ ScalarBasis (Section 5.3): the basis's own rotated gradients, a Galerkin Poisson
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
@@ -133,10 +134,10 @@ class CurlProjection:
                 parts.append(sp.csr_matrix((w * G.data, (G.row // 3, G.col)),
                                            shape=(mesh.n_faces, mesh.n_vertices)))
             self._jgrad = parts
-            # the basis's own (V, N) array, not a copy (V N doubles at scale): the
-            # constants' gradients are round-off, so their columns are zeroed in the
-            # products instead (_zero_constants)
-            self._vertex_functions = np.asarray(stream.vertex_functions, dtype=np.float64)
+            # the vertex functions Xv L⁻ᵀ stay factored (ScalarBasis.vertex_function):
+            # no (V, N) array at scale. The constants' gradients are round-off, so
+            # their columns are zeroed in the products (_zero_constants)
+            self._stream_factors = (stream.vertex_eigenvectors, stream.cholesky)
             Z = None  # formed on first access (rotated_gradients): (N, F, 3) is mesh-sized
         else:
             # -♯(⋆1⁻¹ d1ᵀ φ): the co-exact 1-form of φ, Whitney sharp (≈ J∇φ)
@@ -147,11 +148,12 @@ class CurlProjection:
         if self._jgrad is not None:
             a = mesh.face_areas
             K = sum(J.T @ sp.diags(a) @ J for J in self._jgrad)  # (V, V) sparse
-            vf = self._vertex_functions
-            self.stiffness = np.empty((stream.size, stream.size))
-            for n in range(0, stream.size, 32):  # column blocks: no (V, N) K vf
-                self.stiffness[:, n:n + 32] = vf.T @ (K @ vf[:, n:n + 32])
-            self._zero_constants(self.stiffness)
+            Xv, L = self._stream_factors
+            A = np.empty((stream.size, stream.size))  # Xvᵀ K Xv, in column blocks
+            for n in range(0, stream.size, 32):  # (no (V, N) K Xv)
+                A[:, n:n + 32] = Xv.T @ (K @ Xv[:, n:n + 32])
+            A = sla.solve_triangular(L, A, lower=True)  # L⁻¹ A L⁻ᵀ
+            self.stiffness = self._zero_constants(sla.solve_triangular(L, A.T, lower=True))
             self.stiffness[:self._skip] = 0.0
         else:
             Zw = self._flat(self.rotated_gradients)
@@ -166,8 +168,8 @@ class CurlProjection:
         first access and cached: :meth:`component_products`, :meth:`vorticity_coefficients`
         and :meth:`rotated_gradient` use the factors, so the model never forms it."""
         if self._rotated is None:
-            Z = np.stack([self._zero_constants(J @ self._vertex_functions)
-                          for J in self._jgrad], axis=2)
+            vf = self.stream.vertex_functions
+            Z = np.stack([self._zero_constants(J @ vf) for J in self._jgrad], axis=2)
             self._rotated = np.ascontiguousarray(Z.transpose(1, 0, 2))  # (N, F, 3)
         return self._rotated
 
@@ -200,7 +202,9 @@ class CurlProjection:
         True
         """
         if self._jgrad is not None:
-            return self._zero_constants((self._jgrad[c].T @ W.T).T @ self._vertex_functions)
+            Xv, L = self._stream_factors  # (Wᵀ J_c Xv L⁻ᵀ) = (L⁻¹ Xvᵀ J_cᵀ Wᵀ)ᵀ
+            Y = sla.solve_triangular(L, Xv.T @ (self._jgrad[c].T @ W.T), lower=True)
+            return self._zero_constants(np.ascontiguousarray(Y.T))
         return W @ self.rotated_gradients[:, :, c].T
 
     def _zero_constants(self, X: NDArray) -> NDArray:
@@ -357,7 +361,7 @@ class CurlProjection:
         if self._jgrad is not None:
             s = np.array(s, dtype=np.float64)
             s[:self._skip] = 0.0
-            vs = self._vertex_functions @ s
+            vs = self.stream.vertex_function(s)
             return np.stack([J @ vs for J in self._jgrad], axis=1)
         return np.einsum("a,afc->fc", s, self.rotated_gradients)
 

@@ -34,7 +34,7 @@ issue's bars (``bar_seconds`` 300, ``bar_peak_mb`` 18 GiB) and ``within_bars``.
 A basis whose memory estimate (:mod:`covder.reduced.eigensolver.memory`) exceeds the
 memory available is refused before any work, and so are the other stages
 (:func:`reduced_operator_bytes`, :func:`fluid_model_bytes`, :func:`fluid_tensor_bytes`:
-their peaks measured at levels 4-7, proportional to the faces); a refused
+their peaks measured at levels 4-6, proportional to the faces, checked at level 7); a refused
 or failed stage ends the pipeline there with a line on stderr and the reason in the
 ``pipeline`` row's ``check``, the rows before it kept (the worker appends each row to
 a file as it goes, so even a worker the out-of-memory killer ends leaves them).
@@ -42,9 +42,9 @@ a file as it goes, so even a worker the out-of-memory killer ends leaves them).
 Where ``basis.fields`` (k × F × 3) is read, the pipeline's cost at scale follows how
 the basis stores it: the transport reads it in ``coefficients(V)``, ``field(a)`` and
 (once per basis, cached) ``component_coefficients()``; the smoothest fields in their
-``k × F × 3`` combination; the model build in ``with_scalar`` and six per-component
-slices; the tensor in three (the subspace's fields ``ΨQ``); the run once per saved
-frame (``velocity``). The pipeline itself reads it only in the transport's check.
+``k × F × 3`` combination; the model build in ``with_scalar`` and in blocks of 16
+fields; the tensor face chunk by face chunk (the subspace's fields ``ΨQ``, 256 faces
+at a time); the run once per saved frame (``velocity``). The pipeline itself reads it only in the transport's check.
 """
 
 from __future__ import annotations
@@ -174,7 +174,7 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
         U = an.sample_face_field(mesh, an.UNIT_SPHERE, an.rotation_field((0.36, 0.48, 0.8)))
         V = an.sample_face_field(mesh, an.UNIT_SPHERE, an.linear_gradient_field())
         guard(f"the transport (N_f = {n_scalar})",
-              reduced_operator_bytes(mesh.n_faces, n_scalar))
+              reduced_operator_bytes(mesh.n_faces, n_scalar, n_vector))
         W = stage("transport", "parallel_transport(basis, U, V, 2π)",
                   lambda: covder.parallel_transport(basis, U, V, 2.0 * np.pi))
         area = mesh.face_areas
@@ -187,7 +187,7 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
             return design.smoothest_fields(basis, count, energies=E)
 
         guard(f"the design energies (N_f = {n_scalar})",
-              reduced_operator_bytes(mesh.n_faces, n_scalar))
+              reduced_operator_bytes(mesh.n_faces, n_scalar, n_vector))
         _, w = stage("smoothest", f"design_energies + smoothest_fields(basis, {count})",
                      smoothest)
         rng = np.random.default_rng(seed)
@@ -224,31 +224,41 @@ def _w_million(level: int, n_vector: int, n_scalar: int, n_steps: int, rows_path
     return {"rows": len(rows)}
 
 
-def reduced_operator_bytes(n_faces: int, n_scalar: int) -> float:
+def reduced_operator_bytes(n_faces: int, n_scalar: int, n_vector: int = 300) -> float:
     """Estimated peak bytes of the transport (``nabla_u_matrix``) and of the design
-    energies in a P1 scalar basis of N functions above what the bases hold: the scalar
-    gradients F × 3 × N and an F × N product, about 4.5 F·N doubles (measured 4.2-4.3:
-    1,057 and 1,059 MiB at level 6 with N = 400, 532 and 534 MiB at level 7 with
-    N = 50)."""
-    return 8.0 * 4.5 * n_faces * n_scalar
+    energies in a P1 scalar basis of N functions above what the bases hold. The sums
+    over faces run in face chunks (``covder.reduced.operators.FACE_CHUNK``), so what
+    grows with F is the fields' component coefficients (an F × k product with ambient
+    storage, field blocks with frames) and a quarter of an F × N array: about
+    ``F (k + N / 4 + 8)`` doubles and 16 MiB for the transport, ``32 F`` doubles and
+    192 MiB of chunks for the energies, whichever is larger (fitted on levels 5-6 with
+    k = 300, N = 400: measured 62 / 78 / 269 MiB for the transport and
+    156 / 193 / 207 MiB for the energies at levels 4 / 5 / 6, estimated 193 / 197 /
+    271)."""
+    return max(8.0 * n_faces * (n_vector + 0.25 * n_scalar + 8.0) + 16.0 * 2**20,
+               8.0 * n_faces * 32.0 + 192.0 * 2**20)
 
 
 def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
     """Estimated peak bytes of ``FluidModel.build(basis, scalar)`` above what the bases
-    hold: face-by-function and face-by-field arrays (the weighted functions, the
-    stream fields of P_curl, the fields' components), about F (7 N + 1.6 k + 100)
-    doubles (measured at level 5: 498, 292 and 111 MiB for (N, k) = (400, 300),
-    (200, 300) and (70, 100), which 6.6 N + 1.5 k + 98 fits; 121 MiB at level 4)."""
-    return 8.0 * n_faces * (7.0 * n_scalar + 1.6 * n_vector + 100.0)
+    hold. The products with the face-by-function and face-by-field arrays run in blocks
+    of functions or fields and the P1 curl is kept factored (no (N, F, 3) rotated
+    gradients, no copy of the (V, N) vertex functions), so what grows with F is the
+    fields' component coefficients (an F × k product with ambient storage), the sparse
+    P1 curl and the blocks: about ``F (k + N + 12)`` doubles and 16 MiB (fitted at
+    levels 5-6 with k = 300, N = 400: measured 112 / 454 MiB, estimated 127 / 461; the
+    split between the k and N terms is not measured)."""
+    return 8.0 * n_faces * (n_vector + n_scalar + 12.0) + 16.0 * 2**20
 
 
 def fluid_tensor_bytes(n_faces: int, n_subspace: int) -> float:
     """Estimated peak bytes of ``model.reduced()`` (the exponential integrators'
-    (r, r, r) advection tensor, built on first use): the subspace's fields and the
-    gradients of their components, each F × 3 × r, their per-component copies and
-    two F × r products, about 22 F·r doubles (measured 20.1-22.3 at levels 4-5 with
-    r = 48 and 143, 16-18 at levels 6-7: the estimate errs high)."""
-    return 8.0 * 22.0 * n_faces * n_subspace + 8.0 * n_subspace**3
+    (r, r, r) advection tensor, built on first use). It runs in chunks of 256 faces
+    (``covder.apps.fluids.model.TENSOR_FACE_CHUNK``); what grows with F is the three
+    (V, r) components ``Φ C_c Q`` and the sparse gradient: about ``3.1 F r`` doubles,
+    the tensor and 40 MiB (fitted on levels 5-6 with r = 143: measured 69 / 115 / 329
+    MiB at levels 4 / 5 / 6, estimated 79 / 131 / 339; TENSOR_L7)."""
+    return 8.0 * (3.1 * n_faces * n_subspace + n_subspace**3) + 40.0 * 2**20
 
 
 def _too_large(what: str, need: float) -> str | None:
