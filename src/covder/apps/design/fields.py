@@ -126,7 +126,9 @@ def energies_of(basis: VectorBasis, energies: EnergyMatrices | None) -> EnergyMa
 
 
 def _fields(basis: VectorBasis, A: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.einsum("ki,kfc->ifc", A, basis.fields)
+    # one field at a time (basis.field): with frame storage basis.fields would form
+    # the whole (k, F, 3) ambient array
+    return np.stack([basis.field(A[:, i]) for i in range(A.shape[1])])
 
 
 def boundary_alignment_matrix(basis: VectorBasis) -> NDArray[np.float64]:

@@ -44,7 +44,8 @@ the basis stores it: the transport reads it in ``coefficients(V)``, ``field(a)``
 (once per basis, cached) ``component_coefficients()``; the smoothest fields in their
 ``k × F × 3`` combination; the model build in ``with_scalar`` and in blocks of 16
 fields; the tensor face chunk by face chunk (the subspace's fields ``ΨQ``, 256 faces
-at a time); the run once per saved frame (``velocity``). The pipeline itself reads it only in the transport's check.
+at a time); the run once per saved frame (``velocity``). The pipeline itself reads
+it only in the transport's check.
 """
 
 from __future__ import annotations
