@@ -99,8 +99,9 @@ def test_a_stage_too_large_is_refused_before_it_starts(monkeypatch, capsys):
 def test_the_stage_estimates_are_the_measured_ones():
     # peaks above the bases measured with (N_f, N_D) = (400, 300), r = 143, after the
     # face chunking: transport 78 / 269 MiB and design energies 193 / 207 MiB at levels
-    # 5 / 6 (20,480 / 81,920 faces); the model build 112 / 454; the tensor 115 / 329
-    for faces, measured in ((20480, 193), (81920, 269)):
+    # 5 / 6 (20,480 / 81,920 faces; energies 213 at level 5 with frame storage); the
+    # model build 112 / 454; the tensor 115 / 329
+    for faces, measured in ((20480, 213), (81920, 269)):
         est = million.reduced_operator_bytes(faces, 400, 300) / 2**20
         assert measured <= est <= 1.15 * measured, faces
     for faces, measured in ((20480, 112), (81920, 454)):

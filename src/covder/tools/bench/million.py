@@ -232,23 +232,23 @@ def reduced_operator_bytes(n_faces: int, n_scalar: int, n_vector: int = 300) -> 
     grows with F is the fields' component coefficients (an F × k product with ambient
     storage, field blocks with frames) and a quarter of an F × N array: about
     ``F (k + N / 4 + 8)`` doubles and 16 MiB for the transport, ``32 F`` doubles and
-    192 MiB of chunks for the energies, whichever is larger (fitted on levels 5-6 with
-    k = 300, N = 400: measured 62 / 78 / 269 MiB for the transport and
-    156 / 193 / 207 MiB for the energies at levels 4 / 5 / 6, estimated 193 / 197 /
-    271)."""
+    212 MiB of chunks for the energies, whichever is larger. Fitted on levels 5-6 with
+    k = 300, N = 400, ambient storage (frames: lower): measured 62 / 78 / 269 MiB for
+    the transport (frames 63 / 79 / 201) and 156 / 193 / 207 MiB for the energies
+    (frames 157 / 213 / 205) at levels 4 / 5 / 6, estimated 213 / 217 / 271."""
     return max(8.0 * n_faces * (n_vector + 0.25 * n_scalar + 8.0) + 16.0 * 2**20,
-               8.0 * n_faces * 32.0 + 192.0 * 2**20)
+               8.0 * n_faces * 32.0 + 212.0 * 2**20)
 
 
 def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
     """Estimated peak bytes of ``FluidModel.build(basis, scalar)`` above what the bases
     hold. The products with the face-by-function and face-by-field arrays run in blocks
     of functions or fields and the P1 curl is kept factored (no (N, F, 3) rotated
-    gradients, no copy of the (V, N) vertex functions), so what grows with F is the
-    fields' component coefficients (an F × k product with ambient storage), the sparse
-    P1 curl and the blocks: about ``F (k + N + 12)`` doubles and 16 MiB (fitted at
-    levels 5-6 with k = 300, N = 400: measured 112 / 454 MiB, estimated 127 / 461; the
-    split between the k and N terms is not measured)."""
+    gradients, no (V, N) vertex functions), so what grows with F is the fields'
+    component coefficients (an F × k product with ambient storage), the sparse P1
+    curl and the blocks: about ``F (k + N + 12)`` doubles and 16 MiB. Fitted at levels
+    5-6 with k = 300, N = 400, ambient storage: measured 112 / 454 MiB (frames 59 /
+    245), estimated 127 / 461; the split between the k and N terms is not measured."""
     return 8.0 * n_faces * (n_vector + n_scalar + 12.0) + 16.0 * 2**20
 
 
