@@ -100,16 +100,20 @@ def test_the_stage_estimates_are_the_measured_ones():
     # peaks above the bases measured with (N_f, N_D) = (400, 300), r = 143, after the
     # face chunking: transport 78 / 269 MiB and design energies 193 / 207 MiB at levels
     # 5 / 6 (20,480 / 81,920 faces; energies 213 at level 5 with frame storage); the
-    # model build 112 / 454; the tensor 115 / 329
+    # model build 112 / 454; the tensor 115 / 329 (and 1,185 at level 7)
     for faces, measured in ((20480, 213), (81920, 269)):
         est = million.reduced_operator_bytes(faces, 400, 300) / 2**20
         assert measured <= est <= 1.15 * measured, faces
     for faces, measured in ((20480, 112), (81920, 454)):
         est = million.fluid_model_bytes(faces, 400, 300) / 2**20
         assert measured <= est <= 1.15 * measured, faces
-    for faces, measured in ((20480, 115), (81920, 329)):
+    for faces, measured in ((20480, 115), (81920, 329), (327680, 1185)):
         est = million.fluid_tensor_bytes(faces, 143) / 2**20
         assert measured <= est <= 1.15 * measured, faces
+    # level 7 (327,680 faces) with frame storage: the transport 650, energies 661, model
+    # 946 MiB; the estimates err high there
+    assert 661 <= million.reduced_operator_bytes(327680, 400, 300) / 2**20 <= 2 * 661
+    assert 946 <= million.fluid_model_bytes(327680, 400, 300) / 2**20 <= 2 * 946
 
 
 def test_the_command_writes_million_csv(tmp_path, monkeypatch):

@@ -235,7 +235,9 @@ def reduced_operator_bytes(n_faces: int, n_scalar: int, n_vector: int = 300) -> 
     212 MiB of chunks for the energies, whichever is larger. Fitted on levels 5-6 with
     k = 300, N = 400, ambient storage (frames: lower): measured 62 / 78 / 269 MiB for
     the transport (frames 63 / 79 / 201) and 156 / 193 / 207 MiB for the energies
-    (frames 157 / 213 / 205) at levels 4 / 5 / 6, estimated 213 / 217 / 271."""
+    (frames 157 / 213 / 205) at levels 4 / 5 / 6, estimated 213 / 217 / 271. Level 7
+    with frames: 650 and 661 MiB, estimated 1,036 (the energies grow faster there than
+    the level 5-6 fit, about 240 doubles a face: covered by the transport's term)."""
     return max(8.0 * n_faces * (n_vector + 0.25 * n_scalar + 8.0) + 16.0 * 2**20,
                8.0 * n_faces * 32.0 + 212.0 * 2**20)
 
@@ -248,7 +250,8 @@ def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
     component coefficients (an F × k product with ambient storage), the sparse P1
     curl and the blocks: about ``F (k + N + 12)`` doubles and 16 MiB. Fitted at levels
     5-6 with k = 300, N = 400, ambient storage: measured 112 / 454 MiB (frames 59 /
-    245), estimated 127 / 461; the split between the k and N terms is not measured."""
+    245), estimated 127 / 461; level 7 with frames 946, estimated 1,796. The split
+    between the k and N terms is not measured."""
     return 8.0 * n_faces * (n_vector + n_scalar + 12.0) + 16.0 * 2**20
 
 
@@ -256,10 +259,10 @@ def fluid_tensor_bytes(n_faces: int, n_subspace: int) -> float:
     """Estimated peak bytes of ``model.reduced()`` (the exponential integrators'
     (r, r, r) advection tensor, built on first use). It runs in chunks of 256 faces
     (``covder.apps.fluids.model.TENSOR_FACE_CHUNK``); what grows with F is the three
-    (V, r) components ``Φ C_c Q`` and the sparse gradient: about ``3.1 F r`` doubles,
-    the tensor and 40 MiB (fitted on levels 5-6 with r = 143: measured 69 / 115 / 329
-    MiB at levels 4 / 5 / 6, estimated 79 / 131 / 339; TENSOR_L7)."""
-    return 8.0 * (3.1 * n_faces * n_subspace + n_subspace**3) + 40.0 * 2**20
+    (V, r) components ``Φ C_c Q`` and the sparse gradient: about ``3.2 F r`` doubles,
+    the tensor and 32 MiB (with r = 143: measured 69 / 115 / 329 / 1,185 MiB at levels
+    4 / 5 / 6 / 7, estimated 72 / 126 / 340 / 1,198; level 7 with frame storage)."""
+    return 8.0 * (3.2 * n_faces * n_subspace + n_subspace**3) + 32.0 * 2**20
 
 
 def _too_large(what: str, need: float) -> str | None:
