@@ -84,6 +84,7 @@ def test_advection_tensor_frames_equal_ambient():
 
 def test_fluid_model_build_in_blocks(model, monkeypatch):
     monkeypatch.setattr(fm, "BUILD_BLOCK", 5)
+    monkeypatch.setattr(fm, "VERTEX_BLOCK", 7)  # flushes of 2 blocks, a partial last
     small = covder.fluids.FluidModel.build(model.basis, scalar=model.scalar)
     for name in ("components", "curl_components", "stream_fields", "left"):
         assert _rel(getattr(small, name), getattr(model, name)) < TOL, name

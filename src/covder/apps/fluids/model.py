@@ -151,6 +151,9 @@ TENSOR_BLOCKS = 8
 #: functions or fields per block of :meth:`FluidModel.build`'s sums over faces (each
 #: block a (BUILD_BLOCK, F) array, not the (N, F) weighted functions or (k, F) components)
 BUILD_BLOCK = 16
+#: columns of P1 vertex weights (V × this many doubles) gathered per product with the
+#: stream factors in FluidModel.build (:func:`_curl_products`)
+VERTEX_BLOCK = 128
 #: the largest relative symmetric part of the P1 advection generator taken as skew
 #: (round-off: 1.7e-15 measured on jittered and regular level-2 spheres)
 SKEW_TOLERANCE = 1e-11
@@ -181,6 +184,58 @@ def _directional_tensor(
             X += tmp
         np.matmul(wPhiT, X, out=out[i])
     return out
+
+
+def _curl_products(basis: VectorBasis, sb: ScalarBasis, P: CurlProjection
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``E_c = Φᵀ A_f Z^(c)`` (3, N, N) and ``M = Σ_c Ψ^(c)ᵀ A_f Z^(c)`` (k, N) in blocks
+    of :data:`BUILD_BLOCK` functions or fields (no (N, F) or (k, F) array). With the P1
+    curl the blocks' vertex weights (V, n) are gathered up to :data:`VERTEX_BLOCK`
+    columns (M's summed over c) before the product with the (V, N) stream factors, so
+    those are read a few times, not once per block."""
+    a = basis.mesh.face_areas
+    E = np.empty((3, sb.size, P.stream.size))
+    M = np.zeros((basis.size, P.stream.size))
+    p1 = P.curl == "p1"
+    for c in range(3):
+        pending: list = []  # (rows, vertex weights) not yet multiplied
+
+        def flush(pending: list = pending, c: int = c) -> None:
+            if pending:
+                out = P.vertex_products(np.hstack([Y for _, Y in pending]))
+                i = 0
+                for rows, Y in pending:
+                    E[c, rows] = out[i:i + Y.shape[1]]
+                    i += Y.shape[1]
+                pending.clear()
+
+        for n in range(0, sb.size, BUILD_BLOCK):  # function blocks: no (N, F) copy
+            rows = slice(n, min(sb.size, n + BUILD_BLOCK))
+            wPhiT = (sb.functions[:, rows] * a[:, None]).T
+            if not p1:
+                E[c, rows] = P.component_products(wPhiT, c)
+                continue
+            pending.append((rows, P.vertex_weights(wPhiT, c)))
+            if sum(Y.shape[1] for _, Y in pending) >= VERTEX_BLOCK:
+                flush()
+        flush()
+    pending_m: list = []
+    for i in range(0, basis.size, BUILD_BLOCK):  # field blocks: no (k, F) copy
+        rows = slice(i, min(basis.size, i + BUILD_BLOCK))
+        psi = basis.field_block(rows.start, rows.stop)
+        if not p1:
+            for c in range(3):
+                M[rows] += P.component_products(psi[:, :, c] * a, c)
+            continue
+        pending_m.append((rows, sum(P.vertex_weights(psi[:, :, c] * a, c) for c in range(3))))
+        if sum(Y.shape[1] for _, Y in pending_m) >= VERTEX_BLOCK or rows.stop == basis.size:
+            out = P.vertex_products(np.hstack([Y for _, Y in pending_m]))
+            j = 0
+            for r, Y in pending_m:
+                M[r] = out[j:j + Y.shape[1]]
+                j += Y.shape[1]
+            pending_m.clear()
+    return E, M
 
 
 def _scalar_of(basis: VectorBasis, scalar: ScalarBasis | int | None,
@@ -373,18 +428,8 @@ class FluidModel:
         elif projection.scalar is not sb:
             raise ValueError("projection must be built on the model's scalar basis")
         P = projection
-        a = mesh.face_areas
         Cc = basis.component_coefficients()  # (3, N, k)
-        E = np.empty((3, sb.size, P.stream.size))  # (3, N, N)
-        for n in range(0, sb.size, BUILD_BLOCK):  # function blocks: no (N, F) copy
-            wPhiT = (sb.functions[:, n:n + BUILD_BLOCK] * a[:, None]).T
-            for c in range(3):
-                E[c, n:n + BUILD_BLOCK] = P.component_products(wPhiT, c)
-        M = np.zeros((basis.size, P.stream.size))  # (k, N)
-        for i in range(0, basis.size, BUILD_BLOCK):  # field blocks: no (k, F) copy
-            psi = basis.field_block(i, i + BUILD_BLOCK)
-            for c in range(3):
-                M[i:i + BUILD_BLOCK] += P.component_products(psi[:, :, c] * a, c)
+        E, M = _curl_products(basis, sb, P)
         H = np.eye(basis.size)[:, basis.kinds == HARMONIC] if harmonic else np.zeros(
             (basis.size, 0))
         model = cls(basis=basis, scalar=sb, components=Cc, curl_components=E,

@@ -202,10 +202,50 @@ class CurlProjection:
         True
         """
         if self._jgrad is not None:
-            Xv, L = self._stream_factors  # (Wᵀ J_c Xv L⁻ᵀ) = (L⁻¹ Xvᵀ J_cᵀ Wᵀ)ᵀ
-            Y = sla.solve_triangular(L, Xv.T @ (self._jgrad[c].T @ W.T), lower=True)
-            return self._zero_constants(np.ascontiguousarray(Y.T))
+            return self.vertex_products(self.vertex_weights(W, c))
         return W @ self.rotated_gradients[:, :, c].T
+
+    def vertex_weights(self, W: NDArray[np.float64], c: int) -> NDArray[np.float64]:
+        """P1 curl: ``Y = (J∇λ)_cᵀ Wᵀ`` (V, n), the first factor of
+        :meth:`component_products` (``component_products(W, c) = vertex_products(Y)``).
+
+        Linear in W: callers with many face weights sum or stack these (V, n) blocks and
+        call :meth:`vertex_products` once, reading the (V, N) stream factors once.
+
+        Raises
+        ------
+        ValueError
+            Unless :attr:`curl` is ``"p1"``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.jittered_sphere(2, seed=1)  # irregular: a P1 basis
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> W = np.eye(320)[:2]
+        >>> bool(np.allclose(P.vertex_products(P.vertex_weights(W, 1)),
+        ...                  P.component_products(W, 1)))
+        True
+        """
+        if self._jgrad is None:
+            raise ValueError(f"vertex_weights needs the P1 curl; this one is {self.curl!r}")
+        return self._jgrad[c].T @ W.T
+
+    def vertex_products(self, Y: NDArray[np.float64]) -> NDArray[np.float64]:
+        """P1 curl: ``(Xv L⁻ᵀ)ᵀ Y`` transposed, (n, N), for vertex weights Y (V, n)
+        (:meth:`vertex_weights`), the constants' columns zero.
+
+        Raises
+        ------
+        ValueError
+            Unless :attr:`curl` is ``"p1"``.
+        """
+        if self._jgrad is None:
+            raise ValueError(f"vertex_products needs the P1 curl; this one is {self.curl!r}")
+        Xv, L = self._stream_factors  # (Wᵀ J_c Xv L⁻ᵀ) = (L⁻¹ Xvᵀ J_cᵀ Wᵀ)ᵀ
+        Y = sla.solve_triangular(L, Xv.T @ Y, lower=True)
+        return self._zero_constants(np.ascontiguousarray(Y.T))
 
     def _zero_constants(self, X: NDArray) -> NDArray:
         """X (.., N) with the constants' columns zeroed (in place)."""
