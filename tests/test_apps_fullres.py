@@ -184,17 +184,18 @@ def test_advection_at_time_zero_and_of_a_constant():
 
 
 def test_transport_history_by_expm_multiply():
-    # the library operator (corrected mass, a sparse generator): expm_multiply frames
+    # the library operator (corrected mass, a sparse generator) through expm_multiply's
+    # frames (auto takes the Chebyshev expansion for this skew operator)
     mesh = icosphere(2)
     op = FullResolutionOperator(mesh, _rotation(mesh))
     a = op.coefficients(np.cross(mesh.face_normals, _rotation(mesh, (1.0, 0.0, 0.0))))
-    t = 1.5
-    two = op.transport_coefficients(a, t, num=2)  # the start and the end
+    t, em = 1.5, "expm_multiply"
+    two = op.transport_coefficients(a, t, num=2, method=em)  # the start and the end
     assert two.shape == (2, op.size)
     np.testing.assert_array_equal(two[0], a)
-    end = op.transport_coefficients(a, t)
+    end = op.transport_coefficients(a, t, method=em)
     np.testing.assert_allclose(two[1], end, atol=1e-10 * np.linalg.norm(end))
-    hist = op.transport_coefficients(a, t, num=4)  # t = 0, 0.5, 1, 1.5
-    np.testing.assert_allclose(hist[1], op.transport_coefficients(a, 0.5),
+    hist = op.transport_coefficients(a, t, num=4, method=em)  # t = 0, 0.5, 1, 1.5
+    np.testing.assert_allclose(hist[1], op.transport_coefficients(a, 0.5, method=em),
                                atol=1e-10 * np.linalg.norm(a))
     np.testing.assert_allclose(hist[-1], end, atol=1e-10 * np.linalg.norm(end))

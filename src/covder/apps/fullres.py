@@ -526,7 +526,10 @@ class FullResolutionOperator:
         if not parts.on_vertices:
             self._gen: sp.spmatrix | spla.LinearOperator = self.matrix
         elif parts.inverse_mass is None:  # consistent: C = M⁻¹ N by sparse LU solves
-            self._lu = spla.splu(parts.mass.tocsc())
+            # M is SPD: a symmetric ordering without pivoting (measured at 20,484
+            # unknowns: 3.8 M factor entries and 3x faster solves than COLAMD's 5.5 M)
+            self._lu = spla.splu(parts.mass.tocsc(), permc_spec="MMD_AT_PLUS_A",
+                                 diag_pivot_thresh=0.0, options={"SymmetricMode": True})
             n = self.matrix.shape[0]
             Nt = self.matrix.T.tocsr()
             self._gen = spla.LinearOperator(
@@ -756,11 +759,11 @@ class FullResolutionOperator:
             ``"expm_multiply"`` (Al-Mohy & Higham 2011, scipy; any C),
             ``"chebyshev"`` (only for a skew operator: C is M-skew with spectrum in
             ``i[-ρ, ρ]``, and ``exp(tC) = J₀(τ) + 2 Σ_k J_k(τ) W_k`` with ``τ = tρ``,
-            ``W_{k+1} = (2/ρ) C W_k + W_{k-1}`` (Jacobi–Anger; real arithmetic), about
-            ``τ`` products: for the consistent mass every product is a sparse solve,
-            and expm_multiply's 1-norm estimates of M⁻¹N cost several τ of them)
-            or ``"auto"`` (Chebyshev for the skew consistent-mass vertex operator,
-            expm_multiply otherwise).
+            ``W_{k+1} = (2/ρ) C W_k + W_{k-1}`` (Jacobi–Anger; real arithmetic),
+            about ``τ + 10 τ^(1/3) + 40`` products for all the ``num`` times together:
+            for the consistent mass every product is a sparse solve, and
+            expm_multiply's 1-norm estimates of C cost several τ of them)
+            or ``"auto"`` (Chebyshev for every skew operator, expm_multiply otherwise).
 
         Returns
         -------
@@ -795,7 +798,7 @@ class FullResolutionOperator:
             raise ValueError(f"num must be at least 2; got {num}")
         skew = self.parts.skew
         if method == "auto":
-            method = "chebyshev" if skew and self._lu is not None else "expm_multiply"
+            method = "chebyshev" if skew else "expm_multiply"
         if method == "chebyshev":
             if not skew:
                 raise ValueError("method='chebyshev' needs a skew operator (an M-skew C)")
@@ -808,31 +811,58 @@ class FullResolutionOperator:
                                   endpoint=True, traceA=trace)
 
     def _chebyshev(self, a: NDArray, t: float, num: int | None,
-                   tol: float = 1e-13) -> NDArray[np.float64]:
+                   tol: float = 1e-13, block: int = 64) -> NDArray[np.float64]:
         from scipy.special import jv
 
         # 2 % above the ARPACK estimate: the expansion converges for any ρ (e^{iτx}
         # is entire), a slightly low estimate only costs terms
         rho = 1.02 * self.spectral_radius()
-        steps = 1 if num is None else int(num) - 1
-        dt = t / steps
-        tau = abs(dt) * rho
+        times = np.array([t]) if num is None else np.linspace(0.0, t, int(num))
+        taus = np.abs(times) * rho
+        tau = float(taus.max())
         kmax = int(tau + 10.0 * tau ** (1 / 3) + 40)
-        coef = jv(np.arange(kmax + 1), tau) * np.sign(dt) ** np.arange(kmax + 1)
-        out = [a]
-        x = a
-        scale = self.norm(a) + 1e-300
-        for _ in range(steps):
-            w_prev, w = x, self._gen @ x / rho
-            y = coef[0] * w_prev + 2.0 * coef[1] * w
-            for k in range(2, kmax + 1):
-                w_prev, w = w, 2.0 / rho * (self._gen @ w) + w_prev
-                y += 2.0 * coef[k] * w
-                if k > tau and 2.0 * abs(coef[k]) * self.norm(w) < tol * scale:
-                    break
-            x = y
-            out.append(x)
-        return x if num is None else np.stack(out)
+        # One recurrence for every time: exp(t_j C) a = Σ_k c_jk W_k with the same
+        # W_k = i^k T_k(C / iρ) a and c_jk = (2 - δ_k0) J_k(t_j ρ) sign(t)^k, so the
+        # products are those of the largest time alone (stepping from time to time
+        # would pay the ~10 τ^(1/3) + 40 tail terms once per step); the W_k are
+        # combined with the coefficients a block at a time (one GEMM per block).
+        ks = np.arange(kmax + 1)
+        coef = jv(ks[None, :], taus[:, None]) * np.sign(t) ** ks
+        coef[:, 1:] *= 2.0
+        # the stop test's norm: the mass's diagonal (a norm equivalent to the
+        # operator's, without a solve per term for the corrected mass)
+        d = self.mass.diagonal() if self.mass is not None else 1.0 / self._Q.diagonal()
+
+        def wnorm(x: NDArray) -> float:
+            return float(np.sqrt(d @ (x * x)))
+
+        scale = wnorm(a) + 1e-300
+        out = np.zeros((times.size, a.size))
+        buf = np.empty((min(block, kmax + 1), a.size))
+        buf[0] = a
+        w_prev, w = a, self._gen @ a / rho
+        n, k0, k = 1, 0, 1
+        while True:
+            buf[n] = w
+            n += 1
+            done = k == kmax or (k > tau and abs(coef[-1, k]) * wnorm(w) < tol * scale)
+            if n == buf.shape[0] or done:
+                # the early times' J_k(τ_j) have died out (|W_k| ≤ |a| for the M-skew
+                # C): only the times from the first still above 1e-3 tol take the block
+                c = coef[:, k0:k0 + n]
+                j0 = int(np.argmax(np.abs(c).max(axis=1) > 1e-3 * tol))
+                out[j0:] += c[j0:] @ buf[:n]
+                k0, n = k0 + n, 0
+            if done:
+                break
+            w_next = self._gen @ w
+            w_next *= 2.0 / rho
+            w_next += w_prev
+            w_prev, w = w, w_next
+            k += 1
+        if num is not None:
+            out[0] = a  # t = 0 exactly (J_0(0) = 1, J_k(0) = 0)
+        return out[0] if num is None else out
 
     def transport(self, V: NDArray[np.float64], t: float) -> NDArray[np.float64]:
         """``Γ̃_{U,t}(V) = exp(t ∇̃_U) V`` (eq. 12) as an (m, 3) face field.
