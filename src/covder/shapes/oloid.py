@@ -77,6 +77,30 @@ def _t_of_s(s: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.arccos(np.clip(c / (1.0 - c), -1.0, 1.0))
 
 
+def _root_bracket(target: NDArray[np.float64], width: float = 1e-13
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``[s_lo, s_hi]`` around the root of ``s + t(s) = target``, ``s ∈ [π/3, π]``.
+
+    Newton steps on ``h(t) = cos t (1 - cos(target - t)) - cos(target - t)``, whose root
+    t is simple and smooth up to the arc end (where t(s) has a square-root branch),
+    from a 513-point table's interpolation; ``s = target - t`` widened by ``width``.
+    Where the evaluated ends do not enclose the root the bracket is the whole line
+    (those midpoints are all evaluated)."""
+    grid = np.linspace(np.pi / 3, np.pi, 513)
+    tg = _t_of_s(grid)
+    t = np.interp(target, grid + tg, tg)
+    for _ in range(3):
+        ct, st = np.cos(t), np.sin(t)
+        c, sn = np.cos(target - t), np.sin(target - t)
+        h = ct * (1.0 - c) - c
+        dh = -st * (1.0 - c) - ct * sn - sn
+        t = t - h / np.where(dh == 0.0, -1.0, dh)
+    s = np.clip(target - t, np.pi / 3, np.pi)
+    s_lo, s_hi = s - width, s + width
+    ok = (s_lo + _t_of_s(s_lo) < target) & (s_hi + _t_of_s(s_hi) >= target)
+    return np.where(ok, s_lo, -np.inf), np.where(ok, s_hi, np.inf)
+
+
 def ruling_angles(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Circle angles ``(s, t)`` of the ruling with parameter ``v ∈ [0, 1]`` (any shape).
 
@@ -105,11 +129,27 @@ def ruling_angles(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[
     target = np.pi / 3 + 4 * np.pi / 3 * v
     lo = np.full(v.shape, np.pi / 3)
     hi = np.full(v.shape, np.pi)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        below = mid + _t_of_s(mid) < target
-        lo = np.where(below, mid, lo)
-        hi = np.where(below, hi, mid)
+    # The bisection's comparisons are only evaluated near the root: a safeguarded
+    # Newton solve brackets it in [s_lo, s_hi] (checked: f(s_lo) < target < f(s_hi)),
+    # and a midpoint outside that bracket compares as it must (f increases, with a
+    # float error ~1e-16 far below the bracket's 1e-13), so the 60 halvings, and the
+    # result, are the plain bisection's to the bit at a fraction of the evaluations.
+    s_lo, s_hi = _root_bracket(target)
+    mid = np.empty(v.shape)
+    below = np.empty(v.shape, dtype=bool)
+    for k in range(60):
+        np.add(lo, hi, out=mid)
+        mid *= 0.5
+        if k < 42:  # the half-width (2π/3) 2^-(k+1) is still above the bracket's
+            near = (mid > s_lo) & (mid < s_hi)
+            np.less_equal(mid, s_lo, out=below)
+            if near.any():
+                m = mid[near]
+                below[near] = m + _t_of_s(m) < target[near]
+        else:
+            below = mid + _t_of_s(mid) < target
+        np.copyto(lo, mid, where=below)
+        np.copyto(hi, mid, where=~below)
     s = 0.5 * (lo + hi)
     # t from the defining sum, not from t(s): arccos is square-root sensitive at the
     # arc end (v = 0), where t(s) would carry an error of ~1e-8
@@ -525,17 +565,17 @@ def _locate(points: NDArray[np.float64], n_v: int = 801, n_u: int = 201
     v = vg[idx // n_u]
     u = ug[idx % n_u]
 
-    def X(v, u):
-        a, b = ruling_points(v)
+    def X(v, u, ends=None):
+        a, b = ruling_points(v) if ends is None else ends
         return (1 - u)[:, None] * a + u[:, None] * b
 
     eps = 1e-7
     for _ in range(8):
-        r = X(v, u) - q
+        a, b = ruling_points(v)  # once for the residual and Ju
+        r = X(v, u, (a, b)) - q
         vp = np.clip(v + eps, 0, 1)
         vm = np.clip(v - eps, 0, 1)
         Jv = (X(vp, u) - X(vm, u)) / np.maximum(vp - vm, 1e-300)[:, None]
-        a, b = ruling_points(v)
         Ju = b - a
         # 2x2 normal equations per point
         A11 = np.einsum("ij,ij->i", Jv, Jv)
