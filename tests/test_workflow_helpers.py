@@ -18,6 +18,7 @@ import covder
 from covder import shapes
 from covder.tools.workflow import (
     FLUID_CHAIN_PRIORITY,
+    OLOID_CHAIN_PRIORITY,
     PRODUCTS,
     VORTEX_RUNS,
     Estimates,
@@ -208,6 +209,10 @@ def test_vector_bases_of_the_fluid_surfaces_start_from_their_own_scalar_basis(sm
     assert full.chain_priority(Wildcards(shape="scan", level="0")) == FLUID_CHAIN_PRIORITY
     assert full.chain_priority(Wildcards(shape="torus", level="2")) == 0
     assert full.chain_priority(Wildcards(shape="sphere", level="5")) == 0
+    # then Figure 9's Oloid (its design level only)
+    assert full.chain_priority(Wildcards(shape="oloid", level="4")) == OLOID_CHAIN_PRIORITY
+    assert full.chain_priority(Wildcards(shape="oloid", level="3")) == 0
+    assert 0 < OLOID_CHAIN_PRIORITY < FLUID_CHAIN_PRIORITY
 
 
 def test_mesh_params_and_the_users_file(full):

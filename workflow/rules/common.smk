@@ -7,6 +7,7 @@ import os
 from covder.tools.workflow import (
     FLUID_CHAIN_PRIORITY,
     FLUID_SURFACES,
+    OLOID_CHAIN_PRIORITY,
     VORTEX_RUNS,
     Estimates,
     Plan,

@@ -208,6 +208,7 @@ rule run_design_oloid:
     benchmark:
         res(f"benchmarks/run_design_oloid/oloid_L{OLOID_LEVEL}.tsv")
     threads: 1
+    priority: OLOID_CHAIN_PRIORITY
     resources:
         mem_mb=EST.mem_mb(OLOID_LEVEL, arrays=8, columns=300, shape="oloid") + 500,
         runtime=EST.runtime_min(OLOID_LEVEL, shape="oloid") + 5,

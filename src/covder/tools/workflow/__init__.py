@@ -31,7 +31,8 @@ if TYPE_CHECKING:
 _NAMES = {
     **dict.fromkeys(("check_keys", "check_values", "unknown_keys"),
                     "covder.tools.workflow.checks"),
-    **dict.fromkeys(("FLUID_CHAIN_PRIORITY", "FLUID_SURFACES", "SCAN_FACES", "Plan",
+    **dict.fromkeys(("FLUID_CHAIN_PRIORITY", "OLOID_CHAIN_PRIORITY", "FLUID_SURFACES",
+                     "SCAN_FACES", "Plan",
                      "choice_pattern", "covder_source", "mesh_shapes", "n_faces"),
                     "covder.tools.workflow.plan"),
     "Estimates": "covder.tools.workflow.resources",
@@ -41,7 +42,8 @@ _NAMES = {
                     "covder.tools.workflow.targets"),
 }
 
-__all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY", "SCAN_FACES",
+__all__ = ["PRODUCTS", "VORTEX_RUNS", "FLUID_SURFACES", "FLUID_CHAIN_PRIORITY",
+           "OLOID_CHAIN_PRIORITY", "SCAN_FACES",
            "Plan", "ScanPlan", "Estimates", "all_targets", "build_mesh", "check_keys",
            "check_scans", "check_values",
            "choice_pattern", "covder_source", "mesh_shapes", "n_faces", "paper_table_inputs",

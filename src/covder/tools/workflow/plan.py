@@ -29,7 +29,7 @@ from covder.shapes.registry import SHAPES, face_count
 from covder.tools.workflow.targets import VORTEX_RUNS, all_targets, paper_table_inputs
 
 __all__ = ["Plan", "choice_pattern", "covder_source", "SCAN_FACES", "FLUID_SURFACES",
-           "FLUID_CHAIN_PRIORITY", "mesh_shapes", "n_faces"]
+           "FLUID_CHAIN_PRIORITY", "OLOID_CHAIN_PRIORITY", "mesh_shapes", "n_faces"]
 
 #: Face counts of the scans the workflow uses (they ignore the level); ``scan`` is an
 #: upper bound for the fluid scan (the raw bunny has 56,172 faces; a remesh fewer).
@@ -42,6 +42,11 @@ FLUID_SURFACES = ("torus", "scan", "sphere")
 #: The vortex runs of Figures 14-16, their meshes and bases are the longest chain of
 #: make paper (about 3 of its minutes on two cores); they start first.
 FLUID_CHAIN_PRIORITY = 10
+
+#: Figure 9's Oloid run is the longest job after them (about 30 s): its mesh, bases and
+#: run start as soon as they can (b753334's configuration: it started at 265 s of 324,
+#: ready since about 110 s, and the build's end waited for it).
+OLOID_CHAIN_PRIORITY = 5
 
 
 def choice_pattern(choices: Iterable[Any]) -> str:
@@ -567,7 +572,8 @@ class Plan:
         return [path] if path else []
 
     def chain_priority(self, wildcards: Any) -> int:
-        """priority of the meshes and bases of the fluid surfaces (the longest chain).
+        """priority of the meshes and bases of the fluid surfaces (the longest chain), then
+        of Figure 9's Oloid.
 
         Parameters
         ----------
@@ -589,11 +595,18 @@ class Plan:
         >>> plan = Plan(yaml.load((root / "config/config.yaml").read_text(), yaml.CSafeLoader))
         >>> plan.chain_priority(SimpleNamespace(shape="scan", level="0"))
         10
+        >>> plan.chain_priority(SimpleNamespace(shape="oloid", level="4"))
+        5
         >>> plan.chain_priority(SimpleNamespace(shape="sphere", level="3"))
         0
         """
-        fluid = self.is_fluid_mesh(_get(wildcards, "shape"), _get(wildcards, "level"))
-        return FLUID_CHAIN_PRIORITY if fluid else 0
+        shape, level = _get(wildcards, "shape"), _get(wildcards, "level")
+        if self.is_fluid_mesh(shape, level):
+            return FLUID_CHAIN_PRIORITY
+        if shape == "oloid" and "oloid" in self.design["shapes"] \
+                and int(level) == self.design_level("oloid"):
+            return OLOID_CHAIN_PRIORITY
+        return 0
 
     # ------------------------------------------------------------------ bases
     def vector_scalar_size(self, shape: str, level: int | str, n_scalar: int | str) -> int:
