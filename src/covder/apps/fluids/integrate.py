@@ -432,12 +432,29 @@ def _accepted_steps(method: str, nfev: int) -> int:
     return int(round(nfev / (6 if method == "RK45" else 12)))
 
 
+def _speed_integrals(model: FluidModel, A: NDArray) -> NDArray:
+    # ∫|U| of every frame's velocity: the frames a block at a time through one GEMM with
+    # the basis's (N, F·3) fields, or its (N, F·2) frame coefficients (|U| is the norm of
+    # the orthonormal-frame coordinates), instead of one (N, F, 3) contraction a frame
+    basis = model.basis
+    area = basis.mesh.face_areas
+    ambient = basis.storage == "ambient"
+    coords = (basis.fields if ambient else basis.frame_fields).reshape(basis.size, -1)
+    per_face = 3 if ambient else 2
+    block = max(1, (1 << 23) // coords.shape[1])  # (block, F·3) float64 ≤ 64 MiB
+    out = np.empty(len(A))
+    for i in range(0, len(A), block):
+        U = (A[i:i + block] @ coords).reshape(-1, area.size, per_face)
+        out[i:i + block] = np.linalg.norm(U, axis=2) @ area
+    return out
+
+
 def _diagnostics(model: FluidModel, times: NDArray, A: NDArray, keep: bool):
     mesh = model.basis.mesh
     area = mesh.face_areas
     W = model.vorticity_coefficients(A)  # (n, N)
     energy = np.einsum("ij,ij->i", A, A)
-    l1 = np.array([float(area @ np.linalg.norm(model.velocity(a), axis=1)) for a in A])
+    l1 = _speed_integrals(model, A)
     vort = model.stream_basis.functions @ W.T  # (F, n)
     Q = model.subspace
     div_free = np.linalg.norm(A @ Q, axis=1) / np.maximum(np.linalg.norm(A, axis=1), 1e-300)
