@@ -147,9 +147,9 @@ def test_the_library_operator_is_the_vertex_skew_corrected_variant(sphere3):
 @pytest.mark.parametrize("disc, mass", [("vertex", "corrected"), ("face", "corrected"),
                                         ("vertex", "consistent")])
 def test_chebyshev_history_is_each_time_alone(disc, mass):
-    # one recurrence for the 9 times against 9 separate expansions: equal to the
-    # expansions' stop tolerance 1e-13 (measured ≤ 6.6e-14 of max |a|), backwards in
-    # time too, and t = 0 exactly
+    # one recurrence for the 9 times against 9 separate expansions: round-off
+    # (measured ≤ 1.3e-15 of max |a|), backwards in time too, t = 0 exactly, and an
+    # isometry to round-off (measured ≤ 4.8e-15)
     mesh = icosphere(2)
     U, _ = sphere_transport_reference(mesh)
     op = variant(mesh, U, disc, "skew", mass)
@@ -158,8 +158,9 @@ def test_chebyshev_history_is_each_time_alone(disc, mass):
         hist = op.transport_coefficients(a, t, num=9, method="chebyshev")
         alone = np.stack([op.transport_coefficients(a, s, method="chebyshev")
                           for s in np.linspace(0.0, t, 9)])
-        assert np.abs(hist - alone).max() < 2e-13 * np.abs(a).max()
+        assert np.abs(hist - alone).max() < 1e-14 * np.abs(a).max()
         assert np.array_equal(hist[0], a)
+        assert op.norm(hist[-1]) == pytest.approx(op.norm(a), rel=5e-14)
     assert np.abs(hist[-1] - op.transport_coefficients(a, -3.0, method="expm_multiply")).max() \
         < 1e-11 * np.abs(a).max()
 

@@ -811,7 +811,7 @@ class FullResolutionOperator:
                                   endpoint=True, traceA=trace)
 
     def _chebyshev(self, a: NDArray, t: float, num: int | None,
-                   tol: float = 1e-13, block: int = 64) -> NDArray[np.float64]:
+                   tol: float = 1e-15, block: int = 64) -> NDArray[np.float64]:
         from scipy.special import jv
 
         # 2 % above the ARPACK estimate: the expansion converges for any ρ (e^{iτx}
