@@ -215,6 +215,20 @@ def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray
 def face_chunks(n_faces: int, chunk: int) -> list[slice]:
     """Consecutive face slices of at most ``chunk`` faces covering ``0 .. n_faces - 1``.
 
+    Parameters
+    ----------
+    n_faces : int
+        The number of faces F.
+    chunk : int
+        The largest chunk (at least one face is taken).
+
+    Returns
+    -------
+    list of slice
+        In order; the last may be shorter.
+
+    Examples
+    --------
     >>> face_chunks(5, 2)
     [slice(0, 2, None), slice(2, 4, None), slice(4, 5, None)]
     """
@@ -223,9 +237,25 @@ def face_chunks(n_faces: int, chunk: int) -> list[slice]:
 
 
 def field_faces(basis: VectorBasis, faces: slice) -> NDArray[np.float64]:
-    """(k, b, 2): the basis fields on the faces ``faces`` in their face frames
-    (``basis.face_frames``), whichever the storage: a face chunk, no (k, F, 3) copy.
+    """The basis fields on a chunk of faces in their face frames, whichever the storage.
 
+    Formed from the chunk only: no (k, F, 3) copy with either storage.
+
+    Parameters
+    ----------
+    basis : VectorBasis
+        The basis Ψ (k fields).
+    faces : slice
+        The chunk, b faces.
+
+    Returns
+    -------
+    (k, b, 2) float64
+        ``P[i, f, a] = ⟨Ψ_i(f), e_a(f)⟩`` with the frames ``basis.face_frames``
+        (units of the fields).
+
+    Examples
+    --------
     >>> import numpy as np
     >>> import covder
     >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 4, n_scalar=None)

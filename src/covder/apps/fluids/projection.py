@@ -164,9 +164,24 @@ class CurlProjection:
 
     @property
     def rotated_gradients(self) -> NDArray[np.float64]:
-        """(N, F, 3) ``Z_a`` (class docstring). For the P1 curl formed from its factors on
-        first access and cached: :meth:`component_products`, :meth:`vorticity_coefficients`
-        and :meth:`rotated_gradient` use the factors, so the model never forms it."""
+        """The rotated gradients ``Z_a`` of the stream functions (class docstring).
+
+        For the P1 curl formed from its factors on first access and cached:
+        :meth:`component_products`, :meth:`vorticity_coefficients` and
+        :meth:`rotated_gradient` use the factors, so the model never forms it.
+
+        Returns
+        -------
+        (N, F, 3) float64
+            ``Z[a, f]`` on face f (1 / length).
+
+        Examples
+        --------
+        >>> import covder
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(covder.shapes.icosphere(2), 10))
+        >>> P.rotated_gradients.shape
+        (10, 320, 3)
+        """
         if self._rotated is None:
             vf = self.stream.vertex_functions
             Z = np.stack([self._zero_constants(J @ vf) for J in self._jgrad], axis=2)
@@ -212,6 +227,18 @@ class CurlProjection:
         Linear in W: callers with many face weights sum or stack these (V, n) blocks and
         call :meth:`vertex_products` once, reading the (V, N) stream factors once.
 
+        Parameters
+        ----------
+        W : (n, F) float64
+            Face weights.
+        c : int
+            The ambient component, 0..2.
+
+        Returns
+        -------
+        (V, n) float64
+            The vertex weights Y.
+
         Raises
         ------
         ValueError
@@ -233,13 +260,31 @@ class CurlProjection:
         return self._jgrad[c].T @ W.T
 
     def vertex_products(self, Y: NDArray[np.float64]) -> NDArray[np.float64]:
-        """P1 curl: ``(Xv L⁻ᵀ)ᵀ Y`` transposed, (n, N), for vertex weights Y (V, n)
-        (:meth:`vertex_weights`), the constants' columns zero.
+        """P1 curl: ``(Xv L⁻ᵀ)ᵀ Y`` transposed, the second factor of :meth:`component_products`.
+
+        Parameters
+        ----------
+        Y : (V, n) float64
+            Vertex weights (:meth:`vertex_weights`; stacked blocks of them).
+
+        Returns
+        -------
+        (n, N) float64
+            The products with the N stream functions, the constants' columns zero.
 
         Raises
         ------
         ValueError
             Unless :attr:`curl` is ``"p1"``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.jittered_sphere(2, seed=1)  # irregular: a P1 basis
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> P.vertex_products(np.zeros((mesh.n_vertices, 2))).shape
+        (2, 10)
         """
         if self._jgrad is None:
             raise ValueError(f"vertex_products needs the P1 curl; this one is {self.curl!r}")
