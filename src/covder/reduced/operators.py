@@ -213,7 +213,7 @@ def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray
 
 
 def face_chunks(n_faces: int, chunk: int) -> list[slice]:
-    """Consecutive face slices of at most ``chunk`` faces covering ``0 .. n_faces - 1``.
+    """Consecutive face slices of at most ``chunk`` faces, covering all ``n_faces`` faces.
 
     Parameters
     ----------
