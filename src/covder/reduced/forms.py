@@ -414,8 +414,29 @@ def _sharp_coefficients(mesh: Mesh) -> NDArray[np.float64]:
     return np.ascontiguousarray(dec.whitney_sharp_coefficients(mesh).transpose(0, 2, 1))
 
 
-def _face_chunks(m: int) -> list[slice]:
-    return [slice(a, min(a + _SHARP_CHUNK, m)) for a in range(0, m, _SHARP_CHUNK)]
+def face_chunks(n_faces: int, chunk: int) -> list[slice]:
+    """Consecutive face slices of at most ``chunk`` faces, covering all ``n_faces`` faces.
+
+    Parameters
+    ----------
+    n_faces : int
+        The number of faces F.
+    chunk : int
+        The largest chunk (at least one face is taken).
+
+    Returns
+    -------
+    list of slice
+        In order; the last may be shorter.
+
+    Examples
+    --------
+    >>> from covder.reduced.forms import face_chunks
+    >>> face_chunks(5, 2)
+    [slice(0, 2, None), slice(2, 4, None), slice(4, 5, None)]
+    """
+    chunk = max(1, int(chunk))
+    return [slice(f, min(n_faces, f + chunk)) for f in range(0, n_faces, chunk)]
 
 
 def sharp_fields(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -451,7 +472,7 @@ def sharp_fields(mesh: Mesh, forms: NDArray[np.float64]) -> NDArray[np.float64]:
     formsT = np.ascontiguousarray(forms.T)
     k = forms.shape[0]
     out = np.empty((k, mesh.n_faces, 3))
-    for f in _face_chunks(mesh.n_faces):
+    for f in face_chunks(mesh.n_faces, _SHARP_CHUNK):
         A = _sharp_chunk(Ct, mesh.face_edges, formsT, f).reshape(-1, k)
         dst = out[:, f].reshape(k, -1)  # a view: (c, 3) is contiguous in each row
         for i in range(0, k, 64):  # transposed in column blocks: cache-friendly
@@ -517,7 +538,7 @@ def _face_gram(mesh: Mesh, k: int, chunk: Callable[[slice], NDArray]) -> NDArray
 def _two_halves(mesh: Mesh, part: Callable[[list[slice]], object]) -> list:
     """``part`` on the two fixed halves of the face chunks, in two threads with
     single-threaded BLAS (the same bits whatever the number of cores)."""
-    chunks = _face_chunks(mesh.n_faces)
+    chunks = face_chunks(mesh.n_faces, _SHARP_CHUNK)
     half = (len(chunks) + 1) // 2
     with threadpool_limits(1, user_api="blas"), ThreadPoolExecutor(2) as pool:
         return list(pool.map(part, [chunks[:half], chunks[half:]]))

@@ -32,13 +32,13 @@ from covder.core.dec import p1_gradient
 from covder.core.mesh import Mesh
 from covder.core.operators import directional_derivative, face_gradient
 from covder.reduced.basis import DEFAULT_N_SCALAR, ScalarBasis, VectorBasis
+from covder.reduced.forms import face_chunks
 
 __all__ = [
     "covariant_derivative",
     "scalar_gradients",
     "scalar_gradient_factors",
     "face_chunks",
-    "field_faces",
     "reduced_directional_matrix",
     "nabla_u_matrix",
     "nabla_v_matrix",
@@ -210,63 +210,6 @@ def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray
     if scalar.construction == "p1":
         return p1_gradient(scalar.mesh), scalar.vertex_functions
     return face_gradient(scalar.mesh), scalar.functions
-
-
-def face_chunks(n_faces: int, chunk: int) -> list[slice]:
-    """Consecutive face slices of at most ``chunk`` faces, covering all ``n_faces`` faces.
-
-    Parameters
-    ----------
-    n_faces : int
-        The number of faces F.
-    chunk : int
-        The largest chunk (at least one face is taken).
-
-    Returns
-    -------
-    list of slice
-        In order; the last may be shorter.
-
-    Examples
-    --------
-    >>> face_chunks(5, 2)
-    [slice(0, 2, None), slice(2, 4, None), slice(4, 5, None)]
-    """
-    chunk = max(1, int(chunk))
-    return [slice(f, min(n_faces, f + chunk)) for f in range(0, n_faces, chunk)]
-
-
-def field_faces(basis: VectorBasis, faces: slice) -> NDArray[np.float64]:
-    """The basis fields on a chunk of faces in their face frames, whichever the storage.
-
-    Formed from the chunk only: no (k, F, 3) copy with either storage.
-
-    Parameters
-    ----------
-    basis : VectorBasis
-        The basis Ψ (k fields).
-    faces : slice
-        The chunk, b faces.
-
-    Returns
-    -------
-    (k, b, 2) float64
-        ``P[i, f, a] = ⟨Ψ_i(f), e_a(f)⟩`` with the frames ``basis.face_frames``
-        (units of the fields).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> import covder
-    >>> basis = covder.VectorBasis(covder.shapes.icosphere(1), 4, n_scalar=None)
-    >>> P = field_faces(basis, slice(3, 7))
-    >>> E = basis.face_frames[3:7]
-    >>> bool(np.allclose(np.einsum("kfa,fac->kfc", P, E), basis.fields[:, 3:7]))
-    True
-    """
-    if basis.storage == "ambient":
-        return np.einsum("kfc,fac->kfa", basis.fields[:, faces], basis.face_frames[faces])
-    return basis.frame_fields[:, faces]
 
 
 @removed_keywords(gradient=GRADIENT_REMOVED)

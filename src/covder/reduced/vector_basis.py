@@ -244,6 +244,36 @@ class VectorBasis:
             self._frames = face_frames(self.mesh)
         return self._frames
 
+    def face_frame_coefficients(self, faces: slice) -> NDArray[np.float64]:
+        """The fields on a chunk of faces in their face frames, whichever the storage.
+
+        Formed from the chunk only: no (size, m, 3) copy with either storage.
+
+        Parameters
+        ----------
+        faces : slice
+            The chunk, b faces.
+
+        Returns
+        -------
+        (size, b, 2) float64
+            ``P[i, f, a] = ⟨Ψ_i(f), e_a(f)⟩`` with :attr:`face_frames` (units of the
+            fields); a view of :attr:`frame_fields` with frame storage.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from covder.shapes import icosphere
+        >>> basis = VectorBasis(icosphere(1), 4, n_scalar=None)
+        >>> P = basis.face_frame_coefficients(slice(3, 7))
+        >>> E = basis.face_frames[3:7]
+        >>> bool(np.allclose(np.einsum("kfa,fac->kfc", P, E), basis.fields[:, 3:7]))
+        True
+        """
+        if self.storage == "ambient":
+            return np.einsum("kfc,fac->kfa", self._fields[:, faces], self.face_frames[faces])
+        return self.frame_fields[:, faces]
+
     def _ambient(self, frames: NDArray[np.float64]) -> NDArray[np.float64]:
         # Σ_a P[i, f, a] e_a(f): (k, m, 2) @ per face (2, 3), field block by block
         E = self.face_frames

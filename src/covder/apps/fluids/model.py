@@ -126,7 +126,6 @@ from covder.reduced.energies import energy_matrices
 from covder.reduced.operators import (
     GRADIENT_REMOVED,
     face_chunks,
-    field_faces,
     scalar_gradient_factors,
     scalar_gradients,
 )
@@ -1032,7 +1031,7 @@ def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int
     Gb = np.zeros((r, r))
     for sl in face_chunks(mesh.n_faces, TENSOR_FACE_CHUNK):
         b = sl.stop - sl.start
-        P = np.tensordot(field_faces(basis, sl), Q, axes=(0, 0))  # (b, 2, r)
+        P = np.tensordot(basis.face_frame_coefficients(sl), Q, axes=(0, 0))  # (b, 2, r)
         Pt = P.transpose(2, 1, 0).reshape(r, 2 * b)  # [i, (a, f)]
         At = np.stack([(Phi[sl] @ left[c]) * area[sl, None] for c in range(3)],
                       axis=2)  # (b, r, 3): A_c[f, l]
