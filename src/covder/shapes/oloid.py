@@ -34,6 +34,8 @@ across a crease along the arcs.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -43,6 +45,9 @@ from scipy.sparse.csgraph import connected_components
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
 from covder.shapes.generated import remeshed
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 __all__ = [
     "AREA",
@@ -77,6 +82,19 @@ def _t_of_s(s: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.arccos(np.clip(c / (1.0 - c), -1.0, 1.0))
 
 
+def _newton_t(target: NDArray[np.float64], t: NDArray[np.float64], steps: int
+              ) -> NDArray[np.float64]:
+    """``steps`` Newton steps on ``h(t) = cos t (1 - cos(target - t)) - cos(target - t)``
+    (the ruling condition with ``s = target - t``) from ``t``, unclipped."""
+    for _ in range(steps):
+        ct, st = np.cos(t), np.sin(t)
+        c, sn = np.cos(target - t), np.sin(target - t)
+        h = ct * (1.0 - c) - c
+        dh = -st * (1.0 - c) - ct * sn - sn
+        t = t - h / np.where(dh == 0.0, -1.0, dh)
+    return t
+
+
 def _root_bracket(target: NDArray[np.float64], width: float = 1e-13
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``[s_lo, s_hi]`` around the root of ``s + t(s) = target``, ``s ∈ [π/3, π]``.
@@ -88,13 +106,7 @@ def _root_bracket(target: NDArray[np.float64], width: float = 1e-13
     (those midpoints are all evaluated)."""
     grid = np.linspace(np.pi / 3, np.pi, 513)
     tg = _t_of_s(grid)
-    t = np.interp(target, grid + tg, tg)
-    for _ in range(3):
-        ct, st = np.cos(t), np.sin(t)
-        c, sn = np.cos(target - t), np.sin(target - t)
-        h = ct * (1.0 - c) - c
-        dh = -st * (1.0 - c) - ct * sn - sn
-        t = t - h / np.where(dh == 0.0, -1.0, dh)
+    t = _newton_t(target, np.interp(target, grid + tg, tg), 3)
     s = np.clip(target - t, np.pi / 3, np.pi)
     s_lo, s_hi = s - width, s + width
     ok = (s_lo + _t_of_s(s_lo) < target) & (s_hi + _t_of_s(s_hi) >= target)
@@ -545,50 +557,93 @@ def development(n: int = 4001) -> Development:
     return Development(v, ends)
 
 
-def _locate(points: NDArray[np.float64], n_v: int = 801, n_u: int = 201
+#: index in PATCHES of the patch ``(sign y, sign z)``, looked up as ``[y >= 0, z >= 0]``
+_PATCH_OF_SIGNS = np.array([[2, 1], [3, 0]], dtype=np.int64)
+#: ``d(s + t) / dv``
+_DSUM = 4.0 * np.pi / 3.0
+
+
+@lru_cache(maxsize=2)
+def _samples(n_v: int, n_u: int) -> tuple[cKDTree, NDArray, NDArray, NDArray]:
+    """The ``n_v × n_u`` grid of patch (+, +) in ``(v, u)`` as a k-d tree, its ``v`` and
+    ``u`` and the rulings' ``t``: one build shared by every :func:`_locate` call (a job
+    develops the mesh and then each field's flow lines)."""
+    from scipy.spatial import cKDTree  # here, not at the top: it loads scipy.special
+
+    vg = np.linspace(0, 1, n_v)
+    ug = np.linspace(0, 1, n_u)
+    s, t = ruling_angles(vg)
+    p1 = np.stack([-0.5 + np.cos(s), np.sin(s), np.zeros_like(s)], axis=-1)
+    p2 = np.stack([0.5 + np.cos(t), np.zeros_like(t), np.sin(t)], axis=-1)
+    grid = (1 - ug)[None, :, None] * p1[:, None] + ug[None, :, None] * p2[:, None]
+    return cKDTree(grid.reshape(-1, 3)), vg, ug, t
+
+
+def _gauss_newton_step(q: NDArray, v: NDArray, u: NDArray, t: NDArray, first: bool
+                       ) -> tuple[NDArray, NDArray, NDArray]:
+    """One Gauss–Newton step of ``min |X(v, u) - q|`` on patch (+, +) (clipped to the
+    unit square): the new ``(v, u)`` and the predicted ``t`` of the new ``v``.
+
+    ``t`` is the ruling angle of ``v`` (exact when ``first``, else a first-order
+    prediction that two Newton steps on the ruling condition make exact). The Jacobian
+    is analytic: ``∂X/∂u = p2 - p1`` and ``∂X/∂v = (1 - u) p1'(s) s'(v) + u p2'(t) t'(v)``
+    with ``s' + t' = 4π/3`` and ``s' / t' = -h_t / h_s`` from the implicit
+    ``h(s, t) = cos t (1 - cos s) - cos s = 0``; the denominator
+    ``sin t (1 - cos s) + sin s (1 + cos t)`` is ≥ √3 on the patch (its value on both
+    end rulings)."""
+    target = np.pi / 3 + _DSUM * v
+    if not first:
+        t = np.clip(_newton_t(target, t, 2), 0.0, 2 * np.pi / 3)
+    s = target - t
+    cs, ss, ct, st = np.cos(s), np.sin(s), np.cos(t), np.sin(t)
+    ds = _DSUM * st * (1.0 - cs) / (st * (1.0 - cs) + ss * (1.0 + ct))
+    dt = _DSUM - ds
+    a = np.stack([-0.5 + cs, ss, np.zeros_like(s)], axis=1)
+    Ju = np.stack([0.5 + ct, np.zeros_like(s), st], axis=1) - a
+    r = a + u[:, None] * Ju - q
+    w = 1.0 - u
+    Jv = np.stack([-w * ss * ds - u * st * dt, w * cs * ds, u * ct * dt], axis=1)
+    # 2x2 normal equations per point; a singular one (Jv = 0 at the arc ends) moves u only
+    A11 = np.einsum("ij,ij->i", Jv, Jv)
+    A12 = np.einsum("ij,ij->i", Jv, Ju)
+    A22 = np.einsum("ij,ij->i", Ju, Ju)
+    g1 = np.einsum("ij,ij->i", Jv, r)
+    g2 = np.einsum("ij,ij->i", Ju, r)
+    det = A11 * A22 - A12**2
+    ok = det > 1e-14 * (A11 * A22 + 1e-300)
+    dv = np.where(ok, (A22 * g1 - A12 * g2) / np.where(ok, det, 1), 0.0)
+    du = np.where(ok, (A11 * g2 - A12 * g1) / np.where(ok, det, 1), g2 / A22)
+    v_new = np.clip(v - dv, 0, 1)
+    return v_new, np.clip(u - du, 0, 1), t + dt * (v_new - v)
+
+
+def _locate(points: NDArray[np.float64], n_v: int = 801, n_u: int = 201,
+            tol: float = 1e-14, max_steps: int = 40
             ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
     """Patch index, ruling parameter v and position u along the ruling of points on (or
     within O(h²) of) the Oloid: nearest sample of patch (+, +) after mirroring into it,
-    refined by Gauss–Newton on (v, u)."""
-    x = np.asarray(points, dtype=np.float64)
-    sy = np.where(x[:, 1] >= 0, 1, -1)
-    sz = np.where(x[:, 2] >= 0, 1, -1)
-    patch = np.array([PATCHES.index((a, b)) for a, b in zip(sy, sz, strict=True)])
-    q = np.stack([x[:, 0], np.abs(x[:, 1]), np.abs(x[:, 2])], axis=1)
-    vg = np.linspace(0, 1, n_v)
-    ug = np.linspace(0, 1, n_u)
-    p1, p2 = ruling_points(vg)
-    grid = (1 - ug)[None, :, None] * p1[:, None] + ug[None, :, None] * p2[:, None]
-    from scipy.spatial import cKDTree
+    refined by Gauss–Newton on (v, u).
 
-    _, idx = cKDTree(grid.reshape(-1, 3)).query(q)
+    Each point iterates until its step in both v and u is at most ``tol`` (most take
+    five steps from the grid; the ill-conditioned ones near the arc ends, where the
+    rulings fan out, up to about twenty) or ``max_steps``; the result is the nearest
+    point to round-off (checked against an extended-precision solve)."""
+    x = np.asarray(points, dtype=np.float64)
+    patch = _PATCH_OF_SIGNS[(x[:, 1] >= 0).astype(np.intp), (x[:, 2] >= 0).astype(np.intp)]
+    q = np.stack([x[:, 0], np.abs(x[:, 1]), np.abs(x[:, 2])], axis=1)
+    tree, vg, ug, tg = _samples(n_v, n_u)
+    _, idx = tree.query(q)
     v = vg[idx // n_u]
     u = ug[idx % n_u]
-
-    def X(v, u, ends=None):
-        a, b = ruling_points(v) if ends is None else ends
-        return (1 - u)[:, None] * a + u[:, None] * b
-
-    eps = 1e-7
-    for _ in range(8):
-        a, b = ruling_points(v)  # once for the residual and Ju
-        r = X(v, u, (a, b)) - q
-        vp = np.clip(v + eps, 0, 1)
-        vm = np.clip(v - eps, 0, 1)
-        Jv = (X(vp, u) - X(vm, u)) / np.maximum(vp - vm, 1e-300)[:, None]
-        Ju = b - a
-        # 2x2 normal equations per point
-        A11 = np.einsum("ij,ij->i", Jv, Jv)
-        A12 = np.einsum("ij,ij->i", Jv, Ju)
-        A22 = np.einsum("ij,ij->i", Ju, Ju)
-        g1 = np.einsum("ij,ij->i", Jv, r)
-        g2 = np.einsum("ij,ij->i", Ju, r)
-        det = A11 * A22 - A12**2
-        ok = det > 1e-14 * (A11 * A22 + 1e-300)
-        dv = np.where(ok, (A22 * g1 - A12 * g2) / np.where(ok, det, 1), 0.0)
-        du = np.where(ok, (A11 * g2 - A12 * g1) / np.where(ok, det, 1), g2 / A22)
-        v = np.clip(v - dv, 0, 1)
-        u = np.clip(u - du, 0, 1)
+    t = tg[idx // n_u]
+    active = np.arange(v.size)
+    for step in range(max_steps):
+        va, ua = v[active], u[active]
+        vn, un, tn = _gauss_newton_step(q[active], va, ua, t[active], step == 0)
+        v[active], u[active], t[active] = vn, un, tn
+        active = active[(np.abs(vn - va) > tol) | (np.abs(un - ua) > tol)]
+        if not active.size:
+            break
     return patch, v, u
 
 
