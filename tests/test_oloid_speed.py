@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from covder.shapes.oloid import PATCHES, _locate, ruling_angles, ruling_points
+from covder.shapes.oloid import PATCHES, _locate, development, ruling_angles, ruling_points
 
 
 def _surface_frame(v, u):
@@ -33,3 +33,20 @@ def test_off_surface_points_are_located_at_their_foot_in_every_patch():
         patch, vl, ul = _locate(q * np.array([1.0, sy, sz]))
         assert np.all(patch == k)
         assert np.abs(vl - v).max() < 1e-13 and np.abs(ul - u).max() < 1e-13
+
+
+def test_the_development_keeps_every_strip_edge_length_and_glues_the_patches():
+    dev = development(2001)
+    p1, p2 = ruling_points(dev.v)
+    for k, (sy, sz) in enumerate(PATCHES):
+        d1, d2 = dev.ends[k, :, 0], dev.ends[k, :, 1]
+        q1, q2 = p1 * np.array([1, sy, 1]), p2 * np.array([1, 1, sz])
+        # rulings, both arcs and the strips' diagonals (the needle triangles near the arc
+        # ends, where the law of cosines lost 4e-11 here)
+        for a, b, x, y in ((d1, d2, q1, q2), (d1[1:], d1[:-1], q1[1:], q1[:-1]),
+                           (d2[1:], d2[:-1], q2[1:], q2[:-1]), (d1[1:], d2[:-1], q1[1:], q2[:-1])):
+            err = np.linalg.norm(a - b, axis=1) - np.linalg.norm(x - y, axis=1)
+            assert np.abs(err).max() < 1e-14
+    # consecutive patches share their glued end ruling
+    for k, shared in ((1, -1), (2, 0), (3, -1)):
+        assert np.abs(dev.ends[k, shared] - dev.ends[k - 1, shared]).max() < 1e-14

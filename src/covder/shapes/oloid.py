@@ -443,18 +443,6 @@ def developability(mesh: Mesh, margin: float = 2.0) -> dict[str, float]:
 
 
 # --------------------------------------------------------------------------- flattening
-def _place(a: NDArray, b: NDArray, la: NDArray, lb: NDArray, side: NDArray) -> NDArray:
-    """2-D points at distance ``la`` from ``a`` and ``lb`` from ``b``, on the left of
-    a -> b when side > 0 (vectorised)."""
-    d = b - a
-    L = np.linalg.norm(d, axis=-1, keepdims=True)
-    e = d / L
-    x = (la**2 - lb**2 + L[..., 0] ** 2) / (2 * L[..., 0])
-    y = np.sqrt(np.maximum(la**2 - x**2, 0.0))
-    perp = np.stack([-e[..., 1], e[..., 0]], axis=-1)
-    return a + x[..., None] * e + (np.sign(side) * y)[..., None] * perp
-
-
 @dataclass(frozen=True)
 class Development:
     """The isometric development of the Oloid on a fine grid of rulings.
@@ -483,24 +471,48 @@ class Development:
     ends: NDArray[np.float64]
 
 
+def _needle_angle(e: NDArray, d: NDArray) -> NDArray:
+    """Row-wise angle between ``e`` and ``e + d`` (``d`` the short side of a triangle).
+
+    ``atan2(|e × d|, e · (e + d))``: the strips' triangles are needles (sides √3, √3 and
+    O(1/n), at the arc ends nearly collinear), where the law of cosines keeps only half
+    the digits (an error of 4e-8 in the 4001-ruling development); the cross product with
+    the short side keeps them (1e-13)."""
+    return np.arctan2(np.linalg.norm(np.cross(e, d), axis=1),
+                      np.einsum("ij,ij->i", e, e + d))
+
+
 def _develop_patch(v: NDArray[np.float64]) -> NDArray[np.float64]:
     """(n, 2, 2) developed ruling ends of patch (+, +), orientation preserving (the
-    outward normal maps to +z), ruling v = 0 on the positive x axis from the origin."""
+    outward normal maps to +z), ruling v = 0 on the positive x axis from the origin.
+
+    The strip between rulings i and i+1 is the triangles ``(a, b, a1)`` and
+    ``(a1, b, b1)`` (``a = p1_i``, ``b = p2_i``, ``a1 = p1_{i+1}``, ``b1 = p2_{i+1}``),
+    unfolded in order: the developed ruling i+1 turns from ruling i by the angle at
+    ``a1`` of the second triangle less the angle at ``b`` of the first, each signed by its
+    triangle's orientation seen from outside, so the rulings' directions are a cumulative
+    sum and ``d1_{i+1} = d2_i - |a1 - b| (cos φ_i, sin φ_i)`` with φ_i the direction of
+    the shared side ``a1 -> b``."""
     p1, p2 = ruling_points(v, (1, 1))
-    n = v.size
-    d1 = np.zeros((n, 2))
-    d2 = np.zeros((n, 2))
-    d2[0] = (RULING_LENGTH, 0.0)
-    for i in range(n - 1):
-        a, b, a1, b1 = p1[i], p2[i], p1[i + 1], p2[i + 1]
-        # triangle (a, b, a1): side from the 3D orientation seen from outside
-        nrm = np.cross(b - a, a1 - a)
-        side = np.sign(np.dot(nrm, (a + b + a1) / 3.0)) or 1.0
-        d1[i + 1] = _place(d1[i], d2[i], np.linalg.norm(a1 - a), np.linalg.norm(a1 - b), side)
-        nrm = np.cross(b - a1, b1 - a1)
-        side = np.sign(np.dot(nrm, (a1 + b + b1) / 3.0)) or 1.0
-        d2[i + 1] = _place(d1[i + 1], d2[i], np.linalg.norm(b1 - a1), np.linalg.norm(b1 - b),
-                           side)
+    a, b, a1, b1 = p1[:-1], p2[:-1], p1[1:], p2[1:]
+
+    def side(x, y, z):
+        # +1 where (x, y, z) is counter-clockwise seen from outside (the Oloid is convex
+        # about the origin)
+        nrm = np.cross(y - x, z - x)
+        sg = np.sign(np.einsum("ij,ij->i", nrm, (x + y + z) / 3.0))
+        return np.where(sg == 0, 1.0, sg)
+
+    beta = _needle_angle(a - b, a1 - a) * side(a, b, a1)  # at b, from b -> a to b -> a1
+    alpha = _needle_angle(b - a1, b1 - b) * side(a1, b, b1)  # at a1, a1 -> b to a1 -> b1
+    theta = np.concatenate([[0.0], np.cumsum(alpha - beta)])  # ruling directions
+    phi = theta[:-1] - beta  # directions of a1 -> b
+    ruling = np.linalg.norm(p2 - p1, axis=1)
+    diagonal = np.linalg.norm(a1 - b, axis=1)
+    step = (ruling[:-1, None] * np.stack([np.cos(theta[:-1]), np.sin(theta[:-1])], axis=1)
+            - diagonal[:, None] * np.stack([np.cos(phi), np.sin(phi)], axis=1))
+    d1 = np.concatenate([np.zeros((1, 2)), np.cumsum(step, axis=0)])
+    d2 = d1 + ruling[:, None] * np.stack([np.cos(theta), np.sin(theta)], axis=1)
     return np.stack([d1, d2], axis=1)
 
 
