@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from covder.apps.design.fields import constant_norm_fields
+from covder.reduced.vector_basis import VectorBasis
+from covder.shapes import make
 from covder.shapes.oloid import PATCHES, _locate, development, ruling_angles, ruling_points
 
 
@@ -50,3 +53,18 @@ def test_the_development_keeps_every_strip_edge_length_and_glues_the_patches():
     # consecutive patches share their glued end ruling
     for k, shared in ((1, -1), (2, 0), (3, -1)):
         assert np.abs(dev.ends[k, shared] - dev.ends[k - 1, shared]).max() < 1e-14
+
+
+def test_constant_norm_iteration_in_face_frames_is_storage_independent():
+    # the alternation runs on the fields' face-frame coefficients: the same result (to
+    # round-off) whether the basis stores them ambient or in frames
+    mesh = make("oloid", 1)
+    ambient = VectorBasis(mesh, 8, n_scalar=20)
+    frames = VectorBasis(mesh, 8, n_scalar=20, ambient_budget=0)
+    assert (ambient.storage, frames.storage) == ("ambient", "frames")
+    start = ambient.coefficients(ambient.fields[0] + 0.5 * ambient.fields[3])
+    r1, r2 = (constant_norm_fields(b, tol=1e-8, start=start) for b in (ambient, frames))
+    assert r1.iterations == r2.iterations > 10
+    assert np.abs(r1.field - r2.field).max() < 1e-12
+    assert np.abs(r1.objective - r2.objective).max() < 1e-14
+    assert np.all(np.diff(r1.objective) <= 1e-15)

@@ -586,9 +586,14 @@ def _alternate(basis: VectorBasis, Q: NDArray[np.float64], a: NDArray[np.float64
     c = 1.0 / np.sqrt(mesh.total_area)
     area = mesh.face_areas[:, None]
     factor = sla.cho_factor(Q + mu * np.eye(basis.size))
+    # The iteration runs in the orthonormal face frames, where V(a) = a @ P, |V| and
+    # ∫⟨Ψ_i, U⟩ = P_i · (area U) are those of the ambient fields (tangent to the faces)
+    # with 2 components instead of 3, each a matrix-vector product: a view of the
+    # storage with frame storage, one (k, m, 2) array with ambient storage.
+    P = basis.face_frame_coefficients(slice(None)).reshape(basis.size, -1)
 
     def nearest(a):
-        V = basis.field(a)
+        V = (a @ P).reshape(-1, 2)
         n = np.linalg.norm(V, axis=1, keepdims=True)
         return V, np.divide(c * V, n, out=np.zeros_like(V), where=n > 0)
 
@@ -600,7 +605,7 @@ def _alternate(basis: VectorBasis, Q: NDArray[np.float64], a: NDArray[np.float64
     converged = False
     it = 0
     while it < max_iterations:
-        a_new = sla.cho_solve(factor, mu * basis.coefficients(U))
+        a_new = sla.cho_solve(factor, mu * (P @ (area * U).ravel()))
         it += 1
         step = np.linalg.norm(a_new - a) / max(np.linalg.norm(a_new), 1e-300)
         a = a_new
@@ -612,6 +617,6 @@ def _alternate(basis: VectorBasis, Q: NDArray[np.float64], a: NDArray[np.float64
     if not converged:
         log.warning("constant_norm_fields: no convergence in %d iterations (last relative "
                     "step %.3g > tol %.3g)", it, step, tol)
-    return a, V, history, it, converged
+    return a, basis.field(a), history, it, converged
 
 
