@@ -30,7 +30,12 @@ from covder.core.progress import track
 from covder.experiments import peers as peer_mod
 from covder.experiments.ablations import operator_energy_matrices
 from covder.reduced.basis import ScalarBasis, VectorBasis
-from covder.reduced.energies import bochner_energy_matrices, energy_matrices, field_energies
+from covder.reduced.energies import (
+    EnergyMatrices,
+    bochner_energy_matrices,
+    energy_matrices,
+    field_energies,
+)
 from covder.shapes import oloid
 
 #: the energy forms the design configs name (``design.shapes.<shape>.energy``)
@@ -400,6 +405,14 @@ def _flow_arrays(mesh: Mesh, fields: dict[str, NDArray], n_seeds: int = 120, see
     return out
 
 
+def _rayleigh_energies(E: EnergyMatrices, a: NDArray[np.float64]) -> dict[str, float]:
+    """:func:`field_energies`' three energies of the field with coefficients ``a`` in
+    the basis of ``E`` (orthonormal: ``∫|V|² = aᵀa``), per unit ``∫|V|²``."""
+    mass = float(a @ a)
+    return {name: float(a @ getattr(E, name) @ a) / mass
+            for name in ("dirichlet", "killing", "antisymmetric")}
+
+
 def _traced(mesh: Mesh, V: NDArray, seeds: NDArray, max_steps: int):
 
     return [trace(mesh, V, seeds, None, max_steps, direction=s) for s in (1.0, -1.0)]
@@ -506,7 +519,11 @@ def oloid_experiment(
         curv = pd.concat([geodesic_curvature(mesh, t, exclude=near, window=window)
                           for t in traced])
         wts = curv.length / curv.length.sum()
-        en = field_energies(mesh, V, basis.scalar)
+        # every field but the ruling field is the basis's, in its span, where
+        # field_energies is the Rayleigh quotient of E (its documented identity): read
+        # it off the coefficients instead of re-assembling the reduced Jacobians
+        en = (field_energies(mesh, V, basis.scalar) if name == "ruling"
+              else _rayleigh_energies(E, basis.coefficients(V)))
         rows.append({"field": name, "smoothness": np.nan, "norm_weight": np.nan,
                      **extra.get(name, {}),
                      "dirichlet": en["dirichlet"], "killing": en["killing"],
