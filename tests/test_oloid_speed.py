@@ -68,3 +68,15 @@ def test_constant_norm_iteration_in_face_frames_is_storage_independent():
     assert np.abs(r1.field - r2.field).max() < 1e-12
     assert np.abs(r1.objective - r2.objective).max() < 1e-14
     assert np.all(np.diff(r1.objective) <= 1e-15)
+
+
+def test_points_at_the_arc_ends_do_not_jump_to_another_ruling():
+    # within 1e-3 (in u) of the four arc ends the rulings fan out and the Gauss-Newton
+    # system is nearly singular: an uncapped step left for a ruling ~1 away
+    rng = np.random.default_rng(11)
+    v = np.concatenate([rng.uniform(0, 0.03, 2000), 1 - rng.uniform(0, 0.03, 2000)])
+    u = np.concatenate([rng.uniform(0, 1e-3, 2000), 1 - rng.uniform(0, 1e-3, 2000)])
+    x, _ = _surface_frame(v, u)
+    _, vl, ul = _locate(x)
+    p1, p2 = ruling_points(vl)
+    assert np.linalg.norm((1 - ul)[:, None] * p1 + ul[:, None] * p2 - x, axis=1).max() < 1e-12

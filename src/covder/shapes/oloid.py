@@ -35,7 +35,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -45,9 +44,6 @@ from scipy.sparse.csgraph import connected_components
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
 from covder.shapes.generated import remeshed
-
-if TYPE_CHECKING:
-    from scipy.spatial import cKDTree
 
 __all__ = [
     "AREA",
@@ -575,37 +571,74 @@ _PATCH_OF_SIGNS = np.array([[2, 1], [3, 0]], dtype=np.int64)
 _DSUM = 4.0 * np.pi / 3.0
 
 
+#: the largest Gauss–Newton step in v and in u: the initial guess is within ~1e-6, and
+#: near the arc ends, where the rulings fan out and the 2 x 2 system is nearly singular,
+#: an uncapped step could leave for another ruling ~1 away
+_MAX_STEP = 0.01
+
+
 @lru_cache(maxsize=2)
-def _samples(n_v: int, n_u: int) -> tuple[cKDTree, NDArray, NDArray, NDArray]:
-    """The ``n_v × n_u`` grid of patch (+, +) in ``(v, u)`` as a k-d tree, its ``v`` and
-    ``u`` and the rulings' ``t``: one build shared by every :func:`_locate` call (a job
-    develops the mesh and then each field's flow lines)."""
-    from scipy.spatial import cKDTree  # here, not at the top: it loads scipy.special
+def _rulings(n: int) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """``n`` rulings of patch (+, +), evenly spaced in v: ``v``, ``t``, ``p1``, the ruling
+    vectors ``p2 - p1`` and the unit tangents ``w`` normal to them, towards increasing
+    v (the tangent plane is constant along a ruling). Built once (a job develops the
+    mesh and then each field's flow lines)."""
+    v = np.linspace(0.0, 1.0, n)
+    s, t = ruling_angles(v)
+    cs, ss, ct, st = np.cos(s), np.sin(s), np.cos(t), np.sin(t)
+    ds = _DSUM * st * (1.0 - cs) / (st * (1.0 - cs) + ss * (1.0 + ct))
+    dt = _DSUM - ds
+    z = np.zeros_like(s)
+    p1 = np.stack([-0.5 + cs, ss, z], axis=1)
+    r = np.stack([0.5 + ct, z, st], axis=1) - p1
+    # ∂X/∂v at the ruling's midpoint (p1' vanishes at v = 0, p2' at v = 1, never both)
+    w = np.stack([-ss * ds - st * dt, cs * ds, ct * dt], axis=1)
+    rh = r / np.linalg.norm(r, axis=1, keepdims=True)
+    w -= np.einsum("ij,ij->i", w, rh)[:, None] * rh
+    return v, t, p1, r, w / np.linalg.norm(w, axis=1, keepdims=True)
 
-    vg = np.linspace(0, 1, n_v)
-    ug = np.linspace(0, 1, n_u)
-    s, t = ruling_angles(vg)
-    p1 = np.stack([-0.5 + np.cos(s), np.sin(s), np.zeros_like(s)], axis=-1)
-    p2 = np.stack([0.5 + np.cos(t), np.zeros_like(t), np.sin(t)], axis=-1)
-    grid = (1 - ug)[None, :, None] * p1[:, None] + ug[None, :, None] * p2[:, None]
-    return cKDTree(grid.reshape(-1, 3)), vg, ug, t
+
+def _initial_guess(q: NDArray[np.float64], n: int = 801
+                   ) -> tuple[NDArray, NDArray, NDArray]:
+    """``(v, u, t)`` near the foot of points ``q`` near patch (+, +).
+
+    The foot of q is on the ruling whose normal plane (spanned by the ruling and the
+    surface normal) contains q: ``f(v) = (q - p1(v)) · w(v)`` decreases through 0 there
+    (the rulings sweep the patch). Bisection over the sign of f on :func:`_rulings`'
+    table, then linear interpolation of f (v to O(Δv²)) and projection on the
+    interpolated ruling for u."""
+    vg, tg, p1, r, w = _rulings(n)
+    lo = np.zeros(q.shape[0], dtype=np.intp)
+    hi = np.full(q.shape[0], n - 1, dtype=np.intp)
+    for _ in range(int(np.ceil(np.log2(n - 1)))):
+        mid = (lo + hi) // 2
+        ahead = np.einsum("ij,ij->i", q - p1[mid], w[mid]) >= 0
+        lo = np.where(ahead, mid, lo)
+        hi = np.where(ahead, hi, mid)
+    f0 = np.einsum("ij,ij->i", q - p1[lo], w[lo])
+    f1 = np.einsum("ij,ij->i", q - p1[hi], w[hi])
+    den = f0 - f1
+    lam = np.clip(np.divide(f0, den, out=np.zeros_like(f0), where=den != 0), 0.0, 1.0)
+    a = p1[lo] + lam[:, None] * (p1[hi] - p1[lo])
+    b = r[lo] + lam[:, None] * (r[hi] - r[lo])
+    u = np.clip(np.einsum("ij,ij->i", q - a, b) / np.einsum("ij,ij->i", b, b), 0.0, 1.0)
+    return vg[lo] + lam * (vg[hi] - vg[lo]), u, tg[lo] + lam * (tg[hi] - tg[lo])
 
 
-def _gauss_newton_step(q: NDArray, v: NDArray, u: NDArray, t: NDArray, first: bool
+def _gauss_newton_step(q: NDArray, v: NDArray, u: NDArray, t: NDArray
                        ) -> tuple[NDArray, NDArray, NDArray]:
     """One Gauss–Newton step of ``min |X(v, u) - q|`` on patch (+, +) (clipped to the
     unit square): the new ``(v, u)`` and the predicted ``t`` of the new ``v``.
 
-    ``t`` is the ruling angle of ``v`` (exact when ``first``, else a first-order
-    prediction that two Newton steps on the ruling condition make exact). The Jacobian
+    ``t`` is a first-order guess of the ruling angle of ``v``, made exact by two Newton
+    steps on the ruling condition; the steps are capped at ``_MAX_STEP``. The Jacobian
     is analytic: ``∂X/∂u = p2 - p1`` and ``∂X/∂v = (1 - u) p1'(s) s'(v) + u p2'(t) t'(v)``
     with ``s' + t' = 4π/3`` and ``s' / t' = -h_t / h_s`` from the implicit
     ``h(s, t) = cos t (1 - cos s) - cos s = 0``; the denominator
     ``sin t (1 - cos s) + sin s (1 + cos t)`` is ≥ √3 on the patch (its value on both
     end rulings)."""
     target = np.pi / 3 + _DSUM * v
-    if not first:
-        t = np.clip(_newton_t(target, t, 2), 0.0, 2 * np.pi / 3)
+    t = np.clip(_newton_t(target, t, 2), 0.0, 2 * np.pi / 3)
     s = target - t
     cs, ss, ct, st = np.cos(s), np.sin(s), np.cos(t), np.sin(t)
     ds = _DSUM * st * (1.0 - cs) / (st * (1.0 - cs) + ss * (1.0 + ct))
@@ -625,33 +658,30 @@ def _gauss_newton_step(q: NDArray, v: NDArray, u: NDArray, t: NDArray, first: bo
     ok = det > 1e-14 * (A11 * A22 + 1e-300)
     dv = np.where(ok, (A22 * g1 - A12 * g2) / np.where(ok, det, 1), 0.0)
     du = np.where(ok, (A11 * g2 - A12 * g1) / np.where(ok, det, 1), g2 / A22)
-    v_new = np.clip(v - dv, 0, 1)
-    return v_new, np.clip(u - du, 0, 1), t + dt * (v_new - v)
+    v_new = np.clip(v - np.clip(dv, -_MAX_STEP, _MAX_STEP), 0, 1)
+    u_new = np.clip(u - np.clip(du, -_MAX_STEP, _MAX_STEP), 0, 1)
+    return v_new, u_new, t + dt * (v_new - v)
 
 
-def _locate(points: NDArray[np.float64], n_v: int = 801, n_u: int = 201,
-            tol: float = 1e-14, max_steps: int = 40
+def _locate(points: NDArray[np.float64], n_v: int = 801, tol: float = 1e-14,
+            max_steps: int = 40
             ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64]]:
     """Patch index, ruling parameter v and position u along the ruling of points on (or
-    within O(h²) of) the Oloid: nearest sample of patch (+, +) after mirroring into it,
-    refined by Gauss–Newton on (v, u).
+    within O(h²) of) the Oloid: :func:`_initial_guess` on patch (+, +) after mirroring
+    into it, refined by Gauss–Newton on (v, u).
 
     Each point iterates until its step in both v and u is at most ``tol`` (most take
-    five steps from the grid; the ill-conditioned ones near the arc ends, where the
-    rulings fan out, up to about twenty) or ``max_steps``; the result is the nearest
-    point to round-off (checked against an extended-precision solve)."""
+    three steps; the ill-conditioned ones near the arc ends, where the rulings fan out,
+    up to about twenty) or ``max_steps``; the result is the nearest point to round-off
+    (checked against an extended-precision solve)."""
     x = np.asarray(points, dtype=np.float64)
     patch = _PATCH_OF_SIGNS[(x[:, 1] >= 0).astype(np.intp), (x[:, 2] >= 0).astype(np.intp)]
     q = np.stack([x[:, 0], np.abs(x[:, 1]), np.abs(x[:, 2])], axis=1)
-    tree, vg, ug, tg = _samples(n_v, n_u)
-    _, idx = tree.query(q)
-    v = vg[idx // n_u]
-    u = ug[idx % n_u]
-    t = tg[idx // n_u]
+    v, u, t = _initial_guess(q, n_v)
     active = np.arange(v.size)
-    for step in range(max_steps):
+    for _ in range(max_steps):
         va, ua = v[active], u[active]
-        vn, un, tn = _gauss_newton_step(q[active], va, ua, t[active], step == 0)
+        vn, un, tn = _gauss_newton_step(q[active], va, ua, t[active])
         v[active], u[active], t[active] = vn, un, tn
         active = active[(np.abs(vn - va) > tol) | (np.abs(un - ua) > tol)]
         if not active.size:
