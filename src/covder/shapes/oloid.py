@@ -697,9 +697,10 @@ def develop(points: NDArray[np.float64], dev: Development | None = None
     ``(1 - u) d1_k(v) + u d2_k(v)`` (developed rulings are straight, developed strips
     planar). Distances along the surface inside one patch, and across the shared
     rulings, are preserved to the grid resolution; the creases and the cut (patch 3 to
-    patch 0) open up. Points are located by nearest grid sample, then Gauss–Newton, so
-    mesh vertices that the remeshing moved off the surface by O(h²) are mapped to their
-    nearest surface point.
+    patch 0) open up. Points are located on the ruling whose normal plane holds them
+    (a search over 801 rulings), then by Gauss–Newton to round-off, so mesh vertices
+    that the remeshing moved off the surface by O(h²) are mapped to their nearest
+    surface point.
 
     Parameters
     ----------
