@@ -39,9 +39,13 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from covder.core.mesh import Mesh
-from covder.reduced.eigensolver import smallest_eigenpairs
+from covder.reduced.eigensolver import TOL_LANCZOS, smallest_eigenpairs
+from covder.reduced.eigensolver.job import EigenJob
+from covder.reduced.eigensolver.lanczos import block_lanczos
+from covder.reduced.eigensolver.pencil import Pencil
 
 __all__ = [
     "PeerImportError",
@@ -208,15 +212,77 @@ def _real_pencil(K: sp.spmatrix, M: sp.spmatrix) -> tuple[sp.csr_matrix, sp.dia_
     return sp.bmat([[Re, -Im], [Im, Re]], format="csr"), sp.diags(np.concatenate([m, m]))
 
 
+#: eigenvalues past the k-th that :func:`_one_shift_eigenvalues` resolves, to find the
+#: gap above the k-th (a cut inside a cluster would void the count)
+PEER_PAD = 8
+#: relative gap between consecutive eigenvalues that a counting cut may sit in
+PEER_GAP = 1e-3
+
+
+def _one_shift_eigenvalues(K: sp.spmatrix, M: sp.spmatrix, k: int, area: float
+                           ) -> NDArray[np.float64] | None:
+    """The k smallest eigenvalues of the real pencil from one shift-invert solve, as a
+    peer would compute its spectrum: one LDLᵀ factor below the spectrum, block Lanczos
+    for k + PEER_PAD pairs, and one inertia count at a cut in the first clear gap above
+    the k-th, which tells whether a copy of a repeated eigenvalue was missed (those
+    are then found deflated, from the same factor). None when no gap shows or the
+    count stays short (the caller then slices the spectrum).
+
+    The spectrum slicer would bracket its cut into a window of k + 4 to k + 12
+    eigenvalues below it, which a cluster straddling that window (the icosphere's
+    ℓ = 4 connection eigenvalues) turns into a dozen factorisations."""
+    n = K.shape[0]
+    if n <= k + PEER_PAD + 64:
+        return None
+    p = Pencil(EigenJob(sp.csr_matrix(K), sp.diags(np.asarray(M.diagonal())), k,
+                        1.0 / area))
+    with threadpool_limits(1, user_api="blas"):  # as the slicer: the same bits anywhere
+        f = p.factor(-0.01 * p.scale)
+        lam, Y = block_lanczos(f, f.c, np.inf, k + PEER_PAD, seed=0, tol=TOL_LANCZOS,
+                               locked=np.empty((n, 0)))
+        order = np.argsort(lam, kind="stable")
+        lam, Y = lam[order], Y[:, order]
+        if lam.size <= k:
+            return None
+        # the first clear gap at or above the k-th; else (a copy below was missed, so
+        # the k-th found sits a cluster too high) the highest gap below it
+        gaps = np.flatnonzero(np.diff(lam) > PEER_GAP * np.maximum(np.abs(lam[1:]), p.scale))
+        if gaps.size == 0:
+            return None
+        j = int(gaps[gaps >= k - 1][0]) if np.any(gaps >= k - 1) else int(gaps[-1])
+        c, nu = p.count_below(0.5 * (lam[j] + lam[j + 1]))
+        if nu < k:
+            return None
+        below = lam < c
+        lam, Y = lam[below], Y[:, below]
+        # copies of a repeated eigenvalue beyond the block size can be missed: restart
+        # deflated against the pairs found, as the slicer does, until the count agrees
+        for attempt in range(1, 4):
+            if lam.size >= nu:
+                break
+            new, Y = block_lanczos(f, f.c, c, nu - lam.size, seed=attempt, tol=TOL_LANCZOS,
+                                   locked=Y)
+            if new.size == 0:
+                break
+            lam = np.concatenate([lam, new])
+    return np.sort(lam)[:k] if lam.size == nu else None
+
+
 def _peer_eigen(K: sp.spmatrix, M: sp.spmatrix, k: int, area: float,
                 vectors: bool) -> tuple[NDArray, NDArray | None]:
     """The k smallest eigenpairs of a peer's (Hermitian, diagonal-mass) pencil, with
     covder's eigensolver on its real form (the same solver for every method, so the
     comparison's times are the operators'); ARPACK's shift-invert when that refuses
-    the pencil (an indefinite one). Complex eigenvectors are returned for complex K."""
+    the pencil (an indefinite one). Complex eigenvectors are returned for complex K.
+    Eigenvalues alone (``vectors=False``) come from one certified shift-invert solve
+    (:func:`_one_shift_eigenvalues`) when it succeeds."""
     Kr, Mr = _real_pencil(K, M)
     complex_k = Kr.shape[0] != K.shape[0]
     kk = 2 * k if complex_k else k
+    if not vectors:
+        w = _one_shift_eigenvalues(Kr, Mr, kk, area)
+        if w is not None:
+            return w, None
     try:
         w, X = smallest_eigenpairs(Kr, Mr, kk, scale=1.0 / area, solver="auto")
     except (ValueError, RuntimeError):
