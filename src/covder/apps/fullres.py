@@ -538,6 +538,14 @@ class FullResolutionOperator:
                 rmatvec=lambda x: Nt @ self._lu.solve(x, trans="T"))
         else:
             self._gen = (parts.inverse_mass @ self.matrix).tocsr()
+        # the Chebyshev recurrence's product: Q (N x) for the corrected Q, whose product
+        # Q N has about 1.5 times the entries of Q and N together (measured at 20,484
+        # unknowns: 776 k against 275 k + 244 k)
+        self._step = self._gen.__matmul__
+        if parts.on_vertices and parts.inverse_mass is not None:
+            Q, N = sp.csr_matrix(parts.inverse_mass), sp.csr_matrix(self.matrix)
+            if Q.nnz + N.nnz < self._gen.nnz:
+                self._step = lambda x: Q @ (N @ x)
         self.size = int(self.matrix.shape[0])
         self.time_assemble = time.perf_counter() - t0
 
@@ -840,7 +848,7 @@ class FullResolutionOperator:
         out = np.zeros((times.size, a.size))
         buf = np.empty((min(block, kmax + 1), a.size))
         buf[0] = a
-        w_prev, w = a, self._gen @ a / rho
+        w_prev, w = a, self._step(a) / rho
         n, k0, k = 1, 0, 1
         while True:
             buf[n] = w
@@ -855,7 +863,7 @@ class FullResolutionOperator:
                 k0, n = k0 + n, 0
             if done:
                 break
-            w_next = self._gen @ w
+            w_next = self._step(w)
             w_next *= 2.0 / rho
             w_next += w_prev
             w_prev, w = w, w_next
