@@ -247,12 +247,16 @@ def vorticity_maxima(
     bary = mesh.barycenters
     cand = np.flatnonzero(w >= threshold * top)
     cand = cand[np.argsort(-w[cand], kind="stable")]
-    tree = cKDTree(bary)
+    # a face below the threshold is below every candidate, so only a candidate can
+    # beat one within radius: the pairs of candidates, not a ball of the whole mesh each
+    pairs = cKDTree(bary[cand]).query_pairs(radius, output_type="ndarray")
+    wc = w[cand]
+    beaten = np.zeros(cand.size, dtype=bool)
+    i, j = pairs[:, 0], pairs[:, 1]
+    beaten[i[wc[j] > wc[i]]] = True
+    beaten[j[wc[i] > wc[j]]] = True
     keep: list[int] = []
-    for f in cand:
-        ball = np.asarray(tree.query_ball_point(bary[f], radius), dtype=np.int64)
-        if w[ball].max() > w[f]:
-            continue
+    for f in cand[~beaten]:
         if keep and np.min(np.linalg.norm(bary[keep] - bary[f], axis=1)) <= radius:
             continue
         keep.append(int(f))

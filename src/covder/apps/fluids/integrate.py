@@ -28,7 +28,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from covder.apps.fluids.model import VISCOUS_REMOVED, FluidModel
@@ -382,15 +381,42 @@ def _integrate_exponential(model: FluidModel, a0: NDArray, times: NDArray, h: fl
 
     for fr in range(1, times.size):
         for s in range(per_frame):
-            b1 = sla.expm(-h * generator(b, skew)) @ b
+            b1 = _expm_action(-h * generator(b, skew), b)
             nfev += 1
             for _ in range(iterations):
-                b1 = sla.expm(-h * generator(0.5 * (b + b1), skew)) @ b
+                b1 = _expm_action(-h * generator(0.5 * (b + b1), skew), b)
                 nfev += 1
             b = b1
             report(times[fr - 1] + (s + 1) * h, b)
         B[fr] = b
     return B @ Q.T, nfev
+
+
+def _expm_action(A: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``exp(A) v`` (r,) of a small dense (r, r) matrix to round-off: a truncated Taylor
+    series with scaling (Al-Mohy and Higham 2011, the scheme of
+    scipy.sparse.linalg.expm_multiply), ``(exp(A / s))^s v`` with ``s = ⌈‖A‖₁⌉`` so each
+    factor's series converges like ``1 / k!``, stopped when two consecutive terms
+    together fall below the unit roundoff of the partial sum (max norm). Matrix-vector
+    products only: ``O(r²)`` a term, where a Padé expm of the generator is ``O(r³)``."""
+    A = np.asarray(A, dtype=np.float64)
+    out = np.array(v, dtype=np.float64)
+    norm = float(np.abs(A).sum(axis=0).max()) if A.size else 0.0
+    if not np.isfinite(norm):
+        raise ValueError("A has non-finite entries")
+    s = max(1, int(np.ceil(norm)))
+    tol = 2.0 ** -53
+    for _ in range(s):
+        term = out
+        prev = np.inf
+        for k in range(1, 60):
+            term = (A @ term) * (1.0 / (s * k))
+            out = out + term
+            size = float(np.abs(term).max())
+            if prev + size <= tol * float(np.abs(out).max()):
+                break
+            prev = size
+    return out
 
 
 def method_tag(method: str) -> str:

@@ -962,6 +962,9 @@ class _Reduced:
 
     Q: NDArray[np.float64]
     T: NDArray[np.float64]  # (r, r, r), [i, l, j]
+    # the skew parts ½(T[i] - T[i]ᵀ) above the diagonal (r, r(r-1)/2), made on the first
+    # skew generator: a skew G(b) is then one product with half of T's entries
+    _skew: NDArray[np.float64] | None = field(default=None, repr=False)
 
     @classmethod
     def of(cls, model: FluidModel) -> _Reduced:
@@ -973,9 +976,19 @@ class _Reduced:
         return cls(Q=Q, T=T)
 
     def generator(self, b: NDArray[np.float64], skew: bool) -> NDArray[np.float64]:
-        """Qᵀ B(Q b) Q (r, r): the curl-projected advection on the subspace."""
-        G = np.tensordot(b, self.T, axes=1)
-        return 0.5 * (G - G.T) if skew else G
+        """Qᵀ B(Q b) Q (r, r): the curl-projected advection on the subspace (its skew part
+        ``½(G - Gᵀ)`` if ``skew``)."""
+        if not skew:
+            return np.tensordot(b, self.T, axes=1)
+        r = self.T.shape[0]
+        up, lo = np.triu_indices(r, 1)
+        if self._skew is None:
+            self._skew = np.ascontiguousarray(0.5 * (self.T[:, up, lo] - self.T[:, lo, up]))
+        g = np.asarray(b, dtype=np.float64) @ self._skew
+        G = np.zeros((r, r))
+        G[up, lo] = g
+        G[lo, up] = -g
+        return G
 
 
 def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -1,0 +1,92 @@
+"""The fast paths of the fluid solver against the straightforward computations they
+replace: the Taylor action of the step exponential against a Padé expm, the packed skew
+generator against the skew part of the full one, and the candidate-pair test of the
+vorticity maxima against a ball query of the whole mesh per candidate."""
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import covder
+from covder.apps.fluids.integrate import _expm_action
+from covder.apps.fluids.model import _Reduced
+from covder.fluids import vorticity_maxima
+
+
+@pytest.mark.parametrize("scale", [1e-3, 0.7, 6.0])
+@pytest.mark.parametrize("skew", [True, False])
+def test_expm_action_is_the_pade_exponential_times_the_vector(scale, skew):
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(30, 30))
+    if skew:
+        A = A - A.T
+    A *= scale / np.abs(A).sum(axis=0).max()  # ‖A‖₁ = scale: one factor, or 6 of them
+    v = rng.normal(size=30)
+    want = sla.expm(A) @ v
+    got = _expm_action(A, v)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-14 * np.abs(want).max())
+    if skew:  # an orthogonal map: the norm is kept to round-off
+        assert abs(np.linalg.norm(got) / np.linalg.norm(v) - 1) < 1e-14
+
+
+def test_expm_action_of_zero_is_the_identity_and_rejects_nan():
+    v = np.arange(4.0)
+    np.testing.assert_array_equal(_expm_action(np.zeros((4, 4)), v), v)
+    with pytest.raises(ValueError, match="non-finite"):
+        _expm_action(np.full((4, 4), np.nan), v)
+
+
+def test_skew_generator_is_the_skew_part_of_the_generator():
+    rng = np.random.default_rng(5)
+    r = 7
+    R = _Reduced(Q=np.eye(r), T=rng.normal(size=(r, r, r)))  # no symmetry at all
+    for _ in range(3):  # the packed skew part is made once, then reused
+        b = rng.normal(size=r)
+        G = np.tensordot(b, R.T, axes=1)
+        np.testing.assert_array_equal(R.generator(b, False), G)
+        np.testing.assert_allclose(R.generator(b, True), 0.5 * (G - G.T), rtol=0,
+                                   atol=1e-14 * np.abs(G).max())
+        assert np.array_equal(R.generator(b, True), -R.generator(b, True).T)
+
+
+def _maxima_by_balls(mesh, vorticity, radius, threshold, sign):
+    # the per-candidate ball query of the whole mesh that vorticity_maxima replaced
+    from scipy.spatial import cKDTree
+
+    w = float(np.sign(sign)) * np.asarray(vorticity, dtype=np.float64)
+    top = w.max()
+    if not top > 0:
+        return np.zeros(0, dtype=np.int64)
+    bary = mesh.barycenters
+    cand = np.flatnonzero(w >= threshold * top)
+    cand = cand[np.argsort(-w[cand], kind="stable")]
+    tree = cKDTree(bary)
+    keep: list[int] = []
+    for f in cand:
+        ball = np.asarray(tree.query_ball_point(bary[f], radius), dtype=np.int64)
+        if w[ball].max() > w[f]:
+            continue
+        if keep and np.min(np.linalg.norm(bary[keep] - bary[f], axis=1)) <= radius:
+            continue
+        keep.append(int(f))
+    return np.asarray(keep, dtype=np.int64)
+
+
+def test_vorticity_maxima_are_the_ball_query_maxima():
+    mesh = covder.shapes.icosphere(3)
+    x = mesh.barycenters
+    rng = np.random.default_rng(11)
+    centers = rng.normal(size=(6, 3))
+    centers /= np.linalg.norm(centers, axis=1, keepdims=True)
+    amp = rng.choice([-1.0, 1.0], 6) * rng.uniform(0.5, 1.5, 6)
+    w = (amp * np.exp(-np.sum((x[:, None] - centers[None]) ** 2, axis=2) / 0.05)).sum(1)
+    w[:40] = np.round(w[:40], 1)  # some plateaus: ties count once
+    found = 0
+    for radius in (0.1, 0.3, 0.8):
+        for threshold in (0.0, 0.3, 0.5):
+            for sign in (1.0, -1.0):
+                got = vorticity_maxima(mesh, w, radius, threshold, sign)
+                np.testing.assert_array_equal(
+                    got, _maxima_by_balls(mesh, w, radius, threshold, sign))
+                found += got.size
+    assert found > 18  # several maxima of each sign at the small radii
