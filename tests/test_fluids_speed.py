@@ -90,3 +90,33 @@ def test_vorticity_maxima_are_the_ball_query_maxima():
                     got, _maxima_by_balls(mesh, w, radius, threshold, sign))
                 found += got.size
     assert found > 18  # several maxima of each sign at the small radii
+
+
+@pytest.mark.parametrize("construction", ["hodge", "p1"])
+def test_steady_states_are_the_residuals_of_each_variant(construction):
+    # the table shares one Z across N_f and one ∇̃_U U across the variants: each row is
+    # still steady_state_residual of its own curl_projection_variant, bit for bit
+    from covder.experiments.fluids import curl_projection_variant, steady_states
+    from covder.fluids import (
+        eigenvalue_group,
+        harmonic_stream_field,
+        killing_field,
+        mean_norm,
+        steady_state_residual,
+    )
+
+    scalar = covder.ScalarBasis(covder.shapes.icosphere(2), 30, construction=construction)
+    own = "whitney" if construction == "hodge" else "p1"
+    df = steady_states(scalar, n_scalars=(12, 20), degrees=(2,),
+                       poisson=("galerkin", "spectral"), curls=("auto", "face_gradient"))
+    mesh = scalar.mesh
+    Z = curl_projection_variant(scalar).rotated_gradients[
+        int(eigenvalue_group(scalar, 2)[0])]
+    fields = {"killing": killing_field(mesh, (0.3, 0.5, 0.8)),
+              "J grad Y": harmonic_stream_field(mesh, 2), "J grad phi": Z / mean_norm(mesh, Z)}
+    assert len(df) == 2 * 2 * 2 * 3
+    assert set(df["curl"]) == {own, "face_gradient"}
+    for row in df.itertuples():
+        P = curl_projection_variant(scalar.truncated(row.n_scalar),
+                                    "auto" if row.curl == own else row.curl, row.poisson)
+        assert row.residual == steady_state_residual(P, fields[row.field])

@@ -25,7 +25,6 @@ from covder.apps.fluids import (
     place_vortices,
     point_vortex_state,
     simulate,
-    steady_state_residual,
     tangent_frame,
     track_cores,
     viscous_rate_coefficient,
@@ -38,6 +37,7 @@ from covder.experiments.ablations import (
     spectral_poisson_matrix,
 )
 from covder.reduced.basis import ScalarBasis
+from covder.reduced.operators import covariant_derivative
 
 #: the viscous operators the viscosity experiment compares: the library's deformation
 #: (Killing) operator and, for contrast, the Hodge Laplacian (an ablation)
@@ -82,6 +82,15 @@ def curl_projection_variant(scalar: ScalarBasis, curl: str = "auto",
     >>> type(curl_projection_variant(scalar, "face_gradient", "spectral")).__name__
     'CurlProjection'
     """
+    _check_variant(scalar, curl, poisson)
+    Z = face_rotated_gradients(scalar) if curl == "face_gradient" else None
+    S = spectral_poisson_matrix(scalar) if poisson == "spectral" else None
+    return CurlProjection(scalar, rotated_gradients=Z, poisson_matrix=S)
+
+
+def _check_variant(scalar: ScalarBasis, curl: str, poisson: str) -> str:
+    """The basis's own curl's name ("p1" or "whitney"), or a ValueError for an unknown or
+    inapplicable ``curl`` / ``poisson``."""
     if curl not in CURLS:
         raise ValueError(f"curl must be one of {CURLS}; got {curl!r}")
     if poisson not in POISSON:
@@ -90,9 +99,7 @@ def curl_projection_variant(scalar: ScalarBasis, curl: str = "auto",
     if curl not in ("auto", own, "face_gradient"):
         raise ValueError(f"curl={curl!r} needs a {'P1' if curl == 'p1' else 'Hodge'} scalar "
                          f"basis; this one is {scalar.construction!r}")
-    Z = face_rotated_gradients(scalar) if curl == "face_gradient" else None
-    S = spectral_poisson_matrix(scalar) if poisson == "spectral" else None
-    return CurlProjection(scalar, rotated_gradients=Z, poisson_matrix=S)
+    return own
 
 
 def steady_states(
@@ -157,27 +164,55 @@ def steady_states(
     import pandas as pd
 
     mesh = scalar.mesh
-    fields = {("killing", 1): killing_field(mesh, axis)}
-    full = CurlProjection(scalar) if discrete else None
-    for ell in degrees:
-        fields[("J grad Y", ell)] = harmonic_stream_field(mesh, ell)
-        if discrete:
-            Z = full.rotated_gradients[int(eigenvalue_group(scalar, ell)[0])]
-            fields[("J grad phi", ell)] = Z / mean_norm(mesh, Z)
-    rows = []
     for n in n_scalars:
         if n > scalar.size:
             raise ValueError(f"n_scalar {n} exceeds the scalar basis ({scalar.size})")
+    own = "p1" if scalar.construction == "p1" else "whitney"
+    for curl in curls:
+        for method in poisson:
+            _check_variant(scalar, curl, method)
+    # A function's rotated gradient is its own (the Whitney and the face-gradient ones
+    # are column by column sparse products): the leading rows of one basis's Z are those
+    # of every truncation, bit for bit, so Z is formed once for the largest size needed,
+    # not for each N_f. (The P1 curl keeps its factored products, made per N_f, and its
+    # discrete fields come from the whole basis's vertex functions.)
+    groups = {ell: int(eigenvalue_group(scalar, ell)[0]) for ell in degrees} if discrete else {}
+    n_top = min(scalar.size, max([int(n) for n in n_scalars] + [g + 1 for g in groups.values()]
+                                 + [1]))
+    top = scalar.truncated(n_top) if n_top < scalar.size else scalar
+    given: dict[str, NDArray[np.float64]] = {}
+    if discrete or (own == "whitney" and any(c in ("auto", own) for c in curls)):
+        given[own] = CurlProjection(top if own == "whitney" else scalar).rotated_gradients
+    if "face_gradient" in curls:
+        given["face_gradient"] = face_rotated_gradients(top)
+    fields = {("killing", 1): killing_field(mesh, axis)}
+    for ell in degrees:
+        fields[("J grad Y", ell)] = harmonic_stream_field(mesh, ell)
+        if discrete:
+            Z = given[own][groups[ell]]
+            fields[("J grad phi", ell)] = Z / mean_norm(mesh, Z)
+    rows = []
+    for n in n_scalars:
+        sb = scalar.truncated(int(n))
+        # ∇̃_U U depends on the scalar basis only: one per field and N_f, shared by the
+        # curl and Poisson variants (steady_state_residual's quotient otherwise)
+        derivative = {key: covariant_derivative(mesh, U, U, sb) for key, U in fields.items()}
         for curl in curls:
+            kind = own if curl == "auto" else curl
             for method in poisson:
-                sb = scalar.truncated(int(n))
-                P = curl_projection_variant(sb, curl, method)
-                name_of_curl = P.curl if P.curl != "given" else curl
+                if kind == "p1":
+                    P = curl_projection_variant(sb, curl, method)
+                else:
+                    S = spectral_poisson_matrix(sb) if method == "spectral" else None
+                    P = CurlProjection(sb, rotated_gradients=given[kind][:int(n)],
+                                       poisson_matrix=S)
                 for (name, ell), U in fields.items():
+                    residual = (mean_norm(mesh, P.project(derivative[(name, ell)]))
+                                / mean_norm(mesh, U))
                     rows.append({"level": level, "n_faces": mesh.n_faces,
                                  "h": mesh.mean_edge_length, "n_scalar": int(n),
-                                 "curl": name_of_curl, "poisson": method, "field": name,
-                                 "degree": ell, "residual": steady_state_residual(P, U)})
+                                 "curl": kind, "poisson": method, "field": name,
+                                 "degree": ell, "residual": residual})
     return pd.DataFrame(rows)
 
 
