@@ -120,3 +120,25 @@ def test_steady_states_are_the_residuals_of_each_variant(construction):
         P = curl_projection_variant(scalar.truncated(row.n_scalar),
                                     "auto" if row.curl == own else row.curl, row.poisson)
         assert row.residual == steady_state_residual(P, fields[row.field])
+
+
+def test_best_angle_grid_is_the_cost_at_each_grid_angle():
+    # the vectorised grid picks the same start as the cost evaluated angle by angle
+    from covder.fluids import SphereRotation
+
+    mesh = covder.shapes.icosphere(2)
+    x = mesh.barycenters
+    f = x[:, 0] * x[:, 1] + 0.3 * x[:, 2] ** 2 + 0.2 * x[:, 0]
+    R = SphereRotation(mesh, f, (0.2, 0.3, 0.9), degree=3)
+    rng = np.random.default_rng(2)
+    for theta in (0.0, 1.3, 4.0, 2 * np.pi - 1e-3):
+        g = R.rotated(theta) + 0.01 * rng.normal(size=mesh.n_faces)
+        got, misfit = R.best_angle(g, n_grid=90)
+        basis = np.concatenate([R.P, R.Q])
+        a = R.area
+        grid = np.linspace(0, 2 * np.pi, 90, endpoint=False)
+        costs = [a @ (g - np.cos(R.m * t) @ R.P - np.sin(R.m * t) @ R.Q) ** 2 for t in grid]
+        step = grid[1] - grid[0]
+        assert abs((got - grid[int(np.argmin(costs))] + np.pi) % (2 * np.pi) - np.pi) <= step
+        assert abs((got - theta + np.pi) % (2 * np.pi) - np.pi) < 0.02
+        assert basis.shape[1] == mesh.n_faces and 0 <= misfit < 0.1

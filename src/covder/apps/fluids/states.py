@@ -365,7 +365,9 @@ class SphereRotation:
             return gg - 2 * c @ b + c @ G @ c
 
         grid = np.linspace(0, 2 * np.pi, n_grid, endpoint=False)
-        vals = np.array([cost(t) for t in grid])
+        # the grid's costs at once: C (2(d+1), n_grid) of cost's c, one GEMM for G c
+        C = np.concatenate([np.cos(np.outer(self.m, grid)), np.sin(np.outer(self.m, grid))])
+        vals = gg - 2 * (b @ C) + np.einsum("kn,kn->n", C, G @ C)
         i = int(np.argmin(vals))
         step = grid[1] - grid[0]
         res = minimize_scalar(cost, bounds=(grid[i] - step, grid[i] + step), method="bounded",
