@@ -142,3 +142,29 @@ def test_best_angle_grid_is_the_cost_at_each_grid_angle():
         assert abs((got - grid[int(np.argmin(costs))] + np.pi) % (2 * np.pi) - np.pi) <= step
         assert abs((got - theta + np.pi) % (2 * np.pi) - np.pi) < 0.02
         assert basis.shape[1] == mesh.n_faces and 0 <= misfit < 0.1
+
+
+def test_hodge_skew_tensor_is_the_skew_part_of_the_full_tensor(monkeypatch):
+    import covder.apps.fluids.model as fm
+
+    monkeypatch.setattr(fm, "TENSOR_FACE_CHUNK", 37)  # 9 chunks of 320 faces, a partial last
+    monkeypatch.setattr(fm, "TENSOR_BLOCKS", 2)  # uneven blocks of r = 9
+    mesh = covder.shapes.icosphere(2)
+    model = covder.fluids.FluidModel.build(covder.VectorBasis(mesh, 24, n_scalar=30))
+    assert model.scalar.construction == "hodge"
+    Q = model.subspace
+    T = fm._advection_tensor(model, Q)
+    S = fm._skew_advection_tensor(model, Q)
+    skew = 0.5 * (T - T.transpose(0, 2, 1))
+    assert np.linalg.norm(T + T.transpose(0, 2, 1)) > 1e-3 * np.linalg.norm(T)  # not skew
+    np.testing.assert_allclose(S, skew, rtol=0, atol=1e-13 * np.abs(T).max())
+    R = model.reduced()
+    assert R._T is None  # only the skew parts so far
+    b = np.linspace(-1.0, 1.0, Q.shape[1])
+    Gs = R.generator(b, True)
+    assert R._T is None
+    np.testing.assert_allclose(Gs, np.tensordot(b, skew, axes=1), rtol=0,
+                               atol=1e-13 * np.abs(Gs).max())
+    np.testing.assert_allclose(R.generator(b, False), np.tensordot(b, T, axes=1), rtol=0,
+                               atol=1e-13 * np.abs(T).max())  # the full T, made on demand
+    assert R.T.shape == (Q.shape[1],) * 3

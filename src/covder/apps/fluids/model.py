@@ -954,41 +954,81 @@ class FluidModel:
         return self.stream_fields @ (self.poisson @ omega)
 
 
-@dataclass
 class _Reduced:
     """The model restricted to its divergence-free subspace Q (r dims): b = Qᵀ a, and
     the advection generator ``G(b)[l, j] = Σ_i b_i T[i, l, j]``: the coefficients of
-    ``P_curl(∇̃_{ΨQ b} ΨQ_j)`` on ``ΨQ_l``."""
+    ``P_curl(∇̃_{ΨQ b} ΨQ_j)`` on ``ΨQ_l``.
 
-    Q: NDArray[np.float64]
-    T: NDArray[np.float64]  # (r, r, r), [i, l, j]
-    # the skew parts ½(T[i] - T[i]ᵀ) above the diagonal (r, r(r-1)/2), made on the first
-    # skew generator: a skew G(b) is then one product with half of T's entries
-    _skew: NDArray[np.float64] | None = field(default=None, repr=False)
+    The skew generators of "exponential-skew" need only the skew parts
+    ``½(T[i] - T[i]ᵀ)``, kept above the diagonal (r, r(r-1)/2): one product with half of
+    T's entries a step. With a P1 scalar basis T is skew itself (one blocked pass gives
+    both); otherwise the model's skew parts come from their own blocked pass
+    (:func:`_skew_advection_tensor`, about half the flops of the full tensor) and the
+    full T is formed on first use (:attr:`T`, or a generator that is not skew)."""
+
+    def __init__(self, Q: NDArray[np.float64], T: NDArray[np.float64] | None = None, *,
+                 skew: NDArray[np.float64] | None = None, model: FluidModel | None = None):
+        if T is None and (skew is None or model is None):
+            raise ValueError("_Reduced needs T, or the skew parts and the model")
+        self.Q = Q
+        self._T = T
+        self._skew = skew
+        self._model = model
 
     @classmethod
     def of(cls, model: FluidModel) -> _Reduced:
         t0 = time.perf_counter()
         Q = model.subspace
-        T = _advection_tensor(model, Q)
-        log.info("advection tensor of the %d-dimensional subspace: %.2f s", Q.shape[1],
+        if model.scalar.construction == "p1":
+            out = cls(Q, _advection_tensor(model, Q))
+            what = "advection tensor"
+        else:
+            out = cls(Q, skew=_pack_skew(_skew_advection_tensor(model, Q)), model=model)
+            what = "skew advection tensor"
+        log.info("%s of the %d-dimensional subspace: %.2f s", what, Q.shape[1],
                  time.perf_counter() - t0)
-        return cls(Q=Q, T=T)
+        return out
+
+    @property
+    def T(self) -> NDArray[np.float64]:
+        """The advection tensor (r, r, r) ``[i, l, j]`` (formed on first use when only its
+        skew parts were made)."""
+        if self._T is None:
+            t0 = time.perf_counter()
+            self._T = _advection_tensor(self._model, self.Q)
+            log.info("advection tensor of the %d-dimensional subspace: %.2f s",
+                     self.Q.shape[1], time.perf_counter() - t0)
+        return self._T
 
     def generator(self, b: NDArray[np.float64], skew: bool) -> NDArray[np.float64]:
         """Qᵀ B(Q b) Q (r, r): the curl-projected advection on the subspace (its skew part
         ``½(G - Gᵀ)`` if ``skew``)."""
         if not skew:
             return np.tensordot(b, self.T, axes=1)
-        r = self.T.shape[0]
-        up, lo = np.triu_indices(r, 1)
         if self._skew is None:
-            self._skew = np.ascontiguousarray(0.5 * (self.T[:, up, lo] - self.T[:, lo, up]))
+            self._skew = _pack_skew(0.5 * (self._T - self._T.transpose(0, 2, 1)))
+        r = self.Q.shape[1]
+        up, lo = np.triu_indices(r, 1)
         g = np.asarray(b, dtype=np.float64) @ self._skew
         G = np.zeros((r, r))
         G[up, lo] = g
         G[lo, up] = -g
         return G
+
+
+def _pack_skew(S: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(r, r(r-1)/2) the entries above the diagonal of each (l, j) slice of (r, r, r)."""
+    up, lo = np.triu_indices(S.shape[1], 1)
+    return np.ascontiguousarray(S[:, up, lo])
+
+
+def _skew_advection_tensor(model: FluidModel, Q: NDArray[np.float64]
+                           ) -> NDArray[np.float64]:
+    """(r, r, r) the skew parts ``½(T[i] - T[i]ᵀ)`` of :func:`_advection_tensor`, from the
+    skew parts of its face products, ``½(Z_a[f, l, j] - Z_a[f, j, l])``: skew in (l, j)
+    by construction, so only the (l, j) blocks on and above the diagonal are formed, as
+    for a P1 basis's T."""
+    return _tensor_pass(model, Q, TENSOR_BLOCKS, skew_part=True)[0]
 
 
 def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -1020,11 +1060,13 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     return T
 
 
-def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int
-                 ) -> tuple[NDArray[np.float64], float]:
+def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int, *,
+                 skew_part: bool = False) -> tuple[NDArray[np.float64], float]:
     """One face-chunked pass of :func:`_advection_tensor`: T (r, r, r), in full
     (``blocks`` 0) or skew from the upper blocks of a ``blocks × blocks`` cut of (l, j),
-    and then the relative symmetric part of a random generator (else 0)."""
+    and then the relative symmetric part of a random generator (else 0); with
+    ``skew_part`` (and ``blocks`` > 0) T's skew parts from the skew parts of Z (no
+    check: skew by construction, the second value 0)."""
     basis = model.basis
     mesh = basis.mesh
     Phi = model.scalar.functions
@@ -1053,8 +1095,13 @@ def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int
                       for c in range(3)], axis=2)  # (2, b, 3, r): H_c[f, a, j]
         for p, q in pairs:
             Z = np.matmul(At[None, :, rng[p]], H[:, :, :, rng[q]])  # (2, b, l, j)
+            if skew_part:  # minus Z_a[f, j, l] = Σ_c A_c[f, j] H_c[f, a, l], halved
+                Z -= np.matmul(H[:, :, :, rng[p]].transpose(0, 1, 3, 2),
+                               At[None, :, rng[q]].transpose(0, 1, 3, 2))
+                Z *= 0.5
             out[(p, q)] += Pt @ Z.reshape(2 * b, -1)
-        if blocks:  # the probe generator, in full: Σ_(a,f,c) (Pb A_c)[f, l] H_c[f, a, j]
+        if blocks and not skew_part:
+            # the probe generator, in full: Σ_(a,f,c) (Pb A_c)[f, l] H_c[f, a, j]
             Wl = (P @ probe).T[:, :, None, None] * np.moveaxis(At, 2, 1)[None]  # (2, b, 3, r)
             Gb += Wl.reshape(-1, r).T @ H.reshape(-1, r)
     if not blocks:
@@ -1067,4 +1114,6 @@ def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int
         else:
             T[:, rng[p], rng[q]] = o
             T[:, rng[q], rng[p]] = -o.transpose(0, 2, 1)
+    if skew_part:
+        return T, 0.0
     return T, float(np.linalg.norm(Gb + Gb.T) / max(np.linalg.norm(Gb - Gb.T), 1e-300))
