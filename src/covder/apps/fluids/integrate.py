@@ -23,6 +23,7 @@ Methods
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -397,7 +398,7 @@ def _expm_action(A: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.f
     series with scaling (Al-Mohy and Higham 2011, the scheme of
     scipy.sparse.linalg.expm_multiply), ``(exp(A / s))^s v`` with ``s = ⌈‖A‖₁⌉`` so each
     factor's series converges like ``1 / k!``, stopped when two consecutive terms
-    together fall below the unit roundoff of the partial sum (max norm). Matrix-vector
+    together fall below the unit roundoff of the partial sum (2-norm). Matrix-vector
     products only: ``O(r²)`` a term, where a Padé expm of the generator is ``O(r³)``."""
     A = np.asarray(A, dtype=np.float64)
     out = np.array(v, dtype=np.float64)
@@ -412,8 +413,10 @@ def _expm_action(A: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.f
         for k in range(1, 60):
             term = (A @ term) * (1.0 / (s * k))
             out = out + term
-            size = float(np.abs(term).max())
-            if prev + size <= tol * float(np.abs(out).max()):
+            # 2-norms by dot products: one BLAS call each (the steps of a small r are
+            # Python-bound)
+            size = math.sqrt(term @ term)
+            if prev + size <= tol * math.sqrt(out @ out):
                 break
             prev = size
     return out

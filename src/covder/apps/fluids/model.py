@@ -974,6 +974,7 @@ class _Reduced:
         self._T = T
         self._skew = skew
         self._model = model
+        self._upper = np.triu_indices(Q.shape[1], 1)  # (l < j) of the packed skew parts
 
     @classmethod
     def of(cls, model: FluidModel) -> _Reduced:
@@ -1008,7 +1009,7 @@ class _Reduced:
         if self._skew is None:
             self._skew = _pack_skew(0.5 * (self._T - self._T.transpose(0, 2, 1)))
         r = self.Q.shape[1]
-        up, lo = np.triu_indices(r, 1)
+        up, lo = self._upper
         g = np.asarray(b, dtype=np.float64) @ self._skew
         G = np.zeros((r, r))
         G[up, lo] = g
