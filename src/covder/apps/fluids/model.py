@@ -195,7 +195,20 @@ def _curl_products(basis: VectorBasis, sb: ScalarBasis, P: CurlProjection
     a = basis.mesh.face_areas
     E = np.empty((3, sb.size, P.stream.size))
     M = np.zeros((basis.size, P.stream.size))
-    p1 = P.curl == "p1"
+    if P.curl != "p1":
+        # component by component: Z[:, :, c] is strided, and a product with it copies
+        # the (N, F) component for every block; one contiguous copy a component instead
+        # (M's sum over c keeps its order: c = 0, 1, 2 into each row)
+        Z = P.rotated_gradients
+        for c in range(3):
+            Zc = np.ascontiguousarray(Z[:, :, c])  # (N, F)
+            for n in range(0, sb.size, BUILD_BLOCK):
+                rows = slice(n, min(sb.size, n + BUILD_BLOCK))
+                E[c, rows] = (sb.functions[:, rows] * a[:, None]).T @ Zc.T
+            for i in range(0, basis.size, BUILD_BLOCK):
+                rows = slice(i, min(basis.size, i + BUILD_BLOCK))
+                M[rows] += (basis.field_block(rows.start, rows.stop)[:, :, c] * a) @ Zc.T
+        return E, M
     for c in range(3):
         pending: list = []  # (rows, vertex weights) not yet multiplied
 
@@ -211,9 +224,6 @@ def _curl_products(basis: VectorBasis, sb: ScalarBasis, P: CurlProjection
         for n in range(0, sb.size, BUILD_BLOCK):  # function blocks: no (N, F) copy
             rows = slice(n, min(sb.size, n + BUILD_BLOCK))
             wPhiT = (sb.functions[:, rows] * a[:, None]).T
-            if not p1:
-                E[c, rows] = P.component_products(wPhiT, c)
-                continue
             pending.append((rows, P.vertex_weights(wPhiT, c)))
             if sum(Y.shape[1] for _, Y in pending) >= VERTEX_BLOCK:
                 flush()
@@ -222,10 +232,6 @@ def _curl_products(basis: VectorBasis, sb: ScalarBasis, P: CurlProjection
     for i in range(0, basis.size, BUILD_BLOCK):  # field blocks: no (k, F) copy
         rows = slice(i, min(basis.size, i + BUILD_BLOCK))
         psi = basis.field_block(rows.start, rows.stop)
-        if not p1:
-            for c in range(3):
-                M[rows] += P.component_products(psi[:, :, c] * a, c)
-            continue
         pending_m.append((rows, sum(P.vertex_weights(psi[:, :, c] * a, c) for c in range(3))))
         if sum(Y.shape[1] for _, Y in pending_m) >= VERTEX_BLOCK or rows.stop == basis.size:
             out = P.vertex_products(np.hstack([Y for _, Y in pending_m]))
