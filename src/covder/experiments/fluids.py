@@ -181,8 +181,10 @@ def steady_states(
                                  + [1]))
     top = scalar.truncated(n_top) if n_top < scalar.size else scalar
     given: dict[str, NDArray[np.float64]] = {}
+    made: CurlProjection | None = None  # the Whitney projection of top, reused at N_f = n_top
     if discrete or (own == "whitney" and any(c in ("auto", own) for c in curls)):
-        given[own] = CurlProjection(top if own == "whitney" else scalar).rotated_gradients
+        made = CurlProjection(top if own == "whitney" else scalar)
+        given[own] = made.rotated_gradients
     if "face_gradient" in curls:
         given["face_gradient"] = face_rotated_gradients(top)
     fields = {("killing", 1): killing_field(mesh, axis)}
@@ -202,6 +204,8 @@ def steady_states(
             for method in poisson:
                 if kind == "p1":
                     P = curl_projection_variant(sb, curl, method)
+                elif kind == "whitney" and method == "galerkin" and int(n) == n_top:
+                    P = made  # the same Z, stiffness and solve as one made from given[:n]
                 else:
                     S = spectral_poisson_matrix(sb) if method == "spectral" else None
                     P = CurlProjection(sb, rotated_gradients=given[kind][:int(n)],
