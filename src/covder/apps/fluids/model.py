@@ -1012,10 +1012,12 @@ class _Reduced:
         ``½(G - Gᵀ)`` if ``skew``)."""
         if not skew:
             return np.tensordot(b, self.T, axes=1)
-        if self._skew is None:
-            self._skew = _pack_skew(0.5 * (self._T - self._T.transpose(0, 2, 1)))
         r = self.Q.shape[1]
         up, lo = self._upper
+        if self._skew is None:  # slice by slice: no second (r, r, r) array beside T
+            self._skew = np.empty((r, up.size))
+            for i, Ti in enumerate(self._T):
+                self._skew[i] = 0.5 * (Ti[up, lo] - Ti[lo, up])
         g = np.asarray(b, dtype=np.float64) @ self._skew
         G = np.zeros((r, r))
         G[up, lo] = g
