@@ -158,16 +158,27 @@ def design_energies(basis: VectorBasis) -> EnergyMatrices:
 def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64]
                            ) -> NDArray[np.float64]:
     """(N_f, 9 s): scalar coefficients of J_cd for s fields with component coefficients
-    ``comp`` (3, N_f, s), column block ``3 c + d``."""
+    ``comp`` (3, N_f, s), column block ``3 c + d``: ``Φᵀ A ∂_d (Φ comp_c)``."""
     Phi = sb.functions
     a = sb.mesh.face_areas
+    n = sb.size
+    s = comp.shape[2]
     G, X = scalar_gradient_factors(sb)  # the basis's own gradient (covder.operators)
-    Dh = np.zeros((3, sb.size, sb.size))  # Π ∂_d on Φ, summed over face chunks: no
+    if 3 * s < n:
+        # few fields (field_energies: s = 1): differentiate the s projected components
+        # themselves, O(F N s), instead of assembling Π ∂_d on all of Φ, O(F N²)
+        Y = X @ comp.transpose(1, 0, 2).reshape(n, 3 * s)  # [vertex or face, (c, i)]
+        B = np.zeros((n, 9 * s))
+        for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):
+            g = (G[3 * sl.start:3 * sl.stop] @ Y).reshape(-1, 3, 3, s)  # [f, d, c, i]
+            g *= a[sl, None, None, None]
+            B += Phi[sl].T @ g.transpose(0, 2, 1, 3).reshape(-1, 9 * s)
+        return B
+    Dh = np.zeros((3, n, n))  # Π ∂_d on Φ, summed over face chunks: no
     for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):  # (F, 3, N) gradients
-        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, sb.size)
+        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, n)
         g *= a[sl, None, None]
-        Dh += (Phi[sl].T @ g.reshape(-1, 3 * sb.size)).reshape(
-            sb.size, 3, sb.size).transpose(1, 0, 2)
+        Dh += (Phi[sl].T @ g.reshape(-1, 3 * n)).reshape(n, 3, n).transpose(1, 0, 2)
     return np.concatenate([Dh[d] @ comp[c] for c in range(3) for d in range(3)], axis=1)
 
 
@@ -195,13 +206,12 @@ def _tangent_jacobians(
         else:
             J = np.stack([(G[3 * f0:3 * f1] @ comps[c]).reshape(f1 - f0, 3, s)
                           for c in range(3)], axis=1)
-        E = (e1[sl], e2[sl])
-        M = np.empty((2, 2, f1 - f0, s))
-        for A in range(2):
-            Jea = np.einsum("fcdi,fd->fci", J, E[A])  # J e_a
-            for Bi in range(2):
-                M[A, Bi] = np.einsum("fci,fc->fi", Jea, E[Bi])
-        yield sl, M
+        # frame weights K[f, 2a + b, 3c + d] = (e_b)_c (e_a)_d: one batched product
+        # (f, 4, 9) @ (f, 9, s) gives M[a, b] = e_bᵀ J e_a for the four (a, b) at once
+        W = np.stack((e1[sl], e2[sl]), axis=1)  # [f, a, c]
+        K = (W[:, None, :, :, None] * W[:, :, None, None, :]).reshape(f1 - f0, 4, 9)
+        M = np.matmul(K, J.reshape(f1 - f0, 9, s))  # [f, (a, b), i]
+        yield sl, np.ascontiguousarray(M.transpose(1, 0, 2)).reshape(2, 2, f1 - f0, s)
 
 
 @dataclass(frozen=True)
