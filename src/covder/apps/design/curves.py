@@ -122,33 +122,95 @@ def geodesic_curvature(
     >>> round(float(table.window_curvature[0]), 2)
     0.69
     """
-    rows = []
-    for i in range(len(lines)):
-        ang, ln, fc = turning_angles(mesh, lines.lines[i], lines.faces[i])
-        if ang.size == 0:
-            continue
-        keep = np.ones(ang.size, dtype=bool) if exclude is None else ~exclude[fc]
-        # runs of consecutive kept turns
-        edges = np.flatnonzero(np.diff(np.r_[0, keep.astype(np.int8), 0]))
-        for r0, r1 in zip(edges[::2], edges[1::2], strict=True):
-            th, L = ang[r0:r1], ln[r0:r1]
-            length = float(L.sum())
-            if length < window:
-                continue
-            s_pos = np.cumsum(L) - 0.5 * L  # arc position of each turn
-            theta = np.cumsum(th)
-            starts = np.arange(0.0, length - window + 1e-12, 0.5 * window)
-
-            def cum(x, s_pos=s_pos, theta=theta):
-                j = np.searchsorted(s_pos, x, side="right")
-                return np.where(j > 0, theta[np.maximum(j - 1, 0)], 0.0)
-
-            kw = np.abs(cum(starts + window) - cum(starts)) / window
-            rows.append({"line": i, "length": length, "turns": int(th.size),
-                         "mean_abs_curvature": float(np.abs(th).sum() / length),
-                         "net_curvature": float(abs(th.sum()) / length),
-                         "window_curvature": float(kw.mean())})
+    cols = ["line", "length", "turns", "mean_abs_curvature", "net_curvature",
+            "window_curvature"]
+    # every line at once: the turns (and then the runs and windows) of all lines are
+    # ragged arrays cut by offsets, not a Python loop over thousands of lines
+    ang, ln, fc, lid = _all_turns(mesh, lines)
+    keep = np.ones(ang.size, dtype=bool) if exclude is None else ~exclude[fc]
+    # runs of consecutive kept turns of one line
+    first = keep.copy()
+    first[1:] &= ~keep[:-1] | (lid[1:] != lid[:-1])
+    idx = np.flatnonzero(keep)
+    r0 = np.flatnonzero(first[idx])  # run starts in the kept turns
+    th, L, rid = ang[idx], ln[idx], np.cumsum(first[idx]) - 1
+    length = np.add.reduceat(L, r0) if r0.size else np.zeros(0)
+    long = length >= window
+    # per-run cumulative sums (arc position of each turn, cumulative turning)
+    n_r = np.diff(np.r_[r0, th.size])
+    s_pos = _run_cumsum(L, r0, n_r) - 0.5 * L
+    theta = _run_cumsum(th, r0, n_r)
+    # windows of the long runs: starts i w / 2 while ≤ length - w (as np.arange)
+    step = 0.5 * window
+    runs = np.flatnonzero(long)
+    n_w = np.ceil((length[runs] - window + 1e-12) / step).astype(np.int64)
+    qrun = np.repeat(runs, n_w)
+    w_off = np.cumsum(n_w) - n_w
+    starts = (np.arange(qrun.size) - np.repeat(w_off, n_w)) * step
+    # j = #{turns of the run with s_pos ≤ x} (searchsorted side="right" per run), for
+    # all runs by one search on complex keys run + i·position (numpy orders complex
+    # numbers lexicographically: by run, then by position within it)
+    x = np.concatenate([starts + window, starts])
+    qr = np.concatenate([qrun, qrun])
+    j = np.searchsorted(rid + 1j * s_pos, qr + 1j * x, side="right") - r0[qr]
+    cum = np.where(j > 0, theta[np.maximum(r0[qr] + j - 1, 0)], 0.0)
+    kw = np.abs(cum[:qrun.size] - cum[qrun.size:]) / window
+    kw_mean = np.add.reduceat(kw, w_off) / n_w if runs.size else np.zeros(0)
+    n_t = n_r[runs]
+    abs_sum = np.add.reduceat(np.abs(th), r0)[runs] if r0.size else np.zeros(0)
+    net = np.abs(np.add.reduceat(th, r0))[runs] if r0.size else np.zeros(0)
+    Ls = length[runs]
     import pandas as pd  # an optional dependency: only this table needs it
 
-    return pd.DataFrame(rows, columns=["line", "length", "turns", "mean_abs_curvature",
-                                       "net_curvature", "window_curvature"])
+    return pd.DataFrame({"line": lid[idx][r0][runs].astype(np.int64), "length": Ls,
+                         "turns": n_t.astype(np.int64), "mean_abs_curvature": abs_sum / Ls,
+                         "net_curvature": net / Ls, "window_curvature": kw_mean},
+                        columns=cols)
+
+
+def _all_turns(mesh: Mesh, lines) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                           NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`turning_angles` of every line of ``lines`` concatenated, with each turn's
+    line (the same row-wise arithmetic, so the same numbers)."""
+    n_pts = np.array([len(p) for p in lines.lines], dtype=np.int64)
+    if n_pts.sum() == 0:
+        e = np.zeros(0)
+        return e, e, np.zeros(0, np.int64), np.zeros(0, np.int64)
+    p = np.concatenate([np.asarray(x, dtype=np.float64).reshape(-1, 3) for x in lines.lines])
+    lid_p = np.repeat(np.arange(n_pts.size), n_pts)
+    seg = lid_p[1:] == lid_p[:-1]  # drop the joins between consecutive lines
+    d = (p[1:] - p[:-1])[seg]
+    lid = lid_p[:-1][seg]
+    f = np.concatenate([np.asarray(x, dtype=np.int64) for x in lines.faces]
+                       + [np.zeros(0, np.int64)])
+    L = np.linalg.norm(d, axis=1)
+    keep = L > 1e-12 * mesh.mean_edge_length
+    d, L, f, lid = d[keep], L[keep], f[keep], lid[keep]
+    pair = lid[1:] == lid[:-1]
+    n = mesh.face_normals
+    f0, f1 = f[:-1][pair], f[1:][pair]
+    d0 = d[:-1][pair]
+    d1 = rotate_into(d[1:][pair], n[f1], n[f0])
+    n0 = n[f0]
+    ang = np.arctan2(np.einsum("ij,ij->i", n0, np.cross(d0, d1)),
+                     np.einsum("ij,ij->i", d0, d1))
+    return ang, (0.5 * (L[:-1] + L[1:]))[pair], f0, lid[:-1][pair]
+
+
+def _run_cumsum(x: NDArray[np.float64], r0: NDArray[np.int64], n: NDArray[np.int64]
+                ) -> NDArray[np.float64]:
+    """``np.cumsum`` restarted at each run (runs ``x[r0[i]:r0[i] + n[i]]``), bit-identical
+    to a cumsum per run: runs of similar length (within 2×) are padded at the end into
+    one 2D array (memory ≤ 2 × len(x)) and accumulated along rows."""
+    out = np.empty_like(x)
+    if x.size == 0:
+        return out
+    bucket = np.ceil(np.log2(np.maximum(n, 1))).astype(np.int64)
+    for b in np.unique(bucket):
+        sel = np.flatnonzero(bucket == b)
+        width = int(n[sel].max())
+        pos = r0[sel, None] + np.arange(width)
+        valid = np.arange(width) < n[sel, None]
+        block = np.where(valid, x[np.where(valid, pos, 0)], 0.0)
+        out[pos[valid]] = np.cumsum(block, axis=1)[valid]
+    return out
