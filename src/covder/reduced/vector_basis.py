@@ -271,7 +271,10 @@ class VectorBasis:
         True
         """
         if self.storage == "ambient":
-            return np.einsum("kfc,fac->kfa", self._fields[:, faces], self.face_frames[faces])
+            # per face a (k, 3) @ (3, 2) product: one batched matmul, not an einsum
+            P = np.matmul(self._fields[:, faces].transpose(1, 0, 2),
+                          self.face_frames[faces].transpose(0, 2, 1))  # (b, k, 2)
+            return P.transpose(1, 0, 2)
         return self.frame_fields[:, faces]
 
     def _ambient(self, frames: NDArray[np.float64]) -> NDArray[np.float64]:
