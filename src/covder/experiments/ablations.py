@@ -163,7 +163,8 @@ def operator_energy_matrices(basis: VectorBasis, *, chunk: int = 8) -> EnergyMat
     X = np.empty((k, k, k))
     for i0 in range(0, k, chunk):
         i1 = min(k, i0 + chunk)
-        H = np.einsum("fdq,ifd->fiq", Gphi, basis.fields[i0:i1])  # D̃_{Ψ_i} Φ_q
+        # D̃_{Ψ_i} Φ_q = ⟨∇Φ_q, Ψ_i⟩: per face an (i, 3) @ (3, N_f) product (batched)
+        H = np.matmul(basis.field_block(i0, i1).transpose(1, 0, 2), Gphi)  # [f, i, q]
         T = (aPhi.T @ H.reshape(m, -1)).reshape(nf, i1 - i0, nf)  # Φᵀ A D̃_{Ψ_i} Φ
         for ii in range(i1 - i0):
             X[:, i0 + ii, :] = sum(Cc[c].T @ T[:, ii, :] @ Cc[c] for c in range(3))
