@@ -164,9 +164,9 @@ def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64
     n = sb.size
     s = comp.shape[2]
     G, X = scalar_gradient_factors(sb)  # the basis's own gradient (covder.operators)
-    if 3 * s < n:
+    if 4 * s < n:
         # few fields (field_energies: s = 1): differentiate the s projected components
-        # themselves, O(F N s), instead of assembling Π ∂_d on all of Φ, O(F N²)
+        # themselves, ~12 F N s flops, instead of assembling Π ∂_d on all of Φ, ~3 F N²
         Y = X @ comp.transpose(1, 0, 2).reshape(n, 3 * s)  # [vertex or face, (c, i)]
         B = np.zeros((n, 9 * s))
         for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):
