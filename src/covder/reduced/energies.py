@@ -206,12 +206,13 @@ def _tangent_jacobians(
         else:
             J = np.stack([(G[3 * f0:3 * f1] @ comps[c]).reshape(f1 - f0, 3, s)
                           for c in range(3)], axis=1)
-        # frame weights K[f, 2a + b, 3c + d] = (e_b)_c (e_a)_d: one batched product
-        # (f, 4, 9) @ (f, 9, s) gives M[a, b] = e_bᵀ J e_a for the four (a, b) at once
-        W = np.stack((e1[sl], e2[sl]), axis=1)  # [f, a, c]
-        K = (W[:, None, :, :, None] * W[:, :, None, None, :]).reshape(f1 - f0, 4, 9)
-        M = np.matmul(K, J.reshape(f1 - f0, 9, s))  # [f, (a, b), i]
-        yield sl, np.ascontiguousarray(M.transpose(1, 0, 2)).reshape(2, 2, f1 - f0, s)
+        E = (e1[sl], e2[sl])
+        M = np.empty((2, 2, f1 - f0, s))
+        for A in range(2):
+            Jea = np.einsum("fcdi,fd->fci", J, E[A])  # J e_a
+            for Bi in range(2):
+                M[A, Bi] = np.einsum("fci,fc->fi", Jea, E[Bi])
+        yield sl, M
 
 
 @dataclass(frozen=True)
