@@ -158,16 +158,27 @@ def design_energies(basis: VectorBasis) -> EnergyMatrices:
 def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64]
                            ) -> NDArray[np.float64]:
     """(N_f, 9 s): scalar coefficients of J_cd for s fields with component coefficients
-    ``comp`` (3, N_f, s), column block ``3 c + d``."""
+    ``comp`` (3, N_f, s), column block ``3 c + d``: ``Φᵀ A ∂_d (Φ comp_c)``."""
     Phi = sb.functions
     a = sb.mesh.face_areas
+    n = sb.size
+    s = comp.shape[2]
     G, X = scalar_gradient_factors(sb)  # the basis's own gradient (covder.operators)
-    Dh = np.zeros((3, sb.size, sb.size))  # Π ∂_d on Φ, summed over face chunks: no
+    if 4 * s < n:
+        # few fields (field_energies: s = 1): differentiate the s projected components
+        # themselves, ~12 F N s flops, instead of assembling Π ∂_d on all of Φ, ~3 F N²
+        Y = X @ comp.transpose(1, 0, 2).reshape(n, 3 * s)  # [vertex or face, (c, i)]
+        B = np.zeros((n, 9 * s))
+        for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):
+            g = (G[3 * sl.start:3 * sl.stop] @ Y).reshape(-1, 3, 3, s)  # [f, d, c, i]
+            g *= a[sl, None, None, None]
+            B += Phi[sl].T @ g.transpose(0, 2, 1, 3).reshape(-1, 9 * s)
+        return B
+    Dh = np.zeros((3, n, n))  # Π ∂_d on Φ, summed over face chunks: no
     for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):  # (F, 3, N) gradients
-        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, sb.size)
+        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, n)
         g *= a[sl, None, None]
-        Dh += (Phi[sl].T @ g.reshape(-1, 3 * sb.size)).reshape(
-            sb.size, 3, sb.size).transpose(1, 0, 2)
+        Dh += (Phi[sl].T @ g.reshape(-1, 3 * n)).reshape(n, 3, n).transpose(1, 0, 2)
     return np.concatenate([Dh[d] @ comp[c] for c in range(3) for d in range(3)], axis=1)
 
 
