@@ -35,17 +35,13 @@ def test_peer_spectrum_from_one_shift_is_certified_and_equal(sphere3, monkeypatc
     np.testing.assert_allclose(w, ref, rtol=1e-8, atol=1e-9)  # the same cotan pencil
 
 
-def test_curvature_experiment_p1_path_is_the_shape_operator_of_the_p1_basis():
-    """The experiment's covder column (P1 eigenvectors, no face basis) is
-    shape_operator with the P1 ScalarBasis to round-off (measured 1.7e-14 on the
-    ellipsoid at level 6), on a mesh without symmetry."""
-    from covder.apps.curvature import normal_jacobian, p1_normal_jacobian
+def test_curvature_experiment_covder_column_is_the_shape_operator_of_the_p1_basis():
+    """The experiment's covder column is shape_operator with the P1 ScalarBasis, on a
+    mesh without symmetry."""
     from covder.experiments.curvature import curvature_experiment, reference_surface
 
     mesh = shapes.torus(1)
     basis = covder.ScalarBasis(mesh, 40, construction="p1")
-    J = p1_normal_jacobian(mesh, basis.vertex_eigenvectors)
-    np.testing.assert_allclose(J, normal_jacobian(mesh, basis), rtol=0, atol=1e-12)
     S = covder.shape_operator(mesh, basis)
     row, arrays = curvature_experiment(mesh, reference_surface("torus"), None, n_scalar=40,
                                        peers=False)

@@ -76,8 +76,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.core.checks import removed_keywords
@@ -91,7 +89,6 @@ __all__ = [
     "shape_operator",
     "vertex_normals",
     "normal_jacobian",
-    "p1_normal_jacobian",
 ]
 
 @dataclass(frozen=True)
@@ -400,68 +397,6 @@ def normal_jacobian(mesh: Mesh, scalar: ScalarBasis | None) -> NDArray[np.float6
     if scalar is not None:
         J = scalar.project(J.reshape(m, 9)).reshape(m, 3, 3)
     return J
-
-
-def p1_normal_jacobian(mesh: Mesh, vertex_eigenvectors: NDArray[np.float64]
-                       ) -> NDArray[np.float64]:
-    """The P1 ``normal_jacobian`` from the P1 eigenvectors alone, without the face basis.
-
-    :func:`normal_jacobian` of ``ScalarBasis(mesh, k, construction="p1")`` (whose
-    ``vertex_eigenvectors`` are the k columns given), to round-off, without forming
-    the basis's (m, k) area-orthonormal face functions: the projection on the span of
-    the face averages ``A φ_i`` of the P1 eigenvectors is
-    ``Π f = A Φ G⁻¹ Φᵀ Aᵀ diag(area) f`` with the Gram matrix
-    ``G = Φᵀ (Aᵀ diag(area) A) Φ`` (k × k), all products on the n vertices.
-
-    Parameters
-    ----------
-    mesh : Mesh
-        The surface (n vertices, m faces).
-    vertex_eigenvectors : (n, k) float64
-        The first k P1 eigenvectors (:func:`covder.reduced.scalar_basis.p1_eigenpairs`).
-
-    Returns
-    -------
-    (m, 3, 3) float64
-        ``J[f, c, d]``, 1 / length.
-
-    Raises
-    ------
-    ValueError
-        When the face averages of the eigenvectors are linearly dependent (a coarse
-        mesh, as :class:`~covder.ScalarBasis` says).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> import covder
-    >>> from covder.curvature import normal_jacobian, p1_normal_jacobian
-    >>> mesh = covder.shapes.icosphere(2)
-    >>> basis = covder.ScalarBasis(mesh, 20, construction="p1")
-    >>> J = p1_normal_jacobian(mesh, basis.vertex_eigenvectors)
-    >>> J.shape, bool(np.allclose(J, normal_jacobian(mesh, basis), rtol=0, atol=1e-12))
-    ((320, 3, 3), True)
-    """
-    m = mesh.n_faces
-    X = np.asarray(vertex_eigenvectors, dtype=np.float64)
-    avg = face_averaging(mesh)
-    a = mesh.face_areas
-    S = (avg.T @ sp.diags(a) @ avg).tocsr()  # Aᵀ diag(area) A: a vertex-sized Gram
-    G = X.T @ (S @ X)
-    try:
-        L = np.linalg.cholesky(0.5 * (G + G.T))
-    except np.linalg.LinAlgError:
-        raise ValueError(f"the face averages of the first {X.shape[1]} P1 eigenfunctions "
-                         f"are linearly dependent on this mesh ({mesh.n_vertices} vertices)"
-                         ) from None
-
-    def projected_p1(f: NDArray[np.float64]) -> NDArray[np.float64]:
-        # the P1 function whose face averages are Π f
-        return X @ sla.cho_solve((L, True), X.T @ (avg.T @ (a[:, None] * f)))
-
-    g = (p1_gradient(mesh) @ projected_p1(avg @ vertex_normals(mesh))).reshape(m, 3, 3)
-    J = np.ascontiguousarray(g.transpose(0, 2, 1)).reshape(m, 9)  # [f, c, d]
-    return (avg @ projected_p1(J)).reshape(m, 3, 3)
 
 
 @removed_keywords(

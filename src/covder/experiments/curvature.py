@@ -8,14 +8,12 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
-from covder.apps.curvature import ShapeOperator, p1_normal_jacobian, shape_operator
+from covder.apps.curvature import shape_operator
 from covder.core.mesh import Mesh
-from covder.core.operators import face_frames
 from covder.experiments.ablations import face_shape_operator
 from covder.experiments.convergence import loglog_slope
 from covder.experiments.peers import lagrange_principal_curvatures
 from covder.reduced.basis import ScalarBasis
-from covder.reduced.scalar_basis import p1_eigenpairs
 from covder.shapes.analytic import Ellipsoid, Torus, principal_curvatures_reference
 
 
@@ -128,9 +126,7 @@ def curvature_experiment(
     """Principal curvatures of one mesh against the analytic ones, by every method.
 
     covder's default (:func:`~covder.shape_operator` with a P1 basis of ``n_scalar``
-    functions, vertex normals and the P1 gradient; computed from the P1 eigenvectors by
-    :func:`~covder.curvature.p1_normal_jacobian`, which gives the same to round-off
-    without the basis's face functions), covder's face-based reduced variant
+    functions, vertex normals and the P1 gradient), covder's face-based reduced variant
     (the paper's D̃ of the face normals in ``scalar``; skipped when None), covder at full
     resolution, and adobe-lagrange's vertex-based ``polyddg.compute_principal_curvatures``.
 
@@ -180,15 +176,10 @@ def curvature_experiment(
                  "h": mesh.mean_edge_length}
     arrays: dict[str, NDArray] = {"vertices": mesh.vertices, "faces": mesh.faces,
                                   "k1_ref": r1, "k2_ref": r2}
-    # shape_operator(mesh, ScalarBasis(mesh, N_f, construction="p1")) reads only the
-    # basis's P1 eigenvectors: p1_normal_jacobian projects on their face averages
-    # without forming the (m, N_f) orthonormal face functions (the same to round-off)
-    n_p1 = min(int(n_scalar), mesh.n_vertices)
     t = time.perf_counter()
-    _, p1_vectors = p1_eigenpairs(mesh, n_p1, "auto")
+    p1 = ScalarBasis(mesh, min(int(n_scalar), mesh.n_vertices), construction="p1")
     row["seconds_basis"] = time.perf_counter() - t
-    variants = [("covder", lambda: ShapeOperator.from_jacobian(
-                    mesh, p1_normal_jacobian(mesh, p1_vectors), face_frames(mesh), n_p1)),
+    variants = [("covder", lambda: shape_operator(mesh, p1)),
                 ("covder_full", lambda: shape_operator(mesh, None))]
     if scalar is not None:  # the paper's D̃ of the face normals, in any basis
         variants.append(("covder_face", lambda: face_shape_operator(mesh, scalar)))
@@ -201,7 +192,7 @@ def curvature_experiment(
         row[f"asymmetry_rms_{name}"] = float(np.sqrt(np.sum(a * S.asymmetry**2) / a.sum()))
         row[f"asymmetry_max_{name}"] = float(S.asymmetry.max())
         arrays[f"k1_{name}"], arrays[f"k2_{name}"] = S.k1, S.k2
-    row["n_scalar"] = n_p1
+    row["n_scalar"] = p1.size
     row["n_scalar_face"] = -1 if scalar is None else scalar.size
     if peers:
         v1, v2, _, _ = principal_curvatures_reference(surface, mesh.vertices)
