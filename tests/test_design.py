@@ -435,3 +435,30 @@ def test_sphere_experiment_table_and_figure(icosphere, tmp_path):
     out = tmp_path / "fig12.png"
     design_plots.fig12_sphere(row, arrays, out, dpi=40)
     assert out.stat().st_size > 1000
+
+
+def test_a_degenerate_eigenspace_comes_back_in_a_canonical_basis():
+    """The icosphere's smoothest fields form exact triples (icosahedral symmetry, with
+    N_f = 64 and k = 30 whole clusters): eigh may return any rotation of them, so
+    without a canonical basis a 1e-13 change of the energy turned the first field by
+    O(1) (1.27 measured at level 2); with it the field moves by round-off (1.6e-11
+    measured). Cutting through the triple (count 1, 2) gives the leading fields of
+    the whole triple's basis."""
+    mesh = shapes.icosphere(2)
+    basis = covder.VectorBasis(mesh, 30, n_scalar=64)
+    E = energies.energy_matrices(basis)
+    w = sla.eigvalsh(E.dirichlet)
+    assert w[2] - w[0] < 1e-10 * w[0] and w[3] - w[2] > 1e-3  # a triple, then a gap
+    rng = np.random.default_rng(3)
+    N = rng.normal(size=E.dirichlet.shape)
+    N = (N + N.T) * (1e-13 * np.linalg.norm(E.dirichlet) / np.linalg.norm(N + N.T))
+    E2 = energies.EnergyMatrices(**{**vars(E), "dirichlet": E.dirichlet + N})
+    F3, w3 = design.smoothest_fields(basis, 3, energies=E)
+    F1, _ = design.smoothest_fields(basis, 1, energies=E2)
+    assert np.abs(F1[0] - F3[0]).max() < 1e-8 * np.abs(F3[0]).max()
+    F2, _ = design.smoothest_fields(basis, 2, energies=E)
+    assert np.abs(F2 - F3[:2]).max() < 1e-10  # eigh on 10 and 11 pairs: round-off apart
+    # still eigenvectors of the energy, orthonormal
+    A = np.stack([basis.coefficients(f) for f in F3], axis=1)
+    assert np.allclose(A.T @ A, np.eye(3), atol=1e-10)
+    assert np.abs(E.dirichlet @ A - A * w3).max() < 1e-10 * w3.max()

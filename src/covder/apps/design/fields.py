@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from covder.core.checks import removed_keywords
 from covder.core.mesh import Mesh
 from covder.reduced.basis import VectorBasis
+from covder.reduced.eigensolver import canonical_rotation, cluster_ranges
 from covder.reduced.energies import ENERGY_REMOVED, EnergyMatrices, design_energies
 
 __all__ = [
@@ -60,13 +61,18 @@ def _negative_floor(basis: VectorBasis) -> float:
     return -0.05 * 4.0 * np.pi / basis.mesh.total_area
 
 
+#: seed of the coefficient-space probes that pick a canonical basis of a degenerate
+#: eigenspace (:func:`_lowest`)
+CLUSTER_PROBE_SEED = 20150101
+
+
 def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64],
             min_represented: float, what: str, floor: float = -np.inf
             ) -> tuple[NDArray, NDArray]:
     k = Q.shape[0]
     if not 1 <= int(count) <= k:
         raise ValueError(f"count must be in 1..{k} (the basis size); got {count}")
-    w, A = sla.eigh(Q, subset_by_index=[0, int(count) - 1])
+    w, A = _complete_clusters(Q, int(count))
     # an energy below zero is a discretisation mode (possible with the Bochner form)
     neg = np.flatnonzero(w < floor)
     if neg.size:
@@ -87,6 +93,29 @@ def _lowest(Q: NDArray[np.float64], count: int, represented: NDArray[np.float64]
     idx = np.argmax(np.abs(A), axis=0)
     A = A * np.sign(A[idx, np.arange(A.shape[1])])
     return w, A
+
+
+def _complete_clusters(Q: NDArray[np.float64], count: int) -> tuple[NDArray, NDArray]:
+    """The ``count`` lowest eigenpairs of the symmetric Q, every degenerate eigenspace
+    among them in a canonical basis (the eigensolver's rule,
+    :func:`~covder.reduced.eigensolver.canonical_rotation`, on seeded coefficient
+    probes): a symmetric sphere's triple eigenvalues give the same fields whatever
+    rotation ``eigh`` returns, so round-off in the energies does not turn them. The
+    eigenpairs are computed past ``count`` until the cluster at the cut is complete."""
+    k = Q.shape[0]
+    m = min(k, count + 8)
+    while True:
+        w, A = sla.eigh(Q, subset_by_index=[0, m - 1])
+        last = cluster_ranges(w)[-1]
+        if m == k or last[0] >= count:  # the cut's cluster ends inside the computed set
+            break
+        m = min(k, 2 * m)
+    ranges = cluster_ranges(w)
+    size = max(j - i for i, j in ranges)
+    if size > 1:
+        probes = np.random.default_rng(CLUSTER_PROBE_SEED).normal(size=(size, k)).T
+        A = A @ canonical_rotation(w, A.T @ probes)
+    return w[:count], A[:, :count]
 
 
 def energies_of(basis: VectorBasis, energies: EnergyMatrices | None) -> EnergyMatrices:

@@ -86,7 +86,7 @@ from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
 from covder.reduced.eigensolver.arpack import arpack_eigenpairs, dense_eigenpairs
-from covder.reduced.eigensolver.canonical import finish
+from covder.reduced.eigensolver.canonical import canonical_rotation, cluster_ranges, finish
 from covder.reduced.eigensolver.job import CLUSTER_RTOL, EigenJob
 from covder.reduced.eigensolver.pencil import count_eigenvalues_below
 from covder.reduced.eigensolver.slicing import sliced_eigenpairs
@@ -98,6 +98,8 @@ __all__ = [
     "count_eigenvalues_below",
     "EigenJob",
     "CLUSTER_RTOL",
+    "cluster_ranges",
+    "canonical_rotation",
     "DENSE_FRACTION",
     "DENSE_MAX",
     "TOL_LANCZOS",

@@ -47,23 +47,77 @@ def _clusters(w: NDArray[np.float64]) -> list[tuple[int, int]]:
     return out
 
 
-def _canonical_transform(w: NDArray[np.float64], C: NDArray[np.float64]
-                         ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """The (m, m) block-diagonal transform T, with sign flips, that makes ``X T``
-    canonical, and the columns whose sign the probe leaves undecided.
+def cluster_ranges(w: NDArray[np.float64]) -> list[tuple[int, int]]:
+    """Index ranges ``[i, j)`` of ordered eigenvalues equal within ``CLUSTER_RTOL``.
 
-    X (n, m) is M-orthonormal with eigenvalues w (ordered); ``C = Xᵀ M P`` (m, 1 + c)
-    holds the inner products with the probes P, column 0 the sign probe. Within a
-    cluster (i, j) the canonical basis is the cluster's M-projector applied to probes
-    1 … c, orthonormalised: Q (Qᵀ M P) L⁻ᵀ = Q A L⁻ᵀ with L Lᵀ = Aᵀ A, so everything
-    happens on the c × c coefficients and X itself is multiplied only once.
+    Two neighbours belong to one cluster when their gap is at most ``CLUSTER_RTOL``
+    of the larger one's magnitude (but of at least a thousandth of the spectrum's
+    scale, so that eigenvalues near zero cluster on the spectrum's scale).
+
+    Parameters
+    ----------
+    w : (m,) float64
+        Eigenvalues in ascending order.
+
+    Returns
+    -------
+    list of (int, int)
+        Consecutive ranges covering ``0 .. m``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cluster_ranges(np.array([1.0, 2.0, 2.0 + 1e-12, 2.0 + 2e-12, 3.0]))
+    [(0, 1), (1, 4), (4, 5)]
+    """
+    return _clusters(np.asarray(w, dtype=np.float64))
+
+
+def canonical_rotation(w: NDArray[np.float64], C: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The (m, m) block-diagonal rotation that makes a cluster's eigenvectors canonical.
+
+    X (n, m) is orthonormal (in its inner product) with eigenvalues w (ordered);
+    ``C = Xᵀ M P`` (m, c) holds the inner products with c probes P. Within a cluster
+    (i, j) the canonical basis is the cluster's projector applied to the first
+    ``j - i`` probes, orthonormalised: Q (Qᵀ M P) L⁻ᵀ = Q A L⁻ᵀ with L Lᵀ = Aᵀ A, so
+    everything happens on the coefficients and X itself is multiplied only once. The
+    basis depends on the cluster's span, not on the rotation a solver returned, so a
+    round-off change of the matrix changes it by round-off. Columns outside clusters,
+    and clusters on which the probes are degenerate, keep the identity; no signs are
+    fixed here.
+
+    Parameters
+    ----------
+    w : (m,) float64
+        Eigenvalues in ascending order (:func:`cluster_ranges` groups them).
+    C : (m, c) float64
+        Inner products of the eigenvectors with c probes, c at least the largest
+        cluster's size.
+
+    Returns
+    -------
+    (m, m) float64
+        Orthogonal, block diagonal; ``X @ T`` is the canonical basis.
+
+    Examples
+    --------
+    Two solvers' rotations of a double eigenvalue give the same canonical pair:
+
+    >>> import numpy as np
+    >>> w = np.array([1.0, 1.0, 2.0])
+    >>> C = np.random.default_rng(0).normal(size=(3, 2))
+    >>> c, s = np.cos(0.3), np.sin(0.3)
+    >>> R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    >>> T1, T2 = canonical_rotation(w, C), canonical_rotation(w, R.T @ C)
+    >>> bool(np.allclose(T1, R @ T2))
+    True
     """
     m = w.size
     T = np.eye(m)
     for i, j in _clusters(w):
         c = j - i
         if c > 1:
-            A = C[i:j, 1:c + 1]
+            A = C[i:j, :c]
             try:
                 for _ in range(2):  # twice: AᵀA is as ill-conditioned as the probes are
                     L = np.linalg.cholesky(A.T @ A)
@@ -71,6 +125,19 @@ def _canonical_transform(w: NDArray[np.float64], C: NDArray[np.float64]
                 T[i:j, i:j] = A
             except np.linalg.LinAlgError:
                 pass  # probes degenerate on this cluster: keep the solver's basis
+    return T
+
+
+def _canonical_transform(w: NDArray[np.float64], C: NDArray[np.float64]
+                         ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """The (m, m) block-diagonal transform T, with sign flips, that makes ``X T``
+    canonical, and the columns whose sign the probe leaves undecided.
+
+    X (n, m) is M-orthonormal with eigenvalues w (ordered); ``C = Xᵀ M P`` (m, 1 + c)
+    holds the inner products with the probes P, column 0 the sign probe; within a
+    cluster the canonical basis is that of :func:`canonical_rotation` on probes 1 … c.
+    """
+    T = canonical_rotation(w, C[:, 1:])
     s = C[:, 0] @ T
     weak = np.abs(s) < 1e-8 * np.sqrt(max(float(C[:, 0] @ C[:, 0]), 1e-300))
     T *= np.where(s < 0, -1.0, 1.0)
