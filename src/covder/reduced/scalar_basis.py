@@ -458,9 +458,14 @@ class ScalarBasis:
 def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
     """Face averages of the vertex functions Xv, area-orthonormalised: (functions, L)
     with ``functions = face_averaging @ Xv @ L⁻ᵀ`` and L the Cholesky factor of the
-    averages' Gram matrix (so every leading subset keeps its span)."""
-    F = dec.face_averaging(mesh) @ Xv
-    G = F.T @ (mesh.face_areas[:, None] * F)
+    averages' Gram matrix (so every leading subset keeps its span).
+
+    The Gram matrix is ``Xvᵀ (Aᵀ diag(area) A) Xv`` with the averaging A: a sparse
+    vertex-by-vertex product, so the dense work runs over the n vertices (about half
+    the faces), and the faces are formed once, from ``Xv L⁻ᵀ``."""
+    A = dec.face_averaging(mesh)
+    S = (A.T @ sp.diags(mesh.face_areas) @ A).tocsr()
+    G = Xv.T @ (S @ Xv)
     try:
         L = np.linalg.cholesky(0.5 * (G + G.T))
     except np.linalg.LinAlgError:  # a coarse mesh: averaging has a kernel among them
@@ -468,7 +473,7 @@ def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDA
             f"the face averages of the first {Xv.shape[1]} P1 eigenfunctions are linearly "
             f"dependent on this mesh ({mesh.n_vertices} vertices, {mesh.n_faces} faces): "
             f"ask for fewer functions or refine the mesh") from None
-    return sla.solve_triangular(L, F.T, lower=True).T, L
+    return A @ sla.solve_triangular(L, Xv.T, lower=True).T, L
 
 
 def as_scalar_basis(mesh: Mesh, n_scalar: int | ScalarBasis | None) -> ScalarBasis | None:

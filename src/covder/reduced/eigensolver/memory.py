@@ -180,8 +180,8 @@ def scalar_basis_bytes(mesh, size: int, construction: str) -> float:
     float
         Bytes: :data:`SOLVER_BASE` and the eigensolve of the 2-form pencil (F
         unknowns), or for ``"p1"`` that
-        of the P1 pencil (V unknowns) plus the face functions and their
-        orthonormalised copy.
+        of the P1 pencil (V unknowns) plus the face functions and the two
+        vertex-sized arrays of their orthonormalisation (V ≈ F / 2).
 
     Examples
     --------
