@@ -322,3 +322,33 @@ def test_spilled_bases_give_the_same_bits(monkeypatch, tmp_path):
     for (w1, X1), (w2, X2) in zip(ref, got, strict=True):
         assert np.array_equal(w1, w2) and np.array_equal(X1, X2)
     assert list(tmp_path.iterdir()) == []  # the spill files are gone
+
+
+def test_covder_workspace_sets_the_budget_and_never_the_bits(monkeypatch, tmp_path):
+    """COVDER_WORKSPACE replaces WORKSPACE_BYTES: 0 spills a pencil that the default
+    keeps in memory, with the same eigenpairs bit for bit; a bad size is refused by
+    name."""
+    mesh = shapes.icosphere(3)
+    K2, M2 = dec.laplacian2_pencil(mesh)
+    job = EigenJob(K2, M2, 60, 1 / mesh.total_area, mesh.barycenters)
+    p = pencil.Pencil(job)
+    monkeypatch.delenv("COVDER_WORKSPACE", raising=False)
+    assert slicing.workspace_bytes() == slicing.WORKSPACE_BYTES
+    assert not slicing.spills_to_disk(p, [p])
+    ref = covder.eigensolver.smallest_eigenpairs_many([job])[0]
+    for value, expect in (("0", 0), ("512M", 512 * 1024**2), ("1.5GiB", 3 * 1024**3 // 2),
+                          ("4096", 4096)):
+        monkeypatch.setenv("COVDER_WORKSPACE", value)
+        assert slicing.workspace_bytes() == expect
+    monkeypatch.setenv("COVDER_WORKSPACE", "0")
+    assert slicing.spills_to_disk(p, [p])
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", None)
+    w, X = covder.eigensolver.smallest_eigenpairs_many([job])[0]
+    assert np.array_equal(w, ref[0]) and np.array_equal(X, ref[1])
+    for bad in ("lots", "-1G", "2T", "nan"):
+        monkeypatch.setenv("COVDER_WORKSPACE", bad)
+        with pytest.raises(ValueError, match="COVDER_WORKSPACE must be a size"):
+            slicing.workspace_bytes()

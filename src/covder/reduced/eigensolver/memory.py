@@ -126,7 +126,7 @@ def _spills(n: int, k: int, results: float) -> bool:
     # slicing.spills_to_disk from the sizes alone (imported lazily: no cycle)
     from covder.reduced.eigensolver import slicing
 
-    budget = max(slicing.WORKSPACE_BYTES, results)
+    budget = max(slicing.workspace_bytes(), results)
     return 8.0 * n * slicing.VECTORS_PER_PAIR * k > budget + 16 * n * k
 
 

@@ -38,7 +38,8 @@ LOWEST_SHIFT = 0.6
 #: lowest slice keeps two cores busy with fewer Lanczos vectors and factorisations
 #: than two slices (the sphere's lowest 225: 488 vectors against 344 + 352)
 MIN_SLICES = 1
-#: working memory (Lanczos bases, factors, Ritz vectors) that slices running side by
+#: default working memory (Lanczos bases, factors, Ritz vectors; ``COVDER_WORKSPACE``
+#: overrides it, :func:`workspace_bytes`) that slices running side by
 #: side may hold: slices run at once only while their estimates fit in this or in the
 #: size of the eigenvectors returned, whichever is larger (a million unknowns: one at
 #: a time, spilled to disk: spills_to_disk). The result does not depend on it: each
@@ -119,7 +120,7 @@ def sliced_eigenpairs(jobs: list[EigenJob], tol: float) -> list[tuple[NDArray, N
 def _concurrency(pencils: list[Pencil], tasks: list[tuple], nthreads: int) -> int:
     """How many slices may run side by side: as many as the threads, while the
     estimated working sets of that many of the largest fit the budget
-    (WORKSPACE_BYTES or the eigenvectors returned, whichever is larger)."""
+    (:func:`workspace_bytes` or the eigenvectors returned, whichever is larger)."""
     if any(spills_to_disk(p, pencils) for p in pencils):
         return 1
     need = max(_slice_bytes(pencils[t[0]], t[4]) for t in tasks)
@@ -127,9 +128,60 @@ def _concurrency(pencils: list[Pencil], tasks: list[tuple], nthreads: int) -> in
 
 
 def _budget(pencils: list[Pencil]) -> int:
-    """Working memory the slices may hold at once: WORKSPACE_BYTES or the size of the
-    eigenvectors returned, whichever is larger."""
-    return max(WORKSPACE_BYTES, sum(8 * p.n * p.k for p in pencils))
+    """Working memory the slices may hold at once: :func:`workspace_bytes` or the size
+    of the eigenvectors returned, whichever is larger."""
+    return max(workspace_bytes(), sum(8 * p.n * p.k for p in pencils))
+
+
+_UNITS = {"": 1, "b": 1, "k": 1024, "kb": 1024, "kib": 1024, "m": 1024**2, "mb": 1024**2,
+          "mib": 1024**2, "g": 1024**3, "gb": 1024**3, "gib": 1024**3}
+
+
+def workspace_bytes() -> int:
+    """The eigensolver's workspace budget in bytes: ``COVDER_WORKSPACE`` if set, else
+    :data:`WORKSPACE_BYTES`.
+
+    The budget decides how many spectrum slices run side by side and whether a slice's
+    Lanczos basis is kept on disk (:func:`spills_to_disk`); each slice is computed the
+    same way either way, so it never changes the eigenpairs, only the time and the
+    peak memory. Raise it on a machine with memory to spare (at a million unknowns
+    and k = 200-400, ``6G`` keeps the Lanczos bases in memory); the default keeps a
+    basis's peak near the size of what it returns.
+
+    Returns
+    -------
+    int
+        Bytes (``COVDER_WORKSPACE`` is a number of bytes, or with a unit: ``512M``,
+        ``8G``, ``8GiB``; binary units).
+
+    Raises
+    ------
+    ValueError
+        When ``COVDER_WORKSPACE`` is not a non-negative size.
+
+    Examples
+    --------
+    >>> import os
+    >>> os.environ["COVDER_WORKSPACE"] = "8G"
+    >>> workspace_bytes() == 8 * 1024**3
+    True
+    >>> del os.environ["COVDER_WORKSPACE"]
+    >>> workspace_bytes() == WORKSPACE_BYTES
+    True
+    """
+    env = os.environ.get("COVDER_WORKSPACE", "").strip()
+    if not env:
+        return WORKSPACE_BYTES
+    num = env.rstrip("bBiIkKmMgG")
+    unit = env[len(num):].strip().lower()
+    try:
+        value = float(num)
+        if unit not in _UNITS or not np.isfinite(value) or value < 0:
+            raise ValueError
+    except ValueError:
+        raise ValueError(f"COVDER_WORKSPACE must be a size in bytes such as 2G, 512M or "
+                         f"2147483648; got {env!r}") from None
+    return int(value * _UNITS[unit])
 
 
 def spills_to_disk(p: Pencil, pencils: list[Pencil]) -> bool:
