@@ -455,6 +455,12 @@ class ScalarBasis:
                 f"construction={self.construction!r}, dual={self.dual!r}{bc})")
 
 
+#: a P1 basis's face averages are dependent when a Cholesky pivot of their Gram matrix
+#: falls below this fraction of its largest diagonal entry (a kernel shows as ~1e-16;
+#: genuine bases' smallest pivots measured ≥ 0.09 on a 13-vertex hemisphere)
+GRAM_PIVOT_RTOL = 1e-10
+
+
 def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
     """Face averages of the vertex functions Xv, area-orthonormalised: (functions, L)
     with ``functions = face_averaging @ Xv @ L⁻ᵀ`` and L the Cholesky factor of the
@@ -468,6 +474,9 @@ def _face_orthonormal(mesh: Mesh, Xv: NDArray[np.float64]) -> tuple[NDArray, NDA
     G = Xv.T @ (S @ Xv)
     try:
         L = np.linalg.cholesky(0.5 * (G + G.T))
+        # a pivot at round-off level is a kernel too (G is PSD only up to round-off)
+        if np.min(np.diag(L)) ** 2 <= GRAM_PIVOT_RTOL * np.max(np.diag(G)):
+            raise np.linalg.LinAlgError
     except np.linalg.LinAlgError:  # a coarse mesh: averaging has a kernel among them
         raise ValueError(
             f"the face averages of the first {Xv.shape[1]} P1 eigenfunctions are linearly "
