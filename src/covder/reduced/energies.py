@@ -68,18 +68,28 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from covder.core.dec import star0
+from covder.core.dec import p1_gradient, star0
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
 from covder.core.operators import face_frames, face_gradient
 from covder.reduced.basis import COEXACT, HARMONIC, ScalarBasis, VectorBasis
-from covder.reduced.operators import face_chunks, scalar_gradient_factors, scalar_gradients
+from covder.reduced.operators import (
+    face_chunks,
+    reduced_directional_matrix,
+    scalar_gradient_factors,
+    scalar_gradients,
+)
 
 #: faces per chunk of the sums over faces of the reduced Jacobian (its working set is
 #: a (chunk, 3, N_f) gradient block, not the (F, 3, N_f) gradients)
 FACE_CHUNK = 2048
+#: a face chunk of a P1 basis takes the vertex route of the reduced Jacobian when its
+#: corners number at most this many per face (about 0.5 on a locally ordered mesh)
+VERTEX_SHARE = 0.75
 
 #: what replaces the removed ``energy=`` keyword (its message)
 ENERGY_REMOVED = ("the energy form follows the basis (design_energies: the Bochner form for a "
@@ -155,6 +165,26 @@ def design_energies(basis: VectorBasis) -> EnergyMatrices:
 
 
 # =========================================================================== Jacobians
+def _derivative_matrices(sb: ScalarBasis) -> NDArray[np.float64]:
+    """(3, N_f, N_f): ``Dh[d] = Φᵀ A ∂_d Φ``, Π ∂_d on Φ with the basis's own gradient."""
+    mesh = sb.mesh
+    n = sb.size
+    if sb.construction == "p1":
+        # ⟨∇φ, e_d⟩ = ⟨∇φ, P_f e_d⟩ (∇φ is tangent): D̂ of the tangent direction field,
+        # assembled over the vertices (reduced_directional_matrix)
+        return np.stack([reduced_directional_matrix(sb, mesh.project_to_faces(
+            np.broadcast_to(e, (mesh.n_faces, 3)))) for e in np.eye(3)])
+    G, X = scalar_gradient_factors(sb)
+    Phi = sb.functions
+    a = mesh.face_areas
+    Dh = np.zeros((3, n, n))  # summed over face chunks: no (F, 3, N) gradients
+    for sl in face_chunks(mesh.n_faces, FACE_CHUNK):
+        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, n)
+        g *= a[sl, None, None]
+        Dh += (Phi[sl].T @ g.reshape(-1, 3 * n)).reshape(n, 3, n).transpose(1, 0, 2)
+    return Dh
+
+
 def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64]
                            ) -> NDArray[np.float64]:
     """(N_f, 9 s): scalar coefficients of J_cd for s fields with component coefficients
@@ -163,23 +193,69 @@ def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64
     a = sb.mesh.face_areas
     n = sb.size
     s = comp.shape[2]
-    G, X = scalar_gradient_factors(sb)  # the basis's own gradient (covder.operators)
     if 4 * s < n:
         # few fields (field_energies: s = 1): differentiate the s projected components
         # themselves, ~12 F N s flops, instead of assembling Π ∂_d on all of Φ, ~3 F N²
-        Y = X @ comp.transpose(1, 0, 2).reshape(n, 3 * s)  # [vertex or face, (c, i)]
+        C = comp.transpose(1, 0, 2).reshape(n, 3 * s)
+        if sb.construction == "p1":  # L⁻ᵀ on the small side: no (V, N) vertex functions
+            G, Y = p1_gradient(sb.mesh), sb.vertex_function(C)
+        else:
+            G, Y = face_gradient(sb.mesh), Phi @ C  # [vertex or face, (c, i)]
         B = np.zeros((n, 9 * s))
         for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):
             g = (G[3 * sl.start:3 * sl.stop] @ Y).reshape(-1, 3, 3, s)  # [f, d, c, i]
             g *= a[sl, None, None, None]
             B += Phi[sl].T @ g.transpose(0, 2, 1, 3).reshape(-1, 9 * s)
         return B
-    Dh = np.zeros((3, n, n))  # Π ∂_d on Φ, summed over face chunks: no
-    for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):  # (F, 3, N) gradients
-        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, n)
-        g *= a[sl, None, None]
-        Dh += (Phi[sl].T @ g.reshape(-1, 3 * n)).reshape(n, 3, n).transpose(1, 0, 2)
+    Dh = _derivative_matrices(sb)
     return np.concatenate([Dh[d] @ comp[c] for c in range(3) for d in range(3)], axis=1)
+
+
+def _ambient_jacobians(
+    mesh: Mesh, sb: ScalarBasis | None, comp: NDArray[np.float64] | None,
+    components: list[NDArray[np.float64]] | None, chunk: int,
+) -> Iterator[tuple[slice, NDArray[np.float64]]]:
+    """Yield ``(faces, J)`` over face chunks, J (mb, 9, s) with ``J[f, 3 c + d, i]`` the
+    ambient Jacobian ``J_cd`` of field i. Reduced (``sb``, ``comp`` (3, N_f, s)) or
+    full resolution (``components``: the fields' three ambient components, (m, s) each)."""
+    m = mesh.n_faces
+    if sb is None:
+        G = face_gradient(mesh)
+        s = components[0].shape[1]
+        comps = [np.ascontiguousarray(x) for x in components]
+        for sl in face_chunks(m, chunk):
+            J = np.stack([(G[3 * sl.start:3 * sl.stop] @ comps[c]).reshape(-1, 3, s)
+                          for c in range(3)], axis=1)
+            yield sl, J.reshape(-1, 9, s)
+        return
+    B = _jacobian_coefficients(mesh, sb, comp)
+    s = comp.shape[2]
+    p1 = sb.construction == "p1"
+    if p1:
+        # Φ = A_avg Xv L⁻ᵀ: a face row of Φ B is the mean of its corners' rows of
+        # Xv (L⁻ᵀ B), and a chunk of faces has about half as many corners (V ≈ F / 2)
+        Xv = np.ascontiguousarray(sb.vertex_eigenvectors)
+        Bv = sla.solve_triangular(sb.cholesky.T, B, lower=False) / 3.0
+    for sl in face_chunks(m, chunk):
+        corners = mesh.faces[sl]
+        if p1:
+            verts, inv = np.unique(corners, return_inverse=True)
+        if p1 and verts.size <= VERTEX_SHARE * corners.shape[0]:
+            mb = corners.shape[0]
+            mean = sp.csr_matrix((np.ones(3 * mb), inv.ravel(), np.arange(0, 3 * mb + 1, 3)),
+                                 shape=(mb, verts.size))  # one pass (a gather is three)
+            J = mean @ (Xv[verts] @ Bv)
+        else:  # a Hodge basis, or faces whose corners are scattered (their ordering)
+            J = sb.functions[sl] @ B
+        yield sl, J.reshape(-1, 9, s)
+
+
+def _frame_weights(e1: NDArray[np.float64], e2: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(mb, 4, 9): rows ``M_11, M_22, M_12 + M_21, M_12 - M_21`` of ``M_ab = ⟨e_b, J e_a⟩``
+    as weights on ``J[f, 3 c + d]``."""
+    o = lambda x, y: (x[:, :, None] * y[:, None, :]).reshape(-1, 9)  # noqa: E731  [c, d]
+    a, b = o(e2, e1), o(e1, e2)
+    return np.stack([o(e1, e1), o(e2, e2), a + b, a - b], axis=1)
 
 
 def _tangent_jacobians(
@@ -190,28 +266,12 @@ def _tangent_jacobians(
     ``M[a, b] = ⟨e_b, J e_a⟩``. Reduced (``sb``, ``comp`` (3, N_f, s)) or full
     resolution (``components``: the fields' three ambient components, (m, s) each)."""
     e1, e2 = (np.ascontiguousarray(e) for e in face_frames(mesh).transpose(1, 0, 2))
-    m = mesh.n_faces
-    if sb is not None:
-        B = _jacobian_coefficients(mesh, sb, comp)
-        s = comp.shape[2]
-    else:
-        G = face_gradient(mesh)
-        s = components[0].shape[1]
-        comps = [np.ascontiguousarray(x) for x in components]
-    for f0 in range(0, m, chunk):
-        f1 = min(m, f0 + chunk)
-        sl = slice(f0, f1)
-        if sb is not None:
-            J = (sb.functions[sl] @ B).reshape(f1 - f0, 3, 3, s)  # [f, c, d, i]
-        else:
-            J = np.stack([(G[3 * f0:3 * f1] @ comps[c]).reshape(f1 - f0, 3, s)
-                          for c in range(3)], axis=1)
-        E = (e1[sl], e2[sl])
-        M = np.empty((2, 2, f1 - f0, s))
-        for A in range(2):
-            Jea = np.einsum("fcdi,fd->fci", J, E[A])  # J e_a
-            for Bi in range(2):
-                M[A, Bi] = np.einsum("fci,fc->fi", Jea, E[Bi])
+    for sl, J in _ambient_jacobians(mesh, sb, comp, components, chunk):
+        R = np.matmul(_frame_weights(e1[sl], e2[sl]), J)  # [f, q, i]
+        M = np.empty((2, 2) + R[:, 0].shape)
+        M[0, 0], M[1, 1] = R[:, 0], R[:, 1]
+        M[0, 1] = 0.5 * (R[:, 2] + R[:, 3])
+        M[1, 0] = 0.5 * (R[:, 2] - R[:, 3])
         yield sl, M
 
 
@@ -331,9 +391,12 @@ def energy_matrices(basis: VectorBasis, *, weights: NDArray[np.float64] | None =
     """Assemble the pointwise Dirichlet, Killing and as-gradient forms of ``basis``.
 
     The Jacobian uses the basis's own gradient (it follows the construction,
-    :func:`covder.operators.scalar_gradients`). Cost: one (m × N_f)(N_f × 9k)
-    product and four (k × m)(m × k) Grams, in face chunks of ``chunk`` (memory
-    ~ 13 · chunk · k doubles).
+    :func:`covder.operators.scalar_gradients`). Cost: ``Π ∂_d`` on Φ (three N_f × N_f
+    matrices, for a P1 basis assembled over the vertices), one (m × N_f)(N_f × 9k)
+    product — for a P1 basis over each face chunk's corners instead, about m / 2
+    rows, as Φ is the face average of vertex functions — and three symmetric
+    rank-k updates of 4m rows in all, in face chunks of ``chunk`` (memory
+    ~ 17 · chunk · k doubles).
 
     Parameters
     ----------
@@ -379,25 +442,28 @@ def energy_matrices(basis: VectorBasis, *, weights: NDArray[np.float64] | None =
         if np.any(weights < 0):
             raise ValueError("weights must be non-negative")
         a = a * weights
-    G11 = np.zeros((k, k))
-    G22 = np.zeros((k, k))
+    G1 = np.zeros((k, k))  # G11 + G22
     Gp = np.zeros((k, k))
     Gm = np.zeros((k, k))
     comp = basis.component_coefficients() if sb is not None else None
     comps = None if sb is not None else [basis.component(c).T for c in range(3)]
-    for sl, M in _tangent_jacobians(mesh, sb, comp, comps, chunk):
-        w = a[sl, None]
-        G11 += M[0, 0].T @ (w * M[0, 0])
-        G22 += M[1, 1].T @ (w * M[1, 1])
-        P = M[0, 1] + M[1, 0]
-        Gp += P.T @ (w * P)
-        P = M[0, 1] - M[1, 0]
-        Gm += P.T @ (w * P)
+    e1, e2 = (np.ascontiguousarray(e) for e in face_frames(mesh).transpose(1, 0, 2))
+    root = np.sqrt(a)
+    for sl, J in _ambient_jacobians(mesh, sb, comp, comps, chunk):
+        # M_11, M_22, M_12 ± M_21 times √(area), face by face in one pass over J; each
+        # Gram is then XᵀX of one array (a symmetric rank-k update: half a product)
+        W = _frame_weights(e1[sl], e2[sl])
+        W *= root[sl, None, None]
+        R = np.ascontiguousarray(np.matmul(W, J).transpose(1, 0, 2))  # [q, f, i]
+        X = R[:2].reshape(-1, k)
+        G1 += X.T @ X
+        Gp += R[2].T @ R[2]
+        Gm += R[3].T @ R[3]
     sym = lambda X: 0.5 * (X + X.T)  # noqa: E731
     rep = (sum(comp[c].T @ comp[c] for c in range(3)) if sb is not None else np.eye(k))
     return EnergyMatrices(
-        dirichlet=sym(G11 + G22 + 0.5 * (Gp + Gm)),
-        killing=sym(4.0 * (G11 + G22) + 2.0 * Gp),
+        dirichlet=sym(G1 + 0.5 * (Gp + Gm)),
+        killing=sym(4.0 * G1 + 2.0 * Gp),
         antisymmetric=sym(2.0 * Gm),
         represented=sym(rep),
         n_scalar=basis.n_scalar,

@@ -24,11 +24,12 @@ Conventions page).
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.core.checks import removed_keywords
-from covder.core.dec import p1_gradient
+from covder.core.dec import barycentric_gradients, p1_gradient
 from covder.core.mesh import Mesh
 from covder.core.operators import directional_derivative, face_gradient
 from covder.reduced.basis import DEFAULT_N_SCALAR, ScalarBasis, VectorBasis
@@ -49,6 +50,8 @@ __all__ = [
 #: faces per chunk of the sums over faces (:func:`reduced_directional_matrix`): the
 #: working set is a (chunk, 3, N) gradient block, not the (F, 3, N) gradients
 FACE_CHUNK = 2048
+#: vertex rows per chunk of the P1 vertex-space products (a (chunk, N) block)
+VERTEX_CHUNK = 8192
 
 #: what replaces the removed keywords (their message; the docs' Discretisations page)
 GRADIENT_REMOVED = ("the gradient follows the basis's construction (basis.construction: "
@@ -171,9 +174,12 @@ def scalar_gradients(scalar: ScalarBasis,
     >>> bool(np.abs(g[:, :, 0]).max() < 1e-10), bool(np.abs(g[:, :, 1]).max() > 0.1)
     (True, True)
     """
-    G, X = scalar_gradient_factors(scalar)
-    if coefficients is not None:
-        X = X @ coefficients
+    if coefficients is None:
+        G, X = scalar_gradient_factors(scalar)
+    elif scalar.construction == "p1":  # L⁻ᵀ on the small side: no (V, N) vertex functions
+        G, X = p1_gradient(scalar.mesh), scalar.vertex_function(coefficients)
+    else:
+        G, X = face_gradient(scalar.mesh), scalar.functions @ coefficients
     return np.asarray(G @ X).reshape(scalar.mesh.n_faces, 3, -1)
 
 
@@ -195,7 +201,9 @@ def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray
         ``"p1"``: the P1 gradient of vertex functions (n = V); ``"hodge"``: the paper's
         face gradient ``∇_CR A`` (n = F). Units 1 / length.
     X : (n, N) float64
-        ``vertex_functions`` or ``functions``.
+        ``vertex_functions`` or ``functions``. The vertex functions are a triangular
+        solve on every access: a product with a few columns ``X @ c`` is
+        ``scalar.vertex_function(c)`` without them.
 
     Examples
     --------
@@ -220,6 +228,9 @@ def reduced_directional_matrix(scalar: ScalarBasis, U: NDArray[np.float64]
     It maps the coefficients c of ``f = Φ c`` to those of ``Π D̃_U f`` (action
     convention), with the basis's gradient (:func:`scalar_gradients`): it follows the
     scalar basis's construction; for a Hodge basis it is the paper's eq. 9 exactly.
+    For a P1 basis (``Φ = A_avg Xv L⁻ᵀ``, :class:`~covder.ScalarBasis`) it is
+    assembled over the vertices, ``D̂ = L⁻¹ (Xvᵀ S Xv) L⁻ᵀ`` with the sparse (V, V)
+    form ``S = A_avgᵀ diag(area) ⟨U, ∇·⟩``, without the (V, N) vertex functions.
 
     Parameters
     ----------
@@ -262,13 +273,30 @@ def reduced_directional_matrix(scalar: ScalarBasis, U: NDArray[np.float64]
         D = directional_derivative(mesh, U)
         return Phi.T @ (mesh.face_areas[:, None] * (D @ Phi))
     U = mesh.check_face_field(U, "U")
-    G, X = scalar_gradient_factors(scalar)
-    a = mesh.face_areas
+    # Φ = A_avg Xv L⁻ᵀ and ∇ acts on the vertex values, so D̂ = L⁻¹ (Xvᵀ S Xv) L⁻ᵀ with
+    # the sparse vertex form S = A_avgᵀ diag(area) ⟨U, ∇·⟩: the dense product runs over
+    # the V ≈ F / 2 vertices instead of the faces, and the (V, N) vertex functions
+    # (a triangular solve) are never formed
+    S = _p1_directional_form(mesh, U)
+    Xv = np.ascontiguousarray(scalar.vertex_eigenvectors)
     out = np.zeros((scalar.size, scalar.size))
-    for sl in face_chunks(mesh.n_faces, FACE_CHUNK):  # no (F, 3, N) gradients
-        g = (G[3 * sl.start:3 * sl.stop] @ X).reshape(-1, 3, scalar.size)
-        out += Phi[sl].T @ (a[sl, None] * np.einsum("fdn,fd->fn", g, U[sl]))
-    return out
+    for sl in face_chunks(mesh.n_vertices, VERTEX_CHUNK):
+        out += Xv[sl].T @ (S[sl] @ Xv)
+    L = scalar.cholesky
+    out = sla.solve_triangular(L, out, lower=True)
+    return sla.solve_triangular(L, out.T, lower=True).T
+
+
+def _p1_directional_form(mesh: Mesh, U: NDArray[np.float64]) -> sp.csr_matrix:
+    """(V, V) sparse ``A_avgᵀ diag(area) ⟨U, ∇·⟩``: entry (v, w) sums, over the faces
+    holding both, ``area / 3 · ⟨U, ∇λ_w⟩`` (the P1 gradient of :func:`p1_gradient`)."""
+    du = np.einsum("fkc,fc->fk", barycentric_gradients(mesh), U)
+    du *= (mesh.face_areas / 3.0)[:, None]
+    f = mesh.faces
+    rows = np.repeat(f, 3, axis=1)  # pair (i, k) of corners at 3 i + k
+    cols = np.tile(f, (1, 3))
+    return sp.csr_matrix((np.tile(du, (1, 3)).ravel(), (rows.ravel(), cols.ravel())),
+                         shape=(mesh.n_vertices, mesh.n_vertices))
 
 
 @removed_keywords(gradient=GRADIENT_REMOVED, convention=CONVENTION_REMOVED)

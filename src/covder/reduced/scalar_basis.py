@@ -251,7 +251,11 @@ class ScalarBasis:
     @property
     def vertex_functions(self) -> NDArray[np.float64] | None:
         """``"p1"``: (n, size) the P1 functions whose face averages are ``functions``
-        (``vertex_eigenvectors @ L⁻ᵀ``); None for ``"hodge"``."""
+        (``vertex_eigenvectors @ L⁻ᵀ``); None for ``"hodge"``.
+
+        A triangular solve on every access, not cached (n × size doubles, as much
+        again as the eigenvectors): the library's products with a few coefficient
+        columns go through :meth:`vertex_function` instead."""
         if self.vertex_eigenvectors is None:
             return None
         return sla.solve_triangular(self.cholesky, self.vertex_eigenvectors.T, lower=True).T
