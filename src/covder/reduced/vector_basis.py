@@ -278,11 +278,18 @@ class VectorBasis:
         return self.frame_fields[:, faces]
 
     def _ambient(self, frames: NDArray[np.float64]) -> NDArray[np.float64]:
-        # Σ_a P[i, f, a] e_a(f): (k, m, 2) @ per face (2, 3), field block by block
+        # Σ_a P[i, f, a] e_a(f) one component at a time: an einsum over the two frame
+        # vectors is 4-7x slower (tiny inner dims); the same products and sum, so the
+        # same bits. Field blocks keep the temporary at (_FIELD_BLOCK, m)
         E = self.face_frames
         out = np.empty(frames.shape[:2] + (3,))
         for i in range(0, frames.shape[0], _FIELD_BLOCK):
-            out[i:i + _FIELD_BLOCK] = np.einsum("kfa,fac->kfc", frames[i:i + _FIELD_BLOCK], E)
+            P = frames[i:i + _FIELD_BLOCK]
+            tmp = np.empty(P.shape[:2])
+            for c in range(3):
+                np.multiply(P[:, :, 0], E[:, 0, c], out=out[i:i + _FIELD_BLOCK, :, c])
+                np.multiply(P[:, :, 1], E[:, 1, c], out=tmp)
+                out[i:i + _FIELD_BLOCK, :, c] += tmp
         return out
 
     @property
@@ -696,6 +703,9 @@ class VectorBasis:
         """The same fields with another scalar basis for the reduced derivative
         (``None``: full resolution); nothing is recomputed.
 
+        Passed this basis's own scalar basis (the same object), the cached
+        :meth:`component_coefficients` carry over too.
+
         Parameters
         ----------
         scalar : ScalarBasis or None
@@ -721,9 +731,16 @@ class VectorBasis:
         if scalar is not None and scalar.mesh.n_faces != self.mesh.n_faces:
             raise ValueError(f"the scalar basis has {scalar.mesh.n_faces} faces, the vector "
                              f"basis {self.mesh.n_faces}")
-        return VectorBasis(self.mesh, self.size, None if scalar is None else scalar.size,
-                           self.dual, scalar=scalar, solver=self.solver,
-                           ambient_budget=self._budget(), _data=self._state(self.size))
+        out = VectorBasis(self.mesh, self.size, None if scalar is None else scalar.size,
+                          self.dual, scalar=scalar, solver=self.solver,
+                          ambient_budget=self._budget(), _data=self._state(self.size))
+        # the same mesh and fields: the frames, and with this basis's own scalar basis
+        # the component coefficients, carry over (FluidModel.build passes the basis's
+        # scalar basis; recomputing them is an O(F N k) pass)
+        out._frames = self._frames
+        if scalar is not None and scalar is self._scalar:
+            out._component_coeffs = self._component_coeffs
+        return out
 
     def coefficients(self, V: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coefficients ``a_i = ∫⟨V, Ψ_i⟩`` of a face field (its L² projection).

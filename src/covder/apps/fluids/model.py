@@ -117,9 +117,11 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.apps.fluids.projection import CURL_REMOVED, POISSON_REMOVED, CurlProjection
+from covder.core import dec
 from covder.core.checks import removed_keywords
 from covder.reduced.basis import HARMONIC, ScalarBasis, VectorBasis
 from covder.reduced.energies import energy_matrices
@@ -144,9 +146,10 @@ VISCOUS_REMOVED = ("the viscous term is the deformation (Killing) operator 2 div
 #: faces per chunk of the advection tensor (:func:`_advection_tensor`; measured
 #: fastest of 64-1,024 at r = 143)
 TENSOR_FACE_CHUNK = 256
-#: blocks per side of the (l, j) cut of a skew advection tensor (measured: 8 blocks
-#: 1.6x faster than the full product at r = 143)
-TENSOR_BLOCKS = 8
+#: row blocks of l in the (l, j) cut of a skew advection tensor, each formed from its
+#: first row's column on ((n + 1) / 2n of the full product's flops; 16 measured as fast
+#: as 12-32 at r = 143, with fewer and larger GEMMs than 8 × 8 square blocks)
+TENSOR_BLOCKS = 16
 #: functions or fields per block of :meth:`FluidModel.build`'s sums over faces (each
 #: block a (BUILD_BLOCK, F) array, not the (N, F) weighted functions or (k, F) components)
 BUILD_BLOCK = 16
@@ -209,30 +212,41 @@ def _curl_products(basis: VectorBasis, sb: ScalarBasis, P: CurlProjection
                 rows = slice(i, min(basis.size, i + BUILD_BLOCK))
                 M[rows] += (basis.field_block(rows.start, rows.stop)[:, :, c] * a) @ Zc.T
         return E, M
+    pending: list[list] = [[], [], []]  # per component: (rows, vertex weights) not yet multiplied
+
+    def flush(c: int) -> None:
+        if pending[c]:
+            out = P.vertex_products(np.hstack([Y for _, Y in pending[c]]))
+            i = 0
+            for rows, Y in pending[c]:
+                E[c, rows] = out[i:i + Y.shape[1]]
+                i += Y.shape[1]
+            pending[c].clear()
+
+    for n in range(0, sb.size, BUILD_BLOCK):  # function blocks: no (N, F) copy
+        rows = slice(n, min(sb.size, n + BUILD_BLOCK))
+        wPhiT = (sb.functions[:, rows] * a[:, None]).T  # once for the three components
+        for c in range(3):
+            pending[c].append((rows, P.vertex_weights(wPhiT, c)))
+            if sum(Y.shape[1] for _, Y in pending[c]) >= VERTEX_BLOCK:
+                flush(c)
     for c in range(3):
-        pending: list = []  # (rows, vertex weights) not yet multiplied
-
-        def flush(pending: list = pending, c: int = c) -> None:
-            if pending:
-                out = P.vertex_products(np.hstack([Y for _, Y in pending]))
-                i = 0
-                for rows, Y in pending:
-                    E[c, rows] = out[i:i + Y.shape[1]]
-                    i += Y.shape[1]
-                pending.clear()
-
-        for n in range(0, sb.size, BUILD_BLOCK):  # function blocks: no (N, F) copy
-            rows = slice(n, min(sb.size, n + BUILD_BLOCK))
-            wPhiT = (sb.functions[:, rows] * a[:, None]).T
-            pending.append((rows, P.vertex_weights(wPhiT, c)))
-            if sum(Y.shape[1] for _, Y in pending) >= VERTEX_BLOCK:
-                flush()
-        flush()
+        flush(c)
     pending_m: list = []
+    # frame storage: the area-weighted curl operator in the face frames, one sparse
+    # product a block from the stored coefficients (no ambient fields, no product a
+    # component)
+    K = (P.frame_vertex_operator(basis.face_frames, a) if basis.storage == "frames"
+         else None)
     for i in range(0, basis.size, BUILD_BLOCK):  # field blocks: no (k, F) copy
         rows = slice(i, min(basis.size, i + BUILD_BLOCK))
-        psi = basis.field_block(rows.start, rows.stop)
-        pending_m.append((rows, sum(P.vertex_weights(psi[:, :, c] * a, c) for c in range(3))))
+        if K is not None:
+            X = basis.frame_fields[rows].reshape(rows.stop - rows.start, -1)  # (n, 2F)
+            pending_m.append((rows, K @ np.ascontiguousarray(X.T)))
+        else:
+            psi = basis.field_block(rows.start, rows.stop)
+            pending_m.append((rows, sum(P.vertex_weights(psi[:, :, c] * a, c)
+                                        for c in range(3))))
         if sum(Y.shape[1] for _, Y in pending_m) >= VERTEX_BLOCK or rows.stop == basis.size:
             out = P.vertex_products(np.hstack([Y for _, Y in pending_m]))
             j = 0
@@ -1054,9 +1068,9 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     over the three ambient components before). No (F, r) array is held.
 
     With a P1 scalar basis each ``T[i]`` is skew in (l, j) (the generator of a
-    divergence-free field, :meth:`FluidModel.build`): (l, j) is cut into
-    :data:`TENSOR_BLOCKS` blocks and only the blocks on and above the diagonal are
-    formed (``(n + 1) / 2n`` of the flops), the diagonal blocks' skew parts kept. That
+    divergence-free field, :meth:`FluidModel.build`): the rows l are cut into
+    :data:`TENSOR_BLOCKS` blocks and each block forms only the columns j from its own
+    first row on (``(n + 1) / 2n`` of the flops), the diagonal blocks' skew parts kept. That
     is checked, not assumed: the same pass forms one full generator
     ``G(b) = Σ_i b_i T[i]`` for a fixed random b (``O(F r²)``), and if its symmetric
     part exceeds :data:`SKEW_TOLERANCE` of it the tensor is recomputed in full."""
@@ -1069,60 +1083,92 @@ def _advection_tensor(model: FluidModel, Q: NDArray[np.float64]) -> NDArray[np.f
     return T
 
 
+def _frame_gradient(G: sp.csr_matrix, frames: NDArray[np.float64]) -> sp.csr_matrix:
+    """(2F, n) the gradient factor G (3F, n) of :func:`scalar_gradient_factors` in the
+    face frames: row ``2 f + a`` is ``Σ_d e_a(f)_d G[3 f + d]``, so ``(G_e @ X)[2 f + a]``
+    is the frame coordinate a of the gradient of ``X`` in face f (one sparse product,
+    no ambient gradient and no contraction with the frames per chunk)."""
+    F = frames.shape[0]
+    rows = np.repeat(np.arange(2 * F), 3)  # (f, a, d) -> row 2f + a, column 3f + d
+    cols = (3 * np.arange(F)[:, None, None] + np.arange(3)[None, None, :]
+            + np.zeros((1, 2, 1), dtype=np.int64)).ravel()
+    D = sp.csr_matrix((frames.ravel(), (rows, cols)), shape=(2 * F, 3 * F))
+    return (D @ G).tocsr()
+
+
 def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int, *,
                  skew_part: bool = False) -> tuple[NDArray[np.float64], float]:
     """One face-chunked pass of :func:`_advection_tensor`: T (r, r, r), in full
-    (``blocks`` 0) or skew from the upper blocks of a ``blocks × blocks`` cut of (l, j),
+    (``blocks`` 0) or skew from the rows ``l`` of ``blocks`` row blocks of (l, j), each
+    with its columns ``j`` from the block's first row on (the block upper triangle),
     and then the relative symmetric part of a random generator (else 0); with
     ``skew_part`` (and ``blocks`` > 0) T's skew parts from the skew parts of Z (no
-    check: skew by construction, the second value 0)."""
+    check: skew by construction, the second value 0).
+
+    Per face chunk of b faces: ``P`` (b, 2, r) the fields in the face frames, ``A``
+    (b, 3, r) the weighted test functions ``A_c[f, l]`` and ``H`` (b, 2, 3, r) the frame
+    gradients ``H_c[f, a, j]``, each one product (the three components side by side);
+    then per row block one batched product ``Z = A H`` (inner dimension 3) and the GEMM
+    ``Pᵀ Z`` (r × 2b)(2b × lp R), so with n row blocks ``(n + 1) / 2n`` of the
+    ``4 F r³`` flops of the full tensor."""
     basis = model.basis
     mesh = basis.mesh
-    Phi = model.scalar.functions
+    sb = model.scalar
     area = mesh.face_areas
-    frames = basis.face_frames
     r = Q.shape[1]
-    left = [np.ascontiguousarray((Q.T @ model.left[c]).T) for c in range(3)]  # (N, r)
-    G, X = scalar_gradient_factors(model.scalar)
-    Xc = [X @ (model.components[c] @ Q) for c in range(3)]  # the components' Φ C_c Q
-    cuts = np.linspace(0, r, max(blocks, 1) + 1).astype(int)
-    rng = [slice(cuts[p], cuts[p + 1]) for p in range(len(cuts) - 1)]
-    pairs = ([(p, q) for p in range(len(rng)) for q in range(p, len(rng))] if blocks
-             else [(0, 0)])
-    out = {pq: np.zeros((r, (rng[pq[0]].stop - rng[pq[0]].start)
-                         * (rng[pq[1]].stop - rng[pq[1]].start))) for pq in pairs}
+    # [c r + l]: the three components side by side, one product a chunk for all
+    left = np.concatenate([(Q.T @ model.left[c]).T for c in range(3)], axis=1)  # (N, 3r)
+    comp = np.concatenate([model.components[c] @ Q for c in range(3)], axis=1)  # (N, 3r)
+    G, X = scalar_gradient_factors(sb) if sb.vertex_eigenvectors is None else (
+        dec.p1_gradient(mesh), None)
+    Ge = _frame_gradient(G, basis.face_frames)  # (2F, n)
+    if X is None:
+        # a P1 basis: Φ = face_averaging(Xv L⁻ᵀ) (ScalarBasis.cholesky), so its products
+        # stay vertex-sized: no (V, N) vertex functions, no (b × N)(N × 3r) GEMM a chunk
+        Xc = sb.vertex_function(comp)  # (V, 3r): the components' P1 functions
+        Avg = dec.face_averaging(mesh)
+        Al = sb.vertex_function(left)  # (V, 3r): Φ (Qᵀ L_c)ᵀ = Avg Al
+    else:
+        Xc = X @ comp
+        Avg = Al = None
+    if blocks:
+        cuts = np.linspace(0, r, blocks + 1).astype(int)
+        rows = [(int(cuts[p]), int(cuts[p + 1])) for p in range(blocks)]
+    else:  # the full tensor: row blocks still, all columns (Z stays (b, 2, lp, r))
+        cuts = np.linspace(0, r, TENSOR_BLOCKS + 1).astype(int)
+        rows = [(int(cuts[p]), int(cuts[p + 1])) for p in range(TENSOR_BLOCKS)]
+    first = [l0 if blocks else 0 for l0, _ in rows]  # the first column j of each row block
+    out = [np.zeros((r, (l1 - l0) * (r - j0))) for (l0, l1), j0 in zip(rows, first,
+                                                                        strict=True)]
     probe = np.random.default_rng(0).normal(size=r)
     Gb = np.zeros((r, r))
     for sl in face_chunks(mesh.n_faces, TENSOR_FACE_CHUNK):
         b = sl.stop - sl.start
-        P = np.tensordot(basis.face_frame_coefficients(sl), Q, axes=(0, 0))  # (b, 2, r)
-        Pt = P.transpose(2, 1, 0).reshape(r, 2 * b)  # [i, (a, f)]
-        At = np.stack([(Phi[sl] @ left[c]) * area[sl, None] for c in range(3)],
-                      axis=2)  # (b, r, 3): A_c[f, l]
-        g = G[3 * sl.start:3 * sl.stop]
-        H = np.stack([np.einsum("fdj,fad->afj", (g @ Xc[c]).reshape(b, 3, r), frames[sl])
-                      for c in range(3)], axis=2)  # (2, b, 3, r): H_c[f, a, j]
-        for p, q in pairs:
-            Z = np.matmul(At[None, :, rng[p]], H[:, :, :, rng[q]])  # (2, b, l, j)
+        P = np.tensordot(basis.face_frame_coefficients(sl), Q, axes=(0, 0)).reshape(2 * b, r)
+        A = (Avg[sl] @ Al) if Avg is not None else sb.functions[sl] @ left
+        A *= area[sl, None]
+        A = A.reshape(b, 3, r)  # A_c[f, l]
+        H = (Ge[2 * sl.start:2 * sl.stop] @ Xc).reshape(b, 2, 3, r)  # H_c[f, a, j]
+        for ((l0, l1), j0), o in zip(zip(rows, first, strict=True), out, strict=True):
+            Z = np.matmul(A[:, None, :, l0:l1].transpose(0, 1, 3, 2), H[:, :, :, j0:])
             if skew_part:  # minus Z_a[f, j, l] = Σ_c A_c[f, j] H_c[f, a, l], halved
-                Z -= np.matmul(H[:, :, :, rng[p]].transpose(0, 1, 3, 2),
-                               At[None, :, rng[q]].transpose(0, 1, 3, 2))
+                Z -= np.matmul(H[:, :, :, l0:l1].transpose(0, 1, 3, 2), A[:, None, :, j0:])
                 Z *= 0.5
-            out[(p, q)] += Pt @ Z.reshape(2 * b, -1)
+            o += P.T @ Z.reshape(2 * b, -1)  # (b, 2, lp, R): rows (f, a) as P's
         if blocks and not skew_part:
-            # the probe generator, in full: Σ_(a,f,c) (Pb A_c)[f, l] H_c[f, a, j]
-            Wl = (P @ probe).T[:, :, None, None] * np.moveaxis(At, 2, 1)[None]  # (2, b, 3, r)
-            Gb += Wl.reshape(-1, r).T @ H.reshape(-1, r)
-    if not blocks:
-        return out[(0, 0)].reshape(r, r, r), 0.0
+            # the probe generator, in full: Σ_(f,c) A_c[f, l] Σ_a (P b)[f, a] H_c[f, a, j]
+            Y = np.matmul((P @ probe).reshape(b, 1, 2), H.reshape(b, 2, 3 * r))
+            Gb += A.reshape(3 * b, r).T @ Y.reshape(3 * b, r)
     T = np.empty((r, r, r))
-    for (p, q), o in out.items():
-        o = o.reshape(r, rng[p].stop - rng[p].start, rng[q].stop - rng[q].start)
-        if p == q:
-            T[:, rng[p], rng[q]] = 0.5 * (o - o.transpose(0, 2, 1))
-        else:
-            T[:, rng[p], rng[q]] = o
-            T[:, rng[q], rng[p]] = -o.transpose(0, 2, 1)
-    if skew_part:
+    for ((l0, l1), j0), o in zip(zip(rows, first, strict=True), out, strict=True):
+        o = o.reshape(r, l1 - l0, r - j0)
+        if not blocks:
+            T[:, l0:l1] = o
+            continue
+        D = o[:, :, :l1 - l0]
+        T[:, l0:l1, l0:l1] = 0.5 * (D - D.transpose(0, 2, 1))
+        T[:, l0:l1, l1:] = o[:, :, l1 - l0:]
+        T[:, l1:, l0:l1] = -o[:, :, l1 - l0:].transpose(0, 2, 1)
+    if not blocks or skew_part:
         return T, 0.0
     return T, float(np.linalg.norm(Gb + Gb.T) / max(np.linalg.norm(Gb - Gb.T), 1e-300))

@@ -259,6 +259,63 @@ class CurlProjection:
             raise ValueError(f"vertex_weights needs the P1 curl; this one is {self.curl!r}")
         return self._jgrad[c].T @ W.T
 
+    def frame_vertex_operator(self, frames: NDArray[np.float64],
+                              weights: NDArray[np.float64] | None = None) -> sp.csr_matrix:
+        """P1 curl: the sparse K with ``K @ X.T = Σ_c vertex_weights(w Ψ^(c), c)`` for fields
+        in face frames.
+
+        ``X = P.reshape(n, 2F)`` holds the fields' frame coefficients ``P[i, f, a] =
+        ⟨Ψ_i(f), e_a(f)⟩`` and ``Ψ^(c)[i, f] = Σ_a P[i, f, a] e_a(f)_c`` are their
+        ambient components: ``K[v, 2f + a] = w_f Σ_c e_a(f)_c (J∇λ_v)_c(f)``, so the
+        vertex weights of frame-stored fields need neither their ambient components
+        nor one product a component (the frames and weights folded in once).
+
+        Parameters
+        ----------
+        frames : (F, 2, 3) float64
+            The face frames ``e_a(f)`` of the coefficients
+            (:attr:`covder.VectorBasis.face_frames`).
+        weights : (F,) float64, optional
+            Face weights w (the face areas for the products of the fluid model);
+            default 1.
+
+        Returns
+        -------
+        (V, 2F) scipy.sparse.csr_matrix
+            At most three vertices a column (those of the face).
+
+        Raises
+        ------
+        ValueError
+            Unless :attr:`curl` is ``"p1"``, or for frames of another shape.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import covder
+        >>> mesh = covder.shapes.jittered_sphere(2, seed=1)  # irregular: a P1 basis
+        >>> P = covder.fluids.CurlProjection(covder.ScalarBasis(mesh, 10))
+        >>> basis = covder.VectorBasis(mesh, 4, n_scalar=None, ambient_budget=0)
+        >>> a = mesh.face_areas
+        >>> K = P.frame_vertex_operator(basis.face_frames, a)
+        >>> Y = K @ basis.frame_fields.reshape(4, -1).T
+        >>> ref = sum(P.vertex_weights(basis.component(c) * a, c) for c in range(3))
+        >>> bool(np.allclose(Y, ref))
+        True
+        """
+        if self._jgrad is None:
+            raise ValueError(f"frame_vertex_operator needs the P1 curl; this one is "
+                             f"{self.curl!r}")
+        F = self.mesh.n_faces
+        E = np.asarray(frames, dtype=np.float64)
+        if E.shape != (F, 2, 3):
+            raise ValueError(f"frames must have shape ({F}, 2, 3); got {E.shape}")
+        w = np.ones(F) if weights is None else np.asarray(weights, dtype=np.float64)
+        K = [sum(sp.diags(w * E[:, a, c]) @ self._jgrad[c] for c in range(3))
+             for a in range(2)]  # (F, V) each: frame coordinate a of w J∇λ
+        interleave = np.arange(2 * F).reshape(2, F).T.ravel()  # row 2f + a <- a F + f
+        return sp.vstack(K).tocsr()[interleave].T.tocsr()
+
     def vertex_products(self, Y: NDArray[np.float64]) -> NDArray[np.float64]:
         """P1 curl: ``(Xv L⁻ᵀ)ᵀ Y`` transposed, the second factor of :meth:`component_products`.
 
