@@ -42,8 +42,9 @@ a file as it goes, so even a worker the out-of-memory killer ends leaves them).
 Where ``basis.fields`` (k × F × 3) is read, the pipeline's cost at scale follows how
 the basis stores it: the transport reads it in ``coefficients(V)``, ``field(a)`` and
 (once per basis, cached) ``component_coefficients()``; the smoothest fields in their
-``k × F × 3`` combination; the model build in ``with_scalar`` and in blocks of 16
-fields; the tensor face chunk by face chunk (the subspace's fields ``ΨQ``, 256 faces
+``k × F × 3`` combination; the model build in blocks of fields, from the frame
+coefficients directly (``with_scalar`` keeps the component coefficients the transport
+cached); the tensor face chunk by face chunk (the subspace's fields ``ΨQ``, 256 faces
 at a time); the run once per saved frame (``velocity``). The pipeline itself reads
 it only in the transport's check.
 """
