@@ -1122,15 +1122,11 @@ def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int, *,
     G, X = scalar_gradient_factors(sb) if sb.vertex_eigenvectors is None else (
         dec.p1_gradient(mesh), None)
     Ge = _frame_gradient(G, basis.face_frames)  # (2F, n)
-    if X is None:
-        # a P1 basis: Φ = face_averaging(Xv L⁻ᵀ) (ScalarBasis.cholesky), so its products
-        # stay vertex-sized: no (V, N) vertex functions, no (b × N)(N × 3r) GEMM a chunk
-        Xc = sb.vertex_function(comp)  # (V, 3r): the components' P1 functions
-        Avg = dec.face_averaging(mesh)
-        Al = sb.vertex_function(left)  # (V, 3r): Φ (Qᵀ L_c)ᵀ = Avg Al
-    else:
-        Xc = X @ comp
-        Avg = Al = None
+    # a P1 basis: the components' P1 functions Xv L⁻ᵀ comp (ScalarBasis.cholesky), no
+    # (V, N) vertex functions. The test functions A come from the face functions a
+    # chunk at a time: their vertex-side form (V, 3r) would cost as much memory again
+    # as Xc (2.2 GB at 1.3 M faces, r = 143) to save a (b × N)(N × 3r) product a chunk
+    Xc = sb.vertex_function(comp) if X is None else X @ comp  # (n, 3r)
     if blocks:
         cuts = np.linspace(0, r, blocks + 1).astype(int)
         rows = [(int(cuts[p]), int(cuts[p + 1])) for p in range(blocks)]
@@ -1145,7 +1141,7 @@ def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int, *,
     for sl in face_chunks(mesh.n_faces, TENSOR_FACE_CHUNK):
         b = sl.stop - sl.start
         P = np.tensordot(basis.face_frame_coefficients(sl), Q, axes=(0, 0)).reshape(2 * b, r)
-        A = (Avg[sl] @ Al) if Avg is not None else sb.functions[sl] @ left
+        A = sb.functions[sl] @ left
         A *= area[sl, None]
         A = A.reshape(b, 3, r)  # A_c[f, l]
         H = (Ge[2 * sl.start:2 * sl.stop] @ Xc).reshape(b, 2, 3, r)  # H_c[f, a, j]
