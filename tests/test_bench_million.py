@@ -100,14 +100,15 @@ def test_the_stage_estimates_are_the_measured_ones():
     # peaks above the bases measured with (N_f, N_D) = (400, 300), r = 143, after the
     # face chunking: transport 78 / 269 MiB and design energies 193 / 207 MiB at levels
     # 5 / 6 (20,480 / 81,920 faces; energies 213 at level 5 with frame storage); the
-    # model build 112 / 454; the tensor 115 / 329 (and 1,185 at level 7)
+    # model build 112 / 454; the tensor (frame storage, row blocks, A from the face
+    # functions) 98 / 248 (and 745 at level 7)
     for faces, measured in ((20480, 213), (81920, 269)):
         est = million.reduced_operator_bytes(faces, 400, 300) / 2**20
         assert measured <= est <= 1.15 * measured, faces
     for faces, measured in ((20480, 112), (81920, 454)):
         est = million.fluid_model_bytes(faces, 400, 300) / 2**20
         assert measured <= est <= 1.15 * measured, faces
-    for faces, measured in ((20480, 115), (81920, 329), (327680, 1185)):
+    for faces, measured in ((20480, 98), (81920, 248), (327680, 745)):
         est = million.fluid_tensor_bytes(faces, 143) / 2**20
         assert measured <= est <= 1.15 * measured, faces
     # level 7 (327,680 faces) with frame storage: the transport 650, energies 661, model

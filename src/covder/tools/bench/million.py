@@ -259,11 +259,12 @@ def fluid_model_bytes(n_faces: int, n_scalar: int, n_vector: int) -> float:
 def fluid_tensor_bytes(n_faces: int, n_subspace: int) -> float:
     """Estimated peak bytes of ``model.reduced()`` (the exponential integrators'
     (r, r, r) advection tensor, built on first use). It runs in chunks of 256 faces
-    (``covder.apps.fluids.model.TENSOR_FACE_CHUNK``); what grows with F is the three
-    (V, r) components ``Φ C_c Q`` and the sparse gradient: about ``3.2 F r`` doubles,
-    the tensor and 32 MiB (with r = 143: measured 69 / 115 / 329 / 1,185 MiB at levels
-    4 / 5 / 6 / 7, estimated 72 / 126 / 340 / 1,198; level 7 with frame storage)."""
-    return 8.0 * (3.2 * n_faces * n_subspace + n_subspace**3) + 32.0 * 2**20
+    (``covder.apps.fluids.model.TENSOR_FACE_CHUNK``); what grows with F is the
+    components' P1 functions (V, 3r) and the sparse frame gradient: about ``2.2 F r``
+    doubles, the tensor and 32 MiB (with r = 143 and frame storage, each level in a
+    fresh process: measured 98 / 248 / 745 MiB at levels 5 / 6 / 7 and 2,658 MiB in the
+    level-8 pipeline, estimated 103 / 251 / 841 / 3,200)."""
+    return 8.0 * (2.2 * n_faces * n_subspace + n_subspace**3) + 32.0 * 2**20
 
 
 def _too_large(what: str, need: float) -> str | None:
