@@ -72,7 +72,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from covder.core.dec import p1_gradient, star0
+from covder.core.dec import star0
 from covder.core.measures import angle_defects
 from covder.core.mesh import Mesh
 from covder.core.operators import face_frames, face_gradient
@@ -197,10 +197,7 @@ def _jacobian_coefficients(mesh: Mesh, sb: ScalarBasis, comp: NDArray[np.float64
         # few fields (field_energies: s = 1): differentiate the s projected components
         # themselves, ~12 F N s flops, instead of assembling Π ∂_d on all of Φ, ~3 F N²
         C = comp.transpose(1, 0, 2).reshape(n, 3 * s)
-        if sb.construction == "p1":  # L⁻ᵀ on the small side: no (V, N) vertex functions
-            G, Y = p1_gradient(sb.mesh), sb.vertex_function(C)
-        else:
-            G, Y = face_gradient(sb.mesh), Phi @ C  # [vertex or face, (c, i)]
+        G, Y = scalar_gradient_factors(sb, C)  # [vertex or face, (c, i)]
         B = np.zeros((n, 9 * s))
         for sl in face_chunks(sb.mesh.n_faces, FACE_CHUNK):
             g = (G[3 * sl.start:3 * sl.stop] @ Y).reshape(-1, 3, 3, s)  # [f, d, c, i]

@@ -174,16 +174,13 @@ def scalar_gradients(scalar: ScalarBasis,
     >>> bool(np.abs(g[:, :, 0]).max() < 1e-10), bool(np.abs(g[:, :, 1]).max() > 0.1)
     (True, True)
     """
-    if coefficients is None:
-        G, X = scalar_gradient_factors(scalar)
-    elif scalar.construction == "p1":  # L⁻ᵀ on the small side: no (V, N) vertex functions
-        G, X = p1_gradient(scalar.mesh), scalar.vertex_function(coefficients)
-    else:
-        G, X = face_gradient(scalar.mesh), scalar.functions @ coefficients
+    G, X = scalar_gradient_factors(scalar, coefficients)
     return np.asarray(G @ X).reshape(scalar.mesh.n_faces, 3, -1)
 
 
-def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray[np.float64]]:
+def scalar_gradient_factors(scalar: ScalarBasis,
+                            coefficients: NDArray[np.float64] | None = None
+                            ) -> tuple[sp.csr_matrix, NDArray[np.float64]]:
     """The factors of :func:`scalar_gradients`: ``∇̃Φ = (G @ X).reshape(F, 3, N)``.
 
     Rows ``3 f .. 3 f + 2`` of G give face f, so a face chunk ``f0:f1`` of the gradients
@@ -194,16 +191,18 @@ def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray
     ----------
     scalar : ScalarBasis
         The basis Φ (N functions).
+    coefficients : (N, r) float64, optional
+        Combinations ``Φ c``: X is then ``X @ c`` (n, r), for a P1 basis with L⁻ᵀ on
+        the small side (``scalar.vertex_function(c)``), so the (V, N) vertex functions,
+        a triangular solve on every access, are never formed.
 
     Returns
     -------
     G : (3F, n) scipy.sparse.csr_matrix
         ``"p1"``: the P1 gradient of vertex functions (n = V); ``"hodge"``: the paper's
         face gradient ``∇_CR A`` (n = F). Units 1 / length.
-    X : (n, N) float64
-        ``vertex_functions`` or ``functions``. The vertex functions are a triangular
-        solve on every access: a product with a few columns ``X @ c`` is
-        ``scalar.vertex_function(c)`` without them.
+    X : (n, N) or (n, r) float64
+        ``vertex_functions`` or ``functions`` (times ``coefficients``).
 
     Examples
     --------
@@ -216,8 +215,11 @@ def scalar_gradient_factors(scalar: ScalarBasis) -> tuple[sp.csr_matrix, NDArray
     True
     """
     if scalar.construction == "p1":
-        return p1_gradient(scalar.mesh), scalar.vertex_functions
-    return face_gradient(scalar.mesh), scalar.functions
+        X = (scalar.vertex_functions if coefficients is None
+             else scalar.vertex_function(coefficients))
+        return p1_gradient(scalar.mesh), X
+    X = scalar.functions if coefficients is None else scalar.functions @ coefficients
+    return face_gradient(scalar.mesh), X
 
 
 @removed_keywords(gradient=GRADIENT_REMOVED)

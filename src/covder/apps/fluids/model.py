@@ -121,7 +121,6 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from covder.apps.fluids.projection import CURL_REMOVED, POISSON_REMOVED, CurlProjection
-from covder.core import dec
 from covder.core.checks import removed_keywords
 from covder.reduced.basis import HARMONIC, ScalarBasis, VectorBasis
 from covder.reduced.energies import energy_matrices
@@ -1119,14 +1118,12 @@ def _tensor_pass(model: FluidModel, Q: NDArray[np.float64], blocks: int, *,
     # [c r + l]: the three components side by side, one product a chunk for all
     left = np.concatenate([(Q.T @ model.left[c]).T for c in range(3)], axis=1)  # (N, 3r)
     comp = np.concatenate([model.components[c] @ Q for c in range(3)], axis=1)  # (N, 3r)
-    G, X = scalar_gradient_factors(sb) if sb.vertex_eigenvectors is None else (
-        dec.p1_gradient(mesh), None)
-    Ge = _frame_gradient(G, basis.face_frames)  # (2F, n)
     # a P1 basis: the components' P1 functions Xv L⁻ᵀ comp (ScalarBasis.cholesky), no
     # (V, N) vertex functions. The test functions A come from the face functions a
     # chunk at a time: their vertex-side form (V, 3r) would cost as much memory again
     # as Xc (2.2 GB at 1.3 M faces, r = 143) to save a (b × N)(N × 3r) product a chunk
-    Xc = sb.vertex_function(comp) if X is None else X @ comp  # (n, 3r)
+    G, Xc = scalar_gradient_factors(sb, comp)  # (n, 3r)
+    Ge = _frame_gradient(G, basis.face_frames)  # (2F, n)
     if blocks:
         cuts = np.linspace(0, r, blocks + 1).astype(int)
         rows = [(int(cuts[p]), int(cuts[p + 1])) for p in range(blocks)]
